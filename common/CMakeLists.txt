@@ -1,0 +1,5 @@
+# Libraries both processes use, one target each. Dependencies point down:
+# tools → (face, render, codec, transport) → motor → base → proto.
+add_subdirectory(base)
+add_subdirectory(motor)
+add_subdirectory(tools)

@@ -1,0 +1,188 @@
+#include "common/base/flags.h"
+
+#include <cerrno>
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <sstream>
+
+#include "common/base/log.h"
+
+namespace mimic {
+namespace {
+
+std::string Basename(const std::string& path) {
+  const auto slash = path.find_last_of('/');
+  return slash == std::string::npos ? path : path.substr(slash + 1);
+}
+
+}  // namespace
+
+Flags::Flags(std::string program, std::string usage, std::string summary)
+    : program_(std::move(program)), usage_(std::move(usage)), summary_(std::move(summary)) {}
+
+void Flags::AddString(const std::string& name, std::string* value, const std::string& help,
+                      const std::string& value_name) {
+  flags_.push_back({name, help, value_name, false, value->empty() ? "" : *value,
+                    [value](const std::string& text) {
+                      *value = text;
+                      return Status::Ok();
+                    }});
+}
+
+void Flags::AddInt(const std::string& name, int64_t* value, const std::string& help,
+                   const std::string& value_name) {
+  flags_.push_back({name, help, value_name, false, std::to_string(*value),
+                    [value, name](const std::string& text) {
+                      errno = 0;
+                      char* end = nullptr;
+                      const long long v = std::strtoll(text.c_str(), &end, 10);
+                      if (text.empty() || *end != '\0' || errno == ERANGE) {
+                        return InvalidArgument("--" + name + " expects an integer, got '" +
+                                               text + "'");
+                      }
+                      *value = v;
+                      return Status::Ok();
+                    }});
+}
+
+void Flags::AddDouble(const std::string& name, double* value, const std::string& help,
+                      const std::string& value_name) {
+  std::ostringstream def;
+  def << *value;
+  flags_.push_back({name, help, value_name, false, def.str(),
+                    [value, name](const std::string& text) {
+                      errno = 0;
+                      char* end = nullptr;
+                      const double v = std::strtod(text.c_str(), &end);
+                      if (text.empty() || *end != '\0' || errno == ERANGE || v != v) {
+                        return InvalidArgument("--" + name + " expects a number, got '" + text +
+                                               "'");
+                      }
+                      *value = v;
+                      return Status::Ok();
+                    }});
+}
+
+void Flags::AddBool(const std::string& name, bool* value, const std::string& help) {
+  flags_.push_back({name, help, "", true, *value ? "on" : "off",
+                    [value](const std::string& text) {
+                      *value = text == "true";
+                      return Status::Ok();
+                    }});
+}
+
+void Flags::AddList(const std::string& name, std::vector<std::string>* values,
+                    const std::string& help, const std::string& value_name) {
+  flags_.push_back({name, help + " (repeatable)", value_name, false, "",
+                    [values](const std::string& text) {
+                      values->push_back(text);
+                      return Status::Ok();
+                    }});
+}
+
+void Flags::AllowPositional(std::vector<std::string>* values, const std::string& value_name) {
+  positional_ = values;
+  positional_name_ = value_name;
+}
+
+Flags::Flag* Flags::Find(const std::string& name) {
+  for (auto& f : flags_) {
+    if (f.name == name) return &f;
+  }
+  return nullptr;
+}
+
+Status Flags::Parse(int argc, const char* const* argv) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--help" || arg == "-h") {
+      help_requested_ = true;
+      return Status::Ok();
+    }
+    if (arg.rfind("--", 0) != 0 || arg == "--") {
+      if (positional_ != nullptr && arg != "--") {
+        positional_->push_back(arg);
+        continue;
+      }
+      return InvalidArgument("unexpected argument '" + arg + "' (see --help)");
+    }
+    std::string name = arg.substr(2);
+    std::string value;
+    bool has_value = false;
+    if (const auto eq = name.find('='); eq != std::string::npos) {
+      value = name.substr(eq + 1);
+      name = name.substr(0, eq);
+      has_value = true;
+    }
+    Flag* flag = Find(name);
+    if (flag == nullptr && name.rfind("no-", 0) == 0) {
+      Flag* negated = Find(name.substr(3));
+      if (negated != nullptr && negated->is_bool && !has_value) {
+        MIMIC_RETURN_IF_ERROR(negated->set("false"));
+        continue;
+      }
+    }
+    if (flag == nullptr) return InvalidArgument("unknown flag '--" + name + "' (see --help)");
+    if (flag->is_bool) {
+      if (has_value && value != "true" && value != "false") {
+        return InvalidArgument("--" + name + " takes no value (use --" + name + " or --no-" +
+                               name + ")");
+      }
+      MIMIC_RETURN_IF_ERROR(flag->set(has_value ? value : "true"));
+      continue;
+    }
+    if (!has_value) {
+      if (i + 1 >= argc) return InvalidArgument("--" + name + " needs a value");
+      value = argv[++i];
+    }
+    MIMIC_RETURN_IF_ERROR(flag->set(value));
+  }
+  return Status::Ok();
+}
+
+std::string Flags::Usage() const {
+  std::ostringstream out;
+  out << "Usage: " << program_ << " " << usage_ << "\n\n" << summary_ << "\n\nOptions:\n";
+  for (const auto& f : flags_) {
+    std::string left = "  --" + f.name;
+    if (f.is_bool) left += ", --no-" + f.name;
+    if (!f.value_name.empty()) left += " " + f.value_name;
+    out << left;
+    out << std::string(left.size() < 30 ? 30 - left.size() : 1, ' ') << f.help;
+    if (!f.default_text.empty()) out << " [default: " << f.default_text << "]";
+    out << "\n";
+  }
+  out << "  --help" << std::string(24, ' ') << "show this help and exit\n";
+  out << "\nExit codes: 0 success, 1 runtime failure, 2 usage error, 130 interrupted.\n";
+  return out.str();
+}
+
+int RunMain(Flags& flags, int argc, const char* const* argv,
+            const std::function<StatusOr<int>()>& body) {
+  SetLogProgramName(Basename(flags.program()));
+  const Status parsed = flags.Parse(argc, argv);
+  if (!parsed.ok()) {
+    std::fprintf(stderr, "%s: error: %s\n", flags.program().c_str(), parsed.message().c_str());
+    return kExitUsage;
+  }
+  if (flags.help_requested()) {
+    std::fputs(flags.Usage().c_str(), stdout);
+    return kExitOk;
+  }
+  try {
+    StatusOr<int> result = body();
+    if (!result.ok()) {
+      const bool usage = result.status().code() == StatusCode::kInvalidArgument;
+      std::fprintf(stderr, "%s: error: %s\n", flags.program().c_str(),
+                   result.status().message().c_str());
+      return usage ? kExitUsage : kExitFailure;
+    }
+    return *result;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: error: %s\n", flags.program().c_str(), e.what());
+    return kExitFailure;
+  }
+}
+
+}  // namespace mimic

@@ -1,0 +1,80 @@
+// Flags: the command-line parser every Mimic program uses, so that all of
+// them behave alike: `--help` prints usage and exits 0; an unknown flag, a
+// missing value or a malformed number is one error line and exit code 2.
+//
+// Flags take the form `--name value` or `--name=value`; booleans are
+// `--name` / `--no-name`; a repeatable flag (AddList) collects every use.
+//
+// Exit codes shared by all programs (docs/exit-codes.md):
+//   0 success, 1 runtime failure (bad file, device, network), 2 usage error,
+//   130 interrupted by SIGINT after a clean shutdown.
+//
+// Thread-safety: not thread-safe; used once, at start-up, on main's thread.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "common/base/status.h"
+
+namespace mimic {
+
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitFailure = 1;
+inline constexpr int kExitUsage = 2;
+inline constexpr int kExitInterrupted = 130;
+
+class Flags {
+ public:
+  // `summary` is the paragraph under the usage line; `usage` the synopsis
+  // after the program name, e.g. "[options] --video FILE".
+  Flags(std::string program, std::string usage, std::string summary);
+
+  void AddString(const std::string& name, std::string* value, const std::string& help,
+                 const std::string& value_name = "TEXT");
+  void AddInt(const std::string& name, int64_t* value, const std::string& help,
+              const std::string& value_name = "N");
+  void AddDouble(const std::string& name, double* value, const std::string& help,
+                 const std::string& value_name = "X");
+  void AddBool(const std::string& name, bool* value, const std::string& help);
+  void AddList(const std::string& name, std::vector<std::string>* values,
+               const std::string& help, const std::string& value_name = "TEXT");
+  // Words that are not flags; without this, a stray word is a usage error.
+  void AllowPositional(std::vector<std::string>* values, const std::string& value_name);
+
+  // Parses argv[1..]. On `--help`, sets help_requested() and returns OK
+  // without parsing further.
+  Status Parse(int argc, const char* const* argv);
+  bool help_requested() const { return help_requested_; }
+
+  std::string Usage() const;
+  const std::string& program() const { return program_; }
+
+ private:
+  struct Flag {
+    std::string name;
+    std::string help;
+    std::string value_name;
+    bool is_bool = false;
+    std::string default_text;
+    std::function<Status(const std::string&)> set;
+  };
+  Flag* Find(const std::string& name);
+
+  std::string program_, usage_, summary_;
+  std::vector<Flag> flags_;
+  std::vector<std::string>* positional_ = nullptr;
+  std::string positional_name_;
+  bool help_requested_ = false;
+};
+
+// The shared shape of main(): parse flags (help → exit 0, usage error →
+// "PROGRAM: error: ..." and exit 2), then run `body`; a failed Status or an
+// escaped exception becomes one "PROGRAM: error: ..." line and exit 1. The
+// body may return an exit code of its own through the int it returns.
+int RunMain(Flags& flags, int argc, const char* const* argv,
+            const std::function<StatusOr<int>()>& body);
+
+}  // namespace mimic

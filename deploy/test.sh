@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# Builds Mimic and runs every test: README command two.
+#   deploy/test.sh              Release build in build/, all tests
+#   deploy/test.sh --sanitize   ASan+UBSan build in build-asan/, all tests
+#   deploy/test.sh -L LABEL     only tests with that CTest label (unit, gl, net, apps)
+# Installs missing Debian packages first (deploy/install-deps.sh). GL tests
+# run under xvfb-run when there is no display. Exits non-zero on any failure.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+build_dir=build
+cmake_args=(-DCMAKE_BUILD_TYPE=Release)
+ctest_args=()
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --sanitize) build_dir=build-asan
+                cmake_args=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DMIMIC_SANITIZE=ON -DMIMIC_BUILD_BENCH=OFF) ;;
+    -L) shift; ctest_args+=(-L "$1") ;;
+    -h|--help) sed -n '2,8p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    *) echo "test.sh: error: unknown argument '$1' (see --help)" >&2; exit 2 ;;
+  esac
+  shift
+done
+
+deploy/install-deps.sh
+cmake -S . -B "$build_dir" "${cmake_args[@]}" >/dev/null
+cmake --build "$build_dir" -j"$(nproc)"
+export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=0}
+export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
+cd "$build_dir"
+ctest --output-on-failure -j"$(nproc)" "${ctest_args[@]}"

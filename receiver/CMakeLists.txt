@@ -1,0 +1,1 @@
+# Receiver libraries (playout) and its apps. Modules are added here as they land.

@@ -1,0 +1,2 @@
+# Sender libraries (capture, tracking, mapping, calibration) and its apps.
+# Modules are added here as they land.

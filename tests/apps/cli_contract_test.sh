@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# For every executable in the bin directory: `--help` prints a usage line and
+# exits 0; an unknown flag prints exactly one line on stderr that names the
+# program and exits 2. Fails if the directory holds no program at all.
+set -u
+bin_dir=${1:?usage: cli_contract_test.sh BIN_DIR}
+failures=0
+count=0
+for exe in "$bin_dir"/*; do
+  [ -f "$exe" ] && [ -x "$exe" ] || continue
+  name=$(basename "$exe")
+  count=$((count + 1))
+  out=$(timeout 20 "$exe" --help 2>/dev/null); rc=$?
+  if [ $rc -ne 0 ] || ! grep -q "^Usage: $name" <<<"$out"; then
+    echo "FAIL $name --help: exit $rc, output did not start with 'Usage: $name'"
+    failures=$((failures + 1))
+  fi
+  err=$(timeout 20 "$exe" --definitely-not-a-flag 2>&1 >/dev/null); rc=$?
+  lines=$(printf '%s' "$err" | grep -c '')
+  if [ $rc -ne 2 ] || [ "$lines" -ne 1 ] || ! grep -q "^$name: error: " <<<"$err"; then
+    echo "FAIL $name --definitely-not-a-flag: exit $rc, $lines stderr line(s): $err"
+    failures=$((failures + 1))
+  fi
+done
+if [ $count -eq 0 ]; then
+  echo "FAIL no programs found in $bin_dir"
+  exit 1
+fi
+echo "$((count * 2 - failures)) passed, $failures failed ($count programs)"
+[ $failures -eq 0 ]

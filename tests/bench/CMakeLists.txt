@@ -1,0 +1,10 @@
+# Benchmarks (Google Benchmark). Not CTest tests: deploy/bench.sh runs them
+# with repetitions and collects medians into build/bench/results.json.
+function(mimic_add_bench name)
+  cmake_parse_arguments(B "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${B_SOURCES})
+  target_link_libraries(${name} PRIVATE ${B_LIBS} benchmark::benchmark)
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+endfunction()
+
+mimic_add_bench(wire_bench SOURCES wire_bench.cc LIBS mimic_proto mimic_motor)

@@ -1,0 +1,2 @@
+mimic_add_test(wire_proto_test SOURCES wire_proto_test.cc LIBS mimic_proto mimic_motor)
+mimic_add_test(profile_proto_test SOURCES profile_proto_test.cc LIBS mimic_proto mimic_motor)
