@@ -1,0 +1,45 @@
+// FaceMesh: the plain value the face model hands to the renderer (and the
+// synthetic actor): one indexed triangle mesh of the whole head in its
+// current shape. No behaviour, no GL: the renderer consumes it as data.
+//
+// Units and frame: millimetres, head frame. Origin between the eyeballs'
+// centres; +x toward the subject's LEFT (the viewer's right when the face
+// looks at the camera), +y up, +z out of the face toward the viewer. The
+// face looks down +z, so a camera on +z sees it frontally.
+//
+// Thread-safety: a value; copy it to hand it to another thread.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace mimic {
+
+// What a vertex is made of; the renderer shades each differently.
+enum class Material : uint8_t {
+  kSkin = 0,
+  kLip,
+  kBrow,
+  kSclera,
+  kIris,
+  kPupil,
+  kTeeth,
+  kMouthInterior,  // dark inside of the mouth, tongue
+  kEyelid,         // lid skin (skin shade, possibly with a lash line)
+  kHair,           // optional scalp/hairline
+  kCount
+};
+
+struct FaceMesh {
+  std::vector<Eigen::Vector3f> positions;       // mm, head frame
+  std::vector<Eigen::Vector3f> normals;         // unit length, per vertex
+  std::vector<Material> materials;              // per vertex
+  std::vector<std::array<uint32_t, 3>> triangles;  // counter-clockwise seen from outside
+
+  size_t vertex_count() const { return positions.size(); }
+};
+
+}  // namespace mimic
