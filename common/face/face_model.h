@@ -1,0 +1,62 @@
+// FaceModel: the physically based face of paper §4 (Waters-style muscles,
+// skin dynamics, jaw, eyelids) driven by the motor vector. Owned by one
+// thread; advance it with Step() at a fixed internal time step, or jump to
+// a settled expression with Settle() (for presets and contact sheets).
+//
+// API contract between the face physics and its users (renderer, synthetic
+// actor, calibration). The implementation documents the equations.
+//
+// Thread-safety: not thread-safe; one owner.
+#pragma once
+
+#include <memory>
+
+#include "common/face/face_mesh.h"
+#include "common/motor/motor_set.h"
+
+namespace mimic {
+
+// Proportions of the generated face (Parke-style conformation parameters).
+// 1.0 = the default adult face; each stays valid over [0.8, 1.2].
+struct Conformation {
+  float face_width = 1.0f;
+  float eye_spacing = 1.0f;
+  float nose_length = 1.0f;
+  float mouth_width = 1.0f;
+  float jaw_size = 1.0f;
+};
+
+class FaceModel {
+ public:
+  explicit FaceModel(const Conformation& conformation = {});
+  ~FaceModel();
+  FaceModel(FaceModel&&) noexcept;
+  FaceModel& operator=(FaceModel&&) noexcept;
+
+  // Sets the activations the muscles pull toward; takes effect through the
+  // tissue dynamics over the following Steps. Values are clamped to range.
+  // Head-pose controls are ignored here (the renderer applies pose).
+  void SetActivations(const MotorVector& y);
+
+  // Advances simulated time by `seconds` using the fixed internal step
+  // (time that does not fill a step carries over to the next call).
+  void Step(double seconds);
+
+  // Puts the skin in static equilibrium for `y` (no dynamics), e.g. to show
+  // a preset. Equivalent to a long Step with activations y.
+  void Settle(const MotorVector& y);
+
+  // The rest-to-current surface, with normals recomputed.
+  const FaceMesh& mesh() const;
+  // The undeformed surface (Y = 0).
+  const FaceMesh& rest_mesh() const;
+
+  // Fixed internal time step of the dynamics, in seconds.
+  double time_step() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace mimic
