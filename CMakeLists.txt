@@ -79,3 +79,18 @@ if(MIMIC_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+# Packaging: `cpack -G DEB` in the build directory makes mimic_<version>_amd64.deb
+# with every program in build/bin and the receiver's systemd unit.
+install(DIRECTORY ${CMAKE_BINARY_DIR}/bin/ DESTINATION bin USE_SOURCE_PERMISSIONS)
+install(FILES deploy/mimic-recv.service DESTINATION lib/systemd/system OPTIONAL)
+install(FILES README.md DESTINATION share/doc/mimic)
+set(CPACK_PACKAGE_NAME mimic)
+set(CPACK_PACKAGE_VENDOR "Mimic")
+set(CPACK_PACKAGE_CONTACT "Mimic developers <mimic@localhost>")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "Real-time facial-expression codec: muscle activations over UDP")
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SECTION video)
+set(CPACK_PACKAGE_FILE_NAME "mimic_${PROJECT_VERSION}_amd64")
+include(CPack)
