@@ -63,7 +63,9 @@ cv::Mat DrawLineChart(const std::vector<Series>& series, const ChartOptions& opt
   if (y1 <= y0) y1 = y0 + 1;
 
   const int left = 60, right = options.legend ? 170 : 15;
-  const int top = options.title.empty() ? 12 : 30, bottom = 42;
+  // Title and y label each get their own line above the plot.
+  const int top = 12 + (options.title.empty() ? 0 : 18) + (options.y_label.empty() ? 0 : 16);
+  const int bottom = 42;
   const cv::Rect plot(left, top, std::max(10, options.width - left - right),
                       std::max(10, options.height - top - bottom));
   auto px = [&](double x) { return plot.x + (x - x0) / (x1 - x0) * plot.width; };
@@ -123,8 +125,7 @@ cv::Mat DrawLineChart(const std::vector<Series>& series, const ChartOptions& opt
                 0.42, kInk, 1, cv::LINE_AA);
   }
   if (!options.y_label.empty()) {
-    cv::putText(img, options.y_label, {4, plot.y - 4 > 10 ? plot.y - 4 : 10}, kFont, 0.38, kInk,
-                1, cv::LINE_AA);
+    cv::putText(img, options.y_label, {6, plot.y - 6}, kFont, 0.38, kInk, 1, cv::LINE_AA);
   }
   return img;
 }
