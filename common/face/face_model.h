@@ -10,11 +10,15 @@
 #pragma once
 
 #include <memory>
+#include <vector>
 
 #include "common/face/face_mesh.h"
 #include "common/motor/motor_set.h"
 
 namespace mimic {
+
+struct FaceGeometry;  // common/face/face_geometry.h
+struct VertexLabel;   // common/face/face_geometry.h
 
 // Proportions of the generated face (Parke-style conformation parameters).
 // 1.0 = the default adult face; each stays valid over [0.8, 1.2].
@@ -53,6 +57,26 @@ class FaceModel {
 
   // Fixed internal time step of the dynamics, in seconds.
   double time_step() const;
+
+  // --- Additions beyond the original contract ---
+
+  // The generated geometry: per-vertex labels (area, motor region, side),
+  // attachments, mirror map (x -> -x partner of each vertex), landmarks.
+  const FaceGeometry& geometry() const;
+  // Per-vertex anatomical labels (same as geometry().labels).
+  const std::vector<VertexLabel>& labels() const;
+  // The clamped activations currently pulled toward (pose zeroed).
+  const MotorVector& activations() const;
+  // Simulated time advanced so far (whole internal steps), seconds.
+  double simulated_time() const;
+
+  // Settled displacement of every vertex (mm, rest -> deformed) when
+  // `control` alone is at 1 and every other face control is at rest. For
+  // the muscles this is exactly linear in the activation (the tissue model
+  // is linear); jaw and lids are rotations, so their fields are the
+  // displacement at full activation. Does not change the model's state.
+  // `control` must be a face control (< kNumMuscles).
+  std::vector<Eigen::Vector3f> MuscleDisplacementField(int control) const;
 
  private:
   struct Impl;

@@ -1,0 +1,68 @@
+#include "common/face/expressions.h"
+
+#include <initializer_list>
+#include <utility>
+
+namespace mimic {
+namespace {
+
+MotorVector Make(std::initializer_list<std::pair<int, float>> values) {
+  MotorVector y = NeutralMotorVector();
+  for (const auto& [index, value] : values) y[index] = value;
+  return y;
+}
+
+std::vector<Expression> MakeAll() {
+  return {
+      {"neutral", "relaxed face", NeutralMotorVector()},
+      {"smile", "both mouth corners up and back, cheeks raised",
+       Make({{kZygomaticMajorL, 1.f}, {kZygomaticMajorR, 1.f}, {kRisoriusL, 0.3f},
+             {kRisoriusR, 0.3f}, {kOrbicularisOculiL, 0.35f}, {kOrbicularisOculiR, 0.35f},
+             {kJawOpen, 0.08f}})},
+      {"surprise", "brows up, eyes wide, jaw dropped",
+       Make({{kFrontalisInnerL, 1.f}, {kFrontalisInnerR, 1.f}, {kFrontalisOuterL, 1.f},
+             {kFrontalisOuterR, 1.f}, {kJawOpen, 0.55f}})},
+      {"frown", "brows drawn down and together, corners down",
+       Make({{kCorrugatorL, 1.f}, {kCorrugatorR, 1.f}, {kDepressorAnguliOrisL, 0.6f},
+             {kDepressorAnguliOrisR, 0.6f}, {kOrbicularisOculiL, 0.25f},
+             {kOrbicularisOculiR, 0.25f}})},
+      {"jaw_open", "mouth open, jaw dropped", Make({{kJawOpen, 1.f}})},
+      {"blink_left", "left upper lid closed", Make({{kUpperEyelidL, 1.f}})},
+      {"blink_right", "right upper lid closed", Make({{kUpperEyelidR, 1.f}})},
+      {"wink", "left eye shut with a one-sided smile",
+       Make({{kUpperEyelidL, 1.f}, {kOrbicularisOculiL, 0.8f}, {kZygomaticMajorL, 0.7f},
+             {kRisoriusL, 0.2f}})},
+      {"sad", "inner brows up, corners down, lower lip pushed up",
+       Make({{kFrontalisInnerL, 0.9f}, {kFrontalisInnerR, 0.9f}, {kCorrugatorL, 0.35f},
+             {kCorrugatorR, 0.35f}, {kDepressorAnguliOrisL, 0.9f},
+             {kDepressorAnguliOrisR, 0.9f}, {kMentalis, 0.5f}, {kUpperEyelidL, 0.2f},
+             {kUpperEyelidR, 0.2f}})},
+      {"angry", "brows down and in, eyes narrowed, lips pressed",
+       Make({{kCorrugatorL, 1.f}, {kCorrugatorR, 1.f}, {kOrbicularisOculiL, 0.6f},
+             {kOrbicularisOculiR, 0.6f}, {kOrbicularisOris, 0.35f}, {kMentalis, 0.4f},
+             {kLevatorLabiiSuperiorisL, 0.2f}, {kLevatorLabiiSuperiorisR, 0.2f}})},
+      {"disgust", "nose wrinkled, upper lip raised",
+       Make({{kLevatorLabiiAlaequeNasiL, 1.f}, {kLevatorLabiiAlaequeNasiR, 1.f},
+             {kLevatorLabiiSuperiorisL, 0.7f}, {kLevatorLabiiSuperiorisR, 0.7f},
+             {kCorrugatorL, 0.5f}, {kCorrugatorR, 0.5f}, {kOrbicularisOculiL, 0.4f},
+             {kOrbicularisOculiR, 0.4f}, {kDepressorLabiiInferioris, 0.4f}})},
+      {"pucker", "lips pursed and pushed forward",
+       Make({{kOrbicularisOris, 1.f}, {kMentalis, 0.2f}})},
+  };
+}
+
+}  // namespace
+
+const std::vector<Expression>& Expressions() {
+  static const std::vector<Expression> all = MakeAll();
+  return all;
+}
+
+std::optional<MotorVector> FindExpression(std::string_view name) {
+  for (const auto& e : Expressions()) {
+    if (e.name == name) return e.y;
+  }
+  return std::nullopt;
+}
+
+}  // namespace mimic

@@ -1,0 +1,340 @@
+// FaceModel implementation: geometry (face_geometry.h), Waters muscles
+// (muscles.h), linear layered tissue (skin_dynamics.h), and the kinematic
+// parts:
+//
+// Jaw (Parke & Waters 1996, ch. 7: the mandible rotates about the condyle
+// axis): a rotation R_x(theta) about the x axis through the condyles P with
+// theta = jaw_open * theta_max. A rigid vertex with jaw weight w moves by
+//     d = (R_x(w theta) - I)(p - P)
+// (teeth and mouth floor: w = 1); under a skin node the same expression
+// gives the bone anchor its fascia spring pulls toward.
+//
+// Eyelids: each lid vertex lies on (or outside) the lid shell, an
+// ellipsoid about the eye centre c whose y-z sections are circles. Closing
+// is a rotation about the x axis through c,
+//     d = (R_x(f * phi_v) - I)(p - c),
+// phi_v = the vertex's full-closure angle (the angle between the upper and
+// lower margin in its column, times a falloff away from the margin). Such
+// a rotation keeps (dx/rx)^2 + (dy^2 + dz^2)/r^2 constant, so a lid never
+// enters the eyeball. The closure fractions are
+//     f_lower = 0.12 b + 0.30 s,  f_upper = min(1 - f_lower, 0.25 s + b (1 - f_lower))
+// for blink b (upper_eyelid) and squint s (orbicularis_oculi), so the
+// margins meet exactly at b = 1 and never cross.
+//
+// Jaw and lid inputs pass through critically damped second-order actuators
+// (omega_jaw, omega_lid), which stand in for the mass of the mandible and
+// the lids; muscle forces act directly on the tissue, whose own dynamics
+// give the lag.
+#include "common/face/face_model.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "common/base/status.h"
+#include "common/face/face_geometry.h"
+#include "common/face/muscles.h"
+#include "common/face/skin_dynamics.h"
+
+namespace mimic {
+namespace {
+
+using Field = SkinDynamics::Field;
+
+constexpr double kJawOmega = 32.0;  // rad/s
+constexpr double kLidOmega = 55.0;  // rad/s
+constexpr float kEyeGuardMargin = 0.4f;  // mm between eyeball and any skin
+// Longer calls than this put the face in equilibrium instead of stepping:
+// the slowest mode has long settled.
+constexpr double kMaxStepSeconds = 5.0;
+
+// Critically damped second-order follower, backward Euler (no overshoot).
+struct Actuator {
+  double x = 0, v = 0;
+  void Step(double target, double omega, double h) {
+    v = (v + h * omega * omega * (target - x)) / (1.0 + 2.0 * h * omega + h * h * omega * omega);
+    x += h * v;
+    if (target == 0.0 && std::abs(x) < 1e-7 && std::abs(v) < 1e-6) x = v = 0;
+  }
+  void Set(double target) { x = target, v = 0; }
+};
+
+struct Kinematics {
+  double jaw = 0;           // jaw_open actuator state
+  double blink[2] = {0, 0};
+  double squint[2] = {0, 0};
+};
+
+Eigen::Vector3f RotateX(const Eigen::Vector3f& rel, double angle) {
+  // (R_x(angle) - I) rel, exact zero for angle 0.
+  if (angle == 0.0) return Eigen::Vector3f::Zero();
+  const double c = std::cos(angle) - 1.0, s = std::sin(angle);
+  return Eigen::Vector3f(0.f, static_cast<float>(c * rel.y() - s * rel.z()),
+                         static_cast<float>(s * rel.y() + c * rel.z()));
+}
+
+}  // namespace
+
+struct FaceModel::Impl {
+  FaceGeometry geo;
+  std::array<MuscleSet, kNumMuscles> muscles;
+  std::vector<int> free_nodes;      // vertex of each free node
+  std::vector<int> boundary_nodes;  // vertex of each boundary slot
+  std::vector<int> anchored;        // free nodes whose bone moves with the jaw
+  std::vector<Field> fields;        // Waters field per control (free nodes)
+  std::vector<int> eye_guard;       // vertices checked against the eyeballs
+  std::unique_ptr<SkinDynamics> dyn;
+  MotorVector target = MotorVector::Zero();
+  Field force;
+  Actuator jaw, blink[2], squint[2];
+  double carry = 0;
+  int64_t steps = 0;
+  FaceMesh mesh;
+
+  explicit Impl(const Conformation& conformation);
+  Kinematics State() const {
+    Kinematics k;
+    k.jaw = jaw.x;
+    for (int e = 0; e < 2; ++e) {
+      k.blink[e] = blink[e].x;
+      k.squint[e] = squint[e].x;
+    }
+    return k;
+  }
+  static Kinematics SettledState(const MotorVector& y) {
+    Kinematics k;
+    k.jaw = y[kJawOpen];
+    k.blink[0] = y[kUpperEyelidL];
+    k.blink[1] = y[kUpperEyelidR];
+    k.squint[0] = y[kOrbicularisOculiL];
+    k.squint[1] = y[kOrbicularisOculiR];
+    return k;
+  }
+  Eigen::Vector3f Kinematic(int v, const Kinematics& k) const;
+  void Drive(const Kinematics& k, Field* g) const;
+  Field Force(const MotorVector& y) const;
+  void Positions(const Field& u, const Kinematics& k, std::vector<Eigen::Vector3f>* out) const;
+  void GuardEyes(std::vector<Eigen::Vector3f>* p) const;
+  void UpdateMesh();
+};
+
+FaceModel::Impl::Impl(const Conformation& conformation) {
+  geo = BuildFaceGeometry(conformation);
+  muscles = BuildMuscles(geo.landmarks);
+  const int nv = static_cast<int>(geo.mesh.vertex_count());
+  std::vector<int> free_of(nv, -1), boundary_of(nv, -1);
+  for (int v = 0; v < nv; ++v) {
+    if (geo.attachment[v] == Attachment::kSkin) {
+      free_of[v] = static_cast<int>(free_nodes.size());
+      free_nodes.push_back(v);
+    }
+  }
+  std::vector<std::array<uint32_t, 2>> edges = geo.skin_edges;
+  std::sort(edges.begin(), edges.end());
+  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+  std::vector<std::array<int, 2>> dyn_edges;
+  for (const auto& e : edges) {
+    int a = static_cast<int>(e[0]), b = static_cast<int>(e[1]);
+    if (free_of[a] < 0) std::swap(a, b);
+    if (free_of[a] < 0) continue;
+    if (free_of[b] >= 0) {
+      dyn_edges.push_back({free_of[a], free_of[b]});
+    } else {
+      if (boundary_of[b] < 0) {
+        boundary_of[b] = static_cast<int>(boundary_nodes.size());
+        boundary_nodes.push_back(b);
+      }
+      dyn_edges.push_back({free_of[a], static_cast<int>(free_nodes.size()) + boundary_of[b]});
+    }
+  }
+  dyn = std::make_unique<SkinDynamics>(static_cast<int>(free_nodes.size()),
+                                       static_cast<int>(boundary_nodes.size()), dyn_edges,
+                                       SkinDynamics::Params{});
+  for (int i = 0; i < static_cast<int>(free_nodes.size()); ++i) {
+    if (geo.jaw_weight[free_nodes[i]] > 0.f) anchored.push_back(i);
+  }
+  // Waters fields at the rest positions, tangential part only.
+  fields.assign(kNumMuscles, Field::Zero(static_cast<int>(free_nodes.size()), 3));
+  for (int c = 0; c < kNumMuscles; ++c) {
+    if (muscles[c].empty()) continue;
+    for (int i = 0; i < static_cast<int>(free_nodes.size()); ++i) {
+      const int v = free_nodes[i];
+      const bool lower = geo.jaw_weight[v] >= 0.5f;
+      if (muscles[c].lip == MuscleSet::Lip::kUpper && lower) continue;
+      if (muscles[c].lip == MuscleSet::Lip::kLower && !lower) continue;
+      Eigen::Vector3f d = MuscleSetDisplacement(muscles[c], geo.mesh.positions[v]);
+      const Eigen::Vector3f& n = geo.mesh.normals[v];
+      d -= n * n.dot(d);
+      fields[c].row(i) = d.cast<double>().transpose();
+    }
+  }
+  for (int v = 0; v < nv; ++v) {
+    if (geo.labels[v].area == FaceArea::kEyeball) continue;
+    for (int e = 0; e < 2; ++e) {
+      if ((geo.mesh.positions[v] - geo.landmarks.eyeball[e].centre).norm() < 24.f) {
+        eye_guard.push_back(v);
+        break;
+      }
+    }
+  }
+  // The rest shape itself must respect the eyeballs.
+  GuardEyes(&geo.mesh.positions);
+  ComputeNormals(&geo.mesh, geo.normal_twins);
+  force = Field::Zero(static_cast<int>(free_nodes.size()), 3);
+  mesh = geo.mesh;
+}
+
+Eigen::Vector3f FaceModel::Impl::Kinematic(int v, const Kinematics& k) const {
+  const Eigen::Vector3f& p = geo.mesh.positions[v];
+  const Attachment a = geo.attachment[v];
+  if (a == Attachment::kUpperLid || a == Attachment::kLowerLid) {
+    const int e = geo.eye_of[v];
+    const double b = std::clamp(k.blink[e], 0.0, 1.0), s = std::clamp(k.squint[e], 0.0, 1.0);
+    const double f_lower = 0.12 * b + 0.30 * s;
+    const double f_upper = std::min(1.0 - f_lower, 0.25 * s + b * (1.0 - f_lower));
+    const double f = a == Attachment::kUpperLid ? f_upper : f_lower;
+    return RotateX(p - geo.landmarks.lid_shell[e].centre, f * geo.lid_angle[v]);
+  }
+  const float w = geo.jaw_weight[v];
+  if (w == 0.f) return Eigen::Vector3f::Zero();
+  return RotateX(p - geo.landmarks.jaw_pivot,
+                 w * std::clamp(k.jaw, 0.0, 1.0) * geo.landmarks.jaw_max_angle);
+}
+
+void FaceModel::Impl::Drive(const Kinematics& k, Field* g) const {
+  Field boundary(static_cast<int>(boundary_nodes.size()), 3);
+  for (size_t j = 0; j < boundary_nodes.size(); ++j) {
+    boundary.row(j) = Kinematic(boundary_nodes[j], k).cast<double>().transpose();
+  }
+  Field anchor = Field::Zero(static_cast<int>(free_nodes.size()), 3);
+  for (int i : anchored) anchor.row(i) = Kinematic(free_nodes[i], k).cast<double>().transpose();
+  *g = dyn->Drive(boundary, anchor);
+}
+
+Field FaceModel::Impl::Force(const MotorVector& y) const {
+  Field f = Field::Zero(static_cast<int>(free_nodes.size()), 3);
+  for (int c = 0; c < kNumMuscles; ++c) {
+    if (y[c] != 0.f && !muscles[c].empty()) f += static_cast<double>(y[c]) * fields[c];
+  }
+  return dyn->anchor_stiffness() * f;
+}
+
+void FaceModel::Impl::GuardEyes(std::vector<Eigen::Vector3f>* p) const {
+  for (int v : eye_guard) {
+    for (int e = 0; e < 2; ++e) {
+      const Ellipsoid& eb = geo.landmarks.eyeball[e];
+      Ellipsoid guard = eb;
+      guard.radii.array() += kEyeGuardMargin;
+      const float level = guard.Level((*p)[v]);
+      if (level < 1.f) {
+        const Eigen::Vector3f rel = (*p)[v] - eb.centre;
+        (*p)[v] = eb.centre + rel / std::sqrt(std::max(level, 1e-6f));
+      }
+    }
+  }
+}
+
+void FaceModel::Impl::Positions(const Field& u, const Kinematics& k,
+                                std::vector<Eigen::Vector3f>* out) const {
+  const auto& rest = geo.mesh.positions;
+  out->resize(rest.size());
+  for (size_t v = 0; v < rest.size(); ++v) (*out)[v] = rest[v] + Kinematic(static_cast<int>(v), k);
+  for (size_t i = 0; i < free_nodes.size(); ++i) {
+    (*out)[free_nodes[i]] = rest[free_nodes[i]] + u.row(i).transpose().cast<float>();
+  }
+  GuardEyes(out);
+}
+
+void FaceModel::Impl::UpdateMesh() {
+  Positions(dyn->displacement(), State(), &mesh.positions);
+  ComputeNormals(&mesh, geo.normal_twins);
+}
+
+FaceModel::FaceModel(const Conformation& conformation)
+    : impl_(std::make_unique<Impl>(conformation)) {}
+FaceModel::~FaceModel() = default;
+FaceModel::FaceModel(FaceModel&&) noexcept = default;
+FaceModel& FaceModel::operator=(FaceModel&&) noexcept = default;
+
+void FaceModel::SetActivations(const MotorVector& y) {
+  MotorVector t = ClampToRange(y);
+  for (int c = kNumMuscles; c < kNumControls; ++c) t[c] = 0.f;
+  if (t == impl_->target) return;
+  impl_->target = t;
+  impl_->force = impl_->Force(t);
+}
+
+void FaceModel::Step(double seconds) {
+  Impl& m = *impl_;
+  if (!std::isfinite(seconds) || seconds <= 0) return;
+  if (seconds > kMaxStepSeconds) {
+    Settle(m.target);
+    m.steps += static_cast<int64_t>(seconds / m.dyn->time_step());
+    return;
+  }
+  const double h = m.dyn->time_step();
+  m.carry += seconds;
+  const auto& t = m.target;
+  Field g;
+  bool stepped = false;
+  while (m.carry >= h) {
+    m.carry -= h;
+    m.jaw.Step(t[kJawOpen], kJawOmega, h);
+    for (int e = 0; e < 2; ++e) {
+      m.blink[e].Step(t[e == 0 ? kUpperEyelidL : kUpperEyelidR], kLidOmega, h);
+      m.squint[e].Step(t[e == 0 ? kOrbicularisOculiL : kOrbicularisOculiR], kLidOmega, h);
+    }
+    m.Drive(m.State(), &g);
+    m.dyn->Step(g, m.force);
+    ++m.steps;
+    stepped = true;
+  }
+  if (!stepped) return;
+  if (t.isZero() && m.jaw.x == 0 && m.blink[0].x == 0 && m.blink[1].x == 0 &&
+      m.squint[0].x == 0 && m.squint[1].x == 0) {
+    m.dyn->SnapToRest(1e-6, 1e-5);
+  }
+  m.UpdateMesh();
+}
+
+void FaceModel::Settle(const MotorVector& y) {
+  Impl& m = *impl_;
+  SetActivations(y);
+  const Kinematics k = Impl::SettledState(m.target);
+  m.jaw.Set(k.jaw);
+  for (int e = 0; e < 2; ++e) {
+    m.blink[e].Set(k.blink[e]);
+    m.squint[e].Set(k.squint[e]);
+  }
+  Field g;
+  m.Drive(k, &g);
+  m.dyn->Settle(g, m.force);
+  m.carry = 0;
+  m.UpdateMesh();
+}
+
+const FaceMesh& FaceModel::mesh() const { return impl_->mesh; }
+const FaceMesh& FaceModel::rest_mesh() const { return impl_->geo.mesh; }
+double FaceModel::time_step() const { return impl_->dyn->time_step(); }
+const FaceGeometry& FaceModel::geometry() const { return impl_->geo; }
+const std::vector<VertexLabel>& FaceModel::labels() const { return impl_->geo.labels; }
+const MotorVector& FaceModel::activations() const { return impl_->target; }
+double FaceModel::simulated_time() const {
+  return static_cast<double>(impl_->steps) * impl_->dyn->time_step();
+}
+
+std::vector<Eigen::Vector3f> FaceModel::MuscleDisplacementField(int control) const {
+  MIMIC_CHECK(control >= 0 && control < kNumMuscles);
+  const Impl& m = *impl_;
+  MotorVector y = MotorVector::Zero();
+  y[control] = 1.f;
+  const Kinematics k = Impl::SettledState(y);
+  Field g;
+  m.Drive(k, &g);
+  const Field u = m.dyn->Solve(g + m.Force(y));
+  std::vector<Eigen::Vector3f> p;
+  m.Positions(u, k, &p);
+  for (size_t v = 0; v < p.size(); ++v) p[v] -= m.geo.mesh.positions[v];
+  return p;
+}
+
+}  // namespace mimic

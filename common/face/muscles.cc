@@ -1,0 +1,124 @@
+#include "common/face/muscles.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace mimic {
+namespace {
+
+constexpr float kHalfPi = 1.57079632679f;
+
+Eigen::Vector3f V(float x, float y, float z) { return Eigen::Vector3f(x, y, z); }
+
+}  // namespace
+
+Eigen::Vector3f LinearDisplacement(const LinearMuscle& m, const Eigen::Vector3f& p) {
+  const Eigen::Vector3f axis = m.insertion - m.origin;
+  const Eigen::Vector3f rel = p - m.origin;
+  const float d = rel.norm();
+  const float rs = axis.norm();
+  const float rf = rs + m.finish_extra;
+  if (d < 1e-4f || d > rf || rs < 1e-4f) return Eigen::Vector3f::Zero();
+  const float cos_mu = std::clamp(rel.dot(axis) / (d * rs), -1.f, 1.f);
+  const float mu = std::acos(cos_mu);
+  if (mu >= m.zone) return Eigen::Vector3f::Zero();
+  const float a = std::cos(mu / m.zone * kHalfPi);
+  const float r = d <= rs ? std::cos((1.f - d / rs) * kHalfPi)
+                          : std::cos((d - rs) / (rf - rs) * kHalfPi);
+  return m.gain * a * r * (-rel / d);
+}
+
+Eigen::Vector3f SphincterDisplacement(const SphincterMuscle& m, const Eigen::Vector3f& p) {
+  if (p.z() < m.min_z) return Eigen::Vector3f::Zero();
+  const float dx = p.x() - m.centre.x(), dy = p.y() - m.centre.y();
+  const float u = dx / m.semi_x, v = dy / m.semi_y;
+  const float rho = std::sqrt(u * u + v * v);
+  if (rho >= 1.f) return Eigen::Vector3f::Zero();
+  const float f = std::cos(rho * kHalfPi);
+  return f * Eigen::Vector3f(-m.gain_x * u, -m.gain_y * v, m.gain_forward * f);
+}
+
+Eigen::Vector3f MuscleSetDisplacement(const MuscleSet& set, const Eigen::Vector3f& p) {
+  Eigen::Vector3f d = Eigen::Vector3f::Zero();
+  for (const auto& m : set.linear) d += LinearDisplacement(m, p);
+  for (const auto& m : set.sphincter) d += SphincterDisplacement(m, p);
+  return d;
+}
+
+std::array<MuscleSet, kNumMuscles> BuildMuscles(const FaceLandmarks& L) {
+  std::array<MuscleSet, kNumMuscles> s;
+  const float ex = L.eye_x, ym = L.mouth_y, mw = L.mouth_half_width;
+  const float fw = L.face_width, js = L.jaw_size;
+  const float cz = L.mouth_corner_z;
+  // Each paired muscle is written for the left side (+x); sx mirrors it.
+  for (int side = 0; side < 2; ++side) {
+    const float sx = side == 0 ? 1.f : -1.f;
+    auto pick = [&](int left, int right) { return side == 0 ? left : right; };
+    auto lin = [&](float ox, float oy, float oz, float ix, float iy, float iz, float zone,
+                   float extra, float gain) {
+      return LinearMuscle{V(sx * ox, oy, oz), V(sx * ix, iy, iz), zone, extra, gain};
+    };
+    // Brows.
+    s[pick(kFrontalisInnerL, kFrontalisInnerR)].linear.push_back(
+        lin(ex - 13.f, 70.f, 10.f, ex - 12.f, 19.f, 19.f, 0.30f, 7.f, 13.f));
+    s[pick(kFrontalisOuterL, kFrontalisOuterR)].linear.push_back(
+        lin(ex + 9.f, 68.f, 2.f, ex + 13.f, 17.f, 10.f, 0.30f, 7.f, 12.f));
+    s[pick(kCorrugatorL, kCorrugatorR)].linear.push_back(
+        lin(7.f, 10.f, 20.f, ex - 4.f, 22.f, 18.f, 0.55f, 6.f, 8.f));
+    // Mouth.
+    const float corner_x = mw + 0.5f;
+    s[pick(kZygomaticMajorL, kZygomaticMajorR)].linear.push_back(
+        lin(52.f * fw, -16.f, -6.f, corner_x, ym, cz, 0.32f, 12.f, 19.f));
+    s[pick(kRisoriusL, kRisoriusR)].linear.push_back(
+        lin(66.f * fw, ym - 3.f, -26.f, corner_x, ym, cz, 0.28f, 10.f, 12.f));
+    s[pick(kDepressorAnguliOrisL, kDepressorAnguliOrisR)].linear.push_back(
+        lin(mw + 12.f, ym - 36.f * js, 2.f, corner_x, ym, cz, 0.34f, 10.f, 11.f));
+    s[pick(kLevatorLabiiSuperiorisL, kLevatorLabiiSuperiorisR)].linear.push_back(
+        lin(ex - 7.f, -20.f, 8.f, 11.f, ym + 5.f, 22.f, 0.30f, 8.f, 10.f));
+    s[pick(kLevatorLabiiAlaequeNasiL, kLevatorLabiiAlaequeNasiR)].linear.push_back(
+        lin(12.f, -4.f, 16.f, 16.f, ym + 7.f, 22.f, 0.25f, 7.f, 9.f));
+    // Depressor labii inferioris: one control, both sides.
+    s[kDepressorLabiiInferioris].linear.push_back(
+        lin(17.f, L.chin_y + 4.f, 6.f, 9.f, ym - 5.f, 20.f, 0.42f, 8.f, 9.f));
+    // Orbicularis oculi: sphincter around each eye (the lids are kinematic).
+    SphincterMuscle oo;
+    oo.centre = V(sx * ex, -1.f, 0.f);
+    oo.semi_x = 30.f;
+    oo.semi_y = 25.f;
+    oo.gain_x = 5.f;
+    oo.gain_y = 7.f;
+    oo.min_z = -20.f;
+    s[pick(kOrbicularisOculiL, kOrbicularisOculiR)].sphincter.push_back(oo);
+  }
+  for (int c : {kLevatorLabiiSuperiorisL, kLevatorLabiiSuperiorisR, kLevatorLabiiAlaequeNasiL,
+                kLevatorLabiiAlaequeNasiR}) {
+    s[c].lip = MuscleSet::Lip::kUpper;
+  }
+  s[kDepressorLabiiInferioris].lip = MuscleSet::Lip::kLower;
+  s[kMentalis].lip = MuscleSet::Lip::kLower;
+  // Mentalis: draws the chin pad up and pushes it forward.
+  s[kMentalis].linear.push_back(
+      LinearMuscle{V(0, ym - 10.f * js, 6.f), V(0, L.chin_y - 4.f, 12.f), 0.65f, 8.f, 9.f});
+  SphincterMuscle chin;
+  chin.centre = V(0, L.chin_y + 8.f, 10.f);
+  chin.semi_x = 20.f;
+  chin.semi_y = 18.f;
+  chin.gain_x = 0.f;
+  chin.gain_y = 0.f;
+  chin.gain_forward = 3.f;
+  chin.min_z = -10.f;
+  s[kMentalis].sphincter.push_back(chin);
+  // Orbicularis oris: purses the lips toward the midline and forward.
+  SphincterMuscle oris;
+  oris.centre = V(0, ym, 0);
+  oris.semi_x = mw * 1.5f;
+  oris.semi_y = 24.f;
+  oris.gain_x = 19.f;
+  oris.gain_y = 6.f;
+  oris.gain_forward = 8.f;
+  oris.min_z = -15.f;
+  s[kOrbicularisOris].sphincter.push_back(oris);
+  return s;
+}
+
+}  // namespace mimic
