@@ -52,16 +52,16 @@ class Profile {
 };
 
 // Canonical profiles of the default adult head (y in mm, head frame).
-const Profile kHalfWidth({{-200, 50}, {-150, 50}, {-125, 51}, {-110, 53}, {-95, 56},
-                          {-80, 60}, {-60, 64}, {-40, 68}, {-20, 71}, {0, 72}, {20, 73},
-                          {45, 74}});
-const Profile kFrontZ({{-200, -40}, {-126, -42}, {-119, -32}, {-113, -14}, {-107, 1},
-                       {-100, 8}, {-90, 11}, {-75, 13}, {-64, 15}, {-50, 15}, {-40, 14},
-                       {-20, 14}, {0, 15}, {15, 17}, {30, 14}, {45, 8}});
-const Profile kBackZ({{-200, -112}, {-125, -112}, {-100, -116}, {-70, -124}, {-40, -148},
+const Profile kHalfWidth({{-200, 45}, {-150, 45}, {-126, 46}, {-112, 47}, {-100, 49},
+                          {-88, 52}, {-76, 56}, {-60, 61}, {-40, 66}, {-20, 70}, {0, 72},
+                          {20, 73}, {45, 74}});
+const Profile kFrontZ({{-200, -32}, {-128, -33}, {-122, -28}, {-117, -14}, {-112, -1},
+                       {-106, 8}, {-99, 12}, {-90, 12}, {-75, 12}, {-64, 13}, {-50, 14},
+                       {-40, 14}, {-20, 14}, {0, 15}, {15, 17}, {30, 14}, {45, 8}});
+const Profile kBackZ({{-200, -118}, {-125, -118}, {-100, -120}, {-70, -126}, {-40, -148},
                       {-10, -164}, {20, -170}, {45, -164}});
 // Superellipse exponent of the front half: broad face, pointed chin.
-const Profile kFrontExponent({{-200, 2.0}, {-122, 2.0}, {-106, 1.7}, {-88, 2.1}, {-60, 2.6},
+const Profile kFrontExponent({{-200, 2.0}, {-124, 2.0}, {-108, 1.55}, {-90, 1.9}, {-64, 2.5},
                               {0, 2.7}, {45, 2.4}});
 constexpr double kBackExponent = 2.2;
 constexpr double kDomeBaseY = 45.0;
@@ -93,7 +93,8 @@ std::vector<Row> MakeRows() {
   segment(-46, -10, 2.5, false);
   segment(-10, kEyeRowY, 1.5, false);
   segment(kEyeRowY, 10, 1.6, false);
-  segment(10, kDomeBaseY, 2.6, false);
+  segment(10, 30, 1.8, false);
+  segment(30, kDomeBaseY, 2.6, false);
   const int dome_rows = 12;
   for (int i = 0; i < dome_rows; ++i) {
     const double psi = 0.5 * kPi * i / dome_rows;
@@ -184,7 +185,14 @@ struct Builder {
     const double x = w * (s >= 0 ? 1 : -1) * std::pow(std::abs(s), 2.0 / e);
     const double depth = (co >= 0 ? zf - zc : zc - zb) * r.dome;
     const double z = zc + depth * (co >= 0 ? 1 : -1) * std::pow(std::abs(co), 2.0 / e);
-    return {x, RowY(r), z};
+    // Ears: a flap standing out from the side of the head.
+    double ear = 0.0;
+    if (!r.on_dome) {
+      const double ey = (yc + 6.0) / 30.0, ez = (z - (zc - 12.0)) / 15.0;
+      const double q = ey * ey + ez * ez;
+      if (q < 1.0) ear = 13.0 * std::pow(1.0 - q, 0.6) * (0.75 + 0.25 * Clamp01(-ez + 0.5));
+    }
+    return {x + (s >= 0 ? ear : -ear), RowY(r), z};
   }
 
   // Facial relief added to the front (mm along +z), at actual (x, y).
@@ -220,10 +228,10 @@ struct Builder {
     const double ym = L.mouth_y;
     const double lat = std::exp(-std::pow(ax / (0.88 * mw), 4.0));
     if (y >= ym) {
-      h += 6.0 * Gauss(y - (ym + 4.5), 3.6) * lat;
+      h += 4.8 * Gauss(y - (ym + 4.5), 3.6) * lat;
       h += 1.2 * Gauss(y - (ym + 11.0), 4.0) * Gauss(x, 6.0);  // philtrum column
     } else {
-      h += 5.8 * Gauss(y - (ym - 5.0), 3.8) * lat;
+      h += 4.8 * Gauss(y - (ym - 5.0), 3.8) * lat;
     }
     h -= 1.2 * Gauss(y - ym, 1.3) * lat;  // the lips meet in a crease
     // Mentolabial sulcus and chin.
@@ -319,9 +327,11 @@ struct Builder {
     if (front_cos < 0.15) return y < -105 ? FaceArea::kNeck : FaceArea::kScalp;
     if (lid_upper) return FaceArea::kUpperLid;
     if (lid_lower) return FaceArea::kLowerLid;
+    // The orbit: lids, and the skin the orbital part of orbicularis oculi
+    // covers, up to the lower edge of the brow.
     const double dx = ax - L.eye_x;
-    const double eye_rho = std::hypot(dx / 25.0, y / (y > 0 ? 12.0 : 17.0));
-    if (lid_w > 0.05 || (eye_rho < 1.0 && y < 11.0)) return FaceArea::kEyeSocket;
+    const double eye_rho = std::hypot(dx / 28.0, y / (y > 0 ? 15.0 : 22.0));
+    if (lid_w > 0.05 || eye_rho < 1.0) return FaceArea::kEyeSocket;
     if (y >= 11.0) {
       if (y > 68.0) return FaceArea::kScalp;
       const double by = BrowY(ax);
@@ -337,7 +347,8 @@ struct Builder {
     if (y < ym - 14.0 * L.jaw_size) {
       return ax < 26.0 ? FaceArea::kChin : FaceArea::kJaw;
     }
-    if (ax < mw + 14.0 && y < L.subnasale_y) {
+    // Lips, with the skin between the nasolabial folds and the lips.
+    if (ax < mw + 16.0 && y < L.nose_tip_y + 8.0) {
       return y >= ym ? FaceArea::kUpperLip : FaceArea::kLowerLip;
     }
     // Lateral face: cheek above the line from the mouth corner toward the
@@ -356,7 +367,7 @@ struct Builder {
     const double ax = std::abs(x);
     const double u = (ax - L.eye_x + 3.0) / 24.0;
     if (u < -1.0 || u > 1.05) return false;
-    const double thick = 5.0 * (1.0 - 0.55 * std::max(u, 0.0)) * Smooth(-1.05, -0.7, u);
+    const double thick = 7.0 * (1.0 - 0.5 * std::max(u, 0.0)) * Smooth(-1.05, -0.75, u);
     return std::abs(y - BrowY(ax)) < 0.5 * thick + 0.3;
   }
 
@@ -372,13 +383,20 @@ struct Builder {
     return y >= ym - 10.5 * std::sqrt(std::max(1.0 - std::pow(u, 2.4), 0.0)) - 0.3;
   }
 
+  // Hairline: high on the forehead, down over the temples, above the
+  // ears, down to the nape at the back.
   bool InHair(double x, double y, double front_cos) const {
-    if (front_cos < -0.2) return y > -55.0 + 20.0 * (1.0 + front_cos);
-    if (front_cos < 0.2) {
-      return y > 28.0 + 40.0 * front_cos - 5.0 * std::abs(x) / 70.0 ||
-             (y > 30.0 && front_cos < 0.05);
+    (void)x;
+    const double c = front_cos;
+    double line;
+    if (c > 0.5) {
+      line = 66.0 - 40.0 * (1.0 - c) * (1.0 - c) - 6.0 * Smooth(0.9, 0.6, c);
+    } else if (c > -0.35) {
+      line = 24.0 + 30.0 * Smooth(-0.35, 0.5, c);
+    } else {
+      line = -52.0 + 76.0 * Smooth(-0.9, -0.35, c);
     }
-    return y > 70.0 - 6.0 * std::pow(std::abs(x) / 50.0, 2);
+    return y > line;
   }
 
   void BuildHeadGrid();
@@ -763,7 +781,7 @@ void Builder::BuildTeeth() {
   const double hw = 22.5 * std::min(1.0, 0.5 + 0.5 * c.mouth_width) + 0.0;
   for (int arch = 0; arch < 2; ++arch) {
     const bool upper = arch == 0;
-    const double z0 = upper ? 16.0 : 11.8;
+    const double z0 = upper ? 11.5 : 8.0;
     const double y_gum = upper ? L.mouth_y + 9.0 : L.mouth_y - 10.0;
     const double y_edge = upper ? L.mouth_y - 1.8 : L.mouth_y - 0.8;
     const double depth = 6.0;

@@ -164,7 +164,7 @@ FaceModel::Impl::Impl(const Conformation& conformation) {
       Eigen::Vector3f d = MuscleSetDisplacement(muscles[c], geo.mesh.positions[v]);
       const Eigen::Vector3f& n = geo.mesh.normals[v];
       d -= n * n.dot(d);
-      fields[c].row(i) = d.cast<double>().transpose();
+      fields[c].row(i) = d.transpose();
     }
   }
   for (int v = 0; v < nv; ++v) {
@@ -203,19 +203,19 @@ Eigen::Vector3f FaceModel::Impl::Kinematic(int v, const Kinematics& k) const {
 void FaceModel::Impl::Drive(const Kinematics& k, Field* g) const {
   Field boundary(static_cast<int>(boundary_nodes.size()), 3);
   for (size_t j = 0; j < boundary_nodes.size(); ++j) {
-    boundary.row(j) = Kinematic(boundary_nodes[j], k).cast<double>().transpose();
+    boundary.row(j) = Kinematic(boundary_nodes[j], k).transpose();
   }
   Field anchor = Field::Zero(static_cast<int>(free_nodes.size()), 3);
-  for (int i : anchored) anchor.row(i) = Kinematic(free_nodes[i], k).cast<double>().transpose();
+  for (int i : anchored) anchor.row(i) = Kinematic(free_nodes[i], k).transpose();
   *g = dyn->Drive(boundary, anchor);
 }
 
 Field FaceModel::Impl::Force(const MotorVector& y) const {
   Field f = Field::Zero(static_cast<int>(free_nodes.size()), 3);
   for (int c = 0; c < kNumMuscles; ++c) {
-    if (y[c] != 0.f && !muscles[c].empty()) f += static_cast<double>(y[c]) * fields[c];
+    if (y[c] != 0.f && !muscles[c].empty()) f += y[c] * fields[c];
   }
-  return dyn->anchor_stiffness() * f;
+  return static_cast<float>(dyn->anchor_stiffness()) * f;
 }
 
 void FaceModel::Impl::GuardEyes(std::vector<Eigen::Vector3f>* p) const {
@@ -239,7 +239,7 @@ void FaceModel::Impl::Positions(const Field& u, const Kinematics& k,
   out->resize(rest.size());
   for (size_t v = 0; v < rest.size(); ++v) (*out)[v] = rest[v] + Kinematic(static_cast<int>(v), k);
   for (size_t i = 0; i < free_nodes.size(); ++i) {
-    (*out)[free_nodes[i]] = rest[free_nodes[i]] + u.row(i).transpose().cast<float>();
+    (*out)[free_nodes[i]] = rest[free_nodes[i]] + u.row(i).transpose();
   }
   GuardEyes(out);
 }

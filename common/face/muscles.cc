@@ -60,11 +60,11 @@ std::array<MuscleSet, kNumMuscles> BuildMuscles(const FaceLandmarks& L) {
     };
     // Brows.
     s[pick(kFrontalisInnerL, kFrontalisInnerR)].linear.push_back(
-        lin(ex - 13.f, 70.f, 10.f, ex - 12.f, 19.f, 19.f, 0.30f, 7.f, 13.f));
+        lin(ex - 13.f, 70.f, 10.f, ex - 12.f, 20.f, 19.f, 0.30f, 5.f, 16.f));
     s[pick(kFrontalisOuterL, kFrontalisOuterR)].linear.push_back(
-        lin(ex + 9.f, 68.f, 2.f, ex + 13.f, 17.f, 10.f, 0.30f, 7.f, 12.f));
+        lin(ex + 9.f, 68.f, 2.f, ex + 13.f, 19.f, 10.f, 0.30f, 5.f, 15.f));
     s[pick(kCorrugatorL, kCorrugatorR)].linear.push_back(
-        lin(7.f, 10.f, 20.f, ex - 4.f, 22.f, 18.f, 0.55f, 6.f, 8.f));
+        lin(6.f, 15.f, 20.f, ex - 4.f, 24.f, 18.f, 0.5f, 6.f, 11.f));
     // Mouth.
     const float corner_x = mw + 0.5f;
     s[pick(kZygomaticMajorL, kZygomaticMajorR)].linear.push_back(
@@ -74,17 +74,17 @@ std::array<MuscleSet, kNumMuscles> BuildMuscles(const FaceLandmarks& L) {
     s[pick(kDepressorAnguliOrisL, kDepressorAnguliOrisR)].linear.push_back(
         lin(mw + 12.f, ym - 36.f * js, 2.f, corner_x, ym, cz, 0.34f, 10.f, 11.f));
     s[pick(kLevatorLabiiSuperiorisL, kLevatorLabiiSuperiorisR)].linear.push_back(
-        lin(ex - 7.f, -20.f, 8.f, 11.f, ym + 5.f, 22.f, 0.30f, 8.f, 10.f));
+        lin(ex - 7.f, -20.f, 8.f, 11.f, ym + 5.f, 22.f, 0.30f, 8.f, 12.f));
     s[pick(kLevatorLabiiAlaequeNasiL, kLevatorLabiiAlaequeNasiR)].linear.push_back(
-        lin(12.f, -4.f, 16.f, 16.f, ym + 7.f, 22.f, 0.25f, 7.f, 9.f));
+        lin(12.f, -12.f, 18.f, 16.f, ym + 7.f, 22.f, 0.22f, 7.f, 15.f));
     // Depressor labii inferioris: one control, both sides.
     s[kDepressorLabiiInferioris].linear.push_back(
-        lin(17.f, L.chin_y + 4.f, 6.f, 9.f, ym - 5.f, 20.f, 0.42f, 8.f, 9.f));
+        lin(17.f, L.chin_y + 4.f, 6.f, 9.f, ym - 5.f, 20.f, 0.42f, 8.f, 11.f));
     // Orbicularis oculi: sphincter around each eye (the lids are kinematic).
     SphincterMuscle oo;
-    oo.centre = V(sx * ex, -1.f, 0.f);
-    oo.semi_x = 30.f;
-    oo.semi_y = 25.f;
+    oo.centre = V(sx * ex, -2.f, 0.f);
+    oo.semi_x = 25.f;
+    oo.semi_y = 18.f;
     oo.gain_x = 5.f;
     oo.gain_y = 7.f;
     oo.min_z = -20.f;
@@ -98,7 +98,7 @@ std::array<MuscleSet, kNumMuscles> BuildMuscles(const FaceLandmarks& L) {
   s[kMentalis].lip = MuscleSet::Lip::kLower;
   // Mentalis: draws the chin pad up and pushes it forward.
   s[kMentalis].linear.push_back(
-      LinearMuscle{V(0, ym - 10.f * js, 6.f), V(0, L.chin_y - 4.f, 12.f), 0.65f, 8.f, 9.f});
+      LinearMuscle{V(0, ym - 10.f * js, 6.f), V(0, L.chin_y - 4.f, 12.f), 0.65f, 8.f, 11.f});
   SphincterMuscle chin;
   chin.centre = V(0, L.chin_y + 8.f, 10.f);
   chin.semi_x = 20.f;

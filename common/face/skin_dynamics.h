@@ -42,12 +42,14 @@ namespace mimic {
 
 class SkinDynamics {
  public:
-  using Field = Eigen::Matrix<double, Eigen::Dynamic, 3>;  // one row per free node
+  // One row (x, y, z) per free node; row-major so a node's three
+  // components sit together for the interleaved solves below.
+  using Field = Eigen::Matrix<float, Eigen::Dynamic, 3, Eigen::RowMajor>;
 
   struct Params {
     double omega = 42.0;        // rad/s, fascia mode (ka = omega^2 with unit mass)
     double lattice_ratio = 3.0;  // ks / ka
-    double time_step = 1.0 / 480.0;
+    double time_step = 1.0 / 240.0;
   };
 
   // `free_count` free nodes; `edges` between free nodes (indices < n) or a
@@ -83,10 +85,21 @@ class SkinDynamics {
  private:
   int n_, nb_;
   double h_, ka_, ks_, alpha_, beta_;
+  // The step matrix A = M + hC + h^2 K is factored once (P A P^T = L D L^T,
+  // Eigen's SimplicialLDLT with AMD ordering); the per-step solve walks the
+  // factor once for all three coordinates, in single precision, which is
+  // ~3x faster than three separate double solves.
+  void StepSolve(const Field& rhs, Field* x) const;
+  void MulK(const Field& u, Field* out) const;
+
   Eigen::SparseMatrix<double> k_;         // K (n x n)
-  Eigen::SparseMatrix<double> coupling_;  // ks on free-boundary edges (n x nb)
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> step_solver_;    // M + hC + h^2 K
+  Eigen::SparseMatrix<float, Eigen::RowMajor> k_rows_;    // K, for MulK
+  Eigen::SparseMatrix<float, Eigen::RowMajor> coupling_;  // ks on free-boundary edges (n x nb)
+  std::vector<int> perm_;                 // factor permutation: row i of PAP^T is perm_[i]
+  std::vector<int> l_start_, l_index_;    // strictly lower L, column-compressed
+  std::vector<float> l_value_, d_inv_;
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> static_solver_;  // K
+  mutable Field scratch_;
   Field u_, v_, g_prev_;
   bool have_prev_ = false;
 };
