@@ -88,7 +88,10 @@ struct FaceModel::Impl {
   Actuator jaw, blink[2], squint[2];
   double carry = 0;
   int64_t steps = 0;
-  FaceMesh mesh;
+  // The output mesh is rebuilt on demand: callers that step many times per
+  // frame only pay for positions and normals once.
+  mutable FaceMesh mesh;
+  mutable bool mesh_stale = false;
 
   explicit Impl(const Conformation& conformation);
   Kinematics State() const {
@@ -114,12 +117,13 @@ struct FaceModel::Impl {
   Field Force(const MotorVector& y) const;
   void Positions(const Field& u, const Kinematics& k, std::vector<Eigen::Vector3f>* out) const;
   void GuardEyes(std::vector<Eigen::Vector3f>* p) const;
-  void UpdateMesh();
+  void UpdateMesh() const;
 };
 
 FaceModel::Impl::Impl(const Conformation& conformation) {
   geo = BuildFaceGeometry(conformation);
   muscles = BuildMuscles(geo.landmarks);
+  AttachMusclesToSurface(geo, &muscles);
   const int nv = static_cast<int>(geo.mesh.vertex_count());
   std::vector<int> free_of(nv, -1), boundary_of(nv, -1);
   for (int v = 0; v < nv; ++v) {
@@ -244,9 +248,10 @@ void FaceModel::Impl::Positions(const Field& u, const Kinematics& k,
   GuardEyes(out);
 }
 
-void FaceModel::Impl::UpdateMesh() {
+void FaceModel::Impl::UpdateMesh() const {
   Positions(dyn->displacement(), State(), &mesh.positions);
   ComputeNormals(&mesh, geo.normal_twins);
+  mesh_stale = false;
 }
 
 FaceModel::FaceModel(const Conformation& conformation)
@@ -273,11 +278,14 @@ void FaceModel::Step(double seconds) {
   }
   const double h = m.dyn->time_step();
   m.carry += seconds;
+  // Whole steps only; the tolerance makes e.g. 1/60 s exactly 4 steps of
+  // 1/240 s instead of 3 now and 5 later through rounding.
+  const int64_t n = static_cast<int64_t>(std::floor(m.carry / h + 1e-6));
+  m.carry = std::max(0.0, m.carry - static_cast<double>(n) * h);
   const auto& t = m.target;
   Field g;
   bool stepped = false;
-  while (m.carry >= h) {
-    m.carry -= h;
+  for (int64_t i = 0; i < n; ++i) {
     m.jaw.Step(t[kJawOpen], kJawOmega, h);
     for (int e = 0; e < 2; ++e) {
       m.blink[e].Step(t[e == 0 ? kUpperEyelidL : kUpperEyelidR], kLidOmega, h);
@@ -293,7 +301,7 @@ void FaceModel::Step(double seconds) {
       m.squint[0].x == 0 && m.squint[1].x == 0) {
     m.dyn->SnapToRest(1e-6, 1e-5);
   }
-  m.UpdateMesh();
+  m.mesh_stale = true;
 }
 
 void FaceModel::Settle(const MotorVector& y) {
@@ -309,10 +317,13 @@ void FaceModel::Settle(const MotorVector& y) {
   m.Drive(k, &g);
   m.dyn->Settle(g, m.force);
   m.carry = 0;
-  m.UpdateMesh();
+  m.mesh_stale = true;
 }
 
-const FaceMesh& FaceModel::mesh() const { return impl_->mesh; }
+const FaceMesh& FaceModel::mesh() const {
+  if (impl_->mesh_stale) impl_->UpdateMesh();
+  return impl_->mesh;
+}
 const FaceMesh& FaceModel::rest_mesh() const { return impl_->geo.mesh; }
 double FaceModel::time_step() const { return impl_->dyn->time_step(); }
 const FaceGeometry& FaceModel::geometry() const { return impl_->geo; }

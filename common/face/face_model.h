@@ -50,7 +50,8 @@ class FaceModel {
   // a preset. Equivalent to a long Step with activations y.
   void Settle(const MotorVector& y);
 
-  // The rest-to-current surface, with normals recomputed.
+  // The rest-to-current surface, with normals recomputed (lazily: the
+  // first call after Step/Settle rebuilds it; valid until the next one).
   const FaceMesh& mesh() const;
   // The undeformed surface (Y = 0).
   const FaceMesh& rest_mesh() const;

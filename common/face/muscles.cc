@@ -45,6 +45,37 @@ Eigen::Vector3f MuscleSetDisplacement(const MuscleSet& set, const Eigen::Vector3
   return d;
 }
 
+void AttachMusclesToSurface(const FaceGeometry& g, std::array<MuscleSet, kNumMuscles>* sets) {
+  // Front-facing skin only: the face surface the muscles lie under.
+  std::vector<Eigen::Vector3f> front;
+  for (size_t v = 0; v < g.mesh.vertex_count(); ++v) {
+    if (g.attachment[v] == Attachment::kSkin && g.mesh.normals[v].z() > 0.3f)
+      front.push_back(g.mesh.positions[v]);
+  }
+  auto nearest = [&](const Eigen::Vector3f& p, float* dist) {
+    float best = 1e9f;
+    float z = p.z();
+    for (const auto& q : front) {
+      const float d = (q.head<2>() - p.head<2>()).squaredNorm();
+      if (d < best) {
+        best = d;
+        z = q.z();
+      }
+    }
+    *dist = std::sqrt(best);
+    return z;
+  };
+  for (auto& set : *sets) {
+    for (auto& m : set.linear) {
+      float d;
+      const float zi = nearest(m.insertion, &d);
+      if (d < 4.f) m.insertion.z() = zi - 1.f;
+      const float zo = nearest(m.origin, &d);
+      if (d < 3.f) m.origin.z() = zo - 5.f;
+    }
+  }
+}
+
 std::array<MuscleSet, kNumMuscles> BuildMuscles(const FaceLandmarks& L) {
   std::array<MuscleSet, kNumMuscles> s;
   const float ex = L.eye_x, ym = L.mouth_y, mw = L.mouth_half_width;
@@ -60,11 +91,11 @@ std::array<MuscleSet, kNumMuscles> BuildMuscles(const FaceLandmarks& L) {
     };
     // Brows.
     s[pick(kFrontalisInnerL, kFrontalisInnerR)].linear.push_back(
-        lin(ex - 13.f, 70.f, 10.f, ex - 12.f, 20.f, 19.f, 0.30f, 5.f, 16.f));
+        lin(ex - 13.f, 70.f, 10.f, ex - 12.f, 21.f, 19.f, 0.30f, 4.f, 16.f));
     s[pick(kFrontalisOuterL, kFrontalisOuterR)].linear.push_back(
-        lin(ex + 9.f, 68.f, 2.f, ex + 13.f, 19.f, 10.f, 0.30f, 5.f, 15.f));
+        lin(ex + 7.f, 68.f, 4.f, ex + 11.f, 21.f, 11.f, 0.30f, 4.f, 15.f));
     s[pick(kCorrugatorL, kCorrugatorR)].linear.push_back(
-        lin(6.f, 15.f, 20.f, ex - 4.f, 24.f, 18.f, 0.5f, 6.f, 11.f));
+        lin(6.f, 12.f, 20.f, ex - 4.f, 24.f, 18.f, 0.5f, 5.f, 12.f));
     // Mouth.
     const float corner_x = mw + 0.5f;
     s[pick(kZygomaticMajorL, kZygomaticMajorR)].linear.push_back(
@@ -76,17 +107,17 @@ std::array<MuscleSet, kNumMuscles> BuildMuscles(const FaceLandmarks& L) {
     s[pick(kLevatorLabiiSuperiorisL, kLevatorLabiiSuperiorisR)].linear.push_back(
         lin(ex - 7.f, -20.f, 8.f, 11.f, ym + 5.f, 22.f, 0.30f, 8.f, 12.f));
     s[pick(kLevatorLabiiAlaequeNasiL, kLevatorLabiiAlaequeNasiR)].linear.push_back(
-        lin(12.f, -12.f, 18.f, 16.f, ym + 7.f, 22.f, 0.22f, 7.f, 15.f));
+        lin(12.f, L.nose_tip_y + 20.f, 18.f, 16.f, ym + 7.f, 22.f, 0.2f, 7.f, 15.f));
     // Depressor labii inferioris: one control, both sides.
     s[kDepressorLabiiInferioris].linear.push_back(
         lin(17.f, L.chin_y + 4.f, 6.f, 9.f, ym - 5.f, 20.f, 0.42f, 8.f, 11.f));
     // Orbicularis oculi: sphincter around each eye (the lids are kinematic).
     SphincterMuscle oo;
     oo.centre = V(sx * ex, -2.f, 0.f);
-    oo.semi_x = 25.f;
-    oo.semi_y = 18.f;
+    oo.semi_x = 23.f;
+    oo.semi_y = 15.f;
     oo.gain_x = 5.f;
-    oo.gain_y = 7.f;
+    oo.gain_y = 8.f;
     oo.min_z = -20.f;
     s[pick(kOrbicularisOculiL, kOrbicularisOculiR)].sphincter.push_back(oo);
   }

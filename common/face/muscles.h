@@ -74,6 +74,12 @@ struct MuscleSet {
 // kinematic lid part (face_model.cc).
 std::array<MuscleSet, kNumMuscles> BuildMuscles(const FaceLandmarks& landmarks);
 
+// Moves each linear muscle's insertion onto the skin of `geometry` (1 mm
+// under the surface point with the nearest x, y) and its origin 5 mm under
+// the surface where there is skin over it, so the muscles follow the
+// surface whatever the conformation.
+void AttachMusclesToSurface(const FaceGeometry& geometry, std::array<MuscleSet, kNumMuscles>* sets);
+
 // Waters displacement of point p at unit activation.
 Eigen::Vector3f LinearDisplacement(const LinearMuscle& m, const Eigen::Vector3f& p);
 Eigen::Vector3f SphincterDisplacement(const SphincterMuscle& m, const Eigen::Vector3f& p);

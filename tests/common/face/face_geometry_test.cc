@@ -1,0 +1,187 @@
+#include "common/face/face_geometry.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+
+#include "tests/common/face/face_test_util.h"
+
+namespace mimic {
+namespace {
+
+constexpr float kSymmetryToleranceMm = 1e-3f;
+
+const FaceGeometry& Default() {
+  static const FaceGeometry g = BuildFaceGeometry({});
+  return g;
+}
+
+float Extent(const FaceGeometry& g, int axis, bool max) {
+  float e = max ? -1e9f : 1e9f;
+  for (const auto& p : g.mesh.positions) e = max ? std::max(e, p[axis]) : std::min(e, p[axis]);
+  return e;
+}
+
+TEST(FaceGeometryTest, HasAtLeast1500SurfaceVertices) {
+  EXPECT_GE(Default().mesh.vertex_count(), 1500u);
+}
+
+TEST(FaceGeometryTest, PerVertexArraysAgreeInSize) {
+  const auto& g = Default();
+  const size_t n = g.mesh.vertex_count();
+  EXPECT_EQ(g.mesh.normals.size(), n);
+  EXPECT_EQ(g.mesh.materials.size(), n);
+  EXPECT_EQ(g.labels.size(), n);
+  EXPECT_EQ(g.attachment.size(), n);
+  EXPECT_EQ(g.mirror.size(), n);
+  EXPECT_EQ(g.jaw_weight.size(), n);
+  for (const auto& t : g.mesh.triangles) {
+    for (uint32_t v : t) ASSERT_LT(v, n);
+    EXPECT_TRUE(t[0] != t[1] && t[1] != t[2] && t[0] != t[2]);
+  }
+}
+
+TEST(FaceGeometryTest, MirrorMapsEveryVertexOntoItsReflection) {
+  const auto& g = Default();
+  for (size_t v = 0; v < g.mesh.vertex_count(); ++v) {
+    const uint32_t m = g.mirror[v];
+    ASSERT_EQ(g.mirror[m], v) << "mirror is not an involution at " << v;
+    Eigen::Vector3f r = g.mesh.positions[v];
+    r.x() = -r.x();
+    EXPECT_LT((g.mesh.positions[m] - r).norm(), kSymmetryToleranceMm) << "vertex " << v;
+    EXPECT_EQ(g.mesh.materials[m], g.mesh.materials[v]);
+    EXPECT_EQ(g.labels[m].area, g.labels[v].area);
+    EXPECT_EQ(g.attachment[m], g.attachment[v]);
+  }
+}
+
+TEST(FaceGeometryTest, NormalsAreUnitAndPointOutOfTheFaceFront) {
+  const auto& g = Default();
+  for (const auto& n : g.mesh.normals) EXPECT_NEAR(n.norm(), 1.0f, 1e-4f);
+  // The tip of the nose and the forehead look at the camera (+z).
+  int nose = 0, forehead = 0;
+  for (size_t v = 0; v < g.mesh.vertex_count(); ++v) {
+    const auto& p = g.mesh.positions[v];
+    if (std::abs(p.x()) < 1.f && g.labels[v].area == FaceArea::kForehead && p.y() > 40) {
+      EXPECT_GT(g.mesh.normals[v].z(), 0.5f);
+      ++forehead;
+    }
+    if (std::abs(p.x()) < 1.f && std::abs(p.y() - g.landmarks.nose_tip_y) < 2.f &&
+        p.z() > 30.f) {
+      EXPECT_GT(g.mesh.normals[v].z(), 0.5f);
+      ++nose;
+    }
+  }
+  EXPECT_GT(nose, 0);
+  EXPECT_GT(forehead, 0);
+}
+
+TEST(FaceGeometryTest, HasHumanAdultProportions) {
+  const auto& g = Default();
+  const float width = Extent(g, 0, true) - Extent(g, 0, false);
+  EXPECT_GT(width, 140.f);  // bizygomatic/parietal width plus ears
+  EXPECT_LT(width, 185.f);
+  EXPECT_NEAR(2.f * g.landmarks.eye_x, 63.f, 1.f);  // interpupillary distance
+  const float top = Extent(g, 1, true);
+  EXPECT_NEAR(top - g.landmarks.chin_y, 215.f, 20.f);  // vertex to chin
+  const float depth = Extent(g, 2, true) - Extent(g, 2, false);
+  EXPECT_NEAR(depth, 205.f, 20.f);  // nose tip to back of head
+  EXPECT_NEAR(2.f * g.landmarks.mouth_half_width, 50.f, 1.f);
+}
+
+TEST(FaceGeometryTest, EveryMaterialTheRendererShadesIsPresent) {
+  std::set<Material> seen(Default().mesh.materials.begin(), Default().mesh.materials.end());
+  for (Material m : {Material::kSkin, Material::kLip, Material::kBrow, Material::kSclera,
+                     Material::kIris, Material::kPupil, Material::kTeeth,
+                     Material::kMouthInterior, Material::kEyelid, Material::kHair}) {
+    EXPECT_TRUE(seen.count(m)) << "material " << static_cast<int>(m);
+  }
+}
+
+TEST(FaceGeometryTest, RegionsHaveBothSidesAndTheMidline) {
+  const auto& g = Default();
+  std::set<std::pair<Region, Side>> seen;
+  std::set<FaceArea> areas;
+  for (const auto& l : g.labels) {
+    seen.insert({l.region, l.side});
+    areas.insert(l.area);
+    EXPECT_EQ(l.region, RegionOfArea(l.area));
+  }
+  for (Region r : {Region::kBrows, Region::kEyes, Region::kMouth}) {
+    EXPECT_TRUE(seen.count({r, Side::kLeft})) << RegionName(r);
+    EXPECT_TRUE(seen.count({r, Side::kRight})) << RegionName(r);
+  }
+  EXPECT_TRUE(seen.count({Region::kMouth, Side::kMidline}));
+  EXPECT_EQ(areas.size(), static_cast<size_t>(FaceArea::kCount));
+}
+
+TEST(FaceGeometryTest, LeftSideIsPositiveX) {
+  const auto& g = Default();
+  for (size_t v = 0; v < g.mesh.vertex_count(); ++v) {
+    if (g.labels[v].side == Side::kLeft) {
+      EXPECT_GT(g.mesh.positions[v].x(), 0.f);
+    }
+    if (g.labels[v].side == Side::kRight) {
+      EXPECT_LT(g.mesh.positions[v].x(), 0.f);
+    }
+  }
+}
+
+TEST(FaceGeometryTest, EyeballsHaveIrisAndPupilInFront) {
+  const auto& g = Default();
+  for (size_t v = 0; v < g.mesh.vertex_count(); ++v) {
+    const Material m = g.mesh.materials[v];
+    if (m != Material::kPupil && m != Material::kIris) continue;
+    const auto& eye = g.landmarks.eyeball[g.mesh.positions[v].x() > 0 ? 0 : 1];
+    const Eigen::Vector3f rel = g.mesh.positions[v] - eye.centre;
+    EXPECT_GT(rel.z(), 10.f);
+    EXPECT_LT(std::hypot(rel.x(), rel.y()), m == Material::kPupil ? 2.5f : 6.1f);
+  }
+}
+
+TEST(FaceGeometryTest, MouthIsARealOpeningBetweenSeparateLips) {
+  const auto& g = Default();
+  // The lips' midline vertices coincide at rest but are distinct vertices
+  // that share no triangle, and the lower one rides on the jaw.
+  EXPECT_NE(g.upper_lip_mid, g.lower_lip_mid);
+  EXPECT_LT((g.mesh.positions[g.upper_lip_mid] - g.mesh.positions[g.lower_lip_mid]).norm(), 1.f);
+  for (const auto& t : g.mesh.triangles) {
+    const bool has_u = t[0] == g.upper_lip_mid || t[1] == g.upper_lip_mid ||
+                       t[2] == g.upper_lip_mid;
+    const bool has_l = t[0] == g.lower_lip_mid || t[1] == g.lower_lip_mid ||
+                       t[2] == g.lower_lip_mid;
+    EXPECT_FALSE(has_u && has_l);
+  }
+  EXPECT_GT(g.jaw_weight[g.lower_lip_mid], 0.9f);
+  EXPECT_LT(g.jaw_weight[g.upper_lip_mid], 0.1f);
+}
+
+TEST(FaceGeometryTest, ConformationChangesShapeButNotTopology) {
+  const auto& base = Default();
+  const Conformation variants[] = {
+      {0.8f, 1.f, 1.f, 1.f, 1.f}, {1.2f, 1.f, 1.f, 1.f, 1.f}, {1.f, 0.8f, 1.f, 1.f, 1.f},
+      {1.f, 1.2f, 1.f, 1.f, 1.f}, {1.f, 1.f, 0.8f, 1.f, 1.f}, {1.f, 1.f, 1.2f, 1.f, 1.f},
+      {1.f, 1.f, 1.f, 0.8f, 1.f}, {1.f, 1.f, 1.f, 1.2f, 1.f}, {1.f, 1.f, 1.f, 1.f, 0.8f},
+      {1.f, 1.f, 1.f, 1.f, 1.2f}};
+  for (const auto& c : variants) {
+    const FaceGeometry g = BuildFaceGeometry(c);
+    ASSERT_EQ(g.mesh.vertex_count(), base.mesh.vertex_count());
+    ASSERT_EQ(g.mesh.triangles, base.mesh.triangles);
+    double moved = 0;
+    for (size_t v = 0; v < g.mesh.vertex_count(); ++v) {
+      moved = std::max<double>(moved, (g.mesh.positions[v] - base.mesh.positions[v]).norm());
+      Eigen::Vector3f r = g.mesh.positions[v];
+      r.x() = -r.x();
+      ASSERT_LT((g.mesh.positions[g.mirror[v]] - r).norm(), kSymmetryToleranceMm);
+    }
+    EXPECT_GT(moved, 3.0) << "conformation had no visible effect";
+  }
+  const FaceGeometry wide = BuildFaceGeometry({1.f, 1.2f, 1.f, 1.2f, 1.f});
+  EXPECT_NEAR(wide.landmarks.eye_x, 1.2f * base.landmarks.eye_x, 1e-3f);
+  EXPECT_NEAR(wide.mesh.positions[wide.mouth_corner[0]].x(),
+              1.2f * base.mesh.positions[base.mouth_corner[0]].x(), 0.5f);
+}
+
+}  // namespace
+}  // namespace mimic

@@ -1,0 +1,248 @@
+// Static behaviour of the face: what each control does once settled.
+#include "common/face/face_model.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <string>
+
+#include "common/face/expressions.h"
+#include "common/face/face_geometry.h"
+#include "tests/common/face/face_test_util.h"
+
+namespace mimic {
+namespace {
+
+using testing::Displacement;
+using testing::Field3;
+using testing::FractionInRegion;
+using testing::MaxNorm;
+using testing::MinEyeballLevel;
+using testing::MirrorError;
+
+constexpr double kMinRegionFraction = 0.90;
+constexpr double kMirrorTolerance = 0.01;   // of the largest displacement
+constexpr double kVisibleMm = 2.0;          // every control moves something this much
+constexpr double kSmileMinMm = 8.0, kSmileMaxMm = 15.0;
+
+FaceModel& DefaultFace() {
+  static FaceModel face;
+  return face;
+}
+
+std::string Name(int c) { return std::string(Info(c).name); }
+
+// The properties every valid face must have, for any conformation.
+void ExpectValidFace(const FaceModel& face, const std::string& what) {
+  const FaceGeometry& g = face.geometry();
+  std::vector<Field3> fields(kNumMuscles);
+  for (int c = 0; c < kNumMuscles; ++c) fields[c] = face.MuscleDisplacementField(c);
+  for (int c = 0; c < kNumMuscles; ++c) {
+    const Field3& d = fields[c];
+    EXPECT_GE(MaxNorm(d), kVisibleMm) << what << ": " << Name(c) << " is (nearly) a no-op";
+    EXPECT_GE(FractionInRegion(g, d, Info(c).region), kMinRegionFraction)
+        << what << ": " << Name(c) << " moves too much outside the "
+        << RegionName(Info(c).region);
+    const double err = MirrorError(g, d, fields[Info(c).mirror]);
+    EXPECT_LE(err, kMirrorTolerance * MaxNorm(d)) << what << ": " << Name(c);
+  }
+}
+
+TEST(FaceModelTest, DefaultFaceIsValid) { ExpectValidFace(DefaultFace(), "default"); }
+
+TEST(FaceModelTest, EachControlMovesMostlyItsOwnSide) {
+  const FaceGeometry& g = DefaultFace().geometry();
+  for (int c = 0; c < kNumMuscles; ++c) {
+    if (Info(c).side == Side::kMidline) continue;
+    const Field3 d = DefaultFace().MuscleDisplacementField(c);
+    double own = 0, other = 0;
+    for (size_t v = 0; v < d.size(); ++v) {
+      if (g.labels[v].side == Info(c).side) own += d[v].norm();
+      if (g.labels[v].side != Info(c).side && g.labels[v].side != Side::kMidline)
+        other += d[v].norm();
+    }
+    EXPECT_GT(own, 9.0 * other) << Name(c);
+  }
+}
+
+TEST(FaceModelTest, ZeroActivationIsExactlyTheRestShape) {
+  FaceModel face;
+  face.Settle(NeutralMotorVector());
+  EXPECT_EQ(face.mesh().positions, face.rest_mesh().positions);
+  face.Settle(*FindExpression("surprise"));
+  EXPECT_GT(MaxNorm(Displacement(face)), 5.0);
+  face.Settle(MotorVector::Zero());
+  EXPECT_EQ(face.mesh().positions, face.rest_mesh().positions);
+}
+
+TEST(FaceModelTest, PoseControlsDoNotDeformTheFace) {
+  FaceModel face;
+  MotorVector y = NeutralMotorVector();
+  y[kHeadTx] = 0.3f;
+  y[kHeadYaw] = 0.5f;
+  y[kHeadScale] = 1.5f;
+  y[kHeadPitch] = -0.4f;
+  face.Settle(y);
+  EXPECT_EQ(face.mesh().positions, face.rest_mesh().positions);
+}
+
+TEST(FaceModelTest, FullSmileMovesMouthCorners8To15Mm) {
+  FaceModel face;
+  face.Settle(*FindExpression("smile"));
+  const FaceGeometry& g = face.geometry();
+  for (uint32_t corner : g.mouth_corner) {
+    const Eigen::Vector3f d = face.mesh().positions[corner] - face.rest_mesh().positions[corner];
+    EXPECT_GE(d.norm(), kSmileMinMm);
+    EXPECT_LE(d.norm(), kSmileMaxMm);
+    EXPECT_GT(d.y(), 3.0f) << "a smile raises the corners";
+    EXPECT_GT(std::abs(face.mesh().positions[corner].x()),
+              std::abs(face.rest_mesh().positions[corner].x()))
+        << "and draws them back toward the ears";
+  }
+}
+
+TEST(FaceModelTest, ControlsMoveTheirFeatureTheRightWay) {
+  const FaceModel& face = DefaultFace();
+  const FaceGeometry& g = face.geometry();
+  const uint32_t corner = g.mouth_corner[0];  // left
+  auto at = [&](int c, uint32_t v) { return face.MuscleDisplacementField(c)[v]; };
+  EXPECT_GT(at(kZygomaticMajorL, corner).y(), 3.f);
+  EXPECT_LT(at(kDepressorAnguliOrisL, corner).y(), -3.f);
+  EXPECT_GT(at(kRisoriusL, corner).x(), 3.f);
+  EXPECT_LT(at(kOrbicularisOris, corner).x(), -3.f);
+  EXPECT_LT(at(kJawOpen, g.lower_lip_mid).y(), -15.f);
+  EXPECT_LT(at(kDepressorLabiiInferioris, g.lower_lip_mid).y(), -2.f);
+  // Upper-lip elevators lift the upper lip (most under their insertion).
+  for (int c : {kLevatorLabiiSuperiorisL, kLevatorLabiiAlaequeNasiL}) {
+    const Field3 d = face.MuscleDisplacementField(c);
+    float lift = 0;
+    for (size_t v = 0; v < d.size(); ++v) {
+      if (g.labels[v].area == FaceArea::kUpperLip && g.mesh.materials[v] == Material::kLip)
+        lift = std::max(lift, d[v].y());
+    }
+    EXPECT_GT(lift, 3.f) << Name(c);
+  }
+  // Brow vertices: frontalis raises, corrugator lowers and draws medially.
+  double raise = 0, lower = 0, medial = 0;
+  int n = 0;
+  for (size_t v = 0; v < g.mesh.vertex_count(); ++v) {
+    if (g.mesh.materials[v] != Material::kBrow || g.labels[v].side != Side::kLeft) continue;
+    raise += at(kFrontalisInnerL, v).y() + at(kFrontalisOuterL, v).y();
+    const Eigen::Vector3f cd = at(kCorrugatorL, v);
+    lower += cd.y();
+    medial += cd.x();
+    ++n;
+  }
+  ASSERT_GT(n, 10);
+  EXPECT_GT(raise / n, 3.0);
+  EXPECT_LT(lower / n, -0.5);
+  EXPECT_LT(medial / n, -0.5);
+}
+
+TEST(FaceModelTest, BlinkClosesTheFissure) {
+  FaceModel face;
+  const FaceGeometry& g = face.geometry();
+  // Height of the left fissure: the largest upper-minus-lower margin gap.
+  auto fissure = [&](const FaceMesh& mesh) {
+    double top = -1e9, bottom = 1e9;
+    for (size_t v = 0; v < mesh.vertex_count(); ++v) {
+      if (g.eye_of[v] != 0) continue;
+      const float dx = mesh.positions[v].x() - g.landmarks.eye_x;
+      if (std::abs(dx) > 1.5f) continue;
+      const float y = mesh.positions[v].y();
+      if (g.attachment[v] == Attachment::kUpperLid) bottom = std::min<double>(bottom, y);
+      if (g.attachment[v] == Attachment::kLowerLid) top = std::max<double>(top, y);
+    }
+    return bottom - top;  // lowest upper-lid point above highest lower-lid point
+  };
+  const double open = fissure(face.rest_mesh());
+  EXPECT_GT(open, 8.0);
+  MotorVector y = NeutralMotorVector();
+  y[kUpperEyelidL] = 1.f;
+  face.Settle(y);
+  EXPECT_NEAR(fissure(face.mesh()), 0.0, 0.3);
+  y[kUpperEyelidL] = 0.f;
+  y[kOrbicularisOculiL] = 1.f;
+  face.Settle(y);
+  const double squint = fissure(face.mesh());
+  EXPECT_LT(squint, 0.7 * open);
+  EXPECT_GT(squint, 1.0);
+}
+
+TEST(FaceModelTest, LidsNeverEnterTheEyeballs) {
+  FaceModel face;
+  for (float b = 0.f; b <= 1.001f; b += 0.25f) {
+    for (float s = 0.f; s <= 1.001f; s += 0.25f) {
+      MotorVector y = NeutralMotorVector();
+      y[kUpperEyelidL] = y[kUpperEyelidR] = b;
+      y[kOrbicularisOculiL] = y[kOrbicularisOculiR] = s;
+      y[kFrontalisInnerL] = y[kFrontalisOuterR] = 1.f - s;
+      y[kCorrugatorL] = y[kCorrugatorR] = s;
+      face.Settle(y);
+      EXPECT_GE(MinEyeballLevel(face.geometry(), face.mesh()), 1.0) << "blink " << b
+                                                                    << " squint " << s;
+    }
+  }
+}
+
+TEST(FaceModelTest, DisplacementFieldIsLinearInMuscleActivation) {
+  FaceModel face;
+  for (int c : {kZygomaticMajorL, kFrontalisInnerR, kOrbicularisOris, kMentalis}) {
+    const Field3 unit = face.MuscleDisplacementField(c);
+    MotorVector y = NeutralMotorVector();
+    y[c] = 0.5f;
+    face.Settle(y);
+    const Field3 half = Displacement(face);
+    double err = 0;
+    for (size_t v = 0; v < unit.size(); ++v) {
+      err = std::max<double>(err, (half[v] - 0.5f * unit[v]).norm());
+    }
+    EXPECT_LT(err, 1e-3 * MaxNorm(unit)) << Name(c);
+  }
+}
+
+TEST(FaceModelTest, DisplacementFieldMatchesSettleAndLeavesStateAlone) {
+  FaceModel face;
+  face.Settle(*FindExpression("frown"));
+  const auto before = face.mesh().positions;
+  const Field3 field = face.MuscleDisplacementField(kJawOpen);
+  EXPECT_EQ(face.mesh().positions, before);
+  MotorVector y = NeutralMotorVector();
+  y[kJawOpen] = 1.f;
+  face.Settle(y);
+  const Field3 settled = Displacement(face);
+  double err = 0;
+  for (size_t v = 0; v < field.size(); ++v) {
+    err = std::max<double>(err, (field[v] - settled[v]).norm());
+  }
+  EXPECT_LT(err, 1e-4);
+}
+
+class ConformationTest : public ::testing::TestWithParam<Conformation> {};
+
+TEST_P(ConformationTest, FaceStaysValid) {
+  FaceModel face(GetParam());
+  const FaceGeometry& g = face.geometry();
+  ExpectValidFace(face, "conformation");
+  face.Settle(NeutralMotorVector());
+  EXPECT_EQ(face.mesh().positions, face.rest_mesh().positions);
+  face.Settle(*FindExpression("smile"));
+  for (uint32_t corner : g.mouth_corner) {
+    const double d = (face.mesh().positions[corner] - face.rest_mesh().positions[corner]).norm();
+    EXPECT_GE(d, kSmileMinMm);
+    EXPECT_LE(d, kSmileMaxMm);
+  }
+  for (const char* e : {"blink_left", "wink", "angry"}) {
+    face.Settle(*FindExpression(e));
+    EXPECT_GE(MinEyeballLevel(g, face.mesh()), 1.0) << e;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Extremes, ConformationTest,
+                         ::testing::Values(Conformation{0.8f, 0.8f, 0.8f, 0.8f, 0.8f},
+                                           Conformation{1.2f, 1.2f, 1.2f, 1.2f, 1.2f},
+                                           Conformation{0.8f, 1.2f, 1.2f, 0.8f, 1.2f},
+                                           Conformation{1.2f, 0.8f, 0.8f, 1.2f, 0.8f}));
+
+}  // namespace
+}  // namespace mimic
