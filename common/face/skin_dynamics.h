@@ -49,7 +49,7 @@ class SkinDynamics {
   struct Params {
     double omega = 42.0;        // rad/s, fascia mode (ka = omega^2 with unit mass)
     double lattice_ratio = 3.0;  // ks / ka
-    double time_step = 1.0 / 240.0;
+    double time_step = 1.0 / 180.0;
   };
 
   // `free_count` free nodes; `edges` between free nodes (indices < n) or a

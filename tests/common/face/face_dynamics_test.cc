@@ -99,7 +99,7 @@ StepResponse MeasureStep(int control) {
   face.SetActivations(y);
   StepResponse r;
   r.final_mm = final_max;
-  const double dt = 1.0 / 240.0;
+  const double dt = 1.0 / 180.0;
   for (double t = dt; t < 1.0; t += dt) {
     face.Step(dt);
     const Field3 d = Displacement(face);
@@ -151,13 +151,13 @@ TEST(FaceDynamicsTest, StateDoesNotDependOnHowTimeIsSliced) {
   a.SetActivations(y);
   b.SetActivations(y);
   for (int i = 0; i < 30; ++i) a.Step(1.0 / 60.0);
-  for (int i = 0; i < 120; ++i) b.Step(1.0 / 240.0);
+  for (int i = 0; i < 90; ++i) b.Step(1.0 / 180.0);
   EXPECT_EQ(a.mesh().positions, b.mesh().positions);
   EXPECT_NEAR(a.simulated_time(), 0.5, 1e-9);
   // Odd slices that do not fill a step carry over.
   FaceModel c;
   c.SetActivations(y);
-  for (int i = 0; i < 75; ++i) c.Step(1.0 / 150.0);
+  for (int i = 0; i < 50; ++i) c.Step(1.0 / 100.0);
   EXPECT_EQ(c.mesh().positions, a.mesh().positions);
 }
 
