@@ -604,7 +604,9 @@ void Builder::BuildHeadGrid() {
         const double t = Smooth(mw - 6.0, mw + 3.0, ax);
         double wj = (1.0 - t) * w_in + t * w_line;
         wj *= Smooth(L.mouth_y - 62.0 * L.jaw_size, L.mouth_y - 46.0 * L.jaw_size, y);
-        wj *= Smooth(z_pivot - 15.0, z_pivot + 20.0, p.z());
+        // Behind the front of the ramus the skin lies over the masseter and
+        // the neck rather than on the mandible: it follows the jaw less.
+        wj *= Smooth(z_pivot + 5.0, z_pivot + 45.0, p.z());
         if (co < 0.0) wj = 0.0;
         g.jaw_weight[v] = static_cast<float>(wj);
         // Attachment.

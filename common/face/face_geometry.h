@@ -111,6 +111,7 @@ struct FaceLandmarks {
   float jaw_size = 1.f;
   Eigen::Vector3f jaw_pivot = Eigen::Vector3f(0.f, -18.f, -78.f);  // condyle axis (along x)
   float jaw_max_angle = 0.38f;   // rad at jaw_open = 1
+  Eigen::Vector3f jaw_glide = Eigen::Vector3f(0.f, -2.f, 5.f);  // condyle glide at jaw_open = 1
   Ellipsoid eyeball[2];          // [0] = subject's left (+x), [1] = right
   Ellipsoid lid_shell[2];        // the lids live on this shell, outside the eyeball
 };

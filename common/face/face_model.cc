@@ -4,8 +4,9 @@
 //
 // Jaw (Parke & Waters 1996, ch. 7: the mandible rotates about the condyle
 // axis): a rotation R_x(theta) about the x axis through the condyles P with
-// theta = jaw_open * theta_max. A rigid vertex with jaw weight w moves by
-//     d = (R_x(w theta) - I)(p - P)
+// theta = jaw_open * theta_max, plus the forward glide g of the condyles
+// onto the articular eminence. A rigid vertex with jaw weight w moves by
+//     d = (R_x(w theta) - I)(p - P) + w jaw_open g
 // (teeth and mouth floor: w = 1); under a skin node the same expression
 // gives the bone anchor its fascia spring pulls toward.
 //
@@ -200,8 +201,9 @@ Eigen::Vector3f FaceModel::Impl::Kinematic(int v, const Kinematics& k) const {
   }
   const float w = geo.jaw_weight[v];
   if (w == 0.f) return Eigen::Vector3f::Zero();
-  return RotateX(p - geo.landmarks.jaw_pivot,
-                 w * std::clamp(k.jaw, 0.0, 1.0) * geo.landmarks.jaw_max_angle);
+  const double open = std::clamp(k.jaw, 0.0, 1.0);
+  return RotateX(p - geo.landmarks.jaw_pivot, w * open * geo.landmarks.jaw_max_angle) +
+         static_cast<float>(w * open) * geo.landmarks.jaw_glide;
 }
 
 void FaceModel::Impl::Drive(const Kinematics& k, Field* g) const {

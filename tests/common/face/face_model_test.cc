@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <string>
 
 #include "common/face/expressions.h"
@@ -33,7 +34,7 @@ FaceModel& DefaultFace() {
 std::string Name(int c) { return std::string(Info(c).name); }
 
 // The properties every valid face must have, for any conformation.
-void ExpectValidFace(const FaceModel& face, const std::string& what) {
+void ExpectValidFace(const FaceModel& face, const std::string& what, bool print = false) {
   const FaceGeometry& g = face.geometry();
   std::vector<Field3> fields(kNumMuscles);
   for (int c = 0; c < kNumMuscles; ++c) fields[c] = face.MuscleDisplacementField(c);
@@ -45,10 +46,15 @@ void ExpectValidFace(const FaceModel& face, const std::string& what) {
         << RegionName(Info(c).region);
     const double err = MirrorError(g, d, fields[Info(c).mirror]);
     EXPECT_LE(err, kMirrorTolerance * MaxNorm(d)) << what << ": " << Name(c);
+    if (print) {
+      std::printf("%-28s max %6.2f mm  in %-5s %5.1f %%  mirror error %.2g mm\n",
+                  Name(c).c_str(), MaxNorm(d), RegionName(Info(c).region),
+                  100.0 * FractionInRegion(g, d, Info(c).region), err);
+    }
   }
 }
 
-TEST(FaceModelTest, DefaultFaceIsValid) { ExpectValidFace(DefaultFace(), "default"); }
+TEST(FaceModelTest, DefaultFaceIsValid) { ExpectValidFace(DefaultFace(), "default", true); }
 
 TEST(FaceModelTest, EachControlMovesMostlyItsOwnSide) {
   const FaceGeometry& g = DefaultFace().geometry();
@@ -92,6 +98,7 @@ TEST(FaceModelTest, FullSmileMovesMouthCorners8To15Mm) {
   const FaceGeometry& g = face.geometry();
   for (uint32_t corner : g.mouth_corner) {
     const Eigen::Vector3f d = face.mesh().positions[corner] - face.rest_mesh().positions[corner];
+    std::printf("smile: mouth corner moves %.2f mm\n", d.norm());
     EXPECT_GE(d.norm(), kSmileMinMm);
     EXPECT_LE(d.norm(), kSmileMaxMm);
     EXPECT_GT(d.y(), 3.0f) << "a smile raises the corners";
