@@ -6,8 +6,6 @@
 
 #include <Eigen/Geometry>
 
-#include "common/base/status.h"
-
 namespace mimic {
 namespace {
 
@@ -52,17 +50,47 @@ class Profile {
 };
 
 // Canonical profiles of the default adult head (y in mm, head frame).
-const Profile kHalfWidth({{-200, 45}, {-150, 45}, {-126, 46}, {-112, 47}, {-100, 49},
-                          {-88, 52}, {-76, 56}, {-60, 61}, {-40, 66}, {-20, 70}, {0, 72},
-                          {20, 73}, {45, 74}});
-const Profile kFrontZ({{-200, -32}, {-128, -33}, {-122, -28}, {-117, -14}, {-112, -1},
-                       {-106, 8}, {-99, 12}, {-90, 12}, {-75, 12}, {-64, 13}, {-50, 14},
-                       {-40, 14}, {-20, 14}, {0, 15}, {15, 17}, {30, 14}, {45, 8}});
-const Profile kBackZ({{-200, -118}, {-125, -118}, {-100, -120}, {-70, -126}, {-40, -148},
-                      {-10, -164}, {20, -170}, {45, -164}});
+const Profile kHalfWidth({{-200, 45},
+                          {-150, 45},
+                          {-126, 46},
+                          {-112, 47},
+                          {-100, 49},
+                          {-88, 52},
+                          {-76, 56},
+                          {-60, 61},
+                          {-40, 66},
+                          {-20, 70},
+                          {0, 72},
+                          {20, 73},
+                          {45, 74}});
+const Profile kFrontZ({{-200, -32},
+                       {-128, -33},
+                       {-122, -28},
+                       {-117, -14},
+                       {-112, -1},
+                       {-106, 8},
+                       {-99, 12},
+                       {-90, 12},
+                       {-75, 12},
+                       {-64, 13},
+                       {-50, 14},
+                       {-40, 14},
+                       {-20, 14},
+                       {0, 15},
+                       {15, 17},
+                       {30, 14},
+                       {45, 8}});
+const Profile kBackZ({{-200, -118},
+                      {-125, -118},
+                      {-100, -120},
+                      {-70, -126},
+                      {-40, -148},
+                      {-10, -164},
+                      {20, -170},
+                      {45, -164}});
 // Superellipse exponent of the front half: broad face, pointed chin.
-const Profile kFrontExponent({{-200, 2.0}, {-124, 2.0}, {-108, 1.55}, {-90, 1.9}, {-64, 2.5},
-                              {0, 2.7}, {45, 2.4}});
+const Profile kFrontExponent(
+    {{-200, 2.0}, {-124, 2.0}, {-108, 1.55}, {-90, 1.9}, {-64, 2.5}, {0, 2.7}, {45, 2.4}});
 constexpr double kBackExponent = 2.2;
 constexpr double kDomeBaseY = 45.0;
 constexpr double kDomeHeight = 65.0;
@@ -107,7 +135,7 @@ std::vector<Row> MakeRows() {
 // the front (theta = 0); column k mirrors to (n - k) % n.
 std::vector<double> MakeColumns(int* front_index) {
   std::vector<double> right;  // theta in (0, pi), increasing
-  const double e = 2.7;        // kFrontExponent(0)
+  const double e = 2.7;       // kFrontExponent(0)
   const double step = 2.5;
   const double x_front_max = 62.5;
   for (double x = step; x <= x_front_max + 1e-9; x += step) {
@@ -313,9 +341,7 @@ struct Builder {
     return Side::kMidline;
   }
 
-  VertexLabel Label(FaceArea area, double x) const {
-    return {area, RegionOfArea(area), SideOf(x)};
-  }
+  VertexLabel Label(FaceArea area, double x) const { return {area, RegionOfArea(area), SideOf(x)}; }
 
   FaceArea GridArea(const Eigen::Vector3d& p, double front_cos, bool lid_upper, bool lid_lower,
                     double lid_w) const {
@@ -385,8 +411,7 @@ struct Builder {
 
   // Hairline: high on the forehead, down over the temples, above the
   // ears, down to the nape at the back.
-  bool InHair(double x, double y, double front_cos) const {
-    (void)x;
+  bool InHair(double y, double front_cos) const {
     const double c = front_cos;
     double line;
     if (c > 0.5) {
@@ -433,14 +458,11 @@ void Builder::BuildHeadGrid() {
   // say, blended over the rows near each slit.
   const double x_fi = DefaultX(rows[eye_row], fis_in_col) * L.face_width;
   const double x_fo = DefaultX(rows[eye_row], fis_out_col) * L.face_width;
-  const std::vector<std::pair<double, double>> eye_warp = {
-      {0.0, 0.0},
-      {x_fi, L.fissure_inner_x - x_fi},
-      {x_fo, L.fissure_outer_x - x_fo},
-      {kRefHalfWidth * L.face_width, 0.0}};
-  auto mouth_base_x = [&](int k) {
-    return std::abs(Base(rows[mouth_row], cols[k]).x());
-  };
+  const std::vector<std::pair<double, double>> eye_warp = {{0.0, 0.0},
+                                                           {x_fi, L.fissure_inner_x - x_fi},
+                                                           {x_fo, L.fissure_outer_x - x_fo},
+                                                           {kRefHalfWidth * L.face_width, 0.0}};
+  auto mouth_base_x = [&](int k) { return std::abs(Base(rows[mouth_row], cols[k]).x()); };
   const double x_mc = mouth_base_x(mouth_col);
   const double w_m = std::abs(Base(rows[mouth_row], kPi / 2).x());
   const std::vector<std::pair<double, double>> mouth_warp = {
@@ -503,8 +525,8 @@ void Builder::BuildHeadGrid() {
   // Pass 1: positions and materials.
   for (int r = 0; r < nr; ++r) {
     for (int k = 0; k < nc; ++k) {
-      const int copies = ((r == eye_row && in_fissure(k)) || (r == mouth_row && in_mouth(k)))
-                             ? 2 : 1;
+      const int copies =
+          ((r == eye_row && in_fissure(k)) || (r == mouth_row && in_mouth(k))) ? 2 : 1;
       for (int cpy = 0; cpy < copies; ++cpy) {
         const int slit = copies == 1 ? 0 : (cpy == 0 ? 1 : -1);
         const Eigen::Vector3d p = make_point(r, k, slit);
@@ -518,7 +540,8 @@ void Builder::BuildHeadGrid() {
     }
   }
   // Poles.
-  const Eigen::Vector3d top(0, kDomeBaseY + kDomeHeight, 0.5 * (kFrontZ(kDomeBaseY) + kBackZ(kDomeBaseY)));
+  const Eigen::Vector3d top(0, kDomeBaseY + kDomeHeight,
+                            0.5 * (kFrontZ(kDomeBaseY) + kBackZ(kDomeBaseY)));
   const uint32_t top_v = AddVertex(top, Material::kSkin, {}, Attachment::kBone, 0.f);
   const Row& bottom_row = rows.front();
   const Eigen::Vector3d bottom(0, RowY(bottom_row), 0.5 * (kFrontZ(-200) + kBackZ(-200)));
@@ -591,10 +614,9 @@ void Builder::BuildHeadGrid() {
         if (co > 0.2 && InBrow(p.x(), p.y()) && !lid_upper) m = Material::kBrow;
         const bool lip_row_upper = r >= mouth_row && !(r == mouth_row && cpy == 1);
         if (co > 0.5 && std::abs(p.x()) <= L.mouth_half_width &&
-            InLip(p.x(), p.y(), lip_row_upper) &&
-            std::abs(p.y() - L.mouth_y) < 13.0)
+            InLip(p.x(), p.y(), lip_row_upper) && std::abs(p.y() - L.mouth_y) < 13.0)
           m = Material::kLip;
-        if (InHair(p.x(), p.y(), co)) m = Material::kHair;
+        if (InHair(p.y(), co)) m = Material::kHair;
         g.mesh.materials[v] = m;
         // Jaw weight of the underlying bone.
         const double ax = std::abs(p.x()), y = p.y(), mw = L.mouth_half_width;
@@ -617,15 +639,16 @@ void Builder::BuildHeadGrid() {
           a = lid_upper ? Attachment::kUpperLid : Attachment::kLowerLid;
           const Eigen::Vector3d cc = L.lid_shell[eye].centre.cast<double>();
           const double beta = std::atan2(p.y() - cc.y(), p.z() - cc.z());
-          const int kk = k;
-          const double delta = in_fissure(kk) ? beta_up[kk] - beta_lo[kk] : 0.0;
+          // Full closure swings the margin through the fissure's angle in
+          // this column; lid skin further from the margin turns less.
+          const double delta = in_fissure(k) ? beta_up[k] - beta_lo[k] : 0.0;
           double lambda;
           if (lid_upper) {
-            lambda = 1.0 - Smooth(0.0, 0.55, beta - beta_up[kk]);
+            lambda = 1.0 - Smooth(0.0, 0.55, beta - beta_up[k]);
           } else {
-            lambda = 1.0 - Smooth(0.0, 0.45, beta_lo[kk] - beta);
+            lambda = 1.0 - Smooth(0.0, 0.45, beta_lo[k] - beta);
           }
-          if (!in_fissure(kk)) lambda = 0.0;
+          if (!in_fissure(k)) lambda = 0.0;
           g.lid_angle[v] = static_cast<float>((lid_upper ? 1.0 : -1.0) * delta * lambda);
           g.eye_of[v] = static_cast<int8_t>(eye);
         }
@@ -690,7 +713,10 @@ void Builder::BuildEyes() {
   const double r_pupil = 2.3, r_iris = 6.0;
   const double R = L.eyeball[0].radii.x();
   // Polar angles of the rings; material boundaries are duplicated rings.
-  struct Ring { double phi; Material m; };
+  struct Ring {
+    double phi;
+    Material m;
+  };
   std::vector<Ring> rings;
   const double phi_p = std::asin(r_pupil / R), phi_i = std::asin(r_iris / R);
   rings.push_back({phi_p * 0.5, Material::kPupil});
@@ -699,7 +725,8 @@ void Builder::BuildEyes() {
   rings.push_back({0.5 * (phi_p + phi_i), Material::kIris});
   rings.push_back({phi_i, Material::kIris});
   rings.push_back({phi_i, Material::kSclera});
-  for (int i = 1; i <= 9; ++i) rings.push_back({phi_i + (2.7 - phi_i) * i / 9.0, Material::kSclera});
+  for (int i = 1; i <= 9; ++i)
+    rings.push_back({phi_i + (2.7 - phi_i) * i / 9.0, Material::kSclera});
   const size_t first = g.mesh.positions.size();
   for (int e = 0; e < 2; ++e) {
     const float sx = e == 0 ? 1.f : -1.f;
@@ -712,9 +739,9 @@ void Builder::BuildEyes() {
     for (const Ring& ring : rings) {
       for (int j = 0; j < seg; ++j) {
         const double w = 2.0 * kPi * j / seg;
-        Eigen::Vector3d p = c + R * Eigen::Vector3d(std::sin(ring.phi) * std::cos(w),
-                                                    std::sin(ring.phi) * std::sin(w),
-                                                    std::cos(ring.phi));
+        Eigen::Vector3d p =
+            c + R * Eigen::Vector3d(std::sin(ring.phi) * std::cos(w),
+                                    std::sin(ring.phi) * std::sin(w), std::cos(ring.phi));
         // A slightly flattened iris reads better than a perfect sphere.
         if (ring.m != Material::kSclera && ring.phi > 0) p.z() -= 0.25;
         p.x() *= sx;
@@ -844,9 +871,12 @@ void Builder::BuildTeeth() {
         const Eigen::Vector3f p = g.mesh.positions[v00];
         Eigen::Vector3f want;
         const Eigen::Vector3f away(p.x(), 0.f, p.z() + 20.f);
-        if (l <= 1) want = away;
-        else if (l == 2) want = Eigen::Vector3f(0, upper ? -1.f : 1.f, 0);
-        else want = -away;
+        if (l <= 1)
+          want = away;
+        else if (l == 2)
+          want = Eigen::Vector3f(0, upper ? -1.f : 1.f, 0);
+        else
+          want = -away;
         AddOriented(v00, v10, v11, want);
         AddOriented(v00, v11, v01, want);
       }
@@ -896,24 +926,42 @@ void Builder::BuildMouthBag() {
 
 const char* FaceAreaName(FaceArea area) {
   switch (area) {
-    case FaceArea::kScalp: return "scalp";
-    case FaceArea::kForehead: return "forehead";
-    case FaceArea::kBrow: return "brow";
-    case FaceArea::kUpperLid: return "upper_lid";
-    case FaceArea::kLowerLid: return "lower_lid";
-    case FaceArea::kEyeSocket: return "eye_socket";
-    case FaceArea::kEyeball: return "eyeball";
-    case FaceArea::kNose: return "nose";
-    case FaceArea::kCheek: return "cheek";
-    case FaceArea::kUpperLip: return "upper_lip";
-    case FaceArea::kLowerLip: return "lower_lip";
-    case FaceArea::kChin: return "chin";
-    case FaceArea::kJaw: return "jaw";
-    case FaceArea::kMouthInterior: return "mouth_interior";
-    case FaceArea::kTeeth: return "teeth";
-    case FaceArea::kEar: return "ear";
-    case FaceArea::kNeck: return "neck";
-    case FaceArea::kCount: break;
+    case FaceArea::kScalp:
+      return "scalp";
+    case FaceArea::kForehead:
+      return "forehead";
+    case FaceArea::kBrow:
+      return "brow";
+    case FaceArea::kUpperLid:
+      return "upper_lid";
+    case FaceArea::kLowerLid:
+      return "lower_lid";
+    case FaceArea::kEyeSocket:
+      return "eye_socket";
+    case FaceArea::kEyeball:
+      return "eyeball";
+    case FaceArea::kNose:
+      return "nose";
+    case FaceArea::kCheek:
+      return "cheek";
+    case FaceArea::kUpperLip:
+      return "upper_lip";
+    case FaceArea::kLowerLip:
+      return "lower_lip";
+    case FaceArea::kChin:
+      return "chin";
+    case FaceArea::kJaw:
+      return "jaw";
+    case FaceArea::kMouthInterior:
+      return "mouth_interior";
+    case FaceArea::kTeeth:
+      return "teeth";
+    case FaceArea::kEar:
+      return "ear";
+    case FaceArea::kNeck:
+      return "neck";
+    case FaceArea::kCount:
+      break;
   }
   return "?";
 }
@@ -921,18 +969,22 @@ const char* FaceAreaName(FaceArea area) {
 Region RegionOfArea(FaceArea area) {
   switch (area) {
     case FaceArea::kForehead:
-    case FaceArea::kBrow: return Region::kBrows;
+    case FaceArea::kBrow:
+      return Region::kBrows;
     case FaceArea::kUpperLid:
     case FaceArea::kLowerLid:
     case FaceArea::kEyeSocket:
-    case FaceArea::kEyeball: return Region::kEyes;
+    case FaceArea::kEyeball:
+      return Region::kEyes;
     case FaceArea::kUpperLip:
     case FaceArea::kLowerLip:
     case FaceArea::kChin:
     case FaceArea::kJaw:
     case FaceArea::kMouthInterior:
-    case FaceArea::kTeeth: return Region::kMouth;
-    default: return Region::kHead;
+    case FaceArea::kTeeth:
+      return Region::kMouth;
+    default:
+      return Region::kHead;
   }
 }
 

@@ -79,11 +79,11 @@ struct VertexLabel {
 
 // How a vertex's displacement is determined.
 enum class Attachment : uint8_t {
-  kSkin = 0,   // free skin node of the mass-spring tissue
-  kBone,       // fixed to the skull (rigid, never moves)
-  kJaw,        // rigidly carried by the mandible (weight 1)
-  kUpperLid,   // kinematic: rotated about the eye centre (upper lid)
-  kLowerLid,   // kinematic: rotated about the eye centre (lower lid)
+  kSkin = 0,  // free skin node of the mass-spring tissue
+  kBone,      // fixed to the skull (rigid, never moves)
+  kJaw,       // rigidly carried by the mandible (weight 1)
+  kUpperLid,  // kinematic: rotated about the eye centre (upper lid)
+  kLowerLid,  // kinematic: rotated about the eye centre (lower lid)
 };
 
 struct Ellipsoid {
@@ -97,30 +97,30 @@ struct Ellipsoid {
 
 // Landmarks after conformation; the muscles are placed from these.
 struct FaceLandmarks {
-  float eye_x = 31.5f;           // eyeball centres at (+-eye_x, 0, 0)
-  float fissure_inner_x = 0.f;   // fissure corners, |x|
+  float eye_x = 31.5f;          // eyeball centres at (+-eye_x, 0, 0)
+  float fissure_inner_x = 0.f;  // fissure corners, |x|
   float fissure_outer_x = 0.f;
-  float mouth_y = -64.f;         // stomion height
+  float mouth_y = -64.f;  // stomion height
   float mouth_half_width = 25.f;
   float mouth_corner_z = 0.f;
   float nasion_y = 8.f;
   float nose_tip_y = -36.f;
   float subnasale_y = -46.f;
   float chin_y = -102.f;
-  float face_width = 1.f;        // lateral scale of the head
+  float face_width = 1.f;  // lateral scale of the head
   float jaw_size = 1.f;
   Eigen::Vector3f jaw_pivot = Eigen::Vector3f(0.f, -18.f, -78.f);  // condyle axis (along x)
-  float jaw_max_angle = 0.38f;   // rad at jaw_open = 1
-  Eigen::Vector3f jaw_glide = Eigen::Vector3f(0.f, -2.f, 5.f);  // condyle glide at jaw_open = 1
-  Ellipsoid eyeball[2];          // [0] = subject's left (+x), [1] = right
-  Ellipsoid lid_shell[2];        // the lids live on this shell, outside the eyeball
+  float jaw_max_angle = 0.38f;                                     // rad at jaw_open = 1
+  Eigen::Vector3f jaw_glide = Eigen::Vector3f(0.f, -2.f, 5.f);     // condyle glide at jaw_open = 1
+  Ellipsoid eyeball[2];    // [0] = subject's left (+x), [1] = right
+  Ellipsoid lid_shell[2];  // the lids live on this shell, outside the eyeball
 };
 
 struct FaceGeometry {
-  FaceMesh mesh;                      // rest shape, normals filled
-  std::vector<VertexLabel> labels;    // per vertex
-  std::vector<Attachment> attachment; // per vertex
-  std::vector<uint32_t> mirror;       // vertex index of the x -> -x partner
+  FaceMesh mesh;                       // rest shape, normals filled
+  std::vector<VertexLabel> labels;     // per vertex
+  std::vector<Attachment> attachment;  // per vertex
+  std::vector<uint32_t> mirror;        // vertex index of the x -> -x partner
   // Bone attachment under each skin node: fraction of the jaw rotation the
   // underlying bone follows (0 = maxilla/skull, 1 = mandible).
   std::vector<float> jaw_weight;

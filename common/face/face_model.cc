@@ -41,8 +41,8 @@ namespace {
 
 using Field = SkinDynamics::Field;
 
-constexpr double kJawOmega = 32.0;  // rad/s
-constexpr double kLidOmega = 55.0;  // rad/s
+constexpr double kJawOmega = 32.0;       // rad/s
+constexpr double kLidOmega = 55.0;       // rad/s
 constexpr float kEyeGuardMargin = 0.4f;  // mm between eyeball and any skin
 // Longer calls than this put the face in equilibrium instead of stepping:
 // the slowest mode has long settled.
@@ -60,7 +60,7 @@ struct Actuator {
 };
 
 struct Kinematics {
-  double jaw = 0;           // jaw_open actuator state
+  double jaw = 0;  // jaw_open actuator state
   double blink[2] = {0, 0};
   double squint[2] = {0, 0};
 };
@@ -299,8 +299,8 @@ void FaceModel::Step(double seconds) {
     stepped = true;
   }
   if (!stepped) return;
-  if (t.isZero() && m.jaw.x == 0 && m.blink[0].x == 0 && m.blink[1].x == 0 &&
-      m.squint[0].x == 0 && m.squint[1].x == 0) {
+  if (t.isZero() && m.jaw.x == 0 && m.blink[0].x == 0 && m.blink[1].x == 0 && m.squint[0].x == 0 &&
+      m.squint[1].x == 0) {
     m.dyn->SnapToRest(1e-6, 1e-5);
   }
   m.mesh_stale = true;

@@ -4,7 +4,15 @@
 // a settled expression with Settle() (for presets and contact sheets).
 //
 // API contract between the face physics and its users (renderer, synthetic
-// actor, calibration). The implementation documents the equations.
+// actor, calibration). The equations are documented where they live:
+// muscles.h (Waters 1987 linear and sphincter muscles), skin_dynamics.h
+// (linearised layered mass-spring, backward Euler, and why),
+// face_model.cc (jaw rotation about the condyle axis, eyelid rotations
+// about the eye centre), face_geometry.h (the generated mesh); overview
+// and measured numbers in docs/face-model.md.
+//
+// Units: millimetres (head frame of face_mesh.h), seconds, activations in
+// [0, 1].
 //
 // Thread-safety: not thread-safe; one owner.
 #pragma once

@@ -23,8 +23,8 @@ Eigen::Vector3f LinearDisplacement(const LinearMuscle& m, const Eigen::Vector3f&
   const float mu = std::acos(cos_mu);
   if (mu >= m.zone) return Eigen::Vector3f::Zero();
   const float a = std::cos(mu / m.zone * kHalfPi);
-  const float r = d <= rs ? std::cos((1.f - d / rs) * kHalfPi)
-                          : std::cos((d - rs) / (rf - rs) * kHalfPi);
+  const float r =
+      d <= rs ? std::cos((1.f - d / rs) * kHalfPi) : std::cos((d - rs) / (rf - rs) * kHalfPi);
   return m.gain * a * r * (-rel / d);
 }
 
@@ -129,7 +129,7 @@ std::array<MuscleSet, kNumMuscles> BuildMuscles(const FaceLandmarks& L) {
   s[kMentalis].lip = MuscleSet::Lip::kLower;
   // Mentalis: draws the chin pad up and pushes it forward.
   s[kMentalis].linear.push_back(
-      LinearMuscle{V(0, ym - 10.f * js, 6.f), V(0, L.chin_y - 4.f, 12.f), 0.65f, 8.f, 11.f});
+      LinearMuscle{V(0, ym + 16.f, 6.f), V(0, L.chin_y - 4.f, 12.f), 0.32f, 8.f, 10.f});
   SphincterMuscle chin;
   chin.centre = V(0, L.chin_y + 8.f, 10.f);
   chin.semi_x = 20.f;

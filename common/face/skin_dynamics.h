@@ -47,15 +47,15 @@ class SkinDynamics {
   using Field = Eigen::Matrix<float, Eigen::Dynamic, 3, Eigen::RowMajor>;
 
   struct Params {
-    double omega = 42.0;        // rad/s, fascia mode (ka = omega^2 with unit mass)
+    double omega = 42.0;         // rad/s, fascia mode (ka = omega^2 with unit mass)
     double lattice_ratio = 3.0;  // ks / ka
     double time_step = 1.0 / 180.0;
   };
 
   // `free_count` free nodes; `edges` between free nodes (indices < n) or a
   // free node and a boundary slot (index >= n: boundary slot index - n).
-  SkinDynamics(int free_count, int boundary_count,
-               const std::vector<std::array<int, 2>>& edges, const Params& params);
+  SkinDynamics(int free_count, int boundary_count, const std::vector<std::array<int, 2>>& edges,
+               const Params& params);
 
   int free_count() const { return n_; }
   int boundary_count() const { return nb_; }
@@ -92,11 +92,11 @@ class SkinDynamics {
   void StepSolve(const Field& rhs, Field* x) const;
   void MulK(const Field& u, Field* out) const;
 
-  Eigen::SparseMatrix<double> k_;         // K (n x n)
+  Eigen::SparseMatrix<double> k_;                         // K (n x n)
   Eigen::SparseMatrix<float, Eigen::RowMajor> k_rows_;    // K, for MulK
   Eigen::SparseMatrix<float, Eigen::RowMajor> coupling_;  // ks on free-boundary edges (n x nb)
-  std::vector<int> perm_;                 // factor permutation: row i of PAP^T is perm_[i]
-  std::vector<int> l_start_, l_index_;    // strictly lower L, column-compressed
+  std::vector<int> perm_;               // factor permutation: row i of PAP^T is perm_[i]
+  std::vector<int> l_start_, l_index_;  // strictly lower L, column-compressed
   std::vector<float> l_value_, d_inv_;
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> static_solver_;  // K
   mutable Field scratch_;

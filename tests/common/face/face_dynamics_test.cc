@@ -23,8 +23,8 @@ using testing::MinEyeballLevel;
 
 constexpr double kMaxOvershoot = 0.10;
 constexpr double kSettleSeconds = 0.300;
-constexpr double kSettleBand = 0.02;   // "settled" = within 2 % of the final displacement
-constexpr double kBoundMm = 60.0;      // nothing ever moves further than this
+constexpr double kSettleBand = 0.02;  // "settled" = within 2 % of the final displacement
+constexpr double kBoundMm = 60.0;     // nothing ever moves further than this
 
 MotorVector RandomFaceVector(std::mt19937& rng) {
   std::uniform_real_distribution<float> u(0.f, 1.f);
@@ -80,8 +80,8 @@ TEST(FaceDynamicsTest, RelaxesExactlyToRestAfterActivity) {
 // The response of one control to a step from rest to full activation:
 // tracked on the vertex that moves most, projected on its final motion.
 struct StepResponse {
-  double overshoot = 0;      // max over time of (projection / final) - 1
-  double settle_time = 0;    // last time the whole face was outside the band
+  double overshoot = 0;    // max over time of (projection / final) - 1
+  double settle_time = 0;  // last time the whole face was outside the band
   double final_mm = 0;
 };
 
@@ -169,8 +169,7 @@ TEST(FaceDynamicsTest, LongStepReachesTheSettledShape) {
   settled.Settle(y);
   double err = 0;
   for (size_t v = 0; v < stepped.mesh().vertex_count(); ++v) {
-    err = std::max<double>(
-        err, (stepped.mesh().positions[v] - settled.mesh().positions[v]).norm());
+    err = std::max<double>(err, (stepped.mesh().positions[v] - settled.mesh().positions[v]).norm());
   }
   EXPECT_LT(err, 0.01);
 }

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <set>
 
 #include "tests/common/face/face_test_util.h"
@@ -24,7 +25,13 @@ float Extent(const FaceGeometry& g, int axis, bool max) {
 }
 
 TEST(FaceGeometryTest, HasAtLeast1500SurfaceVertices) {
-  EXPECT_GE(Default().mesh.vertex_count(), 1500u);
+  const auto& g = Default();
+  int free_nodes = 0;
+  for (Attachment a : g.attachment) free_nodes += a == Attachment::kSkin;
+  std::printf("default face: %zu vertices, %zu triangles, %d free skin nodes\n",
+              g.mesh.vertex_count(), g.mesh.triangles.size(), free_nodes);
+  EXPECT_GE(g.mesh.vertex_count(), 1500u);
+  EXPECT_GT(free_nodes, 1000);
 }
 
 TEST(FaceGeometryTest, PerVertexArraysAgreeInSize) {
@@ -67,8 +74,7 @@ TEST(FaceGeometryTest, NormalsAreUnitAndPointOutOfTheFaceFront) {
       EXPECT_GT(g.mesh.normals[v].z(), 0.5f);
       ++forehead;
     }
-    if (std::abs(p.x()) < 1.f && std::abs(p.y() - g.landmarks.nose_tip_y) < 2.f &&
-        p.z() > 30.f) {
+    if (std::abs(p.x()) < 1.f && std::abs(p.y() - g.landmarks.nose_tip_y) < 2.f && p.z() > 30.f) {
       EXPECT_GT(g.mesh.normals[v].z(), 0.5f);
       ++nose;
     }
@@ -93,8 +99,8 @@ TEST(FaceGeometryTest, HasHumanAdultProportions) {
 TEST(FaceGeometryTest, EveryMaterialTheRendererShadesIsPresent) {
   std::set<Material> seen(Default().mesh.materials.begin(), Default().mesh.materials.end());
   for (Material m : {Material::kSkin, Material::kLip, Material::kBrow, Material::kSclera,
-                     Material::kIris, Material::kPupil, Material::kTeeth,
-                     Material::kMouthInterior, Material::kEyelid, Material::kHair}) {
+                     Material::kIris, Material::kPupil, Material::kTeeth, Material::kMouthInterior,
+                     Material::kEyelid, Material::kHair}) {
     EXPECT_TRUE(seen.count(m)) << "material " << static_cast<int>(m);
   }
 }
@@ -147,10 +153,10 @@ TEST(FaceGeometryTest, MouthIsARealOpeningBetweenSeparateLips) {
   EXPECT_NE(g.upper_lip_mid, g.lower_lip_mid);
   EXPECT_LT((g.mesh.positions[g.upper_lip_mid] - g.mesh.positions[g.lower_lip_mid]).norm(), 1.f);
   for (const auto& t : g.mesh.triangles) {
-    const bool has_u = t[0] == g.upper_lip_mid || t[1] == g.upper_lip_mid ||
-                       t[2] == g.upper_lip_mid;
-    const bool has_l = t[0] == g.lower_lip_mid || t[1] == g.lower_lip_mid ||
-                       t[2] == g.lower_lip_mid;
+    const bool has_u =
+        t[0] == g.upper_lip_mid || t[1] == g.upper_lip_mid || t[2] == g.upper_lip_mid;
+    const bool has_l =
+        t[0] == g.lower_lip_mid || t[1] == g.lower_lip_mid || t[2] == g.lower_lip_mid;
     EXPECT_FALSE(has_u && has_l);
   }
   EXPECT_GT(g.jaw_weight[g.lower_lip_mid], 0.9f);
@@ -159,11 +165,11 @@ TEST(FaceGeometryTest, MouthIsARealOpeningBetweenSeparateLips) {
 
 TEST(FaceGeometryTest, ConformationChangesShapeButNotTopology) {
   const auto& base = Default();
-  const Conformation variants[] = {
-      {0.8f, 1.f, 1.f, 1.f, 1.f}, {1.2f, 1.f, 1.f, 1.f, 1.f}, {1.f, 0.8f, 1.f, 1.f, 1.f},
-      {1.f, 1.2f, 1.f, 1.f, 1.f}, {1.f, 1.f, 0.8f, 1.f, 1.f}, {1.f, 1.f, 1.2f, 1.f, 1.f},
-      {1.f, 1.f, 1.f, 0.8f, 1.f}, {1.f, 1.f, 1.f, 1.2f, 1.f}, {1.f, 1.f, 1.f, 1.f, 0.8f},
-      {1.f, 1.f, 1.f, 1.f, 1.2f}};
+  const Conformation variants[] = {{0.8f, 1.f, 1.f, 1.f, 1.f}, {1.2f, 1.f, 1.f, 1.f, 1.f},
+                                   {1.f, 0.8f, 1.f, 1.f, 1.f}, {1.f, 1.2f, 1.f, 1.f, 1.f},
+                                   {1.f, 1.f, 0.8f, 1.f, 1.f}, {1.f, 1.f, 1.2f, 1.f, 1.f},
+                                   {1.f, 1.f, 1.f, 0.8f, 1.f}, {1.f, 1.f, 1.f, 1.2f, 1.f},
+                                   {1.f, 1.f, 1.f, 1.f, 0.8f}, {1.f, 1.f, 1.f, 1.f, 1.2f}};
   for (const auto& c : variants) {
     const FaceGeometry g = BuildFaceGeometry(c);
     ASSERT_EQ(g.mesh.vertex_count(), base.mesh.vertex_count());

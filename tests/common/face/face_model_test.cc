@@ -22,8 +22,8 @@ using testing::MinEyeballLevel;
 using testing::MirrorError;
 
 constexpr double kMinRegionFraction = 0.90;
-constexpr double kMirrorTolerance = 0.01;   // of the largest displacement
-constexpr double kVisibleMm = 2.0;          // every control moves something this much
+constexpr double kMirrorTolerance = 0.01;  // of the largest displacement
+constexpr double kVisibleMm = 2.0;         // every control moves something this much
 constexpr double kSmileMinMm = 8.0, kSmileMaxMm = 15.0;
 
 FaceModel& DefaultFace() {
@@ -42,13 +42,12 @@ void ExpectValidFace(const FaceModel& face, const std::string& what, bool print 
     const Field3& d = fields[c];
     EXPECT_GE(MaxNorm(d), kVisibleMm) << what << ": " << Name(c) << " is (nearly) a no-op";
     EXPECT_GE(FractionInRegion(g, d, Info(c).region), kMinRegionFraction)
-        << what << ": " << Name(c) << " moves too much outside the "
-        << RegionName(Info(c).region);
+        << what << ": " << Name(c) << " moves too much outside the " << RegionName(Info(c).region);
     const double err = MirrorError(g, d, fields[Info(c).mirror]);
     EXPECT_LE(err, kMirrorTolerance * MaxNorm(d)) << what << ": " << Name(c);
     if (print) {
-      std::printf("%-28s max %6.2f mm  in %-5s %5.1f %%  mirror error %.2g mm\n",
-                  Name(c).c_str(), MaxNorm(d), RegionName(Info(c).region),
+      std::printf("%-28s max %6.2f mm  in %-5s %5.1f %%  mirror error %.2g mm\n", Name(c).c_str(),
+                  MaxNorm(d), RegionName(Info(c).region),
                   100.0 * FractionInRegion(g, d, Info(c).region), err);
     }
   }
@@ -186,8 +185,8 @@ TEST(FaceModelTest, LidsNeverEnterTheEyeballs) {
       y[kFrontalisInnerL] = y[kFrontalisOuterR] = 1.f - s;
       y[kCorrugatorL] = y[kCorrugatorR] = s;
       face.Settle(y);
-      EXPECT_GE(MinEyeballLevel(face.geometry(), face.mesh()), 1.0) << "blink " << b
-                                                                    << " squint " << s;
+      EXPECT_GE(MinEyeballLevel(face.geometry(), face.mesh()), 1.0)
+          << "blink " << b << " squint " << s;
     }
   }
 }
