@@ -66,9 +66,15 @@ struct Kinematics {
 };
 
 Eigen::Vector3f RotateX(const Eigen::Vector3f& rel, double angle) {
-  // (R_x(angle) - I) rel, exact zero for angle 0.
+  // (R_x(angle) - I) rel, exact zero for angle 0. Jaw and lid angles stay
+  // below 0.8 rad, where these Taylor series are exact to < 1e-6 and much
+  // cheaper than sincos for the thousands of vertices rotated per step.
   if (angle == 0.0) return Eigen::Vector3f::Zero();
-  const double c = std::cos(angle) - 1.0, s = std::sin(angle);
+  const double a2 = angle * angle;
+  const double s =
+      angle * (1.0 - a2 / 6.0 * (1.0 - a2 / 20.0 * (1.0 - a2 / 42.0 * (1.0 - a2 / 72.0))));
+  const double c =
+      -a2 / 2.0 * (1.0 - a2 / 12.0 * (1.0 - a2 / 30.0 * (1.0 - a2 / 56.0 * (1.0 - a2 / 90.0))));
   return Eigen::Vector3f(0.f, static_cast<float>(c * rel.y() - s * rel.z()),
                          static_cast<float>(s * rel.y() + c * rel.z()));
 }
