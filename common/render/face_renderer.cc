@@ -1,0 +1,71 @@
+#include "common/render/face_renderer.h"
+
+#include <epoxy/gl.h>
+
+#include "common/render/gl_face_pass.h"
+
+namespace mimic {
+
+StatusOr<std::unique_ptr<FaceRenderer>> FaceRenderer::Create(const RenderOptions& options) {
+  if (options.width <= 0 || options.height <= 0 || options.width > 8192 ||
+      options.height > 8192) {
+    return InvalidArgument("render size " + std::to_string(options.width) + "x" +
+                           std::to_string(options.height) + " outside 1..8192");
+  }
+  std::unique_ptr<FaceRenderer> r(new FaceRenderer());
+  r->options_ = options;
+  ContextOptions context_options;
+  context_options.mode = options.mode;
+  context_options.width = options.width;
+  context_options.height = options.height;
+  context_options.title = options.title;
+  MIMIC_ASSIGN_OR_RETURN(r->context_, GlfwContext::Create(context_options));
+  r->context_->MakeCurrent();
+  auto text = [](GLenum name) {
+    const GLubyte* s = glGetString(name);
+    return s ? std::string(reinterpret_cast<const char*>(s)) : std::string("?");
+  };
+  r->gl_description_ = text(GL_RENDERER) + " / " + text(GL_VERSION);
+  MIMIC_ASSIGN_OR_RETURN(r->pass_, GlFacePass::Create(options.width, options.height,
+                                                      options.samples));
+  return r;
+}
+
+FaceRenderer::~FaceRenderer() {
+  if (context_) context_->MakeCurrent();
+  pass_.reset();
+}
+
+Status FaceRenderer::Render(const FaceMesh& mesh, const MotorVector& motor) {
+  context_->MakeCurrent();
+  MIMIC_RETURN_IF_ERROR(pass_->Upload(mesh));
+  return pass_->Draw(View(motor));
+}
+
+StatusOr<RgbImage> FaceRenderer::ReadImage() {
+  context_->MakeCurrent();
+  return pass_->ReadBack();
+}
+
+void FaceRenderer::Present() {
+  context_->MakeCurrent();
+  if (context_->mode() == DisplayMode::kWindow) {
+    int w = 0, h = 0;
+    context_->FramebufferSize(&w, &h);
+    pass_->BlitToDefault(w, h);
+    context_->SwapBuffers();
+  }
+  context_->PollEvents();
+}
+
+bool FaceRenderer::ShouldClose() const { return context_->ShouldClose(); }
+
+ViewTransform FaceRenderer::View(const MotorVector& motor) const {
+  return MakeViewTransform(options_.camera, motor, options_.width, options_.height);
+}
+
+int FaceRenderer::width() const { return pass_->width(); }
+int FaceRenderer::height() const { return pass_->height(); }
+int FaceRenderer::samples() const { return pass_->samples(); }
+
+}  // namespace mimic

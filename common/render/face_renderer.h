@@ -1,0 +1,79 @@
+// FaceRenderer: the receiver's (and the tools') one-call renderer. Owns a
+// GLFW context (glfw_context.h) and a GL face pass (gl_face_pass.h) and
+// turns (FaceMesh, head pose) into a frame: read back as an RgbImage
+// (headless or window) and/or shown in the window.
+//
+//   auto r = FaceRenderer::Create({.width = 640, .height = 480});
+//   if (!r.ok()) ...                       // no display, no GL 3.3
+//   (*r)->Render(model.mesh(), motor);     // head pose from motor[kHeadTx..]
+//   auto image = (*r)->ReadImage();        // or (*r)->Present() in a window
+//
+// Units: pixels for sizes; the mesh in millimetres (face_mesh.h); pose as in
+// motor_set.h and camera.h.
+//
+// Thread-safety: not thread-safe; create, use and destroy it on one thread
+// (GLFW's rules make that the main thread).
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "common/base/status.h"
+#include "common/face/face_mesh.h"
+#include "common/motor/motor_set.h"
+#include "common/render/camera.h"
+#include "common/render/glfw_context.h"
+#include "common/render/image.h"
+
+namespace mimic {
+
+class GlFacePass;
+
+struct RenderOptions {
+  int width = 640;  // frame size in pixels
+  int height = 480;
+  DisplayMode mode = DisplayMode::kHeadless;
+  int samples = 4;  // multisample anti-aliasing; clamped to the driver's maximum
+  CameraOptions camera;
+  std::string title = "Mimic";
+};
+
+class FaceRenderer {
+ public:
+  // kUnavailable when there is no display or no OpenGL 3.3 core context;
+  // kInvalidArgument for a bad size.
+  static StatusOr<std::unique_ptr<FaceRenderer>> Create(const RenderOptions& options);
+  ~FaceRenderer();
+  FaceRenderer(const FaceRenderer&) = delete;
+  FaceRenderer& operator=(const FaceRenderer&) = delete;
+
+  // Draws `mesh` posed by motor[kHeadTx..kHeadPitch] into the frame.
+  Status Render(const FaceMesh& mesh, const MotorVector& motor);
+  // The last rendered frame.
+  StatusOr<RgbImage> ReadImage();
+  // Window mode: shows the last frame and processes window events.
+  // Headless: processes events only.
+  void Present();
+  // Window mode: the user closed the window (or pressed Esc/Q).
+  bool ShouldClose() const;
+
+  // Where the renderer places the head for this pose (for projecting known
+  // mesh points into the frame).
+  ViewTransform View(const MotorVector& motor) const;
+
+  int width() const;
+  int height() const;
+  int samples() const;  // multisample count actually in use
+  const RenderOptions& options() const { return options_; }
+  // GL_RENDERER and GL_VERSION, e.g. "llvmpipe (LLVM 15.0.6, 256 bits) / 4.5 ...".
+  const std::string& gl_description() const { return gl_description_; }
+
+ private:
+  FaceRenderer() = default;
+  RenderOptions options_;
+  std::unique_ptr<GlfwContext> context_;
+  std::unique_ptr<GlFacePass> pass_;  // destroyed before context_
+  std::string gl_description_;
+};
+
+}  // namespace mimic

@@ -1,0 +1,342 @@
+#include "common/render/gl_face_pass.h"
+
+#include <epoxy/gl.h>
+
+#include <algorithm>
+#include <cstddef>
+#include <cstdio>
+#include <string>
+
+#include <Eigen/LU>
+
+#include "common/render/materials.h"
+
+namespace mimic {
+namespace {
+
+constexpr const char* kVertexShader = R"(#version 330 core
+layout(location = 0) in vec3 a_position;
+layout(location = 1) in vec3 a_normal;
+layout(location = 2) in vec3 a_albedo;
+layout(location = 3) in vec2 a_specular;
+uniform mat4 u_model_view;
+uniform mat4 u_projection;
+uniform mat3 u_normal_matrix;
+out vec3 v_position;
+out vec3 v_normal;
+out vec3 v_albedo;
+out vec2 v_specular;
+void main() {
+  vec4 p = u_model_view * vec4(a_position, 1.0);
+  v_position = p.xyz;
+  v_normal = u_normal_matrix * a_normal;
+  v_albedo = a_albedo;
+  v_specular = a_specular;
+  gl_Position = u_projection * p;
+}
+)";
+
+constexpr const char* kFragmentShader = R"(#version 330 core
+in vec3 v_position;
+in vec3 v_normal;
+in vec3 v_albedo;
+in vec2 v_specular;
+out vec4 frag_colour;
+const vec3 kLightDir[2] = vec3[2](normalize(vec3(-0.45, 0.55, 0.75)),
+                                  normalize(vec3(0.75, 0.05, 0.55)));
+const vec3 kLightColour[2] = vec3[2](vec3(1.00, 0.93, 0.84), vec3(0.30, 0.34, 0.42));
+const vec3 kAmbient = vec3(0.10, 0.10, 0.11);
+const float kWrap = 0.2;
+void main() {
+  vec3 n = normalize(v_normal);
+  if (!gl_FrontFacing) n = -n;
+  vec3 v = normalize(-v_position);
+  vec3 c = kAmbient * v_albedo;
+  for (int i = 0; i < 2; ++i) {
+    vec3 l = kLightDir[i];
+    float ndotl = dot(n, l);
+    float diffuse = max(0.0, (ndotl + kWrap) / (1.0 + kWrap));
+    float spec = 0.0;
+    if (ndotl > 0.0) {
+      vec3 h = normalize(l + v);
+      spec = v_specular.x * pow(max(dot(n, h), 0.0), v_specular.y);
+    }
+    c += kLightColour[i] * (v_albedo * diffuse + vec3(spec));
+  }
+  // Linear light to sRGB (IEC 61966-2-1).
+  c = clamp(c, 0.0, 1.0);
+  vec3 lo = c * 12.92;
+  vec3 hi = 1.055 * pow(c, vec3(1.0 / 2.4)) - 0.055;
+  frag_colour = vec4(mix(lo, hi, step(vec3(0.0031308), c)), 1.0);
+}
+)";
+
+StatusOr<GLuint> CompileShader(GLenum type, const char* source) {
+  GLuint shader = glCreateShader(type);
+  glShaderSource(shader, 1, &source, nullptr);
+  glCompileShader(shader);
+  GLint ok = GL_FALSE;
+  glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
+  if (!ok) {
+    char log[1024] = {0};
+    glGetShaderInfoLog(shader, sizeof(log) - 1, nullptr, log);
+    glDeleteShader(shader);
+    std::string line(log);
+    std::replace(line.begin(), line.end(), '\n', ' ');
+    return Internal(std::string(type == GL_VERTEX_SHADER ? "vertex" : "fragment") +
+                    " shader does not compile: " + line);
+  }
+  return shader;
+}
+
+Status GlErrorStatus(const char* what) {
+  const GLenum e = glGetError();
+  if (e == GL_NO_ERROR) return Status::Ok();
+  while (glGetError() != GL_NO_ERROR) {
+  }
+  return Internal(std::string(what) + ": OpenGL error 0x" + [e] {
+    char buf[16];
+    std::snprintf(buf, sizeof(buf), "%04x", e);
+    return std::string(buf);
+  }());
+}
+
+}  // namespace
+
+StatusOr<std::unique_ptr<GlFacePass>> GlFacePass::Create(int width, int height, int samples) {
+  if (width <= 0 || height <= 0 || width > 8192 || height > 8192) {
+    return InvalidArgument("render size " + std::to_string(width) + "x" +
+                           std::to_string(height) + " outside 1..8192");
+  }
+  std::unique_ptr<GlFacePass> pass(new GlFacePass());
+  MIMIC_RETURN_IF_ERROR(pass->Init(width, height, std::max(1, samples)));
+  return pass;
+}
+
+Status GlFacePass::Init(int width, int height, int samples) {
+  width_ = width;
+  height_ = height;
+  if (epoxy_gl_version() < 33) {
+    return Unavailable("OpenGL " + std::to_string(epoxy_gl_version() / 10) + "." +
+                       std::to_string(epoxy_gl_version() % 10) + " found, 3.3 needed");
+  }
+  while (glGetError() != GL_NO_ERROR) {
+  }
+
+  MIMIC_ASSIGN_OR_RETURN(GLuint vs, CompileShader(GL_VERTEX_SHADER, kVertexShader));
+  auto fs_or = CompileShader(GL_FRAGMENT_SHADER, kFragmentShader);
+  if (!fs_or.ok()) {
+    glDeleteShader(vs);
+    return fs_or.status();
+  }
+  const GLuint fs = *fs_or;
+  program_ = glCreateProgram();
+  glAttachShader(program_, vs);
+  glAttachShader(program_, fs);
+  glLinkProgram(program_);
+  glDeleteShader(vs);
+  glDeleteShader(fs);
+  GLint linked = GL_FALSE;
+  glGetProgramiv(program_, GL_LINK_STATUS, &linked);
+  if (!linked) {
+    char log[1024] = {0};
+    glGetProgramInfoLog(program_, sizeof(log) - 1, nullptr, log);
+    std::string line(log);
+    std::replace(line.begin(), line.end(), '\n', ' ');
+    return Internal("shader program does not link: " + line);
+  }
+  u_model_view_ = glGetUniformLocation(program_, "u_model_view");
+  u_projection_ = glGetUniformLocation(program_, "u_projection");
+  u_normal_matrix_ = glGetUniformLocation(program_, "u_normal_matrix");
+
+  glGenVertexArrays(1, &vao_);
+  glBindVertexArray(vao_);
+  GLuint buffers[4];
+  glGenBuffers(4, buffers);
+  position_buffer_ = buffers[0];
+  normal_buffer_ = buffers[1];
+  surface_buffer_ = buffers[2];
+  index_buffer_ = buffers[3];
+  glBindBuffer(GL_ARRAY_BUFFER, position_buffer_);
+  glEnableVertexAttribArray(0);
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(Eigen::Vector3f), nullptr);
+  glBindBuffer(GL_ARRAY_BUFFER, normal_buffer_);
+  glEnableVertexAttribArray(1);
+  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, sizeof(Eigen::Vector3f), nullptr);
+  glBindBuffer(GL_ARRAY_BUFFER, surface_buffer_);
+  glEnableVertexAttribArray(2);
+  glVertexAttribPointer(2, 3, GL_FLOAT, GL_FALSE, sizeof(SurfaceAttributes),
+                        reinterpret_cast<void*>(offsetof(SurfaceAttributes, albedo)));
+  glEnableVertexAttribArray(3);
+  glVertexAttribPointer(3, 2, GL_FLOAT, GL_FALSE, sizeof(SurfaceAttributes),
+                        reinterpret_cast<void*>(offsetof(SurfaceAttributes, specular)));
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, index_buffer_);
+  glBindVertexArray(0);
+
+  GLint max_samples = 1;
+  glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
+  samples_ = std::clamp(samples, 1, std::max(1, static_cast<int>(max_samples)));
+
+  GLuint fbos[2], rbos[3];
+  glGenFramebuffers(2, fbos);
+  glGenRenderbuffers(3, rbos);
+  draw_fbo_ = fbos[0];
+  resolve_fbo_ = fbos[1];
+  draw_colour_ = rbos[0];
+  draw_depth_ = rbos[1];
+  resolve_colour_ = rbos[2];
+  const GLsizei draw_samples = samples_ > 1 ? samples_ : 0;
+  glBindRenderbuffer(GL_RENDERBUFFER, draw_colour_);
+  glRenderbufferStorageMultisample(GL_RENDERBUFFER, draw_samples, GL_RGBA8, width, height);
+  glBindRenderbuffer(GL_RENDERBUFFER, draw_depth_);
+  glRenderbufferStorageMultisample(GL_RENDERBUFFER, draw_samples, GL_DEPTH_COMPONENT24, width,
+                                   height);
+  glBindFramebuffer(GL_FRAMEBUFFER, draw_fbo_);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, draw_colour_);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, draw_depth_);
+  if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
+    return Unavailable("the driver refuses a " + std::to_string(samples_) +
+                       "-sample offscreen framebuffer");
+  }
+  glBindRenderbuffer(GL_RENDERBUFFER, resolve_colour_);
+  glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, width, height);
+  glBindFramebuffer(GL_FRAMEBUFFER, resolve_fbo_);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER,
+                            resolve_colour_);
+  if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
+    return Unavailable("the driver refuses an offscreen resolve framebuffer");
+  }
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  return GlErrorStatus("creating the face pass");
+}
+
+GlFacePass::~GlFacePass() {
+  const GLuint buffers[4] = {position_buffer_, normal_buffer_, surface_buffer_, index_buffer_};
+  glDeleteBuffers(4, buffers);
+  glDeleteVertexArrays(1, &vao_);
+  const GLuint fbos[2] = {draw_fbo_, resolve_fbo_};
+  glDeleteFramebuffers(2, fbos);
+  const GLuint rbos[3] = {draw_colour_, draw_depth_, resolve_colour_};
+  glDeleteRenderbuffers(3, rbos);
+  glDeleteProgram(program_);
+}
+
+Status GlFacePass::Upload(const FaceMesh& mesh) {
+  const size_t n = mesh.vertex_count();
+  if (mesh.normals.size() != n || mesh.materials.size() != n) {
+    return InvalidArgument("mesh has " + std::to_string(n) + " positions but " +
+                           std::to_string(mesh.normals.size()) + " normals and " +
+                           std::to_string(mesh.materials.size()) + " materials");
+  }
+  if (n > (size_t{1} << 31)) return InvalidArgument("mesh has too many vertices to draw");
+  const bool same_topology = n == vertex_count_ && mesh.triangles == triangles_ &&
+                             mesh.materials == materials_;
+  if (!same_topology) {
+    for (const auto& t : mesh.triangles) {
+      if (t[0] >= n || t[1] >= n || t[2] >= n) {
+        return InvalidArgument("mesh triangle names vertex " +
+                               std::to_string(std::max({t[0], t[1], t[2]})) + " of " +
+                               std::to_string(n));
+      }
+    }
+    triangles_ = mesh.triangles;
+    materials_ = mesh.materials;
+    vertex_count_ = n;
+    const std::vector<SurfaceAttributes> surface = MakeSurfaceAttributes(mesh);
+    const GLsizeiptr vec_bytes = static_cast<GLsizeiptr>(n * sizeof(Eigen::Vector3f));
+    glBindVertexArray(vao_);
+    glBindBuffer(GL_ARRAY_BUFFER, position_buffer_);
+    glBufferData(GL_ARRAY_BUFFER, vec_bytes, nullptr, GL_DYNAMIC_DRAW);
+    glBindBuffer(GL_ARRAY_BUFFER, normal_buffer_);
+    glBufferData(GL_ARRAY_BUFFER, vec_bytes, nullptr, GL_DYNAMIC_DRAW);
+    glBindBuffer(GL_ARRAY_BUFFER, surface_buffer_);
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(surface.size() * sizeof(surface[0])),
+                 surface.data(), GL_STATIC_DRAW);
+    glBufferData(GL_ELEMENT_ARRAY_BUFFER,
+                 static_cast<GLsizeiptr>(triangles_.size() * sizeof(triangles_[0])),
+                 triangles_.data(), GL_STATIC_DRAW);
+    glBindVertexArray(0);
+  }
+  static_assert(sizeof(Eigen::Vector3f) == 3 * sizeof(float));
+  const GLsizeiptr vec_bytes = static_cast<GLsizeiptr>(n * sizeof(Eigen::Vector3f));
+  glBindBuffer(GL_ARRAY_BUFFER, position_buffer_);
+  glBufferSubData(GL_ARRAY_BUFFER, 0, vec_bytes, mesh.positions.data());
+  glBindBuffer(GL_ARRAY_BUFFER, normal_buffer_);
+  glBufferSubData(GL_ARRAY_BUFFER, 0, vec_bytes, mesh.normals.data());
+  glBindBuffer(GL_ARRAY_BUFFER, 0);
+  return GlErrorStatus("uploading the mesh");
+}
+
+Status GlFacePass::Draw(const ViewTransform& view) {
+  const Rgb bg = kBackground;
+  glBindFramebuffer(GL_FRAMEBUFFER, draw_fbo_);
+  glViewport(0, 0, width_, height_);
+  // The clear colour is in sRGB already: the framebuffer holds encoded values.
+  glClearColor(bg.r / 255.0f, bg.g / 255.0f, bg.b / 255.0f, 1.0f);
+  glClearDepth(1.0);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+  glDisable(GL_CULL_FACE);
+  if (samples_ > 1) glEnable(GL_MULTISAMPLE);
+  if (!triangles_.empty()) {
+    const Eigen::Matrix4f model_view = view.view * view.model;
+    // Normals transform by the inverse transpose (uniform scale keeps it
+    // a rotation times a scalar, but stay general).
+    const Eigen::Matrix3f normal_matrix = model_view.block<3, 3>(0, 0).inverse().transpose();
+    glUseProgram(program_);
+    glUniformMatrix4fv(u_model_view_, 1, GL_FALSE, model_view.data());
+    glUniformMatrix4fv(u_projection_, 1, GL_FALSE, view.projection.data());
+    glUniformMatrix3fv(u_normal_matrix_, 1, GL_FALSE, normal_matrix.data());
+    glBindVertexArray(vao_);
+    glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(triangles_.size() * 3), GL_UNSIGNED_INT,
+                   nullptr);
+    glBindVertexArray(0);
+    glUseProgram(0);
+  }
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  return GlErrorStatus("drawing the face");
+}
+
+void GlFacePass::Resolve() {
+  if (samples_ <= 1) return;
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, draw_fbo_);
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, resolve_fbo_);
+  glBlitFramebuffer(0, 0, width_, height_, 0, 0, width_, height_, GL_COLOR_BUFFER_BIT,
+                    GL_NEAREST);
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+}
+
+StatusOr<RgbImage> GlFacePass::ReadBack() {
+  Resolve();
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, samples_ > 1 ? resolve_fbo_ : draw_fbo_);
+  glPixelStorei(GL_PACK_ALIGNMENT, 4);
+  // RGBA is the format drivers read back without a conversion pass.
+  readback_.resize(static_cast<size_t>(width_) * height_ * 4);
+  glReadPixels(0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE, readback_.data());
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
+  MIMIC_RETURN_IF_ERROR(GlErrorStatus("reading the frame back"));
+  RgbImage image(width_, height_);
+  for (int y = 0; y < height_; ++y) {
+    // GL rows start at the bottom.
+    const uint8_t* src = &readback_[static_cast<size_t>(height_ - 1 - y) * width_ * 4];
+    uint8_t* dst = &image.bytes[image.offset(0, y)];
+    for (int x = 0; x < width_; ++x) {
+      dst[3 * x] = src[4 * x];
+      dst[3 * x + 1] = src[4 * x + 1];
+      dst[3 * x + 2] = src[4 * x + 2];
+    }
+  }
+  return image;
+}
+
+void GlFacePass::BlitToDefault(int framebuffer_width, int framebuffer_height) {
+  Resolve();
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, samples_ > 1 ? resolve_fbo_ : draw_fbo_);
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
+  glBlitFramebuffer(0, 0, width_, height_, 0, 0, framebuffer_width, framebuffer_height,
+                    GL_COLOR_BUFFER_BIT, GL_LINEAR);
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+}
+
+}  // namespace mimic

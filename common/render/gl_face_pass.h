@@ -1,0 +1,84 @@
+// GL drawing: draws a FaceMesh with two-light Blinn-Phong shading into an
+// offscreen, multisampled framebuffer object, resolves it, and reads it back
+// or blits it to the window. Needs a current OpenGL 3.3 core context (made
+// by glfw_context.h or anything else); knows nothing about windows.
+//
+// Buffers. Positions and normals change every frame: each lives in its own
+// GL_DYNAMIC_DRAW buffer refilled with glBufferSubData straight from the
+// mesh's vectors (Eigen::Vector3f is three packed floats). Triangles and the
+// per-vertex surface attributes (materials.h) change only with the topology,
+// which Upload detects by comparing against the last mesh it saw.
+//
+// Shading (view space, per fragment; Blinn 1977):
+//   c = k_a·a + Σ_i L_i · ( a · max(0, (n·l_i + w)/(1 + w)) + k_s · (n·h_i)^s )
+//   h_i = normalize(l_i + v)
+// with albedo a, ambient k_a, light colours L_i and directions l_i (a warm
+// key light high on the viewer's left, a cool fill from the right), a small
+// wrap w that softens the terminator on skin, per-vertex specular k_s and
+// exponent s. Lighting is in linear light; the result is encoded to sRGB.
+// Both faces of a triangle are lit (the normal flips on back faces) because
+// the inside of the mouth is seen from within.
+//
+// Thread-safety: uses the current GL context; one thread.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "common/base/status.h"
+#include "common/face/face_mesh.h"
+#include "common/render/camera.h"
+#include "common/render/image.h"
+
+namespace mimic {
+
+class GlFacePass {
+ public:
+  // Compiles the shaders and makes the framebuffers: `samples` is the
+  // multisample count asked for (clamped to what the driver offers; 1 = no
+  // multisampling).
+  static StatusOr<std::unique_ptr<GlFacePass>> Create(int width, int height, int samples);
+  ~GlFacePass();  // the context that created it must be current
+  GlFacePass(const GlFacePass&) = delete;
+  GlFacePass& operator=(const GlFacePass&) = delete;
+
+  // Sends the mesh to the GPU. InvalidArgument if its arrays disagree in
+  // length or a triangle names a vertex that does not exist.
+  Status Upload(const FaceMesh& mesh);
+
+  // Clears to the background and draws the last uploaded mesh.
+  Status Draw(const ViewTransform& view);
+
+  // The drawn frame, top row first.
+  StatusOr<RgbImage> ReadBack();
+
+  // Copies the drawn frame into the default framebuffer (0) of the given
+  // size, scaling if needed; the caller swaps buffers.
+  void BlitToDefault(int framebuffer_width, int framebuffer_height);
+
+  int width() const { return width_; }
+  int height() const { return height_; }
+  int samples() const { return samples_; }
+
+ private:
+  GlFacePass() = default;
+  Status Init(int width, int height, int samples);
+  void Resolve();
+
+  int width_ = 0, height_ = 0, samples_ = 1;
+  uint32_t program_ = 0;
+  uint32_t vao_ = 0;
+  uint32_t position_buffer_ = 0, normal_buffer_ = 0, surface_buffer_ = 0, index_buffer_ = 0;
+  // Multisampled target (colour + depth) and its single-sample resolve.
+  uint32_t draw_fbo_ = 0, draw_colour_ = 0, draw_depth_ = 0;
+  uint32_t resolve_fbo_ = 0, resolve_colour_ = 0;
+  int u_model_view_ = -1, u_projection_ = -1, u_normal_matrix_ = -1;
+  // The topology currently on the GPU.
+  size_t vertex_count_ = 0;
+  std::vector<std::array<uint32_t, 3>> triangles_;
+  std::vector<Material> materials_;
+  std::vector<uint8_t> readback_;  // RGBA rows from glReadPixels, bottom first
+};
+
+}  // namespace mimic

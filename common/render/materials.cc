@@ -1,0 +1,90 @@
+#include "common/render/materials.h"
+
+#include <cmath>
+#include <cstdint>
+#include <unordered_map>
+
+namespace mimic {
+namespace {
+
+bool IsEyeSurface(Material m) {
+  return m == Material::kSclera || m == Material::kIris || m == Material::kPupil;
+}
+
+}  // namespace
+
+const std::array<MaterialLook, static_cast<int>(Material::kCount)>& MaterialLooks() {
+  // Skin and lid share a warm medium tone; lips are redder and a little
+  // glossier; the mouth interior is nearly black so an open mouth reads as a
+  // hole; teeth are off-white, not paper-white.
+  static const std::array<MaterialLook, static_cast<int>(Material::kCount)> kLooks = {{
+      /*kSkin*/ {{224, 172, 142}, 0.12f, 12.0f},
+      /*kLip*/ {{184, 92, 92}, 0.30f, 24.0f},
+      /*kBrow*/ {{70, 48, 36}, 0.03f, 6.0f},
+      /*kSclera*/ {{236, 232, 226}, 0.60f, 60.0f},
+      /*kIris*/ {{78, 112, 150}, 0.60f, 60.0f},
+      /*kPupil*/ {{12, 12, 14}, 0.70f, 80.0f},
+      /*kTeeth*/ {{238, 232, 212}, 0.35f, 30.0f},
+      /*kMouthInterior*/ {{62, 22, 26}, 0.05f, 8.0f},
+      /*kEyelid*/ {{214, 162, 134}, 0.10f, 12.0f},
+      /*kHair*/ {{58, 40, 30}, 0.08f, 10.0f},
+  }};
+  return kLooks;
+}
+
+Eigen::Vector3f SrgbToLinear(Rgb c) {
+  auto channel = [](uint8_t v) {
+    const float s = static_cast<float>(v) / 255.0f;
+    return s <= 0.04045f ? s / 12.92f : std::pow((s + 0.055f) / 1.055f, 2.4f);
+  };
+  return {channel(c.r), channel(c.g), channel(c.b)};
+}
+
+std::vector<float> LashLineWeights(const FaceMesh& mesh) {
+  const size_t n = mesh.vertex_count();
+  std::vector<float> weight(n, 0.0f);
+  auto is_lid = [&](uint32_t v) { return mesh.materials[v] == Material::kEyelid; };
+  // Count how many triangles use each undirected edge that touches a lid
+  // vertex; an edge used once is on the lid's free margin.
+  std::unordered_map<uint64_t, int> edge_uses;
+  auto key = [](uint32_t a, uint32_t b) {
+    if (a > b) std::swap(a, b);
+    return (static_cast<uint64_t>(a) << 32) | b;
+  };
+  for (const auto& t : mesh.triangles) {
+    for (int e = 0; e < 3; ++e) {
+      const uint32_t a = t[e], b = t[(e + 1) % 3];
+      if (!is_lid(a) && !is_lid(b)) continue;
+      ++edge_uses[key(a, b)];
+      // A lid vertex sharing a triangle with the eye's surface is at the margin.
+      if (is_lid(a) && IsEyeSurface(mesh.materials[b])) weight[a] = 1.0f;
+      if (is_lid(b) && IsEyeSurface(mesh.materials[a])) weight[b] = 1.0f;
+    }
+  }
+  for (const auto& [k, uses] : edge_uses) {
+    if (uses != 1) continue;
+    const uint32_t a = static_cast<uint32_t>(k >> 32), b = static_cast<uint32_t>(k);
+    if (is_lid(a)) weight[a] = 1.0f;
+    if (is_lid(b)) weight[b] = 1.0f;
+  }
+  return weight;
+}
+
+std::vector<SurfaceAttributes> MakeSurfaceAttributes(const FaceMesh& mesh) {
+  const std::vector<float> lash = LashLineWeights(mesh);
+  const Eigen::Vector3f lash_linear = SrgbToLinear(kLashColour);
+  std::vector<SurfaceAttributes> out(mesh.vertex_count());
+  for (size_t i = 0; i < out.size(); ++i) {
+    const Material m = mesh.materials[i];
+    const MaterialLook& look = static_cast<int>(m) < static_cast<int>(Material::kCount)
+                                   ? LookOf(m)
+                                   : LookOf(Material::kSkin);
+    Eigen::Vector3f albedo = SrgbToLinear(look.albedo);
+    const float w = lash[i] * kLashBlend;
+    albedo = (1 - w) * albedo + w * lash_linear;
+    out[i] = {{albedo.x(), albedo.y(), albedo.z()}, look.specular, look.shininess};
+  }
+  return out;
+}
+
+}  // namespace mimic
