@@ -30,7 +30,7 @@ for exe in "$out"/*_bench; do
   [ -x "$exe" ] || continue
   name=$(basename "$exe")
   echo "bench: $name"
-  "$exe" --benchmark_repetitions="$reps" --benchmark_min_warmup_time=0.2 \
+  deploy/with-display.sh "$exe" --benchmark_repetitions="$reps" --benchmark_min_warmup_time=0.2 \
          --benchmark_out="$out/raw/$name.json" --benchmark_out_format=json >/dev/null
 done
 
