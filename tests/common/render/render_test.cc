@@ -203,6 +203,26 @@ TEST(FaceRendererTest, TwoRenderersOfDifferentSizesCoexist) {
   std::printf("GL: %s, %d samples\n", a->gl_description().c_str(), a->samples());
 }
 
+TEST(FaceRendererTest, WindowModePresentsAndStillReadsBack) {
+  RenderOptions options;
+  options.width = 160;
+  options.height = 120;
+  options.mode = DisplayMode::kWindow;
+  auto r = FaceRenderer::Create(options);
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  const TestHead head = MakeTestHead();
+  for (int i = 0; i < 3; ++i) {
+    ASSERT_TRUE((*r)->Render(head.mesh, NeutralMotorVector()).ok());
+    (*r)->Present();
+  }
+  EXPECT_FALSE((*r)->ShouldClose());
+  auto image = (*r)->ReadImage();
+  ASSERT_TRUE(image.ok());
+  EXPECT_EQ(image->width, 160);
+  const Eigen::Vector2f pupil = ProjectToPixel((*r)->View(NeutralMotorVector()), head.left_pupil);
+  EXPECT_LT(Luma(PixelAt(*image, pupil)), 60);
+}
+
 TEST(FaceRendererTest, BadSizeIsInvalidArgument) {
   RenderOptions options;
   options.width = 0;
