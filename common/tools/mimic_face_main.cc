@@ -129,7 +129,8 @@ StatusOr<std::vector<Cell>> ContactSheetCells() {
   for (int i = 0; i < kNumMuscles; ++i) {
     MotorVector y = NeutralMotorVector();
     y[i] = Info(i).max;
-    cells.push_back({std::string(Info(i).name), y});
+    // "=1" tells a control alone from the preset of the same name (jaw_open).
+    cells.push_back({std::string(Info(i).name) + "=1", y});
   }
   return cells;
 }
@@ -156,11 +157,28 @@ StatusOr<RgbImage> RenderCell(FaceModel& model, FaceRenderer& renderer, const Mo
   return renderer.ReadImage();
 }
 
+// The renderer's camera moved `zoom` times closer to the face.
+CameraOptions Zoomed(double zoom) {
+  CameraOptions camera;
+  camera.distance_mm = static_cast<float>(camera.distance_mm / zoom);
+  return camera;
+}
+
+// Contact sheet cells frame crown to chin (y from +110 to -102 mm) and
+// leave the neck out, so the expression gets the pixels.
+CameraOptions SheetCamera() {
+  CameraOptions camera;
+  camera.distance_mm = 530.0f;
+  camera.face_centre_mm.y() = 4.0f;
+  return camera;
+}
+
 Status WriteContactSheet(const std::string& path, int cell_w, int cell_h) {
   MIMIC_ASSIGN_OR_RETURN(const std::vector<Cell> cells, ContactSheetCells());
   RenderOptions options;
   options.width = cell_w;
   options.height = cell_h;
+  options.camera = SheetCamera();
   MIMIC_ASSIGN_OR_RETURN(auto renderer, FaceRenderer::Create(options));
   FaceModel model;
   constexpr int kColumns = 8;
@@ -184,8 +202,10 @@ Status WriteContactSheet(const std::string& path, int cell_w, int cell_h) {
 
 // Live view: the face eases from neutral into `target` and back through its
 // own dynamics, in real time, until the window closes (or `seconds` pass).
-Status RunWindow(const MotorVector& target, int width, int height, double seconds) {
+Status RunWindow(const MotorVector& target, int width, int height, double zoom,
+                 double seconds) {
   RenderOptions options;
+  options.camera = Zoomed(zoom);
   options.width = width;
   options.height = height;
   options.mode = DisplayMode::kWindow;
@@ -216,7 +236,7 @@ Status RunWindow(const MotorVector& target, int width, int height, double second
 int main(int argc, char** argv) {
   std::string expression, activations, out, size = "640x480", contact_sheet, cell = "220x260";
   bool window = false;
-  double seconds = 0;
+  double seconds = 0, zoom = 1.0;
   mimic::Flags flags(
       "mimic-face",
       "[--expression NAME] [--activations SPEC] (--out FILE.png | --window) | --contact-sheet "
@@ -235,6 +255,7 @@ int main(int argc, char** argv) {
   flags.AddString("size", &size, "image or window size", "WxH");
   flags.AddString("contact-sheet", &contact_sheet, "write the contact sheet PNG", "FILE");
   flags.AddString("cell", &cell, "contact sheet cell size", "WxH");
+  flags.AddDouble("zoom", &zoom, "camera zoom for --out and --window (1: head and neck)", "X");
   flags.AddBool("window", &window, "show the face live in a window");
   flags.AddDouble("seconds", &seconds, "close the window after this long (0: when closed)", "S");
   return mimic::RunMain(flags, argc, argv, [&]() -> mimic::StatusOr<int> {
@@ -243,6 +264,9 @@ int main(int argc, char** argv) {
       return InvalidArgument("nothing to do: give --out, --contact-sheet or --window");
     }
     MIMIC_ASSIGN_OR_RETURN(const auto wh, ParseSize(size));
+    if (!(zoom >= 0.5 && zoom <= 4.0)) {
+      return InvalidArgument("--zoom must be in [0.5, 4]");
+    }
     MotorVector y = NeutralMotorVector();
     if (!expression.empty()) {
       MIMIC_ASSIGN_OR_RETURN(y, ExpressionByName(expression));
@@ -257,12 +281,13 @@ int main(int argc, char** argv) {
       RenderOptions options;
       options.width = wh.first;
       options.height = wh.second;
+      options.camera = Zoomed(zoom);
       MIMIC_ASSIGN_OR_RETURN(auto renderer, FaceRenderer::Create(options));
       FaceModel model;
       MIMIC_ASSIGN_OR_RETURN(const RgbImage image, RenderCell(model, *renderer, y));
       MIMIC_RETURN_IF_ERROR(WritePng(out, image));
     }
-    if (window) MIMIC_RETURN_IF_ERROR(RunWindow(y, wh.first, wh.second, seconds));
+    if (window) MIMIC_RETURN_IF_ERROR(RunWindow(y, wh.first, wh.second, zoom, seconds));
     return kExitOk;
   });
 }

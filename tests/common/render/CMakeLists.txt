@@ -7,3 +7,10 @@ mimic_add_test(materials_test SOURCES materials_test.cc LIBS mimic_render)
 mimic_add_test(render_no_display_test SOURCES no_display_test.cc LIBS mimic_render)
 mimic_add_test(render_test SOURCES render_test.cc LIBS mimic_render mimic_render_test_mesh
                LABELS gl XVFB)
+mimic_add_test(face_render_test SOURCES face_render_test.cc LIBS mimic_render mimic_face
+               LABELS gl XVFB)
+# The tool end to end (needs a display for its rendering cases).
+add_test(NAME mimic_face_cli_test
+  COMMAND ${PROJECT_SOURCE_DIR}/deploy/with-display.sh bash
+          ${CMAKE_CURRENT_SOURCE_DIR}/mimic_face_cli_test.sh $<TARGET_FILE:mimic-face>)
+set_tests_properties(mimic_face_cli_test PROPERTIES LABELS "gl;apps")
