@@ -8,4 +8,4 @@ function(mimic_add_bench name)
 endfunction()
 
 mimic_add_bench(wire_bench SOURCES wire_bench.cc LIBS mimic_proto mimic_motor)
-mimic_add_bench(render_bench SOURCES render_bench.cc LIBS mimic_render mimic_render_test_mesh)
+mimic_add_bench(render_bench SOURCES render_bench.cc LIBS mimic_render mimic_face)

@@ -1,19 +1,32 @@
-// face.render_ms: one 640x480 frame of the face under the real GL driver
-// (Mesa llvmpipe under Xvfb on machines without a GPU): upload of the moved
-// positions and normals, draw with 4x multisampling (and, as a second
-// metric, without), resolve, and read-back
-// to an RgbImage. Needs a display: deploy/bench.sh runs it through
-// deploy/with-display.sh.
+// face.render_ms: one 640x480 frame of the default face under the real GL
+// driver (Mesa llvmpipe under Xvfb on machines without a GPU): upload of the
+// moved positions and normals, draw with 4x multisampling, resolve, and
+// read-back to an RgbImage. face.render_no_msaa_ms is the same without
+// multisampling. Each also reports the CPU time of the whole process per
+// frame (all of llvmpipe's threads), which does not depend on how busy the
+// machine is the way wall time does. Needs a display: deploy/bench.sh runs
+// it through deploy/with-display.sh.
 #include <benchmark/benchmark.h>
 
-#include <cmath>
+#include <sys/resource.h>
+
+#include <string>
+#include <vector>
 
 #include "common/render/face_renderer.h"
-#include "tests/common/render/test_mesh.h"
+#include "common/face/expressions.h"
+#include "common/face/face_model.h"
 
 namespace {
 
-void RenderFrames(benchmark::State& state, int samples) {
+double ProcessCpuMs() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return (u.ru_utime.tv_sec + u.ru_stime.tv_sec) * 1e3 +
+         (u.ru_utime.tv_usec + u.ru_stime.tv_usec) * 1e-3;
+}
+
+void RenderFrames(benchmark::State& state, int samples, const char* cpu_counter) {
   mimic::RenderOptions options;
   options.width = 640;
   options.height = 480;
@@ -23,16 +36,20 @@ void RenderFrames(benchmark::State& state, int samples) {
     state.SkipWithError(renderer.status().ToString().c_str());
     return;
   }
-  const mimic::FaceMesh rest = mimic::testing::MakeTestHead().mesh;
-  mimic::FaceMesh mesh = rest;
+  // Two settled shapes of the default face, alternated so that every frame
+  // uploads new positions and normals, as an animated face does; the
+  // physics itself is not timed here (face.physics_ms_per_frame is).
+  mimic::FaceModel model;
+  std::vector<mimic::FaceMesh> meshes;
+  for (const char* name : {"neutral", "smile"}) {
+    model.Settle(*mimic::FindExpression(name));
+    meshes.push_back(model.mesh());
+  }
   const mimic::MotorVector y = mimic::NeutralMotorVector();
-  int frame = 0;
+  size_t frame = 0;
+  const double cpu_start = ProcessCpuMs();
   for (auto _ : state) {
-    // Every frame the surface moves, as it does when the face is animated.
-    const float wobble = 2.0f * std::sin(0.1f * static_cast<float>(frame++));
-    for (size_t i = 0; i < mesh.positions.size(); ++i) {
-      mesh.positions[i].y() = rest.positions[i].y() + wobble * (rest.positions[i].y() < -60);
-    }
+    const mimic::FaceMesh& mesh = meshes[frame++ % meshes.size()];
     if (!(*renderer)->Render(mesh, y).ok()) {
       state.SkipWithError("render failed");
       return;
@@ -44,13 +61,19 @@ void RenderFrames(benchmark::State& state, int samples) {
     }
     benchmark::DoNotOptimize(image->bytes.data());
   }
+  state.counters[cpu_counter] =
+      (ProcessCpuMs() - cpu_start) / static_cast<double>(state.iterations());
   state.SetLabel((*renderer)->gl_description() + ", " + std::to_string((*renderer)->samples()) +
-                 "x MSAA, " + std::to_string(mesh.triangles.size()) + " triangles");
+                 "x MSAA, " + std::to_string(meshes[0].triangles.size()) + " triangles");
 }
 // The shipped configuration (4x multisampling), and without multisampling
 // to show what the anti-aliasing costs under a software rasterizer.
-void BM_FaceRender(benchmark::State& state) { RenderFrames(state, 4); }
-void BM_FaceRenderNoMsaa(benchmark::State& state) { RenderFrames(state, 1); }
+void BM_FaceRender(benchmark::State& state) {
+  RenderFrames(state, 4, "face.render_process_cpu_ms");
+}
+void BM_FaceRenderNoMsaa(benchmark::State& state) {
+  RenderFrames(state, 1, "face.render_no_msaa_process_cpu_ms");
+}
 BENCHMARK(BM_FaceRender)->Name("face.render_ms")->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FaceRenderNoMsaa)->Name("face.render_no_msaa_ms")->Unit(benchmark::kMillisecond);
 
