@@ -6,6 +6,8 @@
 
 #include <set>
 
+#include "common/face/face_model.h"
+
 namespace mimic {
 namespace {
 
@@ -83,6 +85,32 @@ TEST(MaterialsTest, LashVerticesAreDarkerThanPlainLid) {
   const auto s = MakeSurfaceAttributes(m);
   EXPECT_LT(s[0].albedo[0], s[5].albedo[0]);
   EXPECT_FLOAT_EQ(s[5].albedo[0], SrgbToLinear(LookOf(Material::kEyelid).albedo).x());
+}
+
+}  // namespace
+}  // namespace mimic
+
+namespace mimic {
+namespace {
+
+// On the real face both lids of both eyes get a lash line, and it is a line:
+// a minority of the lid vertices.
+TEST(MaterialsTest, DefaultFaceHasALashLineOnEachEyeOnly) {
+  const FaceModel model;
+  const FaceMesh& mesh = model.rest_mesh();
+  const std::vector<float> w = LashLineWeights(mesh);
+  int lid = 0, lash_left = 0, lash_right = 0;
+  for (size_t i = 0; i < mesh.vertex_count(); ++i) {
+    if (mesh.materials[i] != Material::kEyelid) {
+      EXPECT_EQ(w[i], 0.0f) << "vertex " << i << " is not lid but has lash";
+      continue;
+    }
+    ++lid;
+    if (w[i] > 0) ++(mesh.positions[i].x() > 0 ? lash_left : lash_right);
+  }
+  EXPECT_GT(lash_left, 4);
+  EXPECT_EQ(lash_left, lash_right) << "the mesh is mirror-symmetric";
+  EXPECT_LT(lash_left + lash_right, lid / 2);
 }
 
 }  // namespace
