@@ -5,11 +5,17 @@
 #include <GLFW/glfw3.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdlib>
 #include <mutex>
+#include <thread>
 
 namespace mimic {
 namespace {
+
+// Attempts after the first to open an existing display: 25 ms doubling,
+// 775 ms in all.
+constexpr int kDisplayRetries = 5;
 
 std::mutex g_mutex;  // guards the two globals below
 int g_live_contexts = 0;
@@ -44,10 +50,19 @@ StatusOr<std::unique_ptr<GlfwContext>> GlfwContext::Create(const ContextOptions&
   std::lock_guard<std::mutex> lock(g_mutex);
   glfwSetErrorCallback(OnGlfwError);
   if (g_live_contexts == 0) {
-    if (!glfwInit()) {
-      const char* display = std::getenv("DISPLAY");
+    const char* display = std::getenv("DISPLAY");
+    const bool have_display = display != nullptr && *display != '\0';
+    // A busy X server (Xvfb on a loaded machine) refuses connections while
+    // its listen backlog is full (EAGAIN), so opening a display that exists
+    // is retried briefly; a missing DISPLAY fails at once.
+    bool ok = glfwInit() == GLFW_TRUE;
+    for (int attempt = 0; !ok && have_display && attempt < kDisplayRetries; ++attempt) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(25 << attempt));
+      ok = glfwInit() == GLFW_TRUE;
+    }
+    if (!ok) {
       return Unavailable("no display for OpenGL (" + TakeLastError() +
-                         (display && *display ? "" : "; DISPLAY is not set") +
+                         (have_display ? "" : "; DISPLAY is not set") +
                          "); run under `xvfb-run -a` or deploy/with-display.sh");
     }
   }

@@ -8,7 +8,8 @@
 // GLFW is process-global: the first context initialises it and the last
 // one destroyed terminates it. A missing display or an OpenGL older than
 // 3.3 core is a Status (kUnavailable) with GLFW's own one-line reason, not
-// a crash.
+// a crash. A display that exists but refuses a connection for a moment (a
+// loaded Xvfb) is retried for up to 0.8 s before giving up.
 //
 // Thread-safety: GLFW requires every call here on the process's main
 // thread; use one context per thread at most and keep it on that thread.
