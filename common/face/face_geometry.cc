@@ -604,12 +604,14 @@ void Builder::BuildHeadGrid() {
         const double t = Smooth(mw - 6.0, mw + 3.0, ax);
         double wj = (1.0 - t) * w_in + t * w_line;
         wj *= Smooth(L.mouth_y - 62.0 * L.jaw_size, L.mouth_y - 46.0 * L.jaw_size, y);
-        wj *= Smooth(z_pivot - 15.0, z_pivot + 20.0, p.z());
+        // Behind the front of the ramus the skin lies over the masseter and
+        // the neck rather than on the mandible: it follows the jaw less.
+        wj *= Smooth(z_pivot + 5.0, z_pivot + 45.0, p.z());
         if (co < 0.0) wj = 0.0;
         g.jaw_weight[v] = static_cast<float>(wj);
         // Attachment.
         Attachment a = Attachment::kBone;
-        if (co > -0.15 && y > -135.0 && y < 72.0 && !rows[r].on_dome) a = Attachment::kSkin;
+        if (co > 0.1 && y > -135.0 && y < 72.0 && !rows[r].on_dome) a = Attachment::kSkin;
         if (area == FaceArea::kEar) a = Attachment::kBone;
         if (lid_upper || lid_lower) {
           a = lid_upper ? Attachment::kUpperLid : Attachment::kLowerLid;
