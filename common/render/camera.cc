@@ -48,11 +48,10 @@ ViewTransform MakeViewTransform(const CameraOptions& camera, const MotorVector& 
   const float view_h = 2 * camera.distance_mm * std::tan(fov / 2);
   const float view_w = view_h * aspect;
 
-  const Eigen::Matrix3f rotation =
-      (Eigen::AngleAxisf(-y[kHeadRoll], Eigen::Vector3f::UnitZ()) *
-       Eigen::AngleAxisf(y[kHeadYaw], Eigen::Vector3f::UnitY()) *
-       Eigen::AngleAxisf(y[kHeadPitch], Eigen::Vector3f::UnitX()))
-          .toRotationMatrix();
+  const Eigen::Matrix3f rotation = (Eigen::AngleAxisf(-y[kHeadRoll], Eigen::Vector3f::UnitZ()) *
+                                    Eigen::AngleAxisf(y[kHeadYaw], Eigen::Vector3f::UnitY()) *
+                                    Eigen::AngleAxisf(y[kHeadPitch], Eigen::Vector3f::UnitX()))
+                                       .toRotationMatrix();
   const Eigen::Vector3f& cf = camera.face_centre_mm;
   const Eigen::Vector3f& cr = camera.rotation_centre_mm;
   const Eigen::Vector3f offset(y[kHeadTx] * view_w, -y[kHeadTy] * view_h, 0.0f);

@@ -30,8 +30,8 @@
 namespace mimic {
 
 struct CameraOptions {
-  float distance_mm = 620.0f;   // camera to face centre
-  float fov_y_deg = 24.0f;      // vertical field of view
+  float distance_mm = 620.0f;  // camera to face centre
+  float fov_y_deg = 24.0f;     // vertical field of view
   Eigen::Vector3f face_centre_mm{0.0f, -18.0f, 20.0f};
   Eigen::Vector3f rotation_centre_mm{0.0f, -20.0f, -60.0f};
 };

@@ -7,8 +7,7 @@
 namespace mimic {
 
 StatusOr<std::unique_ptr<FaceRenderer>> FaceRenderer::Create(const RenderOptions& options) {
-  if (options.width <= 0 || options.height <= 0 || options.width > 8192 ||
-      options.height > 8192) {
+  if (options.width <= 0 || options.height <= 0 || options.width > 8192 || options.height > 8192) {
     return InvalidArgument("render size " + std::to_string(options.width) + "x" +
                            std::to_string(options.height) + " outside 1..8192");
   }
@@ -26,8 +25,8 @@ StatusOr<std::unique_ptr<FaceRenderer>> FaceRenderer::Create(const RenderOptions
     return s ? std::string(reinterpret_cast<const char*>(s)) : std::string("?");
   };
   r->gl_description_ = text(GL_RENDERER) + " / " + text(GL_VERSION);
-  MIMIC_ASSIGN_OR_RETURN(r->pass_, GlFacePass::Create(options.width, options.height,
-                                                      options.samples));
+  MIMIC_ASSIGN_OR_RETURN(r->pass_,
+                         GlFacePass::Create(options.width, options.height, options.samples));
   return r;
 }
 

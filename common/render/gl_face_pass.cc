@@ -105,8 +105,8 @@ Status GlErrorStatus(const char* what) {
 
 StatusOr<std::unique_ptr<GlFacePass>> GlFacePass::Create(int width, int height, int samples) {
   if (width <= 0 || height <= 0 || width > 8192 || height > 8192) {
-    return InvalidArgument("render size " + std::to_string(width) + "x" +
-                           std::to_string(height) + " outside 1..8192");
+    return InvalidArgument("render size " + std::to_string(width) + "x" + std::to_string(height) +
+                           " outside 1..8192");
   }
   std::unique_ptr<GlFacePass> pass(new GlFacePass());
   MIMIC_RETURN_IF_ERROR(pass->Init(width, height, std::max(1, samples)));
@@ -201,8 +201,7 @@ Status GlFacePass::Init(int width, int height, int samples) {
   glBindRenderbuffer(GL_RENDERBUFFER, resolve_colour_);
   glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, width, height);
   glBindFramebuffer(GL_FRAMEBUFFER, resolve_fbo_);
-  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER,
-                            resolve_colour_);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, resolve_colour_);
   if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
     return Unavailable("the driver refuses an offscreen resolve framebuffer");
   }
@@ -229,8 +228,8 @@ Status GlFacePass::Upload(const FaceMesh& mesh) {
                            std::to_string(mesh.materials.size()) + " materials");
   }
   if (n > (size_t{1} << 31)) return InvalidArgument("mesh has too many vertices to draw");
-  const bool same_topology = n == vertex_count_ && mesh.triangles == triangles_ &&
-                             mesh.materials == materials_;
+  const bool same_topology =
+      n == vertex_count_ && mesh.triangles == triangles_ && mesh.materials == materials_;
   if (!same_topology) {
     for (const auto& t : mesh.triangles) {
       if (t[0] >= n || t[1] >= n || t[2] >= n) {
@@ -302,8 +301,7 @@ void GlFacePass::Resolve() {
   if (samples_ <= 1) return;
   glBindFramebuffer(GL_READ_FRAMEBUFFER, draw_fbo_);
   glBindFramebuffer(GL_DRAW_FRAMEBUFFER, resolve_fbo_);
-  glBlitFramebuffer(0, 0, width_, height_, 0, 0, width_, height_, GL_COLOR_BUFFER_BIT,
-                    GL_NEAREST);
+  glBlitFramebuffer(0, 0, width_, height_, 0, 0, width_, height_, GL_COLOR_BUFFER_BIT, GL_NEAREST);
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
 }
 

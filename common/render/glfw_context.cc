@@ -1,7 +1,9 @@
 #include "common/render/glfw_context.h"
 
-// epoxy before GLFW so GLFW does not pull in the system GL header.
+// epoxy before GLFW so GLFW does not pull in the system GL header (separate
+// include blocks keep clang-format from sorting them).
 #include <epoxy/gl.h>
+
 #include <GLFW/glfw3.h>
 
 #include <algorithm>
@@ -79,9 +81,9 @@ StatusOr<std::unique_ptr<GlfwContext>> GlfwContext::Create(const ContextOptions&
   glfwWindowHint(GLFW_RESIZABLE, GLFW_FALSE);
   // A hidden window still needs a size; keep it small, it is never drawn to.
   const bool headless = options.mode == DisplayMode::kHeadless;
-  GLFWwindow* window = glfwCreateWindow(headless ? 16 : options.width,
-                                        headless ? 16 : options.height, options.title.c_str(),
-                                        nullptr, nullptr);
+  GLFWwindow* window =
+      glfwCreateWindow(headless ? 16 : options.width, headless ? 16 : options.height,
+                       options.title.c_str(), nullptr, nullptr);
   if (window == nullptr) {
     const std::string reason = TakeLastError();
     if (g_live_contexts == 0) glfwTerminate();

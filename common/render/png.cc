@@ -35,8 +35,7 @@ StatusOr<std::string> EncodePng(const RgbImage& image) {
     return Internal("PNG encoding failed: " + message);
   }
   std::string out(size, '\0');
-  if (!png_image_write_to_memory(&png, out.data(), &size, 0, image.bytes.data(), stride,
-                                 nullptr)) {
+  if (!png_image_write_to_memory(&png, out.data(), &size, 0, image.bytes.data(), stride, nullptr)) {
     std::string message = png.message;
     png_image_free(&png);
     return Internal("PNG encoding failed: " + message);

@@ -66,8 +66,8 @@ Status SetControl(int index, float value, MotorVector* y) {
   if (value < c.min || value > c.max) {
     char range[64];
     std::snprintf(range, sizeof(range), "[%g, %g]", c.min, c.max);
-    return InvalidArgument("--activations: " + std::string(c.name) + " = " +
-                           std::to_string(value) + " outside its range " + range);
+    return InvalidArgument("--activations: " + std::string(c.name) + " = " + std::to_string(value) +
+                           " outside its range " + range);
   }
   (*y)[index] = value;
   return Status::Ok();
@@ -136,8 +136,7 @@ StatusOr<std::vector<Cell>> ContactSheetCells() {
 }
 
 // Draws `text` centred in the strip [top, top + height) of `image`.
-void DrawLabel(const std::string& text, int left, int top, int width, int height,
-               RgbImage* image) {
+void DrawLabel(const std::string& text, int left, int top, int width, int height, RgbImage* image) {
   cv::Mat mat(image->height, image->width, CV_8UC3, image->bytes.data());
   const int font = cv::FONT_HERSHEY_SIMPLEX;
   double scale = 0.5;
@@ -202,8 +201,7 @@ Status WriteContactSheet(const std::string& path, int cell_w, int cell_h) {
 
 // Live view: the face eases from neutral into `target` and back through its
 // own dynamics, in real time, until the window closes (or `seconds` pass).
-Status RunWindow(const MotorVector& target, int width, int height, double zoom,
-                 double seconds) {
+Status RunWindow(const MotorVector& target, int width, int height, double zoom, double seconds) {
   RenderOptions options;
   options.camera = Zoomed(zoom);
   options.width = width;

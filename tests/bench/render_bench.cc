@@ -13,9 +13,9 @@
 #include <string>
 #include <vector>
 
-#include "common/render/face_renderer.h"
 #include "common/face/expressions.h"
 #include "common/face/face_model.h"
+#include "common/render/face_renderer.h"
 
 namespace {
 

@@ -77,7 +77,8 @@ TEST(CameraTest, OutOfRangePoseIsClamped) {
 }
 
 TEST(CameraTest, PointsBehindTheCameraAreNotAPixel) {
-  const Eigen::Vector3f behind = kCamera.face_centre_mm + Eigen::Vector3f(0, 0, 2 * kCamera.distance_mm);
+  const Eigen::Vector3f behind =
+      kCamera.face_centre_mm + Eigen::Vector3f(0, 0, 2 * kCamera.distance_mm);
   EXPECT_TRUE(Project(NeutralMotorVector(), behind).hasNaN());
 }
 

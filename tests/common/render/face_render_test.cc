@@ -149,14 +149,16 @@ TEST_F(FaceRenderTest, BlinkLeftClosesOnlyTheLeftEye) {
   EXPECT_LT(white_after, white_before / 5) << "the lid covers the left eye";
   EXPECT_GT(MeanDifference(neutral_, blink, left_eye_), 8.0);
   EXPECT_LT(MeanDifference(neutral_, blink, mouth_), 1.0) << "the mouth does not move";
-  EXPECT_GT(Count(blink, right_eye_, IsScleraLike), Count(neutral_, right_eye_, IsScleraLike) * 4 / 5)
+  EXPECT_GT(Count(blink, right_eye_, IsScleraLike),
+            Count(neutral_, right_eye_, IsScleraLike) * 4 / 5)
       << "the right eye stays open";
 }
 
 TEST_F(FaceRenderTest, BlinkRightMirrorsBlinkLeft) {
   const RgbImage blink = Render("blink_right");
   EXPECT_LT(Count(blink, right_eye_, IsScleraLike), Count(neutral_, right_eye_, IsScleraLike) / 5);
-  EXPECT_GT(Count(blink, left_eye_, IsScleraLike), Count(neutral_, left_eye_, IsScleraLike) * 4 / 5);
+  EXPECT_GT(Count(blink, left_eye_, IsScleraLike),
+            Count(neutral_, left_eye_, IsScleraLike) * 4 / 5);
 }
 
 TEST_F(FaceRenderTest, OpenJawShowsTheDarkMouthInterior) {

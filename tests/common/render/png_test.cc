@@ -69,7 +69,8 @@ TEST(PngTest, RewritingReplacesTheWholeFileAndLeavesNoTemporaries) {
   EXPECT_EQ(back->bytes, small.bytes);
   const std::string prefix = std::filesystem::path(path).filename().string();
   int files = 0;
-  for (const auto& e : std::filesystem::directory_iterator(std::filesystem::temp_directory_path())) {
+  for (const auto& e :
+       std::filesystem::directory_iterator(std::filesystem::temp_directory_path())) {
     if (e.path().filename().string().rfind(prefix, 0) == 0) ++files;
   }
   EXPECT_EQ(files, 1);

@@ -36,8 +36,8 @@ void MaybeDump(const RgbImage& image) {
   const char* dir = std::getenv("MIMIC_TEST_DUMP_DIR");
   if (dir == nullptr || image.empty()) return;
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const std::string path = std::string(dir) + "/" + info->name() + "_" +
-                           std::to_string(count++) + ".png";
+  const std::string path =
+      std::string(dir) + "/" + info->name() + "_" + std::to_string(count++) + ".png";
   EXPECT_TRUE(WritePng(path, image).ok());
 }
 
@@ -139,7 +139,8 @@ TEST(FaceRendererTest, HeadPoseMovesTheHeadWhereTheCameraPredicts) {
   // The eye's front (pupil or blue iris) is where the camera says, and the
   // place it left shows skin or background.
   const Rgb now = PixelAt(moved, pupil), left_behind = PixelAt(moved, neutral_pupil);
-  EXPECT_TRUE(Luma(now) < 40 || now.b > now.r) << int(now.r) << "," << int(now.g) << "," << int(now.b);
+  EXPECT_TRUE(Luma(now) < 40 || now.b > now.r)
+      << int(now.r) << "," << int(now.g) << "," << int(now.b);
   EXPECT_TRUE(IsSkinLike(left_behind) || left_behind == kBackground) << "the eye left its place";
 }
 

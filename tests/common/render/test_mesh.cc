@@ -43,8 +43,9 @@ void AddEllipsoid(const Eigen::Vector3f& centre, const Eigen::Vector3f& radii, i
 TestHead MakeTestHead(bool with_eyes) {
   TestHead h;
   const Eigen::Vector3f skull_centre(0, -20, -40), skull_radii(75, 105, 85);
-  AddEllipsoid(skull_centre, skull_radii, 48, 64, [](const Eigen::Vector3f&) { return Material::kSkin; },
-               &h.mesh);
+  AddEllipsoid(
+      skull_centre, skull_radii, 48, 64, [](const Eigen::Vector3f&) { return Material::kSkin; },
+      &h.mesh);
   auto skin_z = [&](float x, float y) {
     const float u = (x - skull_centre.x()) / skull_radii.x();
     const float v = (y - skull_centre.y()) / skull_radii.y();
@@ -75,12 +76,12 @@ TestHead MakeTestHead(bool with_eyes) {
   // mouth slot.
   const Eigen::Vector3f lip_centre(0, -75, skin_z(0, -75) - 4), lip_radii(28, 10, 10);
   h.lips_begin = h.mesh.positions.size();
-  AddEllipsoid(lip_centre, lip_radii, 24, 48,
-               [](const Eigen::Vector3f& d) {
-                 return std::abs(d.y()) < 0.25f && d.z() > 0.3f ? Material::kMouthInterior
-                                                                 : Material::kLip;
-               },
-               &h.mesh);
+  AddEllipsoid(
+      lip_centre, lip_radii, 24, 48,
+      [](const Eigen::Vector3f& d) {
+        return std::abs(d.y()) < 0.25f && d.z() > 0.3f ? Material::kMouthInterior : Material::kLip;
+      },
+      &h.mesh);
   h.lips_end = h.mesh.positions.size();
   h.mouth_centre = lip_centre + Eigen::Vector3f(0, 0, lip_radii.z());
   const Eigen::Vector3f up(0, std::sin(0.6f), std::cos(0.6f));

@@ -15,12 +15,12 @@ namespace mimic::testing {
 
 struct TestHead {
   FaceMesh mesh;
-  Eigen::Vector3f left_pupil;   // front-most point of the subject's left eye
+  Eigen::Vector3f left_pupil;  // front-most point of the subject's left eye
   Eigen::Vector3f right_pupil;
-  Eigen::Vector3f left_sclera;  // a point on the white, beside the iris
-  Eigen::Vector3f mouth_centre; // front of the dark mouth slot
-  Eigen::Vector3f upper_lip;    // front of the lip above the slot
-  Eigen::Vector3f cheek;        // a skin point on the subject's left cheek
+  Eigen::Vector3f left_sclera;   // a point on the white, beside the iris
+  Eigen::Vector3f mouth_centre;  // front of the dark mouth slot
+  Eigen::Vector3f upper_lip;     // front of the lip above the slot
+  Eigen::Vector3f cheek;         // a skin point on the subject's left cheek
   Eigen::Vector3f forehead;
   // Vertex range [begin, end) of the lip ellipsoid, for deforming it.
   size_t lips_begin = 0, lips_end = 0;
