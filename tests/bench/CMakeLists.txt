@@ -9,3 +9,4 @@ endfunction()
 
 mimic_add_bench(wire_bench SOURCES wire_bench.cc LIBS mimic_proto mimic_motor)
 mimic_add_bench(face_bench SOURCES face_bench.cc LIBS mimic_face)
+mimic_add_bench(render_bench SOURCES render_bench.cc LIBS mimic_render mimic_face)
