@@ -13,6 +13,12 @@
 
 namespace mimic {
 
+// Limits every bundle obeys; the decoder rejects anything beyond them before
+// reading further. kMaxBundlePayloadBytes keeps a FramePacket (plus AEAD and
+// IPv6 headers) inside a 1500-byte MTU.
+inline constexpr uint32_t kMaxFramesPerBundle = 30;
+inline constexpr uint32_t kMaxBundlePayloadBytes = 1200;
+
 // One captured frame's motor state, as the sender's mapper produces it.
 struct MotorFrame {
   uint32_t frame_number = 0;  // +1 per captured frame, wraps at 2^32
@@ -21,7 +27,7 @@ struct MotorFrame {
 };
 
 // A bundle of consecutive encoded frames: what one FramePacket carries.
-// `payload` is the codec bitstream (docs/wire-format.md).
+// `payload` is the codec bitstream (docs/bitstream.md).
 struct EncodedBundle {
   uint32_t first_frame = 0;
   uint32_t frame_count = 0;

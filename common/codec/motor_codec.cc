@@ -1,0 +1,553 @@
+#include "common/codec/motor_codec.h"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstring>
+#include <string>
+#include <utility>
+
+#include "common/codec/range_coder.h"
+
+namespace mimic {
+
+// ---- shared state ----------------------------------------------------------
+
+namespace {
+
+constexpr int kPrefixContexts = 6;   // Exp-Golomb prefix bits 0..4, then shared
+constexpr int kMaxPrefixBits = 13;   // magnitudes below 2^13 - 1 >= kMaxLevels
+constexpr uint8_t kFlagIntra = 1u << 0;
+constexpr uint8_t kFlagTime = 1u << 1;
+constexpr uint8_t kFlagLevels = 1u << 2;
+constexpr int kPredictorShift = 3;  // bits 3-4: Predictor
+constexpr uint8_t kPredictorMask = 3u << kPredictorShift;
+constexpr uint8_t kFlagReserved = 0xE0;
+constexpr size_t kHeaderBytes = 2;
+constexpr size_t kLevelsBytes = 2 * kNumControls;
+
+struct MagnitudeModels {
+  BitModel prefix[kPrefixContexts];
+};
+
+// Context sets: index 0 for intra frames, 1 for P frames.
+struct Models {
+  BitModel frame_zero[2];                             // [previous frame all zero]
+  BitModel zero[2][kNumControls][2][3];               // [intra][c][last zero][partner]
+  BitModel sign[2][kNumControls][3];                  // [intra][c][partner sign]
+  MagnitudeModels magnitude[2][kNumControls];
+  BitModel time_zero, time_sign;
+  MagnitudeModels time_magnitude;
+
+  Models() {
+    // Priors: in P frames most residuals are zero.
+    for (auto& per_c : zero[1])
+      for (auto& per_last : per_c)
+        for (auto& m : per_last) m.p = kProbOne * 3 / 4;
+    for (auto& m : frame_zero) m.p = kProbOne / 2;
+  }
+};
+
+}  // namespace
+
+struct CodecState {
+  std::array<uint16_t, kNumControls> levels{};
+  Predictor predictor = Predictor::kPrevious;
+  std::array<int32_t, kNumControls> q1{}, q2{};
+  std::array<uint8_t, kNumControls> last_zero{};
+  bool prev_frame_zero = false;
+  Models models;
+};
+
+namespace {
+
+int32_t NeutralQ(int c, int levels) { return QuantizeControl(c, Info(c).neutral, levels); }
+
+void ResetForIntra(CodecState& s, const std::array<uint16_t, kNumControls>& levels,
+                   Predictor predictor) {
+  s.levels = levels;
+  s.predictor = predictor;
+  for (int c = 0; c < kNumControls; ++c) {
+    s.q1[c] = s.q2[c] = NeutralQ(c, levels[c]);
+    s.last_zero[c] = 1;
+  }
+  s.prev_frame_zero = false;
+  s.models = Models();
+}
+
+int32_t Predict(const CodecState& s, int c, bool intra) {
+  if (intra || s.predictor == Predictor::kNone) return NeutralQ(c, s.levels[c]);
+  if (s.predictor == Predictor::kLinear) {
+    return std::clamp(2 * s.q1[c] - s.q2[c], 0, static_cast<int32_t>(s.levels[c]));
+  }
+  return s.q1[c];
+}
+
+// The two directions of the binarisation share one description: IO::Bit
+// codes (encoder) or reads (decoder) a bit and returns it.
+struct EncodeIO {
+  static constexpr bool kEncoding = true;
+  RangeEncoder* rc;
+  double* cost = nullptr;  // ideal bits are added here when set
+  int Bit(BitModel& m, int bit) {
+    if (cost) *cost += m.CostQ8(bit) / 256.0;
+    rc->EncodeBit(m, bit);
+    return bit;
+  }
+  uint32_t Bypass(uint32_t value, int bits) {
+    if (cost) *cost += bits;
+    rc->EncodeBypass(value, bits);
+    return value;
+  }
+};
+
+struct DecodeIO {
+  static constexpr bool kEncoding = false;
+  RangeDecoder* rc;
+  int Bit(BitModel& m, int) { return rc->DecodeBit(m); }
+  uint32_t Bypass(uint32_t, int bits) { return rc->DecodeBypass(bits); }
+};
+
+// Exp-Golomb order 0 of v in [0, max_v], adaptive prefix, bypass suffix.
+template <class IO>
+bool CodeMagnitude(IO& io, MagnitudeModels& m, uint32_t* v, uint32_t max_v) {
+  int k = 0;
+  if constexpr (IO::kEncoding) k = std::bit_width(*v + 1) - 1;
+  int n = 0;
+  while (io.Bit(m.prefix[std::min(n, kPrefixContexts - 1)], n < k)) {
+    if (++n > kMaxPrefixBits) return false;
+  }
+  const uint32_t suffix = io.Bypass(IO::kEncoding ? (*v + 1) & ((1u << n) - 1) : 0, n);
+  const uint32_t value = ((1u << n) | suffix) - 1;
+  if (value > max_v) return false;
+  *v = value;
+  return true;
+}
+
+// A signed value given a prediction that leaves [lo, hi] for it.
+// Returns false if the decoded value leaves that interval.
+template <class IO>
+bool CodeResidual(IO& io, BitModel& zero, BitModel& sign, MagnitudeModels& mag, int32_t lo,
+                  int32_t hi, int32_t* r) {
+  if (!io.Bit(zero, IO::kEncoding ? *r != 0 : 0)) {
+    *r = 0;
+    return true;
+  }
+  int negative;
+  if (lo >= 0) {
+    negative = 0;
+  } else if (hi <= 0) {
+    negative = 1;
+  } else {
+    negative = io.Bit(sign, IO::kEncoding ? *r < 0 : 0);
+  }
+  const int32_t limit = negative ? -lo : hi;
+  if (limit <= 0) return false;
+  uint32_t m = IO::kEncoding ? static_cast<uint32_t>(std::abs(*r)) - 1 : 0;
+  if (!CodeMagnitude(io, mag, &m, static_cast<uint32_t>(limit - 1))) return false;
+  *r = negative ? -static_cast<int32_t>(m + 1) : static_cast<int32_t>(m + 1);
+  return true;
+}
+
+int PartnerState(const std::array<int32_t, kNumControls>& r, int c) {
+  const int m = Info(c).mirror;
+  if (m >= c) return 0;  // partner not yet coded in this frame
+  return r[m] == 0 ? 1 : 2;
+}
+int PartnerSign(const std::array<int32_t, kNumControls>& r, int c) {
+  const int m = Info(c).mirror;
+  if (m >= c || r[m] == 0) return 0;
+  return r[m] > 0 ? 1 : 2;
+}
+
+// Codes one frame's controls. For the encoder `q` holds the frame's values;
+// for the decoder it receives them. `costs`, when set, receives ideal bits
+// per control (encoder only).
+template <class IO>
+bool CodeFrame(IO& io, CodecState& s, bool intra, std::array<int32_t, kNumControls>& q,
+               std::array<double, kNumControls>* costs, double* frame_flag_cost) {
+  const int t = intra ? 0 : 1;
+  std::array<int32_t, kNumControls> r{};
+  std::array<int32_t, kNumControls> pred{};
+  bool all_zero = true;
+  for (int c = 0; c < kNumControls; ++c) {
+    pred[c] = Predict(s, c, intra);
+    if constexpr (IO::kEncoding) {
+      r[c] = q[c] - pred[c];
+      all_zero = all_zero && r[c] == 0;
+    }
+  }
+  bool frame_zero = false;
+  if (!intra) {
+    if constexpr (IO::kEncoding) {
+      io.cost = frame_flag_cost;
+      frame_zero = io.Bit(s.models.frame_zero[s.prev_frame_zero], all_zero);
+    } else {
+      frame_zero = io.Bit(s.models.frame_zero[s.prev_frame_zero], 0);
+    }
+  }
+  if (!frame_zero) {
+    for (int c = 0; c < kNumControls; ++c) {
+      if constexpr (IO::kEncoding) io.cost = costs ? &(*costs)[c] : nullptr;
+      const int32_t levels = s.levels[c];
+      if (!CodeResidual(io, s.models.zero[t][c][s.last_zero[c]][PartnerState(r, c)],
+                        s.models.sign[t][c][PartnerSign(r, c)], s.models.magnitude[t][c],
+                        -pred[c], levels - pred[c], &r[c])) {
+        return false;
+      }
+    }
+  }
+  for (int c = 0; c < kNumControls; ++c) {
+    const int32_t value = pred[c] + r[c];
+    if (value < 0 || value > s.levels[c]) return false;
+    q[c] = value;
+    s.last_zero[c] = r[c] == 0;
+    s.q2[c] = s.q1[c];
+    s.q1[c] = value;
+  }
+  s.prev_frame_zero = frame_zero;
+  return true;
+}
+
+template <class IO>
+bool CodeTime(IO& io, Models& m, int32_t* d) {
+  return CodeResidual(io, m.time_zero, m.time_sign, m.time_magnitude,
+                      -static_cast<int32_t>(kMaxTimeDeviationQuanta),
+                      static_cast<int32_t>(kMaxTimeDeviationQuanta), d);
+}
+
+MotorVector Reconstruct(const CodecState& s, const std::array<int32_t, kNumControls>& q) {
+  MotorVector v;
+  for (int c = 0; c < kNumControls; ++c) v[c] = DequantizeControl(c, q[c], s.levels[c]);
+  return v;
+}
+
+bool DefaultLevels(const std::array<uint16_t, kNumControls>& levels) {
+  return std::all_of(levels.begin(), levels.end(),
+                     [](uint16_t l) { return l == kDefaultLevels; });
+}
+
+}  // namespace
+
+// ---- config and quantiser --------------------------------------------------
+
+MotorCodecConfig MotorCodecConfig::LowBitrate() {
+  MotorCodecConfig c;
+  c.frames_per_bundle = 10;
+  return c;
+}
+
+MotorCodecConfig MotorCodecConfig::LowLatency() {
+  MotorCodecConfig c;
+  c.frames_per_bundle = 1;
+  return c;
+}
+
+Status ValidateConfig(const MotorCodecConfig& config) {
+  for (int c = 0; c < kNumControls; ++c) {
+    if (config.levels[c] < kMinLevels || config.levels[c] > kMaxLevels) {
+      return InvalidArgument("quantiser levels of " + std::string(Info(c).name) + " must be in [" +
+                             std::to_string(kMinLevels) + ", " + std::to_string(kMaxLevels) +
+                             "], got " + std::to_string(config.levels[c]));
+    }
+  }
+  if (config.intra_period_frames < 1 || config.intra_period_frames > 3600) {
+    return InvalidArgument("intra period must be in [1, 3600] frames, got " +
+                           std::to_string(config.intra_period_frames));
+  }
+  if (config.frames_per_bundle < 1 ||
+      config.frames_per_bundle > static_cast<int>(kMaxFramesPerBundle)) {
+    return InvalidArgument("frames per bundle must be in [1, " +
+                           std::to_string(kMaxFramesPerBundle) + "], got " +
+                           std::to_string(config.frames_per_bundle));
+  }
+  if (config.frame_interval_us < 1000 || config.frame_interval_us > 1000000) {
+    return InvalidArgument("frame interval must be in [1000, 1000000] us, got " +
+                           std::to_string(config.frame_interval_us));
+  }
+  return Status::Ok();
+}
+
+int QuantizeControl(int control, float value, int levels) {
+  const ControlInfo& info = Info(control);
+  if (!std::isfinite(value)) value = info.neutral;
+  const double range = static_cast<double>(info.max) - static_cast<double>(info.min);
+  const double q = std::nearbyint((static_cast<double>(value) - info.min) / range * levels);
+  return static_cast<int>(std::clamp(q, 0.0, static_cast<double>(levels)));
+}
+
+float DequantizeControl(int control, int q, int levels) {
+  const ControlInfo& info = Info(control);
+  const double range = static_cast<double>(info.max) - static_cast<double>(info.min);
+  const double x = info.min + range * q / levels;
+  return std::clamp(static_cast<float>(x), info.min, info.max);
+}
+
+// ---- encoder ---------------------------------------------------------------
+
+MotorEncoder::MotorEncoder(const MotorCodecConfig& config)
+    : config_(config), state_(std::make_unique<CodecState>()) {
+  MIMIC_CHECK(ValidateConfig(config).ok());
+}
+MotorEncoder::~MotorEncoder() = default;
+MotorEncoder::MotorEncoder(MotorEncoder&&) noexcept = default;
+MotorEncoder& MotorEncoder::operator=(MotorEncoder&&) noexcept = default;
+
+std::vector<EncodedBundle> MotorEncoder::Push(const MotorFrame& frame) {
+  std::vector<EncodedBundle> out;
+  if (!pending_.empty() && frame.frame_number != pending_.back().frame_number + 1) {
+    EncodePending(&out);
+    force_intra_ = true;
+  }
+  MotorFrame clean = frame;
+  clean.motor = ClampToRange(frame.motor);
+  pending_.push_back(clean);
+  if (static_cast<int>(pending_.size()) >= config_.frames_per_bundle) EncodePending(&out);
+  return out;
+}
+
+std::optional<EncodedBundle> MotorEncoder::Flush() {
+  std::vector<EncodedBundle> out;
+  EncodePending(&out);
+  if (out.empty()) return std::nullopt;
+  MIMIC_CHECK(out.size() == 1);
+  return std::move(out.front());
+}
+
+void MotorEncoder::EncodePending(std::vector<EncodedBundle>* out) {
+  if (pending_.empty()) return;
+  const uint32_t first = pending_.front().frame_number;
+  const uint32_t n = static_cast<uint32_t>(pending_.size());
+  const bool intra = force_intra_ || !have_intra_ ||
+                     (first - last_intra_frame_) + n - 1 >=
+                         static_cast<uint32_t>(config_.intra_period_frames);
+  // Encode on a copy: if the payload would exceed the bundle limit, split.
+  CodecState trial = *state_;
+  std::vector<MotorFrame> recon;
+  EncoderStats stats;
+  EncodedBundle bundle = EncodeFrames(pending_, intra, trial, &recon, &stats);
+  if (bundle.payload.size() > kMaxBundlePayloadBytes && n > 1) {
+    std::vector<MotorFrame> all;
+    all.swap(pending_);
+    const size_t half = all.size() / 2;
+    pending_.assign(all.begin(), all.begin() + half);
+    EncodePending(out);
+    pending_.assign(all.begin() + half, all.end());
+    EncodePending(out);
+    return;
+  }
+  // A single frame always fits: see kMaxBundlePayloadBytes.
+  MIMIC_CHECK(bundle.payload.size() <= kMaxBundlePayloadBytes);
+  *state_ = trial;
+  if (intra) {
+    have_intra_ = true;
+    last_intra_frame_ = first;
+    force_intra_ = false;
+  }
+  for (int c = 0; c < kNumControls; ++c) stats_.control_bits[c] += stats.control_bits[c];
+  stats_.frame_flag_bits += stats.frame_flag_bits;
+  stats_.time_bits += stats.time_bits;
+  stats_.intra_bits += stats.intra_bits;
+  stats_.frames += n;
+  stats_.intra_frames += intra ? 1 : 0;
+  stats_.bundles += 1;
+  stats_.payload_bytes += static_cast<int64_t>(bundle.payload.size());
+  reconstruction_.insert(reconstruction_.end(), recon.begin(), recon.end());
+  pending_.clear();
+  out->push_back(std::move(bundle));
+}
+
+EncodedBundle MotorEncoder::EncodeFrames(const std::vector<MotorFrame>& frames, bool intra,
+                                         CodecState& state, std::vector<MotorFrame>* recon,
+                                         EncoderStats* stats) const {
+  EncodedBundle bundle;
+  bundle.first_frame = frames.front().frame_number;
+  bundle.frame_count = static_cast<uint32_t>(frames.size());
+  bundle.capture_time_us = frames.front().capture_time_us;
+  bundle.frame_interval_us = config_.frame_interval_us;
+  bundle.starts_with_intra = intra;
+
+  std::vector<int32_t> deviation(frames.size(), 0);
+  bool any_deviation = false;
+  for (size_t k = 1; k < frames.size(); ++k) {
+    const Micros nominal =
+        bundle.capture_time_us + static_cast<Micros>(k) * config_.frame_interval_us;
+    const double d = std::nearbyint(static_cast<double>(frames[k].capture_time_us - nominal) /
+                                    kTimeQuantumUs);
+    deviation[k] = static_cast<int32_t>(std::clamp(
+        d, -static_cast<double>(kMaxTimeDeviationQuanta), double(kMaxTimeDeviationQuanta)));
+    any_deviation = any_deviation || deviation[k] != 0;
+  }
+
+  const bool custom_levels = intra && !DefaultLevels(config_.levels);
+  uint8_t flags = 0;
+  if (intra) flags |= kFlagIntra;
+  if (any_deviation) flags |= kFlagTime;
+  if (custom_levels) flags |= kFlagLevels;
+  flags |= static_cast<uint8_t>(static_cast<uint8_t>(intra ? config_.predictor : state.predictor)
+                                << kPredictorShift);
+  std::string& out = bundle.payload;
+  out.push_back(static_cast<char>(kBitstreamVersion));
+  out.push_back(static_cast<char>(flags));
+  if (custom_levels) {
+    for (uint16_t l : config_.levels) {
+      out.push_back(static_cast<char>(l & 0xFF));
+      out.push_back(static_cast<char>(l >> 8));
+    }
+  }
+  if (intra) ResetForIntra(state, config_.levels, config_.predictor);
+
+  RangeEncoder rc;
+  EncodeIO io{&rc};
+  for (size_t k = 0; k < frames.size(); ++k) {
+    const bool frame_intra = intra && k == 0;
+    std::array<double, kNumControls> costs{};
+    double flag_cost = 0, time_cost = 0;
+    if (any_deviation && k > 0) {
+      io.cost = &time_cost;
+      MIMIC_CHECK(CodeTime(io, state.models, &deviation[k]));
+    }
+    std::array<int32_t, kNumControls> q;
+    for (int c = 0; c < kNumControls; ++c) {
+      q[c] = QuantizeControl(c, frames[k].motor[c], state.levels[c]);
+    }
+    MIMIC_CHECK(CodeFrame(io, state, frame_intra, q, &costs, &flag_cost));
+    io.cost = nullptr;
+
+    MotorFrame r;
+    r.frame_number = frames[k].frame_number;
+    r.capture_time_us = bundle.capture_time_us +
+                        static_cast<Micros>(k) * config_.frame_interval_us +
+                        static_cast<Micros>(deviation[k]) * kTimeQuantumUs;
+    r.motor = Reconstruct(state, q);
+    recon->push_back(r);
+
+    double frame_bits = flag_cost + time_cost;
+    for (int c = 0; c < kNumControls; ++c) {
+      stats->control_bits[c] += costs[c];
+      frame_bits += costs[c];
+    }
+    stats->frame_flag_bits += flag_cost;
+    stats->time_bits += time_cost;
+    if (frame_intra) stats->intra_bits += frame_bits;
+  }
+  out += rc.Finish();
+  return bundle;
+}
+
+// ---- decoder ---------------------------------------------------------------
+
+MotorDecoder::MotorDecoder() : state_(std::make_unique<CodecState>()) {}
+MotorDecoder::~MotorDecoder() = default;
+MotorDecoder::MotorDecoder(MotorDecoder&&) noexcept = default;
+MotorDecoder& MotorDecoder::operator=(MotorDecoder&&) noexcept = default;
+
+void MotorDecoder::Reset() {
+  *state_ = CodecState();
+  synced_ = false;
+  have_decoded_ = false;
+  next_frame_ = 0;
+}
+
+StatusOr<DecodedBundle> MotorDecoder::Decode(const EncodedBundle& bundle) {
+  if (bundle.frame_count < 1 || bundle.frame_count > kMaxFramesPerBundle) {
+    return Corrupt("bundle frame count " + std::to_string(bundle.frame_count) +
+                   " outside [1, " + std::to_string(kMaxFramesPerBundle) + "]");
+  }
+  if (bundle.payload.size() > kMaxBundlePayloadBytes) {
+    return Corrupt("bundle payload of " + std::to_string(bundle.payload.size()) +
+                   " bytes exceeds " + std::to_string(kMaxBundlePayloadBytes));
+  }
+  if (bundle.payload.size() < kHeaderBytes) return Corrupt("bundle payload truncated header");
+  if (bundle.frame_interval_us < 1000 || bundle.frame_interval_us > 1000000) {
+    return Corrupt("frame interval " + std::to_string(bundle.frame_interval_us) +
+                   " us outside [1000, 1000000]");
+  }
+  // Times stay far from int64 overflow: 2^62 us is 146000 years.
+  if (bundle.capture_time_us < 0 || bundle.capture_time_us > (Micros{1} << 62)) {
+    return Corrupt("capture time out of range");
+  }
+  const auto* bytes = reinterpret_cast<const uint8_t*>(bundle.payload.data());
+  if (bytes[0] != kBitstreamVersion) {
+    return Unsupported("bitstream version " + std::to_string(bytes[0]) + ", expected " +
+                       std::to_string(kBitstreamVersion));
+  }
+  const uint8_t flags = bytes[1];
+  if (flags & kFlagReserved) return Corrupt("reserved bundle flags set");
+  const bool intra = flags & kFlagIntra;
+  const int predictor_bits = (flags & kPredictorMask) >> kPredictorShift;
+  if (predictor_bits > static_cast<int>(Predictor::kNone)) return Corrupt("unknown predictor");
+  const Predictor predictor = static_cast<Predictor>(predictor_bits);
+  if ((flags & kFlagLevels) && !intra) return Corrupt("quantiser table in a P bundle");
+
+  // Order: stale bundles are ignored; a gap loses sync until an intra bundle.
+  if (have_decoded_) {
+    const int32_t ahead = static_cast<int32_t>(bundle.first_frame - next_frame_);
+    if (ahead < 0) {
+      return InvalidArgument("stale bundle: frame " + std::to_string(bundle.first_frame) +
+                             " is before the next expected frame " +
+                             std::to_string(next_frame_));
+    }
+    if (ahead > 0 && !intra) synced_ = false;
+  }
+  if (!intra && !synced_) {
+    return Unavailable("P frames at frame " + std::to_string(bundle.first_frame) +
+                       " after a gap: waiting for an intra frame");
+  }
+  if (!intra && predictor != state_->predictor) {
+    return Corrupt("predictor changed without an intra frame");
+  }
+
+  size_t pos = kHeaderBytes;
+  std::array<uint16_t, kNumControls> levels;
+  levels.fill(kDefaultLevels);
+  if (flags & kFlagLevels) {
+    if (bundle.payload.size() < pos + kLevelsBytes) return Corrupt("truncated quantiser table");
+    for (int c = 0; c < kNumControls; ++c) {
+      levels[c] = static_cast<uint16_t>(bytes[pos] | (bytes[pos + 1] << 8));
+      pos += 2;
+      if (levels[c] < kMinLevels || levels[c] > kMaxLevels) {
+        return Corrupt("quantiser levels " + std::to_string(levels[c]) + " of " +
+                       std::string(Info(c).name) + " out of range");
+      }
+    }
+  }
+
+  CodecState s = *state_;
+  if (intra) ResetForIntra(s, levels, predictor);
+  RangeDecoder rc(std::string_view(bundle.payload).substr(pos));
+  DecodeIO io{&rc};
+  DecodedBundle result;
+  result.intra = intra;
+  result.frames.reserve(bundle.frame_count);
+  for (uint32_t k = 0; k < bundle.frame_count; ++k) {
+    int32_t deviation = 0;
+    if ((flags & kFlagTime) && k > 0 && !CodeTime(io, s.models, &deviation)) {
+      return Corrupt("frame time deviation out of range in frame " + std::to_string(k));
+    }
+    std::array<int32_t, kNumControls> q{};
+    if (!CodeFrame(io, s, intra && k == 0, q, nullptr, nullptr)) {
+      return Corrupt("control value out of range in frame " + std::to_string(k));
+    }
+    MotorFrame f;
+    f.frame_number = bundle.first_frame + k;
+    f.capture_time_us = bundle.capture_time_us +
+                        static_cast<Micros>(k) * bundle.frame_interval_us +
+                        static_cast<Micros>(deviation) * kTimeQuantumUs;
+    f.motor = Reconstruct(s, q);
+    if (!IsInRange(f.motor)) return Internal("reconstruction out of range");
+    result.frames.push_back(f);
+  }
+  if (!rc.FinishedCleanly()) {
+    return Corrupt("bundle payload length does not match its contents (" +
+                   std::to_string(bundle.payload.size()) + " bytes, decoder read " +
+                   std::to_string(rc.bytes_read() + pos) + ")");
+  }
+  *state_ = s;
+  synced_ = true;
+  have_decoded_ = true;
+  next_frame_ = bundle.first_frame + bundle.frame_count;
+  return result;
+}
+
+}  // namespace mimic

@@ -1,0 +1,10 @@
+# mimic-bitrate: the codec's bitrate and error on a recording or the
+# scripted performance, with an H.264 yardstick.
+add_library(mimic_performance STATIC scripted_performance.cc)
+target_link_libraries(mimic_performance PUBLIC mimic_codec)
+
+add_library(mimic_bitrate_lib STATIC bitrate_report.cc h264_reference.cc)
+target_link_libraries(mimic_bitrate_lib PUBLIC mimic_codec mimic_proto)
+
+add_executable(mimic-bitrate mimic_bitrate_main.cc)
+target_link_libraries(mimic-bitrate PRIVATE mimic_bitrate_lib mimic_performance mimic_viz)

@@ -1,0 +1,220 @@
+#include "sender/bitrate/bitrate_report.h"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstring>
+#include <optional>
+
+#include "common/base/progress.h"
+#include "proto/mimic/wire.pb.h"
+
+namespace mimic {
+namespace {
+
+constexpr int kIpv4UdpHeaderBytes = 28;
+constexpr int kIpv6UdpHeaderBytes = 48;
+constexpr int kAeadTagBytes = 16;
+// Arbitrary but fixed session values: the sizes of fixed64 fields do not
+// depend on them; sequences start at 1 as a new session's do.
+constexpr uint64_t kSessionId = 0x9e3779b97f4a7c15ull;
+
+size_t FramePacketBytes(const EncodedBundle& b, uint32_t sequence) {
+  wire::Datagram d;
+  auto* f = d.mutable_frames();
+  f->set_session_id(kSessionId);
+  f->set_sequence(sequence);
+  f->set_first_frame(b.first_frame);
+  f->set_frame_count(b.frame_count);
+  f->set_capture_time_us(static_cast<uint64_t>(b.capture_time_us));
+  f->set_frame_interval_us(b.frame_interval_us);
+  f->set_payload(b.payload);
+  return d.SerializeAsString().size();
+}
+
+size_t SealedBytes(size_t plaintext_bytes, uint64_t sequence) {
+  wire::Datagram d;
+  auto* s = d.mutable_sealed();
+  s->set_session_id(kSessionId);
+  s->set_sequence(sequence);
+  s->set_ciphertext(std::string(plaintext_bytes + kAeadTagBytes, '\x5a'));
+  return d.SerializeAsString().size();
+}
+
+size_t KeepaliveBytes(int64_t n) {
+  wire::Datagram d;
+  auto* k = d.mutable_keepalive();
+  k->set_session_id(kSessionId);
+  k->set_send_time_us(1'000'000'000ull + n * 1'000'000ull);
+  k->set_echo_time_us(1'000'000'000ull + n * 1'000'000ull - 20'000);
+  return d.SerializeAsString().size();
+}
+
+double Kbps(double bytes, double seconds) { return seconds > 0 ? bytes * 8 / seconds / 1000 : 0; }
+
+int ExpGolombBits(uint32_t v) { return 2 * (std::bit_width(v + 1) - 1) + 1; }
+uint32_t ZigZag(int32_t r) { return r >= 0 ? 2u * r : 2u * static_cast<uint32_t>(-r) - 1; }
+
+}  // namespace
+
+StatusOr<BitrateReport> MeasureBitrate(const MotorRecording& recording,
+                                       const MotorCodecConfig& config, bool show_progress) {
+  MIMIC_RETURN_IF_ERROR(ValidateConfig(config));
+  BitrateReport r;
+  r.frames = static_cast<int64_t>(recording.frames.size());
+  const double fps = recording.frame_rate_millihz / 1000.0;
+  r.duration_s = r.frames / fps;
+  MotorEncoder encoder(config);
+  MotorDecoder decoder;
+  std::vector<MotorFrame> decoded;
+  std::vector<EncodedBundle> bundles;
+  std::optional<ProgressBar> progress;
+  if (show_progress) progress.emplace("bitrate", r.frames);
+  for (size_t i = 0; i < recording.frames.size(); ++i) {
+    for (auto& b : encoder.Push(recording.frames[i])) bundles.push_back(std::move(b));
+    if (progress && i % 256 == 0) progress->Update(static_cast<int64_t>(i));
+  }
+  if (auto last = encoder.Flush()) bundles.push_back(std::move(*last));
+  if (progress) progress->Done();
+
+  const int windows = std::max(1, static_cast<int>(std::ceil(r.duration_s)));
+  std::vector<double> window_payload(windows, 0), window_wire(windows, 0);
+  const Micros t0 = recording.frames.empty() ? 0 : recording.frames.front().capture_time_us;
+  double wire4 = 0, wire6 = 0, sealed4 = 0, sealed6 = 0;
+  uint32_t sequence = 1;
+  for (const EncodedBundle& b : bundles) {
+    auto out = decoder.Decode(b);
+    if (!out.ok()) {
+      return Internal("decoder rejected bundle at frame " + std::to_string(b.first_frame) +
+                      ": " + out.status().ToString());
+    }
+    decoded.insert(decoded.end(), out->frames.begin(), out->frames.end());
+    const size_t packet = FramePacketBytes(b, sequence);
+    const size_t sealed = SealedBytes(packet, sequence);
+    ++sequence;
+    wire4 += packet + kIpv4UdpHeaderBytes;
+    wire6 += packet + kIpv6UdpHeaderBytes;
+    sealed4 += sealed + kIpv4UdpHeaderBytes;
+    sealed6 += sealed + kIpv6UdpHeaderBytes;
+    r.payload_bytes += static_cast<int64_t>(b.payload.size());
+    const int w = std::clamp(static_cast<int>((b.capture_time_us - t0) / 1e6), 0, windows - 1);
+    window_payload[w] += b.payload.size();
+    window_wire[w] += packet + kIpv4UdpHeaderBytes;
+  }
+  r.bundles = static_cast<int64_t>(bundles.size());
+  r.payload_kbps = Kbps(r.payload_bytes, r.duration_s);
+  r.packets_per_s = r.duration_s > 0 ? r.bundles / r.duration_s : 0;
+  r.wire_kbps_ipv4 = Kbps(wire4, r.duration_s);
+  r.wire_kbps_ipv6 = Kbps(wire6, r.duration_s);
+  r.sealed_wire_kbps_ipv4 = Kbps(sealed4, r.duration_s);
+  r.sealed_wire_kbps_ipv6 = Kbps(sealed6, r.duration_s);
+  const int64_t keepalives = static_cast<int64_t>(std::floor(r.duration_s));
+  double keep = 0;
+  for (int64_t i = 0; i < keepalives; ++i) keep += KeepaliveBytes(i);
+  r.keepalive_kbps_ipv4 = Kbps(keep + keepalives * kIpv4UdpHeaderBytes, r.duration_s);
+  r.keepalive_kbps_ipv6 = Kbps(keep + keepalives * kIpv6UdpHeaderBytes, r.duration_s);
+  r.bits_per_frame = r.frames ? 8.0 * r.payload_bytes / r.frames : 0;
+
+  const EncoderStats& s = encoder.stats();
+  double ideal_total = s.frame_flag_bits + s.time_bits;
+  for (int c = 0; c < kNumControls; ++c) {
+    r.bits_per_frame_per_control[c] = r.frames ? s.control_bits[c] / r.frames : 0;
+    ideal_total += s.control_bits[c];
+  }
+  r.intra_bit_share = ideal_total > 0 ? s.intra_bits / ideal_total : 0;
+  r.intra_frames = s.intra_frames;
+
+  const std::vector<MotorFrame>& recon = encoder.reconstruction();
+  r.bit_exact = recon.size() == decoded.size() && decoded.size() == recording.frames.size();
+  double sum_sq = 0;
+  for (size_t i = 0; r.bit_exact && i < decoded.size(); ++i) {
+    if (decoded[i].frame_number != recon[i].frame_number ||
+        decoded[i].capture_time_us != recon[i].capture_time_us) {
+      r.bit_exact = false;
+    }
+    for (int c = 0; c < kNumControls; ++c) {
+      if (std::memcmp(&decoded[i].motor[c], &recon[i].motor[c], sizeof(float)) != 0) {
+        r.bit_exact = false;
+      }
+      const double range = static_cast<double>(Info(c).max) - Info(c).min;
+      const double e = std::abs(static_cast<double>(decoded[i].motor[c]) -
+                                static_cast<double>(recording.frames[i].motor[c])) / range;
+      sum_sq += e * e;
+      r.max_abs_error_per_control[c] = std::max(r.max_abs_error_per_control[c], e);
+      if (e > r.max_abs_error) {
+        r.max_abs_error = e;
+        r.max_abs_error_control = c;
+      }
+    }
+  }
+  r.rms_error = decoded.empty() ? 0 : std::sqrt(sum_sq / (decoded.size() * kNumControls));
+  for (int w = 0; w < windows; ++w) {
+    const double len = std::min(1.0, r.duration_s - w);
+    r.window_time_s.push_back(w + 0.5 * len);
+    r.window_payload_kbps.push_back(Kbps(window_payload[w], len));
+    r.window_wire_kbps_ipv4.push_back(Kbps(window_wire[w], len));
+  }
+  return r;
+}
+
+std::vector<AlternativeRow> MeasureAlternatives(const MotorRecording& recording,
+                                                const MotorCodecConfig& config) {
+  std::vector<AlternativeRow> rows;
+  const double fps = recording.frame_rate_millihz / 1000.0;
+  const double frames = static_cast<double>(recording.frames.size());
+  auto add = [&](const std::string& name, double bits) {
+    rows.push_back({name, frames > 0 ? bits * fps / frames / 1000 : 0, frames > 0 ? bits / frames : 0});
+  };
+  // Quantised values, as the codec's quantiser makes them.
+  std::vector<std::array<int32_t, kNumControls>> q(recording.frames.size());
+  for (size_t i = 0; i < q.size(); ++i) {
+    const MotorVector v = ClampToRange(recording.frames[i].motor);
+    for (int c = 0; c < kNumControls; ++c) q[i][c] = QuantizeControl(c, v[c], config.levels[c]);
+  }
+  auto neutral = [&](int c) { return QuantizeControl(c, Info(c).neutral, config.levels[c]); };
+  double raw = 0, eg_none = 0, eg_prev = 0, rice_prev = 0;
+  std::array<double, kNumControls> rice_mean;
+  rice_mean.fill(1.0);
+  for (size_t i = 0; i < q.size(); ++i) {
+    const bool intra = i % config.intra_period_frames == 0;
+    for (int c = 0; c < kNumControls; ++c) {
+      raw += std::bit_width(static_cast<uint32_t>(config.levels[c]));
+      eg_none += ExpGolombBits(ZigZag(q[i][c] - neutral(c)));
+      const int32_t pred = intra ? neutral(c) : q[i - 1][c];
+      const uint32_t u = ZigZag(q[i][c] - pred);
+      eg_prev += ExpGolombBits(u);
+      // Rice with k from a running mean of past values (backward adaptive).
+      const int k = std::max(0, static_cast<int>(std::floor(std::log2(rice_mean[c] + 1))) - 1);
+      rice_prev += (u >> k) + 1 + k;
+      rice_mean[c] = 0.8 * rice_mean[c] + 0.2 * u;
+    }
+  }
+  add("raw quantised (fixed-width q)", raw);
+  add("Exp-Golomb, no prediction", eg_none);
+  add("Exp-Golomb, previous-value prediction", eg_prev);
+  add("adaptive Rice, previous-value prediction", rice_prev);
+  struct Variant {
+    const char* name;
+    Predictor predictor;
+    int frames_per_bundle;
+  };
+  const int n = config.frames_per_bundle;
+  const Variant variants[] = {
+      {"range coder, no prediction", Predictor::kNone, n},
+      {"range coder, previous-value prediction", Predictor::kPrevious, n},
+      {"range coder, linear prediction", Predictor::kLinear, n},
+      {"range coder, previous-value prediction", Predictor::kPrevious, 1},
+  };
+  for (const Variant& v : variants) {
+    MotorCodecConfig c = config;
+    c.predictor = v.predictor;
+    c.frames_per_bundle = v.frames_per_bundle;
+    auto report = MeasureBitrate(recording, c);
+    if (!report.ok()) continue;
+    add(std::string(v.name) + " (" + std::to_string(v.frames_per_bundle) + " frames/bundle)",
+        8.0 * report->payload_bytes);
+  }
+  return rows;
+}
+
+}  // namespace mimic

@@ -1,0 +1,68 @@
+// The measurements behind mimic-bitrate: runs the motor codec over a
+// recording, decodes every bundle again, and accounts for the bytes a real
+// session would put on the wire. Kept apart from the tool's main() so tests
+// can check the figures.
+//
+// Wire accounting: each bundle becomes a real wire::Datagram{FramePacket}
+// (proto/mimic/wire.proto) serialized with protobuf; its size plus 28 bytes
+// (IPv4 + UDP headers) or 48 bytes (IPv6 + UDP) is what the link carries.
+// With --key the Datagram is the plaintext of a Sealed datagram whose
+// ciphertext is 16 bytes (the AEAD tag) longer; that Sealed Datagram is
+// serialized too. Keepalives (one a second) are reported separately.
+//
+// Units: kbit/s are 1000 bit/s; errors are in units of each control's range
+// (1/256 = half the default quantiser step).
+// Thread-safety: functions of their arguments.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "common/base/status.h"
+#include "common/codec/motor_codec.h"
+#include "common/codec/motor_recording.h"
+
+namespace mimic {
+
+struct BitrateReport {
+  double duration_s = 0;
+  int64_t frames = 0;
+  int64_t bundles = 0;
+  int64_t intra_frames = 0;
+  int64_t payload_bytes = 0;
+  double payload_kbps = 0;
+  double packets_per_s = 0;
+  // FramePacket datagrams: protobuf framing + IP/UDP headers.
+  double wire_kbps_ipv4 = 0, wire_kbps_ipv6 = 0;
+  double sealed_wire_kbps_ipv4 = 0, sealed_wire_kbps_ipv6 = 0;  // with --key
+  double keepalive_kbps_ipv4 = 0, keepalive_kbps_ipv6 = 0;
+  double bits_per_frame = 0;
+  std::array<double, kNumControls> bits_per_frame_per_control{};  // ideal code length
+  double intra_bit_share = 0;  // of the ideal code length
+  // Reconstruction error against the input, in units of the control's range.
+  double max_abs_error = 0;
+  int max_abs_error_control = 0;
+  double rms_error = 0;
+  std::array<double, kNumControls> max_abs_error_per_control{};
+  bool bit_exact = false;  // the decoder reproduced the encoder's reconstruction
+  // Bitrate over time, one point per second of input.
+  std::vector<double> window_time_s, window_payload_kbps, window_wire_kbps_ipv4;
+};
+
+// Runs `config` over `recording`. Fails only if the decoder rejects a bundle
+// the encoder produced (a codec bug, reported as kInternal).
+StatusOr<BitrateReport> MeasureBitrate(const MotorRecording& recording,
+                                       const MotorCodecConfig& config,
+                                       bool show_progress = false);
+
+// One row of the alternatives table: bits a coding of the same quantised
+// values would take.
+struct AlternativeRow {
+  std::string name;
+  double payload_kbps = 0;
+  double bits_per_frame = 0;
+};
+std::vector<AlternativeRow> MeasureAlternatives(const MotorRecording& recording,
+                                                const MotorCodecConfig& config);
+
+}  // namespace mimic

@@ -1,0 +1,269 @@
+// mimic-bitrate: what the activation stream costs. Runs the motor codec
+// over a recording (or the scripted performance) and reports payload and
+// wire bitrates, bits per frame and per control, the intra share and the
+// reconstruction error; optionally the H.264 bitrate of a video for
+// comparison. Writes JSON and a PNG plot of bitrate over time.
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+
+#include "common/base/file.h"
+#include "common/base/flags.h"
+#include "common/codec/motor_codec.h"
+#include "common/codec/motor_recording.h"
+#include "sender/bitrate/bitrate_report.h"
+#include "sender/bitrate/h264_reference.h"
+#include "sender/bitrate/scripted_performance.h"
+#include "sender/viz/line_chart.h"
+
+namespace mimic {
+namespace {
+
+std::string JsonNumber(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "%.6g", std::isfinite(v) ? v : 0.0);
+  return buf;
+}
+
+std::string JsonString(const std::string& s) {
+  std::string out = "\"";
+  for (char ch : s) {
+    if (ch == '"' || ch == '\\') {
+      out += '\\';
+      out += ch;
+    } else if (static_cast<unsigned char>(ch) < 0x20) {
+      char buf[8];
+      std::snprintf(buf, sizeof(buf), "\\u%04x", ch);
+      out += buf;
+    } else {
+      out += ch;
+    }
+  }
+  return out + "\"";
+}
+
+std::string ReportJson(const std::string& input, const MotorCodecConfig& config,
+                       const BitrateReport& r, const std::vector<AlternativeRow>& alternatives,
+                       const std::optional<H264Reference>& h264) {
+  std::string j = "{\n";
+  auto field = [&](const std::string& name, const std::string& value, bool last = false) {
+    j += "  " + JsonString(name) + ": " + value + (last ? "\n" : ",\n");
+  };
+  field("input", JsonString(input));
+  field("frames_per_bundle", std::to_string(config.frames_per_bundle));
+  field("intra_period_frames", std::to_string(config.intra_period_frames));
+  field("default_levels", std::to_string(config.levels[0]));
+  field("duration_s", JsonNumber(r.duration_s));
+  field("frames", std::to_string(r.frames));
+  field("bundles", std::to_string(r.bundles));
+  field("payload_bytes", std::to_string(r.payload_bytes));
+  field("payload_kbps", JsonNumber(r.payload_kbps));
+  field("packets_per_s", JsonNumber(r.packets_per_s));
+  field("wire_kbps_ipv4", JsonNumber(r.wire_kbps_ipv4));
+  field("wire_kbps_ipv6", JsonNumber(r.wire_kbps_ipv6));
+  field("sealed_wire_kbps_ipv4", JsonNumber(r.sealed_wire_kbps_ipv4));
+  field("sealed_wire_kbps_ipv6", JsonNumber(r.sealed_wire_kbps_ipv6));
+  field("keepalive_kbps_ipv4", JsonNumber(r.keepalive_kbps_ipv4));
+  field("keepalive_kbps_ipv6", JsonNumber(r.keepalive_kbps_ipv6));
+  field("bits_per_frame", JsonNumber(r.bits_per_frame));
+  field("intra_frames", std::to_string(r.intra_frames));
+  field("intra_bit_share", JsonNumber(r.intra_bit_share));
+  field("max_abs_error", JsonNumber(r.max_abs_error));
+  field("max_abs_error_control", JsonString(std::string(Info(r.max_abs_error_control).name)));
+  field("rms_error", JsonNumber(r.rms_error));
+  field("bit_exact", r.bit_exact ? "true" : "false");
+  std::string per = "{";
+  for (int c = 0; c < kNumControls; ++c) {
+    per += (c ? ", " : "") + JsonString(std::string(Info(c).name)) + ": {\"bits_per_frame\": " +
+           JsonNumber(r.bits_per_frame_per_control[c]) +
+           ", \"max_abs_error\": " + JsonNumber(r.max_abs_error_per_control[c]) + "}";
+  }
+  field("controls", per + "}");
+  std::string alt = "[";
+  for (size_t i = 0; i < alternatives.size(); ++i) {
+    alt += std::string(i ? ", " : "") + "{\"name\": " + JsonString(alternatives[i].name) +
+           ", \"payload_kbps\": " + JsonNumber(alternatives[i].payload_kbps) +
+           ", \"bits_per_frame\": " + JsonNumber(alternatives[i].bits_per_frame) + "}";
+  }
+  field("alternatives", alt + "]");
+  if (h264) {
+    field("h264", "{\"video\": " + JsonString(h264->video) + ", \"crf\": " +
+                      std::to_string(h264->crf) + ", \"preset\": " + JsonString(h264->preset) +
+                      ", \"duration_s\": " + JsonNumber(h264->duration_s) +
+                      ", \"kbps\": " + JsonNumber(h264->kbps) + ", \"ratio_to_wire_ipv4\": " +
+                      JsonNumber(h264->kbps / std::max(r.wire_kbps_ipv4, 1e-9)) +
+                      ", \"ratio_to_payload\": " +
+                      JsonNumber(h264->kbps / std::max(r.payload_kbps, 1e-9)) + "}");
+  }
+  std::string series = "[";
+  for (size_t i = 0; i < r.window_time_s.size(); ++i) {
+    series += std::string(i ? ", " : "") + "[" + JsonNumber(r.window_time_s[i]) + ", " +
+              JsonNumber(r.window_payload_kbps[i]) + ", " +
+              JsonNumber(r.window_wire_kbps_ipv4[i]) + "]";
+  }
+  field("per_second_time_payload_wire_ipv4_kbps", series + "]", true);
+  return j + "}\n";
+}
+
+}  // namespace
+}  // namespace mimic
+
+int main(int argc, char** argv) {
+  using namespace mimic;
+  std::string recording_path, video, h264_video, json_path, plot_path, save_recording, counters;
+  std::string predictor = "previous";
+  bool synthetic = false, alternatives = false, progress = true;
+  int64_t frames_per_bundle = 10, intra_period = 30, levels = kDefaultLevels, seed = 1;
+  int64_t crf = 23;
+  double duration = 60, jitter_correlation = 0;
+  Flags flags("mimic-bitrate",
+              "(--recording FILE | --synthetic) [options]",
+              "Runs Mimic's motor codec over an activation recording or the scripted\n"
+              "performance and reports payload kbit/s, packets/s, wire kbit/s for IPv4\n"
+              "and IPv6 (28/48 bytes of headers a packet, real protobuf FramePacket\n"
+              "framing; also with --key sealing: +16 byte tag and Sealed framing), bits\n"
+              "per frame and per control, the intra-frame share and the reconstruction\n"
+              "error. With --h264 VIDEO it also encodes VIDEO with libx264 (ffmpeg) at\n"
+              "--crf and reports that bitrate and the ratio.");
+  flags.AddString("recording", &recording_path, "a motor recording (.mimicrec) to encode", "FILE");
+  flags.AddBool("synthetic", &synthetic, "encode the scripted performance instead");
+  flags.AddString("video", &video, "a video through the sender pipeline (not yet available)", "FILE");
+  flags.AddInt("seed", &seed, "scripted performance: random seed");
+  flags.AddDouble("duration", &duration, "scripted performance: length in seconds", "S");
+  flags.AddDouble("jitter-correlation", &jitter_correlation,
+                  "scripted performance: frame-to-frame correlation of the tracker jitter");
+  flags.AddString("save-recording", &save_recording, "also write the input as a recording", "FILE");
+  flags.AddInt("frames-per-bundle", &frames_per_bundle, "frames a packet (10 low-bitrate, 1 low-latency)");
+  flags.AddInt("intra-period", &intra_period, "intra frames at most this many frames apart");
+  flags.AddInt("levels", &levels, "quantiser steps across every control's range");
+  flags.AddString("predictor", &predictor, "previous, linear or none", "NAME");
+  flags.AddBool("alternatives", &alternatives, "also measure alternative codings of the same values");
+  flags.AddString("json", &json_path, "write the report as JSON", "FILE");
+  flags.AddString("plot", &plot_path, "write a PNG plot of bitrate over time", "FILE");
+  flags.AddString("h264", &h264_video, "encode this video with libx264 for comparison", "VIDEO");
+  flags.AddInt("crf", &crf, "libx264 constant rate factor for --h264");
+  flags.AddString("counters", &counters, "read a live receiver's counters (not yet available)",
+                  "HOST:PORT");
+  flags.AddBool("progress", &progress, "show a progress bar");
+  return RunMain(flags, argc, argv, [&]() -> StatusOr<int> {
+    if (!video.empty()) {
+      return InvalidArgument(
+          "--video: not yet: needs the sender pipeline (tracker and mapper); use --recording or "
+          "--synthetic");
+    }
+    if (!counters.empty()) {
+      return InvalidArgument("--counters: not yet: needs the transport library");
+    }
+    if (synthetic == !recording_path.empty()) {
+      return InvalidArgument("give exactly one of --recording FILE and --synthetic");
+    }
+    MotorCodecConfig config;
+    config.frames_per_bundle = static_cast<int>(frames_per_bundle);
+    config.intra_period_frames = static_cast<int>(intra_period);
+    if (levels < kMinLevels || levels > kMaxLevels) {
+      return InvalidArgument("--levels must be in [" + std::to_string(kMinLevels) + ", " +
+                             std::to_string(kMaxLevels) + "]");
+    }
+    config.levels.fill(static_cast<uint16_t>(levels));
+    if (predictor == "previous") {
+      config.predictor = Predictor::kPrevious;
+    } else if (predictor == "linear") {
+      config.predictor = Predictor::kLinear;
+    } else if (predictor == "none") {
+      config.predictor = Predictor::kNone;
+    } else {
+      return InvalidArgument("--predictor must be previous, linear or none");
+    }
+
+    MotorRecording recording;
+    std::string input;
+    if (synthetic) {
+      if (!(duration > 0 && duration <= 3600)) return InvalidArgument("--duration must be in (0, 3600]");
+      if (!(jitter_correlation >= 0 && jitter_correlation < 1)) {
+        return InvalidArgument("--jitter-correlation must be in [0, 1)");
+      }
+      PerformanceOptions options;
+      options.seed = static_cast<uint64_t>(seed);
+      options.duration_s = duration;
+      options.jitter_correlation = jitter_correlation;
+      recording = GeneratePerformance(options);
+      input = "synthetic seed " + std::to_string(seed);
+    } else {
+      MIMIC_ASSIGN_OR_RETURN(recording, ReadMotorRecording(recording_path));
+      input = recording_path;
+    }
+    if (recording.frames.empty()) return InvalidArgument("the input has no frames");
+    config.frame_interval_us =
+        static_cast<uint32_t>(std::lround(1e9 / recording.frame_rate_millihz));
+    MIMIC_RETURN_IF_ERROR(ValidateConfig(config));
+    if (!save_recording.empty()) MIMIC_RETURN_IF_ERROR(WriteMotorRecording(save_recording, recording));
+
+    MIMIC_ASSIGN_OR_RETURN(BitrateReport r, MeasureBitrate(recording, config, progress));
+    std::vector<AlternativeRow> alt;
+    if (alternatives) alt = MeasureAlternatives(recording, config);
+    std::optional<H264Reference> h264;
+    if (!h264_video.empty()) {
+      MIMIC_ASSIGN_OR_RETURN(h264, EncodeH264Reference(h264_video, static_cast<int>(crf)));
+    }
+
+    std::printf("input            %s: %lld frames, %.1f s at %.3f fps\n", input.c_str(),
+                static_cast<long long>(r.frames), r.duration_s,
+                recording.frame_rate_millihz / 1000.0);
+    std::printf("codec            %d frames/bundle, intra every <= %d frames, %d levels, %s prediction\n",
+                config.frames_per_bundle, config.intra_period_frames, config.levels[0],
+                predictor.c_str());
+    std::printf("payload          %.3f kbit/s  (%.1f bits/frame, %lld bytes)\n", r.payload_kbps,
+                r.bits_per_frame, static_cast<long long>(r.payload_bytes));
+    std::printf("packets          %.2f /s\n", r.packets_per_s);
+    std::printf("wire IPv4        %.3f kbit/s   with --key %.3f kbit/s\n", r.wire_kbps_ipv4,
+                r.sealed_wire_kbps_ipv4);
+    std::printf("wire IPv6        %.3f kbit/s   with --key %.3f kbit/s\n", r.wire_kbps_ipv6,
+                r.sealed_wire_kbps_ipv6);
+    std::printf("keepalives       %.3f kbit/s IPv4, %.3f kbit/s IPv6 (not included above)\n",
+                r.keepalive_kbps_ipv4, r.keepalive_kbps_ipv6);
+    std::printf("intra            %lld frames, %.1f %% of the bits\n",
+                static_cast<long long>(r.intra_frames), 100 * r.intra_bit_share);
+    std::printf("error            max %.6f of range (%s), rms %.6f; 1/256 = %.6f\n",
+                r.max_abs_error, std::string(Info(r.max_abs_error_control).name).c_str(),
+                r.rms_error, 1.0 / 256);
+    std::printf("bit-exact        %s\n", r.bit_exact ? "yes" : "NO");
+    std::printf("bits/frame by control:");
+    for (int c = 0; c < kNumControls; ++c) {
+      std::printf("%s%.*s %.2f", c % 4 ? ", " : "\n  ", static_cast<int>(Info(c).name.size()),
+                  Info(c).name.data(), r.bits_per_frame_per_control[c]);
+    }
+    std::printf("\n");
+    if (!alt.empty()) {
+      std::printf("alternatives (same quantised values):\n");
+      for (const auto& a : alt) {
+        std::printf("  %-58s %8.3f kbit/s %7.1f bits/frame\n", a.name.c_str(), a.payload_kbps,
+                    a.bits_per_frame);
+      }
+    }
+    if (h264) {
+      std::printf("H.264            %s: %.1f kbit/s (libx264 crf %d, preset %s); %.0fx the IPv4 wire rate\n",
+                  h264->video.c_str(), h264->kbps, h264->crf, h264->preset.c_str(),
+                  h264->kbps / std::max(r.wire_kbps_ipv4, 1e-9));
+      if (synthetic || !recording_path.empty()) {
+        std::printf("                 (the activation figures are from %s, not from this video: "
+                    "video input needs the sender pipeline)\n", input.c_str());
+      }
+    }
+    if (!r.bit_exact) return Internal("decoder output differs from the encoder's reconstruction");
+    if (!json_path.empty()) {
+      MIMIC_RETURN_IF_ERROR(WriteFileAtomic(json_path, ReportJson(input, config, r, alt, h264)));
+    }
+    if (!plot_path.empty()) {
+      Series payload{"payload", r.window_time_s, r.window_payload_kbps, std::nullopt};
+      Series wire{"wire IPv4", r.window_time_s, r.window_wire_kbps_ipv4, std::nullopt};
+      ChartOptions options;
+      options.title = "mimic-bitrate: " + input;
+      options.x_label = "time (s)";
+      options.y_label = "kbit/s";
+      options.y_min = 0;
+      MIMIC_RETURN_IF_ERROR(WritePng(plot_path, DrawLineChart({payload, wire}, options)));
+    }
+    return kExitOk;
+  });
+}
