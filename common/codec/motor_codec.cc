@@ -30,23 +30,53 @@ struct MagnitudeModels {
   BitModel prefix[kPrefixContexts];
 };
 
+// What a control's previous residual was: 0, +1, -1, > 1, < -1.
+constexpr int kLastStates = 5;
+int LastState(int32_t r) { return r == 0 ? 0 : r == 1 ? 1 : r == -1 ? 2 : r > 0 ? 3 : 4; }
+int SignState(int32_t r) { return r == 0 ? 0 : r > 0 ? 1 : 2; }
+
 // Context sets: index 0 for intra frames, 1 for P frames.
 struct Models {
-  BitModel frame_zero[2];                             // [previous frame all zero]
-  BitModel zero[2][kNumControls][2][3];               // [intra][c][last zero][partner]
-  BitModel sign[2][kNumControls][3];                  // [intra][c][partner sign]
-  MagnitudeModels magnitude[2][kNumControls];
+  BitModel frame_zero[2];                                // [previous frame all zero]
+  BitModel zero[2][kNumControls][kLastStates][3];        // [intra][c][last][reference state]
+  BitModel sign[2][kNumControls][3][3];                  // [intra][c][last sign][ref sign]
+  MagnitudeModels magnitude[2][kNumControls][2];         // [intra][c][|last| > 1]
   BitModel time_zero, time_sign;
   MagnitudeModels time_magnitude;
 
   Models() {
-    // Priors: in P frames most residuals are zero.
-    for (auto& per_c : zero[1])
-      for (auto& per_last : per_c)
-        for (auto& m : per_last) m.p = kProbOne * 3 / 4;
-    for (auto& m : frame_zero) m.p = kProbOne / 2;
+    // Priors: in P frames a residual is most often zero, and almost surely
+    // zero after a zero.
+    for (auto& per_c : zero[1]) {
+      for (int last = 0; last < kLastStates; ++last) {
+        for (auto& m : per_c[last]) m.p = static_cast<uint16_t>(last == 0 ? kProbOne * 15 / 16 : kProbOne / 2);
+      }
+    }
   }
 };
+
+// The control whose same-frame innovation predicts this one's: the mirror
+// partner when it is coded first (expressions are mostly symmetric), else
+// the jaw for the other mouth controls (lips move with the jaw in speech).
+int ReferenceControl(int c) {
+  const int m = Info(c).mirror;
+  if (m < c) return m;
+  if (Info(c).region == Region::kMouth && c != kJawOpen) return kJawOpen;
+  return -1;
+}
+
+// Cross-control prediction gain, backward-adaptive: beta = Sxy / Sxx over
+// an exponentially decaying window of past innovations, in 1/256 units.
+// Integer arithmetic only, so encoder and decoder agree on every platform.
+constexpr int kCrossDecayShift = 4;
+constexpr int64_t kCrossScale = 16;
+constexpr int64_t kCrossMinEnergy = 4 * kCrossScale;
+constexpr int64_t kCrossMaxBeta = 2 * 256;
+// Smoothed predictor: an exponential average with weight 1/2^kSmoothShift,
+// in 1/kSmoothScale steps; errors decay with 1/2^kErrorDecayShift.
+constexpr int32_t kSmoothScale = 16;
+constexpr int kSmoothShift = 2;
+constexpr int kErrorDecayShift = 3;
 
 }  // namespace
 
@@ -54,7 +84,12 @@ struct CodecState {
   std::array<uint16_t, kNumControls> levels{};
   Predictor predictor = Predictor::kPrevious;
   std::array<int32_t, kNumControls> q1{}, q2{};
-  std::array<uint8_t, kNumControls> last_zero{};
+  std::array<uint8_t, kNumControls> last_state{};
+  std::array<int64_t, kNumControls> sxy{}, sxx{};
+  // Backward-adaptive choice between the stream's predictor and a smoothed
+  // value (better for a still control under white tracker noise).
+  std::array<int32_t, kNumControls> smooth{};                // q * kSmoothScale
+  std::array<int32_t, kNumControls> err_main{}, err_smooth{}, err_rest{};  // decayed |error|
   bool prev_frame_zero = false;
   Models models;
 };
@@ -69,18 +104,41 @@ void ResetForIntra(CodecState& s, const std::array<uint16_t, kNumControls>& leve
   s.predictor = predictor;
   for (int c = 0; c < kNumControls; ++c) {
     s.q1[c] = s.q2[c] = NeutralQ(c, levels[c]);
-    s.last_zero[c] = 1;
+    s.last_state[c] = 0;
+    s.sxy[c] = s.sxx[c] = 0;
+    s.smooth[c] = s.q1[c] * kSmoothScale;
+    s.err_main[c] = s.err_smooth[c] = s.err_rest[c] = 0;
   }
   s.prev_frame_zero = false;
   s.models = Models();
 }
 
-int32_t Predict(const CodecState& s, int c, bool intra) {
-  if (intra || s.predictor == Predictor::kNone) return NeutralQ(c, s.levels[c]);
+int32_t MainPrediction(const CodecState& s, int c) {
   if (s.predictor == Predictor::kLinear) {
     return std::clamp(2 * s.q1[c] - s.q2[c], 0, static_cast<int32_t>(s.levels[c]));
   }
   return s.q1[c];
+}
+
+int32_t SmoothPrediction(const CodecState& s, int c) {
+  return (s.smooth[c] + kSmoothScale / 2) / kSmoothScale;  // smooth >= 0
+}
+
+int32_t TemporalPrediction(const CodecState& s, int c, bool intra) {
+  if (intra || s.predictor == Predictor::kNone) return NeutralQ(c, s.levels[c]);
+  // The rest value wins for a still control whose noise is clipped at the
+  // end of its range (an idle muscle); the smoothed value for unclipped noise.
+  if (s.err_rest[c] < s.err_main[c] && s.err_rest[c] <= s.err_smooth[c]) {
+    return NeutralQ(c, s.levels[c]);
+  }
+  return s.err_smooth[c] < s.err_main[c] ? SmoothPrediction(s, c) : MainPrediction(s, c);
+}
+
+int32_t CrossPrediction(const CodecState& s, int c, int32_t reference_innovation) {
+  if (s.sxx[c] < kCrossMinEnergy || reference_innovation == 0) return 0;
+  const int64_t beta = std::clamp<int64_t>(s.sxy[c] * 256 / s.sxx[c], -kCrossMaxBeta, kCrossMaxBeta);
+  const int64_t v = beta * reference_innovation;
+  return static_cast<int32_t>(v >= 0 ? (v + 128) / 256 : -((-v + 128) / 256));
 }
 
 // The two directions of the binarisation share one description: IO::Bit
@@ -149,17 +207,6 @@ bool CodeResidual(IO& io, BitModel& zero, BitModel& sign, MagnitudeModels& mag, 
   return true;
 }
 
-int PartnerState(const std::array<int32_t, kNumControls>& r, int c) {
-  const int m = Info(c).mirror;
-  if (m >= c) return 0;  // partner not yet coded in this frame
-  return r[m] == 0 ? 1 : 2;
-}
-int PartnerSign(const std::array<int32_t, kNumControls>& r, int c) {
-  const int m = Info(c).mirror;
-  if (m >= c || r[m] == 0) return 0;
-  return r[m] > 0 ? 1 : 2;
-}
-
 // Codes one frame's controls. For the encoder `q` holds the frame's values;
 // for the decoder it receives them. `costs`, when set, receives ideal bits
 // per control (encoder only).
@@ -167,43 +214,70 @@ template <class IO>
 bool CodeFrame(IO& io, CodecState& s, bool intra, std::array<int32_t, kNumControls>& q,
                std::array<double, kNumControls>* costs, double* frame_flag_cost) {
   const int t = intra ? 0 : 1;
-  std::array<int32_t, kNumControls> r{};
-  std::array<int32_t, kNumControls> pred{};
-  bool all_zero = true;
-  for (int c = 0; c < kNumControls; ++c) {
-    pred[c] = Predict(s, c, intra);
-    if constexpr (IO::kEncoding) {
-      r[c] = q[c] - pred[c];
-      all_zero = all_zero && r[c] == 0;
-    }
-  }
+  // Predictions are sequential: a control's prediction may use the
+  // innovation (q - temporal prediction) of a control coded before it.
+  std::array<int32_t, kNumControls> tpred{}, pred{}, r{}, innovation{};
+  auto predict = [&](int c) {
+    tpred[c] = TemporalPrediction(s, c, intra);
+    const int ref = ReferenceControl(c);
+    const int32_t cross = (intra || ref < 0) ? 0 : CrossPrediction(s, c, innovation[ref]);
+    pred[c] = std::clamp(tpred[c] + cross, 0, static_cast<int32_t>(s.levels[c]));
+  };
   bool frame_zero = false;
   if (!intra) {
+    bool all_zero = true;
     if constexpr (IO::kEncoding) {
-      io.cost = frame_flag_cost;
-      frame_zero = io.Bit(s.models.frame_zero[s.prev_frame_zero], all_zero);
-    } else {
-      frame_zero = io.Bit(s.models.frame_zero[s.prev_frame_zero], 0);
-    }
-  }
-  if (!frame_zero) {
-    for (int c = 0; c < kNumControls; ++c) {
-      if constexpr (IO::kEncoding) io.cost = costs ? &(*costs)[c] : nullptr;
-      const int32_t levels = s.levels[c];
-      if (!CodeResidual(io, s.models.zero[t][c][s.last_zero[c]][PartnerState(r, c)],
-                        s.models.sign[t][c][PartnerSign(r, c)], s.models.magnitude[t][c],
-                        -pred[c], levels - pred[c], &r[c])) {
-        return false;
+      for (int c = 0; c < kNumControls; ++c) {
+        predict(c);
+        innovation[c] = q[c] - tpred[c];
+        all_zero = all_zero && q[c] == pred[c];
       }
+      io.cost = frame_flag_cost;
     }
+    frame_zero = io.Bit(s.models.frame_zero[s.prev_frame_zero], all_zero);
   }
   for (int c = 0; c < kNumControls; ++c) {
+    predict(c);
+    if constexpr (IO::kEncoding) r[c] = q[c] - pred[c];
+    if (!frame_zero) {
+      if constexpr (IO::kEncoding) io.cost = costs ? &(*costs)[c] : nullptr;
+      const int ref = ReferenceControl(c);
+      const int ref_state = ref < 0 ? 0 : 1 + (r[ref] != 0);
+      const int ref_sign = ref < 0 ? 0 : SignState(r[ref]);
+      const int last = s.last_state[c];
+      const int last_sign = last == 0 ? 0 : (last == 1 || last == 3) ? 1 : 2;
+      if (!CodeResidual(io, s.models.zero[t][c][last][ref_state],
+                        s.models.sign[t][c][last_sign][ref_sign],
+                        s.models.magnitude[t][c][last >= 3], -pred[c],
+                        static_cast<int32_t>(s.levels[c]) - pred[c], &r[c])) {
+        return false;
+      }
+    } else {
+      r[c] = 0;
+    }
     const int32_t value = pred[c] + r[c];
     if (value < 0 || value > s.levels[c]) return false;
     q[c] = value;
-    s.last_zero[c] = r[c] == 0;
-    s.q2[c] = s.q1[c];
-    s.q1[c] = value;
+    innovation[c] = value - tpred[c];
+  }
+  for (int c = 0; c < kNumControls; ++c) {
+    s.last_state[c] = static_cast<uint8_t>(LastState(r[c]));
+    if (intra) {
+      s.smooth[c] = q[c] * kSmoothScale;
+    } else if (s.predictor != Predictor::kNone) {
+      // Scaled by 16 so the decay keeps precision; both stay below 2^31.
+      s.err_main[c] += 16 * std::abs(q[c] - MainPrediction(s, c)) - (s.err_main[c] >> kErrorDecayShift);
+      s.err_smooth[c] += 16 * std::abs(q[c] - SmoothPrediction(s, c)) - (s.err_smooth[c] >> kErrorDecayShift);
+      s.err_rest[c] += 16 * std::abs(q[c] - NeutralQ(c, s.levels[c])) - (s.err_rest[c] >> kErrorDecayShift);
+      s.smooth[c] += (q[c] * kSmoothScale - s.smooth[c]) >> kSmoothShift;
+    }
+    s.q2[c] = intra ? q[c] : s.q1[c];
+    s.q1[c] = q[c];
+    const int ref = ReferenceControl(c);
+    if (!intra && ref >= 0) {
+      s.sxy[c] += int64_t{innovation[c]} * innovation[ref] * kCrossScale - (s.sxy[c] >> kCrossDecayShift);
+      s.sxx[c] += int64_t{innovation[ref]} * innovation[ref] * kCrossScale - (s.sxx[c] >> kCrossDecayShift);
+    }
   }
   s.prev_frame_zero = frame_zero;
   return true;

@@ -116,7 +116,7 @@ int main(int argc, char** argv) {
   bool synthetic = false, alternatives = false, progress = true;
   int64_t frames_per_bundle = 10, intra_period = 30, levels = kDefaultLevels, seed = 1;
   int64_t crf = 23;
-  double duration = 60, jitter_correlation = 0;
+  double duration = 60, jitter_correlation = 0, jitter_sigma = 0.01;
   Flags flags("mimic-bitrate",
               "(--recording FILE | --synthetic) [options]",
               "Runs Mimic's motor codec over an activation recording or the scripted\n"
@@ -131,6 +131,8 @@ int main(int argc, char** argv) {
   flags.AddString("video", &video, "a video through the sender pipeline (not yet available)", "FILE");
   flags.AddInt("seed", &seed, "scripted performance: random seed");
   flags.AddDouble("duration", &duration, "scripted performance: length in seconds", "S");
+  flags.AddDouble("jitter-sigma", &jitter_sigma,
+                  "scripted performance: tracker jitter deviation, in units of a control's range");
   flags.AddDouble("jitter-correlation", &jitter_correlation,
                   "scripted performance: frame-to-frame correlation of the tracker jitter");
   flags.AddString("save-recording", &save_recording, "also write the input as a recording", "FILE");
@@ -187,6 +189,10 @@ int main(int argc, char** argv) {
       options.seed = static_cast<uint64_t>(seed);
       options.duration_s = duration;
       options.jitter_correlation = jitter_correlation;
+      if (!(jitter_sigma >= 0 && jitter_sigma <= 0.2)) {
+        return InvalidArgument("--jitter-sigma must be in [0, 0.2]");
+      }
+      options.jitter_sigma = jitter_sigma;
       recording = GeneratePerformance(options);
       input = "synthetic seed " + std::to_string(seed);
     } else {
