@@ -335,6 +335,12 @@ Status ValidateConfig(const MotorCodecConfig& config) {
                            std::to_string(kMaxFramesPerBundle) + "], got " +
                            std::to_string(config.frames_per_bundle));
   }
+  if (config.intra_period_frames < config.frames_per_bundle) {
+    return InvalidArgument("intra period (" + std::to_string(config.intra_period_frames) +
+                           " frames) must be at least the bundle length (" +
+                           std::to_string(config.frames_per_bundle) +
+                           " frames): intra frames start bundles");
+  }
   if (config.frame_interval_us < 1000 || config.frame_interval_us > 1000000) {
     return InvalidArgument("frame interval must be in [1000, 1000000] us, got " +
                            std::to_string(config.frame_interval_us));
