@@ -1,1 +1,2 @@
 add_subdirectory(viz)
+add_subdirectory(bitrate)

@@ -1,0 +1,3 @@
+mimic_add_test(scripted_performance_test SOURCES scripted_performance_test.cc LIBS mimic_performance)
+mimic_add_test(bitrate_report_test SOURCES bitrate_report_test.cc
+  LIBS mimic_bitrate_lib mimic_performance)

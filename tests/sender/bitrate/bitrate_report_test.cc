@@ -1,0 +1,58 @@
+#include "sender/bitrate/bitrate_report.h"
+
+#include <gtest/gtest.h>
+
+#include "sender/bitrate/scripted_performance.h"
+
+namespace mimic {
+namespace {
+
+MotorRecording TenSeconds() {
+  PerformanceOptions o;
+  o.duration_s = 10;
+  return GeneratePerformance(o);
+}
+
+TEST(BitrateReportTest, WireRatesAddRealFramingAndPerPacketHeaders) {
+  auto r = MeasureBitrate(TenSeconds(), MotorCodecConfig::LowBitrate());
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  EXPECT_EQ(r->frames, 300);
+  EXPECT_EQ(r->bundles, 30);
+  EXPECT_DOUBLE_EQ(r->packets_per_s, 3.0);
+  // IPv6 headers are 20 bytes longer than IPv4's, per packet.
+  EXPECT_NEAR(r->wire_kbps_ipv6 - r->wire_kbps_ipv4, 3.0 * 20 * 8 / 1000, 1e-9);
+  // A FramePacket adds at least its session id (9 bytes) and headers to the payload.
+  EXPECT_GT(r->wire_kbps_ipv4, r->payload_kbps + 3.0 * (28 + 9) * 8 / 1000);
+  // Sealing adds at least the 16-byte tag and the Sealed session id.
+  EXPECT_GT(r->sealed_wire_kbps_ipv4, r->wire_kbps_ipv4 + 3.0 * (16 + 9) * 8 / 1000);
+  EXPECT_TRUE(r->bit_exact);
+  EXPECT_LE(r->max_abs_error, 1.0 / 256);
+  EXPECT_GT(r->rms_error, 0);
+  EXPECT_EQ(r->intra_frames, 10);
+  EXPECT_GT(r->intra_bit_share, 0);
+  EXPECT_LT(r->intra_bit_share, 1);
+  EXPECT_EQ(r->window_time_s.size(), 10u);
+}
+
+TEST(BitrateReportTest, LatencyModeSendsAPacketPerFrame) {
+  auto r = MeasureBitrate(TenSeconds(), MotorCodecConfig::LowLatency());
+  ASSERT_TRUE(r.ok());
+  EXPECT_DOUBLE_EQ(r->packets_per_s, 30.0);
+  auto bundled = MeasureBitrate(TenSeconds(), MotorCodecConfig::LowBitrate());
+  ASSERT_TRUE(bundled.ok());
+  EXPECT_GT(r->wire_kbps_ipv4, 3 * bundled->wire_kbps_ipv4);
+}
+
+TEST(BitrateReportTest, AlternativesIncludeRawAndRangeCodedRows) {
+  const auto rows = MeasureAlternatives(TenSeconds(), MotorCodecConfig::LowBitrate());
+  ASSERT_GE(rows.size(), 8u);
+  EXPECT_NEAR(rows[0].bits_per_frame, 30 * 8, 1e-9);  // 129 levels need 8 bits
+  double best = 1e9;
+  for (const auto& row : rows) best = std::min(best, row.bits_per_frame);
+  auto ours = MeasureBitrate(TenSeconds(), MotorCodecConfig::LowBitrate());
+  ASSERT_TRUE(ours.ok());
+  EXPECT_NEAR(best, ours->bits_per_frame, 1e-9) << "the default is the best row";
+}
+
+}  // namespace
+}  // namespace mimic
