@@ -8,3 +8,5 @@ function(mimic_add_bench name)
 endfunction()
 
 mimic_add_bench(wire_bench SOURCES wire_bench.cc LIBS mimic_proto mimic_motor)
+mimic_add_bench(codec_bench SOURCES codec_bench.cc LIBS mimic_codec)
+target_compile_definitions(codec_bench PRIVATE MIMIC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
