@@ -30,17 +30,21 @@ struct MagnitudeModels {
   BitModel prefix[kPrefixContexts];
 };
 
+constexpr int kContextClasses = 5;
+
 // What a control's previous residual was: 0, +1, -1, > 1, < -1.
-constexpr int kLastStates = 5;
 int LastState(int32_t r) { return r == 0 ? 0 : r == 1 ? 1 : r == -1 ? 2 : r > 0 ? 3 : 4; }
 int SignState(int32_t r) { return r == 0 ? 0 : r > 0 ? 1 : 2; }
 
 // Context sets: index 0 for intra frames, 1 for P frames.
 struct Models {
   BitModel frame_zero[2];                                // [previous frame all zero]
-  BitModel zero[2][kNumControls][kLastStates][3];        // [intra][c][last][reference state]
-  BitModel sign[2][kNumControls][3][3];                  // [intra][c][last sign][ref sign]
-  MagnitudeModels magnitude[2][kNumControls][2];         // [intra][c][|last| > 1]
+  // [intra][class][...]: the class is the control's region in intra frames
+  // and its activity (ActivityClass) in P frames, so controls that behave
+  // alike share statistics and the models learn fast after every reset.
+  BitModel zero[2][kContextClasses][3][3];  // [..][last zero, +-1, larger][reference state]
+  BitModel sign[2][kContextClasses][3][3];               // [..][last sign][ref sign]
+  MagnitudeModels magnitude[2][kContextClasses][2];      // [..][|last| > 1]
   BitModel time_zero, time_sign;
   MagnitudeModels time_magnitude;
 
@@ -48,7 +52,7 @@ struct Models {
     // Priors: in P frames a residual is most often zero, and almost surely
     // zero after a zero.
     for (auto& per_c : zero[1]) {
-      for (int last = 0; last < kLastStates; ++last) {
+      for (int last = 0; last < 3; ++last) {
         for (auto& m : per_c[last]) m.p = static_cast<uint16_t>(last == 0 ? kProbOne * 15 / 16 : kProbOne / 2);
       }
     }
@@ -132,6 +136,19 @@ int32_t TemporalPrediction(const CodecState& s, int c, bool intra) {
     return NeutralQ(c, s.levels[c]);
   }
   return s.err_smooth[c] < s.err_main[c] ? SmoothPrediction(s, c) : MainPrediction(s, c);
+}
+
+// How much a control has been moving: its recent mean |residual| (of the
+// best predictor), bucketed at 1/4, 3/4, 3/2 and 3 quantiser steps. The
+// error accumulators hold 16 * 2^kErrorDecayShift * mean |error|.
+int ActivityClass(const CodecState& s, int c) {
+  const int32_t e = std::min({s.err_main[c], s.err_smooth[c], s.err_rest[c]});
+  constexpr int32_t kUnit = 16 << kErrorDecayShift;
+  if (e < kUnit / 4) return 0;
+  if (e < kUnit * 3 / 4) return 1;
+  if (e < kUnit * 3 / 2) return 2;
+  if (e < kUnit * 3) return 3;
+  return 4;
 }
 
 int32_t CrossPrediction(const CodecState& s, int c, int32_t reference_innovation) {
@@ -246,9 +263,10 @@ bool CodeFrame(IO& io, CodecState& s, bool intra, std::array<int32_t, kNumContro
       const int ref_sign = ref < 0 ? 0 : SignState(r[ref]);
       const int last = s.last_state[c];
       const int last_sign = last == 0 ? 0 : (last == 1 || last == 3) ? 1 : 2;
-      if (!CodeResidual(io, s.models.zero[t][c][last][ref_state],
-                        s.models.sign[t][c][last_sign][ref_sign],
-                        s.models.magnitude[t][c][last >= 3], -pred[c],
+      const int k = intra ? static_cast<int>(Info(c).region) : ActivityClass(s, c);
+      if (!CodeResidual(io, s.models.zero[t][k][last == 0 ? 0 : 1 + (last >= 3)][ref_state],
+                        s.models.sign[t][k][last_sign][ref_sign],
+                        s.models.magnitude[t][k][last >= 3], -pred[c],
                         static_cast<int32_t>(s.levels[c]) - pred[c], &r[c])) {
         return false;
       }

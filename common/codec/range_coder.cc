@@ -16,12 +16,11 @@ void RangeEncoder::EncodeBit(BitModel& model, int bit) {
   const uint32_t bound = (range_ >> kProbBits) * model.p;
   if (bit == 0) {
     range_ = bound;
-    model.p = static_cast<uint16_t>(model.p + ((kProbOne - model.p) >> kAdaptShift));
   } else {
     low_ += bound;
     range_ -= bound;
-    model.p = static_cast<uint16_t>(model.p - (model.p >> kAdaptShift));
   }
+  model.Update(bit);
   while (range_ < kTop) {
     range_ <<= 8;
     ShiftLow();
@@ -95,14 +94,13 @@ int RangeDecoder::DecodeBit(BitModel& model) {
   int bit;
   if (code_ < bound) {
     range_ = bound;
-    model.p = static_cast<uint16_t>(model.p + ((kProbOne - model.p) >> kAdaptShift));
     bit = 0;
   } else {
     code_ -= bound;
     range_ -= bound;
-    model.p = static_cast<uint16_t>(model.p - (model.p >> kAdaptShift));
     bit = 1;
   }
+  model.Update(bit);
   while (range_ < kTop) {
     range_ <<= 8;
     code_ = (code_ << 8) | NextByte();

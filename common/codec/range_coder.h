@@ -6,7 +6,11 @@
 // estimate of P(bit = 0) in units of 1/4096:
 //     bound = (range >> 12) * p;   bit 0 -> range = bound
 //                                  bit 1 -> low += bound, range -= bound
-//     after coding, p moves 1/2^kAdaptShift of the way toward the coded bit.
+//     after coding, p moves 1/2^s of the way toward the coded bit, where
+//     s = min(1 + bits coded so far with this model, kAdaptShift): a fresh
+//     model learns fast (a running average), a trained one tracks slowly.
+//     p stays in [kProbMin, kProbOne - kProbMin] so no bit costs more than
+//     log2(4096 / kProbMin) = 7 bits.
 // When range falls below 2^24 one byte is shifted out (encoder) or in
 // (decoder). Bypass bits split the range in half without a model.
 //
@@ -31,11 +35,20 @@ namespace mimic {
 inline constexpr int kProbBits = 12;
 inline constexpr uint32_t kProbOne = 1u << kProbBits;
 inline constexpr int kAdaptShift = 4;
+inline constexpr uint16_t kProbMin = 32;
 inline constexpr int kMaxImplicitBytes = 4;
 
 // Adaptive estimate of P(bit = 0), in (0, 4096).
 struct BitModel {
   uint16_t p = kProbOne / 2;
+  uint8_t count = 0;  // bits coded so far, saturating at kAdaptShift
+  void Update(int bit) {
+    const int shift = count < kAdaptShift ? count + 1 : kAdaptShift;
+    if (count < kAdaptShift) ++count;
+    int next = bit ? p - (p >> shift) : p + ((kProbOne - p) >> shift);
+    next = next < kProbMin ? kProbMin : next > int{kProbOne - kProbMin} ? kProbOne - kProbMin : next;
+    p = static_cast<uint16_t>(next);
+  }
   // Cost in 1/256 bit of coding `bit` with this model (for analysis only).
   int CostQ8(int bit) const;
 };
