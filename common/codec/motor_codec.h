@@ -6,15 +6,21 @@
 // across it (default 128, i.e. step = range/128, error <= range/256):
 //   q_c     = clamp(round((x_c - min_c) / (max_c - min_c) * L_c), 0, L_c)
 //   x^_c    = min_c + q_c * (max_c - min_c) / L_c          (reconstruction)
-//   pred_c  = q_c(t-1)                       (kPrevious), or
-//             clamp(2 q_c(t-1) - q_c(t-2))  (kLinear)      P frames
-//             q of the neutral value        intra frames (and kNone)
-//   r_c     = q_c - pred_c, coded with the adaptive binary range coder
-//             (range_coder.h): zero flag, sign (implied at the range ends),
-//             Exp-Golomb magnitude with adaptive prefix bits. Contexts use
-//             the control, whether its last residual was zero, and its
-//             mirror partner's residual in the same frame; a P frame whose
-//             residuals are all zero costs one adaptive bit.
+// Intra frames code q_c - q(neutral_c). P frames code q_c - pred_c with
+//   pred_c  = clamp(t_c + round(beta_c * i_ref), 0, L_c)
+//   t_c     = one of (chosen per control from decoded history, by the
+//             smallest recent mean |error|): the stream's predictor
+//             (kPrevious: q_c(t-1); kLinear: 2 q_c(t-1) - q_c(t-2)), an
+//             exponential average of q_c, or the rest value
+//   i_ref   = the same-frame innovation (q - t) of the control's reference
+//             (its mirror partner if coded earlier; the jaw for the other
+//             mouth controls), beta_c a running least-squares gain;
+// all in integer arithmetic. kNone predicts every frame from neutral.
+// Residuals go through the adaptive binary range coder (range_coder.h):
+// zero flag, sign (implied at the range ends), Exp-Golomb magnitude with
+// adaptive prefix bits; contexts use the control's activity class, its
+// last residual and its reference's residual in the same frame. A P frame
+// whose residuals are all zero costs one adaptive bit.
 // Probability models and prediction history restart at every intra frame
 // and carry across bundles in between, so a bundle needs every bundle since
 // the last intra frame: after a gap in frame numbers the decoder refuses P

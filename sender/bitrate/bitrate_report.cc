@@ -157,6 +157,32 @@ StatusOr<BitrateReport> MeasureBitrate(const MotorRecording& recording,
   return r;
 }
 
+double JitterEntropyFloorKbps(const MotorRecording& clean, double sigma,
+                              const MotorCodecConfig& config) {
+  if (clean.frames.empty() || sigma <= 0) return 0;
+  auto cdf = [](double z) { return 0.5 * std::erfc(-z / std::sqrt(2.0)); };
+  double bits = 0;
+  for (const MotorFrame& f : clean.frames) {
+    for (int c = 0; c < kNumControls; ++c) {
+      const int levels = config.levels[c];
+      const double range = double{Info(c).max} - Info(c).min;
+      const double u = (f.motor[c] - Info(c).min) / range * levels;  // in steps
+      const double s = sigma * levels;
+      // Only levels within 8 sigma carry probability worth counting.
+      const int lo = std::max(0, static_cast<int>(std::floor(u - 8 * s)));
+      const int hi = std::min(levels, static_cast<int>(std::ceil(u + 8 * s)));
+      for (int q = lo; q <= hi; ++q) {
+        const double a = q == 0 ? 0.0 : cdf((q - 0.5 - u) / s);
+        const double b = q == levels ? 1.0 : cdf((q + 0.5 - u) / s);
+        const double p = b - a;
+        if (p > 1e-15) bits -= p * std::log2(p);
+      }
+    }
+  }
+  const double seconds = clean.frames.size() / (clean.frame_rate_millihz / 1000.0);
+  return bits / seconds / 1000;
+}
+
 std::vector<AlternativeRow> MeasureAlternatives(const MotorRecording& recording,
                                                 const MotorCodecConfig& config) {
   std::vector<AlternativeRow> rows;
@@ -201,9 +227,9 @@ std::vector<AlternativeRow> MeasureAlternatives(const MotorRecording& recording,
   const int n = config.frames_per_bundle;
   const Variant variants[] = {
       {"range coder, no prediction", Predictor::kNone, n},
-      {"range coder, previous-value prediction", Predictor::kPrevious, n},
-      {"range coder, linear prediction", Predictor::kLinear, n},
-      {"range coder, previous-value prediction", Predictor::kPrevious, 1},
+      {"range coder, previous value/smoothed/rest + cross-control (default)", Predictor::kPrevious, n},
+      {"range coder, linear/smoothed/rest + cross-control", Predictor::kLinear, n},
+      {"range coder, previous value/smoothed/rest + cross-control", Predictor::kPrevious, 1},
   };
   for (const Variant& v : variants) {
     MotorCodecConfig c = config;

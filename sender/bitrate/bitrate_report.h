@@ -65,4 +65,11 @@ struct AlternativeRow {
 std::vector<AlternativeRow> MeasureAlternatives(const MotorRecording& recording,
                                                 const MotorCodecConfig& config);
 
+// The entropy, in kbit/s, of the quantised jitter alone: for each frame and
+// control, H(q | clean value) where q quantises clean + N(0, (sigma *
+// range)^2) clipped to the range. No codec can spend less on a recording
+// with that jitter at that quantiser, even knowing the clean performance.
+double JitterEntropyFloorKbps(const MotorRecording& clean, double sigma,
+                              const MotorCodecConfig& config);
+
 }  // namespace mimic

@@ -45,7 +45,8 @@ std::string JsonString(const std::string& s) {
 
 std::string ReportJson(const std::string& input, const MotorCodecConfig& config,
                        const BitrateReport& r, const std::vector<AlternativeRow>& alternatives,
-                       const std::optional<H264Reference>& h264) {
+                       const std::optional<H264Reference>& h264,
+                       const std::optional<double>& jitter_floor) {
   std::string j = "{\n";
   auto field = [&](const std::string& name, const std::string& value, bool last = false) {
     j += "  " + JsonString(name) + ": " + value + (last ? "\n" : ",\n");
@@ -73,6 +74,7 @@ std::string ReportJson(const std::string& input, const MotorCodecConfig& config,
   field("max_abs_error_control", JsonString(std::string(Info(r.max_abs_error_control).name)));
   field("rms_error", JsonNumber(r.rms_error));
   field("bit_exact", r.bit_exact ? "true" : "false");
+  if (jitter_floor) field("jitter_entropy_floor_kbps", JsonNumber(*jitter_floor));
   std::string per = "{";
   for (int c = 0; c < kNumControls; ++c) {
     per += (c ? ", " : "") + JsonString(std::string(Info(c).name)) + ": {\"bits_per_frame\": " +
@@ -180,6 +182,7 @@ int main(int argc, char** argv) {
 
     MotorRecording recording;
     std::string input;
+    std::optional<double> jitter_floor;
     if (synthetic) {
       if (!(duration > 0 && duration <= 3600)) return InvalidArgument("--duration must be in (0, 3600]");
       if (!(jitter_correlation >= 0 && jitter_correlation < 1)) {
@@ -194,6 +197,11 @@ int main(int argc, char** argv) {
       }
       options.jitter_sigma = jitter_sigma;
       recording = GeneratePerformance(options);
+      if (jitter_correlation == 0) {  // the floor assumes jitter independent per frame
+        PerformanceOptions clean = options;
+        clean.jitter_sigma = 0;
+        jitter_floor = JitterEntropyFloorKbps(GeneratePerformance(clean), jitter_sigma, config);
+      }
       input = "synthetic seed " + std::to_string(seed);
     } else {
       MIMIC_ASSIGN_OR_RETURN(recording, ReadMotorRecording(recording_path));
@@ -221,6 +229,10 @@ int main(int argc, char** argv) {
                 predictor.c_str());
     std::printf("payload          %.3f kbit/s  (%.1f bits/frame, %lld bytes)\n", r.payload_kbps,
                 r.bits_per_frame, static_cast<long long>(r.payload_bytes));
+    if (jitter_floor) {
+      std::printf("jitter floor     %.3f kbit/s: entropy of the quantised jitter alone "
+                  "(sigma %.4g, white)\n", *jitter_floor, jitter_sigma);
+    }
     std::printf("packets          %.2f /s\n", r.packets_per_s);
     std::printf("wire IPv4        %.3f kbit/s   with --key %.3f kbit/s\n", r.wire_kbps_ipv4,
                 r.sealed_wire_kbps_ipv4);
@@ -243,7 +255,7 @@ int main(int argc, char** argv) {
     if (!alt.empty()) {
       std::printf("alternatives (same quantised values):\n");
       for (const auto& a : alt) {
-        std::printf("  %-58s %8.3f kbit/s %7.1f bits/frame\n", a.name.c_str(), a.payload_kbps,
+        std::printf("  %-84s %8.3f kbit/s %7.1f bits/frame\n", a.name.c_str(), a.payload_kbps,
                     a.bits_per_frame);
       }
     }
@@ -258,7 +270,7 @@ int main(int argc, char** argv) {
     }
     if (!r.bit_exact) return Internal("decoder output differs from the encoder's reconstruction");
     if (!json_path.empty()) {
-      MIMIC_RETURN_IF_ERROR(WriteFileAtomic(json_path, ReportJson(input, config, r, alt, h264)));
+      MIMIC_RETURN_IF_ERROR(WriteFileAtomic(json_path, ReportJson(input, config, r, alt, h264, jitter_floor)));
     }
     if (!plot_path.empty()) {
       Series payload{"payload", r.window_time_s, r.window_payload_kbps, std::nullopt};

@@ -56,3 +56,35 @@ TEST(BitrateReportTest, AlternativesIncludeRawAndRangeCodedRows) {
 
 }  // namespace
 }  // namespace mimic
+
+namespace mimic {
+namespace {
+
+TEST(BitrateReportTest, JitterFloorGrowsWithSigmaAndIsZeroWithoutJitter) {
+  PerformanceOptions clean;
+  clean.jitter_sigma = 0;
+  const auto rec = GeneratePerformance(clean);
+  const MotorCodecConfig config;
+  EXPECT_EQ(JitterEntropyFloorKbps(rec, 0, config), 0);
+  const double small = JitterEntropyFloorKbps(rec, 0.002, config);
+  const double spec = JitterEntropyFloorKbps(rec, 0.01, config);
+  EXPECT_GT(small, 0);
+  EXPECT_GT(spec, small);
+  // White jitter of sigma 0.01 on all 30 controls at 1/128 steps carries
+  // more than 1 kbit/s by itself: no codec meeting the error bound can code
+  // the benchmark trajectory in less.
+  EXPECT_GT(spec, 1.0);
+}
+
+TEST(BitrateReportTest, CodecStaysAboveTheJitterFloor) {
+  PerformanceOptions o;
+  o.duration_s = 20;
+  PerformanceOptions clean = o;
+  clean.jitter_sigma = 0;
+  auto r = MeasureBitrate(GeneratePerformance(o), MotorCodecConfig::LowBitrate());
+  ASSERT_TRUE(r.ok());
+  EXPECT_GT(r->payload_kbps, JitterEntropyFloorKbps(GeneratePerformance(clean), 0.01, {}));
+}
+
+}  // namespace
+}  // namespace mimic
