@@ -22,8 +22,10 @@ constexpr uint8_t kFlagTime = 1u << 1;
 constexpr uint8_t kFlagLevels = 1u << 2;
 constexpr int kPredictorShift = 3;  // bits 3-4: Predictor
 constexpr uint8_t kPredictorMask = 3u << kPredictorShift;
+// Bits 5-7 are zero in version 1; a later bitstream version sets them (the
+// version itself is agreed in the Hello/Accept handshake).
 constexpr uint8_t kFlagReserved = 0xE0;
-constexpr size_t kHeaderBytes = 2;
+constexpr size_t kHeaderBytes = 1;
 constexpr size_t kLevelsBytes = 2 * kNumControls;
 
 struct MagnitudeModels {
@@ -485,7 +487,6 @@ EncodedBundle MotorEncoder::EncodeFrames(const std::vector<MotorFrame>& frames, 
   flags |= static_cast<uint8_t>(static_cast<uint8_t>(intra ? config_.predictor : state.predictor)
                                 << kPredictorShift);
   std::string& out = bundle.payload;
-  out.push_back(static_cast<char>(kBitstreamVersion));
   out.push_back(static_cast<char>(flags));
   if (custom_levels) {
     for (uint16_t l : config_.levels) {
@@ -566,12 +567,11 @@ StatusOr<DecodedBundle> MotorDecoder::Decode(const EncodedBundle& bundle) {
     return Corrupt("capture time out of range");
   }
   const auto* bytes = reinterpret_cast<const uint8_t*>(bundle.payload.data());
-  if (bytes[0] != kBitstreamVersion) {
-    return Unsupported("bitstream version " + std::to_string(bytes[0]) + ", expected " +
+  const uint8_t flags = bytes[0];
+  if (flags & kFlagReserved) {
+    return Unsupported("bundle uses flags of a bitstream version after " +
                        std::to_string(kBitstreamVersion));
   }
-  const uint8_t flags = bytes[1];
-  if (flags & kFlagReserved) return Corrupt("reserved bundle flags set");
   const bool intra = flags & kFlagIntra;
   const int predictor_bits = (flags & kPredictorMask) >> kPredictorShift;
   if (predictor_bits > static_cast<int>(Predictor::kNone)) return Corrupt("unknown predictor");

@@ -233,8 +233,8 @@ TEST(MotorCodecTest, StillControlsCostAlmostNothing) {
     }
   }
   ASSERT_EQ(p_bundles, 20u);
-  // Two header bytes and at most one coded byte for ten still frames.
-  EXPECT_LE(p_bytes, p_bundles * 3);
+  // The flags byte and at most one coded byte for ten still frames.
+  EXPECT_LE(p_bytes, p_bundles * 2);
 }
 
 TEST(MotorCodecTest, CaptureTimeJitterIsCodedToTheMillisecond) {
@@ -249,7 +249,7 @@ TEST(MotorCodecTest, CaptureTimeJitterIsCodedToTheMillisecond) {
   size_t i = 0;
   for (const auto& b : bundles) {
     EXPECT_EQ(b.capture_time_us, frames[i].capture_time_us);
-    EXPECT_NE(b.payload[1] & 2, 0) << "time deviations flagged";
+    EXPECT_NE(b.payload[0] & 2, 0) << "time deviations flagged";
     auto out = dec.Decode(b);
     ASSERT_TRUE(out.ok());
     for (const auto& f : out->frames) {
@@ -263,7 +263,7 @@ TEST(MotorCodecTest, CaptureTimeJitterIsCodedToTheMillisecond) {
 TEST(MotorCodecTest, NominalFrameTimesCostNoTimeBits) {
   MotorEncoder enc(MotorCodecConfig::LowBitrate());
   for (const auto& b : EncodeAll(enc, RandomPerformance(11, 50))) {
-    EXPECT_EQ(b.payload[1] & 2, 0);
+    EXPECT_EQ(b.payload[0] & 2, 0);
   }
   EXPECT_EQ(enc.stats().time_bits, 0);
 }
@@ -403,8 +403,8 @@ TEST(MotorCodecTest, GarbageNeverCrashesAndNeverYieldsOutOfRangeValues) {
     } else {
       b.payload.resize(rng() % 80);
       for (auto& ch : b.payload) ch = static_cast<char>(rng());
-      if (!b.payload.empty() && trial % 3 == 0) b.payload[0] = static_cast<char>(kBitstreamVersion);
-      if (b.payload.size() > 1 && trial % 5 == 0) b.payload[1] = 1;
+      // Often a plausible flags byte (intra, maybe times) so the body is parsed.
+      if (!b.payload.empty() && trial % 3 == 0) b.payload[0] = static_cast<char>(1 + 2 * ((trial / 3) % 2));
     }
     b.frame_count = 1 + static_cast<uint32_t>(rng() % kMaxFramesPerBundle);
     b.frame_interval_us = kInterval;
@@ -434,12 +434,15 @@ TEST(MotorCodecTest, OversizedOrMiscountedBundlesAreRejectedBeforeDecoding) {
   EncodedBundle interval = b;
   interval.frame_interval_us = 0;
   EXPECT_EQ(dec.Decode(interval).status().code(), StatusCode::kCorrupt);
-  EncodedBundle version = b;
-  version.payload[0] = 9;
-  EXPECT_EQ(dec.Decode(version).status().code(), StatusCode::kUnsupported);
-  EncodedBundle reserved = b;
-  reserved.payload[1] = static_cast<char>(reserved.payload[1] | 0x80);
-  EXPECT_EQ(dec.Decode(reserved).status().code(), StatusCode::kCorrupt);
+  EncodedBundle later_version = b;
+  later_version.payload[0] = static_cast<char>(later_version.payload[0] | 0x80);
+  EXPECT_EQ(dec.Decode(later_version).status().code(), StatusCode::kUnsupported);
+  EncodedBundle bad_predictor = b;
+  bad_predictor.payload[0] = static_cast<char>(bad_predictor.payload[0] | 0x18);
+  EXPECT_EQ(dec.Decode(bad_predictor).status().code(), StatusCode::kCorrupt);
+  EncodedBundle table_in_p = b;
+  table_in_p.payload[0] = 0x04;
+  EXPECT_EQ(dec.Decode(table_in_p).status().code(), StatusCode::kCorrupt);
   EXPECT_TRUE(dec.Decode(b).ok());
 }
 
