@@ -15,8 +15,8 @@ namespace mimic {
 
 namespace {
 
-constexpr int kPrefixContexts = 6;   // Exp-Golomb prefix bits 0..4, then shared
-constexpr int kMaxPrefixBits = 13;   // magnitudes below 2^13 - 1 >= kMaxLevels
+constexpr int kPrefixContexts = 6;  // Exp-Golomb prefix bits 0..4, then shared
+constexpr int kMaxPrefixBits = 13;  // magnitudes below 2^13 - 1 >= kMaxLevels
 constexpr uint8_t kFlagIntra = 1u << 0;
 constexpr uint8_t kFlagTime = 1u << 1;
 constexpr uint8_t kFlagLevels = 1u << 2;
@@ -40,13 +40,13 @@ int SignState(int32_t r) { return r == 0 ? 0 : r > 0 ? 1 : 2; }
 
 // Context sets: index 0 for intra frames, 1 for P frames.
 struct Models {
-  BitModel frame_zero[2];                                // [previous frame all zero]
+  BitModel frame_zero[2];  // [previous frame all zero]
   // [intra][class][...]: the class is the control's region in intra frames
   // and its activity (ActivityClass) in P frames, so controls that behave
   // alike share statistics and the models learn fast after every reset.
   BitModel zero[2][kContextClasses][3][3];  // [..][last zero, +-1, larger][reference state]
-  BitModel sign[2][kContextClasses][3][3];               // [..][last sign][ref sign]
-  MagnitudeModels magnitude[2][kContextClasses][2];      // [..][|last| > 1]
+  BitModel sign[2][kContextClasses][3][3];  // [..][last sign][ref sign]
+  MagnitudeModels magnitude[2][kContextClasses][2];  // [..][|last| > 1]
   BitModel time_zero, time_sign;
   MagnitudeModels time_magnitude;
 
@@ -55,7 +55,8 @@ struct Models {
     // zero after a zero.
     for (auto& per_c : zero[1]) {
       for (int last = 0; last < 3; ++last) {
-        for (auto& m : per_c[last]) m.p = static_cast<uint16_t>(last == 0 ? kProbOne * 15 / 16 : kProbOne / 2);
+        for (auto& m : per_c[last])
+          m.p = static_cast<uint16_t>(last == 0 ? kProbOne * 15 / 16 : kProbOne / 2);
       }
     }
   }
@@ -94,7 +95,7 @@ struct CodecState {
   std::array<int64_t, kNumControls> sxy{}, sxx{};
   // Backward-adaptive choice between the stream's predictor and a smoothed
   // value (better for a still control under white tracker noise).
-  std::array<int32_t, kNumControls> smooth{};                // q * kSmoothScale
+  std::array<int32_t, kNumControls> smooth{};                              // q * kSmoothScale
   std::array<int32_t, kNumControls> err_main{}, err_smooth{}, err_rest{};  // decayed |error|
   bool prev_frame_zero = false;
   Models models;
@@ -155,7 +156,8 @@ int ActivityClass(const CodecState& s, int c) {
 
 int32_t CrossPrediction(const CodecState& s, int c, int32_t reference_innovation) {
   if (s.sxx[c] < kCrossMinEnergy || reference_innovation == 0) return 0;
-  const int64_t beta = std::clamp<int64_t>(s.sxy[c] * 256 / s.sxx[c], -kCrossMaxBeta, kCrossMaxBeta);
+  const int64_t beta =
+      std::clamp<int64_t>(s.sxy[c] * 256 / s.sxx[c], -kCrossMaxBeta, kCrossMaxBeta);
   const int64_t v = beta * reference_innovation;
   return static_cast<int32_t>(v >= 0 ? (v + 128) / 256 : -((-v + 128) / 256));
 }
@@ -286,17 +288,22 @@ bool CodeFrame(IO& io, CodecState& s, bool intra, std::array<int32_t, kNumContro
       s.smooth[c] = q[c] * kSmoothScale;
     } else if (s.predictor != Predictor::kNone) {
       // Scaled by 16 so the decay keeps precision; both stay below 2^31.
-      s.err_main[c] += 16 * std::abs(q[c] - MainPrediction(s, c)) - (s.err_main[c] >> kErrorDecayShift);
-      s.err_smooth[c] += 16 * std::abs(q[c] - SmoothPrediction(s, c)) - (s.err_smooth[c] >> kErrorDecayShift);
-      s.err_rest[c] += 16 * std::abs(q[c] - NeutralQ(c, s.levels[c])) - (s.err_rest[c] >> kErrorDecayShift);
+      s.err_main[c] +=
+          16 * std::abs(q[c] - MainPrediction(s, c)) - (s.err_main[c] >> kErrorDecayShift);
+      s.err_smooth[c] +=
+          16 * std::abs(q[c] - SmoothPrediction(s, c)) - (s.err_smooth[c] >> kErrorDecayShift);
+      s.err_rest[c] +=
+          16 * std::abs(q[c] - NeutralQ(c, s.levels[c])) - (s.err_rest[c] >> kErrorDecayShift);
       s.smooth[c] += (q[c] * kSmoothScale - s.smooth[c]) >> kSmoothShift;
     }
     s.q2[c] = intra ? q[c] : s.q1[c];
     s.q1[c] = q[c];
     const int ref = ReferenceControl(c);
     if (!intra && ref >= 0) {
-      s.sxy[c] += int64_t{innovation[c]} * innovation[ref] * kCrossScale - (s.sxy[c] >> kCrossDecayShift);
-      s.sxx[c] += int64_t{innovation[ref]} * innovation[ref] * kCrossScale - (s.sxx[c] >> kCrossDecayShift);
+      s.sxy[c] +=
+          int64_t{innovation[c]} * innovation[ref] * kCrossScale - (s.sxy[c] >> kCrossDecayShift);
+      s.sxx[c] +=
+          int64_t{innovation[ref]} * innovation[ref] * kCrossScale - (s.sxx[c] >> kCrossDecayShift);
     }
   }
   s.prev_frame_zero = frame_zero;
@@ -317,8 +324,7 @@ MotorVector Reconstruct(const CodecState& s, const std::array<int32_t, kNumContr
 }
 
 bool DefaultLevels(const std::array<uint16_t, kNumControls>& levels) {
-  return std::all_of(levels.begin(), levels.end(),
-                     [](uint16_t l) { return l == kDefaultLevels; });
+  return std::all_of(levels.begin(), levels.end(), [](uint16_t l) { return l == kDefaultLevels; });
 }
 
 }  // namespace
@@ -418,9 +424,9 @@ void MotorEncoder::EncodePending(std::vector<EncodedBundle>* out) {
   if (pending_.empty()) return;
   const uint32_t first = pending_.front().frame_number;
   const uint32_t n = static_cast<uint32_t>(pending_.size());
-  const bool intra = force_intra_ || !have_intra_ ||
-                     (first - last_intra_frame_) + n - 1 >=
-                         static_cast<uint32_t>(config_.intra_period_frames);
+  const bool intra =
+      force_intra_ || !have_intra_ ||
+      (first - last_intra_frame_) + n - 1 >= static_cast<uint32_t>(config_.intra_period_frames);
   // Encode on a copy: if the payload would exceed the bundle limit, split.
   CodecState trial = *state_;
   std::vector<MotorFrame> recon;
@@ -472,10 +478,10 @@ EncodedBundle MotorEncoder::EncodeFrames(const std::vector<MotorFrame>& frames, 
   for (size_t k = 1; k < frames.size(); ++k) {
     const Micros nominal =
         bundle.capture_time_us + static_cast<Micros>(k) * config_.frame_interval_us;
-    const double d = std::nearbyint(static_cast<double>(frames[k].capture_time_us - nominal) /
-                                    kTimeQuantumUs);
-    deviation[k] = static_cast<int32_t>(std::clamp(
-        d, -static_cast<double>(kMaxTimeDeviationQuanta), double(kMaxTimeDeviationQuanta)));
+    const double d =
+        std::nearbyint(static_cast<double>(frames[k].capture_time_us - nominal) / kTimeQuantumUs);
+    deviation[k] = static_cast<int32_t>(std::clamp(d, -static_cast<double>(kMaxTimeDeviationQuanta),
+                                                   double(kMaxTimeDeviationQuanta)));
     any_deviation = any_deviation || deviation[k] != 0;
   }
 
@@ -550,8 +556,8 @@ void MotorDecoder::Reset() {
 
 StatusOr<DecodedBundle> MotorDecoder::Decode(const EncodedBundle& bundle) {
   if (bundle.frame_count < 1 || bundle.frame_count > kMaxFramesPerBundle) {
-    return Corrupt("bundle frame count " + std::to_string(bundle.frame_count) +
-                   " outside [1, " + std::to_string(kMaxFramesPerBundle) + "]");
+    return Corrupt("bundle frame count " + std::to_string(bundle.frame_count) + " outside [1, " +
+                   std::to_string(kMaxFramesPerBundle) + "]");
   }
   if (bundle.payload.size() > kMaxBundlePayloadBytes) {
     return Corrupt("bundle payload of " + std::to_string(bundle.payload.size()) +
@@ -583,8 +589,7 @@ StatusOr<DecodedBundle> MotorDecoder::Decode(const EncodedBundle& bundle) {
     const int32_t ahead = static_cast<int32_t>(bundle.first_frame - next_frame_);
     if (ahead < 0) {
       return InvalidArgument("stale bundle: frame " + std::to_string(bundle.first_frame) +
-                             " is before the next expected frame " +
-                             std::to_string(next_frame_));
+                             " is before the next expected frame " + std::to_string(next_frame_));
     }
     if (ahead > 0 && !intra) synced_ = false;
   }
@@ -629,8 +634,7 @@ StatusOr<DecodedBundle> MotorDecoder::Decode(const EncodedBundle& bundle) {
     }
     MotorFrame f;
     f.frame_number = bundle.first_frame + k;
-    f.capture_time_us = bundle.capture_time_us +
-                        static_cast<Micros>(k) * bundle.frame_interval_us +
+    f.capture_time_us = bundle.capture_time_us + static_cast<Micros>(k) * bundle.frame_interval_us +
                         static_cast<Micros>(deviation) * kTimeQuantumUs;
     f.motor = Reconstruct(s, q);
     if (!IsInRange(f.motor)) return Internal("reconstruction out of range");

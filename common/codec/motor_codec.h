@@ -67,8 +67,8 @@ inline constexpr int64_t kMaxTimeDeviationQuanta = 1000;  // |deviation| <= 1 s
 struct MotorCodecConfig {
   // Quantiser steps across each control's range; L_c in [kMinLevels, kMaxLevels].
   std::array<uint16_t, kNumControls> levels;
-  int intra_period_frames = 30;   // intra frames at most this far apart (1..3600)
-  int frames_per_bundle = 10;     // 1..kMaxFramesPerBundle
+  int intra_period_frames = 30;  // intra frames at most this far apart (1..3600)
+  int frames_per_bundle = 10;    // 1..kMaxFramesPerBundle
   uint32_t frame_interval_us = 33333;
   Predictor predictor = Predictor::kPrevious;
 
@@ -92,7 +92,7 @@ struct EncoderStats {
   std::array<double, kNumControls> control_bits{};
   double frame_flag_bits = 0;  // the per-frame "all residuals zero" bit
   double time_bits = 0;
-  double intra_bits = 0;        // all bits of intra frames (also counted above)
+  double intra_bits = 0;  // all bits of intra frames (also counted above)
   int64_t frames = 0;
   int64_t intra_frames = 0;
   int64_t bundles = 0;
@@ -128,9 +128,8 @@ class MotorEncoder {
 
  private:
   void EncodePending(std::vector<EncodedBundle>* out);
-  EncodedBundle EncodeFrames(const std::vector<MotorFrame>& frames, bool intra,
-                             CodecState& state, std::vector<MotorFrame>* recon,
-                             EncoderStats* stats) const;
+  EncodedBundle EncodeFrames(const std::vector<MotorFrame>& frames, bool intra, CodecState& state,
+                             std::vector<MotorFrame>* recon, EncoderStats* stats) const;
 
   MotorCodecConfig config_;
   std::unique_ptr<CodecState> state_;

@@ -46,7 +46,9 @@ struct BitModel {
     const int shift = count < kAdaptShift ? count + 1 : kAdaptShift;
     if (count < kAdaptShift) ++count;
     int next = bit ? p - (p >> shift) : p + ((kProbOne - p) >> shift);
-    next = next < kProbMin ? kProbMin : next > int{kProbOne - kProbMin} ? kProbOne - kProbMin : next;
+    next = next < kProbMin                   ? kProbMin
+           : next > int{kProbOne - kProbMin} ? kProbOne - kProbMin
+                                             : next;
     p = static_cast<uint16_t>(next);
   }
   // Cost in 1/256 bit of coding `bit` with this model (for analysis only).

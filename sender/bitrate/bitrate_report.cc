@@ -85,8 +85,8 @@ StatusOr<BitrateReport> MeasureBitrate(const MotorRecording& recording,
   for (const EncodedBundle& b : bundles) {
     auto out = decoder.Decode(b);
     if (!out.ok()) {
-      return Internal("decoder rejected bundle at frame " + std::to_string(b.first_frame) +
-                      ": " + out.status().ToString());
+      return Internal("decoder rejected bundle at frame " + std::to_string(b.first_frame) + ": " +
+                      out.status().ToString());
     }
     decoded.insert(decoded.end(), out->frames.begin(), out->frames.end());
     const size_t packet = FramePacketBytes(b, sequence);
@@ -138,7 +138,8 @@ StatusOr<BitrateReport> MeasureBitrate(const MotorRecording& recording,
       }
       const double range = static_cast<double>(Info(c).max) - Info(c).min;
       const double e = std::abs(static_cast<double>(decoded[i].motor[c]) -
-                                static_cast<double>(recording.frames[i].motor[c])) / range;
+                                static_cast<double>(recording.frames[i].motor[c])) /
+                       range;
       sum_sq += e * e;
       r.max_abs_error_per_control[c] = std::max(r.max_abs_error_per_control[c], e);
       if (e > r.max_abs_error) {
@@ -189,7 +190,8 @@ std::vector<AlternativeRow> MeasureAlternatives(const MotorRecording& recording,
   const double fps = recording.frame_rate_millihz / 1000.0;
   const double frames = static_cast<double>(recording.frames.size());
   auto add = [&](const std::string& name, double bits) {
-    rows.push_back({name, frames > 0 ? bits * fps / frames / 1000 : 0, frames > 0 ? bits / frames : 0});
+    rows.push_back(
+        {name, frames > 0 ? bits * fps / frames / 1000 : 0, frames > 0 ? bits / frames : 0});
   };
   // Quantised values, as the codec's quantiser makes them.
   std::vector<std::array<int32_t, kNumControls>> q(recording.frames.size());
@@ -227,7 +229,8 @@ std::vector<AlternativeRow> MeasureAlternatives(const MotorRecording& recording,
   const int n = config.frames_per_bundle;
   const Variant variants[] = {
       {"range coder, no prediction", Predictor::kNone, n},
-      {"range coder, previous value/smoothed/rest + cross-control (default)", Predictor::kPrevious, n},
+      {"range coder, previous value/smoothed/rest + cross-control (default)", Predictor::kPrevious,
+       n},
       {"range coder, linear/smoothed/rest + cross-control", Predictor::kLinear, n},
       {"range coder, previous value/smoothed/rest + cross-control", Predictor::kPrevious, 1},
   };

@@ -38,7 +38,7 @@ struct BitrateReport {
   double keepalive_kbps_ipv4 = 0, keepalive_kbps_ipv6 = 0;
   double bits_per_frame = 0;
   std::array<double, kNumControls> bits_per_frame_per_control{};  // ideal code length
-  double intra_bit_share = 0;  // of the ideal code length
+  double intra_bit_share = 0;                                     // of the ideal code length
   // Reconstruction error against the input, in units of the control's range.
   double max_abs_error = 0;
   int max_abs_error_control = 0;
@@ -52,8 +52,7 @@ struct BitrateReport {
 // Runs `config` over `recording`. Fails only if the decoder rejects a bundle
 // the encoder produced (a codec bug, reported as kInternal).
 StatusOr<BitrateReport> MeasureBitrate(const MotorRecording& recording,
-                                       const MotorCodecConfig& config,
-                                       bool show_progress = false);
+                                       const MotorCodecConfig& config, bool show_progress = false);
 
 // One row of the alternatives table: bits a coding of the same quantised
 // values would take.

@@ -41,8 +41,8 @@ StatusOr<std::string> Run(const std::vector<std::string>& args) {
   waitpid(pid, &status, 0);
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
     const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    return Unavailable(args[0] + (code == 127 ? " not found" : " failed with exit code " +
-                                                                   std::to_string(code)));
+    return Unavailable(
+        args[0] + (code == 127 ? " not found" : " failed with exit code " + std::to_string(code)));
   }
   return out;
 }
@@ -59,8 +59,8 @@ StatusOr<H264Reference> EncodeH264Reference(const std::string& video, int crf,
   ref.preset = preset;
   MIMIC_ASSIGN_OR_RETURN(
       std::string duration,
-      Run({"ffprobe", "-v", "error", "-select_streams", "v:0", "-show_entries",
-           "format=duration", "-of", "default=noprint_wrappers=1:nokey=1", video}));
+      Run({"ffprobe", "-v", "error", "-select_streams", "v:0", "-show_entries", "format=duration",
+           "-of", "default=noprint_wrappers=1:nokey=1", video}));
   ref.duration_s = std::atof(duration.c_str());
   if (!(ref.duration_s > 0)) return Corrupt(video + ": ffprobe reports no duration");
   char tmpl[] = "/tmp/mimic-h264-XXXXXX";

@@ -77,8 +77,8 @@ std::string ReportJson(const std::string& input, const MotorCodecConfig& config,
   if (jitter_floor) field("jitter_entropy_floor_kbps", JsonNumber(*jitter_floor));
   std::string per = "{";
   for (int c = 0; c < kNumControls; ++c) {
-    per += (c ? ", " : "") + JsonString(std::string(Info(c).name)) + ": {\"bits_per_frame\": " +
-           JsonNumber(r.bits_per_frame_per_control[c]) +
+    per += (c ? ", " : "") + JsonString(std::string(Info(c).name)) +
+           ": {\"bits_per_frame\": " + JsonNumber(r.bits_per_frame_per_control[c]) +
            ", \"max_abs_error\": " + JsonNumber(r.max_abs_error_per_control[c]) + "}";
   }
   field("controls", per + "}");
@@ -90,19 +90,20 @@ std::string ReportJson(const std::string& input, const MotorCodecConfig& config,
   }
   field("alternatives", alt + "]");
   if (h264) {
-    field("h264", "{\"video\": " + JsonString(h264->video) + ", \"crf\": " +
-                      std::to_string(h264->crf) + ", \"preset\": " + JsonString(h264->preset) +
-                      ", \"duration_s\": " + JsonNumber(h264->duration_s) +
-                      ", \"kbps\": " + JsonNumber(h264->kbps) + ", \"ratio_to_wire_ipv4\": " +
-                      JsonNumber(h264->kbps / std::max(r.wire_kbps_ipv4, 1e-9)) +
-                      ", \"ratio_to_payload\": " +
-                      JsonNumber(h264->kbps / std::max(r.payload_kbps, 1e-9)) + "}");
+    field("h264",
+          "{\"video\": " + JsonString(h264->video) + ", \"crf\": " + std::to_string(h264->crf) +
+              ", \"preset\": " + JsonString(h264->preset) +
+              ", \"duration_s\": " + JsonNumber(h264->duration_s) +
+              ", \"kbps\": " + JsonNumber(h264->kbps) + ", \"ratio_to_wire_ipv4\": " +
+              JsonNumber(h264->kbps / std::max(r.wire_kbps_ipv4, 1e-9)) +
+              ", \"ratio_to_payload\": " + JsonNumber(h264->kbps / std::max(r.payload_kbps, 1e-9)) +
+              "}");
   }
   std::string series = "[";
   for (size_t i = 0; i < r.window_time_s.size(); ++i) {
     series += std::string(i ? ", " : "") + "[" + JsonNumber(r.window_time_s[i]) + ", " +
-              JsonNumber(r.window_payload_kbps[i]) + ", " +
-              JsonNumber(r.window_wire_kbps_ipv4[i]) + "]";
+              JsonNumber(r.window_payload_kbps[i]) + ", " + JsonNumber(r.window_wire_kbps_ipv4[i]) +
+              "]";
   }
   field("per_second_time_payload_wire_ipv4_kbps", series + "]", true);
   return j + "}\n";
@@ -119,8 +120,7 @@ int main(int argc, char** argv) {
   int64_t frames_per_bundle = 10, intra_period = 30, levels = kDefaultLevels, seed = 1;
   int64_t crf = 23;
   double duration = 60, jitter_correlation = 0, jitter_sigma = 0.01;
-  Flags flags("mimic-bitrate",
-              "(--recording FILE | --synthetic) [options]",
+  Flags flags("mimic-bitrate", "(--recording FILE | --synthetic) [options]",
               "Runs Mimic's motor codec over an activation recording or the scripted\n"
               "performance and reports payload kbit/s, packets/s, wire kbit/s for IPv4\n"
               "and IPv6 (28/48 bytes of headers a packet, real protobuf FramePacket\n"
@@ -130,7 +130,8 @@ int main(int argc, char** argv) {
               "--crf and reports that bitrate and the ratio.");
   flags.AddString("recording", &recording_path, "a motor recording (.mimicrec) to encode", "FILE");
   flags.AddBool("synthetic", &synthetic, "encode the scripted performance instead");
-  flags.AddString("video", &video, "a video through the sender pipeline (not yet available)", "FILE");
+  flags.AddString("video", &video, "a video through the sender pipeline (not yet available)",
+                  "FILE");
   flags.AddInt("seed", &seed, "scripted performance: random seed");
   flags.AddDouble("duration", &duration, "scripted performance: length in seconds", "S");
   flags.AddDouble("jitter-sigma", &jitter_sigma,
@@ -138,11 +139,13 @@ int main(int argc, char** argv) {
   flags.AddDouble("jitter-correlation", &jitter_correlation,
                   "scripted performance: frame-to-frame correlation of the tracker jitter");
   flags.AddString("save-recording", &save_recording, "also write the input as a recording", "FILE");
-  flags.AddInt("frames-per-bundle", &frames_per_bundle, "frames a packet (10 low-bitrate, 1 low-latency)");
+  flags.AddInt("frames-per-bundle", &frames_per_bundle,
+               "frames a packet (10 low-bitrate, 1 low-latency)");
   flags.AddInt("intra-period", &intra_period, "intra frames at most this many frames apart");
   flags.AddInt("levels", &levels, "quantiser steps across every control's range");
   flags.AddString("predictor", &predictor, "previous, linear or none", "NAME");
-  flags.AddBool("alternatives", &alternatives, "also measure alternative codings of the same values");
+  flags.AddBool("alternatives", &alternatives,
+                "also measure alternative codings of the same values");
   flags.AddString("json", &json_path, "write the report as JSON", "FILE");
   flags.AddString("plot", &plot_path, "write a PNG plot of bitrate over time", "FILE");
   flags.AddString("h264", &h264_video, "encode this video with libx264 for comparison", "VIDEO");
@@ -184,7 +187,8 @@ int main(int argc, char** argv) {
     std::string input;
     std::optional<double> jitter_floor;
     if (synthetic) {
-      if (!(duration > 0 && duration <= 3600)) return InvalidArgument("--duration must be in (0, 3600]");
+      if (!(duration > 0 && duration <= 3600))
+        return InvalidArgument("--duration must be in (0, 3600]");
       if (!(jitter_correlation >= 0 && jitter_correlation < 1)) {
         return InvalidArgument("--jitter-correlation must be in [0, 1)");
       }
@@ -211,7 +215,8 @@ int main(int argc, char** argv) {
     config.frame_interval_us =
         static_cast<uint32_t>(std::lround(1e9 / recording.frame_rate_millihz));
     MIMIC_RETURN_IF_ERROR(ValidateConfig(config));
-    if (!save_recording.empty()) MIMIC_RETURN_IF_ERROR(WriteMotorRecording(save_recording, recording));
+    if (!save_recording.empty())
+      MIMIC_RETURN_IF_ERROR(WriteMotorRecording(save_recording, recording));
 
     MIMIC_ASSIGN_OR_RETURN(BitrateReport r, MeasureBitrate(recording, config, progress));
     std::vector<AlternativeRow> alt;
@@ -224,14 +229,16 @@ int main(int argc, char** argv) {
     std::printf("input            %s: %lld frames, %.1f s at %.3f fps\n", input.c_str(),
                 static_cast<long long>(r.frames), r.duration_s,
                 recording.frame_rate_millihz / 1000.0);
-    std::printf("codec            %d frames/bundle, intra every <= %d frames, %d levels, %s prediction\n",
-                config.frames_per_bundle, config.intra_period_frames, config.levels[0],
-                predictor.c_str());
+    std::printf(
+        "codec            %d frames/bundle, intra every <= %d frames, %d levels, %s prediction\n",
+        config.frames_per_bundle, config.intra_period_frames, config.levels[0], predictor.c_str());
     std::printf("payload          %.3f kbit/s  (%.1f bits/frame, %lld bytes)\n", r.payload_kbps,
                 r.bits_per_frame, static_cast<long long>(r.payload_bytes));
     if (jitter_floor) {
-      std::printf("jitter floor     %.3f kbit/s: entropy of the quantised jitter alone "
-                  "(sigma %.4g, white)\n", *jitter_floor, jitter_sigma);
+      std::printf(
+          "jitter floor     %.3f kbit/s: entropy of the quantised jitter alone "
+          "(sigma %.4g, white)\n",
+          *jitter_floor, jitter_sigma);
     }
     std::printf("packets          %.2f /s\n", r.packets_per_s);
     std::printf("wire IPv4        %.3f kbit/s   with --key %.3f kbit/s\n", r.wire_kbps_ipv4,
@@ -260,17 +267,22 @@ int main(int argc, char** argv) {
       }
     }
     if (h264) {
-      std::printf("H.264            %s: %.1f kbit/s (libx264 crf %d, preset %s); %.0fx the IPv4 wire rate\n",
-                  h264->video.c_str(), h264->kbps, h264->crf, h264->preset.c_str(),
-                  h264->kbps / std::max(r.wire_kbps_ipv4, 1e-9));
+      std::printf(
+          "H.264            %s: %.1f kbit/s (libx264 crf %d, preset %s); %.0fx the IPv4 wire "
+          "rate\n",
+          h264->video.c_str(), h264->kbps, h264->crf, h264->preset.c_str(),
+          h264->kbps / std::max(r.wire_kbps_ipv4, 1e-9));
       if (synthetic || !recording_path.empty()) {
-        std::printf("                 (the activation figures are from %s, not from this video: "
-                    "video input needs the sender pipeline)\n", input.c_str());
+        std::printf(
+            "                 (the activation figures are from %s, not from this video: "
+            "video input needs the sender pipeline)\n",
+            input.c_str());
       }
     }
     if (!r.bit_exact) return Internal("decoder output differs from the encoder's reconstruction");
     if (!json_path.empty()) {
-      MIMIC_RETURN_IF_ERROR(WriteFileAtomic(json_path, ReportJson(input, config, r, alt, h264, jitter_floor)));
+      MIMIC_RETURN_IF_ERROR(
+          WriteFileAtomic(json_path, ReportJson(input, config, r, alt, h264, jitter_floor)));
     }
     if (!plot_path.empty()) {
       Series payload{"payload", r.window_time_s, r.window_payload_kbps, std::nullopt};

@@ -23,7 +23,8 @@ class Rng {
       return spare_;
     }
     double u1;
-    do u1 = Uniform(); while (u1 <= 0.0);
+    do u1 = Uniform();
+    while (u1 <= 0.0);
     const double u2 = Uniform();
     const double r = std::sqrt(-2.0 * std::log(u1));
     spare_ = r * std::sin(2 * kPi * u2);
@@ -92,7 +93,8 @@ MotorRecording GeneratePerformance(const PerformanceOptions& o) {
   for (int i = 0; i < segments; ++i) {
     expressions.push_back(current);
     int next;
-    do next = static_cast<int>(rng.Uniform() * 4) % 4; while (next == current);
+    do next = static_cast<int>(rng.Uniform() * 4) % 4;
+    while (next == current);
     current = next;
   }
   // Blink times: intervals uniform in [2, 6] s.
@@ -157,7 +159,8 @@ MotorRecording GeneratePerformance(const PerformanceOptions& o) {
     v[kDepressorLabiiInferioris] += static_cast<float>(0.6 * open);
     v[kLevatorLabiiSuperiorisL] += static_cast<float>(0.25 * open);
     v[kLevatorLabiiSuperiorisR] += static_cast<float>(0.25 * open);
-    v[kOrbicularisOris] += static_cast<float>(envelope * syllable_round * (0.5 + 0.5 * std::sin(phase)));
+    v[kOrbicularisOris] +=
+        static_cast<float>(envelope * syllable_round * (0.5 + 0.5 * std::sin(phase)));
     v[kMentalis] += static_cast<float>(envelope * 0.3 * std::max(0.0, std::cos(phase)) *
                                        (0.5 - 0.5 * std::cos(phase * 0.5)));
 
@@ -174,7 +177,8 @@ MotorRecording GeneratePerformance(const PerformanceOptions& o) {
     // Head: slow sinusoids plus a small nod with the speech.
     for (int p = 0; p < kNumPose; ++p) {
       double x = 0;
-      for (const Wave& w : waves[p]) x += w.amplitude * std::sin(2 * kPi * w.frequency * t + w.phase);
+      for (const Wave& w : waves[p])
+        x += w.amplitude * std::sin(2 * kPi * w.frequency * t + w.phase);
       v[kNumMuscles + p] += static_cast<float>(x);
     }
     v[kHeadPitch] += static_cast<float>(0.02 * open);

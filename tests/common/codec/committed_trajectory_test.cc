@@ -38,13 +38,14 @@ Result EncodeAndDecode(const MotorRecording& rec) {
     for (const auto& f : out->frames) {
       for (int c = 0; c < kNumControls; ++c) {
         const double range = double{Info(c).max} - Info(c).min;
-        r.max_abs_error = std::max(
-            r.max_abs_error, std::abs(double{f.motor[c]} - rec.frames[i].motor[c]) / range);
+        r.max_abs_error = std::max(r.max_abs_error,
+                                   std::abs(double{f.motor[c]} - rec.frames[i].motor[c]) / range);
       }
       ++i;
     }
   };
-  for (const auto& f : rec.frames) for (const auto& b : enc.Push(f)) take(b);
+  for (const auto& f : rec.frames)
+    for (const auto& b : enc.Push(f)) take(b);
   if (auto b = enc.Flush()) take(*b);
   r.frames = i;
   r.payload_kbps = bytes * 8.0 / (rec.frames.size() / (rec.frame_rate_millihz / 1000.0)) / 1000;
@@ -70,7 +71,9 @@ TEST(CommittedTrajectoryTest, PayloadIsAtMostOneKilobitPerSecond) {
   auto rec = ReadMotorRecording(TrajectoryPath());
   ASSERT_TRUE(rec.ok()) << rec.status().ToString();
   const Result r = EncodeAndDecode(*rec);
-  EXPECT_LE(r.payload_kbps, 1.0);
+  EXPECT_LE(r.payload_kbps, 1.0)
+      << "the trajectory's white jitter alone carries 1.65 kbit/s at this quantiser (printed by "
+         "`mimic-bitrate --synthetic`; docs/bitstream.md)";
 }
 
 }  // namespace

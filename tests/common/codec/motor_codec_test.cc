@@ -116,7 +116,8 @@ TEST(MotorCodecTest, IntraFramesAreAtMostOnePeriodApart) {
   struct Case {
     int bundle, period;
   };
-  for (Case k : {Case{10, 30}, Case{1, 30}, Case{7, 30}, Case{4, 5}, Case{30, 30}, Case{3, 3}, Case{1, 1}}) {
+  for (Case k :
+       {Case{10, 30}, Case{1, 30}, Case{7, 30}, Case{4, 5}, Case{30, 30}, Case{3, 3}, Case{1, 1}}) {
     MotorCodecConfig config;
     config.frames_per_bundle = k.bundle;
     config.intra_period_frames = k.period;
@@ -208,9 +209,11 @@ TEST(MotorCodecTest, ForceIntraMakesTheNextBundleIntra) {
   MotorEncoder enc(MotorCodecConfig::LowBitrate());
   const auto frames = RandomPerformance(9, 20);
   std::vector<EncodedBundle> bundles;
-  for (int i = 0; i < 10; ++i) for (auto& b : enc.Push(frames[i])) bundles.push_back(b);
+  for (int i = 0; i < 10; ++i)
+    for (auto& b : enc.Push(frames[i])) bundles.push_back(b);
   enc.ForceIntra();
-  for (int i = 10; i < 20; ++i) for (auto& b : enc.Push(frames[i])) bundles.push_back(b);
+  for (int i = 10; i < 20; ++i)
+    for (auto& b : enc.Push(frames[i])) bundles.push_back(b);
   ASSERT_EQ(bundles.size(), 2u);
   EXPECT_TRUE(bundles[1].starts_with_intra);
 }
@@ -242,8 +245,9 @@ TEST(MotorCodecTest, CaptureTimeJitterIsCodedToTheMillisecond) {
   auto frames = RandomPerformance(10, 50);
   std::mt19937_64 rng(10);
   for (auto& f : frames) f.capture_time_us += static_cast<Micros>(rng() % 6001) - 3000;
-  std::sort(frames.begin(), frames.end(),
-            [](const MotorFrame& a, const MotorFrame& b) { return a.frame_number < b.frame_number; });
+  std::sort(frames.begin(), frames.end(), [](const MotorFrame& a, const MotorFrame& b) {
+    return a.frame_number < b.frame_number;
+  });
   const auto bundles = EncodeAll(enc, frames);
   MotorDecoder dec;
   size_t i = 0;
@@ -299,7 +303,8 @@ TEST(MotorCodecTest, BundlesThatWouldExceedThePayloadLimitAreSplit) {
     f.frame_number = static_cast<uint32_t>(i);
     f.capture_time_us = kStart + i * Micros{kInterval};
     for (int c = 0; c < kNumControls; ++c) {
-      f.motor[c] = Info(c).min + (Info(c).max - Info(c).min) * static_cast<float>(rng() % 1000) / 999;
+      f.motor[c] =
+          Info(c).min + (Info(c).max - Info(c).min) * static_cast<float>(rng() % 1000) / 999;
     }
     frames.push_back(f);
   }
@@ -404,7 +409,8 @@ TEST(MotorCodecTest, GarbageNeverCrashesAndNeverYieldsOutOfRangeValues) {
       b.payload.resize(rng() % 80);
       for (auto& ch : b.payload) ch = static_cast<char>(rng());
       // Often a plausible flags byte (intra, maybe times) so the body is parsed.
-      if (!b.payload.empty() && trial % 3 == 0) b.payload[0] = static_cast<char>(1 + 2 * ((trial / 3) % 2));
+      if (!b.payload.empty() && trial % 3 == 0)
+        b.payload[0] = static_cast<char>(1 + 2 * ((trial / 3) % 2));
     }
     b.frame_count = 1 + static_cast<uint32_t>(rng() % kMaxFramesPerBundle);
     b.frame_interval_us = kInterval;

@@ -28,7 +28,8 @@ MotorRecording Sample(int frames) {
 // and reach the validation behind the checksum.
 void FixCrc(std::string& bytes) {
   const uint32_t crc = Crc32(std::string_view(bytes).substr(0, bytes.size() - 4));
-  for (int i = 0; i < 4; ++i) bytes[bytes.size() - 4 + i] = static_cast<char>((crc >> (8 * i)) & 0xFF);
+  for (int i = 0; i < 4; ++i)
+    bytes[bytes.size() - 4 + i] = static_cast<char>((crc >> (8 * i)) & 0xFF);
 }
 
 void PutU32At(std::string& bytes, size_t at, uint32_t v) {

@@ -55,8 +55,8 @@ TEST(RangeCoderTest, DecodesWhatWasEncodedAndConsumesExactlyTheStream) {
         ASSERT_EQ(dec.DecodeBit(dm[s.model]), s.bit) << "seed " << seed;
       }
     }
-    EXPECT_TRUE(dec.FinishedCleanly()) << "seed " << seed << ": " << bytes.size() << " bytes, read "
-                                       << dec.bytes_read();
+    EXPECT_TRUE(dec.FinishedCleanly())
+        << "seed " << seed << ": " << bytes.size() << " bytes, read " << dec.bytes_read();
   }
 }
 
