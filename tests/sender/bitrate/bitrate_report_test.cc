@@ -88,3 +88,22 @@ TEST(BitrateReportTest, CodecStaysAboveTheJitterFloor) {
 
 }  // namespace
 }  // namespace mimic
+
+namespace mimic {
+namespace {
+
+// Without tracker jitter the same scripted performance fits the issue's
+// 1 kbit/s payload: what is left above it on the committed trajectory is
+// the jitter's own entropy.
+TEST(BitrateReportTest, JitterFreePerformanceFitsInOneKilobitPerSecond) {
+  PerformanceOptions clean;
+  clean.jitter_sigma = 0;
+  auto r = MeasureBitrate(GeneratePerformance(clean), MotorCodecConfig::LowBitrate());
+  ASSERT_TRUE(r.ok());
+  EXPECT_LE(r->payload_kbps, 1.0);
+  EXPECT_LE(r->max_abs_error, 1.0 / 256);
+  EXPECT_TRUE(r->bit_exact);
+}
+
+}  // namespace
+}  // namespace mimic
