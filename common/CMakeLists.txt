@@ -3,3 +3,4 @@
 add_subdirectory(base)
 add_subdirectory(motor)
 add_subdirectory(tools)
+add_subdirectory(transport)

@@ -1,0 +1,53 @@
+// Counters a receiving session and its playout keep, for status lines, the
+// bitrate tool and tests. Every datagram that is not used is counted under
+// exactly one RejectReason.
+//
+// Units: counts since the counters were created (they survive sessions).
+// Thread-safety: plain value; whoever owns one guards it.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+
+namespace mimic {
+
+enum class RejectReason : uint8_t {
+  kMalformed = 0,   // does not parse, a field out of range, wrong message kind
+  kOversized,       // longer than kMaxDatagramBytes (or a field over its maximum)
+  kWrongPeer,       // from an address other than the session's peer
+  kWrongSession,    // carries a session id that is not the current one
+  kAuthFailed,      // AEAD tag fails, or plaintext when a key is required
+  kReplay,          // sealed sequence already seen or older than the window
+  kIncompatible,    // a Hello whose version / muscle set / count we refuse
+  kCount
+};
+
+inline constexpr int kNumRejectReasons = static_cast<int>(RejectReason::kCount);
+
+const char* RejectReasonName(RejectReason reason);
+
+struct Counters {
+  // Transport: datagrams that passed every check.
+  uint64_t datagrams_received = 0;
+  uint64_t datagrams_sent = 0;
+  uint64_t bundles_received = 0;  // FramePackets delivered to the playout
+  // Playout, in frames.
+  uint64_t frames_received = 0;   // distinct frames that arrived in time
+  uint64_t frames_lost = 0;       // never arrived before their playout time
+  uint64_t frames_late = 0;       // arrived after their playout time (dropped)
+  uint64_t frames_duplicate = 0;  // arrived twice (second copy dropped)
+  uint64_t frames_undecodable = 0;  // skipped waiting for an intra frame
+  // Sessions.
+  uint64_t sessions_opened = 0;
+  uint64_t peer_timeouts = 0;
+  std::array<uint64_t, kNumRejectReasons> rejected{};
+
+  uint64_t rejected_total() const;
+  uint64_t rejected_for(RejectReason r) const { return rejected[static_cast<int>(r)]; }
+  void Reject(RejectReason r) { ++rejected[static_cast<int>(r)]; }
+  // "rx 120 lost 3 late 1 dup 2 rejected 5 (malformed 2, wrong_peer 3)".
+  std::string Summary() const;
+};
+
+}  // namespace mimic

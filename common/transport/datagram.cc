@@ -1,0 +1,169 @@
+#include "common/transport/datagram.h"
+
+#include "common/transport/wire_limits.h"
+
+namespace mimic {
+namespace {
+
+using R = RejectReason;
+
+bool TimeOk(uint64_t t) { return t <= kMaxWireTimeUs; }
+
+std::optional<R> ValidateHello(const wire::Hello& h) {
+  if (h.peer_name().size() > kMaxPeerNameBytes) return R::kOversized;
+  if (h.frame_rate_millihz() < kMinFrameRateMilliHz ||
+      h.frame_rate_millihz() > kMaxFrameRateMilliHz) {
+    return R::kMalformed;
+  }
+  if (h.client_nonce() == 0) return R::kMalformed;
+  return std::nullopt;
+}
+
+std::optional<R> ValidateFrames(const wire::FramePacket& f) {
+  if (f.payload().size() > kMaxPayloadBytes) return R::kOversized;
+  if (f.frame_count() > kMaxFramesPerPacket) return R::kOversized;
+  if (f.session_id() == 0 || f.frame_count() == 0 || f.payload().empty()) return R::kMalformed;
+  if (f.frame_interval_us() < kMinFrameIntervalUs || f.frame_interval_us() > kMaxFrameIntervalUs) {
+    return R::kMalformed;
+  }
+  if (!TimeOk(f.capture_time_us())) return R::kMalformed;
+  return std::nullopt;
+}
+
+}  // namespace
+
+std::optional<RejectReason> ValidateMessage(const wire::Datagram& d) {
+  switch (d.body_case()) {
+    case wire::Datagram::kHello:
+      return ValidateHello(d.hello());
+    case wire::Datagram::kAccept: {
+      const auto& a = d.accept();
+      if (a.peer_name().size() > kMaxPeerNameBytes) return R::kOversized;
+      if (a.session_id() == 0 || a.client_nonce() == 0) return R::kMalformed;
+      return std::nullopt;
+    }
+    case wire::Datagram::kReject:
+      if (d.reject().reason().size() > kMaxReasonBytes) return R::kOversized;
+      return std::nullopt;
+    case wire::Datagram::kKeepalive: {
+      const auto& k = d.keepalive();
+      if (k.session_id() == 0) return R::kMalformed;
+      if (!TimeOk(k.send_time_us()) || !TimeOk(k.echo_time_us())) return R::kMalformed;
+      return std::nullopt;
+    }
+    case wire::Datagram::kBye:
+      if (d.bye().reason().size() > kMaxReasonBytes) return R::kOversized;
+      if (d.bye().session_id() == 0) return R::kMalformed;
+      return std::nullopt;
+    case wire::Datagram::kFrames:
+      return ValidateFrames(d.frames());
+    case wire::Datagram::kSealed:          // only valid as the outer envelope
+    case wire::Datagram::BODY_NOT_SET:
+      return R::kMalformed;
+  }
+  return R::kMalformed;
+}
+
+std::optional<RejectReason> DecodeDatagram(std::string_view bytes, const SessionKey* key,
+                                           Direction dir, DecodedDatagram* out) {
+  if (bytes.size() > kMaxDatagramBytes) return R::kOversized;
+  if (bytes.empty()) return R::kMalformed;
+  wire::Datagram outer;
+  if (!outer.ParseFromArray(bytes.data(), static_cast<int>(bytes.size()))) return R::kMalformed;
+  out->sealed = false;
+  out->seal_session_id = 0;
+  out->seal_sequence = 0;
+  if (outer.body_case() != wire::Datagram::kSealed) {
+    // With a key, every datagram must be sealed: a plaintext one is a peer
+    // without the key (or a forgery).
+    if (key != nullptr) return R::kAuthFailed;
+    if (auto why = ValidateMessage(outer)) return why;
+    out->message = std::move(outer);
+    return std::nullopt;
+  }
+  if (key == nullptr) return R::kAuthFailed;
+  const wire::Sealed& s = outer.sealed();
+  if (s.ciphertext().size() < kAeadTagBytes) return R::kMalformed;
+  auto plain = OpenBytes(*key, dir, s.session_id(), s.sequence(), s.ciphertext());
+  if (!plain) return R::kAuthFailed;
+  wire::Datagram inner;
+  if (!inner.ParseFromString(*plain)) return R::kMalformed;
+  if (inner.body_case() == wire::Datagram::kSealed) return R::kMalformed;
+  if (auto why = ValidateMessage(inner)) return why;
+  // Handshake messages travel under session 0; everything else under its
+  // own session id, which must match the authenticated envelope's.
+  const bool handshake = inner.body_case() == wire::Datagram::kHello ||
+                         inner.body_case() == wire::Datagram::kAccept ||
+                         inner.body_case() == wire::Datagram::kReject;
+  if (handshake != (s.session_id() == 0)) return R::kMalformed;
+  uint64_t inner_sid = 0;
+  if (inner.has_keepalive()) inner_sid = inner.keepalive().session_id();
+  if (inner.has_bye()) inner_sid = inner.bye().session_id();
+  if (inner.has_frames()) inner_sid = inner.frames().session_id();
+  if (!handshake && inner_sid != s.session_id()) return R::kMalformed;
+  out->sealed = true;
+  out->seal_session_id = s.session_id();
+  out->seal_sequence = s.sequence();
+  out->message = std::move(inner);
+  return std::nullopt;
+}
+
+std::string EncodeDatagram(const wire::Datagram& message, const SessionKey* key, Direction dir,
+                           uint64_t seal_session_id, uint64_t seal_sequence) {
+  std::string plain = message.SerializeAsString();
+  if (key == nullptr) return plain;
+  wire::Datagram outer;
+  auto* s = outer.mutable_sealed();
+  s->set_session_id(seal_session_id);
+  s->set_sequence(seal_sequence);
+  s->set_ciphertext(SealBytes(*key, dir, seal_session_id, seal_sequence, plain));
+  return outer.SerializeAsString();
+}
+
+EncodedBundle BundleFromPacket(const wire::FramePacket& p) {
+  EncodedBundle b;
+  b.first_frame = p.first_frame();
+  b.frame_count = p.frame_count();
+  b.capture_time_us = static_cast<Micros>(p.capture_time_us());
+  b.frame_interval_us = p.frame_interval_us();
+  b.starts_with_intra = p.starts_with_intra();
+  b.payload = p.payload();
+  return b;
+}
+
+void FillPacketFromBundle(const EncodedBundle& b, wire::FramePacket* p) {
+  p->set_first_frame(b.first_frame);
+  p->set_frame_count(b.frame_count);
+  p->set_capture_time_us(static_cast<uint64_t>(b.capture_time_us));
+  p->set_frame_interval_us(b.frame_interval_us);
+  p->set_starts_with_intra(b.starts_with_intra);
+  p->set_payload(b.payload);
+}
+
+Status ValidateBundle(const EncodedBundle& b) {
+  if (b.frame_count == 0 || b.frame_count > kMaxFramesPerPacket) {
+    return InvalidArgument("bundle frame_count " + std::to_string(b.frame_count) +
+                           " outside 1.." + std::to_string(kMaxFramesPerPacket));
+  }
+  if (b.payload.empty() || b.payload.size() > kMaxPayloadBytes) {
+    return InvalidArgument("bundle payload of " + std::to_string(b.payload.size()) +
+                           " bytes outside 1.." + std::to_string(kMaxPayloadBytes));
+  }
+  if (b.frame_interval_us < kMinFrameIntervalUs || b.frame_interval_us > kMaxFrameIntervalUs) {
+    return InvalidArgument("bundle frame_interval_us " + std::to_string(b.frame_interval_us) +
+                           " out of range");
+  }
+  if (b.capture_time_us < 0 || static_cast<uint64_t>(b.capture_time_us) > kMaxWireTimeUs) {
+    return InvalidArgument("bundle capture_time_us out of range");
+  }
+  return Status::Ok();
+}
+
+std::string SanitizeForLog(std::string_view text) {
+  std::string out;
+  out.reserve(text.size());
+  for (char c : text) out += (c >= 0x20 && c < 0x7f) ? c : '?';
+  return out;
+}
+
+}  // namespace mimic

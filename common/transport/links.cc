@@ -1,0 +1,205 @@
+#include "common/transport/links.h"
+
+#include <chrono>
+
+#include <boost/asio/post.hpp>
+
+namespace mimic {
+
+namespace asio = boost::asio;
+
+// ---- SenderLink ----
+
+StatusOr<std::unique_ptr<SenderLink>> SenderLink::Create(asio::io_context& io,
+                                                         SenderLinkOptions options,
+                                                         const Clock& clock) {
+  MIMIC_ASSIGN_OR_RETURN(auto endpoint, UdpEndpoint::Bind(io, options.bind_host, options.bind_port));
+  if (endpoint->local().is_v6 != options.receiver.is_v6 && !options.receiver.is_v6) {
+    // An IPv6 socket can reach IPv4 peers only when bound to "::".
+  } else if (!endpoint->local().is_v6 && options.receiver.is_v6) {
+    return InvalidArgument("receiver " + options.receiver.ToString() +
+                           " is IPv6 but the sender socket is IPv4 (bind \"::\")");
+  }
+  return std::unique_ptr<SenderLink>(
+      new SenderLink(io, std::move(endpoint), std::move(options), clock));
+}
+
+SenderLink::SenderLink(asio::io_context& io, std::unique_ptr<UdpEndpoint> endpoint,
+                       SenderLinkOptions options, const Clock& clock)
+    : io_(io),
+      endpoint_(std::move(endpoint)),
+      clock_(clock),
+      session_(std::move(options.session), options.receiver),
+      timer_(io) {
+  snapshot_.local = endpoint_->local();
+}
+
+SenderLink::~SenderLink() = default;
+
+void SenderLink::Start() {
+  asio::post(io_, [this] {
+    endpoint_->StartReceiving([this](const PeerAddress& from, std::string_view bytes) {
+      Outbox out;
+      session_.OnDatagram(from, bytes, clock_.NowMicros(), &out);
+      Flush(out);
+    });
+    Outbox out;
+    session_.Start(clock_.NowMicros(), &out);
+    Flush(out);
+    Tick();
+  });
+}
+
+void SenderLink::Tick() {
+  if (stopped_) return;
+  Outbox out;
+  session_.OnTimer(clock_.NowMicros(), &out);
+  Flush(out);
+  timer_.expires_after(std::chrono::microseconds(kLinkTickUs));
+  timer_.async_wait([this](const boost::system::error_code& ec) {
+    if (!ec) Tick();
+  });
+}
+
+void SenderLink::PushBundle(EncodedBundle bundle) {
+  asio::post(io_, [this, b = std::move(bundle)] {
+    if (stopped_) return;
+    Outbox out;
+    if (!session_.SendBundle(b, clock_.NowMicros(), &out)) ++dropped_;
+    Flush(out);
+  });
+}
+
+void SenderLink::Stop(const std::string& reason) {
+  asio::post(io_, [this, reason] {
+    if (stopped_) return;
+    Outbox out;
+    session_.Close(reason, clock_.NowMicros(), &out);
+    Flush(out);
+    stopped_ = true;
+    timer_.cancel();
+  });
+}
+
+void SenderLink::Flush(Outbox& out) {
+  for (auto& o : out) endpoint_->Send(o.to, std::move(o.bytes));
+  out.clear();
+  for (const auto& e : session_.TakeEvents()) {
+    if (on_event_) on_event_(e);
+  }
+  Publish();
+}
+
+void SenderLink::Publish() {
+  std::lock_guard<std::mutex> lock(mu_);
+  snapshot_.state = session_.state();
+  snapshot_.session_id = session_.session_id();
+  snapshot_.session_generation = session_.session_generation();
+  snapshot_.counters = session_.counters();
+  snapshot_.peer_report = session_.peer_report();
+  snapshot_.rtt_us = session_.rtt_us();
+  snapshot_.bundles_dropped = dropped_;
+}
+
+SenderLink::Snapshot SenderLink::snapshot() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return snapshot_;
+}
+
+// ---- ReceiverLink ----
+
+StatusOr<std::unique_ptr<ReceiverLink>> ReceiverLink::Create(asio::io_context& io,
+                                                             ReceiverLinkOptions options,
+                                                             const Clock& clock) {
+  MIMIC_ASSIGN_OR_RETURN(auto endpoint, UdpEndpoint::Bind(io, options.bind_host, options.bind_port));
+  return std::unique_ptr<ReceiverLink>(
+      new ReceiverLink(io, std::move(endpoint), std::move(options), clock));
+}
+
+ReceiverLink::ReceiverLink(asio::io_context& io, std::unique_ptr<UdpEndpoint> endpoint,
+                           ReceiverLinkOptions options, const Clock& clock)
+    : io_(io),
+      endpoint_(std::move(endpoint)),
+      clock_(clock),
+      session_(std::move(options.session)),
+      timer_(io) {
+  snapshot_.local = endpoint_->local();
+}
+
+ReceiverLink::~ReceiverLink() = default;
+
+void ReceiverLink::Start() {
+  asio::post(io_, [this] {
+    endpoint_->StartReceiving([this](const PeerAddress& from, std::string_view bytes) {
+      if (stopped_) return;
+      const Micros now = clock_.NowMicros();
+      Outbox out;
+      std::vector<EncodedBundle> bundles;
+      session_.OnDatagram(from, bytes, now, &out, &bundles);
+      // Events first: a new session must reset the playout before its
+      // first bundle arrives.
+      Flush(out);
+      for (auto& b : bundles) {
+        if (on_bundle_) on_bundle_(std::move(b), now);
+      }
+    });
+    Tick();
+  });
+}
+
+void ReceiverLink::Tick() {
+  if (stopped_) return;
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    session_.SetPlayoutCounters(playout_pending_);
+  }
+  Outbox out;
+  session_.OnTimer(clock_.NowMicros(), &out);
+  Flush(out);
+  timer_.expires_after(std::chrono::microseconds(kLinkTickUs));
+  timer_.async_wait([this](const boost::system::error_code& ec) {
+    if (!ec) Tick();
+  });
+}
+
+void ReceiverLink::Stop(const std::string& reason) {
+  asio::post(io_, [this, reason] {
+    if (stopped_) return;
+    Outbox out;
+    session_.Close(reason, &out);
+    Flush(out);
+    stopped_ = true;
+    timer_.cancel();
+  });
+}
+
+void ReceiverLink::SetPlayoutCounters(const Counters& playout) {
+  std::lock_guard<std::mutex> lock(mu_);
+  playout_pending_ = playout;
+}
+
+void ReceiverLink::Flush(Outbox& out) {
+  for (auto& o : out) endpoint_->Send(o.to, std::move(o.bytes));
+  out.clear();
+  const Micros now = clock_.NowMicros();
+  for (const auto& e : session_.TakeEvents()) {
+    if (on_event_) on_event_(e, now);
+  }
+  Publish();
+}
+
+void ReceiverLink::Publish() {
+  std::lock_guard<std::mutex> lock(mu_);
+  snapshot_.state = session_.state();
+  snapshot_.session_id = session_.session_id();
+  snapshot_.peer = session_.peer();
+  snapshot_.peer_name = session_.peer_name();
+  snapshot_.counters = session_.counters();
+}
+
+ReceiverLink::Snapshot ReceiverLink::snapshot() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return snapshot_;
+}
+
+}  // namespace mimic

@@ -1,0 +1,215 @@
+#include "common/transport/receiver_session.h"
+
+#include <algorithm>
+
+#include "common/transport/datagram.h"
+#include "common/transport/wire_limits.h"
+
+namespace mimic {
+
+ReceiverSession::ReceiverSession(SessionConfig config) : config_(std::move(config)) {
+  if (config_.key) config_.capabilities |= wire::CAPABILITY_AEAD;
+  if (config_.peer_name.size() > kMaxPeerNameBytes) config_.peer_name.resize(kMaxPeerNameBytes);
+}
+
+void ReceiverSession::Emit(SessionEventKind kind, std::string detail) {
+  events_.push_back({kind, session_id_, peer_, SanitizeForLog(detail)});
+}
+
+std::vector<SessionEvent> ReceiverSession::TakeEvents() {
+  std::vector<SessionEvent> out;
+  out.swap(events_);
+  return out;
+}
+
+void ReceiverSession::SetPlayoutCounters(const Counters& p) { playout_ = p; }
+
+bool ReceiverSession::NonceSeen(uint64_t nonce) const {
+  return std::find(seen_nonces_.begin(), seen_nonces_.end(), nonce) != seen_nonces_.end();
+}
+
+void ReceiverSession::SendSessionMessage(wire::Datagram& d, Outbox* out) {
+  out->push_back({peer_, EncodeDatagram(d, key(), Direction::kReceiverToSender, session_id_,
+                                        ++tx_sequence_)});
+  ++counters_.datagrams_sent;
+}
+
+void ReceiverSession::SendAccept(Outbox* out) {
+  wire::Datagram d;
+  auto* a = d.mutable_accept();
+  a->set_protocol_version(config_.protocol_version);
+  a->set_muscle_set_id(config_.muscle_set_id);
+  a->set_muscle_set_version(config_.muscle_set_version);
+  a->set_control_count(config_.control_count);
+  a->set_client_nonce(client_nonce_);
+  a->set_session_id(session_id_);
+  a->set_capabilities(granted_caps_);
+  a->set_peer_name(config_.peer_name);
+  out->push_back({peer_, EncodeDatagram(d, key(), Direction::kReceiverToSender, 0, RandomU64())});
+  ++counters_.datagrams_sent;
+}
+
+void ReceiverSession::SendReject(const PeerAddress& to, uint64_t nonce, const std::string& reason,
+                                 Outbox* out) {
+  wire::Datagram d;
+  d.mutable_reject()->set_client_nonce(nonce);
+  d.mutable_reject()->set_reason(reason.substr(0, kMaxReasonBytes));
+  out->push_back({to, EncodeDatagram(d, key(), Direction::kReceiverToSender, 0, RandomU64())});
+  ++counters_.datagrams_sent;
+}
+
+void ReceiverSession::MaybeByeUnknown(const PeerAddress& to, uint64_t sid, Micros now,
+                                      Outbox* out) {
+  if (now - last_unknown_bye_ < 500'000) return;
+  last_unknown_bye_ = now;
+  wire::Datagram d;
+  d.mutable_bye()->set_session_id(sid);
+  d.mutable_bye()->set_reason("unknown session");
+  // A random envelope sequence: we hold no window state for that session.
+  out->push_back(
+      {to, EncodeDatagram(d, key(), Direction::kReceiverToSender, sid, RandomU64() >> 1)});
+  ++counters_.datagrams_sent;
+}
+
+void ReceiverSession::HandleHello(const PeerAddress& from, const wire::Hello& h, Micros now,
+                                  Outbox* out) {
+  std::string reason;
+  if (h.protocol_version() != config_.protocol_version) {
+    reason = "protocol version " + std::to_string(h.protocol_version()) + ", want " +
+             std::to_string(config_.protocol_version);
+  } else if (h.muscle_set_id() != config_.muscle_set_id ||
+             h.muscle_set_version() != config_.muscle_set_version) {
+    reason = "muscle set " + std::to_string(h.muscle_set_id()) + "/v" +
+             std::to_string(h.muscle_set_version()) + ", want " +
+             std::to_string(config_.muscle_set_id) + "/v" +
+             std::to_string(config_.muscle_set_version);
+  } else if (h.control_count() != config_.control_count) {
+    reason = "control count " + std::to_string(h.control_count()) + ", want " +
+             std::to_string(config_.control_count);
+  }
+  if (!reason.empty()) {
+    counters_.Reject(RejectReason::kIncompatible);
+    events_.push_back({SessionEventKind::kHelloRefused, 0, from, SanitizeForLog(reason)});
+    SendReject(from, h.client_nonce(), reason, out);
+    return;
+  }
+  if (state_ == State::kOpen && h.client_nonce() == client_nonce_) {
+    ++counters_.datagrams_received;
+    last_heard_ = now;
+    SendAccept(out);  // our Accept was lost; the sender is still asking
+    return;
+  }
+  if (NonceSeen(h.client_nonce())) {
+    counters_.Reject(RejectReason::kReplay);
+    return;
+  }
+  ++counters_.datagrams_received;
+  if (state_ == State::kOpen) Emit(SessionEventKind::kPeerRestarted, "new client nonce");
+  state_ = State::kOpen;
+  peer_ = from;
+  peer_name_ = SanitizeForLog(h.peer_name());
+  peer_frame_rate_ = h.frame_rate_millihz();
+  client_nonce_ = h.client_nonce();
+  seen_nonces_[seen_next_] = client_nonce_;
+  seen_next_ = (seen_next_ + 1) % seen_nonces_.size();
+  session_id_ = 0;
+  while (session_id_ == 0) session_id_ = RandomU64();
+  granted_caps_ = h.capabilities() & config_.capabilities;
+  tx_sequence_ = 0;
+  peer_send_time_ = 0;
+  rx_window_.Reset();
+  last_heard_ = now;
+  next_keepalive_ = now + config_.keepalive_interval_us;
+  ++counters_.sessions_opened;
+  SendAccept(out);
+  Emit(SessionEventKind::kConnected, peer_name_);
+}
+
+void ReceiverSession::OnDatagram(const PeerAddress& from, std::string_view bytes, Micros now,
+                                 Outbox* out, std::vector<EncodedBundle>* bundles) {
+  // Bound to one peer: nothing from anyone else is even parsed.
+  if (state_ == State::kOpen && !(from == peer_)) {
+    counters_.Reject(RejectReason::kWrongPeer);
+    return;
+  }
+  DecodedDatagram dd;
+  if (auto why = DecodeDatagram(bytes, key(), Direction::kSenderToReceiver, &dd)) {
+    counters_.Reject(*why);
+    return;
+  }
+  const wire::Datagram& m = dd.message;
+  uint64_t sid = 0;
+  switch (m.body_case()) {
+    case wire::Datagram::kHello:
+      HandleHello(from, m.hello(), now, out);
+      return;
+    case wire::Datagram::kKeepalive: sid = m.keepalive().session_id(); break;
+    case wire::Datagram::kBye: sid = m.bye().session_id(); break;
+    case wire::Datagram::kFrames: sid = m.frames().session_id(); break;
+    default:
+      counters_.Reject(RejectReason::kMalformed);  // Accept/Reject are not for us
+      return;
+  }
+  if (state_ != State::kOpen || sid != session_id_) {
+    counters_.Reject(RejectReason::kWrongSession);
+    if (!m.has_bye()) MaybeByeUnknown(from, sid, now, out);
+    return;
+  }
+  if (dd.sealed) {
+    if (!rx_window_.Check(dd.seal_sequence)) {
+      counters_.Reject(RejectReason::kReplay);
+      return;
+    }
+    rx_window_.Mark(dd.seal_sequence);
+  }
+  ++counters_.datagrams_received;
+  last_heard_ = now;
+  if (m.has_bye()) {
+    Emit(SessionEventKind::kClosedByPeer, m.bye().reason());
+    state_ = State::kListening;
+    return;
+  }
+  if (m.has_keepalive()) {
+    peer_send_time_ = m.keepalive().send_time_us();
+    return;
+  }
+  ++counters_.bundles_received;
+  bundles->push_back(BundleFromPacket(m.frames()));
+}
+
+void ReceiverSession::OnTimer(Micros now, Outbox* out) {
+  if (state_ != State::kOpen) return;
+  if (now - last_heard_ > config_.peer_timeout_us) {
+    ++counters_.peer_timeouts;
+    Emit(SessionEventKind::kPeerLost,
+         "no datagram for " + std::to_string(config_.peer_timeout_us / 1000) + " ms");
+    state_ = State::kListening;
+    return;
+  }
+  if (now >= next_keepalive_) {
+    wire::Datagram d;
+    auto* k = d.mutable_keepalive();
+    k->set_session_id(session_id_);
+    k->set_send_time_us(static_cast<uint64_t>(std::max<Micros>(now, 0)));
+    k->set_echo_time_us(peer_send_time_);
+    k->set_frames_received(playout_.frames_received);
+    k->set_frames_lost(playout_.frames_lost);
+    k->set_frames_late(playout_.frames_late);
+    k->set_frames_duplicate(playout_.frames_duplicate);
+    k->set_packets_rejected(counters_.rejected_total());
+    SendSessionMessage(d, out);
+    next_keepalive_ = now + config_.keepalive_interval_us;
+  }
+}
+
+void ReceiverSession::Close(const std::string& reason, Outbox* out) {
+  if (state_ == State::kOpen) {
+    wire::Datagram d;
+    d.mutable_bye()->set_session_id(session_id_);
+    d.mutable_bye()->set_reason(reason.substr(0, kMaxReasonBytes));
+    SendSessionMessage(d, out);
+  }
+  state_ = State::kListening;
+}
+
+}  // namespace mimic

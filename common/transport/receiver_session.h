@@ -1,0 +1,91 @@
+// ReceiverSession: the receiving side's session state machine
+// (docs/session.md). No sockets, no clock: the caller passes datagrams and
+// the time, sends the Outbox and feeds the delivered bundles to the playout.
+//
+//   kListening --Hello (version, muscle set id+version, count match)--> kOpen
+//        └─ mismatch → Reject(reason) to the sender, stay kListening
+//   kOpen: bound to the peer's address+port and a random non-zero session id.
+//     datagram from another address          → dropped, kWrongPeer
+//     other session id                       → dropped, kWrongSession
+//     sealed sequence seen / too old         → dropped, kReplay
+//     Hello, same peer, same nonce           → Accept resent (it was lost)
+//     Hello, same peer, new nonce            → peer restarted: new session
+//     Bye, or nothing valid for 3 s          → kListening
+//   Keepalive to the peer every 1 s, carrying our counters.
+//   A FramePacket/Keepalive for a session we do not know (we restarted)
+//   gets a Bye back (at most one per 500 ms), so the sender re-hellos at once.
+//
+// Thread-safety: none; drive one instance from one thread (the io thread).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string_view>
+#include <vector>
+
+#include "common/codec/codec_types.h"
+#include "common/transport/counters.h"
+#include "common/transport/crypto.h"
+#include "common/transport/session_types.h"
+
+namespace mimic {
+
+class ReceiverSession {
+ public:
+  enum class State { kListening, kOpen };
+
+  explicit ReceiverSession(SessionConfig config);
+
+  // Bundles from valid FramePackets are appended to `bundles`.
+  void OnDatagram(const PeerAddress& from, std::string_view bytes, Micros now, Outbox* out,
+                  std::vector<EncodedBundle>* bundles);
+  // Keepalives and the peer timeout; call at least every 50 ms.
+  void OnTimer(Micros now, Outbox* out);
+  // Sends Bye (if open) and returns to kListening.
+  void Close(const std::string& reason, Outbox* out);
+
+  // The playout's frame counters, reported to the sender in keepalives.
+  void SetPlayoutCounters(const Counters& playout);
+
+  State state() const { return state_; }
+  uint64_t session_id() const { return session_id_; }
+  const PeerAddress& peer() const { return peer_; }
+  const std::string& peer_name() const { return peer_name_; }
+  uint32_t peer_frame_rate_millihz() const { return peer_frame_rate_; }
+  const Counters& counters() const { return counters_; }
+  std::vector<SessionEvent> TakeEvents();
+
+ private:
+  void HandleHello(const PeerAddress& from, const wire::Hello& hello, Micros now, Outbox* out);
+  void SendAccept(Outbox* out);
+  void SendReject(const PeerAddress& to, uint64_t nonce, const std::string& reason, Outbox* out);
+  void MaybeByeUnknown(const PeerAddress& to, uint64_t sid, Micros now, Outbox* out);
+  void SendSessionMessage(wire::Datagram& d, Outbox* out);
+  void Emit(SessionEventKind kind, std::string detail);
+  bool NonceSeen(uint64_t nonce) const;
+  const SessionKey* key() const { return config_.key ? &*config_.key : nullptr; }
+
+  SessionConfig config_;
+  State state_ = State::kListening;
+  PeerAddress peer_;
+  std::string peer_name_;
+  uint32_t peer_frame_rate_ = 0;
+  uint64_t session_id_ = 0;
+  uint64_t client_nonce_ = 0;
+  uint32_t granted_caps_ = 0;
+  Micros last_heard_ = 0;
+  Micros next_keepalive_ = 0;
+  Micros last_unknown_bye_ = INT64_MIN / 2;
+  uint64_t tx_sequence_ = 0;
+  uint64_t peer_send_time_ = 0;
+  ReplayWindow rx_window_;
+  // Client nonces of sessions opened before: a Hello reusing one is a replay
+  // (a real sender draws a new nonce for every hello cycle).
+  std::array<uint64_t, 16> seen_nonces_{};
+  size_t seen_next_ = 0;
+  Counters counters_;
+  Counters playout_;
+  std::vector<SessionEvent> events_;
+};
+
+}  // namespace mimic

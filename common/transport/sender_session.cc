@@ -1,0 +1,226 @@
+#include "common/transport/sender_session.h"
+
+#include <algorithm>
+
+#include "common/transport/datagram.h"
+#include "common/transport/wire_limits.h"
+
+namespace mimic {
+
+SenderSession::SenderSession(SessionConfig config, PeerAddress receiver)
+    : config_(std::move(config)),
+      receiver_(receiver),
+      rng_(config_.seed != 0 ? config_.seed : RandomU64()) {
+  if (config_.key) config_.capabilities |= wire::CAPABILITY_AEAD;
+  if (config_.peer_name.size() > kMaxPeerNameBytes) config_.peer_name.resize(kMaxPeerNameBytes);
+}
+
+void SenderSession::Emit(SessionEventKind kind, std::string detail) {
+  events_.push_back({kind, session_id_, receiver_, SanitizeForLog(detail)});
+}
+
+std::vector<SessionEvent> SenderSession::TakeEvents() {
+  std::vector<SessionEvent> out;
+  out.swap(events_);
+  return out;
+}
+
+void SenderSession::Start(Micros now, Outbox* out) {
+  if (state_ != State::kIdle) return;
+  Rehello(now, out);
+}
+
+void SenderSession::Rehello(Micros now, Outbox* out) {
+  state_ = State::kHelloSent;
+  session_id_ = 0;
+  client_nonce_ = 0;
+  while (client_nonce_ == 0) client_nonce_ = RandomU64();
+  hello_attempt_ = 0;
+  SendHello(now, out);
+}
+
+void SenderSession::SendHello(Micros now, Outbox* out) {
+  wire::Datagram d;
+  auto* h = d.mutable_hello();
+  h->set_protocol_version(config_.protocol_version);
+  h->set_muscle_set_id(config_.muscle_set_id);
+  h->set_muscle_set_version(config_.muscle_set_version);
+  h->set_control_count(config_.control_count);
+  h->set_frame_rate_millihz(config_.frame_rate_millihz);
+  h->set_client_nonce(client_nonce_);
+  h->set_capabilities(config_.capabilities);
+  h->set_peer_name(config_.peer_name);
+  out->push_back({receiver_, EncodeDatagram(d, key(), Direction::kSenderToReceiver, 0,
+                                            RandomU64())});
+  ++counters_.datagrams_sent;
+  // Exponential back-off with multiplicative jitter, so that many senders
+  // restarted together do not retry in lock-step.
+  const double base = std::min<double>(
+      static_cast<double>(config_.hello_max_us),
+      static_cast<double>(config_.hello_initial_us) * static_cast<double>(1u << std::min(hello_attempt_, 16)));
+  std::uniform_real_distribution<double> jitter(1.0 - config_.hello_jitter,
+                                                1.0 + config_.hello_jitter);
+  next_hello_ = now + static_cast<Micros>(base * jitter(rng_));
+  ++hello_attempt_;
+}
+
+void SenderSession::SendSessionMessage(wire::Datagram& d, Outbox* out) {
+  out->push_back({receiver_, EncodeDatagram(d, key(), Direction::kSenderToReceiver, session_id_,
+                                            ++tx_sequence_)});
+  ++counters_.datagrams_sent;
+}
+
+void SenderSession::OnDatagram(const PeerAddress& from, std::string_view bytes, Micros now,
+                               Outbox* out) {
+  if (!(from == receiver_)) {
+    counters_.Reject(RejectReason::kWrongPeer);
+    return;
+  }
+  DecodedDatagram dd;
+  if (auto why = DecodeDatagram(bytes, key(), Direction::kReceiverToSender, &dd)) {
+    counters_.Reject(*why);
+    return;
+  }
+  const wire::Datagram& m = dd.message;
+  switch (m.body_case()) {
+    case wire::Datagram::kAccept: {
+      const auto& a = m.accept();
+      if (state_ != State::kHelloSent || a.client_nonce() != client_nonce_) {
+        // A retransmitted Accept for the session we already have is harmless.
+        if (state_ == State::kOpen && a.client_nonce() == client_nonce_ &&
+            a.session_id() == session_id_) {
+          ++counters_.datagrams_received;
+          last_heard_ = now;
+          return;
+        }
+        counters_.Reject(RejectReason::kWrongSession);
+        return;
+      }
+      if (a.protocol_version() != config_.protocol_version ||
+          a.muscle_set_id() != config_.muscle_set_id ||
+          a.muscle_set_version() != config_.muscle_set_version ||
+          a.control_count() != config_.control_count) {
+        counters_.Reject(RejectReason::kIncompatible);
+        return;
+      }
+      ++counters_.datagrams_received;
+      state_ = State::kOpen;
+      session_id_ = a.session_id();
+      ++generation_;
+      ++counters_.sessions_opened;
+      tx_sequence_ = 0;
+      packet_sequence_ = 0;
+      rx_window_.Reset();
+      peer_report_.Clear();
+      rtt_us_ = -1;
+      last_heard_ = now;
+      next_keepalive_ = now;  // an immediate keepalive tells the receiver we heard
+      Emit(SessionEventKind::kConnected, a.peer_name());
+      OnTimer(now, out);
+      return;
+    }
+    case wire::Datagram::kReject: {
+      if (state_ != State::kHelloSent || m.reject().client_nonce() != client_nonce_) {
+        counters_.Reject(RejectReason::kWrongSession);
+        return;
+      }
+      ++counters_.datagrams_received;
+      Emit(SessionEventKind::kRejectedByPeer, m.reject().reason());
+      return;  // keep retrying on the back-off schedule
+    }
+    case wire::Datagram::kKeepalive:
+    case wire::Datagram::kBye: {
+      const uint64_t sid =
+          m.has_keepalive() ? m.keepalive().session_id() : m.bye().session_id();
+      if (state_ != State::kOpen || sid != session_id_) {
+        counters_.Reject(RejectReason::kWrongSession);
+        return;
+      }
+      if (dd.sealed) {
+        if (!rx_window_.Check(dd.seal_sequence)) {
+          counters_.Reject(RejectReason::kReplay);
+          return;
+        }
+        rx_window_.Mark(dd.seal_sequence);
+      }
+      ++counters_.datagrams_received;
+      last_heard_ = now;
+      if (m.has_bye()) {
+        Emit(SessionEventKind::kClosedByPeer, m.bye().reason());
+        Rehello(now, out);
+        return;
+      }
+      peer_report_ = m.keepalive();
+      peer_send_time_ = m.keepalive().send_time_us();
+      const uint64_t echo = m.keepalive().echo_time_us();
+      if (echo != 0 && static_cast<Micros>(echo) <= now) rtt_us_ = now - static_cast<Micros>(echo);
+      return;
+    }
+    default:
+      counters_.Reject(RejectReason::kMalformed);  // Hello/FramePacket are not for us
+      return;
+  }
+}
+
+void SenderSession::OnTimer(Micros now, Outbox* out) {
+  switch (state_) {
+    case State::kIdle:
+      return;
+    case State::kHelloSent:
+      if (now >= next_hello_) SendHello(now, out);
+      return;
+    case State::kOpen:
+      if (now - last_heard_ > config_.peer_timeout_us) {
+        ++counters_.peer_timeouts;
+        Emit(SessionEventKind::kPeerLost, "no reply for " +
+                                              std::to_string(config_.peer_timeout_us / 1000) +
+                                              " ms");
+        Rehello(now, out);
+        return;
+      }
+      if (now >= next_keepalive_) {
+        wire::Datagram d;
+        auto* k = d.mutable_keepalive();
+        k->set_session_id(session_id_);
+        k->set_send_time_us(static_cast<uint64_t>(std::max<Micros>(now, 0)));
+        k->set_echo_time_us(peer_send_time_);
+        SendSessionMessage(d, out);
+        next_keepalive_ = now + config_.keepalive_interval_us;
+      }
+      return;
+  }
+}
+
+Micros SenderSession::next_deadline() const {
+  switch (state_) {
+    case State::kIdle: return INT64_MAX;
+    case State::kHelloSent: return next_hello_;
+    case State::kOpen: return std::min(next_keepalive_, last_heard_ + config_.peer_timeout_us + 1);
+  }
+  return INT64_MAX;
+}
+
+bool SenderSession::SendBundle(const EncodedBundle& bundle, Micros /*now*/, Outbox* out) {
+  if (state_ != State::kOpen) return false;
+  if (!ValidateBundle(bundle).ok()) return false;
+  wire::Datagram d;
+  auto* f = d.mutable_frames();
+  f->set_session_id(session_id_);
+  f->set_sequence(++packet_sequence_);
+  FillPacketFromBundle(bundle, f);
+  SendSessionMessage(d, out);
+  return true;
+}
+
+void SenderSession::Close(const std::string& reason, Micros /*now*/, Outbox* out) {
+  if (state_ == State::kOpen) {
+    wire::Datagram d;
+    d.mutable_bye()->set_session_id(session_id_);
+    d.mutable_bye()->set_reason(reason.substr(0, kMaxReasonBytes));
+    SendSessionMessage(d, out);
+  }
+  state_ = State::kIdle;
+  session_id_ = 0;
+}
+
+}  // namespace mimic

@@ -1,0 +1,91 @@
+// SenderSession: the sending side's session state machine (docs/session.md),
+// with no sockets and no clock of its own: the caller passes each received
+// datagram, the current time, and sends what lands in the Outbox.
+//
+//   kIdle --Start--> kHelloSent --valid Accept--> kOpen
+//   kHelloSent: Hello resent after 200 ms, doubling to 2 s, each ×U(0.75,1.25)
+//   kOpen: Keepalive every 1 s; nothing valid from the receiver for 3 s,
+//          or a Bye for our session → kHelloSent with a fresh client nonce
+//   Reject → stays in kHelloSent, keeps retrying (the receiver may be
+//          reconfigured or restarted; no user action is needed)
+//
+// Only datagrams from the configured receiver address count; the rest are
+// dropped and counted (Counters::rejected by RejectReason).
+//
+// Thread-safety: none; drive one instance from one thread (the io thread).
+#pragma once
+
+#include <cstdint>
+#include <random>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "common/codec/codec_types.h"
+#include "common/transport/counters.h"
+#include "common/transport/crypto.h"
+#include "common/transport/session_types.h"
+
+namespace mimic {
+
+class SenderSession {
+ public:
+  enum class State { kIdle, kHelloSent, kOpen };
+
+  SenderSession(SessionConfig config, PeerAddress receiver);
+
+  void Start(Micros now, Outbox* out);
+  void OnDatagram(const PeerAddress& from, std::string_view bytes, Micros now, Outbox* out);
+  // Retries, keepalives and the peer timeout; call at least every 50 ms
+  // (or at next_deadline()).
+  void OnTimer(Micros now, Outbox* out);
+  Micros next_deadline() const;
+
+  // Queues one FramePacket for the bundle if the session is open. Returns
+  // false (bundle dropped) when not open or the bundle exceeds the maxima.
+  bool SendBundle(const EncodedBundle& bundle, Micros now, Outbox* out);
+  // Sends Bye (if open) and returns to kIdle.
+  void Close(const std::string& reason, Micros now, Outbox* out);
+
+  State state() const { return state_; }
+  uint64_t session_id() const { return session_id_; }
+  // Incremented each time a session opens: the encoder should start the
+  // next bundle with an intra frame when this changes.
+  uint64_t session_generation() const { return generation_; }
+  const PeerAddress& receiver() const { return receiver_; }
+  const Counters& counters() const { return counters_; }
+  // The receiver's last Keepalive (its counters), if any this session.
+  const wire::Keepalive& peer_report() const { return peer_report_; }
+  // Round-trip time from the keepalive echo, or -1 before the first.
+  Micros rtt_us() const { return rtt_us_; }
+  std::vector<SessionEvent> TakeEvents();
+
+ private:
+  void SendHello(Micros now, Outbox* out);
+  void Rehello(Micros now, Outbox* out);  // new nonce, back-off reset
+  void Emit(SessionEventKind kind, std::string detail);
+  void SendSessionMessage(wire::Datagram& d, Outbox* out);
+  const SessionKey* key() const { return config_.key ? &*config_.key : nullptr; }
+
+  SessionConfig config_;
+  PeerAddress receiver_;
+  std::mt19937_64 rng_;
+  State state_ = State::kIdle;
+  uint64_t client_nonce_ = 0;
+  uint64_t session_id_ = 0;
+  uint64_t generation_ = 0;
+  int hello_attempt_ = 0;
+  Micros next_hello_ = 0;
+  Micros next_keepalive_ = 0;
+  Micros last_heard_ = 0;
+  uint64_t tx_sequence_ = 0;   // sealed envelope sequence, this session
+  uint32_t packet_sequence_ = 0;
+  uint64_t peer_send_time_ = 0;
+  Micros rtt_us_ = -1;
+  ReplayWindow rx_window_;
+  wire::Keepalive peer_report_;
+  Counters counters_;
+  std::vector<SessionEvent> events_;
+};
+
+}  // namespace mimic

@@ -1,0 +1,70 @@
+// Values shared by the sender and receiver session state machines
+// (sender_session.h, receiver_session.h): configuration, timers, outgoing
+// datagrams and the events an app turns into status lines.
+//
+// Times are microseconds (Micros) on the caller's monotonic clock.
+// Thread-safety: values.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "common/base/clock.h"
+#include "common/motor/motor_set.h"
+#include "common/transport/crypto.h"
+#include "common/transport/peer_address.h"
+#include "proto/mimic/wire.pb.h"
+
+namespace mimic {
+
+struct SessionConfig {
+  // What this side speaks; a Hello must match the receiver's exactly.
+  uint32_t protocol_version = wire::PROTOCOL_VERSION_1;
+  uint32_t muscle_set_id = MotorSetId();
+  uint32_t muscle_set_version = kMotorSetVersion;
+  uint32_t control_count = kNumControls;
+  uint32_t frame_rate_millihz = 30000;
+  uint32_t capabilities = wire::CAPABILITY_BUNDLING | wire::CAPABILITY_RANGE_CODER;
+  std::string peer_name;            // at most kMaxPeerNameBytes, shown to the far side
+  std::optional<SessionKey> key;    // set = every datagram sealed (CAPABILITY_AEAD)
+
+  // Timers (docs/session.md).
+  Micros keepalive_interval_us = 1'000'000;
+  Micros peer_timeout_us = 3'000'000;    // no valid datagram for this long = peer lost
+  Micros hello_initial_us = 200'000;     // first Hello retry
+  Micros hello_max_us = 2'000'000;       // retry back-off cap
+  double hello_jitter = 0.25;            // each retry delay × U(1-j, 1+j)
+  uint64_t seed = 0;                     // back-off jitter RNG; 0 = random
+};
+
+// A datagram a session wants sent; the caller owns the socket.
+struct Outgoing {
+  PeerAddress to;
+  std::string bytes;
+};
+using Outbox = std::vector<Outgoing>;
+
+enum class SessionEventKind {
+  kConnected,        // a session opened (both roles)
+  kPeerLost,         // no datagram from the peer for peer_timeout_us
+  kRejectedByPeer,   // sender: the receiver sent Reject (detail = reason)
+  kHelloRefused,     // receiver: we refused a Hello (detail = reason)
+  kClosedByPeer,     // the peer sent Bye (detail = reason)
+  kPeerRestarted,    // receiver: same peer, new client nonce → new session
+};
+
+const char* SessionEventName(SessionEventKind kind);
+
+struct SessionEvent {
+  SessionEventKind kind;
+  uint64_t session_id = 0;
+  PeerAddress peer;
+  std::string detail;  // sanitised for logs
+};
+
+// "connected to 127.0.0.1:5004 (session 1a2b...)" etc.
+std::string DescribeEvent(const SessionEvent& event);
+
+}  // namespace mimic
