@@ -40,7 +40,8 @@ std::string Counters::Summary() const {
     if (rejected[i] == 0) continue;
     if (!detail.empty()) detail += ", ";
     detail += RejectReasonName(static_cast<RejectReason>(i));
-    detail += " " + std::to_string(rejected[i]);
+    detail += ' ';
+    detail += std::to_string(rejected[i]);
   }
   if (!detail.empty()) {
     out += " (";
