@@ -1,1 +1,2 @@
 # Receiver libraries (playout) and its apps. Modules are added here as they land.
+add_subdirectory(playout)

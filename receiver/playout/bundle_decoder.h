@@ -1,0 +1,28 @@
+// BundleDecoder: what the playout needs from a codec decoder. The motor
+// codec's MotorDecoder is adapted to it (motor_bundle_decoder.h once the
+// codec lands); tests use their own.
+//
+// Decode() turns one bundle into its frames, each with frame_number and
+// capture_time_us filled (first + i, capture + i × interval). It may fail
+// (corrupt payload, or a predicted frame with no reference): the pipeline
+// then skips bundles until one that starts with an intra frame. Reset()
+// forgets all history (new session, or after a gap).
+//
+// Thread-safety: implementations need none; the pipeline serialises calls.
+#pragma once
+
+#include <vector>
+
+#include "common/base/status.h"
+#include "common/codec/codec_types.h"
+
+namespace mimic {
+
+class BundleDecoder {
+ public:
+  virtual ~BundleDecoder() = default;
+  virtual Status Decode(const EncodedBundle& bundle, std::vector<MotorFrame>* frames) = 0;
+  virtual void Reset() = 0;
+};
+
+}  // namespace mimic

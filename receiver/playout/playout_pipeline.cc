@@ -1,0 +1,90 @@
+#include "receiver/playout/playout_pipeline.h"
+
+namespace mimic {
+
+PlayoutPipeline::PlayoutPipeline(std::unique_ptr<BundleDecoder> decoder,
+                                 JitterBufferConfig jitter, PlayoutConfig playout)
+    : decoder_(std::move(decoder)), jitter_(jitter), playout_(playout) {
+  MIMIC_CHECK(decoder_ != nullptr);
+}
+
+void PlayoutPipeline::PushBundle(EncodedBundle bundle, Micros arrival_us) {
+  std::lock_guard<std::mutex> lock(mu_);
+  jitter_.Push(std::move(bundle), arrival_us);
+  DrainLocked(arrival_us);
+}
+
+void PlayoutPipeline::DrainLocked(Micros now) {
+  released_.clear();
+  jitter_.PopReady(now, &released_);
+  for (ReleasedBundle& r : released_) {
+    if (r.after_gap) need_intra_ = true;
+    if (need_intra_) {
+      if (!r.bundle.starts_with_intra) {
+        undecodable_ += r.bundle.frame_count;
+        continue;
+      }
+      decoder_->Reset();
+    }
+    frames_.clear();
+    if (!decoder_->Decode(r.bundle, &frames_).ok()) {
+      undecodable_ += r.bundle.frame_count;
+      need_intra_ = true;
+      continue;
+    }
+    need_intra_ = false;
+    for (const MotorFrame& f : frames_) playout_.Push(f);
+  }
+}
+
+void PlayoutPipeline::OnSessionEvent(const SessionEvent& event, Micros now) {
+  std::lock_guard<std::mutex> lock(mu_);
+  switch (event.kind) {
+    case SessionEventKind::kConnected:
+    case SessionEventKind::kPeerRestarted:
+      jitter_.Reset();
+      playout_.NewSession();
+      decoder_->Reset();
+      need_intra_ = true;
+      break;
+    case SessionEventKind::kPeerLost:
+    case SessionEventKind::kClosedByPeer:
+      jitter_.Reset();
+      playout_.EndSession(now);
+      decoder_->Reset();
+      need_intra_ = true;
+      break;
+    default:
+      break;
+  }
+}
+
+RenderedFrame PlayoutPipeline::Render(Micros now) {
+  std::lock_guard<std::mutex> lock(mu_);
+  DrainLocked(now);
+  return playout_.Render(now, jitter_.offset_us());
+}
+
+Counters PlayoutPipeline::counters() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  Counters c = jitter_.counters();
+  c.frames_undecodable = undecodable_;
+  return c;
+}
+
+Micros PlayoutPipeline::playout_delay_us() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return jitter_.delay_us();
+}
+
+size_t PlayoutPipeline::buffered_bundles() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return jitter_.size();
+}
+
+size_t PlayoutPipeline::buffered_frames() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return playout_.size();
+}
+
+}  // namespace mimic

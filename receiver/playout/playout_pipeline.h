@@ -1,0 +1,63 @@
+// PlayoutPipeline: the receiver's stages between the transport and the face,
+// JitterBuffer → BundleDecoder → Playout, behind one mutex so the io thread
+// can push bundles while the render thread pulls motor vectors.
+//
+// Wiring in an app (see common/transport/links.h):
+//   link->set_bundle_handler([&](EncodedBundle&& b, Micros t) { pipe.PushBundle(std::move(b), t); });
+//   link->set_event_handler([&](const SessionEvent& e, Micros t) { pipe.OnSessionEvent(e, t); });
+//   ... render loop: RenderedFrame f = pipe.Render(clock.NowMicros()); face.Drive(f.motor);
+//   link->SetPlayoutCounters(pipe.counters());   // now and then
+//
+// Resynchronisation: after a gap (JitterBuffer) or a failed decode, bundles
+// are skipped (frames_undecodable) until one with starts_with_intra; the
+// decoder is Reset() before it. The clock used for PushBundle's arrival and
+// Render's `now` must be the same (the link's clock).
+//
+// Thread-safety: every method is safe from any thread; each holds the lock
+// for the duration of one decode at most (microseconds).
+#pragma once
+
+#include <memory>
+#include <mutex>
+#include <vector>
+
+#include "common/transport/counters.h"
+#include "common/transport/session_types.h"
+#include "receiver/playout/bundle_decoder.h"
+#include "receiver/playout/jitter_buffer.h"
+#include "receiver/playout/playout.h"
+
+namespace mimic {
+
+class PlayoutPipeline {
+ public:
+  PlayoutPipeline(std::unique_ptr<BundleDecoder> decoder, JitterBufferConfig jitter = {},
+                  PlayoutConfig playout = {});
+
+  void PushBundle(EncodedBundle bundle, Micros arrival_us);
+  // kConnected / kPeerRestarted start afresh; kPeerLost / kClosedByPeer
+  // ease the face to neutral.
+  void OnSessionEvent(const SessionEvent& event, Micros now);
+  RenderedFrame Render(Micros now);
+
+  // Jitter buffer counters plus frames_undecodable.
+  Counters counters() const;
+  Micros playout_delay_us() const;
+  // Held bundles and frames, for tests that memory stays bounded.
+  size_t buffered_bundles() const;
+  size_t buffered_frames() const;
+
+ private:
+  void DrainLocked(Micros now);
+
+  mutable std::mutex mu_;
+  std::unique_ptr<BundleDecoder> decoder_;
+  JitterBuffer jitter_;
+  Playout playout_;
+  bool need_intra_ = true;
+  uint64_t undecodable_ = 0;
+  std::vector<ReleasedBundle> released_;
+  std::vector<MotorFrame> frames_;
+};
+
+}  // namespace mimic
