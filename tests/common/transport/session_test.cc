@@ -1,0 +1,364 @@
+// The session state machines driven by hand-set times, with datagrams passed
+// between them in memory (no sockets, no sleeping).
+#include <gtest/gtest.h>
+
+#include <functional>
+
+#include "common/transport/datagram.h"
+#include "common/transport/receiver_session.h"
+#include "common/transport/sender_session.h"
+
+namespace mimic {
+namespace {
+
+PeerAddress Addr(const char* host, uint16_t port) { return *ParsePeerAddress(host, port); }
+
+EncodedBundle Bundle(uint32_t first) {
+  EncodedBundle b;
+  b.first_frame = first;
+  b.frame_count = 2;
+  b.capture_time_us = 1000 + first * 33333;
+  b.frame_interval_us = 33333;
+  b.starts_with_intra = true;
+  b.payload = "xyz";
+  return b;
+}
+
+// Two sessions and an in-memory network between them.
+struct Pair {
+  explicit Pair(SessionConfig sc = {}, SessionConfig rc = {})
+      : sender(sc, kReceiverAddr), receiver(std::make_unique<ReceiverSession>(rc)) {}
+
+  static inline const PeerAddress kSenderAddr = Addr("10.0.0.1", 4000);
+  static inline const PeerAddress kReceiverAddr = Addr("10.0.0.2", 5004);
+
+  // Delivers everything queued, both ways, until quiet. `drop` may discard.
+  void Pump(std::function<bool(const Outgoing&)> drop = nullptr) {
+    for (int round = 0; round < 10 && (!to_receiver.empty() || !to_sender.empty()); ++round) {
+      Outbox a;
+      a.swap(to_receiver);
+      for (auto& o : a) {
+        last_to_receiver.push_back(o.bytes);
+        if (drop && drop(o)) continue;
+        receiver->OnDatagram(kSenderAddr, o.bytes, now, &to_sender, &bundles);
+      }
+      Outbox b;
+      b.swap(to_sender);
+      for (auto& o : b) {
+        if (drop && drop(o)) continue;
+        EXPECT_EQ(o.to, kSenderAddr);
+        sender.OnDatagram(kReceiverAddr, o.bytes, now, &to_receiver);
+      }
+    }
+  }
+  void Advance(Micros dt, std::function<bool(const Outgoing&)> drop = nullptr) {
+    // Step in 20 ms ticks like the links do.
+    for (Micros t = 0; t < dt; t += 20'000) {
+      now += 20'000;
+      sender.OnTimer(now, &to_receiver);
+      receiver->OnTimer(now, &to_sender);
+      Pump(drop);
+    }
+  }
+
+  Micros now = 1'000'000;
+  SenderSession sender;
+  std::unique_ptr<ReceiverSession> receiver;
+  Outbox to_receiver, to_sender;
+  std::vector<EncodedBundle> bundles;
+  std::vector<std::string> last_to_receiver;
+};
+
+TEST(SessionTest, HandshakeOpensBothSidesWithTheSameSessionId) {
+  Pair p;
+  p.sender.Start(p.now, &p.to_receiver);
+  EXPECT_EQ(p.sender.state(), SenderSession::State::kHelloSent);
+  p.Pump();
+  ASSERT_EQ(p.sender.state(), SenderSession::State::kOpen);
+  ASSERT_EQ(p.receiver->state(), ReceiverSession::State::kOpen);
+  EXPECT_NE(p.sender.session_id(), 0u);
+  EXPECT_EQ(p.sender.session_id(), p.receiver->session_id());
+  EXPECT_EQ(p.receiver->peer(), Pair::kSenderAddr);
+  auto events = p.sender.TakeEvents();
+  ASSERT_EQ(events.size(), 1u);
+  EXPECT_EQ(events[0].kind, SessionEventKind::kConnected);
+}
+
+TEST(SessionTest, BundlesFlowOnceOpenAndAreDroppedBefore) {
+  Pair p;
+  EXPECT_FALSE(p.sender.SendBundle(Bundle(0), p.now, &p.to_receiver));
+  p.sender.Start(p.now, &p.to_receiver);
+  p.Pump();
+  ASSERT_TRUE(p.sender.SendBundle(Bundle(10), p.now, &p.to_receiver));
+  p.Pump();
+  ASSERT_EQ(p.bundles.size(), 1u);
+  EXPECT_EQ(p.bundles[0].first_frame, 10u);
+  EXPECT_EQ(p.bundles[0].payload, "xyz");
+  EXPECT_TRUE(p.bundles[0].starts_with_intra);
+}
+
+TEST(SessionTest, HelloRetriesBackOffExponentiallyWithJitterUpToTheCap) {
+  SessionConfig c;
+  c.seed = 42;
+  SenderSession s(c, Pair::kReceiverAddr);
+  Outbox out;
+  Micros now = 0;
+  s.Start(now, &out);
+  std::vector<Micros> sent_at = {0};
+  for (now = 0; now < 20'000'000; now += 10'000) {
+    const size_t before = out.size();
+    s.OnTimer(now, &out);
+    if (out.size() > before) sent_at.push_back(now);
+  }
+  ASSERT_GE(sent_at.size(), 8u);
+  // 200 ms × 2^k, ±25 %, capped at 2 s (+25 %).
+  for (size_t k = 1; k < sent_at.size(); ++k) {
+    const double gap = static_cast<double>(sent_at[k] - sent_at[k - 1]);
+    const double base = std::min(2e6, 2e5 * static_cast<double>(1 << std::min<size_t>(k - 1, 16)));
+    EXPECT_GE(gap, 0.75 * base - 10'000) << k;
+    EXPECT_LE(gap, 1.25 * base + 10'000) << k;
+  }
+  // Not lock-step: two senders with different seeds retry at different times.
+  c.seed = 43;
+  SenderSession s2(c, Pair::kReceiverAddr);
+  Outbox out2;
+  s2.Start(0, &out2);
+  EXPECT_NE(s.next_deadline(), s2.next_deadline());
+}
+
+TEST(SessionTest, MismatchedMuscleSetIsRejectedWithAReasonAndTheSenderKeepsTrying) {
+  SessionConfig sc;
+  sc.muscle_set_id = 12345;
+  Pair p(sc);
+  p.sender.Start(p.now, &p.to_receiver);
+  p.Pump();
+  EXPECT_EQ(p.receiver->state(), ReceiverSession::State::kListening);
+  EXPECT_EQ(p.receiver->counters().rejected_for(RejectReason::kIncompatible), 1u);
+  auto events = p.sender.TakeEvents();
+  ASSERT_EQ(events.size(), 1u);
+  EXPECT_EQ(events[0].kind, SessionEventKind::kRejectedByPeer);
+  EXPECT_NE(events[0].detail.find("muscle set 12345"), std::string::npos) << events[0].detail;
+  EXPECT_EQ(p.sender.state(), SenderSession::State::kHelloSent);
+  p.Advance(3'000'000);
+  EXPECT_GT(p.receiver->counters().rejected_for(RejectReason::kIncompatible), 1u);
+}
+
+TEST(SessionTest, WrongVersionAndControlCountAreRefused) {
+  for (int which = 0; which < 2; ++which) {
+    SessionConfig sc;
+    if (which == 0) sc.protocol_version = 2;
+    if (which == 1) sc.control_count = 29;
+    Pair p(sc);
+    p.sender.Start(p.now, &p.to_receiver);
+    p.Pump();
+    EXPECT_EQ(p.receiver->state(), ReceiverSession::State::kListening) << which;
+    EXPECT_EQ(p.sender.state(), SenderSession::State::kHelloSent) << which;
+  }
+}
+
+TEST(SessionTest, PacketsFromAThirdAddressAreDroppedAndCounted) {
+  Pair p;
+  p.sender.Start(p.now, &p.to_receiver);
+  p.Pump();
+  ASSERT_TRUE(p.sender.SendBundle(Bundle(1), p.now, &p.to_receiver));
+  const std::string frame = p.to_receiver.back().bytes;
+  Outbox out;
+  p.receiver->OnDatagram(Addr("10.0.0.99", 4000), frame, p.now, &out, &p.bundles);
+  p.receiver->OnDatagram(Addr("10.0.0.1", 4001), frame, p.now, &out, &p.bundles);
+  EXPECT_TRUE(p.bundles.empty());
+  EXPECT_TRUE(out.empty());
+  EXPECT_EQ(p.receiver->counters().rejected_for(RejectReason::kWrongPeer), 2u);
+  // And towards the sender.
+  p.sender.OnDatagram(Addr("10.0.0.99", 5004), "junk", p.now, &out);
+  EXPECT_EQ(p.sender.counters().rejected_for(RejectReason::kWrongPeer), 1u);
+}
+
+TEST(SessionTest, AnotherSessionIdIsDroppedAndCounted) {
+  Pair p;
+  p.sender.Start(p.now, &p.to_receiver);
+  p.Pump();
+  wire::Datagram d;
+  auto* f = d.mutable_frames();
+  FillPacketFromBundle(Bundle(3), f);
+  f->set_session_id(p.receiver->session_id() ^ 1);
+  Outbox out;
+  p.receiver->OnDatagram(Pair::kSenderAddr, d.SerializeAsString(), p.now, &out, &p.bundles);
+  EXPECT_TRUE(p.bundles.empty());
+  EXPECT_EQ(p.receiver->counters().rejected_for(RejectReason::kWrongSession), 1u);
+}
+
+TEST(SessionTest, KeepalivesHoldTheSessionOpen) {
+  Pair p;
+  p.sender.Start(p.now, &p.to_receiver);
+  p.Pump();
+  const uint64_t sid = p.sender.session_id();
+  p.Advance(10'000'000);
+  EXPECT_EQ(p.sender.state(), SenderSession::State::kOpen);
+  EXPECT_EQ(p.receiver->state(), ReceiverSession::State::kOpen);
+  EXPECT_EQ(p.sender.session_id(), sid);
+  EXPECT_GE(p.sender.rtt_us(), 0);
+}
+
+TEST(SessionTest, SilenceForThreeSecondsLosesThePeerAndTheSenderRehellos) {
+  Pair p;
+  p.sender.Start(p.now, &p.to_receiver);
+  p.Pump();
+  p.sender.TakeEvents();
+  p.receiver->TakeEvents();
+  p.Advance(2'800'000, [](const Outgoing&) { return true; });
+  EXPECT_EQ(p.sender.state(), SenderSession::State::kOpen);
+  p.Advance(400'000, [](const Outgoing&) { return true; });
+  EXPECT_EQ(p.sender.state(), SenderSession::State::kHelloSent);
+  EXPECT_EQ(p.receiver->state(), ReceiverSession::State::kListening);
+  EXPECT_EQ(p.receiver->TakeEvents().at(0).kind, SessionEventKind::kPeerLost);
+  // The network heals: the next hello retry reconnects with a new session.
+  p.Advance(3'000'000);
+  EXPECT_EQ(p.sender.state(), SenderSession::State::kOpen);
+  EXPECT_EQ(p.sender.session_id(), p.receiver->session_id());
+}
+
+TEST(SessionTest, ReceiverRestartIsRecoveredWithoutWaitingForTheTimeout) {
+  Pair p;
+  p.sender.Start(p.now, &p.to_receiver);
+  p.Pump();
+  const uint64_t old_sid = p.sender.session_id();
+  p.receiver = std::make_unique<ReceiverSession>(SessionConfig{});  // restarted, no state
+  ASSERT_TRUE(p.sender.SendBundle(Bundle(5), p.now, &p.to_receiver));
+  p.Pump();  // frame → unknown session → Bye → Hello → Accept
+  EXPECT_EQ(p.sender.state(), SenderSession::State::kOpen);
+  EXPECT_NE(p.sender.session_id(), old_sid);
+  EXPECT_EQ(p.sender.session_id(), p.receiver->session_id());
+}
+
+TEST(SessionTest, SenderRestartWithANewNonceOpensANewSession) {
+  Pair p;
+  p.sender.Start(p.now, &p.to_receiver);
+  p.Pump();
+  const uint64_t old_sid = p.receiver->session_id();
+  p.receiver->TakeEvents();
+  SenderSession restarted(SessionConfig{}, Pair::kReceiverAddr);
+  Outbox out;
+  restarted.Start(p.now, &out);
+  Outbox replies;
+  p.receiver->OnDatagram(Pair::kSenderAddr, out[0].bytes, p.now, &replies, &p.bundles);
+  EXPECT_NE(p.receiver->session_id(), old_sid);
+  EXPECT_EQ(p.receiver->TakeEvents().at(0).kind, SessionEventKind::kPeerRestarted);
+  for (auto& r : replies) restarted.OnDatagram(Pair::kReceiverAddr, r.bytes, p.now, &out);
+  EXPECT_EQ(restarted.state(), SenderSession::State::kOpen);
+  EXPECT_EQ(restarted.session_id(), p.receiver->session_id());
+}
+
+TEST(SessionTest, LostAcceptIsResentForTheRetriedHello) {
+  Pair p;
+  p.sender.Start(p.now, &p.to_receiver);
+  int dropped = 0;
+  p.Pump([&](const Outgoing& o) { return o.to == Pair::kSenderAddr && dropped++ == 0; });
+  EXPECT_EQ(p.sender.state(), SenderSession::State::kHelloSent);
+  EXPECT_EQ(p.receiver->state(), ReceiverSession::State::kOpen);
+  const uint64_t sid = p.receiver->session_id();
+  p.Advance(400'000);
+  EXPECT_EQ(p.sender.state(), SenderSession::State::kOpen);
+  EXPECT_EQ(p.sender.session_id(), sid);
+}
+
+TEST(SessionTest, ByeClosesAndTheSenderReconnects) {
+  Pair p;
+  p.sender.Start(p.now, &p.to_receiver);
+  p.Pump();
+  p.receiver->Close("shutting down", &p.to_sender);
+  p.Pump();
+  // The sender saw Bye and immediately re-helloed; the receiver accepted.
+  EXPECT_EQ(p.sender.state(), SenderSession::State::kOpen);
+  EXPECT_EQ(p.receiver->state(), ReceiverSession::State::kOpen);
+}
+
+TEST(SessionTest, ReplayedHelloAfterTheSessionEndedIsRefused) {
+  Pair p;
+  p.sender.Start(p.now, &p.to_receiver);
+  const std::string hello = p.to_receiver[0].bytes;
+  p.Pump();
+  p.sender.Close("done", p.now, &p.to_receiver);
+  p.Pump();
+  ASSERT_EQ(p.receiver->state(), ReceiverSession::State::kListening);
+  Outbox out;
+  p.receiver->OnDatagram(Addr("10.0.0.66", 1), hello, p.now, &out, &p.bundles);
+  EXPECT_EQ(p.receiver->state(), ReceiverSession::State::kListening);
+  EXPECT_EQ(p.receiver->counters().rejected_for(RejectReason::kReplay), 1u);
+}
+
+class KeyedSessionTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    key_ = new SessionKey(*DeriveSessionKey("correct horse battery staple"));
+    other_ = new SessionKey(*DeriveSessionKey("wrong passphrase"));
+  }
+  static SessionConfig Keyed(const SessionKey* k) {
+    SessionConfig c;
+    c.key = *k;
+    return c;
+  }
+  static inline SessionKey* key_ = nullptr;
+  static inline SessionKey* other_ = nullptr;
+};
+
+TEST_F(KeyedSessionTest, SameKeyConnectsAndDeliversBundles) {
+  Pair p(Keyed(key_), Keyed(key_));
+  p.sender.Start(p.now, &p.to_receiver);
+  p.Pump();
+  ASSERT_EQ(p.sender.state(), SenderSession::State::kOpen);
+  ASSERT_TRUE(p.sender.SendBundle(Bundle(7), p.now, &p.to_receiver));
+  p.Pump();
+  ASSERT_EQ(p.bundles.size(), 1u);
+  EXPECT_EQ(p.bundles[0].first_frame, 7u);
+}
+
+TEST_F(KeyedSessionTest, PeerWithoutTheKeyCannotOpenASession) {
+  for (int variant = 0; variant < 2; ++variant) {
+    Pair p(variant == 0 ? SessionConfig{} : Keyed(other_), Keyed(key_));
+    p.sender.Start(p.now, &p.to_receiver);
+    p.Advance(2'000'000);
+    EXPECT_EQ(p.receiver->state(), ReceiverSession::State::kListening);
+    EXPECT_NE(p.sender.state(), SenderSession::State::kOpen);
+    EXPECT_GE(p.receiver->counters().rejected_for(RejectReason::kAuthFailed), 2u);
+  }
+}
+
+TEST_F(KeyedSessionTest, ForgedAlteredAndReplayedPacketsAreRejectedAndCounted) {
+  Pair p(Keyed(key_), Keyed(key_));
+  p.sender.Start(p.now, &p.to_receiver);
+  p.Pump();
+  ASSERT_TRUE(p.sender.SendBundle(Bundle(20), p.now, &p.to_receiver));
+  const std::string good = p.to_receiver.back().bytes;
+  p.Pump();
+  ASSERT_EQ(p.bundles.size(), 1u);
+  Outbox out;
+  // Replayed.
+  p.receiver->OnDatagram(Pair::kSenderAddr, good, p.now, &out, &p.bundles);
+  EXPECT_EQ(p.receiver->counters().rejected_for(RejectReason::kReplay), 1u);
+  // Altered: each byte of the ciphertext region flipped in turn.
+  int auth_failures = 0;
+  for (size_t i = good.size() - 20; i < good.size(); ++i) {
+    std::string bad = good;
+    bad[i] ^= 0x01;
+    p.receiver->OnDatagram(Pair::kSenderAddr, bad, p.now, &out, &p.bundles);
+    ++auth_failures;
+  }
+  EXPECT_EQ(p.receiver->counters().rejected_for(RejectReason::kAuthFailed),
+            static_cast<uint64_t>(auth_failures));
+  // Forged plaintext frame with the right session id.
+  wire::Datagram d;
+  FillPacketFromBundle(Bundle(21), d.mutable_frames());
+  d.mutable_frames()->set_session_id(p.receiver->session_id());
+  p.receiver->OnDatagram(Pair::kSenderAddr, d.SerializeAsString(), p.now, &out, &p.bundles);
+  // Forged sealed frame under another key.
+  p.receiver->OnDatagram(Pair::kSenderAddr,
+                         EncodeDatagram(d, other_, Direction::kSenderToReceiver,
+                                        p.receiver->session_id(), 999),
+                         p.now, &out, &p.bundles);
+  EXPECT_EQ(p.receiver->counters().rejected_for(RejectReason::kAuthFailed),
+            static_cast<uint64_t>(auth_failures + 2));
+  EXPECT_EQ(p.bundles.size(), 1u);
+}
+
+}  // namespace
+}  // namespace mimic
