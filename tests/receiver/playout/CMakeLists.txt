@@ -1,0 +1,3 @@
+mimic_add_test(jitter_buffer_test SOURCES jitter_buffer_test.cc LIBS mimic_playout)
+mimic_add_test(playout_test SOURCES playout_test.cc LIBS mimic_playout)
+mimic_add_test(playout_pipeline_test SOURCES playout_pipeline_test.cc LIBS mimic_playout)

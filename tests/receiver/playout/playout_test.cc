@@ -1,0 +1,114 @@
+#include "receiver/playout/playout.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace mimic {
+namespace {
+
+constexpr Micros kInterval = 33'333;
+
+MotorFrame F(uint32_t n, float jaw) {
+  MotorFrame f;
+  f.frame_number = n;
+  f.capture_time_us = static_cast<Micros>(n) * kInterval;
+  f.motor[kJawOpen] = jaw;
+  return f;
+}
+
+TEST(PlayoutTest, InterpolatesLinearlyBetweenFramesAtTheRenderRate) {
+  Playout p;
+  for (uint32_t n = 0; n < 10; ++n) p.Push(F(n, 0.1f * static_cast<float>(n % 5)));
+  const Micros offset = 100'000;
+  // First render sets the cursor to now − offset.
+  RenderedFrame r = p.Render(kInterval + offset, offset);
+  EXPECT_EQ(r.state, PlayoutState::kPlaying);
+  EXPECT_NEAR(r.motor[kJawOpen], 0.1f, 1e-5);
+  // 60 Hz render: halfway between frames 2 and 3 (capture 66.7 / 100 ms).
+  r = p.Render(83'333 + offset, offset);
+  EXPECT_EQ(r.frame_a, 2u);
+  EXPECT_EQ(r.frame_b, 3u);
+  EXPECT_NEAR(r.alpha, 0.5f, 1e-3);
+  EXPECT_NEAR(r.motor[kJawOpen], 0.25f, 1e-3);
+}
+
+TEST(PlayoutTest, LossIsHeldBrieflyThenEasesToNeutral) {
+  PlayoutConfig c;
+  Playout p(c);
+  for (uint32_t n = 0; n < 4; ++n) p.Push(F(n, 0.8f));
+  const Micros offset = 50'000;
+  Micros now = offset;
+  RenderedFrame r;
+  for (; now < 3 * kInterval + offset; now += 16'667) r = p.Render(now, offset);
+  EXPECT_EQ(r.state, PlayoutState::kPlaying);
+  // No more frames: hold for hold_us past the last frame ...
+  const Micros last = 3 * kInterval + offset;
+  r = p.Render(last + c.hold_us / 2, offset);
+  EXPECT_EQ(r.state, PlayoutState::kHolding);
+  EXPECT_NEAR(r.motor[kJawOpen], 0.8f, 1e-5);
+  // ... then ease: halfway through the ease the smoothstep is at 0.5.
+  r = p.Render(last + c.hold_us + c.ease_us / 2, offset);
+  EXPECT_EQ(r.state, PlayoutState::kEasing);
+  EXPECT_NEAR(r.motor[kJawOpen], 0.4f, 0.02f);
+  r = p.Render(last + c.hold_us + c.ease_us + 1, offset);
+  EXPECT_NEAR(r.motor[kJawOpen], NeutralMotorVector()[kJawOpen], 1e-5);
+  EXPECT_NEAR(r.motor[kHeadScale], 1.0f, 1e-5);
+}
+
+TEST(PlayoutTest, ResumingAfterConcealmentCrossFadesWithoutAJump) {
+  Playout p;
+  for (uint32_t n = 0; n < 3; ++n) p.Push(F(n, 0.0f));
+  const Micros offset = 50'000;
+  Micros now = offset;
+  for (; now < offset + 600'000; now += 16'667) p.Render(now, offset);
+  // Frames come back at jaw 1.0.
+  for (uint32_t n = 18; n < 60; ++n) p.Push(F(n, 1.0f));
+  float prev = p.Render(now, offset).motor[kJawOpen];
+  float max_step = 0.f;
+  for (int i = 0; i < 30; ++i) {
+    now += 16'667;
+    const float v = p.Render(now, offset).motor[kJawOpen];
+    max_step = std::max(max_step, std::fabs(v - prev));
+    prev = v;
+  }
+  EXPECT_NEAR(prev, 1.0f, 1e-5);
+  EXPECT_LT(max_step, 0.35f);  // a 100 ms fade at 60 Hz, no 0→1 jump
+}
+
+TEST(PlayoutTest, CursorNeverRunsBackwardsWhenTheDelayGrows) {
+  Playout p;
+  for (uint32_t n = 0; n < 100; ++n) p.Push(F(n, 0.01f * static_cast<float>(n)));
+  Micros offset = 50'000;
+  Micros prev = INT64_MIN;
+  for (Micros now = 100'000; now < 2'000'000; now += 16'667) {
+    if (now > 1'000'000) offset = 250'000;  // delay jumps by 200 ms
+    const RenderedFrame r = p.Render(now, offset);
+    EXPECT_GE(r.cursor_us, prev);
+    prev = r.cursor_us;
+  }
+}
+
+TEST(PlayoutTest, SessionEndEasesToNeutralAndOutputIsAlwaysInRange) {
+  Playout p;
+  MotorFrame wild = F(0, 5.0f);
+  wild.motor[kHeadRoll] = std::nanf("");
+  p.Push(wild);
+  p.Push(F(1, 0.5f));
+  RenderedFrame r = p.Render(10'000, 0);
+  EXPECT_TRUE(IsInRange(r.motor));
+  p.EndSession(20'000);
+  r = p.Render(20'000 + 600'000, 0);
+  EXPECT_EQ(r.state, PlayoutState::kEnded);
+  EXPECT_TRUE(r.motor.isApprox(NeutralMotorVector()));
+  EXPECT_EQ(p.size(), 0u);
+}
+
+TEST(PlayoutTest, HeldFramesAreBounded) {
+  Playout p;
+  for (uint32_t n = 0; n < 5000; ++n) p.Push(F(n, 0.f));
+  EXPECT_LE(p.size(), Playout::kMaxFrames);
+}
+
+}  // namespace
+}  // namespace mimic
