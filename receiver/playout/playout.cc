@@ -106,10 +106,16 @@ RenderedFrame Playout::Render(Micros now, Micros offset_us) {
     r.alpha = alpha;
   } else {
     // Past the newest usable frame: conceal. Hold, then ease to neutral.
-    const Micros behind = cursor_ - a.capture_time_us;
+    // Concealment time runs from when it began, not from the newest frame:
+    // frames that turn up already in the past must not extend the hold.
     if (last_state_ == PlayoutState::kPlaying || last_state_ == PlayoutState::kIdle) {
       conceal_from_ = last_output_;
+      // A stream that flickered back for less than a hold period continues
+      // the earlier concealment's clock instead of restarting the hold.
+      if (cursor_ - conceal_end_ > config_.hold_us) conceal_start_ = cursor_;
     }
+    conceal_end_ = cursor_;
+    const Micros behind = cursor_ - conceal_start_;
     if (behind <= config_.hold_us) {
       r.motor = conceal_from_;
       r.state = PlayoutState::kHolding;
@@ -129,7 +135,8 @@ RenderedFrame Playout::Render(Micros now, Micros offset_us) {
       !resuming_) {
     resuming_ = true;
     resume_from_ = last_output_;
-    resume_start_ = now;
+    // From the last concealed render, so this render already moves.
+    resume_start_ = now - dt;
   }
   float w = 1.f;
   if (resuming_) {

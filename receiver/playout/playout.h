@@ -10,8 +10,9 @@
 //   playing frames a, b with a.t ≤ cursor < b.t, consecutive or with a gap
 //           of at most kMaxBridgeUs: linear interpolation
 //             y = y_a + (y_b − y_a)·(cursor − a.t)/(b.t − a.t)
-//   holding the cursor ran past the newest frame (loss or starvation): the
-//           newest value is held for hold_us,
+//   holding the cursor ran past the newest usable frame (loss or
+//           starvation): the last output is held for hold_us (60 ms) of
+//           cursor time from the moment concealment began,
 //   easing  then moves toward NeutralMotorVector() with a smoothstep over
 //           ease_us (500 ms), so a lost stream ends at a calm face;
 //   resume  when frames return, the output cross-fades from the concealed
@@ -36,7 +37,7 @@
 namespace mimic {
 
 struct PlayoutConfig {
-  Micros hold_us = 80'000;
+  Micros hold_us = 60'000;
   Micros ease_us = 500'000;
   Micros resume_us = 100'000;
 };
@@ -88,6 +89,8 @@ class Playout {
   PlayoutState last_state_ = PlayoutState::kIdle;
   // Concealment and cross-fade.
   MotorVector conceal_from_ = NeutralMotorVector();  // value when concealment began
+  Micros conceal_start_ = 0;                         // cursor when it began
+  Micros conceal_end_ = INT64_MIN / 2;               // cursor at its last render
   Micros resume_start_ = 0;
   MotorVector resume_from_ = NeutralMotorVector();
   bool resuming_ = false;

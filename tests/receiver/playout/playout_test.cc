@@ -38,20 +38,25 @@ TEST(PlayoutTest, LossIsHeldBrieflyThenEasesToNeutral) {
   Playout p(c);
   for (uint32_t n = 0; n < 4; ++n) p.Push(F(n, 0.8f));
   const Micros offset = 50'000;
+  // Render at 1 kHz so times are exact to 1 ms; the cursor follows now − offset.
   Micros now = offset;
-  RenderedFrame r;
-  for (; now < 3 * kInterval + offset; now += 16'667) r = p.Render(now, offset);
-  EXPECT_EQ(r.state, PlayoutState::kPlaying);
-  // No more frames: hold for hold_us past the last frame ...
-  const Micros last = 3 * kInterval + offset;
-  r = p.Render(last + c.hold_us / 2, offset);
+  RenderedFrame r = p.Render(now, offset);
+  while (r.state == PlayoutState::kPlaying) r = p.Render(now += 1000, offset);
+  // Concealment began once the cursor passed the newest frame (frame 3).
+  const Micros began = now;
+  EXPECT_GE(began - offset, 3 * kInterval);
+  EXPECT_LE(began - offset, 3 * kInterval + 1000);
   EXPECT_EQ(r.state, PlayoutState::kHolding);
-  EXPECT_NEAR(r.motor[kJawOpen], 0.8f, 1e-5);
+  while (now < began + c.hold_us) {
+    r = p.Render(now += 1000, offset);
+    ASSERT_EQ(r.state, PlayoutState::kHolding);
+    ASSERT_NEAR(r.motor[kJawOpen], 0.8f, 1e-5);
+  }
   // ... then ease: halfway through the ease the smoothstep is at 0.5.
-  r = p.Render(last + c.hold_us + c.ease_us / 2, offset);
+  while (now < began + c.hold_us + c.ease_us / 2) r = p.Render(now += 1000, offset);
   EXPECT_EQ(r.state, PlayoutState::kEasing);
-  EXPECT_NEAR(r.motor[kJawOpen], 0.4f, 0.02f);
-  r = p.Render(last + c.hold_us + c.ease_us + 1, offset);
+  EXPECT_NEAR(r.motor[kJawOpen], 0.4f, 0.01f);
+  while (now < began + c.hold_us + c.ease_us) r = p.Render(now += 1000, offset);
   EXPECT_NEAR(r.motor[kJawOpen], NeutralMotorVector()[kJawOpen], 1e-5);
   EXPECT_NEAR(r.motor[kHeadScale], 1.0f, 1e-5);
 }

@@ -1,0 +1,85 @@
+// ImpairmentRelay: a UDP proxy for loopback tests that damages traffic the
+// way a bad network does, deterministically (seeded RNG): random loss,
+// periodic loss bursts, random delay (which also reorders), duplication.
+// The sender talks to the relay's address; the relay forwards to the
+// receiver from its own socket and sends replies back to the last sender.
+// It can also inject raw bytes from its own address (the session's bound
+// peer address) and keeps a copy of recent sender→receiver datagrams, so
+// tests can replay or alter them.
+//
+// Runs its own io thread. Thread-safety: all public methods are safe from
+// any thread.
+#pragma once
+
+#include <atomic>
+#include <deque>
+#include <memory>
+#include <mutex>
+#include <random>
+#include <string>
+#include <thread>
+
+#include <boost/asio/executor_work_guard.hpp>
+#include <boost/asio/io_context.hpp>
+#include <boost/asio/ip/udp.hpp>
+
+#include "common/base/clock.h"
+#include "common/transport/peer_address.h"
+
+namespace mimic::testing {
+
+struct Impairment {
+  double loss = 0.0;              // independent drop probability
+  Micros burst_period_us = 0;     // every period, drop everything for burst_us
+  Micros burst_us = 0;
+  Micros max_delay_us = 0;        // uniform extra delay 0..max (reorders)
+  double duplicate = 0.0;         // probability of sending a second copy
+};
+
+struct RelayStats {
+  uint64_t forwarded = 0;
+  uint64_t dropped = 0;
+  uint64_t duplicated = 0;
+  uint64_t reordered = 0;  // sender→receiver datagrams delivered after a later one
+};
+
+class ImpairmentRelay {
+ public:
+  ImpairmentRelay(const PeerAddress& receiver, uint64_t seed);
+  ~ImpairmentRelay();
+
+  PeerAddress address() const { return address_; }
+  void SetImpairment(const Impairment& imp);
+  // Sends bytes to the receiver from the relay's socket, unimpaired.
+  void InjectToReceiver(const std::string& bytes);
+  // The last `n` sender→receiver datagrams seen (oldest first).
+  std::deque<std::string> RecentToReceiver() const;
+  RelayStats stats() const;
+
+ private:
+  void Receive();
+  void Forward(std::string bytes, const boost::asio::ip::udp::endpoint& to, bool to_receiver);
+  void Deliver(std::shared_ptr<std::string> bytes, boost::asio::ip::udp::endpoint to,
+               bool to_receiver, uint64_t order);
+
+  boost::asio::io_context io_;
+  boost::asio::executor_work_guard<boost::asio::io_context::executor_type> work_;
+  boost::asio::ip::udp::socket socket_;
+  boost::asio::ip::udp::endpoint receiver_;
+  boost::asio::ip::udp::endpoint sender_;
+  bool have_sender_ = false;
+  PeerAddress address_;
+  std::array<char, 2048> buffer_{};
+  boost::asio::ip::udp::endpoint from_;
+  std::mt19937_64 rng_;
+  Micros start_us_;
+  uint64_t next_order_ = 0;
+  uint64_t highest_delivered_ = 0;
+  mutable std::mutex mu_;
+  Impairment imp_;              // guarded by mu_
+  RelayStats stats_;            // guarded by mu_
+  std::deque<std::string> recent_;  // guarded by mu_
+  std::thread thread_;
+};
+
+}  // namespace mimic::testing

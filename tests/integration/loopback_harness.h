@@ -1,0 +1,168 @@
+// Test harness for loopback tests: a sender and a receiver, each on its own
+// io thread (as the apps run them), a capture thread producing a known
+// motor trajectory, and a render loop that measures the playout.
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <thread>
+#include <vector>
+
+#include <boost/asio/executor_work_guard.hpp>
+#include <boost/asio/io_context.hpp>
+
+#include "common/base/clock.h"
+#include "common/transport/links.h"
+#include "receiver/playout/playout_pipeline.h"
+#include "tests/receiver/playout/raw_test_codec.h"
+
+namespace mimic::testing {
+
+inline constexpr uint32_t kFrameIntervalUs = 33'333;
+inline constexpr uint32_t kIntraPeriodFrames = 30;  // one intra frame a second
+inline constexpr Micros kIntraPeriodUs = kIntraPeriodFrames * kFrameIntervalUs;
+
+// The scripted performance every frame number maps to.
+inline MotorVector Truth(uint32_t n) {
+  const double t = n * 1e-6 * kFrameIntervalUs;
+  MotorVector v = NeutralMotorVector();
+  v[kJawOpen] = static_cast<float>(0.5 + 0.4 * std::sin(2 * M_PI * 1.1 * t));
+  v[kZygomaticMajorL] = static_cast<float>(0.5 + 0.3 * std::sin(2 * M_PI * 0.7 * t + 1.0));
+  v[kUpperEyelidR] = static_cast<float>(0.5 + 0.5 * std::sin(2 * M_PI * 0.4 * t));
+  v[kHeadRoll] = static_cast<float>(0.1 * std::sin(2 * M_PI * 0.3 * t));
+  return v;
+}
+
+class IoThread {
+ public:
+  IoThread() : work_(boost::asio::make_work_guard(io_)), thread_([this] { io_.run(); }) {}
+  ~IoThread() { Stop(); }
+  void Stop() {
+    if (!thread_.joinable()) return;
+    work_.reset();
+    io_.stop();
+    thread_.join();
+  }
+  boost::asio::io_context& io() { return io_; }
+
+ private:
+  boost::asio::io_context io_;
+  boost::asio::executor_work_guard<boost::asio::io_context::executor_type> work_;
+  std::thread thread_;
+};
+
+struct ReceiverNode {
+  IoThread io;
+  std::unique_ptr<ReceiverLink> link;
+  std::unique_ptr<PlayoutPipeline> pipe;
+  std::vector<SessionEvent> events;  // guarded by events_mu
+  std::mutex events_mu;
+
+  static StatusOr<std::unique_ptr<ReceiverNode>> Start(const std::string& host, uint16_t port,
+                                                       SessionConfig config = {}) {
+    auto node = std::make_unique<ReceiverNode>();
+    ReceiverLinkOptions o;
+    o.bind_host = host;
+    o.bind_port = port;
+    o.session = std::move(config);
+    MIMIC_ASSIGN_OR_RETURN(node->link, ReceiverLink::Create(node->io.io(), o, SteadyClock::Get()));
+    node->pipe = std::make_unique<PlayoutPipeline>(std::make_unique<RawDecoder>());
+    ReceiverNode* n = node.get();
+    n->link->set_bundle_handler(
+        [n](EncodedBundle&& b, Micros t) { n->pipe->PushBundle(std::move(b), t); });
+    n->link->set_event_handler([n](const SessionEvent& e, Micros t) {
+      n->pipe->OnSessionEvent(e, t);
+      std::lock_guard<std::mutex> lock(n->events_mu);
+      n->events.push_back(e);
+    });
+    n->link->Start();
+    return node;
+  }
+  ~ReceiverNode() { io.Stop(); }
+  PeerAddress address() const { return link->snapshot().local; }
+};
+
+struct SenderNode {
+  IoThread io;
+  std::unique_ptr<SenderLink> link;
+  std::thread capture;
+  std::atomic<bool> producing{true};
+  std::atomic<bool> running{true};
+  std::atomic<uint32_t> frames_made{0};
+  uint32_t frames_per_bundle = 3;
+
+  static StatusOr<std::unique_ptr<SenderNode>> Start(const PeerAddress& to,
+                                                     SessionConfig config = {},
+                                                     const std::string& bind = "",
+                                                     uint32_t frames_per_bundle = 3) {
+    auto node = std::make_unique<SenderNode>();
+    node->frames_per_bundle = frames_per_bundle;
+    SenderLinkOptions o;
+    o.bind_host = !bind.empty() ? bind : (to.is_v6 ? "::" : "0.0.0.0");
+    o.receiver = to;
+    o.session = std::move(config);
+    MIMIC_ASSIGN_OR_RETURN(node->link, SenderLink::Create(node->io.io(), o, SteadyClock::Get()));
+    node->link->Start();
+    SenderNode* n = node.get();
+    n->capture = std::thread([n] { n->CaptureLoop(); });
+    return node;
+  }
+  ~SenderNode() {
+    running = false;
+    capture.join();
+    io.Stop();
+  }
+
+  // 30 fps capture; every frames_per_bundle frames one bundle; the first bundle of each
+  // second (and the first after a new session) starts with an intra frame.
+  void CaptureLoop() {
+    auto next = std::chrono::steady_clock::now();
+    uint32_t n = 0;
+    uint64_t generation = 0;
+    bool force_intra = true;
+    std::vector<MotorFrame> pending;
+    while (running) {
+      next += std::chrono::microseconds(kFrameIntervalUs);
+      std::this_thread::sleep_until(next);
+      MotorFrame f;
+      f.frame_number = n;
+      f.capture_time_us = SteadyClock::Get().NowMicros();
+      f.motor = Truth(n);
+      ++n;
+      frames_made = n;
+      if (!producing) {
+        pending.clear();
+        continue;
+      }
+      if (pending.empty() && f.frame_number % frames_per_bundle != 0) continue;
+      pending.push_back(f);
+      if (pending.size() == frames_per_bundle) {
+        const uint64_t g = link->snapshot().session_generation;
+        if (g != generation) {
+          generation = g;
+          force_intra = true;
+        }
+        const bool intra = force_intra || pending.front().frame_number % kIntraPeriodFrames == 0;
+        force_intra = false;
+        // The nominal interval: captured times carry the real jitter.
+        link->PushBundle(RawEncode(pending, kFrameIntervalUs, intra));
+        pending.clear();
+      }
+    }
+  }
+};
+
+// Waits up to `timeout` for `pred`, polling every 10 ms.
+template <typename Pred>
+bool WaitFor(Pred pred, std::chrono::milliseconds timeout) {
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < end) {
+    if (pred()) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return pred();
+}
+
+}  // namespace mimic::testing
