@@ -25,3 +25,5 @@ endfunction()
 
 # Targets are added below as their decoders land:
 # mimic_add_fuzzer(<name> SOURCES <name>.cc LIBS <libs>)
+mimic_add_fuzzer(datagram_fuzzer SOURCES datagram_fuzzer.cc LIBS mimic_playout mimic_transport)
+mimic_add_fuzzer(handshake_fuzzer SOURCES handshake_fuzzer.cc LIBS mimic_transport)
