@@ -1,0 +1,2 @@
+add_subdirectory(viz)
+add_subdirectory(bitrate)
