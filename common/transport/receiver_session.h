@@ -11,7 +11,7 @@
 //     Hello, same peer, same nonce           → Accept resent (it was lost)
 //     Hello, same peer, new nonce            → peer restarted: new session
 //     Bye, or nothing valid for 3 s          → kListening
-//   Keepalive to the peer every 1 s, carrying our counters.
+//   Keepalive to the peer every 500 ms, carrying our counters.
 //   A FramePacket/Keepalive for a session we do not know (we restarted)
 //   gets a Bye back (at most one per 500 ms), so the sender re-hellos at once.
 //

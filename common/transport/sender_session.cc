@@ -178,14 +178,15 @@ void SenderSession::OnTimer(Micros now, Outbox* out) {
         Rehello(now, out);
         return;
       }
-      if (now >= next_keepalive_) {
+      if (now >= next_keepalive_ || now - last_sent_ >= config_.sender_idle_keepalive_us) {
         wire::Datagram d;
         auto* k = d.mutable_keepalive();
         k->set_session_id(session_id_);
         k->set_send_time_us(static_cast<uint64_t>(std::max<Micros>(now, 0)));
         k->set_echo_time_us(peer_send_time_);
         SendSessionMessage(d, out);
-        next_keepalive_ = now + config_.keepalive_interval_us;
+        last_sent_ = now;
+        next_keepalive_ = now + config_.sender_rtt_keepalive_us;
       }
       return;
   }
@@ -195,12 +196,14 @@ Micros SenderSession::next_deadline() const {
   switch (state_) {
     case State::kIdle: return INT64_MAX;
     case State::kHelloSent: return next_hello_;
-    case State::kOpen: return std::min(next_keepalive_, last_heard_ + config_.peer_timeout_us + 1);
+    case State::kOpen:
+      return std::min({next_keepalive_, last_sent_ + config_.sender_idle_keepalive_us,
+                       last_heard_ + config_.peer_timeout_us + 1});
   }
   return INT64_MAX;
 }
 
-bool SenderSession::SendBundle(const EncodedBundle& bundle, Micros /*now*/, Outbox* out) {
+bool SenderSession::SendBundle(const EncodedBundle& bundle, Micros now, Outbox* out) {
   if (state_ != State::kOpen) return false;
   if (!ValidateBundle(bundle).ok()) return false;
   wire::Datagram d;
@@ -209,6 +212,7 @@ bool SenderSession::SendBundle(const EncodedBundle& bundle, Micros /*now*/, Outb
   f->set_sequence(++packet_sequence_);
   FillPacketFromBundle(bundle, f);
   SendSessionMessage(d, out);
+  last_sent_ = now;
   return true;
 }
 

@@ -4,7 +4,8 @@
 //
 //   kIdle --Start--> kHelloSent --valid Accept--> kOpen
 //   kHelloSent: Hello resent after 200 ms, doubling to 2 s, each ×U(0.75,1.25)
-//   kOpen: Keepalive every 1 s; nothing valid from the receiver for 3 s,
+//   kOpen: Keepalive after 1 s without sending anything (and every 5 s for
+//          the RTT echo); nothing valid from the receiver for 3 s,
 //          or a Bye for our session → kHelloSent with a fresh client nonce
 //   Reject → stays in kHelloSent, keeps retrying (the receiver may be
 //          reconfigured or restarted; no user action is needed)
@@ -76,7 +77,8 @@ class SenderSession {
   uint64_t generation_ = 0;
   int hello_attempt_ = 0;
   Micros next_hello_ = 0;
-  Micros next_keepalive_ = 0;
+  Micros next_keepalive_ = 0;   // the RTT keepalive
+  Micros last_sent_ = 0;
   Micros last_heard_ = 0;
   uint64_t tx_sequence_ = 0;   // sealed envelope sequence, this session
   uint32_t packet_sequence_ = 0;

@@ -31,7 +31,14 @@ struct SessionConfig {
   std::optional<SessionKey> key;    // set = every datagram sealed (CAPABILITY_AEAD)
 
   // Timers (docs/session.md).
-  Micros keepalive_interval_us = 1'000'000;
+  // Receiver → sender keepalives: often enough that losing every packet for
+  // a 3 s timeout is improbable even at 30 % loss (0.3^6).
+  Micros keepalive_interval_us = 500'000;
+  // Sender → receiver keepalives: only when no other packet went out for
+  // this long (FramePackets prove liveness and cost the budget nothing
+  // extra), and at least this often for the RTT echo.
+  Micros sender_idle_keepalive_us = 1'000'000;
+  Micros sender_rtt_keepalive_us = 5'000'000;
   Micros peer_timeout_us = 3'000'000;    // no valid datagram for this long = peer lost
   Micros hello_initial_us = 200'000;     // first Hello retry
   Micros hello_max_us = 2'000'000;       // retry back-off cap

@@ -8,18 +8,21 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "common/codec/codec_types.h"
+
 namespace mimic {
 
-// The largest datagram we send or accept. 1200 bytes keeps a packet inside
-// the IPv6 minimum MTU (1280) with its 48 bytes of IPv6+UDP headers, so no
-// packet is ever fragmented; anything longer is dropped as oversized before
-// it is parsed.
-inline constexpr size_t kMaxDatagramBytes = 1200;
-// Largest codec payload in one FramePacket (leaves room for the framing and
-// for a Sealed envelope around it).
-inline constexpr size_t kMaxPayloadBytes = 1024;
-// Frames bundled into one FramePacket (64 frames = 2.1 s at 30 fps).
-inline constexpr uint32_t kMaxFramesPerPacket = 64;
+// The codec's bundle limits (codec_types.h) are the FramePacket's: a bundle
+// the encoder may emit always fits a datagram.
+inline constexpr size_t kMaxPayloadBytes = kMaxBundlePayloadBytes;   // 1200
+inline constexpr uint32_t kMaxFramesPerPacket = kMaxFramesPerBundle;  // 30 (1 s at 30 fps)
+// The largest datagram we send or accept: a maximal FramePacket (about 50
+// bytes of fields around its payload) sealed (about 45 more bytes of
+// envelope and tag), rounded up. With 48 bytes of IPv6+UDP headers that is
+// 1368 bytes on the wire, inside a 1500-byte Ethernet MTU, so packets are
+// not fragmented on ordinary paths (typical bundles are 20-100 bytes).
+// Anything longer is dropped as oversized before it is parsed.
+inline constexpr size_t kMaxDatagramBytes = 1320;
 inline constexpr size_t kMaxPeerNameBytes = 64;
 inline constexpr size_t kMaxReasonBytes = 128;
 // Accepted nominal frame spacing: 1 kHz .. 1 Hz.

@@ -15,6 +15,8 @@
 
 #include "common/base/clock.h"
 #include "common/transport/links.h"
+#include "common/codec/motor_codec.h"
+#include "receiver/playout/motor_bundle_decoder.h"
 #include "receiver/playout/playout_pipeline.h"
 #include "tests/receiver/playout/raw_test_codec.h"
 
@@ -60,15 +62,23 @@ struct ReceiverNode {
   std::vector<SessionEvent> events;  // guarded by events_mu
   std::mutex events_mu;
 
+  // `codec`: decode with the motor codec (else the raw test payload).
   static StatusOr<std::unique_ptr<ReceiverNode>> Start(const std::string& host, uint16_t port,
-                                                       SessionConfig config = {}) {
+                                                       SessionConfig config = {},
+                                                       bool codec = false) {
     auto node = std::make_unique<ReceiverNode>();
     ReceiverLinkOptions o;
     o.bind_host = host;
     o.bind_port = port;
     o.session = std::move(config);
     MIMIC_ASSIGN_OR_RETURN(node->link, ReceiverLink::Create(node->io.io(), o, SteadyClock::Get()));
-    node->pipe = std::make_unique<PlayoutPipeline>(std::make_unique<RawDecoder>());
+    std::unique_ptr<BundleDecoder> decoder;
+    if (codec) {
+      decoder = std::make_unique<MotorBundleDecoder>();
+    } else {
+      decoder = std::make_unique<RawDecoder>();
+    }
+    node->pipe = std::make_unique<PlayoutPipeline>(std::move(decoder));
     ReceiverNode* n = node.get();
     n->link->set_bundle_handler(
         [n](EncodedBundle&& b, Micros t) { n->pipe->PushBundle(std::move(b), t); });
@@ -91,14 +101,26 @@ struct SenderNode {
   std::atomic<bool> producing{true};
   std::atomic<bool> running{true};
   std::atomic<uint32_t> frames_made{0};
+  // Wall time (SteadyClock) of the last capture tick that woke > 30 ms
+  // late: this shared machine stalled the capture thread.
+  std::atomic<Micros> last_capture_stall_us{INT64_MIN / 2};
   uint32_t frames_per_bundle = 3;
+  std::unique_ptr<MotorEncoder> encoder;  // null: raw test payload
 
   static StatusOr<std::unique_ptr<SenderNode>> Start(const PeerAddress& to,
                                                      SessionConfig config = {},
                                                      const std::string& bind = "",
-                                                     uint32_t frames_per_bundle = 3) {
+                                                     uint32_t frames_per_bundle = 3,
+                                                     bool codec = false) {
     auto node = std::make_unique<SenderNode>();
     node->frames_per_bundle = frames_per_bundle;
+    if (codec) {
+      MotorCodecConfig cc;
+      cc.frames_per_bundle = static_cast<int>(frames_per_bundle);
+      cc.intra_period_frames = static_cast<int>(kIntraPeriodFrames);
+      cc.frame_interval_us = kFrameIntervalUs;
+      node->encoder = std::make_unique<MotorEncoder>(cc);
+    }
     SenderLinkOptions o;
     o.bind_host = !bind.empty() ? bind : (to.is_v6 ? "::" : "0.0.0.0");
     o.receiver = to;
@@ -126,6 +148,9 @@ struct SenderNode {
     while (running) {
       next += std::chrono::microseconds(kFrameIntervalUs);
       std::this_thread::sleep_until(next);
+      if (std::chrono::steady_clock::now() - next > std::chrono::milliseconds(30)) {
+        last_capture_stall_us = SteadyClock::Get().NowMicros();
+      }
       MotorFrame f;
       f.frame_number = n;
       f.capture_time_us = SteadyClock::Get().NowMicros();
@@ -134,6 +159,16 @@ struct SenderNode {
       frames_made = n;
       if (!producing) {
         pending.clear();
+        continue;
+      }
+      if (encoder) {
+        const uint64_t g = link->snapshot().session_generation;
+        if (g != generation) {
+          generation = g;
+          encoder->ForceIntra();
+        }
+        for (EncodedBundle& b : encoder->Push(f)) link->PushBundle(std::move(b));
+        encoder->reconstruction().clear();
         continue;
       }
       if (pending.empty() && f.frame_number % frames_per_bundle != 0) continue;
