@@ -51,4 +51,14 @@ std::string Counters::Summary() const {
   return out;
 }
 
+Counters CombineCounters(const Counters& transport, const Counters& playout) {
+  Counters c = transport;
+  c.frames_received = playout.frames_received;
+  c.frames_lost = playout.frames_lost;
+  c.frames_late = playout.frames_late;
+  c.frames_duplicate = playout.frames_duplicate;
+  c.frames_undecodable = playout.frames_undecodable;
+  return c;
+}
+
 }  // namespace mimic

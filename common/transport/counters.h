@@ -46,8 +46,12 @@ struct Counters {
   uint64_t rejected_total() const;
   uint64_t rejected_for(RejectReason r) const { return rejected[static_cast<int>(r)]; }
   void Reject(RejectReason r) { ++rejected[static_cast<int>(r)]; }
-  // "rx 120 lost 3 late 1 dup 2 rejected 5 (malformed 2, wrong_peer 3)".
+  // "rx 120 lost 3 late 1 dup 2 skipped 0 rejected 5 (malformed 2, wrong_peer 3)".
   std::string Summary() const;
 };
+
+// The transport's counters (datagrams, sessions, rejected) with the
+// playout's frame counters, for one status line.
+Counters CombineCounters(const Counters& transport, const Counters& playout);
 
 }  // namespace mimic
