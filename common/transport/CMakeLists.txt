@@ -6,3 +6,7 @@ add_library(mimic_transport STATIC
   sender_session.cc receiver_session.cc udp_endpoint.cc links.cc)
 target_link_libraries(mimic_transport PUBLIC mimic_proto mimic_motor mimic_base Boost::boost
   PkgConfig::SODIUM Threads::Threads)
+if(MIMIC_FUZZ)
+  # Coverage feedback for the fuzz targets comes from this library's code.
+  target_compile_options(mimic_transport PRIVATE -fsanitize=fuzzer-no-link)
+endif()

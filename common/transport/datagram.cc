@@ -2,6 +2,8 @@
 
 #include "common/transport/wire_limits.h"
 
+#include <google/protobuf/stubs/logging.h>
+
 namespace mimic {
 namespace {
 
@@ -68,6 +70,9 @@ std::optional<RejectReason> DecodeDatagram(std::string_view bytes, const Session
                                            Direction dir, DecodedDatagram* out) {
   if (bytes.size() > kMaxDatagramBytes) return R::kOversized;
   if (bytes.empty()) return R::kMalformed;
+  // Hostile bytes must not reach the log: protobuf would print a line for
+  // every string field with invalid UTF-8, letting anyone flood stderr.
+  google::protobuf::LogSilencer silence;
   wire::Datagram outer;
   if (!outer.ParseFromArray(bytes.data(), static_cast<int>(bytes.size()))) return R::kMalformed;
   out->sealed = false;

@@ -22,6 +22,8 @@
 #include "common/transport/wire_limits.h"
 #include "receiver/playout/playout_pipeline.h"
 
+#include <google/protobuf/stubs/logging.h>
+
 namespace {
 
 using namespace mimic;
@@ -83,6 +85,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const uint64_t sid = receiver.session_id();
 
   if (mode & 2) {
+    google::protobuf::LogSilencer silence;
     wire::Datagram inner;
     if (inner.ParseFromString(bytes)) {
       if (inner.has_frames()) inner.mutable_frames()->set_session_id(sid);
