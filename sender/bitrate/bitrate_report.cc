@@ -85,8 +85,8 @@ StatusOr<BitrateReport> MeasureBitrate(const MotorRecording& recording,
   for (const EncodedBundle& b : bundles) {
     auto out = decoder.Decode(b);
     if (!out.ok()) {
-      return Internal("decoder rejected bundle at frame " + std::to_string(b.first_frame) +
-                      ": " + out.status().ToString());
+      return Internal("decoder rejected bundle at frame " + std::to_string(b.first_frame) + ": " +
+                      out.status().ToString());
     }
     decoded.insert(decoded.end(), out->frames.begin(), out->frames.end());
     const size_t packet = FramePacketBytes(b, sequence);
@@ -138,7 +138,8 @@ StatusOr<BitrateReport> MeasureBitrate(const MotorRecording& recording,
       }
       const double range = static_cast<double>(Info(c).max) - Info(c).min;
       const double e = std::abs(static_cast<double>(decoded[i].motor[c]) -
-                                static_cast<double>(recording.frames[i].motor[c])) / range;
+                                static_cast<double>(recording.frames[i].motor[c])) /
+                       range;
       sum_sq += e * e;
       r.max_abs_error_per_control[c] = std::max(r.max_abs_error_per_control[c], e);
       if (e > r.max_abs_error) {
@@ -157,13 +158,40 @@ StatusOr<BitrateReport> MeasureBitrate(const MotorRecording& recording,
   return r;
 }
 
+double JitterEntropyFloorKbps(const MotorRecording& clean, double sigma,
+                              const MotorCodecConfig& config) {
+  if (clean.frames.empty() || sigma <= 0) return 0;
+  auto cdf = [](double z) { return 0.5 * std::erfc(-z / std::sqrt(2.0)); };
+  double bits = 0;
+  for (const MotorFrame& f : clean.frames) {
+    for (int c = 0; c < kNumControls; ++c) {
+      const int levels = config.levels[c];
+      const double range = double{Info(c).max} - Info(c).min;
+      const double u = (f.motor[c] - Info(c).min) / range * levels;  // in steps
+      const double s = sigma * levels;
+      // Only levels within 8 sigma carry probability worth counting.
+      const int lo = std::max(0, static_cast<int>(std::floor(u - 8 * s)));
+      const int hi = std::min(levels, static_cast<int>(std::ceil(u + 8 * s)));
+      for (int q = lo; q <= hi; ++q) {
+        const double a = q == 0 ? 0.0 : cdf((q - 0.5 - u) / s);
+        const double b = q == levels ? 1.0 : cdf((q + 0.5 - u) / s);
+        const double p = b - a;
+        if (p > 1e-15) bits -= p * std::log2(p);
+      }
+    }
+  }
+  const double seconds = clean.frames.size() / (clean.frame_rate_millihz / 1000.0);
+  return bits / seconds / 1000;
+}
+
 std::vector<AlternativeRow> MeasureAlternatives(const MotorRecording& recording,
                                                 const MotorCodecConfig& config) {
   std::vector<AlternativeRow> rows;
   const double fps = recording.frame_rate_millihz / 1000.0;
   const double frames = static_cast<double>(recording.frames.size());
   auto add = [&](const std::string& name, double bits) {
-    rows.push_back({name, frames > 0 ? bits * fps / frames / 1000 : 0, frames > 0 ? bits / frames : 0});
+    rows.push_back(
+        {name, frames > 0 ? bits * fps / frames / 1000 : 0, frames > 0 ? bits / frames : 0});
   };
   // Quantised values, as the codec's quantiser makes them.
   std::vector<std::array<int32_t, kNumControls>> q(recording.frames.size());
@@ -201,9 +229,10 @@ std::vector<AlternativeRow> MeasureAlternatives(const MotorRecording& recording,
   const int n = config.frames_per_bundle;
   const Variant variants[] = {
       {"range coder, no prediction", Predictor::kNone, n},
-      {"range coder, previous-value prediction", Predictor::kPrevious, n},
-      {"range coder, linear prediction", Predictor::kLinear, n},
-      {"range coder, previous-value prediction", Predictor::kPrevious, 1},
+      {"range coder, previous value/smoothed/rest + cross-control (default)", Predictor::kPrevious,
+       n},
+      {"range coder, linear/smoothed/rest + cross-control", Predictor::kLinear, n},
+      {"range coder, previous value/smoothed/rest + cross-control", Predictor::kPrevious, 1},
   };
   for (const Variant& v : variants) {
     MotorCodecConfig c = config;

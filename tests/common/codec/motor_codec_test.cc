@@ -116,7 +116,8 @@ TEST(MotorCodecTest, IntraFramesAreAtMostOnePeriodApart) {
   struct Case {
     int bundle, period;
   };
-  for (Case k : {Case{10, 30}, Case{1, 30}, Case{7, 30}, Case{4, 5}, Case{30, 30}, Case{3, 3}, Case{1, 1}}) {
+  for (Case k :
+       {Case{10, 30}, Case{1, 30}, Case{7, 30}, Case{4, 5}, Case{30, 30}, Case{3, 3}, Case{1, 1}}) {
     MotorCodecConfig config;
     config.frames_per_bundle = k.bundle;
     config.intra_period_frames = k.period;
@@ -208,9 +209,11 @@ TEST(MotorCodecTest, ForceIntraMakesTheNextBundleIntra) {
   MotorEncoder enc(MotorCodecConfig::LowBitrate());
   const auto frames = RandomPerformance(9, 20);
   std::vector<EncodedBundle> bundles;
-  for (int i = 0; i < 10; ++i) for (auto& b : enc.Push(frames[i])) bundles.push_back(b);
+  for (int i = 0; i < 10; ++i)
+    for (auto& b : enc.Push(frames[i])) bundles.push_back(b);
   enc.ForceIntra();
-  for (int i = 10; i < 20; ++i) for (auto& b : enc.Push(frames[i])) bundles.push_back(b);
+  for (int i = 10; i < 20; ++i)
+    for (auto& b : enc.Push(frames[i])) bundles.push_back(b);
   ASSERT_EQ(bundles.size(), 2u);
   EXPECT_TRUE(bundles[1].starts_with_intra);
 }
@@ -233,8 +236,8 @@ TEST(MotorCodecTest, StillControlsCostAlmostNothing) {
     }
   }
   ASSERT_EQ(p_bundles, 20u);
-  // Two header bytes and at most one coded byte for ten still frames.
-  EXPECT_LE(p_bytes, p_bundles * 3);
+  // The flags byte and at most one coded byte for ten still frames.
+  EXPECT_LE(p_bytes, p_bundles * 2);
 }
 
 TEST(MotorCodecTest, CaptureTimeJitterIsCodedToTheMillisecond) {
@@ -242,14 +245,15 @@ TEST(MotorCodecTest, CaptureTimeJitterIsCodedToTheMillisecond) {
   auto frames = RandomPerformance(10, 50);
   std::mt19937_64 rng(10);
   for (auto& f : frames) f.capture_time_us += static_cast<Micros>(rng() % 6001) - 3000;
-  std::sort(frames.begin(), frames.end(),
-            [](const MotorFrame& a, const MotorFrame& b) { return a.frame_number < b.frame_number; });
+  std::sort(frames.begin(), frames.end(), [](const MotorFrame& a, const MotorFrame& b) {
+    return a.frame_number < b.frame_number;
+  });
   const auto bundles = EncodeAll(enc, frames);
   MotorDecoder dec;
   size_t i = 0;
   for (const auto& b : bundles) {
     EXPECT_EQ(b.capture_time_us, frames[i].capture_time_us);
-    EXPECT_NE(b.payload[1] & 2, 0) << "time deviations flagged";
+    EXPECT_NE(b.payload[0] & 2, 0) << "time deviations flagged";
     auto out = dec.Decode(b);
     ASSERT_TRUE(out.ok());
     for (const auto& f : out->frames) {
@@ -263,7 +267,7 @@ TEST(MotorCodecTest, CaptureTimeJitterIsCodedToTheMillisecond) {
 TEST(MotorCodecTest, NominalFrameTimesCostNoTimeBits) {
   MotorEncoder enc(MotorCodecConfig::LowBitrate());
   for (const auto& b : EncodeAll(enc, RandomPerformance(11, 50))) {
-    EXPECT_EQ(b.payload[1] & 2, 0);
+    EXPECT_EQ(b.payload[0] & 2, 0);
   }
   EXPECT_EQ(enc.stats().time_bits, 0);
 }
@@ -299,7 +303,8 @@ TEST(MotorCodecTest, BundlesThatWouldExceedThePayloadLimitAreSplit) {
     f.frame_number = static_cast<uint32_t>(i);
     f.capture_time_us = kStart + i * Micros{kInterval};
     for (int c = 0; c < kNumControls; ++c) {
-      f.motor[c] = Info(c).min + (Info(c).max - Info(c).min) * static_cast<float>(rng() % 1000) / 999;
+      f.motor[c] =
+          Info(c).min + (Info(c).max - Info(c).min) * static_cast<float>(rng() % 1000) / 999;
     }
     frames.push_back(f);
   }
@@ -403,8 +408,9 @@ TEST(MotorCodecTest, GarbageNeverCrashesAndNeverYieldsOutOfRangeValues) {
     } else {
       b.payload.resize(rng() % 80);
       for (auto& ch : b.payload) ch = static_cast<char>(rng());
-      if (!b.payload.empty() && trial % 3 == 0) b.payload[0] = static_cast<char>(kBitstreamVersion);
-      if (b.payload.size() > 1 && trial % 5 == 0) b.payload[1] = 1;
+      // Often a plausible flags byte (intra, maybe times) so the body is parsed.
+      if (!b.payload.empty() && trial % 3 == 0)
+        b.payload[0] = static_cast<char>(1 + 2 * ((trial / 3) % 2));
     }
     b.frame_count = 1 + static_cast<uint32_t>(rng() % kMaxFramesPerBundle);
     b.frame_interval_us = kInterval;
@@ -434,12 +440,15 @@ TEST(MotorCodecTest, OversizedOrMiscountedBundlesAreRejectedBeforeDecoding) {
   EncodedBundle interval = b;
   interval.frame_interval_us = 0;
   EXPECT_EQ(dec.Decode(interval).status().code(), StatusCode::kCorrupt);
-  EncodedBundle version = b;
-  version.payload[0] = 9;
-  EXPECT_EQ(dec.Decode(version).status().code(), StatusCode::kUnsupported);
-  EncodedBundle reserved = b;
-  reserved.payload[1] = static_cast<char>(reserved.payload[1] | 0x80);
-  EXPECT_EQ(dec.Decode(reserved).status().code(), StatusCode::kCorrupt);
+  EncodedBundle later_version = b;
+  later_version.payload[0] = static_cast<char>(later_version.payload[0] | 0x80);
+  EXPECT_EQ(dec.Decode(later_version).status().code(), StatusCode::kUnsupported);
+  EncodedBundle bad_predictor = b;
+  bad_predictor.payload[0] = static_cast<char>(bad_predictor.payload[0] | 0x18);
+  EXPECT_EQ(dec.Decode(bad_predictor).status().code(), StatusCode::kCorrupt);
+  EncodedBundle table_in_p = b;
+  table_in_p.payload[0] = 0x04;
+  EXPECT_EQ(dec.Decode(table_in_p).status().code(), StatusCode::kCorrupt);
   EXPECT_TRUE(dec.Decode(b).ok());
 }
 
