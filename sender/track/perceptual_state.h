@@ -85,7 +85,7 @@ struct PerceptualState {
   bool face_found = false;
 
   const Eigen::VectorXf& X(FaceRegion r) const { return x[static_cast<int>(r)]; }
-  const RegionState& Region(FaceRegion r) const { return regions[static_cast<int>(r)]; }
+  const RegionState& StateOf(FaceRegion r) const { return regions[static_cast<int>(r)]; }
 };
 
 }  // namespace mimic
