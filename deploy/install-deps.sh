@@ -16,6 +16,7 @@ PACKAGES=(
   ffmpeg
   clang libclang-rt-14-dev
   iproute2 python3
+  facedetect
 )
 
 missing=()

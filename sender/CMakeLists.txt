@@ -1,2 +1,4 @@
 # Sender libraries (capture, tracking, mapping, calibration) and its apps.
 # Modules are added here as they land.
+add_subdirectory(capture)
+add_subdirectory(track)

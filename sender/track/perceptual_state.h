@@ -11,8 +11,8 @@
 //     region has no views yet). When face_found is false the scores are
 //     those of the last search and should not drive the face.
 //   - face: the full-face network's winning transformation. tx, ty are the
-//     centre of the face window in image pixels (x right, y down, origin at
-//     the top-left pixel's corner); scale is the window size relative to
+//     centre of the face window in image pixels (x right, y down; OpenCV's
+//     convention: the top-left pixel's centre is (0, 0)); scale is the window size relative to
 //     the initial (calibrated) view; roll is radians, +ve = clockwise in
 //     the image (the same sign as the motor vector's head roll).
 //   - regions[r]: the same for each region's own winning unit.

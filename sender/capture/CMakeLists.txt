@@ -1,0 +1,6 @@
+# mimic_capture: frame sources (camera, video file, image sequence, synthetic
+# actors) behind the Source interface.
+add_library(mimic_capture STATIC sources.cc still_actor_source.cc)
+target_include_directories(mimic_capture PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(mimic_capture PUBLIC mimic_base mimic_motor Eigen3::Eigen
+  opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio opencv_objdetect)

@@ -1,0 +1,336 @@
+#include "sender/track/correlation_network.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <opencv2/imgproc.hpp>
+
+#include "common/base/status.h"
+
+namespace mimic {
+namespace {
+
+// A 2x3 matrix taking canonical window points to level-0 image points.
+cv::Matx23f CanonicalToImage(const RegionTransform& t, cv::Size window) {
+  const float c = std::cos(t.roll) * t.scale, s = std::sin(t.roll) * t.scale;
+  const float ux = 0.5f * (window.width - 1), uy = 0.5f * (window.height - 1);
+  return cv::Matx23f(c, -s, t.tx - (c * ux - s * uy), s, c, t.ty - (s * ux + c * uy));
+}
+
+// Offset of the vertex of a parabola through (-1, a), (0, b), (1, c).
+float ParabolaPeak(float a, float b, float c) {
+  const float d = a - 2.0f * b + c;
+  if (!(d < 0.0f)) return 0.0f;
+  return std::clamp(0.5f * (a - c) / d, -0.5f, 0.5f);
+}
+
+}  // namespace
+
+CorrelationNetwork::CorrelationNetwork(const NetworkConfig& config) : config_(config) {
+  MIMIC_CHECK(config_.window.width >= 3 && config_.window.height >= 3);
+  MIMIC_CHECK(config_.num_scales >= 1 && config_.num_rolls >= 1);
+  const int longer = std::max(config_.window.width, config_.window.height);
+  while ((longer >> fine_level_) > config_.max_template_dim) ++fine_level_;
+  for (int k = 0; k < config_.num_scales; ++k) {
+    scales_.push_back(std::pow(config_.scale_step, k - 0.5f * (config_.num_scales - 1)));
+  }
+  for (int k = 0; k < config_.num_rolls; ++k) {
+    rolls_.push_back(config_.roll_step * (k - 0.5f * (config_.num_rolls - 1)));
+  }
+}
+
+int CorrelationNetwork::NearestScale(float s) const {
+  int best = 0;
+  for (int k = 1; k < config_.num_scales; ++k) {
+    if (std::abs(std::log(scales_[k] / s)) < std::abs(std::log(scales_[best] / s))) best = k;
+  }
+  return best;
+}
+
+int CorrelationNetwork::NearestRoll(float r) const {
+  int best = 0;
+  for (int k = 1; k < config_.num_rolls; ++k) {
+    if (std::abs(rolls_[k] - r) < std::abs(rolls_[best] - r)) best = k;
+  }
+  return best;
+}
+
+cv::Mat CorrelationNetwork::Cut(const ImagePyramid& pyramid, const RegionTransform& where) const {
+  cv::Mat out;
+  cv::warpAffine(pyramid.level(0), out, CanonicalToImage(where, config_.window), config_.window,
+                 cv::INTER_LINEAR | cv::WARP_INVERSE_MAP, cv::BORDER_REPLICATE);
+  return out;
+}
+
+CorrelationNetwork::Units CorrelationNetwork::BuildUnits(const View& view) const {
+  const cv::Size win = config_.window;
+  const cv::Mat weights0 = view.Weights(config_.stats_s0, config_.stats_min_count);
+  // Canonical image at each level the units use, halved like the frame.
+  std::vector<cv::Mat> canon{view.image()};
+  for (int l = 1; l <= fine_level_ + 1; ++l) {
+    cv::Mat down;
+    cv::pyrDown(canon.back(), down);
+    canon.push_back(down);
+  }
+  const float ux = 0.5f * (win.width - 1), uy = 0.5f * (win.height - 1);
+  Units units;
+  for (int pass = 0; pass < 2; ++pass) {
+    const int level = fine_level_ + pass;
+    const float f = static_cast<float>(1 << level);
+    for (int si = 0; si < config_.num_scales; ++si) {
+      for (int ri = 0; ri < config_.num_rolls; ++ri) {
+        const float s = scales_[si], c = std::cos(rolls_[ri]), sn = std::sin(rolls_[ri]);
+        const float hx = (std::abs(c) * win.width + std::abs(sn) * win.height) * 0.5f * s / f;
+        const float hy = (std::abs(sn) * win.width + std::abs(c) * win.height) * 0.5f * s / f;
+        const int bw = 2 * static_cast<int>(std::ceil(hx)) + 1;
+        const int bh = 2 * static_cast<int>(std::ceil(hy)) + 1;
+        const int cbx = (bw - 1) / 2, cby = (bh - 1) / 2;
+        cv::Mat map_x(bh, bw, CV_32F), map_y(bh, bw, CV_32F), map0_x(bh, bw, CV_32F),
+            map0_y(bh, bw, CV_32F), mask(bh, bw, CV_32F);
+        for (int y = 0; y < bh; ++y) {
+          for (int x = 0; x < bw; ++x) {
+            // u0 = c + R(-roll) * 2^level (q - cb) / s, in level-0 canonical pixels.
+            const float qx = (x - cbx) * f / s, qy = (y - cby) * f / s;
+            const float u0x = ux + c * qx + sn * qy, u0y = uy - sn * qx + c * qy;
+            map0_x.at<float>(y, x) = u0x;
+            map0_y.at<float>(y, x) = u0y;
+            map_x.at<float>(y, x) = u0x / f;
+            map_y.at<float>(y, x) = u0y / f;
+            const bool inside = u0x >= -0.5f && u0x <= win.width - 0.5f && u0y >= -0.5f &&
+                                u0y <= win.height - 0.5f;
+            mask.at<float>(y, x) = inside ? 1.0f : 0.0f;
+          }
+        }
+        cv::Mat image, weight;
+        cv::remap(canon[level], image, map_x, map_y, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+        cv::remap(weights0, weight, map0_x, map0_y, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+        weight = weight.mul(mask);
+        UnitTemplate unit = MakeUnitTemplate(image, weight);
+        if (pass == 0) {
+          units.fine.push_back(std::move(unit));
+          units.fine_dense.push_back(image);
+          units.fine_mask.push_back(weight);
+        } else {
+          units.coarse.push_back(std::move(unit));
+        }
+      }
+    }
+  }
+  return units;
+}
+
+int CorrelationNetwork::AddView(const ImagePyramid& pyramid, const RegionTransform& where) {
+  views_.emplace_back(Cut(pyramid, where));
+  units_.push_back(BuildUnits(views_.back()));
+  return num_views() - 1;
+}
+
+void CorrelationNetwork::Accumulate(int view, const ImagePyramid& pyramid,
+                                    const RegionTransform& where) {
+  MIMIC_CHECK(view >= 0 && view < num_views());
+  views_[view].Accumulate(Cut(pyramid, where));
+}
+
+void CorrelationNetwork::RebuildUnits() {
+  for (size_t i = 0; i < views_.size(); ++i) units_[i] = BuildUnits(views_[i]);
+}
+
+void CorrelationNetwork::Climb(const ImagePyramid& pyramid, int view, int unit, int* x, int* y,
+                               float* score, int* evaluations) const {
+  const cv::Mat& level = pyramid.level(fine_level_);
+  const UnitTemplate& u = units_[view].fine[unit];
+  constexpr int kMaxSteps = 12;
+  for (int step = 0; step < kMaxSteps; ++step) {
+    int bx = *x, by = *y;
+    float best = *score;
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dx = -1; dx <= 1; ++dx) {
+        if (dx == 0 && dy == 0) continue;
+        const float m = Score(u, level, *x + dx, *y + dy);
+        ++*evaluations;
+        if (m > best) {
+          best = m;
+          bx = *x + dx;
+          by = *y + dy;
+        }
+      }
+    }
+    if (bx == *x && by == *y) return;
+    *x = bx;
+    *y = by;
+    *score = best;
+  }
+}
+
+void CorrelationNetwork::Finish(const ImagePyramid& pyramid, int unit, int x, int y,
+                                NetworkResult* r) const {
+  const cv::Mat& level = pyramid.level(fine_level_);
+  r->x.resize(num_views());
+  r->best_view = -1;
+  r->best_score = -1.0f;
+  for (int v = 0; v < num_views(); ++v) {
+    r->x[v] = Score(units_[v].fine[unit], level, x, y);
+    ++r->evaluations;
+    if (r->x[v] > r->best_score) {
+      r->best_score = r->x[v];
+      r->best_view = v;
+    }
+  }
+  const int si = unit / config_.num_rolls, ri = unit % config_.num_rolls;
+  r->scale_index = si;
+  r->roll_index = ri;
+  float ox = 0.0f, oy = 0.0f;
+  if (r->best_view >= 0) {
+    const UnitTemplate& u = units_[r->best_view].fine[unit];
+    const float c = r->best_score;
+    const float l = Score(u, level, x - 1, y), rr = Score(u, level, x + 1, y);
+    const float t = Score(u, level, x, y - 1), b = Score(u, level, x, y + 1);
+    r->evaluations += 4;
+    if (l > -1.0f && rr > -1.0f) ox = ParabolaPeak(l, c, rr);
+    if (t > -1.0f && b > -1.0f) oy = ParabolaPeak(t, c, b);
+  }
+  const float f = static_cast<float>(1 << fine_level_);
+  r->transform.tx = (x + ox) * f;
+  r->transform.ty = (y + oy) * f;
+  r->transform.scale = scales_[si];
+  r->transform.roll = rolls_[ri];
+  r->valid = r->best_view >= 0 && r->best_score > -1.0f;
+}
+
+NetworkResult CorrelationNetwork::Search(const ImagePyramid& pyramid, const RegionTransform& prior,
+                                         float radius) const {
+  NetworkResult r;
+  if (views_.empty() || pyramid.num_levels() < levels_needed()) return r;
+  int si = NearestScale(prior.scale), ri = NearestRoll(prior.roll);
+  int unit = UnitIndex(si, ri);
+
+  // 1. Coarse: every view, every position within the radius.
+  const int cl = coarse_level();
+  const cv::Mat& coarse = pyramid.level(cl);
+  const float fc = static_cast<float>(1 << cl);
+  const int cx0 = static_cast<int>(std::lround(prior.tx / fc));
+  const int cy0 = static_cast<int>(std::lround(prior.ty / fc));
+  const int rc = std::max(1, static_cast<int>(std::ceil(radius / fc)));
+  int best_view = -1, bx = cx0, by = cy0;
+  float best = -1.0f;
+  for (int v = 0; v < num_views(); ++v) {
+    const UnitTemplate& u = units_[v].coarse[unit];
+    for (int dy = -rc; dy <= rc; ++dy) {
+      for (int dx = -rc; dx <= rc; ++dx) {
+        const float m = Score(u, coarse, cx0 + dx, cy0 + dy);
+        ++r.evaluations;
+        if (m > best) {
+          best = m;
+          best_view = v;
+          bx = cx0 + dx;
+          by = cy0 + dy;
+        }
+      }
+    }
+  }
+  if (best_view < 0) return r;
+
+  // 2. Fine translation climb from the coarse peak.
+  const cv::Mat& fine = pyramid.level(fine_level_);
+  int x = bx * 2, y = by * 2;
+  float score = Score(units_[best_view].fine[unit], fine, x, y);
+  ++r.evaluations;
+  Climb(pyramid, best_view, unit, &x, &y, &score, &r.evaluations);
+
+  for (int round = 0; round < 2; ++round) {
+    // 3. Scale and roll: move to a neighbouring unit while one scores higher.
+    if (config_.search_pose) {
+      constexpr int kMaxPoseSteps = 6;
+      for (int step = 0; step < kMaxPoseSteps; ++step) {
+        int best_unit = unit, nx = x, ny = y;
+        float best_pose = score;
+        const int moves[4][2] = {{-1, 0}, {1, 0}, {0, -1}, {0, 1}};
+        for (const auto& m : moves) {
+          const int s2 = si + m[0], r2 = ri + m[1];
+          if (s2 < 0 || s2 >= config_.num_scales || r2 < 0 || r2 >= config_.num_rolls) continue;
+          const int u2 = UnitIndex(s2, r2);
+          int x2 = x, y2 = y;
+          float m2 = Score(units_[best_view].fine[u2], fine, x2, y2);
+          ++r.evaluations;
+          Climb(pyramid, best_view, u2, &x2, &y2, &m2, &r.evaluations);
+          if (m2 > best_pose) {
+            best_pose = m2;
+            best_unit = u2;
+            nx = x2;
+            ny = y2;
+          }
+        }
+        if (best_unit == unit) break;
+        unit = best_unit;
+        si = unit / config_.num_rolls;
+        ri = unit % config_.num_rolls;
+        x = nx;
+        y = ny;
+        score = best_pose;
+      }
+    }
+    // 4. The ensemble at the selected transformation.
+    Finish(pyramid, unit, x, y, &r);
+    if (r.best_view == best_view || r.best_view < 0) break;
+    best_view = r.best_view;
+    score = r.best_score;
+    Climb(pyramid, best_view, unit, &x, &y, &score, &r.evaluations);
+  }
+  if (r.best_view != best_view) Finish(pyramid, unit, x, y, &r);
+  return r;
+}
+
+NetworkResult CorrelationNetwork::ScoresAt(const ImagePyramid& pyramid,
+                                           const RegionTransform& at) const {
+  NetworkResult r;
+  if (views_.empty() || pyramid.num_levels() < levels_needed()) return r;
+  const int unit = UnitIndex(NearestScale(at.scale), NearestRoll(at.roll));
+  const float f = static_cast<float>(1 << fine_level_);
+  Finish(pyramid, unit, static_cast<int>(std::lround(at.tx / f)),
+         static_cast<int>(std::lround(at.ty / f)), &r);
+  return r;
+}
+
+NetworkResult CorrelationNetwork::SearchBruteForce(const ImagePyramid& pyramid,
+                                                   const RegionTransform& prior,
+                                                   float radius) const {
+  NetworkResult r;
+  if (views_.empty() || pyramid.num_levels() < levels_needed()) return r;
+  const cv::Mat& fine = pyramid.level(fine_level_);
+  const float f = static_cast<float>(1 << fine_level_);
+  const int x0 = static_cast<int>(std::lround(prior.tx / f));
+  const int y0 = static_cast<int>(std::lround(prior.ty / f));
+  const int rf = std::max(1, static_cast<int>(std::ceil(radius / f)));
+  float best = -2.0f;
+  int best_unit = -1, bx = 0, by = 0;
+  cv::Mat result;
+  for (int v = 0; v < num_views(); ++v) {
+    for (int unit = 0; unit < config_.num_scales * config_.num_rolls; ++unit) {
+      const cv::Mat& tmpl = units_[v].fine_dense[unit];
+      const int cbx = (tmpl.cols - 1) / 2, cby = (tmpl.rows - 1) / 2;
+      // Window of centres [x0 - rf, x0 + rf] clipped so the template fits.
+      const int lx = std::max(x0 - rf, cbx), hx = std::min(x0 + rf, fine.cols - tmpl.cols + cbx);
+      const int ly = std::max(y0 - rf, cby), hy = std::min(y0 + rf, fine.rows - tmpl.rows + cby);
+      if (lx > hx || ly > hy) continue;
+      const cv::Rect roi(lx - cbx, ly - cby, hx - lx + tmpl.cols, hy - ly + tmpl.rows);
+      cv::matchTemplate(fine(roi), tmpl, result, cv::TM_CCOEFF_NORMED, units_[v].fine_mask[unit]);
+      r.evaluations += result.rows * result.cols;
+      double max_value;
+      cv::Point at;
+      cv::minMaxLoc(result, nullptr, &max_value, nullptr, &at);
+      if (std::isfinite(max_value) && max_value > best) {
+        best = static_cast<float>(max_value);
+        best_unit = unit;
+        bx = lx + at.x;
+        by = ly + at.y;
+      }
+    }
+  }
+  if (best_unit < 0) return r;
+  const int evaluations = r.evaluations;
+  Finish(pyramid, best_unit, bx, by, &r);
+  r.evaluations += evaluations;
+  return r;
+}
+
+}  // namespace mimic

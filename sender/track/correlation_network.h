@@ -1,0 +1,128 @@
+// CorrelationNetwork: the replicated normalized-correlation network of one
+// face region (paper §3). Each stored view has units replicated over a
+// lattice of in-plane transformations — num_scales scales (scale_step^k)
+// times num_rolls rolls (k * roll_step), each unit a precomputed warped
+// copy of the view (ncc.h) — and over translation (every pixel position of
+// the unit's pyramid level). The unit with the maximal response is
+// selected, and the ensemble of all views' scores at that unit's
+// transformation is the region's perceptual state X.
+//
+// Hybrid sampling/search (the paper's footnote 1): rather than evaluate
+// every unit, Search() samples a window around the prior location and
+// refines coarse to fine:
+//   1. coarse level (fine + 1): every view at the prior's nearest scale and
+//      roll, exhaustively over the search radius;
+//   2. fine level: hill-climb over the 8 neighbouring positions with the
+//      best view;
+//   3. (search_pose) climb over neighbouring scale and roll units, each
+//      followed by a translation climb, until no neighbour scores higher;
+//   4. all views scored at the selected transformation (X); if another
+//      view wins it becomes the selected unit and steps 2-3 repeat once;
+//   5. sub-pixel position from a parabola through the scores around the
+//      peak (position only; X stays the lattice unit's scores).
+// SearchBruteForce() evaluates every unit of every view over the whole
+// window with cv::matchTemplate — the reference the benchmark compares
+// against.
+//
+// Geometry: a RegionTransform (t, s, roll) maps canonical window point u
+// (level-0 pixels, scale 1, centre c = ((W-1)/2, (H-1)/2)) to the image
+// point p = t + s R(roll) (u - c), R(a) = [cos a, -sin a; sin a, cos a]
+// (y down, so +roll is clockwise on screen).
+//
+// Thread-safety: Search/Scores are const and reentrant; AddView and
+// statistics updates mutate and need exclusive access.
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+#include "sender/track/ncc.h"
+#include "sender/track/perceptual_state.h"
+#include "sender/track/pyramid.h"
+#include "sender/track/view.h"
+
+namespace mimic {
+
+struct NetworkConfig {
+  cv::Size window;  // canonical window, level-0 pixels at scale 1
+  int num_scales = 7;
+  float scale_step = 1.07f;
+  int num_rolls = 7;
+  float roll_step = 0.0698132f;  // 4 degrees
+  // The fine (scoring) level is the first whose scale-1 window fits in
+  // this many pixels on its longer side.
+  int max_template_dim = 40;
+  // Climb over scale/roll units (full face); false takes the prior's
+  // nearest unit (parts, whose scale and roll come from the face).
+  bool search_pose = true;
+  float stats_s0 = 0.5f;     // View::Weights
+  int stats_min_count = 5;
+};
+
+struct NetworkResult {
+  bool valid = false;  // false: no view, or the window left the image
+  RegionTransform transform;
+  Eigen::VectorXf x;   // every view's score at the selected unit
+  int best_view = -1;
+  float best_score = -1.0f;
+  int scale_index = 0;
+  int roll_index = 0;
+  int evaluations = 0;  // correlation units evaluated (for docs and tests)
+};
+
+class CorrelationNetwork {
+ public:
+  explicit CorrelationNetwork(const NetworkConfig& config);
+
+  const NetworkConfig& config() const { return config_; }
+  int fine_level() const { return fine_level_; }
+  int coarse_level() const { return fine_level_ + 1; }
+  // Pyramid levels a frame needs for this network.
+  int levels_needed() const { return fine_level_ + 2; }
+  int num_views() const { return static_cast<int>(views_.size()); }
+  const View& view(int i) const { return views_[i]; }
+  float scale_at(int k) const { return scales_[k]; }
+  float roll_at(int k) const { return rolls_[k]; }
+
+  // The canonical window of `where` in the frame (level 0), CV_32FC1.
+  cv::Mat Cut(const ImagePyramid& pyramid, const RegionTransform& where) const;
+  // Cuts a new view at `where` and builds its units; returns its index.
+  int AddView(const ImagePyramid& pyramid, const RegionTransform& where);
+  // Adds the frame's window at `where` to view i's statistics; the units
+  // use them after RebuildUnits().
+  void Accumulate(int view, const ImagePyramid& pyramid, const RegionTransform& where);
+  void RebuildUnits();
+
+  // The hybrid search described above, around `prior` within `radius`
+  // level-0 pixels. Every view takes part from step 1 on.
+  NetworkResult Search(const ImagePyramid& pyramid, const RegionTransform& prior, float radius) const;
+  // Every view's score at the unit nearest to `at` (no search).
+  NetworkResult ScoresAt(const ImagePyramid& pyramid, const RegionTransform& at) const;
+  // Every unit of every view by cv::matchTemplate over the search window.
+  NetworkResult SearchBruteForce(const ImagePyramid& pyramid, const RegionTransform& prior,
+                                 float radius) const;
+
+ private:
+  struct Units {
+    std::vector<UnitTemplate> fine, coarse;  // [scale * num_rolls + roll]
+    std::vector<cv::Mat> fine_dense, fine_mask;  // for the brute-force reference
+  };
+  int UnitIndex(int si, int ri) const { return si * config_.num_rolls + ri; }
+  int NearestScale(float s) const;
+  int NearestRoll(float r) const;
+  Units BuildUnits(const View& view) const;
+  // Translation hill-climb at the fine level; updates x, y, score.
+  void Climb(const ImagePyramid& pyramid, int view, int unit, int* x, int* y, float* score,
+             int* evaluations) const;
+  void Finish(const ImagePyramid& pyramid, int unit, int x, int y, NetworkResult* r) const;
+
+  NetworkConfig config_;
+  int fine_level_ = 0;
+  std::vector<float> scales_, rolls_;
+  std::vector<View> views_;
+  std::vector<Units> units_;  // per view
+};
+
+}  // namespace mimic

@@ -1,0 +1,217 @@
+#include "sender/track/tracker.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace mimic {
+namespace {
+
+constexpr int kFace = static_cast<int>(FaceRegion::kFace);
+// Brows sit this far (fraction of face width) above the eyes when the eye
+// cascade placed the eyes.
+constexpr float kBrowAboveEye = 0.14f;
+// Clustering cuts a view only while something face-like is still matched:
+// a window over the background must not become a view.
+constexpr float kLearnMinFaceScore = 0.3f;
+
+int OddAtLeast5(float v) {
+  int n = std::max(5, static_cast<int>(std::lround(v)));
+  return n | 1;
+}
+
+}  // namespace
+
+Tracker::Tracker(const TrackerOptions& options, FaceLocator locator)
+    : options_(options), locator_(std::move(locator)) {}
+
+StatusOr<std::unique_ptr<Tracker>> Tracker::Create(const TrackerOptions& options) {
+  if (!(options.theta > -1.0f && options.theta < 1.0f)) {
+    return InvalidArgument("tracker: theta must be in (-1, 1)");
+  }
+  if (options.lost_frames < 1 || options.max_views < 1) {
+    return InvalidArgument("tracker: lost_frames and max_views must be >= 1");
+  }
+  if (options.roi && (options.roi->width < 16 || options.roi->height < 16)) {
+    return InvalidArgument("tracker: --roi must be at least 16x16 pixels");
+  }
+  MIMIC_ASSIGN_OR_RETURN(FaceLocator locator, FaceLocator::Create(options.cascade_dir));
+  return std::unique_ptr<Tracker>(new Tracker(options, std::move(locator)));
+}
+
+RegionTransform Tracker::PartPrior(FaceRegion region, const RegionTransform& face) const {
+  const RegionBox& b = boxes_[static_cast<int>(region)];
+  const float ox = b.cx * face_window_.width, oy = b.cy * face_window_.width;
+  const float c = std::cos(face.roll) * face.scale, s = std::sin(face.roll) * face.scale;
+  RegionTransform t = face;
+  t.tx = face.tx + c * ox - s * oy;
+  t.ty = face.ty + s * ox + c * oy;
+  return t;
+}
+
+void Tracker::Initialize(const RegionTransform& face, int window,
+                         const std::optional<FaceDetection>& detection) {
+  face_window_ = cv::Size(window, window);
+  boxes_ = options_.layout.boxes;
+  if (detection && detection->eyes_found) {
+    // Eye centres in the face's canonical frame, as fractions of its width.
+    auto canonical = [&](cv::Point2f p) {
+      const float dx = p.x - face.tx, dy = p.y - face.ty;
+      const float c = std::cos(face.roll), s = std::sin(face.roll);
+      return cv::Point2f((c * dx + s * dy) / window, (-s * dx + c * dy) / window);
+    };
+    const cv::Point2f subject_left = canonical(detection->image_right_eye);
+    const cv::Point2f subject_right = canonical(detection->image_left_eye);
+    auto place = [&](FaceRegion eye, FaceRegion brow, cv::Point2f at) {
+      boxes_[static_cast<int>(eye)].cx = at.x;
+      boxes_[static_cast<int>(eye)].cy = at.y;
+      boxes_[static_cast<int>(brow)].cx = at.x;
+      boxes_[static_cast<int>(brow)].cy = at.y - kBrowAboveEye;
+    };
+    place(FaceRegion::kLeftEye, FaceRegion::kLeftBrow, subject_left);
+    place(FaceRegion::kRightEye, FaceRegion::kRightBrow, subject_right);
+  }
+  for (int r = 0; r < num_regions(); ++r) {
+    NetworkConfig config = options_.lattice;
+    config.window = cv::Size(OddAtLeast5(boxes_[r].w * window), OddAtLeast5(boxes_[r].h * window));
+    config.search_pose = r == kFace;
+    networks_[r] = std::make_unique<CorrelationNetwork>(config);
+  }
+  initialized_ = true;
+}
+
+std::optional<RegionTransform> Tracker::Localize(const cv::Mat& grey, bool first) {
+  std::optional<FaceDetection> detection;
+  cv::Rect box;
+  if (first && options_.roi) {
+    box = *options_.roi & cv::Rect(0, 0, grey.cols, grey.rows);
+    if (box.width < 16 || box.height < 16) return std::nullopt;
+  } else {
+    detection = locator_.Locate(grey);
+    if (!detection) return std::nullopt;
+    box = detection->face;
+  }
+  RegionTransform t;
+  t.tx = box.x + 0.5f * (box.width - 1);
+  t.ty = box.y + 0.5f * (box.height - 1);
+  t.roll = detection ? detection->roll : 0.0f;
+  if (!initialized_) {
+    // Square window: the cascade's box is square; an ROI's width rules.
+    Initialize(t, box.width, detection);
+    t.scale = 1.0f;
+  } else {
+    t.scale = static_cast<float>(box.width) / face_window_.width;
+  }
+  return t;
+}
+
+void Tracker::ApplyStatistics() {
+  for (int r = 0; r < num_regions(); ++r) {
+    if (networks_[r]) networks_[r]->RebuildUnits();
+  }
+}
+
+StatusOr<PerceptualState> Tracker::Process(const Frame& frame) {
+  if (frame.grey.empty() || frame.grey.type() != CV_8UC1) {
+    return InvalidArgument("tracker: frame " + std::to_string(frame.index) +
+                           " is not an 8-bit grey image");
+  }
+  PerceptualState state;
+  state.time = frame.capture_time;
+  state.frame_index = frame.index;
+  state.image_width = frame.grey.cols;
+  state.image_height = frame.grey.rows;
+
+  RegionTransform prior;
+  bool reacquired = false;
+  if (!tracking_) {
+    const bool first = !initialized_;
+    std::optional<RegionTransform> found = Localize(frame.grey, first);
+    if (!found) {
+      for (int r = 0; r < num_regions() && initialized_; ++r) {
+        state.x[r] = Eigen::VectorXf::Zero(networks_[r]->num_views());
+      }
+      return state;
+    }
+    prior = *found;
+    reacquired = true;
+    ++relocalisations_;
+  } else {
+    prior = last_[kFace];
+  }
+
+  int levels = 1;
+  for (int r = 0; r < num_regions(); ++r) levels = std::max(levels, networks_[r]->levels_needed());
+  pyramid_.Build(frame.grey, levels);
+
+  if (networks_[kFace]->num_views() == 0) {
+    // First sighting: every region's first view, cut where it is now.
+    networks_[kFace]->AddView(pyramid_, prior);
+    for (int r = 1; r < num_regions(); ++r) {
+      networks_[r]->AddView(pyramid_, PartPrior(static_cast<FaceRegion>(r), prior));
+    }
+  }
+
+  const float window = static_cast<float>(face_window_.width);
+  NetworkResult face = networks_[kFace]->Search(
+      pyramid_, prior, options_.face_search_radius * window * prior.scale);
+  std::array<NetworkResult, kNumFaceRegions> results;
+  results[kFace] = face;
+  const bool face_usable = face.valid && face.best_score >= kLearnMinFaceScore;
+  for (int r = 1; r < num_regions(); ++r) {
+    if (!face.valid) break;
+    const RegionTransform part_prior = PartPrior(static_cast<FaceRegion>(r), face.transform);
+    results[r] = networks_[r]->Search(pyramid_, part_prior,
+                                      options_.part_search_radius * window * face.transform.scale);
+  }
+
+  // View clustering (paper §3).
+  for (int r = 0; r < num_regions(); ++r) {
+    NetworkResult& res = results[r];
+    if (!res.valid) continue;
+    CorrelationNetwork& net = *networks_[r];
+    if (options_.learn && face_usable && have_last_[r] && res.best_score < options_.theta &&
+        net.num_views() < options_.max_views) {
+      net.AddView(pyramid_, last_[r]);
+      const NetworkResult rescored = net.ScoresAt(pyramid_, res.transform);
+      res.x = rescored.x;
+      res.best_view = rescored.best_view;
+      res.best_score = rescored.best_score;
+    }
+    if (options_.learn && options_.accumulate_statistics && res.best_score >= options_.theta) {
+      net.Accumulate(res.best_view, pyramid_, res.transform);
+    }
+  }
+
+  // Face-lost detection.
+  const bool good = face.valid && results[kFace].best_score >= options_.lost_threshold;
+  low_score_run_ = good ? 0 : low_score_run_ + 1;
+  bool found = true;
+  if (reacquired && !good) {
+    found = false;  // the locator's box did not match any view: keep looking
+  } else if (low_score_run_ >= options_.lost_frames) {
+    found = false;
+  }
+  tracking_ = found;
+  if (!found) low_score_run_ = 0;
+
+  for (int r = 0; r < num_regions(); ++r) {
+    const NetworkResult& res = results[r];
+    if (res.valid) {
+      state.x[r] = res.x;
+      state.regions[r].transform = res.transform;
+      state.regions[r].best_view = res.best_view;
+      state.regions[r].best_score = res.best_score;
+      last_[r] = res.transform;
+      have_last_[r] = true;
+    } else {
+      state.x[r] = Eigen::VectorXf::Zero(networks_[r]->num_views());
+      have_last_[r] = false;
+    }
+  }
+  state.face = state.regions[kFace].transform;
+  state.confidence = std::clamp(results[kFace].valid ? results[kFace].best_score : 0.0f, 0.0f, 1.0f);
+  state.face_found = found && face.valid;
+  return state;
+}
+
+}  // namespace mimic

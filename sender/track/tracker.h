@@ -1,0 +1,122 @@
+// Tracker: frames in, PerceptualState out (paper §3, sender's first half).
+// Owns one CorrelationNetwork per region (full face, eyes, brows, mouth),
+// the face locator used at start and after loss, and view clustering.
+//
+// Per frame:
+//   - if the face is not being tracked: find it (manual ROI the first
+//     time if given, else the Haar cascades); the first time, the found
+//     window defines every region's canonical window (scale 1) and its
+//     first view;
+//   - the full-face network searches around the last face transform;
+//     each part network searches a small window around where the face
+//     transform puts it (region windows are anchored to the face);
+//   - face-lost: a best full-face score below lost_threshold for
+//     lost_frames frames in a row drops face_found and re-runs the locator
+//     on each following frame until the face is back;
+//   - view clustering (when learning, paper §3): for each region, if no
+//     view scores >= theta, a new view is cut from this frame at the place
+//     where the region's best view was found in the previous frame, with
+//     the region's (initial) window size; X then includes it.
+//
+// Region layout: windows are given in the face's canonical frame as
+// fractions of the face window's width (defaults from the proportions of
+// OpenCV's frontal-face box: eyes 11 % above the centre and 20 % to each
+// side, brows 25 % above, mouth 29 % below); detected eyes replace the
+// default eye (and brow) positions.
+//
+// Thread-safety: not thread-safe; one owner calls Process().
+#pragma once
+
+#include <array>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include <opencv2/core.hpp>
+
+#include "common/base/status.h"
+#include "sender/capture/frame.h"
+#include "sender/track/correlation_network.h"
+#include "sender/track/face_locator.h"
+#include "sender/track/perceptual_state.h"
+#include "sender/track/pyramid.h"
+
+namespace mimic {
+
+// A region window in the face's canonical frame: centre offset from the
+// face centre and size, both as fractions of the face window width.
+struct RegionBox {
+  float cx = 0.0f, cy = 0.0f, w = 0.3f, h = 0.2f;
+};
+
+struct RegionLayout {
+  std::array<RegionBox, kNumFaceRegions> boxes = {{
+      {0.0f, 0.0f, 1.0f, 1.0f},       // face (the whole window)
+      {0.20f, -0.11f, 0.30f, 0.18f},  // left eye (subject's; image right)
+      {-0.20f, -0.11f, 0.30f, 0.18f}, // right eye
+      {0.20f, -0.25f, 0.32f, 0.14f},  // left brow
+      {-0.20f, -0.25f, 0.32f, 0.14f}, // right brow
+      {0.0f, 0.29f, 0.46f, 0.24f},    // mouth
+  }};
+};
+
+struct TrackerOptions {
+  std::string cascade_dir = "/usr/share/opencv4/haarcascades";
+  std::optional<cv::Rect> roi;  // manual initial face window (pixels)
+  RegionLayout layout;
+  bool parts = true;            // false: full face only
+  NetworkConfig lattice;        // scales, rolls, template size (window is set per region)
+  bool learn = false;           // view clustering on every frame
+  float theta = 0.7f;           // clustering threshold (paper §3)
+  int max_views = 12;           // per region; clustering stops adding beyond
+  float lost_threshold = 0.45f; // best face score below this ...
+  int lost_frames = 5;          // ... for this many frames = lost
+  float face_search_radius = 0.15f;  // fraction of the face window width
+  float part_search_radius = 0.06f;
+  bool accumulate_statistics = false;  // gather per-view statistics while learning
+};
+
+class Tracker {
+ public:
+  static StatusOr<std::unique_ptr<Tracker>> Create(const TrackerOptions& options);
+
+  // kInvalidArgument for an empty or non-8-bit-grey frame; otherwise a
+  // state (face_found false until the face has been found).
+  StatusOr<PerceptualState> Process(const Frame& frame);
+
+  void set_learning(bool on) { options_.learn = on; }
+  // Rebuilds every unit with the per-view statistics gathered so far.
+  void ApplyStatistics();
+
+  bool initialized() const { return initialized_; }
+  const CorrelationNetwork& network(FaceRegion r) const { return *networks_[static_cast<int>(r)]; }
+  int num_regions() const { return options_.parts ? kNumFaceRegions : 1; }
+  const TrackerOptions& options() const { return options_; }
+  // Face window at scale 1 (level-0 pixels), once initialized.
+  cv::Size face_window() const { return face_window_; }
+  int64_t relocalisations() const { return relocalisations_; }
+
+  // Where region r's window sits for a given face transform.
+  RegionTransform PartPrior(FaceRegion r, const RegionTransform& face) const;
+
+ private:
+  explicit Tracker(const TrackerOptions& options, FaceLocator locator);
+  void Initialize(const RegionTransform& face, int window,
+                  const std::optional<FaceDetection>& detection);
+  std::optional<RegionTransform> Localize(const cv::Mat& grey, bool first);
+
+  TrackerOptions options_;
+  FaceLocator locator_;
+  ImagePyramid pyramid_;
+  std::array<std::unique_ptr<CorrelationNetwork>, kNumFaceRegions> networks_;
+  std::array<RegionBox, kNumFaceRegions> boxes_;  // as placed at initialization
+  bool initialized_ = false;
+  bool tracking_ = false;  // a face transform to search around exists
+  int low_score_run_ = 0;
+  cv::Size face_window_;
+  std::array<RegionTransform, kNumFaceRegions> last_;  // previous frame's winners
+  std::array<bool, kNumFaceRegions> have_last_{};
+  int64_t relocalisations_ = 0;
+};
+
+}  // namespace mimic
