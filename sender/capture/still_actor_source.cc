@@ -29,18 +29,21 @@ float Gauss(float x, float y, const Bump& b) {
 
 std::vector<Bump> ExpressionBumps(float smile, float surprise) {
   std::vector<Bump> bumps;
-  if (smile > 0.0f) {
-    for (float side : {-1.0f, 1.0f}) {
-      bumps.push_back({side * 0.15f, 0.28f, 0.08f, side * 0.06f * smile, -0.06f * smile});
-      bumps.push_back({side * 0.20f, 0.12f, 0.10f, 0.0f, -0.035f * smile});
+  for (float side : {-1.0f, 1.0f}) {
+    if (smile > 0.0f) {
+      // Mouth corners up and out, cheeks raised, lower lids pushed up.
+      bumps.push_back({side * 0.15f, 0.28f, 0.09f, side * 0.09f * smile, -0.08f * smile});
+      bumps.push_back({side * 0.21f, 0.12f, 0.11f, 0.0f, -0.06f * smile});
+      bumps.push_back({side * 0.20f, -0.05f, 0.05f, 0.0f, -0.03f * smile});
+    }
+    if (surprise > 0.0f) {
+      // Brows high, upper lids open.
+      bumps.push_back({side * 0.19f, -0.23f, 0.12f, 0.0f, -0.12f * surprise});
+      bumps.push_back({side * 0.20f, -0.14f, 0.05f, 0.0f, -0.03f * surprise});
     }
   }
-  if (surprise > 0.0f) {
-    for (float side : {-1.0f, 1.0f}) {
-      bumps.push_back({side * 0.18f, -0.22f, 0.10f, 0.0f, -0.08f * surprise});
-    }
-    bumps.push_back({0.0f, 0.45f, 0.16f, 0.0f, 0.09f * surprise});
-  }
+  // Jaw drop.
+  if (surprise > 0.0f) bumps.push_back({0.0f, 0.50f, 0.20f, 0.0f, 0.16f * surprise});
   return bumps;
 }
 
@@ -120,14 +123,14 @@ Frame StillActorSource::Render(const ActorState& s, int64_t index) {
   const float deg = s.pose.roll * 180.0f / static_cast<float>(M_PI);
   if (s.smile > 0.05f) {
     cv::Mat teeth(scene.size(), CV_32F, cv::Scalar(0));
-    cv::ellipse(teeth, cv::RotatedRect(to_out(0.0f, 0.27f), cv::Size2f(0.20f * fw * k, 0.05f * fw * k * s.smile), deg),
+    cv::ellipse(teeth, cv::RotatedRect(to_out(0.0f, 0.25f), cv::Size2f(0.26f * fw * k, 0.07f * fw * k * s.smile), deg),
                 cv::Scalar(1.0), -1, cv::LINE_AA);
     cv::GaussianBlur(teeth, teeth, cv::Size(5, 5), 1.2);
     scene = scene + teeth.mul(cv::Scalar(185.0f) - scene);
   }
   if (s.surprise > 0.05f) {
     cv::Mat hole(scene.size(), CV_32F, cv::Scalar(0));
-    cv::ellipse(hole, cv::RotatedRect(to_out(0.0f, 0.31f), cv::Size2f(0.13f * fw * k, 0.14f * fw * k * s.surprise), deg),
+    cv::ellipse(hole, cv::RotatedRect(to_out(0.0f, 0.33f), cv::Size2f(0.15f * fw * k, 0.22f * fw * k * s.surprise), deg),
                 cv::Scalar(1.0), -1, cv::LINE_AA);
     cv::GaussianBlur(hole, hole, cv::Size(5, 5), 1.2);
     scene = scene + hole.mul(cv::Scalar(kSceneLow + 5.0f) - scene);
