@@ -22,7 +22,9 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 
-add_compile_options(-Wall -Wextra)
+# Designated initializers that leave members at their defaults are idiomatic
+# C++20; -Wextra would flag every one of them.
+add_compile_options(-Wall -Wextra -Wno-missing-field-initializers)
 if(MIMIC_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
@@ -77,3 +79,18 @@ if(MIMIC_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+# Packaging: `cpack -G DEB` in the build directory makes mimic_<version>_amd64.deb
+# with every program in build/bin and the receiver's systemd unit.
+install(DIRECTORY ${CMAKE_BINARY_DIR}/bin/ DESTINATION bin USE_SOURCE_PERMISSIONS)
+install(FILES deploy/mimic-recv.service DESTINATION lib/systemd/system OPTIONAL)
+install(FILES README.md DESTINATION share/doc/mimic)
+set(CPACK_PACKAGE_NAME mimic)
+set(CPACK_PACKAGE_VENDOR "Mimic")
+set(CPACK_PACKAGE_CONTACT "Mimic developers <mimic@localhost>")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "Real-time facial-expression codec: muscle activations over UDP")
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SECTION video)
+set(CPACK_PACKAGE_FILE_NAME "mimic_${PROJECT_VERSION}_amd64")
+include(CPack)

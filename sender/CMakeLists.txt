@@ -1,4 +1,5 @@
 # Sender libraries (capture, tracking, mapping, calibration) and its apps.
 # Modules are added here as they land.
+add_subdirectory(viz)
 add_subdirectory(capture)
 add_subdirectory(track)

@@ -1,2 +1,3 @@
+add_subdirectory(viz)
 add_subdirectory(capture)
 add_subdirectory(track)
