@@ -4,3 +4,6 @@ add_library(mimic_capture STATIC sources.cc still_actor_source.cc)
 target_include_directories(mimic_capture PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mimic_capture PUBLIC mimic_base mimic_motor Eigen3::Eigen
   opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio opencv_objdetect)
+
+add_executable(mimic-frames tools/mimic_frames_main.cc)
+target_link_libraries(mimic-frames PRIVATE mimic_capture)

@@ -10,6 +10,10 @@
 // stops decoding before its declared length, a corrupt image: an error
 // Status, never a crash.
 //
+// Opening a source quiets FFmpeg's and OpenCV's own stderr logging (unless
+// OPENCV_FFMPEG_LOGLEVEL / OPENCV_LOG_LEVEL are set): the Status is the
+// message.
+//
 // Thread-safety: not thread-safe; one owner calls Next().
 #pragma once
 

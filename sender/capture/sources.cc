@@ -3,10 +3,13 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
+#include <mutex>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <opencv2/core/utils/logger.hpp>
 #include <opencv2/objdetect.hpp>
 
 #include "sender/capture/camera_source.h"
@@ -39,6 +42,19 @@ bool IsAllDigits(const std::string& s) {
   return !s.empty() && std::all_of(s.begin(), s.end(), [](unsigned char c) { return std::isdigit(c); });
 }
 
+// The Status a source returns is the one message users see; FFmpeg's and
+// OpenCV's own stderr chatter about the same failure would only bury it.
+// Respects a level the user set in the environment.
+void QuietVideoLibraries() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    ::setenv("OPENCV_FFMPEG_LOGLEVEL", "-8", /*overwrite=*/0);  // AV_LOG_QUIET
+    if (std::getenv("OPENCV_LOG_LEVEL") == nullptr) {
+      cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_ERROR);
+    }
+  });
+}
+
 }  // namespace
 
 Status EndOfStream() { return NotFound("end of stream"); }
@@ -51,6 +67,7 @@ CameraSource::CameraSource(cv::VideoCapture capture, SourceInfo info, const Cloc
 StatusOr<std::unique_ptr<CameraSource>> CameraSource::Open(const std::string& device,
                                                            const CameraOptions& options,
                                                            const Clock* clock) {
+  QuietVideoLibraries();
   std::string path = device;
   if (IsAllDigits(device)) path = "/dev/video" + device;
   struct stat st;
@@ -91,6 +108,7 @@ VideoFileSource::VideoFileSource(cv::VideoCapture capture, SourceInfo info, std:
     : capture_(std::move(capture)), info_(std::move(info)), path_(std::move(path)) {}
 
 StatusOr<std::unique_ptr<VideoFileSource>> VideoFileSource::Open(const std::string& path) {
+  QuietVideoLibraries();
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) {
     return NotFound("video " + path + ": no such file");
@@ -157,6 +175,7 @@ ImageSequenceSource::ImageSequenceSource(std::vector<std::string> files, SourceI
 
 StatusOr<std::unique_ptr<ImageSequenceSource>> ImageSequenceSource::Open(
     const std::string& folder_or_glob, double fps) {
+  QuietVideoLibraries();
   if (!(fps > 0.0)) return InvalidArgument("image sequence: fps must be > 0");
   std::vector<std::string> files;
   std::error_code ec;
