@@ -47,7 +47,7 @@ namespace mimic {
 
 struct NetworkConfig {
   cv::Size window;  // canonical window, level-0 pixels at scale 1
-  int num_scales = 7;
+  int num_scales = 11;  // 1.07^-5 .. 1.07^5 = 0.71 .. 1.40
   float scale_step = 1.07f;
   int num_rolls = 7;
   float roll_step = 0.0698132f;  // 4 degrees
