@@ -109,7 +109,6 @@ CorrelationNetwork::Units CorrelationNetwork::BuildUnits(const View& view) const
         if (pass == 0) {
           units.fine.push_back(std::move(unit));
           units.fine_dense.push_back(image);
-          units.fine_mask.push_back(weight);
         } else {
           units.coarse.push_back(std::move(unit));
         }
@@ -313,7 +312,7 @@ NetworkResult CorrelationNetwork::SearchBruteForce(const ImagePyramid& pyramid,
       const int ly = std::max(y0 - rf, cby), hy = std::min(y0 + rf, fine.rows - tmpl.rows + cby);
       if (lx > hx || ly > hy) continue;
       const cv::Rect roi(lx - cbx, ly - cby, hx - lx + tmpl.cols, hy - ly + tmpl.rows);
-      cv::matchTemplate(fine(roi), tmpl, result, cv::TM_CCOEFF_NORMED, units_[v].fine_mask[unit]);
+      cv::matchTemplate(fine(roi), tmpl, result, cv::TM_CCOEFF_NORMED);
       r.evaluations += result.rows * result.cols;
       double max_value;
       cv::Point at;

@@ -21,8 +21,9 @@
 //   5. sub-pixel position from a parabola through the scores around the
 //      peak (position only; X stays the lattice unit's scores).
 // SearchBruteForce() evaluates every unit of every view over the whole
-// window with cv::matchTemplate — the reference the benchmark compares
-// against.
+// window with cv::matchTemplate (TM_CCOEFF_NORMED on each unit's bounding
+// box, unweighted: its masked mode is twice as slow again here) — the
+// reference the benchmark compares against.
 //
 // Geometry: a RegionTransform (t, s, roll) maps canonical window point u
 // (level-0 pixels, scale 1, centre c = ((W-1)/2, (H-1)/2)) to the image
@@ -107,7 +108,7 @@ class CorrelationNetwork {
  private:
   struct Units {
     std::vector<UnitTemplate> fine, coarse;  // [scale * num_rolls + roll]
-    std::vector<cv::Mat> fine_dense, fine_mask;  // for the brute-force reference
+    std::vector<cv::Mat> fine_dense;  // bounding-box images, for the brute-force reference
   };
   int UnitIndex(int si, int ri) const { return si * config_.num_rolls + ri; }
   int NearestScale(float s) const;

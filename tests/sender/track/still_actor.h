@@ -7,7 +7,7 @@
 #include <functional>
 #include <memory>
 
-#include <gtest/gtest.h>
+#include <cstdio>
 
 #include "sender/capture/still_actor_source.h"
 
@@ -35,7 +35,7 @@ inline std::unique_ptr<StillActorSource> MakeActor(std::function<ActorState(int6
   o.script = std::move(script);
   auto actor = StillActorSource::Open(o);
   if (!actor.ok()) {
-    ADD_FAILURE() << actor.status().ToString();
+    std::fprintf(stderr, "still actor: %s\n", actor.status().ToString().c_str());
     return nullptr;
   }
   return std::move(actor).value();

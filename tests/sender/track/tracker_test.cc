@@ -235,5 +235,54 @@ TEST(TrackerLightingTest, ScoresInvariantToGainAndOffset) {
   std::printf("largest score change under lighting: %.4f\n", worst);
 }
 
+// Without a manual ROI the face cascade starts tracking; when the face
+// leaves (frames of plain noise), face_found drops within lost_frames
+// frames, and when it comes back elsewhere the locator re-acquires it and
+// the network locks on to the same point of the face as before.
+TEST(TrackerLossTest, LosesTheFaceAndReacquiresIt) {
+  auto actor = MakeActor([](int64_t) { return Neutral(); }, 1);
+  TrackerOptions o;
+  o.lost_frames = 3;
+  auto created = Tracker::Create(o);
+  ASSERT_TRUE(created.ok()) << created.status().ToString();
+  Tracker& tracker = **created;
+  int64_t index = 0;
+  // Tracked minus true centre: where on the face the cascade's box put the
+  // window centre (the actor's truth is the still's own cascade box).
+  cv::Point2f offset(0, 0);
+  auto present = [&](float dx, int frames, bool record) {
+    for (int i = 0; i < frames; ++i) {
+      ActorState s = Neutral();
+      s.pose.tx += dx;
+      s.noise_sigma = 2.0f;
+      const Frame f = actor->Render(s, index++);
+      auto state = tracker.Process(f);
+      ASSERT_TRUE(state.ok());
+      ASSERT_TRUE(state->face_found) << "frame " << f.index;
+      const cv::Point2f d(state->face.tx - s.pose.tx, state->face.ty - s.pose.ty);
+      if (record && i == 0) offset = d;
+      EXPECT_LE(cv::norm(d - offset), kMaxPositionErrorPx) << "frame " << f.index;
+    }
+  };
+  present(0.0f, 10, true);
+  EXPECT_EQ(tracker.relocalisations(), 1);
+
+  cv::RNG rng(5);
+  int last_found = -1;
+  for (int i = 0; i < 10; ++i) {
+    Frame empty;
+    empty.grey = cv::Mat(240, 320, CV_8UC1);
+    rng.fill(empty.grey, cv::RNG::UNIFORM, 90, 110);
+    empty.index = index++;
+    auto state = tracker.Process(empty);
+    ASSERT_TRUE(state.ok());
+    if (state->face_found) last_found = i;
+  }
+  EXPECT_LT(last_found, o.lost_frames - 1) << "still 'found' after lost_frames bad frames";
+
+  present(25.0f, 10, false);
+  EXPECT_EQ(tracker.relocalisations(), 2);
+}
+
 }  // namespace
 }  // namespace mimic

@@ -1,0 +1,123 @@
+// The correlation unit and the network's search, against direct formulas
+// and against the brute-force reference.
+#include "sender/track/ncc.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
+
+#include "sender/track/correlation_network.h"
+#include "sender/track/pyramid.h"
+#include "tests/sender/track/still_actor.h"
+
+namespace mimic {
+namespace {
+
+constexpr float kTolerance = 1e-4f;
+
+cv::Mat RandomImage(int rows, int cols, uint64_t seed) {
+  cv::Mat m(rows, cols, CV_32F);
+  cv::RNG rng(seed);
+  rng.fill(m, cv::RNG::UNIFORM, 0.0, 200.0);
+  cv::GaussianBlur(m, m, cv::Size(5, 5), 1.0);
+  return m;
+}
+
+// Weighted zero-mean NCC written out directly.
+double DirectNcc(const cv::Mat& t, const cv::Mat& w, const cv::Mat& p) {
+  double sw = 0, st = 0, sp = 0;
+  for (int i = 0; i < t.rows * t.cols; ++i) {
+    sw += w.at<float>(i);
+    st += w.at<float>(i) * t.at<float>(i);
+    sp += w.at<float>(i) * p.at<float>(i);
+  }
+  const double mt = st / sw, mp = sp / sw;
+  double num = 0, vt = 0, vp = 0;
+  for (int i = 0; i < t.rows * t.cols; ++i) {
+    const double a = t.at<float>(i) - mt, b = p.at<float>(i) - mp, ww = w.at<float>(i);
+    num += ww * a * b;
+    vt += ww * a * a;
+    vp += ww * b * b;
+  }
+  return num / std::sqrt(vt * vp);
+}
+
+TEST(NccTest, MatchesTheDirectWeightedFormula) {
+  const cv::Mat image = RandomImage(40, 50, 1);
+  const cv::Mat t = RandomImage(11, 13, 2);
+  cv::Mat w = RandomImage(11, 13, 3) / 200.0f;
+  w(cv::Rect(0, 0, 3, 3)).setTo(0.0f);  // a cut-off corner, like a rotated unit
+  const UnitTemplate u = MakeUnitTemplate(t, w);
+  ASSERT_TRUE(u.valid);
+  for (auto [x, y] : {std::pair{6, 5}, {20, 20}, {43, 34}}) {
+    const cv::Mat patch = image(cv::Rect(x - 6, y - 5, 13, 11)).clone();
+    EXPECT_NEAR(Score(u, image, x, y), DirectNcc(t, w, patch), kTolerance);
+  }
+}
+
+TEST(NccTest, IdenticalPatchScoresOneWhateverTheGainAndOffset) {
+  const cv::Mat image = RandomImage(30, 30, 4);
+  const cv::Mat t = image(cv::Rect(5, 7, 15, 9)).clone();
+  const UnitTemplate u = MakeUnitTemplate(t, cv::Mat::ones(t.size(), CV_32F));
+  EXPECT_NEAR(Score(u, image, 12, 11), 1.0f, kTolerance);
+  const cv::Mat lit = image * 1.3 - 40.0;
+  EXPECT_NEAR(Score(u, lit, 12, 11), 1.0f, kTolerance);
+  const cv::Mat inverted = -image;
+  EXPECT_NEAR(Score(u, inverted, 12, 11), -1.0f, kTolerance);
+}
+
+TEST(NccTest, OutOfBoundsFlatAndTexturelessCases) {
+  const cv::Mat image = RandomImage(30, 30, 5);
+  const cv::Mat t = image(cv::Rect(0, 0, 9, 9)).clone();
+  const UnitTemplate u = MakeUnitTemplate(t, cv::Mat::ones(t.size(), CV_32F));
+  EXPECT_EQ(Score(u, image, 3, 15), -1.0f);  // sticks out on the left
+  EXPECT_EQ(Score(u, image, 26, 15), -1.0f);
+  const cv::Mat flat(30, 30, CV_32F, cv::Scalar(7.0f));
+  EXPECT_EQ(Score(u, flat, 15, 15), 0.0f);
+  const UnitTemplate blank = MakeUnitTemplate(cv::Mat(9, 9, CV_32F, cv::Scalar(3.0f)),
+                                              cv::Mat::ones(9, 9, CV_32F));
+  EXPECT_FALSE(blank.valid);
+  EXPECT_EQ(Score(blank, image, 15, 15), -1.0f);
+}
+
+// The hybrid search finds the same place and the same best view as the
+// exhaustive matchTemplate reference, with far fewer evaluations.
+TEST(NetworkSearchTest, AgreesWithBruteForceReference) {
+  auto actor = testing::MakeActor([](int64_t) { return testing::Neutral(); }, 1);
+  ASSERT_NE(actor, nullptr);
+  NetworkConfig config;
+  config.window = cv::Size(111, 111);
+  CorrelationNetwork net(config);
+  ImagePyramid pyramid;
+  ActorState base = testing::Neutral();
+  pyramid.Build(actor->Render(base).grey, net.levels_needed());
+  const RegionTransform at{base.pose.tx, base.pose.ty, 1.0f, 0.0f};
+  net.AddView(pyramid, at);
+  ActorState smile = base;
+  smile.smile = 1.0f;
+  pyramid.Build(actor->Render(smile).grey, net.levels_needed());
+  net.AddView(pyramid, at);
+
+  for (const float dx : {-9.0f, 4.0f, 12.0f}) {
+    ActorState moved = smile;
+    moved.pose.tx += dx;
+    moved.pose.ty -= 0.5f * dx;
+    moved.pose.scale = 1.07f;
+    moved.pose.roll = 0.07f;
+    pyramid.Build(actor->Render(moved).grey, net.levels_needed());
+    const NetworkResult fast = net.Search(pyramid, at, 18.0f);
+    const NetworkResult brute = net.SearchBruteForce(pyramid, at, 18.0f);
+    ASSERT_TRUE(fast.valid && brute.valid);
+    EXPECT_EQ(fast.best_view, 1);
+    EXPECT_EQ(brute.best_view, 1);
+    EXPECT_NEAR(fast.transform.tx, moved.pose.tx, 2.0f);
+    EXPECT_NEAR(fast.transform.ty, moved.pose.ty, 2.0f);
+    EXPECT_NEAR(brute.transform.tx, moved.pose.tx, 4.0f);  // whole fine-level pixels
+    EXPECT_NEAR(brute.transform.ty, moved.pose.ty, 4.0f);
+    EXPECT_LT(fast.evaluations * 20, brute.evaluations);
+  }
+}
+
+}  // namespace
+}  // namespace mimic
