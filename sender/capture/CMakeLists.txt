@@ -7,3 +7,9 @@ target_link_libraries(mimic_capture PUBLIC mimic_base mimic_motor Eigen3::Eigen
 
 add_executable(mimic-frames tools/mimic_frames_main.cc)
 target_link_libraries(mimic-frames PRIVATE mimic_capture)
+
+# The synthetic actor renders the face model with OpenGL: its own target, so
+# the other sources link no GL.
+add_library(mimic_synthetic_actor STATIC synthetic_actor_source.cc)
+target_link_libraries(mimic_synthetic_actor PUBLIC mimic_capture mimic_face mimic_render
+  opencv_core opencv_imgproc)

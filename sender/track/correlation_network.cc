@@ -118,8 +118,24 @@ CorrelationNetwork::Units CorrelationNetwork::BuildUnits(const View& view) const
   return units;
 }
 
+cv::Point2f CorrelationNetwork::ToImage(const RegionTransform& t, cv::Point2f canonical) const {
+  const float c = std::cos(t.roll) * t.scale, s = std::sin(t.roll) * t.scale;
+  return cv::Point2f(c * canonical.x - s * canonical.y, s * canonical.x + c * canonical.y);
+}
+
 int CorrelationNetwork::AddView(const ImagePyramid& pyramid, const RegionTransform& where) {
-  views_.emplace_back(Cut(pyramid, where));
+  // Cut centred on a fine-level pixel so the view's units line up with the
+  // pixels they are scored at (a half-pixel slip costs several hundredths
+  // of correlation on sharp edges); remember the slip in canonical pixels
+  // so reported transforms still refer to the window asked for.
+  const float f = static_cast<float>(1 << fine_level_);
+  RegionTransform aligned = where;
+  aligned.tx = std::round(where.tx / f) * f;
+  aligned.ty = std::round(where.ty / f) * f;
+  const float dx = aligned.tx - where.tx, dy = aligned.ty - where.ty;
+  const float c = std::cos(where.roll) / where.scale, sn = std::sin(where.roll) / where.scale;
+  anchors_.emplace_back(c * dx + sn * dy, -sn * dx + c * dy);
+  views_.emplace_back(Cut(pyramid, aligned));
   units_.push_back(BuildUnits(views_.back()));
   return num_views() - 1;
 }
@@ -127,7 +143,11 @@ int CorrelationNetwork::AddView(const ImagePyramid& pyramid, const RegionTransfo
 void CorrelationNetwork::Accumulate(int view, const ImagePyramid& pyramid,
                                     const RegionTransform& where) {
   MIMIC_CHECK(view >= 0 && view < num_views());
-  views_[view].Accumulate(Cut(pyramid, where));
+  RegionTransform at = where;
+  const cv::Point2f d = ToImage(where, anchors_[view]);
+  at.tx += d.x;
+  at.ty += d.y;
+  views_[view].Accumulate(Cut(pyramid, at));
 }
 
 void CorrelationNetwork::RebuildUnits() {
@@ -189,10 +209,12 @@ void CorrelationNetwork::Finish(const ImagePyramid& pyramid, int unit, int x, in
     if (t > -1.0f && b > -1.0f) oy = ParabolaPeak(t, c, b);
   }
   const float f = static_cast<float>(1 << fine_level_);
-  r->transform.tx = (x + ox) * f;
-  r->transform.ty = (y + oy) * f;
   r->transform.scale = scales_[si];
   r->transform.roll = rolls_[ri];
+  const cv::Point2f d =
+      r->best_view >= 0 ? ToImage(r->transform, anchors_[r->best_view]) : cv::Point2f(0, 0);
+  r->transform.tx = (x + ox) * f - d.x;
+  r->transform.ty = (y + oy) * f - d.y;
   r->valid = r->best_view >= 0 && r->best_score > -1.0f;
 }
 

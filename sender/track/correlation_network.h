@@ -54,7 +54,7 @@ struct NetworkConfig {
   float roll_step = 0.0698132f;  // 4 degrees
   // The fine (scoring) level is the first whose scale-1 window fits in
   // this many pixels on its longer side.
-  int max_template_dim = 40;
+  int max_template_dim = 64;
   // Climb over scale/roll units (full face); false takes the prior's
   // nearest unit (parts, whose scale and roll come from the face).
   bool search_pose = true;
@@ -118,12 +118,17 @@ class CorrelationNetwork {
   void Climb(const ImagePyramid& pyramid, int view, int unit, int* x, int* y, float* score,
              int* evaluations) const;
   void Finish(const ImagePyramid& pyramid, int unit, int x, int y, NetworkResult* r) const;
+  // s R(roll) p: a canonical offset as an image offset under t.
+  cv::Point2f ToImage(const RegionTransform& t, cv::Point2f canonical) const;
 
   NetworkConfig config_;
   int fine_level_ = 0;
   std::vector<float> scales_, rolls_;
   std::vector<View> views_;
   std::vector<Units> units_;  // per view
+  // Per view: where its cut's centre sits relative to the window asked for
+  // (canonical level-0 pixels; under one fine-level pixel).
+  std::vector<cv::Point2f> anchors_;
 };
 
 }  // namespace mimic

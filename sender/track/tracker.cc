@@ -152,34 +152,34 @@ StatusOr<PerceptualState> Tracker::Process(const Frame& frame) {
   }
 
   const float window = static_cast<float>(face_window_.width);
-  NetworkResult face = networks_[kFace]->Search(
-      pyramid_, prior, options_.face_search_radius * window * prior.scale);
   std::array<NetworkResult, kNumFaceRegions> results;
-  results[kFace] = face;
-  const bool face_usable = face.valid && face.best_score >= kLearnMinFaceScore;
+  // Searches region r around `at`; with learning on, view clustering
+  // (paper §3): if no view reaches theta, a new view is cut from this frame
+  // where the region was found in the previous frame, and the search runs
+  // again so the maximal unit (now likely the new view) is selected.
+  // Views are cut only while something face-like is matched at all.
+  bool face_usable = false;
+  auto search = [&](int r, const RegionTransform& at, float radius) {
+    CorrelationNetwork& net = *networks_[r];
+    NetworkResult res = net.Search(pyramid_, at, radius);
+    if (r == kFace) face_usable = res.valid && res.best_score >= kLearnMinFaceScore;
+    if (options_.learn && face_usable && res.valid && have_last_[r] &&
+        res.best_score < options_.theta && net.num_views() < options_.max_views) {
+      net.AddView(pyramid_, last_[r]);
+      res = net.Search(pyramid_, at, radius);
+    }
+    if (options_.learn && options_.accumulate_statistics && res.valid &&
+        res.best_score >= options_.theta) {
+      net.Accumulate(res.best_view, pyramid_, res.transform);
+    }
+    return res;
+  };
+  results[kFace] = search(kFace, prior, options_.face_search_radius * window * prior.scale);
+  const NetworkResult& face = results[kFace];
   for (int r = 1; r < num_regions(); ++r) {
     if (!face.valid) break;
     const RegionTransform part_prior = PartPrior(static_cast<FaceRegion>(r), face.transform);
-    results[r] = networks_[r]->Search(pyramid_, part_prior,
-                                      options_.part_search_radius * window * face.transform.scale);
-  }
-
-  // View clustering (paper §3).
-  for (int r = 0; r < num_regions(); ++r) {
-    NetworkResult& res = results[r];
-    if (!res.valid) continue;
-    CorrelationNetwork& net = *networks_[r];
-    if (options_.learn && face_usable && have_last_[r] && res.best_score < options_.theta &&
-        net.num_views() < options_.max_views) {
-      net.AddView(pyramid_, last_[r]);
-      const NetworkResult rescored = net.ScoresAt(pyramid_, res.transform);
-      res.x = rescored.x;
-      res.best_view = rescored.best_view;
-      res.best_score = rescored.best_score;
-    }
-    if (options_.learn && options_.accumulate_statistics && res.best_score >= options_.theta) {
-      net.Accumulate(res.best_view, pyramid_, res.transform);
-    }
+    results[r] = search(r, part_prior, options_.part_search_radius * window * face.transform.scale);
   }
 
   // Face-lost detection.
