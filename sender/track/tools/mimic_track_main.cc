@@ -48,7 +48,7 @@ void DrawRegion(cv::Mat& bgr, const RegionTransform& t, cv::Size window, const c
 int main(int argc, char** argv) {
   std::string input, plot, video_out, roi_text, cascade_dir = "/usr/share/opencv4/haarcascades";
   double theta = 0.7, fps = 30.0, lost_threshold = 0.45;
-  int64_t max_frames = 0, max_views = 12;
+  int64_t max_frames = 0, max_views = 12, visible_every = 1;
   bool learn = true, parts = true, count_visible = false;
   mimic::Flags flags(
       "mimic-track", "--input SPEC [--plot X.png] [--video OUT.avi] [options]",
@@ -73,6 +73,8 @@ int main(int argc, char** argv) {
   flags.AddBool("count-visible", &count_visible,
                 "also run the face cascade on every frame and report the found rate among the\n"
                 "frames where the cascade sees a face (a reference for 'visible')");
+  flags.AddInt("visible-every", &visible_every,
+               "with --count-visible, run the cascade on every N-th frame only");
   return mimic::RunMain(flags, argc, argv, [&]() -> mimic::StatusOr<int> {
     using namespace mimic;
     if (input.empty()) return InvalidArgument("--input is required");
@@ -107,7 +109,8 @@ int main(int argc, char** argv) {
       const auto t1 = std::chrono::steady_clock::now();
       analyze_ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
       if (state.face_found) ++found;
-      if (count_visible && reference.Locate(frame.grey)) {
+      if (count_visible && frame.index % std::max<int64_t>(1, visible_every) == 0 &&
+          reference.Locate(frame.grey)) {
         ++visible;
         if (state.face_found) ++found_when_visible;
       }
