@@ -17,7 +17,7 @@
 namespace mimic {
 
 struct CameraOptions {
-  int width = 320;   // requested capture size; the driver may pick another
+  int width = 320;  // requested capture size; the driver may pick another
   int height = 240;
   double fps = 30.0;
 };

@@ -34,8 +34,8 @@ struct TruePose {
 struct GroundTruth {
   MotorVector y = MotorVector::Zero();  // activations the face was rendered with
   TruePose pose;
-  float gain = 1.0f;    // lighting: pixel = gain * scene + offset (+ noise)
-  float offset = 0.0f;  // grey levels
+  float gain = 1.0f;         // lighting: pixel = gain * scene + offset (+ noise)
+  float offset = 0.0f;       // grey levels
   float noise_sigma = 0.0f;  // grey levels, Gaussian sensor noise
 };
 

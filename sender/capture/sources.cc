@@ -7,9 +7,9 @@
 #include <filesystem>
 #include <mutex>
 
+#include <opencv2/core/utils/logger.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
-#include <opencv2/core/utils/logger.hpp>
 #include <opencv2/objdetect.hpp>
 
 #include "sender/capture/camera_source.h"
@@ -39,7 +39,8 @@ bool ToGrey(const cv::Mat& in, cv::Mat* out) {
 }
 
 bool IsAllDigits(const std::string& s) {
-  return !s.empty() && std::all_of(s.begin(), s.end(), [](unsigned char c) { return std::isdigit(c); });
+  return !s.empty() &&
+         std::all_of(s.begin(), s.end(), [](unsigned char c) { return std::isdigit(c); });
 }
 
 // The Status a source returns is the one message users see; FFmpeg's and
@@ -77,7 +78,8 @@ StatusOr<std::unique_ptr<CameraSource>> CameraSource::Open(const std::string& de
   cv::VideoCapture capture;
   // OpenCV logs its own warnings on failure; the Status below is the message.
   if (!capture.open(path, cv::CAP_V4L2) || !capture.isOpened()) {
-    return Unavailable("camera " + path + ": cannot open with V4L2 (busy, or not a capture device)");
+    return Unavailable("camera " + path +
+                       ": cannot open with V4L2 (busy, or not a capture device)");
   }
   capture.set(cv::CAP_PROP_FRAME_WIDTH, options.width);
   capture.set(cv::CAP_PROP_FRAME_HEIGHT, options.height);
@@ -144,9 +146,9 @@ void VideoFileSource::ReadAhead() {
     // is the demuxer's estimate, anything more means the data stops early.
     constexpr int64_t kCountSlack = 2;
     if (info_.frame_count > 0 && next_index_ + kCountSlack < info_.frame_count) {
-      pending_error_ = Corrupt("video " + path_ + ": truncated: decoding stopped at frame " +
-                               std::to_string(next_index_) + " of " +
-                               std::to_string(info_.frame_count));
+      pending_error_ =
+          Corrupt("video " + path_ + ": truncated: decoding stopped at frame " +
+                  std::to_string(next_index_) + " of " + std::to_string(info_.frame_count));
     }
     at_end_ = pending_error_.ok();
     return;
@@ -162,7 +164,8 @@ StatusOr<Frame> VideoFileSource::Next() {
   Frame f;
   f.grey = pending_;
   f.index = next_index_;
-  f.capture_time = static_cast<Micros>(std::llround(static_cast<double>(next_index_) * 1e6 / info_.fps));
+  f.capture_time =
+      static_cast<Micros>(std::llround(static_cast<double>(next_index_) * 1e6 / info_.fps));
   ++next_index_;
   ReadAhead();
   return f;
@@ -185,11 +188,13 @@ StatusOr<std::unique_ptr<ImageSequenceSource>> ImageSequenceSource::Open(
     cv::glob(folder_or_glob, found, false);
     for (const auto& f : found) files.emplace_back(f);
   } else if (std::filesystem::is_directory(folder_or_glob, ec)) {
-    static const char* kExtensions[] = {".png", ".jpg", ".jpeg", ".bmp", ".pgm", ".ppm", ".tif", ".tiff"};
+    static const char* kExtensions[] = {".png", ".jpg", ".jpeg", ".bmp",
+                                        ".pgm", ".ppm", ".tif",  ".tiff"};
     for (const auto& entry : std::filesystem::directory_iterator(folder_or_glob, ec)) {
       if (!entry.is_regular_file()) continue;
       std::string ext = entry.path().extension().string();
-      std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+      std::transform(ext.begin(), ext.end(), ext.begin(),
+                     [](unsigned char c) { return std::tolower(c); });
       for (const char* e : kExtensions) {
         if (ext == e) {
           files.push_back(entry.path().string());
@@ -209,7 +214,8 @@ StatusOr<std::unique_ptr<ImageSequenceSource>> ImageSequenceSource::Open(
   info.description = "images " + folder_or_glob;
   info.fps = fps;
   info.frame_count = static_cast<int64_t>(files.size());
-  return std::unique_ptr<ImageSequenceSource>(new ImageSequenceSource(std::move(files), std::move(info)));
+  return std::unique_ptr<ImageSequenceSource>(
+      new ImageSequenceSource(std::move(files), std::move(info)));
 }
 
 StatusOr<Frame> ImageSequenceSource::Next() {

@@ -50,7 +50,9 @@ std::vector<Bump> ExpressionBumps(float smile, float surprise) {
 }  // namespace
 
 StillActorSource::StillActorSource(StillActorOptions options, cv::Mat scene, SourceInfo info)
-    : options_(std::move(options)), scene_(std::move(scene)), info_(std::move(info)),
+    : options_(std::move(options)),
+      scene_(std::move(scene)),
+      info_(std::move(info)),
       rng_(options_.seed) {}
 
 StatusOr<std::unique_ptr<StillActorSource>> StillActorSource::Open(StillActorOptions options) {
@@ -69,8 +71,9 @@ StatusOr<std::unique_ptr<StillActorSource>> StillActorSource::Open(StillActorOpt
     std::vector<cv::Rect> faces;
     cascade.detectMultiScale(grey, faces, 1.1, 5, 0, cv::Size(40, 40));
     if (faces.empty()) return NotFound("still actor: no face found in " + options.image_path);
-    options.face_in_still = *std::max_element(
-        faces.begin(), faces.end(), [](const cv::Rect& a, const cv::Rect& b) { return a.area() < b.area(); });
+    options.face_in_still =
+        *std::max_element(faces.begin(), faces.end(),
+                          [](const cv::Rect& a, const cv::Rect& b) { return a.area() < b.area(); });
   }
   cv::Mat scene;
   grey.convertTo(scene, CV_32F, (kSceneHigh - kSceneLow) / 255.0, kSceneLow);
@@ -92,7 +95,8 @@ Frame StillActorSource::Render(const ActorState& s, int64_t index) {
   const float c = std::cos(s.pose.roll), sn = std::sin(s.pose.roll);
   const std::vector<Bump> bumps = ExpressionBumps(s.smile, s.surprise);
 
-  cv::Mat map_x(options_.height, options_.width, CV_32F), map_y(options_.height, options_.width, CV_32F);
+  cv::Mat map_x(options_.height, options_.width, CV_32F),
+      map_y(options_.height, options_.width, CV_32F);
   for (int y = 0; y < options_.height; ++y) {
     float* mx = map_x.ptr<float>(y);
     float* my = map_y.ptr<float>(y);
@@ -123,14 +127,18 @@ Frame StillActorSource::Render(const ActorState& s, int64_t index) {
   const float deg = s.pose.roll * 180.0f / static_cast<float>(M_PI);
   if (s.smile > 0.05f) {
     cv::Mat teeth(scene.size(), CV_32F, cv::Scalar(0));
-    cv::ellipse(teeth, cv::RotatedRect(to_out(0.0f, 0.25f), cv::Size2f(0.26f * fw * k, 0.07f * fw * k * s.smile), deg),
+    cv::ellipse(teeth,
+                cv::RotatedRect(to_out(0.0f, 0.25f),
+                                cv::Size2f(0.26f * fw * k, 0.07f * fw * k * s.smile), deg),
                 cv::Scalar(1.0), -1, cv::LINE_AA);
     cv::GaussianBlur(teeth, teeth, cv::Size(5, 5), 1.2);
     scene = scene + teeth.mul(cv::Scalar(185.0f) - scene);
   }
   if (s.surprise > 0.05f) {
     cv::Mat hole(scene.size(), CV_32F, cv::Scalar(0));
-    cv::ellipse(hole, cv::RotatedRect(to_out(0.0f, 0.33f), cv::Size2f(0.15f * fw * k, 0.22f * fw * k * s.surprise), deg),
+    cv::ellipse(hole,
+                cv::RotatedRect(to_out(0.0f, 0.33f),
+                                cv::Size2f(0.15f * fw * k, 0.22f * fw * k * s.surprise), deg),
                 cv::Scalar(1.0), -1, cv::LINE_AA);
     cv::GaussianBlur(hole, hole, cv::Size(5, 5), 1.2);
     scene = scene + hole.mul(cv::Scalar(kSceneLow + 5.0f) - scene);
@@ -145,7 +153,8 @@ Frame StillActorSource::Render(const ActorState& s, int64_t index) {
   Frame f;
   lit.convertTo(f.grey, CV_8U);  // saturating round
   f.index = index;
-  f.capture_time = static_cast<Micros>(std::llround(static_cast<double>(index) * 1e6 / options_.fps));
+  f.capture_time =
+      static_cast<Micros>(std::llround(static_cast<double>(index) * 1e6 / options_.fps));
   GroundTruth t;
   t.pose = s.pose;
   t.gain = s.gain;

@@ -27,11 +27,11 @@
 namespace mimic {
 
 struct ActorState {
-  TruePose pose;           // pose.tx/ty in output pixels; scale 1 = face_width_px wide
-  float smile = 0.0f;      // [0, 1]
-  float surprise = 0.0f;   // [0, 1]
+  TruePose pose;          // pose.tx/ty in output pixels; scale 1 = face_width_px wide
+  float smile = 0.0f;     // [0, 1]
+  float surprise = 0.0f;  // [0, 1]
   float gain = 1.0f;
-  float offset = 0.0f;     // grey levels
+  float offset = 0.0f;  // grey levels
   float noise_sigma = 0.0f;
 };
 
@@ -46,7 +46,7 @@ struct StillActorOptions {
   float face_width_px = 110.0f;  // face window width in the output at scale 1
   double fps = 30.0;
   int64_t frame_count = 100;
-  uint64_t seed = 1;  // sensor-noise generator
+  uint64_t seed = 1;                                // sensor-noise generator
   std::function<ActorState(int64_t index)> script;  // required
 };
 

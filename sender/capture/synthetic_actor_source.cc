@@ -73,8 +73,11 @@ std::function<ActorFrame(int64_t)> RandomActorScript(uint64_t seed, double fps) 
 SyntheticActorSource::SyntheticActorSource(SyntheticActorOptions options,
                                            std::unique_ptr<FaceModel> model,
                                            std::unique_ptr<FaceRenderer> renderer, SourceInfo info)
-    : options_(std::move(options)), model_(std::move(model)), renderer_(std::move(renderer)),
-      info_(std::move(info)), rng_(options_.seed) {}
+    : options_(std::move(options)),
+      model_(std::move(model)),
+      renderer_(std::move(renderer)),
+      info_(std::move(info)),
+      rng_(options_.seed) {}
 
 SyntheticActorSource::~SyntheticActorSource() = default;
 
@@ -117,7 +120,8 @@ StatusOr<Frame> SyntheticActorSource::Draw(const ActorFrame& spec, int64_t index
   Frame f;
   lit.convertTo(f.grey, CV_8U);
   f.index = index;
-  f.capture_time = static_cast<Micros>(std::llround(static_cast<double>(index) * 1e6 / options_.fps));
+  f.capture_time =
+      static_cast<Micros>(std::llround(static_cast<double>(index) * 1e6 / options_.fps));
   GroundTruth truth;
   truth.y = spec.y;
   const Eigen::Vector2f centre =

@@ -50,8 +50,8 @@ struct SyntheticActorOptions {
   double fps = 30.0;
   int64_t frame_count = 100;
   bool settle = false;
-  uint64_t seed = 1;  // sensor noise
-  int samples = 4;    // renderer multisampling
+  uint64_t seed = 1;                                // sensor noise
+  int samples = 4;                                  // renderer multisampling
   std::function<ActorFrame(int64_t index)> script;  // required
 };
 

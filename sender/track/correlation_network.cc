@@ -96,8 +96,8 @@ CorrelationNetwork::Units CorrelationNetwork::BuildUnits(const View& view) const
             map0_y.at<float>(y, x) = u0y;
             map_x.at<float>(y, x) = u0x / f;
             map_y.at<float>(y, x) = u0y / f;
-            const bool inside = u0x >= -0.5f && u0x <= win.width - 0.5f && u0y >= -0.5f &&
-                                u0y <= win.height - 0.5f;
+            const bool inside =
+                u0x >= -0.5f && u0x <= win.width - 0.5f && u0y >= -0.5f && u0y <= win.height - 0.5f;
             mask.at<float>(y, x) = inside ? 1.0f : 0.0f;
           }
         }

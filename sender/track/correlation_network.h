@@ -47,7 +47,7 @@
 namespace mimic {
 
 struct NetworkConfig {
-  cv::Size window;  // canonical window, level-0 pixels at scale 1
+  cv::Size window;      // canonical window, level-0 pixels at scale 1
   int num_scales = 11;  // 1.07^-5 .. 1.07^5 = 0.71 .. 1.40
   float scale_step = 1.07f;
   int num_rolls = 7;
@@ -58,14 +58,14 @@ struct NetworkConfig {
   // Climb over scale/roll units (full face); false takes the prior's
   // nearest unit (parts, whose scale and roll come from the face).
   bool search_pose = true;
-  float stats_s0 = 0.5f;     // View::Weights
+  float stats_s0 = 0.5f;  // View::Weights
   int stats_min_count = 5;
 };
 
 struct NetworkResult {
   bool valid = false;  // false: no view, or the window left the image
   RegionTransform transform;
-  Eigen::VectorXf x;   // every view's score at the selected unit
+  Eigen::VectorXf x;  // every view's score at the selected unit
   int best_view = -1;
   float best_score = -1.0f;
   int scale_index = 0;
@@ -98,7 +98,8 @@ class CorrelationNetwork {
 
   // The hybrid search described above, around `prior` within `radius`
   // level-0 pixels. Every view takes part from step 1 on.
-  NetworkResult Search(const ImagePyramid& pyramid, const RegionTransform& prior, float radius) const;
+  NetworkResult Search(const ImagePyramid& pyramid, const RegionTransform& prior,
+                       float radius) const;
   // Every view's score at the unit nearest to `at` (no search).
   NetworkResult ScoresAt(const ImagePyramid& pyramid, const RegionTransform& at) const;
   // Every unit of every view by cv::matchTemplate over the search window.
@@ -108,7 +109,7 @@ class CorrelationNetwork {
  private:
   struct Units {
     std::vector<UnitTemplate> fine, coarse;  // [scale * num_rolls + roll]
-    std::vector<cv::Mat> fine_dense;  // bounding-box images, for the brute-force reference
+    std::vector<cv::Mat> fine_dense;         // bounding-box images, for the brute-force reference
   };
   int UnitIndex(int si, int ri) const { return si * config_.num_rolls + ri; }
   int NearestScale(float s) const;

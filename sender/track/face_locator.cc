@@ -10,8 +10,10 @@ StatusOr<FaceLocator> FaceLocator::Create(const std::string& cascade_dir) {
   FaceLocator locator;
   const std::string face = cascade_dir + "/haarcascade_frontalface_default.xml";
   const std::string eyes = cascade_dir + "/haarcascade_eye.xml";
-  if (!locator.face_.load(face)) return NotFound("face cascade " + face + ": cannot load (install opencv-data)");
-  if (!locator.eyes_.load(eyes)) return NotFound("eye cascade " + eyes + ": cannot load (install opencv-data)");
+  if (!locator.face_.load(face))
+    return NotFound("face cascade " + face + ": cannot load (install opencv-data)");
+  if (!locator.eyes_.load(eyes))
+    return NotFound("eye cascade " + eyes + ": cannot load (install opencv-data)");
   return locator;
 }
 
@@ -21,8 +23,9 @@ std::optional<FaceDetection> FaceLocator::Locate(const cv::Mat& grey, int min_si
   face_.detectMultiScale(grey, faces, 1.1, 4, 0, cv::Size(min_size, min_size));
   if (faces.empty()) return std::nullopt;
   FaceDetection d;
-  d.face = *std::max_element(faces.begin(), faces.end(),
-                             [](const cv::Rect& a, const cv::Rect& b) { return a.area() < b.area(); });
+  d.face = *std::max_element(faces.begin(), faces.end(), [](const cv::Rect& a, const cv::Rect& b) {
+    return a.area() < b.area();
+  });
   // Eyes: in the upper part of the face box, one on each half.
   const cv::Rect upper(d.face.x, d.face.y + d.face.height / 6, d.face.width, d.face.height / 2);
   std::vector<cv::Rect> eyes;

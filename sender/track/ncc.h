@@ -27,9 +27,9 @@
 namespace mimic {
 
 struct UnitTemplate {
-  int width = 0;   // bounding box, pixels of the unit's pyramid level
+  int width = 0;  // bounding box, pixels of the unit's pyramid level
   int height = 0;
-  int cx = 0;      // the window centre inside the box (integer pixel)
+  int cx = 0;  // the window centre inside the box (integer pixel)
   int cy = 0;
   std::vector<int> row_begin;   // per row: first column with w > 0
   std::vector<int> row_length;  // per row: number of columns kept

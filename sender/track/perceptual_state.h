@@ -48,12 +48,18 @@ inline constexpr int kNumFaceRegions = 6;
 
 inline const char* FaceRegionName(FaceRegion r) {
   switch (r) {
-    case FaceRegion::kFace: return "face";
-    case FaceRegion::kLeftEye: return "left_eye";
-    case FaceRegion::kRightEye: return "right_eye";
-    case FaceRegion::kLeftBrow: return "left_brow";
-    case FaceRegion::kRightBrow: return "right_brow";
-    case FaceRegion::kMouth: return "mouth";
+    case FaceRegion::kFace:
+      return "face";
+    case FaceRegion::kLeftEye:
+      return "left_eye";
+    case FaceRegion::kRightEye:
+      return "right_eye";
+    case FaceRegion::kLeftBrow:
+      return "left_brow";
+    case FaceRegion::kRightBrow:
+      return "right_brow";
+    case FaceRegion::kMouth:
+      return "mouth";
   }
   return "?";
 }
@@ -69,19 +75,19 @@ struct RegionTransform {
 
 struct RegionState {
   RegionTransform transform;
-  int best_view = -1;      // index into x of the maximal unit's view, -1 if none
-  float best_score = 0.0f; // x(best_view), or 0 without views
+  int best_view = -1;       // index into x of the maximal unit's view, -1 if none
+  float best_score = 0.0f;  // x(best_view), or 0 without views
 };
 
 struct PerceptualState {
   Micros time = 0;
   int64_t frame_index = 0;
-  int image_width = 0;   // pixels, of the analysed frame
+  int image_width = 0;  // pixels, of the analysed frame
   int image_height = 0;
   std::array<Eigen::VectorXf, kNumFaceRegions> x;  // view scores per region
   std::array<RegionState, kNumFaceRegions> regions;
-  RegionTransform face;    // == regions[kFace].transform
-  float confidence = 0.0f; // [0, 1]
+  RegionTransform face;     // == regions[kFace].transform
+  float confidence = 0.0f;  // [0, 1]
   bool face_found = false;
 
   const Eigen::VectorXf& X(FaceRegion r) const { return x[static_cast<int>(r)]; }

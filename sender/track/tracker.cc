@@ -209,7 +209,8 @@ StatusOr<PerceptualState> Tracker::Process(const Frame& frame) {
     }
   }
   state.face = state.regions[kFace].transform;
-  state.confidence = std::clamp(results[kFace].valid ? results[kFace].best_score : 0.0f, 0.0f, 1.0f);
+  state.confidence =
+      std::clamp(results[kFace].valid ? results[kFace].best_score : 0.0f, 0.0f, 1.0f);
   state.face_found = found && face.valid;
   return state;
 }

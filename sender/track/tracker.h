@@ -51,12 +51,12 @@ struct RegionBox {
 
 struct RegionLayout {
   std::array<RegionBox, kNumFaceRegions> boxes = {{
-      {0.0f, 0.0f, 1.0f, 1.0f},       // face (the whole window)
-      {0.20f, -0.11f, 0.30f, 0.18f},  // left eye (subject's; image right)
-      {-0.20f, -0.11f, 0.30f, 0.18f}, // right eye
-      {0.20f, -0.25f, 0.32f, 0.14f},  // left brow
-      {-0.20f, -0.25f, 0.32f, 0.14f}, // right brow
-      {0.0f, 0.29f, 0.46f, 0.24f},    // mouth
+      {0.0f, 0.0f, 1.0f, 1.0f},        // face (the whole window)
+      {0.20f, -0.11f, 0.30f, 0.18f},   // left eye (subject's; image right)
+      {-0.20f, -0.11f, 0.30f, 0.18f},  // right eye
+      {0.20f, -0.25f, 0.32f, 0.14f},   // left brow
+      {-0.20f, -0.25f, 0.32f, 0.14f},  // right brow
+      {0.0f, 0.29f, 0.46f, 0.24f},     // mouth
   }};
 };
 
@@ -64,13 +64,13 @@ struct TrackerOptions {
   std::string cascade_dir = "/usr/share/opencv4/haarcascades";
   std::optional<cv::Rect> roi;  // manual initial face window (pixels)
   RegionLayout layout;
-  bool parts = true;            // false: full face only
-  NetworkConfig lattice;        // scales, rolls, template size (window is set per region)
-  bool learn = false;           // view clustering on every frame
-  float theta = 0.7f;           // clustering threshold (paper §3)
-  int max_views = 12;           // per region; clustering stops adding beyond
-  float lost_threshold = 0.45f; // best face score below this ...
-  int lost_frames = 5;          // ... for this many frames = lost
+  bool parts = true;                 // false: full face only
+  NetworkConfig lattice;             // scales, rolls, template size (window is set per region)
+  bool learn = false;                // view clustering on every frame
+  float theta = 0.7f;                // clustering threshold (paper §3)
+  int max_views = 12;                // per region; clustering stops adding beyond
+  float lost_threshold = 0.45f;      // best face score below this ...
+  int lost_frames = 5;               // ... for this many frames = lost
   float face_search_radius = 0.15f;  // fraction of the face window width
   float part_search_radius = 0.06f;
   bool accumulate_statistics = false;  // gather per-view statistics while learning

@@ -103,9 +103,9 @@ std::vector<double> BruteForceFrameTimes(Setup& s) {
     const PerceptualState& prev = s.states[(i + s.clip.size() - 1) % s.clip.size()];
     const auto t0 = std::chrono::steady_clock::now();
     pyramid.Build(s.clip[i].grey, levels);
-    NetworkResult face = tracker.network(FaceRegion::kFace)
-                             .SearchBruteForce(pyramid, prev.face,
-                                               o.face_search_radius * window * prev.face.scale);
+    NetworkResult face =
+        tracker.network(FaceRegion::kFace)
+            .SearchBruteForce(pyramid, prev.face, o.face_search_radius * window * prev.face.scale);
     for (int r = 1; r < kNumFaceRegions; ++r) {
       const FaceRegion region = static_cast<FaceRegion>(r);
       NetworkResult part = tracker.network(region).SearchBruteForce(

@@ -39,7 +39,8 @@ void DrawRegion(cv::Mat& bgr, const RegionTransform& t, cv::Size window, const c
                             t.roll * 180.0f / static_cast<float>(M_PI));
   cv::Point2f corners[4];
   box.points(corners);
-  for (int i = 0; i < 4; ++i) cv::line(bgr, corners[i], corners[(i + 1) % 4], color, 1, cv::LINE_AA);
+  for (int i = 0; i < 4; ++i)
+    cv::line(bgr, corners[i], corners[(i + 1) % 4], color, 1, cv::LINE_AA);
 }
 
 }  // namespace
@@ -50,21 +51,22 @@ int main(int argc, char** argv) {
   double theta = 0.7, fps = 30.0, lost_threshold = 0.45;
   int64_t max_frames = 0, max_views = 12, visible_every = 1;
   bool learn = true, parts = true, count_visible = false;
-  mimic::Flags flags(
-      "mimic-track", "--input SPEC [--plot X.png] [--video OUT.avi] [options]",
-      "Tracks the face in a video, camera or image sequence with the view-based\n"
-      "correlation networks (full face, eyes, brows, mouth), clustering new views\n"
-      "as expressions change (paper section 3), and prints the fraction of frames\n"
-      "with the face found and the analysis time per frame. --plot writes X(t)\n"
-      "per region (paper Figure 2(b)); --video writes the frames with the tracked\n"
-      "windows drawn.");
-  flags.AddString("input", &input, "camera:N, /dev/videoN, a video file, or a folder/glob of images", "SPEC");
+  mimic::Flags flags("mimic-track", "--input SPEC [--plot X.png] [--video OUT.avi] [options]",
+                     "Tracks the face in a video, camera or image sequence with the view-based\n"
+                     "correlation networks (full face, eyes, brows, mouth), clustering new views\n"
+                     "as expressions change (paper section 3), and prints the fraction of frames\n"
+                     "with the face found and the analysis time per frame. --plot writes X(t)\n"
+                     "per region (paper Figure 2(b)); --video writes the frames with the tracked\n"
+                     "windows drawn.");
+  flags.AddString("input", &input,
+                  "camera:N, /dev/videoN, a video file, or a folder/glob of images", "SPEC");
   flags.AddString("plot", &plot, "write the X(t) plot of every region to this PNG", "FILE");
   flags.AddString("video", &video_out, "write an annotated video (MJPG .avi)", "FILE");
   flags.AddString("roi", &roi_text, "initial face window instead of the face cascade", "X,Y,W,H");
   flags.AddString("cascade-dir", &cascade_dir, "folder of OpenCV Haar cascades", "DIR");
   flags.AddDouble("theta", &theta, "view clustering threshold (paper: 0.7)");
-  flags.AddDouble("lost-threshold", &lost_threshold, "face score below which the face counts as lost");
+  flags.AddDouble("lost-threshold", &lost_threshold,
+                  "face score below which the face counts as lost");
   flags.AddDouble("fps", &fps, "frame rate of an image sequence", "HZ");
   flags.AddInt("max-frames", &max_frames, "stop after this many frames (0 = all)");
   flags.AddInt("max-views", &max_views, "most views clustering may create per region");
@@ -128,14 +130,16 @@ int main(int argc, char** argv) {
         if (state.face_found) {
           for (int r = 0; r < tracker->num_regions(); ++r) {
             DrawRegion(bgr, state.regions[r].transform,
-                       tracker->network(static_cast<FaceRegion>(r)).config().window, PaletteColor(r));
+                       tracker->network(static_cast<FaceRegion>(r)).config().window,
+                       PaletteColor(r));
           }
         }
         char label[64];
         std::snprintf(label, sizeof label, "%s %.2f", state.face_found ? "face" : "lost",
                       state.confidence);
         cv::putText(bgr, label, cv::Point(4, 14), cv::FONT_HERSHEY_SIMPLEX, 0.45,
-                    state.face_found ? cv::Scalar(0, 200, 0) : cv::Scalar(0, 0, 255), 1, cv::LINE_AA);
+                    state.face_found ? cv::Scalar(0, 200, 0) : cv::Scalar(0, 0, 255), 1,
+                    cv::LINE_AA);
         writer.write(bgr);
       }
       states.push_back(std::move(state));
@@ -153,15 +157,17 @@ int main(int argc, char** argv) {
     std::vector<double> sorted = analyze_ms;
     std::sort(sorted.begin(), sorted.end());
     const double median = sorted[sorted.size() / 2];
-    std::printf("%s: %lld frames, face found in %lld (%.1f %%), %lld localisations, "
-                "median analysis %.3f ms/frame\n",
-                info.description.c_str(), static_cast<long long>(n), static_cast<long long>(found),
-                100.0 * found / n, static_cast<long long>(tracker->relocalisations()), median);
+    std::printf(
+        "%s: %lld frames, face found in %lld (%.1f %%), %lld localisations, "
+        "median analysis %.3f ms/frame\n",
+        info.description.c_str(), static_cast<long long>(n), static_cast<long long>(found),
+        100.0 * found / n, static_cast<long long>(tracker->relocalisations()), median);
     if (count_visible) {
-      std::printf("face cascade sees a face in %lld frames; tracker found it in %lld of them "
-                  "(%.1f %%)\n",
-                  static_cast<long long>(visible), static_cast<long long>(found_when_visible),
-                  visible > 0 ? 100.0 * found_when_visible / visible : 0.0);
+      std::printf(
+          "face cascade sees a face in %lld frames; tracker found it in %lld of them "
+          "(%.1f %%)\n",
+          static_cast<long long>(visible), static_cast<long long>(found_when_visible),
+          visible > 0 ? 100.0 * found_when_visible / visible : 0.0);
     }
     if (tracker->initialized()) {
       std::printf("views:");

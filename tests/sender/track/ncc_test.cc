@@ -75,8 +75,8 @@ TEST(NccTest, OutOfBoundsFlatAndTexturelessCases) {
   EXPECT_EQ(Score(u, image, 26, 15), -1.0f);
   const cv::Mat flat(30, 30, CV_32F, cv::Scalar(7.0f));
   EXPECT_EQ(Score(u, flat, 15, 15), 0.0f);
-  const UnitTemplate blank = MakeUnitTemplate(cv::Mat(9, 9, CV_32F, cv::Scalar(3.0f)),
-                                              cv::Mat::ones(9, 9, CV_32F));
+  const UnitTemplate blank =
+      MakeUnitTemplate(cv::Mat(9, 9, CV_32F, cv::Scalar(3.0f)), cv::Mat::ones(9, 9, CV_32F));
   EXPECT_FALSE(blank.valid);
   EXPECT_EQ(Score(blank, image, 15, 15), -1.0f);
 }

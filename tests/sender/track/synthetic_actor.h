@@ -41,8 +41,8 @@ inline std::unique_ptr<SyntheticActorSource> MakeSyntheticActor(
 // The face window around the true face centre of `frame` (scale 1, roll 0).
 inline cv::Rect RoiAround(float tx, float ty) {
   const int half = (kActorFaceWindow - 1) / 2;
-  return cv::Rect(static_cast<int>(std::lround(tx)) - half, static_cast<int>(std::lround(ty)) - half,
-                  kActorFaceWindow, kActorFaceWindow);
+  return cv::Rect(static_cast<int>(std::lround(tx)) - half,
+                  static_cast<int>(std::lround(ty)) - half, kActorFaceWindow, kActorFaceWindow);
 }
 
 }  // namespace mimic::testing

@@ -53,7 +53,8 @@ float MaxTrackingError(const std::function<ActorState(int64_t)>& script, int fra
     lowest = std::min(lowest, state->confidence);
     EXPECT_LE(std::abs(std::log(state->face.scale / truth.scale)), std::log(scale_step) + 1e-3f)
         << "frame " << frame->index;
-    EXPECT_LE(std::abs(state->face.roll - truth.roll), roll_step + 1e-3f) << "frame " << frame->index;
+    EXPECT_LE(std::abs(state->face.roll - truth.roll), roll_step + 1e-3f)
+        << "frame " << frame->index;
     RegionTransform true_face{truth.tx, truth.ty, truth.scale, truth.roll};
     for (int r = 1; r < kNumFaceRegions; ++r) {
       const RegionTransform expected = (*tracker)->PartPrior(static_cast<FaceRegion>(r), true_face);
@@ -73,11 +74,12 @@ TEST(TrackerTest, FollowsTranslationOfThirtyPixels) {
         ActorState s = Neutral();
         const float a = 2.0f * kPi * i / 90.0f;
         s.pose.tx += 30.0f * std::sin(a);
-        s.pose.ty += 30.0f * std::sin(2.0f * a) ;
+        s.pose.ty += 30.0f * std::sin(2.0f * a);
         return s;
       },
       91, &lowest, &part);
-  std::printf("translation: max position error %.2f px (parts %.2f px), lowest score %.3f\n", err, part, lowest);
+  std::printf("translation: max position error %.2f px (parts %.2f px), lowest score %.3f\n", err,
+              part, lowest);
   EXPECT_LE(err, kMaxPositionErrorPx);
   EXPECT_LE(part, kMaxPartErrorPx);
 }
@@ -91,7 +93,8 @@ TEST(TrackerTest, FollowsScaleOfFifteenPercent) {
         return s;
       },
       61, &lowest, &part);
-  std::printf("scale: max position error %.2f px (parts %.2f px), lowest score %.3f\n", err, part, lowest);
+  std::printf("scale: max position error %.2f px (parts %.2f px), lowest score %.3f\n", err, part,
+              lowest);
   EXPECT_LE(err, kMaxPositionErrorPx);
   EXPECT_LE(part, kMaxPartErrorPx);
 }
@@ -105,7 +108,8 @@ TEST(TrackerTest, FollowsRollOfTenDegrees) {
         return s;
       },
       61, &lowest, &part);
-  std::printf("roll: max position error %.2f px (parts %.2f px), lowest score %.3f\n", err, part, lowest);
+  std::printf("roll: max position error %.2f px (parts %.2f px), lowest score %.3f\n", err, part,
+              lowest);
   EXPECT_LE(err, kMaxPositionErrorPx);
   EXPECT_LE(part, kMaxPartErrorPx);
 }
@@ -124,11 +128,11 @@ TEST(TrackerTest, FollowsCombinedMotionWithNoise) {
         return s;
       },
       121, &lowest, &part);
-  std::printf("combined: max position error %.2f px (parts %.2f px), lowest score %.3f\n", err, part, lowest);
+  std::printf("combined: max position error %.2f px (parts %.2f px), lowest score %.3f\n", err,
+              part, lowest);
   EXPECT_LE(err, kMaxPositionErrorPx);
   EXPECT_LE(part, kMaxPartErrorPx);
 }
-
 
 // Neutral, smile and surprise, each held for `hold` frames, switching
 // abruptly; mild sensor noise and a slow drift so frames are never equal.
@@ -214,10 +218,12 @@ TEST(TrackerLightingTest, ScoresInvariantToGainAndOffset) {
     base.surprise = expression == 2 ? 1.0f : 0.0f;
     auto reference = t.tracker->Process(t.actor->Render(base));
     ASSERT_TRUE(reference.ok() && reference->face_found);
-    struct Light { float gain, offset; };
-    for (const Light l : {Light{0.7f, 0}, Light{0.85f, 0}, Light{1.15f, 0}, Light{1.3f, 0},
-                          Light{1, -30}, Light{1, -15}, Light{1, 15}, Light{1, 30},
-                          Light{0.7f, 30}, Light{1.3f, -30}}) {
+    struct Light {
+      float gain, offset;
+    };
+    for (const Light l :
+         {Light{0.7f, 0}, Light{0.85f, 0}, Light{1.15f, 0}, Light{1.3f, 0}, Light{1, -30},
+          Light{1, -15}, Light{1, 15}, Light{1, 30}, Light{0.7f, 30}, Light{1.3f, -30}}) {
       ActorState lit = base;
       lit.gain = l.gain;
       lit.offset = l.offset;
