@@ -5,8 +5,8 @@
 //   sender.analyze_bruteforce_ms  every unit (view x scale x roll) of every
 //                                 region by cv::matchTemplate over the same
 //                                 search windows
-// Each benchmark iteration analyses a 60-frame clip of the photo actor
-// moving (translation, scale, roll, noise) and reports the median frame.
+// Iterations cycle through a 60-frame clip of the photo actor moving
+// (translation, scale, roll, noise); the metrics are the median frame.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -77,18 +77,21 @@ double Median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
-std::vector<double> FastFrameTimes(Setup& s) {
-  std::vector<double> seconds;
-  for (const Frame& f : s.clip) {
-    const auto t0 = std::chrono::steady_clock::now();
-    auto state = s.tracker->Process(f);
-    benchmark::DoNotOptimize(state);
-    seconds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-  }
-  return seconds;
+double Seconds(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-std::vector<double> BruteForceFrameTimes(Setup& s) {
+// One frame of the fast tracker.
+double FastFrame(Setup& s, size_t i) {
+  const auto t0 = std::chrono::steady_clock::now();
+  auto state = s.tracker->Process(s.clip[i]);
+  benchmark::DoNotOptimize(state);
+  return Seconds(t0);
+}
+
+// One frame of the brute-force reference, in the tracker's search windows
+// (around the previous frame's face and where it puts the parts).
+double BruteForceFrame(Setup& s, size_t i, ImagePyramid* pyramid) {
   const Tracker& tracker = *s.tracker;
   const TrackerOptions& o = tracker.options();
   const float window = static_cast<float>(tracker.face_window().width);
@@ -96,51 +99,52 @@ std::vector<double> BruteForceFrameTimes(Setup& s) {
   for (int r = 0; r < kNumFaceRegions; ++r) {
     levels = std::max(levels, tracker.network(static_cast<FaceRegion>(r)).levels_needed());
   }
-  ImagePyramid pyramid;
-  std::vector<double> seconds;
-  for (size_t i = 0; i < s.clip.size(); ++i) {
-    // The same search windows as the tracker: around the previous frame's face.
-    const PerceptualState& prev = s.states[(i + s.clip.size() - 1) % s.clip.size()];
-    const auto t0 = std::chrono::steady_clock::now();
-    pyramid.Build(s.clip[i].grey, levels);
-    NetworkResult face =
-        tracker.network(FaceRegion::kFace)
-            .SearchBruteForce(pyramid, prev.face, o.face_search_radius * window * prev.face.scale);
-    for (int r = 1; r < kNumFaceRegions; ++r) {
-      const FaceRegion region = static_cast<FaceRegion>(r);
-      NetworkResult part = tracker.network(region).SearchBruteForce(
-          pyramid, tracker.PartPrior(region, face.transform),
-          o.part_search_radius * window * face.transform.scale);
-      benchmark::DoNotOptimize(part);
-    }
-    seconds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  const PerceptualState& prev = s.states[(i + s.clip.size() - 1) % s.clip.size()];
+  const auto t0 = std::chrono::steady_clock::now();
+  pyramid->Build(s.clip[i].grey, levels);
+  NetworkResult face =
+      tracker.network(FaceRegion::kFace)
+          .SearchBruteForce(*pyramid, prev.face, o.face_search_radius * window * prev.face.scale);
+  for (int r = 1; r < kNumFaceRegions; ++r) {
+    const FaceRegion region = static_cast<FaceRegion>(r);
+    NetworkResult part = tracker.network(region).SearchBruteForce(
+        *pyramid, tracker.PartPrior(region, face.transform),
+        o.part_search_radius * window * face.transform.scale);
+    benchmark::DoNotOptimize(part);
   }
-  return seconds;
+  return Seconds(t0);
 }
 
+// Google Benchmark's own time is the mean per frame ("..._loop_ms"); the
+// metric the issue asks for is the median frame, reported as a counter
+// named sender.analyze_ms (bench_collect.py passes dotted counters through).
 void BM_Analyze(benchmark::State& state) {
   Setup& s = GetSetup();
-  for (auto _ : state) state.SetIterationTime(Median(FastFrameTimes(s)));
+  std::vector<double> times;
+  size_t i = 0;
+  for (auto _ : state) times.push_back(FastFrame(s, i++ % s.clip.size()));
+  state.counters["sender.analyze_ms"] = Median(times) * 1e3;
 }
-BENCHMARK(BM_Analyze)->Name("sender.analyze_ms")->UseManualTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Analyze)->Name("sender.analyze_loop_ms")->Unit(benchmark::kMillisecond);
 
 void BM_AnalyzeBruteForce(benchmark::State& state) {
   Setup& s = GetSetup();
-  double fast = 0.0, brute = 0.0;
+  ImagePyramid pyramid;
+  std::vector<double> brute, fast;
+  size_t i = 0;
   for (auto _ : state) {
-    brute = Median(BruteForceFrameTimes(s));
-    state.SetIterationTime(brute);
+    const size_t frame = i++ % s.clip.size();
+    brute.push_back(BruteForceFrame(s, frame, &pyramid));
     state.PauseTiming();
-    fast = Median(FastFrameTimes(s));
+    fast.push_back(FastFrame(s, frame));
     state.ResumeTiming();
   }
-  state.counters["sender.analyze_speedup_ratio"] = brute / fast;
+  state.counters["sender.analyze_bruteforce_ms"] = Median(brute) * 1e3;
+  state.counters["sender.analyze_speedup_ratio"] = Median(brute) / Median(fast);
 }
 BENCHMARK(BM_AnalyzeBruteForce)
-    ->Name("sender.analyze_bruteforce_ms")
-    ->UseManualTime()
-    ->Unit(benchmark::kMillisecond)
-    ->Iterations(3);
+    ->Name("sender.analyze_bruteforce_loop_ms")
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace mimic
