@@ -1,2 +1,4 @@
 add_subdirectory(viz)
 add_subdirectory(bitrate)
+add_subdirectory(capture)
+add_subdirectory(track)
