@@ -16,11 +16,8 @@ PACKAGES=(
   ffmpeg
   clang libclang-rt-14-dev
   iproute2 python3
-<<<<<<< HEAD
   facedetect
-=======
   libpng-dev
->>>>>>> render
 )
 
 missing=()
