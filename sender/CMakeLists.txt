@@ -2,3 +2,5 @@
 # Modules are added here as they land.
 add_subdirectory(viz)
 add_subdirectory(bitrate)
+add_subdirectory(capture)
+add_subdirectory(track)
