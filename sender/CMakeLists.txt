@@ -1,2 +1,3 @@
 # Sender libraries (capture, tracking, mapping, calibration) and its apps.
 # Modules are added here as they land.
+add_subdirectory(map)

@@ -1,0 +1,136 @@
+#include "sender/map/mapper.h"
+
+#include <gtest/gtest.h>
+
+namespace mimic {
+namespace {
+
+Eigen::VectorXf Vec(std::initializer_list<float> v) {
+  Eigen::VectorXf out(static_cast<int>(v.size()));
+  int i = 0;
+  for (float f : v) out(i++) = f;
+  return out;
+}
+
+TEST(RegionOutputsTest, DecoupledRegionsPartitionTheFaceControls) {
+  std::array<int, kNumMuscles> hits{};
+  for (int r = 0; r < kNumFaceRegions; ++r) {
+    for (int o : RegionOutputs(static_cast<FaceRegion>(r), Coupling::kDecoupled)) ++hits[o];
+  }
+  for (int i = 0; i < kNumMuscles; ++i) EXPECT_EQ(hits[i], 1) << Info(i).name;
+  EXPECT_TRUE(RegionOutputs(FaceRegion::kFullFace, Coupling::kDecoupled).empty());
+}
+
+TEST(RegionOutputsTest, EyesDriveLidAndOrbicularisOfTheirSide) {
+  EXPECT_EQ(RegionOutputs(FaceRegion::kLeftEye, Coupling::kDecoupled),
+            (std::vector<int>{kOrbicularisOculiL, kUpperEyelidL}));
+  EXPECT_EQ(RegionOutputs(FaceRegion::kRightEye, Coupling::kDecoupled),
+            (std::vector<int>{kOrbicularisOculiR, kUpperEyelidR}));
+  EXPECT_EQ(RegionOutputs(FaceRegion::kLeftBrow, Coupling::kDecoupled),
+            (std::vector<int>{kFrontalisInnerL, kFrontalisOuterL, kCorrugatorL}));
+  const auto mouth = RegionOutputs(FaceRegion::kMouth, Coupling::kDecoupled);
+  EXPECT_EQ(mouth.front(), kJawOpen);
+  EXPECT_EQ(mouth.size(), 14u);
+}
+
+TEST(RegionOutputsTest, FullFaceDrivesEverything) {
+  EXPECT_EQ(RegionOutputs(FaceRegion::kFullFace, Coupling::kFullFace).size(),
+            static_cast<size_t>(kNumMuscles));
+  EXPECT_TRUE(RegionOutputs(FaceRegion::kMouth, Coupling::kFullFace).empty());
+}
+
+RegionInterpolator EyeInterpolator(FaceRegion region) {
+  // Two views (open, closed); X = their scores.
+  RowMatrixXf x(2, 2), y(2, 2);
+  x << 1.0f, 0.4f, 0.4f, 1.0f;
+  y << 0, 0, 0.3f, 1;  // (orbicularis_oculi, upper_eyelid)
+  RegionInterpolator r;
+  r.region = region;
+  r.outputs = RegionOutputs(region, Coupling::kDecoupled);
+  r.rbf = *Rbf::Fit(x, y);
+  return r;
+}
+
+TEST(MapperTest, DecoupledEyesMoveIndependently) {
+  auto mapper = Mapper::Create(Coupling::kDecoupled, {EyeInterpolator(FaceRegion::kLeftEye),
+                                                      EyeInterpolator(FaceRegion::kRightEye)});
+  ASSERT_TRUE(mapper.ok()) << mapper.status().ToString();
+  MapperInput in;
+  in.scores[static_cast<int>(FaceRegion::kLeftEye)] = Vec({0.4f, 1.0f});
+  in.scores[static_cast<int>(FaceRegion::kRightEye)] = Vec({1.0f, 0.4f});
+  in.pose = {0.1f, -0.05f, 1.1f, 0.02f};
+  MotorVector y;
+  ASSERT_TRUE(mapper->Map(in, &y).ok());
+  EXPECT_NEAR(y[kUpperEyelidL], 1.0f, 1e-5f);
+  EXPECT_NEAR(y[kUpperEyelidR], 0.0f, 1e-5f);
+  EXPECT_NEAR(y[kOrbicularisOculiL], 0.3f, 1e-5f);
+  EXPECT_EQ(y[kJawOpen], 0.0f);  // no mouth interpolator: neutral
+  EXPECT_FLOAT_EQ(y[kHeadTx], 0.1f);
+  EXPECT_FLOAT_EQ(y[kHeadTy], -0.05f);
+  EXPECT_FLOAT_EQ(y[kHeadScale], 1.1f);
+  EXPECT_FLOAT_EQ(y[kHeadRoll], 0.02f);
+  EXPECT_FLOAT_EQ(y[kHeadYaw], 0.0f);
+}
+
+TEST(MapperTest, OutputsAreClampedToRange) {
+  auto mapper = Mapper::Create(Coupling::kDecoupled, {EyeInterpolator(FaceRegion::kLeftEye)});
+  ASSERT_TRUE(mapper.ok());
+  MapperInput in;
+  // Far outside the examples: the linear ramp extrapolates past [0, 1].
+  in.scores[static_cast<int>(FaceRegion::kLeftEye)] = Vec({-3.0f, 5.0f});
+  in.pose.scale = 9;
+  MotorVector y;
+  ASSERT_TRUE(mapper->Map(in, &y).ok());
+  EXPECT_TRUE(IsInRange(y));
+}
+
+TEST(MapperTest, WrongNumberOfScoresIsRefused) {
+  auto mapper = Mapper::Create(Coupling::kDecoupled, {EyeInterpolator(FaceRegion::kLeftEye)});
+  ASSERT_TRUE(mapper.ok());
+  MapperInput in;
+  in.scores[static_cast<int>(FaceRegion::kLeftEye)] = Vec({1, 0, 0});
+  MotorVector y;
+  const Status s = mapper->Map(in, &y);
+  EXPECT_EQ(s.code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(s.message().find("left_eye"), std::string::npos);
+}
+
+TEST(MapperTest, InconsistentWiringIsRefused) {
+  // The same region twice.
+  EXPECT_FALSE(Mapper::Create(Coupling::kDecoupled, {EyeInterpolator(FaceRegion::kLeftEye),
+                                                     EyeInterpolator(FaceRegion::kLeftEye)})
+                   .ok());
+  // Two regions driving one control.
+  auto a = EyeInterpolator(FaceRegion::kLeftEye);
+  auto b = EyeInterpolator(FaceRegion::kRightEye);
+  b.outputs = a.outputs;
+  EXPECT_FALSE(Mapper::Create(Coupling::kDecoupled, {a, b}).ok());
+  // An output index outside the face controls.
+  auto c = EyeInterpolator(FaceRegion::kLeftEye);
+  c.outputs[1] = kHeadTx;
+  EXPECT_FALSE(Mapper::Create(Coupling::kDecoupled, {c}).ok());
+  // Output count differs from the interpolator's.
+  auto d = EyeInterpolator(FaceRegion::kLeftEye);
+  d.outputs.pop_back();
+  EXPECT_FALSE(Mapper::Create(Coupling::kDecoupled, {d}).ok());
+  // Full coupling with a regional interpolator.
+  EXPECT_FALSE(Mapper::Create(Coupling::kFullFace, {EyeInterpolator(FaceRegion::kLeftEye)}).ok());
+  // Unfitted.
+  RegionInterpolator e;
+  e.region = FaceRegion::kMouth;
+  EXPECT_FALSE(Mapper::Create(Coupling::kDecoupled, {e}).ok());
+}
+
+TEST(MapperTest, NonFiniteScoresLeaveTheRegionNeutral) {
+  auto mapper = Mapper::Create(Coupling::kDecoupled, {EyeInterpolator(FaceRegion::kLeftEye)});
+  ASSERT_TRUE(mapper.ok());
+  MapperInput in;
+  in.scores[static_cast<int>(FaceRegion::kLeftEye)] = Vec({NAN, 1.0f});
+  MotorVector y;
+  ASSERT_TRUE(mapper->Map(in, &y).ok());
+  EXPECT_EQ(y[kUpperEyelidL], 0.0f);
+  EXPECT_TRUE(IsInRange(y));
+}
+
+}  // namespace
+}  // namespace mimic
