@@ -8,3 +8,4 @@ function(mimic_add_bench name)
 endfunction()
 
 mimic_add_bench(wire_bench SOURCES wire_bench.cc LIBS mimic_proto mimic_motor)
+mimic_add_bench(mapping_bench SOURCES mapping_bench.cc LIBS mimic_map)
