@@ -1,3 +1,4 @@
 # Sender libraries (capture, tracking, mapping, calibration) and its apps.
 # Modules are added here as they land.
 add_subdirectory(map)
+add_subdirectory(profile)

@@ -25,3 +25,4 @@ endfunction()
 
 # Targets are added below as their decoders land:
 # mimic_add_fuzzer(<name> SOURCES <name>.cc LIBS <libs>)
+mimic_add_fuzzer(profile_loader_fuzzer SOURCES profile_loader_fuzzer.cc LIBS mimic_profile)

@@ -1,0 +1,274 @@
+#include "sender/profile/profile_io.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "common/base/file.h"
+
+namespace mimic {
+namespace {
+
+std::string TempPath(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("mimic_profile_test_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  return (dir / name).string();
+}
+
+// A decoupled profile with a left-eye and a mouth interpolator fitted on
+// made-up examples.
+profile::Profile MakeProfile() {
+  profile::Profile p = NewProfile();
+  p.set_user_name("test");
+  p.set_image_width(320);
+  p.set_image_height(240);
+  p.set_face_width_px(110);
+  std::vector<RegionInterpolator> interps;
+  for (FaceRegion region : {FaceRegion::kFullFace, FaceRegion::kLeftEye, FaceRegion::kMouth}) {
+    auto* r = p.add_regions();
+    r->set_kind(ToRegionKind(region));
+    r->mutable_window()->set_width(0.4f);
+    r->mutable_window()->set_height(0.3f);
+    r->set_match_threshold(0.7f);
+    const int views = region == FaceRegion::kMouth ? 3 : 2;
+    for (int v = 0; v < views; ++v) {
+      auto* view = r->add_views();
+      view->set_width(12);
+      view->set_height(8);
+      for (int i = 0; i < 96; ++i) view->add_mean(static_cast<float>((i * 7 + v * 13) % 255));
+    }
+    if (region == FaceRegion::kFullFace) continue;
+    RegionInterpolator ri;
+    ri.region = region;
+    ri.outputs = RegionOutputs(region, Coupling::kDecoupled);
+    RowMatrixXf x(views + 1, views), y(views + 1, static_cast<int>(ri.outputs.size()));
+    std::mt19937 rng(static_cast<int>(region));
+    std::uniform_real_distribution<float> u(0, 1);
+    for (int i = 0; i < x.size(); ++i) x.data()[i] = u(rng);
+    for (int i = 0; i < y.size(); ++i) y.data()[i] = u(rng);
+    ri.rbf = *Rbf::Fit(x, y);
+    interps.push_back(std::move(ri));
+  }
+  StoreMapper(*Mapper::Create(Coupling::kDecoupled, std::move(interps)), &p);
+  auto* e = p.add_expressions();
+  e->set_name("neutral");
+  for (int i = 0; i < kNumControls; ++i) e->add_motor(NeutralMotorVector()[i]);
+  return p;
+}
+
+MapperInput SomeInput() {
+  MapperInput in;
+  in.scores[static_cast<int>(FaceRegion::kLeftEye)] = Eigen::VectorXf::Constant(2, 0.6f);
+  in.scores[static_cast<int>(FaceRegion::kMouth)] = Eigen::VectorXf::Constant(3, 0.3f);
+  return in;
+}
+
+TEST(ProfileIoTest, SavedProfileLoadsAndMapsIdentically) {
+  const profile::Profile p = MakeProfile();
+  ASSERT_TRUE(ValidateProfile(p).ok()) << ValidateProfile(p).ToString();
+  const std::string path = TempPath("roundtrip.mimicprofile");
+  ASSERT_TRUE(SaveProfile(p, path).ok());
+  auto loaded = LoadProfile(path);
+  ASSERT_TRUE(loaded.ok()) << loaded.status().ToString();
+  auto a = MapperFromProfile(p);
+  auto b = MapperFromProfile(*loaded);
+  ASSERT_TRUE(a.ok() && b.ok());
+  EXPECT_EQ(b->coupling(), Coupling::kDecoupled);
+  MotorVector ya, yb;
+  ASSERT_TRUE(a->Map(SomeInput(), &ya).ok());
+  ASSERT_TRUE(b->Map(SomeInput(), &yb).ok());
+  EXPECT_EQ(ya, yb);
+  EXPECT_NE(ya[kUpperEyelidL], 0.0f);
+}
+
+TEST(ProfileIoTest, TruncatedProfileIsRefusedAtEveryLength) {
+  const std::string bytes = MakeProfile().SerializeAsString();
+  int refused = 0;
+  for (size_t len = 0; len < bytes.size(); ++len) {
+    auto p = ParseProfile(std::string_view(bytes.data(), len));
+    if (!p.ok()) ++refused;
+    if (p.ok()) {
+      // A cut that happens to end on a field boundary must still be a
+      // consistent profile.
+      EXPECT_TRUE(MapperFromProfile(*p).ok());
+    }
+  }
+  // Nearly every cut loses a required size match; a few land between
+  // trailing optional fields (expressions, strings) and stay valid.
+  EXPECT_GT(refused, static_cast<int>(bytes.size()) * 9 / 10);
+}
+
+TEST(ProfileIoTest, FlippedBytesNeverCrashAndUsuallyFail) {
+  const std::string bytes = MakeProfile().SerializeAsString();
+  std::mt19937 rng(1);
+  for (int t = 0; t < 2000; ++t) {
+    std::string b = bytes;
+    b[rng() % b.size()] ^= static_cast<char>(1 + rng() % 255);
+    auto p = ParseProfile(b);
+    if (p.ok()) {
+      auto m = MapperFromProfile(*p);
+      if (m.ok()) {
+        MotorVector y;
+        MapperInput in;
+        for (const auto& r : p->regions()) {
+          in.scores[static_cast<int>(*FromRegionKind(r.kind()))] =
+              Eigen::VectorXf::Constant(r.views_size(), 0.5f);
+        }
+        ASSERT_TRUE(m->Map(in, &y).ok());
+        EXPECT_TRUE(IsInRange(y));
+      }
+    }
+  }
+}
+
+TEST(ProfileIoTest, RandomBytesAreNotAProfile) {
+  auto p = ParseProfile("this is not a profile at all");
+  EXPECT_FALSE(p.ok());
+  EXPECT_FALSE(ParseProfile("").ok());
+}
+
+TEST(ProfileIoTest, WrongMagicIsRefusedAsCorrupt) {
+  profile::Profile p = MakeProfile();
+  p.set_magic(0x12345678);
+  auto r = ParseProfile(p.SerializeAsString());
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.status().code(), StatusCode::kCorrupt);
+  EXPECT_NE(r.status().message().find("not a Mimic profile"), std::string::npos);
+}
+
+TEST(ProfileIoTest, WrongFormatVersionIsRefusedAsUnsupported) {
+  profile::Profile p = MakeProfile();
+  p.set_format_version(2);
+  auto r = ParseProfile(p.SerializeAsString());
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.status().code(), StatusCode::kUnsupported);
+  EXPECT_NE(r.status().message().find("format version 2"), std::string::npos);
+}
+
+TEST(ProfileIoTest, WrongMuscleSetIsRefusedWithAdvice) {
+  profile::Profile p = MakeProfile();
+  p.set_muscle_set_id(MotorSetId() ^ 1);
+  auto r = ParseProfile(p.SerializeAsString());
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.status().code(), StatusCode::kUnsupported);
+  EXPECT_NE(r.status().message().find("recalibrate"), std::string::npos);
+  p = MakeProfile();
+  p.set_muscle_set_version(kMotorSetVersion + 1);
+  EXPECT_FALSE(ParseProfile(p.SerializeAsString()).ok());
+}
+
+// Each mutation breaks one consistency rule and must be refused with a
+// message naming it.
+struct Mutation {
+  const char* name;
+  const char* expect;  // substring of the message
+  void (*apply)(profile::Profile*);
+};
+
+profile::RegionModel* Mouth(profile::Profile* p) { return p->mutable_regions(2); }
+
+const Mutation kMutations[] = {
+    {"view mean size", "mean values", [](profile::Profile* p) { Mouth(p)->mutable_views(0)->add_mean(1); }},
+    {"view too small", "outside", [](profile::Profile* p) { Mouth(p)->mutable_views(1)->set_width(2); }},
+    {"view variance size", "variance values",
+     [](profile::Profile* p) { Mouth(p)->mutable_views(0)->add_variance(1); }},
+    {"nan pixel", "non-finite",
+     [](profile::Profile* p) { Mouth(p)->mutable_views(0)->set_mean(3, NAN); }},
+    {"input dim", "input_dim",
+     [](profile::Profile* p) { Mouth(p)->mutable_interpolator()->set_input_dim(2); }},
+    {"centres", "centre values",
+     [](profile::Profile* p) { Mouth(p)->mutable_interpolator()->add_centers(0.5f); }},
+    {"weights", "weights, expected",
+     [](profile::Profile* p) { Mouth(p)->mutable_interpolator()->mutable_weights()->RemoveLast(); }},
+    {"output index", "not a face control",
+     [](profile::Profile* p) { Mouth(p)->mutable_interpolator()->set_outputs(0, kHeadTx); }},
+    {"output twice", "listed twice",
+     [](profile::Profile* p) { Mouth(p)->mutable_interpolator()->set_outputs(1, 0); }},
+    {"control in two regions", "already driven",
+     [](profile::Profile* p) { Mouth(p)->mutable_interpolator()->set_outputs(0, kUpperEyelidL); }},
+    {"inf weight", "non-finite",
+     [](profile::Profile* p) { Mouth(p)->mutable_interpolator()->set_weights(0, INFINITY); }},
+    {"kernel", "unknown kernel",
+     [](profile::Profile* p) { Mouth(p)->mutable_interpolator()->set_kernel(static_cast<profile::Kernel>(9)); }},
+    {"gaussian width", "kernel width",
+     [](profile::Profile* p) {
+       Mouth(p)->mutable_interpolator()->set_kernel(profile::KERNEL_GAUSSIAN);
+       Mouth(p)->mutable_interpolator()->set_kernel_width(0);
+     }},
+    {"affine weights", "affine weights",
+     [](profile::Profile* p) { Mouth(p)->mutable_interpolator()->set_affine(true); }},
+    {"negative ridge", "ridge", [](profile::Profile* p) { Mouth(p)->mutable_interpolator()->set_ridge(-1); }},
+    {"region twice", "appears twice",
+     [](profile::Profile* p) { p->mutable_regions(1)->set_kind(profile::REGION_MOUTH); }},
+    {"region kind", "unknown region",
+     [](profile::Profile* p) { p->mutable_regions(0)->set_kind(static_cast<profile::RegionKind>(42)); }},
+    {"window", "window", [](profile::Profile* p) { Mouth(p)->mutable_window()->set_width(-1); }},
+    {"full face coupling", "full-face coupled", [](profile::Profile* p) { p->set_decoupled(false); }},
+    {"expression size", "motor values",
+     [](profile::Profile* p) { p->mutable_expressions(0)->add_motor(0); }},
+    {"no regions", "regions", [](profile::Profile* p) { p->clear_regions(); }},
+    {"no views", "views", [](profile::Profile* p) { Mouth(p)->clear_views(); }},
+    {"targets", "targets",
+     [](profile::Profile* p) { Mouth(p)->mutable_interpolator()->add_targets(1); }},
+};
+
+TEST(ProfileIoTest, EveryInconsistencyIsRefusedWithAClearMessage) {
+  for (const Mutation& m : kMutations) {
+    profile::Profile p = MakeProfile();
+    m.apply(&p);
+    auto r = ParseProfile(p.SerializeAsString());
+    ASSERT_FALSE(r.ok()) << m.name;
+    EXPECT_NE(r.status().message().find(m.expect), std::string::npos)
+        << m.name << ": " << r.status().message();
+  }
+}
+
+TEST(ProfileIoTest, SaveRefusesAnInvalidProfileAndKeepsTheOldFile) {
+  const std::string path = TempPath("keep.mimicprofile");
+  ASSERT_TRUE(SaveProfile(MakeProfile(), path).ok());
+  profile::Profile bad = MakeProfile();
+  bad.set_magic(0);
+  EXPECT_FALSE(SaveProfile(bad, path).ok());
+  EXPECT_TRUE(LoadProfile(path).ok());
+}
+
+TEST(ProfileIoTest, LoadErrorsNameTheFile) {
+  const std::string path = TempPath("garbage.mimicprofile");
+  ASSERT_TRUE(WriteFileAtomic(path, "\x0a\xff\xff\xff\x0f garbage").ok());
+  auto r = LoadProfile(path);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.status().ToString().find(path), std::string::npos);
+  auto missing = LoadProfile(TempPath("does-not-exist"));
+  EXPECT_FALSE(missing.ok());
+}
+
+TEST(ProfileIoTest, FullFaceProfileBuildsAFullFaceMapper) {
+  profile::Profile p = NewProfile();
+  auto* r = p.add_regions();
+  r->set_kind(profile::REGION_FULL_FACE);
+  r->mutable_window()->set_width(1);
+  r->mutable_window()->set_height(1.2f);
+  for (int v = 0; v < 2; ++v) {
+    auto* view = r->add_views();
+    view->set_width(8);
+    view->set_height(8);
+    for (int i = 0; i < 64; ++i) view->add_mean(static_cast<float>(i * (v + 1)));
+  }
+  RegionInterpolator ri;
+  ri.outputs = RegionOutputs(FaceRegion::kFullFace, Coupling::kFullFace);
+  RowMatrixXf x(2, 2), y = RowMatrixXf::Zero(2, kNumMuscles);
+  x << 1, 0.2f, 0.2f, 1;
+  y(1, kUpperEyelidL) = y(1, kUpperEyelidR) = 1;
+  ri.rbf = *Rbf::Fit(x, y);
+  StoreMapper(*Mapper::Create(Coupling::kFullFace, {ri}), &p);
+  auto m = MapperFromProfile(*ParseProfile(p.SerializeAsString()));
+  ASSERT_TRUE(m.ok()) << m.status().ToString();
+  EXPECT_EQ(m->coupling(), Coupling::kFullFace);
+}
+
+}  // namespace
+}  // namespace mimic
