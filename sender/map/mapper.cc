@@ -4,24 +4,12 @@
 
 namespace mimic {
 
-const char* FaceRegionName(FaceRegion region) {
-  switch (region) {
-    case FaceRegion::kFullFace: return "full_face";
-    case FaceRegion::kLeftEye: return "left_eye";
-    case FaceRegion::kRightEye: return "right_eye";
-    case FaceRegion::kLeftBrow: return "left_brow";
-    case FaceRegion::kRightBrow: return "right_brow";
-    case FaceRegion::kMouth: return "mouth";
-  }
-  return "?";
-}
-
 StatusOr<FaceRegion> ParseFaceRegion(const std::string& name) {
   for (int r = 0; r < kNumFaceRegions; ++r) {
     if (name == FaceRegionName(static_cast<FaceRegion>(r))) return static_cast<FaceRegion>(r);
   }
   return InvalidArgument("unknown face region '" + name +
-                         "' (full_face, left_eye, right_eye, left_brow, right_brow, mouth)");
+                         "' (face, left_eye, right_eye, left_brow, right_brow, mouth)");
 }
 
 const char* CouplingName(Coupling coupling) {
@@ -31,7 +19,7 @@ const char* CouplingName(Coupling coupling) {
 std::vector<int> RegionOutputs(FaceRegion region, Coupling coupling) {
   std::vector<int> out;
   if (coupling == Coupling::kFullFace) {
-    if (region == FaceRegion::kFullFace) {
+    if (region == FaceRegion::kFace) {
       for (int i = 0; i < kNumMuscles; ++i) out.push_back(i);
     }
     return out;
@@ -39,7 +27,7 @@ std::vector<int> RegionOutputs(FaceRegion region, Coupling coupling) {
   Region want;
   Side side = Side::kMidline;
   switch (region) {
-    case FaceRegion::kFullFace: return out;
+    case FaceRegion::kFace: return out;
     case FaceRegion::kLeftEye: want = Region::kEyes; side = Side::kLeft; break;
     case FaceRegion::kRightEye: want = Region::kEyes; side = Side::kRight; break;
     case FaceRegion::kLeftBrow: want = Region::kBrows; side = Side::kLeft; break;
@@ -66,7 +54,7 @@ StatusOr<Mapper> Mapper::Create(Coupling coupling, std::vector<RegionInterpolato
     if (ri < 0 || ri >= kNumFaceRegions) return InvalidArgument("mapper: bad region id");
     if (seen[ri]) return InvalidArgument("mapper: two interpolators for region " + name);
     seen[ri] = true;
-    if (coupling == Coupling::kFullFace && r.region != FaceRegion::kFullFace) {
+    if (coupling == Coupling::kFullFace && r.region != FaceRegion::kFace) {
       return InvalidArgument("mapper: full-face coupling takes only the full_face region, got " +
                              name);
     }
@@ -102,11 +90,30 @@ const RegionInterpolator* Mapper::Find(FaceRegion region) const {
   return nullptr;
 }
 
-Status Mapper::Map(const MapperInput& input, MotorVector* y) const {
+void PoseFromState(const PerceptualState& state, MotorVector* y) {
+  const RegionTransform& f = state.face;
+  (*y)[kHeadTx] = state.image_width > 0 ? (f.tx - 0.5f * state.image_width) / state.image_width : 0;
+  (*y)[kHeadTy] =
+      state.image_height > 0 ? (f.ty - 0.5f * state.image_height) / state.image_height : 0;
+  (*y)[kHeadScale] = f.scale;
+  (*y)[kHeadRoll] = f.roll;
+}
+
+Status Mapper::Map(const PerceptualState& state, MotorVector* y) const {
+  if (!state.face_found) return Unavailable("mapper: face not found in this frame");
+  MotorVector out;
+  MIMIC_RETURN_IF_ERROR(MapScores(state.x, &out));
+  PoseFromState(state, &out);
+  *y = ClampToRange(out);
+  return Status::Ok();
+}
+
+Status Mapper::MapScores(const std::array<Eigen::VectorXf, kNumFaceRegions>& scores,
+                         MotorVector* y) const {
   MotorVector out = NeutralMotorVector();
   std::array<float, kNumMuscles> buf;
   for (const auto& r : regions_) {
-    const Eigen::VectorXf& x = input.scores[static_cast<int>(r.region)];
+    const Eigen::VectorXf& x = scores[static_cast<int>(r.region)];
     if (x.size() == 0) continue;
     if (x.size() != r.rbf.input_dim()) {
       return InvalidArgument(std::string("mapper: region ") + FaceRegionName(r.region) + " has " +
@@ -117,10 +124,6 @@ Status Mapper::Map(const MapperInput& input, MotorVector* y) const {
     r.rbf.EvaluateUnchecked(x.data(), buf.data());
     for (size_t k = 0; k < r.outputs.size(); ++k) out[r.outputs[k]] = buf[k];
   }
-  out[kHeadTx] = input.pose.tx;
-  out[kHeadTy] = input.pose.ty;
-  out[kHeadScale] = input.pose.scale;
-  out[kHeadRoll] = input.pose.roll;
   *y = ClampToRange(out);
   return Status::Ok();
 }

@@ -14,14 +14,14 @@
 //                Region::kMouth control (jaw and mouth muscles). The
 //                full-face region then drives nothing.
 //
-// Head pose (kHeadTx..kHeadRoll) is copied from the tracker's face
-// transform; yaw and pitch are not estimated and stay neutral. Every output
-// goes through ClampToRange, so Y is always finite and within range.
-// Controls no interpolator drives stay at their neutral value.
+// Head pose (kHeadTx..kHeadRoll) comes from the tracker's face transform
+// (PerceptualState::face, pixels) converted to the motor vector's units
+// (tx, ty fractions of the image size from its centre; scale relative to the
+// calibrated face; roll radians clockwise); yaw and pitch are not estimated
+// and stay neutral. Every output goes through ClampToRange, so Y is always
+// finite and within range. Controls no interpolator drives stay neutral.
 //
-// Units: X unitless scores in [-1, 1]; Y activations in [0, 1]; pose as in
-// common/motor/motor_set.h (tx, ty fractions of the image size, scale
-// relative to the calibrated face size, roll radians clockwise).
+// Units: X unitless scores in [-1, 1]; Y activations in [0, 1].
 //
 // Thread-safety: a value; Map() is const and safe from any thread.
 #pragma once
@@ -33,14 +33,12 @@
 #include "common/base/status.h"
 #include "common/motor/motor_set.h"
 #include "sender/map/rbf.h"
+#include "sender/track/perceptual_state.h"
 
 namespace mimic {
 
-// The perceptual regions, one correlation network each (same order and
-// meaning as mimic.profile.RegionKind minus one).
-enum class FaceRegion : uint8_t { kFullFace, kLeftEye, kRightEye, kLeftBrow, kRightBrow, kMouth };
-inline constexpr int kNumFaceRegions = 6;
-const char* FaceRegionName(FaceRegion region);
+// FaceRegion (sender/track/perceptual_state.h) names the perceptual
+// regions; mimic.profile.RegionKind is the same list plus one.
 StatusOr<FaceRegion> ParseFaceRegion(const std::string& name);
 
 enum class Coupling : uint8_t { kDecoupled, kFullFace };
@@ -49,25 +47,15 @@ const char* CouplingName(Coupling coupling);
 // The controls a region's interpolator drives under `coupling`, ascending.
 std::vector<int> RegionOutputs(FaceRegion region, Coupling coupling);
 
-// The rigid face transform, as the tracker reports it.
-struct FacePose {
-  float tx = 0;     // face centre − image centre, fraction of image width
-  float ty = 0;     // fraction of image height
-  float scale = 1;  // relative to the calibrated face size
-  float roll = 0;   // radians, clockwise in the image
-};
-
-// One frame's perceptual state as the mapper needs it: each region's view
-// scores (empty when the region is not tracked) and the face transform.
-struct MapperInput {
-  std::array<Eigen::VectorXf, kNumFaceRegions> scores;
-  FacePose pose;
-};
+// Head pose controls from the tracker's face transform: writes kHeadTx..
+// kHeadRoll of *y (tx, ty relative to the image centre as fractions of the
+// image size; zero when the image size is unknown).
+void PoseFromState(const PerceptualState& state, MotorVector* y);
 
 // A region's interpolator and the motor-vector indices of its outputs (in
 // the order of the interpolator's output columns).
 struct RegionInterpolator {
-  FaceRegion region = FaceRegion::kFullFace;
+  FaceRegion region = FaceRegion::kFace;
   std::vector<int> outputs;
   Rbf rbf;
 };
@@ -78,13 +66,18 @@ class Mapper {
 
   // Validates: every interpolator fitted, outputs.size() == output_dim,
   // indices < kNumMuscles, no control driven twice, at most one
-  // interpolator per region; under kFullFace only the full-face region.
+  // interpolator per region; under kFullFace only FaceRegion::kFace.
   static StatusOr<Mapper> Create(Coupling coupling, std::vector<RegionInterpolator> regions);
 
   // Y for one frame. A region whose scores are empty leaves its controls
   // neutral; scores of the wrong size are refused (kInvalidArgument) —
-  // tracker and profile disagree about the number of views.
-  Status Map(const MapperInput& input, MotorVector* y) const;
+  // tracker and profile disagree about the number of views. When the face
+  // is not found the scores mean nothing: kUnavailable, *y untouched, so
+  // the caller holds (or eases out) the last good frame.
+  Status Map(const PerceptualState& state, MotorVector* y) const;
+  // Face controls only, from the scores alone (no pose, no face_found
+  // check): what calibration and tests evaluate.
+  Status MapScores(const std::array<Eigen::VectorXf, kNumFaceRegions>& x, MotorVector* y) const;
 
   Coupling coupling() const { return coupling_; }
   const std::vector<RegionInterpolator>& regions() const { return regions_; }

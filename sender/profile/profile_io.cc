@@ -210,7 +210,7 @@ Status ValidateProfile(const profile::Profile& p) {
     seen[static_cast<int>(*region)] = true;
     MIMIC_RETURN_IF_ERROR(ValidateRegion(r, where));
     if (!r.has_interpolator()) continue;
-    if (!p.decoupled() && *region != FaceRegion::kFullFace) {
+    if (!p.decoupled() && *region != FaceRegion::kFace) {
       return Corrupt(where + " has an interpolator but the profile is full-face coupled");
     }
     for (uint32_t o : r.interpolator().outputs()) {

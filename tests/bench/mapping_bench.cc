@@ -21,10 +21,10 @@ mimic::RowMatrixXf Random(int rows, int cols, std::mt19937& rng) {
   return m;
 }
 
-mimic::MapperInput MakeInput(std::mt19937& rng) {
-  mimic::MapperInput in;
+mimic::PerceptualState MakeInput(std::mt19937& rng) {
+  mimic::PerceptualState in;
   std::uniform_real_distribution<float> u(-1, 1);
-  for (auto& x : in.scores) {
+  for (auto& x : in.x) {
     x.resize(kViews);
     for (int i = 0; i < kViews; ++i) x(i) = u(rng);
   }
@@ -46,10 +46,10 @@ void RunMapper(benchmark::State& state, mimic::Coupling coupling) {
     regions.push_back(std::move(ri));
   }
   const auto mapper = *mimic::Mapper::Create(coupling, std::move(regions));
-  const mimic::MapperInput in = MakeInput(rng);
+  const mimic::PerceptualState in = MakeInput(rng);
   mimic::MotorVector y;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(mapper.Map(in, &y));
+    benchmark::DoNotOptimize(mapper.MapScores(in.x, &y));
     benchmark::DoNotOptimize(y.data());
   }
 }

@@ -14,14 +14,14 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (!profile.ok()) return 0;
   auto mapper = mimic::MapperFromProfile(*profile);
   if (!mapper.ok()) return 0;
-  mimic::MapperInput in;
+  mimic::PerceptualState in;
   for (const auto& r : profile->regions()) {
     auto region = mimic::FromRegionKind(r.kind());
     if (!region.ok()) std::abort();  // validated above: must not happen
-    in.scores[static_cast<int>(*region)] = Eigen::VectorXf::Constant(r.views_size(), 0.5f);
+    in.x[static_cast<int>(*region)] = Eigen::VectorXf::Constant(r.views_size(), 0.5f);
   }
   mimic::MotorVector y;
-  if (!mapper->Map(in, &y).ok()) std::abort();
+  if (!mapper->MapScores(in.x, &y).ok()) std::abort();
   if (!mimic::IsInRange(y)) std::abort();
   // Round trip: what loads must save and load again identically.
   std::string again;

@@ -18,7 +18,7 @@ TEST(RegionOutputsTest, DecoupledRegionsPartitionTheFaceControls) {
     for (int o : RegionOutputs(static_cast<FaceRegion>(r), Coupling::kDecoupled)) ++hits[o];
   }
   for (int i = 0; i < kNumMuscles; ++i) EXPECT_EQ(hits[i], 1) << Info(i).name;
-  EXPECT_TRUE(RegionOutputs(FaceRegion::kFullFace, Coupling::kDecoupled).empty());
+  EXPECT_TRUE(RegionOutputs(FaceRegion::kFace, Coupling::kDecoupled).empty());
 }
 
 TEST(RegionOutputsTest, EyesDriveLidAndOrbicularisOfTheirSide) {
@@ -34,7 +34,7 @@ TEST(RegionOutputsTest, EyesDriveLidAndOrbicularisOfTheirSide) {
 }
 
 TEST(RegionOutputsTest, FullFaceDrivesEverything) {
-  EXPECT_EQ(RegionOutputs(FaceRegion::kFullFace, Coupling::kFullFace).size(),
+  EXPECT_EQ(RegionOutputs(FaceRegion::kFace, Coupling::kFullFace).size(),
             static_cast<size_t>(kNumMuscles));
   EXPECT_TRUE(RegionOutputs(FaceRegion::kMouth, Coupling::kFullFace).empty());
 }
@@ -55,10 +55,13 @@ TEST(MapperTest, DecoupledEyesMoveIndependently) {
   auto mapper = Mapper::Create(Coupling::kDecoupled, {EyeInterpolator(FaceRegion::kLeftEye),
                                                       EyeInterpolator(FaceRegion::kRightEye)});
   ASSERT_TRUE(mapper.ok()) << mapper.status().ToString();
-  MapperInput in;
-  in.scores[static_cast<int>(FaceRegion::kLeftEye)] = Vec({0.4f, 1.0f});
-  in.scores[static_cast<int>(FaceRegion::kRightEye)] = Vec({1.0f, 0.4f});
-  in.pose = {0.1f, -0.05f, 1.1f, 0.02f};
+  PerceptualState in;
+  in.x[static_cast<int>(FaceRegion::kLeftEye)] = Vec({0.4f, 1.0f});
+  in.x[static_cast<int>(FaceRegion::kRightEye)] = Vec({1.0f, 0.4f});
+  in.face_found = true;
+  in.image_width = 320;
+  in.image_height = 240;
+  in.face = {192.0f, 108.0f, 1.1f, 0.02f};  // 32 px right of and 12 px above the centre
   MotorVector y;
   ASSERT_TRUE(mapper->Map(in, &y).ok());
   EXPECT_NEAR(y[kUpperEyelidL], 1.0f, 1e-5f);
@@ -75,10 +78,11 @@ TEST(MapperTest, DecoupledEyesMoveIndependently) {
 TEST(MapperTest, OutputsAreClampedToRange) {
   auto mapper = Mapper::Create(Coupling::kDecoupled, {EyeInterpolator(FaceRegion::kLeftEye)});
   ASSERT_TRUE(mapper.ok());
-  MapperInput in;
+  PerceptualState in;
   // Far outside the examples: the linear ramp extrapolates past [0, 1].
-  in.scores[static_cast<int>(FaceRegion::kLeftEye)] = Vec({-3.0f, 5.0f});
-  in.pose.scale = 9;
+  in.x[static_cast<int>(FaceRegion::kLeftEye)] = Vec({-3.0f, 5.0f});
+  in.face_found = true;
+  in.face.scale = 9;
   MotorVector y;
   ASSERT_TRUE(mapper->Map(in, &y).ok());
   EXPECT_TRUE(IsInRange(y));
@@ -87,8 +91,9 @@ TEST(MapperTest, OutputsAreClampedToRange) {
 TEST(MapperTest, WrongNumberOfScoresIsRefused) {
   auto mapper = Mapper::Create(Coupling::kDecoupled, {EyeInterpolator(FaceRegion::kLeftEye)});
   ASSERT_TRUE(mapper.ok());
-  MapperInput in;
-  in.scores[static_cast<int>(FaceRegion::kLeftEye)] = Vec({1, 0, 0});
+  PerceptualState in;
+  in.x[static_cast<int>(FaceRegion::kLeftEye)] = Vec({1, 0, 0});
+  in.face_found = true;
   MotorVector y;
   const Status s = mapper->Map(in, &y);
   EXPECT_EQ(s.code(), StatusCode::kInvalidArgument);
@@ -124,12 +129,27 @@ TEST(MapperTest, InconsistentWiringIsRefused) {
 TEST(MapperTest, NonFiniteScoresLeaveTheRegionNeutral) {
   auto mapper = Mapper::Create(Coupling::kDecoupled, {EyeInterpolator(FaceRegion::kLeftEye)});
   ASSERT_TRUE(mapper.ok());
-  MapperInput in;
-  in.scores[static_cast<int>(FaceRegion::kLeftEye)] = Vec({NAN, 1.0f});
+  PerceptualState in;
+  in.x[static_cast<int>(FaceRegion::kLeftEye)] = Vec({NAN, 1.0f});
+  in.face_found = true;
   MotorVector y;
   ASSERT_TRUE(mapper->Map(in, &y).ok());
   EXPECT_EQ(y[kUpperEyelidL], 0.0f);
   EXPECT_TRUE(IsInRange(y));
+}
+
+TEST(MapperTest, LostFaceLeavesTheOutputUntouched) {
+  auto mapper = Mapper::Create(Coupling::kDecoupled, {EyeInterpolator(FaceRegion::kLeftEye)});
+  ASSERT_TRUE(mapper.ok());
+  PerceptualState in;
+  in.x[static_cast<int>(FaceRegion::kLeftEye)] = Vec({0.4f, 1.0f});
+  in.face_found = false;
+  MotorVector y = MotorVector::Constant(0.5f);
+  EXPECT_EQ(mapper->Map(in, &y).code(), StatusCode::kUnavailable);
+  EXPECT_EQ(y, MotorVector::Constant(0.5f));
+  // The scores alone still map (calibration uses this).
+  ASSERT_TRUE(mapper->MapScores(in.x, &y).ok());
+  EXPECT_NEAR(y[kUpperEyelidL], 1.0f, 1e-5f);
 }
 
 }  // namespace

@@ -28,7 +28,7 @@ profile::Profile MakeProfile() {
   p.set_image_height(240);
   p.set_face_width_px(110);
   std::vector<RegionInterpolator> interps;
-  for (FaceRegion region : {FaceRegion::kFullFace, FaceRegion::kLeftEye, FaceRegion::kMouth}) {
+  for (FaceRegion region : {FaceRegion::kFace, FaceRegion::kLeftEye, FaceRegion::kMouth}) {
     auto* r = p.add_regions();
     r->set_kind(ToRegionKind(region));
     r->mutable_window()->set_width(0.4f);
@@ -41,7 +41,7 @@ profile::Profile MakeProfile() {
       view->set_height(8);
       for (int i = 0; i < 96; ++i) view->add_mean(static_cast<float>((i * 7 + v * 13) % 255));
     }
-    if (region == FaceRegion::kFullFace) continue;
+    if (region == FaceRegion::kFace) continue;
     RegionInterpolator ri;
     ri.region = region;
     ri.outputs = RegionOutputs(region, Coupling::kDecoupled);
@@ -60,10 +60,11 @@ profile::Profile MakeProfile() {
   return p;
 }
 
-MapperInput SomeInput() {
-  MapperInput in;
-  in.scores[static_cast<int>(FaceRegion::kLeftEye)] = Eigen::VectorXf::Constant(2, 0.6f);
-  in.scores[static_cast<int>(FaceRegion::kMouth)] = Eigen::VectorXf::Constant(3, 0.3f);
+PerceptualState SomeInput() {
+  PerceptualState in;
+  in.x[static_cast<int>(FaceRegion::kLeftEye)] = Eigen::VectorXf::Constant(2, 0.6f);
+  in.x[static_cast<int>(FaceRegion::kMouth)] = Eigen::VectorXf::Constant(3, 0.3f);
+  in.face_found = true;
   return in;
 }
 
@@ -113,12 +114,12 @@ TEST(ProfileIoTest, FlippedBytesNeverCrashAndUsuallyFail) {
       auto m = MapperFromProfile(*p);
       if (m.ok()) {
         MotorVector y;
-        MapperInput in;
+        PerceptualState in;
         for (const auto& r : p->regions()) {
-          in.scores[static_cast<int>(*FromRegionKind(r.kind()))] =
+          in.x[static_cast<int>(*FromRegionKind(r.kind()))] =
               Eigen::VectorXf::Constant(r.views_size(), 0.5f);
         }
-        ASSERT_TRUE(m->Map(in, &y).ok());
+        ASSERT_TRUE(m->MapScores(in.x, &y).ok());
         EXPECT_TRUE(IsInRange(y));
       }
     }
@@ -259,7 +260,7 @@ TEST(ProfileIoTest, FullFaceProfileBuildsAFullFaceMapper) {
     for (int i = 0; i < 64; ++i) view->add_mean(static_cast<float>(i * (v + 1)));
   }
   RegionInterpolator ri;
-  ri.outputs = RegionOutputs(FaceRegion::kFullFace, Coupling::kFullFace);
+  ri.outputs = RegionOutputs(FaceRegion::kFace, Coupling::kFullFace);
   RowMatrixXf x(2, 2), y = RowMatrixXf::Zero(2, kNumMuscles);
   x << 1, 0.2f, 0.2f, 1;
   y(1, kUpperEyelidL) = y(1, kUpperEyelidR) = 1;
