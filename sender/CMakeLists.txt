@@ -1,4 +1,6 @@
 # Sender libraries (capture, tracking, mapping, calibration) and its apps.
 # Modules are added here as they land.
+add_subdirectory(capture)
+add_subdirectory(track)
 add_subdirectory(map)
 add_subdirectory(profile)

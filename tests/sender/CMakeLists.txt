@@ -1,2 +1,4 @@
+add_subdirectory(capture)
+add_subdirectory(track)
 add_subdirectory(map)
 add_subdirectory(profile)
