@@ -1,0 +1,104 @@
+// Calibrator: a calibration clip in, a fitted Mapper and a profile out
+// (paper §3 + §5). The recording side of both calibration paradigms:
+//
+//   1. every frame goes through the tracker with view clustering on
+//      (θ = 0.7 by default), so each region gathers the views that span
+//      the clip; frames are kept with their label and tracked transforms;
+//   2. Finish*: once the view sets are final, every kept frame is
+//      re-scored against all views of each region at the transformation
+//      the tracker selected for it (CorrelationNetwork::ScoresAt) — an
+//      early frame's X must include the views cut after it;
+//   3. pairs (X_i, Y_i) are formed — model-driven: by target label
+//      (examples.h); user-driven: per view, Y_i fitted to the optical flow
+//      between the neutral frame and the view's frame (user_driven.h) —
+//      and the interpolators are fitted (rbf.h);
+//   4. the profile gets the views, region windows, interpolators and the
+//      calibrated expressions.
+//
+// After Finish the tracker keeps its views; with learning off it is the
+// sender's tracker for this profile (tracker() / ReleaseTracker()).
+//
+// Progress: Finish* call `progress(done, total)` per re-scored frame.
+// Memory: kept frames are stored (320×240 grey: 77 kB each).
+//
+// Thread-safety: not thread-safe; one owner.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "common/base/status.h"
+#include "proto/mimic/profile.pb.h"
+#include "sender/calib/examples.h"
+#include "sender/capture/frame.h"
+#include "sender/map/mapper.h"
+#include "sender/track/tracker.h"
+
+namespace mimic {
+
+struct CalibratorOptions {
+  TrackerOptions tracker;  // learn is forced on while recording
+  Coupling coupling = Coupling::kDecoupled;
+  RbfOptions rbf;
+  std::string user_name;
+  std::string created_by = "mimic";
+};
+
+// One kept calibration frame.
+struct CalibrationFrame {
+  Frame frame;
+  PerceptualState state;  // as tracked while recording
+  int label = -1;
+};
+
+struct CalibrationResult {
+  Mapper mapper;
+  profile::Profile profile;
+  std::vector<ExampleSet> examples;
+  std::vector<LabelledScores> rescored;  // per kept frame, all final views
+  std::array<int, kNumFaceRegions> views{};
+};
+
+using ProgressFn = std::function<void(int64_t done, int64_t total)>;
+
+class Calibrator {
+ public:
+  static StatusOr<std::unique_ptr<Calibrator>> Create(const CalibratorOptions& options);
+
+  // Tracks `frame` with clustering on. Keeps it when `keep` (model-driven:
+  // label >= 0; user-driven: every frame). Frames where the face is not
+  // found are counted and dropped.
+  Status AddFrame(const Frame& frame, int label, bool keep);
+  Status AddFrame(const Frame& frame, int label) { return AddFrame(frame, label, label >= 0); }
+
+  // Model-driven: targets[label] is what a frame labelled `label` mimics.
+  StatusOr<CalibrationResult> FinishModelDriven(const std::vector<CalibrationTarget>& targets,
+                                                const ProgressFn& progress = {});
+
+  // Re-scores every kept frame against the final views (step 2).
+  std::vector<LabelledScores> Rescore(const ProgressFn& progress = {});
+
+  // Builds the profile for `mapper` from the tracker's views and layout.
+  profile::Profile MakeProfile(const Mapper& mapper,
+                               const std::vector<CalibrationTarget>& expressions) const;
+
+  Tracker& tracker() { return *tracker_; }
+  std::unique_ptr<Tracker> ReleaseTracker();
+  const std::vector<CalibrationFrame>& kept() const { return kept_; }
+  int64_t frames_seen() const { return seen_; }
+  int64_t frames_lost() const { return lost_; }
+  const CalibratorOptions& options() const { return options_; }
+
+ private:
+  explicit Calibrator(const CalibratorOptions& options, std::unique_ptr<Tracker> tracker);
+
+  CalibratorOptions options_;
+  std::unique_ptr<Tracker> tracker_;
+  std::vector<CalibrationFrame> kept_;
+  int64_t seen_ = 0;
+  int64_t lost_ = 0;
+};
+
+}  // namespace mimic
