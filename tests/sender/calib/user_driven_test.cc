@@ -1,0 +1,118 @@
+// The flow-fitting half of user-driven calibration on images with a known
+// answer: a textured "face" is deformed by a known mix of two smooth
+// displacement fields; dense flow + bounded least squares must recover the
+// mix.
+#include "sender/calib/user_driven.h"
+
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
+
+namespace mimic {
+namespace {
+
+constexpr int kSize = 120;
+constexpr float kActivationTolerance = 0.08f;
+
+// Field of "muscle" j at canonical pixel (x, y), px per unit activation.
+Eigen::Vector2f Field(int j, float x, float y) {
+  const auto bump = [](float x, float y, float cx, float cy, float r) {
+    return std::exp(-((x - cx) * (x - cx) + (y - cy) * (y - cy)) / (r * r));
+  };
+  if (j == kJawOpen) return Eigen::Vector2f(0, 5.0f * bump(x, y, 60, 85, 22));        // down
+  if (j == kZygomaticMajorL) return Eigen::Vector2f(4.0f * bump(x, y, 80, 70, 18), -2.0f * bump(x, y, 80, 70, 18));
+  return Eigen::Vector2f::Zero();
+}
+
+cv::Mat Texture() {
+  cv::Mat img(kSize, kSize, CV_32F);
+  std::mt19937 rng(3);
+  cv::Mat noise(kSize / 4, kSize / 4, CV_32F);
+  cv::randu(noise, 40, 210);
+  cv::resize(noise, img, img.size(), 0, 0, cv::INTER_CUBIC);
+  cv::GaussianBlur(img, img, cv::Size(5, 5), 1.2);
+  return img;
+}
+
+// view(p) = neutral(p − d(p)), d = Σ a_j field_j: each neutral point moves by d.
+cv::Mat Deform(const cv::Mat& neutral, float jaw, float smile) {
+  cv::Mat mx(kSize, kSize, CV_32F), my(kSize, kSize, CV_32F);
+  for (int y = 0; y < kSize; ++y)
+    for (int x = 0; x < kSize; ++x) {
+      const Eigen::Vector2f d = jaw * Field(kJawOpen, x, y) + smile * Field(kZygomaticMajorL, x, y);
+      mx.at<float>(y, x) = x - d.x();
+      my.at<float>(y, x) = y - d.y();
+    }
+  cv::Mat out;
+  cv::remap(neutral, out, mx, my, cv::INTER_CUBIC, cv::BORDER_REFLECT);
+  return out;
+}
+
+MuscleFields GridFields() {
+  MuscleFields f;
+  for (int y = 4; y < kSize - 4; y += 3)
+    for (int x = 4; x < kSize - 4; x += 3) {
+      // px_per_mm = 1 and model origin = image origin: mm (x, −y).
+      f.rest.positions.emplace_back(static_cast<float>(x), -static_cast<float>(y), 0.0f);
+      f.rest.normals.emplace_back(0.0f, 0.0f, 1.0f);
+      f.rest.materials.push_back(Material::kSkin);
+    }
+  for (int j : {kJawOpen, kZygomaticMajorL}) {
+    for (const auto& p : f.rest.positions) {
+      const Eigen::Vector2f d = Field(j, p.x(), -p.y());
+      f.displacement[j].emplace_back(d.x(), -d.y(), 0.0f);
+    }
+  }
+  return f;
+}
+
+TEST(UserDrivenTest, FlowFitRecoversTheMixOfDisplacementFields) {
+  const cv::Mat tex = Texture();
+  cv::Mat neutral8, view8;
+  tex.convertTo(neutral8, CV_8U);
+  Deform(tex, 0.6f, 0.3f).convertTo(view8, CV_8U);
+  const MuscleBasis basis = ProjectMuscleFields(GridFields(), ModelProjection{});
+  const cv::Mat flow = DenseFlow(neutral8, view8);
+  auto a = FitActivations(basis, flow, cv::Rect2f(10, 30, 100, 85),
+                          {kJawOpen, kZygomaticMajorL, kDepressorAnguliOrisL});
+  ASSERT_TRUE(a.ok()) << a.status().ToString();
+  std::printf("recovered jaw %.3f (true 0.6), smile %.3f (true 0.3), unused %.3f\n", (*a)(0),
+              (*a)(1), (*a)(2));
+  EXPECT_NEAR((*a)(0), 0.6f, kActivationTolerance);
+  EXPECT_NEAR((*a)(1), 0.3f, kActivationTolerance);
+  EXPECT_NEAR((*a)(2), 0.0f, 1e-6f);  // no field: stays at its bound
+}
+
+TEST(UserDrivenTest, NoMotionFitsNeutral) {
+  const cv::Mat tex = Texture();
+  cv::Mat neutral8;
+  tex.convertTo(neutral8, CV_8U);
+  const MuscleBasis basis = ProjectMuscleFields(GridFields(), ModelProjection{});
+  auto a = FitActivations(basis, DenseFlow(neutral8, neutral8), cv::Rect2f(0, 0, kSize, kSize),
+                          {kJawOpen, kZygomaticMajorL});
+  ASSERT_TRUE(a.ok());
+  EXPECT_LT(a->cwiseAbs().maxCoeff(), 0.02f);
+}
+
+TEST(UserDrivenTest, WindowWithoutModelPointsIsRefused) {
+  const MuscleBasis basis = ProjectMuscleFields(GridFields(), ModelProjection{});
+  const cv::Mat flow(kSize, kSize, CV_32FC2, cv::Scalar(0, 0));
+  EXPECT_FALSE(FitActivations(basis, flow, cv::Rect2f(-50, -50, 10, 10), {kJawOpen}).ok());
+  EXPECT_FALSE(FitActivations(basis, flow, cv::Rect2f(0, 0, kSize, kSize), {kHeadTx}).ok());
+}
+
+TEST(UserDrivenTest, CanonicalFaceUndoesTheFaceTransform) {
+  cv::Mat img(200, 200, CV_8U, cv::Scalar(0));
+  cv::circle(img, cv::Point(130, 90), 6, cv::Scalar(255), -1);
+  // Face centred at (120, 100), scale 2: canonical (c + (5, -5)) ↔ image (130, 90).
+  const cv::Mat canon = CanonicalFace(img, RegionTransform{120, 100, 2.0f, 0.0f}, cv::Size(41, 41));
+  const cv::Moments m = cv::moments(canon);
+  ASSERT_GT(m.m00, 0);
+  EXPECT_NEAR(m.m10 / m.m00, 25, 0.5);
+  EXPECT_NEAR(m.m01 / m.m00, 15, 0.5);
+}
+
+}  // namespace
+}  // namespace mimic
