@@ -1,3 +1,4 @@
+add_subdirectory(viz)
 add_subdirectory(capture)
 add_subdirectory(track)
 add_subdirectory(map)
