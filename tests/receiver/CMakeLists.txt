@@ -1,1 +1,2 @@
 add_subdirectory(playout)
+add_subdirectory(output)

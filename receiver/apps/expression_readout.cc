@@ -1,0 +1,34 @@
+#include "receiver/apps/expression_readout.h"
+
+#include <limits>
+
+namespace mimic {
+
+ExpressionReadout::ExpressionReadout() : ExpressionReadout(Expressions()) {}
+
+ExpressionReadout::ExpressionReadout(std::vector<Expression> expressions)
+    : expressions_(std::move(expressions)) {}
+
+ExpressionReading ExpressionReadout::Read(const MotorVector& y) const {
+  ExpressionReading best;
+  float d1 = std::numeric_limits<float>::infinity(), d2 = d1;
+  for (const auto& e : expressions_) {
+    const float d = (y.head<kNumMuscles>() - e.y.head<kNumMuscles>()).norm();
+    if (d < d1) {
+      d2 = d1;
+      d1 = d;
+      best.name = std::string(e.name);
+    } else if (d < d2) {
+      d2 = d;
+    }
+  }
+  best.distance = d1;
+  if (expressions_.size() < 2 || !(d2 > 0)) {
+    best.confidence = expressions_.empty() ? 0.0f : 1.0f;
+  } else {
+    best.confidence = 1.0f - d1 / d2;
+  }
+  return best;
+}
+
+}  // namespace mimic

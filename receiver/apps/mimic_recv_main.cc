@@ -1,0 +1,398 @@
+// mimic-recv: the receiver. Listens for a sender's activation stream (or
+// replays a recording), runs the physically based face and renders it to a
+// window, a video file and/or PNG frames. Prints status lines, and on
+// request the nearest calibrated expression as JSON lines.
+//
+// Threads: main (render loop; GLFW wants it) and one Asio io thread that
+// owns the socket and pushes bundles into the playout pipeline.
+#include <csignal>
+#include <cstdio>
+#include <memory>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <boost/asio/io_context.hpp>
+
+#include "common/base/clock.h"
+#include "common/base/file.h"
+#include "common/base/flags.h"
+#include "common/base/log.h"
+#include "common/codec/motor_recording.h"
+#include "common/face/face_model.h"
+#include "common/render/face_renderer.h"
+#include "common/render/png.h"
+#include "common/transport/crypto.h"
+#include "common/transport/links.h"
+#include "receiver/apps/expression_readout.h"
+#include "receiver/apps/latency_stats.h"
+#include "receiver/output/video_writer.h"
+#include "receiver/playout/motor_bundle_decoder.h"
+#include "receiver/playout/playout_pipeline.h"
+
+namespace mimic {
+namespace {
+
+volatile std::sig_atomic_t g_stop = 0;
+void OnSignal(int) { g_stop = 1; }
+
+struct Options {
+  std::string listen = "0.0.0.0:5004";
+  std::string key;
+  std::string replay;
+  double speed = 1.0;
+  bool window = false;
+  std::string out_video;
+  std::string out_frames;
+  std::string stats_json;
+  bool expressions = false;
+  double fps = 30.0;
+  double duration_s = 0.0;
+  bool exit_on_bye = false;
+  int64_t width = 640;
+  int64_t height = 480;
+  std::string name = "mimic-recv";
+  std::string log_level = "info";
+};
+
+// Splits "[host:]port" (host may be "[v6]" or a bare v6 literal with ':').
+StatusOr<std::pair<std::string, uint16_t>> ParseListen(const std::string& text) {
+  std::string host = "0.0.0.0", port = text;
+  const auto colon = text.rfind(':');
+  if (colon != std::string::npos) {
+    host = text.substr(0, colon);
+    port = text.substr(colon + 1);
+    if (host.size() >= 2 && host.front() == '[' && host.back() == ']') {
+      host = host.substr(1, host.size() - 2);
+    }
+  }
+  char* end = nullptr;
+  const long p = std::strtol(port.c_str(), &end, 10);
+  if (port.empty() || *end != '\0' || p < 0 || p > 65535) {
+    return InvalidArgument("--listen expects [HOST:]PORT, got '" + text + "'");
+  }
+  return std::make_pair(host, static_cast<uint16_t>(p));
+}
+
+// The frame source the render loop pulls motor vectors from: the network
+// playout pipeline, or a recording played on the same playout.
+class MotorFeed {
+ public:
+  virtual ~MotorFeed() = default;
+  virtual RenderedFrame Render(Micros now) = 0;
+  virtual bool Finished() const = 0;
+  virtual std::string StatusLine() const = 0;
+  virtual Counters counters() const = 0;
+};
+
+class NetworkFeed final : public MotorFeed {
+ public:
+  static StatusOr<std::unique_ptr<NetworkFeed>> Create(const Options& o, const Clock& clock) {
+    MIMIC_ASSIGN_OR_RETURN(auto hp, ParseListen(o.listen));
+    std::unique_ptr<NetworkFeed> f(new NetworkFeed(clock));
+    ReceiverLinkOptions lo;
+    lo.bind_host = hp.first;
+    lo.bind_port = hp.second;
+    lo.session.peer_name = o.name;
+    if (!o.key.empty()) {
+      MIMIC_ASSIGN_OR_RETURN(SessionKey key, DeriveSessionKey(o.key));
+      lo.session.key = key;
+    }
+    MIMIC_ASSIGN_OR_RETURN(f->link_, ReceiverLink::Create(f->io_, lo, clock));
+    f->exit_on_bye_ = o.exit_on_bye;
+    f->link_->set_bundle_handler([p = f.get()](EncodedBundle&& b, Micros t) {
+      p->pipeline_.PushBundle(std::move(b), t);
+    });
+    f->link_->set_event_handler([p = f.get()](const SessionEvent& e, Micros t) {
+      p->pipeline_.OnSessionEvent(e, t);
+      MIMIC_LOG_INFO("%s%s%s", SessionEventName(e.kind), e.detail.empty() ? "" : ": ",
+                     e.detail.c_str());
+      if (e.kind == SessionEventKind::kClosedByPeer) p->peer_left_ = true;
+    });
+    f->link_->Start();
+    const auto snap = f->link_->snapshot();
+    MIMIC_LOG_INFO("listening on %s%s", snap.local.ToString().c_str(),
+                   o.key.empty() ? "" : " (authenticated, encrypted)");
+    f->io_thread_ = std::thread([p = f.get()] { p->io_.run(); });
+    return f;
+  }
+
+  ~NetworkFeed() override {
+    link_->Stop("receiver shutting down");
+    // Give the Bye a moment to leave before the loop stops.
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    io_.stop();
+    if (io_thread_.joinable()) io_thread_.join();
+  }
+
+  RenderedFrame Render(Micros now) override {
+    link_->SetPlayoutCounters(pipeline_.counters());
+    return pipeline_.Render(now);
+  }
+  bool Finished() const override { return exit_on_bye_ && peer_left_; }
+  Counters counters() const override {
+    Counters c = pipeline_.counters();
+    const auto t = link_->snapshot().counters;
+    c.datagrams_received = t.datagrams_received;
+    c.datagrams_sent = t.datagrams_sent;
+    c.bundles_received = t.bundles_received;
+    c.sessions_opened = t.sessions_opened;
+    c.peer_timeouts = t.peer_timeouts;
+    c.rejected = t.rejected;
+    return c;
+  }
+  std::string StatusLine() const override {
+    const auto snap = link_->snapshot();
+    char line[512];
+    std::snprintf(line, sizeof(line), "%s peer %s | %s | playout delay %.0f ms",
+                  snap.state == ReceiverSession::State::kOpen ? "connected to" : "waiting;",
+                  snap.state == ReceiverSession::State::kOpen ? snap.peer.ToString().c_str() : "-",
+                  counters().Summary().c_str(), pipeline_.playout_delay_us() / 1000.0);
+    return line;
+  }
+
+ private:
+  explicit NetworkFeed(const Clock& clock)
+      : clock_(clock), pipeline_(std::make_unique<MotorBundleDecoder>()) {}
+
+  const Clock& clock_;
+  boost::asio::io_context io_;
+  std::unique_ptr<ReceiverLink> link_;
+  PlayoutPipeline pipeline_;
+  std::thread io_thread_;
+  bool exit_on_bye_ = false;
+  std::atomic<bool> peer_left_{false};
+};
+
+// A recording replayed through the same playout, as if it arrived live at
+// `speed` times real time.
+class ReplayFeed final : public MotorFeed {
+ public:
+  static StatusOr<std::unique_ptr<ReplayFeed>> Create(const Options& o, Micros start) {
+    MIMIC_ASSIGN_OR_RETURN(MotorRecording rec, ReadMotorRecording(o.replay));
+    if (rec.frames.empty()) return InvalidArgument(o.replay + ": recording has no frames");
+    if (!(o.speed > 0 && o.speed <= 100)) return InvalidArgument("--speed must be in (0, 100]");
+    std::unique_ptr<ReplayFeed> f(new ReplayFeed());
+    f->rec_ = std::move(rec);
+    f->speed_ = o.speed;
+    f->start_ = start;
+    MIMIC_LOG_INFO("replaying %s: %zu frames at %.3g fps, speed %.3gx", o.replay.c_str(),
+                   f->rec_.frames.size(), f->rec_.frame_rate_millihz / 1000.0, o.speed);
+    return f;
+  }
+  RenderedFrame Render(Micros now) override {
+    // Recording time shown at `now`: frames are at their own capture times.
+    const Micros t0 = rec_.frames.front().capture_time_us;
+    const Micros cursor = t0 + static_cast<Micros>((now - start_) * speed_);
+    while (next_ < rec_.frames.size() && rec_.frames[next_].capture_time_us <= cursor) ++next_;
+    RenderedFrame f;
+    f.state = PlayoutState::kPlaying;
+    f.cursor_us = cursor;
+    if (next_ == 0) {
+      f.motor = rec_.frames.front().motor;
+    } else if (next_ >= rec_.frames.size()) {
+      f.motor = rec_.frames.back().motor;
+      done_ = true;
+    } else {
+      const auto& a = rec_.frames[next_ - 1];
+      const auto& b = rec_.frames[next_];
+      const double span = static_cast<double>(b.capture_time_us - a.capture_time_us);
+      const float w = span > 0 ? static_cast<float>((cursor - a.capture_time_us) / span) : 1.0f;
+      f.motor = a.motor + w * (b.motor - a.motor);
+      f.frame_a = a.frame_number;
+      f.frame_b = b.frame_number;
+      f.alpha = w;
+    }
+    return f;
+  }
+  bool Finished() const override { return done_; }
+  Counters counters() const override {
+    Counters c;
+    c.frames_received = next_;
+    return c;
+  }
+  std::string StatusLine() const override {
+    char line[128];
+    std::snprintf(line, sizeof(line), "replay: frame %zu of %zu", next_, rec_.frames.size());
+    return line;
+  }
+
+ private:
+  MotorRecording rec_;
+  double speed_ = 1.0;
+  Micros start_ = 0;
+  size_t next_ = 0;
+  bool done_ = false;
+};
+
+Status WriteStats(const std::string& path, const Counters& c, const LatencyStats& latency,
+                  int64_t frames_rendered, double seconds) {
+  char buf[2048];
+  std::snprintf(buf, sizeof(buf),
+                "{\n  \"frames_rendered\": %lld,\n  \"seconds\": %.3f,\n"
+                "  \"datagrams_received\": %llu,\n  \"bundles_received\": %llu,\n"
+                "  \"frames_received\": %llu,\n  \"frames_lost\": %llu,\n"
+                "  \"frames_late\": %llu,\n  \"frames_duplicate\": %llu,\n"
+                "  \"frames_undecodable\": %llu,\n  \"rejected\": %llu,\n"
+                "  \"sessions_opened\": %llu,\n"
+                "  \"latency_samples\": %zu,\n  \"latency_p50_ms\": %.3f,\n"
+                "  \"latency_p95_ms\": %.3f,\n  \"latency_max_ms\": %.3f\n}\n",
+                static_cast<long long>(frames_rendered), seconds,
+                static_cast<unsigned long long>(c.datagrams_received),
+                static_cast<unsigned long long>(c.bundles_received),
+                static_cast<unsigned long long>(c.frames_received),
+                static_cast<unsigned long long>(c.frames_lost),
+                static_cast<unsigned long long>(c.frames_late),
+                static_cast<unsigned long long>(c.frames_duplicate),
+                static_cast<unsigned long long>(c.frames_undecodable),
+                static_cast<unsigned long long>(c.rejected_total()),
+                static_cast<unsigned long long>(c.sessions_opened), latency.count(),
+                latency.PercentileMs(50), latency.PercentileMs(95), latency.PercentileMs(100));
+  return WriteFileAtomic(path, buf);
+}
+
+StatusOr<int> Run(const Options& o) {
+  if (!(o.fps > 0 && o.fps <= 240)) return InvalidArgument("--fps must be in (0, 240]");
+  if (o.width < 64 || o.height < 64 || o.width > 4096 || o.height > 4096) {
+    return InvalidArgument("--size must be between 64x64 and 4096x4096");
+  }
+  if (!o.out_frames.empty()) MIMIC_RETURN_IF_ERROR(MakeDirs(o.out_frames));
+
+  const Clock& clock = SteadyClock::Get();
+  RenderOptions ro;
+  ro.width = static_cast<int>(o.width);
+  ro.height = static_cast<int>(o.height);
+  ro.mode = o.window ? DisplayMode::kWindow : DisplayMode::kHeadless;
+  ro.title = "Mimic — far face";
+  MIMIC_ASSIGN_OR_RETURN(auto renderer, FaceRenderer::Create(ro));
+
+  std::unique_ptr<VideoWriter> video;
+  if (!o.out_video.empty()) {
+    MIMIC_ASSIGN_OR_RETURN(video, VideoWriter::Open(o.out_video, {.width = ro.width,
+                                                                   .height = ro.height,
+                                                                   .fps = o.fps}));
+  }
+
+  std::unique_ptr<MotorFeed> feed;
+  if (!o.replay.empty()) {
+    MIMIC_ASSIGN_OR_RETURN(feed, ReplayFeed::Create(o, clock.NowMicros()));
+  } else {
+    MIMIC_ASSIGN_OR_RETURN(feed, NetworkFeed::Create(o, clock));
+  }
+
+  FaceModel face;
+  const ExpressionReadout readout;
+  LatencyStats latency;
+  std::signal(SIGINT, OnSignal);
+  std::signal(SIGTERM, OnSignal);
+
+  const Micros period = static_cast<Micros>(1e6 / o.fps);
+  const Micros start = clock.NowMicros();
+  Micros next = start;
+  Micros last_status = start;
+  int64_t rendered = 0;
+  while (!g_stop && !feed->Finished() && !renderer->ShouldClose()) {
+    const Micros now = clock.NowMicros();
+    if (o.duration_s > 0 && now - start >= static_cast<Micros>(o.duration_s * 1e6)) break;
+    if (now < next) {
+      std::this_thread::sleep_for(std::chrono::microseconds(next - now));
+      continue;
+    }
+    // Fixed-rate output: a late frame is rendered now, the schedule keeps
+    // its phase (skipping slots only for the window, never for a file).
+    next += period;
+    if (!video && next < now) next = now + period;
+
+    const RenderedFrame frame = feed->Render(now);
+    face.SetActivations(frame.motor);
+    face.Step(1.0 / o.fps);
+    MIMIC_RETURN_IF_ERROR(renderer->Render(face.mesh(), frame.motor));
+    if (video || !o.out_frames.empty()) {
+      MIMIC_ASSIGN_OR_RETURN(RgbImage image, renderer->ReadImage());
+      if (video) MIMIC_RETURN_IF_ERROR(video->Write(image));
+      if (!o.out_frames.empty()) {
+        char name[64];
+        std::snprintf(name, sizeof(name), "/face_%06lld.png", static_cast<long long>(rendered));
+        MIMIC_RETURN_IF_ERROR(WritePng(o.out_frames + name, image));
+      }
+    }
+    renderer->Present();
+    const Micros shown = clock.NowMicros();
+    if (frame.state == PlayoutState::kPlaying && o.replay.empty()) {
+      latency.Add(shown - frame.cursor_us);
+    }
+    if (o.expressions) {
+      const ExpressionReading r = readout.Read(frame.motor);
+      std::printf("{\"t_ms\": %.1f, \"expression\": \"%s\", \"confidence\": %.3f, "
+                  "\"state\": \"%s\"}\n",
+                  (now - start) / 1000.0, r.name.c_str(), r.confidence,
+                  PlayoutStateName(frame.state));
+      std::fflush(stdout);
+    }
+    ++rendered;
+    if (shown - last_status >= 5'000'000) {
+      last_status = shown;
+      MIMIC_LOG_INFO("%s | latency p95 %.1f ms", feed->StatusLine().c_str(),
+                     latency.PercentileMs(95));
+    }
+  }
+  const double seconds = (clock.NowMicros() - start) / 1e6;
+  const Counters final_counters = feed->counters();
+  feed.reset();  // sends Bye, stops the io thread
+  if (video) {
+    MIMIC_RETURN_IF_ERROR(video->Close());
+    MIMIC_LOG_INFO("wrote %s (%lld frames)", o.out_video.c_str(),
+                   static_cast<long long>(video->frames_written()));
+  }
+  MIMIC_LOG_INFO("rendered %lld frames in %.1f s | %s | latency p50 %.1f ms p95 %.1f ms",
+                 static_cast<long long>(rendered), seconds, final_counters.Summary().c_str(),
+                 latency.PercentileMs(50), latency.PercentileMs(95));
+  if (!o.stats_json.empty()) {
+    MIMIC_RETURN_IF_ERROR(WriteStats(o.stats_json, final_counters, latency, rendered, seconds));
+  }
+  return g_stop ? kExitInterrupted : kExitOk;
+}
+
+}  // namespace
+}  // namespace mimic
+
+int main(int argc, char** argv) {
+  mimic::Options o;
+  std::string size = "640x480";
+  mimic::Flags flags(
+      "mimic-recv", "[--listen [HOST:]PORT | --replay FILE] [--window] [--out-video FILE]",
+      "The Mimic receiver: takes a sender's stream of muscle activations (or a\n"
+      "recording), drives the physically based face and renders it to a window,\n"
+      "a video file and/or PNG frames. Ctrl-C stops it cleanly.");
+  flags.AddString("listen", &o.listen, "UDP address to listen on ([::]:PORT for IPv6)",
+                  "[HOST:]PORT");
+  flags.AddString("key", &o.key, "pre-shared passphrase: authenticate and encrypt", "PASS");
+  flags.AddString("replay", &o.replay, "play a motor recording instead of listening", "FILE");
+  flags.AddDouble("speed", &o.speed, "replay speed, times real time");
+  flags.AddBool("window", &o.window, "show the face in a window (needs a display)");
+  flags.AddString("out-video", &o.out_video, "write the rendered face to a video (ffmpeg)",
+                  "FILE");
+  flags.AddString("out-frames", &o.out_frames, "write every rendered frame as PNG", "DIR");
+  flags.AddString("stats-json", &o.stats_json, "write counters and latency at exit", "FILE");
+  flags.AddBool("expressions", &o.expressions,
+                "print the nearest expression and confidence as JSON lines");
+  flags.AddDouble("fps", &o.fps, "render rate");
+  flags.AddString("size", &size, "render size", "WxH");
+  flags.AddDouble("duration", &o.duration_s, "stop after this many seconds (0 = run until stopped)",
+                  "S");
+  flags.AddBool("exit-on-bye", &o.exit_on_bye, "exit when the sender ends the session");
+  flags.AddString("name", &o.name, "name shown to the sender");
+  flags.AddString("log-level", &o.log_level, "debug, info, warn or error");
+  return mimic::RunMain(flags, argc, argv, [&]() -> mimic::StatusOr<int> {
+    mimic::LogLevel level;
+    if (!mimic::ParseLogLevel(o.log_level, &level)) {
+      return mimic::InvalidArgument("--log-level must be debug, info, warn or error");
+    }
+    mimic::SetLogLevel(level);
+    if (std::sscanf(size.c_str(), "%ldx%ld", &o.width, &o.height) != 2) {
+      return mimic::InvalidArgument("--size expects WxH, got '" + size + "'");
+    }
+    return mimic::Run(o);
+  });
+}

@@ -1,0 +1,161 @@
+#include "receiver/output/video_writer.h"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <vector>
+
+extern char** environ;
+
+namespace mimic {
+namespace {
+
+bool OnPath(const std::string& exe) {
+  const char* path = std::getenv("PATH");
+  if (path == nullptr) return false;
+  std::string dirs(path);
+  size_t start = 0;
+  while (start <= dirs.size()) {
+    const size_t end = dirs.find(':', start);
+    const std::string dir = dirs.substr(start, end == std::string::npos ? std::string::npos
+                                                                         : end - start);
+    if (!dir.empty() && ::access((dir + "/" + exe).c_str(), X_OK) == 0) return true;
+    if (end == std::string::npos) break;
+    start = end + 1;
+  }
+  return false;
+}
+
+}  // namespace
+
+StatusOr<std::unique_ptr<VideoWriter>> VideoWriter::Open(const std::string& path,
+                                                         const VideoWriterOptions& options) {
+  if (options.width <= 0 || options.height <= 0 || options.width % 2 || options.height % 2) {
+    return InvalidArgument("video size must be positive and even, got " +
+                           std::to_string(options.width) + "x" + std::to_string(options.height));
+  }
+  if (!(options.fps > 0 && options.fps <= 240)) {
+    return InvalidArgument("video frame rate must be in (0, 240]");
+  }
+  if (!OnPath("ffmpeg")) return NotFound("ffmpeg not found on PATH (apt-get install ffmpeg)");
+
+  std::unique_ptr<VideoWriter> w(new VideoWriter());
+  w->path_ = path;
+  w->options_ = options;
+  // Keep the extension last so ffmpeg picks the container from it.
+  const std::filesystem::path p(path);
+  w->tmp_path_ = (p.parent_path() / (".tmp." + std::to_string(::getpid()) + "." +
+                                     p.filename().string()))
+                     .string();
+
+  int pipe_fds[2];
+  if (::pipe2(pipe_fds, O_CLOEXEC) != 0) return IoError(std::string("pipe: ") + std::strerror(errno));
+  const std::string size = std::to_string(options.width) + "x" + std::to_string(options.height);
+  char fps[32];
+  std::snprintf(fps, sizeof(fps), "%.6g", options.fps);
+  const std::string crf = std::to_string(options.crf);
+  std::vector<std::string> args = {"ffmpeg", "-hide_banner", "-loglevel", "error", "-y",
+                                   "-f", "rawvideo", "-pix_fmt", "rgb24", "-s", size,
+                                   "-r", fps, "-i", "-", "-an", "-c:v", "libx264",
+                                   "-preset", "veryfast", "-crf", crf, "-pix_fmt", "yuv420p",
+                                   w->tmp_path_};
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_adddup2(&actions, pipe_fds[0], STDIN_FILENO);
+  pid_t pid = -1;
+  const int rc = posix_spawnp(&pid, "ffmpeg", &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  ::close(pipe_fds[0]);
+  if (rc != 0) {
+    ::close(pipe_fds[1]);
+    return IoError(std::string("cannot start ffmpeg: ") + std::strerror(rc));
+  }
+  w->fd_ = pipe_fds[1];
+  w->child_ = pid;
+  return w;
+}
+
+VideoWriter::~VideoWriter() {
+  if (!closed_) Abandon();
+}
+
+void VideoWriter::Abandon() {
+  if (fd_ >= 0) ::close(fd_);
+  fd_ = -1;
+  if (child_ > 0) {
+    ::kill(child_, SIGTERM);
+    int status = 0;
+    ::waitpid(child_, &status, 0);
+    child_ = -1;
+  }
+  std::error_code ec;
+  std::filesystem::remove(tmp_path_, ec);
+  closed_ = true;
+}
+
+Status VideoWriter::Write(const RgbImage& frame) {
+  if (closed_ || fd_ < 0) return Internal(path_ + ": write after close");
+  if (frame.width != options_.width || frame.height != options_.height) {
+    return InvalidArgument(path_ + ": frame is " + std::to_string(frame.width) + "x" +
+                           std::to_string(frame.height) + ", video is " +
+                           std::to_string(options_.width) + "x" +
+                           std::to_string(options_.height));
+  }
+  // SIGPIPE would kill us if ffmpeg died; report it as an error instead.
+  static const bool ignored = [] {
+    ::signal(SIGPIPE, SIG_IGN);
+    return true;
+  }();
+  (void)ignored;
+  size_t done = 0;
+  while (done < frame.bytes.size()) {
+    const ssize_t n = ::write(fd_, frame.bytes.data() + done, frame.bytes.size() - done);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      return IoError(path_ + ": ffmpeg stopped accepting frames: " + std::strerror(errno));
+    }
+    done += static_cast<size_t>(n);
+  }
+  ++frames_;
+  return Status::Ok();
+}
+
+Status VideoWriter::Close() {
+  if (closed_) return Status::Ok();
+  ::close(fd_);
+  fd_ = -1;
+  int status = 0;
+  pid_t waited;
+  do {
+    waited = ::waitpid(child_, &status, 0);
+  } while (waited < 0 && errno == EINTR);
+  child_ = -1;
+  closed_ = true;
+  if (waited < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    std::error_code ec;
+    std::filesystem::remove(tmp_path_, ec);
+    return IoError(path_ + ": ffmpeg failed to encode the video");
+  }
+  if (frames_ == 0) {
+    std::error_code ec;
+    std::filesystem::remove(tmp_path_, ec);
+    return InvalidArgument(path_ + ": no frames were written");
+  }
+  if (::rename(tmp_path_.c_str(), path_.c_str()) != 0) {
+    return IoError(path_ + ": rename failed: " + std::strerror(errno));
+  }
+  return Status::Ok();
+}
+
+}  // namespace mimic

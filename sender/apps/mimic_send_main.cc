@@ -1,0 +1,337 @@
+// mimic-send: the sender. Frames from a camera, a video file or an image
+// sequence go through the correlation networks (tracker) and the RBF
+// mapper; the resulting muscle activations are encoded and streamed to a
+// receiver over UDP. Optionally records the stream, writes an annotated
+// video (tracked regions and view scores) and a per-frame CSV of X and Y.
+//
+// Calibration: with --profile the views and interpolators come from a
+// saved profile; otherwise the first --calibrate-seconds of the input are
+// used to calibrate (user-driven, paper §5) before streaming starts, and
+// --save-profile keeps the result.
+//
+// Threads: main (capture, analysis, encoding) and one Asio io thread that
+// owns the socket.
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <fstream>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <boost/asio/io_context.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+
+#include "common/base/clock.h"
+#include "common/base/file.h"
+#include "common/base/flags.h"
+#include "common/base/log.h"
+#include "common/base/progress.h"
+#include "common/codec/motor_codec.h"
+#include "common/codec/motor_recording.h"
+#include "common/transport/crypto.h"
+#include "common/transport/links.h"
+#include "sender/apps/annotate.h"
+#include "sender/apps/peer_spec.h"
+#include "sender/apps/sender_setup.h"
+#include "sender/capture/source.h"
+
+namespace mimic {
+namespace {
+
+volatile std::sig_atomic_t g_stop = 0;
+void OnSignal(int) { g_stop = 1; }
+
+struct Options {
+  SetupOptions setup;
+  std::string peer;
+  std::string bind = "0.0.0.0:0";
+  std::string key;
+  int64_t bundle = 1;
+  int64_t intra_period = 30;
+  std::string record;
+  std::string annotated_video;
+  std::string csv;
+  std::string stats_json;
+  bool realtime = true;
+  int64_t max_frames = 0;
+  double linger_s = 0.5;
+  std::string name = "mimic-send";
+  std::string log_level = "info";
+};
+
+// Writes one CSV row per frame: time, face found, X of every region, Y.
+class CsvLog {
+ public:
+  Status Open(const std::string& path) {
+    path_ = path;
+    tmp_ = path + ".tmp";
+    out_.open(tmp_);
+    if (!out_) return IoError(path + ": cannot create");
+    out_ << "frame,time_s,face_found,confidence";
+    for (int r = 0; r < kNumFaceRegions; ++r) {
+      out_ << ",x_" << FaceRegionName(static_cast<FaceRegion>(r));
+    }
+    for (const auto& c : Controls()) out_ << "," << c.name;
+    out_ << "\n";
+    return Status::Ok();
+  }
+  void Add(const PerceptualState& s, const MotorVector& y, Micros t0) {
+    if (!out_.is_open()) return;
+    out_ << s.frame_index << "," << (s.time - t0) / 1e6 << "," << (s.face_found ? 1 : 0) << ","
+         << s.confidence;
+    for (int r = 0; r < kNumFaceRegions; ++r) {
+      out_ << ",";
+      for (int i = 0; i < s.x[r].size(); ++i) out_ << (i ? ";" : "") << s.x[r](i);
+    }
+    for (int i = 0; i < kNumControls; ++i) out_ << "," << y[i];
+    out_ << "\n";
+  }
+  Status Close() {
+    if (!out_.is_open()) return Status::Ok();
+    out_.close();
+    if (!out_) return IoError(path_ + ": write failed");
+    if (std::rename(tmp_.c_str(), path_.c_str()) != 0) return IoError(path_ + ": rename failed");
+    return Status::Ok();
+  }
+
+ private:
+  std::string path_, tmp_;
+  std::ofstream out_;
+};
+
+StatusOr<int> Run(const Options& o) {
+  if (o.bundle < 1 || o.bundle > 30) return InvalidArgument("--bundle must be 1..30");
+  if (o.intra_period < 1 || o.intra_period > 3600) {
+    return InvalidArgument("--intra-period must be 1..3600 frames");
+  }
+  if (o.peer.empty() && o.record.empty() && o.csv.empty() && o.annotated_video.empty() &&
+      o.setup.save_profile.empty()) {
+    return InvalidArgument("nothing to do: give --peer, --record, --csv, --annotated-video or "
+                           "--save-profile");
+  }
+  const Clock& clock = SteadyClock::Get();
+
+  // The network side comes up first so a bad peer or a busy port fails
+  // before minutes of calibration.
+  boost::asio::io_context io;
+  std::unique_ptr<SenderLink> link;
+  if (!o.peer.empty()) {
+    MIMIC_ASSIGN_OR_RETURN(PeerAddress peer, ResolvePeer(o.peer));
+    SenderLinkOptions lo;
+    lo.receiver = peer;
+    lo.bind_host = peer.is_v6 ? "::" : "0.0.0.0";
+    lo.session.peer_name = o.name;
+    if (!o.key.empty()) {
+      MIMIC_ASSIGN_OR_RETURN(SessionKey key, DeriveSessionKey(o.key));
+      lo.session.key = key;
+    }
+    MIMIC_ASSIGN_OR_RETURN(link, SenderLink::Create(io, lo, clock));
+    link->set_event_handler([](const SessionEvent& e) {
+      MIMIC_LOG_INFO("%s%s%s", SessionEventName(e.kind), e.detail.empty() ? "" : ": ",
+                     e.detail.c_str());
+    });
+  }
+
+  MIMIC_ASSIGN_OR_RETURN(SenderSetup setup, PrepareSender(o.setup));
+  Source& source = *setup.source;
+  const double fps = source.info().fps > 0 ? source.info().fps : 30.0;
+
+  MotorCodecConfig codec;
+  codec.frames_per_bundle = static_cast<int>(o.bundle);
+  codec.intra_period_frames = static_cast<int>(o.intra_period);
+  codec.frame_interval_us = static_cast<uint32_t>(1e6 / fps);
+  MIMIC_RETURN_IF_ERROR(ValidateConfig(codec));
+  MotorEncoder encoder(codec);
+
+  std::thread io_thread;
+  if (link) {
+    link->Start();
+    io_thread = std::thread([&io] { io.run(); });
+    MIMIC_LOG_INFO("streaming to %s (%lld frame%s a packet%s)", o.peer.c_str(),
+                   static_cast<long long>(o.bundle), o.bundle == 1 ? "" : "s",
+                   o.key.empty() ? "" : ", authenticated and encrypted");
+  }
+  auto stop_link = [&] {
+    if (!link) return;
+    link->Stop("sender finished");
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    io.stop();
+    if (io_thread.joinable()) io_thread.join();
+    link.reset();
+  };
+
+  cv::VideoWriter annotated;
+  CsvLog csv;
+  if (!o.csv.empty()) MIMIC_RETURN_IF_ERROR(csv.Open(o.csv));
+  MotorRecording recording;
+  recording.frame_rate_millihz = static_cast<uint32_t>(fps * 1000);
+
+  std::signal(SIGINT, OnSignal);
+  std::signal(SIGTERM, OnSignal);
+  const int64_t total = o.max_frames > 0 ? o.max_frames : source.info().frame_count;
+  std::unique_ptr<ProgressBar> progress;
+  if (!o.realtime && total > 0) progress = std::make_unique<ProgressBar>("stream", total);
+
+  // Frames are replayed from their file timestamps against the wall clock,
+  // so a video behaves like a camera; capture time = when a frame is taken.
+  const Micros wall0 = clock.NowMicros();
+  Micros media0 = -1;
+  int64_t frames = 0, found = 0;
+  double analysis_us_total = 0;
+  uint32_t frame_number = 0;
+  MotorVector last_y = NeutralMotorVector();
+  Micros last_status = wall0;
+  bool pending_frame = !setup.calibration_tail.empty();
+  size_t tail_index = 0;
+  while (!g_stop) {
+    if (o.max_frames > 0 && frames >= o.max_frames) break;
+    Frame frame;
+    if (pending_frame && tail_index < setup.calibration_tail.size()) {
+      frame = setup.calibration_tail[tail_index++];
+    } else {
+      if (source.AtEnd()) break;
+      auto next = source.Next();
+      if (!next.ok()) {
+        if (source.AtEnd()) break;
+        stop_link();
+        return next.status();
+      }
+      frame = std::move(*next);
+    }
+    if (o.realtime) {
+      if (media0 < 0) media0 = frame.capture_time;
+      const Micros due = wall0 + (frame.capture_time - media0);
+      const Micros now = clock.NowMicros();
+      if (due > now) std::this_thread::sleep_for(std::chrono::microseconds(due - now));
+    }
+    frame.capture_time = clock.NowMicros();
+
+    const Micros t_analyse = clock.NowMicros();
+    auto state = setup.tracker->Process(frame);
+    if (!state.ok()) {
+      stop_link();
+      return state.status();
+    }
+    MotorVector y = last_y;
+    const Status mapped = setup.mapper.Map(*state, &y);
+    if (mapped.ok()) {
+      last_y = y;
+      ++found;
+    }
+    analysis_us_total += clock.NowMicros() - t_analyse;
+
+    MotorFrame mf{frame_number++, frame.capture_time, y};
+    for (EncodedBundle& b : encoder.Push(mf)) {
+      if (link) link->PushBundle(std::move(b));
+    }
+    if (!o.record.empty()) recording.frames.push_back(mf);
+    csv.Add(*state, y, wall0);
+    if (!o.annotated_video.empty()) {
+      cv::Mat bgr = DrawAnnotations(frame.grey, *state, *setup.tracker, y);
+      if (!annotated.isOpened()) {
+        annotated.open(o.annotated_video + ".tmp.avi", cv::VideoWriter::fourcc('M', 'J', 'P', 'G'),
+                       fps, bgr.size());
+        if (!annotated.isOpened()) {
+          stop_link();
+          return IoError(o.annotated_video + ": cannot open video writer");
+        }
+      }
+      annotated.write(bgr);
+    }
+    ++frames;
+    if (progress) progress->Update(frames);
+    const Micros now = clock.NowMicros();
+    if (now - last_status >= 5'000'000) {
+      last_status = now;
+      std::string net = "not streaming";
+      if (link) {
+        const auto snap = link->snapshot();
+        net = std::string(snap.state == SenderSession::State::kOpen ? "connected" : "connecting") +
+              ", " + snap.counters.Summary();
+      }
+      MIMIC_LOG_INFO("frame %lld | face %s | analysis %.2f ms/frame | %s",
+                     static_cast<long long>(frames), state->face_found ? "found" : "LOST",
+                     analysis_us_total / 1000.0 / frames, net.c_str());
+    }
+  }
+  if (auto last = encoder.Flush(); last && link) link->PushBundle(std::move(*last));
+  if (progress) progress->Done();
+  if (link && o.linger_s > 0) {
+    std::this_thread::sleep_for(std::chrono::microseconds(static_cast<Micros>(o.linger_s * 1e6)));
+  }
+  const auto stats = encoder.stats();
+  stop_link();
+
+  if (annotated.isOpened()) {
+    annotated.release();
+    if (std::rename((o.annotated_video + ".tmp.avi").c_str(), o.annotated_video.c_str()) != 0) {
+      return IoError(o.annotated_video + ": rename failed");
+    }
+  }
+  MIMIC_RETURN_IF_ERROR(csv.Close());
+  if (!o.record.empty()) MIMIC_RETURN_IF_ERROR(WriteMotorRecording(o.record, recording));
+  const double seconds = frames / fps;
+  const double payload_kbps = seconds > 0 ? stats.payload_bytes * 8 / seconds / 1000 : 0;
+  MIMIC_LOG_INFO("sent %lld frames (%.1f s of video), face found in %.1f %%, analysis %.2f ms/frame, "
+                 "payload %.2f kbit/s in %lld packets",
+                 static_cast<long long>(frames), seconds, frames ? 100.0 * found / frames : 0.0,
+                 frames ? analysis_us_total / 1000.0 / frames : 0.0, payload_kbps,
+                 static_cast<long long>(stats.bundles));
+  if (!o.stats_json.empty()) {
+    char buf[512];
+    std::snprintf(buf, sizeof(buf),
+                  "{\n  \"frames\": %lld,\n  \"seconds\": %.3f,\n  \"face_found_fraction\": %.4f,\n"
+                  "  \"analysis_ms_per_frame\": %.4f,\n  \"payload_bytes\": %lld,\n"
+                  "  \"packets\": %lld,\n  \"payload_kbps\": %.4f\n}\n",
+                  static_cast<long long>(frames), seconds,
+                  frames ? static_cast<double>(found) / frames : 0.0,
+                  frames ? analysis_us_total / 1000.0 / frames : 0.0,
+                  static_cast<long long>(stats.payload_bytes),
+                  static_cast<long long>(stats.bundles), payload_kbps);
+    MIMIC_RETURN_IF_ERROR(WriteFileAtomic(o.stats_json, buf));
+  }
+  return g_stop ? kExitInterrupted : kExitOk;
+}
+
+}  // namespace
+}  // namespace mimic
+
+int main(int argc, char** argv) {
+  mimic::Options o;
+  mimic::Flags flags(
+      "mimic-send", "--input SPEC (--peer HOST:PORT | --record FILE) [--profile FILE] [options]",
+      "The Mimic sender: tracks a face with view-based correlation networks, maps\n"
+      "the view scores to muscle activations by RBF interpolation and streams\n"
+      "only those activations to a receiver (mimic-recv) over UDP.\n"
+      "Without --profile, the first --calibrate-seconds of the input calibrate the\n"
+      "mapping automatically (user-driven: muscle activations fitted to the optical\n"
+      "flow between a neutral view and each clustered view).");
+  AddSetupFlags(flags, &o.setup);
+  flags.AddString("peer", &o.peer, "receiver to stream to", "HOST:PORT");
+  flags.AddString("key", &o.key, "pre-shared passphrase: authenticate and encrypt", "PASS");
+  flags.AddInt("bundle", &o.bundle, "frames per packet (1 = lowest latency, 10 = lowest bitrate)");
+  flags.AddInt("intra-period", &o.intra_period, "frames between intra frames");
+  flags.AddString("record", &o.record, "also write the activation stream to a recording", "FILE");
+  flags.AddString("annotated-video", &o.annotated_video,
+                  "write the input with tracked regions and view scores drawn (.avi)", "FILE");
+  flags.AddString("csv", &o.csv, "write per-frame view scores X and activations Y", "FILE");
+  flags.AddString("stats-json", &o.stats_json, "write frame, analysis and bitrate totals at exit",
+                  "FILE");
+  flags.AddBool("realtime", &o.realtime, "pace a video file at its frame rate, like a camera");
+  flags.AddInt("max-frames", &o.max_frames, "stop after this many frames (0 = all)");
+  flags.AddDouble("linger", &o.linger_s, "seconds to keep the session open after the last frame");
+  flags.AddString("name", &o.name, "name shown to the receiver");
+  flags.AddString("log-level", &o.log_level, "debug, info, warn or error");
+  return mimic::RunMain(flags, argc, argv, [&]() -> mimic::StatusOr<int> {
+    mimic::LogLevel level;
+    if (!mimic::ParseLogLevel(o.log_level, &level)) {
+      return mimic::InvalidArgument("--log-level must be debug, info, warn or error");
+    }
+    mimic::SetLogLevel(level);
+    return mimic::Run(o);
+  });
+}

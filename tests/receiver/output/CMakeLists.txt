@@ -1,0 +1,1 @@
+mimic_add_test(video_writer_test SOURCES video_writer_test.cc LIBS mimic_output)
