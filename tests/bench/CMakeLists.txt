@@ -12,3 +12,4 @@ mimic_add_bench(render_bench SOURCES render_bench.cc LIBS mimic_render mimic_ren
 mimic_add_bench(codec_bench SOURCES codec_bench.cc LIBS mimic_codec)
 target_compile_definitions(codec_bench PRIVATE MIMIC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 mimic_add_bench(mapping_bench SOURCES mapping_bench.cc LIBS mimic_map)
+mimic_add_bench(face_bench SOURCES face_bench.cc LIBS mimic_face)
