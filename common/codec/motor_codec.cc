@@ -22,25 +22,31 @@ constexpr uint8_t kFlagTime = 1u << 1;
 constexpr uint8_t kFlagLevels = 1u << 2;
 constexpr int kPredictorShift = 3;  // bits 3-4: Predictor
 constexpr uint8_t kPredictorMask = 3u << kPredictorShift;
+// Bits 5-7 are zero in version 1; a later bitstream version sets them (the
+// version itself is agreed in the Hello/Accept handshake).
 constexpr uint8_t kFlagReserved = 0xE0;
-constexpr size_t kHeaderBytes = 2;
+constexpr size_t kHeaderBytes = 1;
 constexpr size_t kLevelsBytes = 2 * kNumControls;
 
 struct MagnitudeModels {
   BitModel prefix[kPrefixContexts];
 };
 
+constexpr int kContextClasses = 5;
+
 // What a control's previous residual was: 0, +1, -1, > 1, < -1.
-constexpr int kLastStates = 5;
 int LastState(int32_t r) { return r == 0 ? 0 : r == 1 ? 1 : r == -1 ? 2 : r > 0 ? 3 : 4; }
 int SignState(int32_t r) { return r == 0 ? 0 : r > 0 ? 1 : 2; }
 
 // Context sets: index 0 for intra frames, 1 for P frames.
 struct Models {
   BitModel frame_zero[2];                                // [previous frame all zero]
-  BitModel zero[2][kNumControls][kLastStates][3];        // [intra][c][last][reference state]
-  BitModel sign[2][kNumControls][3][3];                  // [intra][c][last sign][ref sign]
-  MagnitudeModels magnitude[2][kNumControls][2];         // [intra][c][|last| > 1]
+  // [intra][class][...]: the class is the control's region in intra frames
+  // and its activity (ActivityClass) in P frames, so controls that behave
+  // alike share statistics and the models learn fast after every reset.
+  BitModel zero[2][kContextClasses][3][3];  // [..][last zero, +-1, larger][reference state]
+  BitModel sign[2][kContextClasses][3][3];               // [..][last sign][ref sign]
+  MagnitudeModels magnitude[2][kContextClasses][2];      // [..][|last| > 1]
   BitModel time_zero, time_sign;
   MagnitudeModels time_magnitude;
 
@@ -48,7 +54,7 @@ struct Models {
     // Priors: in P frames a residual is most often zero, and almost surely
     // zero after a zero.
     for (auto& per_c : zero[1]) {
-      for (int last = 0; last < kLastStates; ++last) {
+      for (int last = 0; last < 3; ++last) {
         for (auto& m : per_c[last]) m.p = static_cast<uint16_t>(last == 0 ? kProbOne * 15 / 16 : kProbOne / 2);
       }
     }
@@ -132,6 +138,19 @@ int32_t TemporalPrediction(const CodecState& s, int c, bool intra) {
     return NeutralQ(c, s.levels[c]);
   }
   return s.err_smooth[c] < s.err_main[c] ? SmoothPrediction(s, c) : MainPrediction(s, c);
+}
+
+// How much a control has been moving: its recent mean |residual| (of the
+// best predictor), bucketed at 1/4, 3/4, 3/2 and 3 quantiser steps. The
+// error accumulators hold 16 * 2^kErrorDecayShift * mean |error|.
+int ActivityClass(const CodecState& s, int c) {
+  const int32_t e = std::min({s.err_main[c], s.err_smooth[c], s.err_rest[c]});
+  constexpr int32_t kUnit = 16 << kErrorDecayShift;
+  if (e < kUnit / 4) return 0;
+  if (e < kUnit * 3 / 4) return 1;
+  if (e < kUnit * 3 / 2) return 2;
+  if (e < kUnit * 3) return 3;
+  return 4;
 }
 
 int32_t CrossPrediction(const CodecState& s, int c, int32_t reference_innovation) {
@@ -246,9 +265,10 @@ bool CodeFrame(IO& io, CodecState& s, bool intra, std::array<int32_t, kNumContro
       const int ref_sign = ref < 0 ? 0 : SignState(r[ref]);
       const int last = s.last_state[c];
       const int last_sign = last == 0 ? 0 : (last == 1 || last == 3) ? 1 : 2;
-      if (!CodeResidual(io, s.models.zero[t][c][last][ref_state],
-                        s.models.sign[t][c][last_sign][ref_sign],
-                        s.models.magnitude[t][c][last >= 3], -pred[c],
+      const int k = intra ? static_cast<int>(Info(c).region) : ActivityClass(s, c);
+      if (!CodeResidual(io, s.models.zero[t][k][last == 0 ? 0 : 1 + (last >= 3)][ref_state],
+                        s.models.sign[t][k][last_sign][ref_sign],
+                        s.models.magnitude[t][k][last >= 3], -pred[c],
                         static_cast<int32_t>(s.levels[c]) - pred[c], &r[c])) {
         return false;
       }
@@ -467,7 +487,6 @@ EncodedBundle MotorEncoder::EncodeFrames(const std::vector<MotorFrame>& frames, 
   flags |= static_cast<uint8_t>(static_cast<uint8_t>(intra ? config_.predictor : state.predictor)
                                 << kPredictorShift);
   std::string& out = bundle.payload;
-  out.push_back(static_cast<char>(kBitstreamVersion));
   out.push_back(static_cast<char>(flags));
   if (custom_levels) {
     for (uint16_t l : config_.levels) {
@@ -548,12 +567,11 @@ StatusOr<DecodedBundle> MotorDecoder::Decode(const EncodedBundle& bundle) {
     return Corrupt("capture time out of range");
   }
   const auto* bytes = reinterpret_cast<const uint8_t*>(bundle.payload.data());
-  if (bytes[0] != kBitstreamVersion) {
-    return Unsupported("bitstream version " + std::to_string(bytes[0]) + ", expected " +
+  const uint8_t flags = bytes[0];
+  if (flags & kFlagReserved) {
+    return Unsupported("bundle uses flags of a bitstream version after " +
                        std::to_string(kBitstreamVersion));
   }
-  const uint8_t flags = bytes[1];
-  if (flags & kFlagReserved) return Corrupt("reserved bundle flags set");
   const bool intra = flags & kFlagIntra;
   const int predictor_bits = (flags & kPredictorMask) >> kPredictorShift;
   if (predictor_bits > static_cast<int>(Predictor::kNone)) return Corrupt("unknown predictor");
