@@ -18,6 +18,8 @@ PACKAGES=(
   iproute2 python3
   libpng-dev
   facedetect
+  facedetect
+  libpng-dev
 )
 
 missing=()
