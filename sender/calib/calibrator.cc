@@ -78,7 +78,7 @@ StatusOr<CalibrationResult> Calibrator::FinishModelDriven(
   MIMIC_ASSIGN_OR_RETURN(result.examples,
                          PairByTarget(targets, result.rescored, options_.coupling));
   MIMIC_ASSIGN_OR_RETURN(result.mapper,
-                         FitMapper(result.examples, options_.coupling, options_.rbf));
+                         FitMapper(result.examples, options_.coupling, options_.rbf, options_.noise_ridge));
   result.profile = MakeProfile(result.mapper, targets);
   result.profile.set_calibration_mode(profile::CALIBRATION_MODE_MODEL_DRIVEN);
   for (const auto& set : result.examples) {

@@ -42,6 +42,7 @@ struct CalibratorOptions {
   TrackerOptions tracker;  // learn is forced on while recording
   Coupling coupling = Coupling::kDecoupled;
   RbfOptions rbf;
+  bool noise_ridge = true;  // per-region ridge from the measured score noise (examples.h)
   std::string user_name;
   std::string created_by = "mimic";
 };

@@ -1,5 +1,7 @@
 #include "sender/calib/examples.h"
 
+#include <cmath>
+
 namespace mimic {
 
 StatusOr<std::vector<ExampleSet>> PairByTarget(const std::vector<CalibrationTarget>& targets,
@@ -37,6 +39,14 @@ StatusOr<std::vector<ExampleSet>> PairByTarget(const std::vector<CalibrationTarg
     set.x.resize(n, dim);
     set.y.resize(n, static_cast<int>(outputs.size()));
     int i = 0;
+    double sq = 0;
+    int used = 0;
+    for (const auto& f : frames) {
+      if (f.target < 0 || f.x[r].size() != dim || !f.x[r].allFinite()) continue;
+      sq += (f.x[r].cast<double>() - sum[f.target] / count[f.target]).squaredNorm();
+      ++used;
+    }
+    set.noise_rms = used > 0 ? std::sqrt(sq / used) : 0.0;
     for (int k = 0; k < nt; ++k) {
       if (count[k] == 0) continue;
       set.x.row(i) = (sum[k] / count[k]).cast<float>().transpose();
@@ -51,10 +61,12 @@ StatusOr<std::vector<ExampleSet>> PairByTarget(const std::vector<CalibrationTarg
 }
 
 StatusOr<Mapper> FitMapper(const std::vector<ExampleSet>& sets, Coupling coupling,
-                           const RbfOptions& options) {
+                           const RbfOptions& options, bool noise_ridge) {
   std::vector<RegionInterpolator> regions;
   for (const auto& s : sets) {
-    auto rbf = Rbf::Fit(s.x, s.y, options);
+    RbfOptions o = options;
+    if (noise_ridge) o.ridge += static_cast<float>(s.noise_rms);
+    auto rbf = Rbf::Fit(s.x, s.y, o);
     if (!rbf.ok()) return rbf.status().WithContext(std::string("region ") + FaceRegionName(s.region));
     RegionInterpolator ri;
     ri.region = s.region;

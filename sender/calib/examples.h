@@ -42,6 +42,9 @@ struct ExampleSet {
   RowMatrixXf x;
   RowMatrixXf y;
   std::vector<std::string> labels;  // n names, for the profile
+  // RMS distance of a frame's scores from its target's mean: how far X
+  // wanders while the face holds still (sensor noise, tracking jitter).
+  double noise_rms = 0;
 };
 
 // Model-driven pairing (see header comment). A region takes part when it
@@ -53,7 +56,12 @@ StatusOr<std::vector<ExampleSet>> PairByTarget(const std::vector<CalibrationTarg
                                                Coupling coupling);
 
 // Fits one interpolator per example set and wires them into a Mapper.
+// With `noise_ridge`, each region's ridge is options.ridge plus its
+// measured noise_rms: examples closer than the scores' own jitter are
+// smoothed over instead of interpolated with a slope the noise would
+// then drive (the Tikhonov weight has the units of the kernel's values,
+// distances in X for the linear ramp).
 StatusOr<Mapper> FitMapper(const std::vector<ExampleSet>& sets, Coupling coupling,
-                           const RbfOptions& options = {});
+                           const RbfOptions& options = {}, bool noise_ridge = false);
 
 }  // namespace mimic

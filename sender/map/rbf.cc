@@ -9,6 +9,9 @@
 namespace mimic {
 namespace {
 
+// Below this norm a score vector carries no pattern to normalise.
+constexpr double kMinNorm = 1e-6;
+
 template <typename T>
 T KernelValue(RbfKernel kernel, T width, T r) {
   switch (kernel) {
@@ -24,6 +27,14 @@ T KernelValue(RbfKernel kernel, T width, T r) {
       return r > T(0) ? r * r * std::log(r) : T(0);
   }
   return r;
+}
+
+// Tikhonov regularisation adds λ‖f‖² in the kernel's native space. For
+// the linear ramp and the multiquadric it is −g that is conditionally
+// positive definite, so their λ enters with a minus sign; adding it would
+// push one of Φ's eigenvalues through zero instead of away from it.
+double RidgeSign(RbfKernel k) {
+  return k == RbfKernel::kLinear || k == RbfKernel::kMultiquadric ? -1.0 : 1.0;
 }
 
 bool UsesWidth(RbfKernel k) { return k == RbfKernel::kGaussian || k == RbfKernel::kMultiquadric; }
@@ -83,12 +94,22 @@ StatusOr<Rbf> Rbf::Fit(const RowMatrixXf& centers, const RowMatrixXf& targets,
                            std::to_string(targets.rows()) + " targets");
   }
   if (!centers.allFinite()) return InvalidArgument("rbf: non-finite value in the centres");
+  if (options.normalize_input && centers.cols() > kMaxNormalizedDim) {
+    return InvalidArgument("rbf: input normalisation supports at most " +
+                           std::to_string(kMaxNormalizedDim) + " dimensions");
+  }
   if (!targets.allFinite()) return InvalidArgument("rbf: non-finite value in the targets");
 
   const int n_in = static_cast<int>(centers.rows());
   const int d = static_cast<int>(centers.cols());
   const int m = static_cast<int>(targets.cols());
-  const Eigen::MatrixXd xc = centers.cast<double>();
+  Eigen::MatrixXd xc = centers.cast<double>();
+  if (options.normalize_input) {
+    for (int i = 0; i < xc.rows(); ++i) {
+      const double nrm = xc.row(i).norm();
+      if (nrm > kMinNorm) xc.row(i) /= nrm;
+    }
+  }
   const Eigen::MatrixXd yc = targets.cast<double>();
 
   // Merge near-duplicates (greedy, in input order): each example joins the
@@ -148,7 +169,7 @@ StatusOr<Rbf> Rbf::Fit(const RowMatrixXf& centers, const RowMatrixXf& targets,
     for (int j = 0; j < n; ++j) {
       a(i, j) = KernelValue<double>(options.kernel, width, (x.row(i) - x.row(j)).norm());
     }
-    a(i, i) += options.ridge;
+    a(i, i) += RidgeSign(options.kernel) * options.ridge;
   }
   Eigen::MatrixXd b = Eigen::MatrixXd::Zero(n + p, m);
   b.topRows(n) = y;
@@ -200,6 +221,10 @@ StatusOr<Rbf> Rbf::FromParts(const RbfOptions& options, const RowMatrixXf& cente
   if (!centers.allFinite() || !weights.allFinite() || !affine_weights.allFinite()) {
     return InvalidArgument("rbf: non-finite value in the stored model");
   }
+  if (options.normalize_input && centers.cols() > kMaxNormalizedDim) {
+    return InvalidArgument("rbf: input normalisation supports at most " +
+                           std::to_string(kMaxNormalizedDim) + " dimensions");
+  }
   Rbf rbf;
   rbf.options_ = options;
   rbf.input_dim_ = static_cast<int>(centers.cols());
@@ -211,10 +236,20 @@ StatusOr<Rbf> Rbf::FromParts(const RbfOptions& options, const RowMatrixXf& cente
   return rbf;
 }
 
-void Rbf::EvaluateUnchecked(const float* x, float* y) const {
+void Rbf::EvaluateUnchecked(const float* x_in, float* y) const {
   const int n = static_cast<int>(centers_.rows());
   const int d = input_dim_;
   const int m = output_dim_;
+  // Normalising needs a copy; the stack buffer keeps this allocation-free
+  // for the sizes profiles allow (≤ 64 views).
+  float buf[kMaxNormalizedDim];
+  const float* x = x_in;
+  if (options_.normalize_input && d <= kMaxNormalizedDim) {
+    const float nrm = Eigen::Map<const Eigen::VectorXf>(x_in, d).norm();
+    const float inv = nrm > kMinNorm ? 1.0f / nrm : 1.0f;
+    for (int k = 0; k < d; ++k) buf[k] = x_in[k] * inv;
+    x = buf;
+  }
   Eigen::Map<const Eigen::VectorXf> xv(x, d);
   Eigen::Map<Eigen::VectorXf> yv(y, m);
   yv.setZero();

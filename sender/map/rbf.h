@@ -20,7 +20,9 @@
 //   [ Φ + λI   P ] [ C ]   [ Y ]
 //   [ Pᵀ       0 ] [ A ] = [ 0 ]        (without affine: (Φ + λI) C = Y)
 //
-// solved with the SVD pseudo-inverse in double precision; singular values
+// (for the linear ramp and the multiquadric, where −g is the conditionally
+// positive definite function, the regulariser enters as Φ − λI), solved
+// with the SVD pseudo-inverse in double precision; singular values
 // below `rcond` × the largest are dropped. With λ = 0 and distinct centres
 // the fit reproduces every training pair exactly. Examples whose centres
 // are closer than `merge_tolerance` × the set's diameter are merged first
@@ -54,15 +56,23 @@ StatusOr<RbfKernel> ParseRbfKernel(const std::string& name);
 
 struct RbfOptions {
   RbfKernel kernel = RbfKernel::kLinear;
+  // Divide X (and every X_i) by its Euclidean norm before anything else.
+  // Sensor noise, blur and small pose mismatch lower all of a region's
+  // correlations together; the normalised pattern is what tells
+  // expressions apart. Off reproduces the paper exactly.
+  bool normalize_input = false;
   float width = 1.0f;   // w for Gaussian and multiquadric; unused otherwise
   bool affine = false;  // add the a_0 + A X term
-  float ridge = 0.0f;   // λ; 0 interpolates exactly
+  float ridge = 0.0f;   // λ; 0 interpolates exactly (see Fit for its sign)
   double rcond = 1e-10;            // relative singular-value cut-off
   double merge_tolerance = 1e-6;   // relative to the centres' diameter
 };
 
 // Row-major so a centre or a weight row is contiguous.
 using RowMatrixXf = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+// Input dimension up to which normalize_input evaluates without allocating.
+inline constexpr int kMaxNormalizedDim = 256;
 
 class Rbf {
  public:

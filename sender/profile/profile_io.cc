@@ -300,6 +300,7 @@ StatusOr<Mapper> MapperFromProfile(const profile::Profile& p) {
     o.width = KernelUsesWidth(in.kernel()) ? in.kernel_width() : 1.0f;
     o.affine = in.affine();
     o.ridge = in.ridge();
+    o.normalize_input = in.normalize_input();
     auto rbf = Rbf::FromParts(o, ToMatrix(in.centers(), n, d), ToMatrix(in.weights(), n, m),
                               in.affine() ? ToMatrix(in.affine_weights(), d + 1, m) : RowMatrixXf());
     if (!rbf.ok()) {
@@ -334,6 +335,7 @@ void StoreMapper(const Mapper& mapper, profile::Profile* p) {
     in->set_kernel_width(rbf.options().width);
     in->set_affine(rbf.options().affine);
     in->set_ridge(rbf.options().ridge);
+    in->set_normalize_input(rbf.options().normalize_input);
     in->set_input_dim(static_cast<uint32_t>(rbf.input_dim()));
     for (int o : ri.outputs) in->add_outputs(static_cast<uint32_t>(o));
     const auto& c = rbf.centers();

@@ -72,3 +72,19 @@ TEST(FitMapperTest, FittedMapperReproducesTheTargets) {
 
 }  // namespace
 }  // namespace mimic
+
+namespace mimic {
+namespace {
+
+TEST(PairByTargetTest, MeasuresTheScoreNoiseOfEachRegion) {
+  std::vector<CalibrationTarget> targets = {{"a", NeutralMotorVector()}};
+  // Left-eye scores alternate ±0.1 around their mean in one coordinate.
+  auto sets = PairByTarget(targets, {Frame(0, 0.9f, 0.5f, 1), Frame(0, 1.1f, 0.5f, 1)},
+                           Coupling::kDecoupled);
+  ASSERT_TRUE(sets.ok());
+  EXPECT_NEAR((*sets)[0].noise_rms, 0.1, 1e-6);
+  EXPECT_NEAR((*sets)[1].noise_rms, 0.0, 1e-6);  // mouth held still
+}
+
+}  // namespace
+}  // namespace mimic

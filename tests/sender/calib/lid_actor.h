@@ -1,13 +1,14 @@
-// Test helper: the still-photo actor with eyelids. The photo cannot blink,
+// Test helper: the still-photo actor with eyelids and a jaw. The photo cannot blink,
 // so the upper lids are drawn: each eye (found once with the tracker's
 // Haar face + eye locator) is covered from the top down to a fraction
 // `blink` of its height by lid skin — the skin band just above the eye,
 // column by column, stretched down — with a dark lash line at the lid's
 // edge and a soft boundary. Drawn before lighting and noise, which are
 // applied here as the still actor does (pixel = gain * scene + offset + n).
-// Truth: upper_eyelid_l / _r = the blink amounts (subject's sides; the
-// subject's left eye is on the image right), plus the still actor's smile
-// and surprise.
+// The jaw is added the same way: the lower face is warped down and the
+// lips part over a dark opening. Truth: upper_eyelid_l / _r = the blink
+// amounts (subject's sides; the subject's left eye is on the image right),
+// jaw_open = the jaw amount, plus the still actor's smile and surprise.
 #pragma once
 
 #include <cmath>
@@ -20,6 +21,7 @@
 #include "sender/capture/still_actor_source.h"
 #include "sender/track/face_locator.h"
 #include "sender/track/tracker.h"
+#include "tests/sender/calib/closed_loop.h"
 #include "tests/sender/track/still_actor.h"
 
 namespace mimic::testing {
@@ -28,6 +30,7 @@ struct LidState {
   ActorState actor;  // pose, smile, surprise, lighting
   float blink_left = 0;   // subject's left upper lid, [0, 1]
   float blink_right = 0;
+  float jaw = 0;          // jaw opening, [0, 1]
 };
 
 class LidActor final : public Source {
@@ -61,6 +64,7 @@ class LidActor final : public Source {
     Frame f = still_->Render(clean, index);
     cv::Mat scene;
     f.grey.convertTo(scene, CV_32F);
+    if (s.jaw > 0.01f) OpenJaw(&scene, s.actor, std::fmin(s.jaw, 1.0f));
     DrawLid(&scene, s.actor, eye_left_, s.blink_left);
     DrawLid(&scene, s.actor, eye_right_, s.blink_right);
     cv::Mat lit = scene * s.actor.gain + s.actor.offset;
@@ -75,6 +79,7 @@ class LidActor final : public Source {
     f.truth->noise_sigma = s.actor.noise_sigma;
     f.truth->y[kUpperEyelidL] = s.blink_left;
     f.truth->y[kUpperEyelidR] = s.blink_right;
+    f.truth->y[kJawOpen] = s.jaw;
     return f;
   }
 
@@ -118,6 +123,46 @@ class LidActor final : public Source {
       eye_right_ = to_eye(cv::Point2f(n.pose.tx + r.cx * kFaceWidth, n.pose.ty + r.cy * kFaceWidth));
     }
     return true;
+  }
+
+  // Jaw: everything below the mouth line moves down (most at the chin,
+  // fading toward the cheeks), and the lips part over a dark opening.
+  void OpenJaw(cv::Mat* scene, const ActorState& s, float jaw) const {
+    const float k = kFaceWidth * s.pose.scale;
+    const float c = std::cos(s.pose.roll), sn = std::sin(s.pose.roll);
+    constexpr float kMouthY = 0.26f, kDrop = 0.09f;  // face widths
+    cv::Mat mx(scene->size(), CV_32F), my(scene->size(), CV_32F);
+    for (int y = 0; y < scene->rows; ++y) {
+      for (int x = 0; x < scene->cols; ++x) {
+        const float qx = x - s.pose.tx, qy = y - s.pose.ty;
+        float ux = (c * qx + sn * qy) / k, uy = (-sn * qx + c * qy) / k;
+        const float below = SmoothStep((uy - kMouthY + 0.02f) / 0.04f);
+        const float side = std::exp(-ux * ux / (2 * 0.16f * 0.16f));
+        const float fade = SmoothStep((0.62f - uy) / 0.12f);
+        uy -= jaw * kDrop * below * side * fade;
+        mx.at<float>(y, x) = s.pose.tx + k * (c * ux - sn * uy);
+        my.at<float>(y, x) = s.pose.ty + k * (sn * ux + c * uy);
+      }
+    }
+    cv::Mat warped;
+    cv::remap(*scene, warped, mx, my, cv::INTER_LINEAR, cv::BORDER_REFLECT);
+    cv::Mat hole(scene->size(), CV_32F, cv::Scalar(0));
+    const cv::Point2f centre(s.pose.tx + k * (-sn * (kMouthY + 0.5f * jaw * kDrop)),
+                             s.pose.ty + k * (c * (kMouthY + 0.5f * jaw * kDrop)));
+    cv::ellipse(hole, cv::RotatedRect(centre, cv::Size2f(0.17f * k, jaw * kDrop * k),
+                                      s.pose.roll * 57.2957795f),
+                cv::Scalar(1.0), -1, cv::LINE_AA);
+    cv::GaussianBlur(hole, hole, cv::Size(5, 5), 1.0);
+    *scene = warped + hole.mul(cv::Scalar(45.0f) - warped);
+    // Upper teeth show under the upper lip as the jaw drops.
+    cv::Mat teeth(scene->size(), CV_32F, cv::Scalar(0));
+    const float th = 0.3f * jaw * kDrop;
+    const cv::Point2f tc(s.pose.tx + k * (-sn * (kMouthY + 0.5f * th)),
+                         s.pose.ty + k * (c * (kMouthY + 0.5f * th)));
+    cv::ellipse(teeth, cv::RotatedRect(tc, cv::Size2f(0.13f * k, th * k), s.pose.roll * 57.2957795f),
+                cv::Scalar(1.0), -1, cv::LINE_AA);
+    cv::GaussianBlur(teeth, teeth, cv::Size(3, 3), 0.8);
+    *scene = *scene + teeth.mul(cv::Scalar(180.0f) - *scene);
   }
 
   void DrawLid(cv::Mat* scene, const ActorState& s, const Eye& eye, float blink) const {
