@@ -1,0 +1,219 @@
+// mimic-calibrate: makes a calibration profile from a recording (paper §5,
+// model-driven): frames are tracked with view clustering, the frames
+// inside each labelled segment are paired with that segment's target
+// expression, the RBF interpolators are fitted and the profile is written
+// atomically. `--synthetic` records the same from the still-photo
+// synthetic actor performing a scripted session instead of a video.
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "common/base/flags.h"
+#include "common/base/progress.h"
+#include "sender/calib/calibrator.h"
+#include "sender/calib/session.h"
+#include "sender/calib/targets.h"
+#include "sender/capture/source.h"
+#include "sender/capture/still_actor_source.h"
+#include "sender/profile/profile_io.h"
+
+namespace mimic {
+namespace {
+
+StatusOr<cv::Rect> ParseRoi(const std::string& text) {
+  int x, y, w, h;
+  char tail;
+  if (std::sscanf(text.c_str(), "%d,%d,%d,%d%c", &x, &y, &w, &h, &tail) != 4 || w <= 0 || h <= 0) {
+    return InvalidArgument("bad --roi '" + text + "' (expected X,Y,W,H in pixels)");
+  }
+  return cv::Rect(x, y, w, h);
+}
+
+StatusOr<CalibrationTarget> ResolveTarget(const std::string& label,
+                                          const std::vector<CalibrationTarget>& defined) {
+  for (const auto& t : defined) {
+    if (t.name == label) return t;
+  }
+  return BuiltinTarget(label);
+}
+
+// The synthetic session: neutral, smile, surprise at half and full, on
+// the still actor (which renders exactly these two expressions).
+struct SyntheticPlan {
+  std::vector<CalibrationTarget> targets;
+  std::vector<float> smile, surprise;
+};
+
+SyntheticPlan MakeSyntheticPlan() {
+  SyntheticPlan p;
+  const struct { const char* name; float smile, surprise; } kSteps[] = {
+      {"neutral", 0, 0}, {"smile_half", 0.5f, 0}, {"smile", 1, 0}, {"surprise_half", 0, 0.5f},
+      {"surprise", 0, 1}, {"neutral_again", 0, 0}};
+  for (const auto& s : kSteps) {
+    MotorVector y = NeutralMotorVector();
+    y[kZygomaticMajorL] = y[kZygomaticMajorR] = s.smile;
+    y[kFrontalisInnerL] = y[kFrontalisInnerR] = s.surprise;
+    p.targets.push_back({s.name, y});
+    p.smile.push_back(s.smile);
+    p.surprise.push_back(s.surprise);
+  }
+  return p;
+}
+
+}  // namespace
+}  // namespace mimic
+
+int main(int argc, char** argv) {
+  std::string video, out, roi, coupling = "decoupled", kernel = "linear", user;
+  std::string still = "/usr/share/doc/facedetect/examples/grace_hopper_512x512.jpg";
+  std::vector<std::string> segments, expressions;
+  bool synthetic = false, user_driven = false;
+  double theta = 0.7, width = 1.0;
+  mimic::Flags flags(
+      "mimic-calibrate", "--out PROFILE (--video FILE --segment A-Bs=LABEL ... | --synthetic)",
+      "Calibrates Mimic's perception-to-action mapping (paper section 5) and writes a\n"
+      "profile. Model-driven from a recording: each --segment says which target\n"
+      "expression the user was mimicking between two times; frames are tracked with\n"
+      "view clustering, paired with the targets, and RBF interpolators fitted.\n"
+      "Built-in targets: neutral, smile, surprise, frown, jaw_open, blink, blink_l,\n"
+      "blink_r, pucker; others with --expression NAME=control:value,...\n"
+      "--synthetic calibrates on the still-photo synthetic actor instead.");
+  flags.AddString("video", &video, "recording to calibrate from (any FFmpeg-readable file)", "FILE");
+  flags.AddList("segment", &segments, "labelled time range, e.g. 0-2s=neutral (repeatable)", "A-Bs=LABEL");
+  flags.AddList("expression", &expressions, "define a target: NAME=control:value,...", "SPEC");
+  flags.AddBool("synthetic", &synthetic, "calibrate on the synthetic still-photo actor");
+  flags.AddString("still", &still, "photo for --synthetic", "FILE");
+  flags.AddBool("user-driven", &user_driven, "derive targets from optical flow (needs the face model)");
+  flags.AddString("out", &out, "profile to write (atomically)", "PROFILE");
+  flags.AddString("roi", &roi, "initial face window X,Y,W,H (default: Haar cascade)", "X,Y,W,H");
+  flags.AddString("coupling", &coupling, "decoupled (per region) or full_face", "MODE");
+  flags.AddString("kernel", &kernel, "RBF kernel: linear, gaussian, multiquadric, thin_plate", "NAME");
+  flags.AddDouble("kernel-width", &width, "width for gaussian and multiquadric kernels");
+  flags.AddDouble("theta", &theta, "view clustering threshold (paper: 0.7)");
+  flags.AddString("user", &user, "user name stored in the profile", "NAME");
+  return mimic::RunMain(flags, argc, argv, [&]() -> mimic::StatusOr<int> {
+    using namespace mimic;
+    if (out.empty()) return InvalidArgument("--out PROFILE is required");
+    if (user_driven) {
+      return Unsupported(
+          "--user-driven needs the face model's muscle displacement fields, which this build "
+          "does not have yet; use --segment (model-driven)");
+    }
+    if (synthetic == !video.empty()) return InvalidArgument("give exactly one of --video and --synthetic");
+    CalibratorOptions options;
+    options.user_name = user;
+    options.created_by = "mimic-calibrate 0.1";
+    options.tracker.theta = static_cast<float>(theta);
+    if (coupling == "full_face") {
+      options.coupling = Coupling::kFullFace;
+    } else if (coupling != "decoupled") {
+      return InvalidArgument("--coupling must be decoupled or full_face");
+    }
+    MIMIC_ASSIGN_OR_RETURN(options.rbf.kernel, ParseRbfKernel(kernel));
+    options.rbf.width = static_cast<float>(width);
+    if (!roi.empty()) {
+      MIMIC_ASSIGN_OR_RETURN(cv::Rect r, ParseRoi(roi));
+      options.tracker.roi = r;
+    }
+
+    std::unique_ptr<Source> source;
+    std::vector<CalibrationTarget> targets;
+    std::function<int(double)> label_at;
+    std::unique_ptr<ModelDrivenSession> session;
+    if (synthetic) {
+      const SyntheticPlan plan = MakeSyntheticPlan();
+      SessionOptions so;
+      so.countdown_s = 0.5;
+      so.hold_s = 1.0;
+      so.settle_s = 0.2;
+      MIMIC_ASSIGN_OR_RETURN(ModelDrivenSession s, ModelDrivenSession::Create(plan.targets, so));
+      session = std::make_unique<ModelDrivenSession>(std::move(s));
+      StillActorOptions ao;
+      ao.image_path = still;
+      ao.frame_count = static_cast<int64_t>(session->duration_s() * ao.fps);
+      const ModelDrivenSession* sp = session.get();
+      ao.script = [sp, plan, fps = ao.fps](int64_t i) {
+        ActorState st;
+        st.pose.tx = 159;
+        st.pose.ty = 119;
+        st.noise_sigma = 4;
+        const auto step = sp->At(i / fps);
+        const int k = step.target < 0 ? static_cast<int>(plan.targets.size()) - 1 : step.target;
+        const int from = k > 0 ? k - 1 : 0;
+        float a = 1;
+        if (step.phase == ModelDrivenSession::Phase::kCountdown) {
+          a = static_cast<float>(1 - step.remaining_s / sp->options().countdown_s);
+        }
+        st.smile = plan.smile[from] + a * (plan.smile[k] - plan.smile[from]);
+        st.surprise = plan.surprise[from] + a * (plan.surprise[k] - plan.surprise[from]);
+        return st;
+      };
+      MIMIC_ASSIGN_OR_RETURN(auto actor, StillActorSource::Open(std::move(ao)));
+      source = std::move(actor);
+      targets = plan.targets;
+      label_at = [sp](double t) { return sp->LabelFor(t); };
+    } else {
+      std::vector<CalibrationTarget> defined;
+      for (const auto& e : expressions) {
+        MIMIC_ASSIGN_OR_RETURN(CalibrationTarget t, ParseTarget(e));
+        defined.push_back(t);
+      }
+      std::vector<LabelledSegment> segs;
+      for (const auto& s : segments) {
+        MIMIC_ASSIGN_OR_RETURN(LabelledSegment seg, ParseSegment(s));
+        segs.push_back(seg);
+      }
+      MIMIC_ASSIGN_OR_RETURN(segs, CheckSegments(std::move(segs)));
+      // One target per distinct label, in order of first appearance.
+      std::vector<int> segment_target;
+      for (const auto& seg : segs) {
+        int idx = -1;
+        for (size_t k = 0; k < targets.size(); ++k) {
+          if (targets[k].name == seg.label) idx = static_cast<int>(k);
+        }
+        if (idx < 0) {
+          MIMIC_ASSIGN_OR_RETURN(CalibrationTarget t, ResolveTarget(seg.label, defined));
+          targets.push_back(t);
+          idx = static_cast<int>(targets.size()) - 1;
+        }
+        segment_target.push_back(idx);
+      }
+      MIMIC_ASSIGN_OR_RETURN(source, OpenSource(video));
+      label_at = [segs, segment_target](double t) {
+        const int s = SegmentAt(segs, t);
+        return s < 0 ? -1 : segment_target[s];
+      };
+    }
+
+    MIMIC_ASSIGN_OR_RETURN(std::unique_ptr<Calibrator> calibrator, Calibrator::Create(options));
+    const int64_t total = source->info().frame_count > 0 ? source->info().frame_count : 0;
+    {
+      ProgressBar bar("track", total);
+      int64_t n = 0;
+      while (!source->AtEnd()) {
+        MIMIC_ASSIGN_OR_RETURN(Frame frame, source->Next());
+        MIMIC_RETURN_IF_ERROR(calibrator->AddFrame(frame, label_at(frame.capture_time * 1e-6)));
+        bar.Update(++n);
+      }
+      bar.Done();
+    }
+    std::unique_ptr<ProgressBar> fit_bar;
+    MIMIC_ASSIGN_OR_RETURN(
+        CalibrationResult result,
+        calibrator->FinishModelDriven(targets, [&](int64_t done, int64_t all) {
+          if (!fit_bar) fit_bar = std::make_unique<ProgressBar>("fit", all);
+          fit_bar->Update(done);
+        }));
+    if (fit_bar) fit_bar->Done();
+    MIMIC_RETURN_IF_ERROR(SaveProfile(result.profile, out));
+    std::printf("%s: %lld frames (%lld without a face), %zu labelled; views: face %d, eyes %d/%d, "
+                "brows %d/%d, mouth %d; %d targets; %s coupling\n",
+                out.c_str(), static_cast<long long>(calibrator->frames_seen()),
+                static_cast<long long>(calibrator->frames_lost()), calibrator->kept().size(),
+                result.views[0], result.views[1], result.views[2], result.views[3],
+                result.views[4], result.views[5], static_cast<int>(targets.size()),
+                CouplingName(options.coupling));
+    return kExitOk;
+  });
+}
