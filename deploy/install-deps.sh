@@ -18,8 +18,6 @@ PACKAGES=(
   iproute2 python3
   libpng-dev
   facedetect
-  facedetect
-  libpng-dev
 )
 
 missing=()
