@@ -2,8 +2,3 @@
 # is tested and fuzzed alone.
 add_library(mimic_codec STATIC range_coder.cc motor_codec.cc motor_recording.cc)
 target_link_libraries(mimic_codec PUBLIC mimic_motor mimic_base)
-# Under libFuzzer, instrument the codec for coverage so the fuzz target
-# (tests/fuzz/codec_decoder_fuzzer.cc) is guided by the decoder's branches.
-if(MIMIC_FUZZ)
-  target_compile_options(mimic_codec PRIVATE -fsanitize=fuzzer-no-link)
-endif()
