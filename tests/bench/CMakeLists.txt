@@ -9,3 +9,4 @@ endfunction()
 
 mimic_add_bench(wire_bench SOURCES wire_bench.cc LIBS mimic_proto mimic_motor)
 mimic_add_bench(mapping_bench SOURCES mapping_bench.cc LIBS mimic_map)
+mimic_add_bench(calibration_bench SOURCES calibration_bench.cc LIBS mimic_calib mimic_capture)
