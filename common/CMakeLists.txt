@@ -3,3 +3,5 @@
 add_subdirectory(base)
 add_subdirectory(motor)
 add_subdirectory(tools)
+add_subdirectory(face)
+add_subdirectory(render)

@@ -21,8 +21,9 @@
 //   5. sub-pixel position from a parabola through the scores around the
 //      peak (position only; X stays the lattice unit's scores).
 // SearchBruteForce() evaluates every unit of every view over the whole
-// window with cv::matchTemplate — the reference the benchmark compares
-// against.
+// window with cv::matchTemplate (TM_CCOEFF_NORMED on each unit's bounding
+// box, unweighted: its masked mode is twice as slow again here) — the
+// reference the benchmark compares against.
 //
 // Geometry: a RegionTransform (t, s, roll) maps canonical window point u
 // (level-0 pixels, scale 1, centre c = ((W-1)/2, (H-1)/2)) to the image
@@ -47,13 +48,13 @@ namespace mimic {
 
 struct NetworkConfig {
   cv::Size window;  // canonical window, level-0 pixels at scale 1
-  int num_scales = 7;
+  int num_scales = 11;  // 1.07^-5 .. 1.07^5 = 0.71 .. 1.40
   float scale_step = 1.07f;
   int num_rolls = 7;
   float roll_step = 0.0698132f;  // 4 degrees
   // The fine (scoring) level is the first whose scale-1 window fits in
   // this many pixels on its longer side.
-  int max_template_dim = 40;
+  int max_template_dim = 64;
   // Climb over scale/roll units (full face); false takes the prior's
   // nearest unit (parts, whose scale and roll come from the face).
   bool search_pose = true;
@@ -107,7 +108,7 @@ class CorrelationNetwork {
  private:
   struct Units {
     std::vector<UnitTemplate> fine, coarse;  // [scale * num_rolls + roll]
-    std::vector<cv::Mat> fine_dense, fine_mask;  // for the brute-force reference
+    std::vector<cv::Mat> fine_dense;  // bounding-box images, for the brute-force reference
   };
   int UnitIndex(int si, int ri) const { return si * config_.num_rolls + ri; }
   int NearestScale(float s) const;
@@ -117,12 +118,17 @@ class CorrelationNetwork {
   void Climb(const ImagePyramid& pyramid, int view, int unit, int* x, int* y, float* score,
              int* evaluations) const;
   void Finish(const ImagePyramid& pyramid, int unit, int x, int y, NetworkResult* r) const;
+  // s R(roll) p: a canonical offset as an image offset under t.
+  cv::Point2f ToImage(const RegionTransform& t, cv::Point2f canonical) const;
 
   NetworkConfig config_;
   int fine_level_ = 0;
   std::vector<float> scales_, rolls_;
   std::vector<View> views_;
   std::vector<Units> units_;  // per view
+  // Per view: where its cut's centre sits relative to the window asked for
+  // (canonical level-0 pixels; under one fine-level pixel).
+  std::vector<cv::Point2f> anchors_;
 };
 
 }  // namespace mimic

@@ -8,5 +8,7 @@ function(mimic_add_bench name)
 endfunction()
 
 mimic_add_bench(wire_bench SOURCES wire_bench.cc LIBS mimic_proto mimic_motor)
+mimic_add_bench(track_bench SOURCES track_bench.cc LIBS mimic_track)
+mimic_add_bench(render_bench SOURCES render_bench.cc LIBS mimic_render mimic_render_test_mesh)
 mimic_add_bench(mapping_bench SOURCES mapping_bench.cc LIBS mimic_map)
 mimic_add_bench(calibration_bench SOURCES calibration_bench.cc LIBS mimic_calib mimic_capture)
