@@ -14,6 +14,4 @@ target_compile_definitions(codec_bench PRIVATE MIMIC_SOURCE_DIR="${PROJECT_SOURC
 mimic_add_bench(mapping_bench SOURCES mapping_bench.cc LIBS mimic_map)
 mimic_add_bench(face_bench SOURCES face_bench.cc LIBS mimic_face)
 mimic_add_bench(render_bench SOURCES render_bench.cc LIBS mimic_render mimic_face)
-mimic_add_bench(render_bench SOURCES render_bench.cc LIBS mimic_render mimic_render_test_mesh)
-mimic_add_bench(mapping_bench SOURCES mapping_bench.cc LIBS mimic_map)
 mimic_add_bench(calibration_bench SOURCES calibration_bench.cc LIBS mimic_calib mimic_capture)
