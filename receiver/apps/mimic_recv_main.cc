@@ -292,6 +292,8 @@ StatusOr<int> Run(const Options& o) {
   Micros next = start;
   Micros last_status = start;
   int64_t rendered = 0;
+  bool started = false;
+  int64_t written = 0;
   while (!g_stop && !feed->Finished() && !renderer->ShouldClose()) {
     const Micros now = clock.NowMicros();
     if (o.duration_s > 0 && now - start >= static_cast<Micros>(o.duration_s * 1e6)) break;
@@ -308,14 +310,18 @@ StatusOr<int> Run(const Options& o) {
     face.SetActivations(frame.motor);
     face.Step(1.0 / o.fps);
     MIMIC_RETURN_IF_ERROR(renderer->Render(face.mesh(), frame.motor));
-    if (video || !o.out_frames.empty()) {
+    // Files start with the first played frame, so they line up with the
+    // sender's input instead of opening with seconds of waiting.
+    if (frame.state == PlayoutState::kPlaying) started = true;
+    if (started && (video || !o.out_frames.empty())) {
       MIMIC_ASSIGN_OR_RETURN(RgbImage image, renderer->ReadImage());
       if (video) MIMIC_RETURN_IF_ERROR(video->Write(image));
       if (!o.out_frames.empty()) {
         char name[64];
-        std::snprintf(name, sizeof(name), "/face_%06lld.png", static_cast<long long>(rendered));
+        std::snprintf(name, sizeof(name), "/face_%06lld.png", static_cast<long long>(written));
         MIMIC_RETURN_IF_ERROR(WritePng(o.out_frames + name, image));
       }
+      ++written;
     }
     renderer->Present();
     const Micros shown = clock.NowMicros();

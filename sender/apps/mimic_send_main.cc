@@ -57,6 +57,8 @@ struct Options {
   std::string csv;
   std::string stats_json;
   bool realtime = true;
+  bool loop = false;
+  double duration_s = 0;
   int64_t max_frames = 0;
   double linger_s = 0.5;
   std::string name = "mimic-send";
@@ -137,8 +139,7 @@ StatusOr<int> Run(const Options& o) {
   }
 
   MIMIC_ASSIGN_OR_RETURN(SenderSetup setup, PrepareSender(o.setup));
-  Source& source = *setup.source;
-  const double fps = source.info().fps > 0 ? source.info().fps : 30.0;
+  const double fps = setup.source->info().fps > 0 ? setup.source->info().fps : 30.0;
 
   MotorCodecConfig codec;
   codec.frames_per_bundle = static_cast<int>(o.bundle);
@@ -172,7 +173,7 @@ StatusOr<int> Run(const Options& o) {
 
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
-  const int64_t total = o.max_frames > 0 ? o.max_frames : source.info().frame_count;
+  const int64_t total = o.max_frames > 0 ? o.max_frames : setup.source->info().frame_count;
   std::unique_ptr<ProgressBar> progress;
   if (!o.realtime && total > 0) progress = std::make_unique<ProgressBar>("stream", total);
 
@@ -180,31 +181,34 @@ StatusOr<int> Run(const Options& o) {
   // so a video behaves like a camera; capture time = when a frame is taken.
   const Micros wall0 = clock.NowMicros();
   Micros media0 = -1;
+  Micros wall0_loop = wall0;
   int64_t frames = 0, found = 0;
   double analysis_us_total = 0;
   uint32_t frame_number = 0;
   MotorVector last_y = NeutralMotorVector();
   Micros last_status = wall0;
-  bool pending_frame = !setup.calibration_tail.empty();
-  size_t tail_index = 0;
   while (!g_stop) {
     if (o.max_frames > 0 && frames >= o.max_frames) break;
-    Frame frame;
-    if (pending_frame && tail_index < setup.calibration_tail.size()) {
-      frame = setup.calibration_tail[tail_index++];
-    } else {
-      if (source.AtEnd()) break;
-      auto next = source.Next();
-      if (!next.ok()) {
-        if (source.AtEnd()) break;
-        stop_link();
-        return next.status();
-      }
-      frame = std::move(*next);
+    if (o.duration_s > 0 && clock.NowMicros() - wall0 >= static_cast<Micros>(o.duration_s * 1e6)) {
+      break;
     }
+    if (setup.source->AtEnd()) {
+      if (!o.loop) break;
+      // A clip played on repeat: reopen it and keep the media clock going.
+      MIMIC_ASSIGN_OR_RETURN(setup.source, OpenSource(o.setup.input));
+      media0 = -1;
+      wall0_loop = clock.NowMicros();
+      continue;
+    }
+    auto next = setup.source->Next();
+    if (!next.ok()) {
+      stop_link();
+      return next.status();
+    }
+    Frame frame = std::move(*next);
     if (o.realtime) {
       if (media0 < 0) media0 = frame.capture_time;
-      const Micros due = wall0 + (frame.capture_time - media0);
+      const Micros due = wall0_loop + (frame.capture_time - media0);
       const Micros now = clock.NowMicros();
       if (due > now) std::this_thread::sleep_for(std::chrono::microseconds(due - now));
     }
@@ -323,6 +327,8 @@ int main(int argc, char** argv) {
                   "FILE");
   flags.AddBool("realtime", &o.realtime, "pace a video file at its frame rate, like a camera");
   flags.AddInt("max-frames", &o.max_frames, "stop after this many frames (0 = all)");
+  flags.AddBool("loop", &o.loop, "play a video file on repeat");
+  flags.AddDouble("duration", &o.duration_s, "stop after this many seconds (0 = at the end)", "S");
   flags.AddDouble("linger", &o.linger_s, "seconds to keep the session open after the last frame");
   flags.AddString("name", &o.name, "name shown to the receiver");
   flags.AddString("log-level", &o.log_level, "debug, info, warn or error");

@@ -1,0 +1,162 @@
+// mimic-call: one party of a two-party Mimic call. Starts this party's
+// receiver (mimic-recv: the far face in a window) and sender (mimic-send:
+// this face, tracked and streamed to the peer) as child processes, and
+// ends both cleanly on Ctrl-C, when the peer leaves, or when either fails.
+//
+//   party A: mimic-call --listen 5004 --peer B_HOST:5004 --camera 0
+//   party B: mimic-call --listen 5004 --peer A_HOST:5004 --camera 0
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cstring>
+#include <filesystem>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "common/base/flags.h"
+#include "common/base/log.h"
+
+extern char** environ;
+
+namespace mimic {
+namespace {
+
+volatile sig_atomic_t g_signal = 0;
+void OnSignal(int sig) { g_signal = sig; }
+
+std::string SiblingProgram(const std::string& name) {
+  std::error_code ec;
+  const auto self = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const auto candidate = self.parent_path() / name;
+    if (::access(candidate.c_str(), X_OK) == 0) return candidate.string();
+  }
+  return name;  // from PATH
+}
+
+StatusOr<pid_t> Spawn(const std::vector<std::string>& args) {
+  std::vector<char*> argv;
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  pid_t pid = -1;
+  const int rc = posix_spawnp(&pid, args[0].c_str(), nullptr, nullptr, argv.data(), environ);
+  if (rc != 0) return IoError("cannot start " + args[0] + ": " + std::strerror(rc));
+  return pid;
+}
+
+}  // namespace
+}  // namespace mimic
+
+int main(int argc, char** argv) {
+  std::string listen = "5004", peer, key, video, profile, save_profile, record, name = "mimic";
+  int64_t camera = -1;
+  bool headless = false;
+  double duration = 0, calibrate_seconds = 12;
+  mimic::Flags flags(
+      "mimic-call", "--listen PORT --peer HOST:PORT (--camera N | --video FILE) [options]",
+      "One party of a two-party Mimic call: shows the far face in a window (the\n"
+      "peer's muscle activations driving the 3-D face) and streams your own face's\n"
+      "activations to the peer. Run the same command on the other machine with the\n"
+      "addresses swapped. Ctrl-C ends the call; so does the peer leaving.");
+  flags.AddString("listen", &listen, "UDP port (or HOST:PORT) to receive the peer on", "PORT");
+  flags.AddString("peer", &peer, "the other party's mimic-call address", "HOST:PORT");
+  flags.AddString("key", &key, "pre-shared passphrase, the same on both sides", "PASS");
+  flags.AddInt("camera", &camera, "camera index to track your face from");
+  flags.AddString("video", &video, "a video of your face instead of a camera", "FILE");
+  flags.AddString("profile", &profile, "saved calibration profile (skips calibration)", "FILE");
+  flags.AddString("save-profile", &save_profile, "save the calibration for next time", "FILE");
+  flags.AddDouble("calibrate-seconds", &calibrate_seconds,
+                  "without --profile: seconds of your face to calibrate on", "S");
+  flags.AddString("record", &record, "also record your outgoing activations", "FILE");
+  flags.AddBool("headless", &headless, "no window: render the far face off-screen (tests)");
+  flags.AddDouble("duration", &duration, "hang up after this many seconds (0 = never)", "S");
+  flags.AddString("name", &name, "your name, shown to the peer");
+  return mimic::RunMain(flags, argc, argv, [&]() -> mimic::StatusOr<int> {
+    using namespace mimic;
+    if (peer.empty()) return InvalidArgument("--peer HOST:PORT is required");
+    if ((camera >= 0) == !video.empty()) {
+      return InvalidArgument("give exactly one of --camera N and --video FILE");
+    }
+    std::string listen_spec = listen.find(':') == std::string::npos ? "0.0.0.0:" + listen : listen;
+    std::vector<std::string> recv = {SiblingProgram("mimic-recv"), "--listen", listen_spec,
+                                     "--exit-on-bye", "--name", name};
+    if (!headless) recv.push_back("--window");
+    std::vector<std::string> send = {SiblingProgram("mimic-send"),
+                                     "--input", video.empty() ? "camera:" + std::to_string(camera)
+                                                              : video,
+                                     "--peer", peer, "--name", name};
+    if (!key.empty()) {
+      for (auto* v : {&recv, &send}) {
+        v->push_back("--key");
+        v->push_back(key);
+      }
+    }
+    if (!profile.empty()) send.insert(send.end(), {"--profile", profile});
+    if (!save_profile.empty()) send.insert(send.end(), {"--save-profile", save_profile});
+    if (!record.empty()) send.insert(send.end(), {"--record", record});
+    send.insert(send.end(), {"--calibrate-seconds", std::to_string(calibrate_seconds)});
+    // A video stands in for a camera: it plays on repeat for the call.
+    if (!video.empty()) send.push_back("--loop");
+    if (duration > 0) {
+      recv.insert(recv.end(), {"--duration", std::to_string(duration)});
+      send.insert(send.end(), {"--duration", std::to_string(duration)});
+    }
+
+    struct sigaction sa {};
+    sa.sa_handler = OnSignal;
+    sigaction(SIGINT, &sa, nullptr);
+    sigaction(SIGTERM, &sa, nullptr);
+
+    MIMIC_ASSIGN_OR_RETURN(pid_t recv_pid, Spawn(recv));
+    auto sender = Spawn(send);
+    if (!sender.ok()) {
+      ::kill(recv_pid, SIGTERM);
+      ::waitpid(recv_pid, nullptr, 0);
+      return sender.status();
+    }
+    pid_t send_pid = *sender;
+    MIMIC_LOG_INFO("call: receiving on %s, sending to %s (sender pid %d, receiver pid %d)",
+                   listen_spec.c_str(), peer.c_str(), send_pid, recv_pid);
+
+    const auto start = std::chrono::steady_clock::now();
+    int recv_status = 0, send_status = 0;
+    bool recv_done = false, send_done = false, hung_up = false;
+    while (!(recv_done && send_done)) {
+      if (g_signal != 0 || (duration > 0 && std::chrono::steady_clock::now() - start >
+                                                std::chrono::duration<double>(duration + 30))) {
+        if (!hung_up) {
+          MIMIC_LOG_INFO("call: hanging up");
+          hung_up = true;
+          if (!send_done) ::kill(send_pid, SIGINT);
+          if (!recv_done) ::kill(recv_pid, SIGINT);
+        }
+      }
+      if (!recv_done && ::waitpid(recv_pid, &recv_status, WNOHANG) == recv_pid) {
+        recv_done = true;
+        MIMIC_LOG_INFO("call: far side ended");
+        if (!send_done) ::kill(send_pid, SIGINT);
+      }
+      if (!send_done && ::waitpid(send_pid, &send_status, WNOHANG) == send_pid) {
+        send_done = true;
+        if (!recv_done && (!WIFEXITED(send_status) || WEXITSTATUS(send_status) != 0) &&
+            !hung_up) {
+          MIMIC_LOG_WARN("call: sender stopped (exit %d); ending the call",
+                         WIFEXITED(send_status) ? WEXITSTATUS(send_status) : -1);
+          ::kill(recv_pid, SIGINT);
+        }
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+    auto ok = [](int status) {
+      return WIFEXITED(status) && (WEXITSTATUS(status) == 0 || WEXITSTATUS(status) == 130);
+    };
+    if (!ok(recv_status)) return Unavailable("receiver failed (see its error above)");
+    if (!ok(send_status)) return Unavailable("sender failed (see its error above)");
+    return g_signal ? kExitInterrupted : kExitOk;
+  });
+}
