@@ -41,8 +41,8 @@ namespace {
 
 using Field = SkinDynamics::Field;
 
-constexpr double kJawOmega = 32.0;  // rad/s
-constexpr double kLidOmega = 55.0;  // rad/s
+constexpr double kJawOmega = 32.0;       // rad/s
+constexpr double kLidOmega = 55.0;       // rad/s
 constexpr float kEyeGuardMargin = 0.4f;  // mm between eyeball and any skin
 // Longer calls than this put the face in equilibrium instead of stepping:
 // the slowest mode has long settled.
@@ -60,15 +60,21 @@ struct Actuator {
 };
 
 struct Kinematics {
-  double jaw = 0;           // jaw_open actuator state
+  double jaw = 0;  // jaw_open actuator state
   double blink[2] = {0, 0};
   double squint[2] = {0, 0};
 };
 
 Eigen::Vector3f RotateX(const Eigen::Vector3f& rel, double angle) {
-  // (R_x(angle) - I) rel, exact zero for angle 0.
+  // (R_x(angle) - I) rel, exact zero for angle 0. Jaw and lid angles stay
+  // below 0.8 rad, where these Taylor series are exact to < 1e-6 and much
+  // cheaper than sincos for the thousands of vertices rotated per step.
   if (angle == 0.0) return Eigen::Vector3f::Zero();
-  const double c = std::cos(angle) - 1.0, s = std::sin(angle);
+  const double a2 = angle * angle;
+  const double s =
+      angle * (1.0 - a2 / 6.0 * (1.0 - a2 / 20.0 * (1.0 - a2 / 42.0 * (1.0 - a2 / 72.0))));
+  const double c =
+      -a2 / 2.0 * (1.0 - a2 / 12.0 * (1.0 - a2 / 30.0 * (1.0 - a2 / 56.0 * (1.0 - a2 / 90.0))));
   return Eigen::Vector3f(0.f, static_cast<float>(c * rel.y() - s * rel.z()),
                          static_cast<float>(s * rel.y() + c * rel.z()));
 }
@@ -299,8 +305,8 @@ void FaceModel::Step(double seconds) {
     stepped = true;
   }
   if (!stepped) return;
-  if (t.isZero() && m.jaw.x == 0 && m.blink[0].x == 0 && m.blink[1].x == 0 &&
-      m.squint[0].x == 0 && m.squint[1].x == 0) {
+  if (t.isZero() && m.jaw.x == 0 && m.blink[0].x == 0 && m.blink[1].x == 0 && m.squint[0].x == 0 &&
+      m.squint[1].x == 0) {
     m.dyn->SnapToRest(1e-6, 1e-5);
   }
   m.mesh_stale = true;
