@@ -45,6 +45,15 @@ def machine():
     return f"{cpu}, {os.cpu_count()} cores, {platform.system()} {platform.release()}"
 
 
+def time_unit(name):
+    """The last _ns/_us/_ms token of a metric name: face.physics_ms_per_frame -> ms."""
+    tokens = name.split(".")[-1].split("_")
+    for token in reversed(tokens):
+        if token in SCALE:
+            return token
+    return None
+
+
 def from_google_benchmark(path):
     with open(path) as f:
         data = json.load(f)
@@ -53,9 +62,9 @@ def from_google_benchmark(path):
         if b.get("run_type") != "iteration":
             continue
         name = b["run_name"] if "run_name" in b else b["name"]
-        unit = name.rsplit("_", 1)[-1]
-        if unit not in SCALE:
-            raise SystemExit(f"bench_collect: {path}: benchmark '{name}' lacks a _ns/_us/_ms suffix")
+        unit = time_unit(name)
+        if unit is None:
+            raise SystemExit(f"bench_collect: {path}: benchmark '{name}' names no _ns/_us/_ms unit")
         t_ns = b["real_time"] * TO_NS[b["time_unit"]]
         runs.setdefault(name, []).append(t_ns / SCALE[unit])
         for key, val in b.items():
@@ -64,7 +73,7 @@ def from_google_benchmark(path):
                 runs.setdefault(key, []).append(float(val))
     out = []
     for name, values in runs.items():
-        unit = name.rsplit("_", 1)[-1]
+        unit = time_unit(name) or name.rsplit("_", 1)[-1]
         out.append({
             "name": name,
             "value": round(statistics.median(values), 4),

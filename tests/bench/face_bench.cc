@@ -3,7 +3,7 @@
 // (positions and normals), on the default mesh, with the face moving so
 // every part (muscles, jaw, lids) is active. The issue calls this metric
 // face.physics_ms_per_frame; deploy/bench_collect.py reads the unit from
-// the name's last _suffix, hence face.physics_per_frame_ms.
+// the name's last _suffix, hence face.physics_ms_per_frame.
 #include <benchmark/benchmark.h>
 
 #include "common/face/expressions.h"
@@ -23,7 +23,7 @@ void BM_FacePhysicsFrame(benchmark::State& state) {
     benchmark::DoNotOptimize(face.mesh().positions.data());
   }
 }
-BENCHMARK(BM_FacePhysicsFrame)->Name("face.physics_per_frame_ms")->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FacePhysicsFrame)->Name("face.physics_ms_per_frame")->Unit(benchmark::kMillisecond);
 
 void BM_FaceSettle(benchmark::State& state) {
   mimic::FaceModel face;
