@@ -1,9 +1,7 @@
 // Cost of the face physics for one 60 Hz display frame: 1/60 s of tissue
 // dynamics (3 internal steps of 1/180 s) plus rebuilding the output mesh
 // (positions and normals), on the default mesh, with the face moving so
-// every part (muscles, jaw, lids) is active. The issue calls this metric
-// face.physics_ms_per_frame; deploy/bench_collect.py reads the unit from
-// the name's last _suffix, hence face.physics_ms_per_frame.
+// every part (muscles, jaw, lids) is active.
 #include <benchmark/benchmark.h>
 
 #include "common/face/expressions.h"
