@@ -1,0 +1,132 @@
+// Closed loop on the rendered face-model actor (perception's synthetic
+// actor: FaceModel + headless renderer, ground truth per frame). Calibrate
+// model-driven on one clip made of the face presets, then run a different
+// performance with head motion ±15 px, scale ±10 %, lighting gain ±20 % and
+// noise σ = 4 through tracker + decoupled mapper: activation RMSE over all
+// 24 face controls ≤ 0.08 and correlation ≥ 0.9 for jaw_open, smile and
+// blink trajectories.
+#include <cmath>
+#include <cstdio>
+
+#include <gtest/gtest.h>
+
+#include "common/face/expressions.h"
+#include "tests/sender/calib/closed_loop.h"
+#include "tests/sender/track/synthetic_actor.h"
+
+namespace mimic {
+namespace {
+
+using testing::SmoothStep;
+
+constexpr double kFps = 30.0;
+constexpr double kMaxRmse = 0.08;
+constexpr double kMinCorrelation = 0.9;
+
+MotorVector Preset(const char* name, float amount = 1) {
+  MotorVector y = *FindExpression(name);
+  y.head(kNumMuscles) *= amount;
+  return y;
+}
+
+MotorVector Blink() {
+  MotorVector y = NeutralMotorVector();
+  y[kUpperEyelidL] = y[kUpperEyelidR] = 1;
+  return y;
+}
+
+ModelDrivenSession Session() {
+  SessionOptions o;
+  o.countdown_s = 0.5;
+  o.hold_s = 1.0;
+  o.settle_s = 0.2;
+  return *ModelDrivenSession::Create(
+      {{"neutral", Preset("neutral")}, {"smile_half", Preset("smile", 0.5f)},
+       {"smile", Preset("smile")}, {"surprise_half", Preset("surprise", 0.5f)},
+       {"surprise", Preset("surprise")}, {"jaw_half", Preset("jaw_open", 0.5f)},
+       {"jaw_open", Preset("jaw_open")}, {"blink", Blink()}, {"neutral_again", Preset("neutral")}},
+      o);
+}
+
+ActorFrame CalibrationFrame(const ModelDrivenSession& s, int64_t i) {
+  const auto step = s.At(i / kFps);
+  const int n = static_cast<int>(s.targets().size());
+  const int k = step.target < 0 ? n - 1 : step.target;
+  const MotorVector& to = s.targets()[k].y;
+  const MotorVector& from = s.targets()[k > 0 ? k - 1 : 0].y;
+  float a = 1;
+  if (step.phase == ModelDrivenSession::Phase::kCountdown) {
+    a = SmoothStep(static_cast<float>(1 - step.remaining_s / s.options().countdown_s));
+  }
+  ActorFrame f;
+  f.y = from + a * (to - from);
+  f.noise_sigma = 4;  // the same camera as the test clip
+  return f;
+}
+
+ActorFrame TestFrame(int64_t i) {
+  const float t = static_cast<float>(i / kFps);
+  constexpr float kPi = 3.14159265f;
+  ActorFrame f;
+  MotorVector y = NeutralMotorVector();
+  struct Episode { float start, length; const char* preset; float peak; };
+  constexpr Episode kMouth[] = {{0.3f, 1.6f, "smile", 0.8f},    {2.1f, 1.4f, "surprise", 0.7f},
+                                {3.7f, 1.5f, "jaw_open", 0.9f}, {5.4f, 1.6f, "smile", 0.4f},
+                                {7.2f, 1.5f, "surprise", 1.0f}, {8.9f, 1.4f, "jaw_open", 0.5f},
+                                {10.4f, 1.4f, "smile", 1.0f}};
+  for (const auto& e : kMouth) {
+    const float u = (t - e.start) / e.length;
+    if (u < 0 || u > 1) continue;
+    const float env = SmoothStep(u / 0.3f) * SmoothStep((1 - u) / 0.3f);
+    y.head(kNumMuscles) += e.peak * env * FindExpression(e.preset)->head(kNumMuscles);
+  }
+  struct BlinkEp { float start, left, right; };
+  constexpr BlinkEp kBlinks[] = {{1.0f, 1, 1}, {2.6f, 1, 0}, {4.4f, 1, 1}, {6.1f, 0, 1},
+                                 {7.6f, 0.6f, 0.6f}, {9.3f, 1, 1}, {11.0f, 0, 1}};
+  for (const auto& b : kBlinks) {
+    const float u = (t - b.start) / 0.4f;
+    if (u < 0 || u > 1) continue;
+    const float env = SmoothStep(u / 0.35f) * SmoothStep((1 - u) / 0.35f);
+    y[kUpperEyelidL] += b.left * env;
+    y[kUpperEyelidR] += b.right * env;
+  }
+  y[kHeadTx] = 15.0f / 320 * std::sin(2 * kPi * t / 4.3f);
+  y[kHeadTy] = 15.0f / 240 * std::sin(2 * kPi * t / 3.1f + 1.0f);
+  y[kHeadScale] = 1.0f + 0.10f * std::sin(2 * kPi * t / 5.7f + 0.5f);
+  f.y = ClampToRange(y);
+  f.gain = 1.0f + 0.20f * std::sin(2 * kPi * t / 2.9f);
+  f.noise_sigma = 4;
+  return f;
+}
+
+TEST(ActorClosedLoopTest, DecoupledCalibrationTracksJawSmileAndBlinks) {
+  const ModelDrivenSession session = Session();
+  auto calib = testing::MakeSyntheticActor([&](int64_t i) { return CalibrationFrame(session, i); },
+                                           static_cast<int64_t>(session.duration_s() * kFps), 11);
+  ASSERT_NE(calib, nullptr);
+  auto first = calib->Render(CalibrationFrame(session, 0));
+  ASSERT_TRUE(first.ok() && first->truth);
+  CalibratorOptions o;
+  o.tracker.roi = testing::RoiAround(first->truth->pose.tx, first->truth->pose.ty);
+  auto run = testing::CalibrateModelDriven(*calib, session, o);
+  ASSERT_TRUE(run.ok()) << run.status().ToString();
+  const auto& v = run->result.views;
+  std::printf("views: face %d, eyes %d/%d, brows %d/%d, mouth %d\n", v[0], v[1], v[2], v[3],
+              v[4], v[5]);
+  auto test = testing::MakeSyntheticActor(TestFrame, 360, 99);
+  ASSERT_NE(test, nullptr);
+  auto stats = testing::RunClosedLoop(*test, run->calibrator->tracker(), run->result.mapper);
+  ASSERT_TRUE(stats.ok()) << stats.status().ToString();
+  testing::PrintStats("face-model actor, decoupled", *stats,
+                      {kJawOpen, kZygomaticMajorL, kZygomaticMajorR, kFrontalisInnerL,
+                       kUpperEyelidL, kUpperEyelidR});
+  EXPECT_EQ(stats->lost, 0);
+  EXPECT_LE(stats->rmse, kMaxRmse);
+  EXPECT_GE(stats->CorrelationOf(kJawOpen), kMinCorrelation);
+  EXPECT_GE(stats->CorrelationOf(kZygomaticMajorL), kMinCorrelation);
+  EXPECT_GE(stats->CorrelationOf(kUpperEyelidL), kMinCorrelation);
+  EXPECT_GE(stats->CorrelationOf(kUpperEyelidR), kMinCorrelation);
+}
+
+}  // namespace
+}  // namespace mimic
