@@ -128,5 +128,78 @@ TEST(ActorClosedLoopTest, DecoupledCalibrationTracksJawSmileAndBlinks) {
   EXPECT_GE(stats->CorrelationOf(kUpperEyelidR), kMinCorrelation);
 }
 
+// The paper's wink case on the face model: trained only on both eyes open
+// and both closed; then the left, then the right eye alone closes.
+struct WinkResult {
+  float winking = 0, other = 0;
+};
+
+WinkResult RunWink(Coupling coupling) {
+  SessionOptions so;
+  so.countdown_s = 0.4;
+  so.hold_s = 0.8;
+  so.settle_s = 0.2;
+  const ModelDrivenSession session = *ModelDrivenSession::Create(
+      {{"open", Preset("neutral")}, {"closed", Blink()}, {"open", Preset("neutral")},
+       {"closed", Blink()}},
+      so);
+  auto calib = testing::MakeSyntheticActor([&](int64_t i) { return CalibrationFrame(session, i); },
+                                           static_cast<int64_t>(session.duration_s() * kFps), 5);
+  if (!calib) return {};
+  auto first = calib->Render(CalibrationFrame(session, 0));
+  CalibratorOptions o;
+  o.tracker.roi = testing::RoiAround(first->truth->pose.tx, first->truth->pose.ty);
+  o.coupling = coupling;
+  auto run = testing::CalibrateModelDriven(*calib, session, o);
+  EXPECT_TRUE(run.ok()) << run.status().ToString();
+  if (!run.ok()) return {};
+  auto test = testing::MakeSyntheticActor(
+      [](int64_t i) {
+        ActorFrame f;
+        f.noise_sigma = 2;
+        f.y[kHeadTx] = 4.0f / 320 * std::sin(i * 0.1f);
+        if (i >= 10 && i < 40) f.y[kUpperEyelidL] = 1;
+        if (i >= 60 && i < 90) f.y[kUpperEyelidR] = 1;
+        return f;
+      },
+      100, 6);
+  if (!test) return {};
+  Tracker& tracker = run->calibrator->tracker();
+  tracker.set_learning(false);
+  WinkResult w;
+  int n = 0;
+  for (int64_t i = 0; i < 100; ++i) {
+    auto frame = test->Next();
+    EXPECT_TRUE(frame.ok());
+    auto state = tracker.Process(*frame);
+    EXPECT_TRUE(state.ok() && state->face_found) << "frame " << i;
+    MotorVector y;
+    EXPECT_TRUE(run->result.mapper.Map(*state, &y).ok());
+    const bool left = i >= 15 && i < 40, right = i >= 65 && i < 90;
+    if (!left && !right) continue;
+    w.winking += left ? y[kUpperEyelidL] : y[kUpperEyelidR];
+    w.other += left ? y[kUpperEyelidR] : y[kUpperEyelidL];
+    ++n;
+  }
+  w.winking /= n;
+  w.other /= n;
+  std::printf("face-model wink, %s: winking lid %.3f, other lid %.3f\n", CouplingName(coupling),
+              w.winking, w.other);
+  return w;
+}
+
+TEST(ActorWinkTest, DecoupledEyesLetOneEyeClose) {
+  const WinkResult w = RunWink(Coupling::kDecoupled);
+  EXPECT_GE(w.winking, 0.7f);
+  EXPECT_LE(w.other, 0.2f);
+}
+
+TEST(ActorWinkTest, FullCouplingMovesBothLidsTogether) {
+  const WinkResult w = RunWink(Coupling::kFullFace);
+  EXPECT_GT(w.other, 0.2f);
+  EXPECT_NEAR(w.winking, w.other, 0.1f);
+  EXPECT_LT(w.winking, 0.9f);
+}
+
 }  // namespace
 }  // namespace mimic
