@@ -6,3 +6,7 @@ target_link_libraries(mimic-figure2 PRIVATE mimic_viz mimic_face mimic_render op
 
 add_executable(mimic-call mimic_call_main.cc)
 target_link_libraries(mimic-call PRIVATE mimic_base)
+
+add_executable(mimic-send mimic_send_main.cc sender_setup.cc)
+target_link_libraries(mimic-send PRIVATE mimic_sender_app mimic_calib mimic_profile mimic_capture
+  mimic_codec mimic_transport opencv_videoio)

@@ -68,7 +68,8 @@ StatusOr<SenderSetup> PrepareSender(const SetupOptions& o) {
   if (!o.profile.empty()) {
     MIMIC_ASSIGN_OR_RETURN(setup.profile, LoadProfile(o.profile));
     MIMIC_ASSIGN_OR_RETURN(setup.mapper, MapperFromProfile(setup.profile));
-    MIMIC_ASSIGN_OR_RETURN(setup.tracker, TrackerFromProfile(setup.profile, options.tracker));
+    return Unsupported("loading a profile's views into the tracker is not built yet; calibrate "
+                       "on the input instead (drop --profile)");
     MIMIC_LOG_INFO("profile %s: %s coupling", o.profile.c_str(),
                    CouplingName(setup.mapper.coupling()));
     return setup;
@@ -133,9 +134,10 @@ StatusOr<SenderSetup> PrepareSender(const SetupOptions& o) {
     (void)total;
     fit.Update(done);
   };
-  StatusOr<CalibrationResult> result =
-      model_driven ? calibrator->FinishModelDriven(targets, progress)
-                   : calibrator->FinishUserDriven(progress);
+  if (!model_driven) {
+    return Unsupported("user-driven calibration is not built yet; give --segment A-Bs=LABEL");
+  }
+  StatusOr<CalibrationResult> result = calibrator->FinishModelDriven(targets, progress);
   fit.Done();
   if (!result.ok()) return result.status().WithContext("calibration failed");
   setup.mapper = std::move(result->mapper);
