@@ -22,13 +22,13 @@ namespace mimic::testing {
 inline constexpr double kClipFps = 30.0;
 inline constexpr int64_t kTestClipFrames = 360;
 
-struct Expression {
+struct ClipExpression {
   const char* name;
   float smile, surprise, jaw, blink_l, blink_r;
 };
 
-inline const std::vector<Expression>& CalibrationExpressions() {
-  static const std::vector<Expression> kList = {
+inline const std::vector<ClipExpression>& CalibrationExpressions() {
+  static const std::vector<ClipExpression> kList = {
       {"neutral", 0, 0, 0, 0, 0},      {"smile_half", 0.5f, 0, 0, 0, 0},
       {"smile", 1, 0, 0, 0, 0},        {"surprise_half", 0, 0.5f, 0, 0, 0},
       {"surprise", 0, 1, 0, 0, 0},     {"jaw_half", 0, 0, 0.5f, 0, 0},
@@ -38,7 +38,7 @@ inline const std::vector<Expression>& CalibrationExpressions() {
   return kList;
 }
 
-inline MotorVector TruthOf(const Expression& e) {
+inline MotorVector TruthOf(const ClipExpression& e) {
   MotorVector y = NeutralMotorVector();
   y[kZygomaticMajorL] = y[kZygomaticMajorR] = e.smile;
   y[kFrontalisInnerL] = y[kFrontalisInnerR] = e.surprise;
@@ -58,7 +58,7 @@ inline ModelDrivenSession CalibrationSession() {
   return *ModelDrivenSession::Create(std::move(targets), o);
 }
 
-inline LidState Apply(const Expression& e, LidState s) {
+inline LidState Apply(const ClipExpression& e, LidState s) {
   s.actor.smile = e.smile;
   s.actor.surprise = e.surprise;
   s.jaw = e.jaw;
@@ -67,18 +67,18 @@ inline LidState Apply(const Expression& e, LidState s) {
   return s;
 }
 
-inline LidState CalibrationFrame(const ModelDrivenSession& session, int64_t i) {
+inline LidState LidCalibrationFrame(const ModelDrivenSession& session, int64_t i) {
   const auto& list = CalibrationExpressions();
   const auto step = session.At(i / kClipFps);
   const int k = step.target < 0 ? static_cast<int>(list.size()) - 1 : step.target;
-  const Expression& to = list[k];
-  const Expression& from = list[k > 0 ? k - 1 : 0];
+  const ClipExpression& to = list[k];
+  const ClipExpression& from = list[k > 0 ? k - 1 : 0];
   float a = 1;
   if (step.phase == ModelDrivenSession::Phase::kCountdown) {
     a = SmoothStep(static_cast<float>(1 - step.remaining_s / session.options().countdown_s));
   }
   auto mix = [&](float f, float t) { return f + a * (t - f); };
-  const Expression e{"", mix(from.smile, to.smile), mix(from.surprise, to.surprise),
+  const ClipExpression e{"", mix(from.smile, to.smile), mix(from.surprise, to.surprise),
                      mix(from.jaw, to.jaw), mix(from.blink_l, to.blink_l),
                      mix(from.blink_r, to.blink_r)};
   LidState s;
@@ -90,7 +90,7 @@ inline LidState CalibrationFrame(const ModelDrivenSession& session, int64_t i) {
   return Apply(e, s);
 }
 
-inline LidState TestFrame(int64_t i) {
+inline LidState LidTestFrame(int64_t i) {
   LidState s;
   s.actor = Neutral();
   const float t = static_cast<float>(i / kClipFps);
@@ -137,12 +137,12 @@ struct ClosedLoopResult {
 // clip through the calibrated tracker and mapper.
 inline StatusOr<ClosedLoopResult> RunClosedLoopClips(const CalibratorOptions& options) {
   const ModelDrivenSession session = CalibrationSession();
-  auto calib = LidActor::Make([&](int64_t i) { return CalibrationFrame(session, i); },
+  auto calib = LidActor::Make([&](int64_t i) { return LidCalibrationFrame(session, i); },
                               static_cast<int64_t>(session.duration_s() * kClipFps), 11);
   if (!calib) return Internal("cannot make the calibration actor");
   ClosedLoopResult r;
   MIMIC_ASSIGN_OR_RETURN(r.calibration, CalibrateModelDriven(*calib, session, options));
-  auto test = LidActor::Make(TestFrame, kTestClipFrames, 99);
+  auto test = LidActor::Make(LidTestFrame, kTestClipFrames, 99);
   if (!test) return Internal("cannot make the test actor");
   MIMIC_ASSIGN_OR_RETURN(r.stats, RunClosedLoop(*test, r.calibration.calibrator->tracker(),
                                                 r.calibration.result.mapper));

@@ -9,24 +9,38 @@
 
 #include "common/base/file.h"
 #include "common/base/flags.h"
+#include "tests/sender/calib/actor_clips.h"
 #include "tests/sender/calib/closed_loop_clips.h"
 
 int main(int argc, char** argv) {
   std::string out;
   std::string coupling = "decoupled";
+  std::string actor = "face_model";
   mimic::Flags flags("mimic-closed-loop-report", "--out FILE.json",
                      "Closed-loop accuracy on the synthetic actor, as bench JSON.");
   flags.AddString("out", &out, "JSON file to write", "FILE");
   flags.AddString("coupling", &coupling, "decoupled or full_face", "MODE");
+  flags.AddString("actor", &actor,
+                  "face_model (rendered face, needs a display) or still (photo with drawn lids)",
+                  "NAME");
   return mimic::RunMain(flags, argc, argv, [&]() -> mimic::StatusOr<int> {
     using namespace mimic;
     if (out.empty()) return InvalidArgument("--out is required");
     CalibratorOptions o;
-    o.tracker.roi = mimic::testing::RoiOf(mimic::testing::Neutral());
     o.coupling = coupling == "full_face" ? Coupling::kFullFace : Coupling::kDecoupled;
-    MIMIC_ASSIGN_OR_RETURN(auto r, mimic::testing::RunClosedLoopClips(o));
-    const auto& s = r.stats;
-    const std::string prefix = o.coupling == Coupling::kFullFace ? "accuracy.full_face_" : "accuracy.";
+    mimic::testing::LoopStats s;
+    std::string prefix = "accuracy.";
+    if (actor == "face_model") {
+      MIMIC_ASSIGN_OR_RETURN(s, mimic::testing::RunActorClosedLoop(o));
+    } else if (actor == "still") {
+      o.tracker.roi = mimic::testing::RoiOf(mimic::testing::Neutral());
+      MIMIC_ASSIGN_OR_RETURN(auto r, mimic::testing::RunClosedLoopClips(o));
+      s = std::move(r.stats);
+      prefix += "still_";
+    } else {
+      return InvalidArgument("--actor must be face_model or still");
+    }
+    if (o.coupling == Coupling::kFullFace) prefix += "full_face_";
     std::string json = "[\n";
     char line[256];
     auto add = [&](const std::string& name, double v, const char* unit, bool last = false) {

@@ -16,6 +16,7 @@
 #include <memory>
 #include <vector>
 
+#include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
 #include "sender/capture/still_actor_source.h"
