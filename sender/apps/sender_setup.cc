@@ -134,10 +134,9 @@ StatusOr<SenderSetup> PrepareSender(const SetupOptions& o) {
     (void)total;
     fit.Update(done);
   };
-  if (!model_driven) {
-    return Unsupported("user-driven calibration is not built yet; give --segment A-Bs=LABEL");
-  }
-  StatusOr<CalibrationResult> result = calibrator->FinishModelDriven(targets, progress);
+  StatusOr<CalibrationResult> result = model_driven
+                                            ? calibrator->FinishModelDriven(targets, progress)
+                                            : calibrator->FinishUserDriven(progress);
   fit.Done();
   if (!result.ok()) return result.status().WithContext("calibration failed");
   setup.mapper = std::move(result->mapper);

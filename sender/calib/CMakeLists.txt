@@ -6,6 +6,7 @@ add_library(mimic_calib STATIC bounded_lsq.cc examples.cc session.cc calibrator.
   targets.cc)
 target_link_libraries(mimic_calib PUBLIC mimic_track mimic_profile mimic_map mimic_base
   Eigen3::Eigen opencv_core opencv_imgproc opencv_video)
+target_link_libraries(mimic_calib PUBLIC mimic_face)
 
 add_executable(mimic-calibrate mimic_calibrate_main.cc)
 target_link_libraries(mimic-calibrate PRIVATE mimic_calib mimic_capture)

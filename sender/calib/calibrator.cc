@@ -1,7 +1,11 @@
 #include "sender/calib/calibrator.h"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <cstdio>
 
+#include "common/face/face_model.h"
 #include "sender/profile/profile_io.h"
 #include "sender/track/pyramid.h"
 
@@ -26,6 +30,10 @@ Status Calibrator::AddFrame(const Frame& frame, int label, bool keep) {
   MIMIC_CHECK(tracker_ != nullptr);
   ++seen_;
   MIMIC_ASSIGN_OR_RETURN(PerceptualState state, tracker_->Process(frame));
+  std::array<int, kNumFaceRegions> view_count{};
+  for (int r = 0; r < tracker_->num_regions(); ++r) {
+    view_count[r] = tracker_->network(static_cast<FaceRegion>(r)).num_views();
+  }
   if (!state.face_found) {
     ++lost_;
     return Status::Ok();
@@ -36,6 +44,7 @@ Status Calibrator::AddFrame(const Frame& frame, int label, bool keep) {
   f.frame.grey = frame.grey.clone();  // the source may reuse its buffer
   f.state = std::move(state);
   f.label = label;
+  f.view_count = view_count;
   kept_.push_back(std::move(f));
   return Status::Ok();
 }
@@ -93,6 +102,170 @@ StatusOr<CalibrationResult> Calibrator::FinishModelDriven(
     }
   }
   for (int r = 0; r < tracker_->num_regions(); ++r) {
+    result.views[r] = tracker_->network(static_cast<FaceRegion>(r)).num_views();
+  }
+  MIMIC_RETURN_IF_ERROR(ValidateProfile(result.profile).WithContext("calibration produced"));
+  return result;
+}
+
+StatusOr<CalibrationResult> Calibrator::FinishUserDriven(const ProgressFn& progress) {
+  const FaceModel model;
+  return FinishUserDriven(MuscleFieldsFromModel(model), progress);
+}
+
+StatusOr<CalibrationResult> Calibrator::FinishUserDriven(const MuscleFields& fields,
+                                                         const ProgressFn& progress) {
+  if (kept_.size() < 2) {
+    return InvalidArgument("user-driven calibration: " + std::to_string(kept_.size()) +
+                           " frames with a tracked face (" + std::to_string(seen_) + " seen, " +
+                           std::to_string(lost_) + " without a face); need a neutral frame and "
+                           "expressions");
+  }
+  const int regions = tracker_->num_regions();
+  // Which kept frame each view was cut from.
+  struct Source {
+    FaceRegion region;
+    int view;
+    int frame;
+  };
+  std::vector<Source> sources;
+  std::vector<int> source_frames;
+  for (int r = 0; r < regions; ++r) {
+    const auto region = static_cast<FaceRegion>(r);
+    if (RegionOutputs(region, options_.coupling).empty()) continue;
+    const int n = tracker_->network(region).num_views();
+    int f = 0;
+    for (int v = 0; v < n; ++v) {
+      while (f < static_cast<int>(kept_.size()) && kept_[f].view_count[r] <= v) ++f;
+      if (f == static_cast<int>(kept_.size())) break;  // cut from a frame not kept
+      sources.push_back({region, v, f});
+      source_frames.push_back(f);
+    }
+  }
+  std::sort(source_frames.begin(), source_frames.end());
+  source_frames.erase(std::unique(source_frames.begin(), source_frames.end()), source_frames.end());
+  const int64_t total = static_cast<int64_t>(kept_.size() + source_frames.size());
+
+  CalibrationResult result;
+  result.rescored = Rescore([&](int64_t done, int64_t) {
+    if (progress) progress(done, total);
+  });
+
+  // Canonical frame: the face window (with a margin for the jaw and the
+  // flow's border), centre = face centre. Regions sit at their priors.
+  const cv::Size face = tracker_->face_window();
+  const cv::Size canon(static_cast<int>(std::lround(face.width * 1.3)),
+                       static_cast<int>(std::lround(face.height * 1.3)));
+  const Eigen::Vector2f centre(0.5f * (canon.width - 1), 0.5f * (canon.height - 1));
+  const RegionTransform origin{0, 0, 1, 0};
+  const auto window_of = [&](FaceRegion region) {
+    const RegionTransform at = tracker_->PartPrior(region, origin);
+    const cv::Size w = tracker_->network(region).config().window;
+    return cv::Rect2f(centre.x() + at.tx - 0.5f * w.width, centre.y() + at.ty - 0.5f * w.height,
+                      static_cast<float>(w.width), static_cast<float>(w.height));
+  };
+  const RegionTransform le = tracker_->PartPrior(FaceRegion::kLeftEye, origin);
+  const RegionTransform re = tracker_->PartPrior(FaceRegion::kRightEye, origin);
+  MIMIC_ASSIGN_OR_RETURN(
+      ModelProjection projection,
+      AlignOnEyes(fields.rest, centre + Eigen::Vector2f(le.tx, le.ty),
+                  centre + Eigen::Vector2f(re.tx, re.ty)));
+  const MuscleBasis basis = ProjectMuscleFields(fields, projection);
+
+  const CalibrationFrame& neutral = kept_.front();
+  const cv::Mat neutral_canon = CanonicalFace(neutral.frame.grey, neutral.state.face, canon);
+  std::vector<cv::Mat> flows(kept_.size());
+  for (size_t k = 0; k < source_frames.size(); ++k) {
+    const CalibrationFrame& f = kept_[source_frames[k]];
+    flows[source_frames[k]] =
+        DenseFlow(neutral_canon, CanonicalFace(f.frame.grey, f.state.face, canon));
+    if (progress) progress(static_cast<int64_t>(kept_.size() + k + 1), total);
+  }
+
+  // Score noise: the median frame-to-frame change of X over the clip
+  // (mostly holds) / √2, per region.
+  const auto noise_of = [&](int r, int dim) {
+    std::vector<double> d;
+    for (size_t i = 1; i < result.rescored.size(); ++i) {
+      const auto& a = result.rescored[i - 1].x[r];
+      const auto& b = result.rescored[i].x[r];
+      if (a.size() != dim || b.size() != dim) continue;
+      d.push_back((a - b).norm());
+    }
+    if (d.empty()) return 0.0;
+    std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
+    return d[d.size() / 2] / std::sqrt(2.0);
+  };
+
+  for (int r = 0; r < regions; ++r) {
+    const auto region = static_cast<FaceRegion>(r);
+    const std::vector<int> outputs = RegionOutputs(region, options_.coupling);
+    const int dim = tracker_->network(region).num_views();
+    if (outputs.empty() || dim == 0) continue;
+    const cv::Rect2f window = region == FaceRegion::kFace
+                                  ? cv::Rect2f(centre.x() - 0.5f * face.width,
+                                               centre.y() - 0.5f * face.height,
+                                               static_cast<float>(face.width),
+                                               static_cast<float>(face.height))
+                                  : window_of(region);
+    ExampleSet set;
+    set.region = region;
+    set.outputs = outputs;
+    std::vector<Eigen::VectorXf> xs, ys;
+    for (const Source& s : sources) {
+      if (s.region != region) continue;
+      const Eigen::VectorXf& x = result.rescored[s.frame].x[r];
+      if (x.size() != dim || !x.allFinite()) continue;
+      Eigen::VectorXf y = Eigen::VectorXf::Zero(static_cast<int>(outputs.size()));
+      if (s.frame != 0) {
+        auto fit = FitActivations(basis, flows[s.frame], window, outputs);
+        if (!fit.ok()) {
+          return fit.status().WithContext(std::string("user-driven fit, region ") +
+                                          FaceRegionName(region));
+        }
+        y = *fit;
+      }
+      xs.push_back(x);
+      ys.push_back(y);
+      UserDrivenView uv;
+      uv.region = region;
+      uv.view = s.view;
+      uv.frame = s.frame;
+      for (size_t o = 0; o < outputs.size(); ++o) uv.y[outputs[o]] = y(static_cast<int>(o));
+      result.user_views.push_back(uv);
+      char label[48];
+      std::snprintf(label, sizeof(label), "view%d@%.2fs", s.view,
+                    kept_[s.frame].frame.capture_time * 1e-6);
+      set.labels.push_back(label);
+    }
+    if (xs.empty()) continue;
+    set.x.resize(static_cast<int>(xs.size()), dim);
+    set.y.resize(static_cast<int>(xs.size()), static_cast<int>(outputs.size()));
+    for (size_t i = 0; i < xs.size(); ++i) {
+      set.x.row(static_cast<int>(i)) = xs[i].transpose();
+      set.y.row(static_cast<int>(i)) = ys[i].transpose();
+    }
+    set.noise_rms = noise_of(r, dim);
+    result.examples.push_back(std::move(set));
+  }
+  if (result.examples.empty()) {
+    return InvalidArgument("user-driven calibration: no region has views");
+  }
+  MIMIC_ASSIGN_OR_RETURN(result.mapper, FitMapper(result.examples, options_.coupling, options_.rbf,
+                                                  options_.noise_ridge));
+  result.profile = MakeProfile(result.mapper, {});
+  result.profile.set_calibration_mode(profile::CALIBRATION_MODE_USER_DRIVEN);
+  for (const auto& set : result.examples) {
+    for (auto& rm : *result.profile.mutable_regions()) {
+      if (rm.kind() != ToRegionKind(set.region) || !rm.has_interpolator()) continue;
+      if (rm.interpolator().centers_size() == set.x.size()) {
+        auto* in = rm.mutable_interpolator();
+        in->mutable_targets()->Add(set.y.data(), set.y.data() + set.y.size());
+        for (const auto& l : set.labels) in->add_example_labels(l);
+      }
+    }
+  }
+  for (int r = 0; r < regions; ++r) {
     result.views[r] = tracker_->network(static_cast<FaceRegion>(r)).num_views();
   }
   MIMIC_RETURN_IF_ERROR(ValidateProfile(result.profile).WithContext("calibration produced"));

@@ -10,7 +10,8 @@
 //      early frame's X must include the views cut after it;
 //   3. pairs (X_i, Y_i) are formed — model-driven: by target label
 //      (examples.h); user-driven: per view, Y_i fitted to the optical flow
-//      between the neutral frame and the view's frame (user_driven.h) —
+//      between the neutral frame and the view's frame (user_driven.h;
+//      score noise for the ridge: median frame-to-frame change of X / √2) —
 //      and the interpolators are fitted (rbf.h);
 //   4. the profile gets the views, region windows, interpolators and the
 //      calibrated expressions.
@@ -32,6 +33,7 @@
 #include "common/base/status.h"
 #include "proto/mimic/profile.pb.h"
 #include "sender/calib/examples.h"
+#include "sender/calib/user_driven.h"
 #include "sender/capture/frame.h"
 #include "sender/map/mapper.h"
 #include "sender/track/tracker.h"
@@ -52,6 +54,17 @@ struct CalibrationFrame {
   Frame frame;
   PerceptualState state;  // as tracked while recording
   int label = -1;
+  // Views each region had after this frame: view v of region r was cut
+  // from the first kept frame whose view_count[r] exceeds v.
+  std::array<int, kNumFaceRegions> view_count{};
+};
+
+// User-driven: the motor vector fitted for one view (diagnostics, tests).
+struct UserDrivenView {
+  FaceRegion region = FaceRegion::kFace;
+  int view = 0;
+  int frame = 0;  // index into Calibrator::kept()
+  MotorVector y = NeutralMotorVector();  // the region's outputs fitted, the rest neutral
 };
 
 struct CalibrationResult {
@@ -60,6 +73,7 @@ struct CalibrationResult {
   std::vector<ExampleSet> examples;
   std::vector<LabelledScores> rescored;  // per kept frame, all final views
   std::array<int, kNumFaceRegions> views{};
+  std::vector<UserDrivenView> user_views;  // user-driven only
 };
 
 using ProgressFn = std::function<void(int64_t done, int64_t total)>;
@@ -77,6 +91,16 @@ class Calibrator {
   // Model-driven: targets[label] is what a frame labelled `label` mimics.
   StatusOr<CalibrationResult> FinishModelDriven(const std::vector<CalibrationTarget>& targets,
                                                 const ProgressFn& progress = {});
+
+  // User-driven (user_driven.h): the first kept frame is neutral; each
+  // view's Y_i is the bounded least-squares fit of the projected muscle
+  // fields to the optical flow from the neutral frame to the frame the
+  // view was cut from, over the region's window and its own controls.
+  // Needs every frame kept (AddFrame(frame, -1, true)).
+  StatusOr<CalibrationResult> FinishUserDriven(const MuscleFields& fields,
+                                               const ProgressFn& progress = {});
+  // The same with the default FaceModel's fields.
+  StatusOr<CalibrationResult> FinishUserDriven(const ProgressFn& progress = {});
 
   // Re-scores every kept frame against the final views (step 2).
   std::vector<LabelledScores> Rescore(const ProgressFn& progress = {});

@@ -71,20 +71,23 @@ int main(int argc, char** argv) {
   bool synthetic = false, user_driven = false;
   double theta = 0.7, width = 1.0;
   mimic::Flags flags(
-      "mimic-calibrate", "--out PROFILE (--video FILE --segment A-Bs=LABEL ... | --synthetic)",
+      "mimic-calibrate",
+      "--out PROFILE (--video FILE (--segment A-Bs=LABEL ... | --user-driven) | --synthetic)",
       "Calibrates Mimic's perception-to-action mapping (paper section 5) and writes a\n"
       "profile. Model-driven from a recording: each --segment says which target\n"
       "expression the user was mimicking between two times; frames are tracked with\n"
       "view clustering, paired with the targets, and RBF interpolators fitted.\n"
       "Built-in targets: neutral, smile, surprise, frown, jaw_open, blink, blink_l,\n"
       "blink_r, pucker; others with --expression NAME=control:value,...\n"
+      "User-driven (--user-driven): no labels; the clip starts neutral, and each view's\n"
+      "target is fitted from the optical flow against the face model's muscles.\n"
       "--synthetic calibrates on the still-photo synthetic actor instead.");
   flags.AddString("video", &video, "recording to calibrate from (any FFmpeg-readable file)", "FILE");
   flags.AddList("segment", &segments, "labelled time range, e.g. 0-2s=neutral (repeatable)", "A-Bs=LABEL");
   flags.AddList("expression", &expressions, "define a target: NAME=control:value,...", "SPEC");
   flags.AddBool("synthetic", &synthetic, "calibrate on the synthetic still-photo actor");
   flags.AddString("still", &still, "photo for --synthetic", "FILE");
-  flags.AddBool("user-driven", &user_driven, "derive targets from optical flow (needs the face model)");
+  flags.AddBool("user-driven", &user_driven, "derive each view's target from optical flow (no --segment)");
   flags.AddString("out", &out, "profile to write (atomically)", "PROFILE");
   flags.AddString("roi", &roi, "initial face window X,Y,W,H (default: Haar cascade)", "X,Y,W,H");
   flags.AddString("coupling", &coupling, "decoupled (per region) or full_face", "MODE");
@@ -95,10 +98,8 @@ int main(int argc, char** argv) {
   return mimic::RunMain(flags, argc, argv, [&]() -> mimic::StatusOr<int> {
     using namespace mimic;
     if (out.empty()) return InvalidArgument("--out PROFILE is required");
-    if (user_driven) {
-      return Unsupported(
-          "--user-driven needs the face model's muscle displacement fields, which this build "
-          "does not have yet; use --segment (model-driven)");
+    if (user_driven && (synthetic || !segments.empty())) {
+      return InvalidArgument("--user-driven takes --video FILE and no --segment or --synthetic");
     }
     if (synthetic == !video.empty()) return InvalidArgument("give exactly one of --video and --synthetic");
     CalibratorOptions options;
@@ -164,7 +165,9 @@ int main(int argc, char** argv) {
         MIMIC_ASSIGN_OR_RETURN(LabelledSegment seg, ParseSegment(s));
         segs.push_back(seg);
       }
-      MIMIC_ASSIGN_OR_RETURN(segs, CheckSegments(std::move(segs)));
+      if (!user_driven) {
+        MIMIC_ASSIGN_OR_RETURN(segs, CheckSegments(std::move(segs)));
+      }
       // One target per distinct label, in order of first appearance.
       std::vector<int> segment_target;
       for (const auto& seg : segs) {
@@ -193,18 +196,20 @@ int main(int argc, char** argv) {
       int64_t n = 0;
       while (!source->AtEnd()) {
         MIMIC_ASSIGN_OR_RETURN(Frame frame, source->Next());
-        MIMIC_RETURN_IF_ERROR(calibrator->AddFrame(frame, label_at(frame.capture_time * 1e-6)));
+        MIMIC_RETURN_IF_ERROR(user_driven ? calibrator->AddFrame(frame, -1, true)
+                                          : calibrator->AddFrame(frame, label_at(frame.capture_time * 1e-6)));
         bar.Update(++n);
       }
       bar.Done();
     }
     std::unique_ptr<ProgressBar> fit_bar;
-    MIMIC_ASSIGN_OR_RETURN(
-        CalibrationResult result,
-        calibrator->FinishModelDriven(targets, [&](int64_t done, int64_t all) {
-          if (!fit_bar) fit_bar = std::make_unique<ProgressBar>("fit", all);
-          fit_bar->Update(done);
-        }));
+    const ProgressFn progress = [&](int64_t done, int64_t all) {
+      if (!fit_bar) fit_bar = std::make_unique<ProgressBar>("fit", all);
+      fit_bar->Update(done);
+    };
+    MIMIC_ASSIGN_OR_RETURN(CalibrationResult result,
+                           user_driven ? calibrator->FinishUserDriven(progress)
+                                       : calibrator->FinishModelDriven(targets, progress));
     if (fit_bar) fit_bar->Done();
     MIMIC_RETURN_IF_ERROR(SaveProfile(result.profile, out));
     std::printf("%s: %lld frames (%lld without a face), %zu labelled; views: face %d, eyes %d/%d, "

@@ -38,6 +38,13 @@ Eigen::Vector2f SampleFlow(const cv::Mat& flow, const Eigen::Vector2f& p) {
 
 }  // namespace
 
+MuscleFields MuscleFieldsFromModel(const FaceModel& model) {
+  MuscleFields f;
+  f.rest = model.rest_mesh();
+  for (int j = 0; j < kNumMuscles; ++j) f.displacement[j] = model.MuscleDisplacementField(j);
+  return f;
+}
+
 StatusOr<ModelProjection> AlignOnEyes(const FaceMesh& rest, const Eigen::Vector2f& image_left_eye,
                                       const Eigen::Vector2f& image_right_eye) {
   Eigen::Vector2d left = Eigen::Vector2d::Zero(), right = Eigen::Vector2d::Zero();

@@ -38,6 +38,7 @@
 
 #include "common/base/status.h"
 #include "common/face/face_mesh.h"
+#include "common/face/face_model.h"
 #include "common/motor/motor_set.h"
 #include "sender/calib/bounded_lsq.h"
 #include "sender/track/perceptual_state.h"
@@ -50,6 +51,11 @@ struct MuscleFields {
   FaceMesh rest;
   std::array<std::vector<Eigen::Vector3f>, kNumMuscles> displacement;
 };
+
+// The fields of the physically based face (FaceModel::MuscleDisplacementField
+// for every face control, lids and jaw included) and its rest mesh. Settles
+// the tissue once per control: about a second on one core.
+MuscleFields MuscleFieldsFromModel(const FaceModel& model);
 
 struct ModelProjection {
   Eigen::Vector2f image_origin{0, 0};  // canonical pixel where model_origin lands
