@@ -86,7 +86,9 @@ StatusOr<SenderSetup> PrepareSender(const SetupOptions& o) {
     MIMIC_ASSIGN_OR_RETURN(LabelledSegment seg, ParseSegment(text));
     segments.push_back(seg);
   }
-  MIMIC_ASSIGN_OR_RETURN(segments, CheckSegments(std::move(segments)));
+  if (!segments.empty()) {  // none given: user-driven
+    MIMIC_ASSIGN_OR_RETURN(segments, CheckSegments(std::move(segments)));
+  }
   for (const auto& seg : segments) {
     int idx = -1;
     for (size_t k = 0; k < targets.size(); ++k) {
