@@ -86,7 +86,9 @@ StatusOr<SenderSetup> PrepareSender(const SetupOptions& o) {
     MIMIC_ASSIGN_OR_RETURN(LabelledSegment seg, ParseSegment(text));
     segments.push_back(seg);
   }
-  MIMIC_ASSIGN_OR_RETURN(segments, CheckSegments(std::move(segments)));
+  if (!segments.empty()) {  // none given: user-driven
+    MIMIC_ASSIGN_OR_RETURN(segments, CheckSegments(std::move(segments)));
+  }
   for (const auto& seg : segments) {
     int idx = -1;
     for (size_t k = 0; k < targets.size(); ++k) {
@@ -134,10 +136,9 @@ StatusOr<SenderSetup> PrepareSender(const SetupOptions& o) {
     (void)total;
     fit.Update(done);
   };
-  if (!model_driven) {
-    return Unsupported("user-driven calibration is not built yet; give --segment A-Bs=LABEL");
-  }
-  StatusOr<CalibrationResult> result = calibrator->FinishModelDriven(targets, progress);
+  StatusOr<CalibrationResult> result = model_driven
+                                            ? calibrator->FinishModelDriven(targets, progress)
+                                            : calibrator->FinishUserDriven(progress);
   fit.Done();
   if (!result.ok()) return result.status().WithContext("calibration failed");
   setup.mapper = std::move(result->mapper);
