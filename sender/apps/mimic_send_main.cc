@@ -81,9 +81,10 @@ class CsvLog {
     out_ << "\n";
     return Status::Ok();
   }
-  void Add(const PerceptualState& s, const MotorVector& y, Micros t0) {
+  // `media_s`: the frame's time in the input (video time, not processing time).
+  void Add(const PerceptualState& s, const MotorVector& y, double media_s) {
     if (!out_.is_open()) return;
-    out_ << s.frame_index << "," << (s.time - t0) / 1e6 << "," << (s.face_found ? 1 : 0) << ","
+    out_ << s.frame_index << "," << media_s << "," << (s.face_found ? 1 : 0) << ","
          << s.confidence;
     for (int r = 0; r < kNumFaceRegions; ++r) {
       out_ << ",";
@@ -233,7 +234,7 @@ StatusOr<int> Run(const Options& o) {
       if (link) link->PushBundle(std::move(b));
     }
     if (!o.record.empty()) recording.frames.push_back(mf);
-    csv.Add(*state, y, wall0);
+    csv.Add(*state, y, frames / fps);
     if (!o.annotated_video.empty()) {
       cv::Mat bgr = DrawAnnotations(frame.grey, *state, *setup.tracker, y);
       if (!annotated.isOpened()) {
