@@ -49,7 +49,7 @@ else
   # franck.mp4's own expressions, labelled once by looking at the clip:
   # model-driven calibration on them needs no user input. (User-driven,
   # label-free calibration is what --video FILE without --segment runs; on
-  # this clip it misses the eye closing, see docs/perception.md.)
+  # this clip it picks up the smile but misses the eye closing.)
   if [ ${#segments[@]} -eq 0 ]; then
     segments=(--segment 0.9-2.6s=smile --segment 4.5-7.5s=neutral --segment 9.2-10.2s=blink)
   fi
