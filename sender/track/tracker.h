@@ -21,8 +21,12 @@
 // Region layout: windows are given in the face's canonical frame as
 // fractions of the face window's width (defaults from the proportions of
 // OpenCV's frontal-face box: eyes 11 % above the centre and 20 % to each
-// side, brows 25 % above, mouth 29 % below); detected eyes replace the
-// default eye (and brow) positions.
+// side, brows 27 % above, mouth 34 % below); detected eyes replace the
+// default eye (and brow) positions. The mouth window reaches down to the
+// chin (16-52 % below the centre) so an open jaw — whose lower lip and chin
+// drop and glide forward — stays inside it instead of leaving the window
+// (its scores then saturate); the brow windows are tall enough (26 %) to
+// keep a fully raised brow inside.
 //
 // Thread-safety: not thread-safe; one owner calls Process().
 #pragma once
@@ -54,9 +58,9 @@ struct RegionLayout {
       {0.0f, 0.0f, 1.0f, 1.0f},        // face (the whole window)
       {0.20f, -0.11f, 0.30f, 0.18f},   // left eye (subject's; image right)
       {-0.20f, -0.11f, 0.30f, 0.18f},  // right eye
-      {0.20f, -0.25f, 0.32f, 0.14f},   // left brow
-      {-0.20f, -0.25f, 0.32f, 0.14f},  // right brow
-      {0.0f, 0.29f, 0.46f, 0.24f},     // mouth
+      {0.20f, -0.27f, 0.32f, 0.26f},   // left brow
+      {-0.20f, -0.27f, 0.32f, 0.26f},  // right brow
+      {0.0f, 0.34f, 0.46f, 0.36f},     // mouth, down to the chin
   }};
 };
 

@@ -29,6 +29,10 @@ inline MotorVector Blink() {
   return y;
 }
 
+// A quarter-strength surprise hold as well as the half: a view's
+// correlation falls off roughly quadratically with the brows' travel, so
+// the linear-ramp interpolation between neutral and half-raised brows
+// alone underestimates small raises.
 inline ModelDrivenSession Session() {
   SessionOptions o;
   o.countdown_s = 0.5;
@@ -36,7 +40,8 @@ inline ModelDrivenSession Session() {
   o.settle_s = 0.2;
   return *ModelDrivenSession::Create(
       {{"neutral", Preset("neutral")}, {"smile_half", Preset("smile", 0.5f)},
-       {"smile", Preset("smile")}, {"surprise_half", Preset("surprise", 0.5f)},
+       {"smile", Preset("smile")}, {"surprise_quarter", Preset("surprise", 0.25f)},
+       {"surprise_half", Preset("surprise", 0.5f)},
        {"surprise", Preset("surprise")}, {"jaw_half", Preset("jaw_open", 0.5f)},
        {"jaw_open", Preset("jaw_open")}, {"blink", Blink()}, {"neutral_again", Preset("neutral")}},
       o);
