@@ -8,6 +8,7 @@
 #include "sender/calib/session.h"
 #include "sender/calib/targets.h"
 #include "sender/profile/profile_io.h"
+#include "sender/profile/profile_tracker.h"
 
 namespace mimic {
 namespace {
@@ -68,10 +69,21 @@ StatusOr<SenderSetup> PrepareSender(const SetupOptions& o) {
   if (!o.profile.empty()) {
     MIMIC_ASSIGN_OR_RETURN(setup.profile, LoadProfile(o.profile));
     MIMIC_ASSIGN_OR_RETURN(setup.mapper, MapperFromProfile(setup.profile));
-    return Unsupported("loading a profile's views into the tracker is not built yet; calibrate "
-                       "on the input instead (drop --profile)");
-    MIMIC_LOG_INFO("profile %s: %s coupling", o.profile.c_str(),
-                   CouplingName(setup.mapper.coupling()));
+    StatusOr<std::unique_ptr<Tracker>> tracker = TrackerFromProfile(setup.profile, options.tracker);
+    if (!tracker.ok()) return tracker.status().WithContext(o.profile);
+    setup.tracker = std::move(*tracker);
+    std::string views;
+    for (int r = 0; r < setup.tracker->num_regions(); ++r) {
+      views += std::string(r ? ", " : "") + FaceRegionName(static_cast<FaceRegion>(r)) + " " +
+               std::to_string(setup.tracker->network(static_cast<FaceRegion>(r)).num_views());
+    }
+    MIMIC_LOG_INFO("profile %s: %s coupling, face width %.0f px, views per region: %s",
+                   o.profile.c_str(), CouplingName(setup.mapper.coupling()),
+                   setup.profile.face_width_px(), views.c_str());
+    if (!o.save_profile.empty()) {
+      MIMIC_RETURN_IF_ERROR(SaveProfile(setup.profile, o.save_profile));
+      MIMIC_LOG_INFO("wrote profile %s", o.save_profile.c_str());
+    }
     return setup;
   }
 

@@ -140,6 +140,14 @@ int CorrelationNetwork::AddView(const ImagePyramid& pyramid, const RegionTransfo
   return num_views() - 1;
 }
 
+int CorrelationNetwork::AddStoredView(View view) {
+  MIMIC_CHECK(view.size() == config_.window);
+  anchors_.emplace_back(0.0f, 0.0f);
+  views_.push_back(std::move(view));
+  units_.push_back(BuildUnits(views_.back()));
+  return num_views() - 1;
+}
+
 void CorrelationNetwork::Accumulate(int view, const ImagePyramid& pyramid,
                                     const RegionTransform& where) {
   MIMIC_CHECK(view >= 0 && view < num_views());

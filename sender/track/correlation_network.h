@@ -91,6 +91,9 @@ class CorrelationNetwork {
   cv::Mat Cut(const ImagePyramid& pyramid, const RegionTransform& where) const;
   // Cuts a new view at `where` and builds its units; returns its index.
   int AddView(const ImagePyramid& pyramid, const RegionTransform& where);
+  // Adds a stored view (a profile's) whose size is the network's window;
+  // its centre is taken to be the window's (no anchor slip is stored).
+  int AddStoredView(View view);
   // Adds the frame's window at `where` to view i's statistics; the units
   // use them after RebuildUnits().
   void Accumulate(int view, const ImagePyramid& pyramid, const RegionTransform& where);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 namespace mimic {
 namespace {
@@ -36,6 +37,92 @@ StatusOr<std::unique_ptr<Tracker>> Tracker::Create(const TrackerOptions& options
   }
   MIMIC_ASSIGN_OR_RETURN(FaceLocator locator, FaceLocator::Create(options.cascade_dir));
   return std::unique_ptr<Tracker>(new Tracker(options, std::move(locator)));
+}
+
+StatusOr<std::unique_ptr<Tracker>> Tracker::Restore(const TrackerOptions& options,
+                                                    const StoredTracker& stored) {
+  const float face_w = stored.face_width_px;
+  if (!std::isfinite(face_w) || face_w < 16.0f || face_w > 8192.0f) {
+    return InvalidArgument("tracker: stored face width " + std::to_string(face_w) +
+                           " px is outside 16..8192");
+  }
+  int present = 0;
+  for (const StoredRegion& r : stored.regions) present += r.present ? 1 : 0;
+  if (!stored.regions[kFace].present) {
+    return InvalidArgument("tracker: the stored state has no face region");
+  }
+  if (present != 1 && present != kNumFaceRegions) {
+    return InvalidArgument("tracker: the stored state has " + std::to_string(present) +
+                           " regions; expected the face only or all " +
+                           std::to_string(kNumFaceRegions));
+  }
+  const int window = static_cast<int>(std::lround(face_w));
+  for (int r = 0; r < kNumFaceRegions; ++r) {
+    const StoredRegion& region = stored.regions[r];
+    if (!region.present) continue;
+    const std::string where =
+        std::string("tracker: stored region ") + FaceRegionName(static_cast<FaceRegion>(r));
+    const RegionBox& b = region.box;
+    if (!std::isfinite(b.cx) || !std::isfinite(b.cy) || !std::isfinite(b.w) ||
+        !std::isfinite(b.h) || !(b.w > 0) || !(b.h > 0)) {
+      return InvalidArgument(where + ": window is not finite and positive");
+    }
+    if (region.views.empty()) return InvalidArgument(where + ": no views");
+    if (!region.variances.empty() && region.variances.size() != region.views.size()) {
+      return InvalidArgument(where + ": " + std::to_string(region.variances.size()) +
+                             " variances for " + std::to_string(region.views.size()) + " views");
+    }
+    // The window in pixels the views must have been cut with (what
+    // Initialize() derives from the box and the face width).
+    const float want_w = b.w * face_w, want_h = b.h * face_w;
+    for (size_t v = 0; v < region.views.size(); ++v) {
+      const cv::Mat& view = region.views[v];
+      const std::string vw = where + " view " + std::to_string(v);
+      if (view.empty() || view.type() != CV_32FC1) {
+        return InvalidArgument(vw + ": not a float image");
+      }
+      if (view.cols < 3 || view.rows < 3 || std::abs(view.cols - want_w) > 0.5f ||
+          std::abs(view.rows - want_h) > 0.5f) {
+        return InvalidArgument(vw + ": " + std::to_string(view.cols) + "x" +
+                               std::to_string(view.rows) + " px does not fit the window " +
+                               std::to_string(want_w) + "x" + std::to_string(want_h) + " px");
+      }
+      if (view.size() != region.views[0].size()) {
+        return InvalidArgument(vw + ": size differs from the region's first view");
+      }
+      if (!cv::checkRange(view)) return InvalidArgument(vw + ": non-finite pixel");
+      if (!region.variances.empty() && !region.variances[v].empty()) {
+        const cv::Mat& var = region.variances[v];
+        if (var.type() != CV_32FC1 || var.size() != view.size()) {
+          return InvalidArgument(vw + ": variance size differs from the view's");
+        }
+        if (!cv::checkRange(var, true, nullptr, 0.0, 1e30)) {
+          return InvalidArgument(vw + ": variance negative or non-finite");
+        }
+      }
+    }
+  }
+
+  TrackerOptions o = options;
+  o.learn = false;
+  o.parts = present == kNumFaceRegions;
+  MIMIC_ASSIGN_OR_RETURN(std::unique_ptr<Tracker> t, Create(o));
+  t->face_window_ = cv::Size(window, window);
+  for (int r = 0; r < t->num_regions(); ++r) {
+    const StoredRegion& region = stored.regions[r];
+    t->boxes_[r] = region.box;
+    NetworkConfig config = o.lattice;
+    config.window = region.views[0].size();
+    config.search_pose = r == kFace;
+    t->networks_[r] = std::make_unique<CorrelationNetwork>(config);
+    for (size_t v = 0; v < region.views.size(); ++v) {
+      cv::Mat var = region.variances.empty() ? cv::Mat() : region.variances[v].clone();
+      t->networks_[r]->AddStoredView(View::FromStored(region.views[v].clone(), std::move(var)));
+    }
+  }
+  for (int r = t->num_regions(); r < kNumFaceRegions; ++r) t->boxes_[r] = o.layout.boxes[r];
+  t->initialized_ = true;
+  return t;
 }
 
 RegionTransform Tracker::PartPrior(FaceRegion region, const RegionTransform& face) const {
@@ -124,8 +211,9 @@ StatusOr<PerceptualState> Tracker::Process(const Frame& frame) {
   RegionTransform prior;
   bool reacquired = false;
   if (!tracking_) {
-    const bool first = !initialized_;
+    const bool first = !localized_once_;
     std::optional<RegionTransform> found = Localize(frame.grey, first);
+    if (found) localized_once_ = true;
     if (!found) {
       for (int r = 0; r < num_regions() && initialized_; ++r) {
         state.x[r] = Eigen::VectorXf::Zero(networks_[r]->num_views());

@@ -24,6 +24,12 @@
 // side, brows 25 % above, mouth 29 % below); detected eyes replace the
 // default eye (and brow) positions.
 //
+// Restoring (Restore, from a saved profile's plain values): the regions'
+// windows and views are given, so nothing is cut on the first frame; the
+// face is localised there (the manual ROI if given, else the cascades) and
+// the face transform's scale is set to the found width over the stored
+// face width, so the stored views are matched at the size they were cut.
+//
 // Thread-safety: not thread-safe; one owner calls Process().
 #pragma once
 
@@ -31,6 +37,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <opencv2/core.hpp>
 
@@ -76,9 +83,34 @@ struct TrackerOptions {
   bool accumulate_statistics = false;  // gather per-view statistics while learning
 };
 
+// A tracker's learned state as plain values (what a profile stores).
+struct StoredRegion {
+  bool present = false;
+  RegionBox box;  // canonical window, fractions of the face width
+  // Canonical templates, CV_32FC1, all box.w × box.h face widths in size
+  // (grey − 128, as the pyramid stores them); variances empty or the same
+  // size as their view.
+  std::vector<cv::Mat> views;
+  std::vector<cv::Mat> variances;
+};
+
+struct StoredTracker {
+  float face_width_px = 0;  // the face window's width at head scale 1
+  std::array<StoredRegion, kNumFaceRegions> regions;
+};
+
 class Tracker {
  public:
   static StatusOr<std::unique_ptr<Tracker>> Create(const TrackerOptions& options);
+  // A tracker with `stored`'s windows and views (learning off; `options`'
+  // layout and parts are replaced by the stored regions: the face only, or
+  // every region). kInvalidArgument naming the region and view when the
+  // stored state is inconsistent: no face region, a view whose size is not
+  // its region's window, views of one region differing in size, a
+  // variance of the wrong size or negative, non-finite values, or a face
+  // width under 16 pixels.
+  static StatusOr<std::unique_ptr<Tracker>> Restore(const TrackerOptions& options,
+                                                    const StoredTracker& stored);
 
   // kInvalidArgument for an empty or non-8-bit-grey frame; otherwise a
   // state (face_found false until the face has been found).
@@ -111,6 +143,7 @@ class Tracker {
   std::array<std::unique_ptr<CorrelationNetwork>, kNumFaceRegions> networks_;
   std::array<RegionBox, kNumFaceRegions> boxes_;  // as placed at initialization
   bool initialized_ = false;
+  bool localized_once_ = false;  // the manual ROI applies to the first localisation only
   bool tracking_ = false;  // a face transform to search around exists
   int low_score_run_ = 0;
   cv::Size face_window_;

@@ -8,6 +8,14 @@ View::View(cv::Mat canonical) : image_(std::move(canonical)) {
   MIMIC_CHECK(image_.type() == CV_32FC1 && !image_.empty());
 }
 
+View View::FromStored(cv::Mat canonical, cv::Mat variance) {
+  View v(std::move(canonical));
+  MIMIC_CHECK(variance.empty() ||
+              (variance.type() == CV_32FC1 && variance.size() == v.image_.size()));
+  v.stored_variance_ = std::move(variance);
+  return v;
+}
+
 void View::Accumulate(const cv::Mat& patch) {
   MIMIC_CHECK(patch.size() == image_.size() && patch.type() == CV_32FC1);
   cv::Scalar mean, stddev;
@@ -33,13 +41,23 @@ cv::Mat View::Mean() const {
 
 cv::Mat View::Variance() const {
   cv::Mat v;
-  if (count_ > 1) m2_.convertTo(v, CV_32F, 1.0 / (count_ - 1));
+  if (count_ > 1) {
+    m2_.convertTo(v, CV_32F, 1.0 / (count_ - 1));
+  } else if (!stored_variance_.empty()) {
+    v = stored_variance_.clone();
+  }
   return v;
 }
 
 cv::Mat View::Weights(float s0, int min_count) const {
-  if (count_ < std::max(2, min_count)) return cv::Mat(image_.size(), CV_32F, cv::Scalar(1.0f));
-  cv::Mat var = Variance();
+  cv::Mat var;
+  if (count_ >= std::max(2, min_count)) {
+    m2_.convertTo(var, CV_32F, 1.0 / (count_ - 1));
+  } else if (!stored_variance_.empty()) {
+    var = stored_variance_;
+  } else {
+    return cv::Mat(image_.size(), CV_32F, cv::Scalar(1.0f));
+  }
   cv::Mat denom = var + cv::Scalar(s0 * s0);
   cv::Mat w;
   cv::divide(cv::Scalar(s0 * s0), denom, w);

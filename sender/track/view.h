@@ -20,6 +20,9 @@ class View {
  public:
   // `canonical` is CV_32FC1 (any offset; correlation ignores it).
   explicit View(cv::Mat canonical);
+  // A stored view: `canonical` as above; `variance` empty or CV_32FC1 of
+  // the same size (per-pixel variance of the normalised patches).
+  static View FromStored(cv::Mat canonical, cv::Mat variance);
 
   const cv::Mat& image() const { return image_; }
   cv::Size size() const { return image_.size(); }
@@ -36,6 +39,7 @@ class View {
  private:
   cv::Mat image_;
   cv::Mat mean_, m2_;  // Welford accumulators, CV_64F
+  cv::Mat stored_variance_;  // from a profile; used while count_ < min_count
   int count_ = 0;
 };
 
