@@ -52,6 +52,7 @@ struct Options {
   bool exit_on_bye = false;
   int64_t width = 640;
   int64_t height = 480;
+  int64_t samples = 1;
   std::string name = "mimic-recv";
   std::string log_level = "info";
 };
@@ -257,6 +258,7 @@ StatusOr<int> Run(const Options& o) {
   if (o.width < 64 || o.height < 64 || o.width > 4096 || o.height > 4096) {
     return InvalidArgument("--size must be between 64x64 and 4096x4096");
   }
+  if (o.samples < 1 || o.samples > 16) return InvalidArgument("--samples must be 1..16");
   if (!o.out_frames.empty()) MIMIC_RETURN_IF_ERROR(MakeDirs(o.out_frames));
 
   const Clock& clock = SteadyClock::Get();
@@ -264,6 +266,7 @@ StatusOr<int> Run(const Options& o) {
   ro.width = static_cast<int>(o.width);
   ro.height = static_cast<int>(o.height);
   ro.mode = o.window ? DisplayMode::kWindow : DisplayMode::kHeadless;
+  ro.samples = static_cast<int>(o.samples);
   ro.title = "Mimic — far face";
   MIMIC_ASSIGN_OR_RETURN(auto renderer, FaceRenderer::Create(ro));
 
@@ -385,6 +388,9 @@ int main(int argc, char** argv) {
                 "print the nearest expression and confidence as JSON lines");
   flags.AddDouble("fps", &o.fps, "render rate");
   flags.AddString("size", &size, "render size", "WxH");
+  // Software GL (llvmpipe) pays about twice the CPU for 4x multisampling,
+  // so the live receiver defaults to none; stills (mimic-face) keep 4.
+  flags.AddInt("samples", &o.samples, "multisample anti-aliasing samples (1 = off)");
   flags.AddDouble("duration", &o.duration_s, "stop after this many seconds (0 = run until stopped)",
                   "S");
   flags.AddBool("exit-on-bye", &o.exit_on_bye, "exit when the sender ends the session");
