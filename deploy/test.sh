@@ -2,6 +2,7 @@
 # Builds Mimic and runs every test: README command two.
 #   deploy/test.sh              Release build in build/, all tests
 #   deploy/test.sh --sanitize   ASan+UBSan build in build-asan/, all tests
+#   deploy/test.sh --tsan       ThreadSanitizer build in build-tsan/, the net tests
 #   deploy/test.sh -L LABEL     only tests with that CTest label (unit, gl, net, apps)
 # Installs missing Debian packages first (deploy/install-deps.sh). GL tests
 # run under xvfb-run when there is no display. Exits non-zero on any failure.
@@ -11,12 +12,15 @@ cd "$(dirname "$0")/.."
 build_dir=build
 cmake_args=(-DCMAKE_BUILD_TYPE=Release)
 ctest_args=()
+tsan=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --sanitize) build_dir=build-asan
                 cmake_args=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DMIMIC_SANITIZE=ON -DMIMIC_BUILD_BENCH=OFF) ;;
+    --tsan) build_dir=build-tsan; tsan=1
+            cmake_args=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DMIMIC_TSAN=ON -DMIMIC_BUILD_BENCH=OFF) ;;
     -L) shift; ctest_args+=(-L "$1") ;;
-    -h|--help) sed -n '2,8p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,9p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "test.sh: error: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
   shift
@@ -24,7 +28,17 @@ done
 
 deploy/install-deps.sh
 cmake -S . -B "$build_dir" "${cmake_args[@]}" >/dev/null
-cmake --build "$build_dir" -j"$(nproc)"
+if [ $tsan -eq 1 ]; then
+  # Only the threaded code runs under TSan: the net tests (their CTest names
+  # are their target names), so the GL and vision code is not rebuilt.
+  ctest_args=(-L net)
+  mapfile -t targets < <(cd "$build_dir" && ctest -N -L net | sed -n 's/^ *Test *#[0-9]*: *//p')
+  [ ${#targets[@]} -gt 0 ] || { echo "test.sh: error: no net tests found" >&2; exit 1; }
+  cmake --build "$build_dir" -j"$(nproc)" --target "${targets[@]}"
+else
+  cmake --build "$build_dir" -j"$(nproc)"
+fi
+export TSAN_OPTIONS=${TSAN_OPTIONS:-halt_on_error=1:second_deadlock_stack=1}
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=0}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 cd "$build_dir"

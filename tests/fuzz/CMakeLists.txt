@@ -3,7 +3,8 @@
 #   - With -DMIMIC_FUZZ=ON (needs CMAKE_CXX_COMPILER=clang++) each builds as a
 #     libFuzzer binary in build/fuzz/; deploy/fuzz.sh runs them.
 #   - Otherwise each builds with replay_main.cc as a CTest test that feeds
-#     every corpus and regression file through the target, so crashes found
+#     every corpus and regression file (regressions/<name>/, saved by
+#     deploy/fuzz.sh when a run crashes) through the target, so crashes found
 #     once stay fixed (label: fuzz-replay).
 function(mimic_add_fuzzer name)
   cmake_parse_arguments(F "" "" "SOURCES;LIBS" ${ARGN})
@@ -18,7 +19,7 @@ function(mimic_add_fuzzer name)
     add_executable(${name}_replay ${F_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/replay_main.cc)
     target_link_libraries(${name}_replay PRIVATE ${F_LIBS})
     set_target_properties(${name}_replay PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
-    add_test(NAME ${name}_replay COMMAND ${name}_replay ${corpus})
+    add_test(NAME ${name}_replay COMMAND ${name}_replay ${corpus} ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${name})
     set_tests_properties(${name}_replay PROPERTIES LABELS fuzz-replay)
   endif()
 endfunction()

@@ -1,8 +1,11 @@
 # Integration tests: real UDP sockets on loopback between a sender and a
-# receiver on their own io threads (label net).
-add_library(mimic_test_relay STATIC impairment_relay.cc)
-target_link_libraries(mimic_test_relay PUBLIC mimic_transport)
+# receiver on their own io threads (label net), through the impairment
+# relay of common/tools/.
 mimic_add_test(impaired_loopback_test SOURCES impaired_loopback_test.cc
-  LIBS mimic_test_relay mimic_playout LABELS net)
-mimic_add_test(loopback_test SOURCES loopback_test.cc LIBS mimic_test_relay mimic_playout LABELS net)
+  LIBS mimic_impair_relay mimic_playout LABELS net)
+mimic_add_test(loopback_test SOURCES loopback_test.cc LIBS mimic_impair_relay mimic_playout LABELS net)
 set_tests_properties(impaired_loopback_test loopback_test PROPERTIES RUN_SERIAL TRUE)
+# Bad input to the programs: one error line and a non-zero exit, never a crash.
+add_test(NAME bad_input_test
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bad_input_test.sh ${CMAKE_BINARY_DIR}/bin)
+set_tests_properties(bad_input_test PROPERTIES LABELS apps TIMEOUT 600)

@@ -7,7 +7,7 @@
 #include <algorithm>
 #include <cstdio>
 
-#include "tests/integration/impairment_relay.h"
+#include "common/tools/impairment_relay.h"
 #include "tests/integration/loopback_harness.h"
 
 namespace mimic::testing {

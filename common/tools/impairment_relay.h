@@ -1,14 +1,17 @@
-// ImpairmentRelay: a UDP proxy for loopback tests that damages traffic the
-// way a bad network does, deterministically (seeded RNG): random loss,
-// periodic loss bursts, random delay (which also reorders), duplication.
+// ImpairmentRelay: a UDP proxy that damages traffic the way a bad network
+// does, deterministically (seeded RNG): random loss, periodic loss bursts,
+// random delay (jitter, which also reorders), explicit reordering (a
+// datagram held back so later ones overtake it), duplication. Used by the
+// loopback integration tests and by the mimic-impair tool (deploy/soak.sh).
+// Impairments apply to both directions. Times in microseconds.
 // The sender talks to the relay's address; the relay forwards to the
 // receiver from its own socket and sends replies back to the last sender.
 // It can also inject raw bytes from its own address (the session's bound
 // peer address) and keeps a copy of recent sender→receiver datagrams, so
 // tests can replay or alter them.
 //
-// Runs its own io thread. Thread-safety: all public methods are safe from
-// any thread.
+// Runs its own io thread (a test/tool utility, not part of the codec
+// libraries). Thread-safety: all public methods are safe from any thread.
 #pragma once
 
 #include <atomic>
@@ -26,7 +29,7 @@
 #include "common/base/clock.h"
 #include "common/transport/peer_address.h"
 
-namespace mimic::testing {
+namespace mimic {
 
 struct Impairment {
   double loss = 0.0;              // independent drop probability
@@ -34,6 +37,8 @@ struct Impairment {
   Micros burst_us = 0;
   Micros max_delay_us = 0;        // uniform extra delay 0..max (reorders)
   double duplicate = 0.0;         // probability of sending a second copy
+  double reorder = 0.0;           // probability of holding a datagram back...
+  Micros reorder_delay_us = 40000;  // ...by this long, so later ones overtake it
 };
 
 struct RelayStats {
@@ -45,7 +50,11 @@ struct RelayStats {
 
 class ImpairmentRelay {
  public:
+  // Listens on an ephemeral loopback port of the receiver's family.
   ImpairmentRelay(const PeerAddress& receiver, uint64_t seed);
+  // Listens on `listen` (port 0 = ephemeral). Throws boost::system::system_error
+  // if the address cannot be bound (callers turn it into a Status).
+  ImpairmentRelay(const PeerAddress& listen, const PeerAddress& receiver, uint64_t seed);
   ~ImpairmentRelay();
 
   PeerAddress address() const { return address_; }
@@ -82,4 +91,4 @@ class ImpairmentRelay {
   std::thread thread_;
 };
 
-}  // namespace mimic::testing
+}  // namespace mimic

@@ -1,4 +1,4 @@
-#include "tests/integration/impairment_relay.h"
+#include "common/tools/impairment_relay.h"
 
 #include <boost/asio/buffer.hpp>
 #include <boost/asio/post.hpp>
@@ -7,20 +7,30 @@
 #include "common/base/clock.h"
 #include "common/transport/udp_endpoint.h"
 
-namespace mimic::testing {
+namespace mimic {
 
 namespace asio = boost::asio;
 using asio::ip::udp;
 
+namespace {
+PeerAddress LoopbackFor(const PeerAddress& receiver) {
+  return FromAsio(udp::endpoint(receiver.is_v6 ? asio::ip::make_address("::1")
+                                               : asio::ip::make_address("127.0.0.1"),
+                                0));
+}
+}  // namespace
+
 ImpairmentRelay::ImpairmentRelay(const PeerAddress& receiver, uint64_t seed)
+    : ImpairmentRelay(LoopbackFor(receiver), receiver, seed) {}
+
+ImpairmentRelay::ImpairmentRelay(const PeerAddress& listen, const PeerAddress& receiver,
+                                 uint64_t seed)
     : work_(asio::make_work_guard(io_)),
       socket_(io_),
       receiver_(ToAsio(receiver)),
       rng_(seed),
       start_us_(SteadyClock::Get().NowMicros()) {
-  const udp::endpoint local(receiver.is_v6 ? asio::ip::make_address("::1")
-                                           : asio::ip::make_address("127.0.0.1"),
-                            0);
+  const udp::endpoint local = ToAsio(listen);
   socket_.open(local.protocol());
   socket_.bind(local);
   address_ = FromAsio(socket_.local_endpoint());
@@ -100,10 +110,12 @@ void ImpairmentRelay::Forward(std::string bytes, const udp::endpoint& to, bool t
   const int copies = u(rng_) < imp.duplicate ? 2 : 1;
   auto data = std::make_shared<std::string>(std::move(bytes));
   const uint64_t order = ++next_order_;
+  const bool held_back = imp.reorder > 0.0 && u(rng_) < imp.reorder;
   for (int c = 0; c < copies; ++c) {
-    const Micros delay =
+    Micros delay =
         imp.max_delay_us > 0 ? static_cast<Micros>(u(rng_) * static_cast<double>(imp.max_delay_us))
                              : 0;
+    if (held_back && c == 0) delay += imp.reorder_delay_us;
     if (c == 1) {
       std::lock_guard<std::mutex> lock(mu_);
       ++stats_.duplicated;
@@ -134,4 +146,4 @@ void ImpairmentRelay::Deliver(std::shared_ptr<std::string> data, udp::endpoint t
                         [data](const boost::system::error_code&, size_t) {});
 }
 
-}  // namespace mimic::testing
+}  // namespace mimic
