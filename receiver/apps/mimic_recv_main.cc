@@ -120,6 +120,7 @@ class NetworkFeed final : public MotorFeed {
   }
 
   ~NetworkFeed() override {
+    if (!link_) return;  // Create failed before the link existed (e.g. busy port)
     link_->Stop("receiver shutting down");
     // Give the Bye a moment to leave before the loop stops.
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
