@@ -16,8 +16,8 @@ PACKAGES=(
   ffmpeg
   clang libclang-rt-14-dev
   iproute2 python3
-  facedetect
   libpng-dev
+  facedetect
 )
 
 missing=()

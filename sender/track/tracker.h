@@ -21,8 +21,18 @@
 // Region layout: windows are given in the face's canonical frame as
 // fractions of the face window's width (defaults from the proportions of
 // OpenCV's frontal-face box: eyes 11 % above the centre and 20 % to each
-// side, brows 25 % above, mouth 29 % below); detected eyes replace the
-// default eye (and brow) positions.
+// side, brows 27 % above, mouth 34 % below); detected eyes replace the
+// default eye (and brow) positions. The mouth window reaches down to the
+// chin (16-52 % below the centre) so an open jaw — whose lower lip and chin
+// drop and glide forward — stays inside it instead of leaving the window
+// (its scores then saturate); the brow windows are tall enough (26 %) to
+// keep a fully raised brow inside.
+//
+// Restoring (Restore, from a saved profile's plain values): the regions'
+// windows and views are given, so nothing is cut on the first frame; the
+// face is localised there (the manual ROI if given, else the cascades) and
+// the face transform's scale is set to the found width over the stored
+// face width, so the stored views are matched at the size they were cut.
 //
 // Thread-safety: not thread-safe; one owner calls Process().
 #pragma once
@@ -31,6 +41,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <opencv2/core.hpp>
 
@@ -54,9 +65,9 @@ struct RegionLayout {
       {0.0f, 0.0f, 1.0f, 1.0f},        // face (the whole window)
       {0.20f, -0.11f, 0.30f, 0.18f},   // left eye (subject's; image right)
       {-0.20f, -0.11f, 0.30f, 0.18f},  // right eye
-      {0.20f, -0.25f, 0.32f, 0.14f},   // left brow
-      {-0.20f, -0.25f, 0.32f, 0.14f},  // right brow
-      {0.0f, 0.29f, 0.46f, 0.24f},     // mouth
+      {0.20f, -0.27f, 0.32f, 0.26f},   // left brow
+      {-0.20f, -0.27f, 0.32f, 0.26f},  // right brow
+      {0.0f, 0.34f, 0.46f, 0.36f},     // mouth, down to the chin
   }};
 };
 
@@ -76,9 +87,34 @@ struct TrackerOptions {
   bool accumulate_statistics = false;  // gather per-view statistics while learning
 };
 
+// A tracker's learned state as plain values (what a profile stores).
+struct StoredRegion {
+  bool present = false;
+  RegionBox box;  // canonical window, fractions of the face width
+  // Canonical templates, CV_32FC1, all box.w × box.h face widths in size
+  // (grey − 128, as the pyramid stores them); variances empty or the same
+  // size as their view.
+  std::vector<cv::Mat> views;
+  std::vector<cv::Mat> variances;
+};
+
+struct StoredTracker {
+  float face_width_px = 0;  // the face window's width at head scale 1
+  std::array<StoredRegion, kNumFaceRegions> regions;
+};
+
 class Tracker {
  public:
   static StatusOr<std::unique_ptr<Tracker>> Create(const TrackerOptions& options);
+  // A tracker with `stored`'s windows and views (learning off; `options`'
+  // layout and parts are replaced by the stored regions: the face only, or
+  // every region). kInvalidArgument naming the region and view when the
+  // stored state is inconsistent: no face region, a view whose size is not
+  // its region's window, views of one region differing in size, a
+  // variance of the wrong size or negative, non-finite values, or a face
+  // width under 16 pixels.
+  static StatusOr<std::unique_ptr<Tracker>> Restore(const TrackerOptions& options,
+                                                    const StoredTracker& stored);
 
   // kInvalidArgument for an empty or non-8-bit-grey frame; otherwise a
   // state (face_found false until the face has been found).
@@ -111,6 +147,7 @@ class Tracker {
   std::array<std::unique_ptr<CorrelationNetwork>, kNumFaceRegions> networks_;
   std::array<RegionBox, kNumFaceRegions> boxes_;  // as placed at initialization
   bool initialized_ = false;
+  bool localized_once_ = false;  // the manual ROI applies to the first localisation only
   bool tracking_ = false;  // a face transform to search around exists
   int low_score_run_ = 0;
   cv::Size face_window_;

@@ -1,6 +1,6 @@
 add_subdirectory(base)
 add_subdirectory(motor)
-add_subdirectory(face)
 add_subdirectory(render)
-add_subdirectory(transport)
 add_subdirectory(codec)
+add_subdirectory(transport)
+add_subdirectory(face)

@@ -1,0 +1,13 @@
+add_library(mimic_sender_app STATIC annotate.cc peer_spec.cc)
+target_link_libraries(mimic_sender_app PUBLIC mimic_track mimic_viz mimic_transport)
+
+add_executable(mimic-figure2 mimic_figure2_main.cc)
+target_link_libraries(mimic-figure2 PRIVATE mimic_viz mimic_face mimic_render opencv_videoio)
+
+add_executable(mimic-call mimic_call_main.cc)
+target_link_libraries(mimic-call PRIVATE mimic_base)
+
+add_executable(mimic-send mimic_send_main.cc sender_setup.cc)
+target_link_libraries(mimic-send PRIVATE mimic_sender_app mimic_calib mimic_profile mimic_capture
+  mimic_codec mimic_transport opencv_videoio)
+target_link_libraries(mimic-send PRIVATE mimic_profile_tracker)

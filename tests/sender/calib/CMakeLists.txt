@@ -1,0 +1,8 @@
+mimic_add_test(bounded_lsq_test SOURCES bounded_lsq_test.cc LIBS mimic_calib)
+mimic_add_test(calibration_session_test SOURCES session_test.cc LIBS mimic_calib)
+mimic_add_test(examples_test SOURCES examples_test.cc LIBS mimic_calib)
+mimic_add_test(user_driven_test SOURCES user_driven_test.cc LIBS mimic_calib)
+add_executable(mimic-closed-loop-report closed_loop_report.cc)
+target_link_libraries(mimic-closed-loop-report PRIVATE mimic_calib mimic_synthetic_actor GTest::gtest)
+set_target_properties(mimic-closed-loop-report PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+mimic_add_test(actor_closed_loop_test SOURCES actor_closed_loop_test.cc LIBS mimic_calib mimic_synthetic_actor LABELS gl XVFB)
