@@ -50,14 +50,14 @@ class Profile {
 };
 
 // Canonical profiles of the default adult head (y in mm, head frame).
-const Profile kHalfWidth({{-200, 45},
-                          {-150, 45},
-                          {-126, 46},
-                          {-112, 47},
-                          {-100, 49},
-                          {-88, 52},
-                          {-76, 56},
-                          {-60, 61},
+const Profile kHalfWidth({{-200, 56},
+                          {-150, 54},
+                          {-126, 53},
+                          {-112, 52},
+                          {-100, 54},
+                          {-88, 57},
+                          {-76, 60},
+                          {-60, 63},
                           {-40, 66},
                           {-20, 70},
                           {0, 72},
@@ -315,6 +315,7 @@ struct Builder {
                      float jaw_weight) {
     g.mesh.positions.push_back(p.cast<float>());
     g.mesh.materials.push_back(m);
+    g.mesh.paint.push_back(Eigen::Vector4f(-100.f, -100.f, -100.f, 0.f));
     g.labels.push_back(label);
     g.attachment.push_back(a);
     g.jaw_weight.push_back(jaw_weight);
@@ -409,20 +410,46 @@ struct Builder {
     return y >= ym - 10.5 * std::sqrt(std::max(1.0 - std::pow(u, 2.4), 0.0)) - 0.3;
   }
 
-  // Hairline: high on the forehead, down over the temples, above the
-  // ears, down to the nape at the back.
-  bool InHair(double y, double front_cos) const {
-    const double c = front_cos;
-    double line;
-    if (c > 0.5) {
-      line = 66.0 - 40.0 * (1.0 - c) * (1.0 - c) - 6.0 * Smooth(0.9, 0.6, c);
-    } else if (c > -0.35) {
-      line = 24.0 + 30.0 * Smooth(-0.35, 0.5, c);
-    } else {
-      line = -52.0 + 76.0 * Smooth(-0.9, -0.35, c);
-    }
-    return y > line;
+  // Signed distances (mm, > 0 inside) to the brow, lip and hair outlines,
+  // on the rest shape: the renderer's paint fields (face_mesh.h). The
+  // material classes above stay the physics' and the tests' coarse view.
+  double BrowDistance(double x, double y) const {
+    const double ax = std::abs(x);
+    const double u = (ax - L.eye_x + 3.0) / 24.0;
+    // Full and slightly rounded at the head, tapering to a point at the tail.
+    const double thick = 7.0 * (1.0 - 0.55 * std::max(u, 0.0)) * Smooth(-1.08, -0.8, u) *
+                         Smooth(1.12, 0.85, u);
+    const double across = 0.5 * thick - std::abs(y - BrowY(ax));
+    const double along = 24.0 * std::min(u + 1.0, 1.1 - u);
+    return std::min(across, along);
   }
+  double LipDistance(double x, double y, bool upper) const {
+    const double ax = std::abs(x), mw = L.mouth_half_width, ym = L.mouth_y;
+    const double u = std::min(ax / mw, 1.0);
+    double d;
+    if (upper) {
+      const double bow = 8.0 - 1.4 * Gauss(ax, 3.0) + 1.0 * Gauss(ax - 6.0, 3.0);
+      d = ym + bow * std::sqrt(std::max(1.0 - std::pow(u, 2.2), 0.0)) - y;
+    } else {
+      d = y - (ym - 10.5 * std::sqrt(std::max(1.0 - std::pow(u, 2.4), 0.0)));
+    }
+    // Close the outline at the corners.
+    return std::min(d, 0.6 * (mw - ax));
+  }
+  // Hairline against the column's front cosine: nearly level across the
+  // forehead, receding at the temples, above the ears, down to the nape.
+  double HairDistance(double y, double front_cos) const {
+    static const Profile kLine({{-1.0, -52.0},
+                                {-0.9, -52.0},
+                                {-0.35, 20.0},
+                                {0.2, 22.0},
+                                {0.45, 34.0},
+                                {0.65, 50.0},
+                                {0.85, 59.0},
+                                {1.0, 61.0}});
+    return y - kLine(front_cos);
+  }
+  bool InHair(double y, double front_cos) const { return HairDistance(y, front_cos) > 0.0; }
 
   void BuildHeadGrid();
   void BuildEyes();
@@ -620,6 +647,11 @@ void Builder::BuildHeadGrid() {
           m = Material::kLip;
         if (InHair(p.y(), co)) m = Material::kHair;
         g.mesh.materials[v] = m;
+        const double far = -100.0;
+        g.mesh.paint[v] = Eigen::Vector4f(
+            static_cast<float>(co > 0.2 && !lid_upper ? BrowDistance(p.x(), p.y()) : far),
+            static_cast<float>(co > 0.5 ? LipDistance(p.x(), p.y(), lip_row_upper) : far),
+            static_cast<float>(HairDistance(p.y(), co)), 0.f);
         // Jaw weight of the underlying bone.
         const double ax = std::abs(p.x()), y = p.y(), mw = L.mouth_half_width;
         const double line = L.mouth_y + std::max(ax - mw, 0.0) * 0.55;
@@ -660,6 +692,7 @@ void Builder::BuildHeadGrid() {
   }
   g.labels[top_v] = Label(FaceArea::kScalp, 0);
   g.mesh.materials[top_v] = Material::kHair;
+  g.mesh.paint[top_v] = Eigen::Vector4f(-100.f, -100.f, 100.f, 0.f);
   g.labels[bottom_v] = Label(FaceArea::kNeck, 0);
 
   // Triangles: quads between rows r and r+1; slit rows use the lower copy
@@ -783,7 +816,8 @@ void Builder::BuildEyes() {
                           13.2 * std::cos(phi));
         p += c;
         p.x() *= sx;
-        AddVertex(p, Material::kMouthInterior, slab, Attachment::kBone, 0.f);
+        const uint32_t v = AddVertex(p, Material::kMouthInterior, slab, Attachment::kBone, 0.f);
+        g.mesh.paint[v].w() = 1.f;
       }
     }
     for (int i = 0; i + 1 < srings; ++i) {

@@ -38,6 +38,14 @@ struct FaceMesh {
   std::vector<Eigen::Vector3f> normals;         // unit length, per vertex
   std::vector<Material> materials;              // per vertex
   std::vector<std::array<uint32_t, 3>> triangles;  // counter-clockwise seen from outside
+  // Optional, per vertex (empty: the renderer shades by `materials` alone).
+  // Smooth paint fields measured on the rest shape, carried along as the
+  // face moves: x, y, z are signed distances in mm to the outline of the
+  // brow, the lips and the hair (> 0 inside), w is 1 on the eye-socket
+  // backing. A renderer thresholds the interpolated distances per pixel, so
+  // those outlines follow the features' curves instead of the grid's
+  // per-vertex material classes.
+  std::vector<Eigen::Vector4f> paint;
 
   size_t vertex_count() const { return positions.size(); }
 };

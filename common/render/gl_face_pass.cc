@@ -19,6 +19,7 @@ layout(location = 0) in vec3 a_position;
 layout(location = 1) in vec3 a_normal;
 layout(location = 2) in vec3 a_albedo;
 layout(location = 3) in vec2 a_specular;
+layout(location = 4) in vec4 a_paint;
 uniform mat4 u_model_view;
 uniform mat4 u_projection;
 uniform mat3 u_normal_matrix;
@@ -26,12 +27,14 @@ out vec3 v_position;
 out vec3 v_normal;
 out vec3 v_albedo;
 out vec2 v_specular;
+out vec4 v_paint;
 void main() {
   vec4 p = u_model_view * vec4(a_position, 1.0);
   v_position = p.xyz;
   v_normal = u_normal_matrix * a_normal;
   v_albedo = a_albedo;
   v_specular = a_specular;
+  v_paint = a_paint;
   gl_Position = u_projection * p;
 }
 )";
@@ -41,17 +44,41 @@ in vec3 v_position;
 in vec3 v_normal;
 in vec3 v_albedo;
 in vec2 v_specular;
+in vec4 v_paint;
 out vec4 frag_colour;
+// Looks painted in by the signed-distance fields (materials.h): albedo
+// (linear) and specular strength, exponent.
+uniform vec3 u_brow_albedo;
+uniform vec2 u_brow_specular;
+uniform vec3 u_lip_albedo;
+uniform vec2 u_lip_specular;
+uniform vec3 u_hair_albedo;
+uniform vec2 u_hair_specular;
+uniform vec3 u_socket_albedo;
+uniform vec3 u_feather;  // brow, lip, hair half-widths in mm
 const vec3 kLightDir[2] = vec3[2](normalize(vec3(-0.45, 0.55, 0.75)),
                                   normalize(vec3(0.75, 0.05, 0.55)));
 const vec3 kLightColour[2] = vec3[2](vec3(1.00, 0.93, 0.84), vec3(0.30, 0.34, 0.42));
 const vec3 kAmbient = vec3(0.10, 0.10, 0.11);
 const float kWrap = 0.2;
 void main() {
+  vec3 albedo = v_albedo;
+  vec2 specular = v_specular;
+  float lip = smoothstep(-u_feather.y, u_feather.y, v_paint.y);
+  albedo = mix(albedo, u_lip_albedo, lip);
+  specular = mix(specular, u_lip_specular, lip);
+  // Brow hair is not solid: let a little skin through.
+  float brow = 0.92 * smoothstep(-u_feather.x, u_feather.x, v_paint.x);
+  albedo = mix(albedo, u_brow_albedo, brow);
+  specular = mix(specular, u_brow_specular, brow);
+  float hair = smoothstep(-u_feather.z, u_feather.z, v_paint.z);
+  albedo = mix(albedo, u_hair_albedo, hair);
+  specular = mix(specular, u_hair_specular, hair);
+  albedo = mix(albedo, u_socket_albedo, clamp(v_paint.w, 0.0, 1.0));
   vec3 n = normalize(v_normal);
   if (!gl_FrontFacing) n = -n;
   vec3 v = normalize(-v_position);
-  vec3 c = kAmbient * v_albedo;
+  vec3 c = kAmbient * albedo;
   for (int i = 0; i < 2; ++i) {
     vec3 l = kLightDir[i];
     float ndotl = dot(n, l);
@@ -59,9 +86,9 @@ void main() {
     float spec = 0.0;
     if (ndotl > 0.0) {
       vec3 h = normalize(l + v);
-      spec = v_specular.x * pow(max(dot(n, h), 0.0), v_specular.y);
+      spec = specular.x * pow(max(dot(n, h), 0.0), specular.y);
     }
-    c += kLightColour[i] * (v_albedo * diffuse + vec3(spec));
+    c += kLightColour[i] * (albedo * diffuse + vec3(spec));
   }
   // Linear light to sRGB (IEC 61966-2-1).
   c = clamp(c, 0.0, 1.0);
@@ -148,6 +175,25 @@ Status GlFacePass::Init(int width, int height, int samples) {
   u_model_view_ = glGetUniformLocation(program_, "u_model_view");
   u_projection_ = glGetUniformLocation(program_, "u_projection");
   u_normal_matrix_ = glGetUniformLocation(program_, "u_normal_matrix");
+  {
+    // The painted looks are constants of the program.
+    glUseProgram(program_);
+    auto set_look = [&](const char* albedo_name, const char* specular_name, Material m) {
+      const MaterialLook& look = LookOf(m);
+      const Eigen::Vector3f a = SrgbToLinear(look.albedo);
+      glUniform3f(glGetUniformLocation(program_, albedo_name), a.x(), a.y(), a.z());
+      glUniform2f(glGetUniformLocation(program_, specular_name), look.specular, look.shininess);
+    };
+    set_look("u_brow_albedo", "u_brow_specular", Material::kBrow);
+    set_look("u_lip_albedo", "u_lip_specular", Material::kLip);
+    set_look("u_hair_albedo", "u_hair_specular", Material::kHair);
+    const Eigen::Vector3f socket = SrgbToLinear(kSocketColour);
+    glUniform3f(glGetUniformLocation(program_, "u_socket_albedo"), socket.x(), socket.y(),
+                socket.z());
+    glUniform3f(glGetUniformLocation(program_, "u_feather"), kBrowFeatherMm, kLipFeatherMm,
+                kHairFeatherMm);
+    glUseProgram(0);
+  }
 
   glGenVertexArrays(1, &vao_);
   glBindVertexArray(vao_);
@@ -170,6 +216,9 @@ Status GlFacePass::Init(int width, int height, int samples) {
   glEnableVertexAttribArray(3);
   glVertexAttribPointer(3, 2, GL_FLOAT, GL_FALSE, sizeof(SurfaceAttributes),
                         reinterpret_cast<void*>(offsetof(SurfaceAttributes, specular)));
+  glEnableVertexAttribArray(4);
+  glVertexAttribPointer(4, 4, GL_FLOAT, GL_FALSE, sizeof(SurfaceAttributes),
+                        reinterpret_cast<void*>(offsetof(SurfaceAttributes, paint)));
   glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, index_buffer_);
   glBindVertexArray(0);
 
@@ -230,7 +279,7 @@ Status GlFacePass::Upload(const FaceMesh& mesh) {
   }
   if (n > (size_t{1} << 31)) return InvalidArgument("mesh has too many vertices to draw");
   const bool same_topology = n == vertex_count_ && mesh.triangles == triangles_ &&
-                             mesh.materials == materials_;
+                             mesh.materials == materials_ && mesh.paint == paint_;
   if (!same_topology) {
     for (const auto& t : mesh.triangles) {
       if (t[0] >= n || t[1] >= n || t[2] >= n) {
@@ -241,6 +290,7 @@ Status GlFacePass::Upload(const FaceMesh& mesh) {
     }
     triangles_ = mesh.triangles;
     materials_ = mesh.materials;
+    paint_ = mesh.paint;
     vertex_count_ = n;
     const std::vector<SurfaceAttributes> surface = MakeSurfaceAttributes(mesh);
     const GLsizeiptr vec_bytes = static_cast<GLsizeiptr>(n * sizeof(Eigen::Vector3f));

@@ -78,6 +78,7 @@ class GlFacePass {
   size_t vertex_count_ = 0;
   std::vector<std::array<uint32_t, 3>> triangles_;
   std::vector<Material> materials_;
+  std::vector<Eigen::Vector4f> paint_;
   std::vector<uint8_t> readback_;  // RGBA rows from glReadPixels, bottom first
 };
 

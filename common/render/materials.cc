@@ -74,15 +74,28 @@ std::vector<SurfaceAttributes> MakeSurfaceAttributes(const FaceMesh& mesh) {
   const std::vector<float> lash = LashLineWeights(mesh);
   const Eigen::Vector3f lash_linear = SrgbToLinear(kLashColour);
   std::vector<SurfaceAttributes> out(mesh.vertex_count());
+  const bool painted = mesh.paint.size() == mesh.vertex_count();
   for (size_t i = 0; i < out.size(); ++i) {
-    const Material m = mesh.materials[i];
+    Material m = mesh.materials[i];
+    Eigen::Vector4f paint(-100.f, -100.f, -100.f, 0.f);
+    if (painted) {
+      paint = mesh.paint[i];
+      // The shader paints these in from the fields.
+      if (m == Material::kBrow || m == Material::kHair ||
+          (m == Material::kLip && paint.y() > -100.f)) {
+        m = Material::kSkin;
+      }
+    }
     const MaterialLook& look = static_cast<int>(m) < static_cast<int>(Material::kCount)
                                    ? LookOf(m)
                                    : LookOf(Material::kSkin);
     Eigen::Vector3f albedo = SrgbToLinear(look.albedo);
     const float w = lash[i] * kLashBlend;
     albedo = (1 - w) * albedo + w * lash_linear;
-    out[i] = {{albedo.x(), albedo.y(), albedo.z()}, look.specular, look.shininess};
+    out[i] = {{albedo.x(), albedo.y(), albedo.z()},
+              look.specular,
+              look.shininess,
+              {paint.x(), paint.y(), paint.z(), paint.w()}};
   }
   return out;
 }

@@ -10,6 +10,13 @@
 // edge, or touching an eye material) are darkened toward kLashColour so the
 // lid edge reads as lashes at a distance.
 //
+// Paint fields (FaceMesh::paint): where a mesh carries them, brow, lip and
+// hair vertices get the skin's look as their base and the fragment shader
+// blends the brow, lip and hair looks in by a smoothstep of the
+// interpolated signed distance (kBrowFeatherMm etc. either side of the
+// outline), and the eye-socket backing gets kSocketColour. Meshes without
+// paint fields are shaded by their per-vertex materials.
+//
 // Thread-safety: immutable tables and pure functions.
 #pragma once
 
@@ -36,6 +43,12 @@ inline const MaterialLook& LookOf(Material m) { return MaterialLooks()[static_ca
 inline constexpr Rgb kBackground{118, 124, 132};  // neutral cool grey
 inline constexpr Rgb kLashColour{46, 30, 24};
 inline constexpr float kLashBlend = 0.65f;
+// Shadowed caruncle pink, seen through the canthi.
+inline constexpr Rgb kSocketColour{150, 100, 94};
+// Half-widths (mm) of the soft edge of the painted outlines.
+inline constexpr float kBrowFeatherMm = 0.9f;
+inline constexpr float kLipFeatherMm = 0.45f;
+inline constexpr float kHairFeatherMm = 1.5f;
 
 // sRGB 8-bit to linear [0, 1] (IEC 61966-2-1 transfer function).
 Eigen::Vector3f SrgbToLinear(Rgb c);
@@ -45,8 +58,9 @@ struct SurfaceAttributes {
   float albedo[3];  // linear
   float specular;
   float shininess;
+  float paint[4];  // FaceMesh::paint, or "outside everything" without it
 };
-static_assert(sizeof(SurfaceAttributes) == 5 * sizeof(float));
+static_assert(sizeof(SurfaceAttributes) == 9 * sizeof(float));
 
 // 1 for eyelid vertices on the lash line, else 0 (see header comment).
 std::vector<float> LashLineWeights(const FaceMesh& mesh);

@@ -48,6 +48,9 @@ struct Options {
   std::string stats_json;
   bool expressions = false;
   double fps = 30.0;
+  // 1: llvmpipe spends about twice as long on a 4x multisampled frame, and
+  // a live face at 30 fps needs the time more than the smoother edges.
+  int64_t samples = 1;
   double duration_s = 0.0;
   bool exit_on_bye = false;
   int64_t width = 640;
@@ -257,6 +260,7 @@ StatusOr<int> Run(const Options& o) {
   if (o.width < 64 || o.height < 64 || o.width > 4096 || o.height > 4096) {
     return InvalidArgument("--size must be between 64x64 and 4096x4096");
   }
+  if (o.samples < 1 || o.samples > 16) return InvalidArgument("--samples must be in 1..16");
   if (!o.out_frames.empty()) MIMIC_RETURN_IF_ERROR(MakeDirs(o.out_frames));
 
   const Clock& clock = SteadyClock::Get();
@@ -265,6 +269,7 @@ StatusOr<int> Run(const Options& o) {
   ro.height = static_cast<int>(o.height);
   ro.mode = o.window ? DisplayMode::kWindow : DisplayMode::kHeadless;
   ro.title = "Mimic — far face";
+  ro.samples = static_cast<int>(o.samples);
   MIMIC_ASSIGN_OR_RETURN(auto renderer, FaceRenderer::Create(ro));
 
   std::unique_ptr<VideoWriter> video;
@@ -385,6 +390,7 @@ int main(int argc, char** argv) {
                 "print the nearest expression and confidence as JSON lines");
   flags.AddDouble("fps", &o.fps, "render rate");
   flags.AddString("size", &size, "render size", "WxH");
+  flags.AddInt("samples", &o.samples, "multisample anti-aliasing samples (1 = off)", "N");
   flags.AddDouble("duration", &o.duration_s, "stop after this many seconds (0 = run until stopped)",
                   "S");
   flags.AddBool("exit-on-bye", &o.exit_on_bye, "exit when the sender ends the session");

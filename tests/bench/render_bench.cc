@@ -1,11 +1,12 @@
 // face.render_ms: one 640x480 frame of the default face under the real GL
-// driver (Mesa llvmpipe under Xvfb on machines without a GPU): upload of the
-// moved positions and normals, draw with 4x multisampling, resolve, and
-// read-back to an RgbImage. face.render_no_msaa_ms is the same without
-// multisampling. Each also reports the CPU time of the whole process per
-// frame (all of llvmpipe's threads), which does not depend on how busy the
-// machine is the way wall time does. Needs a display: deploy/bench.sh runs
-// it through deploy/with-display.sh.
+// driver (Mesa llvmpipe under Xvfb on machines without a GPU) in the
+// receiver's configuration (mimic-recv defaults to --samples 1): upload of
+// the moved positions and normals, draw, and read-back to an RgbImage.
+// face.render_msaa4_ms is the same with 4x multisampling and its resolve,
+// what mimic-face uses for stills. Each also reports the CPU time of the
+// whole process per frame (all of llvmpipe's threads), which does not
+// depend on how busy the machine is the way wall time does. Needs a
+// display: deploy/bench.sh runs it through deploy/with-display.sh.
 #include <benchmark/benchmark.h>
 
 #include <sys/resource.h>
@@ -66,16 +67,17 @@ void RenderFrames(benchmark::State& state, int samples, const char* cpu_counter)
   state.SetLabel((*renderer)->gl_description() + ", " + std::to_string((*renderer)->samples()) +
                  "x MSAA, " + std::to_string(meshes[0].triangles.size()) + " triangles");
 }
-// The shipped configuration (4x multisampling), and without multisampling
-// to show what the anti-aliasing costs under a software rasterizer.
+// The receiver's live configuration (no multisampling) and the stills'
+// 4x multisampling, to show what the anti-aliasing costs under a software
+// rasterizer.
 void BM_FaceRender(benchmark::State& state) {
-  RenderFrames(state, 4, "face.render_process_cpu_ms");
+  RenderFrames(state, 1, "face.render_process_cpu_ms");
 }
-void BM_FaceRenderNoMsaa(benchmark::State& state) {
-  RenderFrames(state, 1, "face.render_no_msaa_process_cpu_ms");
+void BM_FaceRenderMsaa4(benchmark::State& state) {
+  RenderFrames(state, 4, "face.render_msaa4_process_cpu_ms");
 }
 BENCHMARK(BM_FaceRender)->Name("face.render_ms")->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_FaceRenderNoMsaa)->Name("face.render_no_msaa_ms")->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FaceRenderMsaa4)->Name("face.render_msaa4_ms")->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
