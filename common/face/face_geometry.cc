@@ -54,10 +54,10 @@ const Profile kHalfWidth({{-200, 56},
                           {-150, 54},
                           {-126, 53},
                           {-112, 52},
-                          {-100, 54},
-                          {-88, 57},
-                          {-76, 60},
-                          {-60, 63},
+                          {-100, 57},
+                          {-88, 61},
+                          {-76, 63},
+                          {-60, 65},
                           {-40, 66},
                           {-20, 70},
                           {0, 72},
@@ -90,7 +90,7 @@ const Profile kBackZ({{-200, -118},
                       {45, -164}});
 // Superellipse exponent of the front half: broad face, pointed chin.
 const Profile kFrontExponent(
-    {{-200, 2.0}, {-124, 2.0}, {-108, 1.55}, {-90, 1.9}, {-64, 2.5}, {0, 2.7}, {45, 2.4}});
+    {{-200, 2.0}, {-124, 2.0}, {-108, 1.75}, {-90, 2.1}, {-64, 2.5}, {0, 2.7}, {45, 2.4}});
 constexpr double kBackExponent = 2.2;
 constexpr double kDomeBaseY = 45.0;
 constexpr double kDomeHeight = 65.0;
