@@ -95,13 +95,13 @@ std::array<MuscleSet, kNumMuscles> BuildMuscles(const FaceLandmarks& L) {
     s[pick(kFrontalisOuterL, kFrontalisOuterR)].linear.push_back(
         lin(ex + 7.f, 68.f, 4.f, ex + 11.f, 21.f, 11.f, 0.30f, 4.f, 15.f));
     s[pick(kCorrugatorL, kCorrugatorR)].linear.push_back(
-        lin(6.f, 12.f, 20.f, ex - 4.f, 24.f, 18.f, 0.5f, 5.f, 20.f));
+        lin(6.f, 12.f, 20.f, ex - 4.f, 24.f, 18.f, 0.5f, 5.f, 24.f));
     // Mouth.
     const float corner_x = mw + 0.5f;
     s[pick(kZygomaticMajorL, kZygomaticMajorR)].linear.push_back(
         lin(52.f * fw, -16.f, -6.f, corner_x, ym, cz, 0.32f, 12.f, 19.f));
     s[pick(kRisoriusL, kRisoriusR)].linear.push_back(
-        lin(66.f * fw, ym - 3.f, -26.f, corner_x, ym, cz, 0.28f, 10.f, 18.f));
+        lin(66.f * fw, ym - 3.f, -26.f, corner_x, ym, cz, 0.28f, 10.f, 22.f));
     s[pick(kDepressorAnguliOrisL, kDepressorAnguliOrisR)].linear.push_back(
         lin(mw + 12.f, ym - 36.f * js, 2.f, corner_x, ym, cz, 0.34f, 10.f, 11.f));
     s[pick(kLevatorLabiiSuperiorisL, kLevatorLabiiSuperiorisR)].linear.push_back(
