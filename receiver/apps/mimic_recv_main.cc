@@ -55,7 +55,6 @@ struct Options {
   bool exit_on_bye = false;
   int64_t width = 640;
   int64_t height = 480;
-  int64_t samples = 1;
   std::string name = "mimic-recv";
   std::string log_level = "info";
 };
