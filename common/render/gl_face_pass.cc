@@ -90,10 +90,14 @@ void main() {
     }
     c += kLightColour[i] * (albedo * diffuse + vec3(spec));
   }
-  // Linear light to sRGB (IEC 61966-2-1).
+  // Linear light to sRGB (IEC 61966-2-1). The power segment
+  // 1.055 c^(1/2.4) - 0.055 is fitted by square roots (within 0.25 of an
+  // 8-bit step on (0.0031308, 1]): under llvmpipe three pow() per pixel
+  // were ~15 % of the frame, square roots are single instructions.
   c = clamp(c, 0.0, 1.0);
+  vec3 s1 = sqrt(c), s2 = sqrt(s1), s3 = sqrt(s2);
   vec3 lo = c * 12.92;
-  vec3 hi = 1.055 * pow(c, vec3(1.0 / 2.4)) - 0.055;
+  vec3 hi = 0.662002687 * s1 + 0.684122060 * s2 - 0.323583601 * s3 - 0.0225411470 * c;
   frag_colour = vec4(mix(lo, hi, step(vec3(0.0031308), c)), 1.0);
 }
 )";
@@ -126,6 +130,33 @@ Status GlErrorStatus(const char* what) {
     std::snprintf(buf, sizeof(buf), "%04x", e);
     return std::string(buf);
   }());
+}
+
+// Triangles in the order they are drawn: first those only ever seen from
+// outside, drawn with back faces culled (under a software rasterizer the
+// hidden far side of the head costs as much as the face: ~25 % of the
+// frame), then the two-sided ones with culling off: the mouth interior and
+// the eye-socket backing, seen from inside through the lips and the
+// canthi, and the eyeballs (culling them changed ~30 edge pixels along
+// each iris). Mesh order is kept within each
+// group: it keeps llvmpipe's vertex cache warm (sorting front to back was
+// measured slower).
+std::vector<std::array<uint32_t, 3>> DrawOrder(const FaceMesh& mesh, size_t* one_sided_count) {
+  auto two_sided = [&](const std::array<uint32_t, 3>& t) {
+    for (uint32_t v : t) {
+      const Material m = mesh.materials[v];
+      if (m == Material::kMouthInterior || m == Material::kSclera || m == Material::kIris ||
+          m == Material::kPupil) {
+        return true;
+      }
+    }
+    return false;
+  };
+  std::vector<std::array<uint32_t, 3>> order = mesh.triangles;
+  const auto split = std::stable_partition(order.begin(), order.end(),
+                                           [&](const auto& t) { return !two_sided(t); });
+  *one_sided_count = static_cast<size_t>(split - order.begin());
+  return order;
 }
 
 }  // namespace
@@ -291,6 +322,7 @@ Status GlFacePass::Upload(const FaceMesh& mesh) {
     materials_ = mesh.materials;
     paint_ = mesh.paint;
     vertex_count_ = n;
+    const std::vector<std::array<uint32_t, 3>> ordered = DrawOrder(mesh, &one_sided_count_);
     const std::vector<SurfaceAttributes> surface = MakeSurfaceAttributes(mesh);
     const GLsizeiptr vec_bytes = static_cast<GLsizeiptr>(n * sizeof(Eigen::Vector3f));
     glBindVertexArray(vao_);
@@ -302,8 +334,8 @@ Status GlFacePass::Upload(const FaceMesh& mesh) {
     glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(surface.size() * sizeof(surface[0])),
                  surface.data(), GL_STATIC_DRAW);
     glBufferData(GL_ELEMENT_ARRAY_BUFFER,
-                 static_cast<GLsizeiptr>(triangles_.size() * sizeof(triangles_[0])),
-                 triangles_.data(), GL_STATIC_DRAW);
+                 static_cast<GLsizeiptr>(ordered.size() * sizeof(ordered[0])), ordered.data(),
+                 GL_STATIC_DRAW);
     glBindVertexArray(0);
   }
   static_assert(sizeof(Eigen::Vector3f) == 3 * sizeof(float));
@@ -338,8 +370,15 @@ Status GlFacePass::Draw(const ViewTransform& view) {
     glUniformMatrix4fv(u_projection_, 1, GL_FALSE, view.projection.data());
     glUniformMatrix3fv(u_normal_matrix_, 1, GL_FALSE, normal_matrix.data());
     glBindVertexArray(vao_);
-    glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(triangles_.size() * 3), GL_UNSIGNED_INT,
+    glEnable(GL_CULL_FACE);
+    glCullFace(GL_BACK);
+    glFrontFace(GL_CCW);
+    glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(one_sided_count_ * 3), GL_UNSIGNED_INT,
                    nullptr);
+    glDisable(GL_CULL_FACE);
+    glDrawElements(GL_TRIANGLES, static_cast<GLsizei>((triangles_.size() - one_sided_count_) * 3),
+                   GL_UNSIGNED_INT,
+                   reinterpret_cast<void*>(one_sided_count_ * sizeof(triangles_[0])));
     glBindVertexArray(0);
     glUseProgram(0);
   }

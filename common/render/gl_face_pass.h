@@ -16,8 +16,10 @@
 // key light high on the viewer's left, a cool fill from the right), a small
 // wrap w that softens the terminator on skin, per-vertex specular k_s and
 // exponent s. Lighting is in linear light; the result is encoded to sRGB.
-// Both faces of a triangle are lit (the normal flips on back faces) because
-// the inside of the mouth is seen from within.
+// Back faces are culled except on the two-sided parts (mouth interior,
+// socket backing, eyeballs; see DrawOrder in the .cc), which are lit on
+// both faces (the normal flips on back faces) because the inside of the
+// mouth is seen from within.
 //
 // Thread-safety: uses the current GL context; one thread.
 #pragma once
@@ -76,6 +78,7 @@ class GlFacePass {
   int u_model_view_ = -1, u_projection_ = -1, u_normal_matrix_ = -1;
   // The topology currently on the GPU.
   size_t vertex_count_ = 0;
+  size_t one_sided_count_ = 0;  // leading triangles of the index buffer drawn culled
   std::vector<std::array<uint32_t, 3>> triangles_;
   std::vector<Material> materials_;
   std::vector<Eigen::Vector4f> paint_;
