@@ -84,11 +84,12 @@ Eigen::Vector3f RotateX(const Eigen::Vector3f& rel, double angle) {
 struct FaceModel::Impl {
   FaceGeometry geo;
   std::array<MuscleSet, kNumMuscles> muscles;
-  std::vector<int> free_nodes;      // vertex of each free node
-  std::vector<int> boundary_nodes;  // vertex of each boundary slot
-  std::vector<int> anchored;        // free nodes whose bone moves with the jaw
-  std::vector<Field> fields;        // Waters field per control (free nodes)
-  std::vector<int> eye_guard;       // vertices checked against the eyeballs
+  std::vector<int> free_nodes;       // vertex of each free node
+  std::vector<int> boundary_nodes;   // vertex of each boundary slot
+  std::vector<int> kinematic_nodes;  // every vertex that is not a free node
+  std::vector<int> anchored;         // free nodes whose bone moves with the jaw
+  std::vector<Field> fields;         // Waters field per control (free nodes)
+  std::vector<int> eye_guard;        // vertices checked against the eyeballs
   std::unique_ptr<SkinDynamics> dyn;
   MotorVector target = MotorVector::Zero();
   Field force;
@@ -137,6 +138,8 @@ FaceModel::Impl::Impl(const Conformation& conformation) {
     if (geo.attachment[v] == Attachment::kSkin) {
       free_of[v] = static_cast<int>(free_nodes.size());
       free_nodes.push_back(v);
+    } else {
+      kinematic_nodes.push_back(v);
     }
   }
   std::vector<std::array<uint32_t, 2>> edges = geo.skin_edges;
@@ -249,7 +252,8 @@ void FaceModel::Impl::Positions(const Field& u, const Kinematics& k,
                                 std::vector<Eigen::Vector3f>* out) const {
   const auto& rest = geo.mesh.positions;
   out->resize(rest.size());
-  for (size_t v = 0; v < rest.size(); ++v) (*out)[v] = rest[v] + Kinematic(static_cast<int>(v), k);
+  // Only the kinematic vertices need Kinematic(); the free ones are set next.
+  for (int v : kinematic_nodes) (*out)[v] = rest[v] + Kinematic(v, k);
   for (size_t i = 0; i < free_nodes.size(); ++i) {
     (*out)[free_nodes[i]] = rest[free_nodes[i]] + u.row(i).transpose();
   }

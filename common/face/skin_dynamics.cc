@@ -67,44 +67,42 @@ void SkinDynamics::Reset() {
   u_ = Field::Zero(n_, 3);
   v_ = Field::Zero(n_, 3);
   g_prev_ = Field::Zero(n_, 3);
-  scratch_ = Field::Zero(n_, 3);
 }
 
 void SkinDynamics::StepSolve(const Field& rhs, Field* x) const {
-  // y = P rhs; L z = y; w = D^-1 z; L^T t = w; x = P^T t.
-  Field& y = scratch_;
-  for (int i = 0; i < n_; ++i) y.row(i) = rhs.row(perm_[i]);
-  float* yd = y.data();
-  for (int j = 0; j < n_; ++j) {
-    const float y0 = yd[3 * j], y1 = yd[3 * j + 1], y2 = yd[3 * j + 2];
-    for (int k = l_start_[j]; k < l_start_[j + 1]; ++k) {
-      float* yi = yd + 3 * l_index_[k];
-      const float lv = l_value_[k];
-      yi[0] -= lv * y0;
-      yi[1] -= lv * y1;
-      yi[2] -= lv * y2;
-    }
+  // y = P rhs; L z = y; w = D^-1 z; L^T t = w; x = P^T t. Each node's
+  // (x, y, z) rides in one padded 4-float lane, so every factor entry costs
+  // one SIMD multiply-subtract instead of three scalar ones.
+  std::vector<Eigen::Array4f>& y = solve_;
+  y.resize(n_);
+  for (int i = 0; i < n_; ++i) {
+    const auto r = rhs.row(perm_[i]);
+    y[i] = Eigen::Array4f(r(0), r(1), r(2), 0.f);
   }
+  const int* start = l_start_.data();
+  const int* index = l_index_.data();
+  const float* value = l_value_.data();
+  Eigen::Array4f* yd = y.data();
   for (int j = 0; j < n_; ++j) {
-    yd[3 * j] *= d_inv_[j];
-    yd[3 * j + 1] *= d_inv_[j];
-    yd[3 * j + 2] *= d_inv_[j];
+    const Eigen::Array4f yj = yd[j];
+    for (int k = start[j], end = start[j + 1]; k < end; ++k) yd[index[k]] -= value[k] * yj;
   }
+  for (int j = 0; j < n_; ++j) yd[j] *= d_inv_[j];
   for (int j = n_ - 1; j >= 0; --j) {
-    float s0 = yd[3 * j], s1 = yd[3 * j + 1], s2 = yd[3 * j + 2];
-    for (int k = l_start_[j]; k < l_start_[j + 1]; ++k) {
-      const float* yi = yd + 3 * l_index_[k];
-      const float lv = l_value_[k];
-      s0 -= lv * yi[0];
-      s1 -= lv * yi[1];
-      s2 -= lv * yi[2];
+    // Two accumulators: one chain of dependent subtractions would wait on
+    // the adder's latency at every entry.
+    Eigen::Array4f s0 = yd[j], s1 = Eigen::Array4f::Zero();
+    int k = start[j];
+    const int end = start[j + 1];
+    for (; k + 1 < end; k += 2) {
+      s0 -= value[k] * yd[index[k]];
+      s1 -= value[k + 1] * yd[index[k + 1]];
     }
-    yd[3 * j] = s0;
-    yd[3 * j + 1] = s1;
-    yd[3 * j + 2] = s2;
+    if (k < end) s0 -= value[k] * yd[index[k]];
+    yd[j] = s0 + s1;
   }
   x->resize(n_, 3);
-  for (int i = 0; i < n_; ++i) x->row(perm_[i]) = y.row(i);
+  for (int i = 0; i < n_; ++i) x->row(perm_[i]) = y[i].head<3>().transpose();
 }
 
 void SkinDynamics::MulK(const Field& u, Field* out) const {
@@ -133,11 +131,10 @@ SkinDynamics::Field SkinDynamics::Drive(const Field& boundary, const Field& anch
 
 void SkinDynamics::Step(const Field& g, const Field& f) {
   // (M + hC + h^2 K) v' = M v + h (g + beta g' + f - K u),  u' = u + h v'.
-  Field ku;
-  MulK(u_, &ku);
+  MulK(u_, &ku_);
   const float h = static_cast<float>(h_), beta = static_cast<float>(beta_);
-  const Field rhs = v_ + h * (g + (beta / h) * (g - g_prev_) + f - ku);
-  StepSolve(rhs, &v_);
+  rhs_.noalias() = v_ + h * (g + (beta / h) * (g - g_prev_) + f - ku_);
+  StepSolve(rhs_, &v_);
   u_ += h * v_;
   g_prev_ = g;
 }

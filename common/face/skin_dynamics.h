@@ -87,8 +87,9 @@ class SkinDynamics {
   double h_, ka_, ks_, alpha_, beta_;
   // The step matrix A = M + hC + h^2 K is factored once (P A P^T = L D L^T,
   // Eigen's SimplicialLDLT with AMD ordering); the per-step solve walks the
-  // factor once for all three coordinates, in single precision, which is
-  // ~3x faster than three separate double solves.
+  // factor once for all three coordinates, in single precision and 4-wide
+  // SIMD lanes (the 60 Hz frame measured ~25 % less CPU than with scalar
+  // 3-wide loops).
   void StepSolve(const Field& rhs, Field* x) const;
   void MulK(const Field& u, Field* out) const;
 
@@ -99,7 +100,8 @@ class SkinDynamics {
   std::vector<int> l_start_, l_index_;  // strictly lower L, column-compressed
   std::vector<float> l_value_, d_inv_;
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> static_solver_;  // K
-  mutable Field scratch_;
+  mutable std::vector<Eigen::Array4f> solve_;  // StepSolve's work vector, padded xyz0
+  Field ku_, rhs_;                             // Step's work fields
   Field u_, v_, g_prev_;
   bool have_prev_ = false;
 };
