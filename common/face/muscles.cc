@@ -130,24 +130,22 @@ std::array<MuscleSet, kNumMuscles> BuildMuscles(const FaceLandmarks& L) {
   // Mentalis: draws the chin pad up and pushes it forward.
   s[kMentalis].linear.push_back(
       LinearMuscle{V(0, ym + 16.f, 6.f), V(0, L.chin_y - 4.f, 12.f), 0.32f, 8.f, 10.f});
-  SphincterMuscle chin;
-  chin.centre = V(0, L.chin_y + 8.f, 10.f);
-  chin.semi_x = 20.f;
-  chin.semi_y = 18.f;
-  chin.gain_x = 0.f;
-  chin.gain_y = 0.f;
-  chin.gain_forward = 3.f;
-  chin.min_z = -10.f;
+  const SphincterMuscle chin{.centre = V(0, L.chin_y + 8.f, 10.f),
+                             .semi_x = 20.f,
+                             .semi_y = 18.f,
+                             .gain_x = 0.f,
+                             .gain_y = 0.f,
+                             .gain_forward = 3.f,
+                             .min_z = -10.f};
   s[kMentalis].sphincter.push_back(chin);
   // Orbicularis oris: purses the lips toward the midline and forward.
-  SphincterMuscle oris;
-  oris.centre = V(0, ym, 0);
-  oris.semi_x = mw * 1.5f;
-  oris.semi_y = 24.f;
-  oris.gain_x = 19.f;
-  oris.gain_y = 6.f;
-  oris.gain_forward = 8.f;
-  oris.min_z = -15.f;
+  const SphincterMuscle oris{.centre = V(0, ym, 0),
+                             .semi_x = mw * 1.5f,
+                             .semi_y = 24.f,
+                             .gain_x = 19.f,
+                             .gain_y = 6.f,
+                             .gain_forward = 8.f,
+                             .min_z = -15.f};
   s[kOrbicularisOris].sphincter.push_back(oris);
   return s;
 }

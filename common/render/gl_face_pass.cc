@@ -102,6 +102,17 @@ void main() {
 }
 )";
 
+// A shader's or program's info log as one line (Status messages are one
+// line). `get` is glGetShaderInfoLog or glGetProgramInfoLog.
+template <typename GetLog>
+std::string InfoLogLine(GLuint object, GetLog get) {
+  char log[1024] = {0};
+  get(object, sizeof(log) - 1, nullptr, log);
+  std::string line(log);
+  std::replace(line.begin(), line.end(), '\n', ' ');
+  return line;
+}
+
 StatusOr<GLuint> CompileShader(GLenum type, const char* source) {
   GLuint shader = glCreateShader(type);
   glShaderSource(shader, 1, &source, nullptr);
@@ -109,11 +120,8 @@ StatusOr<GLuint> CompileShader(GLenum type, const char* source) {
   GLint ok = GL_FALSE;
   glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
   if (!ok) {
-    char log[1024] = {0};
-    glGetShaderInfoLog(shader, sizeof(log) - 1, nullptr, log);
+    const std::string line = InfoLogLine(shader, glGetShaderInfoLog);
     glDeleteShader(shader);
-    std::string line(log);
-    std::replace(line.begin(), line.end(), '\n', ' ');
     return Internal(std::string(type == GL_VERTEX_SHADER ? "vertex" : "fragment") +
                     " shader does not compile: " + line);
   }
@@ -197,11 +205,7 @@ Status GlFacePass::Init(int width, int height, int samples) {
   GLint linked = GL_FALSE;
   glGetProgramiv(program_, GL_LINK_STATUS, &linked);
   if (!linked) {
-    char log[1024] = {0};
-    glGetProgramInfoLog(program_, sizeof(log) - 1, nullptr, log);
-    std::string line(log);
-    std::replace(line.begin(), line.end(), '\n', ' ');
-    return Internal("shader program does not link: " + line);
+    return Internal("shader program does not link: " + InfoLogLine(program_, glGetProgramInfoLog));
   }
   u_model_view_ = glGetUniformLocation(program_, "u_model_view");
   u_projection_ = glGetUniformLocation(program_, "u_projection");

@@ -47,6 +47,14 @@ void RenderFrames(benchmark::State& state, int samples, const char* cpu_counter)
     meshes.push_back(model.mesh());
   }
   const mimic::MotorVector y = mimic::NeutralMotorVector();
+  // One frame of each shape first: llvmpipe compiles its shader variants at
+  // the first draw (~0.1 s of CPU), which is not a per-frame cost.
+  for (const mimic::FaceMesh& mesh : meshes) {
+    if (!(*renderer)->Render(mesh, y).ok() || !(*renderer)->ReadImage().ok()) {
+      state.SkipWithError("warm-up frame failed");
+      return;
+    }
+  }
   size_t frame = 0;
   const double cpu_start = ProcessCpuMs();
   for (auto _ : state) {
