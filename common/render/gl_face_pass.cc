@@ -141,14 +141,11 @@ Status GlErrorStatus(const char* what) {
 }
 
 // Triangles in the order they are drawn: first those only ever seen from
-// outside, drawn with back faces culled (under a software rasterizer the
-// hidden far side of the head costs as much as the face: ~25 % of the
-// frame), then the two-sided ones with culling off: the mouth interior and
-// the eye-socket backing, seen from inside through the lips and the
-// canthi, and the eyeballs (culling them changed ~30 edge pixels along
-// each iris). Mesh order is kept within each
-// group: it keeps llvmpipe's vertex cache warm (sorting front to back was
-// measured slower).
+// outside, drawn with back faces culled (under llvmpipe the hidden far
+// side of the head cost ~30 % of a frame's CPU), then the two-sided ones with culling off: the
+// mouth interior and the eye-socket backing, seen from inside through the lips and the canthi, and
+// the eyeballs (culling them changed ~30 edge pixels along each iris). Mesh order is kept within
+// each group: it keeps llvmpipe's vertex cache warm (sorting front to back was measured slower).
 std::vector<std::array<uint32_t, 3>> DrawOrder(const FaceMesh& mesh, size_t* one_sided_count) {
   auto two_sided = [&](const std::array<uint32_t, 3>& t) {
     for (uint32_t v : t) {
