@@ -13,16 +13,6 @@
 namespace mimic {
 namespace {
 
-StatusOr<cv::Rect> ParseRoi(const std::string& text) {
-  int x, y, w, h;
-  char tail;
-  if (std::sscanf(text.c_str(), "%d,%d,%d,%d%c", &x, &y, &w, &h, &tail) != 4 || w <= 0 ||
-      h <= 0) {
-    return InvalidArgument("--roi must be X,Y,W,H with positive W and H, got '" + text + "'");
-  }
-  return cv::Rect(x, y, w, h);
-}
-
 bool IsLive(const std::string& spec) {
   return spec.rfind("camera:", 0) == 0 || spec.rfind("/dev/video", 0) == 0;
 }
@@ -90,29 +80,10 @@ StatusOr<SenderSetup> PrepareSender(const SetupOptions& o) {
   if (!(o.calibrate_seconds > 0 && o.calibrate_seconds <= 600)) {
     return InvalidArgument("--calibrate-seconds must be in (0, 600]");
   }
-  // Model-driven labels, if any.
-  std::vector<LabelledSegment> segments;
-  std::vector<CalibrationTarget> targets;
-  std::vector<int> segment_target;
-  for (const auto& text : o.segments) {
-    MIMIC_ASSIGN_OR_RETURN(LabelledSegment seg, ParseSegment(text));
-    segments.push_back(seg);
-  }
-  if (!segments.empty()) {  // none given: user-driven
-    MIMIC_ASSIGN_OR_RETURN(segments, CheckSegments(std::move(segments)));
-  }
-  for (const auto& seg : segments) {
-    int idx = -1;
-    for (size_t k = 0; k < targets.size(); ++k) {
-      if (targets[k].name == seg.label) idx = static_cast<int>(k);
-    }
-    if (idx < 0) {
-      MIMIC_ASSIGN_OR_RETURN(CalibrationTarget t, BuiltinTarget(seg.label));
-      targets.push_back(t);
-      idx = static_cast<int>(targets.size()) - 1;
-    }
-    segment_target.push_back(idx);
-  }
+  // Model-driven labels, if any; none: user-driven.
+  MIMIC_ASSIGN_OR_RETURN(const ResolvedSegments resolved, ResolveSegments(o.segments));
+  const std::vector<LabelledSegment>& segments = resolved.segments;
+  const std::vector<CalibrationTarget>& targets = resolved.targets;
   const bool model_driven = !segments.empty();
   const double span = model_driven ? std::max(o.calibrate_seconds, segments.back().end_s)
                                    : o.calibrate_seconds;
@@ -130,10 +101,7 @@ StatusOr<SenderSetup> PrepareSender(const SetupOptions& o) {
       if (t0 < 0) t0 = frame.capture_time;
       const double t = (frame.capture_time - t0) * 1e-6;
       int label = -1;
-      if (model_driven) {
-        const int s = SegmentAt(segments, t);
-        label = s < 0 ? -1 : segment_target[s];
-      }
+      if (model_driven) label = resolved.TargetAt(t);
       MIMIC_RETURN_IF_ERROR(model_driven ? calibrator->AddFrame(frame, label)
                                          : calibrator->AddFrame(frame, -1, true));
       bar.Update(n + 1);

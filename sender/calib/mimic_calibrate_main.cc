@@ -21,23 +21,6 @@
 namespace mimic {
 namespace {
 
-StatusOr<cv::Rect> ParseRoi(const std::string& text) {
-  int x, y, w, h;
-  char tail;
-  if (std::sscanf(text.c_str(), "%d,%d,%d,%d%c", &x, &y, &w, &h, &tail) != 4 || w <= 0 || h <= 0) {
-    return InvalidArgument("bad --roi '" + text + "' (expected X,Y,W,H in pixels)");
-  }
-  return cv::Rect(x, y, w, h);
-}
-
-StatusOr<CalibrationTarget> ResolveTarget(const std::string& label,
-                                          const std::vector<CalibrationTarget>& defined) {
-  for (const auto& t : defined) {
-    if (t.name == label) return t;
-  }
-  return BuiltinTarget(label);
-}
-
 // The synthetic session: neutral, smile, surprise at half and full, on
 // the still actor (which renders exactly these two expressions).
 struct SyntheticPlan {
@@ -160,33 +143,13 @@ int main(int argc, char** argv) {
         MIMIC_ASSIGN_OR_RETURN(CalibrationTarget t, ParseTarget(e));
         defined.push_back(t);
       }
-      std::vector<LabelledSegment> segs;
-      for (const auto& s : segments) {
-        MIMIC_ASSIGN_OR_RETURN(LabelledSegment seg, ParseSegment(s));
-        segs.push_back(seg);
+      if (!user_driven && segments.empty()) {
+        return InvalidArgument("no segments given (--segment A-Bs=LABEL, or --user-driven)");
       }
-      if (!user_driven) {
-        MIMIC_ASSIGN_OR_RETURN(segs, CheckSegments(std::move(segs)));
-      }
-      // One target per distinct label, in order of first appearance.
-      std::vector<int> segment_target;
-      for (const auto& seg : segs) {
-        int idx = -1;
-        for (size_t k = 0; k < targets.size(); ++k) {
-          if (targets[k].name == seg.label) idx = static_cast<int>(k);
-        }
-        if (idx < 0) {
-          MIMIC_ASSIGN_OR_RETURN(CalibrationTarget t, ResolveTarget(seg.label, defined));
-          targets.push_back(t);
-          idx = static_cast<int>(targets.size()) - 1;
-        }
-        segment_target.push_back(idx);
-      }
+      MIMIC_ASSIGN_OR_RETURN(ResolvedSegments resolved, ResolveSegments(segments, defined));
+      targets = resolved.targets;
       MIMIC_ASSIGN_OR_RETURN(source, OpenSource(video));
-      label_at = [segs, segment_target](double t) {
-        const int s = SegmentAt(segs, t);
-        return s < 0 ? -1 : segment_target[s];
-      };
+      label_at = [resolved](double t) { return resolved.TargetAt(t); };
     }
 
     MIMIC_ASSIGN_OR_RETURN(std::unique_ptr<Calibrator> calibrator, Calibrator::Create(options));

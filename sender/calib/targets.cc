@@ -1,5 +1,6 @@
 #include "sender/calib/targets.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <utility>
@@ -83,6 +84,41 @@ StatusOr<CalibrationTarget> ParseTarget(const std::string& spec) {
     pos = comma + 1;
   }
   return t;
+}
+
+int ResolvedSegments::TargetAt(double t_s) const {
+  const int s = SegmentAt(segments, t_s);
+  return s < 0 ? -1 : target_of[s];
+}
+
+StatusOr<ResolvedSegments> ResolveSegments(const std::vector<std::string>& texts,
+                                           const std::vector<CalibrationTarget>& defined) {
+  ResolvedSegments r;
+  if (texts.empty()) return r;
+  for (const auto& text : texts) {
+    MIMIC_ASSIGN_OR_RETURN(LabelledSegment seg, ParseSegment(text));
+    r.segments.push_back(seg);
+  }
+  MIMIC_ASSIGN_OR_RETURN(r.segments, CheckSegments(std::move(r.segments)));
+  for (const auto& seg : r.segments) {
+    int idx = -1;
+    for (size_t k = 0; k < r.targets.size(); ++k) {
+      if (r.targets[k].name == seg.label) idx = static_cast<int>(k);
+    }
+    if (idx < 0) {
+      const auto known = std::find_if(defined.begin(), defined.end(),
+                                      [&](const CalibrationTarget& t) { return t.name == seg.label; });
+      if (known != defined.end()) {
+        r.targets.push_back(*known);
+      } else {
+        MIMIC_ASSIGN_OR_RETURN(CalibrationTarget t, BuiltinTarget(seg.label));
+        r.targets.push_back(t);
+      }
+      idx = static_cast<int>(r.targets.size()) - 1;
+    }
+    r.target_of.push_back(idx);
+  }
+  return r;
 }
 
 }  // namespace mimic

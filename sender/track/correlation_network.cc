@@ -24,6 +24,25 @@ float ParabolaPeak(float a, float b, float c) {
   return std::clamp(0.5f * (a - c) / d, -0.5f, 0.5f);
 }
 
+// 1 inside the ellipse of semi-axes (ex, ey) x the window's half size,
+// falling linearly to 0 over one pixel outside it.
+cv::Mat EllipseMask(cv::Size window, float ex, float ey) {
+  const float cx = 0.5f * (window.width - 1), cy = 0.5f * (window.height - 1);
+  const float ax = ex * 0.5f * window.width, ay = ey * 0.5f * window.height;
+  cv::Mat mask(window, CV_32F);
+  for (int y = 0; y < window.height; ++y) {
+    for (int x = 0; x < window.width; ++x) {
+      const float dx = (x - cx) / ax, dy = (y - cy) / ay;
+      const float r = std::sqrt(dx * dx + dy * dy);
+      // Distance outside the ellipse in pixels, approximately (r - 1) times
+      // the semi-axis along this direction.
+      const float out = (r - 1.0f) * std::min(ax, ay);
+      mask.at<float>(y, x) = std::clamp(1.0f - out, 0.0f, 1.0f);
+    }
+  }
+  return mask;
+}
+
 }  // namespace
 
 CorrelationNetwork::CorrelationNetwork(const NetworkConfig& config) : config_(config) {
@@ -64,7 +83,10 @@ cv::Mat CorrelationNetwork::Cut(const ImagePyramid& pyramid, const RegionTransfo
 
 CorrelationNetwork::Units CorrelationNetwork::BuildUnits(const View& view) const {
   const cv::Size win = config_.window;
-  const cv::Mat weights0 = view.Weights(config_.stats_s0, config_.stats_min_count);
+  cv::Mat weights0 = view.Weights(config_.stats_s0, config_.stats_min_count);
+  if (config_.ellipse_x > 0.0f && config_.ellipse_y > 0.0f) {
+    weights0 = weights0.mul(EllipseMask(win, config_.ellipse_x, config_.ellipse_y));
+  }
   // Canonical image at each level the units use, halved like the frame.
   std::vector<cv::Mat> canon{view.image()};
   for (int l = 1; l <= fine_level_ + 1; ++l) {

@@ -58,6 +58,11 @@ struct NetworkConfig {
   // Climb over scale/roll units (full face); false takes the prior's
   // nearest unit (parts, whose scale and roll come from the face).
   bool search_pose = true;
+  // Elliptical window: > 0 weighs the view's pixels by an ellipse of
+  // these semi-axes (fractions of the window's half width and half
+  // height; soft 1-px edge) so the corners and the silhouette count less.
+  float ellipse_x = 0.0f;
+  float ellipse_y = 0.0f;
   float stats_s0 = 0.5f;  // View::Weights
   int stats_min_count = 5;
 };

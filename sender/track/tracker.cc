@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 namespace mimic {
@@ -21,6 +22,17 @@ int OddAtLeast5(float v) {
 }
 
 }  // namespace
+
+StatusOr<cv::Rect> ParseRoi(const std::string& text) {
+  int x, y, w, h;
+  char tail;
+  if (std::sscanf(text.c_str(), "%d,%d,%d,%d%c", &x, &y, &w, &h, &tail) != 4 || w <= 0 ||
+      h <= 0) {
+    return InvalidArgument("--roi must be X,Y,W,H in pixels with positive W and H, got '" + text +
+                           "'");
+  }
+  return cv::Rect(x, y, w, h);
+}
 
 Tracker::Tracker(const TrackerOptions& options, FaceLocator locator)
     : options_(options), locator_(std::move(locator)) {}
@@ -114,6 +126,10 @@ StatusOr<std::unique_ptr<Tracker>> Tracker::Restore(const TrackerOptions& option
     NetworkConfig config = o.lattice;
     config.window = region.views[0].size();
     config.search_pose = r == kFace;
+    if (r == kFace) {
+      config.ellipse_x = o.face_ellipse_x;
+      config.ellipse_y = o.face_ellipse_y;
+    }
     t->networks_[r] = std::make_unique<CorrelationNetwork>(config);
     for (size_t v = 0; v < region.views.size(); ++v) {
       cv::Mat var = region.variances.empty() ? cv::Mat() : region.variances[v].clone();
@@ -161,6 +177,10 @@ void Tracker::Initialize(const RegionTransform& face, int window,
     NetworkConfig config = options_.lattice;
     config.window = cv::Size(OddAtLeast5(boxes_[r].w * window), OddAtLeast5(boxes_[r].h * window));
     config.search_pose = r == kFace;
+    if (r == kFace) {
+      config.ellipse_x = options_.face_ellipse_x;
+      config.ellipse_y = options_.face_ellipse_y;
+    }
     networks_[r] = std::make_unique<CorrelationNetwork>(config);
   }
   initialized_ = true;

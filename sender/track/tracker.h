@@ -85,7 +85,17 @@ struct TrackerOptions {
   float face_search_radius = 0.15f;  // fraction of the face window width
   float part_search_radius = 0.06f;
   bool accumulate_statistics = false;  // gather per-view statistics while learning
+  // The full-face views' elliptical weighting (NetworkConfig::ellipse_*):
+  // the silhouette, hair and background in the window's corners lie at
+  // other depths than the features (under perspective they slide against
+  // them as the head moves) and do not move with the face at all; 0 = off.
+  float face_ellipse_x = 0.8f;
+  float face_ellipse_y = 0.9f;
 };
+
+// Parses a manual face window "X,Y,W,H" (pixels, W and H > 0) for
+// TrackerOptions::roi; kInvalidArgument naming --roi otherwise.
+StatusOr<cv::Rect> ParseRoi(const std::string& text);
 
 // A tracker's learned state as plain values (what a profile stores).
 struct StoredRegion {

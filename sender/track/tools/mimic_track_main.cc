@@ -24,15 +24,6 @@
 namespace mimic {
 namespace {
 
-StatusOr<cv::Rect> ParseRoi(const std::string& text) {
-  int x, y, w, h;
-  char tail;
-  if (std::sscanf(text.c_str(), "%d,%d,%d,%d%c", &x, &y, &w, &h, &tail) != 4 || w <= 0 || h <= 0) {
-    return InvalidArgument("--roi must be x,y,w,h with positive w and h, got '" + text + "'");
-  }
-  return cv::Rect(x, y, w, h);
-}
-
 void DrawRegion(cv::Mat& bgr, const RegionTransform& t, cv::Size window, const cv::Scalar& color) {
   const cv::RotatedRect box(cv::Point2f(t.tx, t.ty),
                             cv::Size2f(window.width * t.scale, window.height * t.scale),
