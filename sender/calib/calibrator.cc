@@ -177,8 +177,8 @@ StatusOr<CalibrationResult> Calibrator::FinishUserDriven(const MuscleFields& fie
   std::vector<cv::Mat> flows(kept_.size());
   for (size_t k = 0; k < source_frames.size(); ++k) {
     const CalibrationFrame& f = kept_[source_frames[k]];
-    flows[source_frames[k]] =
-        DenseFlow(neutral_canon, CanonicalFace(f.frame.grey, f.state.face, canon));
+    const cv::Mat view_canon = CanonicalFace(f.frame.grey, f.state.face, canon);
+    flows[source_frames[k]] = DenseFlow(neutral_canon, view_canon);
     if (progress) progress(static_cast<int64_t>(kept_.size() + k + 1), total);
   }
 

@@ -113,9 +113,16 @@ cv::Mat CanonicalFace(const cv::Mat& grey, const RegionTransform& face, cv::Size
 }
 
 cv::Mat DenseFlow(const cv::Mat& from, const cv::Mat& to) {
+  // DIS (Kroeger et al., ECCV 2016) with small, dense patches and its
+  // variational refinement: on the rendered actor it reads a closing lid
+  // and an opening jaw further than Farneback's smoother field,
+  // which bleeds the static skin around a moving part into it.
+  cv::Ptr<cv::DISOpticalFlow> dis = cv::DISOpticalFlow::create(cv::DISOpticalFlow::PRESET_MEDIUM);
+  dis->setPatchSize(6);
+  dis->setPatchStride(2);
+  dis->setVariationalRefinementAlpha(5.0f);
   cv::Mat flow;
-  cv::calcOpticalFlowFarneback(from, to, flow, /*pyr_scale=*/0.5, /*levels=*/3, /*winsize=*/13,
-                               /*iterations=*/5, /*poly_n=*/5, /*poly_sigma=*/1.1, 0);
+  dis->calc(from, to, flow);
   return flow;
 }
 
@@ -128,11 +135,15 @@ StatusOr<Eigen::VectorXf> FitActivations(const MuscleBasis& basis, const cv::Mat
     if (o < 0 || o >= kNumMuscles) return InvalidArgument("fit: output is not a face control");
   }
   std::vector<int> inside;
+  std::vector<Eigen::Vector2f> observed;
   for (size_t i = 0; i < basis.points.size(); ++i) {
     const Eigen::Vector2f& p = basis.points[i];
     if (window.contains(cv::Point2f(p.x(), p.y())) && p.x() >= 0 && p.y() >= 0 &&
         p.x() <= flow.cols - 1 && p.y() <= flow.rows - 1) {
+      const Eigen::Vector2f f = SampleFlow(flow, p);
+      if (!f.allFinite()) continue;
       inside.push_back(static_cast<int>(i));
+      observed.push_back(f);
     }
   }
   if (static_cast<int>(inside.size()) < options.min_points) {
@@ -144,7 +155,7 @@ StatusOr<Eigen::VectorXf> FitActivations(const MuscleBasis& basis, const cv::Mat
   Eigen::VectorXd b(2 * inside.size());
   for (size_t k = 0; k < inside.size(); ++k) {
     const int i = inside[k];
-    const Eigen::Vector2f f = SampleFlow(flow, basis.points[i]);
+    const Eigen::Vector2f& f = observed[k];
     b(2 * k) = f.x();
     b(2 * k + 1) = f.y();
     for (int j = 0; j < m; ++j) {

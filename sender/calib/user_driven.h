@@ -8,7 +8,7 @@
 //
 // p ranges over sample points inside the region's window (projected rest
 // vertices of the face model), flow is dense optical flow from the neutral
-// frame to the view's frame (cv::calcOpticalFlowFarneback), and D_j(p) is
+// frame to the view's frame (cv::DISOpticalFlow), and D_j(p) is
 // muscle j's displacement field: the image displacement of the vertex at p
 // when muscle j alone is at unit activation (settled), projected into the
 // image. (*) is solved by bounded least squares (bounded_lsq.h) over the
@@ -83,7 +83,8 @@ MuscleBasis ProjectMuscleFields(const MuscleFields& fields, const ModelProjectio
 // `size` whose centre is the face centre, upright, at scale 1.
 cv::Mat CanonicalFace(const cv::Mat& grey, const RegionTransform& face, cv::Size size);
 
-// Dense flow from `from` to `to` (same size, CV_8UC1), CV_32FC2 in pixels.
+// Dense flow from `from` to `to` (same size, CV_8UC1), CV_32FC2 in pixels
+// (OpenCV's DIS flow, fine patches, variational refinement).
 cv::Mat DenseFlow(const cv::Mat& from, const cv::Mat& to);
 
 struct FitOptions {
@@ -92,7 +93,8 @@ struct FitOptions {
 };
 
 // Solves (*) for the controls `outputs` using the basis points inside
-// `window` (canonical pixels) and the flow there (bilinear samples).
+// `window` (canonical pixels) and the flow there (bilinear samples; points
+// where it is not finite are left out).
 // Returns the activations in the order of `outputs`.
 StatusOr<Eigen::VectorXf> FitActivations(const MuscleBasis& basis, const cv::Mat& flow,
                                          const cv::Rect2f& window, const std::vector<int>& outputs,

@@ -164,9 +164,16 @@ TEST_F(TrackerActorTest, ClusteredViewsSpanTheTrainingClip) {
 }
 
 // The target, not met (so disabled, and reported): on this face
-// model the full-face window still scores 0.98 (smile) and 0.88 (surprise)
-// against the neutral view, so at theta = 0.7 clustering keeps a single
-// full-face view. Run with --gtest_also_run_disabled_tests to see it fail.
+// model a smile changes too little of the face. Against the neutral view
+// the full-face window (elliptically weighted) still scores 0.92 for the
+// smile and 0.82 for the surprise (printed below), so at theta = 0.7
+// clustering keeps a single full-face view. In trials neither an
+// inner-face window (no hair or silhouette) nor band-pass (difference of
+// Gaussians) preprocessing brought the smile under 0.7; only a window
+// shrunk to the nose and mouth with a high-pass did, which is a mouth
+// view, not a full-face one. The mouth
+// network does split (see ClusteredViewsSpanTheTrainingClip). Run with
+// --gtest_also_run_disabled_tests to see it fail.
 TEST_F(TrackerActorTest, DISABLED_NeutralSmileSurpriseGivesThreeFullFaceViews) {
   TrackerOptions o = Options();
   o.learn = true;
@@ -175,8 +182,24 @@ TEST_F(TrackerActorTest, DISABLED_NeutralSmileSurpriseGivesThreeFullFaceViews) {
   ASSERT_TRUE(tracker.ok());
   auto train = MakeSyntheticActor(ClipFrame, 3 * kHold);
   ASSERT_NE(train, nullptr);
-  while (!train->AtEnd()) ASSERT_TRUE((*tracker)->Process(*train->Next()).ok());
+  while (!train->AtEnd()) {
+    auto frame = train->Next();
+    ASSERT_TRUE(frame.ok());
+    auto state = (*tracker)->Process(*frame);
+    ASSERT_TRUE(state.ok());
+    if (frame->index % kHold == kHold - 1) {
+      std::printf("%s: full-face score against the neutral view %.3f\n",
+                  kClip[frame->index / kHold], state->x[0][0]);
+    }
+  }
   EXPECT_EQ((*tracker)->network(FaceRegion::kFace).num_views(), 3);
+  (*tracker)->set_learning(false);
+  auto replay = MakeSyntheticActor(ClipFrame, 3 * kHold, 9);
+  while (!replay->AtEnd()) {
+    auto state = (*tracker)->Process(*replay->Next());
+    ASSERT_TRUE(state.ok() && state->face_found);
+    EXPECT_GE(state->x[0].maxCoeff(), kTheta);
+  }
 }
 
 }  // namespace
