@@ -10,6 +10,15 @@
 #include "sender/track/pyramid.h"
 
 namespace mimic {
+namespace {
+
+// User-driven: a frame whose best score in a region is below this is far
+// enough from the region's views to be an example of its own (well below
+// the 0.95-0.97 a held expression scores against its own view under noise
+// and motion).
+constexpr float kFarthestFrameMaxScore = 0.9f;
+
+}  // namespace
 
 Calibrator::Calibrator(const CalibratorOptions& options, std::unique_ptr<Tracker> tracker)
     : options_(options), tracker_(std::move(tracker)) {}
@@ -142,14 +151,42 @@ StatusOr<CalibrationResult> Calibrator::FinishUserDriven(const MuscleFields& fie
       source_frames.push_back(f);
     }
   }
-  std::sort(source_frames.begin(), source_frames.end());
-  source_frames.erase(std::unique(source_frames.begin(), source_frames.end()), source_frames.end());
-  const int64_t total = static_cast<int64_t>(kept_.size() + source_frames.size());
+  // At most one extra flow per region (below).
+  const int64_t total = static_cast<int64_t>(kept_.size() + source_frames.size() + regions);
 
   CalibrationResult result;
   result.rescored = Rescore([&](int64_t done, int64_t) {
     if (progress) progress(done, total);
   });
+  // The kept frame farthest from every view of a region (lowest best score)
+  // is an example too, when it is clearly apart from them: at theta = 0.7 a
+  // real eye closing can stay above theta in the eye windows (0.80-0.86 on
+  // franck.mp4), so no view is cut for it, and with views alone the eyes
+  // would only ever map to their neutral example.
+  for (int r = 0; r < regions; ++r) {
+    const auto region = static_cast<FaceRegion>(r);
+    const int dim = tracker_->network(region).num_views();
+    if (RegionOutputs(region, options_.coupling).empty() || dim == 0) continue;
+    int farthest = -1;
+    float lowest = kFarthestFrameMaxScore;
+    for (size_t f = 1; f < result.rescored.size(); ++f) {
+      const Eigen::VectorXf& x = result.rescored[f].x[r];
+      if (x.size() != dim || !x.allFinite()) continue;
+      if (x.maxCoeff() < lowest) {
+        lowest = x.maxCoeff();
+        farthest = static_cast<int>(f);
+      }
+    }
+    if (farthest < 0) continue;
+    const bool is_source = std::any_of(sources.begin(), sources.end(), [&](const Source& s) {
+      return s.region == region && s.frame == farthest;
+    });
+    if (is_source) continue;
+    sources.push_back({region, -1, farthest});
+    source_frames.push_back(farthest);
+  }
+  std::sort(source_frames.begin(), source_frames.end());
+  source_frames.erase(std::unique(source_frames.begin(), source_frames.end()), source_frames.end());
 
   // Canonical frame: the face window (with a margin for the jaw and the
   // flow's border), centre = face centre. Regions sit at their priors.
@@ -234,8 +271,13 @@ StatusOr<CalibrationResult> Calibrator::FinishUserDriven(const MuscleFields& fie
       for (size_t o = 0; o < outputs.size(); ++o) uv.y[outputs[o]] = y(static_cast<int>(o));
       result.user_views.push_back(uv);
       char label[48];
-      std::snprintf(label, sizeof(label), "view%d@%.2fs", s.view,
-                    kept_[s.frame].frame.capture_time * 1e-6);
+      if (s.view >= 0) {
+        std::snprintf(label, sizeof(label), "view%d@%.2fs", s.view,
+                      kept_[s.frame].frame.capture_time * 1e-6);
+      } else {
+        std::snprintf(label, sizeof(label), "farthest@%.2fs",
+                      kept_[s.frame].frame.capture_time * 1e-6);
+      }
       set.labels.push_back(label);
     }
     if (xs.empty()) continue;

@@ -9,8 +9,9 @@
 //      the tracker selected for it (CorrelationNetwork::ScoresAt) — an
 //      early frame's X must include the views cut after it;
 //   3. pairs (X_i, Y_i) are formed — model-driven: by target label
-//      (examples.h); user-driven: per view, Y_i fitted to the optical flow
-//      between the neutral frame and the view's frame (user_driven.h;
+//      (examples.h); user-driven: per view (and per region's farthest
+//      frame), Y_i fitted to the optical flow between the neutral frame
+//      and the view's frame (user_driven.h;
 //      score noise for the ridge: median frame-to-frame change of X / √2) —
 //      and the interpolators are fitted (rbf.h);
 //   4. the profile gets the views, region windows, interpolators and the
@@ -62,7 +63,7 @@ struct CalibrationFrame {
 // User-driven: the motor vector fitted for one view (diagnostics, tests).
 struct UserDrivenView {
   FaceRegion region = FaceRegion::kFace;
-  int view = 0;
+  int view = 0;  // -1: the region's farthest frame, not a view's
   int frame = 0;  // index into Calibrator::kept()
   MotorVector y = NeutralMotorVector();  // the region's outputs fitted, the rest neutral
 };
@@ -96,6 +97,9 @@ class Calibrator {
   // view's Y_i is the bounded least-squares fit of the projected muscle
   // fields to the optical flow from the neutral frame to the frame the
   // view was cut from, over the region's window and its own controls.
+  // Each region's kept frame with the lowest best score, if under 0.9, is
+  // fitted the same way and added as one more example (a closing eye can
+  // stay above theta, so no view is cut for it).
   // Needs every frame kept (AddFrame(frame, -1, true)).
   StatusOr<CalibrationResult> FinishUserDriven(const MuscleFields& fields,
                                                const ProgressFn& progress = {});

@@ -110,7 +110,8 @@ TEST(ActorUserDrivenTest, FittedViewTargetsMatchTheTrueActivations) {
   }
   const double rms = std::sqrt(sq / n);
   std::printf("user-driven Y_i vs truth: RMS %.4f over %d view outputs, worst %.3f\n", rms, n, worst);
-  // Measured (DIS flow): RMS 0.179, worst 0.61. The flow under-reads a
+  // Measured (DIS flow, views and each region's farthest frame): RMS
+  // 0.188, worst 0.64. The flow under-reads a
   // closing lid (it slides over the eye: occlusion, not motion; 0.26 and
   // 0.36 for 0.74 and 0.97), reads the smile at 0.73/0.64 of 0.97 and
   // spreads it over risorius and orbicularis oris, and the widest jaw view
@@ -154,10 +155,11 @@ TEST(ActorUserDrivenTest, ClosedLoopAfterUserDrivenCalibration) {
                       {kJawOpen, kZygomaticMajorL, kZygomaticMajorR, kFrontalisInnerL,
                        kUpperEyelidL, kUpperEyelidR});
   // The targets are RMSE <= 0.08 and correlations >= 0.9; with
-  // user-driven targets (DIS flow) the measured RMSE is 0.182, jaw_open
-  // correlates 0.941, the lids 0.964 / 0.968, the smile only 0.818 / 0.715
-  // (the jaw views read 0.3-0.5 of zygomatic). Asserted is what holds
-  // (Farneback flow before: jaw 0.79, smile 0.96, RMSE 0.189).
+  // user-driven targets (DIS flow) the measured RMSE is 0.179, jaw_open
+  // correlates 0.938, the lids 0.960 / 0.969, frontalis_inner_l 0.963, the
+  // smile only 0.798 / 0.717 (the jaw views read 0.3-0.5 of zygomatic).
+  // Asserted is what holds (Farneback flow and views only before: jaw
+  // 0.79, smile 0.96, brows 0, RMSE 0.189).
   EXPECT_EQ(stats->lost, 0);
   EXPECT_LE(stats->rmse, 0.2);
   EXPECT_GE(stats->CorrelationOf(kJawOpen), 0.9);
