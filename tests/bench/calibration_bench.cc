@@ -8,6 +8,7 @@
 
 #include <vector>
 
+#include "common/face/face_model.h"
 #include "sender/calib/calibrator.h"
 #include "sender/calib/session.h"
 #include "sender/capture/still_actor_source.h"
@@ -89,6 +90,30 @@ void BM_Calibrate300(benchmark::State& state) {
 }
 BENCHMARK(BM_Calibrate300)
     ->Name("mapping.calibration_300_frames_ms")
+    ->Unit(benchmark::kMillisecond);
+
+// The same clip calibrated user-driven (no labels): tracking with
+// clustering, re-scoring every frame, dense flow for each view's frame and
+// each region's farthest frame, the bounded least-squares fits. The face
+// model's muscle fields are computed once outside the loop (a property of
+// the face model, not of the clip).
+void BM_CalibrateUserDriven300(benchmark::State& state) {
+  const Clip& clip = GetClip();
+  static const mimic::MuscleFields fields = mimic::MuscleFieldsFromModel(mimic::FaceModel());
+  mimic::CalibratorOptions o;
+  o.tracker.roi = cv::Rect(104, 64, 111, 111);
+  for (auto _ : state) {
+    auto calibrator = std::move(mimic::Calibrator::Create(o)).value();
+    for (const mimic::Frame& frame : clip.frames) {
+      if (!calibrator->AddFrame(frame, -1, true).ok()) state.SkipWithError("frame");
+    }
+    auto result = calibrator->FinishUserDriven(fields);
+    if (!result.ok()) state.SkipWithError(result.status().ToString().c_str());
+    benchmark::DoNotOptimize(result);
+  }
+}
+BENCHMARK(BM_CalibrateUserDriven300)
+    ->Name("mapping.calibration_user_driven_300_frames_ms")
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace
