@@ -90,11 +90,18 @@ endif()
 install(DIRECTORY ${CMAKE_BINARY_DIR}/bin/ DESTINATION bin USE_SOURCE_PERMISSIONS)
 install(FILES deploy/mimic-recv.service DESTINATION lib/systemd/system OPTIONAL)
 install(FILES README.md DESTINATION share/doc/mimic)
+install(DIRECTORY docs/ DESTINATION share/doc/mimic/docs FILES_MATCHING PATTERN "*.md")
 set(CPACK_PACKAGE_NAME mimic)
 set(CPACK_PACKAGE_VENDOR "Mimic")
 set(CPACK_PACKAGE_CONTACT "Mimic developers <mimic@localhost>")
 set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "Real-time facial-expression codec: muscle activations over UDP")
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+# What dpkg-shlibdeps cannot see: the Haar cascades the tracker loads from
+# /usr/share/opencv4/haarcascades, the ffmpeg binary the video writer runs,
+# and Mesa's software rasterizer (the GL driver, dlopen'ed by libGL).
+set(CPACK_DEBIAN_PACKAGE_DEPENDS "opencv-data, ffmpeg, libgl1-mesa-dri")
+# Headless receivers (the systemd unit, demo) run under xvfb-run.
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "xvfb, xauth")
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_SECTION video)
 set(CPACK_PACKAGE_FILE_NAME "mimic_${PROJECT_VERSION}_amd64")

@@ -4,8 +4,10 @@
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
+#include <filesystem>
 #include <sstream>
 
+#include "common/base/file.h"
 #include "common/base/log.h"
 
 namespace mimic {
@@ -16,10 +18,85 @@ std::string Basename(const std::string& path) {
   return slash == std::string::npos ? path : path.substr(slash + 1);
 }
 
+std::string Trim(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t\r");
+  if (b == std::string::npos) return "";
+  return s.substr(b, s.find_last_not_of(" \t\r") - b + 1);
+}
+
+// Config files are small; anything bigger is not one.
+constexpr size_t kMaxConfigBytes = 1 << 20;
+
 }  // namespace
 
 Flags::Flags(std::string program, std::string usage, std::string summary)
-    : program_(std::move(program)), usage_(std::move(usage)), summary_(std::move(summary)) {}
+    : program_(std::move(program)), usage_(std::move(usage)), summary_(std::move(summary)) {
+  flags_.push_back({"config", "saved settings, `name = value` lines (`none`: no file)", "FILE",
+                    false, "~/.config/mimic/" + Basename(program_) + ".conf",
+                    [this](const std::string& text) {
+                      config_flag_ = text;
+                      return Status::Ok();
+                    }});
+  flags_.push_back({"log-level", "debug, info, warn, error or off", "LEVEL", false, "info",
+                    [this](const std::string& text) {
+                      LogLevel level;
+                      if (!ParseLogLevel(text, &level)) {
+                        return InvalidArgument("--log-level must be debug, info, warn, error or "
+                                               "off, got '" + text + "'");
+                      }
+                      log_level_ = text;
+                      return Status::Ok();
+                    }});
+}
+
+std::string Flags::DefaultConfigPath() const {
+  std::string base;
+  if (const char* xdg = std::getenv("XDG_CONFIG_HOME"); xdg != nullptr && *xdg == '/') {
+    base = xdg;
+  } else if (const char* home = std::getenv("HOME"); home != nullptr && *home != '\0') {
+    base = std::string(home) + "/.config";
+  } else {
+    return "";
+  }
+  return base + "/mimic/" + Basename(program_) + ".conf";
+}
+
+Status Flags::ApplyConfig(const std::string& text, const std::string& origin) {
+  std::istringstream in(text);
+  std::string line;
+  int number = 0;
+  while (std::getline(in, line)) {
+    ++number;
+    const std::string where = origin + ":" + std::to_string(number) + ": ";
+    if (const auto hash = line.find('#'); hash != std::string::npos) line.resize(hash);
+    line = Trim(line);
+    if (line.empty()) continue;
+    const auto eq = line.find('=');
+    if (eq == std::string::npos) {
+      return InvalidArgument(where + "expected `name = value`, got '" + line + "'");
+    }
+    std::string name = Trim(line.substr(0, eq));
+    const std::string value = Trim(line.substr(eq + 1));
+    if (name.rfind("--", 0) == 0) name = name.substr(2);
+    Flag* flag = Find(name);
+    if (flag == nullptr || name == "config") {
+      return InvalidArgument(where + "unknown setting '" + name + "' (see --help)");
+    }
+    std::string v = value;
+    if (flag->is_bool) {
+      if (v == "true" || v == "on" || v == "yes" || v == "1") {
+        v = "true";
+      } else if (v == "false" || v == "off" || v == "no" || v == "0") {
+        v = "false";
+      } else {
+        return InvalidArgument(where + name + " expects true or false, got '" + value + "'");
+      }
+    }
+    const Status s = flag->set(v);
+    if (!s.ok()) return InvalidArgument(where + s.message());
+  }
+  return Status::Ok();
+}
 
 void Flags::AddString(const std::string& name, std::string* value, const std::string& help,
                       const std::string& value_name) {
@@ -94,6 +171,47 @@ Flags::Flag* Flags::Find(const std::string& name) {
 }
 
 Status Flags::Parse(int argc, const char* const* argv) {
+  // The config file goes first so the command line overrides it; --help
+  // wins over a broken config file.
+  std::string config;
+  bool config_given = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--help" || arg == "-h") {
+      help_requested_ = true;
+      return Status::Ok();
+    }
+    if (arg == "--") break;
+    if (arg == "--config" && i + 1 < argc) {
+      config = argv[++i];
+      config_given = true;
+    } else if (arg.rfind("--config=", 0) == 0) {
+      config = arg.substr(9);
+      config_given = true;
+    }
+  }
+  if (!config_given) config = DefaultConfigPath();
+  config_path_.clear();
+  if (!config.empty() && config != "none") {
+    std::error_code ec;
+    const bool exists = std::filesystem::exists(config, ec);
+    if (config_given || exists) {
+      auto text = ReadFile(config, kMaxConfigBytes);
+      if (!text.ok()) return InvalidArgument("--config: " + text.status().message());
+      MIMIC_RETURN_IF_ERROR(ApplyConfig(*text, config));
+      config_path_ = config;
+    }
+  }
+  MIMIC_RETURN_IF_ERROR(ParseArgs(argc, argv));
+  if (!log_level_.empty()) {
+    LogLevel level = LogLevel::kInfo;
+    ParseLogLevel(log_level_, &level);
+    SetLogLevel(level);
+  }
+  return Status::Ok();
+}
+
+Status Flags::ParseArgs(int argc, const char* const* argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "--help" || arg == "-h") {
@@ -124,6 +242,9 @@ Status Flags::Parse(int argc, const char* const* argv) {
       }
     }
     if (flag == nullptr) return InvalidArgument("unknown flag '--" + name + "' (see --help)");
+    if (flag->name == "config" && !has_value && i + 1 >= argc) {
+      return InvalidArgument("--config needs a value");
+    }
     if (flag->is_bool) {
       if (has_value && value != "true" && value != "false") {
         return InvalidArgument("--" + name + " takes no value (use --" + name + " or --no-" +

@@ -5,11 +5,25 @@
 // Flags take the form `--name value` or `--name=value`; booleans are
 // `--name` / `--no-name`; a repeatable flag (AddList) collects every use.
 //
+// Every program also gets two built-in flags:
+//   --log-level LEVEL  debug, info, warn, error or off (SetLogLevel).
+//   --config FILE      saved settings, read before the command line so the
+//                      command line wins. Without --config, the file
+//                      $XDG_CONFIG_HOME/mimic/PROGRAM.conf (default
+//                      ~/.config/mimic/PROGRAM.conf) is read if it exists;
+//                      `--config none` reads no file. The format is one
+//                      `name = value` a line, `name` a flag without its
+//                      dashes, `#` starts a comment; a boolean takes
+//                      true/false (or on/off, yes/no); a repeatable flag
+//                      collects every line and then the command line's uses.
+//                      A bad line is a usage error naming FILE:LINE.
+//
 // Exit codes shared by all programs (docs/exit-codes.md):
 //   0 success, 1 runtime failure (bad file, device, network), 2 usage error,
 //   130 interrupted by SIGINT after a clean shutdown.
 //
-// Thread-safety: not thread-safe; used once, at start-up, on main's thread.
+// Thread-safety: not thread-safe; used once, at start-up, on main's thread
+// (Parse sets the process-wide log level).
 #pragma once
 
 #include <cstdint>
@@ -31,6 +45,9 @@ class Flags {
   // `summary` is the paragraph under the usage line; `usage` the synopsis
   // after the program name, e.g. "[options] --video FILE".
   Flags(std::string program, std::string usage, std::string summary);
+  // The built-in flags point into this object.
+  Flags(const Flags&) = delete;
+  Flags& operator=(const Flags&) = delete;
 
   void AddString(const std::string& name, std::string* value, const std::string& help,
                  const std::string& value_name = "TEXT");
@@ -44,10 +61,20 @@ class Flags {
   // Words that are not flags; without this, a stray word is a usage error.
   void AllowPositional(std::vector<std::string>* values, const std::string& value_name);
 
-  // Parses argv[1..]. On `--help`, sets help_requested() and returns OK
-  // without parsing further.
+  // Parses argv[1..] after the config file (see above). On `--help`, sets
+  // help_requested() and returns OK without parsing further or reading the
+  // config file. Applies --log-level.
   Status Parse(int argc, const char* const* argv);
   bool help_requested() const { return help_requested_; }
+
+  // Applies `name = value` lines; `origin` names the text in errors.
+  Status ApplyConfig(const std::string& text, const std::string& origin);
+  // The config file read by the last Parse ("" if none) and the log level
+  // given ("" if none; for programs that start others and pass it on).
+  const std::string& config_path() const { return config_path_; }
+  const std::string& log_level() const { return log_level_; }
+  // The default config file: $XDG_CONFIG_HOME or ~/.config, /mimic/PROGRAM.conf.
+  std::string DefaultConfigPath() const;
 
   std::string Usage() const;
   const std::string& program() const { return program_; }
@@ -62,12 +89,17 @@ class Flags {
     std::function<Status(const std::string&)> set;
   };
   Flag* Find(const std::string& name);
+  Status ParseArgs(int argc, const char* const* argv);
+
 
   std::string program_, usage_, summary_;
   std::vector<Flag> flags_;
   std::vector<std::string>* positional_ = nullptr;
   std::string positional_name_;
   bool help_requested_ = false;
+  std::string config_flag_;
+  std::string config_path_;
+  std::string log_level_;  // "" = not given (MIMIC_LOG or info)
 };
 
 // The shared shape of main(): parse flags (help → exit 0, usage error →

@@ -1,9 +1,12 @@
 #!/usr/bin/env bash
 # End-to-end metrics while streaming a real face on loopback at 30 fps in
-# latency mode (mimic-send --bundle 1) for ~20 s:
+# the call's latency mode (mimic-send --bundle 1, mimic-recv --playout
+# latest: each frame rendered on arrival) for ~20 s:
 #   e2e.latency_p95_ms   capture time of a frame -> render of its activations
-#                        (mimic-recv --stats-json latency_p95_ms; includes the
-#                        playout buffer)
+#                        presented (mimic-recv --stats-json latency_p95_ms;
+#                        through the jitter buffer and playout)
+# MIMIC_E2E_PLAYOUT=smooth measures the jitter-buffered, interpolated
+# playout instead.
 #   sender.cpu_pct, receiver.cpu_pct   (utime+stime from /proc/PID/stat) /
 #                        wall time, % of one core, over the streaming phase
 #   sender.rss_mb, receiver.rss_mb     peak resident set (VmHWM)
@@ -14,6 +17,7 @@ set -euo pipefail
 cd "$(dirname "$0")/../.."
 out=${1:?usage: e2e.sh OUT_DIR}
 seconds=${MIMIC_E2E_SECONDS:-20}
+playout=${MIMIC_E2E_PLAYOUT:-latest}
 bin=build/bin
 profile=${MIMIC_E2E_PROFILE:-}  # a saved profile skips calibration
 targets=(mimic-send mimic-recv)
@@ -41,7 +45,7 @@ descendant() {
 ticks() { awk '{print $14 + $15}' /proc/"$1"/stat 2>/dev/null; }
 hwm_kb() { awk '/^VmHWM:/ {print $2}' /proc/"$1"/status 2>/dev/null; }
 
-deploy/with-display.sh "$bin/mimic-recv" --listen "127.0.0.1:$port" --fps 30 --size 360x288 \
+deploy/with-display.sh "$bin/mimic-recv" --listen "127.0.0.1:$port" --fps 30 --size 360x288 --playout "$playout" \
   --duration $((seconds + 10)) --exit-on-bye --stats-json "$tmp/receiver.json" >"$tmp/recv.log" 2>&1 &
 disp_pid=$!
 pids+=("$disp_pid")
@@ -76,11 +80,12 @@ rhwm2=$(hwm_kb "$recv_pid" || true); [ -n "$rhwm2" ] && rhwm=$rhwm2
 wait "$disp_pid" || { echo "e2e.sh: error: mimic-recv failed" >&2; tail -5 "$tmp/recv.log" >&2; exit 1; }
 hz=$(getconf CLK_TCK)
 mkdir -p "$out"
-python3 - "$tmp" "$out/e2e.json" "$t0" "$t1" "$s0" "$s1" "$r0" "$r1" "$shwm" "$rhwm" "$hz" "$(nproc)" <<'PY'
+python3 - "$tmp" "$out/e2e.json" "$t0" "$t1" "$s0" "$s1" "$r0" "$r1" "$shwm" "$rhwm" "$hz" "$(nproc)" "$(cut -d' ' -f1-3 /proc/loadavg)" <<'PY'
 import json, os, sys
 tmp, dst = sys.argv[1], sys.argv[2]
 t0, t1 = float(sys.argv[3]), float(sys.argv[4])
 s0, s1, r0, r1, shwm, rhwm, hz, ncpu = (int(x) for x in sys.argv[5:13])
+load = sys.argv[13]
 wall = max(t1 - t0, 1e-6)
 scpu = 100.0 * (s1 - s0) / hz / wall
 rcpu = 100.0 * (r1 - r0) / hz / wall
@@ -89,12 +94,15 @@ s = json.load(open(f"{tmp}/sender.json"))
 lat = r["latency_p95_ms"]
 def verdict(ok):
     return "meets target" if ok else "MISSES target"
-common = (f"franck.mp4 at 30 fps, --bundle 1, loopback, {ncpu}-core machine shared with other jobs, "
-          f"{wall:.1f} s sampled")
+common = (f"franck.mp4 at 30 fps, --bundle 1, {r['playout']} playout, loopback, {ncpu}-core "
+          f"machine shared with other jobs (load {load}), {wall:.1f} s sampled")
 rows = [
     {"name": "e2e.latency_p95_ms", "value": round(lat, 3), "unit": "ms",
      "note": f"target <= 50: {verdict(lat <= 50)}; capture -> render done incl. playout buffer; "
-             f"p50 {r['latency_p50_ms']:.1f}, max {r['latency_max_ms']:.1f}, "
+             f"p50 {r['latency_p50_ms']:.1f}, max {r['latency_max_ms']:.1f}; of which transit "
+             f"(analysis, encode, UDP) >= {r['transit_base_ms']:.1f}, jitter allowance "
+             f"{r['playout_delay_ms']:.1f}, render p50 {r['render_p50_ms']:.1f} "
+             f"p95 {r['render_p95_ms']:.1f}; "
              f"{r['latency_samples']} samples, lost {r['frames_lost']}; {common}"},
     {"name": "sender.cpu_pct", "value": round(scpu, 2), "unit": "%",
      "note": f"target <= 50 % of one core: {verdict(scpu <= 50)}; decode + track + map + encode; "

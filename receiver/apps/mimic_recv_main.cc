@@ -5,8 +5,13 @@
 //
 // Threads: main (render loop; GLFW wants it) and one Asio io thread that
 // owns the socket and pushes bundles into the playout pipeline.
+#include <atomic>
+#include <chrono>
+#include <algorithm>
+#include <condition_variable>
 #include <csignal>
 #include <cstdio>
+#include <mutex>
 #include <memory>
 #include <optional>
 #include <string>
@@ -48,16 +53,15 @@ struct Options {
   std::string stats_json;
   bool expressions = false;
   double fps = 30.0;
-  // 1: llvmpipe spends about twice as long on a 4x multisampled frame, and
-  // a live face at 30 fps needs the time more than the smoother edges.
-  int64_t samples = 1;
   double duration_s = 0.0;
   bool exit_on_bye = false;
   int64_t width = 640;
   int64_t height = 480;
+  // 1: llvmpipe spends about twice as long on a 4x multisampled frame, and
+  // a live face at 30 fps needs the time more than the smoother edges.
   int64_t samples = 1;
   std::string name = "mimic-recv";
-  std::string log_level = "info";
+  std::string playout = "smooth";
 };
 
 // Splits "[host:]port" (host may be "[v6]" or a bare v6 literal with ':').
@@ -88,13 +92,27 @@ class MotorFeed {
   virtual bool Finished() const = 0;
   virtual std::string StatusLine() const = 0;
   virtual Counters counters() const = 0;
+  // Sleeps until new data may change the picture or until `deadline`.
+  virtual void WaitForData(Micros deadline, const Clock& clock) = 0;
+  // The fastest recent capture → arrival transit and the jitter allowance
+  // (0 when not applicable), for the latency breakdown.
+  virtual Micros transit_base_us() const { return 0; }
+  virtual Micros playout_delay_us() const { return 0; }
 };
+
+// Sleeps until `deadline` on `clock` (SteadyClock: steady_clock microseconds).
+void SleepUntil(Micros deadline, const Clock& clock) {
+  const Micros now = clock.NowMicros();
+  if (deadline > now) std::this_thread::sleep_for(std::chrono::microseconds(deadline - now));
+}
 
 class NetworkFeed final : public MotorFeed {
  public:
   static StatusOr<std::unique_ptr<NetworkFeed>> Create(const Options& o, const Clock& clock) {
     MIMIC_ASSIGN_OR_RETURN(auto hp, ParseListen(o.listen));
-    std::unique_ptr<NetworkFeed> f(new NetworkFeed(clock));
+    PlayoutConfig pc;
+    pc.mode = o.playout == "latest" ? PlayoutMode::kLatest : PlayoutMode::kSmooth;
+    std::unique_ptr<NetworkFeed> f(new NetworkFeed(clock, pc));
     ReceiverLinkOptions lo;
     lo.bind_host = hp.first;
     lo.bind_port = hp.second;
@@ -107,6 +125,11 @@ class NetworkFeed final : public MotorFeed {
     f->exit_on_bye_ = o.exit_on_bye;
     f->link_->set_bundle_handler([p = f.get()](EncodedBundle&& b, Micros t) {
       p->pipeline_.PushBundle(std::move(b), t);
+      {
+        std::lock_guard<std::mutex> lock(p->wake_mu_);
+        p->arrived_ = true;
+      }
+      p->wake_.notify_one();
     });
     f->link_->set_event_handler([p = f.get()](const SessionEvent& e, Micros t) {
       p->pipeline_.OnSessionEvent(e, t);
@@ -137,16 +160,19 @@ class NetworkFeed final : public MotorFeed {
   }
   bool Finished() const override { return exit_on_bye_ && peer_left_; }
   Counters counters() const override {
-    Counters c = pipeline_.counters();
-    const auto t = link_->snapshot().counters;
-    c.datagrams_received = t.datagrams_received;
-    c.datagrams_sent = t.datagrams_sent;
-    c.bundles_received = t.bundles_received;
-    c.sessions_opened = t.sessions_opened;
-    c.peer_timeouts = t.peer_timeouts;
-    c.rejected = t.rejected;
-    return c;
+    return CombineCounters(link_->snapshot().counters, pipeline_.counters());
   }
+  // Render on arrival: the io thread's bundle handler wakes the render loop.
+  void WaitForData(Micros deadline, const Clock& clock) override {
+    const Micros now = clock.NowMicros();
+    std::unique_lock<std::mutex> lock(wake_mu_);
+    if (deadline > now) {
+      wake_.wait_for(lock, std::chrono::microseconds(deadline - now), [this] { return arrived_; });
+    }
+    arrived_ = false;
+  }
+  Micros transit_base_us() const override { return pipeline_.transit_base_us(); }
+  Micros playout_delay_us() const override { return pipeline_.playout_delay_us(); }
   std::string StatusLine() const override {
     const auto snap = link_->snapshot();
     char line[512];
@@ -158,8 +184,8 @@ class NetworkFeed final : public MotorFeed {
   }
 
  private:
-  explicit NetworkFeed(const Clock& clock)
-      : clock_(clock), pipeline_(std::make_unique<MotorBundleDecoder>()) {}
+  NetworkFeed(const Clock& clock, PlayoutConfig playout)
+      : clock_(clock), pipeline_(std::make_unique<MotorBundleDecoder>(), {}, playout) {}
 
   const Clock& clock_;
   boost::asio::io_context io_;
@@ -168,6 +194,9 @@ class NetworkFeed final : public MotorFeed {
   std::thread io_thread_;
   bool exit_on_bye_ = false;
   std::atomic<bool> peer_left_{false};
+  std::mutex wake_mu_;
+  std::condition_variable wake_;
+  bool arrived_ = false;
 };
 
 // A recording replayed through the same playout, as if it arrived live at
@@ -217,6 +246,7 @@ class ReplayFeed final : public MotorFeed {
     c.frames_received = next_;
     return c;
   }
+  void WaitForData(Micros deadline, const Clock& clock) override { SleepUntil(deadline, clock); }
   std::string StatusLine() const override {
     char line[128];
     std::snprintf(line, sizeof(line), "replay: frame %zu of %zu", next_, rec_.frames.size());
@@ -231,9 +261,52 @@ class ReplayFeed final : public MotorFeed {
   bool done_ = false;
 };
 
+// Where the end-to-end latency goes, for the stats file.
+struct LatencyBreakdown {
+  std::string playout;
+  Micros transit_base_us = 0;    // capture → arrival (sender analysis + encode + UDP)
+  Micros playout_delay_us = 0;   // jitter allowance added on top (smooth mode)
+  const LatencyStats* render = nullptr;  // playout pull → frame presented
+};
+
+// What the far face did, for tests and the stats file: how far the played
+// activations moved, and the longest wait for a new frame once playing.
+class MotionStats {
+ public:
+  void Add(const RenderedFrame& f, Micros now) {
+    if (f.state != PlayoutState::kPlaying) return;
+    if (!any_) {
+      lo_ = hi_ = f.motor;
+      any_ = true;
+    } else {
+      lo_ = lo_.cwiseMin(f.motor);
+      hi_ = hi_.cwiseMax(f.motor);
+    }
+    if (f.frame_b != last_frame_ || last_new_ < 0) {
+      if (last_new_ >= 0) max_gap_ = std::max(max_gap_, now - last_new_);
+      last_new_ = now;
+      last_frame_ = f.frame_b;
+    }
+  }
+  // Largest (max − min) of any muscle control over the played frames (head
+  // pose left out: a face that only drifts has not moved its muscles).
+  double range() const {
+    return any_ ? (hi_ - lo_).head<kNumMuscles>().maxCoeff() : 0.0;
+  }
+  Micros max_gap_us() const { return max_gap_; }
+
+ private:
+  bool any_ = false;
+  MotorVector lo_, hi_;
+  uint32_t last_frame_ = 0;
+  Micros last_new_ = -1;
+  Micros max_gap_ = 0;
+};
+
 Status WriteStats(const std::string& path, const Counters& c, const LatencyStats& latency,
+                  const LatencyBreakdown& parts, const MotionStats& motion,
                   int64_t frames_rendered, double seconds) {
-  char buf[2048];
+  char buf[2560];
   std::snprintf(buf, sizeof(buf),
                 "{\n  \"frames_rendered\": %lld,\n  \"seconds\": %.3f,\n"
                 "  \"datagrams_received\": %llu,\n  \"bundles_received\": %llu,\n"
@@ -242,7 +315,11 @@ Status WriteStats(const std::string& path, const Counters& c, const LatencyStats
                 "  \"frames_undecodable\": %llu,\n  \"rejected\": %llu,\n"
                 "  \"sessions_opened\": %llu,\n"
                 "  \"latency_samples\": %zu,\n  \"latency_p50_ms\": %.3f,\n"
-                "  \"latency_p95_ms\": %.3f,\n  \"latency_max_ms\": %.3f\n}\n",
+                "  \"latency_p95_ms\": %.3f,\n  \"latency_max_ms\": %.3f,\n"
+                "  \"playout\": \"%s\",\n  \"transit_base_ms\": %.3f,\n"
+                "  \"playout_delay_ms\": %.3f,\n  \"render_p50_ms\": %.3f,\n"
+                "  \"render_p95_ms\": %.3f,\n  \"muscle_range\": %.4f,\n"
+                "  \"max_frame_gap_ms\": %.3f\n}\n",
                 static_cast<long long>(frames_rendered), seconds,
                 static_cast<unsigned long long>(c.datagrams_received),
                 static_cast<unsigned long long>(c.bundles_received),
@@ -253,7 +330,10 @@ Status WriteStats(const std::string& path, const Counters& c, const LatencyStats
                 static_cast<unsigned long long>(c.frames_undecodable),
                 static_cast<unsigned long long>(c.rejected_total()),
                 static_cast<unsigned long long>(c.sessions_opened), latency.count(),
-                latency.PercentileMs(50), latency.PercentileMs(95), latency.PercentileMs(100));
+                latency.PercentileMs(50), latency.PercentileMs(95), latency.PercentileMs(100),
+                parts.playout.c_str(), parts.transit_base_us / 1000.0,
+                parts.playout_delay_us / 1000.0, parts.render->PercentileMs(50),
+                parts.render->PercentileMs(95), motion.range(), motion.max_gap_us() / 1000.0);
   return WriteFileAtomic(path, buf);
 }
 
@@ -263,6 +343,9 @@ StatusOr<int> Run(const Options& o) {
     return InvalidArgument("--size must be between 64x64 and 4096x4096");
   }
   if (o.samples < 1 || o.samples > 16) return InvalidArgument("--samples must be in 1..16");
+  if (o.playout != "smooth" && o.playout != "latest") {
+    return InvalidArgument("--playout must be smooth or latest, got '" + o.playout + "'");
+  }
   if (!o.out_frames.empty()) MIMIC_RETURN_IF_ERROR(MakeDirs(o.out_frames));
 
   const Clock& clock = SteadyClock::Get();
@@ -270,7 +353,6 @@ StatusOr<int> Run(const Options& o) {
   ro.width = static_cast<int>(o.width);
   ro.height = static_cast<int>(o.height);
   ro.mode = o.window ? DisplayMode::kWindow : DisplayMode::kHeadless;
-  ro.samples = static_cast<int>(o.samples);
   ro.title = "Mimic — far face";
   ro.samples = static_cast<int>(o.samples);
   MIMIC_ASSIGN_OR_RETURN(auto renderer, FaceRenderer::Create(ro));
@@ -296,27 +378,49 @@ StatusOr<int> Run(const Options& o) {
   std::signal(SIGTERM, OnSignal);
 
   const Micros period = static_cast<Micros>(1e6 / o.fps);
+  // Latest-frame playout renders when a bundle arrives instead of on a
+  // fixed tick, so a frame does not wait up to a period for its slot.
+  const bool on_arrival = o.playout == "latest" && o.replay.empty();
   const Micros start = clock.NowMicros();
   Micros next = start;
+  Micros last_render = start;
   Micros last_status = start;
   int64_t rendered = 0;
   bool started = false;
   int64_t written = 0;
+  LatencyStats render_time;
+  MotionStats motion;
   while (!g_stop && !feed->Finished() && !renderer->ShouldClose()) {
-    const Micros now = clock.NowMicros();
+    Micros now = clock.NowMicros();
     if (o.duration_s > 0 && now - start >= static_cast<Micros>(o.duration_s * 1e6)) break;
-    if (now < next) {
-      std::this_thread::sleep_for(std::chrono::microseconds(next - now));
-      continue;
+    if (on_arrival) {
+      // At most two renders a period (a flood of packets cannot spin the
+      // loop), at least one (concealment keeps moving without packets).
+      if (rendered > 0 && now < last_render + period / 2) {
+        SleepUntil(last_render + period / 2, clock);
+        continue;
+      }
+      if (rendered > 0) feed->WaitForData(last_render + period, clock);
+      now = clock.NowMicros();
+    } else {
+      if (now < next) {
+        SleepUntil(next, clock);
+        continue;
+      }
+      // Fixed-rate output: a late frame is rendered now, the schedule keeps
+      // its phase (skipping slots only for the window, never for a file).
+      next += period;
+      if (!video && next < now) next = now + period;
     }
-    // Fixed-rate output: a late frame is rendered now, the schedule keeps
-    // its phase (skipping slots only for the window, never for a file).
-    next += period;
-    if (!video && next < now) next = now + period;
 
     const RenderedFrame frame = feed->Render(now);
     face.SetActivations(frame.motor);
-    face.Step(1.0 / o.fps);
+    // The physics advances by the time that really passed when renders
+    // follow arrivals; by exactly one period on the fixed tick (files).
+    face.Step(on_arrival && rendered > 0
+                  ? std::clamp((now - last_render) / 1e6, 0.0, 2.0 / o.fps)
+                  : 1.0 / o.fps);
+    last_render = now;
     MIMIC_RETURN_IF_ERROR(renderer->Render(face.mesh(), frame.motor));
     // Files start with the first played frame, so they line up with the
     // sender's input instead of opening with seconds of waiting.
@@ -333,8 +437,10 @@ StatusOr<int> Run(const Options& o) {
     }
     renderer->Present();
     const Micros shown = clock.NowMicros();
+    motion.Add(frame, shown);
     if (frame.state == PlayoutState::kPlaying && o.replay.empty()) {
       latency.Add(shown - frame.cursor_us);
+      render_time.Add(shown - now);
     }
     if (o.expressions) {
       const ExpressionReading r = readout.Read(frame.motor);
@@ -353,6 +459,8 @@ StatusOr<int> Run(const Options& o) {
   }
   const double seconds = (clock.NowMicros() - start) / 1e6;
   const Counters final_counters = feed->counters();
+  const LatencyBreakdown parts{o.playout, feed->transit_base_us(), feed->playout_delay_us(),
+                               &render_time};
   feed.reset();  // sends Bye, stops the io thread
   if (video) {
     MIMIC_RETURN_IF_ERROR(video->Close());
@@ -363,7 +471,8 @@ StatusOr<int> Run(const Options& o) {
                  static_cast<long long>(rendered), seconds, final_counters.Summary().c_str(),
                  latency.PercentileMs(50), latency.PercentileMs(95));
   if (!o.stats_json.empty()) {
-    MIMIC_RETURN_IF_ERROR(WriteStats(o.stats_json, final_counters, latency, rendered, seconds));
+    MIMIC_RETURN_IF_ERROR(
+        WriteStats(o.stats_json, final_counters, latency, parts, motion, rendered, seconds));
   }
   return g_stop ? kExitInterrupted : kExitOk;
 }
@@ -399,14 +508,12 @@ int main(int argc, char** argv) {
   flags.AddDouble("duration", &o.duration_s, "stop after this many seconds (0 = run until stopped)",
                   "S");
   flags.AddBool("exit-on-bye", &o.exit_on_bye, "exit when the sender ends the session");
+  flags.AddString("playout", &o.playout,
+                  "smooth (jitter allowance, interpolated at --fps) or latest (each frame shown "
+                  "on arrival: lowest latency, for calls)",
+                  "MODE");
   flags.AddString("name", &o.name, "name shown to the sender");
-  flags.AddString("log-level", &o.log_level, "debug, info, warn or error");
   return mimic::RunMain(flags, argc, argv, [&]() -> mimic::StatusOr<int> {
-    mimic::LogLevel level;
-    if (!mimic::ParseLogLevel(o.log_level, &level)) {
-      return mimic::InvalidArgument("--log-level must be debug, info, warn or error");
-    }
-    mimic::SetLogLevel(level);
     if (std::sscanf(size.c_str(), "%ldx%ld", &o.width, &o.height) != 2) {
       return mimic::InvalidArgument("--size expects WxH, got '" + size + "'");
     }

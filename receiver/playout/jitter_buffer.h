@@ -69,6 +69,8 @@ class JitterBuffer {
   // play(t) − t: base + delay, valid once has_timing().
   Micros offset_us() const { return base_us_ + delay_us_; }
   Micros delay_us() const { return delay_us_; }
+  // The fastest recent transit (capture → arrival, incl. the clock offset).
+  Micros base_us() const { return base_us_; }
   bool has_timing() const { return history_count_ > 0; }
   size_t size() const { return pending_.size(); }
   const Counters& counters() const { return counters_; }

@@ -73,7 +73,11 @@ RenderedFrame Playout::Render(Micros now, Micros offset_us) {
 
   // Advance the cursor toward now − offset, at most ±10 % off real time.
   const Micros target = now - offset_us;
-  if (!have_cursor_ || std::llabs(target - cursor_) > kMaxSlewUs) {
+  if (config_.mode == PlayoutMode::kLatest) {
+    // No smoothing to protect: follow the transit base, never backwards.
+    cursor_ = have_cursor_ ? std::max(cursor_, target) : target;
+    have_cursor_ = true;
+  } else if (!have_cursor_ || std::llabs(target - cursor_) > kMaxSlewUs) {
     cursor_ = have_cursor_ ? std::max(cursor_, target) : target;
     have_cursor_ = true;
   } else {
@@ -83,12 +87,27 @@ RenderedFrame Playout::Render(Micros now, Micros offset_us) {
   }
   r.cursor_us = cursor_;
 
+  MotorVector stream;
+  PlayoutState state;
+  if (config_.mode == PlayoutMode::kLatest) {
+    while (frames_.size() >= 2) frames_.pop_front();
+    const MotorFrame& newest = frames_.back();
+    if (cursor_ - newest.capture_time_us > config_.latest_stale_us) {
+      r.cursor_us = cursor_;
+      return Conceal(r);
+    }
+    stream = newest.motor;
+    state = PlayoutState::kPlaying;
+    r.frame_a = r.frame_b = newest.frame_number;
+    // What is shown is this frame, not the cursor.
+    r.cursor_us = newest.capture_time_us;
+    return Resume(r, stream, state, now, dt);
+  }
+
   // Drop frames the cursor has left behind, keeping one before it.
   while (frames_.size() >= 2 && frames_[1].capture_time_us <= cursor_) frames_.pop_front();
 
   const MotorFrame& a = frames_.front();
-  MotorVector stream;
-  PlayoutState state;
   if (cursor_ < a.capture_time_us) {
     // Before the first frame of the stream: show it (at most one delay).
     stream = a.motor;
@@ -105,32 +124,40 @@ RenderedFrame Playout::Render(Micros now, Micros offset_us) {
     r.frame_b = b.frame_number;
     r.alpha = alpha;
   } else {
-    // Past the newest usable frame: conceal. Hold, then ease to neutral.
-    // Concealment time runs from when it began, not from the newest frame:
-    // frames that turn up already in the past must not extend the hold.
-    if (last_state_ == PlayoutState::kPlaying || last_state_ == PlayoutState::kIdle) {
-      conceal_from_ = last_output_;
-      // A stream that flickered back for less than a hold period continues
-      // the earlier concealment's clock instead of restarting the hold.
-      if (cursor_ - conceal_end_ > config_.hold_us) conceal_start_ = cursor_;
-    }
-    conceal_end_ = cursor_;
-    const Micros behind = cursor_ - conceal_start_;
-    if (behind <= config_.hold_us) {
-      r.motor = conceal_from_;
-      r.state = PlayoutState::kHolding;
-    } else {
-      const float w = Smoothstep(static_cast<double>(behind - config_.hold_us) / config_.ease_us);
-      r.motor = conceal_from_ + (NeutralMotorVector() - conceal_from_) * w;
-      r.state = PlayoutState::kEasing;
-    }
-    r.motor = ClampToRange(r.motor);
-    last_output_ = r.motor;
-    last_state_ = r.state;
-    resuming_ = false;
-    return r;
+    return Conceal(r);
   }
+  return Resume(r, stream, state, now, dt);
+}
 
+RenderedFrame Playout::Conceal(RenderedFrame r) {
+  // Past the newest usable frame: conceal. Hold, then ease to neutral.
+  // Concealment time runs from when it began, not from the newest frame:
+  // frames that turn up already in the past must not extend the hold.
+  if (last_state_ == PlayoutState::kPlaying || last_state_ == PlayoutState::kIdle) {
+    conceal_from_ = last_output_;
+    // A stream that flickered back for less than a hold period continues
+    // the earlier concealment's clock instead of restarting the hold.
+    if (cursor_ - conceal_end_ > config_.hold_us) conceal_start_ = cursor_;
+  }
+  conceal_end_ = cursor_;
+  const Micros behind = cursor_ - conceal_start_;
+  if (behind <= config_.hold_us) {
+    r.motor = conceal_from_;
+    r.state = PlayoutState::kHolding;
+  } else {
+    const float w = Smoothstep(static_cast<double>(behind - config_.hold_us) / config_.ease_us);
+    r.motor = conceal_from_ + (NeutralMotorVector() - conceal_from_) * w;
+    r.state = PlayoutState::kEasing;
+  }
+  r.motor = ClampToRange(r.motor);
+  last_output_ = r.motor;
+  last_state_ = r.state;
+  resuming_ = false;
+  return r;
+}
+
+RenderedFrame Playout::Resume(RenderedFrame r, const MotorVector& stream, PlayoutState state,
+                              Micros now, Micros dt) {
   if ((last_state_ == PlayoutState::kHolding || last_state_ == PlayoutState::kEasing) &&
       !resuming_) {
     resuming_ = true;

@@ -20,6 +20,20 @@
 //   ended   after the session ends (timeout or Bye): eases to neutral from
 //           wherever it was, over ease_us.
 //
+// Two modes (PlayoutConfig::mode):
+//   kSmooth  the above: the cursor runs one jitter allowance behind, and
+//            the face moves smoothly between frames. The latency is the
+//            transit + the allowance + up to one frame interval (frame b
+//            must have arrived to interpolate towards it).
+//   kLatest  for calls: the newest frame is shown as soon as it is here
+//            (no interpolation), so the latency is the transit alone; the
+//            caller passes offset = the transit base (JitterBuffer::base_us)
+//            and renders on arrival. A frame older than latest_stale_us of
+//            cursor time counts as lost (hold, then ease, as above). Network
+//            jitter then shows as uneven motion instead of added delay.
+//   In both, RenderedFrame::cursor_us is the capture time whose activations
+//   are shown, so (render time − cursor_us) is the end-to-end latency.
+//
 // Every output is ClampToRange'd, so whatever a peer sends, the face gets
 // finite, in-range controls. Memory: at most kMaxFrames frames held.
 //
@@ -36,7 +50,11 @@
 
 namespace mimic {
 
+enum class PlayoutMode { kSmooth, kLatest };
+
 struct PlayoutConfig {
+  PlayoutMode mode = PlayoutMode::kSmooth;
+  Micros latest_stale_us = 100'000;  // kLatest: three frames at 30 fps
   Micros hold_us = 60'000;
   Micros ease_us = 500'000;
   Micros resume_us = 100'000;
@@ -69,8 +87,10 @@ class Playout {
   // Frames must come in increasing capture time (the JitterBuffer's order);
   // an older one is ignored.
   void Push(const MotorFrame& frame);
-  // `offset_us` = JitterBuffer::offset_us() (play time − capture time).
+  // `offset_us` = JitterBuffer::offset_us() (play time − capture time) in
+  // kSmooth, JitterBuffer::base_us() in kLatest.
   RenderedFrame Render(Micros now, Micros offset_us);
+  PlayoutMode mode() const { return config_.mode; }
   // The session ended: ease to neutral and forget the frames.
   void EndSession(Micros now);
   // A new session starts: forget frames, keep the last output for the
@@ -80,6 +100,12 @@ class Playout {
   size_t size() const { return frames_.size(); }
 
  private:
+  // Concealment (hold, then ease) at cursor time cursor_.
+  RenderedFrame Conceal(RenderedFrame r);
+  // Output `stream`, cross-faded from the concealed value after a loss.
+  RenderedFrame Resume(RenderedFrame r, const MotorVector& stream, PlayoutState state, Micros now,
+                       Micros dt);
+
   PlayoutConfig config_;
   std::deque<MotorFrame> frames_;
   bool have_cursor_ = false;

@@ -62,7 +62,9 @@ void PlayoutPipeline::OnSessionEvent(const SessionEvent& event, Micros now) {
 RenderedFrame PlayoutPipeline::Render(Micros now) {
   std::lock_guard<std::mutex> lock(mu_);
   DrainLocked(now);
-  return playout_.Render(now, jitter_.offset_us());
+  // kLatest shows each frame on arrival: only the transit base, no allowance.
+  return playout_.Render(now, playout_.mode() == PlayoutMode::kLatest ? jitter_.base_us()
+                                                                      : jitter_.offset_us());
 }
 
 Counters PlayoutPipeline::counters() const {
@@ -74,7 +76,12 @@ Counters PlayoutPipeline::counters() const {
 
 Micros PlayoutPipeline::playout_delay_us() const {
   std::lock_guard<std::mutex> lock(mu_);
-  return jitter_.delay_us();
+  return playout_.mode() == PlayoutMode::kLatest ? 0 : jitter_.delay_us();
+}
+
+Micros PlayoutPipeline::transit_base_us() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return jitter_.base_us();
 }
 
 size_t PlayoutPipeline::buffered_bundles() const {

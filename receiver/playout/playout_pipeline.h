@@ -42,7 +42,10 @@ class PlayoutPipeline {
 
   // Jitter buffer counters plus frames_undecodable.
   Counters counters() const;
+  // The jitter allowance added to the transit (0 in PlayoutMode::kLatest).
   Micros playout_delay_us() const;
+  // The fastest recent capture → arrival transit.
+  Micros transit_base_us() const;
   // Held bundles and frames, for tests that memory stays bounded.
   size_t buffered_bundles() const;
   size_t buffered_frames() const;

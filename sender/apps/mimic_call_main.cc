@@ -3,6 +3,13 @@
 // this face, tracked and streamed to the peer) as child processes, and
 // ends both cleanly on Ctrl-C, when the peer leaves, or when either fails.
 //
+// A call is latency-bound, so the sender sends one frame a packet and the
+// receiver shows each frame as it arrives (mimic-recv --playout latest).
+// With a display there are two windows: the far face, and your own face
+// with the tracked regions (mimic-send --preview).
+//
+// Exit: 0 when the peer hung up, 130 on Ctrl-C, 1 when a child failed.
+//
 //   party A: mimic-call --listen 5004 --peer B_HOST:5004 --camera 0
 //   party B: mimic-call --listen 5004 --peer A_HOST:5004 --camera 0
 #include <signal.h>
@@ -18,6 +25,7 @@
 #include <thread>
 #include <vector>
 
+#include "common/base/file.h"
 #include "common/base/flags.h"
 #include "common/base/log.h"
 
@@ -54,8 +62,9 @@ StatusOr<pid_t> Spawn(const std::vector<std::string>& args) {
 
 int main(int argc, char** argv) {
   std::string listen = "5004", peer, key, video, profile, save_profile, record, name = "mimic";
+  std::string stats_dir, size = "640x480", playout = "latest";
   int64_t camera = -1;
-  bool headless = false;
+  bool headless = false, preview = true;
   double duration = 0, calibrate_seconds = 12;
   mimic::Flags flags(
       "mimic-call", "--listen PORT --peer HOST:PORT (--camera N | --video FILE) [options]",
@@ -73,7 +82,15 @@ int main(int argc, char** argv) {
   flags.AddDouble("calibrate-seconds", &calibrate_seconds,
                   "without --profile: seconds of your face to calibrate on", "S");
   flags.AddString("record", &record, "also record your outgoing activations", "FILE");
-  flags.AddBool("headless", &headless, "no window: render the far face off-screen (tests)");
+  flags.AddBool("headless", &headless, "no windows: render the far face off-screen (tests)");
+  flags.AddBool("preview", &preview, "show your own face with its tracked regions in a window");
+  flags.AddString("size", &size, "far-face window size", "WxH");
+  flags.AddString("playout", &playout,
+                  "latest (each frame on arrival, lowest latency) or smooth (jitter buffer, "
+                  "interpolated)",
+                  "MODE");
+  flags.AddString("stats-dir", &stats_dir,
+                  "write receiver.json and sender.json (counters, latency) here at exit", "DIR");
   flags.AddDouble("duration", &duration, "hang up after this many seconds (0 = never)", "S");
   flags.AddString("name", &name, "your name, shown to the peer");
   return mimic::RunMain(flags, argc, argv, [&]() -> mimic::StatusOr<int> {
@@ -83,13 +100,25 @@ int main(int argc, char** argv) {
       return InvalidArgument("give exactly one of --camera N and --video FILE");
     }
     std::string listen_spec = listen.find(':') == std::string::npos ? "0.0.0.0:" + listen : listen;
+    // The children read their own saved settings too; the call's options
+    // are passed explicitly so they win.
     std::vector<std::string> recv = {SiblingProgram("mimic-recv"), "--listen", listen_spec,
-                                     "--exit-on-bye", "--name", name};
+                                     "--exit-on-bye", "--name", name, "--size", size,
+                                     "--playout", playout};
     if (!headless) recv.push_back("--window");
     std::vector<std::string> send = {SiblingProgram("mimic-send"),
                                      "--input", video.empty() ? "camera:" + std::to_string(camera)
                                                               : video,
-                                     "--peer", peer, "--name", name};
+                                     "--peer", peer, "--name", name, "--bundle", "1"};
+    if (!headless && preview) send.push_back("--preview");
+    if (!flags.log_level().empty()) {
+      for (auto* v : {&recv, &send}) v->insert(v->end(), {"--log-level", flags.log_level()});
+    }
+    if (!stats_dir.empty()) {
+      MIMIC_RETURN_IF_ERROR(MakeDirs(stats_dir));
+      recv.insert(recv.end(), {"--stats-json", stats_dir + "/receiver.json"});
+      send.insert(send.end(), {"--stats-json", stats_dir + "/sender.json"});
+    }
     if (!key.empty()) {
       for (auto* v : {&recv, &send}) {
         v->push_back("--key");
@@ -102,10 +131,9 @@ int main(int argc, char** argv) {
     send.insert(send.end(), {"--calibrate-seconds", std::to_string(calibrate_seconds)});
     // A video stands in for a camera: it plays on repeat for the call.
     if (!video.empty()) send.push_back("--loop");
-    if (duration > 0) {
-      recv.insert(recv.end(), {"--duration", std::to_string(duration)});
-      send.insert(send.end(), {"--duration", std::to_string(duration)});
-    }
+    // --duration counts streaming time, which starts after calibration, so
+    // only the sender gets it; the receiver ends when the peer says Bye.
+    if (duration > 0) send.insert(send.end(), {"--duration", std::to_string(duration)});
 
     struct sigaction sa {};
     sa.sa_handler = OnSignal;
@@ -123,12 +151,15 @@ int main(int argc, char** argv) {
     MIMIC_LOG_INFO("call: receiving on %s, sending to %s (sender pid %d, receiver pid %d)",
                    listen_spec.c_str(), peer.c_str(), send_pid, recv_pid);
 
-    const auto start = std::chrono::steady_clock::now();
+    // After our sender is done (--duration), the peer's Bye may lag by the
+    // difference in calibration times; past this, hang up regardless.
+    constexpr auto kByeGrace = std::chrono::seconds(30);
+    std::chrono::steady_clock::time_point send_done_at;
     int recv_status = 0, send_status = 0;
-    bool recv_done = false, send_done = false, hung_up = false;
+    bool recv_done = false, send_done = false, hung_up = false, peer_left = false;
     while (!(recv_done && send_done)) {
-      if (g_signal != 0 || (duration > 0 && std::chrono::steady_clock::now() - start >
-                                                std::chrono::duration<double>(duration + 30))) {
+      if (g_signal != 0 ||
+          (send_done && std::chrono::steady_clock::now() - send_done_at > kByeGrace)) {
         if (!hung_up) {
           MIMIC_LOG_INFO("call: hanging up");
           hung_up = true;
@@ -138,11 +169,15 @@ int main(int argc, char** argv) {
       }
       if (!recv_done && ::waitpid(recv_pid, &recv_status, WNOHANG) == recv_pid) {
         recv_done = true;
-        MIMIC_LOG_INFO("call: far side ended");
+        if (!hung_up) {
+          peer_left = WIFEXITED(recv_status) && WEXITSTATUS(recv_status) == 0;
+          MIMIC_LOG_INFO("call: %s", peer_left ? "the peer hung up" : "receiver stopped");
+        }
         if (!send_done) ::kill(send_pid, SIGINT);
       }
       if (!send_done && ::waitpid(send_pid, &send_status, WNOHANG) == send_pid) {
         send_done = true;
+        send_done_at = std::chrono::steady_clock::now();
         if (!recv_done && (!WIFEXITED(send_status) || WEXITSTATUS(send_status) != 0) &&
             !hung_up) {
           MIMIC_LOG_WARN("call: sender stopped (exit %d); ending the call",
@@ -157,6 +192,7 @@ int main(int argc, char** argv) {
     };
     if (!ok(recv_status)) return Unavailable("receiver failed (see its error above)");
     if (!ok(send_status)) return Unavailable("sender failed (see its error above)");
+    MIMIC_LOG_INFO("call ended (%s)", g_signal ? "hung up" : peer_left ? "peer left" : "done");
     return g_signal ? kExitInterrupted : kExitOk;
   });
 }

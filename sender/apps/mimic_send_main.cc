@@ -9,8 +9,12 @@
 // used to calibrate (user-driven, paper §5) before streaming starts, and
 // --save-profile keeps the result.
 //
-// Threads: main (capture, analysis, encoding) and one Asio io thread that
-// owns the socket.
+// Status lines: the session's events as they happen (connected, peer lost,
+// closed), "face lost" / "face found again" when tracking changes, and every
+// 5 s the frame count, analysis time, bitrate and counters.
+//
+// Threads: main (capture, analysis, encoding, the --preview window) and one
+// Asio io thread that owns the socket.
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -22,6 +26,7 @@
 #include <vector>
 
 #include <boost/asio/io_context.hpp>
+#include <opencv2/highgui.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
@@ -58,11 +63,11 @@ struct Options {
   std::string stats_json;
   bool realtime = true;
   bool loop = false;
+  bool preview = false;
   double duration_s = 0;
   int64_t max_frames = 0;
   double linger_s = 0.5;
   std::string name = "mimic-send";
-  std::string log_level = "info";
 };
 
 // Writes one CSV row per frame: time, face found, X of every region, Y.
@@ -188,6 +193,13 @@ StatusOr<int> Run(const Options& o) {
   uint32_t frame_number = 0;
   MotorVector last_y = NeutralMotorVector();
   Micros last_status = wall0;
+  int64_t last_status_bytes = 0, last_status_packets = 0;
+  // "Face lost" is announced after kLostFrames frames in a row without a
+  // face, so one missed frame does not flood the log.
+  constexpr int kLostFrames = 5;
+  int missed_in_row = 0;
+  bool face_lost = false;
+  const std::string preview_title = "Mimic - you (" + o.name + ")";
   while (!g_stop) {
     if (o.max_frames > 0 && frames >= o.max_frames) break;
     if (o.duration_s > 0 && clock.NowMicros() - wall0 >= static_cast<Micros>(o.duration_s * 1e6)) {
@@ -229,14 +241,31 @@ StatusOr<int> Run(const Options& o) {
     }
     analysis_us_total += clock.NowMicros() - t_analyse;
 
+    if (state->face_found) {
+      if (face_lost) MIMIC_LOG_INFO("face found again");
+      missed_in_row = 0;
+      face_lost = false;
+    } else if (++missed_in_row == kLostFrames) {
+      face_lost = true;
+      MIMIC_LOG_WARN("face lost: look at the camera (the far side eases to a calm face)");
+    }
+
     MotorFrame mf{frame_number++, frame.capture_time, y};
     for (EncodedBundle& b : encoder.Push(mf)) {
       if (link) link->PushBundle(std::move(b));
     }
     if (!o.record.empty()) recording.frames.push_back(mf);
     csv.Add(*state, y, frames / fps);
+    cv::Mat bgr;
+    if (!o.annotated_video.empty() || o.preview) {
+      bgr = DrawAnnotations(frame.grey, *state, *setup.tracker, y);
+    }
+    if (o.preview) {
+      cv::imshow(preview_title, bgr);
+      // Also runs the window's event loop; the key is not used.
+      cv::waitKey(1);
+    }
     if (!o.annotated_video.empty()) {
-      cv::Mat bgr = DrawAnnotations(frame.grey, *state, *setup.tracker, y);
       if (!annotated.isOpened()) {
         annotated.open(o.annotated_video + ".tmp.avi", cv::VideoWriter::fourcc('M', 'J', 'P', 'G'),
                        fps, bgr.size());
@@ -251,16 +280,25 @@ StatusOr<int> Run(const Options& o) {
     if (progress) progress->Update(frames);
     const Micros now = clock.NowMicros();
     if (now - last_status >= 5'000'000) {
+      const double span_s = (now - last_status) / 1e6;
       last_status = now;
+      const auto es = encoder.stats();
+      const double kbps = (es.payload_bytes - last_status_bytes) * 8 / span_s / 1000;
+      // IPv4 + UDP headers: 28 bytes a packet on the wire (DESIGN.md).
+      const double wire_kbps =
+          kbps + (es.bundles - last_status_packets) * 28 * 8 / span_s / 1000;
+      last_status_bytes = es.payload_bytes;
+      last_status_packets = es.bundles;
       std::string net = "not streaming";
       if (link) {
         const auto snap = link->snapshot();
         net = std::string(snap.state == SenderSession::State::kOpen ? "connected" : "connecting") +
               ", " + snap.counters.Summary();
       }
-      MIMIC_LOG_INFO("frame %lld | face %s | analysis %.2f ms/frame | %s",
+      MIMIC_LOG_INFO("frame %lld | face %s | analysis %.2f ms/frame | %.2f kbit/s payload, "
+                     "%.2f on the wire | %s",
                      static_cast<long long>(frames), state->face_found ? "found" : "LOST",
-                     analysis_us_total / 1000.0 / frames, net.c_str());
+                     analysis_us_total / 1000.0 / frames, kbps, wire_kbps, net.c_str());
     }
   }
   if (auto last = encoder.Flush(); last && link) link->PushBundle(std::move(*last));
@@ -329,16 +367,12 @@ int main(int argc, char** argv) {
   flags.AddBool("realtime", &o.realtime, "pace a video file at its frame rate, like a camera");
   flags.AddInt("max-frames", &o.max_frames, "stop after this many frames (0 = all)");
   flags.AddBool("loop", &o.loop, "play a video file on repeat");
+  flags.AddBool("preview", &o.preview,
+                "show your own face with the tracked regions in a window (needs a display)");
   flags.AddDouble("duration", &o.duration_s, "stop after this many seconds (0 = at the end)", "S");
   flags.AddDouble("linger", &o.linger_s, "seconds to keep the session open after the last frame");
   flags.AddString("name", &o.name, "name shown to the receiver");
-  flags.AddString("log-level", &o.log_level, "debug, info, warn or error");
   return mimic::RunMain(flags, argc, argv, [&]() -> mimic::StatusOr<int> {
-    mimic::LogLevel level;
-    if (!mimic::ParseLogLevel(o.log_level, &level)) {
-      return mimic::InvalidArgument("--log-level must be debug, info, warn or error");
-    }
-    mimic::SetLogLevel(level);
     return mimic::Run(o);
   });
 }

@@ -2,3 +2,9 @@
 add_test(NAME cli_contract_test
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_contract_test.sh ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(cli_contract_test PROPERTIES LABELS apps)
+# Two mimic-call parties on loopback for 60 s, both directions moving;
+# ends by Ctrl-C on one side and the peer leaving on the other.
+add_test(NAME call_loopback_test
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/call_loopback_test.sh ${CMAKE_BINARY_DIR}/bin)
+set_tests_properties(call_loopback_test PROPERTIES LABELS "apps;net" TIMEOUT 600
+  SKIP_RETURN_CODE 77 RUN_SERIAL ON)

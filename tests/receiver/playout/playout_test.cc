@@ -109,6 +109,50 @@ TEST(PlayoutTest, SessionEndEasesToNeutralAndOutputIsAlwaysInRange) {
   EXPECT_EQ(p.size(), 0u);
 }
 
+TEST(PlayoutTest, LatestModeShowsEachFrameOnArrivalAndReportsItsCaptureTime) {
+  PlayoutConfig c;
+  c.mode = PlayoutMode::kLatest;
+  Playout p(c);
+  const Micros base = 12'000;  // transit: this frame arrived base after capture
+  for (uint32_t n = 0; n < 3; ++n) {
+    p.Push(F(n, 0.2f * static_cast<float>(n)));
+    // Rendered the moment it arrives: exactly this frame, not a blend.
+    const Micros arrival = n * kInterval + base;
+    const RenderedFrame r = p.Render(arrival, base);
+    EXPECT_EQ(r.state, PlayoutState::kPlaying);
+    EXPECT_EQ(r.frame_a, n);
+    EXPECT_EQ(r.frame_b, n);
+    EXPECT_NEAR(r.motor[kJawOpen], 0.2f * static_cast<float>(n), 1e-5);
+    // render time − cursor_us is the frame's true latency, the transit.
+    EXPECT_EQ(arrival - r.cursor_us, base);
+  }
+  // Between arrivals the newest frame stays up, still playing.
+  RenderedFrame r = p.Render(2 * kInterval + base + 20'000, base);
+  EXPECT_EQ(r.state, PlayoutState::kPlaying);
+  EXPECT_EQ(r.cursor_us, 2 * kInterval);
+}
+
+TEST(PlayoutTest, LatestModeConcealsAStaleStream) {
+  PlayoutConfig c;
+  c.mode = PlayoutMode::kLatest;
+  Playout p(c);
+  p.Push(F(0, 0.8f));
+  ASSERT_EQ(p.Render(1000, 1000).state, PlayoutState::kPlaying);
+  // Nothing newer for longer than latest_stale_us: hold, then ease.
+  RenderedFrame r = p.Render(1000 + c.latest_stale_us + 1000, 1000);
+  EXPECT_EQ(r.state, PlayoutState::kHolding);
+  EXPECT_NEAR(r.motor[kJawOpen], 0.8f, 1e-5);
+  r = p.Render(1000 + c.latest_stale_us + c.hold_us + c.ease_us + 2000, 1000);
+  EXPECT_EQ(r.state, PlayoutState::kEasing);
+  EXPECT_NEAR(r.motor[kJawOpen], NeutralMotorVector()[kJawOpen], 1e-5);
+  // The stream returns: cross-fade from the calm face, no jump.
+  ASSERT_EQ(p.Render(30 * kInterval, 1000).state, PlayoutState::kEasing);
+  p.Push(F(30, 0.8f));
+  r = p.Render(30 * kInterval + 1000, 1000);
+  EXPECT_EQ(r.state, PlayoutState::kPlaying);
+  EXPECT_LT(r.stream_weight, 1.f);
+}
+
 TEST(PlayoutTest, HeldFramesAreBounded) {
   Playout p;
   for (uint32_t n = 0; n < 5000; ++n) p.Push(F(n, 0.f));
