@@ -99,8 +99,9 @@ common = (f"franck.mp4 at 30 fps, --bundle 1, {r['playout']} playout, loopback, 
 rows = [
     {"name": "e2e.latency_p95_ms", "value": round(lat, 3), "unit": "ms",
      "note": f"target <= 50: {verdict(lat <= 50)}; capture -> render done incl. playout buffer; "
-             f"p50 {r['latency_p50_ms']:.1f}, max {r['latency_max_ms']:.1f}; of which transit "
-             f"(analysis, encode, UDP) >= {r['transit_base_ms']:.1f}, jitter allowance "
+             f"p50 {r['latency_p50_ms']:.1f}, max {r['latency_max_ms']:.1f}; transit (sender "
+             f"analysis, encode, UDP) p50 {r['transit_p50_ms']:.1f} p95 {r['transit_p95_ms']:.1f}, "
+             f"jitter allowance "
              f"{r['playout_delay_ms']:.1f}, render p50 {r['render_p50_ms']:.1f} "
              f"p95 {r['render_p95_ms']:.1f}; "
              f"{r['latency_samples']} samples, lost {r['frames_lost']}; {common}"},

@@ -97,6 +97,8 @@ class MotorFeed {
   // The fastest recent capture → arrival transit and the jitter allowance
   // (0 when not applicable), for the latency breakdown.
   virtual Micros transit_base_us() const { return 0; }
+  // Capture → arrival of every bundle's first frame (empty for a replay).
+  virtual LatencyStats transit() const { return {}; }
   virtual Micros playout_delay_us() const { return 0; }
 };
 
@@ -124,10 +126,14 @@ class NetworkFeed final : public MotorFeed {
     MIMIC_ASSIGN_OR_RETURN(f->link_, ReceiverLink::Create(f->io_, lo, clock));
     f->exit_on_bye_ = o.exit_on_bye;
     f->link_->set_bundle_handler([p = f.get()](EncodedBundle&& b, Micros t) {
+      const Micros transit = t - b.capture_time_us;
       p->pipeline_.PushBundle(std::move(b), t);
       {
         std::lock_guard<std::mutex> lock(p->wake_mu_);
         p->arrived_ = true;
+        p->transit_.Add(transit);
+        p->transit_base_ = p->pipeline_.transit_base_us();
+        p->playout_delay_ = p->pipeline_.playout_delay_us();
       }
       p->wake_.notify_one();
     });
@@ -171,8 +177,19 @@ class NetworkFeed final : public MotorFeed {
     }
     arrived_ = false;
   }
-  Micros transit_base_us() const override { return pipeline_.transit_base_us(); }
-  Micros playout_delay_us() const override { return pipeline_.playout_delay_us(); }
+  // As last seen while streaming: a session's end resets the pipeline's.
+  Micros transit_base_us() const override {
+    std::lock_guard<std::mutex> lock(wake_mu_);
+    return transit_base_;
+  }
+  LatencyStats transit() const override {
+    std::lock_guard<std::mutex> lock(wake_mu_);
+    return transit_;
+  }
+  Micros playout_delay_us() const override {
+    std::lock_guard<std::mutex> lock(wake_mu_);
+    return playout_delay_;
+  }
   std::string StatusLine() const override {
     const auto snap = link_->snapshot();
     char line[512];
@@ -194,9 +211,12 @@ class NetworkFeed final : public MotorFeed {
   std::thread io_thread_;
   bool exit_on_bye_ = false;
   std::atomic<bool> peer_left_{false};
-  std::mutex wake_mu_;
+  mutable std::mutex wake_mu_;  // guards the five below
   std::condition_variable wake_;
   bool arrived_ = false;
+  LatencyStats transit_;
+  Micros transit_base_ = 0;
+  Micros playout_delay_ = 0;
 };
 
 // A recording replayed through the same playout, as if it arrived live at
@@ -264,7 +284,8 @@ class ReplayFeed final : public MotorFeed {
 // Where the end-to-end latency goes, for the stats file.
 struct LatencyBreakdown {
   std::string playout;
-  Micros transit_base_us = 0;    // capture → arrival (sender analysis + encode + UDP)
+  Micros transit_base_us = 0;    // fastest capture → arrival (analysis + encode + UDP)
+  LatencyStats transit;          // every bundle's capture → arrival
   Micros playout_delay_us = 0;   // jitter allowance added on top (smooth mode)
   const LatencyStats* render = nullptr;  // playout pull → frame presented
 };
@@ -283,7 +304,10 @@ class MotionStats {
       hi_ = hi_.cwiseMax(f.motor);
     }
     if (f.frame_b != last_frame_ || last_new_ < 0) {
-      if (last_new_ >= 0) max_gap_ = std::max(max_gap_, now - last_new_);
+      if (last_new_ >= 0 && now - last_new_ > max_gap_) {
+        max_gap_ = now - last_new_;
+        max_gap_at_ = now;
+      }
       last_new_ = now;
       last_frame_ = f.frame_b;
     }
@@ -294,6 +318,7 @@ class MotionStats {
     return any_ ? (hi_ - lo_).head<kNumMuscles>().maxCoeff() : 0.0;
   }
   Micros max_gap_us() const { return max_gap_; }
+  Micros max_gap_at() const { return max_gap_at_; }
 
  private:
   bool any_ = false;
@@ -301,11 +326,12 @@ class MotionStats {
   uint32_t last_frame_ = 0;
   Micros last_new_ = -1;
   Micros max_gap_ = 0;
+  Micros max_gap_at_ = 0;
 };
 
 Status WriteStats(const std::string& path, const Counters& c, const LatencyStats& latency,
                   const LatencyBreakdown& parts, const MotionStats& motion,
-                  int64_t frames_rendered, double seconds) {
+                  int64_t frames_rendered, double seconds, Micros start) {
   char buf[2560];
   std::snprintf(buf, sizeof(buf),
                 "{\n  \"frames_rendered\": %lld,\n  \"seconds\": %.3f,\n"
@@ -317,9 +343,10 @@ Status WriteStats(const std::string& path, const Counters& c, const LatencyStats
                 "  \"latency_samples\": %zu,\n  \"latency_p50_ms\": %.3f,\n"
                 "  \"latency_p95_ms\": %.3f,\n  \"latency_max_ms\": %.3f,\n"
                 "  \"playout\": \"%s\",\n  \"transit_base_ms\": %.3f,\n"
-                "  \"playout_delay_ms\": %.3f,\n  \"render_p50_ms\": %.3f,\n"
+                "  \"playout_delay_ms\": %.3f,\n  \"transit_p50_ms\": %.3f,\n"
+                "  \"transit_p95_ms\": %.3f,\n  \"render_p50_ms\": %.3f,\n"
                 "  \"render_p95_ms\": %.3f,\n  \"muscle_range\": %.4f,\n"
-                "  \"max_frame_gap_ms\": %.3f\n}\n",
+                "  \"max_frame_gap_ms\": %.3f,\n  \"max_frame_gap_at_s\": %.3f\n}\n",
                 static_cast<long long>(frames_rendered), seconds,
                 static_cast<unsigned long long>(c.datagrams_received),
                 static_cast<unsigned long long>(c.bundles_received),
@@ -332,8 +359,10 @@ Status WriteStats(const std::string& path, const Counters& c, const LatencyStats
                 static_cast<unsigned long long>(c.sessions_opened), latency.count(),
                 latency.PercentileMs(50), latency.PercentileMs(95), latency.PercentileMs(100),
                 parts.playout.c_str(), parts.transit_base_us / 1000.0,
-                parts.playout_delay_us / 1000.0, parts.render->PercentileMs(50),
-                parts.render->PercentileMs(95), motion.range(), motion.max_gap_us() / 1000.0);
+                parts.playout_delay_us / 1000.0, parts.transit.PercentileMs(50),
+                parts.transit.PercentileMs(95), parts.render->PercentileMs(50),
+                parts.render->PercentileMs(95), motion.range(), motion.max_gap_us() / 1000.0,
+                motion.max_gap_us() > 0 ? (motion.max_gap_at() - start) / 1e6 : 0.0);
   return WriteFileAtomic(path, buf);
 }
 
@@ -459,8 +488,8 @@ StatusOr<int> Run(const Options& o) {
   }
   const double seconds = (clock.NowMicros() - start) / 1e6;
   const Counters final_counters = feed->counters();
-  const LatencyBreakdown parts{o.playout, feed->transit_base_us(), feed->playout_delay_us(),
-                               &render_time};
+  const LatencyBreakdown parts{o.playout, feed->transit_base_us(), feed->transit(),
+                               feed->playout_delay_us(), &render_time};
   feed.reset();  // sends Bye, stops the io thread
   if (video) {
     MIMIC_RETURN_IF_ERROR(video->Close());
@@ -472,7 +501,7 @@ StatusOr<int> Run(const Options& o) {
                  latency.PercentileMs(50), latency.PercentileMs(95));
   if (!o.stats_json.empty()) {
     MIMIC_RETURN_IF_ERROR(
-        WriteStats(o.stats_json, final_counters, latency, parts, motion, rendered, seconds));
+        WriteStats(o.stats_json, final_counters, latency, parts, motion, rendered, seconds, start));
   }
   return g_stop ? kExitInterrupted : kExitOk;
 }
