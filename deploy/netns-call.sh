@@ -65,7 +65,7 @@ for ns in mimic-a mimic-b; do
   run ip -n "$ns" link set lo up
   run ip -n "$ns" link set "mimic-v${ns#mimic-}" up
 done
-run ip netns exec mimic-a ping -c 1 -W 2 10.77.0.2
+run ip -n mimic-a route get 10.77.0.2
 
 key_args=()
 [ -n "$key" ] && key_args=(--key "$key")
@@ -73,7 +73,7 @@ party() {  # party NS OWN_IP PEER_IP VIDEO
   # Each namespace has its own X server: Xvfb's abstract socket is per
   # network namespace.
   ip netns exec "$1" xvfb-run -a "$bin/mimic-call" --headless --name "$1" \
-    --listen "$2:5004" --peer "$3:5004" --video "$4" --calibrate-seconds 6 \
+    --listen "$2:5004" --peer "$3:5004" --video "$4" \
     --duration "$seconds" --size 320x240 --stats-dir "$out/$1" "${key_args[@]}" \
     >"$out/$1.log" 2>&1
 }
