@@ -423,13 +423,15 @@ StatusOr<int> Run(const Options& o) {
     Micros now = clock.NowMicros();
     if (o.duration_s > 0 && now - start >= static_cast<Micros>(o.duration_s * 1e6)) break;
     if (on_arrival) {
-      // At most two renders a period (a flood of packets cannot spin the
-      // loop), at least one (concealment keeps moving without packets).
-      if (rendered > 0 && now < last_render + period / 2) {
-        SleepUntil(last_render + period / 2, clock);
+      // At most four renders a period, so a flood of packets cannot spin
+      // the loop; without packets one every two periods keeps concealment
+      // and the skin's settling moving. (A tick every period would often
+      // fall just before an arrival and make that frame wait.)
+      if (rendered > 0 && now < last_render + period / 4) {
+        SleepUntil(last_render + period / 4, clock);
         continue;
       }
-      if (rendered > 0) feed->WaitForData(last_render + period, clock);
+      if (rendered > 0) feed->WaitForData(last_render + 2 * period, clock);
       now = clock.NowMicros();
     } else {
       if (now < next) {
