@@ -19,6 +19,7 @@
 
 #include <cerrno>
 #include <chrono>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <string>
@@ -98,6 +99,9 @@ int main(int argc, char** argv) {
     if (peer.empty()) return InvalidArgument("--peer HOST:PORT is required");
     if ((camera >= 0) == !video.empty()) {
       return InvalidArgument("give exactly one of --camera N and --video FILE");
+    }
+    if (!headless && std::getenv("DISPLAY") == nullptr && std::getenv("WAYLAND_DISPLAY") == nullptr) {
+      return Unavailable("no display for the call's windows (DISPLAY is not set); use --headless");
     }
     std::string listen_spec = listen.find(':') == std::string::npos ? "0.0.0.0:" + listen : listen;
     // The children read their own saved settings too; the call's options

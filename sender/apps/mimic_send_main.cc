@@ -19,6 +19,7 @@
 #include <chrono>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <memory>
 #include <string>
@@ -120,6 +121,10 @@ StatusOr<int> Run(const Options& o) {
       o.setup.save_profile.empty()) {
     return InvalidArgument("nothing to do: give --peer, --record, --csv, --annotated-video or "
                            "--save-profile");
+  }
+  // Qt's window backend aborts the process without a display; say so first.
+  if (o.preview && std::getenv("DISPLAY") == nullptr && std::getenv("WAYLAND_DISPLAY") == nullptr) {
+    return Unavailable("--preview needs a display (DISPLAY is not set)");
   }
   const Clock& clock = SteadyClock::Get();
 

@@ -1,9 +1,17 @@
 #!/usr/bin/env bash
 # For every executable in the bin directory: `--help` prints a usage line and
 # exits 0; an unknown flag prints exactly one line on stderr that names the
-# program and exits 2. Fails if the directory holds no program at all.
+# program and exits 2; so does a saved-settings file with a bad line, read
+# from the default place (~/.config/mimic/PROGRAM.conf, here under a scratch
+# XDG_CONFIG_HOME), and it names the file and line. Fails if the directory
+# holds no program at all.
 set -u
 bin_dir=${1:?usage: cli_contract_test.sh BIN_DIR}
+config_home=$(mktemp -d)
+trap 'rm -rf "$config_home"' EXIT
+mkdir -p "$config_home/mimic"
+export XDG_CONFIG_HOME=$config_home
+checks=3
 failures=0
 count=0
 for exe in "$bin_dir"/*; do
@@ -21,10 +29,19 @@ for exe in "$bin_dir"/*; do
     echo "FAIL $name --definitely-not-a-flag: exit $rc, $lines stderr line(s): $err"
     failures=$((failures + 1))
   fi
+  conf=$config_home/mimic/$name.conf
+  printf '# saved settings\nlog-level = warn\nno-such-setting = 1\n' >"$conf"
+  err=$(timeout 20 "$exe" 2>&1 >/dev/null); rc=$?
+  rm -f "$conf"
+  lines=$(printf '%s' "$err" | grep -c '')
+  if [ $rc -ne 2 ] || [ "$lines" -ne 1 ] || ! grep -q "^$name: error: $conf:3: " <<<"$err"; then
+    echo "FAIL $name with a bad line 3 in $conf: exit $rc, $lines stderr line(s): $err"
+    failures=$((failures + 1))
+  fi
 done
 if [ $count -eq 0 ]; then
   echo "FAIL no programs found in $bin_dir"
   exit 1
 fi
-echo "$((count * 2 - failures)) passed, $failures failed ($count programs)"
+echo "$((count * checks - failures)) passed, $failures failed ($count programs)"
 [ $failures -eq 0 ]
