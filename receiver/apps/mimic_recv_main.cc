@@ -408,8 +408,10 @@ StatusOr<int> Run(const Options& o) {
 
   const Micros period = static_cast<Micros>(1e6 / o.fps);
   // Latest-frame playout renders when a bundle arrives instead of on a
-  // fixed tick, so a frame does not wait up to a period for its slot.
-  const bool on_arrival = o.playout == "latest" && o.replay.empty();
+  // fixed tick, so a frame does not wait up to a period for its slot. Files
+  // keep the fixed tick: a video's frames must be exactly a period apart.
+  const bool on_arrival =
+      o.playout == "latest" && o.replay.empty() && !video && o.out_frames.empty();
   const Micros start = clock.NowMicros();
   Micros next = start;
   Micros last_render = start;
