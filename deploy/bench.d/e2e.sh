@@ -104,7 +104,9 @@ rows = [
              f"jitter allowance "
              f"{r['playout_delay_ms']:.1f}, render p50 {r['render_p50_ms']:.1f} "
              f"p95 {r['render_p95_ms']:.1f}; "
-             f"{r['latency_samples']} samples, lost {r['frames_lost']}; {common}"},
+             f"{r['latency_samples']} samples (one per frame shown; "
+             f"{r.get('frames_not_shown', 0)} frames replaced before a render showed them), "
+             f"lost {r['frames_lost']}; {common}"},
     {"name": "sender.cpu_pct", "value": round(scpu, 2), "unit": "%",
      "note": f"target <= 50 % of one core: {verdict(scpu <= 50)}; decode + track + map + encode; "
              f"analysis {s['analysis_ms_per_frame']:.2f} ms/frame; {common}"},

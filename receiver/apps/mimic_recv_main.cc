@@ -288,6 +288,7 @@ struct LatencyBreakdown {
   LatencyStats transit;          // every bundle's capture → arrival
   Micros playout_delay_us = 0;   // jitter allowance added on top (smooth mode)
   const LatencyStats* render = nullptr;  // playout pull → frame presented
+  uint64_t frames_not_shown = 0;  // latest playout: replaced before any render
 };
 
 // What the far face did, for tests and the stats file: how far the played
@@ -346,7 +347,8 @@ Status WriteStats(const std::string& path, const Counters& c, const LatencyStats
                 "  \"playout_delay_ms\": %.3f,\n  \"transit_p50_ms\": %.3f,\n"
                 "  \"transit_p95_ms\": %.3f,\n  \"render_p50_ms\": %.3f,\n"
                 "  \"render_p95_ms\": %.3f,\n  \"muscle_range\": %.4f,\n"
-                "  \"max_frame_gap_ms\": %.3f,\n  \"max_frame_gap_at_s\": %.3f\n}\n",
+                "  \"max_frame_gap_ms\": %.3f,\n  \"max_frame_gap_at_s\": %.3f,\n"
+                "  \"frames_not_shown\": %llu\n}\n",
                 static_cast<long long>(frames_rendered), seconds,
                 static_cast<unsigned long long>(c.datagrams_received),
                 static_cast<unsigned long long>(c.bundles_received),
@@ -362,7 +364,8 @@ Status WriteStats(const std::string& path, const Counters& c, const LatencyStats
                 parts.playout_delay_us / 1000.0, parts.transit.PercentileMs(50),
                 parts.transit.PercentileMs(95), parts.render->PercentileMs(50),
                 parts.render->PercentileMs(95), motion.range(), motion.max_gap_us() / 1000.0,
-                motion.max_gap_us() > 0 ? (motion.max_gap_at() - start) / 1e6 : 0.0);
+                motion.max_gap_us() > 0 ? (motion.max_gap_at() - start) / 1e6 : 0.0,
+                static_cast<unsigned long long>(parts.frames_not_shown));
   return WriteFileAtomic(path, buf);
 }
 
@@ -410,8 +413,11 @@ StatusOr<int> Run(const Options& o) {
   // Latest-frame playout renders when a bundle arrives instead of on a
   // fixed tick, so a frame does not wait up to a period for its slot. Files
   // keep the fixed tick: a video's frames must be exactly a period apart.
-  const bool on_arrival =
-      o.playout == "latest" && o.replay.empty() && !video && o.out_frames.empty();
+  const bool latest = o.playout == "latest";
+  const bool on_arrival = latest && o.replay.empty() && !video && o.out_frames.empty();
+  Micros last_sampled = -1;
+  uint32_t last_frame_shown = 0;
+  uint64_t frames_not_shown = 0;
   const Micros start = clock.NowMicros();
   Micros next = start;
   Micros last_render = start;
@@ -471,9 +477,20 @@ StatusOr<int> Run(const Options& o) {
     renderer->Present();
     const Micros shown = clock.NowMicros();
     motion.Add(frame, shown);
-    if (frame.state == PlayoutState::kPlaying && o.replay.empty()) {
+    // One sample per capture time shown: every render in smooth playout
+    // (each shows a new interpolated instant), the first render of each
+    // frame in latest playout (a repeat shows no new activations).
+    if (frame.state == PlayoutState::kPlaying && o.replay.empty() &&
+        (!latest || rendered == 0 || frame.cursor_us != last_sampled)) {
       latency.Add(shown - frame.cursor_us);
       render_time.Add(shown - now);
+      // Frames that arrived and were replaced before a render ever showed
+      // them have no latency sample; count them so the figure is honest.
+      if (latest && last_sampled >= 0 && frame.frame_b > last_frame_shown + 1) {
+        frames_not_shown += frame.frame_b - last_frame_shown - 1;
+      }
+      last_sampled = frame.cursor_us;
+      last_frame_shown = frame.frame_b;
     }
     if (o.expressions) {
       const ExpressionReading r = readout.Read(frame.motor);
@@ -493,7 +510,7 @@ StatusOr<int> Run(const Options& o) {
   const double seconds = (clock.NowMicros() - start) / 1e6;
   const Counters final_counters = feed->counters();
   const LatencyBreakdown parts{o.playout, feed->transit_base_us(), feed->transit(),
-                               feed->playout_delay_us(), &render_time};
+                               feed->playout_delay_us(), &render_time, frames_not_shown};
   feed.reset();  // sends Bye, stops the io thread
   if (video) {
     MIMIC_RETURN_IF_ERROR(video->Close());
