@@ -40,6 +40,30 @@ TEST(PlayoutPipelineTest, AfterALossPFramesAreSkippedUntilTheNextIntraBundle) {
   EXPECT_EQ(c.frames_received, 33u);
 }
 
+TEST(PlayoutPipelineTest, LatestPlayoutShowsEachFrameWhenItArrivesWithOnlyItsTransit) {
+  PlayoutConfig latest;
+  latest.mode = PlayoutMode::kLatest;
+  PlayoutPipeline pipe(std::make_unique<testing::RawDecoder>(), {}, latest);
+  PlayoutPipeline smooth(std::make_unique<testing::RawDecoder>());
+  // One frame a packet with a varying transit of 4..10 ms.
+  for (uint32_t n = 0; n < 60; ++n) {
+    const Micros transit = 4'000 + (n * 7'919) % 6'000;
+    const Micros arrival = static_cast<Micros>(n) * kInterval + transit;
+    auto bundle = testing::RawEncode(Frames(n, 1), kInterval, n % 10 == 0);
+    pipe.PushBundle(bundle, arrival);
+    smooth.PushBundle(bundle, arrival);
+    const RenderedFrame r = pipe.Render(arrival);
+    ASSERT_EQ(r.state, PlayoutState::kPlaying) << n;
+    EXPECT_EQ(r.frame_b, n);
+    EXPECT_EQ(arrival - r.cursor_us, transit) << n;
+    EXPECT_NEAR(r.motor[kJawOpen], Frames(n, 1)[0].motor[kJawOpen], 1e-6);
+    // The jitter-buffered playout shows an older instant at the same time.
+    EXPECT_GE(arrival - smooth.Render(arrival).cursor_us, transit) << n;
+  }
+  EXPECT_EQ(pipe.playout_delay_us(), 0);
+  EXPECT_GT(smooth.playout_delay_us(), 0);
+}
+
 TEST(PlayoutPipelineTest, NewSessionResetsAndPeerLossEasesToNeutral) {
   PlayoutPipeline pipe(std::make_unique<testing::RawDecoder>());
   SessionEvent connected{SessionEventKind::kConnected, 1, {}, ""};
