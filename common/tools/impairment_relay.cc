@@ -20,12 +20,13 @@ PeerAddress LoopbackFor(const PeerAddress& receiver) {
 }
 }  // namespace
 
-ImpairmentRelay::ImpairmentRelay(const PeerAddress& receiver, uint64_t seed)
-    : ImpairmentRelay(LoopbackFor(receiver), receiver, seed) {}
-
-ImpairmentRelay::ImpairmentRelay(const PeerAddress& listen, const PeerAddress& receiver,
+ImpairmentRelay::ImpairmentRelay(asio::io_context& io, const PeerAddress& receiver,
                                  uint64_t seed)
-    : work_(asio::make_work_guard(io_)),
+    : ImpairmentRelay(io, LoopbackFor(receiver), receiver, seed) {}
+
+ImpairmentRelay::ImpairmentRelay(asio::io_context& io, const PeerAddress& listen,
+                                 const PeerAddress& receiver, uint64_t seed)
+    : io_(io),
       socket_(io_),
       receiver_(ToAsio(receiver)),
       rng_(seed),
@@ -34,18 +35,8 @@ ImpairmentRelay::ImpairmentRelay(const PeerAddress& listen, const PeerAddress& r
   socket_.open(local.protocol());
   socket_.bind(local);
   address_ = FromAsio(socket_.local_endpoint());
-  Receive();
-  thread_ = std::thread([this] { io_.run(); });
-}
-
-ImpairmentRelay::~ImpairmentRelay() {
-  asio::post(io_, [this] {
-    boost::system::error_code ec;
-    socket_.close(ec);
-  });
-  work_.reset();
-  io_.stop();
-  thread_.join();
+  // On the io thread: the io_context may already be running elsewhere.
+  asio::post(io_, [this] { Receive(); });
 }
 
 void ImpairmentRelay::SetImpairment(const Impairment& imp) {

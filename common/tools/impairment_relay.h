@@ -10,8 +10,10 @@
 // peer address) and keeps a copy of recent sender→receiver datagrams, so
 // tests can replay or alter them.
 //
-// Runs its own io thread (a test/tool utility, not part of the codec
-// libraries). Thread-safety: all public methods are safe from any thread.
+// Runs on the caller's io_context (the thread that runs it belongs to the
+// app or test, as for the transport links). Thread-safety: all public
+// methods are safe from any thread; destroy the relay only after its
+// io_context has stopped running (its handlers refer to it).
 #pragma once
 
 #include <atomic>
@@ -20,9 +22,7 @@
 #include <mutex>
 #include <random>
 #include <string>
-#include <thread>
 
-#include <boost/asio/executor_work_guard.hpp>
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/ip/udp.hpp>
 
@@ -51,11 +51,11 @@ struct RelayStats {
 class ImpairmentRelay {
  public:
   // Listens on an ephemeral loopback port of the receiver's family.
-  ImpairmentRelay(const PeerAddress& receiver, uint64_t seed);
+  ImpairmentRelay(boost::asio::io_context& io, const PeerAddress& receiver, uint64_t seed);
   // Listens on `listen` (port 0 = ephemeral). Throws boost::system::system_error
   // if the address cannot be bound (callers turn it into a Status).
-  ImpairmentRelay(const PeerAddress& listen, const PeerAddress& receiver, uint64_t seed);
-  ~ImpairmentRelay();
+  ImpairmentRelay(boost::asio::io_context& io, const PeerAddress& listen,
+                  const PeerAddress& receiver, uint64_t seed);
 
   PeerAddress address() const { return address_; }
   void SetImpairment(const Impairment& imp);
@@ -71,8 +71,7 @@ class ImpairmentRelay {
   void Deliver(std::shared_ptr<std::string> bytes, boost::asio::ip::udp::endpoint to,
                bool to_receiver, uint64_t order);
 
-  boost::asio::io_context io_;
-  boost::asio::executor_work_guard<boost::asio::io_context::executor_type> work_;
+  boost::asio::io_context& io_;
   boost::asio::ip::udp::socket socket_;
   boost::asio::ip::udp::endpoint receiver_;
   boost::asio::ip::udp::endpoint sender_;
@@ -88,7 +87,6 @@ class ImpairmentRelay {
   Impairment imp_;              // guarded by mu_
   RelayStats stats_;            // guarded by mu_
   std::deque<std::string> recent_;  // guarded by mu_
-  std::thread thread_;
 };
 
 }  // namespace mimic

@@ -13,6 +13,8 @@
 #include <string>
 #include <thread>
 
+#include <boost/asio/executor_work_guard.hpp>
+#include <boost/asio/io_context.hpp>
 #include <boost/system/system_error.hpp>
 
 #include "common/base/file.h"
@@ -113,9 +115,12 @@ int main(int argc, char** argv) {
     sigaction(SIGINT, &sa, nullptr);
     sigaction(SIGTERM, &sa, nullptr);
 
+    // The relay runs on one io thread; this thread reports and waits for
+    // the end.
+    boost::asio::io_context io;
     std::unique_ptr<ImpairmentRelay> relay;
     try {
-      relay = std::make_unique<ImpairmentRelay>(*listen_addr, *target_addr,
+      relay = std::make_unique<ImpairmentRelay>(io, *listen_addr, *target_addr,
                                                 static_cast<uint64_t>(seed));
     } catch (const boost::system::system_error& e) {
       return Status(StatusCode::kUnavailable, "cannot listen on " + listen + ": " + e.what());
@@ -134,6 +139,8 @@ int main(int argc, char** argv) {
                   static_cast<unsigned long long>(s.reordered));
       std::fflush(stdout);
     };
+    auto work = boost::asio::make_work_guard(io);
+    std::thread io_thread([&io] { io.run(); });
     const auto start = std::chrono::steady_clock::now();
     auto last_report = start;
     while (!g_stop.load()) {
@@ -147,7 +154,9 @@ int main(int argc, char** argv) {
     }
     const bool interrupted = g_stop.load();
     const RelayStats final_stats = relay->stats();
-    relay.reset();  // closes the socket and joins the io thread
+    io.stop();
+    io_thread.join();
+    relay.reset();  // closes the socket
     print(final_stats);
     if (!stats_json.empty()) {
       char json[256];

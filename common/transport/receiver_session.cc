@@ -29,9 +29,8 @@ bool ReceiverSession::NonceSeen(uint64_t nonce) const {
 }
 
 void ReceiverSession::SendSessionMessage(wire::Datagram& d, Outbox* out) {
-  out->push_back({peer_, EncodeDatagram(d, key(), Direction::kReceiverToSender, session_id_,
-                                        ++tx_sequence_)});
-  ++counters_.datagrams_sent;
+  QueueDatagram(d, key(), Direction::kReceiverToSender, session_id_, ++tx_sequence_, peer_, out,
+                &counters_);
 }
 
 void ReceiverSession::SendAccept(Outbox* out) {
@@ -45,8 +44,7 @@ void ReceiverSession::SendAccept(Outbox* out) {
   a->set_session_id(session_id_);
   a->set_capabilities(granted_caps_);
   a->set_peer_name(config_.peer_name);
-  out->push_back({peer_, EncodeDatagram(d, key(), Direction::kReceiverToSender, 0, RandomU64())});
-  ++counters_.datagrams_sent;
+  QueueDatagram(d, key(), Direction::kReceiverToSender, 0, RandomU64(), peer_, out, &counters_);
 }
 
 void ReceiverSession::SendReject(const PeerAddress& to, uint64_t nonce, const std::string& reason,
@@ -54,8 +52,7 @@ void ReceiverSession::SendReject(const PeerAddress& to, uint64_t nonce, const st
   wire::Datagram d;
   d.mutable_reject()->set_client_nonce(nonce);
   d.mutable_reject()->set_reason(reason.substr(0, kMaxReasonBytes));
-  out->push_back({to, EncodeDatagram(d, key(), Direction::kReceiverToSender, 0, RandomU64())});
-  ++counters_.datagrams_sent;
+  QueueDatagram(d, key(), Direction::kReceiverToSender, 0, RandomU64(), to, out, &counters_);
 }
 
 void ReceiverSession::MaybeByeUnknown(const PeerAddress& to, uint64_t sid, Micros now,
@@ -66,9 +63,7 @@ void ReceiverSession::MaybeByeUnknown(const PeerAddress& to, uint64_t sid, Micro
   d.mutable_bye()->set_session_id(sid);
   d.mutable_bye()->set_reason("unknown session");
   // A random envelope sequence: we hold no window state for that session.
-  out->push_back(
-      {to, EncodeDatagram(d, key(), Direction::kReceiverToSender, sid, RandomU64() >> 1)});
-  ++counters_.datagrams_sent;
+  QueueDatagram(d, key(), Direction::kReceiverToSender, sid, RandomU64() >> 1, to, out, &counters_);
 }
 
 void ReceiverSession::HandleHello(const PeerAddress& from, const wire::Hello& h, Micros now,

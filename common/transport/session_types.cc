@@ -2,7 +2,16 @@
 
 #include <cstdio>
 
+#include "common/transport/datagram.h"
+
 namespace mimic {
+
+void QueueDatagram(const wire::Datagram& message, const SessionKey* key, Direction dir,
+                   uint64_t seal_session_id, uint64_t seal_sequence, const PeerAddress& to,
+                   Outbox* out, Counters* counters) {
+  out->push_back({to, EncodeDatagram(message, key, dir, seal_session_id, seal_sequence)});
+  ++counters->datagrams_sent;
+}
 
 const char* SessionEventName(SessionEventKind kind) {
   switch (kind) {

@@ -13,6 +13,7 @@
 
 #include "common/base/clock.h"
 #include "common/motor/motor_set.h"
+#include "common/transport/counters.h"
 #include "common/transport/crypto.h"
 #include "common/transport/peer_address.h"
 #include "proto/mimic/wire.pb.h"
@@ -52,6 +53,13 @@ struct Outgoing {
   std::string bytes;
 };
 using Outbox = std::vector<Outgoing>;
+
+// The one way both session state machines emit a datagram: serialised,
+// sealed under `key` when set (envelope session id and sequence as given,
+// see EncodeDatagram in datagram.h), queued for `to` and counted as sent.
+void QueueDatagram(const wire::Datagram& message, const SessionKey* key, Direction dir,
+                   uint64_t seal_session_id, uint64_t seal_sequence, const PeerAddress& to,
+                   Outbox* out, Counters* counters);
 
 enum class SessionEventKind {
   kConnected,        // a session opened (both roles)

@@ -118,7 +118,8 @@ void RunImpaired(double loss, uint32_t frames_per_bundle, bool codec, uint64_t s
   const float bound = codec ? kCodecErrorBound : kRawErrorBound;
   auto rx = ReceiverNode::Start("127.0.0.1", 0, {}, codec);
   ASSERT_TRUE(rx.ok()) << rx.status().ToString();
-  ImpairmentRelay relay((*rx)->address(), seed);
+  RelayNode relay_node((*rx)->address(), seed);
+  ImpairmentRelay& relay = relay_node.relay;
   auto tx = SenderNode::Start(relay.address(), {}, "", frames_per_bundle, codec);
   ASSERT_TRUE(tx.ok()) << tx.status().ToString();
   ASSERT_TRUE(WaitFor([&] { return (*rx)->link->snapshot().state == ReceiverSession::State::kOpen; },

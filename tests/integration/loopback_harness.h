@@ -14,6 +14,7 @@
 #include <boost/asio/io_context.hpp>
 
 #include "common/base/clock.h"
+#include "common/tools/impairment_relay.h"
 #include "common/transport/links.h"
 #include "common/codec/motor_codec.h"
 #include "receiver/playout/motor_bundle_decoder.h"
@@ -53,6 +54,15 @@ class IoThread {
   boost::asio::io_context io_;
   boost::asio::executor_work_guard<boost::asio::io_context::executor_type> work_;
   std::thread thread_;
+};
+
+// An impairment relay on its own io thread, which the test owns as an app
+// would; the thread stops before the relay is destroyed.
+struct RelayNode {
+  IoThread io;
+  ImpairmentRelay relay;
+  RelayNode(const PeerAddress& receiver, uint64_t seed) : relay(io.io(), receiver, seed) {}
+  ~RelayNode() { io.Stop(); }
 };
 
 struct ReceiverNode {

@@ -150,7 +150,8 @@ TEST(LoopbackTest, BusyPortIsAClearError) {
 TEST(LoopbackTest, PacketFromAThirdAddressIsIgnoredAndCounted) {
   auto rx = ReceiverNode::Start("127.0.0.1", 0);
   ASSERT_TRUE(rx.ok());
-  ImpairmentRelay relay((*rx)->address(), 1);
+  RelayNode relay_node((*rx)->address(), 1);
+  ImpairmentRelay& relay = relay_node.relay;
   auto tx = SenderNode::Start(relay.address());
   ASSERT_TRUE(tx.ok());
   ASSERT_TRUE(WaitFor([&] { return (*rx)->pipe->counters().frames_received > 10; }, 3s));
@@ -172,7 +173,8 @@ TEST(LoopbackTest, PacketFromAThirdAddressIsIgnoredAndCounted) {
 TEST(LoopbackTest, TruncatedOversizedAndGarbageDatagramsAreDroppedAndCounted) {
   auto rx = ReceiverNode::Start("127.0.0.1", 0);
   ASSERT_TRUE(rx.ok());
-  ImpairmentRelay relay((*rx)->address(), 2);
+  RelayNode relay_node((*rx)->address(), 2);
+  ImpairmentRelay& relay = relay_node.relay;
   auto tx = SenderNode::Start(relay.address());
   ASSERT_TRUE(tx.ok());
   ASSERT_TRUE(WaitFor([&] { return (*rx)->pipe->counters().frames_received > 10; }, 3s));
@@ -229,7 +231,8 @@ TEST_F(KeyedLoopbackTest, SenderWithoutTheKeyNeverGetsIn) {
 TEST_F(KeyedLoopbackTest, ForgedAlteredAndReplayedPacketsAreRejectedAndNeverMoveTheFace) {
   auto rx = ReceiverNode::Start("127.0.0.1", 0, With(key_));
   ASSERT_TRUE(rx.ok());
-  ImpairmentRelay relay((*rx)->address(), 3);
+  RelayNode relay_node((*rx)->address(), 3);
+  ImpairmentRelay& relay = relay_node.relay;
   auto tx = SenderNode::Start(relay.address(), With(key_));
   ASSERT_TRUE(tx.ok());
   ASSERT_TRUE(WaitFor([&] { return (*rx)->pipe->counters().frames_received > 20; }, 4s));
