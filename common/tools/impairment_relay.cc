@@ -20,8 +20,7 @@ PeerAddress LoopbackFor(const PeerAddress& receiver) {
 }
 }  // namespace
 
-ImpairmentRelay::ImpairmentRelay(asio::io_context& io, const PeerAddress& receiver,
-                                 uint64_t seed)
+ImpairmentRelay::ImpairmentRelay(asio::io_context& io, const PeerAddress& receiver, uint64_t seed)
     : ImpairmentRelay(io, LoopbackFor(receiver), receiver, seed) {}
 
 ImpairmentRelay::ImpairmentRelay(asio::io_context& io, const PeerAddress& listen,

@@ -50,8 +50,7 @@ void SenderSession::SendHello(Micros now, Outbox* out) {
   h->set_client_nonce(client_nonce_);
   h->set_capabilities(config_.capabilities);
   h->set_peer_name(config_.peer_name);
-  QueueDatagram(d, key(), Direction::kSenderToReceiver, 0, RandomU64(), receiver_, out,
-                &counters_);
+  QueueDatagram(d, key(), Direction::kSenderToReceiver, 0, RandomU64(), receiver_, out, &counters_);
   // Exponential back-off with multiplicative jitter, so that many senders
   // restarted together do not retry in lock-step.
   const double base = std::min<double>(
@@ -64,8 +63,8 @@ void SenderSession::SendHello(Micros now, Outbox* out) {
 }
 
 void SenderSession::SendSessionMessage(wire::Datagram& d, Outbox* out) {
-  QueueDatagram(d, key(), Direction::kSenderToReceiver, session_id_, ++tx_sequence_, receiver_,
-                out, &counters_);
+  QueueDatagram(d, key(), Direction::kSenderToReceiver, session_id_, ++tx_sequence_, receiver_, out,
+                &counters_);
 }
 
 void SenderSession::OnDatagram(const PeerAddress& from, std::string_view bytes, Micros now,

@@ -14,9 +14,9 @@
 #include <boost/asio/io_context.hpp>
 
 #include "common/base/clock.h"
+#include "common/codec/motor_codec.h"
 #include "common/tools/impairment_relay.h"
 #include "common/transport/links.h"
-#include "common/codec/motor_codec.h"
 #include "receiver/playout/motor_bundle_decoder.h"
 #include "receiver/playout/playout_pipeline.h"
 #include "tests/receiver/playout/raw_test_codec.h"
