@@ -23,8 +23,10 @@ targets=("$@")
 [ ${#targets[@]} -gt 0 ] || targets=(codec_decoder_fuzzer profile_loader_fuzzer datagram_fuzzer handshake_fuzzer)
 
 command -v clang++ >/dev/null || { echo "fuzz.sh: error: clang++ not found (apt-get install clang)" >&2; exit 1; }
+launcher=()
+command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
 CC=clang CXX=clang++ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DMIMIC_FUZZ=ON -DMIMIC_SANITIZE=ON -DMIMIC_BUILD_BENCH=OFF >/dev/null
+  -DMIMIC_FUZZ=ON -DMIMIC_SANITIZE=ON -DMIMIC_BUILD_BENCH=OFF "${launcher[@]}" >/dev/null
 cmake --build build-fuzz -j"$(nproc)" --target "${targets[@]}"
 
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1}

@@ -61,6 +61,11 @@ pids=()
 cleanup() { for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done; }
 trap cleanup EXIT
 
+# glibc's dynamic mmap threshold lets the renderer's large, short-lived
+# buffers (>= 64 KiB: Mesa/LLVM shader compiles, frame read-back) settle in
+# the main heap, where fragmentation keeps ~110 MB resident that is not in
+# use (docs/robustness.md, "Soak"); a fixed threshold returns them to the OS.
+export MALLOC_MMAP_THRESHOLD_=${MALLOC_MMAP_THRESHOLD_:-65536}
 xvfb-run -a -s "-screen 0 1024x768x24" "$bin/mimic-recv" --listen "127.0.0.1:$recv_port" \
   --size 320x240 --duration $((seconds + 15)) --exit-on-bye --stats-json "$out/receiver.json" \
   >>"$log" 2>&1 &
@@ -130,6 +135,8 @@ if send_rc != 0: fail(f"mimic-send exited {send_rc}")
 if recv_rc != 0: fail(f"mimic-recv exited {recv_rc}")
 if relay_rc not in (0, 130): fail(f"mimic-impair exited {relay_rc}")
 if r.get("frames_rendered", 0) == 0 or r.get("frames_received", 0) == 0: fail("nothing received")
+print(f"soak: RSS target <= 200 MB (issue 8): sender {'met' if max(s0, s1) <= 200 else 'MISSED'}, "
+      f"receiver {'met' if max(r0, r1) <= 200 else 'MISSED'}")
 if s1 - s0 > 5: fail(f"sender RSS grew {s1 - s0:.2f} MB (limit 5)")
 if r1 - r0 > 5: fail(f"receiver RSS grew {r1 - r0:.2f} MB (limit 5)")
 json.dump({"sender_rss_mb": [s0, s1], "receiver_rss_mb": [r0, r1], "sender": s, "receiver": r,

@@ -5,7 +5,10 @@
 #   deploy/test.sh --tsan       ThreadSanitizer build in build-tsan/, the net tests
 #   deploy/test.sh -L LABEL     only tests with that CTest label (unit, gl, net, apps)
 # Installs missing Debian packages first (deploy/install-deps.sh). GL tests
-# run under xvfb-run when there is no display. Exits non-zero on any failure.
+# run under xvfb-run when there is no display. Compiles through ccache when
+# it is installed. Under ASan, leaks inside Mesa/X (deploy/lsan.supp, those
+# libraries only) are suppressed; every other leak fails. Exits non-zero on
+# any failure.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -17,8 +20,11 @@ while [ $# -gt 0 ]; do
   case "$1" in
     --sanitize) build_dir=build-asan
                 cmake_args=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DMIMIC_SANITIZE=ON -DMIMIC_BUILD_BENCH=OFF) ;;
+    # -Wno-tsan: GCC 12 warns that TSan does not model Boost.Asio's
+    # atomic_thread_fence; it is a note about coverage, not a report.
     --tsan) build_dir=build-tsan; tsan=1
-            cmake_args=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DMIMIC_TSAN=ON -DMIMIC_BUILD_BENCH=OFF) ;;
+            cmake_args=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DMIMIC_TSAN=ON -DMIMIC_BUILD_BENCH=OFF
+                        -DCMAKE_CXX_FLAGS=-Wno-tsan) ;;
     -L) shift; ctest_args+=(-L "$1") ;;
     -h|--help) sed -n '2,9p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "test.sh: error: unknown argument '$1' (see --help)" >&2; exit 2 ;;
@@ -27,6 +33,9 @@ while [ $# -gt 0 ]; do
 done
 
 deploy/install-deps.sh
+if command -v ccache >/dev/null; then
+  cmake_args+=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
+fi
 cmake -S . -B "$build_dir" "${cmake_args[@]}" >/dev/null
 if [ $tsan -eq 1 ]; then
   # Only the threaded code runs under TSan: the net tests (their CTest names
@@ -41,5 +50,6 @@ fi
 export TSAN_OPTIONS=${TSAN_OPTIONS:-halt_on_error=1:second_deadlock_stack=1}
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=0}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
+export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$PWD/deploy/lsan.supp:print_suppressions=0}
 cd "$build_dir"
 ctest --output-on-failure -j"$(nproc)" "${ctest_args[@]}"

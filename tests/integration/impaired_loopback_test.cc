@@ -1,5 +1,5 @@
 // Real sockets on loopback through an impairment relay: loss, 200 ms bursts,
-// 0-100 ms jitter (reordering) and duplication. The render loop runs at
+// 0-100 ms jitter, explicit reordering and duplication. The render loop runs at
 // 60 Hz on this thread while sender and receiver run on their own io
 // threads, as in the apps.
 #include <gtest/gtest.h>
@@ -133,6 +133,10 @@ void RunImpaired(double loss, uint32_t frames_per_bundle, bool codec, uint64_t s
   imp.burst_us = 200'000;
   imp.max_delay_us = 100'000;
   imp.duplicate = 0.15;
+  // Explicit reordering on top of the jitter's: a datagram held back longer
+  // than the 100 ms between 3-frame packets, so that later ones overtake it.
+  imp.reorder = 0.25;
+  imp.reorder_delay_us = 150'000;
   relay.SetImpairment(imp);
   RenderLog impaired;
   RenderFor(**rx, **tx, std::chrono::milliseconds(4000), INT64_MAX, bound, &impaired);
@@ -168,6 +172,7 @@ void RunImpaired(double loss, uint32_t frames_per_bundle, bool codec, uint64_t s
   // The impairment really happened.
   EXPECT_GT(rs.dropped, 0u);
   EXPECT_GT(rs.duplicated, 0u);
+  EXPECT_GT(rs.reordered, 0u);
   EXPECT_GT(c.frames_lost, 0u);
   EXPECT_GT(c.frames_duplicate, 0u);
   EXPECT_EQ(t.rejected_total(), 0u);
