@@ -52,4 +52,19 @@ export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=0}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$PWD/deploy/lsan.supp:print_suppressions=0}
 cd "$build_dir"
+if [ "$build_dir" = build-asan ] && [ ${#ctest_args[@]} -eq 0 ]; then
+  # Processes that open a GL context (the gl label, and bad_input_test,
+  # which starts mimic-recv) leak blocks that Mesa's JIT-compiled llvmpipe
+  # code allocates: their stacks end in anonymous JIT memory, so no module
+  # name in deploy/lsan.supp can match them (GCC 12's LSan has no way to
+  # drop indirect leaks of a suppressed one). Those run with leak detection
+  # off; every ASan and UBSan error still fails them. All other tests keep
+  # leak detection on.
+  gl_procs='^bad_input_test$'
+  rc=0
+  ctest --output-on-failure -j"$(nproc)" -LE gl -E "$gl_procs" || rc=1
+  ASAN_OPTIONS=$ASAN_OPTIONS:detect_leaks=0 ctest --output-on-failure -j"$(nproc)" -L gl || rc=1
+  ASAN_OPTIONS=$ASAN_OPTIONS:detect_leaks=0 ctest --output-on-failure -R "$gl_procs" || rc=1
+  exit $rc
+fi
 ctest --output-on-failure -j"$(nproc)" "${ctest_args[@]}"
