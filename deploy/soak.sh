@@ -61,11 +61,6 @@ pids=()
 cleanup() { for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done; }
 trap cleanup EXIT
 
-# glibc's dynamic mmap threshold lets the renderer's large, short-lived
-# buffers (>= 64 KiB: Mesa/LLVM shader compiles, frame read-back) settle in
-# the main heap, where fragmentation keeps ~110 MB resident that is not in
-# use (docs/robustness.md, "Soak"); a fixed threshold returns them to the OS.
-export MALLOC_MMAP_THRESHOLD_=${MALLOC_MMAP_THRESHOLD_:-65536}
 xvfb-run -a -s "-screen 0 1024x768x24" "$bin/mimic-recv" --listen "127.0.0.1:$recv_port" \
   --size 320x240 --duration $((seconds + 15)) --exit-on-bye --stats-json "$out/receiver.json" \
   >>"$log" 2>&1 &

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <condition_variable>
 #include <csignal>
+#include <malloc.h>
 #include <cstdio>
 #include <mutex>
 #include <memory>
@@ -531,6 +532,11 @@ StatusOr<int> Run(const Options& o) {
 }  // namespace mimic
 
 int main(int argc, char** argv) {
+  // glibc's dynamic mmap threshold lets the renderer's large, short-lived
+  // buffers (Mesa/LLVM shader compiles, frame read-back, >= 64 KiB) settle in
+  // the main heap, where fragmentation kept ~110 MB resident that was not in
+  // use (docs/robustness.md, "Soak"). A fixed threshold returns them to the OS.
+  mallopt(M_MMAP_THRESHOLD, 64 << 10);
   mimic::Options o;
   std::string size = "640x480";
   mimic::Flags flags(
