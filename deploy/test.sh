@@ -39,9 +39,11 @@ fi
 cmake -S . -B "$build_dir" "${cmake_args[@]}" >/dev/null
 if [ $tsan -eq 1 ]; then
   # Only the threaded code runs under TSan: the net tests (their CTest names
-  # are their target names), so the GL and vision code is not rebuilt.
-  ctest_args=(-L net)
-  mapfile -t targets < <(cd "$build_dir" && ctest -N -L net | sed -n 's/^ *Test *#[0-9]*: *//p')
+  # are their target names), so the GL and vision code is not rebuilt. The
+  # apps-level net tests (the two-party call: scripts driving whole programs,
+  # GL included) have no target of their own and stay out of this pass.
+  ctest_args=(-L net -LE apps)
+  mapfile -t targets < <(cd "$build_dir" && ctest -N -L net -LE apps | sed -n 's/^ *Test *#[0-9]*: *//p')
   [ ${#targets[@]} -gt 0 ] || { echo "test.sh: error: no net tests found" >&2; exit 1; }
   cmake --build "$build_dir" -j"$(nproc)" --target "${targets[@]}"
 else
@@ -53,14 +55,14 @@ export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$PWD/deploy/lsan.supp:print_suppressions=0}
 cd "$build_dir"
 if [ "$build_dir" = build-asan ] && [ ${#ctest_args[@]} -eq 0 ]; then
-  # Processes that open a GL context (the gl label, and bad_input_test,
-  # which starts mimic-recv) leak blocks that Mesa's JIT-compiled llvmpipe
+  # Processes that open a GL context (the gl label, and bad_input_test and
+  # call_loopback_test, which start mimic-recv) leak blocks that Mesa's JIT-compiled llvmpipe
   # code allocates: their stacks end in anonymous JIT memory, so no module
   # name in deploy/lsan.supp can match them (GCC 12's LSan has no way to
   # drop indirect leaks of a suppressed one). Those run with leak detection
   # off; every ASan and UBSan error still fails them. All other tests keep
   # leak detection on.
-  gl_procs='^bad_input_test$'
+  gl_procs='^(bad_input_test|call_loopback_test)$'
   rc=0
   ctest --output-on-failure -j"$(nproc)" -LE gl -E "$gl_procs" || rc=1
   ASAN_OPTIONS=$ASAN_OPTIONS:detect_leaks=0 ctest --output-on-failure -j"$(nproc)" -L gl || rc=1
