@@ -18,6 +18,20 @@ namespace {
 // and motion).
 constexpr float kFarthestFrameMaxScore = 0.9f;
 
+// Writes each region's fitted Y_i and their names into the profile, when the
+// fit kept every example (the profile's centres are then the examples).
+void StoreExampleTargets(const std::vector<ExampleSet>& examples, profile::Profile* profile) {
+  for (const auto& set : examples) {
+    for (auto& rm : *profile->mutable_regions()) {
+      if (rm.kind() != ToRegionKind(set.region) || !rm.has_interpolator()) continue;
+      if (rm.interpolator().centers_size() != set.x.size()) continue;
+      auto* in = rm.mutable_interpolator();
+      in->mutable_targets()->Add(set.y.data(), set.y.data() + set.y.size());
+      for (const auto& l : set.labels) in->add_example_labels(l);
+    }
+  }
+}
+
 }  // namespace
 
 Calibrator::Calibrator(const CalibratorOptions& options, std::unique_ptr<Tracker> tracker)
@@ -99,17 +113,7 @@ StatusOr<CalibrationResult> Calibrator::FinishModelDriven(
                          FitMapper(result.examples, options_.coupling, options_.rbf, options_.noise_ridge));
   result.profile = MakeProfile(result.mapper, targets);
   result.profile.set_calibration_mode(profile::CALIBRATION_MODE_MODEL_DRIVEN);
-  for (const auto& set : result.examples) {
-    for (auto& rm : *result.profile.mutable_regions()) {
-      if (rm.kind() != ToRegionKind(set.region) || !rm.has_interpolator()) continue;
-      // The fitted Y_i and their names, when the fit kept every example.
-      if (rm.interpolator().centers_size() == set.x.size()) {
-        auto* in = rm.mutable_interpolator();
-        in->mutable_targets()->Add(set.y.data(), set.y.data() + set.y.size());
-        for (const auto& l : set.labels) in->add_example_labels(l);
-      }
-    }
-  }
+  StoreExampleTargets(result.examples, &result.profile);
   for (int r = 0; r < tracker_->num_regions(); ++r) {
     result.views[r] = tracker_->network(static_cast<FaceRegion>(r)).num_views();
   }
@@ -297,16 +301,7 @@ StatusOr<CalibrationResult> Calibrator::FinishUserDriven(const MuscleFields& fie
                                                   options_.noise_ridge));
   result.profile = MakeProfile(result.mapper, {});
   result.profile.set_calibration_mode(profile::CALIBRATION_MODE_USER_DRIVEN);
-  for (const auto& set : result.examples) {
-    for (auto& rm : *result.profile.mutable_regions()) {
-      if (rm.kind() != ToRegionKind(set.region) || !rm.has_interpolator()) continue;
-      if (rm.interpolator().centers_size() == set.x.size()) {
-        auto* in = rm.mutable_interpolator();
-        in->mutable_targets()->Add(set.y.data(), set.y.data() + set.y.size());
-        for (const auto& l : set.labels) in->add_example_labels(l);
-      }
-    }
-  }
+  StoreExampleTargets(result.examples, &result.profile);
   for (int r = 0; r < regions; ++r) {
     result.views[r] = tracker_->network(static_cast<FaceRegion>(r)).num_views();
   }
