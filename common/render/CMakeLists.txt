@@ -8,3 +8,4 @@ add_library(mimic_render STATIC
 target_link_libraries(mimic_render
   PUBLIC mimic_motor mimic_base Eigen3::Eigen
   PRIVATE glfw PkgConfig::EPOXY PNG::PNG)
+target_sources(mimic_render PRIVATE image_window.cc)

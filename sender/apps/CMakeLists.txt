@@ -12,3 +12,11 @@ target_link_libraries(mimic-send PRIVATE mimic_sender_app mimic_calib mimic_prof
   mimic_codec mimic_transport opencv_videoio)
 target_link_libraries(mimic-send PRIVATE mimic_profile_tracker)
 target_link_libraries(mimic-send PRIVATE opencv_highgui)
+
+# Live model-driven calibration (mimic-send --calibrate): the screen
+# (OpenCV + FreeType drawing), the window (mimic_render) and the capture
+# thread; the session and the fitting stay in mimic_calib.
+add_library(mimic_live_calib STATIC calibration_screen.cc live_calibration.cc)
+target_link_libraries(mimic_live_calib PUBLIC mimic_calib mimic_capture mimic_render mimic_face
+  opencv_core opencv_imgproc opencv_freetype)
+target_link_libraries(mimic-send PRIVATE mimic_live_calib)

@@ -7,14 +7,18 @@
 // Calibration: with --profile the views and interpolators come from a
 // saved profile; otherwise the first --calibrate-seconds of the input are
 // used to calibrate (user-driven, paper §5) before streaming starts, and
-// --save-profile keeps the result.
+// --save-profile keeps the result. --calibrate calibrates live instead
+// (model-driven: a window shows each expression to copy with a countdown,
+// live_calibration.h); with no --peer/--record/--csv it only writes the
+// profile.
 //
 // Status lines: the session's events as they happen (connected, peer lost,
 // closed), "face lost" / "face found again" when tracking changes, and every
 // 5 s the frame count, analysis time, bitrate and counters.
 //
 // Threads: main (capture, analysis, encoding, the --preview window) and one
-// Asio io thread that owns the socket.
+// Asio io thread that owns the socket; during --calibrate also a capture
+// thread.
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -49,7 +53,13 @@ namespace mimic {
 namespace {
 
 volatile std::sig_atomic_t g_stop = 0;
-void OnSignal(int) { g_stop = 1; }
+// The same request for the live calibration, which polls an atomic
+// (lock-free, so safe to store from a signal handler).
+std::atomic<bool> g_stop_calibration{false};
+void OnSignal(int) {
+  g_stop = 1;
+  g_stop_calibration.store(true);
+}
 
 struct Options {
   SetupOptions setup;
@@ -112,7 +122,18 @@ class CsvLog {
   std::ofstream out_;
 };
 
-StatusOr<int> Run(const Options& o) {
+StatusOr<int> Run(const Options& options) {
+  Options o = options;
+  MIMIC_RETURN_IF_ERROR(ResolveInput(&o.setup));
+  const bool calibrate_only = o.setup.live_calibration && o.peer.empty() && o.record.empty() &&
+                              o.csv.empty() && o.annotated_video.empty();
+  if (calibrate_only && o.setup.save_profile.empty()) {
+    return InvalidArgument("--calibrate needs --save-profile FILE (or --peer to stream with it)");
+  }
+  if (o.setup.live_calibration && std::getenv("DISPLAY") == nullptr) {
+    return Unavailable("--calibrate shows the expressions in a window and needs a display "
+                       "(DISPLAY is not set)");
+  }
   if (o.bundle < 1 || o.bundle > 30) return InvalidArgument("--bundle must be 1..30");
   if (o.intra_period < 1 || o.intra_period > 3600) {
     return InvalidArgument("--intra-period must be 1..3600 frames");
@@ -149,7 +170,12 @@ StatusOr<int> Run(const Options& o) {
     });
   }
 
-  MIMIC_ASSIGN_OR_RETURN(SenderSetup setup, PrepareSender(o.setup));
+  if (o.setup.live_calibration) {
+    std::signal(SIGINT, OnSignal);
+    std::signal(SIGTERM, OnSignal);
+  }
+  MIMIC_ASSIGN_OR_RETURN(SenderSetup setup, PrepareSender(o.setup, &g_stop_calibration));
+  if (calibrate_only) return kExitOk;
   const double fps = setup.source->info().fps > 0 ? setup.source->info().fps : 30.0;
 
   MotorCodecConfig codec;
@@ -357,7 +383,10 @@ int main(int argc, char** argv) {
       "only those activations to a receiver (mimic-recv) over UDP.\n"
       "Without --profile, the first --calibrate-seconds of the input calibrate the\n"
       "mapping automatically (user-driven: muscle activations fitted to the optical\n"
-      "flow between a neutral view and each clustered view).");
+      "flow between a neutral view and each clustered view).\n"
+      "Live calibration in front of a camera: mimic-send --calibrate --camera 0\n"
+      "--save-profile me.profile shows each expression to copy on the face model with\n"
+      "a countdown, fits the mapping and writes the profile (Esc cancels).");
   AddSetupFlags(flags, &o.setup);
   flags.AddString("peer", &o.peer, "receiver to stream to", "HOST:PORT");
   flags.AddString("key", &o.key, "pre-shared passphrase: authenticate and encrypt", "PASS");

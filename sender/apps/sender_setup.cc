@@ -4,6 +4,7 @@
 
 #include "common/base/log.h"
 #include "common/base/progress.h"
+#include "sender/apps/live_calibration.h"
 #include "sender/calib/calibrator.h"
 #include "sender/calib/session.h"
 #include "sender/calib/targets.h"
@@ -33,10 +34,46 @@ void AddSetupFlags(Flags& flags, SetupOptions* o) {
   flags.AddString("roi", &o->roi, "initial face window instead of the face cascade", "X,Y,W,H");
   flags.AddString("coupling", &o->coupling, "decoupled (per region) or full_face", "MODE");
   flags.AddDouble("theta", &o->theta, "view clustering threshold (paper: 0.7)");
+  flags.AddBool("calibrate", &o->live_calibration,
+                "calibrate live in front of the camera (model-driven): a window shows each "
+                "expression to copy with a countdown; writes --save-profile");
+  flags.AddString("camera", &o->camera, "camera to use (index or /dev/videoN; --calibrate "
+                  "default: 0)", "N|DEV");
+  flags.AddString("video", &o->video, "a video file instead of a camera, read at its own frame "
+                  "rate as if live", "FILE");
+  flags.AddList("target", &o->targets,
+                "--calibrate: an expression to copy, in order (repeatable; default: neutral, "
+                "smile, surprise, frown, jaw_open, pucker, blink)", "NAME");
+  flags.AddDouble("countdown", &o->countdown_s, "--calibrate: seconds to get ready for each "
+                  "expression", "S");
+  flags.AddDouble("hold", &o->hold_s, "--calibrate: seconds to hold each expression (the first "
+                  "quarter is not recorded)", "S");
+  flags.AddString("screenshot", &o->screenshot, "--calibrate: write a PNG of the window", "FILE");
+  flags.AddDouble("screenshot-at", &o->screenshot_at_s,
+                  "--calibrate: seconds into the session to take the screenshot", "S");
 }
 
-StatusOr<SenderSetup> PrepareSender(const SetupOptions& o) {
+Status ResolveInput(SetupOptions* o) {
+  const int given = !o->input.empty() + !o->camera.empty() + !o->video.empty();
+  if (given > 1) return InvalidArgument("give only one of --input, --camera and --video");
+  if (!o->camera.empty()) {
+    const bool index = o->camera.find_first_not_of("0123456789") == std::string::npos;
+    if (!index && o->camera.rfind("/dev/video", 0) != 0) {
+      return InvalidArgument("--camera takes an index (0) or a device (/dev/video0), not '" +
+                             o->camera + "'");
+    }
+    o->input = index ? "camera:" + o->camera : o->camera;
+  }
+  if (!o->video.empty()) o->input = o->video;
+  if (o->input.empty() && o->live_calibration) o->input = "camera:0";
+  return Status::Ok();
+}
+
+StatusOr<SenderSetup> PrepareSender(const SetupOptions& o, const std::atomic<bool>* stop) {
   if (o.input.empty()) return InvalidArgument("--input is required");
+  if (o.live_calibration && (!o.profile.empty() || !o.segments.empty())) {
+    return InvalidArgument("--calibrate records a new profile: it takes no --profile or --segment");
+  }
   SenderSetup setup;
   MIMIC_ASSIGN_OR_RETURN(setup.source, OpenSource(o.input));
   MIMIC_LOG_INFO("input: %s (%dx%d, %.3g fps)", setup.source->info().description.c_str(),
@@ -73,6 +110,42 @@ StatusOr<SenderSetup> PrepareSender(const SetupOptions& o) {
     if (!o.save_profile.empty()) {
       MIMIC_RETURN_IF_ERROR(SaveProfile(setup.profile, o.save_profile));
       MIMIC_LOG_INFO("wrote profile %s", o.save_profile.c_str());
+    }
+    return setup;
+  }
+
+  if (o.live_calibration) {
+    LiveCalibrationOptions lo;
+    lo.calibrator = options;
+    lo.calibrator.created_by = "mimic-send --calibrate";
+    for (const auto& name : o.targets.empty() ? DefaultLiveTargets() : o.targets) {
+      MIMIC_ASSIGN_OR_RETURN(CalibrationTarget t, BuiltinTarget(name));
+      lo.targets.push_back(std::move(t));
+    }
+    lo.session.countdown_s = o.countdown_s;
+    lo.session.hold_s = o.hold_s;
+    // The user is still moving into the expression at first.
+    lo.session.settle_s = o.hold_s / 4;
+    lo.screenshot = o.screenshot;
+    lo.screenshot_at_s = o.screenshot_at_s;
+    MIMIC_ASSIGN_OR_RETURN(LiveCalibration live,
+                           RunLiveCalibration(std::move(setup.source), lo, stop));
+    setup.mapper = std::move(live.result.mapper);
+    setup.profile = std::move(live.result.profile);
+    setup.tracker = std::move(live.tracker);
+    setup.source = std::move(live.source);
+    if (!o.save_profile.empty()) MIMIC_RETURN_IF_ERROR(SaveProfile(setup.profile, o.save_profile));
+    const auto& v = live.result.views;
+    std::printf("%s: %lld frames (%lld without a face, %lld skipped while busy), %lld labelled; "
+                "views: face %d, eyes %d/%d, brows %d/%d, mouth %d; %zu targets; %s coupling\n",
+                o.save_profile.empty() ? "(not saved)" : o.save_profile.c_str(),
+                static_cast<long long>(live.frames_seen), static_cast<long long>(live.frames_lost),
+                static_cast<long long>(live.frames_skipped),
+                static_cast<long long>(live.frames_kept), v[0], v[1], v[2], v[3], v[4], v[5],
+                lo.targets.size(), CouplingName(options.coupling));
+    std::fflush(stdout);
+    if (!IsLive(o.input)) {
+      MIMIC_ASSIGN_OR_RETURN(setup.source, OpenSource(o.input));
     }
     return setup;
   }

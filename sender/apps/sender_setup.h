@@ -12,9 +12,17 @@
 // A video file is then reopened so the stream starts at its first frame; a
 // camera simply continues.
 //
+// Live (--calibrate, live_calibration.h): model-driven in front of the
+// camera — a window shows each target expression on the face model with a
+// countdown while the user mimics it; the fitted profile is saved to
+// --save-profile and a summary line printed on stdout. Closing the window
+// (or Esc/Q, or Ctrl-C through `stop`) aborts with an error and writes
+// nothing.
+//
 // Thread-safety: not thread-safe; called once on the main thread.
 #pragma once
 
+#include <atomic>
 #include <memory>
 #include <optional>
 #include <string>
@@ -39,9 +47,21 @@ struct SetupOptions {
   std::string coupling = "decoupled";
   double theta = 0.7;
   bool progress = true;
+  // Live model-driven calibration (--calibrate).
+  bool live_calibration = false;
+  std::string camera;  // --camera N or /dev/videoN: sets input
+  std::string video;   // --video FILE: sets input
+  std::vector<std::string> targets;  // empty: DefaultLiveTargets()
+  double countdown_s = 3.0;
+  double hold_s = 2.0;
+  std::string screenshot;
+  double screenshot_at_s = 0;
 };
 
 void AddSetupFlags(Flags& flags, SetupOptions* options);
+// Folds --camera / --video into `input` (one of the three at most); with
+// --calibrate and none of them, the first camera.
+Status ResolveInput(SetupOptions* options);
 
 struct SenderSetup {
   std::unique_ptr<Source> source;
@@ -50,6 +70,8 @@ struct SenderSetup {
   profile::Profile profile;
 };
 
-StatusOr<SenderSetup> PrepareSender(const SetupOptions& options);
+// `stop` (may be null) aborts a live calibration when it becomes true.
+StatusOr<SenderSetup> PrepareSender(const SetupOptions& options,
+                                    const std::atomic<bool>* stop = nullptr);
 
 }  // namespace mimic

@@ -53,6 +53,7 @@ Status Calibrator::AddFrame(const Frame& frame, int label, bool keep) {
   MIMIC_CHECK(tracker_ != nullptr);
   ++seen_;
   MIMIC_ASSIGN_OR_RETURN(PerceptualState state, tracker_->Process(frame));
+  last_state_ = state;
   std::array<int, kNumFaceRegions> view_count{};
   for (int r = 0; r < tracker_->num_regions(); ++r) {
     view_count[r] = tracker_->network(static_cast<FaceRegion>(r)).num_views();

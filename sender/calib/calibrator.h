@@ -118,6 +118,9 @@ class Calibrator {
   const std::vector<CalibrationFrame>& kept() const { return kept_; }
   int64_t frames_seen() const { return seen_; }
   int64_t frames_lost() const { return lost_; }
+  // What the tracker saw in the last frame given to AddFrame (a live
+  // calibration screen draws the tracked face from it).
+  const PerceptualState& last_state() const { return last_state_; }
   const CalibratorOptions& options() const { return options_; }
 
  private:
@@ -128,6 +131,7 @@ class Calibrator {
   std::vector<CalibrationFrame> kept_;
   int64_t seen_ = 0;
   int64_t lost_ = 0;
+  PerceptualState last_state_;
 };
 
 }  // namespace mimic
