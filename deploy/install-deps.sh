@@ -18,6 +18,7 @@ PACKAGES=(
   iproute2 python3
   libpng-dev
   facedetect
+  fonts-dejavu-core xdotool
 )
 
 missing=()

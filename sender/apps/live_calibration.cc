@@ -182,11 +182,11 @@ StatusOr<LiveCalibration> RunLiveCalibration(std::unique_ptr<Source> source,
 
   while (true) {
     if (window->ShouldClose()) {
-      failure = Unavailable("calibration cancelled (window closed); no profile written");
+      failure = Unavailable("calibration cancelled (Esc, Q or the window closed); no profile written");
       break;
     }
     if (external_stop && external_stop->load()) {
-      failure = Unavailable("calibration interrupted; no profile written");
+      failure = Unavailable("calibration interrupted (signal); no profile written");
       break;
     }
     if (std::optional<Frame> frame = mailbox.Take(std::chrono::milliseconds(10))) {

@@ -143,6 +143,12 @@ StatusOr<SenderSetup> PrepareSender(const SetupOptions& o, const std::atomic<boo
                 static_cast<long long>(live.frames_skipped),
                 static_cast<long long>(live.frames_kept), v[0], v[1], v[2], v[3], v[4], v[5],
                 lo.targets.size(), CouplingName(options.coupling));
+    std::string per_target;
+    for (size_t i = 0; i < lo.targets.size(); ++i) {
+      per_target += (i ? ", " : "") + lo.targets[i].name + " " +
+                    std::to_string(live.frames_per_target[i]);
+    }
+    std::printf("frames recorded per expression: %s\n", per_target.c_str());
     std::fflush(stdout);
     if (!IsLive(o.input)) {
       MIMIC_ASSIGN_OR_RETURN(setup.source, OpenSource(o.input));
