@@ -208,7 +208,7 @@ StatusOr<LiveCalibration> RunLiveCalibration(std::unique_ptr<Source> source,
       Status end;
       if (mailbox.Drained(&end)) {
         failure = end.code() == StatusCode::kNotFound
-                      ? InvalidArgument("the input ended before the calibration finished (" +
+                      ? Unavailable("the input ended before the calibration finished (" +
                                         std::to_string(session.duration_s()) +
                                         " s of session needed); no profile written")
                       : end;

@@ -174,7 +174,14 @@ StatusOr<int> Run(const Options& options) {
     std::signal(SIGINT, OnSignal);
     std::signal(SIGTERM, OnSignal);
   }
-  MIMIC_ASSIGN_OR_RETURN(SenderSetup setup, PrepareSender(o.setup, &g_stop_calibration));
+  StatusOr<SenderSetup> prepared = PrepareSender(o.setup, &g_stop_calibration);
+  if (!prepared.ok() && g_stop_calibration.load()) {
+    // Ctrl-C during --calibrate: the usual error line, the interrupted code.
+    std::fprintf(stderr, "mimic-send: error: %s\n", prepared.status().message().c_str());
+    return kExitInterrupted;
+  }
+  if (!prepared.ok()) return prepared.status();
+  SenderSetup setup = std::move(*prepared);
   if (calibrate_only) return kExitOk;
   const double fps = setup.source->info().fps > 0 ? setup.source->info().fps : 30.0;
 

@@ -5,8 +5,8 @@
 #   1. a whole session (4 expressions) writes a profile that mimic-send
 #      then loads and tracks with, prints its summary, and the window's
 #      screenshot is a PNG of the window's size;
-#   2. Esc, Q and Ctrl-C in the middle of a session each exit non-zero with
-#      one error line and write no profile (nor a temporary file);
+#   2. Esc, Q (exit 1) and Ctrl-C (exit 130) in the middle of a session each
+#      print one error line and write no profile (nor a temporary file);
 #   3. no display and a missing camera: one error line, non-zero exit.
 # Skips (77) without xvfb-run or xdotool.
 set -u
@@ -65,8 +65,10 @@ SCRIPT
 for how in Escape q INT; do
   xvfb-run -a bash "$tmp/abort.sh" "$send" "$video" "$tmp/abort-$how.profile" "$how"
   rc=$?
+  want=1
+  [ $how = INT ] && want=130
   errors=$(grep -c "error:" "$tmp/abort-$how.profile.err")
-  if [ $rc -eq 0 ] || [ "$errors" -ne 1 ] || ! grep -q "no profile written" "$tmp/abort-$how.profile.err"; then
+  if [ $rc -ne $want ] || [ "$errors" -ne 1 ] || ! grep -q "no profile written" "$tmp/abort-$how.profile.err"; then
     fail "abort by $how: exit $rc, $(tail -1 "$tmp/abort-$how.profile.err")"
   fi
   ls "$tmp"/abort-$how.profile.tmp* "$tmp/abort-$how.profile" >/dev/null 2>&1 &&
