@@ -29,6 +29,8 @@ const cv::Scalar kPartBox(210, 200, 120);
 constexpr int kMargin = 20;
 constexpr int kTitleBar = 56;
 constexpr int kCaption = 34;
+constexpr int kBarFromBottom = 62;
+constexpr int kBarHeight = 16;
 
 }  // namespace
 
@@ -78,6 +80,16 @@ CalibrationScreen::CalibrationScreen(int width, int height)
 
 CalibrationScreen::~CalibrationScreen() = default;
 
+cv::Rect CalibrationScreen::camera_panel() const {
+  return {kMargin, kTitleBar + kCaption, panel_.width, panel_.height};
+}
+cv::Rect CalibrationScreen::target_panel() const {
+  return {2 * kMargin + panel_.width, kTitleBar + kCaption, panel_.width, panel_.height};
+}
+cv::Rect CalibrationScreen::progress_bar() const {
+  return {kMargin, height_ - kBarFromBottom, width_ - 2 * kMargin, kBarHeight};
+}
+
 bool CalibrationScreen::has_truetype() const { return text_->truetype(); }
 
 cv::Mat CalibrationScreen::Draw(const CalibrationScreenState& s) {
@@ -101,8 +113,8 @@ cv::Mat CalibrationScreen::Draw(const CalibrationScreenState& s) {
   t.Put(img, buf, width_ - kMargin, 19, 19, kDim, false, Text::kRight);
 
   // The two panels: you (mirrored camera) and the target face.
-  const cv::Rect left(kMargin, kTitleBar + kCaption, panel_.width, panel_.height);
-  const cv::Rect right(2 * kMargin + panel_.width, left.y, panel_.width, panel_.height);
+  const cv::Rect left = camera_panel();
+  const cv::Rect right = target_panel();
   t.Put(img, "You", left.x, kTitleBar + 6, 20, kDim);
   t.Put(img, "Copy this face", right.x, kTitleBar + 6, 20, kDim);
   cv::rectangle(img, left, kPanel, cv::FILLED);
@@ -201,8 +213,8 @@ cv::Mat CalibrationScreen::Draw(const CalibrationScreenState& s) {
 
   // Progress over all expressions: one segment each, filled as the session
   // runs; the current one outlined; done ones solid.
-  const int bar_y = height_ - 62, bar_h = 16;
-  const int bar_w = width_ - 2 * kMargin;
+  const int bar_y = progress_bar().y, bar_h = kBarHeight;
+  const int bar_w = progress_bar().width;
   if (s.stage == Stage::kFitting) {
     const cv::Rect all(kMargin, bar_y, bar_w, bar_h);
     cv::rectangle(img, all, kPanel, cv::FILLED);

@@ -68,6 +68,10 @@ class CalibrationScreen {
 
   // Where the rendered target face goes: draw it at this size.
   cv::Size target_panel_size() const { return panel_; }
+  // The layout, in picture pixels.
+  cv::Rect camera_panel() const;
+  cv::Rect target_panel() const;
+  cv::Rect progress_bar() const;  // the whole bar, all segments
   bool has_truetype() const;
 
  private:

@@ -42,7 +42,7 @@ void AddSetupFlags(Flags& flags, SetupOptions* o) {
   flags.AddString("video", &o->video, "a video file instead of a camera, read at its own frame "
                   "rate as if live", "FILE");
   flags.AddList("target", &o->targets,
-                "--calibrate: an expression to copy, in order (repeatable; default: neutral, "
+                "--calibrate: an expression to copy, in order (default: neutral, "
                 "smile, surprise, frown, jaw_open, pucker, blink)", "NAME");
   flags.AddDouble("countdown", &o->countdown_s, "--calibrate: seconds to get ready for each "
                   "expression", "S");
@@ -138,7 +138,7 @@ StatusOr<SenderSetup> PrepareSender(const SetupOptions& o, const std::atomic<boo
     const auto& v = live.result.views;
     std::printf("%s: %lld frames (%lld without a face, %lld skipped while busy), %lld labelled; "
                 "views: face %d, eyes %d/%d, brows %d/%d, mouth %d; %zu targets; %s coupling\n",
-                o.save_profile.empty() ? "(not saved)" : o.save_profile.c_str(),
+                o.save_profile.empty() ? "profile (not saved)" : o.save_profile.c_str(),
                 static_cast<long long>(live.frames_seen), static_cast<long long>(live.frames_lost),
                 static_cast<long long>(live.frames_skipped),
                 static_cast<long long>(live.frames_kept), v[0], v[1], v[2], v[3], v[4], v[5],

@@ -14,3 +14,4 @@ add_test(NAME mimic_face_cli_test
   COMMAND ${PROJECT_SOURCE_DIR}/deploy/with-display.sh bash
           ${CMAKE_CURRENT_SOURCE_DIR}/mimic_face_cli_test.sh $<TARGET_FILE:mimic-face>)
 set_tests_properties(mimic_face_cli_test PROPERTIES LABELS "gl;apps")
+mimic_add_test(image_window_test SOURCES image_window_test.cc LIBS mimic_render LABELS gl XVFB)

@@ -1,0 +1,1 @@
+mimic_add_test(calibration_screen_test SOURCES calibration_screen_test.cc LIBS mimic_live_calib)
