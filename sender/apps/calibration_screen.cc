@@ -15,16 +15,16 @@ namespace {
 const char kRegularFont[] = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
 const char kBoldFont[] = "/usr/share/fonts/truetype/dejavu/DejaVuSans-Bold.ttf";
 
-// Colours (BGR): a dark screen so the two pictures stand out.
-const cv::Scalar kBackground(34, 30, 28);
-const cv::Scalar kPanel(52, 46, 42);
+// Colours (RGB): a dark screen so the two pictures stand out.
+const cv::Scalar kBackground(28, 30, 34);
+const cv::Scalar kPanel(42, 46, 52);
 const cv::Scalar kText(240, 240, 240);
-const cv::Scalar kDim(170, 165, 160);
-const cv::Scalar kAccent(40, 160, 255);   // countdown: orange
-const cv::Scalar kHold(90, 200, 80);     // hold: green
-const cv::Scalar kWarn(60, 80, 230);      // face lost: red
+const cv::Scalar kDim(160, 165, 170);
+const cv::Scalar kAccent(255, 160, 40);   // countdown: orange
+const cv::Scalar kHold(80, 200, 90);     // hold: green
+const cv::Scalar kWarn(230, 80, 60);      // face lost: red
 const cv::Scalar kTrackBox(120, 230, 120);
-const cv::Scalar kPartBox(210, 200, 120);
+const cv::Scalar kPartBox(120, 200, 210);
 
 constexpr int kMargin = 20;
 constexpr int kTitleBar = 56;
@@ -102,7 +102,7 @@ cv::Mat CalibrationScreen::Draw(const CalibrationScreenState& s) {
   const bool holding = s.stage == Stage::kSession && s.step.phase == Phase::kHold;
 
   // Title bar.
-  cv::rectangle(img, cv::Rect(0, 0, width_, kTitleBar), cv::Scalar(24, 21, 20), cv::FILLED);
+  cv::rectangle(img, cv::Rect(0, 0, width_, kTitleBar), cv::Scalar(20, 21, 24), cv::FILLED);
   t.Put(img, "Mimic calibration", kMargin, 14, 26, kText, true);
   char buf[160];
   if (s.stage == Stage::kFitting) {
@@ -126,11 +126,11 @@ cv::Mat CalibrationScreen::Draw(const CalibrationScreenState& s) {
     const cv::Size fit(static_cast<int>(s.camera.cols * scale), static_cast<int>(s.camera.rows * scale));
     const cv::Rect dst(left.x + (left.width - fit.width) / 2, left.y + (left.height - fit.height) / 2,
                        fit.width, fit.height);
-    cv::Mat grey, bgr;
+    cv::Mat grey, rgb;
     cv::flip(s.camera, grey, 1);
     cv::resize(grey, grey, fit, 0, 0, cv::INTER_LINEAR);
-    cv::cvtColor(grey, bgr, cv::COLOR_GRAY2BGR);
-    bgr.copyTo(img(dst));
+    cv::cvtColor(grey, rgb, cv::COLOR_GRAY2RGB);
+    rgb.copyTo(img(dst));
     if (s.face_found) {
       for (const TrackedBox& b : s.boxes) {
         // Mirrored: x flips about the frame's centre line, the roll changes sign.
@@ -149,7 +149,8 @@ cv::Mat CalibrationScreen::Draw(const CalibrationScreenState& s) {
     if (!s.face_found) {
       const cv::Rect band(left.x, left.y + left.height - 56, left.width, 56);
       cv::Mat roi = img(band);
-      roi = roi * 0.35 + cv::Scalar(0, 0, 120);
+      roi.convertTo(roi, -1, 0.35);  // darken, then tint red
+      cv::add(roi, cv::Scalar(120, 0, 0), roi);
       t.Put(img, s.stage == Stage::kFindingFace ? "Looking for your face\xe2\x80\xa6"
                                                  : "Face lost \xe2\x80\x94 look at the camera",
             band.x + band.width / 2, band.y + 14, 24, kText, true, Text::kCentre);
@@ -174,7 +175,7 @@ cv::Mat CalibrationScreen::Draw(const CalibrationScreenState& s) {
   if (s.stage == Stage::kSession) {
     const int r = std::min(70, panel_.height / 5);
     const cv::Point c(right.x + right.width - r - 16, right.y + r + 16);
-    cv::circle(img, c, r, cv::Scalar(20, 18, 16), cv::FILLED, cv::LINE_AA);
+    cv::circle(img, c, r, cv::Scalar(16, 18, 20), cv::FILLED, cv::LINE_AA);
     const double total = holding ? s.hold_s : s.countdown_s;
     const double left_s = std::max(0.0, s.step.remaining_s);
     const double frac = total > 0 ? std::clamp(left_s / total, 0.0, 1.0) : 0;

@@ -10,7 +10,8 @@
 // preview's go the same way (as in a mirror, and as the rendered face,
 // which faces the user, shows its expression).
 //
-// Units: pixels (BGR, CV_8UC3), seconds for the countdown.
+// Units: pixels, CV_8UC3 in RGB order (RgbImage's, so the picture goes to
+// the window without a conversion); seconds for the countdown.
 // Thread-safety: not thread-safe (the FreeType faces are shared state);
 // one owner, typically the main thread.
 #pragma once
@@ -48,7 +49,7 @@ struct CalibrationScreenState {
   cv::Mat camera;  // the latest input frame, CV_8UC1 (may be empty)
   bool face_found = false;
   std::vector<TrackedBox> boxes;
-  cv::Mat target_face;  // the rendered target expression, CV_8UC3 BGR
+  cv::Mat target_face;  // the rendered target expression, CV_8UC3 RGB
 
   std::vector<std::string> target_names;  // one per expression, in order
   int target = 0;                         // the one shown

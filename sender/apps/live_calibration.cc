@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <condition_variable>
+#include <deque>
 #include <mutex>
 #include <optional>
 #include <thread>
@@ -20,14 +21,20 @@
 namespace mimic {
 namespace {
 
-// The newest captured frame, handed from the capture thread to the main
-// thread; an older frame not yet taken is replaced and counted.
-class FrameMailbox {
+// Captured frames on their way from the capture thread to the main thread:
+// a short queue; when it is full (the analysis cannot keep up) the oldest
+// frame is dropped and counted, so what is analysed stays recent.
+class FrameQueue {
  public:
+  static constexpr int kCapacity = 8;  // 1/3 s at 24 fps
+
   void Put(Frame frame) {
     std::lock_guard<std::mutex> lock(mu_);
-    if (frame_) ++skipped_;
-    frame_ = std::move(frame);
+    if (frames_.size() >= kCapacity) {
+      frames_.pop_front();
+      ++skipped_;
+    }
+    frames_.push_back(std::move(frame));
     cv_.notify_one();
   }
   void Finish(Status status) {
@@ -36,18 +43,19 @@ class FrameMailbox {
     status_ = std::move(status);
     cv_.notify_one();
   }
-  // Waits up to `wait` for a frame.
+  // The oldest queued frame, waiting up to `wait` for one.
   std::optional<Frame> Take(std::chrono::milliseconds wait) {
     std::unique_lock<std::mutex> lock(mu_);
-    cv_.wait_for(lock, wait, [&] { return frame_.has_value() || finished_; });
-    std::optional<Frame> out = std::move(frame_);
-    frame_.reset();
+    cv_.wait_for(lock, wait, [&] { return !frames_.empty() || finished_; });
+    if (frames_.empty()) return std::nullopt;
+    std::optional<Frame> out = std::move(frames_.front());
+    frames_.pop_front();
     return out;
   }
   // True once the source has ended or failed and every frame was taken.
   bool Drained(Status* status) {
     std::lock_guard<std::mutex> lock(mu_);
-    if (!finished_ || frame_) return false;
+    if (!finished_ || !frames_.empty()) return false;
     *status = status_;
     return true;
   }
@@ -59,7 +67,7 @@ class FrameMailbox {
  private:
   std::mutex mu_;
   std::condition_variable cv_;
-  std::optional<Frame> frame_;
+  std::deque<Frame> frames_;
   bool finished_ = false;
   Status status_;
   int64_t skipped_ = 0;
@@ -67,7 +75,7 @@ class FrameMailbox {
 
 // Reads `source` until `stop`, stamping each frame with the time it was
 // taken; a file is paced at its own timestamps, like a camera.
-void CaptureLoop(Source* source, bool pace, const std::atomic<bool>* stop, FrameMailbox* box) {
+void CaptureLoop(Source* source, bool pace, const std::atomic<bool>* stop, FrameQueue* box) {
   const Clock& clock = SteadyClock::Get();
   Micros wall0 = -1, media0 = -1;
   while (!stop->load()) {
@@ -101,17 +109,15 @@ void CaptureLoop(Source* source, bool pace, const std::atomic<bool>* stop, Frame
 
 bool IsLiveSource(const Source& s) { return s.info().frame_count < 0; }
 
-cv::Mat ToBgr(const RgbImage& image) {
-  cv::Mat rgb(image.height, image.width, CV_8UC3, const_cast<uint8_t*>(image.bytes.data()));
-  cv::Mat bgr;
-  cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
-  return bgr;
+// RgbImage and the screen's CV_8UC3 pictures share the RGB byte order.
+cv::Mat ToMat(const RgbImage& image) {
+  return cv::Mat(image.height, image.width, CV_8UC3, const_cast<uint8_t*>(image.bytes.data()))
+      .clone();
 }
 
-RgbImage ToRgb(const cv::Mat& bgr) {
-  RgbImage out(bgr.cols, bgr.rows);
-  cv::Mat rgb(bgr.rows, bgr.cols, CV_8UC3, out.bytes.data());
-  cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
+RgbImage ToRgb(const cv::Mat& rgb) {
+  RgbImage out(rgb.cols, rgb.rows);
+  rgb.copyTo(cv::Mat(rgb.rows, rgb.cols, CV_8UC3, out.bytes.data()));
   return out;
 }
 
@@ -162,9 +168,9 @@ StatusOr<LiveCalibration> RunLiveCalibration(std::unique_ptr<Source> source,
 
   const bool pace = o.pace_files && !IsLiveSource(*source);
   std::atomic<bool> stop_capture{false};
-  FrameMailbox mailbox;
+  FrameQueue queue;
   Source* src = source.get();
-  std::thread capture([&] { CaptureLoop(src, pace, &stop_capture, &mailbox); });
+  std::thread capture([&] { CaptureLoop(src, pace, &stop_capture, &queue); });
   auto join_capture = [&] {
     stop_capture = true;
     if (capture.joinable()) capture.join();
@@ -176,8 +182,10 @@ StatusOr<LiveCalibration> RunLiveCalibration(std::unique_ptr<Source> source,
   cv::Mat last_grey;
   int shown_target = -1;
   Micros target_since = 0, last_step = started;
-  cv::Mat face_bgr;
+  cv::Mat face_rgb;
   Status failure;
+  double analysis_us = 0, screen_us = 0;
+  int64_t screen_updates = 0;
   const auto session_time = [&](Micros t) { return t0 < 0 ? -1.0 : (t - t0) * 1e-6; };
 
   while (true) {
@@ -189,10 +197,19 @@ StatusOr<LiveCalibration> RunLiveCalibration(std::unique_ptr<Source> source,
       failure = Unavailable("calibration interrupted (signal); no profile written");
       break;
     }
-    if (std::optional<Frame> frame = mailbox.Take(std::chrono::milliseconds(10))) {
+    // Every queued frame is analysed before the screen is drawn again (the
+    // analysis is a few ms; the screen takes longer than a frame period).
+    bool got_frame = false;
+    for (int i = 0; i < FrameQueue::kCapacity && failure.ok(); ++i) {
+      std::optional<Frame> frame =
+          queue.Take(std::chrono::milliseconds(got_frame ? 0 : 10));
+      if (!frame) break;
+      got_frame = true;
       const double t = session_time(frame->capture_time);
       const int label = t < 0 ? -1 : session.LabelFor(t);
+      const Micros t_analyse = clock.NowMicros();
       Status added = calibrator->AddFrame(*frame, label);
+      analysis_us += clock.NowMicros() - t_analyse;
       if (!added.ok()) {
         failure = added;
         break;
@@ -204,13 +221,15 @@ StatusOr<LiveCalibration> RunLiveCalibration(std::unique_ptr<Source> source,
       }
       if (label >= 0 && calibrator->last_state().face_found) ++out.frames_per_target[label];
       last_grey = frame->grey;
-    } else {
+    }
+    if (!failure.ok()) break;
+    if (!got_frame) {
       Status end;
-      if (mailbox.Drained(&end)) {
+      if (queue.Drained(&end)) {
         failure = end.code() == StatusCode::kNotFound
                       ? Unavailable("the input ended before the calibration finished (" +
-                                        std::to_string(session.duration_s()) +
-                                        " s of session needed); no profile written")
+                                    std::to_string(session.duration_s()) +
+                                    " s of session needed); no profile written")
                       : end;
         break;
       }
@@ -225,6 +244,7 @@ StatusOr<LiveCalibration> RunLiveCalibration(std::unique_ptr<Source> source,
     const ModelDrivenSession::Step step = session.At(std::max(t, 0.0));
     if (t0 >= 0 && step.phase == ModelDrivenSession::Phase::kDone) break;
 
+    const Micros t_screen = clock.NowMicros();
     const int target = t0 < 0 ? 0 : step.target;
     if (target != shown_target) {
       shown_target = target;
@@ -233,7 +253,7 @@ StatusOr<LiveCalibration> RunLiveCalibration(std::unique_ptr<Source> source,
     }
     // The face moves into each new expression through its own dynamics;
     // once it has settled the last picture is reused.
-    if (face_bgr.empty() || now - target_since < 1'500'000) {
+    if (face_rgb.empty() || now - target_since < 1'500'000) {
       face.Step(std::min((now - last_step) * 1e-6, 0.1));
       Status drawn = renderer->Render(face.mesh(), o.targets[target].y);
       StatusOr<RgbImage> image = drawn.ok() ? renderer->ReadImage() : StatusOr<RgbImage>(drawn);
@@ -241,7 +261,7 @@ StatusOr<LiveCalibration> RunLiveCalibration(std::unique_ptr<Source> source,
         failure = image.status();
         break;
       }
-      face_bgr = ToBgr(*image);
+      face_rgb = ToMat(*image);
     }
     last_step = now;
 
@@ -254,7 +274,7 @@ StatusOr<LiveCalibration> RunLiveCalibration(std::unique_ptr<Source> source,
     s.camera = last_grey;
     s.face_found = calibrator->last_state().face_found;
     s.boxes = BoxesOf(calibrator->last_state(), calibrator->tracker());
-    s.target_face = face_bgr;
+    s.target_face = face_rgb;
     s.target_names = names;
     s.target = target;
     s.prompt = TargetPrompt(names[target]);
@@ -264,6 +284,8 @@ StatusOr<LiveCalibration> RunLiveCalibration(std::unique_ptr<Source> source,
       failure = shown;
       break;
     }
+    screen_us += clock.NowMicros() - t_screen;
+    ++screen_updates;
     if (!o.screenshot.empty() && !out.screenshot_written && t >= o.screenshot_at_s) {
       StatusOr<RgbImage> shot = window->ReadBack();
       Status written = shot.ok() ? WritePng(o.screenshot, *shot) : shot.status();
@@ -275,10 +297,20 @@ StatusOr<LiveCalibration> RunLiveCalibration(std::unique_ptr<Source> source,
       MIMIC_LOG_INFO("screenshot at %.2f s of the session: %s", t, o.screenshot.c_str());
     }
   }
-  out.frames_skipped = mailbox.skipped();
+  out.frames_skipped = queue.skipped();
   join_capture();
   if (!failure.ok()) return failure;
   out.session_s = session.duration_s();
+  {
+    const double wall_s = (clock.NowMicros() - started) * 1e-6;
+    const int64_t seen = calibrator->frames_seen();
+    MIMIC_LOG_INFO("live calibration: %lld frames analysed in %.1f s (%.1f a second), %lld "
+                   "dropped (analysis behind); analysis %.1f ms/frame, screen %.1f ms/update",
+                   static_cast<long long>(seen), wall_s, seen / std::max(wall_s, 1e-3),
+                   static_cast<long long>(out.frames_skipped),
+                   seen ? analysis_us / 1000.0 / seen : 0.0,
+                   screen_updates ? screen_us / 1000.0 / screen_updates : 0.0);
+  }
 
   for (size_t i = 0; i < o.targets.size(); ++i) {
     if (out.frames_per_target[i] == 0) {
@@ -291,7 +323,7 @@ StatusOr<LiveCalibration> RunLiveCalibration(std::unique_ptr<Source> source,
   CalibrationScreenState s;
   s.stage = CalibrationScreenState::Stage::kFitting;
   s.camera = last_grey;
-  s.target_face = face_bgr;
+  s.target_face = face_rgb;
   s.target_names = names;
   s.target = static_cast<int>(names.size()) - 1;
   Micros last_draw = 0;

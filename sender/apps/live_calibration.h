@@ -9,11 +9,12 @@
 // recording and fitting the Calibrator's; the picture is
 // CalibrationScreen's, shown in an ImageWindow.
 //
-// Threads: a capture thread reads the source and hands over only the
-// newest frame (a camera's frames are never queued up behind a slow
-// analysis; the ones skipped are counted); a video file is read at its own
-// frame rate, as if it were a camera. The main thread tracks, renders the
-// target face (a hidden FaceRenderer), draws and shows the screen.
+// Threads: a capture thread reads the source into a short queue (when the
+// analysis falls behind by more than the queue, the oldest frames are
+// dropped and counted); a video file is read at its own frame rate, as if
+// it were a camera. The main thread analyses every queued frame, then
+// renders the target face (a hidden FaceRenderer), draws and shows the
+// screen.
 //
 // Time: the session clock starts at the first frame in which the face is
 // found; a frame belongs to the target whose recorded part of the hold
@@ -62,7 +63,7 @@ struct LiveCalibration {
   int64_t frames_seen = 0;           // analysed
   int64_t frames_lost = 0;           // analysed, no face
   int64_t frames_kept = 0;           // recorded in a hold
-  int64_t frames_skipped = 0;        // captured while the analysis was busy
+  int64_t frames_skipped = 0;        // dropped: the analysis fell behind
   std::vector<int> frames_per_target;
   double session_s = 0;
   bool screenshot_written = false;

@@ -136,7 +136,7 @@ StatusOr<SenderSetup> PrepareSender(const SetupOptions& o, const std::atomic<boo
     setup.source = std::move(live.source);
     if (!o.save_profile.empty()) MIMIC_RETURN_IF_ERROR(SaveProfile(setup.profile, o.save_profile));
     const auto& v = live.result.views;
-    std::printf("%s: %lld frames (%lld without a face, %lld skipped while busy), %lld labelled; "
+    std::printf("%s: %lld frames (%lld without a face, %lld dropped), %lld labelled; "
                 "views: face %d, eyes %d/%d, brows %d/%d, mouth %d; %zu targets; %s coupling\n",
                 o.save_profile.empty() ? "profile (not saved)" : o.save_profile.c_str(),
                 static_cast<long long>(live.frames_seen), static_cast<long long>(live.frames_lost),

@@ -11,11 +11,11 @@ namespace {
 
 using Stage = CalibrationScreenState::Stage;
 
-// The screen's colours (BGR), as calibration_screen.cc draws them.
-const cv::Vec3b kPanel(52, 46, 42);
-const cv::Vec3b kDone(90, 200, 80);
-const cv::Vec3b kCurrent(40, 160, 255);
-const cv::Vec3b kBadge(20, 18, 16);
+// The screen's colours (RGB), as calibration_screen.cc draws them.
+const cv::Vec3b kPanel(42, 46, 52);
+const cv::Vec3b kDone(80, 200, 90);
+const cv::Vec3b kCurrent(255, 160, 40);
+const cv::Vec3b kBadge(16, 18, 20);
 
 CalibrationScreenState Session(double progress, int target) {
   CalibrationScreenState s;
@@ -87,8 +87,8 @@ TEST(CalibrationScreenTest, LostFaceIsFlaggedInRedOverThePreview) {
   const cv::Mat img = screen.Draw(s);
   const cv::Rect p = screen.camera_panel();
   const cv::Vec3b band = img.at<cv::Vec3b>(p.y + p.height - 4, p.x + p.width / 2 - 250);
-  EXPECT_GT(band[2], 180);  // red
-  EXPECT_LT(band[0], 120);
+  EXPECT_GT(band[0], 180);  // red
+  EXPECT_LT(band[2], 120);
   s.face_found = true;
   EXPECT_EQ(screen.Draw(s).at<cv::Vec3b>(p.y + p.height - 4, p.x + p.width / 2 - 250),
             cv::Vec3b(255, 255, 255));
