@@ -44,8 +44,7 @@ ImageWindow::~ImageWindow() {
 }
 
 Status ImageWindow::Show(const RgbImage& image) {
-  if (image.empty() ||
-      image.bytes.size() != static_cast<size_t>(image.width) * image.height * 3) {
+  if (image.empty() || image.bytes.size() != static_cast<size_t>(image.width) * image.height * 3) {
     return InvalidArgument("ImageWindow::Show: empty image or wrong byte count");
   }
   context_->MakeCurrent();
@@ -53,8 +52,8 @@ Status ImageWindow::Show(const RgbImage& image) {
   glBindTexture(GL_TEXTURE_2D, texture_);
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
   if (image.width != texture_width_ || image.height != texture_height_) {
-    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGB8, image.width, image.height, 0, GL_RGB,
-                 GL_UNSIGNED_BYTE, image.bytes.data());
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGB8, image.width, image.height, 0, GL_RGB, GL_UNSIGNED_BYTE,
+                 image.bytes.data());
     texture_width_ = image.width;
     texture_height_ = image.height;
     glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo_);
@@ -99,7 +98,8 @@ StatusOr<RgbImage> ImageWindow::ReadBack() {
   RgbImage out(width_, height_);
   const size_t row = static_cast<size_t>(width_) * 3;
   for (int y = 0; y < height_; ++y) {
-    std::copy_n(&rgb[static_cast<size_t>(height_ - 1 - y) * row], row, &out.bytes[out.offset(0, y)]);
+    std::copy_n(&rgb[static_cast<size_t>(height_ - 1 - y) * row], row,
+                &out.bytes[out.offset(0, y)]);
   }
   return out;
 }

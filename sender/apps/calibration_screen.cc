@@ -20,9 +20,9 @@ const cv::Scalar kBackground(28, 30, 34);
 const cv::Scalar kPanel(42, 46, 52);
 const cv::Scalar kText(240, 240, 240);
 const cv::Scalar kDim(160, 165, 170);
-const cv::Scalar kAccent(255, 160, 40);   // countdown: orange
+const cv::Scalar kAccent(255, 160, 40);  // countdown: orange
 const cv::Scalar kHold(80, 200, 90);     // hold: green
-const cv::Scalar kWarn(230, 80, 60);      // face lost: red
+const cv::Scalar kWarn(230, 80, 60);     // face lost: red
 const cv::Scalar kTrackBox(120, 230, 120);
 const cv::Scalar kPartBox(120, 200, 210);
 
@@ -67,12 +67,16 @@ class CalibrationScreen::Text {
   }
 
  private:
-  static int Anchor(int x, int w, Align a) { return a == kLeft ? x : a == kCentre ? x - w / 2 : x - w; }
+  static int Anchor(int x, int w, Align a) {
+    return a == kLeft ? x : a == kCentre ? x - w / 2 : x - w;
+  }
   cv::Ptr<cv::freetype::FreeType2> regular_, bold_;
 };
 
 CalibrationScreen::CalibrationScreen(int width, int height)
-    : width_(std::max(width, 960)), height_(std::max(height, 560)), text_(std::make_unique<Text>()) {
+    : width_(std::max(width, 960)),
+      height_(std::max(height, 560)),
+      text_(std::make_unique<Text>()) {
   const int pw = (width_ - 3 * kMargin) / 2;
   const int ph = std::min(pw * 3 / 4, height_ - kTitleBar - kCaption - 200);
   panel_ = cv::Size(pw, ph);
@@ -123,9 +127,10 @@ cv::Mat CalibrationScreen::Draw(const CalibrationScreenState& s) {
   if (!s.camera.empty()) {
     const double scale = std::min(static_cast<double>(left.width) / s.camera.cols,
                                   static_cast<double>(left.height) / s.camera.rows);
-    const cv::Size fit(static_cast<int>(s.camera.cols * scale), static_cast<int>(s.camera.rows * scale));
-    const cv::Rect dst(left.x + (left.width - fit.width) / 2, left.y + (left.height - fit.height) / 2,
-                       fit.width, fit.height);
+    const cv::Size fit(static_cast<int>(s.camera.cols * scale),
+                       static_cast<int>(s.camera.rows * scale));
+    const cv::Rect dst(left.x + (left.width - fit.width) / 2,
+                       left.y + (left.height - fit.height) / 2, fit.width, fit.height);
     cv::Mat grey, rgb;
     cv::flip(s.camera, grey, 1);
     cv::resize(grey, grey, fit, 0, 0, cv::INTER_LINEAR);
@@ -151,8 +156,9 @@ cv::Mat CalibrationScreen::Draw(const CalibrationScreenState& s) {
       cv::Mat roi = img(band);
       roi.convertTo(roi, -1, 0.35);  // darken, then tint red
       cv::add(roi, cv::Scalar(120, 0, 0), roi);
-      t.Put(img, s.stage == Stage::kFindingFace ? "Looking for your face\xe2\x80\xa6"
-                                                 : "Face lost \xe2\x80\x94 look at the camera",
+      t.Put(img,
+            s.stage == Stage::kFindingFace ? "Looking for your face\xe2\x80\xa6"
+                                           : "Face lost \xe2\x80\x94 look at the camera",
             band.x + band.width / 2, band.y + 14, 24, kText, true, Text::kCentre);
     }
   } else {
@@ -195,13 +201,14 @@ cv::Mat CalibrationScreen::Draw(const CalibrationScreenState& s) {
   if (s.stage == Stage::kFitting) {
     t.Put(img, "Fitting your profile\xe2\x80\xa6", width_ / 2, info_y, 40, kText, true,
           Text::kCentre);
-    t.Put(img, "pairing your views with the expressions and fitting the interpolators",
-          width_ / 2, info_y + 54, 20, kDim, false, Text::kCentre);
+    t.Put(img, "pairing your views with the expressions and fitting the interpolators", width_ / 2,
+          info_y + 54, 20, kDim, false, Text::kCentre);
   } else if (n > 0) {
     t.Put(img, TargetTitle(s.target_names[k]), width_ / 2, info_y, 44, kText, true, Text::kCentre);
     std::string line = s.prompt;
     if (s.stage == Stage::kFindingFace) {
-      line = "Sit in front of the camera in good light; the countdown starts when your face is found";
+      line =
+          "Sit in front of the camera in good light; the countdown starts when your face is found";
     } else if (holding) {
       std::snprintf(buf, sizeof(buf), "%s  \xe2\x80\x94  hold it (%d frames recorded)",
                     s.prompt.c_str(), s.frames_recorded);
@@ -219,8 +226,11 @@ cv::Mat CalibrationScreen::Draw(const CalibrationScreenState& s) {
   if (s.stage == Stage::kFitting) {
     const cv::Rect all(kMargin, bar_y, bar_w, bar_h);
     cv::rectangle(img, all, kPanel, cv::FILLED);
-    cv::rectangle(img, cv::Rect(all.x, all.y, static_cast<int>(all.width * std::clamp(s.fit_progress, 0.0, 1.0)), bar_h),
-                  kHold, cv::FILLED);
+    cv::rectangle(
+        img,
+        cv::Rect(all.x, all.y, static_cast<int>(all.width * std::clamp(s.fit_progress, 0.0, 1.0)),
+                 bar_h),
+        kHold, cv::FILLED);
   } else if (n > 0) {
     const int gap = 6;
     const double seg = (bar_w - gap * (n - 1)) / static_cast<double>(n);

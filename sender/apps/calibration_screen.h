@@ -30,7 +30,7 @@ namespace mimic {
 struct TrackedBox {
   float cx = 0, cy = 0;  // centre
   float width = 0, height = 0;
-  float roll = 0;  // radians, clockwise +ve
+  float roll = 0;     // radians, clockwise +ve
   bool face = false;  // the whole-face window (drawn bold) or a part
 };
 
@@ -44,7 +44,7 @@ struct CalibrationScreenState {
   ModelDrivenSession::Step step;  // kSession
   double countdown_s = 3;         // the session's phase lengths (for the rings)
   double hold_s = 2;
-  double fit_progress = 0;        // kFitting, [0, 1]
+  double fit_progress = 0;  // kFitting, [0, 1]
 
   cv::Mat camera;  // the latest input frame, CV_8UC1 (may be empty)
   bool face_found = false;

@@ -128,8 +128,8 @@ std::vector<TrackedBox> BoxesOf(const PerceptualState& state, const Tracker& tra
     const auto region = static_cast<FaceRegion>(r);
     const RegionTransform& t = state.StateOf(region).transform;
     const cv::Size w = tracker.network(region).config().window;
-    boxes.push_back({t.tx, t.ty, w.width * t.scale, w.height * t.scale, t.roll,
-                     region == FaceRegion::kFace});
+    boxes.push_back(
+        {t.tx, t.ty, w.width * t.scale, w.height * t.scale, t.roll, region == FaceRegion::kFace});
   }
   return boxes;
 }
@@ -190,7 +190,8 @@ StatusOr<LiveCalibration> RunLiveCalibration(std::unique_ptr<Source> source,
 
   while (true) {
     if (window->ShouldClose()) {
-      failure = Unavailable("calibration cancelled (Esc, Q or the window closed); no profile written");
+      failure =
+          Unavailable("calibration cancelled (Esc, Q or the window closed); no profile written");
       break;
     }
     if (external_stop && external_stop->load()) {
@@ -201,8 +202,7 @@ StatusOr<LiveCalibration> RunLiveCalibration(std::unique_ptr<Source> source,
     // analysis is a few ms; the screen takes longer than a frame period).
     bool got_frame = false;
     for (int i = 0; i < FrameQueue::kCapacity && failure.ok(); ++i) {
-      std::optional<Frame> frame =
-          queue.Take(std::chrono::milliseconds(got_frame ? 0 : 10));
+      std::optional<Frame> frame = queue.Take(std::chrono::milliseconds(got_frame ? 0 : 10));
       if (!frame) break;
       got_frame = true;
       const double t = session_time(frame->capture_time);
@@ -304,12 +304,12 @@ StatusOr<LiveCalibration> RunLiveCalibration(std::unique_ptr<Source> source,
   {
     const double wall_s = (clock.NowMicros() - started) * 1e-6;
     const int64_t seen = calibrator->frames_seen();
-    MIMIC_LOG_INFO("live calibration: %lld frames analysed in %.1f s (%.1f a second), %lld "
-                   "dropped (analysis behind); analysis %.1f ms/frame, screen %.1f ms/update",
-                   static_cast<long long>(seen), wall_s, seen / std::max(wall_s, 1e-3),
-                   static_cast<long long>(out.frames_skipped),
-                   seen ? analysis_us / 1000.0 / seen : 0.0,
-                   screen_updates ? screen_us / 1000.0 / screen_updates : 0.0);
+    MIMIC_LOG_INFO(
+        "live calibration: %lld frames analysed in %.1f s (%.1f a second), %lld "
+        "dropped (analysis behind); analysis %.1f ms/frame, screen %.1f ms/update",
+        static_cast<long long>(seen), wall_s, seen / std::max(wall_s, 1e-3),
+        static_cast<long long>(out.frames_skipped), seen ? analysis_us / 1000.0 / seen : 0.0,
+        screen_updates ? screen_us / 1000.0 / screen_updates : 0.0);
   }
 
   for (size_t i = 0; i < o.targets.size(); ++i) {

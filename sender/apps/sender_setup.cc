@@ -119,8 +119,9 @@ StatusOr<SenderSetup> PrepareSender(const SetupOptions& o, const std::atomic<boo
     lo.calibrator = options;
     lo.calibrator.created_by = "mimic-send --calibrate";
     for (const auto& name : o.targets.empty() ? DefaultLiveTargets() : o.targets) {
-      MIMIC_ASSIGN_OR_RETURN(CalibrationTarget t, BuiltinTarget(name));
-      lo.targets.push_back(std::move(t));
+      StatusOr<CalibrationTarget> t = BuiltinTarget(name);
+      if (!t.ok()) return InvalidArgument("--target: " + t.status().message());
+      lo.targets.push_back(std::move(*t));
     }
     lo.session.countdown_s = o.countdown_s;
     lo.session.hold_s = o.hold_s;

@@ -12,8 +12,9 @@ RgbImage Gradient(int w, int h) {
   RgbImage img(w, h);
   for (int y = 0; y < h; ++y) {
     for (int x = 0; x < w; ++x) {
-      img.set(x, y, {static_cast<uint8_t>(x * 4), static_cast<uint8_t>(y * 5),
-                     static_cast<uint8_t>(x < w / 2 ? 200 : 30)});
+      img.set(x, y,
+              {static_cast<uint8_t>(x * 4), static_cast<uint8_t>(y * 5),
+               static_cast<uint8_t>(x < w / 2 ? 200 : 30)});
     }
   }
   return img;
