@@ -1,5 +1,6 @@
 #include "sender/apps/sender_setup.h"
 
+#include <algorithm>
 #include <cstdio>
 
 #include "common/base/log.h"
@@ -44,6 +45,8 @@ void AddSetupFlags(Flags& flags, SetupOptions* o) {
   flags.AddList("target", &o->targets,
                 "--calibrate: an expression to copy, in order (default: neutral, "
                 "smile, surprise, frown, jaw_open, pucker, blink)", "NAME");
+  flags.AddList("expression", &o->expressions,
+                "--calibrate: define an expression for --target, NAME=control:value,...", "SPEC");
   flags.AddDouble("countdown", &o->countdown_s, "--calibrate: seconds to get ready for each "
                   "expression", "S");
   flags.AddDouble("hold", &o->hold_s, "--calibrate: seconds to hold each expression (the first "
@@ -118,7 +121,18 @@ StatusOr<SenderSetup> PrepareSender(const SetupOptions& o, const std::atomic<boo
     LiveCalibrationOptions lo;
     lo.calibrator = options;
     lo.calibrator.created_by = "mimic-send --calibrate";
+    std::vector<CalibrationTarget> defined;
+    for (const auto& spec : o.expressions) {
+      MIMIC_ASSIGN_OR_RETURN(CalibrationTarget t, ParseTarget(spec));
+      defined.push_back(std::move(t));
+    }
     for (const auto& name : o.targets.empty() ? DefaultLiveTargets() : o.targets) {
+      const auto own = std::find_if(defined.begin(), defined.end(),
+                                    [&](const CalibrationTarget& t) { return t.name == name; });
+      if (own != defined.end()) {
+        lo.targets.push_back(*own);
+        continue;
+      }
       StatusOr<CalibrationTarget> t = BuiltinTarget(name);
       if (!t.ok()) return InvalidArgument("--target: " + t.status().message());
       lo.targets.push_back(std::move(*t));

@@ -52,6 +52,7 @@ struct SetupOptions {
   std::string camera;  // --camera N or /dev/videoN: sets input
   std::string video;   // --video FILE: sets input
   std::vector<std::string> targets;  // empty: DefaultLiveTargets()
+  std::vector<std::string> expressions;  // NAME=control:value,... for --target
   double countdown_s = 3.0;
   double hold_s = 2.0;
   std::string screenshot;
