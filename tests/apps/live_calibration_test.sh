@@ -7,10 +7,16 @@
 #      screenshot is a PNG of the window's size;
 #   2. Esc, Q (exit 1) and Ctrl-C (exit 130) in the middle of a session each
 #      print one error line and write no profile (nor a temporary file);
-#   3. no display and a missing camera: one error line, non-zero exit.
+#   3. no display and a missing camera: one error line, non-zero exit;
+#   4. known answers: the synthetic actor performing the session
+#      (mimic-actor-session) is calibrated live, then played through the
+#      sender with that profile: over each hold's recorded part, the mean
+#      smile (zygomatic major) and surprise (frontalis inner) activations
+#      are >= 0.8 for the expression held and <= 0.2 for the others.
 # Skips (77) without xvfb-run or xdotool.
 set -u
-bin=${1:?usage: live_calibration_test.sh BIN_DIR}
+bin=${1:?usage: live_calibration_test.sh BIN_DIR ACTOR_SESSION_EXE}
+actor_session=${2:?usage: live_calibration_test.sh BIN_DIR ACTOR_SESSION_EXE}
 send=$bin/mimic-send
 for tool in xvfb-run xdotool python3; do
   command -v $tool >/dev/null || { echo "SKIP: $tool not installed (deploy/install-deps.sh)"; exit 77; }
@@ -86,6 +92,42 @@ rc=$?
 [ $rc -ne 0 ] && [ "$(grep -c . "$tmp/err")" -eq 1 ] && grep -q "video97" "$tmp/err" ||
   fail "missing camera: exit $rc, stderr: $(cat "$tmp/err")"
 [ -e "$tmp/x" ] && fail "a profile was written without a session"
+
+# 4. Known answers on the synthetic actor.
+if ! "$actor_session" --out "$tmp/actor.avi" --countdown 1 --hold 1.5 2>"$tmp/err"; then
+  fail "actor video: $(cat "$tmp/err")"
+else
+  xvfb-run -a "$send" --calibrate --video "$tmp/actor.avi" --target neutral --target smile \
+    --target surprise --countdown 1 --hold 1.5 --save-profile "$tmp/actor.profile" \
+    >"$tmp/out" 2>"$tmp/err"
+  rc=$?
+  cat "$tmp/out"
+  if [ $rc -ne 0 ]; then
+    fail "actor session: exit $rc: $(tail -1 "$tmp/err")"
+  elif ! "$send" --profile "$tmp/actor.profile" --video "$tmp/actor.avi" --no-realtime \
+      --csv "$tmp/actor.csv" 2>"$tmp/err"; then
+    fail "actor replay: $(tail -1 "$tmp/err")"
+  else
+    python3 - "$tmp/actor.csv" <<'PY' || failures=$((failures + 1))
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+countdown, hold = 1.0, 1.5
+bad = 0
+for k, name in enumerate(["neutral", "smile", "surprise"]):
+    start = k * (countdown + hold) + countdown + hold / 4  # the recorded part
+    held = [r for r in rows if start <= float(r["time_s"]) < (k + 1) * (countdown + hold)]
+    mean = lambda c: sum((float(r[c + "_l"]) + float(r[c + "_r"])) / 2 for r in held) / len(held)
+    smile, surprise = mean("zygomatic_major"), mean("frontalis_inner")
+    print("actor %s hold (%d frames): smile %.3f, surprise %.3f" % (name, len(held), smile, surprise))
+    want = {"neutral": (0, 0), "smile": (1, 0), "surprise": (0, 1)}[name]
+    for got, on, what in ((smile, want[0], "smile"), (surprise, want[1], "surprise")):
+        if (on and got < 0.8) or (not on and got > 0.2):
+            print("FAIL actor %s hold: %s %.3f" % (name, what, got))
+            bad += 1
+sys.exit(1 if bad else 0)
+PY
+  fi
+fi
 
 [ $failures -eq 0 ] && echo "all passed"
 [ $failures -eq 0 ]
