@@ -188,7 +188,7 @@ cv::Mat CalibrationScreen::Draw(const CalibrationScreenState& s) {
     const cv::Scalar ring = holding ? kHold : kAccent;
     cv::ellipse(img, c, cv::Size(r - 5, r - 5), -90, 0, 360 * frac, ring, 8, cv::LINE_AA);
     if (holding) {
-      t.Put(img, "HOLD", c.x, c.y - r / 4, r / 2, kHold, true, Text::kCentre);
+      t.Put(img, "HOLD", c.x, c.y - r / 5, r * 2 / 5, kHold, true, Text::kCentre);
     } else {
       const int secs = static_cast<int>(std::ceil(left_s - 1e-6));
       t.Put(img, std::to_string(std::max(secs, 1)), c.x, c.y - r * 5 / 8, r * 5 / 4, kText, true,
@@ -210,8 +210,13 @@ cv::Mat CalibrationScreen::Draw(const CalibrationScreenState& s) {
       line =
           "Sit in front of the camera in good light; the countdown starts when your face is found";
     } else if (holding) {
-      std::snprintf(buf, sizeof(buf), "%s  \xe2\x80\x94  hold it (%d frames recorded)",
-                    s.prompt.c_str(), s.frames_recorded);
+      // The hold's first part (settling into the face) records nothing.
+      if (s.frames_recorded > 0) {
+        std::snprintf(buf, sizeof(buf), "%s  \xe2\x80\x94  hold it (%d frames recorded)",
+                      s.prompt.c_str(), s.frames_recorded);
+      } else {
+        std::snprintf(buf, sizeof(buf), "%s  \xe2\x80\x94  hold it", s.prompt.c_str());
+      }
       line = buf;
     } else {
       line = "Get ready: " + s.prompt;
