@@ -25,7 +25,9 @@ std::optional<R> ValidateFrames(const wire::FramePacket& f) {
   if (f.payload().size() > kMaxPayloadBytes) return R::kOversized;
   if (f.frame_count() > kMaxFramesPerPacket) return R::kOversized;
   if (f.session_id() == 0 || f.frame_count() == 0 || f.payload().empty()) return R::kMalformed;
-  if (f.frame_interval_us() < kMinFrameIntervalUs || f.frame_interval_us() > kMaxFrameIntervalUs) {
+  // 0 = absent: the session's nominal interval (checked with the Hello).
+  if (f.frame_interval_us() != 0 && (f.frame_interval_us() < kMinFrameIntervalUs ||
+                                     f.frame_interval_us() > kMaxFrameIntervalUs)) {
     return R::kMalformed;
   }
   if (!TimeOk(f.capture_time_us())) return R::kMalformed;
@@ -125,24 +127,40 @@ std::string EncodeDatagram(const wire::Datagram& message, const SessionKey* key,
   return outer.SerializeAsString();
 }
 
-EncodedBundle BundleFromPacket(const wire::FramePacket& p) {
+uint32_t NominalFrameIntervalUs(uint32_t frame_rate_millihz) {
+  if (frame_rate_millihz == 0) return 0;
+  return static_cast<uint32_t>((uint64_t{1'000'000'000} + frame_rate_millihz / 2) /
+                               frame_rate_millihz);
+}
+
+EncodedBundle BundleFromPacket(const wire::FramePacket& p, uint32_t nominal_interval_us) {
   EncodedBundle b;
   b.first_frame = p.first_frame();
   b.frame_count = p.frame_count();
   b.capture_time_us = static_cast<Micros>(p.capture_time_us());
-  b.frame_interval_us = p.frame_interval_us();
+  b.frame_interval_us = p.frame_interval_us() != 0 ? p.frame_interval_us() : nominal_interval_us;
   b.starts_with_intra = p.starts_with_intra();
   b.payload = p.payload();
   return b;
 }
 
-void FillPacketFromBundle(const EncodedBundle& b, wire::FramePacket* p) {
+void FillPacketFromBundle(const EncodedBundle& b, wire::FramePacket* p,
+                          uint32_t nominal_interval_us) {
   p->set_first_frame(b.first_frame);
   p->set_frame_count(b.frame_count);
   p->set_capture_time_us(static_cast<uint64_t>(b.capture_time_us));
-  p->set_frame_interval_us(b.frame_interval_us);
+  p->set_frame_interval_us(b.frame_interval_us == nominal_interval_us ? 0 : b.frame_interval_us);
   p->set_starts_with_intra(b.starts_with_intra);
   p->set_payload(b.payload);
+}
+
+wire::Datagram FramePacketDatagram(const EncodedBundle& bundle, uint64_t session_id,
+                                   uint32_t nominal_interval_us) {
+  wire::Datagram d;
+  auto* f = d.mutable_frames();
+  f->set_session_id(session_id);
+  FillPacketFromBundle(bundle, f, nominal_interval_us);
+  return d;
 }
 
 Status ValidateBundle(const EncodedBundle& b) {

@@ -45,9 +45,23 @@ std::optional<RejectReason> ValidateMessage(const wire::Datagram& message);
 std::string EncodeDatagram(const wire::Datagram& message, const SessionKey* key, Direction dir,
                            uint64_t seal_session_id, uint64_t seal_sequence);
 
-// FramePacket <-> EncodedBundle (the packet's session and sequence aside).
-EncodedBundle BundleFromPacket(const wire::FramePacket& packet);
-void FillPacketFromBundle(const EncodedBundle& bundle, wire::FramePacket* packet);
+// The frame spacing a Hello's capture rate implies, rounded to whole
+// microseconds (30000 mHz -> 33333 us); 0 for a rate of 0. A FramePacket
+// spaced so leaves frame_interval_us out (wire.proto, v2).
+uint32_t NominalFrameIntervalUs(uint32_t frame_rate_millihz);
+
+// FramePacket <-> EncodedBundle (the packet's session id aside).
+// `nominal_interval_us` is NominalFrameIntervalUs of the session's Hello:
+// the sender omits an interval equal to it, the receiver fills an absent one
+// in with it. 0 = no nominal: the interval is always sent.
+EncodedBundle BundleFromPacket(const wire::FramePacket& packet, uint32_t nominal_interval_us);
+void FillPacketFromBundle(const EncodedBundle& bundle, wire::FramePacket* packet,
+                          uint32_t nominal_interval_us = 0);
+// The whole FramePacket datagram a session sends for `bundle` (what
+// SenderSession::SendBundle queues before sealing), for the bitrate tool's
+// wire accounting.
+wire::Datagram FramePacketDatagram(const EncodedBundle& bundle, uint64_t session_id,
+                                   uint32_t nominal_interval_us);
 // Checks a bundle the app wants to send against the same maxima.
 Status ValidateBundle(const EncodedBundle& bundle);
 

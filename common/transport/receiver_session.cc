@@ -169,7 +169,9 @@ void ReceiverSession::OnDatagram(const PeerAddress& from, std::string_view bytes
     return;
   }
   ++counters_.bundles_received;
-  bundles->push_back(BundleFromPacket(m.frames()));
+  // A bundle that leaves its interval out (wire v2) is spaced at the rate
+  // the Hello announced; that rate was validated, so the interval is in range.
+  bundles->push_back(BundleFromPacket(m.frames(), NominalFrameIntervalUs(peer_frame_rate_)));
 }
 
 void ReceiverSession::OnTimer(Micros now, Outbox* out) {

@@ -106,7 +106,6 @@ void SenderSession::OnDatagram(const PeerAddress& from, std::string_view bytes, 
       ++generation_;
       ++counters_.sessions_opened;
       tx_sequence_ = 0;
-      packet_sequence_ = 0;
       rx_window_.Reset();
       peer_report_.Clear();
       rtt_us_ = -1;
@@ -203,11 +202,8 @@ Micros SenderSession::next_deadline() const {
 bool SenderSession::SendBundle(const EncodedBundle& bundle, Micros now, Outbox* out) {
   if (state_ != State::kOpen) return false;
   if (!ValidateBundle(bundle).ok()) return false;
-  wire::Datagram d;
-  auto* f = d.mutable_frames();
-  f->set_session_id(session_id_);
-  f->set_sequence(++packet_sequence_);
-  FillPacketFromBundle(bundle, f);
+  wire::Datagram d =
+      FramePacketDatagram(bundle, session_id_, NominalFrameIntervalUs(config_.frame_rate_millihz));
   SendSessionMessage(d, out);
   last_sent_ = now;
   return true;

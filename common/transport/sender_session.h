@@ -81,7 +81,6 @@ class SenderSession {
   Micros last_sent_ = 0;
   Micros last_heard_ = 0;
   uint64_t tx_sequence_ = 0;   // sealed envelope sequence, this session
-  uint32_t packet_sequence_ = 0;
   uint64_t peer_send_time_ = 0;
   Micros rtt_us_ = -1;
   ReplayWindow rx_window_;

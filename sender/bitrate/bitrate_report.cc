@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "common/base/progress.h"
+#include "common/transport/datagram.h"
 #include "proto/mimic/wire.pb.h"
 
 namespace mimic {
@@ -14,31 +15,33 @@ namespace {
 
 constexpr int kIpv4UdpHeaderBytes = 28;
 constexpr int kIpv6UdpHeaderBytes = 48;
-constexpr int kAeadTagBytes = 16;
 // Arbitrary but fixed session values: the sizes of fixed64 fields do not
-// depend on them; sequences start at 1 as a new session's do.
+// depend on them; sealed sequences start at 1 as a new session's do.
 constexpr uint64_t kSessionId = 0x9e3779b97f4a7c15ull;
 
-size_t FramePacketBytes(const EncodedBundle& b, uint32_t sequence) {
-  wire::Datagram d;
-  auto* f = d.mutable_frames();
-  f->set_session_id(kSessionId);
-  f->set_sequence(sequence);
-  f->set_first_frame(b.first_frame);
-  f->set_frame_count(b.frame_count);
-  f->set_capture_time_us(static_cast<uint64_t>(b.capture_time_us));
-  f->set_frame_interval_us(b.frame_interval_us);
-  f->set_payload(b.payload);
-  return d.SerializeAsString().size();
-}
-
-size_t SealedBytes(size_t plaintext_bytes, uint64_t sequence) {
-  wire::Datagram d;
-  auto* s = d.mutable_sealed();
-  s->set_session_id(kSessionId);
-  s->set_sequence(sequence);
-  s->set_ciphertext(std::string(plaintext_bytes + kAeadTagBytes, '\x5a'));
-  return d.SerializeAsString().size();
+// Bytes each part of a FramePacket datagram takes: the FramePacket's size
+// less its size without that field (the field's tag, length and value; the
+// FramePacket has no length of its own, so the parts add up exactly), and
+// the Datagram's tag and length around it.
+void AddFramingParts(const wire::Datagram& d, std::array<double, kNumFramingParts>* parts) {
+  const double total = static_cast<double>(d.ByteSizeLong());
+  const double packet = static_cast<double>(d.frames().ByteSizeLong());
+  auto without = [&](auto clear) {
+    wire::FramePacket copy = d.frames();
+    clear(&copy);
+    return packet - static_cast<double>(copy.ByteSizeLong());
+  };
+  std::array<double, kNumFramingParts>& p = *parts;
+  p[0] += without([](wire::FramePacket* f) { f->clear_session_id(); });
+  p[1] += without([](wire::FramePacket* f) { f->clear_first_frame(); });
+  p[2] += without([](wire::FramePacket* f) { f->clear_frame_count(); });
+  p[3] += without([](wire::FramePacket* f) { f->clear_capture_time_us(); });
+  p[4] += without([](wire::FramePacket* f) { f->clear_frame_interval_us(); });
+  p[5] += without([](wire::FramePacket* f) { f->clear_starts_with_intra(); });
+  p[6] += without([](wire::FramePacket* f) { f->clear_payload(); }) -
+          static_cast<double>(d.frames().payload().size());
+  // The Datagram's own tag and length around the FramePacket.
+  p[7] += total - packet;
 }
 
 size_t KeepaliveBytes(int64_t n) {
@@ -81,7 +84,12 @@ StatusOr<BitrateReport> MeasureBitrate(const MotorRecording& recording,
   std::vector<double> window_payload(windows, 0), window_wire(windows, 0);
   const Micros t0 = recording.frames.empty() ? 0 : recording.frames.front().capture_time_us;
   double wire4 = 0, wire6 = 0, sealed4 = 0, sealed6 = 0;
-  uint32_t sequence = 1;
+  uint64_t sequence = 1;
+  // The interval the session's Hello implies (the sender sends the
+  // recording's rate); bundles spaced so leave theirs out (wire v2).
+  const uint32_t nominal = NominalFrameIntervalUs(recording.frame_rate_millihz);
+  SessionKey key;  // any key: sealing adds the same bytes for every key
+  std::array<double, kNumFramingParts> parts{};
   for (const EncodedBundle& b : bundles) {
     auto out = decoder.Decode(b);
     if (!out.ok()) {
@@ -89,9 +97,13 @@ StatusOr<BitrateReport> MeasureBitrate(const MotorRecording& recording,
                       out.status().ToString());
     }
     decoded.insert(decoded.end(), out->frames.begin(), out->frames.end());
-    const size_t packet = FramePacketBytes(b, sequence);
-    const size_t sealed = SealedBytes(packet, sequence);
+    // Exactly what SenderSession::SendBundle puts on the wire.
+    const wire::Datagram d = FramePacketDatagram(b, kSessionId, nominal);
+    const size_t packet = d.ByteSizeLong();
+    const size_t sealed =
+        EncodeDatagram(d, &key, Direction::kSenderToReceiver, kSessionId, sequence).size();
     ++sequence;
+    AddFramingParts(d, &parts);
     wire4 += packet + kIpv4UdpHeaderBytes;
     wire6 += packet + kIpv6UdpHeaderBytes;
     sealed4 += sealed + kIpv4UdpHeaderBytes;
@@ -102,6 +114,11 @@ StatusOr<BitrateReport> MeasureBitrate(const MotorRecording& recording,
     window_wire[w] += packet + kIpv4UdpHeaderBytes;
   }
   r.bundles = static_cast<int64_t>(bundles.size());
+  for (int i = 0; i < kNumFramingParts; ++i) {
+    r.framing_bytes_per_packet[i] = bundles.empty() ? 0 : parts[i] / bundles.size();
+  }
+  r.sealing_bytes_per_packet =
+      bundles.empty() ? 0 : (sealed4 - wire4) / static_cast<double>(bundles.size());
   r.payload_kbps = Kbps(r.payload_bytes, r.duration_s);
   r.packets_per_s = r.duration_s > 0 ? r.bundles / r.duration_s : 0;
   r.wire_kbps_ipv4 = Kbps(wire4, r.duration_s);

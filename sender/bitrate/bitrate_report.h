@@ -15,6 +15,7 @@
 // Thread-safety: functions of their arguments.
 #pragma once
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -23,6 +24,12 @@
 #include "common/codec/motor_recording.h"
 
 namespace mimic {
+
+// Where a FramePacket datagram's bytes go besides the payload, in order.
+inline constexpr int kNumFramingParts = 8;
+inline constexpr const char* kFramingPartNames[kNumFramingParts] = {
+    "session_id", "first_frame", "frame_count", "capture_time_us", "frame_interval_us",
+    "starts_with_intra", "payload length", "Datagram tag+length"};
 
 struct BitrateReport {
   double duration_s = 0;
@@ -36,6 +43,10 @@ struct BitrateReport {
   double wire_kbps_ipv4 = 0, wire_kbps_ipv6 = 0;
   double sealed_wire_kbps_ipv4 = 0, sealed_wire_kbps_ipv6 = 0;  // with --key
   double keepalive_kbps_ipv4 = 0, keepalive_kbps_ipv6 = 0;
+  // Mean bytes a packet per part of the framing (kFramingPartNames), each a
+  // field's tag, length and value; payload bytes excluded.
+  std::array<double, kNumFramingParts> framing_bytes_per_packet{};
+  double sealing_bytes_per_packet = 0;  // what --key adds (envelope + tag)
   double bits_per_frame = 0;
   std::array<double, kNumControls> bits_per_frame_per_control{};  // ideal code length
   double intra_bit_share = 0;                                     // of the ideal code length

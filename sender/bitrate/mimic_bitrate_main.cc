@@ -67,6 +67,13 @@ std::string ReportJson(const std::string& input, const MotorCodecConfig& config,
   field("sealed_wire_kbps_ipv6", JsonNumber(r.sealed_wire_kbps_ipv6));
   field("keepalive_kbps_ipv4", JsonNumber(r.keepalive_kbps_ipv4));
   field("keepalive_kbps_ipv6", JsonNumber(r.keepalive_kbps_ipv6));
+  std::string framing = "{";
+  for (int i = 0; i < kNumFramingParts; ++i) {
+    framing += std::string(i ? ", " : "") + JsonString(kFramingPartNames[i]) + ": " +
+               JsonNumber(r.framing_bytes_per_packet[i]);
+  }
+  field("framing_bytes_per_packet", framing + "}");
+  field("sealing_bytes_per_packet", JsonNumber(r.sealing_bytes_per_packet));
   field("bits_per_frame", JsonNumber(r.bits_per_frame));
   field("intra_frames", std::to_string(r.intra_frames));
   field("intra_bit_share", JsonNumber(r.intra_bit_share));
@@ -247,6 +254,15 @@ int main(int argc, char** argv) {
                 r.sealed_wire_kbps_ipv6);
     std::printf("keepalives       %.3f kbit/s IPv4, %.3f kbit/s IPv6 (not included above)\n",
                 r.keepalive_kbps_ipv4, r.keepalive_kbps_ipv6);
+    double framing = 0;
+    for (double b : r.framing_bytes_per_packet) framing += b;
+    std::printf("framing          %.2f bytes a packet besides the payload (+28 IPv4/UDP):", framing);
+    for (int i = 0; i < kNumFramingParts; ++i) {
+      std::printf("%s%s %.2f", i % 4 ? ", " : "\n  ", kFramingPartNames[i],
+                  r.framing_bytes_per_packet[i]);
+    }
+    std::printf("\n  --key adds %.2f bytes a packet (Sealed envelope, 16-byte tag)\n",
+                r.sealing_bytes_per_packet);
     std::printf("intra            %lld frames, %.1f %% of the bits\n",
                 static_cast<long long>(r.intra_frames), 100 * r.intra_bit_share);
     std::printf("error            max %.6f of range (%s), rms %.6f; 1/256 = %.6f\n",

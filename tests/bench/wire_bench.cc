@@ -13,7 +13,6 @@ mimic::wire::Datagram MakePacket() {
   mimic::wire::Datagram d;
   auto* f = d.mutable_frames();
   f->set_session_id(0xfedcba9876543210ULL);
-  f->set_sequence(1234);
   f->set_first_frame(12340);
   f->set_frame_count(10);
   f->set_capture_time_us(123456789);

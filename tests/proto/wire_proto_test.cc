@@ -63,7 +63,6 @@ TEST(WireProtoTest, FramePacketHeaderStaysSmall) {
   wire::Datagram d;
   auto* f = d.mutable_frames();
   f->set_session_id(0xfedcba9876543210ULL);
-  f->set_sequence(123456);
   f->set_first_frame(1800000);
   f->set_frame_count(10);
   f->set_capture_time_us(86400ULL * 1000000ULL);

@@ -15,7 +15,6 @@ wire::Datagram GoodFrames() {
   wire::Datagram d;
   auto* f = d.mutable_frames();
   f->set_session_id(0x1234);
-  f->set_sequence(1);
   f->set_first_frame(100);
   f->set_frame_count(4);
   f->set_capture_time_us(5'000'000);
@@ -76,7 +75,8 @@ TEST(DatagramTest, OutOfRangeFieldsAreMalformed) {
   EXPECT_EQ(check([](auto* f) { f->set_frame_count(0); }), RejectReason::kMalformed);
   EXPECT_EQ(check([](auto* f) { f->set_session_id(0); }), RejectReason::kMalformed);
   EXPECT_EQ(check([](auto* f) { f->set_payload(""); }), RejectReason::kMalformed);
-  EXPECT_EQ(check([](auto* f) { f->set_frame_interval_us(0); }), RejectReason::kMalformed);
+  EXPECT_EQ(check([](auto* f) { f->set_frame_interval_us(kMinFrameIntervalUs - 1); }),
+            RejectReason::kMalformed);
   EXPECT_EQ(check([](auto* f) { f->set_frame_interval_us(kMaxFrameIntervalUs + 1); }),
             RejectReason::kMalformed);
   EXPECT_EQ(check([](auto* f) { f->set_capture_time_us(kMaxWireTimeUs + 1); }),
@@ -134,7 +134,6 @@ TEST(DatagramTest, LargestValidPacketFitsTheDatagramLimitEvenSealed) {
   auto d = GoodFrames();
   d.mutable_frames()->set_payload(std::string(kMaxPayloadBytes, 'p'));
   d.mutable_frames()->set_frame_count(kMaxFramesPerPacket);
-  d.mutable_frames()->set_sequence(UINT32_MAX);
   d.mutable_frames()->set_session_id(UINT64_MAX);
   d.mutable_frames()->set_capture_time_us(kMaxWireTimeUs);
   d.mutable_frames()->set_starts_with_intra(true);
@@ -143,6 +142,33 @@ TEST(DatagramTest, LargestValidPacketFitsTheDatagramLimitEvenSealed) {
       EncodeDatagram(d, &key, Direction::kSenderToReceiver, UINT64_MAX, UINT64_MAX);
   EXPECT_LE(sealed.size(), kMaxDatagramBytes);
   EXPECT_FALSE(Decode(sealed, &key));
+}
+
+TEST(DatagramTest, AnIntervalAtTheHellosRateIsLeftOutAndFilledInAgain) {
+  EXPECT_EQ(NominalFrameIntervalUs(30000), 33333u);
+  EXPECT_EQ(NominalFrameIntervalUs(25000), 40000u);
+  EXPECT_EQ(NominalFrameIntervalUs(29970), 33367u);  // 33366.7 rounded
+  EncodedBundle b;
+  b.first_frame = 7;
+  b.frame_count = 10;
+  b.capture_time_us = 1'000'000'000;
+  b.frame_interval_us = 33333;
+  b.payload = "xyz";
+  const wire::Datagram nominal = FramePacketDatagram(b, 0x1234, NominalFrameIntervalUs(30000));
+  EXPECT_EQ(nominal.frames().frame_interval_us(), 0u);
+  const wire::Datagram other = FramePacketDatagram(b, 0x1234, NominalFrameIntervalUs(25000));
+  EXPECT_EQ(other.frames().frame_interval_us(), 33333u);
+  // Leaving it out is what the v2 change buys: the varint and its tag.
+  EXPECT_EQ(other.ByteSizeLong() - nominal.ByteSizeLong(), 4u);
+  for (const auto* d : {&nominal, &other}) {
+    DecodedDatagram out;
+    ASSERT_FALSE(DecodeDatagram(d->SerializeAsString(), nullptr, Direction::kSenderToReceiver, &out));
+    const EncodedBundle back = BundleFromPacket(out.message.frames(), NominalFrameIntervalUs(30000));
+    EXPECT_EQ(back.frame_interval_us, 33333u);
+    EXPECT_EQ(back.first_frame, 7u);
+    EXPECT_EQ(back.capture_time_us, b.capture_time_us);
+    EXPECT_EQ(back.payload, b.payload);
+  }
 }
 
 }  // namespace

@@ -146,7 +146,7 @@ TEST(SessionTest, MismatchedMuscleSetIsRejectedWithAReasonAndTheSenderKeepsTryin
 TEST(SessionTest, WrongVersionAndControlCountAreRefused) {
   for (int which = 0; which < 2; ++which) {
     SessionConfig sc;
-    if (which == 0) sc.protocol_version = 2;
+    if (which == 0) sc.protocol_version = wire::PROTOCOL_VERSION_1;  // before v2's FramePacket
     if (which == 1) sc.control_count = 29;
     Pair p(sc);
     p.sender.Start(p.now, &p.to_receiver);

@@ -34,6 +34,22 @@ TEST(BitrateReportTest, WireRatesAddRealFramingAndPerPacketHeaders) {
   EXPECT_EQ(r->window_time_s.size(), 10u);
 }
 
+TEST(BitrateReportTest, FramingPartsAccountForEveryWireByteBesidesThePayload) {
+  auto r = MeasureBitrate(TenSeconds(), MotorCodecConfig::LowBitrate());
+  ASSERT_TRUE(r.ok());
+  double framing = 0;
+  for (double b : r->framing_bytes_per_packet) framing += b;
+  EXPECT_NEAR(r->wire_kbps_ipv4, r->payload_kbps + r->packets_per_s * (28 + framing) * 8 / 1000,
+              1e-9);
+  EXPECT_DOUBLE_EQ(r->framing_bytes_per_packet[0], 9.0);  // session id: fixed64 and its tag
+  // At the recording's nominal rate the interval is left out (wire v2).
+  EXPECT_DOUBLE_EQ(r->framing_bytes_per_packet[4], 0.0);
+  // starts_with_intra (2 bytes) rides on the intra bundles only: 1 in 3.
+  EXPECT_NEAR(r->framing_bytes_per_packet[5], 2.0 / 3, 1e-9);
+  EXPECT_NEAR(r->sealed_wire_kbps_ipv4 - r->wire_kbps_ipv4,
+              r->packets_per_s * r->sealing_bytes_per_packet * 8 / 1000, 1e-9);
+}
+
 TEST(BitrateReportTest, LatencyModeSendsAPacketPerFrame) {
   auto r = MeasureBitrate(TenSeconds(), MotorCodecConfig::LowLatency());
   ASSERT_TRUE(r.ok());

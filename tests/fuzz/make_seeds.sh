@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# Regenerates the hand-made (named) seeds of the datagram fuzzer from text
+# protobuf, so they follow wire.proto when the format changes (wire v2:
+# FramePacket without `sequence`, interval left out at the nominal rate).
+# The hash-named seeds beside them are a merged fuzzing corpus and are not
+# touched. Needs protoc. Usage: tests/fuzz/make_seeds.sh
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+command -v protoc >/dev/null || { echo "make_seeds.sh: error: protoc not found" >&2; exit 1; }
+out=tests/fuzz/corpus/datagram_fuzzer
+
+# seed NAME MODE_BYTE_HEX TEXT: mode byte (datagram_fuzzer.cc) + Datagram.
+seed() {
+  local tmp
+  tmp=$(mktemp)
+  printf "\\x$2" >"$tmp"
+  protoc --encode=mimic.wire.Datagram -I proto proto/mimic/wire.proto <<<"$3" >>"$tmp"
+  mv "$tmp" "$out/$1"
+}
+
+# Two frames of three float32 controls each (the harness decodes floats).
+frames='frames { session_id: 4660 first_frame: 30 frame_count: 2 capture_time_us: 2000000
+  payload: "\000\000\000?\000\000\000?\000\000\200?" starts_with_intra: true }'
+frames_interval='frames { session_id: 4660 first_frame: 30 frame_count: 2 capture_time_us: 2000000
+  frame_interval_us: 40000 payload: "\000\000\000?\000\000\000?\000\000\200?" }'
+hello='hello { protocol_version: 2 muscle_set_id: 1 muscle_set_version: 1 control_count: 30
+  frame_rate_millihz: 30000 client_nonce: 77 capabilities: 2 peer_name: "fuzz" }'
+
+seed frames_plain 00 "$frames"
+seed frames_patched 02 "$frames"
+seed frames_sealed 03 "$frames"
+seed frames_third 06 "$frames"
+seed frames_interval 02 "$frames_interval"
+seed hello_plain 00 "$hello"
+seed hello_sealed 03 "$hello"
+echo "make_seeds.sh: wrote 7 seeds in $out"
