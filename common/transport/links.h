@@ -56,7 +56,9 @@ class SenderLink {
     Counters counters;
     wire::Keepalive peer_report;  // the receiver's counters, as last reported
     Micros rtt_us = -1;
-    uint64_t bundles_dropped = 0; // pushed while no session was open
+    // Pushed while no session was open, or P bundles of a new session
+    // before its first intra bundle (SenderSession::SendBundle).
+    uint64_t bundles_dropped = 0;
     PeerAddress local;
   };
   using EventHandler = std::function<void(const SessionEvent&)>;

@@ -106,6 +106,7 @@ void SenderSession::OnDatagram(const PeerAddress& from, std::string_view bytes, 
       ++generation_;
       ++counters_.sessions_opened;
       tx_sequence_ = 0;
+      intra_sent_ = false;
       rx_window_.Reset();
       peer_report_.Clear();
       rtt_us_ = -1;
@@ -202,6 +203,8 @@ Micros SenderSession::next_deadline() const {
 bool SenderSession::SendBundle(const EncodedBundle& bundle, Micros now, Outbox* out) {
   if (state_ != State::kOpen) return false;
   if (!ValidateBundle(bundle).ok()) return false;
+  if (!intra_sent_ && !bundle.starts_with_intra) return false;
+  intra_sent_ = true;
   wire::Datagram d =
       FramePacketDatagram(bundle, session_id_, NominalFrameIntervalUs(config_.frame_rate_millihz));
   SendSessionMessage(d, out);

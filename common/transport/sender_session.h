@@ -43,7 +43,10 @@ class SenderSession {
   Micros next_deadline() const;
 
   // Queues one FramePacket for the bundle if the session is open. Returns
-  // false (bundle dropped) when not open or the bundle exceeds the maxima.
+  // false (bundle dropped) when not open, when the bundle exceeds the
+  // maxima, or when it is a P bundle and no intra bundle went out in this
+  // session yet: the receiver starts each session afresh and could not
+  // decode it (it would count its frames undecodable until the next intra).
   bool SendBundle(const EncodedBundle& bundle, Micros now, Outbox* out);
   // Sends Bye (if open) and returns to kIdle.
   void Close(const std::string& reason, Micros now, Outbox* out);
@@ -81,6 +84,7 @@ class SenderSession {
   Micros last_sent_ = 0;
   Micros last_heard_ = 0;
   uint64_t tx_sequence_ = 0;   // sealed envelope sequence, this session
+  bool intra_sent_ = false;    // an intra bundle went out this session
   uint64_t peer_send_time_ = 0;
   Micros rtt_us_ = -1;
   ReplayWindow rx_window_;

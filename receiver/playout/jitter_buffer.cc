@@ -21,6 +21,8 @@ void JitterBuffer::Reset() {
   history_next_ = 0;
   released_count_ = 0;
   released_next_ = 0;
+  lost_.fill(Range{});
+  lost_next_ = 0;
   base_us_ = 0;
   delay_us_ = config_.initial_delay_us;
 }
@@ -37,6 +39,31 @@ bool JitterBuffer::RecentlyReleased(int64_t first) const {
     if (released_[i] == first) return true;
   }
   return false;
+}
+
+void JitterBuffer::RememberReleased(int64_t first) {
+  released_[released_next_] = first;
+  released_next_ = (released_next_ + 1) % kHistory;
+  released_count_ = std::min(released_count_ + 1, kHistory);
+}
+
+uint64_t JitterBuffer::TakeDeclaredLost(int64_t first, int64_t end) {
+  uint64_t taken = 0;
+  for (Range& r : lost_) {
+    const int64_t lo = std::max(r.begin, first);
+    const int64_t hi = std::min(r.end, end);
+    if (lo >= hi) continue;
+    taken += static_cast<uint64_t>(hi - lo);
+    // Keep the part before [first, end); a part after it (a bundle inside a
+    // longer gap) goes into the slot of the oldest range.
+    const Range after{hi, r.end};
+    r.end = lo;
+    if (after.begin < after.end) {
+      lost_[lost_next_] = after;
+      lost_next_ = (lost_next_ + 1) % kHistory;
+    }
+  }
+  return taken;
 }
 
 void JitterBuffer::UpdateTiming(Micros transit, Micros now) {
@@ -75,8 +102,11 @@ void JitterBuffer::Push(EncodedBundle bundle, Micros arrival_us) {
       counters_.frames_duplicate += bundle.frame_count;
     } else {
       // Its frames were already given up as lost: it missed its deadline.
-      // Allow for this much lateness from now on.
+      // They are late, not lost, and a second copy is a duplicate.
+      counters_.frames_lost -= TakeDeclaredLost(first, end);
       counters_.frames_late += bundle.frame_count;
+      RememberReleased(first);
+      // Allow for this much lateness from now on.
       if (has_timing()) {
         const Micros lateness = transit - offset_us();
         if (lateness > 0) {
@@ -84,7 +114,6 @@ void JitterBuffer::Push(EncodedBundle bundle, Micros arrival_us) {
         }
       }
     }
-    (void)end;
     return;
   }
   if (pending_.count(first) != 0) {
@@ -109,6 +138,8 @@ void JitterBuffer::PopReady(Micros now, std::vector<ReleasedBundle>* out) {
       const bool deadline_passed = now >= missing_capture + offset_us();
       if (!deadline_passed && pending_.size() <= config_.capacity) break;
       counters_.frames_lost += static_cast<uint64_t>(first - next_frame_);
+      lost_[lost_next_] = Range{next_frame_, first};
+      lost_next_ = (lost_next_ + 1) % kHistory;
       next_frame_ = first;
       gap_pending_ = true;
     }
@@ -116,9 +147,7 @@ void JitterBuffer::PopReady(Micros now, std::vector<ReleasedBundle>* out) {
     r.after_gap = gap_pending_;
     gap_pending_ = false;
     next_frame_ = first + b.frame_count;
-    released_[released_next_] = first;
-    released_next_ = (released_next_ + 1) % kHistory;
-    released_count_ = std::min(released_count_ + 1, kHistory);
+    RememberReleased(first);
     r.bundle = std::move(head->second.bundle);
     pending_.erase(head);
     out->push_back(std::move(r));

@@ -22,6 +22,12 @@
 // next released bundle is flagged `after_gap` so the decoder path can
 // resynchronise at an intra frame.
 //
+// Each frame is counted once: received (in time), lost (never arrived),
+// late (arrived after its gap was given up) or duplicate. A bundle that
+// turns up after its frames were declared lost moves them from lost to
+// late: it did arrive, after a stall or a reordering longer than the
+// allowance. A second copy of it is a duplicate.
+//
 // Memory is bounded: at most `capacity` bundles are held (beyond that the
 // oldest gap is declared lost at once) and fixed-size histories.
 //
@@ -83,6 +89,9 @@ class JitterBuffer {
   int64_t Unwrap(uint32_t frame) const;
   void UpdateTiming(Micros transit, Micros now);
   bool RecentlyReleased(int64_t first) const;
+  void RememberReleased(int64_t first);
+  // Frames of [first, end) declared lost before; forgets them (they arrived).
+  uint64_t TakeDeclaredLost(int64_t first, int64_t end);
 
   JitterBufferConfig config_;
   std::map<int64_t, Entry> pending_;
@@ -95,9 +104,14 @@ class JitterBuffer {
   Micros base_us_ = 0;
   Micros delay_us_;
   Micros last_update_us_ = 0;
-  std::array<int64_t, kHistory> released_{};  // first frames released recently
+  std::array<int64_t, kHistory> released_{};  // first frames released (or late) recently
   size_t released_next_ = 0;
   size_t released_count_ = 0;
+  struct Range {
+    int64_t begin = 0, end = 0;  // frames [begin, end), unwrapped
+  };
+  std::array<Range, kHistory> lost_{};  // gaps declared lost recently
+  size_t lost_next_ = 0;
   Counters counters_;
 };
 

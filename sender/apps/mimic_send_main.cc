@@ -203,6 +203,7 @@ StatusOr<int> Run(const Options& o) {
   // face, so one missed frame does not flood the log.
   constexpr int kLostFrames = 5;
   int missed_in_row = 0;
+  uint64_t session_generation = 0;
   bool face_lost = false;
   const std::string preview_title = "Mimic - you (" + o.name + ")";
   while (!g_stop) {
@@ -256,6 +257,16 @@ StatusOr<int> Run(const Options& o) {
     }
 
     MotorFrame mf{frame_number++, frame.capture_time, y};
+    // A new session (the receiver joined, restarted, or came back after a
+    // timeout) starts afresh: its first bundle must be intra, or the far
+    // side skips up to a second of frames as undecodable.
+    if (link) {
+      const uint64_t generation = link->snapshot().session_generation;
+      if (generation != session_generation) {
+        session_generation = generation;
+        encoder.ForceIntra();
+      }
+    }
     for (EncodedBundle& b : encoder.Push(mf)) {
       if (link) link->PushBundle(std::move(b));
     }

@@ -360,5 +360,31 @@ TEST_F(KeyedSessionTest, ForgedAlteredAndReplayedPacketsAreRejectedAndCounted) {
   EXPECT_EQ(p.bundles.size(), 1u);
 }
 
+TEST(SessionTest, ANewSessionSendsNoPBundleBeforeItsFirstIntra) {
+  Pair p;
+  p.sender.Start(p.now, &p.to_receiver);
+  p.Pump();
+  ASSERT_EQ(p.sender.state(), SenderSession::State::kOpen);
+  EncodedBundle pb = Bundle(10);
+  pb.starts_with_intra = false;
+  // The receiver starts every session afresh: it could not decode this.
+  EXPECT_FALSE(p.sender.SendBundle(pb, p.now, &p.to_receiver));
+  EXPECT_TRUE(p.sender.SendBundle(Bundle(12), p.now, &p.to_receiver));
+  pb.first_frame = 14;
+  EXPECT_TRUE(p.sender.SendBundle(pb, p.now, &p.to_receiver));
+  p.Pump();
+  ASSERT_EQ(p.bundles.size(), 2u);
+  // The receiver restarts: the next session again waits for an intra bundle.
+  p.receiver = std::make_unique<ReceiverSession>(SessionConfig{});
+  pb.first_frame = 16;
+  EXPECT_TRUE(p.sender.SendBundle(pb, p.now, &p.to_receiver));  // still the old session
+  p.Pump();  // unknown session -> Bye -> Hello -> Accept
+  ASSERT_EQ(p.sender.state(), SenderSession::State::kOpen);
+  ASSERT_EQ(p.sender.session_generation(), 2u);
+  pb.first_frame = 18;
+  EXPECT_FALSE(p.sender.SendBundle(pb, p.now, &p.to_receiver));
+  EXPECT_TRUE(p.sender.SendBundle(Bundle(20), p.now, &p.to_receiver));
+}
+
 }  // namespace
 }  // namespace mimic

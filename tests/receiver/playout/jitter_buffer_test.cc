@@ -74,10 +74,56 @@ TEST(JitterBufferTest, GapIsWaitedForUntilItsPlayoutTimeThenDeclaredLost) {
   EXPECT_EQ(out[0].bundle.first_frame, 6u);
   EXPECT_TRUE(out[0].after_gap);
   EXPECT_EQ(jb.counters().frames_lost, 3u);
-  // The lost bundle turning up now is late, not received.
+  // The lost bundle turning up now is late, not received, and no longer lost.
   jb.Push(B(3), deadline + 10'000);
   EXPECT_EQ(jb.counters().frames_late, 3u);
+  EXPECT_EQ(jb.counters().frames_lost, 0u);
   EXPECT_EQ(jb.counters().frames_received, 6u);
+}
+
+TEST(JitterBufferTest, EveryFrameIsCountedOnceAfterAStallThatReorders) {
+  // A 387 ms stall holds bundles 3..12 (one frame each); they come out in
+  // reverse, so the newest is at the head first and the gap before it is
+  // given up; the rest then arrive late. Each frame lands in one counter.
+  JitterBuffer jb;
+  const Micros net = 5'000;
+  std::vector<ReleasedBundle> out;
+  for (uint32_t f = 0; f < 3; ++f) {
+    jb.Push(B(f, 1), B(f, 1).capture_time_us + net);
+    jb.PopReady(B(f, 1).capture_time_us + net, &out);
+  }
+  const Micros burst = B(3, 1).capture_time_us + 387'000;
+  for (uint32_t f = 12; f >= 3; --f) {
+    jb.Push(B(f, 1), burst);
+    jb.PopReady(burst, &out);
+  }
+  jb.Push(B(5, 1), burst + 1'000);  // a second copy of a late one
+  for (uint32_t f = 13; f < 20; ++f) {
+    jb.Push(B(f, 1), B(f, 1).capture_time_us + net);
+    jb.PopReady(B(f, 1).capture_time_us + net, &out);
+  }
+  const Counters& c = jb.counters();
+  EXPECT_EQ(c.frames_lost, 0u);  // every frame arrived
+  EXPECT_EQ(c.frames_late, 9u);  // 3..11, after 12 was released
+  EXPECT_EQ(c.frames_duplicate, 1u);
+  EXPECT_EQ(c.frames_received, 11u);  // 0..2, 12, 13..19
+  EXPECT_EQ(c.frames_lost + c.frames_late + c.frames_received, 20u);
+}
+
+TEST(JitterBufferTest, ALateBundleInsideALongerGapLeavesTheRestLost) {
+  JitterBuffer jb;
+  std::vector<ReleasedBundle> out;
+  jb.Push(B(0), B(0).capture_time_us + 10'000);
+  jb.Push(B(12), B(12).capture_time_us + 10'000);  // 3..11 missing
+  jb.PopReady(B(12).capture_time_us + 500'000, &out);
+  ASSERT_EQ(jb.counters().frames_lost, 9u);
+  jb.Push(B(6), B(12).capture_time_us + 600'000);  // the middle bundle, late
+  EXPECT_EQ(jb.counters().frames_lost, 6u);
+  EXPECT_EQ(jb.counters().frames_late, 3u);
+  jb.Push(B(9), B(12).capture_time_us + 600'000);
+  jb.Push(B(3), B(12).capture_time_us + 600'000);
+  EXPECT_EQ(jb.counters().frames_lost, 0u);
+  EXPECT_EQ(jb.counters().frames_late, 9u);
 }
 
 TEST(JitterBufferTest, LatePacketGrowsTheDelayAndCalmShrinksItSlowly) {

@@ -2,6 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include "common/codec/motor_codec.h"
+#include "common/transport/receiver_session.h"
+#include "common/transport/sender_session.h"
+#include "receiver/playout/motor_bundle_decoder.h"
 #include "tests/receiver/playout/raw_test_codec.h"
 
 namespace mimic {
@@ -93,6 +97,78 @@ TEST(PlayoutPipelineTest, CorruptPayloadIsSkippedAndCounted) {
   pipe.Render(300'000);
   EXPECT_EQ(pipe.counters().frames_undecodable, 3u);
   EXPECT_GT(pipe.buffered_frames(), 0u);  // the good bundle decoded
+}
+
+// The demo's "29 frames undecodable, 0 lost, 0 late": the sender had been
+// encoding for 387 ms when the receiver's session opened, so the stream it
+// joined was mid-way between intra frames. Its P frames reached a receiver
+// that starts every session afresh. Now the sender session holds P bundles
+// back until the session's first intra, and mimic-send forces one when a
+// session opens, so nothing the receiver gets is undecodable.
+struct JoinedMidStream {
+  Counters counters;
+  uint64_t frames_sent = 0;
+};
+JoinedMidStream JoinMidStream(bool force_intra_on_new_session) {
+  const PeerAddress tx_addr = *ParsePeerAddress("10.0.0.1", 4000);
+  const PeerAddress rx_addr = *ParsePeerAddress("10.0.0.2", 5004);
+  SenderSession sender({}, rx_addr);
+  ReceiverSession receiver({});
+  PlayoutPipeline pipe(std::make_unique<MotorBundleDecoder>());
+  MotorEncoder encoder(MotorCodecConfig::LowLatency());  // intra every 30 frames
+  Outbox to_rx, to_tx;
+  std::vector<EncodedBundle> bundles;
+  JoinedMidStream result;
+  uint64_t generation = 0;
+  const Micros t0 = 1'000'000;
+  for (uint32_t n = 0; n < 90; ++n) {
+    const Micros now = t0 + static_cast<Micros>(n) * kInterval;
+    if (n == 12) sender.Start(now, &to_rx);  // 387 ms after the first frame
+    for (int round = 0; round < 3; ++round) {
+      for (auto& o : to_rx) {
+        receiver.OnDatagram(tx_addr, o.bytes, now, &to_tx, &bundles);
+        for (const SessionEvent& e : receiver.TakeEvents()) pipe.OnSessionEvent(e, now);
+      }
+      to_rx.clear();
+      for (auto& o : to_tx) sender.OnDatagram(rx_addr, o.bytes, now, &to_rx);
+      to_tx.clear();
+    }
+    if (force_intra_on_new_session && sender.session_generation() != generation) {
+      generation = sender.session_generation();
+      encoder.ForceIntra();
+    }
+    MotorFrame f;
+    f.frame_number = n;
+    f.capture_time_us = now;
+    f.motor[kJawOpen] = 0.5f + 0.3f * std::sin(0.3f * static_cast<float>(n));
+    for (const EncodedBundle& b : encoder.Push(f)) {
+      if (sender.SendBundle(b, now, &to_rx)) result.frames_sent += b.frame_count;
+    }
+    for (auto& o : to_rx) receiver.OnDatagram(tx_addr, o.bytes, now + 5'000, &to_tx, &bundles);
+    to_rx.clear();
+    for (EncodedBundle& b : bundles) pipe.PushBundle(std::move(b), now + 5'000);
+    bundles.clear();
+    pipe.Render(now + 5'000);
+  }
+  pipe.Render(t0 + 100 * kInterval + 500'000);
+  result.counters = pipe.counters();
+  return result;
+}
+
+TEST(PlayoutPipelineTest, AReceiverThatJoinsMidStreamGetsNoUndecodableFrames) {
+  // The sender app as it was (no intra on a new session): frames 12..29
+  // are held back at the sender instead of skipped as undecodable.
+  const JoinedMidStream plain = JoinMidStream(false);
+  EXPECT_EQ(plain.counters.frames_undecodable, 0u);
+  EXPECT_EQ(plain.counters.frames_lost, 0u);
+  EXPECT_EQ(plain.frames_sent, 60u);  // from the intra at frame 30
+  EXPECT_EQ(plain.counters.frames_received, 60u);
+  // As mimic-send does now: the session's first frame is intra.
+  const JoinedMidStream forced = JoinMidStream(true);
+  EXPECT_EQ(forced.counters.frames_undecodable, 0u);
+  EXPECT_EQ(forced.counters.frames_lost, 0u);
+  EXPECT_GE(forced.frames_sent, 77u);
+  EXPECT_EQ(forced.counters.frames_received, forced.frames_sent);
 }
 
 }  // namespace
