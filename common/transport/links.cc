@@ -8,6 +8,46 @@ namespace mimic {
 
 namespace asio = boost::asio;
 
+// ---- SessionLink ----
+
+SessionLink::SessionLink(asio::io_context& io, std::unique_ptr<UdpEndpoint> endpoint,
+                         const Clock& clock)
+    : io_(io), endpoint_(std::move(endpoint)), clock_(clock), timer_(io) {}
+
+SessionLink::~SessionLink() = default;
+
+void SessionLink::Tick() {
+  if (stopped_) return;
+  BeforeTick();
+  Outbox out;
+  SessionTimer(clock_.NowMicros(), &out);
+  Flush(out);
+  timer_.expires_after(std::chrono::microseconds(kLinkTickUs));
+  timer_.async_wait([this](const boost::system::error_code& ec) {
+    if (!ec) Tick();
+  });
+}
+
+void SessionLink::Stop(const std::string& reason) {
+  asio::post(io_, [this, reason] {
+    if (stopped_) return;
+    Outbox out;
+    SessionClose(reason, clock_.NowMicros(), &out);
+    Flush(out);
+    stopped_ = true;
+    timer_.cancel();
+  });
+}
+
+void SessionLink::Flush(Outbox& out) {
+  for (auto& o : out) endpoint_->Send(o.to, std::move(o.bytes));
+  out.clear();
+  const Micros now = clock_.NowMicros();
+  for (const auto& e : TakeSessionEvents()) HandleEvent(e, now);
+  std::lock_guard<std::mutex> lock(mu_);
+  Publish();
+}
+
 // ---- SenderLink ----
 
 StatusOr<std::unique_ptr<SenderLink>> SenderLink::Create(asio::io_context& io,
@@ -26,11 +66,8 @@ StatusOr<std::unique_ptr<SenderLink>> SenderLink::Create(asio::io_context& io,
 
 SenderLink::SenderLink(asio::io_context& io, std::unique_ptr<UdpEndpoint> endpoint,
                        SenderLinkOptions options, const Clock& clock)
-    : io_(io),
-      endpoint_(std::move(endpoint)),
-      clock_(clock),
-      session_(std::move(options.session), options.receiver),
-      timer_(io) {
+    : SessionLink(io, std::move(endpoint), clock),
+      session_(std::move(options.session), options.receiver) {
   snapshot_.local = endpoint_->local();
 }
 
@@ -50,17 +87,6 @@ void SenderLink::Start() {
   });
 }
 
-void SenderLink::Tick() {
-  if (stopped_) return;
-  Outbox out;
-  session_.OnTimer(clock_.NowMicros(), &out);
-  Flush(out);
-  timer_.expires_after(std::chrono::microseconds(kLinkTickUs));
-  timer_.async_wait([this](const boost::system::error_code& ec) {
-    if (!ec) Tick();
-  });
-}
-
 void SenderLink::PushBundle(EncodedBundle bundle) {
   asio::post(io_, [this, b = std::move(bundle)] {
     if (stopped_) return;
@@ -70,28 +96,7 @@ void SenderLink::PushBundle(EncodedBundle bundle) {
   });
 }
 
-void SenderLink::Stop(const std::string& reason) {
-  asio::post(io_, [this, reason] {
-    if (stopped_) return;
-    Outbox out;
-    session_.Close(reason, clock_.NowMicros(), &out);
-    Flush(out);
-    stopped_ = true;
-    timer_.cancel();
-  });
-}
-
-void SenderLink::Flush(Outbox& out) {
-  for (auto& o : out) endpoint_->Send(o.to, std::move(o.bytes));
-  out.clear();
-  for (const auto& e : session_.TakeEvents()) {
-    if (on_event_) on_event_(e);
-  }
-  Publish();
-}
-
 void SenderLink::Publish() {
-  std::lock_guard<std::mutex> lock(mu_);
   snapshot_.state = session_.state();
   snapshot_.session_id = session_.session_id();
   snapshot_.session_generation = session_.session_generation();
@@ -118,11 +123,7 @@ StatusOr<std::unique_ptr<ReceiverLink>> ReceiverLink::Create(asio::io_context& i
 
 ReceiverLink::ReceiverLink(asio::io_context& io, std::unique_ptr<UdpEndpoint> endpoint,
                            ReceiverLinkOptions options, const Clock& clock)
-    : io_(io),
-      endpoint_(std::move(endpoint)),
-      clock_(clock),
-      session_(std::move(options.session)),
-      timer_(io) {
+    : SessionLink(io, std::move(endpoint), clock), session_(std::move(options.session)) {
   snapshot_.local = endpoint_->local();
 }
 
@@ -147,30 +148,9 @@ void ReceiverLink::Start() {
   });
 }
 
-void ReceiverLink::Tick() {
-  if (stopped_) return;
-  {
-    std::lock_guard<std::mutex> lock(mu_);
-    session_.SetPlayoutCounters(playout_pending_);
-  }
-  Outbox out;
-  session_.OnTimer(clock_.NowMicros(), &out);
-  Flush(out);
-  timer_.expires_after(std::chrono::microseconds(kLinkTickUs));
-  timer_.async_wait([this](const boost::system::error_code& ec) {
-    if (!ec) Tick();
-  });
-}
-
-void ReceiverLink::Stop(const std::string& reason) {
-  asio::post(io_, [this, reason] {
-    if (stopped_) return;
-    Outbox out;
-    session_.Close(reason, &out);
-    Flush(out);
-    stopped_ = true;
-    timer_.cancel();
-  });
+void ReceiverLink::BeforeTick() {
+  std::lock_guard<std::mutex> lock(mu_);
+  session_.SetPlayoutCounters(playout_pending_);
 }
 
 void ReceiverLink::SetPlayoutCounters(const Counters& playout) {
@@ -178,18 +158,7 @@ void ReceiverLink::SetPlayoutCounters(const Counters& playout) {
   playout_pending_ = playout;
 }
 
-void ReceiverLink::Flush(Outbox& out) {
-  for (auto& o : out) endpoint_->Send(o.to, std::move(o.bytes));
-  out.clear();
-  const Micros now = clock_.NowMicros();
-  for (const auto& e : session_.TakeEvents()) {
-    if (on_event_) on_event_(e, now);
-  }
-  Publish();
-}
-
 void ReceiverLink::Publish() {
-  std::lock_guard<std::mutex> lock(mu_);
   snapshot_.state = session_.state();
   snapshot_.session_id = session_.session_id();
   snapshot_.peer = session_.peer();

@@ -40,6 +40,45 @@ namespace mimic {
 
 inline constexpr Micros kLinkTickUs = 20'000;
 
+// What both links share: the endpoint, the 20 ms timer, Stop, and the rule
+// that every io-thread handler ends with Flush: send the session's outbox,
+// hand its events to the app, publish a snapshot. The session itself and
+// its snapshot live in the derived link, reached through the hooks below
+// (all called on the io thread).
+class SessionLink {
+ public:
+  virtual ~SessionLink();
+  SessionLink(const SessionLink&) = delete;
+  SessionLink& operator=(const SessionLink&) = delete;
+
+  // Says Bye (if a session is open) and stops the timer; safe from any thread.
+  void Stop(const std::string& reason);
+
+ protected:
+  SessionLink(boost::asio::io_context& io, std::unique_ptr<UdpEndpoint> endpoint,
+              const Clock& clock);
+
+  // The session's timers now, then again every kLinkTickUs until Stop.
+  void Tick();
+  void Flush(Outbox& out);
+
+  virtual void BeforeTick() {}
+  virtual void SessionTimer(Micros now, Outbox* out) = 0;
+  virtual void SessionClose(const std::string& reason, Micros now, Outbox* out) = 0;
+  virtual std::vector<SessionEvent> TakeSessionEvents() = 0;
+  virtual void HandleEvent(const SessionEvent& event, Micros now) = 0;
+  virtual void Publish() = 0;  // under mu_
+
+  boost::asio::io_context& io_;
+  std::unique_ptr<UdpEndpoint> endpoint_;
+  const Clock& clock_;
+  bool stopped_ = false;  // io thread only
+  mutable std::mutex mu_;  // guards the derived link's snapshot
+
+ private:
+  boost::asio::steady_timer timer_;
+};
+
 struct SenderLinkOptions {
   std::string bind_host = "0.0.0.0";  // "::" for IPv6
   uint16_t bind_port = 0;             // 0 = ephemeral
@@ -47,7 +86,7 @@ struct SenderLinkOptions {
   SessionConfig session;
 };
 
-class SenderLink {
+class SenderLink final : public SessionLink {
  public:
   struct Snapshot {
     SenderSession::State state = SenderSession::State::kIdle;
@@ -66,31 +105,30 @@ class SenderLink {
   static StatusOr<std::unique_ptr<SenderLink>> Create(boost::asio::io_context& io,
                                                       SenderLinkOptions options,
                                                       const Clock& clock);
-  ~SenderLink();
+  ~SenderLink() override;
 
   // Set before Start; called on the io thread for every session event.
   void set_event_handler(EventHandler handler) { on_event_ = std::move(handler); }
   void Start();
   void PushBundle(EncodedBundle bundle);
-  void Stop(const std::string& reason);
   Snapshot snapshot() const;
 
  private:
   SenderLink(boost::asio::io_context& io, std::unique_ptr<UdpEndpoint> endpoint,
              SenderLinkOptions options, const Clock& clock);
-  void Tick();
-  void Flush(Outbox& out);
-  void Publish();
+  void SessionTimer(Micros now, Outbox* out) override { session_.OnTimer(now, out); }
+  void SessionClose(const std::string& reason, Micros now, Outbox* out) override {
+    session_.Close(reason, now, out);
+  }
+  std::vector<SessionEvent> TakeSessionEvents() override { return session_.TakeEvents(); }
+  void HandleEvent(const SessionEvent& event, Micros) override {
+    if (on_event_) on_event_(event);
+  }
+  void Publish() override;
 
-  boost::asio::io_context& io_;
-  std::unique_ptr<UdpEndpoint> endpoint_;
-  const Clock& clock_;
   SenderSession session_;
-  boost::asio::steady_timer timer_;
   EventHandler on_event_;
   uint64_t dropped_ = 0;
-  bool stopped_ = false;
-  mutable std::mutex mu_;
   Snapshot snapshot_;  // guarded by mu_
 };
 
@@ -100,7 +138,7 @@ struct ReceiverLinkOptions {
   SessionConfig session;
 };
 
-class ReceiverLink {
+class ReceiverLink final : public SessionLink {
  public:
   struct Snapshot {
     ReceiverSession::State state = ReceiverSession::State::kListening;
@@ -117,13 +155,12 @@ class ReceiverLink {
   static StatusOr<std::unique_ptr<ReceiverLink>> Create(boost::asio::io_context& io,
                                                         ReceiverLinkOptions options,
                                                         const Clock& clock);
-  ~ReceiverLink();
+  ~ReceiverLink() override;
 
   // Set both before Start.
   void set_bundle_handler(BundleHandler h) { on_bundle_ = std::move(h); }
   void set_event_handler(EventHandler h) { on_event_ = std::move(h); }
   void Start();
-  void Stop(const std::string& reason);
   // The playout's counters, reported to the sender in keepalives.
   void SetPlayoutCounters(const Counters& playout);
   Snapshot snapshot() const;
@@ -131,19 +168,21 @@ class ReceiverLink {
  private:
   ReceiverLink(boost::asio::io_context& io, std::unique_ptr<UdpEndpoint> endpoint,
                ReceiverLinkOptions options, const Clock& clock);
-  void Tick();
-  void Flush(Outbox& out);
-  void Publish();
+  // The playout's latest counters go into the session's next keepalive.
+  void BeforeTick() override;
+  void SessionTimer(Micros now, Outbox* out) override { session_.OnTimer(now, out); }
+  void SessionClose(const std::string& reason, Micros, Outbox* out) override {
+    session_.Close(reason, out);
+  }
+  std::vector<SessionEvent> TakeSessionEvents() override { return session_.TakeEvents(); }
+  void HandleEvent(const SessionEvent& event, Micros now) override {
+    if (on_event_) on_event_(event, now);
+  }
+  void Publish() override;
 
-  boost::asio::io_context& io_;
-  std::unique_ptr<UdpEndpoint> endpoint_;
-  const Clock& clock_;
   ReceiverSession session_;
-  boost::asio::steady_timer timer_;
   BundleHandler on_bundle_;
   EventHandler on_event_;
-  bool stopped_ = false;
-  mutable std::mutex mu_;
   Snapshot snapshot_;         // guarded by mu_
   Counters playout_pending_;  // guarded by mu_
 };

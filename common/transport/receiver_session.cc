@@ -150,14 +150,7 @@ void ReceiverSession::OnDatagram(const PeerAddress& from, std::string_view bytes
     if (!m.has_bye()) MaybeByeUnknown(from, sid, now, out);
     return;
   }
-  if (dd.sealed) {
-    if (!rx_window_.Check(dd.seal_sequence)) {
-      counters_.Reject(RejectReason::kReplay);
-      return;
-    }
-    rx_window_.Mark(dd.seal_sequence);
-  }
-  ++counters_.datagrams_received;
+  if (!AcceptInSession(dd, &rx_window_, &counters_)) return;
   last_heard_ = now;
   if (m.has_bye()) {
     Emit(SessionEventKind::kClosedByPeer, m.bye().reason());

@@ -133,14 +133,7 @@ void SenderSession::OnDatagram(const PeerAddress& from, std::string_view bytes, 
         counters_.Reject(RejectReason::kWrongSession);
         return;
       }
-      if (dd.sealed) {
-        if (!rx_window_.Check(dd.seal_sequence)) {
-          counters_.Reject(RejectReason::kReplay);
-          return;
-        }
-        rx_window_.Mark(dd.seal_sequence);
-      }
-      ++counters_.datagrams_received;
+      if (!AcceptInSession(dd, &rx_window_, &counters_)) return;
       last_heard_ = now;
       if (m.has_bye()) {
         Emit(SessionEventKind::kClosedByPeer, m.bye().reason());

@@ -13,6 +13,18 @@ void QueueDatagram(const wire::Datagram& message, const SessionKey* key, Directi
   ++counters->datagrams_sent;
 }
 
+bool AcceptInSession(const DecodedDatagram& datagram, ReplayWindow* window, Counters* counters) {
+  if (datagram.sealed) {
+    if (!window->Check(datagram.seal_sequence)) {
+      counters->Reject(RejectReason::kReplay);
+      return false;
+    }
+    window->Mark(datagram.seal_sequence);
+  }
+  ++counters->datagrams_received;
+  return true;
+}
+
 const char* SessionEventName(SessionEventKind kind) {
   switch (kind) {
     case SessionEventKind::kConnected: return "connected";

@@ -61,6 +61,15 @@ void QueueDatagram(const wire::Datagram& message, const SessionKey* key, Directi
                    uint64_t seal_session_id, uint64_t seal_sequence, const PeerAddress& to,
                    Outbox* out, Counters* counters);
 
+struct DecodedDatagram;  // datagram.h
+
+// The last check both session state machines make on a datagram of their
+// open session, after its session id matched: a sealed one's envelope
+// sequence must be new to `window` (security.md, "Replay protection") or it
+// is dropped and counted as kReplay; a new one is marked only now, after
+// its tag verified. Counts a datagram that passes as received. True = use it.
+bool AcceptInSession(const DecodedDatagram& datagram, ReplayWindow* window, Counters* counters);
+
 enum class SessionEventKind {
   kConnected,        // a session opened (both roles)
   kPeerLost,         // no datagram from the peer for peer_timeout_us
