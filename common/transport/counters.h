@@ -32,6 +32,11 @@ struct Counters {
   uint64_t datagrams_received = 0;
   uint64_t datagrams_sent = 0;
   uint64_t bundles_received = 0;  // FramePackets delivered to the playout
+  // Bytes of the datagrams that passed every check (UDP payloads, no IP/UDP
+  // headers) and of the codec payloads in their FramePackets: what a live
+  // bitrate is computed from (mimic-bitrate --counters).
+  uint64_t bytes_received = 0;
+  uint64_t payload_bytes_received = 0;
   // Playout, in frames.
   uint64_t frames_received = 0;   // distinct frames that arrived in time
   uint64_t frames_lost = 0;       // never arrived before their playout time

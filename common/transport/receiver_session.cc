@@ -151,6 +151,7 @@ void ReceiverSession::OnDatagram(const PeerAddress& from, std::string_view bytes
     return;
   }
   if (!AcceptInSession(dd, &rx_window_, &counters_)) return;
+  counters_.bytes_received += bytes.size();
   last_heard_ = now;
   if (m.has_bye()) {
     Emit(SessionEventKind::kClosedByPeer, m.bye().reason());
@@ -162,6 +163,7 @@ void ReceiverSession::OnDatagram(const PeerAddress& from, std::string_view bytes
     return;
   }
   ++counters_.bundles_received;
+  counters_.payload_bytes_received += m.frames().payload().size();
   // A bundle that leaves its interval out (wire v2) is spaced at the rate
   // the Hello announced; that rate was validated, so the interval is in range.
   bundles->push_back(BundleFromPacket(m.frames(), NominalFrameIntervalUs(peer_frame_rate_)));

@@ -331,12 +331,16 @@ class MotionStats {
   Micros max_gap_at_ = 0;
 };
 
+// The stats file: rewritten (atomically) once a second while running, with
+// "final": false, and once more at exit with "final": true, so a live reader
+// (mimic-bitrate --counters FILE --follow) always sees a whole file.
 Status WriteStats(const std::string& path, const Counters& c, const LatencyStats& latency,
                   const LatencyBreakdown& parts, const MotionStats& motion,
-                  int64_t frames_rendered, double seconds, Micros start) {
-  char buf[2560];
+                  int64_t frames_rendered, double seconds, Micros start, bool final) {
+  char buf[2816];
   std::snprintf(buf, sizeof(buf),
-                "{\n  \"frames_rendered\": %lld,\n  \"seconds\": %.3f,\n"
+                "{\n  \"final\": %s,\n  \"frames_rendered\": %lld,\n  \"seconds\": %.3f,\n"
+                "  \"bytes_received\": %llu,\n  \"payload_bytes_received\": %llu,\n"
                 "  \"datagrams_received\": %llu,\n  \"bundles_received\": %llu,\n"
                 "  \"frames_received\": %llu,\n  \"frames_lost\": %llu,\n"
                 "  \"frames_late\": %llu,\n  \"frames_duplicate\": %llu,\n"
@@ -350,7 +354,9 @@ Status WriteStats(const std::string& path, const Counters& c, const LatencyStats
                 "  \"render_p95_ms\": %.3f,\n  \"muscle_range\": %.4f,\n"
                 "  \"max_frame_gap_ms\": %.3f,\n  \"max_frame_gap_at_s\": %.3f,\n"
                 "  \"frames_not_shown\": %llu\n}\n",
-                static_cast<long long>(frames_rendered), seconds,
+                final ? "true" : "false", static_cast<long long>(frames_rendered), seconds,
+                static_cast<unsigned long long>(c.bytes_received),
+                static_cast<unsigned long long>(c.payload_bytes_received),
                 static_cast<unsigned long long>(c.datagrams_received),
                 static_cast<unsigned long long>(c.bundles_received),
                 static_cast<unsigned long long>(c.frames_received),
@@ -423,6 +429,7 @@ StatusOr<int> Run(const Options& o) {
   Micros next = start;
   Micros last_render = start;
   Micros last_status = start;
+  Micros last_stats = start;
   int64_t rendered = 0;
   bool started = false;
   int64_t written = 0;
@@ -502,6 +509,13 @@ StatusOr<int> Run(const Options& o) {
       std::fflush(stdout);
     }
     ++rendered;
+    if (!o.stats_json.empty() && shown - last_stats >= 1'000'000) {
+      last_stats = shown;
+      const LatencyBreakdown now_parts{o.playout, feed->transit_base_us(), feed->transit(),
+                                       feed->playout_delay_us(), &render_time, frames_not_shown};
+      MIMIC_RETURN_IF_ERROR(WriteStats(o.stats_json, feed->counters(), latency, now_parts, motion,
+                                       rendered, (shown - start) / 1e6, start, false));
+    }
     if (shown - last_status >= 5'000'000) {
       last_status = shown;
       MIMIC_LOG_INFO("%s | latency p95 %.1f ms", feed->StatusLine().c_str(),
@@ -523,7 +537,8 @@ StatusOr<int> Run(const Options& o) {
                  latency.PercentileMs(50), latency.PercentileMs(95));
   if (!o.stats_json.empty()) {
     MIMIC_RETURN_IF_ERROR(
-        WriteStats(o.stats_json, final_counters, latency, parts, motion, rendered, seconds, start));
+        WriteStats(o.stats_json, final_counters, latency, parts, motion, rendered, seconds, start,
+                   true));
   }
   return g_stop ? kExitInterrupted : kExitOk;
 }
@@ -553,7 +568,8 @@ int main(int argc, char** argv) {
   flags.AddString("out-video", &o.out_video, "write the rendered face to a video (ffmpeg)",
                   "FILE");
   flags.AddString("out-frames", &o.out_frames, "write every rendered frame as PNG", "DIR");
-  flags.AddString("stats-json", &o.stats_json, "write counters and latency at exit", "FILE");
+  flags.AddString("stats-json", &o.stats_json,
+                  "write counters and latency to FILE every second and at exit", "FILE");
   flags.AddBool("expressions", &o.expressions,
                 "print the nearest expression and confidence as JSON lines");
   flags.AddDouble("fps", &o.fps, "render rate");

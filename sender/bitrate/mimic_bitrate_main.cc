@@ -2,11 +2,15 @@
 // over a recording (or the scripted performance) and reports payload and
 // wire bitrates, bits per frame and per control, the intra share and the
 // reconstruction error; optionally the H.264 bitrate of a video for
-// comparison. Writes JSON and a PNG plot of bitrate over time.
+// comparison. Writes JSON and a PNG plot of bitrate over time. With
+// --counters FILE it reads a running receiver's stats file instead.
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <optional>
 #include <string>
+#include <thread>
 
 #include "common/base/file.h"
 #include "common/base/flags.h"
@@ -14,6 +18,7 @@
 #include "common/codec/motor_recording.h"
 #include "sender/bitrate/bitrate_report.h"
 #include "sender/bitrate/h264_reference.h"
+#include "sender/bitrate/live_counters.h"
 #include "sender/bitrate/scripted_performance.h"
 #include "sender/viz/line_chart.h"
 
@@ -116,6 +121,47 @@ std::string ReportJson(const std::string& input, const MotorCodecConfig& config,
   return j + "}\n";
 }
 
+// --counters FILE: the receiver rewrites FILE once a second; one read gives
+// the totals and the average rate of its run, --follow a line per rewrite
+// with the rate since the previous one.
+StatusOr<int> FollowCounters(const std::string& path, bool follow, int64_t lines) {
+  if (lines < 0) return InvalidArgument("--lines must be >= 0");
+  if (!follow) {
+    MIMIC_ASSIGN_OR_RETURN(LiveCounters c, ReadLiveCounters(path));
+    std::printf("%s\n", DescribeLive(c, RatesBetween(c, nullptr)).c_str());
+    return 0;
+  }
+  // The receiver may not have written its first file yet: wait up to 10 s.
+  std::optional<LiveCounters> last;
+  for (int tries = 0; !last; ++tries) {
+    auto c = ReadLiveCounters(path);
+    if (c.ok()) {
+      last = *c;
+    } else if (c.status().code() != StatusCode::kNotFound || tries >= 100) {
+      return c.status();
+    } else {
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+  }
+  if (last->final) {  // the receiver has ended: its totals, over its run
+    std::printf("%s\n", DescribeLive(*last, RatesBetween(*last, nullptr)).c_str());
+    return 0;
+  }
+  int64_t printed = 0;
+  while (!last->final && (lines == 0 || printed < lines)) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    MIMIC_ASSIGN_OR_RETURN(LiveCounters c, ReadLiveCounters(path));
+    // A line per rewrite (about a second apart); the last read's totals
+    // when the receiver has ended.
+    if (c.seconds - last->seconds < 0.5 && !c.final) continue;
+    std::printf("%s\n", DescribeLive(c, RatesBetween(c, &*last)).c_str());
+    std::fflush(stdout);
+    ++printed;
+    last = c;
+  }
+  return 0;
+}
+
 }  // namespace
 }  // namespace mimic
 
@@ -123,7 +169,8 @@ int main(int argc, char** argv) {
   using namespace mimic;
   std::string recording_path, video, h264_video, json_path, plot_path, save_recording, counters;
   std::string predictor = "previous";
-  bool synthetic = false, alternatives = false, progress = true;
+  bool synthetic = false, alternatives = false, progress = true, follow = false;
+  int64_t follow_lines = 0;
   int64_t frames_per_bundle = 10, intra_period = 30, levels = kDefaultLevels, seed = 1;
   int64_t crf = 23;
   double duration = 60, jitter_correlation = 0, jitter_sigma = 0.01;
@@ -157,8 +204,12 @@ int main(int argc, char** argv) {
   flags.AddString("plot", &plot_path, "write a PNG plot of bitrate over time", "FILE");
   flags.AddString("h264", &h264_video, "encode this video with libx264 for comparison", "VIDEO");
   flags.AddInt("crf", &crf, "libx264 constant rate factor for --h264");
-  flags.AddString("counters", &counters, "read a live receiver's counters (not yet available)",
-                  "HOST:PORT");
+  flags.AddString("counters", &counters,
+                  "report a running receiver's counters and bitrate from its stats file "
+                  "(mimic-recv --stats-json FILE)",
+                  "FILE");
+  flags.AddBool("follow", &follow, "with --counters: a line a second until the receiver ends");
+  flags.AddInt("lines", &follow_lines, "with --follow: stop after this many lines (0 = no limit)");
   flags.AddBool("progress", &progress, "show a progress bar");
   return RunMain(flags, argc, argv, [&]() -> StatusOr<int> {
     if (!video.empty()) {
@@ -166,9 +217,8 @@ int main(int argc, char** argv) {
           "--video: not yet: needs the sender pipeline (tracker and mapper); use --recording or "
           "--synthetic");
     }
-    if (!counters.empty()) {
-      return InvalidArgument("--counters: not yet: needs the transport library");
-    }
+    if (!counters.empty()) return FollowCounters(counters, follow, follow_lines);
+    if (follow) return InvalidArgument("--follow needs --counters FILE");
     if (synthetic == !recording_path.empty()) {
       return InvalidArgument("give exactly one of --recording FILE and --synthetic");
     }

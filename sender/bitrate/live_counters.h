@@ -1,0 +1,53 @@
+// A live receiver's counters as mimic-recv writes them (--stats-json FILE,
+// rewritten atomically once a second while it runs and once at exit), read
+// back for mimic-bitrate --counters: frames received / lost / late /
+// duplicate / undecodable, datagrams rejected, and the bitrate between two
+// reads.
+//
+// Units: seconds since the receiver started; kbit/s are 1000 bit/s; wire
+// rates add 28 bytes of IPv4+UDP header to every datagram received.
+// Thread-safety: functions of their arguments.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "common/base/status.h"
+
+namespace mimic {
+
+struct LiveCounters {
+  bool final = false;  // written at the receiver's exit
+  double seconds = 0;  // since the receiver started
+  uint64_t datagrams_received = 0;
+  uint64_t bytes_received = 0;          // datagram bytes that passed every check
+  uint64_t payload_bytes_received = 0;  // codec payload bytes among them
+  uint64_t frames_received = 0;
+  uint64_t frames_lost = 0;
+  uint64_t frames_late = 0;
+  uint64_t frames_duplicate = 0;
+  uint64_t frames_undecodable = 0;
+  uint64_t rejected = 0;
+};
+
+// Parses the stats file's text. kCorrupt naming the first field that is
+// missing or not a non-negative number.
+StatusOr<LiveCounters> ParseLiveCounters(const std::string& json);
+// Reads and parses `path` (kNotFound if it does not exist yet).
+StatusOr<LiveCounters> ReadLiveCounters(const std::string& path);
+
+struct LiveRates {
+  double seconds = 0;        // the span the rates are over
+  double payload_kbps = 0;   // codec payload
+  double wire_kbps_ipv4 = 0; // datagrams + 28 bytes of headers each
+  double datagrams_per_s = 0;
+};
+// Rates between two reads of the same receiver (`before` earlier), or over
+// its whole run when `before` is null. Zero when no time passed.
+LiveRates RatesBetween(const LiveCounters& now, const LiveCounters* before);
+
+// "t 12.0 s | rx 330 lost 0 late 0 dup 0 undecodable 0 rejected 2 |
+//  payload 2.61 kbit/s wire 3.89 kbit/s IPv4 (3.0 datagrams/s over 1.0 s)"
+std::string DescribeLive(const LiveCounters& now, const LiveRates& rates);
+
+}  // namespace mimic
