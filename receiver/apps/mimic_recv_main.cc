@@ -334,9 +334,9 @@ class MotionStats {
 // The stats file: rewritten (atomically) once a second while running, with
 // "final": false, and once more at exit with "final": true, so a live reader
 // (mimic-bitrate --counters FILE --follow) always sees a whole file.
-Status WriteStats(const std::string& path, const Counters& c, const LatencyStats& latency,
-                  const LatencyBreakdown& parts, const MotionStats& motion,
-                  int64_t frames_rendered, double seconds, Micros start, bool final) {
+std::string FormatStats(const Counters& c, const LatencyStats& latency,
+                        const LatencyBreakdown& parts, const MotionStats& motion,
+                        int64_t frames_rendered, double seconds, Micros start, bool final) {
   char buf[2816];
   std::snprintf(buf, sizeof(buf),
                 "{\n  \"final\": %s,\n  \"frames_rendered\": %lld,\n  \"seconds\": %.3f,\n"
@@ -373,8 +373,61 @@ Status WriteStats(const std::string& path, const Counters& c, const LatencyStats
                 parts.render->PercentileMs(95), motion.range(), motion.max_gap_us() / 1000.0,
                 motion.max_gap_us() > 0 ? (motion.max_gap_at() - start) / 1e6 : 0.0,
                 static_cast<unsigned long long>(parts.frames_not_shown));
-  return WriteFileAtomic(path, buf);
+  return buf;
 }
+
+// Writes the running stats off the render thread: WriteFileAtomic fsyncs,
+// which on a busy disk takes up to seconds, and the face must keep moving
+// (a render loop that wrote itself waited 1-2 s for frames in the call
+// test). Only the newest text is kept; a failure is logged once.
+class StatsWriter {
+ public:
+  explicit StatsWriter(std::string path) : path_(std::move(path)), thread_([this] { Run(); }) {}
+  // Finishes the write in progress (a pending newer text is written too).
+  ~StatsWriter() {
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      stop_ = true;
+    }
+    cv_.notify_one();
+    thread_.join();
+  }
+  void Post(std::string text) {
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      pending_ = std::move(text);
+      has_pending_ = true;
+    }
+    cv_.notify_one();
+  }
+
+ private:
+  void Run() {
+    bool warned = false;
+    std::unique_lock<std::mutex> lock(mu_);
+    for (;;) {
+      cv_.wait(lock, [this] { return stop_ || has_pending_; });
+      if (!has_pending_) return;
+      std::string text = std::move(pending_);
+      has_pending_ = false;
+      lock.unlock();
+      const Status s = WriteFileAtomic(path_, text);
+      if (!s.ok() && !warned) {
+        MIMIC_LOG_WARN("stats file: %s", s.ToString().c_str());
+        warned = true;
+      }
+      lock.lock();
+    }
+  }
+
+  const std::string path_;
+  std::mutex mu_;
+  std::condition_variable cv_;
+  std::string pending_;       // guarded by mu_
+  bool has_pending_ = false;  // guarded by mu_
+  bool stop_ = false;         // guarded by mu_
+  std::thread thread_;        // last: starts after the members above exist
+};
 
 StatusOr<int> Run(const Options& o) {
   if (!(o.fps > 0 && o.fps <= 240)) return InvalidArgument("--fps must be in (0, 240]");
@@ -430,6 +483,8 @@ StatusOr<int> Run(const Options& o) {
   Micros last_render = start;
   Micros last_status = start;
   Micros last_stats = start;
+  std::optional<StatsWriter> stats_writer;
+  if (!o.stats_json.empty()) stats_writer.emplace(o.stats_json);
   int64_t rendered = 0;
   bool started = false;
   int64_t written = 0;
@@ -513,8 +568,8 @@ StatusOr<int> Run(const Options& o) {
       last_stats = shown;
       const LatencyBreakdown now_parts{o.playout, feed->transit_base_us(), feed->transit(),
                                        feed->playout_delay_us(), &render_time, frames_not_shown};
-      MIMIC_RETURN_IF_ERROR(WriteStats(o.stats_json, feed->counters(), latency, now_parts, motion,
-                                       rendered, (shown - start) / 1e6, start, false));
+      stats_writer->Post(FormatStats(feed->counters(), latency, now_parts, motion, rendered,
+                                     (shown - start) / 1e6, start, false));
     }
     if (shown - last_status >= 5'000'000) {
       last_status = shown;
@@ -535,10 +590,11 @@ StatusOr<int> Run(const Options& o) {
   MIMIC_LOG_INFO("rendered %lld frames in %.1f s | %s | latency p50 %.1f ms p95 %.1f ms",
                  static_cast<long long>(rendered), seconds, final_counters.Summary().c_str(),
                  latency.PercentileMs(50), latency.PercentileMs(95));
+  stats_writer.reset();  // its last running write lands before the final one
   if (!o.stats_json.empty()) {
-    MIMIC_RETURN_IF_ERROR(
-        WriteStats(o.stats_json, final_counters, latency, parts, motion, rendered, seconds, start,
-                   true));
+    MIMIC_RETURN_IF_ERROR(WriteFileAtomic(
+        o.stats_json,
+        FormatStats(final_counters, latency, parts, motion, rendered, seconds, start, true)));
   }
   return g_stop ? kExitInterrupted : kExitOk;
 }
