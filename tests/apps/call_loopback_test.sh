@@ -17,29 +17,13 @@ bin=$(cd "${1:?usage: call_loopback_test.sh BIN_DIR}" && pwd)
 seconds=${MIMIC_CALL_SECONDS:-60}
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
+name=call_loopback_test
 # One X server for all four processes (the receivers render with GL).
-if [ -z "${DISPLAY:-}" ]; then exec "$root/deploy/with-display.sh" bash "$0" "$@"; fi
-
-fail() { echo "call_loopback_test: FAIL: $*" >&2; exit 1; }
-data=$("$root/deploy/fetch-data.sh" 2>/dev/null) || {
-  echo "call_loopback_test: skipped: no face videos (deploy/fetch-data.sh failed)"; exit 77; }
-tmp=$(mktemp -d)
-pids=()
-cleanup() {
-  for p in "${pids[@]}"; do kill -INT "$p" 2>/dev/null || true; done
-  sleep 1
-  for p in "${pids[@]}"; do kill -KILL "$p" 2>/dev/null || true; done
-  rm -rf "$tmp"
-}
-trap cleanup EXIT
-free_port() {
-  python3 -c 'import socket; s=socket.socket(socket.AF_INET, socket.SOCK_DGRAM); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])'
-}
+source "$here/loopback_lib.sh"
+loopback_init "$@"
 pa=$(free_port)
 pb=$(free_port)
 while [ "$pb" = "$pa" ]; do pb=$(free_port); done
-# No saved settings from the machine's user leak into the test.
-export XDG_CONFIG_HOME=$tmp/config
 
 party() {  # party NAME LISTEN PEER VIDEO
   "$bin/mimic-call" --headless --name "$1" --listen "127.0.0.1:$2" --peer "127.0.0.1:$3" \

@@ -14,22 +14,10 @@ set -euo pipefail
 bin=$(cd "${1:?usage: live_counters_loopback_test.sh BIN_DIR}" && pwd)
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../../.." && pwd)
-if [ -z "${DISPLAY:-}" ]; then exec "$root/deploy/with-display.sh" bash "$0" "$@"; fi
-
-fail() { echo "live_counters_loopback_test: FAIL: $*" >&2; exit 1; }
-data=$("$root/deploy/fetch-data.sh" 2>/dev/null) || {
-  echo "live_counters_loopback_test: skipped: no face videos"; exit 77; }
-tmp=$(mktemp -d)
-pids=()
-cleanup() {
-  for p in "${pids[@]}"; do kill -INT "$p" 2>/dev/null || true; done
-  sleep 1
-  for p in "${pids[@]}"; do kill -KILL "$p" 2>/dev/null || true; done
-  rm -rf "$tmp"
-}
-trap cleanup EXIT
-port=$(python3 -c 'import socket; s=socket.socket(socket.AF_INET, socket.SOCK_DGRAM); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
-export XDG_CONFIG_HOME=$tmp/config
+name=live_counters_loopback_test
+source "$root/tests/apps/loopback_lib.sh"
+loopback_init "$@"
+port=$(free_port)
 
 "$bin/mimic-recv" --listen "127.0.0.1:$port" --stats-json "$tmp/rx.json" --size 160x120 \
   --exit-on-bye --duration 120 >"$tmp/recv.log" 2>&1 &
