@@ -106,7 +106,7 @@ void SenderSession::OnDatagram(const PeerAddress& from, std::string_view bytes, 
       ++generation_;
       ++counters_.sessions_opened;
       tx_sequence_ = 0;
-      packet_sequence_ = 0;
+      intra_sent_ = false;
       rx_window_.Reset();
       peer_report_.Clear();
       rtt_us_ = -1;
@@ -133,14 +133,7 @@ void SenderSession::OnDatagram(const PeerAddress& from, std::string_view bytes, 
         counters_.Reject(RejectReason::kWrongSession);
         return;
       }
-      if (dd.sealed) {
-        if (!rx_window_.Check(dd.seal_sequence)) {
-          counters_.Reject(RejectReason::kReplay);
-          return;
-        }
-        rx_window_.Mark(dd.seal_sequence);
-      }
-      ++counters_.datagrams_received;
+      if (!AcceptInSession(dd, &rx_window_, &counters_)) return;
       last_heard_ = now;
       if (m.has_bye()) {
         Emit(SessionEventKind::kClosedByPeer, m.bye().reason());
@@ -203,11 +196,10 @@ Micros SenderSession::next_deadline() const {
 bool SenderSession::SendBundle(const EncodedBundle& bundle, Micros now, Outbox* out) {
   if (state_ != State::kOpen) return false;
   if (!ValidateBundle(bundle).ok()) return false;
-  wire::Datagram d;
-  auto* f = d.mutable_frames();
-  f->set_session_id(session_id_);
-  f->set_sequence(++packet_sequence_);
-  FillPacketFromBundle(bundle, f);
+  if (!intra_sent_ && !bundle.starts_with_intra) return false;
+  intra_sent_ = true;
+  wire::Datagram d =
+      FramePacketDatagram(bundle, session_id_, NominalFrameIntervalUs(config_.frame_rate_millihz));
   SendSessionMessage(d, out);
   last_sent_ = now;
   return true;
