@@ -26,7 +26,9 @@ namespace {
 // frame is dropped and counted, so what is analysed stays recent.
 class FrameQueue {
  public:
-  static constexpr int kCapacity = 8;  // 1/3 s at 24 fps
+  // 1 s at 30 fps: the analysis (a few ms a frame) catches up after a slow
+  // screen update instead of losing the frames.
+  static constexpr int kCapacity = 30;
 
   void Put(Frame frame) {
     std::lock_guard<std::mutex> lock(mu_);
@@ -165,6 +167,20 @@ StatusOr<LiveCalibration> RunLiveCalibration(std::unique_ptr<Source> source,
   out.frames_per_target.assign(o.targets.size(), 0);
   std::vector<std::string> names;
   for (const auto& t : o.targets) names.push_back(t.name);
+
+  // The first picture is drawn before any frame is captured: the first
+  // render compiles the shaders (seconds on a software rasteriser), which
+  // must not stall the session's first hold.
+  {
+    face.SetActivations(o.targets[0].y);
+    MIMIC_RETURN_IF_ERROR(renderer->Render(face.mesh(), o.targets[0].y));
+    MIMIC_ASSIGN_OR_RETURN(RgbImage first, renderer->ReadImage());
+    CalibrationScreenState s;
+    s.target_face = ToMat(first);
+    s.target_names = names;
+    s.prompt = TargetPrompt(names[0]);
+    MIMIC_RETURN_IF_ERROR(window->Show(ToRgb(screen.Draw(s))));
+  }
 
   const bool pace = o.pace_files && !IsLiveSource(*source);
   std::atomic<bool> stop_capture{false};
