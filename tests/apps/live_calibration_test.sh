@@ -67,14 +67,18 @@ case $how in
   INT) kill -INT $pid ;;
 esac
 wait $pid
+echo $? >"$out.rc"
 SCRIPT
 for how in Escape q INT; do
+  # The exit status comes through a file: xvfb-run's own status can be its
+  # clean-up's (exit 5 when two parallel tests race on its temporary dir).
   xvfb-run -a bash "$tmp/abort.sh" "$send" "$video" "$tmp/abort-$how.profile" "$how"
-  rc=$?
+  rc=$(cat "$tmp/abort-$how.profile.rc" 2>/dev/null || echo none)
+  rm -f "$tmp/abort-$how.profile.rc"
   want=1
   [ $how = INT ] && want=130
   errors=$(grep -c "error:" "$tmp/abort-$how.profile.err")
-  if [ $rc -ne $want ] || [ "$errors" -ne 1 ] || ! grep -q "no profile written" "$tmp/abort-$how.profile.err"; then
+  if [ "$rc" != "$want" ] || [ "$errors" -ne 1 ] || ! grep -q "no profile written" "$tmp/abort-$how.profile.err"; then
     fail "abort by $how: exit $rc, $(tail -1 "$tmp/abort-$how.profile.err")"
   fi
   ls "$tmp"/abort-$how.profile.tmp* "$tmp/abort-$how.profile" >/dev/null 2>&1 &&
