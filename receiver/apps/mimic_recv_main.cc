@@ -564,7 +564,7 @@ StatusOr<int> Run(const Options& o) {
       std::fflush(stdout);
     }
     ++rendered;
-    if (!o.stats_json.empty() && shown - last_stats >= 1'000'000) {
+    if (stats_writer && shown - last_stats >= 1'000'000) {
       last_stats = shown;
       const LatencyBreakdown now_parts{o.playout, feed->transit_base_us(), feed->transit(),
                                        feed->playout_delay_us(), &render_time, frames_not_shown};
