@@ -5,6 +5,13 @@
 #include "common/render/gl_face_pass.h"
 
 namespace mimic {
+namespace {
+
+// A frame that has not rasterised in this long is not waited for further
+// (the driver is stuck or the machine is starved); drawing goes on.
+constexpr GLuint64 kFrameWaitNs = 2'000'000'000;
+
+}  // namespace
 
 StatusOr<std::unique_ptr<FaceRenderer>> FaceRenderer::Create(const RenderOptions& options) {
   if (options.width <= 0 || options.height <= 0 || options.width > 8192 || options.height > 8192) {
@@ -32,13 +39,23 @@ StatusOr<std::unique_ptr<FaceRenderer>> FaceRenderer::Create(const RenderOptions
 
 FaceRenderer::~FaceRenderer() {
   if (context_) context_->MakeCurrent();
+  if (in_flight_ != nullptr) glDeleteSync(in_flight_);
   pass_.reset();
 }
 
 Status FaceRenderer::Render(const FaceMesh& mesh, const MotorVector& motor) {
   context_->MakeCurrent();
   MIMIC_RETURN_IF_ERROR(pass_->Upload(mesh));
-  return pass_->Draw(View(motor));
+  MIMIC_RETURN_IF_ERROR(pass_->Draw(View(motor)));
+  // One frame in flight (header): wait for the previous frame's fence,
+  // then fence and flush this one so it rasterises while the caller works.
+  if (in_flight_ != nullptr) {
+    glClientWaitSync(in_flight_, GL_SYNC_FLUSH_COMMANDS_BIT, kFrameWaitNs);
+    glDeleteSync(in_flight_);
+  }
+  in_flight_ = glFenceSync(GL_SYNC_GPU_COMMANDS_COMPLETE, 0);
+  glFlush();
+  return Status::Ok();
 }
 
 StatusOr<RgbImage> FaceRenderer::ReadImage() {

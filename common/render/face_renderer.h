@@ -8,6 +8,14 @@
 //   (*r)->Render(model.mesh(), motor);     // head pose from motor[kHeadTx..]
 //   auto image = (*r)->ReadImage();        // or (*r)->Present() in a window
 //
+// Frames in flight: Render fences each frame and first waits for the
+// previous frame's fence, so at most one frame is queued in the driver
+// while the caller works on the next. Nothing else paces a headless
+// renderer (no swap, no read-back): llvmpipe would queue scene after scene
+// (each holding ~10-30 MB of binned triangles for the default face at 4x
+// MSAA) and the process heap would grow with the queue; a "rendered" count
+// would also count frames not yet drawn.
+//
 // Units: pixels for sizes; the mesh in millimetres (face_mesh.h); pose as in
 // motor_set.h and camera.h.
 //
@@ -24,6 +32,8 @@
 #include "common/render/camera.h"
 #include "common/render/glfw_context.h"
 #include "common/render/image.h"
+
+struct __GLsync;  // GLsync is `struct __GLsync*` in the GL headers
 
 namespace mimic {
 
@@ -74,6 +84,7 @@ class FaceRenderer {
   std::unique_ptr<GlfwContext> context_;
   std::unique_ptr<GlFacePass> pass_;  // destroyed before context_
   std::string gl_description_;
+  ::__GLsync* in_flight_ = nullptr;  // the last frame's fence (GLsync)
 };
 
 }  // namespace mimic
