@@ -22,6 +22,21 @@
 // for blink b (upper_eyelid) and squint s (orbicularis_oculi), so the
 // margins meet exactly at b = 1 and never cross.
 //
+// Wrinkles (FaceMesh::wrinkle): skin that a muscle compresses across its
+// pull folds; the renderer shades the folds (activation-weighted wrinkle
+// shading, as in Bando et al., "A simple method for modeling wrinkles on
+// human skin", Pacific Graphics 2002, and most game face rigs). Per vertex
+// the model keeps a static mask m and line coordinate on the rest shape,
+// and the depth is the mask times the activation of the muscles that make
+// the fold:
+//   forehead (frontalis, horizontal lines):  m_f * (0.55 inner + 0.45 outer)
+//     of the vertex's side (blended across the midline), phase = y - 0.004 x^2
+//     so the lines arch like a real forehead's;
+//   nasolabial fold (zygomatic major heaps the cheek against the lip; the
+//     upper-lip elevators deepen it):  m_n * min(1, zyg + 0.6 lls + 0.3 llan),
+//     distance to a curve from the nose wing to beside the mouth corner.
+// The depth follows the activations, not the tissue's lag.
+//
 // Jaw and lid inputs pass through critically damped second-order actuators
 // (omega_jaw, omega_lid), which stand in for the mass of the mandible and
 // the lids; muscle forces act directly on the tissue, whose own dynamics
@@ -126,7 +141,99 @@ struct FaceModel::Impl {
   void Positions(const Field& u, const Kinematics& k, std::vector<Eigen::Vector3f>* out) const;
   void GuardEyes(std::vector<Eigen::Vector3f>* p) const;
   void UpdateMesh() const;
+  // Wrinkle fields (see the header comment): static mask per vertex.
+  struct WrinkleSite {
+    float forehead = 0.f, phase = 0.f, fold = 0.f, fold_distance = 100.f;
+    float left = 0.f;  // 0 = right side, 1 = left side, blended at the midline
+  };
+  std::vector<WrinkleSite> wrinkle_sites;
+  void BuildWrinkleSites();
+  void UpdateWrinkles(FaceMesh* out) const;
 };
+
+namespace {
+
+float SmoothStep(float a, float b, float x) {
+  const float t = std::clamp((x - a) / (b - a), 0.f, 1.f);
+  return t * t * (3.f - 2.f * t);
+}
+
+}  // namespace
+
+void FaceModel::Impl::BuildWrinkleSites() {
+  const FaceLandmarks& L = geo.landmarks;
+  const int nv = static_cast<int>(geo.mesh.vertex_count());
+  wrinkle_sites.assign(nv, WrinkleSite{});
+  // The fold's line (left side; mirrored by |x|): a quadratic Bezier from
+  // the top of the nose wing, bowing out, to beside and below the mouth
+  // corner.
+  const Eigen::Vector2f p0(19.f * L.face_width, L.subnasale_y + 9.f);
+  const Eigen::Vector2f p1(L.mouth_half_width + 14.f, L.mouth_y + 8.f);
+  const Eigen::Vector2f p2(L.mouth_half_width + 9.f, L.mouth_y - 14.f);
+  constexpr int kSamples = 48;
+  std::array<Eigen::Vector2f, kSamples + 1> curve;
+  for (int k = 0; k <= kSamples; ++k) {
+    const float t = static_cast<float>(k) / kSamples;
+    curve[k] = (1 - t) * (1 - t) * p0 + 2 * t * (1 - t) * p1 + t * t * p2;
+  }
+  for (int v = 0; v < nv; ++v) {
+    const Eigen::Vector3f& p = geo.mesh.positions[v];
+    WrinkleSite& w = wrinkle_sites[v];
+    w.left = SmoothStep(-8.f, 8.f, p.x());
+    const FaceArea area = geo.labels[v].area;
+    if (geo.attachment[v] != Attachment::kSkin || geo.mesh.normals[v].z() < 0.2f) continue;
+    const float ax = std::abs(p.x());
+    if ((area == FaceArea::kForehead || area == FaceArea::kBrow) && p.y() > 18.f) {
+      // From above the brow hair (its painted outline) to the hairline,
+      // fading at the temples.
+      const float above_brow = -geo.mesh.paint[v].x();
+      w.forehead = SmoothStep(1.f, 5.f, above_brow) * (1.f - SmoothStep(52.f, 60.f, p.y())) *
+                   (1.f - SmoothStep(40.f, 52.f, ax * (1.f / L.face_width)));
+      w.phase = p.y() - 0.004f * p.x() * p.x();
+    }
+    if (area == FaceArea::kCheek || area == FaceArea::kUpperLip || area == FaceArea::kNose ||
+        area == FaceArea::kChin) {
+      const Eigen::Vector2f q(ax, p.y());
+      float best = 1e9f;
+      int at = 0;
+      for (int k = 0; k <= kSamples; ++k) {
+        const float d = (curve[k] - q).squaredNorm();
+        if (d < best) best = d, at = k;
+      }
+      const Eigen::Vector2f tangent = curve[std::min(at + 1, kSamples)] - curve[std::max(at - 1, 0)];
+      const Eigen::Vector2f rel = q - curve[at];
+      // Cheek side = lateral of the line (the line runs downward).
+      const float side = tangent.x() * rel.y() - tangent.y() * rel.x() < 0.f ? 1.f : -1.f;
+      w.fold_distance = side * std::sqrt(best);
+      // Fade out past the ends of the line.
+      const float end = std::min(at, kSamples - at) / static_cast<float>(kSamples);
+      w.fold = SmoothStep(0.f, 0.12f, end) * (1.f - SmoothStep(6.f, 11.f, std::sqrt(best)));
+    }
+  }
+  geo.mesh.wrinkle.assign(nv, Eigen::Vector4f::Zero());
+  for (int v = 0; v < nv; ++v) {
+    geo.mesh.wrinkle[v] =
+        Eigen::Vector4f(0.f, wrinkle_sites[v].phase, 0.f, wrinkle_sites[v].fold_distance);
+  }
+}
+
+void FaceModel::Impl::UpdateWrinkles(FaceMesh* out) const {
+  const MotorVector& y = target;
+  const float brow[2] = {0.55f * y[kFrontalisInnerR] + 0.45f * y[kFrontalisOuterR],
+                         0.55f * y[kFrontalisInnerL] + 0.45f * y[kFrontalisOuterL]};
+  auto fold_of = [&](int zyg, int lls, int llan) {
+    return std::min(1.f, y[zyg] + 0.6f * y[lls] + 0.3f * y[llan]);
+  };
+  const float fold[2] = {fold_of(kZygomaticMajorR, kLevatorLabiiSuperiorisR, kLevatorLabiiAlaequeNasiR),
+                         fold_of(kZygomaticMajorL, kLevatorLabiiSuperiorisL, kLevatorLabiiAlaequeNasiL)};
+  out->wrinkle.resize(wrinkle_sites.size());
+  for (size_t v = 0; v < wrinkle_sites.size(); ++v) {
+    const WrinkleSite& w = wrinkle_sites[v];
+    const float b = brow[0] + w.left * (brow[1] - brow[0]);
+    const float f = fold[0] + w.left * (fold[1] - fold[0]);
+    out->wrinkle[v] = Eigen::Vector4f(w.forehead * b, w.phase, w.fold * f, w.fold_distance);
+  }
+}
 
 FaceModel::Impl::Impl(const Conformation& conformation) {
   geo = BuildFaceGeometry(conformation);
@@ -178,6 +285,7 @@ FaceModel::Impl::Impl(const Conformation& conformation) {
       Eigen::Vector3f d = MuscleSetDisplacement(muscles[c], geo.mesh.positions[v]);
       const Eigen::Vector3f& n = geo.mesh.normals[v];
       d -= n * n.dot(d);
+      d += BulgeDisplacement(muscles[c], geo.mesh.positions[v], n);
       fields[c].row(i) = d.transpose();
     }
   }
@@ -193,6 +301,7 @@ FaceModel::Impl::Impl(const Conformation& conformation) {
   // The rest shape itself must respect the eyeballs.
   GuardEyes(&geo.mesh.positions);
   ComputeNormals(&geo.mesh, geo.normal_twins);
+  BuildWrinkleSites();
   force = Field::Zero(static_cast<int>(free_nodes.size()), 3);
   mesh = geo.mesh;
 }
@@ -263,6 +372,7 @@ void FaceModel::Impl::Positions(const Field& u, const Kinematics& k,
 void FaceModel::Impl::UpdateMesh() const {
   Positions(dyn->displacement(), State(), &mesh.positions);
   ComputeNormals(&mesh, geo.normal_twins);
+  UpdateWrinkles(&mesh);
   mesh_stale = false;
 }
 

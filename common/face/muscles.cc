@@ -7,6 +7,9 @@ namespace mimic {
 namespace {
 
 constexpr float kHalfPi = 1.57079632679f;
+// Cheek pad of zygomatic major at full activation (mm).
+constexpr float kCheekOutward = 6.f;
+constexpr float kCheekLift = 3.f;
 
 Eigen::Vector3f V(float x, float y, float z) { return Eigen::Vector3f(x, y, z); }
 
@@ -42,6 +45,19 @@ Eigen::Vector3f MuscleSetDisplacement(const MuscleSet& set, const Eigen::Vector3
   Eigen::Vector3f d = Eigen::Vector3f::Zero();
   for (const auto& m : set.linear) d += LinearDisplacement(m, p);
   for (const auto& m : set.sphincter) d += SphincterDisplacement(m, p);
+  return d;
+}
+
+Eigen::Vector3f BulgeDisplacement(const MuscleSet& set, const Eigen::Vector3f& p,
+                                  const Eigen::Vector3f& n) {
+  Eigen::Vector3f d = Eigen::Vector3f::Zero();
+  for (const BulgePad& b : set.bulge) {
+    const float u = (p.x() - b.centre.x()) / b.semi_x, v = (p.y() - b.centre.y()) / b.semi_y;
+    const float rho = std::sqrt(u * u + v * v);
+    if (rho >= 1.f || p.z() < b.centre.z()) continue;
+    const float c = std::cos(rho * kHalfPi);
+    d += c * c * (b.outward * n + Eigen::Vector3f(0.f, b.lift, 0.f));
+  }
   return d;
 }
 
@@ -100,6 +116,10 @@ std::array<MuscleSet, kNumMuscles> BuildMuscles(const FaceLandmarks& L) {
     const float corner_x = mw + 0.5f;
     s[pick(kZygomaticMajorL, kZygomaticMajorR)].linear.push_back(
         lin(52.f * fw, -16.f, -6.f, corner_x, ym, cz, 0.32f, 12.f, 19.f));
+    // The cheek pad heaped up over the zygoma, below the eye and lateral to
+    // the nose (acts on front skin only: z above the pad's centre).
+    s[pick(kZygomaticMajorL, kZygomaticMajorR)].bulge.push_back(
+        BulgePad{V(sx * (ex + 4.f), -36.f, -10.f), 17.f * fw, 12.f, kCheekOutward, kCheekLift});
     s[pick(kRisoriusL, kRisoriusR)].linear.push_back(
         lin(66.f * fw, ym - 3.f, -26.f, corner_x, ym, cz, 0.28f, 10.f, 22.f));
     s[pick(kDepressorAnguliOrisL, kDepressorAnguliOrisR)].linear.push_back(

@@ -27,6 +27,17 @@
 // vector points into the bone, but skin slides over the skull rather than
 // sinking into it.
 //
+// Bulge (the soft tissue a contracting muscle bunches up, e.g. the malar
+// fat pad that zygomatic major heaps onto the cheekbone in a smile: the
+// "apple" of the cheek, FACS AU6+12, Ekman & Friesen 1978): an elliptical
+// pad, centre c, semi-axes (lx, ly); with rho as for the sphincter and
+// g = cos(rho * pi/2)^2,
+//     d(p) = a * g * ( h * n(p) + l * y_hat )
+// where n is the rest surface normal: the skin is pushed out by up to h mm
+// and lifted by up to l mm. This part is added after the normal
+// projection above (it is the normal motion the projection removes from
+// Waters' vector, put back where the tissue really thickens).
+//
 // Thread-safety: plain values and pure functions.
 #pragma once
 
@@ -57,6 +68,13 @@ struct SphincterMuscle {
   float min_z = -1e9f;                 // acts only on points in front of this
 };
 
+struct BulgePad {
+  Eigen::Vector3f centre;
+  float semi_x = 15.f, semi_y = 12.f;
+  float outward = 0.f;  // h, mm along the rest normal at a = 1
+  float lift = 0.f;     // l, mm upward at a = 1
+};
+
 // The muscle elements one control drives (both sides for a midline control
 // such as depressor_labii_inferioris).
 struct MuscleSet {
@@ -65,7 +83,8 @@ struct MuscleSet {
   enum class Lip : uint8_t { kAny, kUpper, kLower } lip = Lip::kAny;
   std::vector<LinearMuscle> linear;
   std::vector<SphincterMuscle> sphincter;
-  bool empty() const { return linear.empty() && sphincter.empty(); }
+  std::vector<BulgePad> bulge;
+  bool empty() const { return linear.empty() && sphincter.empty() && bulge.empty(); }
 };
 
 // Muscles for every face control, placed from the landmarks (so they follow
@@ -83,6 +102,11 @@ void AttachMusclesToSurface(const FaceGeometry& geometry, std::array<MuscleSet, 
 // Waters displacement of point p at unit activation.
 Eigen::Vector3f LinearDisplacement(const LinearMuscle& m, const Eigen::Vector3f& p);
 Eigen::Vector3f SphincterDisplacement(const SphincterMuscle& m, const Eigen::Vector3f& p);
+// Waters part of the set (linear + sphincter; normal projection is the
+// caller's).
 Eigen::Vector3f MuscleSetDisplacement(const MuscleSet& set, const Eigen::Vector3f& p);
+// Bulge part of the set at p with rest normal n, at unit activation.
+Eigen::Vector3f BulgeDisplacement(const MuscleSet& set, const Eigen::Vector3f& p,
+                                  const Eigen::Vector3f& n);
 
 }  // namespace mimic

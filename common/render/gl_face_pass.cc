@@ -20,6 +20,7 @@ layout(location = 1) in vec3 a_normal;
 layout(location = 2) in vec3 a_albedo;
 layout(location = 3) in vec2 a_specular;
 layout(location = 4) in vec4 a_paint;
+layout(location = 5) in vec4 a_wrinkle;
 uniform mat4 u_model_view;
 uniform mat4 u_projection;
 uniform mat3 u_normal_matrix;
@@ -28,6 +29,7 @@ out vec3 v_normal;
 out vec3 v_albedo;
 out vec2 v_specular;
 out vec4 v_paint;
+out vec4 v_wrinkle;
 void main() {
   vec4 p = u_model_view * vec4(a_position, 1.0);
   v_position = p.xyz;
@@ -35,6 +37,7 @@ void main() {
   v_albedo = a_albedo;
   v_specular = a_specular;
   v_paint = a_paint;
+  v_wrinkle = a_wrinkle;
   gl_Position = u_projection * p;
 }
 )";
@@ -45,6 +48,7 @@ in vec3 v_normal;
 in vec3 v_albedo;
 in vec2 v_specular;
 in vec4 v_paint;
+in vec4 v_wrinkle;
 out vec4 frag_colour;
 // Looks painted in by the signed-distance fields (materials.h): albedo
 // (linear) and specular strength, exponent.
@@ -61,6 +65,30 @@ const vec3 kLightDir[2] = vec3[2](normalize(vec3(-0.45, 0.55, 0.75)),
 const vec3 kLightColour[2] = vec3[2](vec3(1.00, 0.93, 0.84), vec3(0.30, 0.34, 0.42));
 const vec3 kAmbient = vec3(0.10, 0.10, 0.11);
 const float kWrap = 0.2;
+// Wrinkles (FaceMesh::wrinkle): forehead lines kForeheadPeriod mm apart,
+// each a narrow valley (a raised cosine to a power), shadowed below the
+// crest and lit on it for the key light from above; the nasolabial fold a
+// Gaussian crease kFoldWidth mm wide with the heaped cheek lit beside it.
+const float kForeheadPeriod = 9.0;
+const float kForeheadDarken = 0.7;
+const float kFoldWidth = 4.5;
+const float kFoldDarken = 0.7;
+float Wrinkles() {
+  float shade = 1.0;
+  if (v_wrinkle.x > 0.0) {
+    float a = 6.2831853 * v_wrinkle.y / kForeheadPeriod;
+    float valley = pow(0.5 + 0.5 * cos(a), 2.0);
+    float crest = pow(0.5 + 0.5 * cos(a - 1.6), 3.0);
+    shade *= 1.0 - kForeheadDarken * v_wrinkle.x * valley + 0.15 * v_wrinkle.x * crest;
+  }
+  if (v_wrinkle.z > 0.0) {
+    float d = v_wrinkle.w / kFoldWidth;
+    float crease = exp(-d * d);
+    float heap = smoothstep(0.5, 2.0, d) * (1.0 - smoothstep(3.0, 6.0, d));
+    shade *= 1.0 - kFoldDarken * v_wrinkle.z * crease + 0.12 * v_wrinkle.z * heap;
+  }
+  return shade;
+}
 void main() {
   vec3 albedo = v_albedo;
   vec2 specular = v_specular;
@@ -75,6 +103,7 @@ void main() {
   albedo = mix(albedo, u_hair_albedo, hair);
   specular = mix(specular, u_hair_specular, hair);
   albedo = mix(albedo, u_socket_albedo, clamp(v_paint.w, 0.0, 1.0));
+  albedo *= Wrinkles();
   vec3 n = normalize(v_normal);
   if (!gl_FrontFacing) n = -n;
   vec3 v = normalize(-v_position);
@@ -229,12 +258,13 @@ Status GlFacePass::Init(int width, int height, int samples) {
 
   glGenVertexArrays(1, &vao_);
   glBindVertexArray(vao_);
-  GLuint buffers[4];
-  glGenBuffers(4, buffers);
+  GLuint buffers[5];
+  glGenBuffers(5, buffers);
   position_buffer_ = buffers[0];
   normal_buffer_ = buffers[1];
   surface_buffer_ = buffers[2];
   index_buffer_ = buffers[3];
+  wrinkle_buffer_ = buffers[4];
   glBindBuffer(GL_ARRAY_BUFFER, position_buffer_);
   glEnableVertexAttribArray(0);
   glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(Eigen::Vector3f), nullptr);
@@ -251,6 +281,9 @@ Status GlFacePass::Init(int width, int height, int samples) {
   glEnableVertexAttribArray(4);
   glVertexAttribPointer(4, 4, GL_FLOAT, GL_FALSE, sizeof(SurfaceAttributes),
                         reinterpret_cast<void*>(offsetof(SurfaceAttributes, paint)));
+  glBindBuffer(GL_ARRAY_BUFFER, wrinkle_buffer_);
+  glEnableVertexAttribArray(5);
+  glVertexAttribPointer(5, 4, GL_FLOAT, GL_FALSE, sizeof(Eigen::Vector4f), nullptr);
   glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, index_buffer_);
   glBindVertexArray(0);
 
@@ -291,8 +324,9 @@ Status GlFacePass::Init(int width, int height, int samples) {
 }
 
 GlFacePass::~GlFacePass() {
-  const GLuint buffers[4] = {position_buffer_, normal_buffer_, surface_buffer_, index_buffer_};
-  glDeleteBuffers(4, buffers);
+  const GLuint buffers[5] = {position_buffer_, normal_buffer_, surface_buffer_, index_buffer_,
+                             wrinkle_buffer_};
+  glDeleteBuffers(5, buffers);
   glDeleteVertexArrays(1, &vao_);
   const GLuint fbos[2] = {draw_fbo_, resolve_fbo_};
   glDeleteFramebuffers(2, fbos);
@@ -309,8 +343,13 @@ Status GlFacePass::Upload(const FaceMesh& mesh) {
                            std::to_string(mesh.materials.size()) + " materials");
   }
   if (n > (size_t{1} << 31)) return InvalidArgument("mesh has too many vertices to draw");
+  if (!mesh.wrinkle.empty() && mesh.wrinkle.size() != n) {
+    return InvalidArgument("mesh has " + std::to_string(n) + " positions but " +
+                           std::to_string(mesh.wrinkle.size()) + " wrinkle values");
+  }
   const bool same_topology = n == vertex_count_ && mesh.triangles == triangles_ &&
-                             mesh.materials == materials_ && mesh.paint == paint_;
+                             mesh.materials == materials_ && mesh.paint == paint_ &&
+                             mesh.wrinkle.empty() == wrinkle_empty_;
   if (!same_topology) {
     for (const auto& t : mesh.triangles) {
       if (t[0] >= n || t[1] >= n || t[2] >= n) {
@@ -322,6 +361,7 @@ Status GlFacePass::Upload(const FaceMesh& mesh) {
     triangles_ = mesh.triangles;
     materials_ = mesh.materials;
     paint_ = mesh.paint;
+    wrinkle_empty_ = mesh.wrinkle.empty();
     vertex_count_ = n;
     const std::vector<std::array<uint32_t, 3>> ordered = DrawOrder(mesh, &one_sided_count_);
     const std::vector<SurfaceAttributes> surface = MakeSurfaceAttributes(mesh);
@@ -334,6 +374,13 @@ Status GlFacePass::Upload(const FaceMesh& mesh) {
     glBindBuffer(GL_ARRAY_BUFFER, surface_buffer_);
     glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(surface.size() * sizeof(surface[0])),
                  surface.data(), GL_STATIC_DRAW);
+    // Wrinkles change every frame when the mesh has them; without them the
+    // buffer holds zeros (no wrinkle) until the topology changes.
+    glBindBuffer(GL_ARRAY_BUFFER, wrinkle_buffer_);
+    const std::vector<Eigen::Vector4f> none(mesh.wrinkle.empty() ? n : 0,
+                                            Eigen::Vector4f::Zero());
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(n * sizeof(Eigen::Vector4f)),
+                 mesh.wrinkle.empty() ? none.data() : nullptr, GL_DYNAMIC_DRAW);
     glBufferData(GL_ELEMENT_ARRAY_BUFFER,
                  static_cast<GLsizeiptr>(ordered.size() * sizeof(ordered[0])), ordered.data(),
                  GL_STATIC_DRAW);
@@ -345,6 +392,11 @@ Status GlFacePass::Upload(const FaceMesh& mesh) {
   glBufferSubData(GL_ARRAY_BUFFER, 0, vec_bytes, mesh.positions.data());
   glBindBuffer(GL_ARRAY_BUFFER, normal_buffer_);
   glBufferSubData(GL_ARRAY_BUFFER, 0, vec_bytes, mesh.normals.data());
+  if (!mesh.wrinkle.empty()) {
+    glBindBuffer(GL_ARRAY_BUFFER, wrinkle_buffer_);
+    glBufferSubData(GL_ARRAY_BUFFER, 0, static_cast<GLsizeiptr>(n * sizeof(Eigen::Vector4f)),
+                    mesh.wrinkle.data());
+  }
   glBindBuffer(GL_ARRAY_BUFFER, 0);
   return GlErrorStatus("uploading the mesh");
 }

@@ -72,6 +72,8 @@ class GlFacePass {
   uint32_t program_ = 0;
   uint32_t vao_ = 0;
   uint32_t position_buffer_ = 0, normal_buffer_ = 0, surface_buffer_ = 0, index_buffer_ = 0;
+  uint32_t wrinkle_buffer_ = 0;
+  bool wrinkle_empty_ = true;  // the buffer holds zeros
   // Multisampled target (colour + depth) and its single-sample resolve.
   uint32_t draw_fbo_ = 0, draw_colour_ = 0, draw_depth_ = 0;
   uint32_t resolve_fbo_ = 0, resolve_colour_ = 0;
