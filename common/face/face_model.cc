@@ -141,9 +141,13 @@ struct FaceModel::Impl {
   void Positions(const Field& u, const Kinematics& k, std::vector<Eigen::Vector3f>* out) const;
   void GuardEyes(std::vector<Eigen::Vector3f>* p) const;
   void UpdateMesh() const;
-  // Wrinkle fields (see the header comment): static mask per vertex.
+  // Wrinkle fields (see the header comment): static masks per vertex.
+  enum class Line : uint8_t { kNone, kForehead, kCrowsFeet };
+  enum class Crease : uint8_t { kNone, kNasolabial, kInfraorbital };
   struct WrinkleSite {
-    float forehead = 0.f, phase = 0.f, fold = 0.f, fold_distance = 100.f;
+    Line line = Line::kNone;
+    Crease crease = Crease::kNone;
+    float line_mask = 0.f, phase = 0.f, crease_mask = 0.f, crease_distance = 100.f;
     float left = 0.f;  // 0 = right side, 1 = left side, blended at the midline
   };
   std::vector<WrinkleSite> wrinkle_sites;
@@ -164,9 +168,9 @@ void FaceModel::Impl::BuildWrinkleSites() {
   const FaceLandmarks& L = geo.landmarks;
   const int nv = static_cast<int>(geo.mesh.vertex_count());
   wrinkle_sites.assign(nv, WrinkleSite{});
-  // The fold's line (left side; mirrored by |x|): a quadratic Bezier from
-  // the top of the nose wing, bowing out, to beside and below the mouth
-  // corner.
+  // The nasolabial fold's line (left side; mirrored by |x|): a quadratic
+  // Bezier from above the nose wing, bowing out, to beside and below the
+  // mouth corner.
   const Eigen::Vector2f p0(19.f * L.face_width, L.subnasale_y + 9.f);
   const Eigen::Vector2f p1(L.mouth_half_width + 14.f, L.mouth_y + 8.f);
   const Eigen::Vector2f p2(L.mouth_half_width + 9.f, L.mouth_y - 14.f);
@@ -176,20 +180,34 @@ void FaceModel::Impl::BuildWrinkleSites() {
     const float t = static_cast<float>(k) / kSamples;
     curve[k] = (1 - t) * (1 - t) * p0 + 2 * t * (1 - t) * p1 + t * t * p2;
   }
+  // The lateral canthus (crow's feet radiate from it) and the arc of the
+  // infraorbital furrow under the lower lid (semi-axes in mm).
+  const float canthus_x = L.fissure_outer_x, canthus_y = 1.f;
+  constexpr float kFurrowX = 17.f, kFurrowY = 13.f;
   for (int v = 0; v < nv; ++v) {
     const Eigen::Vector3f& p = geo.mesh.positions[v];
     WrinkleSite& w = wrinkle_sites[v];
     w.left = SmoothStep(-8.f, 8.f, p.x());
     const FaceArea area = geo.labels[v].area;
-    if (geo.attachment[v] != Attachment::kSkin || geo.mesh.normals[v].z() < 0.2f) continue;
+    if (geo.attachment[v] != Attachment::kSkin || geo.mesh.normals[v].z() < 0.1f) continue;
     const float ax = std::abs(p.x());
     if ((area == FaceArea::kForehead || area == FaceArea::kBrow) && p.y() > 18.f) {
       // From above the brow hair (its painted outline) to the hairline,
       // fading at the temples.
       const float above_brow = -geo.mesh.paint[v].x();
-      w.forehead = SmoothStep(1.f, 5.f, above_brow) * (1.f - SmoothStep(52.f, 60.f, p.y())) *
-                   (1.f - SmoothStep(40.f, 52.f, ax * (1.f / L.face_width)));
+      w.line = Line::kForehead;
+      w.line_mask = SmoothStep(0.5f, 3.f, above_brow) * (1.f - SmoothStep(52.f, 60.f, p.y())) *
+                    (1.f - SmoothStep(40.f, 52.f, ax * (1.f / L.face_width)));
       w.phase = p.y() - 0.004f * p.x() * p.x();
+    }
+    const float cx = ax - canthus_x, cy = p.y() - canthus_y;
+    if (w.line == Line::kNone && cx > 0.f && cx < 22.f && std::abs(cy) < 16.f) {
+      // Radial lines: the phase is the angle about the canthus times 30 mm,
+      // so the renderer's line period gives one line per ~0.3 rad.
+      w.line = Line::kCrowsFeet;
+      w.line_mask = SmoothStep(3.f, 7.f, cx) * (1.f - SmoothStep(15.f, 21.f, cx)) *
+                    (1.f - SmoothStep(9.f, 15.f, std::abs(cy)));
+      w.phase = 30.f * std::atan2(cy, cx);
     }
     if (area == FaceArea::kCheek || area == FaceArea::kUpperLip || area == FaceArea::kNose ||
         area == FaceArea::kChin) {
@@ -204,34 +222,59 @@ void FaceModel::Impl::BuildWrinkleSites() {
       const Eigen::Vector2f rel = q - curve[at];
       // Cheek side = lateral of the line (the line runs downward).
       const float side = tangent.x() * rel.y() - tangent.y() * rel.x() < 0.f ? 1.f : -1.f;
-      w.fold_distance = side * std::sqrt(best);
       // Fade out past the ends of the line.
       const float end = std::min(at, kSamples - at) / static_cast<float>(kSamples);
-      w.fold = SmoothStep(0.f, 0.12f, end) * (1.f - SmoothStep(6.f, 11.f, std::sqrt(best)));
+      const float mask = SmoothStep(0.f, 0.12f, end) * (1.f - SmoothStep(6.f, 11.f, std::sqrt(best)));
+      if (mask > 0.f) {
+        w.crease = Crease::kNasolabial;
+        w.crease_mask = mask;
+        w.crease_distance = side * std::sqrt(best);
+      }
+    }
+    const float ex = ax - L.eye_x;
+    if (w.crease == Crease::kNone && p.y() < -4.f && std::abs(ex) < kFurrowX + 4.f &&
+        area != FaceArea::kLowerLid && area != FaceArea::kUpperLid) {
+      // Distance to the furrow's ellipse, approximately (rho - 1) times the
+      // vertical semi-axis; > 0 below it, on the heaped cheek.
+      const float rho = std::hypot(ex / kFurrowX, p.y() / kFurrowY);
+      w.crease = Crease::kInfraorbital;
+      w.crease_distance = (rho - 1.f) * kFurrowY;
+      w.crease_mask = (1.f - SmoothStep(0.6f, 1.f, std::abs(ex) / kFurrowX)) *
+                      SmoothStep(4.f, 9.f, -p.y()) *
+                      (1.f - SmoothStep(5.f, 9.f, std::abs(w.crease_distance)));
     }
   }
   geo.mesh.wrinkle.assign(nv, Eigen::Vector4f::Zero());
   for (int v = 0; v < nv; ++v) {
     geo.mesh.wrinkle[v] =
-        Eigen::Vector4f(0.f, wrinkle_sites[v].phase, 0.f, wrinkle_sites[v].fold_distance);
+        Eigen::Vector4f(0.f, wrinkle_sites[v].phase, 0.f, wrinkle_sites[v].crease_distance);
   }
 }
 
 void FaceModel::Impl::UpdateWrinkles(FaceMesh* out) const {
   const MotorVector& y = target;
+  // [0] = right, [1] = left.
   const float brow[2] = {0.55f * y[kFrontalisInnerR] + 0.45f * y[kFrontalisOuterR],
                          0.55f * y[kFrontalisInnerL] + 0.45f * y[kFrontalisOuterL]};
+  const float squint[2] = {y[kOrbicularisOculiR], y[kOrbicularisOculiL]};
   auto fold_of = [&](int zyg, int lls, int llan) {
     return std::min(1.f, y[zyg] + 0.6f * y[lls] + 0.3f * y[llan]);
   };
-  const float fold[2] = {fold_of(kZygomaticMajorR, kLevatorLabiiSuperiorisR, kLevatorLabiiAlaequeNasiR),
-                         fold_of(kZygomaticMajorL, kLevatorLabiiSuperiorisL, kLevatorLabiiAlaequeNasiL)};
+  const float fold[2] = {
+      fold_of(kZygomaticMajorR, kLevatorLabiiSuperiorisR, kLevatorLabiiAlaequeNasiR),
+      fold_of(kZygomaticMajorL, kLevatorLabiiSuperiorisL, kLevatorLabiiAlaequeNasiL)};
+  const float furrow[2] = {std::min(1.f, 0.6f * squint[0] + 0.5f * y[kZygomaticMajorR]),
+                           std::min(1.f, 0.6f * squint[1] + 0.5f * y[kZygomaticMajorL])};
+  auto blend = [](const float (&both)[2], float left) { return both[0] + left * (both[1] - both[0]); };
   out->wrinkle.resize(wrinkle_sites.size());
   for (size_t v = 0; v < wrinkle_sites.size(); ++v) {
     const WrinkleSite& w = wrinkle_sites[v];
-    const float b = brow[0] + w.left * (brow[1] - brow[0]);
-    const float f = fold[0] + w.left * (fold[1] - fold[0]);
-    out->wrinkle[v] = Eigen::Vector4f(w.forehead * b, w.phase, w.fold * f, w.fold_distance);
+    float line = 0.f, crease = 0.f;
+    if (w.line == Line::kForehead) line = w.line_mask * blend(brow, w.left);
+    if (w.line == Line::kCrowsFeet) line = w.line_mask * blend(squint, w.left);
+    if (w.crease == Crease::kNasolabial) crease = w.crease_mask * blend(fold, w.left);
+    if (w.crease == Crease::kInfraorbital) crease = w.crease_mask * blend(furrow, w.left);
+    out->wrinkle[v] = Eigen::Vector4f(line, w.phase, crease, w.crease_distance);
   }
 }
 

@@ -71,15 +71,15 @@ const float kWrap = 0.2;
 // Gaussian crease kFoldWidth mm wide with the heaped cheek lit beside it.
 const float kForeheadPeriod = 9.0;
 const float kForeheadDarken = 0.7;
-const float kFoldWidth = 4.5;
-const float kFoldDarken = 0.7;
+const float kFoldWidth = 5.0;
+const float kFoldDarken = 0.8;
 float Wrinkles() {
   float shade = 1.0;
   if (v_wrinkle.x > 0.0) {
     float a = 6.2831853 * v_wrinkle.y / kForeheadPeriod;
     float valley = pow(0.5 + 0.5 * cos(a), 2.0);
     float crest = pow(0.5 + 0.5 * cos(a - 1.6), 3.0);
-    shade *= 1.0 - kForeheadDarken * v_wrinkle.x * valley + 0.15 * v_wrinkle.x * crest;
+    shade *= 1.0 - kForeheadDarken * v_wrinkle.x * valley + 0.35 * v_wrinkle.x * crest;
   }
   if (v_wrinkle.z > 0.0) {
     float d = v_wrinkle.w / kFoldWidth;

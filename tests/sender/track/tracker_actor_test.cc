@@ -163,18 +163,14 @@ TEST_F(TrackerActorTest, ClusteredViewsSpanTheTrainingClip) {
   }
 }
 
-// The target, not met (so disabled, and reported): on this face
-// model a smile changes too little of the face. Against the neutral view
-// the full-face window (elliptically weighted) still scores 0.92 for the
-// smile and 0.82 for the surprise (printed below), so at theta = 0.7
-// clustering keeps a single full-face view. In trials neither an
-// inner-face window (no hair or silhouette) nor band-pass (difference of
-// Gaussians) preprocessing brought the smile under 0.7; only a window
-// shrunk to the nose and mouth with a high-pass did, which is a mouth
-// view, not a full-face one. The mouth
-// network does split (see ClusteredViewsSpanTheTrainingClip). Run with
-// --gtest_also_run_disabled_tests to see it fail.
-TEST_F(TrackerActorTest, DISABLED_NeutralSmileSurpriseGivesThreeFullFaceViews) {
+// The target: at theta = 0.7 clustering cuts one full-face view per
+// expression of the clip (neutral, smile, surprise), and replaying the clip
+// finds a view >= theta on every frame. This rests on a face whose smile and
+// surprise change enough of the whole face (common/face: cheek pad, teeth,
+// narrowed eyes, nasolabial fold and crow's feet; raised brows, forehead
+// lines, dropped jaw); at the end of each hold the test prints the
+// full-face scores against every view cut so far (neutral, smile, ...).
+TEST_F(TrackerActorTest, NeutralSmileSurpriseGivesThreeFullFaceViews) {
   TrackerOptions o = Options();
   o.learn = true;
   o.theta = kTheta;
@@ -188,8 +184,11 @@ TEST_F(TrackerActorTest, DISABLED_NeutralSmileSurpriseGivesThreeFullFaceViews) {
     auto state = (*tracker)->Process(*frame);
     ASSERT_TRUE(state.ok());
     if (frame->index % kHold == kHold - 1) {
-      std::printf("%s: full-face score against the neutral view %.3f\n",
-                  kClip[frame->index / kHold], state->x[0][0]);
+      std::printf("%s: full-face scores against the views", kClip[frame->index / kHold]);
+      for (int v = 0; v < state->x[0].size(); ++v) {
+        std::printf(" %s %.3f", v < 3 ? kClip[v] : "extra", state->x[0][v]);
+      }
+      std::printf("\n");
     }
   }
   EXPECT_EQ((*tracker)->network(FaceRegion::kFace).num_views(), 3);
