@@ -7,7 +7,9 @@
 // GL_DYNAMIC_DRAW buffer refilled with glBufferSubData straight from the
 // mesh's vectors (Eigen::Vector3f is three packed floats). Triangles and the
 // per-vertex surface attributes (materials.h) change only with the topology,
-// which Upload detects by comparing against the last mesh it saw.
+// which Upload detects by comparing against the last mesh it saw. The
+// optional wrinkle values (FaceMesh::wrinkle) change every frame and are
+// refilled like the positions (zeros when the mesh has none).
 //
 // Shading (view space, per fragment; Blinn 1977):
 //   c = k_a·a + Σ_i L_i · ( a · max(0, (n·l_i + w)/(1 + w)) + k_s · (n·h_i)^s )
@@ -16,6 +18,12 @@
 // key light high on the viewer's left, a cool fill from the right), a small
 // wrap w that softens the terminator on skin, per-vertex specular k_s and
 // exponent s. Lighting is in linear light; the result is encoded to sRGB.
+// Wrinkles scale the albedo per pixel: line wrinkles (forehead, crow's
+// feet) by 1 - 0.7 d v + 0.35 d c, with depth d, line coordinate t,
+// a = 2 pi t / 9 mm, valley v = ((1 + cos a) / 2)^2 and crest
+// c = ((1 + cos(a - 1.6)) / 2)^3 (lit a quarter period above); creases
+// (nasolabial fold, infraorbital furrow) by 1 - 0.8 d exp(-(s / 5 mm)^2)
+// plus a 12 % highlight on the heaped side, for signed distance s.
 // Back faces are culled except on the two-sided parts (mouth interior,
 // socket backing, eyeballs; see DrawOrder in the .cc), which are lit on
 // both faces (the normal flips on back faces) because the inside of the
