@@ -342,6 +342,8 @@ profile::Profile Calibrator::MakeProfile(const Mapper& mapper,
       auto* pv = rm->add_views();
       pv->set_width(static_cast<uint32_t>(view.size().width));
       pv->set_height(static_cast<uint32_t>(view.size().height));
+      pv->set_anchor_x(net.anchor(v).x);
+      pv->set_anchor_y(net.anchor(v).y);
       const cv::Mat& img = view.image();
       for (int y = 0; y < img.rows; ++y) {
         const float* row = img.ptr<float>(y);

@@ -31,6 +31,7 @@ StatusOr<StoredTracker> StoredTrackerFromProfile(const profile::Profile& p) {
       cv::Mat image(h, w, CV_32FC1);
       for (int i = 0; i < w * h; ++i) image.at<float>(i / w, i % w) = v.mean(i) - 128.0f;
       out.views.push_back(image);
+      out.anchors.emplace_back(v.anchor_x(), v.anchor_y());
       if (any_variance) {
         cv::Mat var;
         if (v.variance_size() > 0) {

@@ -162,9 +162,10 @@ int CorrelationNetwork::AddView(const ImagePyramid& pyramid, const RegionTransfo
   return num_views() - 1;
 }
 
-int CorrelationNetwork::AddStoredView(View view) {
+int CorrelationNetwork::AddStoredView(View view, cv::Point2f anchor) {
   MIMIC_CHECK(view.size() == config_.window);
-  anchors_.emplace_back(0.0f, 0.0f);
+  MIMIC_CHECK(std::isfinite(anchor.x) && std::isfinite(anchor.y));
+  anchors_.push_back(anchor);
   views_.push_back(std::move(view));
   units_.push_back(BuildUnits(views_.back()));
   return num_views() - 1;

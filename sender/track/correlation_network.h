@@ -97,8 +97,12 @@ class CorrelationNetwork {
   // Cuts a new view at `where` and builds its units; returns its index.
   int AddView(const ImagePyramid& pyramid, const RegionTransform& where);
   // Adds a stored view (a profile's) whose size is the network's window;
-  // its centre is taken to be the window's (no anchor slip is stored).
-  int AddStoredView(View view);
+  // `anchor` is its cut's centre relative to the window (anchor(i) of the
+  // network it was saved from; zero for a view cut exactly on the window).
+  int AddStoredView(View view, cv::Point2f anchor = {0.0f, 0.0f});
+  // Where view i's cut's centre sits relative to the window asked for
+  // (canonical level-0 pixels; under one fine-level pixel).
+  cv::Point2f anchor(int i) const { return anchors_[i]; }
   // Adds the frame's window at `where` to view i's statistics; the units
   // use them after RebuildUnits().
   void Accumulate(int view, const ImagePyramid& pyramid, const RegionTransform& where);

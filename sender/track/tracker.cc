@@ -80,6 +80,10 @@ StatusOr<std::unique_ptr<Tracker>> Tracker::Restore(const TrackerOptions& option
       return InvalidArgument(where + ": window is not finite and positive");
     }
     if (region.views.empty()) return InvalidArgument(where + ": no views");
+    if (!region.anchors.empty() && region.anchors.size() != region.views.size()) {
+      return InvalidArgument(where + ": " + std::to_string(region.anchors.size()) +
+                             " anchors for " + std::to_string(region.views.size()) + " views");
+    }
     if (!region.variances.empty() && region.variances.size() != region.views.size()) {
       return InvalidArgument(where + ": " + std::to_string(region.variances.size()) +
                              " variances for " + std::to_string(region.views.size()) + " views");
@@ -103,6 +107,16 @@ StatusOr<std::unique_ptr<Tracker>> Tracker::Restore(const TrackerOptions& option
         return InvalidArgument(vw + ": size differs from the region's first view");
       }
       if (!cv::checkRange(view)) return InvalidArgument(vw + ": non-finite pixel");
+      if (!region.anchors.empty()) {
+        // A cut sits within one fine-level pixel of its window; the
+        // coarsest fine level a window can have is bounded by its size.
+        const cv::Point2f a = region.anchors[v];
+        const float limit = static_cast<float>(std::max(view.cols, view.rows));
+        if (!std::isfinite(a.x) || !std::isfinite(a.y) || std::abs(a.x) > limit ||
+            std::abs(a.y) > limit) {
+          return InvalidArgument(vw + ": anchor is not finite or lies outside the view");
+        }
+      }
       if (!region.variances.empty() && !region.variances[v].empty()) {
         const cv::Mat& var = region.variances[v];
         if (var.type() != CV_32FC1 || var.size() != view.size()) {
@@ -133,7 +147,9 @@ StatusOr<std::unique_ptr<Tracker>> Tracker::Restore(const TrackerOptions& option
     t->networks_[r] = std::make_unique<CorrelationNetwork>(config);
     for (size_t v = 0; v < region.views.size(); ++v) {
       cv::Mat var = region.variances.empty() ? cv::Mat() : region.variances[v].clone();
-      t->networks_[r]->AddStoredView(View::FromStored(region.views[v].clone(), std::move(var)));
+      const cv::Point2f anchor = region.anchors.empty() ? cv::Point2f(0, 0) : region.anchors[v];
+      t->networks_[r]->AddStoredView(View::FromStored(region.views[v].clone(), std::move(var)),
+                                     anchor);
     }
   }
   for (int r = t->num_regions(); r < kNumFaceRegions; ++r) t->boxes_[r] = o.layout.boxes[r];

@@ -106,6 +106,9 @@ struct StoredRegion {
   // size as their view.
   std::vector<cv::Mat> views;
   std::vector<cv::Mat> variances;
+  // Per view: CorrelationNetwork::anchor (canonical level-0 px); empty:
+  // every view cut exactly on its window.
+  std::vector<cv::Point2f> anchors;
 };
 
 struct StoredTracker {
