@@ -215,11 +215,15 @@ StatusOr<CalibrationResult> Calibrator::FinishUserDriven(const MuscleFields& fie
 
   const CalibrationFrame& neutral = kept_.front();
   const cv::Mat neutral_canon = CanonicalFace(neutral.frame.grey, neutral.state.face, canon);
-  std::vector<cv::Mat> flows(kept_.size());
+  // Per source frame: the raw flow from the neutral frame and the same
+  // flow checked against the backward one (pixels that fail are NaN).
+  std::vector<cv::Mat> flows(kept_.size()), checked(kept_.size());
   for (size_t k = 0; k < source_frames.size(); ++k) {
-    const CalibrationFrame& f = kept_[source_frames[k]];
-    const cv::Mat view_canon = CanonicalFace(f.frame.grey, f.state.face, canon);
-    flows[source_frames[k]] = DenseFlow(neutral_canon, view_canon);
+    const int i = source_frames[k];
+    const cv::Mat view_canon = CanonicalFace(kept_[i].frame.grey, kept_[i].state.face, canon);
+    flows[i] = DenseFlow(neutral_canon, view_canon);
+    checked[i] = ConsistentFlow(flows[i], DenseFlow(view_canon, neutral_canon),
+                                options_.consistency);
     if (progress) progress(static_cast<int64_t>(kept_.size() + k + 1), total);
   }
 
@@ -259,7 +263,8 @@ StatusOr<CalibrationResult> Calibrator::FinishUserDriven(const MuscleFields& fie
       if (x.size() != dim || !x.allFinite()) continue;
       Eigen::VectorXf y = Eigen::VectorXf::Zero(static_cast<int>(outputs.size()));
       if (s.frame != 0) {
-        auto fit = FitActivations(basis, flows[s.frame], window, outputs);
+        const cv::Mat& flow = options_.flow_consistency[r] ? checked[s.frame] : flows[s.frame];
+        auto fit = FitActivations(basis, flow, window, outputs);
         if (!fit.ok()) {
           return fit.status().WithContext(std::string("user-driven fit, region ") +
                                           FaceRegionName(region));

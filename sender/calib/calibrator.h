@@ -46,6 +46,19 @@ struct CalibratorOptions {
   Coupling coupling = Coupling::kDecoupled;
   RbfOptions rbf;
   bool noise_ridge = true;  // per-region ridge from the measured score noise (examples.h)
+  // User-driven: which regions fit the forward-backward checked flow
+  // (ConsistentFlow, user_driven.h) rather than the raw one, indexed by
+  // FaceRegion. Off for the eyes: there the lid sliding over the eye is
+  // the motion to read, and the check drops most of the lid's own samples
+  // (actor: blink correlations 0.81 / 0.70 with it, 0.93 / 0.94 without).
+  std::array<bool, kNumFaceRegions> flow_consistency = {true, false, false, true, true, true};
+  // Looser than Sundaram et al.'s (0.01, 0.5): DIS on the canonical face
+  // misses large motion (the jaw) by more than their dense-video flows, and
+  // the strict check then keeps only the slow-moving samples and
+  // under-reads it (actor, measured with the check on the mouth: jaw
+  // correlation 0.83 at (0.01, 0.5), 0.89 at (0.1, 2), 0.91 at (0.25, 2),
+  // the smile view's zygomatic weakening to 0.77 from there on).
+  ConsistencyOptions consistency{0.1f, 2.0f};
   std::string user_name;
   std::string created_by = "mimic";
 };

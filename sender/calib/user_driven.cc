@@ -1,6 +1,8 @@
 #include "sender/calib/user_driven.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <opencv2/imgproc.hpp>
 #include <opencv2/video/tracking.hpp>
@@ -124,6 +126,30 @@ cv::Mat DenseFlow(const cv::Mat& from, const cv::Mat& to) {
   cv::Mat flow;
   dis->calc(from, to, flow);
   return flow;
+}
+
+cv::Mat ConsistentFlow(const cv::Mat& forward, const cv::Mat& backward,
+                       const ConsistencyOptions& options) {
+  MIMIC_CHECK(forward.type() == CV_32FC2 && backward.type() == CV_32FC2 &&
+              forward.size() == backward.size());
+  cv::Mat out = forward.clone();
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  for (int y = 0; y < forward.rows; ++y) {
+    for (int x = 0; x < forward.cols; ++x) {
+      const cv::Vec2f fv = forward.at<cv::Vec2f>(y, x);
+      const Eigen::Vector2f f(fv[0], fv[1]);
+      const Eigen::Vector2f q = Eigen::Vector2f(static_cast<float>(x), static_cast<float>(y)) + f;
+      bool ok = f.allFinite() && q.x() >= 0 && q.y() >= 0 && q.x() <= forward.cols - 1 &&
+                q.y() <= forward.rows - 1;
+      if (ok) {
+        const Eigen::Vector2f b = SampleFlow(backward, q);
+        ok = b.allFinite() && (f + b).squaredNorm() <=
+                                  options.alpha * (f.squaredNorm() + b.squaredNorm()) + options.beta;
+      }
+      if (!ok) out.at<cv::Vec2f>(y, x) = cv::Vec2f(nan, nan);
+    }
+  }
+  return out;
 }
 
 StatusOr<Eigen::VectorXf> FitActivations(const MuscleBasis& basis, const cv::Mat& flow,

@@ -87,6 +87,25 @@ cv::Mat CanonicalFace(const cv::Mat& grey, const RegionTransform& face, cv::Size
 // (OpenCV's DIS flow, fine patches, variational refinement).
 cv::Mat DenseFlow(const cv::Mat& from, const cv::Mat& to);
 
+// Forward-backward consistency (Sundaram, Brox & Keutzer, ECCV 2010): a
+// pixel's forward flow f = F(p) is trusted only if the backward flow at its
+// target, b = B(p + f) (bilinear), brings it back:
+//
+//   |f + b|² ≤ alpha (|f|² + |b|²) + beta                              (†)
+//
+// Where it fails — a part covered or uncovered (teeth appearing, the mouth
+// opening) or an appearance change the flow misreads as motion (a crease
+// darkening in place) — the two flows disagree; the pixel's flow is set to
+// NaN, which FitActivations leaves out. Pixels whose target leaves the
+// image are dropped too. `forward` is from → to, `backward` to → from,
+// both CV_32FC2 of the same size. Defaults are Sundaram et al.'s.
+struct ConsistencyOptions {
+  float alpha = 0.01f;
+  float beta = 0.5f;  // px²
+};
+cv::Mat ConsistentFlow(const cv::Mat& forward, const cv::Mat& backward,
+                       const ConsistencyOptions& options = {});
+
 struct FitOptions {
   BoundedLsqOptions lsq;
   int min_points = 8;  // fewer sample points in the window: refuse
