@@ -5,6 +5,7 @@
 #include "sender/calib/user_driven.h"
 
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -94,6 +95,61 @@ TEST(UserDrivenTest, NoMotionFitsNeutral) {
                           {kJawOpen, kZygomaticMajorL});
   ASSERT_TRUE(a.ok());
   EXPECT_LT(a->cwiseAbs().maxCoeff(), 0.02f);
+}
+
+TEST(UserDrivenTest, ConsistencyCheckKeepsAgreeingFlowAndDropsTheRest) {
+  // Forward (2, 1) everywhere; backward undoes it on the left half and
+  // not on the right (as where a part is covered or shading changes).
+  cv::Mat forward(20, 40, CV_32FC2, cv::Scalar(2.0f, 1.0f));
+  cv::Mat backward(20, 40, CV_32FC2, cv::Scalar(-2.0f, -1.0f));
+  backward(cv::Rect(20, 0, 20, 20)).setTo(cv::Scalar(2.0f, 1.0f));
+  const cv::Mat checked = ConsistentFlow(forward, backward);
+  int kept_left = 0, dropped_right = 0, dropped_edge = 0;
+  for (int y = 0; y < 20; ++y) {
+    for (int x = 0; x < 40; ++x) {
+      const cv::Vec2f v = checked.at<cv::Vec2f>(y, x);
+      const bool kept = std::isfinite(v[0]) && std::isfinite(v[1]);
+      if (kept) {
+        EXPECT_EQ(v, cv::Vec2f(2.0f, 1.0f));
+      }
+      if (y >= 19 || x >= 38) {
+        dropped_edge += !kept;  // the target leaves the image
+      } else if (x + 2 < 20) {
+        kept_left += kept;
+      } else if (x >= 20) {
+        dropped_right += !kept;
+      }
+    }
+  }
+  EXPECT_EQ(kept_left, 18 * 19);
+  EXPECT_EQ(dropped_right, 18 * 19);
+  EXPECT_EQ(dropped_edge, 40 + 2 * 19);
+}
+
+TEST(UserDrivenTest, FitLeavesOutDroppedFlow) {
+  // A flow that is garbage on half the points and NaN-marked there fits as
+  // well as the clean flow alone.
+  const MuscleBasis basis = ProjectMuscleFields(GridFields(), ModelProjection{});
+  cv::Mat flow(kSize, kSize, CV_32FC2);
+  for (int y = 0; y < kSize; ++y) {
+    for (int x = 0; x < kSize; ++x) {
+      const Eigen::Vector2f f = 0.6f * Field(kJawOpen, x, y) + 0.3f * Field(kZygomaticMajorL, x, y);
+      flow.at<cv::Vec2f>(y, x) = cv::Vec2f(f.x(), f.y());
+    }
+  }
+  cv::Mat garbage = flow.clone();
+  garbage(cv::Rect(0, 0, kSize / 2, kSize)).setTo(cv::Scalar(0.0f, -6.0f));
+  cv::Mat marked = garbage.clone();
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  marked(cv::Rect(0, 0, kSize / 2, kSize)).setTo(cv::Scalar(nan, nan));
+  const cv::Rect2f all(0, 0, kSize, kSize);
+  auto clean = FitActivations(basis, flow, all, {kJawOpen, kZygomaticMajorL});
+  auto misread = FitActivations(basis, garbage, all, {kJawOpen, kZygomaticMajorL});
+  auto dropped = FitActivations(basis, marked, all, {kJawOpen, kZygomaticMajorL});
+  ASSERT_TRUE(clean.ok() && misread.ok() && dropped.ok());
+  EXPECT_NEAR((*dropped)(0), 0.6f, 0.02f);
+  EXPECT_NEAR((*dropped)(1), 0.3f, 0.02f);
+  EXPECT_GT(std::fabs((*misread)(0) - 0.6f), 0.1f);  // the garbage does pull the plain fit
 }
 
 TEST(UserDrivenTest, WindowWithoutModelPointsIsRefused) {
