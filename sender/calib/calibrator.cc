@@ -217,10 +217,11 @@ StatusOr<CalibrationResult> Calibrator::FinishUserDriven(const MuscleFields& fie
   const cv::Mat neutral_canon = CanonicalFace(neutral.frame.grey, neutral.state.face, canon);
   // Per source frame: the raw flow from the neutral frame and the same
   // flow checked against the backward one (pixels that fail are NaN).
-  std::vector<cv::Mat> flows(kept_.size()), checked(kept_.size());
+  std::vector<cv::Mat> flows(kept_.size()), checked(kept_.size()), views_canon(kept_.size());
   for (size_t k = 0; k < source_frames.size(); ++k) {
     const int i = source_frames[k];
-    const cv::Mat view_canon = CanonicalFace(kept_[i].frame.grey, kept_[i].state.face, canon);
+    const cv::Mat& view_canon = views_canon[i] =
+        CanonicalFace(kept_[i].frame.grey, kept_[i].state.face, canon);
     flows[i] = DenseFlow(neutral_canon, view_canon);
     checked[i] = ConsistentFlow(flows[i], DenseFlow(view_canon, neutral_canon),
                                 options_.consistency);
@@ -270,6 +271,34 @@ StatusOr<CalibrationResult> Calibrator::FinishUserDriven(const MuscleFields& fie
                                           FaceRegionName(region));
         }
         y = *fit;
+        // Model-guided flow, for the jaw: the fit predicts the dense
+        // motion, and DIS guided by it (both ways) follows the fast chin
+        // that the check drops from the unguided flow (actor, widest jaw
+        // view: 0.36 unguided, 0.53 guided, truth 1.0).
+        const auto jaw = std::find(outputs.begin(), outputs.end(), static_cast<int>(kJawOpen));
+        const bool guide = options_.flow_consistency[r] && jaw != outputs.end();
+        Eigen::VectorXf guided = y;
+        for (int it = 0; guide && it < options_.guided_flow_iterations; ++it) {
+          const cv::Mat& view_canon = views_canon[s.frame];
+          const cv::Mat forward = DenseFlowFrom(
+              neutral_canon, view_canon, PredictedFlow(basis, outputs, guided, canon, false));
+          const cv::Mat backward = DenseFlowFrom(
+              view_canon, neutral_canon, PredictedFlow(basis, outputs, guided, canon, true));
+          auto refit = FitActivations(
+              basis, ConsistentFlow(forward, backward, options_.consistency), window, outputs);
+          if (!refit.ok()) {
+            return refit.status().WithContext(std::string("user-driven guided fit, region ") +
+                                              FaceRegionName(region));
+          }
+          guided = *refit;
+        }
+        // Only the jaw is taken from the guided fit: the warp also moves
+        // the lips' crease and teeth shading, and the guided fit reads them
+        // as mouth-shape controls (actor: mentalis 0.65, orbicularis oris
+        // 0.77 on the jaw-only view). Refitting those with the jaw held at
+        // its guided value is worse still (the checked unguided flow has no
+        // chin, so they make up for it), so they keep the first fit.
+        if (guide) y(static_cast<int>(jaw - outputs.begin())) = guided(jaw - outputs.begin());
       }
       xs.push_back(x);
       ys.push_back(y);

@@ -59,6 +59,11 @@ struct CalibratorOptions {
   // correlation 0.83 at (0.01, 0.5), 0.89 at (0.1, 2), 0.91 at (0.25, 2),
   // the smile view's zygomatic weakening to 0.77 from there on).
   ConsistencyOptions consistency{0.1f, 2.0f};
+  // Model-guided flow rounds for jaw_open on the checked regions: predict
+  // the dense motion from the fit, rerun DIS guided by it both ways,
+  // re-check, re-fit; jaw_open is taken from the last round (actor: jaw
+  // correlation 0.886 with 0 rounds, 0.897 with 1, 0.935 with 2).
+  int guided_flow_iterations = 2;
   std::string user_name;
   std::string created_by = "mimic";
 };

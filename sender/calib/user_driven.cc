@@ -128,6 +128,73 @@ cv::Mat DenseFlow(const cv::Mat& from, const cv::Mat& to) {
   return flow;
 }
 
+cv::Mat DenseFlowFrom(const cv::Mat& from, const cv::Mat& to, const cv::Mat& initial) {
+  MIMIC_CHECK(initial.type() == CV_32FC2 && initial.size() == from.size());
+  // OpenCV 4.6's DIS takes no initial flow, so warp instead: w(p) =
+  // to(p + g(p)) for the guess g, residual r = DIS(from, w), and since
+  // w(p + r) = to(p + r + g(p + r)) ≈ from(p), the flow is
+  // f(p) = r(p) + g(p + r(p)) (g bilinear).
+  cv::Mat map(initial.size(), CV_32FC2);
+  for (int y = 0; y < map.rows; ++y) {
+    for (int x = 0; x < map.cols; ++x) {
+      const cv::Vec2f g = initial.at<cv::Vec2f>(y, x);
+      map.at<cv::Vec2f>(y, x) = cv::Vec2f(x + g[0], y + g[1]);
+    }
+  }
+  cv::Mat warped;
+  cv::remap(to, warped, map, cv::noArray(), cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+  cv::Mat flow = DenseFlow(from, warped);
+  for (int y = 0; y < flow.rows; ++y) {
+    for (int x = 0; x < flow.cols; ++x) {
+      cv::Vec2f& r = flow.at<cv::Vec2f>(y, x);
+      const Eigen::Vector2f g = SampleFlow(initial, Eigen::Vector2f(x + r[0], y + r[1]));
+      r += cv::Vec2f(g.x(), g.y());
+    }
+  }
+  return flow;
+}
+
+cv::Mat PredictedFlow(const MuscleBasis& basis, const std::vector<int>& outputs,
+                      const Eigen::VectorXf& a, cv::Size size, bool backward, float sigma_px) {
+  MIMIC_CHECK(a.size() == static_cast<int>(outputs.size()));
+  cv::Mat sum(size, CV_32FC2, cv::Scalar(0, 0)), weight(size, CV_32F, cv::Scalar(0));
+  for (size_t i = 0; i < basis.points.size(); ++i) {
+    Eigen::Vector2f d = Eigen::Vector2f::Zero();
+    for (size_t j = 0; j < outputs.size(); ++j) {
+      d.x() += static_cast<float>(basis.fields(2 * i, outputs[j])) * a(static_cast<int>(j));
+      d.y() += static_cast<float>(basis.fields(2 * i + 1, outputs[j])) * a(static_cast<int>(j));
+    }
+    Eigen::Vector2f p = basis.points[i];
+    if (backward) {
+      p += d;
+      d = -d;
+    }
+    if (!(p.x() >= 0 && p.y() >= 0 && p.x() < size.width - 1 && p.y() < size.height - 1)) continue;
+    const int x0 = static_cast<int>(p.x()), y0 = static_cast<int>(p.y());
+    const float fx = p.x() - x0, fy = p.y() - y0;
+    const float w[4] = {(1 - fx) * (1 - fy), fx * (1 - fy), (1 - fx) * fy, fx * fy};
+    const int xs[4] = {x0, x0 + 1, x0, x0 + 1}, ys[4] = {y0, y0, y0 + 1, y0 + 1};
+    for (int k = 0; k < 4; ++k) {
+      cv::Vec2f& s = sum.at<cv::Vec2f>(ys[k], xs[k]);
+      s[0] += w[k] * d.x();
+      s[1] += w[k] * d.y();
+      weight.at<float>(ys[k], xs[k]) += w[k];
+    }
+  }
+  cv::GaussianBlur(sum, sum, cv::Size(), sigma_px);
+  cv::GaussianBlur(weight, weight, cv::Size(), sigma_px);
+  // Below this the nearest points are several sigma away: leave it zero.
+  constexpr float kMinWeight = 1e-3f;
+  for (int y = 0; y < size.height; ++y) {
+    for (int x = 0; x < size.width; ++x) {
+      const float w = weight.at<float>(y, x);
+      cv::Vec2f& s = sum.at<cv::Vec2f>(y, x);
+      s = w > kMinWeight ? s / w : cv::Vec2f(0, 0);
+    }
+  }
+  return sum;
+}
+
 cv::Mat ConsistentFlow(const cv::Mat& forward, const cv::Mat& backward,
                        const ConsistencyOptions& options) {
   MIMIC_CHECK(forward.type() == CV_32FC2 && backward.type() == CV_32FC2 &&

@@ -87,6 +87,13 @@ cv::Mat CanonicalFace(const cv::Mat& grey, const RegionTransform& face, cv::Size
 // (OpenCV's DIS flow, fine patches, variational refinement).
 cv::Mat DenseFlow(const cv::Mat& from, const cv::Mat& to);
 
+// The same DIS flow guided by `initial` (CV_32FC2, from's size): `to` is
+// warped back by the guess and DIS reads only the residual, which it then
+// composes with the guess. DIS's coarse-to-fine patch search loses motion
+// larger than its coarsest patch can follow (the chin on a wide-open jaw);
+// from a guess near the answer it refines rather than finds it.
+cv::Mat DenseFlowFrom(const cv::Mat& from, const cv::Mat& to, const cv::Mat& initial);
+
 // Forward-backward consistency (Sundaram, Brox & Keutzer, ECCV 2010): a
 // pixel's forward flow f = F(p) is trusted only if the backward flow at its
 // target, b = B(p + f) (bilinear), brings it back:
@@ -110,6 +117,16 @@ struct FitOptions {
   BoundedLsqOptions lsq;
   int min_points = 8;  // fewer sample points in the window: refuse
 };
+
+// The dense image displacement the basis predicts for activations `a` of
+// the controls `outputs` (Σ_j a_j B_j, (*)), CV_32FC2 of `size`: each basis
+// point's displacement d is splatted bilinearly at its point p (or, with
+// `backward`, −d at p + d, the inverse field to first order) and spread by
+// normalised convolution (Gaussian, `sigma_px`); pixels no point reaches
+// get zero. The starting field for model-guided flow (DenseFlowFrom).
+cv::Mat PredictedFlow(const MuscleBasis& basis, const std::vector<int>& outputs,
+                      const Eigen::VectorXf& a, cv::Size size, bool backward,
+                      float sigma_px = 3.0f);
 
 // Solves (*) for the controls `outputs` using the basis points inside
 // `window` (canonical pixels) and the flow there (bilinear samples; points
