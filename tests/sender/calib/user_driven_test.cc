@@ -152,6 +152,68 @@ TEST(UserDrivenTest, FitLeavesOutDroppedFlow) {
   EXPECT_GT(std::fabs((*misread)(0) - 0.6f), 0.1f);  // the garbage does pull the plain fit
 }
 
+TEST(UserDrivenTest, PredictedFlowIsTheBasisMixAndItsInverse) {
+  const MuscleBasis basis = ProjectMuscleFields(GridFields(), ModelProjection{});
+  const std::vector<int> outputs = {kJawOpen, kZygomaticMajorL};
+  const Eigen::Vector2f a(1.5f, 1.0f);
+  const cv::Size size(kSize, kSize);
+  const cv::Mat forward = PredictedFlow(basis, outputs, a, size, false);
+  const cv::Mat backward = PredictedFlow(basis, outputs, a, size, true);
+  ASSERT_EQ(forward.type(), CV_32FC2);
+  ASSERT_EQ(forward.size(), size);
+  float worst_forward = 0, worst_round_trip = 0;
+  for (int y = 15; y < kSize - 15; ++y) {
+    for (int x = 15; x < kSize - 15; ++x) {
+      const Eigen::Vector2f truth =
+          a(0) * Field(kJawOpen, x, y) + a(1) * Field(kZygomaticMajorL, x, y);
+      const cv::Vec2f f = forward.at<cv::Vec2f>(y, x);
+      worst_forward = std::max(worst_forward, (Eigen::Vector2f(f[0], f[1]) - truth).norm());
+      // Backward at the target (nearest pixel) brings the point back.
+      const int qx = static_cast<int>(std::lround(x + f[0])),
+                qy = static_cast<int>(std::lround(y + f[1]));
+      const cv::Vec2f b = backward.at<cv::Vec2f>(qy, qx);
+      worst_round_trip =
+          std::max(worst_round_trip, Eigen::Vector2f(f[0] + b[0], f[1] + b[1]).norm());
+    }
+  }
+  std::printf(
+      "predicted flow: worst error %.3f px, worst round trip %.3f px (peak motion 7.5 px)\n",
+      worst_forward, worst_round_trip);
+  // The Gaussian spread (sigma 3 px) flattens the fields' peaks by ~5 %.
+  EXPECT_LT(worst_forward, 0.4f);
+  EXPECT_LT(worst_round_trip, 1.0f);  // nearest-pixel lookup: up to ~0.7 px of field change
+  // Far from every point (outside the grid) the prediction is zero.
+  const cv::Mat far = PredictedFlow(basis, outputs, a, cv::Size(2 * kSize, 2 * kSize), false);
+  EXPECT_EQ(far.at<cv::Vec2f>(2 * kSize - 1, 2 * kSize - 1), cv::Vec2f(0, 0));
+}
+
+TEST(UserDrivenTest, GuidedFlowRefinesAnUnderReadGuess) {
+  // A jaw opening 3x the field (15 px at the chin), with a basis whose jaw
+  // field is 3x too so that it is activation 1; the guess is 0.6 of it: the
+  // guided flow reads the rest and the fit on it finds the full jaw.
+  const cv::Mat tex = Texture();
+  cv::Mat neutral8, view8;
+  tex.convertTo(neutral8, CV_8U);
+  Deform(tex, 3.0f, 0.0f).convertTo(view8, CV_8U);
+  MuscleBasis basis = ProjectMuscleFields(GridFields(), ModelProjection{});
+  basis.fields.col(kJawOpen) *= 3.0;
+  const std::vector<int> outputs = {kJawOpen};
+  const cv::Rect2f window(10, 30, 100, 85);
+  auto unguided = FitActivations(basis, DenseFlow(neutral8, view8), window, outputs);
+  const cv::Mat guess =
+      PredictedFlow(basis, outputs, Eigen::VectorXf::Constant(1, 0.6f), neutral8.size(), false);
+  auto guided = FitActivations(basis, DenseFlowFrom(neutral8, view8, guess), window, outputs);
+  ASSERT_TRUE(unguided.ok() && guided.ok());
+  std::printf("jaw 1.0 (15 px): unguided %.3f, guided from 0.6: %.3f\n", (*unguided)(0),
+              (*guided)(0));
+  EXPECT_NEAR((*guided)(0), 1.0f, kActivationTolerance);
+  // A zero guess is the plain flow.
+  const cv::Mat zero(neutral8.size(), CV_32FC2, cv::Scalar(0, 0));
+  EXPECT_EQ(
+      cv::norm(DenseFlowFrom(neutral8, view8, zero), DenseFlow(neutral8, view8), cv::NORM_INF),
+      0.0);
+}
+
 TEST(UserDrivenTest, WindowWithoutModelPointsIsRefused) {
   const MuscleBasis basis = ProjectMuscleFields(GridFields(), ModelProjection{});
   const cv::Mat flow(kSize, kSize, CV_32FC2, cv::Scalar(0, 0));
