@@ -62,7 +62,8 @@ struct CalibratorOptions {
   // Model-guided flow rounds for jaw_open on the checked regions: predict
   // the dense motion from the fit, rerun DIS guided by it both ways,
   // re-check, re-fit; jaw_open is taken from the last round (actor: jaw
-  // correlation 0.886 with 0 rounds, 0.897 with 1, 0.935 with 2).
+  // correlation 0.886 with 0 rounds, 0.897 with 1, 0.935 with 2, 0.927
+  // with 3).
   int guided_flow_iterations = 2;
   std::string user_name;
   std::string created_by = "mimic";
