@@ -65,7 +65,7 @@ int main(int argc, char** argv) {
   std::string listen = "5004", peer, key, video, profile, save_profile, record, name = "mimic";
   std::string stats_dir, size = "640x480", playout = "latest";
   int64_t camera = -1;
-  bool headless = false, preview = true;
+  bool headless = false, preview = true, calibrate = false;
   double duration = 0, calibrate_seconds = 12;
   mimic::Flags flags(
       "mimic-call", "--listen PORT --peer HOST:PORT (--camera N | --video FILE) [options]",
@@ -82,6 +82,9 @@ int main(int argc, char** argv) {
   flags.AddString("save-profile", &save_profile, "save the calibration for next time", "FILE");
   flags.AddDouble("calibrate-seconds", &calibrate_seconds,
                   "without --profile: seconds of your face to calibrate on", "S");
+  flags.AddBool("calibrate", &calibrate,
+                "calibrate live first: a window shows each expression to copy, with a "
+                "countdown (mimic-send --calibrate), then the call streams with that profile");
   flags.AddString("record", &record, "also record your outgoing activations", "FILE");
   flags.AddBool("headless", &headless, "no windows: render the far face off-screen (tests)");
   flags.AddBool("preview", &preview, "show your own face with its tracked regions in a window");
@@ -99,6 +102,9 @@ int main(int argc, char** argv) {
     if (peer.empty()) return InvalidArgument("--peer HOST:PORT is required");
     if ((camera >= 0) == !video.empty()) {
       return InvalidArgument("give exactly one of --camera N and --video FILE");
+    }
+    if (calibrate && !profile.empty()) {
+      return InvalidArgument("give one of --calibrate and --profile FILE");
     }
     if (!headless && std::getenv("DISPLAY") == nullptr && std::getenv("WAYLAND_DISPLAY") == nullptr) {
       return Unavailable("no display for the call's windows (DISPLAY is not set); use --headless");
@@ -132,7 +138,11 @@ int main(int argc, char** argv) {
     if (!profile.empty()) send.insert(send.end(), {"--profile", profile});
     if (!save_profile.empty()) send.insert(send.end(), {"--save-profile", save_profile});
     if (!record.empty()) send.insert(send.end(), {"--record", record});
-    send.insert(send.end(), {"--calibrate-seconds", std::to_string(calibrate_seconds)});
+    if (calibrate) {
+      send.push_back("--calibrate");
+    } else {
+      send.insert(send.end(), {"--calibrate-seconds", std::to_string(calibrate_seconds)});
+    }
     // A video stands in for a camera: it plays on repeat for the call.
     if (!video.empty()) send.push_back("--loop");
     // --duration counts streaming time, which starts after calibration, so
