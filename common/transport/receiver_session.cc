@@ -150,14 +150,8 @@ void ReceiverSession::OnDatagram(const PeerAddress& from, std::string_view bytes
     if (!m.has_bye()) MaybeByeUnknown(from, sid, now, out);
     return;
   }
-  if (dd.sealed) {
-    if (!rx_window_.Check(dd.seal_sequence)) {
-      counters_.Reject(RejectReason::kReplay);
-      return;
-    }
-    rx_window_.Mark(dd.seal_sequence);
-  }
-  ++counters_.datagrams_received;
+  if (!AcceptInSession(dd, &rx_window_, &counters_)) return;
+  counters_.bytes_received += bytes.size();
   last_heard_ = now;
   if (m.has_bye()) {
     Emit(SessionEventKind::kClosedByPeer, m.bye().reason());
@@ -169,7 +163,10 @@ void ReceiverSession::OnDatagram(const PeerAddress& from, std::string_view bytes
     return;
   }
   ++counters_.bundles_received;
-  bundles->push_back(BundleFromPacket(m.frames()));
+  counters_.payload_bytes_received += m.frames().payload().size();
+  // A bundle that leaves its interval out (wire v2) is spaced at the rate
+  // the Hello announced; that rate was validated, so the interval is in range.
+  bundles->push_back(BundleFromPacket(m.frames(), NominalFrameIntervalUs(peer_frame_rate_)));
 }
 
 void ReceiverSession::OnTimer(Micros now, Outbox* out) {

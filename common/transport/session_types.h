@@ -22,7 +22,7 @@ namespace mimic {
 
 struct SessionConfig {
   // What this side speaks; a Hello must match the receiver's exactly.
-  uint32_t protocol_version = wire::PROTOCOL_VERSION_1;
+  uint32_t protocol_version = wire::PROTOCOL_VERSION_2;
   uint32_t muscle_set_id = MotorSetId();
   uint32_t muscle_set_version = kMotorSetVersion;
   uint32_t control_count = kNumControls;
@@ -60,6 +60,15 @@ using Outbox = std::vector<Outgoing>;
 void QueueDatagram(const wire::Datagram& message, const SessionKey* key, Direction dir,
                    uint64_t seal_session_id, uint64_t seal_sequence, const PeerAddress& to,
                    Outbox* out, Counters* counters);
+
+struct DecodedDatagram;  // datagram.h
+
+// The last check both session state machines make on a datagram of their
+// open session, after its session id matched: a sealed one's envelope
+// sequence must be new to `window` (security.md, "Replay protection") or it
+// is dropped and counted as kReplay; a new one is marked only now, after
+// its tag verified. Counts a datagram that passes as received. True = use it.
+bool AcceptInSession(const DecodedDatagram& datagram, ReplayWindow* window, Counters* counters);
 
 enum class SessionEventKind {
   kConnected,        // a session opened (both roles)
