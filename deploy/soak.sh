@@ -7,7 +7,8 @@
 # the input's first 10.2 s (0.9-2.6s=smile, 4.5-7.5s=neutral,
 # 9.2-10.2s=blink) unless --profile.
 # Reports frames, losses, rejected packets, relay counters, and the RSS of
-# sender and receiver (from /proc) once streaming has started and at the end.
+# sender and receiver (from /proc) once streaming has started and at the end;
+# DIR/rss.tsv has both RSS once a second in between.
 # Fails if either RSS grows by more than 5 MB, if a program fails, or if
 # nothing was rendered. Outputs in DIR (default build/soak/).
 set -euo pipefail
@@ -22,7 +23,7 @@ while [ $# -gt 0 ]; do
     --profile) profile=$2; shift ;;
     --video) video=$2; shift ;;
     --out) out=$2; shift ;;
-    -h|--help) sed -n '2,11p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,13p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) [[ "$1" =~ ^[0-9]+$ ]] && [ "$1" -ge 10 ] || {
          echo "soak.sh: error: unknown argument '$1' (SECONDS must be a whole number >= 10)" >&2; exit 2; }
        seconds=$1 ;;
@@ -91,11 +92,17 @@ sleep "$settle"
 send_rss0=$(rss_kb "$send_pid"); recv_rss0=$(rss_kb "$recv_pid")
 echo "soak: streaming for ${seconds} s; RSS after ${settle} s: sender $((send_rss0 / 1024)) MB, receiver $((recv_rss0 / 1024)) MB"
 send_rss1=$send_rss0; recv_rss1=$recv_rss0
+# The RSS curve, one row a second from the start sample (a trend shows a
+# leak, a saw-tooth a queue or the allocator).
+printf 't_s\tsender_kb\treceiver_kb\n' >"$out/rss.tsv.tmp"
+t0=$SECONDS
 while kill -0 "$send_pid" 2>/dev/null; do
   r=$(rss_kb "$send_pid"); [ "${r:-0}" -gt 0 ] && send_rss1=$r
   r=$(rss_kb "$recv_pid"); [ "${r:-0}" -gt 0 ] && recv_rss1=$r
+  printf '%d\t%d\t%d\n' $((SECONDS - t0)) "$send_rss1" "$recv_rss1" >>"$out/rss.tsv.tmp"
   sleep 1
 done
+mv "$out/rss.tsv.tmp" "$out/rss.tsv"
 send_rc=0; wait "$send_pid" || send_rc=$?
 recv_rc=0; wait "$xvfb_pid" || recv_rc=$?
 kill -INT "$relay_pid" 2>/dev/null || true
@@ -134,8 +141,11 @@ print(f"soak: RSS target <= 200 MB (issue 8): sender {'met' if max(s0, s1) <= 20
       f"receiver {'met' if max(r0, r1) <= 200 else 'MISSED'}")
 if s1 - s0 > 5: fail(f"sender RSS grew {s1 - s0:.2f} MB (limit 5)")
 if r1 - r0 > 5: fail(f"receiver RSS grew {r1 - r0:.2f} MB (limit 5)")
-json.dump({"sender_rss_mb": [s0, s1], "receiver_rss_mb": [r0, r1], "sender": s, "receiver": r,
-           "relay": x, "ok": ok}, open(os.path.join(out, "soak.json"), "w"), indent=1)
+tmp = os.path.join(out, "soak.json.tmp")
+with open(tmp, "w") as f:
+    json.dump({"sender_rss_mb": [s0, s1], "receiver_rss_mb": [r0, r1], "sender": s, "receiver": r,
+               "relay": x, "ok": ok}, f, indent=1)
+os.replace(tmp, os.path.join(out, "soak.json"))
 print("soak: " + ("PASS" if ok else "FAILED"))
 sys.exit(0 if ok else 1)
 PY
