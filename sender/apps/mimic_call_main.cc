@@ -8,7 +8,14 @@
 // With a display there are two windows: the far face, and your own face
 // with the tracked regions (mimic-send --preview).
 //
-// Exit: 0 when the peer hung up, 130 on Ctrl-C, 1 when a child failed.
+// Calibration: --profile loads a saved one; --calibrate runs the live
+// model-driven session first (mimic-send --calibrate; --target, --countdown
+// and --hold shape it); otherwise the sender calibrates user-driven on the
+// first --calibrate-seconds of the input. Options that belong to another
+// way of calibrating than the one chosen are refused (exit 2), not ignored.
+//
+// Exit: 0 when the peer hung up, 130 on Ctrl-C, 1 when a child failed,
+// 2 on a usage error.
 //
 //   party A: mimic-call --listen 5004 --peer B_HOST:5004 --camera 0
 //   party B: mimic-call --listen 5004 --peer A_HOST:5004 --camera 0
@@ -19,9 +26,12 @@
 
 #include <cerrno>
 #include <chrono>
+#include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <limits>
 #include <string>
 #include <thread>
 #include <vector>
@@ -48,6 +58,21 @@ std::string SiblingProgram(const std::string& name) {
   return name;  // from PATH
 }
 
+// Flags cannot tell whether a number flag was given. One registered with
+// its real default (so --help shows it) and then set to NaN, a value Flags
+// never accepts from a command line or a config file, is still NaN after
+// parsing exactly when it was not given.
+constexpr double kNotGiven = std::numeric_limits<double>::quiet_NaN();
+bool Given(double value) { return !std::isnan(value); }
+constexpr double kDefaultCalibrateSeconds = 12;
+
+// Formats a number for a child's command line; %.17g round-trips a double.
+std::string Number(double value) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", value);
+  return buf;
+}
+
 StatusOr<pid_t> Spawn(const std::vector<std::string>& args) {
   std::vector<char*> argv;
   for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
@@ -66,7 +91,9 @@ int main(int argc, char** argv) {
   std::string stats_dir, size = "640x480", playout = "latest";
   int64_t camera = -1;
   bool headless = false, preview = true, calibrate = false;
-  double duration = 0, calibrate_seconds = 12;
+  double duration = 0, calibrate_seconds = mimic::kDefaultCalibrateSeconds;
+  double countdown = 3, hold = 2;
+  std::vector<std::string> targets;
   mimic::Flags flags(
       "mimic-call", "--listen PORT --peer HOST:PORT (--camera N | --video FILE) [options]",
       "One party of a two-party Mimic call: shows the far face in a window (the\n"
@@ -81,10 +108,24 @@ int main(int argc, char** argv) {
   flags.AddString("profile", &profile, "saved calibration profile (skips calibration)", "FILE");
   flags.AddString("save-profile", &save_profile, "save the calibration for next time", "FILE");
   flags.AddDouble("calibrate-seconds", &calibrate_seconds,
-                  "without --profile: seconds of your face to calibrate on", "S");
+                  "without --profile or --calibrate: seconds of your face to calibrate on "
+                  "automatically (user-driven)",
+                  "S");
   flags.AddBool("calibrate", &calibrate,
                 "calibrate live first: a window shows each expression to copy, with a "
                 "countdown (mimic-send --calibrate), then the call streams with that profile");
+  flags.AddList("target", &targets,
+                "--calibrate: an expression to copy, in order (mimic-send --target; default: "
+                "mimic-send's seven)",
+                "NAME");
+  flags.AddDouble("countdown", &countdown,
+                  "--calibrate: seconds to get ready for each expression (mimic-send --countdown)",
+                  "S");
+  flags.AddDouble("hold", &hold, "--calibrate: seconds to hold each expression (mimic-send --hold)",
+                  "S");
+  // The defaults above are what --help shows (mimic-send's own); given or
+  // not is what decides (see kNotGiven).
+  calibrate_seconds = countdown = hold = mimic::kNotGiven;
   flags.AddString("record", &record, "also record your outgoing activations", "FILE");
   flags.AddBool("headless", &headless, "no windows: render the far face off-screen (tests)");
   flags.AddBool("preview", &preview, "show your own face with its tracked regions in a window");
@@ -105,6 +146,25 @@ int main(int argc, char** argv) {
     }
     if (calibrate && !profile.empty()) {
       return InvalidArgument("give one of --calibrate and --profile FILE");
+    }
+    // The live session's length is its targets times (countdown + hold);
+    // a span of input seconds means nothing there.
+    if (calibrate && Given(calibrate_seconds)) {
+      return InvalidArgument(
+          "--calibrate-seconds is for the automatic calibration; --calibrate takes --target, "
+          "--countdown and --hold instead");
+    }
+    if (!profile.empty() && Given(calibrate_seconds)) {
+      return InvalidArgument("--profile skips calibration: it takes no --calibrate-seconds");
+    }
+    if (!calibrate && (!targets.empty() || Given(countdown) || Given(hold))) {
+      return InvalidArgument(
+          "--target, --countdown and --hold shape the live calibration: "
+          "give them with --calibrate");
+    }
+    // The calibration window is a window; --headless promises none.
+    if (calibrate && headless) {
+      return InvalidArgument("--calibrate opens the calibration window: it cannot be --headless");
     }
     if (!headless && std::getenv("DISPLAY") == nullptr && std::getenv("WAYLAND_DISPLAY") == nullptr) {
       return Unavailable("no display for the call's windows (DISPLAY is not set); use --headless");
@@ -140,8 +200,13 @@ int main(int argc, char** argv) {
     if (!record.empty()) send.insert(send.end(), {"--record", record});
     if (calibrate) {
       send.push_back("--calibrate");
-    } else {
-      send.insert(send.end(), {"--calibrate-seconds", std::to_string(calibrate_seconds)});
+      for (const auto& t : targets) send.insert(send.end(), {"--target", t});
+      if (Given(countdown)) send.insert(send.end(), {"--countdown", Number(countdown)});
+      if (Given(hold)) send.insert(send.end(), {"--hold", Number(hold)});
+    } else if (profile.empty()) {
+      send.insert(send.end(), {"--calibrate-seconds",
+                               Number(Given(calibrate_seconds) ? calibrate_seconds
+                                                               : kDefaultCalibrateSeconds)});
     }
     // A video stands in for a camera: it plays on repeat for the call.
     if (!video.empty()) send.push_back("--loop");
