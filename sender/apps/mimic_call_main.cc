@@ -15,7 +15,7 @@
 // way of calibrating than the one chosen are refused (exit 2), not ignored.
 //
 // Exit: 0 when the peer hung up, 130 on Ctrl-C, 1 when a child failed,
-// 2 on a usage error.
+// 2 on a usage error (also a child's: a value only it checks).
 //
 //   party A: mimic-call --listen 5004 --peer B_HOST:5004 --camera 0
 //   party B: mimic-call --listen 5004 --peer A_HOST:5004 --camera 0
@@ -269,6 +269,11 @@ int main(int argc, char** argv) {
     auto ok = [](int status) {
       return WIFEXITED(status) && (WEXITSTATUS(status) == 0 || WEXITSTATUS(status) == 130);
     };
+    // A child's usage error (a value it refuses, say --hold 0) stays one:
+    // the call's options were wrong, not the machine.
+    auto usage = [](int status) { return WIFEXITED(status) && WEXITSTATUS(status) == kExitUsage; };
+    if (usage(recv_status)) return InvalidArgument("the receiver refused its options (see above)");
+    if (usage(send_status)) return InvalidArgument("the sender refused its options (see above)");
     if (!ok(recv_status)) return Unavailable("receiver failed (see its error above)");
     if (!ok(send_status)) return Unavailable("sender failed (see its error above)");
     MIMIC_LOG_INFO("call ended (%s)", g_signal ? "hung up" : peer_left ? "peer left" : "done");

@@ -16,7 +16,8 @@
 #   3. flags the chosen calibration would ignore (--calibrate with
 #      --calibrate-seconds or --headless, --profile with
 #      --calibrate-seconds, --countdown/--hold/--target without
-#      --calibrate): one error line, exit 2.
+#      --calibrate): one error line, exit 2; a value that only the sender
+#      refuses (--hold 0): its error line, then the call's, exit 2.
 # No timing bound: under load the session drops frames and the render
 # starves, so only counts that any working run reaches are asserted.
 # Exit codes come through files: under parallel ctest, xvfb-run's own
@@ -86,6 +87,15 @@ done <<ARGS
 --headless --hold 1
 --headless --target smile
 ARGS
+# A value only the child checks (mimic-send's session needs hold > 0) is
+# still a usage error of the call, after the child's own line.
+rc=0
+timeout 60 "$bin/mimic-call" --no-preview --listen "127.0.0.1:$pr" --peer "127.0.0.1:$pr" \
+  --video "$franck" --calibrate --hold 0 </dev/null >"$tmp/refused.out" 2>"$tmp/refused.err" ||
+  rc=$?
+[ "$rc" = 2 ] && grep -q "^mimic-send: error: .*hold > 0" "$tmp/refused.err" &&
+  [ "$(tail -1 "$tmp/refused.err")" = "mimic-call: error: the sender refused its options (see above)" ] ||
+  fail "--calibrate --hold 0: exit $rc, stderr: $(cat "$tmp/refused.err")"
 
 # 1. A short live session, then the call.
 pa=$(free_port)
