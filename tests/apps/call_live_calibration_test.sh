@@ -38,10 +38,16 @@ if [ -z "${MIMIC_TEST_RESULT:-}" ]; then
   fi
   result=$(mktemp)
   trap 'rm -f "$result"' EXIT
-  MIMIC_TEST_RESULT=$result "$root/deploy/with-display.sh" bash "$0" "$@" || true
-  rc=$(cat "$result")
-  [ -n "$rc" ] || { echo "$name: FAIL: the test did not run under a display" >&2; exit 1; }
-  exit "$rc"
+  # Two parallel `xvfb-run -a` can pick the same display number, and the
+  # loser's server does not start: then the test has not run; try again.
+  for attempt in 1 2; do
+    MIMIC_TEST_RESULT=$result "$root/deploy/with-display.sh" bash "$0" "$@" || true
+    rc=$(cat "$result")
+    [ -n "$rc" ] && exit "$rc"
+    echo "$name: the display did not come up (attempt $attempt)"
+  done
+  echo "$name: FAIL: the test did not run under a display" >&2
+  exit 1
 fi
 
 source "$here/loopback_lib.sh"
@@ -96,6 +102,8 @@ timeout 60 "$bin/mimic-call" --no-preview --listen "127.0.0.1:$pr" --peer "127.0
 [ "$rc" = 2 ] && grep -q "^mimic-send: error: .*hold > 0" "$tmp/refused.err" &&
   [ "$(tail -1 "$tmp/refused.err")" = "mimic-call: error: the sender refused its options (see above)" ] ||
   fail "--calibrate --hold 0: exit $rc, stderr: $(cat "$tmp/refused.err")"
+
+echo "$name: refusals checked after $(( $(date +%s) - start )) s"
 
 # 1. A short live session, then the call.
 pa=$(free_port)
@@ -157,6 +165,8 @@ for why in bad:
     print(f"call_live_calibration_test: FAIL: {why}", file=sys.stderr)
 sys.exit(1 if bad else 0)
 PY
+
+echo "$name: call checked after $(( $(date +%s) - start )) s"
 
 # 2. Esc in the calibration window: alice's call ends, nothing is written,
 # nothing is streamed. The peer is a bare receiver that counts what arrives.
