@@ -51,6 +51,8 @@ if [ -z "${MIMIC_TEST_RESULT:-}" ]; then
 fi
 
 source "$here/loopback_lib.sh"
+# Until loopback_init sets its own trap (it may skip with 77 before).
+trap 'echo $? >"$MIMIC_TEST_RESULT"' EXIT
 loopback_init "$@"
 trap 'rc=$?; loopback_cleanup; echo $rc >"$MIMIC_TEST_RESULT"' EXIT
 start=$(date +%s)
