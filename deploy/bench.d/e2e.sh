@@ -71,7 +71,10 @@ while kill -0 "$send_pid" 2>/dev/null; do
   now=$(date +%s.%N); a=$(ticks "$send_pid" || true); b=$(ticks "$recv_pid" || true)
   if [ -n "$a" ] && [ -n "$b" ]; then
     t1=$now; s1=$a; r1=$b
-    shwm=$(hwm_kb "$send_pid" || echo "$shwm"); rhwm=$(hwm_kb "$recv_pid" || echo "$rhwm")
+    # A process that has just exited is a zombie whose status has no
+    # VmHWM line: keep the last reading then.
+    v=$(hwm_kb "$send_pid" || true); [ -n "$v" ] && shwm=$v
+    v=$(hwm_kb "$recv_pid" || true); [ -n "$v" ] && rhwm=$v
   fi
   sleep 0.5
 done
