@@ -53,17 +53,6 @@ kill -0 "$alice" 2>/dev/null || { tail -20 "$tmp/alice.log"; fail "alice's call 
 kill -0 "$bob" 2>/dev/null || { tail -20 "$tmp/bob.log"; fail "bob's call ended early"; }
 
 kill -INT "$alice"
-wait_exit() {  # wait_exit PID: sets rc to its exit code, or 999 if still running after 30 s
-  rc=999
-  for _ in $(seq 300); do
-    if ! kill -0 "$1" 2>/dev/null; then
-      rc=0
-      wait "$1" || rc=$?
-      return
-    fi
-    sleep 0.1
-  done
-}
 wait_exit "$alice"; rc_alice=$rc
 wait_exit "$bob"; rc_bob=$rc
 pids=()

@@ -10,6 +10,9 @@
 #                       so no saved user settings leak in.
 #   fail MESSAGE        prints "NAME: FAIL: MESSAGE" and exits 1.
 #   free_port           prints a free UDP port on 127.0.0.1.
+#   wait_exit PID [S]   waits up to S seconds (default 30) for PID, a child
+#                       of the caller, to end; sets `rc` to its exit code,
+#                       or 999 if it is still running.
 loopback_init() {
   if [ -z "${DISPLAY:-}" ]; then exec "$root/deploy/with-display.sh" bash "$0" "$@"; fi
   data=$("$root/deploy/fetch-data.sh" 2>/dev/null) || {
@@ -28,4 +31,15 @@ loopback_cleanup() {
 fail() { echo "$name: FAIL: $*" >&2; exit 1; }
 free_port() {
   python3 -c 'import socket; s=socket.socket(socket.AF_INET, socket.SOCK_DGRAM); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])'
+}
+wait_exit() {
+  rc=999
+  for _ in $(seq $((10 * ${2:-30}))); do
+    if ! kill -0 "$1" 2>/dev/null; then
+      rc=0
+      wait "$1" || rc=$?
+      return
+    fi
+    sleep 0.1
+  done
 }
