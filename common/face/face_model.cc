@@ -168,6 +168,52 @@ void FaceModel::Impl::BuildWrinkleSites() {
   const FaceLandmarks& L = geo.landmarks;
   const int nv = static_cast<int>(geo.mesh.vertex_count());
   wrinkle_sites.assign(nv, WrinkleSite{});
+  // The renderer differentiates the interpolated phase and distance across
+  // each triangle, so both must be continuous wherever a triangle has a
+  // non-zero depth, and every mask must reach zero smoothly (over a few
+  // edges, which are 3-5 mm here) before the skin it may not cover. So:
+  // the fields are computed on every vertex, whatever its area; each mask
+  // is a smooth function of position times a ramp over the mesh graph
+  // away from the vertices no wrinkle may touch (lids, lips, eyeballs, the
+  // inside of the mouth, skin facing away); and where two kinds of fold
+  // share a channel (forehead lines and crow's feet; the nasolabial fold
+  // and the infraorbital furrow) a vertex takes the kind with the larger
+  // mask over its one-ring, so a triangle never mixes two phases.
+  std::vector<std::vector<int>> ring(nv);
+  for (const auto& t : geo.mesh.triangles) {
+    for (int k = 0; k < 3; ++k) {
+      ring[t[k]].push_back(static_cast<int>(t[(k + 1) % 3]));
+      ring[t[k]].push_back(static_cast<int>(t[(k + 2) % 3]));
+    }
+  }
+  constexpr int kRampHops = 3;
+  std::vector<int> hops(nv, kRampHops);
+  std::vector<int> frontier;
+  for (int v = 0; v < nv; ++v) {
+    const Material m = geo.mesh.materials[v];
+    const FaceArea area = geo.labels[v].area;
+    const bool eligible = geo.attachment[v] == Attachment::kSkin &&
+                          geo.mesh.normals[v].z() >= 0.1f &&
+                          (m == Material::kSkin || m == Material::kBrow) &&
+                          area != FaceArea::kUpperLid && area != FaceArea::kLowerLid &&
+                          area != FaceArea::kEyeball;
+    if (!eligible) {
+      hops[v] = 0;
+      frontier.push_back(v);
+    }
+  }
+  for (int h = 1; h < kRampHops && !frontier.empty(); ++h) {
+    std::vector<int> next;
+    for (int v : frontier) {
+      for (int u : ring[v]) {
+        if (hops[u] > h) {
+          hops[u] = h;
+          next.push_back(u);
+        }
+      }
+    }
+    frontier = std::move(next);
+  }
   // The nasolabial fold's line (left side; mirrored by |x|): a quadratic
   // Bezier from above the nose wing, bowing out, to beside and below the
   // mouth corner.
@@ -184,33 +230,32 @@ void FaceModel::Impl::BuildWrinkleSites() {
   // infraorbital furrow under the lower lid (semi-axes in mm).
   const float canthus_x = L.fissure_outer_x, canthus_y = 1.f;
   constexpr float kFurrowX = 17.f, kFurrowY = 13.f;
+  // Per vertex: masks and fields of the four kinds.
+  std::vector<float> forehead_mask(nv), crows_mask(nv), fold_mask(nv), furrow_mask(nv);
+  std::vector<float> forehead_phase(nv), crows_phase(nv), fold_distance(nv), furrow_distance(nv);
   for (int v = 0; v < nv; ++v) {
     const Eigen::Vector3f& p = geo.mesh.positions[v];
-    WrinkleSite& w = wrinkle_sites[v];
-    w.left = SmoothStep(-8.f, 8.f, p.x());
-    const FaceArea area = geo.labels[v].area;
-    if (geo.attachment[v] != Attachment::kSkin || geo.mesh.normals[v].z() < 0.1f) continue;
+    wrinkle_sites[v].left = SmoothStep(-8.f, 8.f, p.x());
+    const float ramp = SmoothStep(0.f, static_cast<float>(kRampHops), static_cast<float>(hops[v]));
     const float ax = std::abs(p.x());
-    if ((area == FaceArea::kForehead || area == FaceArea::kBrow) && p.y() > 18.f) {
-      // From above the brow hair (its painted outline) to the hairline,
-      // fading at the temples.
-      const float above_brow = -geo.mesh.paint[v].x();
-      w.line = Line::kForehead;
-      w.line_mask = SmoothStep(0.5f, 3.f, above_brow) * (1.f - SmoothStep(52.f, 60.f, p.y())) *
-                    (1.f - SmoothStep(40.f, 52.f, ax * (1.f / L.face_width)));
-      w.phase = p.y() - 0.004f * p.x() * p.x();
-    }
+    // Forehead: from above the brow hair (its painted outline) to the
+    // hairline, fading at the temples and toward the orbit below.
+    const float above_brow = -geo.mesh.paint[v].x();
+    forehead_mask[v] = ramp * SmoothStep(0.5f, 3.f, above_brow) * SmoothStep(14.f, 22.f, p.y()) *
+                       (1.f - SmoothStep(52.f, 60.f, p.y())) *
+                       (1.f - SmoothStep(40.f, 52.f, ax * (1.f / L.face_width)));
+    forehead_phase[v] = p.y() - 0.004f * p.x() * p.x();
+    // Crow's feet: short radial lines from 4 to 17 mm out of the canthus,
+    // fanning over +-0.6 rad; the phase is the angle about the canthus
+    // times 30 mm, so the renderer's line period gives one line per 0.3 rad.
     const float cx = ax - canthus_x, cy = p.y() - canthus_y;
-    if (w.line == Line::kNone && cx > 0.f && cx < 22.f && std::abs(cy) < 16.f) {
-      // Radial lines: the phase is the angle about the canthus times 30 mm,
-      // so the renderer's line period gives one line per ~0.3 rad.
-      w.line = Line::kCrowsFeet;
-      w.line_mask = SmoothStep(3.f, 7.f, cx) * (1.f - SmoothStep(15.f, 21.f, cx)) *
-                    (1.f - SmoothStep(9.f, 15.f, std::abs(cy)));
-      w.phase = 30.f * std::atan2(cy, cx);
-    }
-    if (area == FaceArea::kCheek || area == FaceArea::kUpperLip || area == FaceArea::kNose ||
-        area == FaceArea::kChin) {
+    const float angle = std::atan2(cy, std::max(cx, 1e-3f));
+    crows_mask[v] = ramp * SmoothStep(3.f, 8.f, cx) * (1.f - SmoothStep(11.f, 17.f, cx)) *
+                    (1.f - SmoothStep(0.3f, 0.65f, std::abs(angle)));
+    crows_phase[v] = 30.f * angle;
+    // Nasolabial fold: signed distance to the line, > 0 lateral of it (the
+    // line runs downward), fading past its ends and 6-11 mm off it.
+    {
       const Eigen::Vector2f q(ax, p.y());
       float best = 1e9f;
       int at = 0;
@@ -220,28 +265,48 @@ void FaceModel::Impl::BuildWrinkleSites() {
       }
       const Eigen::Vector2f tangent = curve[std::min(at + 1, kSamples)] - curve[std::max(at - 1, 0)];
       const Eigen::Vector2f rel = q - curve[at];
-      // Cheek side = lateral of the line (the line runs downward).
       const float side = tangent.x() * rel.y() - tangent.y() * rel.x() < 0.f ? 1.f : -1.f;
-      // Fade out past the ends of the line.
       const float end = std::min(at, kSamples - at) / static_cast<float>(kSamples);
-      const float mask = SmoothStep(0.f, 0.12f, end) * (1.f - SmoothStep(6.f, 11.f, std::sqrt(best)));
-      if (mask > 0.f) {
-        w.crease = Crease::kNasolabial;
-        w.crease_mask = mask;
-        w.crease_distance = side * std::sqrt(best);
-      }
+      fold_mask[v] = ramp * SmoothStep(0.f, 0.15f, end) *
+                     (1.f - SmoothStep(6.f, 11.f, std::sqrt(best)));
+      fold_distance[v] = side * std::sqrt(best);
     }
-    const float ex = ax - L.eye_x;
-    if (w.crease == Crease::kNone && p.y() < -4.f && std::abs(ex) < kFurrowX + 4.f &&
-        area != FaceArea::kLowerLid && area != FaceArea::kUpperLid) {
-      // Distance to the furrow's ellipse, approximately (rho - 1) times the
-      // vertical semi-axis; > 0 below it, on the heaped cheek.
+    // Infraorbital furrow: distance to the furrow's ellipse, approximately
+    // (rho - 1) times the vertical semi-axis; > 0 below it, on the heaped
+    // cheek.
+    {
+      const float ex = ax - L.eye_x;
       const float rho = std::hypot(ex / kFurrowX, p.y() / kFurrowY);
+      furrow_distance[v] = (rho - 1.f) * kFurrowY;
+      furrow_mask[v] = ramp * (1.f - SmoothStep(0.55f, 0.95f, std::abs(ex) / kFurrowX)) *
+                       SmoothStep(4.f, 9.f, -p.y()) *
+                       (1.f - SmoothStep(4.f, 8.f, std::abs(furrow_distance[v])));
+    }
+  }
+  auto ring_max = [&](const std::vector<float>& mask, int v) {
+    float m = mask[v];
+    for (int u : ring[v]) m = std::max(m, mask[u]);
+    return m;
+  };
+  for (int v = 0; v < nv; ++v) {
+    WrinkleSite& w = wrinkle_sites[v];
+    if (ring_max(crows_mask, v) > ring_max(forehead_mask, v)) {
+      w.line = Line::kCrowsFeet;
+      w.line_mask = crows_mask[v];
+      w.phase = crows_phase[v];
+    } else {
+      w.line = Line::kForehead;
+      w.line_mask = forehead_mask[v];
+      w.phase = forehead_phase[v];
+    }
+    if (ring_max(furrow_mask, v) > ring_max(fold_mask, v)) {
       w.crease = Crease::kInfraorbital;
-      w.crease_distance = (rho - 1.f) * kFurrowY;
-      w.crease_mask = (1.f - SmoothStep(0.6f, 1.f, std::abs(ex) / kFurrowX)) *
-                      SmoothStep(4.f, 9.f, -p.y()) *
-                      (1.f - SmoothStep(5.f, 9.f, std::abs(w.crease_distance)));
+      w.crease_mask = furrow_mask[v];
+      w.crease_distance = furrow_distance[v];
+    } else {
+      w.crease = Crease::kNasolabial;
+      w.crease_mask = fold_mask[v];
+      w.crease_distance = fold_distance[v];
     }
   }
   geo.mesh.wrinkle.assign(nv, Eigen::Vector4f::Zero());
@@ -270,10 +335,11 @@ void FaceModel::Impl::UpdateWrinkles(FaceMesh* out) const {
   for (size_t v = 0; v < wrinkle_sites.size(); ++v) {
     const WrinkleSite& w = wrinkle_sites[v];
     float line = 0.f, crease = 0.f;
+    // The sign tells the renderer the kind (FaceMesh::wrinkle).
     if (w.line == Line::kForehead) line = w.line_mask * blend(brow, w.left);
-    if (w.line == Line::kCrowsFeet) line = w.line_mask * blend(squint, w.left);
+    if (w.line == Line::kCrowsFeet) line = -w.line_mask * blend(squint, w.left);
     if (w.crease == Crease::kNasolabial) crease = w.crease_mask * blend(fold, w.left);
-    if (w.crease == Crease::kInfraorbital) crease = w.crease_mask * blend(furrow, w.left);
+    if (w.crease == Crease::kInfraorbital) crease = -w.crease_mask * blend(furrow, w.left);
     out->wrinkle[v] = Eigen::Vector4f(line, w.phase, crease, w.crease_distance);
   }
 }
