@@ -65,64 +65,48 @@ const vec3 kLightDir[2] = vec3[2](normalize(vec3(-0.45, 0.55, 0.75)),
 const vec3 kLightColour[2] = vec3[2](vec3(1.00, 0.93, 0.84), vec3(0.30, 0.34, 0.42));
 const vec3 kAmbient = vec3(0.10, 0.10, 0.11);
 const float kWrap = 0.2;
-// Wrinkles (FaceMesh::wrinkle) are a height field over the skin, in mm
-// (+ outward), shaded by tilting the normal (bump mapping) so that each
-// fold is lit on the side facing the light and shadowed on the other, plus
-// a soft cavity darkening (ambient occlusion) around the bottom of the
-// groove. The sign of a depth picks the kind: [0] for > 0, [1] for < 0.
-// Lines (forehead [0], crow's feet [1]): grooves kLinePeriod mm apart
-// along the phase t, with c = (1 + cos(2 pi t / kLinePeriod)) / 2,
-//   H = -|d| kLineDepth c^n,  n = 4 (forehead) or 8 (crow's feet, finer);
-// creases (nasolabial fold [0], infraorbital furrow [1]) at signed
-// distance s (> 0 on the cheek side):
-//   H = |d| (kHeap exp(-((s - kHeapAt) / kHeapWidth)^2) - kGroove exp(-(s / kGrooveWidth)^2)),
-//   cavity = 1 - |d| kCavity exp(-(s / kCavityWidth)^2).
+// Wrinkles (FaceMesh::wrinkle). The sign of a depth d picks the kind: [0]
+// for d > 0, [1] for d < 0.
+// Lines (forehead [0], crow's feet [1]) are a height field over the skin,
+// grooves kLinePeriod mm apart along the phase t, in mm (+ outward):
+//   H = -|d| kLineDepth c^n,  c = (1 + cos(2 pi t / kLinePeriod)) / 2,
+// n = 4 (forehead) or 8 (crow's feet, finer), shaded by tilting the normal
+// (bump mapping), so each line is lit on the side facing the light and
+// shadowed on the other, times a cavity term 1 - |d| kLineCavity c^n.
+// Creases (nasolabial fold [0], infraorbital furrow [1]) at signed
+// distance s (> 0 on the cheek side) darken the albedo by
+//   1 - |d| kCrease exp(-(s / w)^2),  w = kCreaseIn (s < 0) or kCreaseOut,
+// sharp toward the lip or lid and graded over the heaped cheek. They are
+// not bump-shaded: a fold's highlight-shadow pair moves under a fixed
+// light like an edge moving, and the user-driven calibration's optical
+// flow read it as motion (docs/face-model.md).
 const float kLinePeriod = 9.0;
 const vec2 kLineDepth = vec2(1.0, 0.5);
 const vec2 kLineCavity = vec2(0.3, 0.1);
-const vec2 kGroove = vec2(0.0, 0.0);
-const vec2 kGrooveWidth = vec2(4.5, 3.5);
-const vec2 kHeap = vec2(0.0, 0.0);
-const vec2 kHeapAt = vec2(7.0, 6.0);
-const vec2 kHeapWidth = vec2(6.0, 5.0);
-const vec2 kRoll = vec2(0.0, 0.0);
-const vec2 kRollAt = vec2(0.0, -4.0);
-const vec2 kRollWidth = vec2(1.0, 3.5);
-const vec2 kCavity = vec2(0.8, 0.8);
-const vec2 kCrease = vec2(0.0, 0.0);
-const vec2 kCavityWidth = vec2(3.5, 5.0);  // on the lip or lid side
-const vec2 kCavityWidthOut = vec2(6.5, 5.0);  // on the cheek side
-// The wrinkles' normal and cavity factor (albedo scale). The derivatives
-// are taken in uniform control flow, as GLSL requires.
-vec3 WrinkledNormal(vec3 n, out float cavity) {
+const vec2 kCrease = vec2(0.8, 0.8);
+const vec2 kCreaseIn = vec2(3.5, 5.0);
+const vec2 kCreaseOut = vec2(6.5, 5.0);
+// The wrinkles' normal and albedo scale. The derivatives are taken in
+// uniform control flow, as GLSL requires.
+vec3 WrinkledNormal(vec3 n, out float albedo_scale) {
   const float k = 6.2831853 / kLinePeriod;
   float a = k * v_wrinkle.y;
   float c = 0.5 + 0.5 * cos(a);
   float c3 = c * c * c;
   int li = v_wrinkle.x < 0.0 ? 1 : 0;
-  float ld = abs(v_wrinkle.x) * kLineDepth[li];
+  float ld = abs(v_wrinkle.x);
   // dH/dt and the groove profile c^n.
-  float line_slope = li == 0 ? 2.0 * k * ld * c3 * sin(a) : 4.0 * k * ld * c3 * c3 * c * sin(a);
+  float line_slope = kLineDepth[li] * ld * k * sin(a) * (li == 0 ? 2.0 * c3 : 4.0 * c3 * c3 * c);
   float valley = li == 0 ? c3 * c : c3 * c3 * c * c;
   int ci = v_wrinkle.z < 0.0 ? 1 : 0;
-  float cd = abs(v_wrinkle.z);
   float s = v_wrinkle.w;
-  float ug = s / kGrooveWidth[ci], uh = (s - kHeapAt[ci]) / kHeapWidth[ci];
-  float uc = s / (s > 0.0 ? kCavityWidthOut[ci] : kCavityWidth[ci]);
-  float ur = (s - kRollAt[ci]) / kRollWidth[ci];
-  float groove = exp(-ug * ug), heap = exp(-uh * uh), roll = exp(-ur * ur);
-  float fold_slope = 2.0 * cd * (kGroove[ci] * ug * groove / kGrooveWidth[ci] -
-                                 kHeap[ci] * uh * heap / kHeapWidth[ci] -
-                                 kRoll[ci] * ur * roll / kRollWidth[ci]);
-  float g2 = groove * groove;
-  cavity = 1.0 - kLineCavity[li] * abs(v_wrinkle.x) * valley -
-           cd * (kCavity[ci] * exp(-uc * uc) + kCrease[ci] * g2 * g2);
+  float u = s / (s > 0.0 ? kCreaseOut[ci] : kCreaseIn[ci]);
+  albedo_scale = (1.0 - kLineCavity[li] * ld * valley) *
+                 (1.0 - kCrease[ci] * abs(v_wrinkle.z) * exp(-u * u));
   // Surface gradient of H from screen derivatives (Mikkelsen, "Bump
   // mapping unparametrized surfaces on the GPU", 2010).
   vec3 dpdx = dFdx(v_position), dpdy = dFdy(v_position);
-  vec2 dtdx = dFdx(v_wrinkle.yw), dtdy = dFdy(v_wrinkle.yw);
-  float dhdx = line_slope * dtdx.x + fold_slope * dtdx.y;
-  float dhdy = line_slope * dtdy.x + fold_slope * dtdy.y;
+  float dhdx = line_slope * dFdx(v_wrinkle.y), dhdy = line_slope * dFdy(v_wrinkle.y);
   vec3 r1 = cross(dpdy, n), r2 = cross(n, dpdx);
   float det = dot(dpdx, r1);
   vec3 b = abs(det) * n - sign(det) * (dhdx * r1 + dhdy * r2);
@@ -144,9 +128,9 @@ void main() {
   albedo = mix(albedo, u_socket_albedo, clamp(v_paint.w, 0.0, 1.0));
   vec3 n = normalize(v_normal);
   if (!gl_FrontFacing) n = -n;
-  float cavity;
-  n = WrinkledNormal(n, cavity);
-  albedo *= cavity;
+  float wrinkle_albedo;
+  n = WrinkledNormal(n, wrinkle_albedo);
+  albedo *= wrinkle_albedo;
   vec3 v = normalize(-v_position);
   vec3 c = kAmbient * albedo;
   for (int i = 0; i < 2; ++i) {
