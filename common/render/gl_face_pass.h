@@ -18,12 +18,15 @@
 // key light high on the viewer's left, a cool fill from the right), a small
 // wrap w that softens the terminator on skin, per-vertex specular k_s and
 // exponent s. Lighting is in linear light; the result is encoded to sRGB.
-// Wrinkles scale the albedo per pixel: line wrinkles (forehead, crow's
-// feet) by 1 - 0.7 d v + 0.35 d c, with depth d, line coordinate t,
-// a = 2 pi t / 9 mm, valley v = ((1 + cos a) / 2)^2 and crest
-// c = ((1 + cos(a - 1.6)) / 2)^3 (lit a quarter period above); creases
-// (nasolabial fold, infraorbital furrow) by 1 - 0.8 d exp(-(s / 5 mm)^2)
-// plus a 12 % highlight on the heaped side, for signed distance s.
+// Wrinkles (FaceMesh::wrinkle; the sign of a depth d picks the kind): line
+// wrinkles (forehead, crow's feet) are a height field H = -|d| D c^n in mm
+// with c = (1 + cos(2 pi t / 9 mm)) / 2 along the line coordinate t
+// (n = 4, D = 1 mm forehead; n = 8, D = 0.5 mm crow's feet), bump-shaded:
+// the normal is tilted by H's surface gradient from screen derivatives
+// (Mikkelsen 2010), and the albedo scaled by 1 - |d| k c^n. Creases
+// (nasolabial fold, infraorbital furrow) scale the albedo by
+// 1 - 0.8 |d| exp(-(s / w)^2) for signed distance s, w = 3.5 mm on the lip
+// side and 6.5 mm on the cheek side for the fold, 5 mm for the furrow.
 // Back faces are culled except on the two-sided parts (mouth interior,
 // socket backing, eyeballs; see DrawOrder in the .cc), which are lit on
 // both faces (the normal flips on back faces) because the inside of the
