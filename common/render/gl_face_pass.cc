@@ -110,7 +110,9 @@ vec3 WrinkledNormal(vec3 n, out float albedo_scale) {
   vec3 r1 = cross(dpdy, n), r2 = cross(n, dpdx);
   float det = dot(dpdx, r1);
   vec3 b = abs(det) * n - sign(det) * (dhdx * r1 + dhdy * r2);
-  return dot(b, b) > 1e-20 ? normalize(b) : n;
+  // No line here (or a degenerate screen footprint): the normal as it was,
+  // bit for bit, so the neutral face renders exactly as without wrinkles.
+  return line_slope != 0.0 && dot(b, b) > 1e-20 ? normalize(b) : n;
 }
 void main() {
   vec3 albedo = v_albedo;
