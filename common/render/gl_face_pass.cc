@@ -89,6 +89,22 @@ const vec2 kCreaseOut = vec2(6.5, 5.0);
 // The wrinkles' normal and albedo scale. The derivatives are taken in
 // uniform control flow, as GLSL requires.
 vec3 WrinkledNormal(vec3 n, out float albedo_scale) {
+  // Screen derivatives first, in uniform control flow as GLSL requires;
+  // the rest only where a wrinkle shows (most of the frame has none:
+  // under llvmpipe the branches took face.render_ms's process CPU from
+  // 11.3-12.8 to 10.3-10.5 ms per frame at load 7-9).
+  vec3 dpdx = dFdx(v_position), dpdy = dFdy(v_position);
+  float dtdx = dFdx(v_wrinkle.y), dtdy = dFdy(v_wrinkle.y);
+  albedo_scale = 1.0;
+  if (v_wrinkle.z != 0.0) {
+    int ci = v_wrinkle.z < 0.0 ? 1 : 0;
+    float s = v_wrinkle.w;
+    float u = s / (s > 0.0 ? kCreaseOut[ci] : kCreaseIn[ci]);
+    albedo_scale = 1.0 - kCrease[ci] * abs(v_wrinkle.z) * exp(-u * u);
+  }
+  // No line here: the normal as it was, bit for bit, so the neutral face
+  // renders exactly as without wrinkles.
+  if (v_wrinkle.x == 0.0) return n;
   const float k = 6.2831853 / kLinePeriod;
   float a = k * v_wrinkle.y;
   float c = 0.5 + 0.5 * cos(a);
@@ -98,21 +114,13 @@ vec3 WrinkledNormal(vec3 n, out float albedo_scale) {
   // dH/dt and the groove profile c^n.
   float line_slope = kLineDepth[li] * ld * k * sin(a) * (li == 0 ? 2.0 * c3 : 4.0 * c3 * c3 * c);
   float valley = li == 0 ? c3 * c : c3 * c3 * c * c;
-  int ci = v_wrinkle.z < 0.0 ? 1 : 0;
-  float s = v_wrinkle.w;
-  float u = s / (s > 0.0 ? kCreaseOut[ci] : kCreaseIn[ci]);
-  albedo_scale = (1.0 - kLineCavity[li] * ld * valley) *
-                 (1.0 - kCrease[ci] * abs(v_wrinkle.z) * exp(-u * u));
-  // Surface gradient of H from screen derivatives (Mikkelsen, "Bump
-  // mapping unparametrized surfaces on the GPU", 2010).
-  vec3 dpdx = dFdx(v_position), dpdy = dFdy(v_position);
-  float dhdx = line_slope * dFdx(v_wrinkle.y), dhdy = line_slope * dFdy(v_wrinkle.y);
+  albedo_scale *= 1.0 - kLineCavity[li] * ld * valley;
+  // Surface gradient of H (Mikkelsen, "Bump mapping unparametrized
+  // surfaces on the GPU", 2010).
   vec3 r1 = cross(dpdy, n), r2 = cross(n, dpdx);
   float det = dot(dpdx, r1);
-  vec3 b = abs(det) * n - sign(det) * (dhdx * r1 + dhdy * r2);
-  // No line here (or a degenerate screen footprint): the normal as it was,
-  // bit for bit, so the neutral face renders exactly as without wrinkles.
-  return line_slope != 0.0 && dot(b, b) > 1e-20 ? normalize(b) : n;
+  vec3 b = abs(det) * n - sign(det) * (line_slope * dtdx * r1 + line_slope * dtdy * r2);
+  return dot(b, b) > 1e-20 ? normalize(b) : n;
 }
 void main() {
   vec3 albedo = v_albedo;
