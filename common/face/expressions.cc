@@ -27,7 +27,7 @@ std::vector<Expression> MakeAll() {
              {kOrbicularisOculiR, 1.f},
              {kLevatorLabiiSuperiorisL, 0.6f},
              {kLevatorLabiiSuperiorisR, 0.6f},
-             {kJawOpen, 0.25f}})},
+             {kJawOpen, 0.35f}})},
       // FACS AU1+2+26/27: brows fully raised (which wrinkles the forehead),
       // jaw dropped. The motor set has no upper-lid raiser (AU5).
       {"surprise", "brows up, forehead wrinkled, jaw dropped",
