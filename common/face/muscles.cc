@@ -107,9 +107,9 @@ std::array<MuscleSet, kNumMuscles> BuildMuscles(const FaceLandmarks& L) {
     };
     // Brows.
     s[pick(kFrontalisInnerL, kFrontalisInnerR)].linear.push_back(
-        lin(ex - 13.f, 70.f, 10.f, ex - 12.f, 21.f, 19.f, 0.30f, 4.f, 25.f));
+        lin(ex - 13.f, 70.f, 10.f, ex - 12.f, 21.f, 19.f, 0.30f, 4.f, 31.f));
     s[pick(kFrontalisOuterL, kFrontalisOuterR)].linear.push_back(
-        lin(ex + 7.f, 68.f, 4.f, ex + 11.f, 21.f, 11.f, 0.30f, 4.f, 24.f));
+        lin(ex + 7.f, 68.f, 4.f, ex + 11.f, 21.f, 11.f, 0.30f, 4.f, 30.f));
     s[pick(kCorrugatorL, kCorrugatorR)].linear.push_back(
         lin(6.f, 12.f, 20.f, ex - 4.f, 24.f, 18.f, 0.5f, 5.f, 24.f));
     // Mouth.
