@@ -125,7 +125,7 @@ std::array<MuscleSet, kNumMuscles> BuildMuscles(const FaceLandmarks& L) {
     s[pick(kDepressorAnguliOrisL, kDepressorAnguliOrisR)].linear.push_back(
         lin(mw + 12.f, ym - 36.f * js, 2.f, corner_x, ym, cz, 0.34f, 10.f, 11.f));
     s[pick(kLevatorLabiiSuperiorisL, kLevatorLabiiSuperiorisR)].linear.push_back(
-        lin(ex - 7.f, -20.f, 8.f, 11.f, ym + 5.f, 22.f, 0.30f, 8.f, 16.f));
+        lin(ex - 7.f, -20.f, 8.f, 11.f, ym + 5.f, 22.f, 0.30f, 8.f, 18.f));
     s[pick(kLevatorLabiiAlaequeNasiL, kLevatorLabiiAlaequeNasiR)].linear.push_back(
         lin(12.f, L.nose_tip_y + 20.f, 18.f, 16.f, ym + 7.f, 22.f, 0.2f, 7.f, 15.f));
     // Depressor labii inferioris: one control, both sides.
