@@ -17,7 +17,9 @@ std::vector<Expression> MakeAll() {
       {"neutral", "relaxed face", NeutralMotorVector()},
       // A broad (Duchenne) smile, FACS AU6+12+10+25: corners up and back,
       // cheeks raised and eyes narrowed by orbicularis oculi, the upper
-      // lip lifted and the lips parted so the upper teeth show.
+      // lip lifted and the lips parted so the upper teeth show (jaw 0.35:
+      // with 0.25 the user-driven calibration read the smile's lip gap as
+      // part of the jaw, docs/face-model.md).
       {"smile", "corners up and back, cheeks raised, eyes narrowed, upper teeth showing",
        Make({{kZygomaticMajorL, 1.f},
              {kZygomaticMajorR, 1.f},
@@ -28,8 +30,11 @@ std::vector<Expression> MakeAll() {
              {kLevatorLabiiSuperiorisL, 0.6f},
              {kLevatorLabiiSuperiorisR, 0.6f},
              {kJawOpen, 0.35f}})},
-      // FACS AU1+2+26/27: brows fully raised (which wrinkles the forehead),
-      // jaw dropped. The motor set has no upper-lid raiser (AU5).
+      // FACS AU1+2+26/27: brows raised about 13.6 mm (which wrinkles the
+      // forehead), jaw dropped. Frontalis at 0.8 leaves headroom above a
+      // surprise (a full lift is 17 mm); the closed-loop calibration's error
+      // grows with the true activation (docs/face-model.md, margins). The
+      // motor set has no upper-lid raiser (AU5).
       {"surprise", "brows up, forehead wrinkled, jaw dropped",
        Make({{kFrontalisInnerL, 0.8f},
              {kFrontalisInnerR, 0.8f},
