@@ -107,9 +107,9 @@ std::array<MuscleSet, kNumMuscles> BuildMuscles(const FaceLandmarks& L) {
     };
     // Brows.
     s[pick(kFrontalisInnerL, kFrontalisInnerR)].linear.push_back(
-        lin(ex - 13.f, 70.f, 10.f, ex - 12.f, 21.f, 19.f, 0.30f, 4.f, 25.f));
+        lin(ex - 13.f, 70.f, 10.f, ex - 12.f, 21.f, 19.f, 0.30f, 4.f, 31.f));
     s[pick(kFrontalisOuterL, kFrontalisOuterR)].linear.push_back(
-        lin(ex + 7.f, 68.f, 4.f, ex + 11.f, 21.f, 11.f, 0.30f, 4.f, 24.f));
+        lin(ex + 7.f, 68.f, 4.f, ex + 11.f, 21.f, 11.f, 0.30f, 4.f, 30.f));
     s[pick(kCorrugatorL, kCorrugatorR)].linear.push_back(
         lin(6.f, 12.f, 20.f, ex - 4.f, 24.f, 18.f, 0.5f, 5.f, 24.f));
     // Mouth.
@@ -125,7 +125,7 @@ std::array<MuscleSet, kNumMuscles> BuildMuscles(const FaceLandmarks& L) {
     s[pick(kDepressorAnguliOrisL, kDepressorAnguliOrisR)].linear.push_back(
         lin(mw + 12.f, ym - 36.f * js, 2.f, corner_x, ym, cz, 0.34f, 10.f, 11.f));
     s[pick(kLevatorLabiiSuperiorisL, kLevatorLabiiSuperiorisR)].linear.push_back(
-        lin(ex - 7.f, -20.f, 8.f, 11.f, ym + 5.f, 22.f, 0.30f, 8.f, 12.f));
+        lin(ex - 7.f, -20.f, 8.f, 11.f, ym + 5.f, 22.f, 0.30f, 8.f, 18.f));
     s[pick(kLevatorLabiiAlaequeNasiL, kLevatorLabiiAlaequeNasiR)].linear.push_back(
         lin(12.f, L.nose_tip_y + 20.f, 18.f, 16.f, ym + 7.f, 22.f, 0.2f, 7.f, 15.f));
     // Depressor labii inferioris: one control, both sides.

@@ -65,29 +65,62 @@ const vec3 kLightDir[2] = vec3[2](normalize(vec3(-0.45, 0.55, 0.75)),
 const vec3 kLightColour[2] = vec3[2](vec3(1.00, 0.93, 0.84), vec3(0.30, 0.34, 0.42));
 const vec3 kAmbient = vec3(0.10, 0.10, 0.11);
 const float kWrap = 0.2;
-// Wrinkles (FaceMesh::wrinkle): forehead lines kForeheadPeriod mm apart,
-// each a narrow valley (a raised cosine to a power), shadowed below the
-// crest and lit on it for the key light from above; the nasolabial fold a
-// Gaussian crease kFoldWidth mm wide with the heaped cheek lit beside it.
-const float kForeheadPeriod = 9.0;
-const float kForeheadDarken = 0.7;
-const float kFoldWidth = 5.0;
-const float kFoldDarken = 0.8;
-float Wrinkles() {
-  float shade = 1.0;
-  if (v_wrinkle.x > 0.0) {
-    float a = 6.2831853 * v_wrinkle.y / kForeheadPeriod;
-    float valley = pow(0.5 + 0.5 * cos(a), 2.0);
-    float crest = pow(0.5 + 0.5 * cos(a - 1.6), 3.0);
-    shade *= 1.0 - kForeheadDarken * v_wrinkle.x * valley + 0.35 * v_wrinkle.x * crest;
+// Wrinkles (FaceMesh::wrinkle). The sign of a depth d picks the kind: [0]
+// for d > 0, [1] for d < 0.
+// Lines (forehead [0], crow's feet [1]) are a height field over the skin,
+// grooves kLinePeriod mm apart along the phase t, in mm (+ outward):
+//   H = -|d| kLineDepth c^n,  c = (1 + cos(2 pi t / kLinePeriod)) / 2,
+// n = 4 (forehead) or 8 (crow's feet, finer), shaded by tilting the normal
+// (bump mapping), so each line is lit on the side facing the light and
+// shadowed on the other, times a cavity term 1 - |d| kLineCavity c^n.
+// Creases (nasolabial fold [0], infraorbital furrow [1]) at signed
+// distance s (> 0 on the cheek side) darken the albedo by
+//   1 - |d| kCrease exp(-(s / w)^2),  w = kCreaseIn (s < 0) or kCreaseOut,
+// sharp toward the lip or lid and graded over the heaped cheek. They are
+// not bump-shaded: a fold's highlight-shadow pair moves under a fixed
+// light like an edge moving, and the user-driven calibration's optical
+// flow read it as motion (docs/face-model.md).
+const float kLinePeriod = 9.0;
+const vec2 kLineDepth = vec2(1.0, 0.5);
+const vec2 kLineCavity = vec2(0.3, 0.1);
+const vec2 kCrease = vec2(0.8, 0.8);
+const vec2 kCreaseIn = vec2(3.5, 5.0);
+const vec2 kCreaseOut = vec2(9.0, 5.0);
+// The wrinkles' normal and albedo scale. The derivatives are taken in
+// uniform control flow, as GLSL requires.
+vec3 WrinkledNormal(vec3 n, out float albedo_scale) {
+  // Screen derivatives first, in uniform control flow as GLSL requires;
+  // the rest only where a wrinkle shows (most of the frame has none:
+  // under llvmpipe the branches took face.render_ms's process CPU from
+  // 11.3-12.8 to 10.3-10.5 ms per frame at load 7-9).
+  vec3 dpdx = dFdx(v_position), dpdy = dFdy(v_position);
+  float dtdx = dFdx(v_wrinkle.y), dtdy = dFdy(v_wrinkle.y);
+  albedo_scale = 1.0;
+  if (v_wrinkle.z != 0.0) {
+    int ci = v_wrinkle.z < 0.0 ? 1 : 0;
+    float s = v_wrinkle.w;
+    float u = s / (s > 0.0 ? kCreaseOut[ci] : kCreaseIn[ci]);
+    albedo_scale = 1.0 - kCrease[ci] * abs(v_wrinkle.z) * exp(-u * u);
   }
-  if (v_wrinkle.z > 0.0) {
-    float d = v_wrinkle.w / kFoldWidth;
-    float crease = exp(-d * d);
-    float heap = smoothstep(0.5, 2.0, d) * (1.0 - smoothstep(3.0, 6.0, d));
-    shade *= 1.0 - kFoldDarken * v_wrinkle.z * crease + 0.12 * v_wrinkle.z * heap;
-  }
-  return shade;
+  // No line here: the normal as it was, bit for bit, so the neutral face
+  // renders exactly as without wrinkles.
+  if (v_wrinkle.x == 0.0) return n;
+  const float k = 6.2831853 / kLinePeriod;
+  float a = k * v_wrinkle.y;
+  float c = 0.5 + 0.5 * cos(a);
+  float c3 = c * c * c;
+  int li = v_wrinkle.x < 0.0 ? 1 : 0;
+  float ld = abs(v_wrinkle.x);
+  // dH/dt and the groove profile c^n.
+  float line_slope = kLineDepth[li] * ld * k * sin(a) * (li == 0 ? 2.0 * c3 : 4.0 * c3 * c3 * c);
+  float valley = li == 0 ? c3 * c : c3 * c3 * c * c;
+  albedo_scale *= 1.0 - kLineCavity[li] * ld * valley;
+  // Surface gradient of H (Mikkelsen, "Bump mapping unparametrized
+  // surfaces on the GPU", 2010).
+  vec3 r1 = cross(dpdy, n), r2 = cross(n, dpdx);
+  float det = dot(dpdx, r1);
+  vec3 b = abs(det) * n - sign(det) * (line_slope * dtdx * r1 + line_slope * dtdy * r2);
+  return dot(b, b) > 1e-20 ? normalize(b) : n;
 }
 void main() {
   vec3 albedo = v_albedo;
@@ -103,9 +136,11 @@ void main() {
   albedo = mix(albedo, u_hair_albedo, hair);
   specular = mix(specular, u_hair_specular, hair);
   albedo = mix(albedo, u_socket_albedo, clamp(v_paint.w, 0.0, 1.0));
-  albedo *= Wrinkles();
   vec3 n = normalize(v_normal);
   if (!gl_FrontFacing) n = -n;
+  float wrinkle_albedo;
+  n = WrinkledNormal(n, wrinkle_albedo);
+  albedo *= wrinkle_albedo;
   vec3 v = normalize(-v_position);
   vec3 c = kAmbient * albedo;
   for (int i = 0; i < 2; ++i) {
