@@ -92,7 +92,7 @@ Status Flags::ApplyConfig(const std::string& text, const std::string& origin) {
         return InvalidArgument(where + name + " expects true or false, got '" + value + "'");
       }
     }
-    const Status s = flag->set(v);
+    const Status s = Set(*flag, v);
     if (!s.ok()) return InvalidArgument(where + s.message());
   }
   return Status::Ok();
@@ -170,6 +170,19 @@ Flags::Flag* Flags::Find(const std::string& name) {
   return nullptr;
 }
 
+Status Flags::Set(Flag& flag, const std::string& value) {
+  flag.given = true;
+  return flag.set(value);
+}
+
+bool Flags::Given(const std::string& name) const {
+  for (const auto& f : flags_) {
+    if (f.name == name) return f.given;
+  }
+  MIMIC_CHECK(false && "Flags::Given: no such flag");
+  return false;
+}
+
 Status Flags::Parse(int argc, const char* const* argv) {
   // The config file goes first so the command line overrides it; --help
   // wins over a broken config file.
@@ -237,7 +250,7 @@ Status Flags::ParseArgs(int argc, const char* const* argv) {
     if (flag == nullptr && name.rfind("no-", 0) == 0) {
       Flag* negated = Find(name.substr(3));
       if (negated != nullptr && negated->is_bool && !has_value) {
-        MIMIC_RETURN_IF_ERROR(negated->set("false"));
+        MIMIC_RETURN_IF_ERROR(Set(*negated, "false"));
         continue;
       }
     }
@@ -250,14 +263,14 @@ Status Flags::ParseArgs(int argc, const char* const* argv) {
         return InvalidArgument("--" + name + " takes no value (use --" + name + " or --no-" +
                                name + ")");
       }
-      MIMIC_RETURN_IF_ERROR(flag->set(has_value ? value : "true"));
+      MIMIC_RETURN_IF_ERROR(Set(*flag, has_value ? value : "true"));
       continue;
     }
     if (!has_value) {
       if (i + 1 >= argc) return InvalidArgument("--" + name + " needs a value");
       value = argv[++i];
     }
-    MIMIC_RETURN_IF_ERROR(flag->set(value));
+    MIMIC_RETURN_IF_ERROR(Set(*flag, value));
   }
   return Status::Ok();
 }

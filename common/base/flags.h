@@ -66,6 +66,10 @@ class Flags {
   // config file. Applies --log-level.
   Status Parse(int argc, const char* const* argv);
   bool help_requested() const { return help_requested_; }
+  // After Parse: whether the command line or the config file set the flag
+  // `name` (a flag left at its default was not given). `name` must be a
+  // flag of this object.
+  bool Given(const std::string& name) const;
 
   // Applies `name = value` lines; `origin` names the text in errors.
   Status ApplyConfig(const std::string& text, const std::string& origin);
@@ -87,8 +91,11 @@ class Flags {
     bool is_bool = false;
     std::string default_text;
     std::function<Status(const std::string&)> set;
+    bool given = false;
   };
   Flag* Find(const std::string& name);
+  // Sets `flag` from `value` and marks it given.
+  static Status Set(Flag& flag, const std::string& value);
   Status ParseArgs(int argc, const char* const* argv);
 
 

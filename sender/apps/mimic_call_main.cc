@@ -26,12 +26,10 @@
 
 #include <cerrno>
 #include <chrono>
-#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
-#include <limits>
 #include <string>
 #include <thread>
 #include <vector>
@@ -58,14 +56,6 @@ std::string SiblingProgram(const std::string& name) {
   return name;  // from PATH
 }
 
-// Flags cannot tell whether a number flag was given. One registered with
-// its real default (so --help shows it) and then set to NaN, a value Flags
-// never accepts from a command line or a config file, is still NaN after
-// parsing exactly when it was not given.
-constexpr double kNotGiven = std::numeric_limits<double>::quiet_NaN();
-bool Given(double value) { return !std::isnan(value); }
-constexpr double kDefaultCalibrateSeconds = 12;
-
 // Formats a number for a child's command line; %.17g round-trips a double.
 std::string Number(double value) {
   char buf[32];
@@ -91,7 +81,7 @@ int main(int argc, char** argv) {
   std::string stats_dir, size = "640x480", playout = "latest";
   int64_t camera = -1;
   bool headless = false, preview = true, calibrate = false;
-  double duration = 0, calibrate_seconds = mimic::kDefaultCalibrateSeconds;
+  double duration = 0, calibrate_seconds = 12;
   double countdown = 3, hold = 2;
   std::vector<std::string> targets;
   mimic::Flags flags(
@@ -123,9 +113,6 @@ int main(int argc, char** argv) {
                   "S");
   flags.AddDouble("hold", &hold, "--calibrate: seconds to hold each expression (mimic-send --hold)",
                   "S");
-  // The defaults above are what --help shows (mimic-send's own); given or
-  // not is what decides (see kNotGiven).
-  calibrate_seconds = countdown = hold = mimic::kNotGiven;
   flags.AddString("record", &record, "also record your outgoing activations", "FILE");
   flags.AddBool("headless", &headless, "no windows: render the far face off-screen (tests)");
   flags.AddBool("preview", &preview, "show your own face with its tracked regions in a window");
@@ -149,15 +136,15 @@ int main(int argc, char** argv) {
     }
     // The live session's length is its targets times (countdown + hold);
     // a span of input seconds means nothing there.
-    if (calibrate && Given(calibrate_seconds)) {
+    if (calibrate && flags.Given("calibrate-seconds")) {
       return InvalidArgument(
           "--calibrate-seconds is for the automatic calibration; --calibrate takes --target, "
           "--countdown and --hold instead");
     }
-    if (!profile.empty() && Given(calibrate_seconds)) {
+    if (!profile.empty() && flags.Given("calibrate-seconds")) {
       return InvalidArgument("--profile skips calibration: it takes no --calibrate-seconds");
     }
-    if (!calibrate && (!targets.empty() || Given(countdown) || Given(hold))) {
+    if (!calibrate && (!targets.empty() || flags.Given("countdown") || flags.Given("hold"))) {
       return InvalidArgument(
           "--target, --countdown and --hold shape the live calibration: "
           "give them with --calibrate");
@@ -201,12 +188,12 @@ int main(int argc, char** argv) {
     if (calibrate) {
       send.push_back("--calibrate");
       for (const auto& t : targets) send.insert(send.end(), {"--target", t});
-      if (Given(countdown)) send.insert(send.end(), {"--countdown", Number(countdown)});
-      if (Given(hold)) send.insert(send.end(), {"--hold", Number(hold)});
+      // Passed on only when given, so mimic-send's defaults and settings
+      // file still apply otherwise.
+      if (flags.Given("countdown")) send.insert(send.end(), {"--countdown", Number(countdown)});
+      if (flags.Given("hold")) send.insert(send.end(), {"--hold", Number(hold)});
     } else if (profile.empty()) {
-      send.insert(send.end(), {"--calibrate-seconds",
-                               Number(Given(calibrate_seconds) ? calibrate_seconds
-                                                               : kDefaultCalibrateSeconds)});
+      send.insert(send.end(), {"--calibrate-seconds", Number(calibrate_seconds)});
     }
     // A video stands in for a camera: it plays on repeat for the call.
     if (!video.empty()) send.push_back("--loop");

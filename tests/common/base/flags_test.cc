@@ -53,6 +53,18 @@ TEST(FlagsTest, BooleansHaveNegatedForm) {
   EXPECT_FALSE(p.verbose);
 }
 
+TEST(FlagsTest, GivenTellsASetFlagFromOneLeftAtItsDefault) {
+  Parsed p;
+  Flags* flags = nullptr;
+  // --theta is given its default value: still given.
+  ASSERT_TRUE(ParseInto(p, {"--theta", "0.7", "--no-verbose", "--port=7000"}, &flags).ok());
+  EXPECT_TRUE(flags->Given("theta"));
+  EXPECT_TRUE(flags->Given("verbose"));
+  EXPECT_TRUE(flags->Given("port"));
+  EXPECT_FALSE(flags->Given("name"));
+  EXPECT_FALSE(flags->Given("segment"));
+}
+
 TEST(FlagsTest, RepeatableFlagCollectsEveryUse) {
   Parsed p;
   ASSERT_TRUE(ParseInto(p, {"--segment", "0-2s=neutral", "--segment", "3-5s=smile"}).ok());
@@ -128,6 +140,10 @@ TEST_F(ConfigFileTest, DefaultFileSetsFlagsAndTheCommandLineOverridesIt) {
   EXPECT_TRUE(p.verbose);
   EXPECT_EQ(p.segments, (std::vector<std::string>{"1-2s=smile", "3-4s=neutral"}));
   EXPECT_EQ(flags->config_path(), (dir_ / "mimic/prog.conf").string());
+  // A setting from the file counts as given, like one from the command line.
+  EXPECT_TRUE(flags->Given("name"));
+  EXPECT_TRUE(flags->Given("port"));
+  EXPECT_FALSE(flags->Given("theta"));
 }
 
 TEST_F(ConfigFileTest, ExplicitConfigFileAndNoneReplaceTheDefault) {
