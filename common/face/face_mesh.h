@@ -46,12 +46,14 @@ struct FaceMesh {
   // those outlines follow the features' curves instead of the grid's
   // per-vertex material classes.
   std::vector<Eigen::Vector4f> paint;
-  // Optional, per vertex (empty: no wrinkles): activation-driven creases
-  // (face_model.cc), x = forehead wrinkle depth 0..1, y = the wrinkle
-  // phase (mm across the horizontal forehead lines, measured on the rest
-  // shape), z = nasolabial fold depth 0..1, w = signed distance in mm to
-  // the fold's line on the rest shape (> 0 on the cheek side). The
-  // renderer draws the lines per pixel from the interpolated values.
+  // Optional, per vertex (empty: no wrinkles): activation-driven wrinkles
+  // (face_model.cc). x = line depth, |x| in 0..1, > 0 forehead lines,
+  // < 0 crow's feet; y = the lines' phase in mm on the rest shape (across
+  // the forehead lines; 30 mm times the angle about the eye's outer corner
+  // for crow's feet); z = crease depth, |z| in 0..1, > 0 nasolabial fold,
+  // < 0 infraorbital furrow; w = signed distance in mm to the crease's line
+  // on the rest shape (> 0 on the cheek side). The renderer draws them per
+  // pixel from the interpolated values.
   std::vector<Eigen::Vector4f> wrinkle;
 
   size_t vertex_count() const { return positions.size(); }

@@ -32,9 +32,16 @@
 //   forehead (frontalis, horizontal lines):  m_f * (0.55 inner + 0.45 outer)
 //     of the vertex's side (blended across the midline), phase = y - 0.004 x^2
 //     so the lines arch like a real forehead's;
+//   crow's feet (orbicularis oculi, radial lines at the eye's outer
+//     corner):  m_c * squint, phase = 30 mm times the angle about the corner;
 //   nasolabial fold (zygomatic major heaps the cheek against the lip; the
 //     upper-lip elevators deepen it):  m_n * min(1, zyg + 0.6 lls + 0.3 llan),
-//     distance to a curve from the nose wing to beside the mouth corner.
+//     distance to a curve from the nose wing to beside the mouth corner;
+//   infraorbital furrow (under the lower lid, where the squint and the
+//     raised cheek meet):  m_i * min(1, 0.6 squint + 0.5 zyg), distance to
+//     an ellipse under the eye.
+// Lines and crow's feet share a channel, as do the fold and the furrow;
+// the sign of the depth tells the renderer the kind (FaceMesh::wrinkle).
 // The depth follows the activations, not the tissue's lag.
 //
 // Jaw and lid inputs pass through critically damped second-order actuators

@@ -86,8 +86,7 @@ const vec2 kLineCavity = vec2(0.3, 0.1);
 const vec2 kCrease = vec2(0.8, 0.8);
 const vec2 kCreaseIn = vec2(3.5, 5.0);
 const vec2 kCreaseOut = vec2(9.0, 5.0);
-// The wrinkles' normal and albedo scale. The derivatives are taken in
-// uniform control flow, as GLSL requires.
+// The wrinkles' normal and albedo scale.
 vec3 WrinkledNormal(vec3 n, out float albedo_scale) {
   // Screen derivatives first, in uniform control flow as GLSL requires;
   // the rest only where a wrinkle shows (most of the frame has none:

@@ -26,7 +26,7 @@
 // (Mikkelsen 2010), and the albedo scaled by 1 - |d| k c^n. Creases
 // (nasolabial fold, infraorbital furrow) scale the albedo by
 // 1 - 0.8 |d| exp(-(s / w)^2) for signed distance s, w = 3.5 mm on the lip
-// side and 6.5 mm on the cheek side for the fold, 5 mm for the furrow.
+// side and 9 mm on the cheek side for the fold, 5 mm for the furrow.
 // Back faces are culled except on the two-sided parts (mouth interior,
 // socket backing, eyeballs; see DrawOrder in the .cc), which are lit on
 // both faces (the normal flips on back faces) because the inside of the
