@@ -17,6 +17,7 @@ PACKAGES=(
   clang libclang-rt-14-dev
   iproute2 python3
   libpng-dev
+  libdlib-dev libdlib-data nlohmann-json3-dev
   facedetect
   fonts-dejavu-core xdotool
 )
