@@ -55,7 +55,8 @@ Status Calibrator::AddFrame(const Frame& frame, int label, bool keep) {
   MIMIC_ASSIGN_OR_RETURN(PerceptualState state, tracker_->Process(frame));
   last_state_ = state;
   std::array<int, kNumFaceRegions> view_count{};
-  for (int r = 0; r < tracker_->num_regions(); ++r) {
+  // Before the first face the tracker has no networks to count views of.
+  for (int r = 0; r < tracker_->num_regions() && tracker_->initialized(); ++r) {
     view_count[r] = tracker_->network(static_cast<FaceRegion>(r)).num_views();
   }
   if (!state.face_found) {

@@ -138,7 +138,12 @@ class Tracker {
   void ApplyStatistics();
 
   bool initialized() const { return initialized_; }
-  const CorrelationNetwork& network(FaceRegion r) const { return *networks_[static_cast<int>(r)]; }
+  // Region r's network; only once initialized() (the first face found or a
+  // profile restored) and for r < num_regions().
+  const CorrelationNetwork& network(FaceRegion r) const {
+    MIMIC_CHECK(networks_[static_cast<int>(r)] != nullptr);
+    return *networks_[static_cast<int>(r)];
+  }
   int num_regions() const { return options_.parts ? kNumFaceRegions : 1; }
   const TrackerOptions& options() const { return options_; }
   // Face window at scale 1 (level-0 pixels), once initialized.
