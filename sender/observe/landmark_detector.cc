@@ -1,0 +1,157 @@
+// The only translation unit that includes dlib: its detector and shape
+// predictor are header templates that take long to compile.
+#include "sender/observe/landmark_detector.h"
+
+#include <algorithm>
+#include <cmath>
+#include <exception>
+#include <filesystem>
+#include <utility>
+#include <vector>
+
+#include <dlib/image_processing.h>
+#include <dlib/image_processing/frontal_face_detector.h>
+#include <dlib/opencv/cv_image.h>
+#include <opencv2/imgproc.hpp>
+
+namespace mimic {
+namespace {
+
+// dlib's frontal detector scans an 80×80 window; the boxes it reports are
+// tighter than the window, and at native scale it finds boxes down to about
+// 50 px (the test portrait shrunk: a 50 px box found, 45 px not). A search
+// for smaller faces runs on an upsampled frame.
+constexpr float kReliableFacePx = 60.0f;
+// Upsampling a large frame costs more than it finds: the full search never
+// scans more than this many pixels.
+constexpr double kMaxSearchPixels = 1280.0 * 960.0;
+
+struct Box {
+  float x, y, w, h;
+};
+
+}  // namespace
+
+struct LandmarkDetector::Impl {
+  dlib::frontal_face_detector detector = dlib::get_frontal_face_detector();
+  dlib::shape_predictor predictor;
+  std::optional<Box> previous;
+  cv::Mat scratch;
+
+  // Best detection in `grey` rescaled by `scale`, as a box in the pixels of
+  // `grey`'s parent frame offset by `origin`.
+  std::optional<std::pair<Box, float>> Scan(const cv::Mat& grey, double scale,
+                                            cv::Point origin, float threshold) {
+    const cv::Mat* image = &grey;
+    if (std::abs(scale - 1.0) > 1e-3) {
+      cv::resize(grey, scratch, cv::Size(), scale, scale,
+                 scale < 1.0 ? cv::INTER_AREA : cv::INTER_LINEAR);
+      image = &scratch;
+    }
+    if (image->cols < 40 || image->rows < 40) return std::nullopt;
+    std::vector<dlib::rect_detection> found;
+    detector(dlib::cv_image<unsigned char>(*image), found, threshold);
+    if (found.empty()) return std::nullopt;
+    const auto best = std::max_element(found.begin(), found.end(), [](const auto& a, const auto& b) {
+      return a.detection_confidence < b.detection_confidence;
+    });
+    const dlib::rectangle& r = best->rect;
+    const float inv = static_cast<float>(1.0 / scale);
+    Box box{origin.x + r.left() * inv, origin.y + r.top() * inv, r.width() * inv,
+            r.height() * inv};
+    return std::make_pair(box, static_cast<float>(best->detection_confidence));
+  }
+};
+
+StatusOr<std::unique_ptr<LandmarkDetector>> LandmarkDetector::Create(
+    const LandmarkDetectorOptions& options) {
+  if (options.min_face_px < 20 || options.min_face_px > 4096) {
+    return InvalidArgument("landmark detector: min_face_px must be in [20, 4096]");
+  }
+  if (options.track_face_px < 80 || options.track_face_px > 1024) {
+    return InvalidArgument("landmark detector: track_face_px must be in [80, 1024]");
+  }
+  if (!(options.crop_factor >= 1.2f && options.crop_factor <= 8.0f)) {
+    return InvalidArgument("landmark detector: crop_factor must be in [1.2, 8]");
+  }
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(options.model_path, ec)) {
+    return NotFound(options.model_path +
+                    ": landmark model not found (Debian package libdlib-data)");
+  }
+  auto impl = std::make_unique<Impl>();
+  try {
+    dlib::deserialize(options.model_path) >> impl->predictor;
+  } catch (const std::exception& e) {
+    return Corrupt(options.model_path + ": not a dlib shape predictor: " + e.what());
+  }
+  if (impl->predictor.num_parts() != static_cast<unsigned long>(kNumLandmarks)) {
+    return Corrupt(options.model_path + ": shape predictor has " +
+                   std::to_string(impl->predictor.num_parts()) + " points, want " +
+                   std::to_string(kNumLandmarks));
+  }
+  return std::unique_ptr<LandmarkDetector>(new LandmarkDetector(options, std::move(impl)));
+}
+
+LandmarkDetector::LandmarkDetector(LandmarkDetectorOptions options, std::unique_ptr<Impl> impl)
+    : options_(std::move(options)), impl_(std::move(impl)) {}
+
+LandmarkDetector::~LandmarkDetector() = default;
+
+void LandmarkDetector::Reset() { impl_->previous.reset(); }
+
+std::optional<Landmarks> LandmarkDetector::Detect(const cv::Mat& grey) {
+  if (grey.empty() || grey.type() != CV_8UC1) return std::nullopt;
+  try {
+    std::optional<std::pair<Box, float>> hit;
+    if (options_.track && impl_->previous) {
+      const Box& p = *impl_->previous;
+      const float side = std::max(p.w, p.h);
+      const float crop_side = options_.crop_factor * side;
+      const cv::Rect crop =
+          cv::Rect(static_cast<int>(std::floor(p.x + p.w / 2 - crop_side / 2)),
+                   static_cast<int>(std::floor(p.y + p.h / 2 - crop_side / 2)),
+                   static_cast<int>(std::ceil(crop_side)), static_cast<int>(std::ceil(crop_side))) &
+          cv::Rect(0, 0, grey.cols, grey.rows);
+      if (crop.area() > 0) {
+        hit = impl_->Scan(grey(crop), options_.track_face_px / side, crop.tl(),
+                          options_.detect_threshold);
+      }
+    }
+    if (!hit) {
+      ++full_searches_;
+      double scale = std::max(1.0, static_cast<double>(kReliableFacePx) / options_.min_face_px);
+      const double pixels = static_cast<double>(grey.cols) * grey.rows;
+      scale = std::max(1.0, std::min(scale, std::sqrt(kMaxSearchPixels / pixels)));
+      hit = impl_->Scan(grey, scale, cv::Point(0, 0), options_.detect_threshold);
+    }
+    if (!hit) {
+      impl_->previous.reset();
+      return std::nullopt;
+    }
+    const Box& b = hit->first;
+    impl_->previous = b;
+    const dlib::rectangle rect(std::lround(b.x), std::lround(b.y), std::lround(b.x + b.w - 1),
+                               std::lround(b.y + b.h - 1));
+    const dlib::full_object_detection shape =
+        impl_->predictor(dlib::cv_image<unsigned char>(grey), rect);
+    Landmarks out;
+    for (int i = 0; i < kNumLandmarks; ++i) {
+      out.p[i] = Eigen::Vector2f(static_cast<float>(shape.part(i).x()),
+                                 static_cast<float>(shape.part(i).y()));
+    }
+    out.box_x = b.x;
+    out.box_y = b.y;
+    out.box_w = b.w;
+    out.box_h = b.h;
+    out.detector_score = hit->second;
+    return out;
+  } catch (const std::exception&) {
+    // dlib reports impossible image geometry by throwing; a frame it cannot
+    // read is a frame without a face, never a crash of the caller.
+    impl_->previous.reset();
+    return std::nullopt;
+  }
+}
+
+}  // namespace mimic

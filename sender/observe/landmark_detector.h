@@ -1,0 +1,89 @@
+// LandmarkDetector: finds one face in a grey frame and fits dlib's 68-point
+// shape to it (landmarks.h). It is the project's independent observer: it
+// shares nothing with the tracker (no views, no Haar cascades), so its
+// readings can judge the tracker and the rendered far face from outside.
+//
+// Search policy, for speed on video:
+//   - no face in the previous frame (or after Reset()): the whole frame is
+//     searched, upsampled when min_face_px is under what the HOG detector
+//     finds at native scale (boxes of ~60 px; capped at 1280×960 pixels
+//     scanned);
+//   - a face in the previous frame: only a square crop around its box
+//     (crop_factor × the box side) is searched, rescaled so the face is
+//     about track_face_px wide (small faces upsampled, large ones reduced;
+//     the scan then costs the same whatever the face's size); when the crop
+//     finds nothing the whole frame is searched in the same call.
+// The shape predictor always runs on the original frame, so the points are
+// in its pixels.
+//
+// Units: pixels of the frame given; detector scores are dlib's HOG-SVM
+// margins (> threshold is a detection).
+//
+// Thread-safety: not thread-safe (it keeps the previous box and dlib's
+// scratch); one detector per thread. dlib stays inside the .cc file.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+
+#include <opencv2/core.hpp>
+
+#include "common/base/status.h"
+#include "sender/observe/landmarks.h"
+
+namespace mimic {
+
+inline constexpr char kDefaultLandmarkModel[] =
+    "/usr/share/dlib/shape_predictor_68_face_landmarks.dat";
+
+struct LandmarkDetectorOptions {
+  std::string model_path = kDefaultLandmarkModel;
+  // The smallest face (detector box width, pixels; the box spans about the
+  // eyebrows to the chin) a full-frame search must find.
+  int min_face_px = 60;
+  // Face width the crop is rescaled to when re-detecting near the last box.
+  int track_face_px = 120;
+  // Side of the re-detection crop over the previous box's side.
+  float crop_factor = 2.0f;
+  // dlib's adjust_threshold: detections scoring above it count.
+  float detect_threshold = 0.0f;
+  // Re-detect near the previous box (false: every frame is a full search).
+  bool track = true;
+};
+
+class LandmarkDetector {
+ public:
+  // Loads the shape predictor (~100 MB, ~2 s). kNotFound if model_path does
+  // not exist, kCorrupt if it does not deserialize, kInvalidArgument for
+  // out-of-range options; both name the path.
+  static StatusOr<std::unique_ptr<LandmarkDetector>> Create(
+      const LandmarkDetectorOptions& options = {});
+  ~LandmarkDetector();
+  LandmarkDetector(const LandmarkDetector&) = delete;
+  LandmarkDetector& operator=(const LandmarkDetector&) = delete;
+
+  // The best-scoring face of `grey` (CV_8UC1; any other type or an empty
+  // image finds nothing) and its 68 points, or nullopt.
+  std::optional<Landmarks> Detect(const cv::Mat& grey);
+
+  // Forgets the previous box: the next Detect searches the whole frame
+  // (call between unrelated images or videos).
+  void Reset();
+
+  // How many Detect calls fell back to (or started with) a full-frame
+  // search; for tests and progress reports.
+  int64_t full_searches() const { return full_searches_; }
+
+  const LandmarkDetectorOptions& options() const { return options_; }
+
+ private:
+  struct Impl;
+  LandmarkDetector(LandmarkDetectorOptions options, std::unique_ptr<Impl> impl);
+
+  LandmarkDetectorOptions options_;
+  std::unique_ptr<Impl> impl_;
+  int64_t full_searches_ = 0;
+};
+
+}  // namespace mimic

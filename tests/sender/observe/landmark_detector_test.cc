@@ -1,0 +1,184 @@
+// The detector on a real photograph (Debian facedetect's example portrait
+// of Grace Hopper, 512×512) and on its own failure paths.
+#include "sender/observe/landmark_detector.h"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "sender/observe/observation.h"
+
+namespace mimic {
+namespace {
+
+constexpr char kPortrait[] = "/usr/share/doc/facedetect/examples/grace_hopper_512x512.jpg";
+
+cv::Mat Portrait() {
+  cv::Mat grey = cv::imread(kPortrait, cv::IMREAD_GRAYSCALE);
+  // install-deps installs facedetect: a missing photo is a broken setup.
+  EXPECT_FALSE(grey.empty()) << kPortrait << " missing (deploy/install-deps.sh)";
+  return grey;
+}
+
+// One model load for the whole suite: it takes seconds.
+class LandmarkDetectorTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    auto d = LandmarkDetector::Create();
+    ASSERT_TRUE(d.ok()) << d.status().ToString();
+    detector_ = std::move(d).value().release();
+  }
+  static void TearDownTestSuite() { delete detector_; }
+  void SetUp() override { detector_->Reset(); }
+  static LandmarkDetector* detector_;
+};
+LandmarkDetector* LandmarkDetectorTest::detector_ = nullptr;
+
+Eigen::Vector2f Mean(const Landmarks& l, int first, int last) {
+  Eigen::Vector2f s = Eigen::Vector2f::Zero();
+  for (int i = first; i <= last; ++i) s += l.p[i];
+  return s / static_cast<float>(last - first + 1);
+}
+
+TEST_F(LandmarkDetectorTest, FindsThePortraitsFaceWithPlausibleGeometry) {
+  const cv::Mat grey = Portrait();
+  const auto l = detector_->Detect(grey);
+  ASSERT_TRUE(l.has_value());
+  EXPECT_GT(l->detector_score, 0.0f);
+  const ObserverSignals s = Measure(*l);
+  // A 512 px head-and-shoulders portrait: the eyes' outer corners are a
+  // fifth to a third of the image apart.
+  EXPECT_GT(s.iod, 70.0f);
+  EXPECT_LT(s.iod, 170.0f);
+  const Eigen::Vector2f eyes = Mean(*l, 36, 47), nose = l->p[30], mouth = Mean(*l, 48, 67);
+  EXPECT_LT(eyes.y(), nose.y());
+  EXPECT_LT(nose.y(), mouth.y());
+  // Subject's right eye on the image's left.
+  EXPECT_LT(Mean(*l, 36, 41).x(), Mean(*l, 42, 47).x());
+  // She faces the camera, eyes open, mouth closed.
+  EXPECT_LT(std::abs(s.roll), 0.2f);
+  EXPECT_GT(s.ear_l, 0.15f);
+  EXPECT_GT(s.ear_r, 0.15f);
+  EXPECT_LT(s.mouth_open, 0.2f);
+  // Every point lies inside the image.
+  for (const auto& p : l->p) {
+    EXPECT_GE(p.x(), 0);
+    EXPECT_GE(p.y(), 0);
+    EXPECT_LT(p.x(), grey.cols);
+    EXPECT_LT(p.y(), grey.rows);
+  }
+}
+
+TEST_F(LandmarkDetectorTest, FindsAHundredPixelFaceInALargerFrame) {
+  const cv::Mat grey = Portrait();
+  const auto big = detector_->Detect(grey);
+  ASSERT_TRUE(big.has_value());
+  // Shrink so the detector's box is 100 px wide, and paste off-centre into
+  // a 640×480 grey frame.
+  const double scale = 100.0 / big->box_w;
+  cv::Mat small;
+  cv::resize(grey, small, cv::Size(), scale, scale, cv::INTER_AREA);
+  cv::Mat frame(480, 640, CV_8UC1, cv::Scalar(128));
+  ASSERT_LT(small.cols, 290);
+  small.copyTo(frame(cv::Rect(340, 185, small.cols, small.rows)));
+  detector_->Reset();
+  const auto l = detector_->Detect(frame);
+  ASSERT_TRUE(l.has_value());
+  EXPECT_NEAR(Measure(*l).iod, Measure(*big).iod * scale, 6.0);
+  EXPECT_GT(l->box_x, 340);
+}
+
+TEST(LandmarkDetectorSmallFaceTest, UpsamplesToFindFacesSmallerThanItsWindow) {
+  const cv::Mat grey = Portrait();
+  LandmarkDetectorOptions o;
+  o.min_face_px = 30;
+  auto detector = LandmarkDetector::Create(o);
+  ASSERT_TRUE(detector.ok());
+  const auto big = (*detector)->Detect(grey);
+  ASSERT_TRUE(big.has_value());
+  const double scale = 40.0 / big->box_w;
+  cv::Mat small;
+  cv::resize(grey, small, cv::Size(), scale, scale, cv::INTER_AREA);
+  cv::Mat frame(240, 320, CV_8UC1, cv::Scalar(128));
+  small.copyTo(frame(cv::Rect(100, 60, small.cols, small.rows)));
+  (*detector)->Reset();
+  const auto l = (*detector)->Detect(frame);
+  ASSERT_TRUE(l.has_value());
+  EXPECT_NEAR(l->box_w, 40, 8);
+}
+
+TEST_F(LandmarkDetectorTest, FollowsAMovingFaceFromItsPreviousBox) {
+  const cv::Mat grey = Portrait();
+  const int64_t searches = detector_->full_searches();
+  const auto first = detector_->Detect(grey);
+  ASSERT_TRUE(first.has_value());
+  EXPECT_EQ(detector_->full_searches(), searches + 1);
+  // The same face 15 px to the right and down: found in the crop, no new
+  // full-frame search, the points moved with it.
+  cv::Mat shifted(grey.size(), CV_8UC1, cv::Scalar(128));
+  grey(cv::Rect(0, 0, grey.cols - 15, grey.rows - 15)).copyTo(shifted(cv::Rect(15, 15, grey.cols - 15, grey.rows - 15)));
+  const auto second = detector_->Detect(shifted);
+  ASSERT_TRUE(second.has_value());
+  EXPECT_EQ(detector_->full_searches(), searches + 1);
+  const Eigen::Vector2f moved = Mean(*second, 36, 47) - Mean(*first, 36, 47);
+  EXPECT_NEAR(moved.x(), 15, 3);
+  EXPECT_NEAR(moved.y(), 15, 3);
+}
+
+TEST_F(LandmarkDetectorTest, ALostFaceIsSearchedForInTheWholeFrameAgain) {
+  const cv::Mat grey = Portrait();
+  ASSERT_TRUE(detector_->Detect(grey).has_value());
+  const cv::Mat blank(grey.size(), CV_8UC1, cv::Scalar(90));
+  EXPECT_FALSE(detector_->Detect(blank).has_value());
+  const int64_t before = detector_->full_searches();
+  ASSERT_TRUE(detector_->Detect(grey).has_value());
+  EXPECT_EQ(detector_->full_searches(), before + 1);
+}
+
+TEST_F(LandmarkDetectorTest, ImagesItCannotReadFindNothing) {
+  const cv::Mat grey = Portrait();
+  cv::Mat colour;
+  cv::cvtColor(grey, colour, cv::COLOR_GRAY2BGR);
+  EXPECT_FALSE(detector_->Detect(colour).has_value());
+  EXPECT_FALSE(detector_->Detect(cv::Mat()).has_value());
+  EXPECT_FALSE(detector_->Detect(cv::Mat(8, 8, CV_8UC1, cv::Scalar(0))).has_value());
+}
+
+TEST(LandmarkDetectorCreateTest, MissingModelIsNotFoundNamingThePath) {
+  LandmarkDetectorOptions o;
+  o.model_path = "/nonexistent/shape_predictor.dat";
+  const auto d = LandmarkDetector::Create(o);
+  ASSERT_FALSE(d.ok());
+  EXPECT_EQ(d.status().code(), StatusCode::kNotFound);
+  EXPECT_NE(d.status().message().find(o.model_path), std::string::npos);
+}
+
+TEST(LandmarkDetectorCreateTest, GarbageModelIsCorruptNamingThePath) {
+  const std::string path =
+      (std::filesystem::temp_directory_path() / "mimic_bad_shape_predictor.dat").string();
+  {
+    std::ofstream f(path, std::ios::binary);
+    f << "this is not a dlib shape predictor";
+  }
+  LandmarkDetectorOptions o;
+  o.model_path = path;
+  const auto d = LandmarkDetector::Create(o);
+  std::remove(path.c_str());
+  ASSERT_FALSE(d.ok());
+  EXPECT_EQ(d.status().code(), StatusCode::kCorrupt);
+  EXPECT_NE(d.status().message().find(path), std::string::npos);
+}
+
+TEST(LandmarkDetectorCreateTest, OutOfRangeOptionsAreRefused) {
+  LandmarkDetectorOptions o;
+  o.crop_factor = 1.0f;
+  EXPECT_EQ(LandmarkDetector::Create(o).status().code(), StatusCode::kInvalidArgument);
+}
+
+}  // namespace
+}  // namespace mimic
