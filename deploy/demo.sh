@@ -64,6 +64,9 @@ port=$(python3 -c 'import socket; s=socket.socket(socket.AF_INET, socket.SOCK_DG
 fps=$(ffprobe -v error -select_streams v:0 -show_entries stream=r_frame_rate -of csv=p=0 "$input" 2>/dev/null | head -1 || true)
 size=$(ffprobe -v error -select_streams v:0 -show_entries stream=width,height -of csv=s=x:p=0 "$input" 2>/dev/null | head -1 || true)
 [ -n "$size" ] || size=640x480
+# The input's frame rate (30 for a camera that does not say) is the rate of
+# the receiver's video and of the side-by-side.
+rate=$(python3 -c "import fractions,sys; r=float(fractions.Fraction(sys.argv[1])); print(f'{r:.6g}' if 1 <= r <= 240 else 30)" "${fps:-30/1}")
 max_frames=0
 if [ "$seconds" != 0 ]; then
   max_frames=$(python3 -c "import fractions,sys; print(int(float(fractions.Fraction('${fps:-30/1}')) * float(sys.argv[1])))" "$seconds")
@@ -76,7 +79,7 @@ run_display() {
 }
 
 echo "demo: receiver on 127.0.0.1:$port, input $input"
-run_display "$bin/mimic-recv" --listen "127.0.0.1:$port" --size "$size" --exit-on-bye \
+run_display "$bin/mimic-recv" --listen "127.0.0.1:$port" --size "$size" --fps "$rate" --exit-on-bye \
   --out-video "$out/face.mp4" --stats-json "$out/receiver.json" \
   $( [ -n "${DISPLAY:-}" ] && echo --window ) "${key_args[@]}" >>"$log" 2>&1 &
 recv_pid=$!
@@ -90,9 +93,14 @@ wait $recv_pid || { echo "demo: error: receiver failed (see $log)" >&2; tail -5 
 trap - EXIT
 
 echo "demo: composing the side-by-side video"
+# Both halves start at their first frame (the sender's first streamed
+# frame; the receiver's first played one) and run at the input's rate: the
+# annotated input has one frame per input frame, the receiver's video one
+# per slot of its render clock, so frame k of each shows the same instant.
+h=${size#*x}
 ffmpeg -v error -y -i "$out/input_annotated.avi" -i "$out/face.mp4" \
-  -filter_complex "[0:v]scale=-2:${size#*x}[a];[1:v]scale=-2:${size#*x}[b];[a][b]hstack=inputs=2:shortest=1[v]" \
-  -map "[v]" -c:v libx264 -preset veryfast -crf 22 -pix_fmt yuv420p "$out/.side_by_side.tmp.mp4"
+  -filter_complex "[0:v]fps=$rate,setpts=PTS-STARTPTS,scale=-2:$h[a];[1:v]fps=$rate,setpts=PTS-STARTPTS,scale=-2:$h[b];[a][b]hstack=inputs=2:shortest=1[v]" \
+  -map "[v]" -r "$rate" -c:v libx264 -preset veryfast -crf 22 -pix_fmt yuv420p "$out/.side_by_side.tmp.mp4"
 mv "$out/.side_by_side.tmp.mp4" "$out/side_by_side.mp4"
 
 echo "demo: Figure 2"

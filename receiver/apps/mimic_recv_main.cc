@@ -33,7 +33,7 @@
 #include "common/transport/links.h"
 #include "receiver/apps/expression_readout.h"
 #include "receiver/apps/latency_stats.h"
-#include "receiver/output/video_writer.h"
+#include "receiver/output/fixed_rate_video.h"
 #include "receiver/playout/motor_bundle_decoder.h"
 #include "receiver/playout/playout_pipeline.h"
 
@@ -449,11 +449,14 @@ StatusOr<int> Run(const Options& o) {
   ro.samples = static_cast<int>(o.samples);
   MIMIC_ASSIGN_OR_RETURN(auto renderer, FaceRenderer::Create(ro));
 
-  std::unique_ptr<VideoWriter> video;
+  // The video's time axis is the render clock at --fps: a slot rendering
+  // missed repeats the frame before it, so the file lasts as long as the
+  // face was shown and stays in step with the sender's input.
+  std::unique_ptr<FixedRateVideo> video;
   if (!o.out_video.empty()) {
-    MIMIC_ASSIGN_OR_RETURN(video, VideoWriter::Open(o.out_video, {.width = ro.width,
-                                                                   .height = ro.height,
-                                                                   .fps = o.fps}));
+    MIMIC_ASSIGN_OR_RETURN(video, FixedRateVideo::Open(o.out_video, {.width = ro.width,
+                                                                      .height = ro.height,
+                                                                      .fps = o.fps}));
   }
 
   std::unique_ptr<MotorFeed> feed;
@@ -472,7 +475,7 @@ StatusOr<int> Run(const Options& o) {
   const Micros period = static_cast<Micros>(1e6 / o.fps);
   // Latest-frame playout renders when a bundle arrives instead of on a
   // fixed tick, so a frame does not wait up to a period for its slot. Files
-  // keep the fixed tick: a video's frames must be exactly a period apart.
+  // keep the fixed tick: each render fills its tick's slot of the video.
   const bool latest = o.playout == "latest";
   const bool on_arrival = latest && o.replay.empty() && !video && o.out_frames.empty();
   Micros last_sampled = -1;
@@ -481,6 +484,8 @@ StatusOr<int> Run(const Options& o) {
   const Micros start = clock.NowMicros();
   Micros next = start;
   Micros last_render = start;
+  Micros tick = start;       // the fixed tick the current render stands for
+  Micros last_tick = start;
   Micros last_status = start;
   Micros last_stats = start;
   std::optional<StatsWriter> stats_writer;
@@ -509,27 +514,36 @@ StatusOr<int> Run(const Options& o) {
         SleepUntil(next, clock);
         continue;
       }
-      // Fixed-rate output: a late frame is rendered now, the schedule keeps
-      // its phase (skipping slots only for the window, never for a file).
+      // Fixed rate: a late frame is rendered now for its tick; ticks that
+      // passed meanwhile are skipped (the video repeats the frame before),
+      // and the schedule keeps its phase.
+      tick = next;
       next += period;
-      if (!video && next < now) next = now + period;
+      if (next <= now) next += ((now - next) / period + 1) * period;
     }
 
     const RenderedFrame frame = feed->Render(now);
     face.SetActivations(frame.motor);
-    // The physics advances by the time that really passed when renders
-    // follow arrivals; by exactly one period on the fixed tick (files).
-    face.Step(on_arrival && rendered > 0
-                  ? std::clamp((now - last_render) / 1e6, 0.0, 2.0 / o.fps)
-                  : 1.0 / o.fps);
+    // The physics advances by the time that really passed: since the last
+    // render when renders follow arrivals, since the last tick on the fixed
+    // tick (one period, or more when ticks were skipped).
+    if (on_arrival) {
+      face.Step(rendered > 0 ? std::clamp((now - last_render) / 1e6, 0.0, 2.0 / o.fps)
+                             : 1.0 / o.fps);
+    } else {
+      // Whole periods, so an on-time render steps exactly 1 / fps.
+      const int64_t ticks = rendered > 0 ? std::max<int64_t>(1, (tick - last_tick) / period) : 1;
+      face.Step(static_cast<double>(ticks) / o.fps);
+    }
     last_render = now;
+    last_tick = tick;
     MIMIC_RETURN_IF_ERROR(renderer->Render(face.mesh(), frame.motor));
     // Files start with the first played frame, so they line up with the
     // sender's input instead of opening with seconds of waiting.
     if (frame.state == PlayoutState::kPlaying) started = true;
     if (started && (video || !o.out_frames.empty())) {
       MIMIC_ASSIGN_OR_RETURN(RgbImage image, renderer->ReadImage());
-      if (video) MIMIC_RETURN_IF_ERROR(video->Write(image));
+      if (video) MIMIC_RETURN_IF_ERROR(video->Add(image, tick));
       if (!o.out_frames.empty()) {
         char name[64];
         std::snprintf(name, sizeof(name), "/face_%06lld.png", static_cast<long long>(written));
@@ -584,8 +598,9 @@ StatusOr<int> Run(const Options& o) {
   feed.reset();  // sends Bye, stops the io thread
   if (video) {
     MIMIC_RETURN_IF_ERROR(video->Close());
-    MIMIC_LOG_INFO("wrote %s (%lld frames)", o.out_video.c_str(),
-                   static_cast<long long>(video->frames_written()));
+    MIMIC_LOG_INFO("wrote %s (%lld frames at %.3g fps, %lld of them repeats of a late render)",
+                   o.out_video.c_str(), static_cast<long long>(video->frames_written()), o.fps,
+                   static_cast<long long>(video->frames_repeated()));
   }
   MIMIC_LOG_INFO("rendered %lld frames in %.1f s | %s | latency p50 %.1f ms p95 %.1f ms",
                  static_cast<long long>(rendered), seconds, final_counters.Summary().c_str(),
@@ -621,7 +636,8 @@ int main(int argc, char** argv) {
   flags.AddString("replay", &o.replay, "play a motor recording instead of listening", "FILE");
   flags.AddDouble("speed", &o.speed, "replay speed, times real time");
   flags.AddBool("window", &o.window, "show the face in a window (needs a display)");
-  flags.AddString("out-video", &o.out_video, "write the rendered face to a video (ffmpeg)",
+  flags.AddString("out-video", &o.out_video, "write the rendered face to a video at --fps, timed by the render clock (a late "
+                  "render repeats the frame before it)",
                   "FILE");
   flags.AddString("out-frames", &o.out_frames, "write every rendered frame as PNG", "DIR");
   flags.AddString("stats-json", &o.stats_json,

@@ -1,1 +1,2 @@
 mimic_add_test(video_writer_test SOURCES video_writer_test.cc LIBS mimic_output)
+mimic_add_test(fixed_rate_video_test SOURCES fixed_rate_video_test.cc LIBS mimic_output)

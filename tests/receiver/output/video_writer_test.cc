@@ -1,5 +1,7 @@
 #include "receiver/output/video_writer.h"
 
+#include "receiver/output/fixed_rate_video.h"
+
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -41,6 +43,22 @@ TEST(VideoWriterTest, WritesEveryFrameIntoAPlayableFile) {
   ASSERT_TRUE((*w)->Close().ok());
   ASSERT_TRUE(std::filesystem::exists(path));
   EXPECT_EQ(CountFrames(path), 12);
+  std::filesystem::remove(path);
+}
+
+TEST(FixedRateVideoTest, AStalledRenderLeavesNoGapInTheFile) {
+  const std::string path = TempPath("fixed.mp4");
+  auto v = FixedRateVideo::Open(path, {.width = 64, .height = 48, .fps = 25});
+  ASSERT_TRUE(v.ok()) << v.status().ToString();
+  constexpr Micros kPeriod = 40'000;
+  // Renders at slots 0, 1 and 4 (rendering stalled over slots 2 and 3).
+  for (const Micros t : {Micros{0}, kPeriod, 4 * kPeriod}) {
+    ASSERT_TRUE((*v)->Add(RgbImage(64, 48, Rgb{static_cast<uint8_t>(t / 1000), 0, 0}), t).ok());
+  }
+  ASSERT_TRUE((*v)->Close().ok());
+  EXPECT_EQ((*v)->frames_written(), 5);
+  EXPECT_EQ((*v)->frames_repeated(), 2);
+  EXPECT_EQ(CountFrames(path), 5) << "0.2 s of video for 0.2 s of rendering";
   std::filesystem::remove(path);
 }
 
