@@ -93,13 +93,15 @@ wait $recv_pid || { echo "demo: error: receiver failed (see $log)" >&2; tail -5 
 trap - EXIT
 
 echo "demo: composing the side-by-side video"
-# Both halves start at their first frame (the sender's first streamed
-# frame; the receiver's first played one) and run at the input's rate: the
-# annotated input has one frame per input frame, the receiver's video one
-# per slot of its render clock, so frame k of each shows the same instant.
+# Both halves run at the input's rate: the annotated input has one frame per
+# input frame, the receiver's video one per slot of its render clock. The
+# receiver's video starts with the first frame it played, which is not the
+# sender's first when the session opened after streaming began; the input
+# is cut to start at that frame (receiver.json's video_start_frame).
 h=${size#*x}
+skip=$(python3 -c "import json,sys; f=json.load(open(sys.argv[1])).get('video_start_frame', 0); print(f'{max(f, 0) / float(sys.argv[2]):.4f}')" "$out/receiver.json" "$rate")
 ffmpeg -v error -y -i "$out/input_annotated.avi" -i "$out/face.mp4" \
-  -filter_complex "[0:v]fps=$rate,setpts=PTS-STARTPTS,scale=-2:$h[a];[1:v]fps=$rate,setpts=PTS-STARTPTS,scale=-2:$h[b];[a][b]hstack=inputs=2:shortest=1[v]" \
+  -filter_complex "[0:v]fps=$rate,trim=start=$skip,setpts=PTS-STARTPTS,scale=-2:$h[a];[1:v]fps=$rate,setpts=PTS-STARTPTS,scale=-2:$h[b];[a][b]hstack=inputs=2:shortest=1[v]" \
   -map "[v]" -r "$rate" -c:v libx264 -preset veryfast -crf 22 -pix_fmt yuv420p "$out/.side_by_side.tmp.mp4"
 mv "$out/.side_by_side.tmp.mp4" "$out/side_by_side.mp4"
 

@@ -290,6 +290,10 @@ struct LatencyBreakdown {
   Micros playout_delay_us = 0;   // jitter allowance added on top (smooth mode)
   const LatencyStats* render = nullptr;  // playout pull → frame presented
   uint64_t frames_not_shown = 0;  // latest playout: replaced before any render
+  // The sender's frame number (fractional: interpolated) that the first
+  // frame of --out-video shows, to line the video up with the sender's
+  // input; -1 without a video.
+  double video_start_frame = -1;
 };
 
 // What the far face did, for tests and the stats file: how far the played
@@ -337,7 +341,7 @@ class MotionStats {
 std::string FormatStats(const Counters& c, const LatencyStats& latency,
                         const LatencyBreakdown& parts, const MotionStats& motion,
                         int64_t frames_rendered, double seconds, Micros start, bool final) {
-  char buf[2816];
+  char buf[3072];
   std::snprintf(buf, sizeof(buf),
                 "{\n  \"final\": %s,\n  \"frames_rendered\": %lld,\n  \"seconds\": %.3f,\n"
                 "  \"bytes_received\": %llu,\n  \"payload_bytes_received\": %llu,\n"
@@ -353,7 +357,7 @@ std::string FormatStats(const Counters& c, const LatencyStats& latency,
                 "  \"transit_p95_ms\": %.3f,\n  \"render_p50_ms\": %.3f,\n"
                 "  \"render_p95_ms\": %.3f,\n  \"muscle_range\": %.4f,\n"
                 "  \"max_frame_gap_ms\": %.3f,\n  \"max_frame_gap_at_s\": %.3f,\n"
-                "  \"frames_not_shown\": %llu\n}\n",
+                "  \"frames_not_shown\": %llu,\n  \"video_start_frame\": %.3f\n}\n",
                 final ? "true" : "false", static_cast<long long>(frames_rendered), seconds,
                 static_cast<unsigned long long>(c.bytes_received),
                 static_cast<unsigned long long>(c.payload_bytes_received),
@@ -372,7 +376,7 @@ std::string FormatStats(const Counters& c, const LatencyStats& latency,
                 parts.transit.PercentileMs(95), parts.render->PercentileMs(50),
                 parts.render->PercentileMs(95), motion.range(), motion.max_gap_us() / 1000.0,
                 motion.max_gap_us() > 0 ? (motion.max_gap_at() - start) / 1e6 : 0.0,
-                static_cast<unsigned long long>(parts.frames_not_shown));
+                static_cast<unsigned long long>(parts.frames_not_shown), parts.video_start_frame);
   return buf;
 }
 
@@ -481,6 +485,7 @@ StatusOr<int> Run(const Options& o) {
   Micros last_sampled = -1;
   uint32_t last_frame_shown = 0;
   uint64_t frames_not_shown = 0;
+  double video_start_frame = -1;
   const Micros start = clock.NowMicros();
   Micros next = start;
   Micros last_render = start;
@@ -540,7 +545,13 @@ StatusOr<int> Run(const Options& o) {
     MIMIC_RETURN_IF_ERROR(renderer->Render(face.mesh(), frame.motor));
     // Files start with the first played frame, so they line up with the
     // sender's input instead of opening with seconds of waiting.
-    if (frame.state == PlayoutState::kPlaying) started = true;
+    if (frame.state == PlayoutState::kPlaying && !started) {
+      started = true;
+      if (video) {
+        const double span = static_cast<double>(frame.frame_b) - frame.frame_a;
+        video_start_frame = frame.frame_a + double{frame.alpha} * span;
+      }
+    }
     if (started && (video || !o.out_frames.empty())) {
       MIMIC_ASSIGN_OR_RETURN(RgbImage image, renderer->ReadImage());
       if (video) MIMIC_RETURN_IF_ERROR(video->Add(image, tick));
@@ -581,7 +592,8 @@ StatusOr<int> Run(const Options& o) {
     if (stats_writer && shown - last_stats >= 1'000'000) {
       last_stats = shown;
       const LatencyBreakdown now_parts{o.playout, feed->transit_base_us(), feed->transit(),
-                                       feed->playout_delay_us(), &render_time, frames_not_shown};
+                                       feed->playout_delay_us(), &render_time, frames_not_shown,
+                                       video_start_frame};
       stats_writer->Post(FormatStats(feed->counters(), latency, now_parts, motion, rendered,
                                      (shown - start) / 1e6, start, false));
     }
@@ -594,7 +606,8 @@ StatusOr<int> Run(const Options& o) {
   const double seconds = (clock.NowMicros() - start) / 1e6;
   const Counters final_counters = feed->counters();
   const LatencyBreakdown parts{o.playout, feed->transit_base_us(), feed->transit(),
-                               feed->playout_delay_us(), &render_time, frames_not_shown};
+                               feed->playout_delay_us(), &render_time, frames_not_shown,
+                                       video_start_frame};
   feed.reset();  // sends Bye, stops the io thread
   if (video) {
     MIMIC_RETURN_IF_ERROR(video->Close());
