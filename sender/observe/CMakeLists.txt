@@ -1,7 +1,8 @@
 # mimic_observe: the independent landmark observer (dlib's 68-point shape
 # predictor) and the fidelity math that judges Mimic against it (issue 13).
 # dlib is private to landmark_detector.cc.
-add_library(mimic_observe STATIC observation.cc fidelity.cc landmark_detector.cc)
+add_library(mimic_observe STATIC observation.cc fidelity.cc landmark_detector.cc csv_table.cc
+  video_observer.cc fidelity_report.cc)
 target_include_directories(mimic_observe PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mimic_observe PUBLIC mimic_base Eigen3::Eigen opencv_core
-  PRIVATE dlib::dlib opencv_imgproc)
+  PRIVATE dlib::dlib mimic_capture opencv_imgproc nlohmann_json::nlohmann_json)
