@@ -163,8 +163,10 @@ StatusOr<std::vector<FidelityMeasure>> ComputeFidelity(const CsvTable& sender,
   if (in_period <= 0 || out_period <= 0) {
     return Corrupt("the observer logs' time_s columns do not increase");
   }
+  Series out_times = *rendered.time;
+  for (double& t : out_times) t += options.output_start_s;
   auto resample = [&](const Series& v) {
-    return SampleNearest(*rendered.time, v, *in.time, out_period);
+    return SampleNearest(out_times, v, *in.time, out_period);
   };
   Series in_closure(in.ear.size());
   for (size_t i = 0; i < in.ear.size(); ++i) in_closure[i] = -in.ear[i];

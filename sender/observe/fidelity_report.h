@@ -15,8 +15,9 @@
 //   sender_yaw_corr    head_yaw                         vs yaw
 //   blink_f1           observer blinks (mean EAR < 0.7 × the clip's median)
 //                      vs Mimic's (mean upper lid > 0.5), ±3 frames
-// End to end (observer on the input vs observer on the output; the output
-// is read at each input frame's time by nearest frame, then shifted by one
+// End to end (observer on the input vs observer on the output; the output,
+// its times moved by output_start_s, is read at each input frame's time by
+// nearest frame, then shifted by one
 // lag in 0..max_lag_s, the one maximising the four correlations' mean, as
 // the whole chain delays every signal alike; the lag is reported):
 //   e2e_mouth_open_corr, e2e_mouth_width_corr, e2e_eye_closure_corr (−mean
@@ -45,6 +46,11 @@ struct FidelityMeasure {
 
 struct FidelityOptions {
   double max_lag_s = 1.0;
+  // Where the rendered video's first frame sits on the input's clock
+  // (seconds): the receiver starts its video with the first frame it
+  // played, which is a later input frame when the session opened late
+  // (mimic-recv --stats-json video_start_frame / the input's fps).
+  double output_start_s = 0.0;
   double blink_ratio = 0.7;
   double lid_threshold = 0.5;
   int64_t blink_tolerance_frames = 3;

@@ -29,6 +29,10 @@ int main(int argc, char** argv) {
   flags.AddString("json", &json, "write the rows here (atomically)", "FILE");
   flags.AddString("prefix", &prefix, "row name prefix, e.g. fidelity.franck", "TEXT");
   flags.AddDouble("max-lag", &options.max_lag_s, "largest end-to-end lag searched", "S");
+  flags.AddDouble("output-start", &options.output_start_s,
+                  "input time of the rendered video's first frame (mimic-recv's\n"
+                  "video_start_frame / the input's fps)",
+                  "S");
   flags.AddBool("version", &version, "print the version and exit");
   return mimic::RunMain(flags, argc, argv, [&]() -> mimic::StatusOr<int> {
     if (version) {

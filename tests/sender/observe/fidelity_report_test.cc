@@ -46,7 +46,7 @@ std::string ObserverCsv(const Performance& p, double fps, int frames, double del
 // A sender log that follows the performance exactly, in mimic-send's layout.
 std::string SenderCsv(const Performance& p, double fps, int frames, bool lids = true) {
   std::string text = "frame,time_s,face_found,confidence,x_face";
-  for (const auto& c : Controls()) text += "," + std::string(c.name);
+  for (const auto& c : Controls()) text.append(",").append(c.name);
   text += "\n";
   for (int i = 0; i < frames; ++i) {
     const double t = i / fps;
@@ -57,8 +57,8 @@ std::string SenderCsv(const Performance& p, double fps, int frames, bool lids = 
     y[kFrontalisInnerL] = static_cast<float>(0.1 * (i % 7));  // brows: the face never moves them
     y[kHeadRoll] = static_cast<float>(p.roll(t));
     y[kHeadYaw] = static_cast<float>(0.02 * p.turn(t));
-    text += std::to_string(i) + "," + std::to_string(t) + ",1,0.9,0.8;0.7";
-    for (int c = 0; c < kNumControls; ++c) text += "," + std::to_string(y[c]);
+    text.append(std::to_string(i)).append(",").append(std::to_string(t)).append(",1,0.9,0.8;0.7");
+    for (int c = 0; c < kNumControls; ++c) text.append(",").append(std::to_string(y[c]));
     text += "\n";
   }
   return text;
@@ -119,6 +119,31 @@ TEST(FidelityReportTest, EndToEndFindsTheChainsDelayAcrossFrameRates) {
   EXPECT_GT(Find(*m, "e2e_mouth_width_corr")->value, 0.95);
   EXPECT_GT(Find(*m, "e2e_head_roll_corr")->value, 0.95);
   EXPECT_GT(Find(*m, "e2e_eye_closure_corr")->value, 0.7);
+}
+
+TEST(FidelityReportTest, AVideoThatStartedLateIsPlacedOnTheInputsClock) {
+  // The receiver's video begins 2 s into the input (its session opened
+  // late) and shows it 0.2 s late from there.
+  const Performance p;
+  auto sender = CsvTable::Parse(SenderCsv(p, 30, 300), "send.csv");
+  auto input = CsvTable::Parse(ObserverCsv(p, 30, 300), "in.csv");
+  std::string text = ObserverCsvHeader() + "\n";
+  for (int i = 0; i < 200; ++i) {
+    const double shown = 2.0 + i / 30.0 - 0.2;
+    text += ObserverCsvRow(i, i / 30.0, p.Face(shown, static_cast<int>(std::lround(shown * 30)))) +
+            "\n";
+  }
+  auto output = CsvTable::Parse(text, "out.csv");
+  FidelityOptions o;
+  o.output_start_s = 2.0;
+  auto m = ComputeFidelity(*sender, *input, &*output, o);
+  ASSERT_TRUE(m.ok());
+  EXPECT_NEAR(Find(*m, "e2e_lag_s")->value, 0.2, 0.04);
+  EXPECT_GT(Find(*m, "e2e_mouth_open_corr")->value, 0.95);
+  // Without the offset no lag in 0..1 s lines them up.
+  auto unplaced = ComputeFidelity(*sender, *input, &*output);
+  EXPECT_LT(Find(*unplaced, "e2e_mouth_open_corr")->value,
+            Find(*m, "e2e_mouth_open_corr")->value - 0.2);
 }
 
 TEST(FidelityReportTest, LogsThatShareNoFrameAreRefused) {
