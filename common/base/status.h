@@ -28,6 +28,7 @@ enum class StatusCode {
   kUnavailable,       // a resource is busy or unreachable right now
   kIoError,           // the OS refused a read/write/open
   kInternal,          // a bug or an impossible state reached through input
+  kUnusableInput,     // readable input without what the job needs (no face to calibrate on)
 };
 
 const char* StatusCodeName(StatusCode code);
@@ -66,6 +67,17 @@ inline Status Unsupported(std::string m) { return {StatusCode::kUnsupported, std
 inline Status Unavailable(std::string m) { return {StatusCode::kUnavailable, std::move(m)}; }
 inline Status IoError(std::string m) { return {StatusCode::kIoError, std::move(m)}; }
 inline Status Internal(std::string m) { return {StatusCode::kInternal, std::move(m)}; }
+inline Status UnusableInput(std::string m) { return {StatusCode::kUnusableInput, std::move(m)}; }
+
+// For a program whose command line has been checked: a later stage that
+// refuses a value it was handed (kInvalidArgument) was refusing something
+// derived from the input's content — a calibration clip with too few
+// frames to fit — a runtime failure (exit 1), not a usage error (exit 2).
+// Other codes pass unchanged.
+inline Status AsInputFailure(const Status& s) {
+  if (s.code() != StatusCode::kInvalidArgument) return s;
+  return UnusableInput(s.message());
+}
 
 [[noreturn]] void CheckFailed(const char* file, int line, const char* expr);
 

@@ -352,7 +352,11 @@ StatusOr<LiveCalibration> RunLiveCalibration(std::unique_ptr<Source> source,
   };
   progress(0, 1);
   StatusOr<CalibrationResult> result = calibrator->FinishModelDriven(o.targets, progress);
-  if (!result.ok()) return result.status().WithContext("calibration failed; no profile written");
+  // The options were checked before the session: a fit that fails now failed
+  // on what the camera saw (exit 1).
+  if (!result.ok()) {
+    return AsInputFailure(result.status().WithContext("calibration failed; no profile written"));
+  }
   out.result = std::move(*result);
   out.frames_seen = calibrator->frames_seen();
   out.frames_lost = calibrator->frames_lost();

@@ -170,9 +170,12 @@ int main(int argc, char** argv) {
       if (!fit_bar) fit_bar = std::make_unique<ProgressBar>("fit", all);
       fit_bar->Update(done);
     };
-    MIMIC_ASSIGN_OR_RETURN(CalibrationResult result,
-                           user_driven ? calibrator->FinishUserDriven(progress)
-                                       : calibrator->FinishModelDriven(targets, progress));
+    // The flags were checked above: a fit that fails now failed on the video.
+    StatusOr<CalibrationResult> fitted = user_driven
+                                             ? calibrator->FinishUserDriven(progress)
+                                             : calibrator->FinishModelDriven(targets, progress);
+    if (!fitted.ok()) return AsInputFailure(fitted.status());
+    CalibrationResult result = std::move(*fitted);
     if (fit_bar) fit_bar->Done();
     MIMIC_RETURN_IF_ERROR(SaveProfile(result.profile, out));
     std::printf("%s: %lld frames (%lld without a face), %zu labelled; views: face %d, eyes %d/%d, "

@@ -240,7 +240,9 @@ StatusOr<Eigen::VectorXf> FitActivations(const MuscleBasis& basis, const cv::Mat
     }
   }
   if (static_cast<int>(inside.size()) < options.min_points) {
-    return InvalidArgument("fit: only " + std::to_string(inside.size()) +
+    // The flow the video gave is too sparse here (the checked flow drops
+    // what it cannot follow): the input's failure, not the caller's.
+    return UnusableInput("fit: only " + std::to_string(inside.size()) +
                            " model points inside the region window");
   }
   const int m = static_cast<int>(outputs.size());

@@ -210,6 +210,7 @@ TEST(RunMainTest, ExitCodesFollowTheConvention) {
   EXPECT_EQ(run({"--nope"}, 0), kExitUsage);
   EXPECT_EQ(run({}, IoError("disk")), kExitFailure);
   EXPECT_EQ(run({}, InvalidArgument("bad value")), kExitUsage);
+  EXPECT_EQ(run({}, UnusableInput("no face in the video")), kExitFailure);
   EXPECT_EQ(run({}, 7), 7);
 }
 

@@ -34,7 +34,8 @@ TEST(StatusTest, EveryCodeHasADistinctName) {
   const StatusCode codes[] = {StatusCode::kOk,         StatusCode::kInvalidArgument,
                               StatusCode::kNotFound,   StatusCode::kCorrupt,
                               StatusCode::kUnsupported, StatusCode::kUnavailable,
-                              StatusCode::kIoError,    StatusCode::kInternal};
+                              StatusCode::kIoError,    StatusCode::kInternal,
+                              StatusCode::kUnusableInput};
   for (auto a : codes) {
     for (auto b : codes) {
       if (a != b) {
@@ -42,6 +43,16 @@ TEST(StatusTest, EveryCodeHasADistinctName) {
       }
     }
   }
+}
+
+// A calibration stage refusing what the video gave it is the input's
+// failure once the command line has been checked; other codes are kept.
+TEST(StatusTest, AsInputFailureRelabelsOnlyInvalidArgument) {
+  const Status refused = AsInputFailure(InvalidArgument("fit: only 3 model points"));
+  EXPECT_EQ(refused.code(), StatusCode::kUnusableInput);
+  EXPECT_EQ(refused.message(), "fit: only 3 model points");
+  EXPECT_EQ(AsInputFailure(IoError("disk")), IoError("disk"));
+  EXPECT_TRUE(AsInputFailure(Status::Ok()).ok());
 }
 
 StatusOr<int> ParsePositive(int x) {
