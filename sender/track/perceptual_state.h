@@ -16,7 +16,9 @@
 //     the initial (calibrated) view; roll is radians, +ve = clockwise in
 //     the image (the same sign as the motor vector's head roll).
 //   - regions[r]: the same for each region's own winning unit.
-//   - confidence: in [0, 1]; the best full-face score, clamped at 0.
+//   - confidence: in [0, 1]; the best full-face score, clamped at 0; 0
+//     while the face window reaches outside the image (tracker.h: what is
+//     matched then is part of a face leaving the picture).
 //
 // No OpenCV here on purpose: the mapper, calibration and tests use this
 // value without linking vision code.

@@ -23,6 +23,18 @@ int OddAtLeast5(float v) {
 
 }  // namespace
 
+bool WindowInImage(const RegionTransform& t, cv::Size window, cv::Size image) {
+  const float c = std::cos(t.roll) * t.scale, s = std::sin(t.roll) * t.scale;
+  const float hx = 0.5f * (window.width - 1), hy = 0.5f * (window.height - 1);
+  for (const float ux : {-hx, hx}) {
+    for (const float uy : {-hy, hy}) {
+      const float x = t.tx + c * ux - s * uy, y = t.ty + s * ux + c * uy;
+      if (!(x >= 0 && y >= 0 && x <= image.width - 1 && y <= image.height - 1)) return false;
+    }
+  }
+  return true;
+}
+
 StatusOr<cv::Rect> ParseRoi(const std::string& text) {
   int x, y, w, h;
   char tail;
@@ -283,10 +295,16 @@ StatusOr<PerceptualState> Tracker::Process(const Frame& frame) {
   // again so the maximal unit (now likely the new view) is selected.
   // Views are cut only while something face-like is matched at all.
   bool face_usable = false;
+  bool face_in_image = true;
   auto search = [&](int r, const RegionTransform& at, float radius) {
     CorrelationNetwork& net = *networks_[r];
     NetworkResult res = net.Search(pyramid_, at, radius);
-    if (r == kFace) face_usable = res.valid && res.best_score >= kLearnMinFaceScore;
+    if (r == kFace) {
+      RegionTransform full = res.transform;
+      full.scale = prior.scale;
+      face_in_image = !res.valid || WindowInImage(full, face_window_, frame.grey.size());
+      face_usable = res.valid && face_in_image && res.best_score >= kLearnMinFaceScore;
+    }
     if (options_.learn && face_usable && res.valid && have_last_[r] &&
         res.best_score < options_.theta && net.num_views() < options_.max_views) {
       net.AddView(pyramid_, last_[r]);
@@ -307,7 +325,8 @@ StatusOr<PerceptualState> Tracker::Process(const Frame& frame) {
   }
 
   // Face-lost detection.
-  const bool good = face.valid && results[kFace].best_score >= options_.lost_threshold;
+  const bool good =
+      face.valid && face_in_image && results[kFace].best_score >= options_.lost_threshold;
   low_score_run_ = good ? 0 : low_score_run_ + 1;
   bool found = true;
   if (reacquired && !good) {
@@ -333,8 +352,8 @@ StatusOr<PerceptualState> Tracker::Process(const Frame& frame) {
     }
   }
   state.face = state.regions[kFace].transform;
-  state.confidence =
-      std::clamp(results[kFace].valid ? results[kFace].best_score : 0.0f, 0.0f, 1.0f);
+  state.confidence = std::clamp(
+      results[kFace].valid && face_in_image ? results[kFace].best_score : 0.0f, 0.0f, 1.0f);
   state.face_found = found && face.valid;
   return state;
 }

@@ -13,6 +13,14 @@
 //   - face-lost: a best full-face score below lost_threshold for
 //     lost_frames frames in a row drops face_found and re-runs the locator
 //     on each following frame until the face is back;
+//   - face at the image's edge: when the face window, at the size the face
+//     had in the previous frame, reaches outside the image where the face
+//     is found, the frame counts as a bad one towards face-lost, cuts no
+//     view and reports confidence 0. Units that do not fit the image score
+//     -1, so without this the scale climb shrinks the window until it
+//     fits over what is left of a face leaving the picture, and clustering
+//     cuts views of half a face and background (franck.mp4 panned out of
+//     the frame: nine such full-face views in 15 frames);
 //   - view clustering (when learning, paper §3): for each region, if no
 //     view scores >= theta, a new view is cut from this frame at the place
 //     where the region's best view was found in the previous frame, with
@@ -92,6 +100,11 @@ struct TrackerOptions {
   float face_ellipse_x = 0.8f;
   float face_ellipse_y = 0.9f;
 };
+
+// Whether a window of `window` pixels (level 0, scale 1) placed by `t` lies
+// wholly inside an image of `image` pixels: its four corners do (pixel
+// centres, so the last column is image.width - 1).
+bool WindowInImage(const RegionTransform& t, cv::Size window, cv::Size image);
 
 // Parses a manual face window "X,Y,W,H" (pixels, W and H > 0) for
 // TrackerOptions::roi; kInvalidArgument naming --roi otherwise.
