@@ -32,6 +32,14 @@ void ProgressBar::Update(int64_t done) {
   Draw(false);
 }
 
+void ProgressBar::SetNote(std::string note) {
+  if (note == note_ || finished_) return;
+  note_ = std::move(note);
+  last_decile_ = static_cast<int>(done_ * 10 / total_);
+  last_draw_ = std::chrono::steady_clock::now();
+  Draw(false);
+}
+
 void ProgressBar::Done() {
   if (finished_) return;
   finished_ = true;
@@ -46,9 +54,11 @@ void ProgressBar::Draw(bool final) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   std::string bar(filled, '#');
   bar.append(kWidth - filled, '.');
-  std::fprintf(stderr, "%s%s [%s] %3d%%  %lld/%lld  %.1f s%s", tty_ ? "\r" : "", label_.c_str(),
-               bar.c_str(), static_cast<int>(done_ * 100 / total_),
+  // On a terminal "\033[K" clears what a longer earlier note left behind.
+  std::fprintf(stderr, "%s%s [%s] %3d%%  %lld/%lld  %.1f s%s%s%s%s", tty_ ? "\r" : "",
+               label_.c_str(), bar.c_str(), static_cast<int>(done_ * 100 / total_),
                static_cast<long long>(done_), static_cast<long long>(total_), seconds,
+               note_.empty() ? "" : "  ", note_.c_str(), tty_ ? "\033[K" : "",
                (tty_ && !final) ? "" : "\n");
   std::fflush(stderr);
 }

@@ -1,7 +1,9 @@
 // ProgressBar: a one-line progress display on stderr for long work
 // (calibration, file processing, benchmarks). On a terminal it redraws in
 // place ("calibrate [#######.....]  58%  174/300  3.1 s"); when stderr is a
-// file or pipe it prints a line at every 10 % so logs stay short.
+// file or pipe it prints a line at every 10 % so logs stay short. A note
+// (SetNote: "waiting for a face…") follows the counts while it is set; in a
+// log each change of note prints a line.
 //
 // Thread-safety: not thread-safe; one owner updates it.
 #pragma once
@@ -18,12 +20,15 @@ class ProgressBar {
   ~ProgressBar();  // finishes the line if Done() was not called
 
   void Update(int64_t done);
+  // Shown after the counts until changed; "" clears it. Redraws at once.
+  void SetNote(std::string note);
   void Done();
 
  private:
   void Draw(bool final);
 
   std::string label_;
+  std::string note_;
   int64_t total_;
   int64_t done_ = 0;
   int last_decile_ = -1;

@@ -1,6 +1,7 @@
 #include "sender/apps/sender_setup.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 #include "common/base/log.h"
@@ -19,6 +20,96 @@ bool IsLive(const std::string& spec) {
   return spec.rfind("camera:", 0) == 0 || spec.rfind("/dev/video", 0) == 0;
 }
 
+// Label-free calibration counts its seconds over frames with a usable face
+// (Calibrator::AddFrame keeps them), not over the input: a clip that opens
+// without a face, or a face that leaves for a while, still gets the
+// seconds asked for. It waits at most this long (input seconds; or
+// kWaitFactor × the seconds asked for, if longer) ...
+constexpr double kWaitLimitS = 60.0;
+constexpr double kWaitFactor = 5.0;
+// ... and settles, when the input ends or that limit passes first, for this
+// many face seconds (or all that were asked for, if fewer); under that it
+// gives up.
+constexpr double kMinFaceS = 2.0;
+
+// Records a user-driven calibration: frames until `seconds` of them had a
+// usable face, the input ended or the wait limit passed.
+// kUnusableInput when too few frames had a face.
+Status RecordUserDriven(Source& source, double seconds, double fps, Calibrator* calibrator) {
+  const auto frames_for = [fps](double s) {
+    return std::max<int64_t>(1, static_cast<int64_t>(std::lround(s * fps)));
+  };
+  const int64_t needed = frames_for(seconds);
+  const int64_t minimum = std::min(needed, frames_for(kMinFaceS));
+  const int64_t limit = frames_for(std::max(kWaitLimitS, kWaitFactor * seconds));
+  // The note changes only after this many frames in a row without a usable
+  // face (the tracker's own hysteresis is 5 frames), so a log is not
+  // flooded by a face that flickers.
+  const int64_t note_after = std::max<int64_t>(5, frames_for(0.5));
+  const auto kept = [&] { return static_cast<int64_t>(calibrator->kept().size()); };
+  ProgressBar bar("calibrate (user-driven): frames with a face", needed);
+  bar.SetNote("waiting for a face…");
+  int64_t n = 0, dropped_in_row = 0;
+  for (; kept() < needed && n < limit && !source.AtEnd(); ++n) {
+    MIMIC_ASSIGN_OR_RETURN(Frame frame, source.Next());
+    MIMIC_RETURN_IF_ERROR(calibrator->AddFrame(frame, -1, true));
+    if (calibrator->last_use() == FrameUse::kKept) {
+      dropped_in_row = 0;
+      bar.SetNote("");
+    } else if (++dropped_in_row == note_after) {
+      bar.SetNote(calibrator->last_use() == FrameUse::kNoFace ? "waiting for a face…"
+                                                              : "face not clearly in view…");
+    }
+    bar.Update(kept());
+  }
+  bar.Done();
+  const double input_s = n / fps, face_s = kept() / fps;
+  const int64_t unusable = calibrator->frames_low_confidence() + calibrator->frames_outside();
+  char why[256];
+  if (kept() == 0 && unusable == 0) {
+    std::snprintf(why, sizeof(why), "no face found in %.1f s of input", input_s);
+  } else {
+    std::snprintf(why, sizeof(why),
+                  "%.1f s of %.1f s of input had the face in view (%lld frames without a face, "
+                  "%lld tracked with low confidence, %lld partly outside the image)",
+                  face_s, input_s, static_cast<long long>(calibrator->frames_lost()),
+                  static_cast<long long>(calibrator->frames_low_confidence()),
+                  static_cast<long long>(calibrator->frames_outside()));
+  }
+  if (kept() < minimum) {
+    char line[512];
+    std::snprintf(line, sizeof(line),
+                  "calibration: %s; it needs %.1f s of frames with the face in view (at least "
+                  "%.1f s)%s",
+                  why, needed / fps, minimum / fps,
+                  n >= limit ? "; gave up waiting" : "");
+    return UnusableInput(line);
+  }
+  if (kept() < needed) {
+    MIMIC_LOG_WARN("calibration: %s, less than the %.1f s asked for; calibrating on those", why,
+                   needed / fps);
+  }
+  return Status::Ok();
+}
+
+// Records a model-driven calibration: the first `span` seconds of input,
+// each frame labelled by its segment.
+Status RecordModelDriven(Source& source, const ResolvedSegments& resolved, double span,
+                         double fps, Calibrator* calibrator) {
+  const int64_t frames_wanted = static_cast<int64_t>(span * fps);
+  ProgressBar bar("calibrate (model-driven)", frames_wanted);
+  Micros t0 = -1;
+  for (int64_t n = 0; n < frames_wanted && !source.AtEnd(); ++n) {
+    MIMIC_ASSIGN_OR_RETURN(Frame frame, source.Next());
+    if (t0 < 0) t0 = frame.capture_time;
+    const double t = (frame.capture_time - t0) * 1e-6;
+    MIMIC_RETURN_IF_ERROR(calibrator->AddFrame(frame, resolved.TargetAt(t)));
+    bar.Update(n + 1);
+  }
+  bar.Done();
+  return Status::Ok();
+}
+
 }  // namespace
 
 void AddSetupFlags(Flags& flags, SetupOptions* o) {
@@ -28,7 +119,8 @@ void AddSetupFlags(Flags& flags, SetupOptions* o) {
   flags.AddString("save-profile", &o->save_profile, "write the calibration to this profile",
                   "FILE");
   flags.AddDouble("calibrate-seconds", &o->calibrate_seconds,
-                  "without --profile: seconds of input to calibrate on", "S");
+                  "without --profile: seconds of frames with the face in view to calibrate on "
+                  "(it waits for the face, up to 60 s or 5x this)", "S");
   flags.AddList("segment", &o->segments,
                 "model-driven calibration: the user mimics LABEL between A and B seconds",
                 "A-Bs=LABEL");
@@ -185,26 +277,22 @@ StatusOr<SenderSetup> PrepareSender(const SetupOptions& o, const std::atomic<boo
   MIMIC_ASSIGN_OR_RETURN(std::unique_ptr<Calibrator> calibrator, Calibrator::Create(options));
   const bool live = IsLive(o.input);
   const double fps = setup.source->info().fps > 0 ? setup.source->info().fps : 30.0;
-  const int64_t frames_wanted = static_cast<int64_t>(span * fps);
-  {
-    ProgressBar bar(model_driven ? "calibrate (model-driven)" : "calibrate (user-driven)",
-                    frames_wanted);
-    Micros t0 = -1;
-    for (int64_t n = 0; n < frames_wanted && !setup.source->AtEnd(); ++n) {
-      MIMIC_ASSIGN_OR_RETURN(Frame frame, setup.source->Next());
-      if (t0 < 0) t0 = frame.capture_time;
-      const double t = (frame.capture_time - t0) * 1e-6;
-      int label = -1;
-      if (model_driven) label = resolved.TargetAt(t);
-      MIMIC_RETURN_IF_ERROR(model_driven ? calibrator->AddFrame(frame, label)
-                                         : calibrator->AddFrame(frame, -1, true));
-      bar.Update(n + 1);
-    }
-    bar.Done();
+  if (model_driven) {
+    // The segments are times in the input: the span is wall time, and
+    // frames without a usable face in it are dropped.
+    MIMIC_RETURN_IF_ERROR(AsInputFailure(RecordModelDriven(*setup.source, resolved, span, fps,
+                                                           calibrator.get())));
+  } else {
+    MIMIC_RETURN_IF_ERROR(AsInputFailure(
+        RecordUserDriven(*setup.source, o.calibrate_seconds, fps, calibrator.get())));
   }
-  MIMIC_LOG_INFO("calibration: %lld frames tracked, face lost in %lld",
+  MIMIC_LOG_INFO("calibration: %lld frames of input, %lld kept; dropped: %lld without a face, "
+                 "%lld tracked with low confidence, %lld partly outside the image",
                  static_cast<long long>(calibrator->frames_seen()),
-                 static_cast<long long>(calibrator->frames_lost()));
+                 static_cast<long long>(calibrator->kept().size()),
+                 static_cast<long long>(calibrator->frames_lost()),
+                 static_cast<long long>(calibrator->frames_low_confidence()),
+                 static_cast<long long>(calibrator->frames_outside()));
   ProgressBar fit("fit", 1);
   auto progress = [&fit](int64_t done, int64_t total) {
     (void)total;
@@ -214,7 +302,9 @@ StatusOr<SenderSetup> PrepareSender(const SetupOptions& o, const std::atomic<boo
                                             ? calibrator->FinishModelDriven(targets, progress)
                                             : calibrator->FinishUserDriven(progress);
   fit.Done();
-  if (!result.ok()) return result.status().WithContext("calibration failed");
+  // Every flag was checked before recording: what fails now, failed on the
+  // video's content.
+  if (!result.ok()) return AsInputFailure(result.status().WithContext("calibration failed"));
   setup.mapper = std::move(result->mapper);
   setup.profile = std::move(result->profile);
   std::string views;

@@ -61,8 +61,24 @@ Status Calibrator::AddFrame(const Frame& frame, int label, bool keep) {
   }
   if (!state.face_found) {
     ++lost_;
+    last_use_ = FrameUse::kNoFace;
     return Status::Ok();
   }
+  if (state.confidence < options_.min_keep_confidence) {
+    ++low_confidence_;
+    last_use_ = FrameUse::kLowConfidence;
+    return Status::Ok();
+  }
+  for (int r = 0; r < tracker_->num_regions(); ++r) {
+    const auto region = static_cast<FaceRegion>(r);
+    if (!WindowInImage(state.StateOf(region).transform,
+                       tracker_->network(region).config().window, frame.grey.size())) {
+      ++outside_;
+      last_use_ = FrameUse::kOutsideImage;
+      return Status::Ok();
+    }
+  }
+  last_use_ = keep ? FrameUse::kKept : FrameUse::kNotAsked;
   if (!keep) return Status::Ok();
   CalibrationFrame f;
   f.frame = frame;
