@@ -26,6 +26,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <memory>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -48,6 +49,7 @@
 #include "sender/apps/peer_spec.h"
 #include "sender/apps/sender_setup.h"
 #include "sender/capture/source.h"
+#include "sender/map/face_loss_easing.h"
 
 namespace mimic {
 namespace {
@@ -229,13 +231,12 @@ StatusOr<int> Run(const Options& options) {
   int64_t frames = 0, found = 0;
   double analysis_us_total = 0;
   uint32_t frame_number = 0;
-  MotorVector last_y = NeutralMotorVector();
   Micros last_status = wall0;
   int64_t last_status_bytes = 0, last_status_packets = 0;
-  // "Face lost" is announced after kLostFrames frames in a row without a
-  // face, so one missed frame does not flood the log.
-  constexpr int kLostFrames = 5;
-  int missed_in_row = 0;
+  // A frame without a usable face holds the last expression; after 5 in a
+  // row the face is lost (announced once, so one missed frame does not
+  // flood the log) and the far face eases to neutral (face_loss_easing.h).
+  FaceLossEasing easing(FaceLossEasingOptions{5, 500'000});
   uint64_t session_generation = 0;
   bool face_lost = false;
   const std::string preview_title = "Mimic - you (" + o.name + ")";
@@ -272,21 +273,25 @@ StatusOr<int> Run(const Options& options) {
       stop_link();
       return state.status();
     }
-    MotorVector y = last_y;
-    const Status mapped = setup.mapper.Map(*state, &y);
-    if (mapped.ok()) {
-      last_y = y;
-      ++found;
+    // The tracker still reports the face for a few frames after it has gone
+    // (with its score under the lost threshold): those are not mapped.
+    std::optional<MotorVector> mapped;
+    if (state->confidence >= setup.tracker->options().lost_threshold) {
+      MotorVector m;
+      if (setup.mapper.Map(*state, &m).ok()) mapped = m;
     }
+    if (mapped) ++found;
+    const MotorVector y =
+        easing.Next(mapped, static_cast<Micros>(frame_number) * codec.frame_interval_us);
     analysis_us_total += clock.NowMicros() - t_analyse;
 
-    if (state->face_found) {
-      if (face_lost) MIMIC_LOG_INFO("face found again");
-      missed_in_row = 0;
-      face_lost = false;
-    } else if (++missed_in_row == kLostFrames) {
-      face_lost = true;
-      MIMIC_LOG_WARN("face lost: look at the camera (the far side eases to a calm face)");
+    if (easing.lost() != face_lost) {
+      face_lost = easing.lost();
+      if (face_lost) {
+        MIMIC_LOG_WARN("face lost: look at the camera (the far side eases to a calm face)");
+      } else {
+        MIMIC_LOG_INFO("face found again");
+      }
     }
 
     MotorFrame mf{frame_number++, frame.capture_time, y};
