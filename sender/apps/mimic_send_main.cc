@@ -5,15 +5,17 @@
 // video (tracked regions and view scores) and a per-frame CSV of X and Y.
 //
 // Calibration: with --profile the views and interpolators come from a
-// saved profile; otherwise the first --calibrate-seconds of the input are
-// used to calibrate (user-driven, paper §5) before streaming starts, and
+// saved profile; otherwise the first --calibrate-seconds of the input with
+// the face in view are used to calibrate (user-driven, paper §5; it waits
+// for the face, sender_setup.h) before streaming starts, and
 // --save-profile keeps the result. --calibrate calibrates live instead
 // (model-driven: a window shows each expression to copy with a countdown,
 // live_calibration.h); with no --peer/--record/--csv it only writes the
 // profile.
 //
 // Status lines: the session's events as they happen (connected, peer lost,
-// closed), "face lost" / "face found again" when tracking changes, and every
+// closed), "face lost" / "face found again" when tracking changes (while
+// it is lost the far face eases to neutral, face_loss_easing.h), and every
 // 5 s the frame count, analysis time, bitrate and counters.
 //
 // Threads: main (capture, analysis, encoding, the --preview window) and one

@@ -9,6 +9,11 @@
 //   - without: user-driven; views are clustered over the calibration span
 //     and each view's activations are fitted to the optical flow from the
 //     neutral (first) view through the face model's muscle fields.
+// Only frames with a usable face are calibration frames (Calibrator::
+// AddFrame); label-free, the seconds asked for count over those, so the
+// calibration waits for a face that is not there yet (at most 60 s of
+// input, or 5x the seconds asked for) and fails with kUnusableInput (exit
+// 1) when the input ends or the wait runs out with under 2 s of them.
 // A video file is then reopened so the stream starts at its first frame; a
 // camera simply continues.
 //
