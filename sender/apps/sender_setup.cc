@@ -259,6 +259,7 @@ StatusOr<SenderSetup> PrepareSender(const SetupOptions& o, const std::atomic<boo
     std::fflush(stdout);
     if (!IsLive(o.input)) {
       MIMIC_ASSIGN_OR_RETURN(setup.source, OpenSource(o.input));
+      setup.tracker->Relocalize();
     }
     return setup;
   }
@@ -322,6 +323,10 @@ StatusOr<SenderSetup> PrepareSender(const SetupOptions& o, const std::atomic<boo
   setup.tracker->set_learning(false);
   if (!live) {
     MIMIC_ASSIGN_OR_RETURN(setup.source, OpenSource(o.input));
+    // The stream starts over from the first frame, wherever the face is
+    // there (or whether there is one: a clip that opens without a face
+    // otherwise reports it "found" where calibration last saw it).
+    setup.tracker->Relocalize();
   }
   return setup;
 }

@@ -239,6 +239,12 @@ std::optional<RegionTransform> Tracker::Localize(const cv::Mat& grey, bool first
   return t;
 }
 
+void Tracker::Relocalize() {
+  tracking_ = false;
+  low_score_run_ = 0;
+  have_last_.fill(false);
+}
+
 void Tracker::ApplyStatistics() {
   for (int r = 0; r < num_regions(); ++r) {
     if (networks_[r]) networks_[r]->RebuildUnits();

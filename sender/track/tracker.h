@@ -147,6 +147,10 @@ class Tracker {
   StatusOr<PerceptualState> Process(const Frame& frame);
 
   void set_learning(bool on) { options_.learn = on; }
+  // Forgets where the face was: the next frame runs the locator, as after
+  // a loss (for a video reopened at its start after calibrating on it,
+  // where the face is no longer where the last frame left it).
+  void Relocalize();
   // Rebuilds every unit with the per-view statistics gathered so far.
   void ApplyStatistics();
 

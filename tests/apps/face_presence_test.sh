@@ -70,7 +70,7 @@ if [ $rc -ne 0 ]; then
 else
   grep -q "waiting for a face" "$tmp/late.err" || fail "late face: no 'waiting for a face' progress"
   check "$tmp/late.csv" \
-    "frac(at(0, 3)) == 0" \
+    "all(r['face_found'] == 0 for r in at(0, 3))" \
     "all(r['jaw_open'] == 0 and lids(r) == 0 for r in at(0, 3))" \
     "frac(at(3.5, 16)) >= 0.9" \
     "moves([r for r in at(3.5, 16) if usable(r)], lambda r: r['jaw_open']) >= 0.1" \

@@ -290,5 +290,30 @@ TEST(TrackerLossTest, LosesTheFaceAndReacquiresIt) {
   EXPECT_EQ(tracker.relocalisations(), 2);
 }
 
+// A video reopened at its start after calibration: the face is somewhere
+// else than where the tracker last saw it, beyond its search radius.
+// After Relocalize() the next frame runs the locator and finds it there.
+TEST(TrackerLossTest, RelocalizeFindsTheFaceWhereItIsNow) {
+  auto actor = MakeActor([](int64_t) { return Neutral(); }, 1);
+  auto created = Tracker::Create(TrackerOptions{});
+  ASSERT_TRUE(created.ok()) << created.status().ToString();
+  Tracker& tracker = **created;
+  int64_t index = 0;
+  auto at = [&](float dx) {
+    ActorState s = Neutral();
+    s.pose.tx += dx;
+    s.noise_sigma = 2.0f;
+    return tracker.Process(actor->Render(s, index++));
+  };
+  for (int i = 0; i < 5; ++i) ASSERT_TRUE(at(-40.0f).ok());
+  ASSERT_EQ(tracker.relocalisations(), 1);
+  tracker.Relocalize();
+  auto state = at(40.0f);
+  ASSERT_TRUE(state.ok());
+  EXPECT_TRUE(state->face_found);
+  EXPECT_EQ(tracker.relocalisations(), 2);
+  EXPECT_NEAR(state->face.tx, testing::kCentreX + 40.0f, 15.0f) << "not where it was: 80 px away";
+}
+
 }  // namespace
 }  // namespace mimic
