@@ -1,4 +1,5 @@
-# Receiver libraries (playout) and its apps. Modules are added here as they land.
+# Receiver libraries (playout, pipeline, outputs) and its app.
 add_subdirectory(playout)
+add_subdirectory(pipeline)
 add_subdirectory(output)
 add_subdirectory(apps)

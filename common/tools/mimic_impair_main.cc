@@ -20,37 +20,13 @@
 #include "common/base/file.h"
 #include "common/base/flags.h"
 #include "common/tools/impairment_relay.h"
-#include "common/transport/peer_address.h"
+#include "common/transport/host_port.h"
 
 namespace mimic {
 namespace {
 
 std::atomic<bool> g_stop{false};
 void OnSignal(int) { g_stop.store(true); }
-
-// "HOST:PORT", "[V6]:PORT" or "PORT" (loopback); numeric hosts only, so the
-// relay never blocks on name resolution.
-StatusOr<PeerAddress> ParseSpec(const std::string& spec, const std::string& default_host) {
-  std::string host = default_host, port_text = spec;
-  if (!spec.empty() && spec.front() == '[') {
-    const size_t close = spec.find(']');
-    if (close == std::string::npos || close + 1 >= spec.size() || spec[close + 1] != ':') {
-      return Status(StatusCode::kInvalidArgument, "bad address '" + spec + "' (want [V6]:PORT)");
-    }
-    host = spec.substr(1, close - 1);
-    port_text = spec.substr(close + 2);
-  } else if (const size_t colon = spec.rfind(':'); colon != std::string::npos) {
-    host = spec.substr(0, colon);
-    port_text = spec.substr(colon + 1);
-  }
-  if (port_text.empty() || port_text.size() > 5 ||
-      port_text.find_first_not_of("0123456789") != std::string::npos) {
-    return Status(StatusCode::kInvalidArgument, "bad port in '" + spec + "'");
-  }
-  const long port = std::stol(port_text);
-  if (port > 65535) return Status(StatusCode::kInvalidArgument, "port out of range in '" + spec + "'");
-  return ParsePeerAddress(host, static_cast<uint16_t>(port));
-}
 
 Status CheckProbability(const char* name, double p) {
   if (p >= 0.0 && p <= 1.0) return Status::Ok();
@@ -94,9 +70,12 @@ int main(int argc, char** argv) {
       return Status(StatusCode::kInvalidArgument,
                     "times must be >= 0 and --burst-ms <= --burst-every-ms");
     }
-    StatusOr<PeerAddress> listen_addr = ParseSpec(listen, "127.0.0.1");
+    // Numeric hosts only, so the relay never blocks on name resolution; a
+    // bare PORT is on loopback.
+    const HostPortRules rules{.default_host = "127.0.0.1", .allow_port_zero = true};
+    StatusOr<PeerAddress> listen_addr = ParseNumericHostPort(listen, rules);
     if (!listen_addr.ok()) return listen_addr.status().WithContext("--listen");
-    StatusOr<PeerAddress> target_addr = ParseSpec(target, "127.0.0.1");
+    StatusOr<PeerAddress> target_addr = ParseNumericHostPort(target, rules);
     if (!target_addr.ok()) return target_addr.status().WithContext("--target");
 
     Impairment imp;

@@ -31,8 +31,8 @@ int64_t FrameSlots::Finish() {
   return 1;
 }
 
-StatusOr<std::unique_ptr<FixedRateVideo>> FixedRateVideo::Open(
-    const std::string& path, const VideoWriterOptions& options) {
+StatusOr<std::unique_ptr<FixedRateVideo>> FixedRateVideo::Open(const std::string& path,
+                                                               const VideoWriterOptions& options) {
   MIMIC_ASSIGN_OR_RETURN(std::unique_ptr<VideoWriter> writer, VideoWriter::Open(path, options));
   const Micros period = static_cast<Micros>(1e6 / options.fps + 0.5);
   return std::unique_ptr<FixedRateVideo>(new FixedRateVideo(std::move(writer), period));

@@ -1,5 +1,6 @@
-// Parsing of HOST:PORT peer specs shared by the apps: "127.0.0.1:5004",
-// "[::1]:5004", "localhost:5004". Names are resolved once, at start-up.
+// The sender's --peer HOST:PORT ("127.0.0.1:5004", "[::1]:5004",
+// "localhost:5004"): common/transport/host_port.h's parser, a name resolved
+// once, at start-up, and errors that say it is the peer.
 //
 // Thread-safety: reentrant.
 #pragma once

@@ -1,45 +1,36 @@
 // A live receiver's counters as mimic-recv writes them (--stats-json FILE,
 // rewritten atomically once a second while it runs and once at exit), read
-// back for mimic-bitrate --counters: frames received / lost / late /
-// duplicate / undecodable, datagrams rejected, and the bitrate between two
-// reads.
+// back for mimic-bitrate --counters, and the bitrate between two reads. The
+// file and its reader are ReceiverStats (common/transport/receiver_stats.h).
 //
 // Units: seconds since the receiver started; kbit/s are 1000 bit/s; wire
 // rates add 28 bytes of IPv4+UDP header to every datagram received.
 // Thread-safety: functions of their arguments.
 #pragma once
 
-#include <cstdint>
 #include <string>
 
 #include "common/base/status.h"
+#include "common/transport/receiver_stats.h"
 
 namespace mimic {
 
-struct LiveCounters {
-  bool final = false;  // written at the receiver's exit
-  double seconds = 0;  // since the receiver started
-  uint64_t datagrams_received = 0;
-  uint64_t bytes_received = 0;          // datagram bytes that passed every check
-  uint64_t payload_bytes_received = 0;  // codec payload bytes among them
-  uint64_t frames_received = 0;
-  uint64_t frames_lost = 0;
-  uint64_t frames_late = 0;
-  uint64_t frames_duplicate = 0;
-  uint64_t frames_undecodable = 0;
-  uint64_t rejected = 0;
-};
+using LiveCounters = ReceiverStats;
 
-// Parses the stats file's text. kCorrupt naming the first field that is
-// missing or not a non-negative number.
-StatusOr<LiveCounters> ParseLiveCounters(const std::string& json);
-// Reads and parses `path` (kNotFound if it does not exist yet).
-StatusOr<LiveCounters> ReadLiveCounters(const std::string& path);
+// ParseReceiverStats / ReadReceiverStats: kCorrupt naming the first field
+// missing or not a non-negative number; kNotFound if the file does not
+// exist yet.
+inline StatusOr<LiveCounters> ParseLiveCounters(const std::string& json) {
+  return ParseReceiverStats(json);
+}
+inline StatusOr<LiveCounters> ReadLiveCounters(const std::string& path) {
+  return ReadReceiverStats(path);
+}
 
 struct LiveRates {
-  double seconds = 0;        // the span the rates are over
-  double payload_kbps = 0;   // codec payload
-  double wire_kbps_ipv4 = 0; // datagrams + 28 bytes of headers each
+  double seconds = 0;         // the span the rates are over
+  double payload_kbps = 0;    // codec payload
+  double wire_kbps_ipv4 = 0;  // datagrams + 28 bytes of headers each
   double datagrams_per_s = 0;
 };
 // Rates between two reads of the same receiver (`before` earlier), or over

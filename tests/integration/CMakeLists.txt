@@ -2,9 +2,13 @@
 # receiver on their own io threads (label net), through the impairment
 # relay of common/tools/.
 mimic_add_test(impaired_loopback_test SOURCES impaired_loopback_test.cc
-  LIBS mimic_impair_relay mimic_playout LABELS net)
-mimic_add_test(loopback_test SOURCES loopback_test.cc LIBS mimic_impair_relay mimic_playout LABELS net)
-set_tests_properties(impaired_loopback_test loopback_test PROPERTIES RUN_SERIAL TRUE)
+  LIBS mimic_impair_relay mimic_receiver LABELS net)
+mimic_add_test(loopback_test SOURCES loopback_test.cc LIBS mimic_impair_relay mimic_receiver
+  LABELS net)
+mimic_add_test(receiver_loop_test SOURCES receiver_loop_test.cc LIBS mimic_impair_relay
+  mimic_receiver LABELS net)
+set_tests_properties(impaired_loopback_test loopback_test receiver_loop_test PROPERTIES
+  RUN_SERIAL TRUE)
 # Bad input to the programs: one error line and a non-zero exit, never a crash.
 add_test(NAME bad_input_test
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bad_input_test.sh ${CMAKE_BINARY_DIR}/bin)

@@ -1,6 +1,6 @@
 // Test harness for loopback tests: a sender and a receiver, each on its own
-// io thread (as the apps run them), a capture thread producing a known
-// motor trajectory, and a render loop that measures the playout.
+// io thread (as the apps run them), and a capture thread producing a known
+// motor trajectory. The receiver is the library's NetworkSource.
 #pragma once
 
 #include <atomic>
@@ -17,8 +17,8 @@
 #include "common/codec/motor_codec.h"
 #include "common/tools/impairment_relay.h"
 #include "common/transport/links.h"
+#include "receiver/pipeline/network_source.h"
 #include "receiver/playout/motor_bundle_decoder.h"
-#include "receiver/playout/playout_pipeline.h"
 #include "tests/receiver/playout/raw_test_codec.h"
 
 namespace mimic::testing {
@@ -65,39 +65,44 @@ struct RelayNode {
   ~RelayNode() { io.Stop(); }
 };
 
+// The receiver's network input as mimic-recv builds it (NetworkSource: the
+// link feeding the playout pipeline) on the node's own io thread; `pipe`
+// and `link` are the source's, for the tests to render and inspect.
 struct ReceiverNode {
   IoThread io;
-  std::unique_ptr<ReceiverLink> link;
-  std::unique_ptr<PlayoutPipeline> pipe;
+  std::unique_ptr<NetworkSource> source;
+  PlayoutPipeline* pipe = nullptr;
+  ReceiverLink* link = nullptr;
   std::vector<SessionEvent> events;  // guarded by events_mu
   std::mutex events_mu;
 
   // `codec`: decode with the motor codec (else the raw test payload).
   static StatusOr<std::unique_ptr<ReceiverNode>> Start(const std::string& host, uint16_t port,
                                                        SessionConfig config = {},
-                                                       bool codec = false) {
+                                                       bool codec = false,
+                                                       PlayoutConfig playout = {}) {
     auto node = std::make_unique<ReceiverNode>();
-    ReceiverLinkOptions o;
-    o.bind_host = host;
-    o.bind_port = port;
-    o.session = std::move(config);
-    MIMIC_ASSIGN_OR_RETURN(node->link, ReceiverLink::Create(node->io.io(), o, SteadyClock::Get()));
+    NetworkSourceOptions o;
+    o.link.bind_host = host;
+    o.link.bind_port = port;
+    o.link.session = std::move(config);
+    o.playout = playout;
+    ReceiverNode* n = node.get();
+    o.on_event = [n](const SessionEvent& e) {
+      std::lock_guard<std::mutex> lock(n->events_mu);
+      n->events.push_back(e);
+    };
     std::unique_ptr<BundleDecoder> decoder;
     if (codec) {
       decoder = std::make_unique<MotorBundleDecoder>();
     } else {
       decoder = std::make_unique<RawDecoder>();
     }
-    node->pipe = std::make_unique<PlayoutPipeline>(std::move(decoder));
-    ReceiverNode* n = node.get();
-    n->link->set_bundle_handler(
-        [n](EncodedBundle&& b, Micros t) { n->pipe->PushBundle(std::move(b), t); });
-    n->link->set_event_handler([n](const SessionEvent& e, Micros t) {
-      n->pipe->OnSessionEvent(e, t);
-      std::lock_guard<std::mutex> lock(n->events_mu);
-      n->events.push_back(e);
-    });
-    n->link->Start();
+    MIMIC_ASSIGN_OR_RETURN(node->source, NetworkSource::Create(node->io.io(), std::move(o),
+                                                               std::move(decoder),
+                                                               SteadyClock::Get()));
+    node->pipe = &node->source->pipeline();
+    node->link = &node->source->link();
     return node;
   }
   ~ReceiverNode() { io.Stop(); }

@@ -1,2 +1,3 @@
 add_subdirectory(playout)
 add_subdirectory(output)
+add_subdirectory(pipeline)

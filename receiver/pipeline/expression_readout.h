@@ -28,6 +28,9 @@ class ExpressionReadout {
   ExpressionReadout();
   explicit ExpressionReadout(std::vector<Expression> expressions);
   ExpressionReading Read(const MotorVector& y) const;
+  // Read(y) as one JSON line (no newline), as mimic-recv --expressions
+  // prints it: {"t_ms": …, "expression": …, "confidence": …, "state": …}.
+  std::string JsonLine(const MotorVector& y, const char* state, double t_ms) const;
 
  private:
   std::vector<Expression> expressions_;

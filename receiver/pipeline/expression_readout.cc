@@ -1,5 +1,6 @@
-#include "receiver/apps/expression_readout.h"
+#include "receiver/pipeline/expression_readout.h"
 
+#include <cstdio>
 #include <limits>
 
 namespace mimic {
@@ -29,6 +30,16 @@ ExpressionReading ExpressionReadout::Read(const MotorVector& y) const {
     best.confidence = 1.0f - d1 / d2;
   }
   return best;
+}
+
+std::string ExpressionReadout::JsonLine(const MotorVector& y, const char* state,
+                                        double t_ms) const {
+  const ExpressionReading r = Read(y);
+  char line[256];
+  std::snprintf(line, sizeof(line),
+                "{\"t_ms\": %.1f, \"expression\": \"%s\", \"confidence\": %.3f, \"state\": \"%s\"}",
+                t_ms, r.name.c_str(), r.confidence, state);
+  return line;
 }
 
 }  // namespace mimic

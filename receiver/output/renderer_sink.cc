@@ -1,0 +1,61 @@
+#include "receiver/output/renderer_sink.h"
+
+#include <cstdio>
+
+#include "common/base/file.h"
+#include "common/base/log.h"
+#include "common/render/png.h"
+
+namespace mimic {
+
+StatusOr<std::unique_ptr<RendererSink>> RendererSink::Create(const RendererSinkOptions& o) {
+  const int w = o.render.width, h = o.render.height;
+  if (w < 64 || h < 64 || w > 4096 || h > 4096) {
+    return InvalidArgument("--size must be between 64x64 and 4096x4096");
+  }
+  if (o.render.samples < 1 || o.render.samples > 16) {
+    return InvalidArgument("--samples must be in 1..16");
+  }
+  std::unique_ptr<RendererSink> s(new RendererSink());
+  if (!o.frames_dir.empty()) MIMIC_RETURN_IF_ERROR(MakeDirs(o.frames_dir));
+  s->frames_dir_ = o.frames_dir;
+  s->video_fps_ = o.video_fps;
+  MIMIC_ASSIGN_OR_RETURN(s->renderer_, FaceRenderer::Create(o.render));
+  // The video's time axis is the render clock: a slot rendering missed
+  // repeats the frame before it, so the file lasts as long as the face was
+  // shown and stays in step with the sender's input.
+  if (!o.video_path.empty()) {
+    MIMIC_ASSIGN_OR_RETURN(s->video_, FixedRateVideo::Open(o.video_path, {.width = o.render.width,
+                                                                          .height = o.render.height,
+                                                                          .fps = o.video_fps}));
+  }
+  return s;
+}
+
+Status RendererSink::Show(const FaceFrame& frame) {
+  MIMIC_RETURN_IF_ERROR(renderer_->Render(frame.mesh, frame.motor));
+  if (frame.state == PlayoutState::kPlaying) started_ = true;
+  if (started_ && (video_ || !frames_dir_.empty())) {
+    MIMIC_ASSIGN_OR_RETURN(RgbImage image, renderer_->ReadImage());
+    if (video_) MIMIC_RETURN_IF_ERROR(video_->Add(image, frame.slot_us));
+    if (!frames_dir_.empty()) {
+      char name[64];
+      std::snprintf(name, sizeof(name), "/face_%06lld.png", static_cast<long long>(written_));
+      MIMIC_RETURN_IF_ERROR(WritePng(frames_dir_ + name, image));
+    }
+    ++written_;
+  }
+  renderer_->Present();
+  return Status::Ok();
+}
+
+Status RendererSink::Close() {
+  if (!video_) return Status::Ok();
+  MIMIC_RETURN_IF_ERROR(video_->Close());
+  MIMIC_LOG_INFO("wrote %s (%lld frames at %.3g fps, %lld of them repeats of a late render)",
+                 video_->path().c_str(), static_cast<long long>(video_->frames_written()),
+                 video_fps_, static_cast<long long>(video_->frames_repeated()));
+  return Status::Ok();
+}
+
+}  // namespace mimic

@@ -1,0 +1,52 @@
+// RendererSink: the receiver's GL output as a FrameSink — the face drawn by
+// FaceRenderer (a window or an off-screen surface), and optionally each
+// frame read back into a fixed-rate video (FixedRateVideo, slots on the
+// render clock) and/or numbered PNG files. Files start with the first
+// played frame, so they line up with the sender's input instead of opening
+// with seconds of waiting.
+//
+// Thread-safety: not thread-safe; the thread that created it (it owns the
+// GL context).
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "common/render/face_renderer.h"
+#include "receiver/output/fixed_rate_video.h"
+#include "receiver/pipeline/frame_sink.h"
+
+namespace mimic {
+
+struct RendererSinkOptions {
+  RenderOptions render;
+  std::string video_path;   // empty: no video
+  double video_fps = 30.0;  // the render clock's rate
+  std::string frames_dir;   // empty: no PNG frames (the directory is made)
+};
+
+class RendererSink final : public FrameSink {
+ public:
+  // kInvalidArgument for a size outside 64x64..4096x4096 or samples outside
+  // 1..16; errors from the renderer (no display), ffmpeg or the directory.
+  static StatusOr<std::unique_ptr<RendererSink>> Create(const RendererSinkOptions& options);
+
+  Status Show(const FaceFrame& frame) override;
+  bool ShouldClose() const override { return renderer_->ShouldClose(); }
+  // Finishes the video (logs its length); PNGs are written as they come.
+  Status Close();
+
+  bool has_video() const { return video_ != nullptr; }
+
+ private:
+  RendererSink() = default;
+
+  std::unique_ptr<FaceRenderer> renderer_;
+  std::unique_ptr<FixedRateVideo> video_;
+  std::string frames_dir_;
+  double video_fps_ = 30.0;
+  bool started_ = false;
+  int64_t written_ = 0;
+};
+
+}  // namespace mimic

@@ -1,0 +1,48 @@
+// BundleSource: where the receiver's motor vectors come from — the network
+// (NetworkSource: a ReceiverLink feeding the playout pipeline) or a
+// recording replayed as if it arrived live (RecordingSource). The Receiver
+// pulls one RenderedFrame per render from it.
+//
+// Units: times in microseconds on the receiver's clock (the link's clock
+// for a network source).
+// Thread-safety: Render, Finished, WaitForData and the accessors are called
+// from the render thread; a network source is fed from its io thread and
+// guards what that thread writes.
+#pragma once
+
+#include <string>
+
+#include "common/base/clock.h"
+#include "common/transport/counters.h"
+#include "receiver/playout/latency_stats.h"
+#include "receiver/playout/playout.h"
+
+namespace mimic {
+
+class BundleSource {
+ public:
+  virtual ~BundleSource() = default;
+
+  // The face to show at `now`.
+  virtual RenderedFrame Render(Micros now) = 0;
+  // No more frames will come (a replay ended; the peer said Bye and the
+  // source was asked to stop then).
+  virtual bool Finished() const = 0;
+  // Returns when new data may change the picture, or at `deadline`.
+  virtual void WaitForData(Micros deadline, const Clock& clock) = 0;
+  // Transport and playout counters.
+  virtual Counters counters() const = 0;
+  // One status line for the log ("connected to peer … | rx 120 lost 0 …").
+  virtual std::string StatusLine() const = 0;
+
+  // Whether the frames carry live capture times: end-to-end latency is
+  // measured only then (not for a replay).
+  virtual bool live() const { return false; }
+  // The fastest recent capture → arrival transit, every bundle's transit,
+  // and the jitter allowance (0 when not applicable).
+  virtual Micros transit_base_us() const { return 0; }
+  virtual LatencyStats transit() const { return {}; }
+  virtual Micros playout_delay_us() const { return 0; }
+};
+
+}  // namespace mimic

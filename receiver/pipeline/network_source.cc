@@ -1,0 +1,114 @@
+#include "receiver/pipeline/network_source.h"
+
+#include <chrono>
+#include <cstdio>
+#include <utility>
+
+#include "common/base/log.h"
+#include "common/transport/crypto.h"
+#include "common/transport/host_port.h"
+
+namespace mimic {
+
+StatusOr<NetworkSourceOptions> ListenOptions(const std::string& listen,
+                                             const std::string& passphrase,
+                                             const std::string& name) {
+  NetworkSourceOptions o;
+  auto hp = ParseHostPort(listen, {.default_host = "0.0.0.0", .allow_port_zero = true});
+  if (!hp.ok()) return hp.status().WithContext("--listen");
+  o.link.bind_host = hp->host;
+  o.link.bind_port = hp->port;
+  o.link.session.peer_name = name;
+  if (!passphrase.empty()) {
+    MIMIC_ASSIGN_OR_RETURN(SessionKey key, DeriveSessionKey(passphrase));
+    o.link.session.key = key;
+  }
+  return o;
+}
+
+NetworkSource::NetworkSource(std::unique_ptr<BundleDecoder> decoder,
+                             const NetworkSourceOptions& options)
+    : pipeline_(std::move(decoder), options.jitter, options.playout),
+      finish_on_bye_(options.finish_on_bye),
+      on_event_(options.on_event) {}
+
+NetworkSource::~NetworkSource() = default;
+
+StatusOr<std::unique_ptr<NetworkSource>> NetworkSource::Create(
+    boost::asio::io_context& io, NetworkSourceOptions options,
+    std::unique_ptr<BundleDecoder> decoder, const Clock& clock) {
+  std::unique_ptr<NetworkSource> s(new NetworkSource(std::move(decoder), options));
+  const bool sealed = options.link.session.key.has_value();
+  MIMIC_ASSIGN_OR_RETURN(s->link_, ReceiverLink::Create(io, std::move(options.link), clock));
+  NetworkSource* p = s.get();
+  p->link_->set_bundle_handler([p](EncodedBundle&& b, Micros t) { p->OnBundle(std::move(b), t); });
+  p->link_->set_event_handler([p](const SessionEvent& e, Micros t) {
+    p->pipeline_.OnSessionEvent(e, t);
+    if (e.kind == SessionEventKind::kClosedByPeer) p->peer_left_ = true;
+    MIMIC_LOG_INFO("%s%s%s", SessionEventName(e.kind), e.detail.empty() ? "" : ": ",
+                   e.detail.c_str());
+    if (p->on_event_) p->on_event_(e);
+  });
+  p->link_->Start();
+  MIMIC_LOG_INFO("listening on %s%s", p->link_->snapshot().local.ToString().c_str(),
+                 sealed ? " (authenticated, encrypted)" : "");
+  return s;
+}
+
+void NetworkSource::OnBundle(EncodedBundle&& bundle, Micros arrival) {
+  const Micros transit = arrival - bundle.capture_time_us;
+  pipeline_.PushBundle(std::move(bundle), arrival);
+  {
+    std::lock_guard<std::mutex> lock(wake_mu_);
+    arrived_ = true;
+    transit_.Add(transit);
+    transit_base_ = pipeline_.transit_base_us();
+    playout_delay_ = pipeline_.playout_delay_us();
+  }
+  wake_.notify_one();
+}
+
+RenderedFrame NetworkSource::Render(Micros now) {
+  link_->SetPlayoutCounters(pipeline_.counters());
+  return pipeline_.Render(now);
+}
+
+void NetworkSource::WaitForData(Micros deadline, const Clock& clock) {
+  const Micros now = clock.NowMicros();
+  std::unique_lock<std::mutex> lock(wake_mu_);
+  if (deadline > now) {
+    wake_.wait_for(lock, std::chrono::microseconds(deadline - now), [this] { return arrived_; });
+  }
+  arrived_ = false;
+}
+
+Counters NetworkSource::counters() const {
+  return CombineCounters(link_->snapshot().counters, pipeline_.counters());
+}
+
+std::string NetworkSource::StatusLine() const {
+  const auto snap = link_->snapshot();
+  const bool open = snap.state == ReceiverSession::State::kOpen;
+  char line[512];
+  std::snprintf(line, sizeof(line), "%s peer %s | %s | playout delay %.0f ms",
+                open ? "connected to" : "waiting;", open ? snap.peer.ToString().c_str() : "-",
+                counters().Summary().c_str(), pipeline_.playout_delay_us() / 1000.0);
+  return line;
+}
+
+Micros NetworkSource::transit_base_us() const {
+  std::lock_guard<std::mutex> lock(wake_mu_);
+  return transit_base_;
+}
+
+LatencyStats NetworkSource::transit() const {
+  std::lock_guard<std::mutex> lock(wake_mu_);
+  return transit_;
+}
+
+Micros NetworkSource::playout_delay_us() const {
+  std::lock_guard<std::mutex> lock(wake_mu_);
+  return playout_delay_;
+}
+
+}  // namespace mimic

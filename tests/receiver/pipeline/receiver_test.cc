@@ -1,0 +1,119 @@
+// The receiver's loop without GL or network: a recording replayed through
+// Receiver into a NullSink or a sink that records what it was shown.
+#include "receiver/pipeline/receiver.h"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <thread>
+#include <vector>
+
+#include "receiver/pipeline/recording_source.h"
+
+namespace mimic {
+namespace {
+
+constexpr Micros kFrameUs = 33'333;
+
+MotorRecording Jaw(int frames) {
+  MotorRecording rec;
+  for (int n = 0; n < frames; ++n) {
+    MotorVector y = NeutralMotorVector();
+    y[kJawOpen] = static_cast<float>(0.5 + 0.45 * std::sin(0.2 * n));
+    rec.frames.push_back({static_cast<uint32_t>(n), 1'000'000 + n * kFrameUs, y});
+  }
+  return rec;
+}
+
+// Remembers every frame's slot and takes `delay` to show each.
+class SlowSink final : public FrameSink {
+ public:
+  explicit SlowSink(std::chrono::milliseconds delay) : delay_(delay) {}
+  Status Show(const FaceFrame& f) override {
+    slots.push_back(f.slot_us);
+    std::this_thread::sleep_for(delay_);
+    return Status::Ok();
+  }
+  std::vector<Micros> slots;
+
+ private:
+  std::chrono::milliseconds delay_;
+};
+
+TEST(ReceiverTest, AReplayPlaysToTheEndThroughTheNullSink) {
+  const Clock& clock = SteadyClock::Get();
+  auto source = RecordingSource::Create(Jaw(40), 4.0, clock.NowMicros());
+  ASSERT_TRUE(source.ok());
+  NullSink sink;
+  int running_stats = 0;
+  ReceiverOptions o{.fps = 60, .stats_every_us = 50'000};
+  o.on_stats = [&](const ReceiverStats& s) {
+    EXPECT_FALSE(s.final);
+    ++running_stats;
+  };
+  Receiver receiver(**source, sink, clock, o);
+  const std::atomic<bool> stop{false};
+  const auto stats = receiver.Run(stop);
+  ASSERT_TRUE(stats.ok()) << stats.status().ToString();
+  EXPECT_TRUE(stats->final);
+  EXPECT_EQ(stats->frames_received, 40u) << "the replay ran to its last frame";
+  EXPECT_EQ(stats->frames_rendered, sink.frames());
+  EXPECT_GE(sink.frames(), 10);
+  EXPECT_GT(stats->muscle_range, 0.5) << "the jaw's swing reached the face";
+  EXPECT_EQ(stats->latency_samples, 0u) << "a replay has no capture-to-render latency";
+  // The replay's clock started when the source was made, before the face.
+  EXPECT_GE(stats->first_played_frame, 0);
+  EXPECT_LT(stats->first_played_frame, 39);
+  EXPECT_GE(running_stats, 1);
+}
+
+TEST(ReceiverTest, ASlowSinkGetsTheTicksItCanTakeAndTheClockKeepsRealTime) {
+  const Clock& clock = SteadyClock::Get();
+  auto source = RecordingSource::Create(Jaw(300), 1.0, clock.NowMicros());
+  ASSERT_TRUE(source.ok());
+  SlowSink sink(std::chrono::milliseconds(70));  // three 30 fps periods and a bit
+  ReceiverOptions o{.fps = 30, .duration_s = 0.8};
+  Receiver receiver(**source, sink, clock, o);
+  const std::atomic<bool> stop{false};
+  ASSERT_TRUE(receiver.Run(stop).ok());
+  ASSERT_GE(sink.slots.size(), 4u);
+  const Micros period = static_cast<Micros>(1e6 / 30);
+  for (size_t i = 1; i < sink.slots.size(); ++i) {
+    const Micros gap = sink.slots[i] - sink.slots[i - 1];
+    EXPECT_EQ(gap % period, 0) << "slots stay on the tick grid";
+    EXPECT_GE(gap, 2 * period) << "ticks that passed during a slow render are skipped";
+  }
+  // The slots span the time that passed, not renders × period.
+  const Micros span = sink.slots.back() - sink.slots.front();
+  EXPECT_GT(span, static_cast<Micros>(sink.slots.size() - 1) * period);
+}
+
+TEST(ReceiverTest, StopEndsTheLoopAndSinkErrorsAreReturned) {
+  const Clock& clock = SteadyClock::Get();
+  auto source = RecordingSource::Create(Jaw(300), 1.0, clock.NowMicros());
+  ASSERT_TRUE(source.ok());
+  NullSink sink;
+  const std::atomic<bool> stop{true};
+  Receiver stopped(**source, sink, clock, {});
+  const auto stats = stopped.Run(stop);
+  ASSERT_TRUE(stats.ok());
+  EXPECT_EQ(stats->frames_rendered, 0);
+
+  class FailingSink final : public FrameSink {
+    Status Show(const FaceFrame&) override { return IoError("disk full"); }
+  } failing;
+  const std::atomic<bool> go{false};
+  Receiver receiver(**source, failing, clock, {});
+  EXPECT_EQ(receiver.Run(go).status().code(), StatusCode::kIoError);
+}
+
+TEST(ReceiverTest, OptionsOutOfRangeAreRefused) {
+  EXPECT_FALSE(Receiver::Validate({.fps = 0}).ok());
+  EXPECT_FALSE(Receiver::Validate({.fps = 500}).ok());
+  EXPECT_FALSE(Receiver::Validate({.latest_playout = false, .render_on_arrival = true}).ok());
+  EXPECT_TRUE(Receiver::Validate({.fps = 24}).ok());
+}
+
+}  // namespace
+}  // namespace mimic
