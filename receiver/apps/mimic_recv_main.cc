@@ -68,7 +68,7 @@ StatusOr<int> Run(const Options& o) {
   std::unique_ptr<Listener> network;
   std::unique_ptr<BundleSource> source;
   if (!o.replay.empty()) {
-    MIMIC_ASSIGN_OR_RETURN(source, RecordingSource::Open(o.replay, o.speed, clock.NowMicros()));
+    MIMIC_ASSIGN_OR_RETURN(source, RecordingSource::Open(o.replay, o.speed));
   } else {
     MIMIC_ASSIGN_OR_RETURN(NetworkSourceOptions no, ListenOptions(o.listen, o.key, o.name));
     no.playout.mode = latest ? PlayoutMode::kLatest : PlayoutMode::kSmooth;

@@ -10,23 +10,22 @@
 namespace mimic {
 
 StatusOr<std::unique_ptr<RecordingSource>> RecordingSource::Create(MotorRecording recording,
-                                                                   double speed, Micros start) {
+                                                                   double speed) {
   if (recording.frames.empty()) return InvalidArgument("recording has no frames");
   if (!(speed > 0 && speed <= 100)) return InvalidArgument("--speed must be in (0, 100]");
   std::unique_ptr<RecordingSource> s(new RecordingSource());
   s->rec_ = std::move(recording);
   s->speed_ = speed;
-  s->start_ = start;
   return s;
 }
 
 StatusOr<std::unique_ptr<RecordingSource>> RecordingSource::Open(const std::string& path,
-                                                                 double speed, Micros start) {
+                                                                 double speed) {
   if (!(speed > 0 && speed <= 100)) return InvalidArgument("--speed must be in (0, 100]");
   MIMIC_ASSIGN_OR_RETURN(MotorRecording rec, ReadMotorRecording(path));
   const double fps = rec.frame_rate_millihz / 1000.0;
   const size_t frames = rec.frames.size();
-  auto source = Create(std::move(rec), speed, start);
+  auto source = Create(std::move(rec), speed);
   if (!source.ok()) return source.status().WithContext(path);
   MIMIC_LOG_INFO("replaying %s: %zu frames at %.3g fps, speed %.3gx", path.c_str(), frames, fps,
                  speed);
@@ -35,6 +34,7 @@ StatusOr<std::unique_ptr<RecordingSource>> RecordingSource::Open(const std::stri
 
 RenderedFrame RecordingSource::Render(Micros now) {
   // Recording time shown at `now`: frames are at their own capture times.
+  if (start_ < 0) start_ = now;
   const Micros t0 = rec_.frames.front().capture_time_us;
   const Micros cursor = t0 + static_cast<Micros>((now - start_) * speed_);
   while (next_ < rec_.frames.size() && rec_.frames[next_].capture_time_us <= cursor) ++next_;

@@ -17,13 +17,12 @@ namespace mimic {
 
 class RecordingSource final : public BundleSource {
  public:
-  // The replay's first frame is shown at `start`. kInvalidArgument for an
-  // empty recording or a speed out of range.
-  static StatusOr<std::unique_ptr<RecordingSource>> Create(MotorRecording recording, double speed,
-                                                           Micros start);
+  // The replay's first frame is shown at the first Render, whenever the
+  // receiver gets to it. kInvalidArgument for an empty recording or a
+  // speed out of range.
+  static StatusOr<std::unique_ptr<RecordingSource>> Create(MotorRecording recording, double speed);
   // Reads the recording at `path` (errors name it) and logs what it replays.
-  static StatusOr<std::unique_ptr<RecordingSource>> Open(const std::string& path, double speed,
-                                                         Micros start);
+  static StatusOr<std::unique_ptr<RecordingSource>> Open(const std::string& path, double speed);
 
   RenderedFrame Render(Micros now) override;
   bool Finished() const override { return done_; }
@@ -38,7 +37,7 @@ class RecordingSource final : public BundleSource {
 
   MotorRecording rec_;
   double speed_ = 1.0;
-  Micros start_ = 0;
+  Micros start_ = -1;  // the first Render's time
   size_t next_ = 0;
   bool done_ = false;
 };

@@ -2,11 +2,12 @@
 // JitterBuffer → BundleDecoder → Playout, behind one mutex so the io thread
 // can push bundles while the render thread pulls motor vectors.
 //
-// Wiring in an app (see common/transport/links.h):
+// NetworkSource (receiver/pipeline/network_source.h) wires it to a link:
 //   link->set_bundle_handler([&](EncodedBundle&& b, Micros t) { pipe.PushBundle(std::move(b), t); });
 //   link->set_event_handler([&](const SessionEvent& e, Micros t) { pipe.OnSessionEvent(e, t); });
-//   ... render loop: RenderedFrame f = pipe.Render(clock.NowMicros()); face.Drive(f.motor);
-//   link->SetPlayoutCounters(pipe.counters());   // now and then
+//   ... render loop: RenderedFrame f = pipe.Render(clock.NowMicros());
+//       face.SetActivations(f.motor); face.Step(dt);
+//   link->SetPlayoutCounters(pipe.counters());   // before each render
 //
 // Resynchronisation: after a gap (JitterBuffer) or a failed decode, bundles
 // are skipped (frames_undecodable) until one with starts_with_intra; the

@@ -43,7 +43,7 @@ class SlowSink final : public FrameSink {
 
 TEST(ReceiverTest, AReplayPlaysToTheEndThroughTheNullSink) {
   const Clock& clock = SteadyClock::Get();
-  auto source = RecordingSource::Create(Jaw(40), 4.0, clock.NowMicros());
+  auto source = RecordingSource::Create(Jaw(80), 2.0);
   ASSERT_TRUE(source.ok());
   NullSink sink;
   int running_stats = 0;
@@ -57,20 +57,18 @@ TEST(ReceiverTest, AReplayPlaysToTheEndThroughTheNullSink) {
   const auto stats = receiver.Run(stop);
   ASSERT_TRUE(stats.ok()) << stats.status().ToString();
   EXPECT_TRUE(stats->final);
-  EXPECT_EQ(stats->frames_received, 40u) << "the replay ran to its last frame";
+  EXPECT_EQ(stats->frames_received, 80u) << "the replay ran to its last frame";
   EXPECT_EQ(stats->frames_rendered, sink.frames());
   EXPECT_GE(sink.frames(), 10);
   EXPECT_GT(stats->muscle_range, 0.5) << "the jaw's swing reached the face";
   EXPECT_EQ(stats->latency_samples, 0u) << "a replay has no capture-to-render latency";
-  // The replay's clock started when the source was made, before the face.
-  EXPECT_GE(stats->first_played_frame, 0);
-  EXPECT_LT(stats->first_played_frame, 39);
+  EXPECT_DOUBLE_EQ(stats->first_played_frame, 0) << "a replay starts at its first frame";
   EXPECT_GE(running_stats, 1);
 }
 
 TEST(ReceiverTest, ASlowSinkGetsTheTicksItCanTakeAndTheClockKeepsRealTime) {
   const Clock& clock = SteadyClock::Get();
-  auto source = RecordingSource::Create(Jaw(300), 1.0, clock.NowMicros());
+  auto source = RecordingSource::Create(Jaw(300), 1.0);
   ASSERT_TRUE(source.ok());
   SlowSink sink(std::chrono::milliseconds(70));  // three 30 fps periods and a bit
   ReceiverOptions o{.fps = 30, .duration_s = 0.8};
@@ -91,7 +89,7 @@ TEST(ReceiverTest, ASlowSinkGetsTheTicksItCanTakeAndTheClockKeepsRealTime) {
 
 TEST(ReceiverTest, StopEndsTheLoopAndSinkErrorsAreReturned) {
   const Clock& clock = SteadyClock::Get();
-  auto source = RecordingSource::Create(Jaw(300), 1.0, clock.NowMicros());
+  auto source = RecordingSource::Create(Jaw(300), 1.0);
   ASSERT_TRUE(source.ok());
   NullSink sink;
   const std::atomic<bool> stop{true};
