@@ -8,7 +8,7 @@
 //                                  SteadyClock::Get());
 //   (*link)->Start();                 std::thread io_thread([&] { io.run(); });
 //   (*link)->PushBundle(bundle);      // from the capture thread
-//   (*link)->Snapshot();              // state, counters, peer's report
+//   (*link)->snapshot();              // state, counters, peer's report
 //   (*link)->Stop("bye"); io.stop(); io_thread.join();
 //
 // The receiver side hands each valid bundle and each session event to

@@ -101,8 +101,8 @@ TEST(WrinkleTest, NoneOnLidsLipsOrEyes) {
 // Within any triangle that shows a crease, the crease distance is a
 // distance: it changes along an edge by about the edge's length at most
 // (kMaxDistanceSlope: the signed distance to the fold's open curve turns
-// a corner just past its ends, where the fold has faded out; the field
-// before session 4 jumped to a 100 mm default, ~30x), and the triangle's
+// a corner just past its ends, where the fold has faded out; a field cut
+// off by area would jump to a 100 mm default, ~30x), and the triangle's
 // non-zero depths are all of one kind. Lines: one kind per triangle.
 constexpr float kMaxDistanceSlope = 1.5f;
 TEST(WrinkleTest, FieldsAreContinuousWhereTheyShow) {

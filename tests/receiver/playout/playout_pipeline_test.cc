@@ -99,12 +99,11 @@ TEST(PlayoutPipelineTest, CorruptPayloadIsSkippedAndCounted) {
   EXPECT_GT(pipe.buffered_frames(), 0u);  // the good bundle decoded
 }
 
-// The demo's "29 frames undecodable, 0 lost, 0 late": the sender had been
-// encoding for 387 ms when the receiver's session opened, so the stream it
-// joined was mid-way between intra frames. Its P frames reached a receiver
-// that starts every session afresh. Now the sender session holds P bundles
-// back until the session's first intra, and mimic-send forces one when a
-// session opens, so nothing the receiver gets is undecodable.
+// A receiver whose session opens 387 ms into a stream joins it mid-way
+// between intra frames, and it starts every session afresh. The sender
+// session holds P bundles back until the session's first intra, and the
+// sender forces one when a session opens, so nothing the receiver gets is
+// undecodable (docs/session.md).
 struct JoinedMidStream {
   Counters counters;
   uint64_t frames_sent = 0;
@@ -156,14 +155,14 @@ JoinedMidStream JoinMidStream(bool force_intra_on_new_session) {
 }
 
 TEST(PlayoutPipelineTest, AReceiverThatJoinsMidStreamGetsNoUndecodableFrames) {
-  // The sender app as it was (no intra on a new session): frames 12..29
+  // A sender that does not force an intra on a new session: frames 12..29
   // are held back at the sender instead of skipped as undecodable.
   const JoinedMidStream plain = JoinMidStream(false);
   EXPECT_EQ(plain.counters.frames_undecodable, 0u);
   EXPECT_EQ(plain.counters.frames_lost, 0u);
   EXPECT_EQ(plain.frames_sent, 60u);  // from the intra at frame 30
   EXPECT_EQ(plain.counters.frames_received, 60u);
-  // As mimic-send does now: the session's first frame is intra.
+  // A sender that forces one: the session's first frame is intra.
   const JoinedMidStream forced = JoinMidStream(true);
   EXPECT_EQ(forced.counters.frames_undecodable, 0u);
   EXPECT_EQ(forced.counters.frames_lost, 0u);
