@@ -97,9 +97,9 @@ echo "demo: composing the side-by-side video"
 # input frame, the receiver's video one per slot of its render clock. The
 # receiver's video starts with the first frame it played, which is not the
 # sender's first when the session opened after streaming began; the input
-# is cut to start at that frame (receiver.json's first_played_frame).
+# is cut to start at that frame (receiver.json's video_start_frame).
 h=${size#*x}
-skip=$(python3 -c "import json,sys; f=json.load(open(sys.argv[1])).get('first_played_frame', 0); print(f'{max(f, 0) / float(sys.argv[2]):.4f}')" "$out/receiver.json" "$rate")
+skip=$(python3 -c "import json,sys; f=json.load(open(sys.argv[1])).get('video_start_frame', 0); print(f'{max(f, 0) / float(sys.argv[2]):.4f}')" "$out/receiver.json" "$rate")
 ffmpeg -v error -y -i "$out/input_annotated.avi" -i "$out/face.mp4" \
   -filter_complex "[0:v]fps=$rate,trim=start=$skip,setpts=PTS-STARTPTS,scale=-2:$h[a];[1:v]fps=$rate,setpts=PTS-STARTPTS,scale=-2:$h[b];[a][b]hstack=inputs=2:shortest=1[v]" \
   -map "[v]" -r "$rate" -c:v libx264 -preset veryfast -crf 22 -pix_fmt yuv420p "$out/.side_by_side.tmp.mp4"

@@ -71,7 +71,7 @@ std::string ReceiverStatsToJson(const ReceiverStats& s) {
   j["max_frame_gap_ms"] = Round(s.max_frame_gap_ms, 3);
   j["max_frame_gap_at_s"] = Round(s.max_frame_gap_at_s, 3);
   j["frames_not_shown"] = s.frames_not_shown;
-  j["first_played_frame"] = Round(s.first_played_frame, 3);
+  j["video_start_frame"] = Round(s.video_start_frame, 3);
   return j.dump(2) + "\n";
 }
 
@@ -111,7 +111,7 @@ StatusOr<ReceiverStats> ParseReceiverStats(const std::string& text) {
       {"transit_p95_ms", &s.transit_p95_ms},        {"render_p50_ms", &s.render_p50_ms},
       {"render_p95_ms", &s.render_p95_ms},          {"muscle_range", &s.muscle_range},
       {"max_frame_gap_ms", &s.max_frame_gap_ms},    {"max_frame_gap_at_s", &s.max_frame_gap_at_s},
-      {"first_played_frame", &s.first_played_frame}};
+      {"video_start_frame", &s.video_start_frame}};
   for (const Field& f : optional) {
     MIMIC_ASSIGN_OR_RETURN(*f.value, Number(j, f.key, false, *f.value));
   }

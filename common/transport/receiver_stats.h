@@ -59,7 +59,7 @@ struct ReceiverStats {
   uint64_t frames_not_shown = 0;  // latest playout: replaced before any render
   // The sender's frame number (interpolated) of the first frame played:
   // where the receiver's video starts in the sender's input; -1 if none.
-  double first_played_frame = -1;
+  double video_start_frame = -1;
 };
 
 // The file's text: an indented JSON object, times rounded to microseconds.

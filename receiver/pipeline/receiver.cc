@@ -70,7 +70,7 @@ struct Receiver::Impl {
   Micros start = 0;
   int64_t rendered = 0;
   uint64_t frames_not_shown = 0;
-  double first_played_frame = -1;
+  double video_start_frame = -1;
 
   Impl(BundleSource& s, FrameSink& k, const Clock& c, ReceiverOptions o)
       : source(s), sink(k), clock(c), options(std::move(o)) {}
@@ -108,7 +108,7 @@ struct Receiver::Impl {
     s.max_frame_gap_ms = motion.max_gap_us() / 1000.0;
     s.max_frame_gap_at_s = motion.max_gap_us() > 0 ? (motion.max_gap_at() - start) / 1e6 : 0.0;
     s.frames_not_shown = frames_not_shown;
-    s.first_played_frame = first_played_frame;
+    s.video_start_frame = video_start_frame;
     return s;
   }
 
@@ -137,9 +137,9 @@ struct Receiver::Impl {
       const RenderedFrame frame = source.Render(now);
       face.SetActivations(frame.motor);
       face.Step(tick.step_s);
-      if (frame.state == PlayoutState::kPlaying && first_played_frame < 0) {
+      if (frame.state == PlayoutState::kPlaying && video_start_frame < 0) {
         const double span = static_cast<double>(frame.frame_b) - frame.frame_a;
-        first_played_frame = frame.frame_a + double{frame.alpha} * span;
+        video_start_frame = frame.frame_a + double{frame.alpha} * span;
       }
       MIMIC_RETURN_IF_ERROR(sink.Show({face.mesh(), frame.motor, frame.state, tick.slot_us}));
       const Micros shown = clock.NowMicros();

@@ -33,7 +33,7 @@ TEST(ReceiverLoopTest, TheStreamDrivesTheFaceAndTheStatsSayHowItWent) {
   EXPECT_GT(stats->latency_samples, 0u);
   EXPECT_GT(stats->latency_p50_ms, 0);
   EXPECT_LT(stats->latency_p50_ms, 1000);
-  EXPECT_GE(stats->first_played_frame, 0);
+  EXPECT_GE(stats->video_start_frame, 0);
   EXPECT_EQ(stats->playout, "smooth");
   ASSERT_GE(running.size(), 2u);
   EXPECT_FALSE(running.back().final);

@@ -36,7 +36,7 @@ ReceiverStats Sample() {
   s.max_frame_gap_ms = 1104.118;
   s.max_frame_gap_at_s = 18.077;
   s.frames_not_shown = 7;
-  s.first_played_frame = 13.5;
+  s.video_start_frame = 13.5;
   return s;
 }
 
@@ -56,7 +56,7 @@ TEST(ReceiverStatsTest, WhatIsWrittenReadsBackTheSame) {
   EXPECT_DOUBLE_EQ(b->muscle_range, a.muscle_range);
   EXPECT_DOUBLE_EQ(b->max_frame_gap_at_s, a.max_frame_gap_at_s);
   EXPECT_EQ(b->frames_not_shown, a.frames_not_shown);
-  EXPECT_DOUBLE_EQ(b->first_played_frame, a.first_played_frame);
+  EXPECT_DOUBLE_EQ(b->video_start_frame, a.video_start_frame);
 }
 
 TEST(ReceiverStatsTest, TheFileKeepsItsKeysInOrderWithFiguresRounded) {
@@ -78,7 +78,7 @@ TEST(ReceiverStatsTest, OnlyTheCountersAreRequired) {
   ASSERT_TRUE(s.ok()) << s.status().ToString();
   EXPECT_EQ(s->frames_received, 3u);
   EXPECT_EQ(s->frames_rendered, 0);
-  EXPECT_DOUBLE_EQ(s->first_played_frame, -1);
+  EXPECT_DOUBLE_EQ(s->video_start_frame, -1);
 }
 
 TEST(ReceiverStatsTest, BrokenOrIncompleteFilesAreCorruptNamingTheField) {

@@ -62,7 +62,7 @@ TEST(ReceiverTest, AReplayPlaysToTheEndThroughTheNullSink) {
   EXPECT_GE(sink.frames(), 10);
   EXPECT_GT(stats->muscle_range, 0.5) << "the jaw's swing reached the face";
   EXPECT_EQ(stats->latency_samples, 0u) << "a replay has no capture-to-render latency";
-  EXPECT_DOUBLE_EQ(stats->first_played_frame, 0) << "a replay starts at its first frame";
+  EXPECT_DOUBLE_EQ(stats->video_start_frame, 0) << "a replay starts at its first frame";
   EXPECT_GE(running_stats, 1);
 }
 
