@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Builds Mimic and runs every test: README command two.
 #   deploy/test.sh              Release build in build/, all tests
-#   deploy/test.sh --sanitize   ASan+UBSan build in build-asan/, all tests
+#   deploy/test.sh --sanitize   ASan+UBSan build in build-asan/, the library tests
+#                               (unit, net, fuzz-replay: not gl, not apps)
 #   deploy/test.sh --tsan       ThreadSanitizer build in build-tsan/, the net tests
 #   deploy/test.sh -L LABEL     only tests with that CTest label (unit, gl, net, apps)
 # Installs missing Debian packages first (deploy/install-deps.sh). GL tests
@@ -16,9 +17,10 @@ build_dir=build
 cmake_args=(-DCMAKE_BUILD_TYPE=Release)
 ctest_args=()
 tsan=0
+asan=0
 while [ $# -gt 0 ]; do
   case "$1" in
-    --sanitize) build_dir=build-asan
+    --sanitize) build_dir=build-asan; asan=1
                 cmake_args=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DMIMIC_SANITIZE=ON -DMIMIC_BUILD_BENCH=OFF) ;;
     # -Wno-tsan: GCC 12 warns that TSan does not model Boost.Asio's
     # atomic_thread_fence; it is a note about coverage, not a report.
@@ -26,7 +28,7 @@ while [ $# -gt 0 ]; do
             cmake_args=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DMIMIC_TSAN=ON -DMIMIC_BUILD_BENCH=OFF
                         -DCMAKE_CXX_FLAGS=-Wno-tsan) ;;
     -L) shift; ctest_args+=(-L "$1") ;;
-    -h|--help) sed -n '2,9p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,10p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "test.sh: error: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
   shift
@@ -37,14 +39,26 @@ if command -v ccache >/dev/null; then
   cmake_args+=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
 fi
 cmake -S . -B "$build_dir" "${cmake_args[@]}" >/dev/null
-if [ $tsan -eq 1 ]; then
-  # Only the threaded code runs under TSan: the net tests (their CTest names
-  # are their target names), so the GL and vision code is not rebuilt. The
-  # apps-level net tests (the two-party call: scripts driving whole programs,
-  # GL included) have no target of their own and stay out of this pass.
-  ctest_args=(-L net -LE apps)
-  mapfile -t targets < <(cd "$build_dir" && ctest -N -L net -LE apps | sed -n 's/^ *Test *#[0-9]*: *//p')
-  [ ${#targets[@]} -gt 0 ] || { echo "test.sh: error: no net tests found" >&2; exit 1; }
+if [ $tsan -eq 1 ] || { [ $asan -eq 1 ] && [ ${#ctest_args[@]} -eq 0 ]; }; then
+  # Only the tests a sanitizer pass is for are built (a test's CTest name is
+  # its target's name; script tests have none and need none built):
+  #  - TSan: the net tests, the threaded code (sender, receiver and relay io
+  #    threads against the main thread). The apps-level net tests (scripts
+  #    driving whole programs, GL included) stay out.
+  #  - ASan+UBSan: every library test that is not GL or a whole program —
+  #    codec, transport, sessions, playout, the receiver's loop, tracking,
+  #    calibration, profiles, the fuzz corpora replayed. The GL and apps
+  #    tests ran under ASan with leak detection off (llvmpipe's JIT leaks
+  #    cannot be suppressed) and never reported an error (docs/robustness.md,
+  #    CI); they cost most of the pass's build and run time.
+  if [ $tsan -eq 1 ]; then ctest_args=(-L net -LE apps); else ctest_args=(-LE 'gl|apps'); fi
+  mapfile -t tests < <(cd "$build_dir" && ctest -N "${ctest_args[@]}" | sed -n 's/^ *Test *#[0-9]*: *//p')
+  mapfile -t known < <(cmake --build "$build_dir" --target help | sed -n 's/^\.\.\. \([^ ]*\).*/\1/p')
+  targets=()
+  for t in "${tests[@]}"; do
+    printf '%s\n' "${known[@]}" | grep -qx -- "$t" && targets+=("$t")
+  done
+  [ ${#targets[@]} -gt 0 ] || { echo "test.sh: error: no tests found for ${ctest_args[*]}" >&2; exit 1; }
   cmake --build "$build_dir" -j"$(nproc)" --target "${targets[@]}"
 else
   cmake --build "$build_dir" -j"$(nproc)"
@@ -54,19 +68,7 @@ export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=0}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$PWD/deploy/lsan.supp:print_suppressions=0}
 cd "$build_dir"
-if [ "$build_dir" = build-asan ] && [ ${#ctest_args[@]} -eq 0 ]; then
-  # Processes that open a GL context (the gl label, and bad_input_test and
-  # call_loopback_test, which start mimic-recv) leak blocks that Mesa's JIT-compiled llvmpipe
-  # code allocates: their stacks end in anonymous JIT memory, so no module
-  # name in deploy/lsan.supp can match them (GCC 12's LSan has no way to
-  # drop indirect leaks of a suppressed one). Those run with leak detection
-  # off; every ASan and UBSan error still fails them. All other tests keep
-  # leak detection on.
-  gl_procs='^(bad_input_test|call_loopback_test)$'
-  rc=0
-  ctest --output-on-failure -j"$(nproc)" -LE gl -E "$gl_procs" || rc=1
-  ASAN_OPTIONS=$ASAN_OPTIONS:detect_leaks=0 ctest --output-on-failure -j"$(nproc)" -L gl || rc=1
-  ASAN_OPTIONS=$ASAN_OPTIONS:detect_leaks=0 ctest --output-on-failure -R "$gl_procs" || rc=1
-  exit $rc
-fi
+# GL processes under ASan (`--sanitize -L gl`, by hand) leak blocks that
+# Mesa's JIT-compiled llvmpipe code allocates, from anonymous memory no
+# suppression can name: run them with ASAN_OPTIONS=detect_leaks=0.
 ctest --output-on-failure -j"$(nproc)" "${ctest_args[@]}"
