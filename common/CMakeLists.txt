@@ -1,8 +1,7 @@
 # Libraries both processes use, one target each. Dependencies point down:
-# tools → (face, render, codec, transport) → motor → base → proto.
+# (face, render, codec, transport) → motor → base → proto.
 add_subdirectory(base)
 add_subdirectory(motor)
-add_subdirectory(tools)
 add_subdirectory(face)
 add_subdirectory(render)
 add_subdirectory(codec)

@@ -2,6 +2,7 @@
 # Labels: unit (no display, no network), gl (needs a GL context; runs under
 # xvfb-run when there is no display), net (real sockets on loopback),
 # apps (runs the built programs).
+add_subdirectory(tools)
 add_subdirectory(common)
 add_subdirectory(proto)
 add_subdirectory(apps)

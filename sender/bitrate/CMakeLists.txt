@@ -7,6 +7,4 @@ add_library(mimic_bitrate_lib STATIC bitrate_report.cc h264_reference.cc)
 target_link_libraries(mimic_bitrate_lib PUBLIC mimic_codec mimic_proto)
 target_link_libraries(mimic_bitrate_lib PUBLIC mimic_transport)
 
-add_executable(mimic-bitrate mimic_bitrate_main.cc)
-target_link_libraries(mimic-bitrate PRIVATE mimic_bitrate_lib mimic_performance mimic_viz)
 target_sources(mimic_bitrate_lib PRIVATE live_counters.cc)

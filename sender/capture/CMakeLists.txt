@@ -5,9 +5,6 @@ target_include_directories(mimic_capture PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mimic_capture PUBLIC mimic_base mimic_motor Eigen3::Eigen
   opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio opencv_objdetect)
 
-add_executable(mimic-frames tools/mimic_frames_main.cc)
-target_link_libraries(mimic-frames PRIVATE mimic_capture)
-
 # The synthetic actor renders the face model with OpenGL: its own target, so
 # the other sources link no GL.
 add_library(mimic_synthetic_actor STATIC synthetic_actor_source.cc)

@@ -1,6 +1,6 @@
 # Integration tests: real UDP sockets on loopback between a sender and a
 # receiver on their own io threads (label net), through the impairment
-# relay of common/tools/.
+# relay of tests/tools/.
 mimic_add_test(impaired_loopback_test SOURCES impaired_loopback_test.cc
   LIBS mimic_impair_relay mimic_receiver LABELS net)
 mimic_add_test(loopback_test SOURCES loopback_test.cc LIBS mimic_impair_relay mimic_receiver

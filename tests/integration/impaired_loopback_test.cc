@@ -7,7 +7,7 @@
 #include <algorithm>
 #include <cstdio>
 
-#include "common/tools/impairment_relay.h"
+#include "tests/tools/impairment_relay.h"
 #include "tests/integration/loopback_harness.h"
 
 namespace mimic::testing {

@@ -15,7 +15,7 @@
 
 #include "common/base/clock.h"
 #include "common/codec/motor_codec.h"
-#include "common/tools/impairment_relay.h"
+#include "tests/tools/impairment_relay.h"
 #include "common/transport/links.h"
 #include "receiver/pipeline/network_source.h"
 #include "receiver/playout/motor_bundle_decoder.h"

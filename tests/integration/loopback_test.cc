@@ -5,7 +5,7 @@
 #include <boost/asio/ip/udp.hpp>
 
 #include "common/transport/datagram.h"
-#include "common/tools/impairment_relay.h"
+#include "tests/tools/impairment_relay.h"
 #include "tests/integration/loopback_harness.h"
 
 namespace mimic::testing {

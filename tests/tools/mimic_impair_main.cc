@@ -19,7 +19,7 @@
 
 #include "common/base/file.h"
 #include "common/base/flags.h"
-#include "common/tools/impairment_relay.h"
+#include "tests/tools/impairment_relay.h"
 #include "common/transport/host_port.h"
 
 namespace mimic {

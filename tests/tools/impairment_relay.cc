@@ -1,4 +1,4 @@
-#include "common/tools/impairment_relay.h"
+#include "tests/tools/impairment_relay.h"
 
 #include <boost/asio/buffer.hpp>
 #include <boost/asio/post.hpp>
