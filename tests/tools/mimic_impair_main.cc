@@ -8,8 +8,8 @@
 #include <atomic>
 #include <chrono>
 #include <csignal>
-#include <memory>
 #include <cstdio>
+#include <memory>
 #include <string>
 #include <thread>
 
@@ -19,21 +19,18 @@
 
 #include "common/base/file.h"
 #include "common/base/flags.h"
-#include "tests/tools/impairment_relay.h"
 #include "common/transport/host_port.h"
+#include "tests/tools/impairment_relay.h"
 
 namespace mimic {
 namespace {
-
 std::atomic<bool> g_stop{false};
 void OnSignal(int) { g_stop.store(true); }
-
 Status CheckProbability(const char* name, double p) {
   if (p >= 0.0 && p <= 1.0) return Status::Ok();
-  return Status(StatusCode::kInvalidArgument,
-                std::string("--") + name + " must be in [0, 1], got " + std::to_string(p));
+  return InvalidArgument(std::string("--") + name + " must be in [0, 1], got " +
+                         std::to_string(p));
 }
-
 }  // namespace
 }  // namespace mimic
 
