@@ -34,6 +34,7 @@
 #include "common/base/status.h"
 #include "proto/mimic/profile.pb.h"
 #include "sender/calib/examples.h"
+#include "sender/calib/landmark_teacher.h"
 #include "sender/calib/user_driven.h"
 #include "sender/capture/frame.h"
 #include "sender/map/mapper.h"
@@ -65,6 +66,12 @@ struct CalibratorOptions {
   // correlation 0.886 with 0 rounds, 0.897 with 1, 0.935 with 2, 0.927
   // with 3).
   int guided_flow_iterations = 2;
+  // Taught calibration (FinishTaught).
+  TeacherOptions teacher;
+  int taught_max_views = 6;       // per part region, views cut included
+  float taught_view_distance = 0.2f;  // label distance that earns a new view
+  int taught_examples = 24;       // clusters per region
+  int taught_min_frames = 20;     // trusted teacher fits needed
   std::string user_name;
   std::string created_by = "mimic";
   // A frame is kept only while the face is tracked at least this well (its
@@ -91,6 +98,8 @@ struct CalibrationFrame {
   Frame frame;
   PerceptualState state;  // as tracked while recording
   int label = -1;
+  // The observer's landmarks on this frame, when it found the face.
+  std::optional<Landmarks> landmarks;
   // Views each region had after this frame: view v of region r was cut
   // from the first kept frame whose view_count[r] exceeds v.
   std::array<int, kNumFaceRegions> view_count{};
@@ -111,6 +120,7 @@ struct CalibrationResult {
   std::vector<LabelledScores> rescored;  // per kept frame, all final views
   std::array<int, kNumFaceRegions> views{};
   std::vector<UserDrivenView> user_views;  // user-driven only
+  std::vector<TeacherFit> taught;           // taught only: per kept frame
 };
 
 using ProgressFn = std::function<void(int64_t done, int64_t total)>;
@@ -126,6 +136,11 @@ class Calibrator {
   // (last_use() says why), including those before the first face.
   Status AddFrame(const Frame& frame, int label, bool keep);
   Status AddFrame(const Frame& frame, int label) { return AddFrame(frame, label, label >= 0); }
+  // The observer's landmarks for the frame last kept by AddFrame (call
+  // right after it; ignored when that frame was not kept).
+  void SetLandmarks(const std::optional<Landmarks>& landmarks);
+  // Whether the last AddFrame kept its frame.
+  bool last_kept() const { return last_kept_; }
 
   // Model-driven: targets[label] is what a frame labelled `label` mimics.
   StatusOr<CalibrationResult> FinishModelDriven(const std::vector<CalibrationTarget>& targets,
@@ -143,6 +158,18 @@ class Calibrator {
                                                const ProgressFn& progress = {});
   // The same with the default FaceModel's fields.
   StatusOr<CalibrationResult> FinishUserDriven(const ProgressFn& progress = {});
+
+  // Taught by landmarks (landmark_teacher.h): every kept frame with
+  // landmarks is fitted by the teacher (the person's identity estimated
+  // over all of them), each region gets more views where the fitted
+  // activations of its frames are far from those of its views (at most
+  // options.taught_max_views), and each region's interpolator is fitted to
+  // the teacher's labels of all its frames (clustered in score space into
+  // at most options.taught_examples examples, each the mean of its frames'
+  // scores and labels). Needs every frame kept, with landmarks.
+  StatusOr<CalibrationResult> FinishTaught(const MuscleFields& fields,
+                                           const ProgressFn& progress = {});
+  StatusOr<CalibrationResult> FinishTaught(const ProgressFn& progress = {});
 
   // Re-scores every kept frame against the final views (step 2).
   std::vector<LabelledScores> Rescore(const ProgressFn& progress = {});
@@ -176,6 +203,7 @@ class Calibrator {
   int64_t outside_ = 0;
   FrameUse last_use_ = FrameUse::kNoFace;
   PerceptualState last_state_;
+  bool last_kept_ = false;
 };
 
 }  // namespace mimic

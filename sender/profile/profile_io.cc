@@ -248,7 +248,7 @@ Status ValidateProfile(const profile::Profile& p) {
     return Corrupt("calibrated face width must be in [0, 16384] pixels");
   }
   if (p.calibration_mode() < profile::CALIBRATION_MODE_UNSPECIFIED ||
-      p.calibration_mode() > profile::CALIBRATION_MODE_USER_DRIVEN) {
+      p.calibration_mode() > profile::CALIBRATION_MODE_TAUGHT) {
     return Corrupt("unknown calibration mode " + std::to_string(p.calibration_mode()));
   }
   return Status::Ok();

@@ -364,4 +364,14 @@ StatusOr<PerceptualState> Tracker::Process(const Frame& frame) {
   return state;
 }
 
+int Tracker::AddViewAt(FaceRegion r, const cv::Mat& grey, const RegionTransform& where) {
+  const int i = static_cast<int>(r);
+  if (!initialized_ || i >= num_regions() || !networks_[i]) return -1;
+  CorrelationNetwork& net = *networks_[i];
+  if (net.num_views() >= options_.max_views) return -1;
+  ImagePyramid pyramid;
+  pyramid.Build(grey, net.levels_needed());
+  return net.AddView(pyramid, where);
+}
+
 }  // namespace mimic

@@ -151,6 +151,11 @@ class Tracker {
   // a loss (for a video reopened at its start after calibrating on it,
   // where the face is no longer where the last frame left it).
   void Relocalize();
+  // Cuts a view of region `r` from `grey` (CV_8UC1) at `where`, the
+  // region's transform in that frame, as clustering would (calibration
+  // chooses such frames itself). Returns the view's index, or -1 when the
+  // region has no network yet or already holds max_views.
+  int AddViewAt(FaceRegion r, const cv::Mat& grey, const RegionTransform& where);
   // Rebuilds every unit with the per-view statistics gathered so far.
   void ApplyStatistics();
 

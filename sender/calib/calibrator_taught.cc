@@ -1,0 +1,183 @@
+// Calibrator::FinishTaught: calibration labelled by the landmark teacher
+// (calibrator.h, landmark_teacher.h).
+#include <algorithm>
+#include <cmath>
+
+#include <opencv2/core.hpp>
+
+#include "common/face/face_model.h"
+#include "sender/calib/calibrator.h"
+#include "sender/profile/profile_io.h"
+
+namespace mimic {
+namespace {
+
+// A frame earns a view only if this many trusted frames carry a label
+// within kSupportRadius of its own: one misfitted frame is not an
+// expression.
+constexpr int kMinSupport = 3;
+constexpr float kSupportRadius = 0.12f;
+
+Eigen::VectorXf Restrict(const MotorVector& y, const std::vector<int>& outputs) {
+  Eigen::VectorXf v(static_cast<int>(outputs.size()));
+  for (size_t i = 0; i < outputs.size(); ++i) v(static_cast<int>(i)) = y[outputs[i]];
+  return v;
+}
+
+}  // namespace
+
+StatusOr<CalibrationResult> Calibrator::FinishTaught(const ProgressFn& progress) {
+  const FaceModel model;
+  return FinishTaught(MuscleFieldsFromModel(model), progress);
+}
+
+StatusOr<CalibrationResult> Calibrator::FinishTaught(const MuscleFields& fields,
+                                                     const ProgressFn& progress) {
+  CalibrationResult result;
+  LandmarkTeacher teacher(MakeLandmarkBasis(fields), options_.teacher);
+  std::vector<std::optional<Landmarks>> landmarks;
+  landmarks.reserve(kept_.size());
+  for (const CalibrationFrame& f : kept_) landmarks.push_back(f.landmarks);
+  result.taught = teacher.FitIdentity(landmarks);
+  std::vector<int> trusted;
+  for (size_t i = 0; i < result.taught.size(); ++i) {
+    if (result.taught[i].trusted) trusted.push_back(static_cast<int>(i));
+  }
+  if (static_cast<int>(trusted.size()) < options_.taught_min_frames) {
+    return Unavailable("calibration: the landmark observer fitted the face in " +
+                       std::to_string(trusted.size()) + " of " + std::to_string(seen_) +
+                       " frames (" + std::to_string(lost_) + " without a tracked face); need " +
+                       std::to_string(options_.taught_min_frames) +
+                       ": face the camera, unobstructed, in good light");
+  }
+
+  // More views where the labels say the region did something its views do
+  // not cover (the paper's clustering rule, with the teacher's distance).
+  const int regions = tracker_->num_regions();
+  for (int r = 0; r < regions; ++r) {
+    const auto region = static_cast<FaceRegion>(r);
+    const std::vector<int> outputs = RegionOutputs(region, options_.coupling);
+    if (outputs.empty() || tracker_->network(region).num_views() == 0) continue;
+    std::vector<Eigen::VectorXf> label(kept_.size());
+    for (int i : trusted) label[i] = Restrict(result.taught[i].y, outputs);
+    std::vector<Eigen::VectorXf> covered;
+    const int n = tracker_->network(region).num_views();
+    int f = 0;
+    for (int v = 0; v < n; ++v) {
+      while (f < static_cast<int>(kept_.size()) && kept_[f].view_count[r] <= v) ++f;
+      if (f == static_cast<int>(kept_.size())) break;
+      if (result.taught[f].trusted) covered.push_back(label[f]);
+    }
+    if (covered.empty()) covered.push_back(Eigen::VectorXf::Zero(static_cast<int>(outputs.size())));
+    std::vector<int> supported;
+    for (int i : trusted) {
+      int near = 0;
+      for (int j : trusted) near += (label[j] - label[i]).norm() <= kSupportRadius;
+      if (near > kMinSupport) supported.push_back(i);
+    }
+    while (tracker_->network(region).num_views() < options_.taught_max_views) {
+      int best = -1;
+      float farthest = options_.taught_view_distance;
+      for (int i : supported) {
+        float d = std::numeric_limits<float>::max();
+        for (const auto& c : covered) d = std::min(d, (label[i] - c).norm());
+        if (d > farthest) {
+          farthest = d;
+          best = i;
+        }
+      }
+      if (best < 0) break;
+      if (tracker_->AddViewAt(region, kept_[best].frame.grey, kept_[best].state.regions[r].transform) <
+          0) {
+        break;
+      }
+      covered.push_back(label[best]);
+    }
+  }
+
+  const int64_t total = static_cast<int64_t>(kept_.size());
+  result.rescored = Rescore([&](int64_t done, int64_t) {
+    if (progress) progress(done, total);
+  });
+
+  // Score noise: the median frame-to-frame change of X (examples.h).
+  const auto noise_of = [&](int r, int dim) {
+    std::vector<double> d;
+    for (size_t i = 1; i < result.rescored.size(); ++i) {
+      const auto& a = result.rescored[i - 1].x[r];
+      const auto& b = result.rescored[i].x[r];
+      if (a.size() != dim || b.size() != dim) continue;
+      d.push_back((a - b).norm());
+    }
+    if (d.empty()) return 0.0;
+    std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
+    return d[d.size() / 2] / std::sqrt(2.0);
+  };
+
+  for (int r = 0; r < regions; ++r) {
+    const auto region = static_cast<FaceRegion>(r);
+    const std::vector<int> outputs = RegionOutputs(region, options_.coupling);
+    const int dim = tracker_->network(region).num_views();
+    if (outputs.empty() || dim == 0) continue;
+    std::vector<int> rows;
+    for (int i : trusted) {
+      const Eigen::VectorXf& x = result.rescored[i].x[r];
+      if (x.size() == dim && x.allFinite()) rows.push_back(i);
+    }
+    if (rows.empty()) continue;
+    cv::Mat samples(static_cast<int>(rows.size()), dim, CV_32F);
+    for (size_t k = 0; k < rows.size(); ++k) {
+      const Eigen::VectorXf& x = result.rescored[rows[k]].x[r];
+      for (int d = 0; d < dim; ++d) samples.at<float>(static_cast<int>(k), d) = x(d);
+    }
+    const int clusters =
+        std::clamp(static_cast<int>(rows.size()) / 4, 1, options_.taught_examples);
+    cv::Mat assignment, centres;
+    // Seeded: the same clip calibrates to the same profile.
+    cv::theRNG().state = 0x6d696d6963ULL;
+    cv::kmeans(samples, clusters, assignment,
+               cv::TermCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 50, 1e-4), 3,
+               cv::KMEANS_PP_CENTERS, centres);
+    std::vector<Eigen::VectorXf> xs(clusters, Eigen::VectorXf::Zero(dim));
+    std::vector<Eigen::VectorXf> ys(clusters,
+                                    Eigen::VectorXf::Zero(static_cast<int>(outputs.size())));
+    std::vector<int> count(clusters, 0);
+    for (size_t k = 0; k < rows.size(); ++k) {
+      const int c = assignment.at<int>(static_cast<int>(k));
+      xs[c] += result.rescored[rows[k]].x[r];
+      ys[c] += Restrict(result.taught[rows[k]].y, outputs);
+      ++count[c];
+    }
+    ExampleSet set;
+    set.region = region;
+    set.outputs = outputs;
+    int used = 0;
+    for (int c = 0; c < clusters; ++c) used += count[c] > 0;
+    set.x.resize(used, dim);
+    set.y.resize(used, static_cast<int>(outputs.size()));
+    int row = 0;
+    for (int c = 0; c < clusters; ++c) {
+      if (count[c] == 0) continue;
+      set.x.row(row) = (xs[c] / count[c]).transpose();
+      set.y.row(row) = (ys[c] / count[c]).transpose();
+      set.labels.push_back("taught_" + std::to_string(row));
+      ++row;
+    }
+    set.noise_rms = noise_of(r, dim);
+    result.examples.push_back(std::move(set));
+  }
+  if (result.examples.empty()) {
+    return Unavailable("calibration: no region has views with trusted landmark labels");
+  }
+  MIMIC_ASSIGN_OR_RETURN(result.mapper, FitMapper(result.examples, options_.coupling, options_.rbf,
+                                                  options_.noise_ridge));
+  result.profile = MakeProfile(result.mapper, {});
+  result.profile.set_calibration_mode(profile::CALIBRATION_MODE_TAUGHT);
+  for (int r = 0; r < regions; ++r) {
+    result.views[r] = tracker_->network(static_cast<FaceRegion>(r)).num_views();
+  }
+  MIMIC_RETURN_IF_ERROR(ValidateProfile(result.profile).WithContext("calibration produced"));
+  return result;
+}
+
+}  // namespace mimic
