@@ -7,7 +7,7 @@ target_link_libraries(mimic-call PRIVATE mimic_base)
 add_executable(mimic-send mimic_send_main.cc sender_setup.cc)
 target_link_libraries(mimic-send PRIVATE mimic_sender_app mimic_calib mimic_profile mimic_capture
   mimic_codec mimic_transport opencv_videoio)
-target_link_libraries(mimic-send PRIVATE mimic_profile_tracker)
+target_link_libraries(mimic-send PRIVATE mimic_profile_tracker mimic_observe)
 target_link_libraries(mimic-send PRIVATE opencv_highgui)
 
 # Live model-driven calibration (mimic-send --calibrate): the screen

@@ -10,6 +10,7 @@
 #include "sender/calib/calibrator.h"
 #include "sender/calib/session.h"
 #include "sender/calib/targets.h"
+#include "sender/observe/landmark_detector.h"
 #include "sender/profile/profile_io.h"
 #include "sender/profile/profile_tracker.h"
 
@@ -35,7 +36,10 @@ constexpr double kMinFaceS = 2.0;
 // Records a user-driven calibration: frames until `seconds` of them had a
 // usable face, the input ended or the wait limit passed.
 // kUnusableInput when too few frames had a face.
-Status RecordUserDriven(Source& source, double seconds, double fps, Calibrator* calibrator) {
+// `observer` (may be null: the flow teacher) reads every kept frame's
+// landmarks for the landmark teacher.
+Status RecordUserDriven(Source& source, double seconds, double fps, LandmarkDetector* observer,
+                        Calibrator* calibrator) {
   const auto frames_for = [fps](double s) {
     return std::max<int64_t>(1, static_cast<int64_t>(std::lround(s * fps)));
   };
@@ -47,13 +51,16 @@ Status RecordUserDriven(Source& source, double seconds, double fps, Calibrator* 
   // flooded by a face that flickers.
   const int64_t note_after = std::max<int64_t>(5, frames_for(0.5));
   const auto kept = [&] { return static_cast<int64_t>(calibrator->kept().size()); };
-  ProgressBar bar("calibrate (user-driven): frames with a face", needed);
+  ProgressBar bar(observer ? "calibrate (landmark-taught): frames with a face"
+                           : "calibrate (user-driven): frames with a face",
+                  needed);
   bar.SetNote("waiting for a face…");
   int64_t n = 0, dropped_in_row = 0;
   for (; kept() < needed && n < limit && !source.AtEnd(); ++n) {
     MIMIC_ASSIGN_OR_RETURN(Frame frame, source.Next());
     MIMIC_RETURN_IF_ERROR(calibrator->AddFrame(frame, -1, true));
     if (calibrator->last_use() == FrameUse::kKept) {
+      if (observer) calibrator->SetLandmarks(observer->Detect(frame.grey));
       dropped_in_row = 0;
       bar.SetNote("");
     } else if (++dropped_in_row == note_after) {
@@ -127,6 +134,8 @@ void AddSetupFlags(Flags& flags, SetupOptions* o) {
   flags.AddString("roi", &o->roi, "initial face window instead of the face cascade", "X,Y,W,H");
   flags.AddString("coupling", &o->coupling, "decoupled (per region) or full_face", "MODE");
   flags.AddDouble("theta", &o->theta, "view clustering threshold (paper: 0.7)");
+  flags.AddString("teacher", &o->teacher, "label-free calibration: landmarks (fit the face model "
+                  "to the observed landmarks) or flow (fit it to the optical flow)", "KIND");
   flags.AddBool("calibrate", &o->live_calibration,
                 "calibrate live in front of the camera (model-driven): a window shows each "
                 "expression to copy with a countdown; writes --save-profile");
@@ -267,11 +276,21 @@ StatusOr<SenderSetup> PrepareSender(const SetupOptions& o, const std::atomic<boo
   if (!(o.calibrate_seconds > 0 && o.calibrate_seconds <= 600)) {
     return InvalidArgument("--calibrate-seconds must be in (0, 600]");
   }
-  // Model-driven labels, if any; none: user-driven.
+  // Model-driven labels, if any; none: label-free (taught or user-driven).
   MIMIC_ASSIGN_OR_RETURN(const ResolvedSegments resolved, ResolveSegments(o.segments));
   const std::vector<LabelledSegment>& segments = resolved.segments;
   const std::vector<CalibrationTarget>& targets = resolved.targets;
   const bool model_driven = !segments.empty();
+  if (o.teacher != "landmarks" && o.teacher != "flow") {
+    return InvalidArgument("--teacher must be landmarks or flow");
+  }
+  const bool taught = !model_driven && o.teacher == "landmarks";
+  std::unique_ptr<LandmarkDetector> observer;
+  if (taught) {
+    StatusOr<std::unique_ptr<LandmarkDetector>> made = LandmarkDetector::Create();
+    if (!made.ok()) return made.status().WithContext("landmark observer");
+    observer = std::move(*made);
+  }
   const double span = model_driven ? std::max(o.calibrate_seconds, segments.back().end_s)
                                    : o.calibrate_seconds;
 
@@ -285,7 +304,7 @@ StatusOr<SenderSetup> PrepareSender(const SetupOptions& o, const std::atomic<boo
                                                            calibrator.get())));
   } else {
     MIMIC_RETURN_IF_ERROR(AsInputFailure(
-        RecordUserDriven(*setup.source, o.calibrate_seconds, fps, calibrator.get())));
+        RecordUserDriven(*setup.source, o.calibrate_seconds, fps, observer.get(), calibrator.get())));
   }
   MIMIC_LOG_INFO("calibration: %lld frames of input, %lld kept; dropped: %lld without a face, "
                  "%lld tracked with low confidence, %lld partly outside the image",
@@ -301,7 +320,8 @@ StatusOr<SenderSetup> PrepareSender(const SetupOptions& o, const std::atomic<boo
   };
   StatusOr<CalibrationResult> result = model_driven
                                             ? calibrator->FinishModelDriven(targets, progress)
-                                            : calibrator->FinishUserDriven(progress);
+                                            : taught ? calibrator->FinishTaught(progress)
+                                                     : calibrator->FinishUserDriven(progress);
   fit.Done();
   // Every flag was checked before recording: what fails now, failed on the
   // video's content.
@@ -314,7 +334,8 @@ StatusOr<SenderSetup> PrepareSender(const SetupOptions& o, const std::atomic<boo
              std::to_string(result->views[r]);
   }
   MIMIC_LOG_INFO("calibrated (%s): views per region: %s",
-                 model_driven ? "model-driven" : "user-driven", views.c_str());
+                 model_driven ? "model-driven" : taught ? "landmark-taught" : "user-driven",
+                 views.c_str());
   if (!o.save_profile.empty()) {
     MIMIC_RETURN_IF_ERROR(SaveProfile(setup.profile, o.save_profile));
     MIMIC_LOG_INFO("wrote profile %s", o.save_profile.c_str());

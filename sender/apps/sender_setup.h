@@ -6,9 +6,12 @@
 // Calibration on the input (paper §5):
 //   - with --segment A-Bs=LABEL flags: model-driven; each segment says which
 //     built-in target expression the user was making;
-//   - without: user-driven; views are clustered over the calibration span
-//     and each view's activations are fitted to the optical flow from the
-//     neutral (first) view through the face model's muscle fields.
+//   - without: label-free; views are clustered over the calibration span,
+//     the landmark observer (sender/observe) reads every frame, and the
+//     landmark teacher labels the frames with the activations whose model
+//     landmarks match the observed ones (Calibrator::FinishTaught); with
+//     --teacher flow, each view's activations are instead fitted to the
+//     optical flow from the neutral (first) view (user-driven, paper §5).
 // Only frames with a usable face are calibration frames (Calibrator::
 // AddFrame); label-free, the seconds asked for count over those, so the
 // calibration waits for a face that is not there yet (at most 60 s of
@@ -50,6 +53,10 @@ struct SetupOptions {
   std::vector<std::string> segments;  // model-driven labels (A-Bs=LABEL)
   std::string roi;            // X,Y,W,H initial face window
   std::string coupling = "decoupled";
+  // Label-free calibration's teacher: "landmarks" (the observer's
+  // landmarks fitted by the face model, landmark_teacher.h) or "flow" (the
+  // optical flow between views, user_driven.h).
+  std::string teacher = "landmarks";
   double theta = 0.7;
   bool progress = true;
   // Live model-driven calibration (--calibrate).

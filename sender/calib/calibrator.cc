@@ -50,12 +50,11 @@ std::unique_ptr<Tracker> Calibrator::ReleaseTracker() {
 }
 
 void Calibrator::SetLandmarks(const std::optional<Landmarks>& landmarks) {
-  if (last_kept_ && !kept_.empty()) kept_.back().landmarks = landmarks;
+  if (last_use_ == FrameUse::kKept && !kept_.empty()) kept_.back().landmarks = landmarks;
 }
 
 Status Calibrator::AddFrame(const Frame& frame, int label, bool keep) {
   MIMIC_CHECK(tracker_ != nullptr);
-  last_kept_ = false;
   ++seen_;
   MIMIC_ASSIGN_OR_RETURN(PerceptualState state, tracker_->Process(frame));
   last_state_ = state;
@@ -92,7 +91,6 @@ Status Calibrator::AddFrame(const Frame& frame, int label, bool keep) {
   f.label = label;
   f.view_count = view_count;
   kept_.push_back(std::move(f));
-  last_kept_ = true;
   return Status::Ok();
 }
 

@@ -68,9 +68,9 @@ struct CalibratorOptions {
   int guided_flow_iterations = 2;
   // Taught calibration (FinishTaught).
   TeacherOptions teacher;
-  int taught_max_views = 6;       // per part region, views cut included
-  float taught_view_distance = 0.2f;  // label distance that earns a new view
-  int taught_examples = 24;       // clusters per region
+  int taught_max_views = 8;       // per part region, views cut included
+  float taught_view_distance = 0.12f;  // label distance that earns a new view
+  double taught_ridge = 1e-3;     // linear read-out's ridge, per frame
   int taught_min_frames = 20;     // trusted teacher fits needed
   std::string user_name;
   std::string created_by = "mimic";
@@ -139,8 +139,6 @@ class Calibrator {
   // The observer's landmarks for the frame last kept by AddFrame (call
   // right after it; ignored when that frame was not kept).
   void SetLandmarks(const std::optional<Landmarks>& landmarks);
-  // Whether the last AddFrame kept its frame.
-  bool last_kept() const { return last_kept_; }
 
   // Model-driven: targets[label] is what a frame labelled `label` mimics.
   StatusOr<CalibrationResult> FinishModelDriven(const std::vector<CalibrationTarget>& targets,
@@ -163,10 +161,10 @@ class Calibrator {
   // landmarks is fitted by the teacher (the person's identity estimated
   // over all of them), each region gets more views where the fitted
   // activations of its frames are far from those of its views (at most
-  // options.taught_max_views), and each region's interpolator is fitted to
-  // the teacher's labels of all its frames (clustered in score space into
-  // at most options.taught_examples examples, each the mean of its frames'
-  // scores and labels). Needs every frame kept, with landmarks.
+  // options.taught_max_views), and each region's interpolator is a linear
+  // read-out of its view scores fitted to the teacher's labels of all its
+  // trusted frames (ridge regression; an Rbf with only the affine term).
+  // Needs every frame kept, with landmarks.
   StatusOr<CalibrationResult> FinishTaught(const MuscleFields& fields,
                                            const ProgressFn& progress = {});
   StatusOr<CalibrationResult> FinishTaught(const ProgressFn& progress = {});
@@ -203,7 +201,6 @@ class Calibrator {
   int64_t outside_ = 0;
   FrameUse last_use_ = FrameUse::kNoFace;
   PerceptualState last_state_;
-  bool last_kept_ = false;
 };
 
 }  // namespace mimic

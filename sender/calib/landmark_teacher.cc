@@ -123,6 +123,9 @@ TeacherFit LandmarkTeacher::Fit(const Landmarks& observed) const {
     hi(j) = Info(j).max;
   }
   hi(kOrbicularisOculiL) = hi(kOrbicularisOculiR) = 0;
+  hi(kRisoriusL) = hi(kRisoriusR) = 0;
+  hi(kLevatorLabiiAlaequeNasiL) = hi(kLevatorLabiiAlaequeNasiR) = 0;
+  hi(kDepressorLabiiInferioris) = 0;
   const Eigen::Array<double, 1, kNumModelLandmarks> sw = weight_.array().sqrt();
   auto posed_shape = [&](const Eigen::VectorXd& act) {
     Points3 p = shape;
