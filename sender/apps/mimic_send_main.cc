@@ -50,6 +50,7 @@
 #include "sender/apps/annotate.h"
 #include "sender/apps/peer_spec.h"
 #include "sender/apps/sender_setup.h"
+#include "sender/calib/teacher_blend.h"
 #include "sender/capture/source.h"
 #include "sender/map/face_loss_easing.h"
 
@@ -82,6 +83,7 @@ struct Options {
   double duration_s = 0;
   int64_t max_frames = 0;
   double linger_s = 0.5;
+  double teacher_blend = 0;
   std::string name = "mimic-send";
 };
 
@@ -187,6 +189,16 @@ StatusOr<int> Run(const Options& options) {
   if (!prepared.ok()) return prepared.status();
   SenderSetup setup = std::move(*prepared);
   if (calibrate_only) return kExitOk;
+  std::unique_ptr<TeacherBlend> blend;
+  if (o.teacher_blend > 0) {
+    if (!setup.teacher) {
+      return InvalidArgument("--teacher-blend needs the landmark-taught calibration on the input "
+                             "(no --profile, --segment or --teacher flow)");
+    }
+    MIMIC_ASSIGN_OR_RETURN(blend, TeacherBlend::Create(std::move(*setup.teacher), o.teacher_blend));
+    MIMIC_LOG_INFO("blending the landmark teacher's fit into every frame (weight %.2f)",
+                   o.teacher_blend);
+  }
   const double fps = setup.source->info().fps > 0 ? setup.source->info().fps : 30.0;
 
   MotorCodecConfig codec;
@@ -280,7 +292,7 @@ StatusOr<int> Run(const Options& options) {
     std::optional<MotorVector> mapped;
     if (state->confidence >= setup.tracker->options().lost_threshold) {
       MotorVector m;
-      if (setup.mapper.Map(*state, &m).ok()) mapped = m;
+      if (setup.mapper.Map(*state, &m).ok()) mapped = blend ? blend->Blend(frame.grey, m) : m;
     }
     if (mapped) ++found;
     const MotorVector y =
@@ -431,6 +443,10 @@ int main(int argc, char** argv) {
   flags.AddDouble("duration", &o.duration_s, "stop after this many seconds (0 = at the end)", "S");
   flags.AddDouble("linger", &o.linger_s, "seconds to keep the session open after the last frame");
   flags.AddString("name", &o.name, "name shown to the receiver");
+  flags.AddDouble("teacher-blend", &o.teacher_blend,
+                  "blend the landmark teacher's per-frame fit into the view path's activations "
+                  "with this weight (0 = the view path alone; costs the landmark observer's "
+                  "time on every frame)", "W");
   return mimic::RunMain(flags, argc, argv, [&]() -> mimic::StatusOr<int> {
     return mimic::Run(o);
   });

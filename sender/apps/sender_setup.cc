@@ -328,6 +328,7 @@ StatusOr<SenderSetup> PrepareSender(const SetupOptions& o, const std::atomic<boo
   if (!result.ok()) return AsInputFailure(result.status().WithContext("calibration failed"));
   setup.mapper = std::move(result->mapper);
   setup.profile = std::move(result->profile);
+  setup.teacher = std::move(result->teacher);
   std::string views;
   for (int r = 0; r < kNumFaceRegions; ++r) {
     views += std::string(r ? ", " : "") + FaceRegionName(static_cast<FaceRegion>(r)) + " " +

@@ -39,6 +39,7 @@
 #include "common/base/flags.h"
 #include "common/base/status.h"
 #include "proto/mimic/profile.pb.h"
+#include "sender/calib/landmark_teacher.h"
 #include "sender/capture/source.h"
 #include "sender/map/mapper.h"
 #include "sender/track/tracker.h"
@@ -81,6 +82,9 @@ struct SenderSetup {
   std::unique_ptr<Tracker> tracker;
   Mapper mapper;
   profile::Profile profile;
+  // Landmark-taught calibration on the input: its teacher, with the
+  // person's identity (for --teacher-blend).
+  std::optional<LandmarkTeacher> teacher;
 };
 
 // `stop` (may be null) aborts a live calibration when it becomes true.

@@ -3,10 +3,11 @@
 # flow-fitted activations, and the Calibrator that turns a clip into a
 # fitted Mapper and a profile.
 add_library(mimic_calib STATIC bounded_lsq.cc examples.cc session.cc calibrator.cc user_driven.cc
-  targets.cc model_landmarks.cc landmark_teacher.cc calibrator_taught.cc)
+  targets.cc model_landmarks.cc landmark_teacher.cc calibrator_taught.cc
+  teacher_blend.cc)
 target_link_libraries(mimic_calib PUBLIC mimic_track mimic_profile mimic_map mimic_base
   Eigen3::Eigen opencv_core opencv_imgproc opencv_video)
-target_link_libraries(mimic_calib PUBLIC mimic_face)
+target_link_libraries(mimic_calib PUBLIC mimic_face mimic_observe)
 
 add_executable(mimic-calibrate mimic_calibrate_main.cc)
 target_link_libraries(mimic-calibrate PRIVATE mimic_calib mimic_capture)

@@ -70,6 +70,7 @@ struct CalibratorOptions {
   TeacherOptions teacher;
   int taught_max_views = 8;       // per part region, views cut included
   float taught_view_distance = 0.12f;  // label distance that earns a new view
+  float taught_pose_view_distance = 0.05f;  // the same for the face's yaw/pitch, radians
   double taught_ridge = 1e-3;     // linear read-out's ridge, per frame
   int taught_min_frames = 20;     // trusted teacher fits needed
   std::string user_name;
@@ -121,6 +122,7 @@ struct CalibrationResult {
   std::array<int, kNumFaceRegions> views{};
   std::vector<UserDrivenView> user_views;  // user-driven only
   std::vector<TeacherFit> taught;           // taught only: per kept frame
+  std::optional<LandmarkTeacher> teacher;   // taught only: with the person's identity
 };
 
 using ProgressFn = std::function<void(int64_t done, int64_t total)>;

@@ -18,6 +18,14 @@ namespace {
 constexpr int kMinSupport = 3;
 constexpr float kSupportRadius = 0.2f;
 
+// What a region's read-out drives: its face controls, and for the full
+// face (which drives none when decoupled) head yaw and pitch, read from
+// how the face's views match.
+std::vector<int> TaughtOutputs(FaceRegion region, Coupling coupling) {
+  if (region == FaceRegion::kFace && coupling == Coupling::kDecoupled) return {kHeadYaw, kHeadPitch};
+  return RegionOutputs(region, coupling);
+}
+
 Eigen::VectorXf Restrict(const MotorVector& y, const std::vector<int>& outputs) {
   Eigen::VectorXf v(static_cast<int>(outputs.size()));
   for (size_t i = 0; i < outputs.size(); ++i) v(static_cast<int>(i)) = y[outputs[i]];
@@ -78,7 +86,7 @@ StatusOr<CalibrationResult> Calibrator::FinishTaught(const MuscleFields& fields,
   const int regions = tracker_->num_regions();
   for (int r = 0; r < regions; ++r) {
     const auto region = static_cast<FaceRegion>(r);
-    const std::vector<int> outputs = RegionOutputs(region, options_.coupling);
+    const std::vector<int> outputs = TaughtOutputs(region, options_.coupling);
     if (outputs.empty() || tracker_->network(region).num_views() == 0) continue;
     std::vector<Eigen::VectorXf> label(kept_.size());
     for (int i : trusted) label[i] = Restrict(result.taught[i].y, outputs);
@@ -99,7 +107,8 @@ StatusOr<CalibrationResult> Calibrator::FinishTaught(const MuscleFields& fields,
     }
     while (tracker_->network(region).num_views() < options_.taught_max_views) {
       int best = -1;
-      float farthest = options_.taught_view_distance;
+      float farthest = region == FaceRegion::kFace ? options_.taught_pose_view_distance
+                                                   : options_.taught_view_distance;
       for (int i : supported) {
         float d = std::numeric_limits<float>::max();
         for (const auto& c : covered) d = std::min(d, (label[i] - c).norm());
@@ -138,7 +147,7 @@ StatusOr<CalibrationResult> Calibrator::FinishTaught(const MuscleFields& fields,
 
   for (int r = 0; r < regions; ++r) {
     const auto region = static_cast<FaceRegion>(r);
-    const std::vector<int> outputs = RegionOutputs(region, options_.coupling);
+    const std::vector<int> outputs = TaughtOutputs(region, options_.coupling);
     const int dim = tracker_->network(region).num_views();
     if (outputs.empty() || dim == 0) continue;
     std::vector<int> rows;
@@ -175,6 +184,7 @@ StatusOr<CalibrationResult> Calibrator::FinishTaught(const MuscleFields& fields,
     result.views[r] = tracker_->network(static_cast<FaceRegion>(r)).num_views();
   }
   MIMIC_RETURN_IF_ERROR(ValidateProfile(result.profile).WithContext("calibration produced"));
+  result.teacher = std::move(teacher);
   return result;
 }
 

@@ -81,6 +81,10 @@ double MaxNeutralActivation(int control) {
   }
 }
 
+bool IsRotation(int control) {
+  return control == kJawOpen || control == kUpperEyelidL || control == kUpperEyelidR;
+}
+
 double Median(std::vector<double>& v) {
   if (v.empty()) return 0;
   const size_t mid = v.size() / 2;
@@ -93,6 +97,7 @@ double Median(std::vector<double>& v) {
 LandmarkTeacher::LandmarkTeacher(LandmarkBasis basis, const TeacherOptions& options)
     : basis_(std::move(basis)), options_(options) {
   identity_.setZero();
+  field_scale_.fill(1.0);
   // The jaw line is the face's silhouette except at the chin: out of the fit.
   for (int k = 0; k < kNumModelLandmarks; ++k) {
     weight_(k) = k <= 16 ? (k >= 6 && k <= 10 ? 0.5 : 0.0) : 1.0;
@@ -130,7 +135,7 @@ TeacherFit LandmarkTeacher::Fit(const Landmarks& observed) const {
   auto posed_shape = [&](const Eigen::VectorXd& act) {
     Points3 p = shape;
     for (int j = 0; j < kNumMuscles; ++j) {
-      if (act(j) != 0) p += act(j) * basis_.field[j];
+      if (act(j) != 0) p += act(j) * field_scale_[j] * basis_.field[j];
     }
     return p;
   };
@@ -139,60 +144,66 @@ TeacherFit LandmarkTeacher::Fit(const Landmarks& observed) const {
     return Eigen::Map<const Eigen::VectorXd>(e.data(), e.size()).eval();
   };
 
-  for (int round = 0; round < options_.rounds; ++round) {
-    // Pose: Gauss-Newton with a forward-difference Jacobian (6 unknowns).
-    const Points3 model = posed_shape(a);
-    for (int it = 0; it < options_.pose_iterations; ++it) {
-      const Eigen::VectorXd e0 = residual(pose, model);
-      Eigen::Matrix<double, Eigen::Dynamic, 6> jac(e0.size(), 6);
-      for (int d = 0; d < 6; ++d) {
-        Pose p = pose;
-        const double h = d >= 4 ? 1e-2 : 1e-5;
-        switch (d) {
-          case 0: p.log_s += h; break;
-          case 1: p.roll += h; break;
-          case 2: p.yaw += h; break;
-          case 3: p.pitch += h; break;
-          default: p.t(d - 4) += h; break;
-        }
-        jac.col(d) = (residual(p, model) - e0) / h;
-      }
-      Eigen::Matrix<double, 6, 6> h = jac.transpose() * jac;
-      h.diagonal() += 1e-9 * h.trace() * Eigen::Matrix<double, 6, 1>::Ones();
-      const Eigen::Matrix<double, 6, 1> step = -h.ldlt().solve(jac.transpose() * e0);
-      if (!step.allFinite()) break;
-      pose.log_s += step(0);
-      pose.roll = std::clamp(pose.roll + step(1), -1.0, 1.0);
-      pose.yaw = std::clamp(pose.yaw + step(2), -0.9, 0.9);
-      pose.pitch = std::clamp(pose.pitch + step(3), -0.9, 0.9);
-      pose.t += step.tail<2>();
-    }
-    // Activations: linear in a for a fixed pose; solved in mm (divided by
-    // the scale) so the ridge does not depend on the image size.
+  // Gauss-Newton on pose and activations together: each step is the
+  // bounded least-squares solution of the linearised problem (the
+  // activations' steps keep them in range, the pose's are free). The
+  // pose's columns are forward differences; the activations' are exact,
+  // the model being linear in them. Residuals are in mm (divided by the
+  // scale) so the damping does not depend on the image size.
+  constexpr int kPose = 6;
+  constexpr int kParams = kPose + kNumMuscles;
+  Eigen::VectorXd plo(kParams), phi(kParams);
+  plo.head<kPose>().setConstant(-1e6);
+  phi.head<kPose>().setConstant(1e6);
+  for (int iteration = 0; iteration < options_.rounds; ++iteration) {
     const double s = std::exp(pose.log_s);
+    const Points3 model = posed_shape(a);
+    const Eigen::VectorXd e0 = residual(pose, model) / s;
+    Eigen::MatrixXd jac(e0.size(), kParams);
+    for (int d = 0; d < kPose; ++d) {
+      Pose p = pose;
+      const double h = d >= 4 ? 1e-2 : 1e-5;
+      switch (d) {
+        case 0: p.log_s += h; break;
+        case 1: p.roll += h; break;
+        case 2: p.yaw += h; break;
+        case 3: p.pitch += h; break;
+        default: p.t(d - 4) += h; break;
+      }
+      jac.col(d) = (residual(p, model) / s - e0) / h;
+    }
     const Eigen::Matrix<double, 2, 3> pr = ProjectedRotation(pose);
-    const Points2 base = (pr * shape).colwise() + pose.t / s;
-    Points2 target = q / s - base;
-    target.array().rowwise() *= sw;
-    Eigen::MatrixXd A(2 * kNumModelLandmarks, kNumMuscles);
     for (int j = 0; j < kNumMuscles; ++j) {
-      Points2 col = pr * basis_.field[j];
+      Points2 col = field_scale_[j] * (pr * basis_.field[j]);
       col.array().rowwise() *= sw;
-      A.col(j) = Eigen::Map<const Eigen::VectorXd>(col.data(), col.size());
+      jac.col(kPose + j) = Eigen::Map<const Eigen::VectorXd>(col.data(), col.size());
+    }
+    for (int j = 0; j < kNumMuscles; ++j) {
+      plo(kPose + j) = lo(j) - a(j);
+      phi(kPose + j) = hi(j) - a(j);
     }
     BoundedLsqOptions lsq;
     lsq.ridge = options_.ridge;
-    StatusOr<BoundedLsqResult> solved =
-        SolveBoundedLsq(A, Eigen::Map<const Eigen::VectorXd>(target.data(), target.size()), lo, hi,
-                        lsq);
-    if (solved.ok()) a = solved->a;
+    // A Gauss-Newton step need not be exact; the next one corrects it.
+    lsq.max_iterations = 300;
+    lsq.tolerance = 1e-6;
+    StatusOr<BoundedLsqResult> solved = SolveBoundedLsq(jac, -e0, plo, phi, lsq);
+    if (!solved.ok() || !solved->a.allFinite()) break;
+    const Eigen::VectorXd& step = solved->a;
+    pose.log_s += step(0);
+    pose.roll = std::clamp(pose.roll + step(1), -1.0, 1.0);
+    pose.yaw = std::clamp(pose.yaw + step(2), -0.9, 0.9);
+    pose.pitch = std::clamp(pose.pitch + step(3), -0.9, 0.9);
+    pose.t += step.segment<2>(4);
+    a = (a + step.tail(kNumMuscles)).cwiseMax(lo).cwiseMin(hi);
+    if (step.norm() < 1e-6) break;
   }
 
   TeacherFit fit;
   for (int j = 0; j < kNumMuscles; ++j) fit.y[j] = static_cast<float>(a(j));
   fit.y[kHeadRoll] = static_cast<float>(pose.roll);
-  fit.y[kHeadYaw] = static_cast<float>(pose.yaw);
-  fit.y[kHeadPitch] = static_cast<float>(pose.pitch);
+  fit.y[kHeadYaw] = static_cast<float>(pose.yaw - usual_yaw_);
+  fit.y[kHeadPitch] = static_cast<float>(pose.pitch - usual_pitch_);
   fit.y = ClampToRange(fit.y);
   fit.scale_px_per_mm = std::exp(pose.log_s);
   fit.translation_px = pose.t;
@@ -207,6 +218,8 @@ TeacherFit LandmarkTeacher::Fit(const Landmarks& observed) const {
 std::vector<TeacherFit> LandmarkTeacher::FitIdentity(
     const std::vector<std::optional<Landmarks>>& frames) {
   identity_.setZero();
+  field_scale_.fill(1.0);
+  usual_yaw_ = usual_pitch_ = 0;
   std::vector<TeacherFit> fits(frames.size());
   for (int round = 0; round <= options_.identity_rounds; ++round) {
     std::array<std::vector<double>, 2 * kNumModelLandmarks> unexplained;
@@ -224,11 +237,13 @@ std::vector<TeacherFit> LandmarkTeacher::FitIdentity(
       Pose pose;
       pose.log_s = std::log(fit.scale_px_per_mm);
       pose.roll = fit.y[kHeadRoll];
-      pose.yaw = fit.y[kHeadYaw];
-      pose.pitch = fit.y[kHeadPitch];
+      pose.yaw = fit.y[kHeadYaw] + usual_yaw_;
+      pose.pitch = fit.y[kHeadPitch] + usual_pitch_;
       pose.t = fit.translation_px;
       Points3 model = basis_.rest + identity_;
-      for (int j = 0; j < kNumMuscles; ++j) model += double(fit.y[j]) * basis_.field[j];
+      for (int j = 0; j < kNumMuscles; ++j) {
+        model += double(fit.y[j]) * field_scale_[j] * basis_.field[j];
+      }
       const Points2 u = Project(pose, model);
       const double c = std::cos(pose.roll), s = std::sin(pose.roll);
       Eigen::Matrix2d reflect;
@@ -242,6 +257,17 @@ std::vector<TeacherFit> LandmarkTeacher::FitIdentity(
     }
     if (round == options_.identity_rounds) break;
     if (unexplained[0].empty()) break;
+    // The person's usual head pose is their straight ahead; the depth of
+    // their features (which δ, in x and y only, cannot hold) shows as a
+    // constant yaw and pitch here too.
+    std::vector<double> yaws, pitches;
+    for (const TeacherFit& fit : fits) {
+      if (!fit.trusted) continue;
+      yaws.push_back(fit.y[kHeadYaw] + usual_yaw_);
+      pitches.push_back(fit.y[kHeadPitch] + usual_pitch_);
+    }
+    usual_yaw_ = Median(yaws);
+    usual_pitch_ = Median(pitches);
     for (int k = 0; k < kNumModelLandmarks; ++k) {
       identity_(0, k) += Median(unexplained[2 * k]);
       identity_(1, k) += Median(unexplained[2 * k + 1]);
@@ -259,7 +285,11 @@ std::vector<TeacherFit> LandmarkTeacher::FitIdentity(
       const size_t at = held.size() / 10;
       std::nth_element(held.begin(), held.begin() + at, held.end());
       const double absorbed = std::min(held[at], MaxNeutralActivation(j));
-      if (absorbed > 0) identity_ += absorbed * basis_.field[j];
+      if (absorbed <= 0) continue;
+      identity_ += absorbed * field_scale_[j] * basis_.field[j];
+      // A rotation (jaw, lids) has an end: fully closed is fully closed for
+      // this person too, so what is left of the range spans the rest of it.
+      if (IsRotation(j)) field_scale_[j] *= 1 - absorbed;
     }
     // Keep only the shape: the similarity part belongs to the pose.
     Points2 rest_xy = basis_.rest.topRows<2>();

@@ -27,14 +27,20 @@
 // a set of frames, δ is the per-landmark median of what the fitted model
 // leaves unexplained, with its similarity part (scale, rotation, shift)
 // removed so it cannot trade off against the pose; fit, re-estimate, three
-// times. Activations are bounded below by 0, so a mouth that is open half
-// the time cannot make "half open" the person's neutral: the frames where
-// it is closed pull the median there.
+// times. Activations are bounded below by 0, and what a control holds in
+// nearly every frame (its 10th percentile, capped: lips never rest apart,
+// lids never rest more than a third closed) is moved into δ, so a person's
+// narrower eyes or wider mouth are not read as an expression. Their usual
+// yaw and pitch (medians) are subtracted from every fit: straight ahead
+// for them is zero. For the jaw and lids, rotations with an end stop, the
+// absorbed share also shortens the field: the person's lid fully closed
+// is activation 1, as it is on the model.
 //
 // Units: pixels (observed), mm (model), radians, activations in [0, 1].
 // Thread-safety: a value after construction; Fit is const.
 #pragma once
 
+#include <array>
 #include <optional>
 #include <vector>
 
@@ -48,8 +54,7 @@
 namespace mimic {
 
 struct TeacherOptions {
-  int rounds = 4;              // pose / activation alternations per frame
-  int pose_iterations = 4;     // Gauss-Newton steps per pose update
+  int rounds = 10;             // Gauss-Newton steps per frame
   int identity_rounds = 3;     // FitIdentity: fit, re-estimate δ
   double ridge = 1e-3;         // bounded LSQ ridge, relative (bounded_lsq.h)
   // A fit whose RMS residual exceeds this fraction of the interocular
@@ -81,12 +86,19 @@ class LandmarkTeacher {
   // δ (x, y, 0) per landmark, mm.
   const Eigen::Matrix<double, 3, kNumModelLandmarks>& identity() const { return identity_; }
   const LandmarkBasis& basis() const { return basis_; }
+  const TeacherOptions& options() const { return options_; }
+  // The person's usual yaw and pitch (radians), subtracted from every fit's.
+  double usual_yaw() const { return usual_yaw_; }
+  double usual_pitch() const { return usual_pitch_; }
 
  private:
   LandmarkBasis basis_;
   TeacherOptions options_;
   Eigen::Matrix<double, 3, kNumModelLandmarks> identity_;
   Eigen::Matrix<double, 1, kNumModelLandmarks> weight_;
+  double usual_yaw_ = 0, usual_pitch_ = 0;
+  // Per control, the share of its field this person's range spans.
+  std::array<double, kNumMuscles> field_scale_{};
 };
 
 }  // namespace mimic

@@ -45,8 +45,12 @@ std::vector<int> RegionOutputs(FaceRegion region, Coupling coupling) {
   return out;
 }
 
+bool IsInterpolatedControl(int control) {
+  return (control >= 0 && control < kNumMuscles) || control == kHeadYaw || control == kHeadPitch;
+}
+
 StatusOr<Mapper> Mapper::Create(Coupling coupling, std::vector<RegionInterpolator> regions) {
-  std::array<bool, kNumMuscles> driven{};
+  std::array<bool, kNumControls> driven{};
   std::array<bool, kNumFaceRegions> seen{};
   for (const auto& r : regions) {
     const int ri = static_cast<int>(r.region);
@@ -65,10 +69,10 @@ StatusOr<Mapper> Mapper::Create(Coupling coupling, std::vector<RegionInterpolato
                              std::to_string(r.rbf.output_dim()));
     }
     for (int o : r.outputs) {
-      if (o < 0 || o >= kNumMuscles) {
+      if (!IsInterpolatedControl(o)) {
         return InvalidArgument("mapper: output index " + std::to_string(o) + " of " + name +
                                " is not a face control (0.." + std::to_string(kNumMuscles - 1) +
-                               ")");
+                               ") or head yaw/pitch");
       }
       if (driven[o]) {
         return InvalidArgument("mapper: control " + std::string(Info(o).name) +
@@ -111,7 +115,7 @@ Status Mapper::Map(const PerceptualState& state, MotorVector* y) const {
 Status Mapper::MapScores(const std::array<Eigen::VectorXf, kNumFaceRegions>& scores,
                          MotorVector* y) const {
   MotorVector out = NeutralMotorVector();
-  std::array<float, kNumMuscles> buf;
+  std::array<float, kNumControls> buf;
   for (const auto& r : regions_) {
     const Eigen::VectorXf& x = scores[static_cast<int>(r.region)];
     if (x.size() == 0) continue;

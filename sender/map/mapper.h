@@ -18,7 +18,7 @@
 // (PerceptualState::face, pixels) converted to the motor vector's units
 // (tx, ty fractions of the image size from its centre; scale relative to the
 // calibrated face; roll radians clockwise); yaw and pitch are not estimated
-// and stay neutral. Every output goes through ClampToRange, so Y is always
+// and stay neutral unless an interpolator drives them. Every output goes through ClampToRange, so Y is always
 // finite and within range. Controls no interpolator drives stay neutral.
 //
 // Units: X unitless scores in [-1, 1]; Y activations in [0, 1].
@@ -47,6 +47,11 @@ const char* CouplingName(Coupling coupling);
 // The controls a region's interpolator drives under `coupling`, ascending.
 std::vector<int> RegionOutputs(FaceRegion region, Coupling coupling);
 
+// Whether an interpolator may drive `control`: a face control, or head yaw
+// or pitch, which the tracker's face transform does not measure (a
+// landmark-taught profile reads them from the full-face views' scores).
+bool IsInterpolatedControl(int control);
+
 // Head pose controls from the tracker's face transform: writes kHeadTx..
 // kHeadRoll of *y (tx, ty relative to the image centre as fractions of the
 // image size; zero when the image size is unknown).
@@ -65,7 +70,7 @@ class Mapper {
   Mapper() = default;
 
   // Validates: every interpolator fitted, outputs.size() == output_dim,
-  // indices < kNumMuscles, no control driven twice, at most one
+  // every output IsInterpolatedControl, no control driven twice, at most one
   // interpolator per region; under kFullFace only FaceRegion::kFace.
   static StatusOr<Mapper> Create(Coupling coupling, std::vector<RegionInterpolator> regions);
 

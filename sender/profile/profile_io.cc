@@ -54,11 +54,11 @@ Status ValidateInterpolator(const profile::Interpolator& in, int num_views,
   if (m == 0 || m > kNumMuscles) {
     return Corrupt(w + std::to_string(m) + " outputs, expected 1.." + std::to_string(kNumMuscles));
   }
-  std::array<bool, kNumMuscles> seen{};
+  std::array<bool, kNumControls> seen{};
   for (uint32_t o : in.outputs()) {
-    if (o >= static_cast<uint32_t>(kNumMuscles)) {
+    if (o >= static_cast<uint32_t>(kNumControls) || !IsInterpolatedControl(static_cast<int>(o))) {
       return Corrupt(w + "output index " + std::to_string(o) + " is not a face control (< " +
-                     std::to_string(kNumMuscles) + ")");
+                     std::to_string(kNumMuscles) + ") or head yaw/pitch");
     }
     if (seen[o]) return Corrupt(w + "output " + std::to_string(o) + " listed twice");
     seen[o] = true;
@@ -200,7 +200,7 @@ Status ValidateProfile(const profile::Profile& p) {
                    std::to_string(kProfileMaxRegions));
   }
   std::array<bool, kNumFaceRegions> seen{};
-  std::array<bool, kNumMuscles> driven{};
+  std::array<bool, kNumControls> driven{};
   for (int i = 0; i < p.regions_size(); ++i) {
     const auto& r = p.regions(i);
     auto region = FromRegionKind(r.kind());

@@ -8,3 +8,4 @@ target_link_libraries(mimic-closed-loop-report PRIVATE mimic_calib mimic_synthet
 set_target_properties(mimic-closed-loop-report PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 mimic_add_test(actor_closed_loop_test SOURCES actor_closed_loop_test.cc LIBS mimic_calib mimic_synthetic_actor LABELS gl XVFB)
 mimic_add_test(actor_user_driven_test SOURCES actor_user_driven_test.cc LIBS mimic_calib mimic_synthetic_actor LABELS gl XVFB)
+mimic_add_test(landmark_teacher_test SOURCES landmark_teacher_test.cc LIBS mimic_calib)

@@ -154,3 +154,35 @@ TEST(MapperTest, LostFaceLeavesTheOutputUntouched) {
 
 }  // namespace
 }  // namespace mimic
+
+namespace mimic {
+namespace {
+
+// The full face's views read head yaw and pitch (what the tracker's face
+// transform cannot measure); roll and position stay the tracker's.
+TEST(MapperTest, TheFullFaceMayDriveHeadYawAndPitchButNotTheTrackedPose) {
+  RowMatrixXf x(2, 2), y(2, 2);
+  x << 1.0f, 0.5f, 0.5f, 1.0f;  // a frontal view and a turned one
+  y << 0.0f, 0.0f, 0.3f, -0.1f;  // (yaw, pitch)
+  RegionInterpolator face;
+  face.region = FaceRegion::kFace;
+  face.outputs = {kHeadYaw, kHeadPitch};
+  face.rbf = *Rbf::Fit(x, y);
+  auto mapper = Mapper::Create(Coupling::kDecoupled, {face});
+  ASSERT_TRUE(mapper.ok()) << mapper.status().ToString();
+  PerceptualState in;
+  in.x[static_cast<int>(FaceRegion::kFace)] = Vec({0.5f, 1.0f});
+  in.face_found = true;
+  in.face = {160.0f, 120.0f, 1.0f, 0.05f};
+  MotorVector out;
+  ASSERT_TRUE(mapper->Map(in, &out).ok());
+  EXPECT_NEAR(out[kHeadYaw], 0.3f, 1e-5f);
+  EXPECT_NEAR(out[kHeadPitch], -0.1f, 1e-5f);
+  EXPECT_FLOAT_EQ(out[kHeadRoll], 0.05f);
+
+  face.outputs = {kHeadRoll, kHeadPitch};
+  EXPECT_FALSE(Mapper::Create(Coupling::kDecoupled, {face}).ok());
+}
+
+}  // namespace
+}  // namespace mimic
