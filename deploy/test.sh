@@ -2,7 +2,7 @@
 # Builds Mimic and runs every test: README command two.
 #   deploy/test.sh              Release build in build/, all tests
 #   deploy/test.sh --sanitize   ASan+UBSan build in build-asan/, the library tests
-#                               (unit, net, fuzz-replay: not gl, not apps)
+#                               of the input-parsing code (not gl, apps, pictures)
 #   deploy/test.sh --tsan       ThreadSanitizer build in build-tsan/, the net tests
 #   deploy/test.sh -L LABEL     only tests with that CTest label (unit, gl, net, apps)
 # Installs missing Debian packages first (deploy/install-deps.sh). GL tests
@@ -45,13 +45,33 @@ if [ $tsan -eq 1 ] || { [ $asan -eq 1 ] && [ ${#ctest_args[@]} -eq 0 ]; }; then
   #  - TSan: the net tests, the threaded code (sender, receiver and relay io
   #    threads against the main thread). The apps-level net tests (scripts
   #    driving whole programs, GL included) stay out.
-  #  - ASan+UBSan: every library test that is not GL or a whole program —
-  #    codec, transport, sessions, playout, the receiver's loop, tracking,
-  #    calibration, profiles, the fuzz corpora replayed. The GL and apps
-  #    tests ran under ASan with leak detection off (llvmpipe's JIT leaks
-  #    cannot be suppressed) and never reported an error (docs/robustness.md,
-  #    CI); they cost most of the pass's build and run time.
-  if [ $tsan -eq 1 ]; then ctest_args=(-L net -LE apps); else ctest_args=(-LE 'gl|apps'); fi
+  #  - ASan+UBSan: the library tests of the code that parses input or
+  #    indexes memory by it — base, codec, transport and sessions, profiles,
+  #    playout, the receiver's loop, capture, tracking, calibration, the
+  #    face's mesh and physics, the observer, the fuzz corpora replayed. Not
+  #    the GL and apps tests (they ran under ASan with leak detection off,
+  #    as llvmpipe's JIT leaks cannot be suppressed, and never reported an
+  #    error: docs/robustness.md), nor the picture and report code's tests
+  #    (render, viz, bitrate, the calibration screen, the video writer),
+  #    whose libraries only this would build under ASan.
+  if [ $tsan -eq 1 ]; then
+    ctest_args=(-L net -LE apps)
+  else
+    ctest_args=(-LE 'gl|apps')
+    skip=$(cd "$build_dir" && ctest --show-only=json-v1 | python3 -c '
+import json, os, sys
+root = os.getcwd()
+skip = ("tests/common/render", "tests/sender/viz", "tests/sender/bitrate",
+        "tests/sender/apps", "tests/receiver/output")
+names = []
+for t in json.load(sys.stdin)["tests"]:
+    props = {p["name"]: p["value"] for p in t.get("properties", [])}
+    where = os.path.relpath(props.get("WORKING_DIRECTORY", root), root)
+    if where.startswith(skip):
+        names.append(t["name"])
+print("^(" + "|".join(names) + ")$" if names else "")')
+    [ -n "$skip" ] && ctest_args+=(-E "$skip")
+  fi
   mapfile -t tests < <(cd "$build_dir" && ctest -N "${ctest_args[@]}" | sed -n 's/^ *Test *#[0-9]*: *//p')
   mapfile -t known < <(cmake --build "$build_dir" --target help | sed -n 's/^\.\.\. \([^ ]*\).*/\1/p')
   targets=()
