@@ -25,6 +25,7 @@ void JitterBuffer::Reset() {
   lost_next_ = 0;
   base_us_ = 0;
   delay_us_ = config_.initial_delay_us;
+  frame_interval_us_ = 0;
 }
 
 int64_t JitterBuffer::Unwrap(uint32_t frame) const {
@@ -121,6 +122,7 @@ void JitterBuffer::Push(EncodedBundle bundle, Micros arrival_us) {
     return;
   }
   UpdateTiming(transit, arrival_us);
+  frame_interval_us_ = bundle.frame_interval_us;
   counters_.frames_received += bundle.frame_count;
   pending_.emplace(first, Entry{std::move(bundle), arrival_us});
 }

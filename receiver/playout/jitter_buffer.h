@@ -16,11 +16,20 @@
 // back. Compare RFC 3550 §6.4.1 (interarrival jitter), which averages |ΔD|;
 // a percentile of the transit spread is what a playout deadline needs.
 //
+// play(t) is the deadline for the frame captured at t to be here. A smooth
+// playout that interpolates needs the frame after its cursor, so its
+// cursor runs one frame interval behind it: cursor = now − offset −
+// frame_interval (PlayoutPipeline). Without that interval the cursor
+// overtakes the newest frame for part of every interval whenever the
+// allowance is below one interval (20 ms vs 41.7 ms at 24 fps), and a
+// lossless stream is concealed instead of shown.
+//
 // Bundles are released strictly in frame order, as soon as the next
 // expected frame is at the head; a gap is declared lost (frames counted)
-// when the playout time of its first missing frame has passed, and the
-// next released bundle is flagged `after_gap` so the decoder path can
-// resynchronise at an intra frame.
+// when the playout time of its first missing frame has passed (the moment
+// the smooth cursor reaches the frame before it and would interpolate
+// towards it), and the next released bundle is flagged `after_gap` so the
+// decoder path can resynchronise at an intra frame.
 //
 // Each frame is counted once: received (in time), lost (never arrived),
 // late (arrived after its gap was given up) or duplicate. A bundle that
@@ -77,6 +86,9 @@ class JitterBuffer {
   Micros delay_us() const { return delay_us_; }
   // The fastest recent transit (capture → arrival, incl. the clock offset).
   Micros base_us() const { return base_us_; }
+  // The nominal spacing of the stream's frames (of the newest bundle
+  // taken in), 0 before the first.
+  Micros frame_interval_us() const { return frame_interval_us_; }
   bool has_timing() const { return history_count_ > 0; }
   size_t size() const { return pending_.size(); }
   const Counters& counters() const { return counters_; }
@@ -104,6 +116,7 @@ class JitterBuffer {
   Micros base_us_ = 0;
   Micros delay_us_;
   Micros last_update_us_ = 0;
+  Micros frame_interval_us_ = 0;
   std::array<int64_t, kHistory> released_{};  // first frames released (or late) recently
   size_t released_next_ = 0;
   size_t released_count_ = 0;

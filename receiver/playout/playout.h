@@ -21,10 +21,13 @@
 //           wherever it was, over ease_us.
 //
 // Two modes (PlayoutConfig::mode):
-//   kSmooth  the above: the cursor runs one jitter allowance behind, and
-//            the face moves smoothly between frames. The latency is the
-//            transit + the allowance + up to one frame interval (frame b
-//            must have arrived to interpolate towards it).
+//   kSmooth  the above: the cursor runs one jitter allowance and one frame
+//            interval behind the transit base (the caller passes offset =
+//            JitterBuffer::offset_us() + frame_interval_us()), and the
+//            face moves smoothly between frames. The latency is the
+//            transit + the allowance + one frame interval: frame b must
+//            have arrived to interpolate towards it, and it is due up to
+//            one interval after the cursor's frame a.
 //   kLatest  for calls: the newest frame is shown as soon as it is here
 //            (no interpolation), so the latency is the transit alone; the
 //            caller passes offset = the transit base (JitterBuffer::base_us)
@@ -87,8 +90,9 @@ class Playout {
   // Frames must come in increasing capture time (the JitterBuffer's order);
   // an older one is ignored.
   void Push(const MotorFrame& frame);
-  // `offset_us` = JitterBuffer::offset_us() (play time − capture time) in
-  // kSmooth, JitterBuffer::base_us() in kLatest.
+  // `offset_us` = JitterBuffer::offset_us() + frame_interval_us() (play
+  // time − capture time, plus the wait for frame b) in kSmooth,
+  // JitterBuffer::base_us() in kLatest.
   RenderedFrame Render(Micros now, Micros offset_us);
   PlayoutMode mode() const { return config_.mode; }
   // The session ended: ease to neutral and forget the frames.

@@ -63,8 +63,10 @@ RenderedFrame PlayoutPipeline::Render(Micros now) {
   std::lock_guard<std::mutex> lock(mu_);
   DrainLocked(now);
   // kLatest shows each frame on arrival: only the transit base, no allowance.
-  return playout_.Render(now, playout_.mode() == PlayoutMode::kLatest ? jitter_.base_us()
-                                                                      : jitter_.offset_us());
+  if (playout_.mode() == PlayoutMode::kLatest) return playout_.Render(now, jitter_.base_us());
+  // kSmooth interpolates towards the frame after the cursor, due up to one
+  // frame interval after the cursor's own (jitter_buffer.h).
+  return playout_.Render(now, jitter_.offset_us() + jitter_.frame_interval_us());
 }
 
 Counters PlayoutPipeline::counters() const {

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "common/codec/motor_codec.h"
 #include "common/transport/receiver_session.h"
 #include "common/transport/sender_session.h"
@@ -97,6 +99,71 @@ TEST(PlayoutPipelineTest, CorruptPayloadIsSkippedAndCounted) {
   pipe.Render(300'000);
   EXPECT_EQ(pipe.counters().frames_undecodable, 3u);
   EXPECT_GT(pipe.buffered_frames(), 0u);  // the good bundle decoded
+}
+
+// The live path of mimic-send → mimic-recv --out-video: one frame a packet
+// at 24 fps (franck.mp4), a loopback transit of 1-4 ms, and the render
+// clock ticking at the same 24 fps in some fixed phase to the frames. Once
+// the jitter allowance has shrunk to its floor (20 ms, less than a frame
+// interval), the smooth playout must still have the frame after its cursor
+// to interpolate towards: every render plays the stream, none conceals,
+// and the face shows the stream's value at the cursor. (It used to run
+// past the newest frame for part of every interval; the concealment clock
+// carried over the brief plays between, so the face eased to neutral and
+// stayed there for seconds while every frame arrived.)
+TEST(PlayoutPipelineTest, ALiveStreamAtTheRenderRateIsFollowedOnceTheAllowanceHasShrunk) {
+  constexpr uint32_t kInterval24 = 41'666;  // mimic-send's 1e6 / 24
+  constexpr Micros kRenderPeriod = 41'666;  // RenderClock at --fps 24
+  constexpr Micros kT0 = 5'000'000;
+  constexpr uint32_t kFrames = 24 * 60;
+  auto jaw = [](double t_us) { return 0.5 + 0.4 * std::sin(2 * M_PI * 0.7 * t_us / 1e6); };
+  for (Micros phase = 0; phase < kRenderPeriod; phase += 5'000) {
+    PlayoutPipeline pipe(std::make_unique<testing::RawDecoder>());
+    uint32_t next_frame = 0;
+    Micros next_render = kT0 + phase;
+    auto capture = [&](uint32_t n) { return kT0 + static_cast<Micros>(n) * kInterval24; };
+    auto arrival = [&](uint32_t n) { return capture(n) + 1'000 + (n * 7'919) % 3'000; };
+    int renders = 0, concealed = 0;
+    double max_error = 0;
+    Micros last_new = -1, max_wait = 0;
+    uint32_t last_b = 0;
+    while (next_frame < kFrames) {
+      if (arrival(next_frame) <= next_render) {
+        MotorFrame f;
+        f.frame_number = next_frame;
+        f.capture_time_us = capture(next_frame);
+        f.motor[kJawOpen] = static_cast<float>(jaw(static_cast<double>(f.capture_time_us)));
+        pipe.PushBundle(testing::RawEncode({f}, kInterval24, next_frame % 30 == 0),
+                        arrival(next_frame));
+        ++next_frame;
+        continue;
+      }
+      const Micros now = next_render;
+      next_render += kRenderPeriod;
+      const RenderedFrame r = pipe.Render(now);
+      if (now < kT0 + 30'000'000) continue;  // the allowance shrinks from 60 to 20 ms
+      ++renders;
+      if (r.state != PlayoutState::kPlaying) {
+        ++concealed;
+        continue;
+      }
+      // Linear interpolation of a 0.7 Hz sine between frames 41.7 ms apart.
+      max_error = std::max(max_error, std::fabs(r.motor[kJawOpen] -
+                                                jaw(static_cast<double>(r.cursor_us))));
+      if (last_new < 0 || r.frame_b != last_b) {
+        if (last_new >= 0) max_wait = std::max(max_wait, now - last_new);
+        last_new = now;
+        last_b = r.frame_b;
+      }
+    }
+    SCOPED_TRACE(::testing::Message() << "render phase " << phase / 1000 << " ms");
+    EXPECT_EQ(pipe.playout_delay_us(), 20'000);
+    EXPECT_EQ(pipe.counters().frames_lost, 0u);
+    EXPECT_GT(renders, 24 * 25);
+    EXPECT_EQ(concealed, 0);
+    EXPECT_LT(max_error, 0.01);
+    EXPECT_LE(max_wait, 2 * kRenderPeriod);
+  }
 }
 
 // A receiver whose session opens 387 ms into a stream joins it mid-way
