@@ -111,7 +111,8 @@ for clip in "${clips[@]}"; do
     video_start=$(python3 -c "import json,sys; f=json.load(open(sys.argv[1])).get('video_start_frame', 0); print(f'{max(f, 0) / float(sys.argv[2]):.4f}')" "$dir/receiver.json" "$fps")
     "$bin/mimic-fidelity" --sender "$dir/send.csv" --observed-input "$dir/observed_input.csv" \
       --observed-output "$dir/observed_output.csv" --output-start "$video_start" \
-      --prefix "$group.$name" --json "$dir/fidelity.json" >"$dir/fidelity.log" 2>&1 ||
+      --prefix "$group.$name" --json "$dir/fidelity.json" --plot "$dir/fidelity.png" \
+      --plot-title "$name: label-free calibration on the first ${calib} s${send_args[*]:+, ${send_args[*]}}" >"$dir/fidelity.log" 2>&1 ||
       status="mimic-fidelity failed: $(tail -1 "$dir/fidelity.log")"
   fi
   took=$(($(date +%s) - start))

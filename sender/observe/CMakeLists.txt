@@ -4,5 +4,5 @@
 add_library(mimic_observe STATIC observation.cc fidelity.cc landmark_detector.cc csv_table.cc
   video_observer.cc fidelity_report.cc)
 target_include_directories(mimic_observe PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(mimic_observe PUBLIC mimic_base Eigen3::Eigen opencv_core
+target_link_libraries(mimic_observe PUBLIC mimic_base mimic_viz Eigen3::Eigen opencv_core
   PRIVATE dlib::dlib mimic_capture opencv_imgproc nlohmann_json::nlohmann_json)

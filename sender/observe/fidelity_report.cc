@@ -206,4 +206,71 @@ Status WriteFidelityJson(const std::string& path, const std::string& prefix,
   return WriteFileAtomic(path, rows.dump(1) + "\n");
 }
 
+StatusOr<std::vector<FidelityTrace>> FidelityTraces(const CsvTable& sender,
+                                                    const CsvTable& input) {
+  struct Pair {
+    const char* title;
+    std::vector<std::string> mimic;     // averaged
+    std::vector<std::string> observer;  // averaged
+    double observer_sign;
+  };
+  const std::vector<Pair> pairs = {
+      {"jaw_open vs mouth opening", {"jaw_open"}, {"mouth_open"}, 1},
+      {"mean zygomatic major vs mouth width", {"zygomatic_major_l", "zygomatic_major_r"},
+       {"mouth_width"}, 1},
+      {"mean upper lid vs eye closure (-EAR)", {"upper_eyelid_l", "upper_eyelid_r"},
+       {"ear_l", "ear_r"}, -1},
+      {"mean frontalis vs brow raise",
+       {"frontalis_inner_l", "frontalis_inner_r", "frontalis_outer_l", "frontalis_outer_r"},
+       {"brow_l", "brow_r"}, 1},
+      {"head_roll vs eye-line roll", {"head_roll"}, {"roll"}, 1},
+      {"head_yaw vs nose-offset yaw", {"head_yaw"}, {"yaw"}, 1},
+  };
+  MIMIC_ASSIGN_OR_RETURN(const std::vector<double>* sender_frame, sender.Require("frame"));
+  MIMIC_ASSIGN_OR_RETURN(const std::vector<double>* input_frame, input.Require("frame"));
+  MIMIC_ASSIGN_OR_RETURN(const std::vector<double>* input_time, input.Require("time_s"));
+  MIMIC_ASSIGN_OR_RETURN(const std::vector<double>* found, input.Require("found"));
+  std::vector<std::ptrdiff_t> row_of;  // sender row per input frame index
+  for (size_t i = 0; i < sender_frame->size(); ++i) {
+    const double f = (*sender_frame)[i];
+    if (!(f >= 0)) continue;
+    const auto k = static_cast<size_t>(f);
+    if (k >= row_of.size()) row_of.resize(k + 1, -1);
+    row_of[k] = static_cast<std::ptrdiff_t>(i);
+  }
+  std::vector<FidelityTrace> traces;
+  for (const Pair& p : pairs) {
+    std::vector<const std::vector<double>*> m, o;
+    for (const auto& c : p.mimic) {
+      MIMIC_ASSIGN_OR_RETURN(const std::vector<double>* col, sender.Require(c));
+      m.push_back(col);
+    }
+    for (const auto& c : p.observer) {
+      MIMIC_ASSIGN_OR_RETURN(const std::vector<double>* col, input.Require(c));
+      o.push_back(col);
+    }
+    FidelityTrace t;
+    t.name = p.title;
+    for (size_t i = 0; i < input_frame->size(); ++i) {
+      const double f = (*input_frame)[i];
+      const std::ptrdiff_t row =
+          f >= 0 && static_cast<size_t>(f) < row_of.size() ? row_of[static_cast<size_t>(f)] : -1;
+      t.time_s.push_back((*input_time)[i]);
+      double mv = NAN, ov = NAN;
+      if (row >= 0) {
+        mv = 0;
+        for (const auto* col : m) mv += (*col)[static_cast<size_t>(row)] / m.size();
+      }
+      if ((*found)[i] > 0) {
+        ov = 0;
+        for (const auto* col : o) ov += p.observer_sign * (*col)[i] / o.size();
+      }
+      t.mimic.push_back(mv);
+      t.observer.push_back(ov);
+    }
+    traces.push_back(std::move(t));
+  }
+  return traces;
+}
+
 }  // namespace mimic

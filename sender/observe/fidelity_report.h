@@ -34,6 +34,7 @@
 
 #include "common/base/status.h"
 #include "sender/observe/csv_table.h"
+#include "sender/viz/fidelity_plot.h"
 
 namespace mimic {
 
@@ -61,6 +62,10 @@ StatusOr<std::vector<FidelityMeasure>> ComputeFidelity(const CsvTable& sender,
                                                        const CsvTable& input,
                                                        const CsvTable* output,
                                                        const FidelityOptions& options = {});
+
+// The sender-side pairs over time, joined by frame index (the picture of
+// the sender_*_corr measures): jaw, smile, lids, brows, roll, yaw.
+StatusOr<std::vector<FidelityTrace>> FidelityTraces(const CsvTable& sender, const CsvTable& input);
 
 // {"name": prefix + "." + measure, "value", "unit", "note"} rows, a JSON
 // list (the bench.d part format), written atomically.

@@ -9,9 +9,12 @@
 
 #include "common/base/flags.h"
 #include "sender/observe/fidelity_report.h"
+#include "sender/viz/fidelity_plot.h"
+#include "sender/viz/line_chart.h"
 
 int main(int argc, char** argv) {
   std::string sender_csv, input_csv, output_csv, json, prefix = "fidelity";
+  std::string plot, plot_title = "Mimic's activations against the landmark observer";
   mimic::FidelityOptions options;
   bool version = false;
   mimic::Flags flags(
@@ -27,6 +30,9 @@ int main(int argc, char** argv) {
   flags.AddString("observed-output", &output_csv,
                   "mimic-observe CSV of the receiver's rendered video", "FILE");
   flags.AddString("json", &json, "write the rows here (atomically)", "FILE");
+  flags.AddString("plot", &plot, "also draw Mimic's activations against the observer's "
+                  "signals over time (PNG)", "FILE");
+  flags.AddString("plot-title", &plot_title, "the plot's title", "TEXT");
   flags.AddString("prefix", &prefix, "row name prefix, e.g. fidelity.franck", "TEXT");
   flags.AddDouble("max-lag", &options.max_lag_s, "largest end-to-end lag searched", "S");
   flags.AddDouble("output-start", &options.output_start_s,
@@ -59,6 +65,10 @@ int main(int argc, char** argv) {
                   m.unit.c_str(), m.note.c_str());
     }
     if (!json.empty()) MIMIC_RETURN_IF_ERROR(mimic::WriteFidelityJson(json, prefix, measures));
+    if (!plot.empty()) {
+      MIMIC_ASSIGN_OR_RETURN(const auto traces, mimic::FidelityTraces(sender, input));
+      MIMIC_RETURN_IF_ERROR(mimic::WritePng(plot, mimic::DrawFidelityPlot(traces, plot_title)));
+    }
     return mimic::kExitOk;
   });
 }

@@ -78,7 +78,8 @@ else
     fail "late face: the CSV is not as expected"
 fi
 
-# b. The face leaves for 2 s and comes back.
+# b. The face leaves for 2 s and comes back. After it the face moves again
+# (franck blinks at 9.2-10.6 s and smiles; he barely opens his mouth).
 timeout 60 "$send" --input "$tmp/leaves.mp4" --csv "$tmp/leaves.csv" --no-realtime \
   >"$tmp/leaves.out" 2>"$tmp/leaves.err"
 rc=$?
@@ -93,7 +94,7 @@ else
     "frac(at(6.3, 8)) == 0" \
     "all(r['jaw_open'] == 0 and lids(r) == 0 and r['head_tx'] == 0 for r in at(7, 8))" \
     "frac(at(9.5, 16)) >= 0.9" \
-    "moves([r for r in at(9.5, 16) if usable(r)], lambda r: r['jaw_open']) >= 0.1" ||
+    "max(moves([r for r in at(9.5, 16) if usable(r)], f) for f in (lambda r: r['jaw_open'], lids, lambda r: r['zygomatic_major_l'])) >= 0.1" ||
     fail "face leaves: the CSV is not as expected"
 fi
 
