@@ -15,6 +15,10 @@ constexpr float kBrowAboveEye = 0.14f;
 // Clustering cuts a view only while something face-like is still matched:
 // a window over the background must not become a view.
 constexpr float kLearnMinFaceScore = 0.3f;
+// A face is clear of the image's edges while its window grown by this
+// factor (twice the 15 % face search radius a frame may move) fits; only
+// then is a smaller scale trusted as the face's size (inside_scale_).
+constexpr float kInsideMargin = 1.3f;
 
 int OddAtLeast5(float v) {
   int n = std::max(5, static_cast<int>(std::lround(v)));
@@ -307,9 +311,14 @@ StatusOr<PerceptualState> Tracker::Process(const Frame& frame) {
     NetworkResult res = net.Search(pyramid_, at, radius);
     if (r == kFace) {
       RegionTransform full = res.transform;
-      full.scale = prior.scale;
+      full.scale = std::max(res.transform.scale, inside_scale_);
       face_in_image = !res.valid || WindowInImage(full, face_window_, frame.grey.size());
       face_usable = res.valid && face_in_image && res.best_score >= kLearnMinFaceScore;
+      RegionTransform margin = res.transform;
+      margin.scale *= kInsideMargin;
+      if (res.valid && WindowInImage(margin, face_window_, frame.grey.size())) {
+        inside_scale_ = res.transform.scale;
+      }
     }
     if (options_.learn && face_usable && res.valid && have_last_[r] &&
         res.best_score < options_.theta && net.num_views() < options_.max_views) {

@@ -14,13 +14,16 @@
 //     lost_frames frames in a row drops face_found and re-runs the locator
 //     on each following frame until the face is back;
 //   - face at the image's edge: when the face window, at the size the face
-//     had in the previous frame, reaches outside the image where the face
-//     is found, the frame counts as a bad one towards face-lost, cuts no
-//     view and reports confidence 0. Units that do not fit the image score
-//     -1, so without this the scale climb shrinks the window until it
-//     fits over what is left of a face leaving the picture, and clustering
-//     cuts views of half a face and background (franck.mp4 panned out of
-//     the frame: nine such full-face views in 15 frames);
+//     had when last found clear of the edges (its window grown by 30 %
+//     inside the image; or the found size, if larger), reaches outside the
+//     image where the face is found, the frame counts as a bad one towards
+//     face-lost, cuts no view and reports confidence 0. Units that do not
+//     fit the image score -1, so without this the scale climb shrinks the
+//     window until it fits over what is left of a face leaving the
+//     picture, and clustering cuts views of half a face and background
+//     (franck.mp4 panned out of the frame: nine such full-face views in 15
+//     frames); comparing with the previous frame's size only is not
+//     enough, as the window then shrinks one step a frame;
 //   - view clustering (when learning, paper §3): for each region, if no
 //     view scores >= theta, a new view is cut from this frame at the place
 //     where the region's best view was found in the previous frame, with
@@ -190,6 +193,11 @@ class Tracker {
   bool localized_once_ = false;  // the manual ROI applies to the first localisation only
   bool tracking_ = false;  // a face transform to search around exists
   int low_score_run_ = 0;
+  // The face's scale when last found clear of the image's edges: near an
+  // edge the found scale may only shrink because a larger window no longer
+  // fits, and the locator's box around a face coming back into the picture
+  // may be only what is in view (kept across losses for that reason).
+  float inside_scale_ = 1.0f;
   cv::Size face_window_;
   std::array<RegionTransform, kNumFaceRegions> last_;  // previous frame's winners
   std::array<bool, kNumFaceRegions> have_last_{};

@@ -56,51 +56,73 @@ TEST(CalibratorTest, FramesBeforeTheFirstFaceAreCountedAndNotKept) {
   EXPECT_EQ(calibrator.kept().front().view_count[0], 1);
 }
 
-// The face slides out of the picture to the left and stays out (the
-// picture moves, and flat noise comes in from the right). While its window
+// The still actor's frame moved by (dx, dy) whole pixels, flat noise where
+// nothing of it lands.
+Frame Shifted(const Frame& still, int dx, int dy, cv::RNG& rng) {
+  Frame f = NoiseFrame(still.index, rng);
+  const int w = still.grey.cols, h = still.grey.rows;
+  const cv::Rect from(std::max(0, -dx), std::max(0, -dy), w - std::abs(dx), h - std::abs(dy));
+  if (from.width > 0 && from.height > 0) {
+    still.grey(from).copyTo(f.grey(from + cv::Point(dx, dy)));
+  }
+  return f;
+}
+
+struct Leaving {
+  const char* name;
+  int dx, dy;  // pixels a frame
+};
+
+class FaceLeavingTest : public ::testing::TestWithParam<Leaving> {};
+
+// The face slides out of the picture and stays out. While its window
 // reaches past the edge the tracker matches what is left of it; none of
 // those frames may become a calibration frame or cut a view (the full face
 // used to gather views of half a face and the background, shrinking its
-// window to fit), and the face is lost soon after.
-TEST(CalibratorTest, FaceLeavingThePictureCutsNoViewsAndIsNotKept) {
+// window to fit, one lattice step a frame when it leaves slowly), and the
+// face is lost soon after.
+TEST_P(FaceLeavingTest, CutsNoViewsAndIsNotKept) {
+  const Leaving leaving = GetParam();
   auto actor = MakeActor([](int64_t) { return Neutral(); }, 1);
   ASSERT_NE(actor, nullptr);
   auto created = Calibrator::Create(CalibratorOptions{});
   ASSERT_TRUE(created.ok()) << created.status().ToString();
   Calibrator& calibrator = **created;
-  constexpr int kStepPx = 8;  // per frame
-  constexpr int kStill = 10, kSteps = 40;  // then from the centre to well past the left edge
+  constexpr int kStill = 10, kSteps = 80;
   cv::RNG rng(4);
-  int64_t index = 0;
-  int last_found = -1;
+  int last_found = -1, first_outside = -1;
+  const cv::Size image(320, 240);
   for (int i = 0; i < kStill + kSteps; ++i) {
     ActorState s = Neutral();
     s.noise_sigma = 2.0f;
-    const Frame still = actor->Render(s, index);
-    Frame f = NoiseFrame(index++, rng);
-    const int shift = kStepPx * std::max(0, i - kStill);
-    if (shift < f.grey.cols) {
-      still.grey.colRange(shift, still.grey.cols).copyTo(f.grey.colRange(0, f.grey.cols - shift));
-    }
+    const int k = std::max(0, i - kStill);
+    const Frame f = Shifted(actor->Render(s, i), leaving.dx * k, leaving.dy * k, rng);
     ASSERT_TRUE(calibrator.AddFrame(f, -1, true).ok());
     if (calibrator.last_state().face_found) last_found = i;
+    if (first_outside < 0 && calibrator.tracker().initialized()) {
+      RegionTransform truth{testing::kCentreX + leaving.dx * k, testing::kCentreY + leaving.dy * k,
+                            1.0f, 0.0f};
+      if (!WindowInImage(truth, calibrator.tracker().face_window(), image)) first_outside = i;
+    }
   }
   ASSERT_TRUE(calibrator.tracker().initialized());
-  const cv::Size window = calibrator.tracker().face_window();
+  ASSERT_GT(first_outside, kStill);
   for (const CalibrationFrame& k : calibrator.kept()) {
-    EXPECT_TRUE(WindowInImage(k.state.face, window, k.frame.grey.size()))
-        << "frame " << k.frame.index << " kept with the face at x = " << k.state.face.tx;
+    EXPECT_LE(k.frame.index, first_outside + 1) << "kept with the face partly out of the picture";
   }
-  // The window's left edge reaches x = 0 once the centre is under half a
-  // window from it: the face is leaving from that frame on.
-  const int at_edge =
-      kStill + static_cast<int>(std::ceil((testing::kCentreX - 0.5f * (window.width - 1)) /
-                                          kStepPx));
-  EXPECT_LE(static_cast<int>(calibrator.kept().size()), at_edge);
-  EXPECT_GE(static_cast<int>(calibrator.kept().size()), at_edge - 2);
+  EXPECT_GE(static_cast<int>(calibrator.kept().size()), first_outside - 3);
   EXPECT_EQ(calibrator.tracker().network(FaceRegion::kFace).num_views(), 1);
-  EXPECT_LT(last_found, at_edge + 10) << "the face is still 'found' long after it left";
+  for (int r = 1; r < kNumFaceRegions; ++r) {
+    EXPECT_EQ(calibrator.tracker().network(static_cast<FaceRegion>(r)).num_views(), 1)
+        << FaceRegionName(static_cast<FaceRegion>(r));
+  }
+  EXPECT_LT(last_found, first_outside + 12) << "the face is still 'found' long after it left";
 }
+
+INSTANTIATE_TEST_SUITE_P(Directions, FaceLeavingTest,
+                         ::testing::Values(Leaving{"LeftFast", -8, 0},
+                                           Leaving{"UpRightSlow", 3, -2}),
+                         [](const ::testing::TestParamInfo<Leaving>& p) { return p.param.name; });
 
 }  // namespace
 }  // namespace mimic
