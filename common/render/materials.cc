@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <deque>
 #include <unordered_map>
 
 namespace mimic {
@@ -70,8 +71,61 @@ std::vector<float> LashLineWeights(const FaceMesh& mesh) {
   return weight;
 }
 
+std::vector<float> LashBandWeights(const FaceMesh& mesh) {
+  const size_t n = mesh.vertex_count();
+  const std::vector<float> margin = LashLineWeights(mesh);
+  auto is_lid = [&](uint32_t v) { return mesh.materials[v] == Material::kEyelid; };
+  std::vector<std::vector<uint32_t>> lid_neighbours(n);
+  for (const auto& t : mesh.triangles) {
+    for (int e = 0; e < 3; ++e) {
+      const uint32_t a = t[e], b = t[(e + 1) % 3];
+      if (is_lid(a) && is_lid(b)) {
+        lid_neighbours[a].push_back(b);
+        lid_neighbours[b].push_back(a);
+      }
+    }
+  }
+  // A margin vertex is on the upper lid when its lid neighbours off the
+  // margin lie above it (+y up in the head frame; a closed upper lid has
+  // turned, but its skin still lies above its margin).
+  std::vector<int> hops(n, -1);
+  std::vector<bool> upper(n, false);
+  std::deque<uint32_t> queue;
+  for (uint32_t v = 0; v < n; ++v) {
+    if (margin[v] == 0.0f) continue;
+    float above = 0.0f;
+    for (uint32_t u : lid_neighbours[v]) {
+      if (margin[u] == 0.0f) above += mesh.positions[u].y() - mesh.positions[v].y();
+    }
+    upper[v] = above > 0.0f;
+    hops[v] = 0;
+    queue.push_back(v);
+  }
+  // Breadth-first over lid edges: the band is counted in grid rows, which
+  // near the fissure are ~0.9 mm apart on both lids, so its width does not
+  // depend on the shape the mesh happens to be in.
+  while (!queue.empty()) {
+    const uint32_t v = queue.front();
+    queue.pop_front();
+    for (uint32_t u : lid_neighbours[v]) {
+      if (hops[u] >= 0) continue;
+      hops[u] = hops[v] + 1;
+      upper[u] = upper[v];
+      queue.push_back(u);
+    }
+  }
+  std::vector<float> weight(n, 0.0f);
+  for (size_t v = 0; v < n; ++v) {
+    if (hops[v] < 0) continue;
+    const size_t h = static_cast<size_t>(hops[v]);
+    if (upper[v] && h < kUpperLashProfile.size()) weight[v] = kUpperLashProfile[h];
+    if (!upper[v] && h < kLowerLashProfile.size()) weight[v] = kLowerLashProfile[h];
+  }
+  return weight;
+}
+
 std::vector<SurfaceAttributes> MakeSurfaceAttributes(const FaceMesh& mesh) {
-  const std::vector<float> lash = LashLineWeights(mesh);
+  const std::vector<float> lash = LashBandWeights(mesh);
   const Eigen::Vector3f lash_linear = SrgbToLinear(kLashColour);
   std::vector<SurfaceAttributes> out(mesh.vertex_count());
   const bool painted = mesh.paint.size() == mesh.vertex_count();
@@ -90,7 +144,7 @@ std::vector<SurfaceAttributes> MakeSurfaceAttributes(const FaceMesh& mesh) {
                                    ? LookOf(m)
                                    : LookOf(Material::kSkin);
     Eigen::Vector3f albedo = SrgbToLinear(look.albedo);
-    const float w = lash[i] * kLashBlend;
+    const float w = lash[i];
     albedo = (1 - w) * albedo + w * lash_linear;
     out[i] = {{albedo.x(), albedo.y(), albedo.z()},
               look.specular,

@@ -41,8 +41,11 @@ const std::array<MaterialLook, static_cast<int>(Material::kCount)>& MaterialLook
 inline const MaterialLook& LookOf(Material m) { return MaterialLooks()[static_cast<int>(m)]; }
 
 inline constexpr Rgb kBackground{118, 124, 132};  // neutral cool grey
-inline constexpr Rgb kLashColour{46, 30, 24};
-inline constexpr float kLashBlend = 0.65f;
+inline constexpr Rgb kLashColour{28, 18, 14};
+// Blend toward kLashColour by rows of lid vertices away from the margin
+// (row 0 = the margin; rows are ~0.9 mm apart near the fissure).
+inline constexpr std::array<float, 3> kUpperLashProfile{0.95f, 0.85f, 0.35f};
+inline constexpr std::array<float, 2> kLowerLashProfile{0.7f, 0.2f};
 // Shadowed caruncle pink, seen through the canthi.
 inline constexpr Rgb kSocketColour{150, 100, 94};
 // Half-widths (mm) of the soft edge of the painted outlines.
@@ -64,6 +67,10 @@ static_assert(sizeof(SurfaceAttributes) == 9 * sizeof(float));
 
 // 1 for eyelid vertices on the lash line, else 0 (see header comment).
 std::vector<float> LashLineWeights(const FaceMesh& mesh);
+
+// The lash band's blend toward kLashColour per vertex: kUpperLashProfile or
+// kLowerLashProfile by rows of lid vertices away from the margin, 0 off it.
+std::vector<float> LashBandWeights(const FaceMesh& mesh);
 
 // Albedo and specular per vertex from the materials and the lash line.
 std::vector<SurfaceAttributes> MakeSurfaceAttributes(const FaceMesh& mesh);
