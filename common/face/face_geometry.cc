@@ -545,7 +545,7 @@ void Builder::BuildHeadGrid() {
         const double floor_z = 5.5 + 1.5 * Smooth(0.0, 6.0, -dx * (e == 0 ? 1 : -1));
         p.z() = (1.0 - w) * p.z() + w * std::max(zl, floor_z);
         // Upper-lid crease: a shallow fold where the lid meets the orbit.
-        if (dy > 0) p.z() -= 1.3 * Gauss(rho - 0.86, 0.07) * Smooth(1.0, 0.55, std::abs(dx) / 18.5);
+        if (dy > 0) p.z() -= 0.6 * Gauss(rho - 0.86, 0.12) * Smooth(1.0, 0.55, std::abs(dx) / 18.5);
       }
     }
     return p;

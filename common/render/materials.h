@@ -44,8 +44,8 @@ inline constexpr Rgb kBackground{118, 124, 132};  // neutral cool grey
 inline constexpr Rgb kLashColour{28, 18, 14};
 // Blend toward kLashColour by rows of lid vertices away from the margin
 // (row 0 = the margin; rows are ~0.9 mm apart near the fissure).
-inline constexpr std::array<float, 4> kUpperLashProfile{1.0f, 0.95f, 0.7f, 0.3f};
-inline constexpr std::array<float, 2> kLowerLashProfile{0.7f, 0.25f};
+inline constexpr std::array<float, 3> kUpperLashProfile{1.0f, 1.0f, 0.25f};
+inline constexpr std::array<float, 2> kLowerLashProfile{0.7f, 0.2f};
 // Shadowed caruncle pink, seen through the canthi.
 inline constexpr Rgb kSocketColour{150, 100, 94};
 // Half-widths (mm) of the soft edge of the painted outlines.

@@ -1,5 +1,6 @@
 // Material looks and the lash line: every material has a distinct colour,
-// and the lid margin (and only it) is darkened.
+// the lid margin (and only it) is the lash line, and the lids are darkened
+// in a band along it, wider on the upper lid than on the lower.
 #include "common/render/materials.h"
 
 #include <gtest/gtest.h>
@@ -26,19 +27,20 @@ TEST(MaterialsTest, SrgbConversionHitsEndpointsAndIsMonotonic) {
   EXPECT_LT(SrgbToLinear({100, 0, 0}).x(), SrgbToLinear({101, 0, 0}).x());
 }
 
-// A strip of lid quads: row 0 is the free margin (a boundary), row 2 is
-// attached to skin on the far side.
-FaceMesh LidStrip(Material beyond_margin) {
+// A strip of lid quads: row 0 is the free margin (a boundary), the last
+// row is skin. The lid runs up from its margin (an upper lid), or down
+// (y_step < 0: a lower lid).
+FaceMesh LidStrip(Material beyond_margin, int rows = 4, float y_step = 1.0f) {
   FaceMesh m;
   const int cols = 4;
-  for (int r = 0; r < 4; ++r) {
+  for (int r = 0; r < rows; ++r) {
     for (int c = 0; c < cols; ++c) {
-      m.positions.push_back(Eigen::Vector3f(c, r, 0));
+      m.positions.push_back(Eigen::Vector3f(c, r * y_step, 0));
       m.normals.push_back(Eigen::Vector3f::UnitZ());
-      m.materials.push_back(r == 3 ? Material::kSkin : Material::kEyelid);
+      m.materials.push_back(r == rows - 1 ? Material::kSkin : Material::kEyelid);
     }
   }
-  for (int r = 0; r < 3; ++r) {
+  for (int r = 0; r + 1 < rows; ++r) {
     for (int c = 0; c + 1 < cols; ++c) {
       const uint32_t a = r * cols + c, b = a + 1, d = a + cols, e = d + 1;
       m.triangles.push_back({a, b, e});
@@ -48,11 +50,11 @@ FaceMesh LidStrip(Material beyond_margin) {
   if (beyond_margin != Material::kEyelid) {
     // Close the margin with a row of eye surface below row 0.
     for (int c = 0; c < cols; ++c) {
-      m.positions.push_back(Eigen::Vector3f(c, -1, 0));
+      m.positions.push_back(Eigen::Vector3f(c, -y_step, 0));
       m.normals.push_back(Eigen::Vector3f::UnitZ());
       m.materials.push_back(beyond_margin);
     }
-    const uint32_t base = 4 * cols;
+    const uint32_t base = rows * cols;
     for (int c = 0; c + 1 < cols; ++c) {
       const uint32_t a = base + c, b = a + 1, d = c, e = c + 1;
       m.triangles.push_back({a, b, e});
@@ -80,11 +82,31 @@ TEST(MaterialsTest, LidTouchingTheEyeIsLashEvenWhenNotABoundary) {
   EXPECT_EQ(w[4 + 1], 0.0f);
 }
 
-TEST(MaterialsTest, LashVerticesAreDarkerThanPlainLid) {
-  const FaceMesh m = LidStrip(Material::kEyelid);
+TEST(MaterialsTest, UpperLashBandDarkensTheLidAndFadesAwayFromTheMargin) {
+  const int rows = static_cast<int>(kUpperLashProfile.size()) + 2;
+  const FaceMesh m = LidStrip(Material::kEyelid, rows);
+  const std::vector<float> w = LashBandWeights(m);
+  for (size_t r = 0; r < kUpperLashProfile.size(); ++r) {
+    EXPECT_FLOAT_EQ(w[4 * r + 1], kUpperLashProfile[r]) << "row " << r;
+    if (r > 0) EXPECT_LT(w[4 * r + 1], w[4 * (r - 1) + 1]) << "row " << r;
+  }
   const auto s = MakeSurfaceAttributes(m);
-  EXPECT_LT(s[0].albedo[0], s[5].albedo[0]);
-  EXPECT_FLOAT_EQ(s[5].albedo[0], SrgbToLinear(LookOf(Material::kEyelid).albedo).x());
+  EXPECT_LT(s[1].albedo[0], s[4 + 1].albedo[0]);
+  // Beyond the band the lid is plain lid.
+  const size_t beyond = 4 * kUpperLashProfile.size() + 1;
+  EXPECT_EQ(w[beyond], 0.0f);
+  EXPECT_FLOAT_EQ(s[beyond].albedo[0], SrgbToLinear(LookOf(Material::kEyelid).albedo).x());
+}
+
+TEST(MaterialsTest, LowerLashLineIsNarrowerAndLighterThanTheUpper) {
+  const FaceMesh upper = LidStrip(Material::kEyelid, 6, 1.0f);
+  const FaceMesh lower = LidStrip(Material::kEyelid, 6, -1.0f);
+  const std::vector<float> wu = LashBandWeights(upper), wl = LashBandWeights(lower);
+  EXPECT_FLOAT_EQ(wl[1], kLowerLashProfile[0]);
+  EXPECT_LT(wl[1], wu[1]);
+  float sum_upper = 0, sum_lower = 0;
+  for (size_t v = 0; v < wu.size(); ++v) sum_upper += wu[v], sum_lower += wl[v];
+  EXPECT_LT(sum_lower, sum_upper);
 }
 
 }  // namespace

@@ -15,3 +15,9 @@ add_test(NAME rendered_face_observe_test
           ${CMAKE_CURRENT_SOURCE_DIR}/rendered_face_observe_test.sh
           $<TARGET_FILE:mimic-face> $<TARGET_FILE:mimic-observe>)
 set_tests_properties(rendered_face_observe_test PROPERTIES LABELS "gl;apps")
+# The observer reads the rendered eye shut as shut and open as open.
+add_test(NAME rendered_eye_observe_test
+  COMMAND ${PROJECT_SOURCE_DIR}/deploy/with-display.sh bash
+          ${CMAKE_CURRENT_SOURCE_DIR}/rendered_eye_observe_test.sh
+          $<TARGET_FILE:mimic-face> $<TARGET_FILE:mimic-observe>)
+set_tests_properties(rendered_eye_observe_test PROPERTIES LABELS "gl;apps")

@@ -4,8 +4,7 @@
 # its signals move with the controls that drive it, in the same sense —
 # jaw_open opens the mouth, zygomatic major widens it, head_roll > 0 tilts
 # the eye line clockwise, head_yaw > 0 moves the nose to the image's right.
-# (Its eye aspect ratio does not follow the rendered lids; see
-# docs/perception.md.)
+# (The eyes have their own test, rendered_eye_observe_test.sh.)
 set -u
 face=${1:?usage: rendered_face_observe_test.sh MIMIC_FACE MIMIC_OBSERVE}
 observe=${2:?}
