@@ -544,7 +544,10 @@ void Builder::BuildHeadGrid() {
         const double zl = q > 0 ? std::sqrt(q) : 0.0;
         const double floor_z = 5.5 + 1.5 * Smooth(0.0, 6.0, -dx * (e == 0 ? 1 : -1));
         p.z() = (1.0 - w) * p.z() + w * std::max(zl, floor_z);
-        // Upper-lid crease: a shallow fold where the lid meets the orbit.
+        // Upper-lid crease: a shallow fold where the lid meets the orbit,
+        // 0.6 mm deep and ~1.3 mm wide (sigma) so the 1.6-1.8 mm rows sample
+        // it smoothly: deeper and narrower, its shadow was jagged and, over a
+        // shut lid, darker than the lash line, and dlib read it as the eye.
         if (dy > 0) p.z() -= 0.6 * Gauss(rho - 0.86, 0.12) * Smooth(1.0, 0.55, std::abs(dx) / 18.5);
       }
     }

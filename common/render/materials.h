@@ -7,8 +7,14 @@
 // light for shading; the fragment shader re-encodes to sRGB.
 //
 // The lash line: eyelid vertices on the lid's free margin (a mesh boundary
-// edge, or touching an eye material) are darkened toward kLashColour so the
-// lid edge reads as lashes at a distance.
+// edge, or touching an eye material) and the first rows of lid vertices
+// behind it are darkened toward kLashColour, a band of ~2 mm on the upper
+// lid and ~1 mm on the lower. It is what makes the eye read as an eye to a
+// landmark detector (dlib's, docs/observer.md): open, the dark upper margin
+// bounds the fissure; shut, the upper band lies on the lower lid's line and
+// the two make the one dark line of a closed human eye. With the margin
+// alone (one row) dlib took the crease shadow above a shut lid for the eye
+// and read it open.
 //
 // Paint fields (FaceMesh::paint): where a mesh carries them, brow, lip and
 // hair vertices get the skin's look as their base and the fragment shader

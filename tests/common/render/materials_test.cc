@@ -29,10 +29,10 @@ TEST(MaterialsTest, SrgbConversionHitsEndpointsAndIsMonotonic) {
 
 // A strip of lid quads: row 0 is the free margin (a boundary), the last
 // row is skin. The lid runs up from its margin (an upper lid), or down
-// (y_step < 0: a lower lid).
-FaceMesh LidStrip(Material beyond_margin, int rows = 4, float y_step = 1.0f) {
+// (y_step < 0: a lower lid). The strip's ends are boundaries too, so the
+// band tests look at its middle column of a wide strip.
+FaceMesh LidStrip(Material beyond_margin, int rows = 4, float y_step = 1.0f, int cols = 4) {
   FaceMesh m;
-  const int cols = 4;
   for (int r = 0; r < rows; ++r) {
     for (int c = 0; c < cols; ++c) {
       m.positions.push_back(Eigen::Vector3f(c, r * y_step, 0));
@@ -84,28 +84,34 @@ TEST(MaterialsTest, LidTouchingTheEyeIsLashEvenWhenNotABoundary) {
 
 TEST(MaterialsTest, UpperLashBandDarkensTheLidAndFadesAwayFromTheMargin) {
   const int rows = static_cast<int>(kUpperLashProfile.size()) + 2;
-  const FaceMesh m = LidStrip(Material::kEyelid, rows);
+  const int cols = 2 * rows + 1, mid = rows;
+  const FaceMesh m = LidStrip(Material::kEyelid, rows, 1.0f, cols);
   const std::vector<float> w = LashBandWeights(m);
   for (size_t r = 0; r < kUpperLashProfile.size(); ++r) {
-    EXPECT_FLOAT_EQ(w[4 * r + 1], kUpperLashProfile[r]) << "row " << r;
-    if (r > 0) EXPECT_LT(w[4 * r + 1], w[4 * (r - 1) + 1]) << "row " << r;
+    EXPECT_FLOAT_EQ(w[cols * r + mid], kUpperLashProfile[r]) << "row " << r;
+    EXPECT_GT(w[cols * r + mid], 0.0f) << "row " << r;
+    if (r > 0) {
+      EXPECT_LE(w[cols * r + mid], w[cols * (r - 1) + mid]) << "row " << r;
+    }
   }
   const auto s = MakeSurfaceAttributes(m);
-  EXPECT_LT(s[1].albedo[0], s[4 + 1].albedo[0]);
+  const size_t last = cols * (kUpperLashProfile.size() - 1) + mid;
+  EXPECT_LT(s[mid].albedo[0], s[last].albedo[0]);
   // Beyond the band the lid is plain lid.
-  const size_t beyond = 4 * kUpperLashProfile.size() + 1;
+  const size_t beyond = cols * kUpperLashProfile.size() + mid;
   EXPECT_EQ(w[beyond], 0.0f);
   EXPECT_FLOAT_EQ(s[beyond].albedo[0], SrgbToLinear(LookOf(Material::kEyelid).albedo).x());
 }
 
 TEST(MaterialsTest, LowerLashLineIsNarrowerAndLighterThanTheUpper) {
-  const FaceMesh upper = LidStrip(Material::kEyelid, 6, 1.0f);
-  const FaceMesh lower = LidStrip(Material::kEyelid, 6, -1.0f);
+  const int rows = 6, cols = 13, mid = 6;
+  const FaceMesh upper = LidStrip(Material::kEyelid, rows, 1.0f, cols);
+  const FaceMesh lower = LidStrip(Material::kEyelid, rows, -1.0f, cols);
   const std::vector<float> wu = LashBandWeights(upper), wl = LashBandWeights(lower);
-  EXPECT_FLOAT_EQ(wl[1], kLowerLashProfile[0]);
-  EXPECT_LT(wl[1], wu[1]);
+  EXPECT_FLOAT_EQ(wl[mid], kLowerLashProfile[0]);
+  EXPECT_LT(wl[mid], wu[mid]);
   float sum_upper = 0, sum_lower = 0;
-  for (size_t v = 0; v < wu.size(); ++v) sum_upper += wu[v], sum_lower += wl[v];
+  for (int r = 0; r < rows; ++r) sum_upper += wu[cols * r + mid], sum_lower += wl[cols * r + mid];
   EXPECT_LT(sum_lower, sum_upper);
 }
 
