@@ -1,5 +1,7 @@
 #include "sender/apps/sender_setup.h"
 
+#include <malloc.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -305,6 +307,12 @@ StatusOr<SenderSetup> PrepareSender(const SetupOptions& o, const std::atomic<boo
   } else {
     MIMIC_RETURN_IF_ERROR(AsInputFailure(
         RecordUserDriven(*setup.source, o.calibrate_seconds, fps, observer.get(), calibrator.get())));
+    if (observer) {
+      // The shape predictor is ~100 MB in small blocks; streaming does not
+      // need it (--teacher-blend loads its own), so give the pages back.
+      observer.reset();
+      malloc_trim(0);
+    }
   }
   MIMIC_LOG_INFO("calibration: %lld frames of input, %lld kept; dropped: %lld without a face, "
                  "%lld tracked with low confidence, %lld partly outside the image",
