@@ -287,12 +287,22 @@ StatusOr<CalibrationResult> Calibrator::FinishUserDriven(const MuscleFields& fie
       Eigen::VectorXf y = Eigen::VectorXf::Zero(static_cast<int>(outputs.size()));
       if (s.frame != 0) {
         const cv::Mat& flow = options_.flow_consistency[r] ? checked[s.frame] : flows[s.frame];
-        auto fit = FitActivations(basis, flow, window, outputs);
+        // Orbicularis oculi is not fitted (it stays 0), as the landmark
+        // teacher leaves it out: its motion duplicates the lid's, and the
+        // lid's dark lash band sliding over the eye reads as a squeeze.
+        std::vector<int> fitted;
+        for (int o : outputs) {
+          if (o != kOrbicularisOculiL && o != kOrbicularisOculiR) fitted.push_back(o);
+        }
+        auto fit = FitActivations(basis, flow, window, fitted);
         if (!fit.ok()) {
           return fit.status().WithContext(std::string("user-driven fit, region ") +
                                           FaceRegionName(region));
         }
-        y = *fit;
+        for (size_t f = 0; f < fitted.size(); ++f) {
+          const auto at = std::find(outputs.begin(), outputs.end(), fitted[f]) - outputs.begin();
+          y(static_cast<int>(at)) = (*fit)(static_cast<int>(f));
+        }
         // Model-guided flow, for the jaw: the fit predicts the dense
         // motion, and DIS guided by it (both ways) follows the fast chin
         // that the check drops from the unguided flow (actor, widest jaw
