@@ -250,21 +250,6 @@ StatusOr<CalibrationResult> Calibrator::FinishUserDriven(const MuscleFields& fie
     if (progress) progress(static_cast<int64_t>(kept_.size() + k + 1), total);
   }
 
-  // Score noise: the median frame-to-frame change of X over the clip
-  // (mostly holds) / √2, per region.
-  const auto noise_of = [&](int r, int dim) {
-    std::vector<double> d;
-    for (size_t i = 1; i < result.rescored.size(); ++i) {
-      const auto& a = result.rescored[i - 1].x[r];
-      const auto& b = result.rescored[i].x[r];
-      if (a.size() != dim || b.size() != dim) continue;
-      d.push_back((a - b).norm());
-    }
-    if (d.empty()) return 0.0;
-    std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
-    return d[d.size() / 2] / std::sqrt(2.0);
-  };
-
   for (int r = 0; r < regions; ++r) {
     const auto region = static_cast<FaceRegion>(r);
     const std::vector<int> outputs = RegionOutputs(region, options_.coupling);
@@ -357,7 +342,7 @@ StatusOr<CalibrationResult> Calibrator::FinishUserDriven(const MuscleFields& fie
       set.x.row(static_cast<int>(i)) = xs[i].transpose();
       set.y.row(static_cast<int>(i)) = ys[i].transpose();
     }
-    set.noise_rms = noise_of(r, dim);
+    set.noise_rms = ScoreNoise(result.rescored, r, dim);
     result.examples.push_back(std::move(set));
   }
   if (result.examples.empty()) {

@@ -131,19 +131,7 @@ StatusOr<CalibrationResult> Calibrator::FinishTaught(const MuscleFields& fields,
     if (progress) progress(done, total);
   });
 
-  // Score noise: the median frame-to-frame change of X (examples.h).
-  const auto noise_of = [&](int r, int dim) {
-    std::vector<double> d;
-    for (size_t i = 1; i < result.rescored.size(); ++i) {
-      const auto& a = result.rescored[i - 1].x[r];
-      const auto& b = result.rescored[i].x[r];
-      if (a.size() != dim || b.size() != dim) continue;
-      d.push_back((a - b).norm());
-    }
-    if (d.empty()) return 0.0;
-    std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
-    return d[d.size() / 2] / std::sqrt(2.0);
-  };
+
 
   for (int r = 0; r < regions; ++r) {
     const auto region = static_cast<FaceRegion>(r);
@@ -165,7 +153,7 @@ StatusOr<CalibrationResult> Calibrator::FinishTaught(const MuscleFields& fields,
       set.x.row(static_cast<int>(k)) = result.rescored[rows[k]].x[r].transpose();
       set.y.row(static_cast<int>(k)) = Restrict(result.taught[rows[k]].y, outputs).transpose();
     }
-    set.noise_rms = noise_of(r, dim);
+    set.noise_rms = ScoreNoise(result.rescored, r, dim);
     result.examples.push_back(std::move(set));
   }
   if (result.examples.empty()) {

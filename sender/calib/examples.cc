@@ -1,5 +1,6 @@
 #include "sender/calib/examples.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace mimic {
@@ -75,6 +76,19 @@ StatusOr<Mapper> FitMapper(const std::vector<ExampleSet>& sets, Coupling couplin
     regions.push_back(std::move(ri));
   }
   return Mapper::Create(coupling, std::move(regions));
+}
+
+double ScoreNoise(const std::vector<LabelledScores>& frames, int region, int dim) {
+  std::vector<double> d;
+  for (size_t i = 1; i < frames.size(); ++i) {
+    const auto& a = frames[i - 1].x[region];
+    const auto& b = frames[i].x[region];
+    if (a.size() != dim || b.size() != dim) continue;
+    d.push_back((a - b).norm());
+  }
+  if (d.empty()) return 0.0;
+  std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
+  return d[d.size() / 2] / std::sqrt(2.0);
 }
 
 }  // namespace mimic

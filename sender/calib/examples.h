@@ -55,6 +55,11 @@ StatusOr<std::vector<ExampleSet>> PairByTarget(const std::vector<CalibrationTarg
                                                const std::vector<LabelledScores>& frames,
                                                Coupling coupling);
 
+// A region's score noise over a clip: the median frame-to-frame change of
+// its X (the clip mostly holds still) / √2; frames whose X is not `dim`
+// long are skipped. 0 with fewer than two such frames.
+double ScoreNoise(const std::vector<LabelledScores>& frames, int region, int dim);
+
 // Fits one interpolator per example set and wires them into a Mapper.
 // With `noise_ridge`, each region's ridge is options.ridge plus its
 // measured noise_rms: examples closer than the scores' own jitter are
