@@ -11,6 +11,15 @@ namespace {
 
 using namespace std::chrono_literals;
 
+// Under a sanitizer the loop runs several times slower than the stream, so
+// its pace is asserted in the plain build only; the sanitized passes check
+// that the same loop runs clean and still plays the stream.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+constexpr bool kTimed = false;
+#else
+constexpr bool kTimed = true;
+#endif
+
 TEST(ReceiverLoopTest, TheStreamDrivesTheFaceAndTheStatsSayHowItWent) {
   auto rx = ReceiverNode::Start("127.0.0.1", 0);
   ASSERT_TRUE(rx.ok());
@@ -26,13 +35,17 @@ TEST(ReceiverLoopTest, TheStreamDrivesTheFaceAndTheStatsSayHowItWent) {
   ASSERT_TRUE(stats.ok()) << stats.status().ToString();
   EXPECT_TRUE(stats->final);
   EXPECT_EQ(stats->frames_rendered, sink.frames());
-  EXPECT_GE(sink.frames(), 40) << "about 30 renders a second for 2.5 s";
+  if (kTimed) {
+    EXPECT_GE(sink.frames(), 40) << "about 30 renders a second for 2.5 s";
+  }
   EXPECT_GE(stats->frames_received, 30u);
   EXPECT_EQ(stats->frames_lost, 0u);
   EXPECT_GT(stats->muscle_range, 0.3) << "the scripted jaw and smile reached the face";
   EXPECT_GT(stats->latency_samples, 0u);
   EXPECT_GT(stats->latency_p50_ms, 0);
-  EXPECT_LT(stats->latency_p50_ms, 1000);
+  if (kTimed) {
+    EXPECT_LT(stats->latency_p50_ms, 1000);
+  }
   EXPECT_GE(stats->video_start_frame, 0);
   EXPECT_EQ(stats->playout, "smooth");
   ASSERT_GE(running.size(), 2u);
@@ -58,9 +71,14 @@ TEST(ReceiverLoopTest, LatestPlayoutRenderingOnArrivalShowsEachFrameSoon) {
   const std::atomic<bool> stop{false};
   const auto stats = receiver.Run(stop);
   ASSERT_TRUE(stats.ok());
-  EXPECT_GE(stats->latency_samples, 20u);
+  EXPECT_GT(stats->latency_samples, 0u);
+  if (kTimed) {
+    EXPECT_GE(stats->latency_samples, 20u);
+  }
   EXPECT_DOUBLE_EQ(stats->playout_delay_ms, 0) << "no jitter allowance in latest playout";
-  EXPECT_LT(stats->latency_p50_ms, 200);
+  if (kTimed) {
+    EXPECT_LT(stats->latency_p50_ms, 200);
+  }
   EXPECT_GT(stats->muscle_range, 0.3);
 }
 
