@@ -11,8 +11,10 @@
 // confidence: 1 up to half the teacher's trusted residual, falling to 0 at
 // it (TeacherOptions::max_rms_iod), 0 when the observer finds no face.
 //
-// Cost: the observer's detector and shape predictor, ~10–20 ms a frame on
-// this project's 2-core machine, on the calling thread.
+// Cost: the observer's detector and shape predictor on the calling thread,
+// 42–46 ms a frame on franck.mp4 on the project's 2-core machine under load
+// (docs/perception.md): more than a 24 fps frame interval, so a stream
+// falls behind real time.
 //
 // Thread-safety: not thread-safe; one owner (the frame loop).
 #pragma once
