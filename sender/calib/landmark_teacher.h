@@ -17,9 +17,11 @@
 // > 0 clockwise in the image, yaw > 0 turns the face toward the viewer's
 // right, pitch > 0 tips the nose down), s px/mm, t px: weak perspective.
 //
-// Per frame it minimises Σ_k w_k |u_k − q_k|² over the pose (Gauss-Newton
-// on s, roll, yaw, pitch, t) and the activations (bounded least squares,
-// 0 ≤ a_j ≤ 1, bounded_lsq.h) in alternation; the jaw-line points 0–16
+// Per frame it minimises Σ_k w_k |u_k − q_k|² over the pose (s, roll, yaw,
+// pitch, t) and the activations together: Gauss-Newton steps, each the
+// bounded least-squares solution of the linearised problem (0 ≤ a_j ≤ 1,
+// bounded_lsq.h; the pose unbounded), from a frontal similarity fit on the
+// nose and eye corners; the jaw-line points 0–16
 // lie on the silhouette, which depends on yaw, so only the chin (6–10)
 // takes part.
 //
