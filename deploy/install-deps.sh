@@ -20,6 +20,7 @@ PACKAGES=(
   libdlib-dev libdlib-data nlohmann-json3-dev
   facedetect
   fonts-dejavu-core xdotool
+  liblo-dev liblo-tools
 )
 
 missing=()

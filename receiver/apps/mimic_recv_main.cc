@@ -1,6 +1,7 @@
 // mimic-recv: the receiver. Listens for a sender's activation stream (or
 // replays a recording), runs the physically based face and renders it to a
-// window, a video file and/or PNG frames (receiver/pipeline/receiver.h).
+// window, a video file and/or PNG frames, and/or drives avatars over VMC
+// (receiver/pipeline/receiver.h, receiver/output/output_sinks.h).
 // Prints status lines, and on request the nearest calibrated expression as
 // JSON lines.
 //
@@ -19,7 +20,7 @@
 #include "common/base/log.h"
 #include "receiver/apps/listener.h"
 #include "receiver/apps/stats_writer.h"
-#include "receiver/output/renderer_sink.h"
+#include "receiver/output/output_sinks.h"
 #include "receiver/pipeline/expression_readout.h"
 #include "receiver/pipeline/receiver.h"
 #include "receiver/pipeline/recording_source.h"
@@ -36,6 +37,7 @@ struct Options {
   double speed = 1.0, fps = 30.0, duration_s = 0.0;
   bool window = false, expressions = false, exit_on_bye = false;
   int64_t samples = 1;
+  AvatarOutputOptions outputs;
 };
 
 StatusOr<int> Run(const Options& o) {
@@ -62,7 +64,7 @@ StatusOr<int> Run(const Options& o) {
   so.render.mode = o.window ? DisplayMode::kWindow : DisplayMode::kHeadless;
   so.render.title = "Mimic — far face";
   so.render.samples = static_cast<int>(o.samples);
-  MIMIC_ASSIGN_OR_RETURN(auto sink, RendererSink::Create(so));
+  MIMIC_ASSIGN_OR_RETURN(auto sink, OutputSinks::Open(so, o.outputs));
 
   const Clock& clock = SteadyClock::Get();
   std::unique_ptr<Listener> network;
@@ -143,5 +145,6 @@ int main(int argc, char** argv) {
                   "on arrival: lowest latency, for calls)",
                   "MODE");
   flags.AddString("name", &o.name, "name shown to the sender");
+  AddAvatarOutputFlags(flags, &o.outputs);
   return mimic::RunMain(flags, argc, argv, [&]() -> mimic::StatusOr<int> { return mimic::Run(o); });
 }

@@ -1,4 +1,8 @@
-# mimic_output: the receiver's GL sink and the files it writes (a video
-# through ffmpeg, PNG frames).
-add_library(mimic_output STATIC video_writer.cc fixed_rate_video.cc renderer_sink.cc)
-target_link_libraries(mimic_output PUBLIC mimic_receiver mimic_render mimic_base)
+# mimic_output: the receiver's outputs — the GL sink and the files it writes
+# (a video through ffmpeg, PNG frames), VMC over OSC (liblo) to UDP and to a
+# recording, and OutputSinks, which holds whichever were asked for.
+pkg_check_modules(LIBLO REQUIRED IMPORTED_TARGET liblo)
+add_library(mimic_output STATIC video_writer.cc fixed_rate_video.cc renderer_sink.cc
+  vmc_encoder.cc vmc_sink.cc output_sinks.cc)
+target_link_libraries(mimic_output PUBLIC mimic_receiver mimic_render mimic_avatar mimic_base
+  PRIVATE PkgConfig::LIBLO mimic_transport)

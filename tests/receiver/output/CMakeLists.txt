@@ -1,2 +1,3 @@
 mimic_add_test(video_writer_test SOURCES video_writer_test.cc LIBS mimic_output)
 mimic_add_test(fixed_rate_video_test SOURCES fixed_rate_video_test.cc LIBS mimic_output)
+mimic_add_test(vmc_encoder_test SOURCES vmc_encoder_test.cc LIBS mimic_output)

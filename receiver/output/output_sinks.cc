@@ -1,0 +1,59 @@
+#include "receiver/output/output_sinks.h"
+
+namespace mimic {
+
+void AddAvatarOutputFlags(Flags& flags, AvatarOutputOptions* o) {
+  flags.AddBool("render", &o->render,
+                "draw the face with OpenGL (--render=false: avatar outputs only, no display)");
+  flags.AddString("vmc", &o->vmc,
+                  "send VMC over OSC (blendshapes and the head bone) to a VMC receiver; the "
+                  "port defaults to 39539",
+                  "HOST[:PORT]");
+  flags.AddString("vmc-record", &o->vmc_record,
+                  "write the VMC stream to FILE (OSC bundles, length-prefixed)", "FILE");
+  flags.AddString("vmc-names", &o->vmc_names,
+                  "blendshape names: arkit (the 52 ARKit shapes, Perfect Sync) or vrm (VRM "
+                  "presets A I U E O Blink_L Blink_R Joy Angry Sorrow Fun)",
+                  "SET");
+}
+
+StatusOr<std::unique_ptr<OutputSinks>> OutputSinks::Open(const RendererSinkOptions& render,
+                                                         const AvatarOutputOptions& avatar) {
+  if (avatar.vmc_names != "arkit" && avatar.vmc_names != "vrm") {
+    return InvalidArgument("--vmc-names must be arkit or vrm, got '" + avatar.vmc_names + "'");
+  }
+  const BlendshapeNames names =
+      avatar.vmc_names == "arkit" ? BlendshapeNames::kArkit : BlendshapeNames::kVrm;
+  std::unique_ptr<OutputSinks> s(new OutputSinks());
+  if (!avatar.vmc.empty()) {
+    MIMIC_ASSIGN_OR_RETURN(auto out, OpenVmcUdp(avatar.vmc));
+    s->vmc_.push_back(std::make_unique<VmcSink>(names, std::move(out)));
+  }
+  if (!avatar.vmc_record.empty()) {
+    MIMIC_ASSIGN_OR_RETURN(auto out, OpenVmcRecording(avatar.vmc_record));
+    s->vmc_.push_back(std::make_unique<VmcSink>(names, std::move(out)));
+  }
+  if (avatar.render) {
+    MIMIC_ASSIGN_OR_RETURN(s->renderer_, RendererSink::Create(render));
+  } else if (s->vmc_.empty()) {
+    return InvalidArgument("--render=false needs another output (--vmc, --vmc-record)");
+  } else if (!render.video_path.empty() || !render.frames_dir.empty() ||
+             render.render.mode == DisplayMode::kWindow) {
+    return InvalidArgument("--render=false cannot write --out-video, --out-frames or --window");
+  }
+  return s;
+}
+
+Status OutputSinks::Show(const FaceFrame& frame) {
+  if (renderer_) MIMIC_RETURN_IF_ERROR(renderer_->Show(frame));
+  for (auto& v : vmc_) MIMIC_RETURN_IF_ERROR(v->Show(frame));
+  return Status::Ok();
+}
+
+Status OutputSinks::Close() {
+  if (renderer_) MIMIC_RETURN_IF_ERROR(renderer_->Close());
+  for (auto& v : vmc_) MIMIC_RETURN_IF_ERROR(v->Close());
+  return Status::Ok();
+}
+
+}  // namespace mimic

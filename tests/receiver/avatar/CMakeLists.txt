@@ -1,0 +1,1 @@
+mimic_add_test(blendshape_map_test SOURCES blendshape_map_test.cc LIBS mimic_avatar)
