@@ -4,9 +4,10 @@ target_link_libraries(mimic_sender_app PUBLIC mimic_track mimic_viz mimic_transp
 add_executable(mimic-call mimic_call_main.cc)
 target_link_libraries(mimic-call PRIVATE mimic_base)
 
-add_executable(mimic-send mimic_send_main.cc sender_setup.cc)
-target_link_libraries(mimic-send PRIVATE mimic_sender_app mimic_calib mimic_profile mimic_capture
-  mimic_codec mimic_transport opencv_videoio)
+add_executable(mimic-send mimic_send_main.cc sender_setup.cc uplink.cc annotated_output.cc)
+target_link_libraries(mimic-send PRIVATE mimic_sender_app mimic_sender_pipeline
+  mimic_teacher_blend_stage mimic_calib mimic_profile mimic_capture mimic_codec mimic_transport
+  opencv_videoio)
 target_link_libraries(mimic-send PRIVATE mimic_profile_tracker mimic_observe)
 target_link_libraries(mimic-send PRIVATE opencv_highgui)
 

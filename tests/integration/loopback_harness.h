@@ -1,6 +1,8 @@
 // Test harness for loopback tests: a sender and a receiver, each on its own
 // io thread (as the apps run them), and a capture thread producing a known
-// motor trajectory. The receiver is the library's NetworkSource.
+// motor trajectory. The receiver is the library's NetworkSource; the
+// sender's frames go through the library's MotorStream (the new-session
+// intra rule, the encoder) into a SenderLink, as mimic-send's do.
 #pragma once
 
 #include <atomic>
@@ -15,11 +17,13 @@
 
 #include "common/base/clock.h"
 #include "common/codec/motor_codec.h"
-#include "tests/tools/impairment_relay.h"
 #include "common/transport/links.h"
 #include "receiver/pipeline/network_source.h"
 #include "receiver/playout/motor_bundle_decoder.h"
+#include "sender/pipeline/motor_stream.h"
 #include "tests/receiver/playout/raw_test_codec.h"
+#include "tests/tools/impairment_relay.h"
+#include "tests/tools/raw_frame_encoder.h"
 
 namespace mimic::testing {
 
@@ -120,7 +124,7 @@ struct SenderNode {
   // late: this shared machine stalled the capture thread.
   std::atomic<Micros> last_capture_stall_us{INT64_MIN / 2};
   uint32_t frames_per_bundle = 3;
-  std::unique_ptr<MotorEncoder> encoder;  // null: raw test payload
+  std::unique_ptr<MotorStream> stream;  // used by the capture thread only
 
   static StatusOr<std::unique_ptr<SenderNode>> Start(const PeerAddress& to,
                                                      SessionConfig config = {},
@@ -129,13 +133,18 @@ struct SenderNode {
                                                      bool codec = false) {
     auto node = std::make_unique<SenderNode>();
     node->frames_per_bundle = frames_per_bundle;
+    std::unique_ptr<FrameEncoder> encoder;
     if (codec) {
       MotorCodecConfig cc;
       cc.frames_per_bundle = static_cast<int>(frames_per_bundle);
       cc.intra_period_frames = static_cast<int>(kIntraPeriodFrames);
       cc.frame_interval_us = kFrameIntervalUs;
-      node->encoder = std::make_unique<MotorEncoder>(cc);
+      encoder = std::make_unique<MotorFrameEncoder>(cc);
+    } else {
+      encoder = std::make_unique<RawFrameEncoder>(frames_per_bundle, kIntraPeriodFrames,
+                                                  kFrameIntervalUs);
     }
+    node->stream = std::make_unique<MotorStream>(std::move(encoder), kFrameIntervalUs);
     SenderLinkOptions o;
     o.bind_host = !bind.empty() ? bind : (to.is_v6 ? "::" : "0.0.0.0");
     o.receiver = to;
@@ -152,54 +161,25 @@ struct SenderNode {
     io.Stop();
   }
 
-  // 30 fps capture; every frames_per_bundle frames one bundle; the first bundle of each
-  // second (and the first after a new session) starts with an intra frame.
+  // 30 fps capture, every frame through the MotorStream: bundles of
+  // frames_per_bundle frames, an intra frame a second and after a new
+  // session. While not producing, frames are made but not sent.
   void CaptureLoop() {
     auto next = std::chrono::steady_clock::now();
     uint32_t n = 0;
-    uint64_t generation = 0;
-    bool force_intra = true;
-    std::vector<MotorFrame> pending;
     while (running) {
       next += std::chrono::microseconds(kFrameIntervalUs);
       std::this_thread::sleep_until(next);
       if (std::chrono::steady_clock::now() - next > std::chrono::milliseconds(30)) {
         last_capture_stall_us = SteadyClock::Get().NowMicros();
       }
-      MotorFrame f;
-      f.frame_number = n;
-      f.capture_time_us = SteadyClock::Get().NowMicros();
-      f.motor = Truth(n);
-      ++n;
+      const uint32_t frame_number = n++;
       frames_made = n;
-      if (!producing) {
-        pending.clear();
-        continue;
-      }
-      if (encoder) {
-        const uint64_t g = link->snapshot().session_generation;
-        if (g != generation) {
-          generation = g;
-          encoder->ForceIntra();
-        }
-        for (EncodedBundle& b : encoder->Push(f)) link->PushBundle(std::move(b));
-        encoder->reconstruction().clear();
-        continue;
-      }
-      if (pending.empty() && f.frame_number % frames_per_bundle != 0) continue;
-      pending.push_back(f);
-      if (pending.size() == frames_per_bundle) {
-        const uint64_t g = link->snapshot().session_generation;
-        if (g != generation) {
-          generation = g;
-          force_intra = true;
-        }
-        const bool intra = force_intra || pending.front().frame_number % kIntraPeriodFrames == 0;
-        force_intra = false;
-        // The nominal interval: captured times carry the real jitter.
-        link->PushBundle(RawEncode(pending, kFrameIntervalUs, intra));
-        pending.clear();
-      }
+      if (!producing) continue;
+      const MotorStreamStep step =
+          stream->Push(frame_number, SteadyClock::Get().NowMicros(), Truth(frame_number),
+                       link->snapshot().session_generation);
+      for (const EncodedBundle& b : step.bundles) link->PushBundle(b);
     }
   }
 };

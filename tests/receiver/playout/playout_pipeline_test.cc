@@ -8,6 +8,7 @@
 #include "common/transport/receiver_session.h"
 #include "common/transport/sender_session.h"
 #include "receiver/playout/motor_bundle_decoder.h"
+#include "sender/pipeline/motor_stream.h"
 #include "tests/receiver/playout/raw_test_codec.h"
 
 namespace mimic {
@@ -181,11 +182,12 @@ JoinedMidStream JoinMidStream(bool force_intra_on_new_session) {
   SenderSession sender({}, rx_addr);
   ReceiverSession receiver({});
   PlayoutPipeline pipe(std::make_unique<MotorBundleDecoder>());
-  MotorEncoder encoder(MotorCodecConfig::LowLatency());  // intra every 30 frames
+  // Intra every 30 frames; the sender's policy for a new session.
+  MotorStream stream(std::make_unique<MotorFrameEncoder>(MotorCodecConfig::LowLatency()),
+                     static_cast<uint32_t>(kInterval));
   Outbox to_rx, to_tx;
   std::vector<EncodedBundle> bundles;
   JoinedMidStream result;
-  uint64_t generation = 0;
   const Micros t0 = 1'000'000;
   for (uint32_t n = 0; n < 90; ++n) {
     const Micros now = t0 + static_cast<Micros>(n) * kInterval;
@@ -199,15 +201,11 @@ JoinedMidStream JoinMidStream(bool force_intra_on_new_session) {
       for (auto& o : to_tx) sender.OnDatagram(rx_addr, o.bytes, now, &to_rx);
       to_tx.clear();
     }
-    if (force_intra_on_new_session && sender.session_generation() != generation) {
-      generation = sender.session_generation();
-      encoder.ForceIntra();
-    }
-    MotorFrame f;
-    f.frame_number = n;
-    f.capture_time_us = now;
-    f.motor[kJawOpen] = 0.5f + 0.3f * std::sin(0.3f * static_cast<float>(n));
-    for (const EncodedBundle& b : encoder.Push(f)) {
+    MotorVector y = NeutralMotorVector();
+    y[kJawOpen] = 0.5f + 0.3f * std::sin(0.3f * static_cast<float>(n));
+    // A stream that never learns of the session cannot force its intra.
+    const uint64_t generation = force_intra_on_new_session ? sender.session_generation() : 0;
+    for (const EncodedBundle& b : stream.Push(n, now, y, generation).bundles) {
       if (sender.SendBundle(b, now, &to_rx)) result.frames_sent += b.frame_count;
     }
     for (auto& o : to_rx) receiver.OnDatagram(tx_addr, o.bytes, now + 5'000, &to_tx, &bundles);

@@ -1,0 +1,47 @@
+#include "sender/apps/uplink.h"
+
+#include <chrono>
+
+#include "common/base/log.h"
+#include "common/transport/crypto.h"
+#include "sender/apps/peer_spec.h"
+
+namespace mimic {
+
+StatusOr<std::unique_ptr<Uplink>> Uplink::Create(const UplinkOptions& o, const Clock& clock) {
+  MIMIC_ASSIGN_OR_RETURN(PeerAddress peer, ResolvePeer(o.peer));
+  SenderLinkOptions lo;
+  lo.receiver = peer;
+  lo.bind_host = peer.is_v6 ? "::" : "0.0.0.0";
+  lo.session.peer_name = o.name;
+  if (!o.key.empty()) {
+    MIMIC_ASSIGN_OR_RETURN(SessionKey key, DeriveSessionKey(o.key));
+    lo.session.key = key;
+  }
+  std::unique_ptr<Uplink> u(new Uplink());
+  u->options_ = o;
+  MIMIC_ASSIGN_OR_RETURN(u->link_, SenderLink::Create(u->io_, lo, clock));
+  u->link_->set_event_handler([](const SessionEvent& e) {
+    MIMIC_LOG_INFO("%s%s%s", SessionEventName(e.kind), e.detail.empty() ? "" : ": ",
+                   e.detail.c_str());
+  });
+  return u;
+}
+
+void Uplink::Start(int64_t frames_per_bundle) {
+  link_->Start();
+  thread_ = std::thread([this] { io_.run(); });
+  MIMIC_LOG_INFO("streaming to %s (%lld frame%s a packet%s)", options_.peer.c_str(),
+                 static_cast<long long>(frames_per_bundle), frames_per_bundle == 1 ? "" : "s",
+                 options_.key.empty() ? "" : ", authenticated and encrypted");
+}
+
+Uplink::~Uplink() {
+  if (!thread_.joinable()) return;  // never started: no session to end
+  link_->Stop("sender finished");
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  io_.stop();
+  thread_.join();
+}
+
+}  // namespace mimic

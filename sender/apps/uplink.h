@@ -1,0 +1,47 @@
+// Uplink: mimic-send's network output — a SenderLink to the peer and the
+// io thread that runs its socket, with session events logged as they
+// happen. Created before calibration, so a bad peer or a busy port fails
+// before minutes of it; Start() once streaming begins. Destroying it ends
+// the session (Bye), gives the Bye a moment to leave, and stops and joins
+// the thread.
+//
+// Thread-safety: create, start and destroy on one thread; the link is
+// used as links.h says.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <thread>
+
+#include <boost/asio/io_context.hpp>
+
+#include "common/transport/links.h"
+
+namespace mimic {
+
+struct UplinkOptions {
+  std::string peer;  // HOST:PORT (sender/apps/peer_spec.h)
+  std::string key;   // pre-shared passphrase; empty: plain
+  std::string name;  // shown to the receiver
+};
+
+class Uplink {
+ public:
+  static StatusOr<std::unique_ptr<Uplink>> Create(const UplinkOptions& options, const Clock& clock);
+  ~Uplink();
+
+  // Starts the session; logs where it streams (`frames_per_bundle` a packet).
+  void Start(int64_t frames_per_bundle);
+  SenderLink& link() { return *link_; }
+
+ private:
+  Uplink() = default;
+
+  UplinkOptions options_;
+
+  boost::asio::io_context io_;
+  std::unique_ptr<SenderLink> link_;
+  std::thread thread_;
+};
+
+}  // namespace mimic

@@ -1,0 +1,47 @@
+// FrameStage: a per-frame step plugged into the SenderPipeline, at one of
+// three points of every frame (sender_pipeline.h):
+//
+//   Frame ─► Tracker ─► OnTracked ─► Mapper ─► OnMapped ─► easing ─► BeforeEncode ─► encoder
+//
+//   OnTracked:    every frame with the tracker's state, before mapping —
+//                 e.g. an online view learner (it may add views to the
+//                 tracker it is given);
+//   OnMapped:     the mapper's activations, on frames with a usable face
+//                 only — e.g. the landmark teacher's blend;
+//   BeforeEncode: the vector about to be encoded, every frame (also while
+//                 the face is lost and eased to neutral) — e.g. a
+//                 per-control smoothing filter.
+//
+// Stages run in the order they were added; a stage overrides only the
+// hooks it needs. An OnTracked error stops the pipeline (Process returns
+// it). Their time counts as analysis time.
+//
+// Units: activations as in the motor vector; times in microseconds.
+// Thread-safety: called on the pipeline's thread only; a stage that works
+// on another thread hands its results over itself.
+#pragma once
+
+#include "common/base/status.h"
+#include "common/codec/codec_types.h"
+#include "common/motor/motor_set.h"
+#include "sender/capture/frame.h"
+#include "sender/track/perceptual_state.h"
+
+namespace mimic {
+
+class Tracker;
+
+class FrameStage {
+ public:
+  virtual ~FrameStage() = default;
+  virtual Status OnTracked(const Frame& frame, const PerceptualState& state, Tracker& tracker) {
+    (void)frame, (void)state, (void)tracker;
+    return Status::Ok();
+  }
+  virtual void OnMapped(const Frame& frame, const PerceptualState& state, MotorVector* y) {
+    (void)frame, (void)state, (void)y;
+  }
+  virtual void BeforeEncode(MotorFrame* frame) { (void)frame; }
+};
+
+}  // namespace mimic

@@ -1,0 +1,95 @@
+#include "sender/pipeline/sender_pipeline.h"
+
+#include <utility>
+
+namespace mimic {
+namespace {
+
+MotorCodecConfig CodecConfig(const SenderPipelineOptions& o) {
+  MotorCodecConfig codec;
+  codec.frames_per_bundle = static_cast<int>(o.frames_per_bundle);
+  codec.intra_period_frames = static_cast<int>(o.intra_period);
+  codec.frame_interval_us = static_cast<uint32_t>(1e6 / o.fps);
+  return codec;
+}
+
+}  // namespace
+
+Status SenderPipeline::Validate(const SenderPipelineOptions& o) {
+  if (o.frames_per_bundle < 1 || o.frames_per_bundle > 30) {
+    return InvalidArgument("--bundle must be 1..30");
+  }
+  if (o.intra_period < 1 || o.intra_period > 3600) {
+    return InvalidArgument("--intra-period must be 1..3600 frames");
+  }
+  if (!(o.fps > 0 && o.fps <= 1000)) return InvalidArgument("frame rate must be in (0, 1000]");
+  return ValidateConfig(CodecConfig(o));
+}
+
+StatusOr<std::unique_ptr<SenderPipeline>> SenderPipeline::Create(std::unique_ptr<Tracker> tracker,
+                                                                 Mapper mapper,
+                                                                 SenderPipelineOptions options,
+                                                                 const Clock& clock) {
+  MIMIC_CHECK(tracker != nullptr);
+  MIMIC_RETURN_IF_ERROR(Validate(options));
+  const MotorCodecConfig codec = CodecConfig(options);
+  return std::unique_ptr<SenderPipeline>(
+      new SenderPipeline(std::move(tracker), std::move(mapper), options, codec, clock));
+}
+
+SenderPipeline::SenderPipeline(std::unique_ptr<Tracker> tracker, Mapper mapper,
+                               SenderPipelineOptions options, const MotorCodecConfig& codec,
+                               const Clock& clock)
+    : tracker_(std::move(tracker)),
+      mapper_(std::move(mapper)),
+      options_(options),
+      frame_interval_us_(codec.frame_interval_us),
+      clock_(clock),
+      stream_(std::make_unique<MotorFrameEncoder>(codec), codec.frame_interval_us, options.easing) {
+}
+
+void SenderPipeline::AddStage(std::unique_ptr<FrameStage> stage) {
+  stream_.AddStage(stage.get());
+  stages_.push_back(std::move(stage));
+}
+
+StatusOr<SenderFrameReport> SenderPipeline::Process(const Frame& frame,
+                                                    uint64_t session_generation) {
+  SenderFrameReport report;
+  report.index = frames_;
+  report.media_s = frames_ / options_.fps;
+  const Micros t0 = clock_.NowMicros();
+  MIMIC_ASSIGN_OR_RETURN(report.state, tracker_->Process(frame));
+  for (auto& stage : stages_) {
+    MIMIC_RETURN_IF_ERROR(stage->OnTracked(frame, report.state, *tracker_));
+  }
+  std::optional<MotorVector> mapped;
+  if (report.state.confidence >= tracker_->options().lost_threshold) {
+    MotorVector y;
+    if (mapper_.Map(report.state, &y).ok()) {
+      for (auto& stage : stages_) stage->OnMapped(frame, report.state, &y);
+      mapped = y;
+    }
+  }
+  report.mapped = mapped.has_value();
+  report.step =
+      stream_.Push(static_cast<uint32_t>(frames_), frame.capture_time, mapped, session_generation);
+  report.analysis_us = clock_.NowMicros() - t0;
+  ++frames_;
+  if (report.mapped) ++found_;
+  analysis_us_total_ += report.analysis_us;
+  return report;
+}
+
+SenderStats SenderPipeline::stats() const {
+  SenderStats s;
+  s.frames = frames_;
+  s.frames_found = found_;
+  s.fps = options_.fps;
+  s.analysis_us_total = analysis_us_total_;
+  s.payload_bytes = stream_.encoder().payload_bytes();
+  s.packets = stream_.encoder().bundles();
+  return s;
+}
+
+}  // namespace mimic

@@ -1,0 +1,121 @@
+// SenderPipeline on the still-photo actor: a found face is mapped and
+// streamed, a face that goes away is lost once and eased out, stages see
+// the frames at their points, and the stats count what happened.
+#include "sender/pipeline/sender_pipeline.h"
+
+#include <gtest/gtest.h>
+
+#include "tests/sender/track/still_actor.h"
+
+namespace mimic {
+namespace {
+
+using testing::MakeActor;
+using testing::Neutral;
+using testing::RoiOf;
+
+constexpr int kFaceFrames = 20;
+
+std::unique_ptr<SenderPipeline> MakePipeline(const Clock& clock) {
+  TrackerOptions to;
+  to.roi = RoiOf(Neutral());
+  auto tracker = Tracker::Create(to);
+  EXPECT_TRUE(tracker.ok()) << tracker.status().ToString();
+  SenderPipelineOptions po;
+  po.fps = 30;
+  po.frames_per_bundle = 5;
+  auto pipeline = SenderPipeline::Create(std::move(*tracker), Mapper(), po, clock);
+  EXPECT_TRUE(pipeline.ok()) << pipeline.status().ToString();
+  return std::move(*pipeline);
+}
+
+// A blend stand-in: sets the jaw on every mapped frame, counts the tracked ones.
+class OpenJaw final : public FrameStage {
+ public:
+  Status OnTracked(const Frame&, const PerceptualState&, Tracker&) override {
+    ++tracked;
+    return Status::Ok();
+  }
+  void OnMapped(const Frame&, const PerceptualState&, MotorVector* y) override {
+    (*y)[kJawOpen] = 0.6f;
+    ++mapped;
+  }
+  int tracked = 0, mapped = 0;
+};
+
+TEST(SenderPipelineTest, AFaceThatLeavesIsLostOnceAndTheStatsCountIt) {
+  ManualClock clock;
+  auto pipeline = MakePipeline(clock);
+  auto stage = std::make_unique<OpenJaw>();
+  OpenJaw* seen = stage.get();
+  pipeline->AddStage(std::move(stage));
+  auto actor = MakeActor([](int64_t) { return Neutral(); }, kFaceFrames);
+  ASSERT_NE(actor, nullptr);
+  std::vector<Frame> frames;
+  while (!actor->AtEnd()) frames.push_back(*actor->Next());
+  // Then the camera sees an empty grey wall.
+  for (int i = 0; i < 40; ++i) {
+    Frame f;
+    f.grey = cv::Mat(frames[0].grey.size(), CV_8UC1, cv::Scalar(120));
+    f.index = kFaceFrames + i;
+    frames.push_back(f);
+  }
+  int lost = 0, bundles = 0, mapped = 0;
+  SenderFrameReport last;
+  for (size_t i = 0; i < frames.size(); ++i) {
+    frames[i].capture_time = static_cast<Micros>(i) * 33'333;
+    auto report = pipeline->Process(frames[i], 0);
+    ASSERT_TRUE(report.ok()) << report.status().ToString();
+    EXPECT_EQ(report->index, static_cast<int64_t>(i));
+    EXPECT_EQ(report->step.frame.frame_number, i);
+    if (report->mapped) {
+      ++mapped;
+      EXPECT_EQ(report->step.frame.motor[kJawOpen], 0.6f);
+    }
+    if (report->step.face_change == FaceChange::kLost) ++lost;
+    bundles += static_cast<int>(report->step.bundles.size());
+    last = *report;
+  }
+  EXPECT_GE(mapped, kFaceFrames - 2);  // the locator may need a frame or two
+  EXPECT_LE(mapped, kFaceFrames + 5);  // the tracker reports a lost face late
+  EXPECT_EQ(lost, 1);
+  EXPECT_NEAR(last.step.frame.motor[kJawOpen], NeutralMotorVector()[kJawOpen], 1e-6);
+  EXPECT_EQ(seen->tracked, static_cast<int>(frames.size()));
+  EXPECT_EQ(seen->mapped, mapped);
+  EXPECT_EQ(bundles, static_cast<int>(frames.size()) / 5);
+  const SenderStats stats = pipeline->stats();
+  EXPECT_EQ(stats.frames, static_cast<int64_t>(frames.size()));
+  EXPECT_EQ(stats.frames_found, mapped);
+  EXPECT_EQ(stats.packets, bundles);
+  EXPECT_DOUBLE_EQ(stats.seconds(), frames.size() / 30.0);
+}
+
+TEST(SenderPipelineTest, BadOptionsNameTheirFlag) {
+  SenderPipelineOptions o;
+  o.frames_per_bundle = 31;
+  EXPECT_NE(SenderPipeline::Validate(o).message().find("--bundle"), std::string::npos);
+  o = SenderPipelineOptions();
+  o.intra_period = 0;
+  EXPECT_NE(SenderPipeline::Validate(o).message().find("--intra-period"), std::string::npos);
+  EXPECT_TRUE(SenderPipeline::Validate(SenderPipelineOptions()).ok());
+}
+
+TEST(SenderStatsTest, TheJsonFileHasTheKeysTheScriptsRead) {
+  SenderStats s;
+  s.frames = 300;
+  s.frames_found = 150;
+  s.fps = 30;
+  s.analysis_us_total = 300 * 230.0;
+  s.payload_bytes = 1000;
+  s.packets = 30;
+  const std::string json = SenderStatsToJson(s);
+  EXPECT_NE(json.find("\"frames\": 300"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"seconds\": 10.0"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"face_found_fraction\": 0.5"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"analysis_ms_per_frame\": 0.23"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"payload_kbps\": 0.8"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"packets\": 30"), std::string::npos) << json;
+}
+
+}  // namespace
+}  // namespace mimic
