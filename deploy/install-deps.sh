@@ -21,6 +21,7 @@ PACKAGES=(
   facedetect
   fonts-dejavu-core xdotool
   liblo-dev liblo-tools
+  janus chromium chromium-driver python3-selenium python3-pil
 )
 
 missing=()

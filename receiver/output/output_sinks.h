@@ -1,7 +1,8 @@
 // OutputSinks: every output mimic-recv was asked for, as one FrameSink —
 // the GL renderer (window, video, PNG frames; unless --render=false) and
 // the avatar outputs: VMC over OSC to a UDP receiver (--vmc) and to a
-// recording file (--vmc-record). Options and their flags live here so the
+// recording file (--vmc-record), and the browser viewer's feed to Janus
+// (--viewer-feed). Options and their flags live here so the
 // program stays a parser and one call.
 //
 // Thread-safety: not thread-safe; the render loop's thread (it owns the GL
@@ -14,6 +15,7 @@
 
 #include "common/base/flags.h"
 #include "receiver/output/renderer_sink.h"
+#include "receiver/output/viewer_feed_sink.h"
 #include "receiver/output/vmc_sink.h"
 
 namespace mimic {
@@ -23,6 +25,7 @@ struct AvatarOutputOptions {
   std::string vmc;               // HOST[:PORT]; empty: none
   std::string vmc_record;        // FILE; empty: none
   std::string vmc_names = "arkit";  // arkit | vrm
+  std::string viewer_feed;       // HOST[:PORT] of Janus's data port; empty: none
 };
 
 void AddAvatarOutputFlags(Flags& flags, AvatarOutputOptions* options);
@@ -44,6 +47,7 @@ class OutputSinks final : public FrameSink {
 
   std::unique_ptr<RendererSink> renderer_;
   std::vector<std::unique_ptr<VmcSink>> vmc_;
+  std::unique_ptr<ViewerFeedSink> viewer_;
 };
 
 }  // namespace mimic

@@ -15,9 +15,10 @@ namespace {
 
 namespace asio = boost::asio;
 
-class UdpOut final : public VmcOut {
+class UdpOut final : public DatagramOut {
  public:
-  UdpOut(const asio::ip::udp::endpoint& to) : socket_(io_), to_(to) {
+  UdpOut(const asio::ip::udp::endpoint& to, std::string flag)
+      : socket_(io_), to_(to), flag_(std::move(flag)) {
     socket_.open(to.protocol());
   }
   Status Write(const std::string& datagram) override {
@@ -26,7 +27,7 @@ class UdpOut final : public VmcOut {
     // Nobody listening yet (ICMP port unreachable) is not an error for a
     // stream that receivers join when they like.
     if (ec && ec != asio::error::connection_refused) {
-      return Unavailable("--vmc: sending to " + to_.address().to_string() + ": " + ec.message());
+      return Unavailable(flag_ + ": sending to " + to_.address().to_string() + ": " + ec.message());
     }
     return Status::Ok();
   }
@@ -35,9 +36,10 @@ class UdpOut final : public VmcOut {
   asio::io_context io_;
   asio::ip::udp::socket socket_;
   asio::ip::udp::endpoint to_;
+  std::string flag_;
 };
 
-class FileOut final : public VmcOut {
+class FileOut final : public DatagramOut {
  public:
   FileOut(std::string path, std::FILE* f) : path_(std::move(path)), f_(f) {}
   ~FileOut() override {
@@ -76,30 +78,33 @@ class FileOut final : public VmcOut {
 
 }  // namespace
 
-StatusOr<std::unique_ptr<VmcOut>> OpenVmcUdp(const std::string& host_port) {
+StatusOr<std::unique_ptr<DatagramOut>> OpenUdpOut(const std::string& host_port, int default_port,
+                                                  const std::string& flag) {
   std::string text = host_port;
   // A bare host (no port after it) means the VMC port.
   const bool bracketed = !text.empty() && text.front() == '[';
   const size_t colon = text.rfind(':');
   if ((bracketed && text.back() == ']') || (!bracketed && colon == std::string::npos)) {
-    text += ":" + std::to_string(kVmcDefaultPort);
+    text += ":" + std::to_string(default_port);
   }
-  MIMIC_ASSIGN_OR_RETURN(HostPort hp, ParseHostPort(text));
+  StatusOr<HostPort> parsed = ParseHostPort(text);
+  if (!parsed.ok()) return InvalidArgument(flag + ": " + parsed.status().message());
+  const HostPort& hp = *parsed;
   boost::system::error_code ec;
   const asio::ip::address address = asio::ip::make_address(hp.host, ec);
   if (ec) {
-    return InvalidArgument("--vmc expects a numeric HOST[:PORT], got '" + host_port + "'");
+    return InvalidArgument(flag + " expects a numeric HOST[:PORT], got '" + host_port + "'");
   }
-  return std::unique_ptr<VmcOut>(new UdpOut(asio::ip::udp::endpoint(address, hp.port)));
+  return std::unique_ptr<DatagramOut>(new UdpOut(asio::ip::udp::endpoint(address, hp.port), flag));
 }
 
-StatusOr<std::unique_ptr<VmcOut>> OpenVmcRecording(const std::string& path) {
+StatusOr<std::unique_ptr<DatagramOut>> OpenVmcRecording(const std::string& path) {
   std::FILE* f = std::fopen((path + ".tmp").c_str(), "wb");
   if (!f) return IoError("--vmc-record: cannot write " + path + ".tmp: " + std::strerror(errno));
-  return std::unique_ptr<VmcOut>(new FileOut(path, f));
+  return std::unique_ptr<DatagramOut>(new FileOut(path, f));
 }
 
-VmcSink::VmcSink(BlendshapeNames names, std::unique_ptr<VmcOut> out)
+VmcSink::VmcSink(BlendshapeNames names, std::unique_ptr<DatagramOut> out)
     : encoder_(names), out_(std::move(out)) {}
 
 Status VmcSink::Show(const FaceFrame& frame) {

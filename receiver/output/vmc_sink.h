@@ -23,17 +23,20 @@
 
 namespace mimic {
 
-class VmcOut {
+// Where a sink's datagrams go.
+class DatagramOut {
  public:
-  virtual ~VmcOut() = default;
+  virtual ~DatagramOut() = default;
   virtual Status Write(const std::string& datagram) = 0;
   virtual Status Close() { return Status::Ok(); }
 };
 
-// UDP datagrams to HOST[:PORT] (port 39539 when none is given).
-StatusOr<std::unique_ptr<VmcOut>> OpenVmcUdp(const std::string& host_port);
+// UDP datagrams to a numeric HOST[:PORT] (`default_port` when none is
+// given); `flag` names the option in errors.
+StatusOr<std::unique_ptr<DatagramOut>> OpenUdpOut(const std::string& host_port, int default_port,
+                                                  const std::string& flag);
 // The recording file above.
-StatusOr<std::unique_ptr<VmcOut>> OpenVmcRecording(const std::string& path);
+StatusOr<std::unique_ptr<DatagramOut>> OpenVmcRecording(const std::string& path);
 
 struct VmcStats {
   int64_t frames = 0;
@@ -44,7 +47,7 @@ struct VmcStats {
 
 class VmcSink final : public FrameSink {
  public:
-  VmcSink(BlendshapeNames names, std::unique_ptr<VmcOut> out);
+  VmcSink(BlendshapeNames names, std::unique_ptr<DatagramOut> out);
 
   Status Show(const FaceFrame& frame) override;
   Status Close() { return out_->Close(); }
@@ -52,7 +55,7 @@ class VmcSink final : public FrameSink {
 
  private:
   VmcEncoder encoder_;
-  std::unique_ptr<VmcOut> out_;
+  std::unique_ptr<DatagramOut> out_;
   bool started_ = false;
   Micros first_slot_us_ = 0;
   VmcStats stats_;

@@ -1,14 +1,17 @@
 // mimic-blendshapes: fits the motor -> blendshape map (ARKit 52 or VRM
 // presets) on the face model and prints it: the weight table, each
 // control's residual in mm and how much of each shape Mimic can make, as
-// markdown (docs/avatars.md is its output) or JSON.
+// markdown (docs/avatars.md is its output) or JSON; or writes the head and
+// its ARKit shapes as glTF for the browser viewer (--gltf).
 #include <cstdio>
 #include <string>
 
 #include <nlohmann/json.hpp>
 
 #include "common/base/flags.h"
+#include "common/base/file.h"
 #include "receiver/avatar/blendshape_map.h"
+#include "receiver/avatar/gltf_export.h"
 
 namespace mimic {
 namespace {
@@ -71,18 +74,29 @@ nlohmann::json ToJson(const BlendshapeMap& m) {
 int main(int argc, char** argv) {
   std::string names = "arkit";
   bool json = false;
+  std::string gltf;
   mimic::Flags flags("mimic-blendshapes", "[--names arkit|vrm] [--json]",
                      "Fits Mimic's motor vector to a blendshape set on the face model's own\n"
                      "mesh (each control's settled geometry explained by the shapes) and\n"
                      "prints the table, the residuals in mm and each shape's reach.");
   flags.AddString("names", &names, "arkit (the 52 ARKit shapes) or vrm (VRM 0.x presets)", "SET");
   flags.AddBool("json", &json, "print JSON instead of markdown tables");
+  flags.AddString("gltf", &gltf,
+                  "write the head with the 52 ARKit shapes as morph targets (glTF 2.0 binary) "
+                  "instead of printing",
+                  "FILE.glb");
   return mimic::RunMain(flags, argc, argv, [&]() -> mimic::StatusOr<int> {
     using namespace mimic;
     if (names != "arkit" && names != "vrm") {
       return InvalidArgument("--names must be arkit or vrm, got '" + names + "'");
     }
     const FaceModel model;
+    if (!gltf.empty()) {
+      const auto& n = ArkitShapeNames();
+      MIMIC_RETURN_IF_ERROR(WriteFileAtomic(
+          gltf, HeadGlb(model.rest_mesh(), BuildArkitBasis(model.geometry()), {n.begin(), n.end()})));
+      return kExitOk;
+    }
     const BlendshapeMap m = FitBlendshapeMap(
         model, names == "arkit" ? BlendshapeNames::kArkit : BlendshapeNames::kVrm);
     if (json) {

@@ -43,3 +43,10 @@ add_test(NAME vmc_oscdump_test
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/vmc_oscdump_test.sh ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(vmc_oscdump_test PROPERTIES LABELS "apps;net" TIMEOUT 120
   SKIP_RETURN_CODE 77)
+# The browser viewer with real parts: Janus relays mimic-recv --viewer-feed
+# to two headless Chromium browsers; both draw the moving face and receive
+# >= 95 % of the frames sent while they watch.
+add_test(NAME browser_viewer_test
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/browser_viewer_test.sh ${CMAKE_BINARY_DIR}/bin)
+set_tests_properties(browser_viewer_test PROPERTIES LABELS "apps;net" TIMEOUT 300
+  SKIP_RETURN_CODE 77 RUN_SERIAL ON)
