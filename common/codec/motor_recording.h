@@ -25,6 +25,7 @@
 #include <string_view>
 #include <vector>
 
+#include "common/base/crc32.h"
 #include "common/base/status.h"
 #include "common/codec/codec_types.h"
 
@@ -37,9 +38,6 @@ struct MotorRecording {
   uint32_t frame_rate_millihz = 30000;
   std::vector<MotorFrame> frames;
 };
-
-// CRC-32 (IEEE, reflected, as zlib's crc32).
-uint32_t Crc32(std::string_view bytes);
 
 // MIMIC_CHECKs that the frame rate is positive; values are stored as given
 // (callers pass clamped vectors; the reader rejects out-of-range ones).

@@ -35,6 +35,7 @@ std::string Counters::Summary() const {
                 static_cast<unsigned long long>(frames_undecodable),
                 static_cast<unsigned long long>(rejected_total()));
   std::string out = buf;
+  if (bundles_out_of_window != 0) out += " far " + std::to_string(bundles_out_of_window);
   std::string detail;
   for (int i = 0; i < kNumRejectReasons; ++i) {
     if (rejected[i] == 0) continue;
@@ -58,6 +59,7 @@ Counters CombineCounters(const Counters& transport, const Counters& playout) {
   c.frames_late = playout.frames_late;
   c.frames_duplicate = playout.frames_duplicate;
   c.frames_undecodable = playout.frames_undecodable;
+  c.bundles_out_of_window = playout.bundles_out_of_window;
   return c;
 }
 

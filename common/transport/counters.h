@@ -43,8 +43,12 @@ struct Counters {
   uint64_t frames_late = 0;       // arrived after their playout time (dropped)
   uint64_t frames_duplicate = 0;  // arrived twice (second copy dropped)
   uint64_t frames_undecodable = 0;  // skipped waiting for an intra frame
+  // Bundles whose frame numbers lay far outside the playout window and did
+  // not decode on their own (JitterBuffer): dropped, the stream kept.
+  uint64_t bundles_out_of_window = 0;
   // Sessions.
   uint64_t sessions_opened = 0;
+  uint64_t hellos_challenged = 0;  // receiver: Hellos answered with a Challenge
   uint64_t peer_timeouts = 0;
   std::array<uint64_t, kNumRejectReasons> rejected{};
 

@@ -1,5 +1,7 @@
 #include "common/transport/crypto.h"
 
+#include <cstdlib>
+
 #include <sodium.h>
 
 #include <cstring>
@@ -51,6 +53,47 @@ StatusOr<SessionKey> DeriveSessionKey(std::string_view passphrase) {
     return Unavailable("--key: out of memory deriving the key (crypto_pwhash needs 64 MiB)");
   }
   return key;
+}
+
+StatusOr<std::optional<std::string>> ResolvePassphrase(bool flag_given,
+                                                       const std::string& flag_value) {
+  if (flag_given) {
+    if (flag_value.empty()) return InvalidArgument("--key: the passphrase must not be empty");
+    return std::optional<std::string>(flag_value);
+  }
+  const char* env = std::getenv(kKeyEnvVar);
+  if (env == nullptr) return std::optional<std::string>();
+  if (*env == '\0') {
+    return InvalidArgument(std::string(kKeyEnvVar) + ": the passphrase must not be empty");
+  }
+  return std::optional<std::string>(env);
+}
+
+CookieSecret RandomCookieSecret() {
+  EnsureSodium();
+  CookieSecret s;
+  randombytes_buf(s.data(), s.size());
+  return s;
+}
+
+std::string HandshakeCookie(const CookieSecret& secret, std::string_view peer, uint64_t nonce,
+                            uint64_t epoch) {
+  EnsureSodium();
+  crypto_generichash_state st;
+  crypto_generichash_init(&st, secret.data(), secret.size(), 16);
+  crypto_generichash_update(&st, reinterpret_cast<const uint8_t*>(peer.data()), peer.size());
+  uint8_t le[16];
+  StoreLe64(&le[0], nonce);
+  StoreLe64(&le[8], epoch);
+  crypto_generichash_update(&st, le, sizeof(le));
+  std::string out(16, '\0');
+  crypto_generichash_final(&st, reinterpret_cast<uint8_t*>(out.data()), out.size());
+  return out;
+}
+
+bool ConstantTimeEqual(std::string_view a, std::string_view b) {
+  EnsureSodium();
+  return a.size() == b.size() && sodium_memcmp(a.data(), b.data(), a.size()) == 0;
 }
 
 std::string SealBytes(const SessionKey& key, Direction dir, uint64_t session_id, uint64_t sequence,

@@ -42,12 +42,36 @@ struct SessionKey {
 // Slow on purpose (about 0.1-0.5 s and 64 MiB): call once at start-up.
 StatusOr<SessionKey> DeriveSessionKey(std::string_view passphrase);
 
+// The environment variable a passphrase may come from instead of --key, so
+// that it stays out of the process list (mimic-call hands it on this way).
+inline constexpr char kKeyEnvVar[] = "MIMIC_KEY";
+
+// Where a program's passphrase comes from: --key when the command line or a
+// settings file gave it (`flag_given`, Flags::Given), else MIMIC_KEY when
+// it is set. nullopt = neither: the session runs unkeyed. An empty
+// passphrase from either is kInvalidArgument (a usage error, exit 2): an
+// empty key given on purpose must never mean "no key".
+StatusOr<std::optional<std::string>> ResolvePassphrase(bool flag_given,
+                                                       const std::string& flag_value);
+
 // Returns ciphertext ‖ tag (plaintext.size() + 16 bytes).
 std::string SealBytes(const SessionKey& key, Direction dir, uint64_t session_id,
                       uint64_t sequence, std::string_view plaintext);
 // The plaintext, or nullopt if the tag does not verify.
 std::optional<std::string> OpenBytes(const SessionKey& key, Direction dir, uint64_t session_id,
                                      uint64_t sequence, std::string_view ciphertext);
+
+// The receiver's handshake cookie (wire.proto, Challenge): keyed BLAKE2b,
+// 128 bits, of (peer address text, client nonce, epoch) under a secret the
+// receiver draws at start-up and never sends. Stateless: the receiver
+// recomputes it to check a Hello, so a flood of Hellos costs no memory.
+using CookieSecret = std::array<uint8_t, 32>;
+CookieSecret RandomCookieSecret();
+std::string HandshakeCookie(const CookieSecret& secret, std::string_view peer, uint64_t nonce,
+                            uint64_t epoch);
+
+// Equal contents, in time that does not depend on where they differ.
+bool ConstantTimeEqual(std::string_view a, std::string_view b);
 
 // A uniformly random 64-bit value from libsodium's CSPRNG (session ids,
 // client nonces, handshake sequences).

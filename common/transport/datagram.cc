@@ -18,7 +18,27 @@ std::optional<R> ValidateHello(const wire::Hello& h) {
     return R::kMalformed;
   }
   if (h.client_nonce() == 0) return R::kMalformed;
+  if (!h.cookie().empty() && h.cookie().size() != kCookieBytes) return R::kMalformed;
   return std::nullopt;
+}
+
+// The session id a session message carries in its body (0 for handshake
+// messages), and a way to set it.
+uint64_t InnerSessionId(const wire::Datagram& d) {
+  if (d.has_keepalive()) return d.keepalive().session_id();
+  if (d.has_bye()) return d.bye().session_id();
+  if (d.has_frames()) return d.frames().session_id();
+  return 0;
+}
+
+void SetInnerSessionId(wire::Datagram& d, uint64_t sid) {
+  if (d.has_keepalive()) d.mutable_keepalive()->set_session_id(sid);
+  if (d.has_bye()) d.mutable_bye()->set_session_id(sid);
+  if (d.has_frames()) d.mutable_frames()->set_session_id(sid);
+}
+
+bool IsHandshake(const wire::Datagram& d) {
+  return d.has_hello() || d.has_accept() || d.has_reject() || d.has_challenge();
 }
 
 std::optional<R> ValidateFrames(const wire::FramePacket& f) {
@@ -48,6 +68,10 @@ std::optional<RejectReason> ValidateMessage(const wire::Datagram& d) {
     }
     case wire::Datagram::kReject:
       if (d.reject().reason().size() > kMaxReasonBytes) return R::kOversized;
+      return std::nullopt;
+    case wire::Datagram::kChallenge:
+      if (d.challenge().client_nonce() == 0) return R::kMalformed;
+      if (d.challenge().cookie().size() != kCookieBytes) return R::kMalformed;
       return std::nullopt;
     case wire::Datagram::kKeepalive: {
       const auto& k = d.keepalive();
@@ -96,18 +120,17 @@ std::optional<RejectReason> DecodeDatagram(std::string_view bytes, const Session
   wire::Datagram inner;
   if (!inner.ParseFromString(*plain)) return R::kMalformed;
   if (inner.body_case() == wire::Datagram::kSealed) return R::kMalformed;
-  if (auto why = ValidateMessage(inner)) return why;
   // Handshake messages travel under session 0; everything else under its
-  // own session id, which must match the authenticated envelope's.
-  const bool handshake = inner.body_case() == wire::Datagram::kHello ||
-                         inner.body_case() == wire::Datagram::kAccept ||
-                         inner.body_case() == wire::Datagram::kReject;
+  // session's id, carried once, in the authenticated envelope (v3): the
+  // body leaves it out, or, if it has one, it must be the envelope's.
+  const bool handshake = IsHandshake(inner);
   if (handshake != (s.session_id() == 0)) return R::kMalformed;
-  uint64_t inner_sid = 0;
-  if (inner.has_keepalive()) inner_sid = inner.keepalive().session_id();
-  if (inner.has_bye()) inner_sid = inner.bye().session_id();
-  if (inner.has_frames()) inner_sid = inner.frames().session_id();
-  if (!handshake && inner_sid != s.session_id()) return R::kMalformed;
+  if (!handshake) {
+    const uint64_t inner_sid = InnerSessionId(inner);
+    if (inner_sid != 0 && inner_sid != s.session_id()) return R::kMalformed;
+    SetInnerSessionId(inner, s.session_id());
+  }
+  if (auto why = ValidateMessage(inner)) return why;
   out->sealed = true;
   out->seal_session_id = s.session_id();
   out->seal_sequence = s.sequence();
@@ -117,8 +140,16 @@ std::optional<RejectReason> DecodeDatagram(std::string_view bytes, const Session
 
 std::string EncodeDatagram(const wire::Datagram& message, const SessionKey* key, Direction dir,
                            uint64_t seal_session_id, uint64_t seal_sequence) {
-  std::string plain = message.SerializeAsString();
-  if (key == nullptr) return plain;
+  if (key == nullptr) return message.SerializeAsString();
+  std::string plain;
+  if (seal_session_id != 0 && !IsHandshake(message)) {
+    // The envelope carries the session id (v3); 9 bytes a packet saved.
+    wire::Datagram body = message;
+    SetInnerSessionId(body, 0);
+    plain = body.SerializeAsString();
+  } else {
+    plain = message.SerializeAsString();
+  }
   wire::Datagram outer;
   auto* s = outer.mutable_sealed();
   s->set_session_id(seal_session_id);

@@ -7,7 +7,16 @@
 
 namespace mimic {
 
-ReceiverSession::ReceiverSession(SessionConfig config) : config_(std::move(config)) {
+namespace {
+
+// A cookie is good for the epoch it was made in and the next: 10-20 s, far
+// longer than any Hello round trip, far shorter than a receiver restart.
+constexpr Micros kCookieEpochUs = 10'000'000;
+
+}  // namespace
+
+ReceiverSession::ReceiverSession(SessionConfig config)
+    : config_(std::move(config)), cookie_secret_(RandomCookieSecret()) {
   if (config_.key) config_.capabilities |= wire::CAPABILITY_AEAD;
   if (config_.peer_name.size() > kMaxPeerNameBytes) config_.peer_name.resize(kMaxPeerNameBytes);
 }
@@ -66,8 +75,20 @@ void ReceiverSession::MaybeByeUnknown(const PeerAddress& to, uint64_t sid, Micro
   QueueDatagram(d, key(), Direction::kReceiverToSender, sid, RandomU64() >> 1, to, out, &counters_);
 }
 
-void ReceiverSession::HandleHello(const PeerAddress& from, const wire::Hello& h, Micros now,
-                                  Outbox* out) {
+bool ReceiverSession::CookieValid(const PeerAddress& from, const wire::Hello& h,
+                                  Micros now) const {
+  if (h.cookie().size() != kCookieBytes) return false;
+  const uint64_t epoch = static_cast<uint64_t>(std::max<Micros>(now, 0) / kCookieEpochUs);
+  const std::string peer = from.ToString();
+  for (uint64_t e : {epoch, epoch - 1}) {
+    const std::string want = HandshakeCookie(cookie_secret_, peer, h.client_nonce(), e);
+    if (ConstantTimeEqual(want, h.cookie())) return true;
+  }
+  return false;
+}
+
+void ReceiverSession::HandleHello(const PeerAddress& from, const wire::Hello& h,
+                                  size_t datagram_bytes, Micros now, Outbox* out) {
   std::string reason;
   if (h.protocol_version() != config_.protocol_version) {
     reason = "protocol version " + std::to_string(h.protocol_version()) + ", want " +
@@ -96,6 +117,25 @@ void ReceiverSession::HandleHello(const PeerAddress& from, const wire::Hello& h,
   }
   if (NonceSeen(h.client_nonce())) {
     counters_.Reject(RejectReason::kReplay);
+    return;
+  }
+  if (!CookieValid(from, h, now)) {
+    ++counters_.datagrams_received;
+    ++counters_.hellos_challenged;
+    wire::Datagram d;
+    d.mutable_challenge()->set_client_nonce(h.client_nonce());
+    d.mutable_challenge()->set_cookie(HandshakeCookie(
+        cookie_secret_, from.ToString(), h.client_nonce(),
+        static_cast<uint64_t>(std::max<Micros>(now, 0) / kCookieEpochUs)));
+    // Never more bytes back than came in: a spoofed Hello cannot make this
+    // port an amplifier.
+    // (A 56-bit envelope sequence: a varint a byte or two shorter than the
+    // Hello's 64-bit one, so a sealed Challenge fits in the same budget.)
+    const std::string bytes =
+        EncodeDatagram(d, key(), Direction::kReceiverToSender, 0, RandomU64() >> 8);
+    if (bytes.size() > datagram_bytes) return;
+    out->push_back({from, bytes});
+    ++counters_.datagrams_sent;
     return;
   }
   ++counters_.datagrams_received;
@@ -136,7 +176,7 @@ void ReceiverSession::OnDatagram(const PeerAddress& from, std::string_view bytes
   uint64_t sid = 0;
   switch (m.body_case()) {
     case wire::Datagram::kHello:
-      HandleHello(from, m.hello(), now, out);
+      HandleHello(from, m.hello(), bytes.size(), now, out);
       return;
     case wire::Datagram::kKeepalive: sid = m.keepalive().session_id(); break;
     case wire::Datagram::kBye: sid = m.bye().session_id(); break;

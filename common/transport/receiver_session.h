@@ -2,8 +2,16 @@
 // (docs/session.md). No sockets, no clock: the caller passes datagrams and
 // the time, sends the Outbox and feeds the delivered bundles to the playout.
 //
-//   kListening --Hello (version, muscle set id+version, count match)--> kOpen
+//   kListening --Hello (version, muscle set id+version, count match)
+//        │        without this receiver's cookie → Challenge(cookie), no state
+//        ├─ with a valid cookie (this run, this address and nonce, ≤ 2
+//        │  cookie epochs old) --> kOpen
 //        └─ mismatch → Reject(reason) to the sender, stay kListening
+//   The cookie makes a Hello prove it is fresh: one replayed from a capture
+//   (after this receiver restarted, or from another address) is answered
+//   with a Challenge that only a sender with the key (or, unkeyed, at that
+//   address) can answer, so it can never bind a session and lock the real
+//   sender out.
 //   kOpen: bound to the peer's address+port and a random non-zero session id.
 //     datagram from another address          → dropped, kWrongPeer
 //     other session id                       → dropped, kWrongSession
@@ -56,7 +64,9 @@ class ReceiverSession {
   std::vector<SessionEvent> TakeEvents();
 
  private:
-  void HandleHello(const PeerAddress& from, const wire::Hello& hello, Micros now, Outbox* out);
+  void HandleHello(const PeerAddress& from, const wire::Hello& hello, size_t datagram_bytes,
+                   Micros now, Outbox* out);
+  bool CookieValid(const PeerAddress& from, const wire::Hello& hello, Micros now) const;
   void SendAccept(Outbox* out);
   void SendReject(const PeerAddress& to, uint64_t nonce, const std::string& reason, Outbox* out);
   void MaybeByeUnknown(const PeerAddress& to, uint64_t sid, Micros now, Outbox* out);
@@ -66,6 +76,7 @@ class ReceiverSession {
   const SessionKey* key() const { return config_.key ? &*config_.key : nullptr; }
 
   SessionConfig config_;
+  CookieSecret cookie_secret_;
   State state_ = State::kListening;
   PeerAddress peer_;
   std::string peer_name_;

@@ -71,6 +71,8 @@ std::string ReceiverStatsToJson(const ReceiverStats& s) {
   j["max_frame_gap_ms"] = Round(s.max_frame_gap_ms, 3);
   j["max_frame_gap_at_s"] = Round(s.max_frame_gap_at_s, 3);
   j["frames_not_shown"] = s.frames_not_shown;
+  j["bundles_out_of_window"] = s.bundles_out_of_window;
+  j["hellos_challenged"] = s.hellos_challenged;
   j["video_start_frame"] = Round(s.video_start_frame, 3);
   return j.dump(2) + "\n";
 }
@@ -100,6 +102,8 @@ StatusOr<ReceiverStats> ParseReceiverStats(const std::string& text) {
   MIMIC_ASSIGN_OR_RETURN(s.sessions_opened, Count(j, "sessions_opened", false));
   MIMIC_ASSIGN_OR_RETURN(s.latency_samples, Count(j, "latency_samples", false));
   MIMIC_ASSIGN_OR_RETURN(s.frames_not_shown, Count(j, "frames_not_shown", false));
+  MIMIC_ASSIGN_OR_RETURN(s.bundles_out_of_window, Count(j, "bundles_out_of_window", false));
+  MIMIC_ASSIGN_OR_RETURN(s.hellos_challenged, Count(j, "hellos_challenged", false));
   struct Field {
     const char* key;
     double* value;

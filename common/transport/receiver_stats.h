@@ -57,6 +57,10 @@ struct ReceiverStats {
   double max_frame_gap_ms = 0;
   double max_frame_gap_at_s = 0;
   uint64_t frames_not_shown = 0;  // latest playout: replaced before any render
+  // Bundles dropped for frame numbers far outside the playout window
+  // (JitterBuffer): forged or corrupt numbers that did not decode alone.
+  uint64_t bundles_out_of_window = 0;
+  uint64_t hellos_challenged = 0;  // Hellos answered with a Challenge
   // The sender's frame number (interpolated) of the first frame played:
   // where the receiver's video starts in the sender's input; -1 if none.
   double video_start_frame = -1;

@@ -35,6 +35,7 @@ void SenderSession::Rehello(Micros now, Outbox* out) {
   session_id_ = 0;
   client_nonce_ = 0;
   while (client_nonce_ == 0) client_nonce_ = RandomU64();
+  cookie_.clear();
   hello_attempt_ = 0;
   SendHello(now, out);
 }
@@ -50,6 +51,10 @@ void SenderSession::SendHello(Micros now, Outbox* out) {
   h->set_client_nonce(client_nonce_);
   h->set_capabilities(config_.capabilities);
   h->set_peer_name(config_.peer_name);
+  // Before a Challenge, 16 zero bytes hold the cookie's place: a Hello is
+  // then never shorter than the Challenge it asks for, which the receiver
+  // requires (no amplification), and all Hellos of a cycle are one size.
+  h->set_cookie(cookie_.empty() ? std::string(kCookieBytes, '\0') : cookie_);
   QueueDatagram(d, key(), Direction::kSenderToReceiver, 0, RandomU64(), receiver_, out, &counters_);
   // Exponential back-off with multiplicative jitter, so that many senders
   // restarted together do not retry in lock-step.
@@ -114,6 +119,24 @@ void SenderSession::OnDatagram(const PeerAddress& from, std::string_view bytes, 
       next_keepalive_ = now;  // an immediate keepalive tells the receiver we heard
       Emit(SessionEventKind::kConnected, a.peer_name());
       OnTimer(now, out);
+      return;
+    }
+    case wire::Datagram::kChallenge: {
+      if (state_ != State::kHelloSent || m.challenge().client_nonce() != client_nonce_) {
+        counters_.Reject(RejectReason::kWrongSession);
+        return;
+      }
+      ++counters_.datagrams_received;
+      // A fresh cookie each time: the receiver's epoch may have moved on.
+      const bool first = cookie_.empty();
+      cookie_ = m.challenge().cookie();
+      // Answer at once the first time; later Challenges (to retries) are
+      // answered by the back-off schedule, so a stream of forged or
+      // replayed Challenges cannot make us send faster.
+      if (first) {
+        --hello_attempt_;
+        SendHello(now, out);
+      }
       return;
     }
     case wire::Datagram::kReject: {

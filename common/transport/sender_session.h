@@ -3,7 +3,9 @@
 // datagram, the current time, and sends what lands in the Outbox.
 //
 //   kIdle --Start--> kHelloSent --valid Accept--> kOpen
-//   kHelloSent: Hello resent after 200 ms, doubling to 2 s, each ×U(0.75,1.25)
+//   kHelloSent: Hello resent after 200 ms, doubling to 2 s, each ×U(0.75,1.25);
+//          a Challenge to our nonce → the Hello again at once, with its
+//          cookie (and every retry after carries it)
 //   kOpen: Keepalive after 1 s without sending anything (and every 5 s for
 //          the RTT echo); nothing valid from the receiver for 3 s,
 //          or a Bye for our session → kHelloSent with a fresh client nonce
@@ -76,6 +78,7 @@ class SenderSession {
   std::mt19937_64 rng_;
   State state_ = State::kIdle;
   uint64_t client_nonce_ = 0;
+  std::string cookie_;         // the receiver's Challenge cookie for client_nonce_
   uint64_t session_id_ = 0;
   uint64_t generation_ = 0;
   int hello_attempt_ = 0;

@@ -18,6 +18,7 @@
 
 #include "common/base/flags.h"
 #include "common/base/log.h"
+#include "common/transport/crypto.h"
 #include "receiver/apps/listener.h"
 #include "receiver/apps/stats_writer.h"
 #include "receiver/output/output_sinks.h"
@@ -146,5 +147,9 @@ int main(int argc, char** argv) {
                   "MODE");
   flags.AddString("name", &o.name, "name shown to the sender");
   AddAvatarOutputFlags(flags, &o.outputs);
-  return mimic::RunMain(flags, argc, argv, [&]() -> mimic::StatusOr<int> { return mimic::Run(o); });
+  return mimic::RunMain(flags, argc, argv, [&]() -> mimic::StatusOr<int> {
+    MIMIC_ASSIGN_OR_RETURN(auto passphrase, mimic::ResolvePassphrase(flags.Given("key"), o.key));
+    o.key = passphrase.value_or("");  // non-empty whenever a key was given
+    return mimic::Run(o);
+  });
 }

@@ -15,11 +15,24 @@ namespace mimic {
 namespace {
 
 // What the far face did: how far the played activations moved, and the
-// longest wait for a new frame once playing.
+// longest wait for a new frame once playing. A wait counts while it lasts
+// (holding or easing in a live session), not only once frames play again:
+// a face frozen until the session ends is a gap as long as the freeze. It
+// stops counting when the session ends (kIdle, kEnded): no frame is due.
 class MotionStats {
  public:
   void Add(const RenderedFrame& f, Micros now) {
-    if (f.state != PlayoutState::kPlaying) return;
+    if (f.state == PlayoutState::kIdle || f.state == PlayoutState::kEnded) {
+      last_new_ = -1;
+      return;
+    }
+    if (f.state != PlayoutState::kPlaying) {
+      if (last_new_ >= 0 && now - last_new_ > max_gap_) {
+        max_gap_ = now - last_new_;
+        max_gap_at_ = now;
+      }
+      return;
+    }
     if (!any_) {
       lo_ = hi_ = f.motor;
       any_ = true;
@@ -108,6 +121,8 @@ struct Receiver::Impl {
     s.max_frame_gap_ms = motion.max_gap_us() / 1000.0;
     s.max_frame_gap_at_s = motion.max_gap_us() > 0 ? (motion.max_gap_at() - start) / 1e6 : 0.0;
     s.frames_not_shown = frames_not_shown;
+    s.bundles_out_of_window = c.bundles_out_of_window;
+    s.hellos_challenged = c.hellos_challenged;
     s.video_start_frame = video_start_frame;
     return s;
   }

@@ -6,7 +6,10 @@
 // capture_time_us filled (first + i, capture + i × interval). It may fail
 // (corrupt payload, or a predicted frame with no reference): the pipeline
 // then skips bundles until one that starts with an intra frame. Reset()
-// forgets all history (new session, or after a gap).
+// forgets all history (new session, or after a gap). DecodesAlone() tells
+// whether a bundle would decode with no history at all (an intra bundle a
+// fresh decoder accepts) without touching the decoder's state: the jitter
+// buffer believes a far-off frame number only from such a bundle.
 //
 // Thread-safety: implementations need none; the pipeline serialises calls.
 #pragma once
@@ -23,6 +26,7 @@ class BundleDecoder {
   virtual ~BundleDecoder() = default;
   virtual Status Decode(const EncodedBundle& bundle, std::vector<MotorFrame>* frames) = 0;
   virtual void Reset() = 0;
+  virtual bool DecodesAlone(const EncodedBundle& bundle) const = 0;
 };
 
 }  // namespace mimic

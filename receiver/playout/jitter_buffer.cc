@@ -88,8 +88,33 @@ void JitterBuffer::UpdateTiming(Micros transit, Micros now) {
   last_update_us_ = now;
 }
 
-void JitterBuffer::Push(EncodedBundle bundle, Micros arrival_us) {
+bool JitterBuffer::OutsideWindow(uint32_t first_frame, uint32_t frame_count,
+                                 uint32_t frame_interval_us) const {
+  if (!started_) return false;
+  const int64_t interval = std::max<int64_t>(1, frame_interval_us);
+  const int64_t window = std::max<int64_t>(1, config_.window_us / interval);
+  const int64_t first = Unwrap(first_frame);
+  return first > next_frame_ + window || first + frame_count < next_frame_ - window;
+}
+
+void JitterBuffer::Push(EncodedBundle bundle, Micros arrival_us, bool decodes_alone) {
   if (bundle.frame_count == 0) return;
+  if (OutsideWindow(bundle.first_frame, bundle.frame_count, bundle.frame_interval_us)) {
+    const bool ahead = Unwrap(bundle.first_frame) > next_frame_;
+    if (!(ahead && decodes_alone)) {
+      ++counters_.bundles_out_of_window;
+      return;
+    }
+    // A stream that really moved on (numbers jumped, each side kept its
+    // session): start over from this bundle. The frames skipped were never
+    // sent in this numbering, so they are not counted lost.
+    pending_.clear();
+    history_count_ = 0;
+    history_next_ = 0;
+    delay_us_ = config_.initial_delay_us;
+    started_ = false;
+    gap_pending_ = true;
+  }
   if (!started_) {
     started_ = true;
     next_frame_ = bundle.first_frame;

@@ -37,6 +37,16 @@
 // late: it did arrive, after a stall or a reordering longer than the
 // allowance. A second copy of it is a duplicate.
 //
+// Frame numbers come from the network, so a bundle far from the playout
+// point is not believed on its number alone: one more than window_us of
+// frames ahead of the next frame to release (or that far behind it) is
+// dropped and counted (bundles_out_of_window) unless the caller has checked
+// that it decodes on its own (Push's `decodes_alone`: an intra bundle that
+// a fresh decoder accepts). Only such a bundle makes the buffer jump: what
+// it held is dropped and the stream continues from there. Without the
+// check, one forged packet 100,000 frames ahead would declare every frame
+// before it lost and make the real stream "late" for the rest of the session.
+//
 // Memory is bounded: at most `capacity` bundles are held (beyond that the
 // oldest gap is declared lost at once) and fixed-size histories.
 //
@@ -62,6 +72,9 @@ struct JitterBufferConfig {
   Micros margin_us = 5'000;
   double shrink_rate = 0.01;  // delay µs given back per µs of wall time
   size_t capacity = 128;      // bundles held at most
+  // How far (in frame time) from the next frame to release a bundle's
+  // number may lie to be taken on its number alone.
+  Micros window_us = 10'000'000;
 };
 
 struct ReleasedBundle {
@@ -75,7 +88,13 @@ class JitterBuffer {
 
   explicit JitterBuffer(JitterBufferConfig config = {});
 
-  void Push(EncodedBundle bundle, Micros arrival_us);
+  // `decodes_alone`: the bundle starts with an intra frame that a fresh
+  // decoder accepts; only such a bundle may move the buffer outside its
+  // window (see above).
+  void Push(EncodedBundle bundle, Micros arrival_us, bool decodes_alone = false);
+  // Whether a bundle with this first frame and count lies outside the
+  // window, so that Push would need `decodes_alone` to take it.
+  bool OutsideWindow(uint32_t first_frame, uint32_t frame_count, uint32_t frame_interval_us) const;
   // Appends, in frame order, every bundle that can be released at `now`.
   void PopReady(Micros now, std::vector<ReleasedBundle>* out);
   // Forget everything but the counters (new session).

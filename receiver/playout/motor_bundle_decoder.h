@@ -20,6 +20,11 @@ class MotorBundleDecoder final : public BundleDecoder {
     return Status::Ok();
   }
   void Reset() override { decoder_.Reset(); }
+  bool DecodesAlone(const EncodedBundle& bundle) const override {
+    if (!bundle.starts_with_intra) return false;
+    MotorDecoder fresh;
+    return fresh.Decode(bundle).ok();
+  }
 
  private:
   MotorDecoder decoder_;

@@ -10,7 +10,12 @@ PlayoutPipeline::PlayoutPipeline(std::unique_ptr<BundleDecoder> decoder,
 
 void PlayoutPipeline::PushBundle(EncodedBundle bundle, Micros arrival_us) {
   std::lock_guard<std::mutex> lock(mu_);
-  jitter_.Push(std::move(bundle), arrival_us);
+  // The trial decode runs only for a bundle far outside the window, so a
+  // flood of them costs one decode each, never more.
+  const bool far = jitter_.OutsideWindow(bundle.first_frame, bundle.frame_count,
+                                         bundle.frame_interval_us);
+  const bool decodes_alone = far && decoder_->DecodesAlone(bundle);
+  jitter_.Push(std::move(bundle), arrival_us, decodes_alone);
   DrainLocked(arrival_us);
 }
 

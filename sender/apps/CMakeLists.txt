@@ -2,7 +2,7 @@ add_library(mimic_sender_app STATIC annotate.cc peer_spec.cc)
 target_link_libraries(mimic_sender_app PUBLIC mimic_track mimic_viz mimic_transport)
 
 add_executable(mimic-call mimic_call_main.cc)
-target_link_libraries(mimic-call PRIVATE mimic_base)
+target_link_libraries(mimic-call PRIVATE mimic_base mimic_transport)
 
 add_executable(mimic-send mimic_send_main.cc sender_setup.cc uplink.cc annotated_output.cc)
 target_link_libraries(mimic-send PRIVATE mimic_sender_app mimic_sender_pipeline

@@ -37,6 +37,7 @@
 #include "common/base/file.h"
 #include "common/base/flags.h"
 #include "common/base/log.h"
+#include "common/transport/crypto.h"
 
 extern char** environ;
 
@@ -128,6 +129,10 @@ int main(int argc, char** argv) {
   return mimic::RunMain(flags, argc, argv, [&]() -> mimic::StatusOr<int> {
     using namespace mimic;
     if (peer.empty()) return InvalidArgument("--peer HOST:PORT is required");
+    // Refused here too, before either child starts: the children would
+    // refuse it, but only after the receiver had come up.
+    MIMIC_ASSIGN_OR_RETURN(auto passphrase, ResolvePassphrase(flags.Given("key"), key));
+    key = passphrase.value_or("");
     if ((camera >= 0) == !video.empty()) {
       return InvalidArgument("give exactly one of --camera N and --video FILE");
     }

@@ -145,6 +145,9 @@ int main(int argc, char** argv) {
                   "with this weight (0 = the view path alone; costs the landmark observer's "
                   "time on every frame)", "W");
   return mimic::RunMain(flags, argc, argv, [&]() -> mimic::StatusOr<int> {
+    MIMIC_ASSIGN_OR_RETURN(auto passphrase,
+                           mimic::ResolvePassphrase(flags.Given("key"), o.uplink.key));
+    o.uplink.key = passphrase.value_or("");  // non-empty whenever a key was given
     return mimic::Run(o);
   });
 }

@@ -1,5 +1,7 @@
 #include "sender/profile/profile_io.h"
 
+#include "common/base/crc32.h"
+
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -254,14 +256,37 @@ Status ValidateProfile(const profile::Profile& p) {
   return Status::Ok();
 }
 
+std::string SerializeProfile(const profile::Profile& p) {
+  std::string bytes = p.SerializeAsString();
+  const uint32_t crc = Crc32(bytes);
+  for (int i = 0; i < 4; ++i) bytes.push_back(static_cast<char>((crc >> (8 * i)) & 0xFF));
+  return bytes;
+}
+
 StatusOr<profile::Profile> ParseProfile(std::string_view bytes) {
   if (bytes.size() > kProfileMaxFileBytes) {
     return Corrupt("profile is " + std::to_string(bytes.size()) + " bytes, limit " +
                    std::to_string(kProfileMaxFileBytes));
   }
   if (bytes.empty()) return Corrupt("profile is empty");
+  if (bytes.size() < 4) return Corrupt("profile is truncated (" + std::to_string(bytes.size()) + " bytes)");
+  const std::string_view body = bytes.substr(0, bytes.size() - 4);
+  const auto* t = reinterpret_cast<const unsigned char*>(bytes.data() + body.size());
+  const uint32_t stored = uint32_t{t[0]} | uint32_t{t[1]} << 8 | uint32_t{t[2]} << 16 |
+                          uint32_t{t[3]} << 24;
   profile::Profile p;
-  if (!p.ParseFromArray(bytes.data(), static_cast<int>(bytes.size()))) {
+  if (Crc32(body) != stored) {
+    // A whole profile from before the checksum is told apart from a damaged
+    // one, so its user knows to recalibrate rather than to look for a disk
+    // error.
+    if (p.ParseFromArray(bytes.data(), static_cast<int>(bytes.size())) &&
+        p.magic() == kProfileMagic && p.format_version() == 1) {
+      return Unsupported("profile format version 1 (no checksum), this build reads version " +
+                         std::to_string(kProfileFormatVersion) + "; recalibrate");
+    }
+    return Corrupt("profile checksum mismatch: the file is damaged (or not a profile)");
+  }
+  if (!p.ParseFromArray(body.data(), static_cast<int>(body.size()))) {
     return Corrupt("profile does not parse (truncated or not a profile)");
   }
   MIMIC_RETURN_IF_ERROR(ValidateProfile(p));
@@ -279,9 +304,7 @@ StatusOr<profile::Profile> LoadProfile(const std::string& path) {
 Status SaveProfile(const profile::Profile& p, const std::string& path) {
   Status s = ValidateProfile(p);
   if (!s.ok()) return InvalidArgument("refusing to save an invalid profile: " + s.message()).WithContext(path);
-  std::string bytes;
-  if (!p.SerializeToString(&bytes)) return Internal("profile serialisation failed").WithContext(path);
-  return WriteFileAtomic(path, bytes).WithContext(path);
+  return WriteFileAtomic(path, SerializeProfile(p)).WithContext(path);
 }
 
 StatusOr<Mapper> MapperFromProfile(const profile::Profile& p) {

@@ -3,6 +3,10 @@
 // expressions), in the mimic.profile.Profile schema (proto/mimic/
 // profile.proto, documented in docs/profile-format.md).
 //
+// On disk a profile is the serialised message followed by the CRC-32 of
+// those bytes (4 bytes, little-endian; format version 2), so a file with
+// any byte changed is refused before it is parsed.
+//
 // A profile is untrusted input: a sender may be handed any file. Parsing
 // validates everything before anything is built from it — magic, format
 // version, muscle-set id and version, every count and size (view width ×
@@ -28,7 +32,7 @@
 namespace mimic {
 
 inline constexpr uint32_t kProfileMagic = 0x4D494D50u;  // "MIMP"
-inline constexpr uint32_t kProfileFormatVersion = 1;
+inline constexpr uint32_t kProfileFormatVersion = 2;
 
 // Limits a valid profile stays within (docs/profile-format.md).
 inline constexpr int kProfileMaxRegions = kNumFaceRegions;
@@ -51,7 +55,9 @@ profile::Profile NewProfile();
 
 Status ValidateProfile(const profile::Profile& p);
 
-// Parses and validates `bytes`.
+// The file's bytes: the message and its CRC-32.
+std::string SerializeProfile(const profile::Profile& p);
+// Checks the CRC-32, parses and validates `bytes` (a whole file).
 StatusOr<profile::Profile> ParseProfile(std::string_view bytes);
 // Reads, parses and validates `path`; errors carry the path.
 StatusOr<profile::Profile> LoadProfile(const std::string& path);

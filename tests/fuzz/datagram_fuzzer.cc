@@ -49,6 +49,7 @@ class BytesDecoder final : public BundleDecoder {
     return Status::Ok();
   }
   void Reset() override {}
+  bool DecodesAlone(const EncodedBundle& b) const override { return b.starts_with_intra; }
 };
 
 void Check(bool ok) {
@@ -77,10 +78,13 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   std::vector<EncodedBundle> bundles;
   Micros now = 1'000'000;
   sender.Start(now, &to_rx);
-  for (auto& o : to_rx) receiver.OnDatagram(sender_addr, o.bytes, now, &to_tx, &bundles);
-  to_rx.clear();
-  for (auto& o : to_tx) sender.OnDatagram(receiver_addr, o.bytes, now, &to_rx);
-  to_tx.clear();
+  // Hello → Challenge → Hello with the cookie → Accept.
+  for (int leg = 0; leg < 2; ++leg) {
+    for (auto& o : to_rx) receiver.OnDatagram(sender_addr, o.bytes, now, &to_tx, &bundles);
+    to_rx.clear();
+    for (auto& o : to_tx) sender.OnDatagram(receiver_addr, o.bytes, now, &to_rx);
+    to_tx.clear();
+  }
   Check(sender.state() == SenderSession::State::kOpen);
   const uint64_t sid = receiver.session_id();
 
@@ -93,7 +97,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       if (inner.has_bye()) inner.mutable_bye()->set_session_id(sid);
       const uint64_t seq = size >= 3 ? (uint64_t{data[1]} << 8 | data[2]) : 1;
       const SessionKey* key = config.key ? &*config.key : nullptr;
-      const bool handshake = inner.has_hello() || inner.has_accept() || inner.has_reject();
+      const bool handshake =
+          inner.has_hello() || inner.has_accept() || inner.has_reject() || inner.has_challenge();
       bytes = EncodeDatagram(inner, key, Direction::kSenderToReceiver, handshake ? 0 : sid, seq);
     }
   }

@@ -1,5 +1,5 @@
 // Fuzz target: the handshake. A genuine Hello is mutated by the input and
-// given to a listening receiver; its genuine replies (Accept or Reject) are
+// given to a listening receiver; its genuine replies (Challenge, Accept or Reject) are
 // mutated by the rest of the input and given to the sender. The input is
 // also fed raw to both as a datagram. With bit 0 of byte 0 set, both sides
 // use a key; bit 1 gives the receiver a different muscle set so the Reject

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Regenerates the hand-made (named) seeds of the datagram fuzzer from text
-# protobuf, so they follow wire.proto when the format changes (wire v2:
+# protobuf, so they follow wire.proto when the format changes (wire v3: Hello with a cookie; wire v2:
 # FramePacket without `sequence`, interval left out at the nominal rate).
 # The hash-named seeds beside them are a merged fuzzing corpus and are not
 # touched. Needs protoc. Usage: tests/fuzz/make_seeds.sh
@@ -23,7 +23,7 @@ frames='frames { session_id: 4660 first_frame: 30 frame_count: 2 capture_time_us
   payload: "\000\000\000?\000\000\000?\000\000\200?" starts_with_intra: true }'
 frames_interval='frames { session_id: 4660 first_frame: 30 frame_count: 2 capture_time_us: 2000000
   frame_interval_us: 40000 payload: "\000\000\000?\000\000\000?\000\000\200?" }'
-hello='hello { protocol_version: 2 muscle_set_id: 1 muscle_set_version: 1 control_count: 30
+hello='hello { protocol_version: 3 muscle_set_id: 1 muscle_set_version: 1 control_count: 30
   frame_rate_millihz: 30000 client_nonce: 77 capabilities: 2 peer_name: "fuzz" }'
 
 seed frames_plain 00 "$frames"

@@ -120,8 +120,16 @@ TEST(DatagramTest, WithAKeyPlaintextIsRefusedAndSealedMustVerify) {
   // Without a key we cannot check a sealed datagram: refused.
   EXPECT_EQ(Decode(sealed), RejectReason::kAuthFailed);
   // The envelope's session id must match the inner one.
-  const std::string mismatched = EncodeDatagram(d, &key, Direction::kSenderToReceiver, 0x9999, 5);
-  EXPECT_EQ(Decode(mismatched, &key), RejectReason::kMalformed);
+  // (EncodeDatagram leaves the inner id out, v3; a peer may still send it.)
+  wire::Datagram envelope;
+  envelope.mutable_sealed()->set_session_id(0x9999);
+  envelope.mutable_sealed()->set_sequence(5);
+  envelope.mutable_sealed()->set_ciphertext(
+      SealBytes(key, Direction::kSenderToReceiver, 0x9999, 5, d.SerializeAsString()));
+  EXPECT_EQ(Decode(envelope.SerializeAsString(), &key), RejectReason::kMalformed);
+  // Left out, the inner id is the envelope's.
+  ASSERT_FALSE(DecodeDatagram(sealed, &key, Direction::kSenderToReceiver, &out));
+  EXPECT_EQ(out.message.frames().session_id(), 0x1234u);
   // A Sealed inside a Sealed is refused.
   wire::Datagram nested;
   nested.mutable_sealed()->set_session_id(1);

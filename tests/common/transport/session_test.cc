@@ -146,7 +146,7 @@ TEST(SessionTest, MismatchedMuscleSetIsRejectedWithAReasonAndTheSenderKeepsTryin
 TEST(SessionTest, WrongVersionAndControlCountAreRefused) {
   for (int which = 0; which < 2; ++which) {
     SessionConfig sc;
-    if (which == 0) sc.protocol_version = wire::PROTOCOL_VERSION_1;  // before v2's FramePacket
+    if (which == 0) sc.protocol_version = wire::PROTOCOL_VERSION_2;  // before v3's cookie
     if (which == 1) sc.control_count = 29;
     Pair p(sc);
     p.sender.Start(p.now, &p.to_receiver);
@@ -239,11 +239,14 @@ TEST(SessionTest, SenderRestartWithANewNonceOpensANewSession) {
   SenderSession restarted(SessionConfig{}, Pair::kReceiverAddr);
   Outbox out;
   restarted.Start(p.now, &out);
-  Outbox replies;
-  p.receiver->OnDatagram(Pair::kSenderAddr, out[0].bytes, p.now, &replies, &p.bundles);
+  // Hello → Challenge → Hello with the cookie → Accept.
+  for (int round = 0; round < 2; ++round) {
+    Outbox replies;
+    p.receiver->OnDatagram(Pair::kSenderAddr, out.back().bytes, p.now, &replies, &p.bundles);
+    for (auto& r : replies) restarted.OnDatagram(Pair::kReceiverAddr, r.bytes, p.now, &out);
+  }
   EXPECT_NE(p.receiver->session_id(), old_sid);
   EXPECT_EQ(p.receiver->TakeEvents().at(0).kind, SessionEventKind::kPeerRestarted);
-  for (auto& r : replies) restarted.OnDatagram(Pair::kReceiverAddr, r.bytes, p.now, &out);
   EXPECT_EQ(restarted.state(), SenderSession::State::kOpen);
   EXPECT_EQ(restarted.session_id(), p.receiver->session_id());
 }
@@ -252,7 +255,14 @@ TEST(SessionTest, LostAcceptIsResentForTheRetriedHello) {
   Pair p;
   p.sender.Start(p.now, &p.to_receiver);
   int dropped = 0;
-  p.Pump([&](const Outgoing& o) { return o.to == Pair::kSenderAddr && dropped++ == 0; });
+  p.Pump([&](const Outgoing& o) {
+    DecodedDatagram dd;
+    const bool accept = o.to == Pair::kSenderAddr &&
+                        !DecodeDatagram(o.bytes, nullptr, Direction::kReceiverToSender, &dd) &&
+                        dd.message.has_accept();
+    return accept && dropped++ == 0;
+  });
+  ASSERT_EQ(dropped, 1);
   EXPECT_EQ(p.sender.state(), SenderSession::State::kHelloSent);
   EXPECT_EQ(p.receiver->state(), ReceiverSession::State::kOpen);
   const uint64_t sid = p.receiver->session_id();
@@ -286,6 +296,44 @@ TEST(SessionTest, ReplayedHelloAfterTheSessionEndedIsRefused) {
   EXPECT_EQ(p.receiver->counters().rejected_for(RejectReason::kReplay), 1u);
 }
 
+TEST(SessionTest, AHelloWithoutTheReceiversCookieGetsAChallengeAndOpensNothing) {
+  SenderSession s(SessionConfig{}, Pair::kReceiverAddr);
+  ReceiverSession r(SessionConfig{});
+  Outbox hello, replies;
+  std::vector<EncodedBundle> bundles;
+  s.Start(0, &hello);
+  r.OnDatagram(Pair::kSenderAddr, hello[0].bytes, 0, &replies, &bundles);
+  EXPECT_EQ(r.state(), ReceiverSession::State::kListening);
+  ASSERT_EQ(replies.size(), 1u);
+  EXPECT_LE(replies[0].bytes.size(), hello[0].bytes.size());  // no amplification
+  DecodedDatagram dd;
+  ASSERT_FALSE(DecodeDatagram(replies[0].bytes, nullptr, Direction::kReceiverToSender, &dd));
+  ASSERT_TRUE(dd.message.has_challenge());
+  // The cookie is bound to the address: from elsewhere it is challenged again.
+  Outbox again;
+  s.OnDatagram(Pair::kReceiverAddr, replies[0].bytes, 0, &again);
+  ASSERT_EQ(again.size(), 1u);
+  Outbox elsewhere;
+  r.OnDatagram(Addr("10.0.0.66", 4000), again[0].bytes, 0, &elsewhere, &bundles);
+  EXPECT_EQ(r.state(), ReceiverSession::State::kListening);
+  r.OnDatagram(Pair::kSenderAddr, again[0].bytes, 0, &replies, &bundles);
+  EXPECT_EQ(r.state(), ReceiverSession::State::kOpen);
+  EXPECT_EQ(r.counters().hellos_challenged, 2u);
+}
+
+TEST(SessionTest, ACookieExpiresAfterTwoEpochs) {
+  SenderSession s(SessionConfig{}, Pair::kReceiverAddr);
+  ReceiverSession r(SessionConfig{});
+  Outbox hello, challenge, answer, late;
+  std::vector<EncodedBundle> bundles;
+  s.Start(0, &hello);
+  r.OnDatagram(Pair::kSenderAddr, hello[0].bytes, 0, &challenge, &bundles);
+  s.OnDatagram(Pair::kReceiverAddr, challenge[0].bytes, 0, &answer);
+  r.OnDatagram(Pair::kSenderAddr, answer[0].bytes, 25'000'000, &late, &bundles);
+  EXPECT_EQ(r.state(), ReceiverSession::State::kListening);
+  ASSERT_EQ(late.size(), 1u);  // challenged afresh
+}
+
 class KeyedSessionTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
@@ -310,6 +358,60 @@ TEST_F(KeyedSessionTest, SameKeyConnectsAndDeliversBundles) {
   p.Pump();
   ASSERT_EQ(p.bundles.size(), 1u);
   EXPECT_EQ(p.bundles[0].first_frame, 7u);
+}
+
+// Issue 16: a Hello captured from a keyed session and replayed once a second
+// after the receiver restarted used to bind a session to the replayer and
+// keep the real sender out for as long as the replays went on. Its cookie
+// was made by the old run: now it only ever gets a Challenge, which cannot
+// be answered without the key, and the real sender gets straight in.
+TEST_F(KeyedSessionTest, AHelloReplayedAfterAReceiverRestartNeverBindsASession) {
+  Pair p(Keyed(key_), Keyed(key_));
+  p.sender.Start(p.now, &p.to_receiver);
+  p.Pump();
+  ASSERT_EQ(p.sender.state(), SenderSession::State::kOpen);
+  const std::vector<std::string> captured = p.last_to_receiver;  // both Hellos
+  ASSERT_GE(captured.size(), 2u);
+  p.receiver = std::make_unique<ReceiverSession>(Keyed(key_));
+  const PeerAddress attacker = Addr("10.0.0.66", 4000);
+  for (int second = 0; second < 5; ++second) {
+    for (const std::string& bytes : captured) {
+      Outbox out;
+      p.receiver->OnDatagram(attacker, bytes, p.now, &out, &p.bundles);
+    }
+    EXPECT_EQ(p.receiver->state(), ReceiverSession::State::kListening) << second;
+    p.now += 1'000'000;
+  }
+  EXPECT_GE(p.receiver->counters().hellos_challenged, 5u);
+  // The real sender, re-helloing after its session ended, is let in.
+  p.sender.Close("restart", p.now, &p.to_receiver);
+  p.to_receiver.clear();
+  p.sender.Start(p.now, &p.to_receiver);
+  p.Pump();
+  EXPECT_EQ(p.sender.state(), SenderSession::State::kOpen);
+  EXPECT_EQ(p.receiver->peer(), Pair::kSenderAddr);
+}
+
+// v3 framing: a sealed session message carries its session id once, in the
+// authenticated envelope.
+TEST_F(KeyedSessionTest, SealedPacketsCarryTheSessionIdOnlyInTheEnvelope) {
+  Pair p(Keyed(key_), Keyed(key_));
+  p.sender.Start(p.now, &p.to_receiver);
+  p.Pump();
+  ASSERT_TRUE(p.sender.SendBundle(Bundle(7), p.now, &p.to_receiver));
+  const std::string sealed = p.to_receiver.back().bytes;
+  wire::Datagram outer;
+  ASSERT_TRUE(outer.ParseFromString(sealed));
+  ASSERT_TRUE(outer.has_sealed());
+  auto plain = OpenBytes(*key_, Direction::kSenderToReceiver, outer.sealed().session_id(),
+                         outer.sealed().sequence(), outer.sealed().ciphertext());
+  ASSERT_TRUE(plain.has_value());
+  wire::Datagram inner;
+  ASSERT_TRUE(inner.ParseFromString(*plain));
+  EXPECT_EQ(inner.frames().session_id(), 0u);
+  EXPECT_EQ(outer.sealed().session_id(), p.sender.session_id());
+  p.Pump();
+  ASSERT_EQ(p.bundles.size(), 1u);
 }
 
 TEST_F(KeyedSessionTest, PeerWithoutTheKeyCannotOpenASession) {

@@ -106,6 +106,51 @@ TEST(ReceiverTest, StopEndsTheLoopAndSinkErrorsAreReturned) {
   EXPECT_EQ(receiver.Run(go).status().code(), StatusCode::kIoError);
 }
 
+// A live source whose frames stop coming after `play_us` while the session
+// stays open: the playout holds, then eases (the forged-frame freeze).
+class FreezingSource final : public BundleSource {
+ public:
+  FreezingSource(const Clock& clock, Micros play_us)
+      : start_(clock.NowMicros()), play_us_(play_us) {}
+  RenderedFrame Render(Micros now) override {
+    RenderedFrame f;
+    if (now - start_ < play_us_) {
+      f.state = PlayoutState::kPlaying;
+      f.frame_b = static_cast<uint32_t>((now - start_) / kFrameUs);
+    } else {
+      f.state = now - start_ < play_us_ + 100'000 ? PlayoutState::kHolding : PlayoutState::kEasing;
+    }
+    return f;
+  }
+  bool Finished() const override { return false; }
+  void WaitForData(Micros deadline, const Clock& clock) override {
+    const Micros now = clock.NowMicros();
+    if (deadline > now) std::this_thread::sleep_for(std::chrono::microseconds(deadline - now));
+  }
+  Counters counters() const override { return {}; }
+  std::string StatusLine() const override { return "freezing"; }
+
+ private:
+  Micros start_;
+  Micros play_us_;
+};
+
+// Issue 16: a 25 s freeze was reported as a 187 ms longest wait, because a
+// wait was recorded only when frames played again.
+TEST(ReceiverTest, TheLongestWaitCountsAFreezeWhileItLasts) {
+  const Clock& clock = SteadyClock::Get();
+  FreezingSource source(clock, 200'000);
+  NullSink sink;
+  ReceiverOptions o{.fps = 60, .duration_s = 1.0};
+  Receiver receiver(source, sink, clock, o);
+  const std::atomic<bool> stop{false};
+  const auto stats = receiver.Run(stop);
+  ASSERT_TRUE(stats.ok()) << stats.status().ToString();
+  // Frozen from 0.2 s to the end at 1.0 s (less a render period or two).
+  EXPECT_GE(stats->max_frame_gap_ms, 700.0);
+  EXPECT_LE(stats->max_frame_gap_ms, 1000.0);
+}
+
 TEST(ReceiverTest, OptionsOutOfRangeAreRefused) {
   EXPECT_FALSE(Receiver::Validate({.fps = 0}).ok());
   EXPECT_FALSE(Receiver::Validate({.fps = 500}).ok());

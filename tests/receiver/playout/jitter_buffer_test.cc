@@ -208,5 +208,65 @@ TEST(JitterBufferTest, HeldBundlesAreBoundedByCapacity) {
   EXPECT_EQ(jb.counters().frames_lost, 3u);
 }
 
+
+// One forged bundle 100,000 frames ahead (the unkeyed attack of issue 16)
+// must neither be released nor move the stream: without the window the
+// buffer declared every frame before it lost and the real stream late.
+TEST(JitterBufferTest, AFarFutureBundleThatDoesNotDecodeAloneIsDroppedAndTheStreamGoesOn) {
+  JitterBuffer jb;
+  const Micros net = 20'000;
+  std::vector<ReleasedBundle> out;
+  for (uint32_t k = 0; k < 4; ++k) {
+    jb.Push(B(3 * k), B(3 * k).capture_time_us + net);
+    jb.PopReady(B(3 * k).capture_time_us + net, &out);
+  }
+  EncodedBundle forged = B(100'000, 10, /*intra=*/true);
+  forged.capture_time_us = B(12).capture_time_us;
+  EXPECT_TRUE(jb.OutsideWindow(forged.first_frame, forged.frame_count, kInterval));
+  jb.Push(forged, B(12).capture_time_us + net, /*decodes_alone=*/false);
+  for (uint32_t k = 4; k < 8; ++k) {
+    jb.Push(B(3 * k), B(3 * k).capture_time_us + net);
+    jb.PopReady(B(3 * k).capture_time_us + net, &out);
+  }
+  EXPECT_EQ(Firsts(out), (std::vector<uint32_t>{0, 3, 6, 9, 12, 15, 18, 21}));
+  EXPECT_EQ(jb.counters().bundles_out_of_window, 1u);
+  EXPECT_EQ(jb.counters().frames_lost, 0u);
+  EXPECT_EQ(jb.counters().frames_late, 0u);
+  EXPECT_EQ(jb.counters().frames_received, 24u);
+}
+
+TEST(JitterBufferTest, AFarBundleThatDecodesAloneMovesTheStreamThere) {
+  JitterBuffer jb;
+  std::vector<ReleasedBundle> out;
+  jb.Push(B(0), B(0).capture_time_us + 10'000);
+  jb.PopReady(B(0).capture_time_us + 10'000, &out);
+  const EncodedBundle far = B(50'000);
+  jb.Push(far, far.capture_time_us + 10'000, /*decodes_alone=*/true);
+  jb.Push(B(50'003), B(50'003).capture_time_us + 10'000);
+  jb.PopReady(B(50'003).capture_time_us + 10'000, &out);
+  EXPECT_EQ(Firsts(out), (std::vector<uint32_t>{0, 50'000, 50'003}));
+  EXPECT_TRUE(out[1].after_gap);
+  EXPECT_EQ(jb.counters().frames_lost, 0u);
+  EXPECT_EQ(jb.counters().bundles_out_of_window, 0u);
+}
+
+// A bundle far behind the playout point is not "late" either: it would
+// otherwise stretch the jitter allowance by its forged lateness.
+TEST(JitterBufferTest, AFarPastBundleIsDroppedWithoutGrowingTheDelay) {
+  JitterBuffer jb;
+  std::vector<ReleasedBundle> out;
+  const uint32_t start = 90'000;
+  for (uint32_t k = 0; k < 4; ++k) {
+    jb.Push(B(start + 3 * k), B(start + 3 * k).capture_time_us + 20'000);
+    jb.PopReady(B(start + 3 * k).capture_time_us + 20'000, &out);
+  }
+  const Micros delay = jb.delay_us();
+  EncodedBundle old = B(10);
+  jb.Push(old, B(start + 12).capture_time_us + 20'000, /*decodes_alone=*/true);
+  EXPECT_EQ(jb.delay_us(), delay);
+  EXPECT_EQ(jb.counters().frames_late, 0u);
+  EXPECT_EQ(jb.counters().bundles_out_of_window, 1u);
+}
+
 }  // namespace
 }  // namespace mimic

@@ -102,6 +102,34 @@ TEST(PlayoutPipelineTest, CorruptPayloadIsSkippedAndCounted) {
   EXPECT_GT(pipe.buffered_frames(), 0u);  // the good bundle decoded
 }
 
+// A forged bundle far ahead with a payload that does not decode is dropped
+// before the jitter buffer; the real stream keeps playing.
+TEST(PlayoutPipelineTest, AForgedFarFutureBundleDoesNotStopTheStream) {
+  PlayoutPipeline pipe(std::make_unique<testing::RawDecoder>());
+  const Micros net = 30'000;
+  auto push = [&](uint32_t first) {
+    auto bundle = testing::RawEncode(Frames(first, 3), kInterval, first % 12 == 0);
+    const Micros arrival = static_cast<Micros>(first + 2) * kInterval + net;
+    pipe.PushBundle(bundle, arrival);
+    pipe.Render(arrival);
+  };
+  for (uint32_t b = 0; b < 4; ++b) push(3 * b);
+  EncodedBundle forged;
+  forged.first_frame = 100'000;
+  forged.frame_count = 10;
+  forged.capture_time_us = 12 * kInterval;
+  forged.frame_interval_us = kInterval;
+  forged.starts_with_intra = true;
+  forged.payload = "\x13\x37\xde\xad\xbe\xef\x01\x02";
+  pipe.PushBundle(forged, 14 * kInterval + net);
+  for (uint32_t b = 4; b < 12; ++b) push(3 * b);
+  pipe.Render(40 * kInterval + 500'000);
+  const Counters c = pipe.counters();
+  EXPECT_EQ(c.bundles_out_of_window, 1u);
+  EXPECT_EQ(c.frames_received, 36u);
+  EXPECT_EQ(c.frames_lost + c.frames_late + c.frames_undecodable, 0u);
+}
+
 // The live path of mimic-send → mimic-recv --out-video: one frame a packet
 // at 24 fps (franck.mp4), a loopback transit of 1-4 ms, and the render
 // clock ticking at the same 24 fps in some fixed phase to the frames. Once

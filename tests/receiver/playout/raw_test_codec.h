@@ -60,6 +60,11 @@ class RawDecoder final : public BundleDecoder {
     return Status::Ok();
   }
   void Reset() override { have_ref_ = false; }
+  bool DecodesAlone(const EncodedBundle& b) const override {
+    RawDecoder fresh;
+    std::vector<MotorFrame> frames;
+    return b.starts_with_intra && fresh.Decode(b, &frames).ok();
+  }
 
  private:
   bool have_ref_ = false;

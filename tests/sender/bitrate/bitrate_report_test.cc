@@ -23,8 +23,11 @@ TEST(BitrateReportTest, WireRatesAddRealFramingAndPerPacketHeaders) {
   EXPECT_NEAR(r->wire_kbps_ipv6 - r->wire_kbps_ipv4, 3.0 * 20 * 8 / 1000, 1e-9);
   // A FramePacket adds at least its session id (9 bytes) and headers to the payload.
   EXPECT_GT(r->wire_kbps_ipv4, r->payload_kbps + 3.0 * (28 + 9) * 8 / 1000);
-  // Sealing adds at least the 16-byte tag and the Sealed session id.
-  EXPECT_GT(r->sealed_wire_kbps_ipv4, r->wire_kbps_ipv4 + 3.0 * (16 + 9) * 8 / 1000);
+  // Sealing adds at least the 16-byte tag; the session id moves from the
+  // packet into the envelope (wire v3), so it is not paid twice: less than
+  // tag + a second id (9) + the envelope's sequence and lengths (8).
+  EXPECT_GT(r->sealed_wire_kbps_ipv4, r->wire_kbps_ipv4 + 3.0 * 16 * 8 / 1000);
+  EXPECT_LT(r->sealed_wire_kbps_ipv4, r->wire_kbps_ipv4 + 3.0 * (16 + 9 + 8) * 8 / 1000);
   EXPECT_TRUE(r->bit_exact);
   EXPECT_LE(r->max_abs_error, 1.0 / 256);
   EXPECT_GT(r->rms_error, 0);

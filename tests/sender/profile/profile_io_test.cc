@@ -87,43 +87,35 @@ TEST(ProfileIoTest, SavedProfileLoadsAndMapsIdentically) {
 }
 
 TEST(ProfileIoTest, TruncatedProfileIsRefusedAtEveryLength) {
-  const std::string bytes = MakeProfile().SerializeAsString();
-  int refused = 0;
+  const std::string bytes = SerializeProfile(MakeProfile());
   for (size_t len = 0; len < bytes.size(); ++len) {
-    auto p = ParseProfile(std::string_view(bytes.data(), len));
-    if (!p.ok()) ++refused;
-    if (p.ok()) {
-      // A cut that happens to end on a field boundary must still be a
-      // consistent profile.
-      EXPECT_TRUE(MapperFromProfile(*p).ok());
-    }
+    EXPECT_FALSE(ParseProfile(std::string_view(bytes.data(), len)).ok()) << len;
   }
-  // Nearly every cut loses a required size match; a few land between
-  // trailing optional fields (expressions, strings) and stay valid.
-  EXPECT_GT(refused, static_cast<int>(bytes.size()) * 9 / 10);
+  EXPECT_TRUE(ParseProfile(bytes).ok());
 }
 
-TEST(ProfileIoTest, FlippedBytesNeverCrashAndUsuallyFail) {
-  const std::string bytes = MakeProfile().SerializeAsString();
-  std::mt19937 rng(1);
-  for (int t = 0; t < 2000; ++t) {
-    std::string b = bytes;
-    b[rng() % b.size()] ^= static_cast<char>(1 + rng() % 255);
-    auto p = ParseProfile(b);
-    if (p.ok()) {
-      auto m = MapperFromProfile(*p);
-      if (m.ok()) {
-        MotorVector y;
-        PerceptualState in;
-        for (const auto& r : p->regions()) {
-          in.x[static_cast<int>(*FromRegionKind(r.kind()))] =
-              Eigen::VectorXf::Constant(r.views_size(), 0.5f);
-        }
-        ASSERT_TRUE(m->MapScores(in.x, &y).ok());
-        EXPECT_TRUE(IsInRange(y));
-      }
+// Issue 16: a profile with a byte flipped in the middle loaded and streamed.
+// With the checksum, every byte of the file, each changed every way, is refused.
+TEST(ProfileIoTest, AProfileWithAnySingleByteChangedIsRefused) {
+  const std::string bytes = SerializeProfile(MakeProfile());
+  for (size_t i = 0; i < bytes.size(); ++i) {
+    for (int x = 1; x < 256; x += 17) {
+      std::string b = bytes;
+      b[i] = static_cast<char>(b[i] ^ x);
+      auto p = ParseProfile(b);
+      ASSERT_FALSE(p.ok()) << "byte " << i << " ^ " << x;
+      EXPECT_EQ(p.status().code(), StatusCode::kCorrupt);
     }
   }
+}
+
+TEST(ProfileIoTest, AProfileFromBeforeTheChecksumIsRefusedWithAdvice) {
+  profile::Profile p = MakeProfile();
+  p.set_format_version(1);
+  auto r = ParseProfile(p.SerializeAsString());
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.status().code(), StatusCode::kUnsupported);
+  EXPECT_NE(r.status().message().find("recalibrate"), std::string::npos);
 }
 
 TEST(ProfileIoTest, RandomBytesAreNotAProfile) {
@@ -135,7 +127,7 @@ TEST(ProfileIoTest, RandomBytesAreNotAProfile) {
 TEST(ProfileIoTest, WrongMagicIsRefusedAsCorrupt) {
   profile::Profile p = MakeProfile();
   p.set_magic(0x12345678);
-  auto r = ParseProfile(p.SerializeAsString());
+  auto r = ParseProfile(SerializeProfile(p));
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.status().code(), StatusCode::kCorrupt);
   EXPECT_NE(r.status().message().find("not a Mimic profile"), std::string::npos);
@@ -143,23 +135,23 @@ TEST(ProfileIoTest, WrongMagicIsRefusedAsCorrupt) {
 
 TEST(ProfileIoTest, WrongFormatVersionIsRefusedAsUnsupported) {
   profile::Profile p = MakeProfile();
-  p.set_format_version(2);
-  auto r = ParseProfile(p.SerializeAsString());
+  p.set_format_version(3);
+  auto r = ParseProfile(SerializeProfile(p));
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.status().code(), StatusCode::kUnsupported);
-  EXPECT_NE(r.status().message().find("format version 2"), std::string::npos);
+  EXPECT_NE(r.status().message().find("format version 3"), std::string::npos);
 }
 
 TEST(ProfileIoTest, WrongMuscleSetIsRefusedWithAdvice) {
   profile::Profile p = MakeProfile();
   p.set_muscle_set_id(MotorSetId() ^ 1);
-  auto r = ParseProfile(p.SerializeAsString());
+  auto r = ParseProfile(SerializeProfile(p));
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.status().code(), StatusCode::kUnsupported);
   EXPECT_NE(r.status().message().find("recalibrate"), std::string::npos);
   p = MakeProfile();
   p.set_muscle_set_version(kMotorSetVersion + 1);
-  EXPECT_FALSE(ParseProfile(p.SerializeAsString()).ok());
+  EXPECT_FALSE(ParseProfile(SerializeProfile(p)).ok());
 }
 
 // Each mutation breaks one consistency rule and must be refused with a
@@ -221,7 +213,7 @@ TEST(ProfileIoTest, EveryInconsistencyIsRefusedWithAClearMessage) {
   for (const Mutation& m : kMutations) {
     profile::Profile p = MakeProfile();
     m.apply(&p);
-    auto r = ParseProfile(p.SerializeAsString());
+    auto r = ParseProfile(SerializeProfile(p));
     ASSERT_FALSE(r.ok()) << m.name;
     EXPECT_NE(r.status().message().find(m.expect), std::string::npos)
         << m.name << ": " << r.status().message();
@@ -266,7 +258,7 @@ TEST(ProfileIoTest, FullFaceProfileBuildsAFullFaceMapper) {
   y(1, kUpperEyelidL) = y(1, kUpperEyelidR) = 1;
   ri.rbf = *Rbf::Fit(x, y);
   StoreMapper(*Mapper::Create(Coupling::kFullFace, {ri}), &p);
-  auto m = MapperFromProfile(*ParseProfile(p.SerializeAsString()));
+  auto m = MapperFromProfile(*ParseProfile(SerializeProfile(p)));
   ASSERT_TRUE(m.ok()) << m.status().ToString();
   EXPECT_EQ(m->coupling(), Coupling::kFullFace);
 }

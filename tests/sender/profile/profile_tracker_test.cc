@@ -133,9 +133,7 @@ TEST_F(ProfileTrackerTest, TruncatedViewIsRefused) {
   EXPECT_NE(tracker.status().message().find("mean values"), std::string::npos)
       << tracker.status().ToString();
   // The same file on disk is refused on load.
-  std::string bytes;
-  ASSERT_TRUE(p.SerializeToString(&bytes));
-  EXPECT_FALSE(ParseProfile(bytes).ok());
+  EXPECT_FALSE(ParseProfile(SerializeProfile(p)).ok());
 }
 
 TEST_F(ProfileTrackerTest, ViewCroppedOutOfItsWindowIsRefused) {
