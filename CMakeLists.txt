@@ -92,6 +92,7 @@ endif()
 # with every program in build/bin and the receiver's systemd unit.
 install(DIRECTORY ${CMAKE_BINARY_DIR}/bin/ DESTINATION bin USE_SOURCE_PERMISSIONS)
 install(FILES deploy/mimic-recv.service DESTINATION lib/systemd/system OPTIONAL)
+install(PROGRAMS deploy/mimic-recv-service DESTINATION lib/mimic)
 install(FILES README.md DESTINATION share/doc/mimic)
 install(DIRECTORY docs/ DESTINATION share/doc/mimic/docs FILES_MATCHING PATTERN "*.md")
 set(CPACK_PACKAGE_NAME mimic)
@@ -101,10 +102,9 @@ set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "Real-time facial-expression codec: muscle
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 # What dpkg-shlibdeps cannot see: the Haar cascades the tracker loads from
 # /usr/share/opencv4/haarcascades, the ffmpeg binary the video writer runs,
-# and Mesa's software rasterizer (the GL driver, dlopen'ed by libGL).
-set(CPACK_DEBIAN_PACKAGE_DEPENDS "opencv-data, ffmpeg, libgl1-mesa-dri")
-# Headless receivers (the systemd unit, demo) run under xvfb-run.
-set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "xvfb, xauth")
+# Mesa's software rasterizer (the GL driver, dlopen'ed by libGL), and the
+# X server the systemd unit runs its receiver on (xvfb-run needs xauth).
+set(CPACK_DEBIAN_PACKAGE_DEPENDS "opencv-data, ffmpeg, libgl1-mesa-dri, xvfb, xauth")
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_SECTION video)
 set(CPACK_PACKAGE_FILE_NAME "mimic_${PROJECT_VERSION}_amd64")

@@ -45,7 +45,7 @@ deb=$(ls "$build"/mimic_*.deb)
 echo "package-test: built $(basename "$deb") ($(du -k "$deb" | cut -f1) kB)"
 depends=$(dpkg-deb -f "$deb" Depends)
 echo "package-test: Depends: $depends"
-for dep in libopencv-videoio opencv-data ffmpeg libgl1-mesa-dri libglfw3 libprotobuf libsodium; do
+for dep in libopencv-videoio opencv-data ffmpeg libgl1-mesa-dri libglfw3 libprotobuf libsodium xvfb xauth; do
   grep -q "$dep" <<<"$depends" || fail "Depends lacks $dep"
 done
 cp "$deb" "$tmp/"

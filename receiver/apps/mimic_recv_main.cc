@@ -18,7 +18,7 @@
 
 #include "common/base/flags.h"
 #include "common/base/log.h"
-#include "common/transport/crypto.h"
+#include "common/transport/key_source.h"
 #include "receiver/apps/listener.h"
 #include "receiver/apps/stats_writer.h"
 #include "receiver/output/output_sinks.h"
@@ -34,6 +34,7 @@ void OnSignal(int) { g_stop = true; }
 
 struct Options {
   std::string listen = "0.0.0.0:5004", key, replay, out_video, out_frames, stats_json;
+  KeyFlags key_flags;  // resolved into key
   std::string name = "mimic-recv", playout = "smooth", size = "640x480";
   double speed = 1.0, fps = 30.0, duration_s = 0.0;
   bool window = false, expressions = false, exit_on_bye = false;
@@ -120,7 +121,7 @@ int main(int argc, char** argv) {
                      "a video file and/or PNG frames. Ctrl-C stops it cleanly.");
   flags.AddString("listen", &o.listen, "UDP address to listen on ([::]:PORT for IPv6)",
                   "[HOST:]PORT");
-  flags.AddString("key", &o.key, "pre-shared passphrase: authenticate and encrypt", "PASS");
+  mimic::AddKeyFlags(&flags, &o.key_flags);
   flags.AddString("replay", &o.replay, "play a motor recording instead of listening", "FILE");
   flags.AddDouble("speed", &o.speed, "replay speed, times real time");
   flags.AddBool("window", &o.window, "show the face in a window (needs a display)");
@@ -148,8 +149,7 @@ int main(int argc, char** argv) {
   flags.AddString("name", &o.name, "name shown to the sender");
   AddAvatarOutputFlags(flags, &o.outputs);
   return mimic::RunMain(flags, argc, argv, [&]() -> mimic::StatusOr<int> {
-    MIMIC_ASSIGN_OR_RETURN(auto passphrase, mimic::ResolvePassphrase(flags.Given("key"), o.key));
-    o.key = passphrase.value_or("");  // non-empty whenever a key was given
+    MIMIC_RETURN_IF_ERROR(mimic::ResolveKey(flags, o.key_flags, &o.key));
     return mimic::Run(o);
   });
 }

@@ -73,8 +73,21 @@ StatusOr<std::unique_ptr<VideoWriter>> VideoWriter::Open(const std::string& path
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_adddup2(&actions, pipe_fds[0], STDIN_FILENO);
+  // Ctrl-C at a terminal and systemd's stop signal go to the whole process
+  // group (cgroup), ffmpeg included; killed, it would leave no playable
+  // file. Blocked in ffmpeg, they leave the ending to us: we close its
+  // input and it writes the file out.
+  posix_spawnattr_t attr;
+  posix_spawnattr_init(&attr);
+  sigset_t blocked;
+  sigemptyset(&blocked);
+  sigaddset(&blocked, SIGINT);
+  sigaddset(&blocked, SIGTERM);
+  posix_spawnattr_setsigmask(&attr, &blocked);
+  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGMASK);
   pid_t pid = -1;
-  const int rc = posix_spawnp(&pid, "ffmpeg", &actions, nullptr, argv.data(), environ);
+  const int rc = posix_spawnp(&pid, "ffmpeg", &actions, &attr, argv.data(), environ);
+  posix_spawnattr_destroy(&attr);
   posix_spawn_file_actions_destroy(&actions);
   ::close(pipe_fds[0]);
   if (rc != 0) {
@@ -94,7 +107,7 @@ void VideoWriter::Abandon() {
   if (fd_ >= 0) ::close(fd_);
   fd_ = -1;
   if (child_ > 0) {
-    ::kill(child_, SIGTERM);
+    ::kill(child_, SIGKILL);  // its SIGTERM is blocked (Create); the file goes anyway
     int status = 0;
     ::waitpid(child_, &status, 0);
     child_ = -1;

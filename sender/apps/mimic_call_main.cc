@@ -37,7 +37,7 @@
 #include "common/base/file.h"
 #include "common/base/flags.h"
 #include "common/base/log.h"
-#include "common/transport/crypto.h"
+#include "common/transport/key_source.h"
 
 extern char** environ;
 
@@ -64,12 +64,17 @@ std::string Number(double value) {
   return buf;
 }
 
-StatusOr<pid_t> Spawn(const std::vector<std::string>& args) {
-  std::vector<char*> argv;
+// The key goes in the child's environment (MIMIC_KEY), never its argv,
+// which every user on the machine can read in `ps`.
+StatusOr<pid_t> Spawn(const std::vector<std::string>& args, const std::string& key) {
+  std::vector<char*> argv, envp;
   for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
+  const std::vector<std::string> env = EnvironmentWithKey(environ, key);
+  for (const auto& e : env) envp.push_back(const_cast<char*>(e.c_str()));
+  envp.push_back(nullptr);
   pid_t pid = -1;
-  const int rc = posix_spawnp(&pid, args[0].c_str(), nullptr, nullptr, argv.data(), environ);
+  const int rc = posix_spawnp(&pid, args[0].c_str(), nullptr, nullptr, argv.data(), envp.data());
   if (rc != 0) return IoError("cannot start " + args[0] + ": " + std::strerror(rc));
   return pid;
 }
@@ -93,7 +98,8 @@ int main(int argc, char** argv) {
       "addresses swapped. Ctrl-C ends the call; so does the peer leaving.");
   flags.AddString("listen", &listen, "UDP port (or HOST:PORT) to receive the peer on", "PORT");
   flags.AddString("peer", &peer, "the other party's mimic-call address", "HOST:PORT");
-  flags.AddString("key", &key, "pre-shared passphrase, the same on both sides", "PASS");
+  mimic::KeyFlags key_flags;
+  mimic::AddKeyFlags(&flags, &key_flags);
   flags.AddInt("camera", &camera, "camera index to track your face from");
   flags.AddString("video", &video, "a video of your face instead of a camera", "FILE");
   flags.AddString("profile", &profile, "saved calibration profile (skips calibration)", "FILE");
@@ -131,8 +137,7 @@ int main(int argc, char** argv) {
     if (peer.empty()) return InvalidArgument("--peer HOST:PORT is required");
     // Refused here too, before either child starts: the children would
     // refuse it, but only after the receiver had come up.
-    MIMIC_ASSIGN_OR_RETURN(auto passphrase, ResolvePassphrase(flags.Given("key"), key));
-    key = passphrase.value_or("");
+    MIMIC_RETURN_IF_ERROR(ResolveKey(flags, key_flags, &key));
     if ((camera >= 0) == !video.empty()) {
       return InvalidArgument("give exactly one of --camera N and --video FILE");
     }
@@ -181,12 +186,6 @@ int main(int argc, char** argv) {
       recv.insert(recv.end(), {"--stats-json", stats_dir + "/receiver.json"});
       send.insert(send.end(), {"--stats-json", stats_dir + "/sender.json"});
     }
-    if (!key.empty()) {
-      for (auto* v : {&recv, &send}) {
-        v->push_back("--key");
-        v->push_back(key);
-      }
-    }
     if (!profile.empty()) send.insert(send.end(), {"--profile", profile});
     if (!save_profile.empty()) send.insert(send.end(), {"--save-profile", save_profile});
     if (!record.empty()) send.insert(send.end(), {"--record", record});
@@ -211,8 +210,8 @@ int main(int argc, char** argv) {
     sigaction(SIGINT, &sa, nullptr);
     sigaction(SIGTERM, &sa, nullptr);
 
-    MIMIC_ASSIGN_OR_RETURN(pid_t recv_pid, Spawn(recv));
-    auto sender = Spawn(send);
+    MIMIC_ASSIGN_OR_RETURN(pid_t recv_pid, Spawn(recv, key));
+    auto sender = Spawn(send, key);
     if (!sender.ok()) {
       ::kill(recv_pid, SIGTERM);
       ::waitpid(recv_pid, nullptr, 0);

@@ -10,6 +10,7 @@
 
 #include "common/base/file.h"
 #include "common/base/log.h"
+#include "common/transport/key_source.h"
 #include "sender/apps/annotated_output.h"
 #include "sender/apps/sender_setup.h"
 #include "sender/apps/uplink.h"
@@ -27,6 +28,7 @@ bool NoDisplay() { return !std::getenv("DISPLAY") && !std::getenv("WAYLAND_DISPL
 struct Options {
   SetupOptions setup;
   UplinkOptions uplink{.name = "mimic-send"};
+  KeyFlags key_flags;  // resolved into uplink.key
   SenderPipelineOptions pipeline;
   SenderOptions run;
   std::string annotated_video, stats_json;
@@ -119,7 +121,7 @@ int main(int argc, char** argv) {
       "a countdown, fits the mapping and writes the profile (Esc cancels).");
   AddSetupFlags(flags, &o.setup);
   flags.AddString("peer", &o.uplink.peer, "receiver to stream to", "HOST:PORT");
-  flags.AddString("key", &o.uplink.key, "pre-shared passphrase: authenticate and encrypt", "PASS");
+  mimic::AddKeyFlags(&flags, &o.key_flags);
   flags.AddInt("bundle", &o.pipeline.frames_per_bundle,
                "frames per packet (1 = lowest latency, 10 = lowest bitrate)");
   flags.AddInt("intra-period", &o.pipeline.intra_period, "frames between intra frames");
@@ -145,9 +147,7 @@ int main(int argc, char** argv) {
                   "with this weight (0 = the view path alone; costs the landmark observer's "
                   "time on every frame)", "W");
   return mimic::RunMain(flags, argc, argv, [&]() -> mimic::StatusOr<int> {
-    MIMIC_ASSIGN_OR_RETURN(auto passphrase,
-                           mimic::ResolvePassphrase(flags.Given("key"), o.uplink.key));
-    o.uplink.key = passphrase.value_or("");  // non-empty whenever a key was given
+    MIMIC_RETURN_IF_ERROR(mimic::ResolveKey(flags, o.key_flags, &o.uplink.key));
     return mimic::Run(o);
   });
 }
