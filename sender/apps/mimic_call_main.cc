@@ -38,6 +38,7 @@
 #include "common/base/flags.h"
 #include "common/base/log.h"
 #include "common/transport/key_source.h"
+#include "sender/map/activation_filter.h"
 
 extern char** environ;
 
@@ -89,6 +90,7 @@ int main(int argc, char** argv) {
   bool headless = false, preview = true, calibrate = false;
   double duration = 0, calibrate_seconds = 12;
   double countdown = 3, hold = 2;
+  double smoothing = mimic::kDefaultSmoothing;
   std::vector<std::string> targets;
   mimic::Flags flags(
       "mimic-call", "--listen PORT --peer HOST:PORT (--camera N | --video FILE) [options]",
@@ -119,6 +121,10 @@ int main(int argc, char** argv) {
                   "--calibrate: seconds to get ready for each expression (mimic-send --countdown)",
                   "S");
   flags.AddDouble("hold", &hold, "--calibrate: seconds to hold each expression (mimic-send --hold)",
+                  "S");
+  flags.AddDouble("smoothing", &smoothing,
+                  "smooth your outgoing activations before coding (mimic-send --smoothing): "
+                  "0 = off .. 1 = strongest",
                   "S");
   flags.AddString("record", &record, "also record your outgoing activations", "FILE");
   flags.AddBool("headless", &headless, "no windows: render the far face off-screen (tests)");
@@ -178,6 +184,7 @@ int main(int argc, char** argv) {
                                                               : video,
                                      "--peer", peer, "--name", name, "--bundle", "1"};
     if (!headless && preview) send.push_back("--preview");
+    if (flags.Given("smoothing")) send.insert(send.end(), {"--smoothing", Number(smoothing)});
     if (!flags.log_level().empty()) {
       for (auto* v : {&recv, &send}) v->insert(v->end(), {"--log-level", flags.log_level()});
     }

@@ -125,6 +125,10 @@ int main(int argc, char** argv) {
   flags.AddInt("bundle", &o.pipeline.frames_per_bundle,
                "frames per packet (1 = lowest latency, 10 = lowest bitrate)");
   flags.AddInt("intra-period", &o.pipeline.intra_period, "frames between intra frames");
+  flags.AddDouble("smoothing", &o.pipeline.smoothing.strength,
+                  "smooth each activation before coding (One Euro filter): 0 = off .. 1 = "
+                  "strongest; calms tracker jitter on a still face, follows fast movements",
+                  "S");
   flags.AddString("record", &o.run.record, "also write the activation stream to a recording",
                   "FILE");
   flags.AddString("annotated-video", &o.annotated_video,

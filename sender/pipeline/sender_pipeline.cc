@@ -2,6 +2,8 @@
 
 #include <utility>
 
+#include "sender/pipeline/smoothing_stage.h"
+
 namespace mimic {
 namespace {
 
@@ -23,6 +25,7 @@ Status SenderPipeline::Validate(const SenderPipelineOptions& o) {
     return InvalidArgument("--intra-period must be 1..3600 frames");
   }
   if (!(o.fps > 0 && o.fps <= 1000)) return InvalidArgument("frame rate must be in (0, 1000]");
+  MIMIC_RETURN_IF_ERROR(ValidateFilterOptions(o.smoothing));
   return ValidateConfig(CodecConfig(o));
 }
 
@@ -33,8 +36,12 @@ StatusOr<std::unique_ptr<SenderPipeline>> SenderPipeline::Create(std::unique_ptr
   MIMIC_CHECK(tracker != nullptr);
   MIMIC_RETURN_IF_ERROR(Validate(options));
   const MotorCodecConfig codec = CodecConfig(options);
-  return std::unique_ptr<SenderPipeline>(
+  std::unique_ptr<SenderPipeline> pipeline(
       new SenderPipeline(std::move(tracker), std::move(mapper), options, codec, clock));
+  if (options.smoothing.strength > 0) {
+    pipeline->AddStage(std::make_unique<SmoothingStage>(options.smoothing));
+  }
+  return pipeline;
 }
 
 SenderPipeline::SenderPipeline(std::unique_ptr<Tracker> tracker, Mapper mapper,

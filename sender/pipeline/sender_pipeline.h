@@ -13,7 +13,8 @@
 // Hooking in: AddStage(stage) with a FrameStage (frame_stage.h) — OnTracked
 // for online view learning (given the tracker), OnMapped for a blend into
 // the mapper's output (TeacherBlendStage), BeforeEncode for a per-control
-// filter in front of the encoder. No threads, sockets or pacing here: the
+// filter in front of the encoder; the smoothing filter (options.smoothing,
+// SmoothingStage) is one, added at Create. No threads, sockets or pacing here: the
 // Sender loop (sender.h) and the tests call Process.
 //
 // Units: times in microseconds on `clock`; fps in frames/s.
@@ -27,6 +28,7 @@
 #include "common/base/clock.h"
 #include "common/base/status.h"
 #include "sender/capture/frame.h"
+#include "sender/map/activation_filter.h"
 #include "sender/map/mapper.h"
 #include "sender/pipeline/frame_stage.h"
 #include "sender/pipeline/motor_stream.h"
@@ -40,6 +42,9 @@ struct SenderPipelineOptions {
   int64_t frames_per_bundle = 1;  // 1..30
   int64_t intra_period = 30;      // frames between intra frames, 1..3600
   FaceLossEasingOptions easing{5, 500'000};
+  // The per-control filter in front of the encoder (--smoothing; strength
+  // 0 = off). Its stage runs before any BeforeEncode stage added later.
+  ActivationFilterOptions smoothing{FilterKind::kOneEuro, kDefaultSmoothing};
 };
 
 struct SenderFrameReport {

@@ -20,6 +20,7 @@
 #include "sender/bitrate/h264_reference.h"
 #include "sender/bitrate/live_counters.h"
 #include "sender/bitrate/scripted_performance.h"
+#include "sender/bitrate/smoothing_report.h"
 #include "sender/viz/line_chart.h"
 
 namespace mimic {
@@ -51,7 +52,8 @@ std::string JsonString(const std::string& s) {
 std::string ReportJson(const std::string& input, const MotorCodecConfig& config,
                        const BitrateReport& r, const std::vector<AlternativeRow>& alternatives,
                        const std::optional<H264Reference>& h264,
-                       const std::optional<double>& jitter_floor) {
+                       const std::optional<double>& jitter_floor,
+                       const ActivationFilterOptions& filter, const SmoothingReport& sm) {
   std::string j = "{\n";
   auto field = [&](const std::string& name, const std::string& value, bool last = false) {
     j += "  " + JsonString(name) + ": " + value + (last ? "\n" : ",\n");
@@ -87,6 +89,17 @@ std::string ReportJson(const std::string& input, const MotorCodecConfig& config,
   field("rms_error", JsonNumber(r.rms_error));
   field("bit_exact", r.bit_exact ? "true" : "false");
   if (jitter_floor) field("jitter_entropy_floor_kbps", JsonNumber(*jitter_floor));
+  field("smoothing",
+        "{\"strength\": " + JsonNumber(filter.strength) + ", \"filter\": " +
+            JsonString(filter.kind == FilterKind::kOneEuro ? "one-euro" : "kalman") +
+            ", \"still_samples\": " + std::to_string(sm.still_samples) +
+            ", \"raw_still_jitter\": " + JsonNumber(sm.raw_still_jitter) +
+            ", \"smoothed_still_jitter\": " + JsonNumber(sm.smoothed_still_jitter) +
+            ", \"still_jitter_ratio\": " + JsonNumber(sm.still_jitter_ratio) +
+            ", \"jaw_lag_ms\": " + JsonNumber(sm.jaw_lag_ms) +
+            ", \"lid_left_lag_ms\": " + JsonNumber(sm.lid_left_lag_ms) +
+            ", \"lid_right_lag_ms\": " + JsonNumber(sm.lid_right_lag_ms) +
+            ", \"added_lag_ms\": " + JsonNumber(sm.added_lag_ms) + "}");
   std::string per = "{";
   for (int c = 0; c < kNumControls; ++c) {
     per += (c ? ", " : "") + JsonString(std::string(Info(c).name)) +
@@ -168,7 +181,8 @@ StatusOr<int> FollowCounters(const std::string& path, bool follow, int64_t lines
 int main(int argc, char** argv) {
   using namespace mimic;
   std::string recording_path, video, h264_video, json_path, plot_path, save_recording, counters;
-  std::string predictor = "previous";
+  std::string predictor = "previous", filter_name = "one-euro";
+  double smoothing = kDefaultSmoothing;
   bool synthetic = false, alternatives = false, progress = true, follow = false;
   int64_t follow_lines = 0;
   int64_t frames_per_bundle = 10, intra_period = 30, levels = kDefaultLevels, seed = 1;
@@ -198,6 +212,11 @@ int main(int argc, char** argv) {
   flags.AddInt("intra-period", &intra_period, "intra frames at most this many frames apart");
   flags.AddInt("levels", &levels, "quantiser steps across every control's range");
   flags.AddString("predictor", &predictor, "previous, linear or none", "NAME");
+  flags.AddDouble("smoothing", &smoothing,
+                  "smooth the activations first, as mimic-send --smoothing does (0 = off .. 1); "
+                  "errors are then measured against the smoothed activations",
+                  "S");
+  flags.AddString("filter", &filter_name, "the smoothing filter: one-euro or kalman", "NAME");
   flags.AddBool("alternatives", &alternatives,
                 "also measure alternative codings of the same values");
   flags.AddString("json", &json_path, "write the report as JSON", "FILE");
@@ -275,6 +294,20 @@ int main(int argc, char** argv) {
     if (!save_recording.empty())
       MIMIC_RETURN_IF_ERROR(WriteMotorRecording(save_recording, recording));
 
+    ActivationFilterOptions filter;
+    filter.strength = smoothing;
+    if (filter_name == "one-euro") {
+      filter.kind = FilterKind::kOneEuro;
+    } else if (filter_name == "kalman") {
+      filter.kind = FilterKind::kKalman;
+    } else {
+      return InvalidArgument("--filter must be one-euro or kalman");
+    }
+    MIMIC_RETURN_IF_ERROR(ValidateFilterOptions(filter));
+    const MotorRecording raw = recording;
+    recording = SmoothRecording(raw, filter);
+    const SmoothingReport sm = MeasureSmoothing(raw, recording);
+
     MIMIC_ASSIGN_OR_RETURN(BitrateReport r, MeasureBitrate(recording, config, progress));
     std::vector<AlternativeRow> alt;
     if (alternatives) alt = MeasureAlternatives(recording, config);
@@ -289,6 +322,11 @@ int main(int argc, char** argv) {
     std::printf(
         "codec            %d frames/bundle, intra every <= %d frames, %d levels, %s prediction\n",
         config.frames_per_bundle, config.intra_period_frames, config.levels[0], predictor.c_str());
+    std::printf("smoothing        %s %.2f: still jitter %.5f -> %.5f of range (ratio %.3f, %lld "
+                "samples); lag jaw %.1f ms, lids %.1f / %.1f ms\n",
+                filter_name.c_str(), smoothing, sm.raw_still_jitter, sm.smoothed_still_jitter,
+                sm.still_jitter_ratio, static_cast<long long>(sm.still_samples), sm.jaw_lag_ms,
+                sm.lid_left_lag_ms, sm.lid_right_lag_ms);
     std::printf("payload          %.3f kbit/s  (%.1f bits/frame, %lld bytes)\n", r.payload_kbps,
                 r.bits_per_frame, static_cast<long long>(r.payload_bytes));
     if (jitter_floor) {
@@ -348,7 +386,7 @@ int main(int argc, char** argv) {
     if (!r.bit_exact) return Internal("decoder output differs from the encoder's reconstruction");
     if (!json_path.empty()) {
       MIMIC_RETURN_IF_ERROR(
-          WriteFileAtomic(json_path, ReportJson(input, config, r, alt, h264, jitter_floor)));
+          WriteFileAtomic(json_path, ReportJson(input, config, r, alt, h264, jitter_floor, filter, sm)));
     }
     if (!plot_path.empty()) {
       Series payload{"payload", r.window_time_s, r.window_payload_kbps, std::nullopt};

@@ -11,3 +11,4 @@ add_test(NAME live_counters_loopback_test
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/live_counters_loopback_test.sh ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(live_counters_loopback_test PROPERTIES LABELS "apps;net" TIMEOUT 300
   SKIP_RETURN_CODE 77)
+mimic_add_test(smoothing_report_test SOURCES smoothing_report_test.cc LIBS mimic_bitrate_lib)

@@ -16,7 +16,8 @@ using testing::RoiOf;
 
 constexpr int kFaceFrames = 20;
 
-std::unique_ptr<SenderPipeline> MakePipeline(const Clock& clock) {
+std::unique_ptr<SenderPipeline> MakePipeline(const Clock& clock,
+                                             double smoothing = kDefaultSmoothing) {
   TrackerOptions to;
   to.roi = RoiOf(Neutral());
   auto tracker = Tracker::Create(to);
@@ -24,6 +25,7 @@ std::unique_ptr<SenderPipeline> MakePipeline(const Clock& clock) {
   SenderPipelineOptions po;
   po.fps = 30;
   po.frames_per_bundle = 5;
+  po.smoothing.strength = smoothing;
   auto pipeline = SenderPipeline::Create(std::move(*tracker), Mapper(), po, clock);
   EXPECT_TRUE(pipeline.ok()) << pipeline.status().ToString();
   return std::move(*pipeline);
@@ -90,6 +92,48 @@ TEST(SenderPipelineTest, AFaceThatLeavesIsLostOnceAndTheStatsCountIt) {
   EXPECT_DOUBLE_EQ(stats.seconds(), frames.size() / 30.0);
 }
 
+// Alternates the jaw between two values on mapped frames: tracker jitter.
+class JitterJaw final : public FrameStage {
+ public:
+  void OnMapped(const Frame&, const PerceptualState&, MotorVector* y) override {
+    (*y)[kJawOpen] = (n++ % 2) ? 0.32f : 0.28f;
+  }
+  int n = 0;
+};
+
+// --smoothing: what is encoded (and recorded) is the filtered vector; the
+// default filters, 0 leaves the mapper's output as it is.
+TEST(SenderPipelineTest, SmoothingFiltersWhatIsEncodedAndZeroTurnsItOff) {
+  auto actor = MakeActor([](int64_t) { return Neutral(); }, kFaceFrames);
+  ASSERT_NE(actor, nullptr);
+  std::vector<Frame> frames;
+  while (!actor->AtEnd()) frames.push_back(*actor->Next());
+  for (double smoothing : {kDefaultSmoothing, 0.0}) {
+    ManualClock clock;
+    auto pipeline = MakePipeline(clock, smoothing);
+    pipeline->AddStage(std::make_unique<JitterJaw>());
+    double change = 0;
+    int steps = 0;
+    float last = -1;
+    for (size_t i = 0; i < frames.size(); ++i) {
+      frames[i].capture_time = static_cast<Micros>(i) * 33'333;
+      auto report = pipeline->Process(frames[i], 0);
+      ASSERT_TRUE(report.ok()) << report.status().ToString();
+      if (!report->mapped) continue;
+      const float jaw = report->step.frame.motor[kJawOpen];
+      if (last >= 0) change += std::abs(jaw - last), ++steps;
+      last = jaw;
+    }
+    ASSERT_GT(steps, 10);
+    const double mean_change = change / steps;
+    if (smoothing == 0) {
+      EXPECT_NEAR(mean_change, 0.04, 1e-6) << "unfiltered";
+    } else {
+      EXPECT_LT(mean_change, 0.03) << "filtered at " << smoothing;
+    }
+  }
+}
+
 TEST(SenderPipelineTest, BadOptionsNameTheirFlag) {
   SenderPipelineOptions o;
   o.frames_per_bundle = 31;
@@ -97,6 +141,9 @@ TEST(SenderPipelineTest, BadOptionsNameTheirFlag) {
   o = SenderPipelineOptions();
   o.intra_period = 0;
   EXPECT_NE(SenderPipeline::Validate(o).message().find("--intra-period"), std::string::npos);
+  o = SenderPipelineOptions();
+  o.smoothing.strength = 1.5;
+  EXPECT_NE(SenderPipeline::Validate(o).message().find("--smoothing"), std::string::npos);
   EXPECT_TRUE(SenderPipeline::Validate(SenderPipelineOptions()).ok());
 }
 

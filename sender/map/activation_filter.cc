@@ -1,0 +1,115 @@
+#include "sender/map/activation_filter.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+namespace mimic {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+double Alpha(double cutoff_hz, double dt) {
+  const double tau = 1.0 / (2.0 * kPi * cutoff_hz);
+  return 1.0 / (1.0 + tau / dt);
+}
+
+double Range(int c) { return static_cast<double>(Info(c).max - Info(c).min); }
+
+}  // namespace
+
+Status ValidateFilterOptions(const ActivationFilterOptions& o) {
+  if (!std::isfinite(o.strength) || o.strength < 0 || o.strength > 1) {
+    return InvalidArgument("--smoothing must be in 0..1, got " + std::to_string(o.strength));
+  }
+  return Status::Ok();
+}
+
+// One parameter family, scaled by k = 0.16^s: f_min = 1.25 k Hz, β = 200 k,
+// f_d = 10 k Hz. Smaller k is smoother and slower; k = 0.4 (s = 0.5) is the
+// knee measured on the committed recordings (docs/bitstream.md,
+// "Smoothing"): still jitter 0.45 of the raw, 16 ms added lag. f_d and β
+// set how fast the filter opens on an onset, and matter more than f_min.
+ActivationFilter::OneEuroParams ActivationFilter::OneEuroFor(double s) {
+  const double k = std::pow(0.16, s);
+  return {1.25 * k, 200.0 * k, 10.0 * k};
+}
+
+// Measurement noise (0.02 s range)², a high base acceleration (10⁴
+// range²/s⁴: a face starts moving within a frame); the innovation test
+// lifts it further on onsets.
+ActivationFilter::KalmanParams ActivationFilter::KalmanFor(double s) {
+  const double sigma = 0.02 * s;
+  return {sigma * sigma, 1e4};
+}
+
+ActivationFilter::ActivationFilter(ActivationFilterOptions options)
+    : options_(options),
+      euro_(OneEuroFor(options.strength)),
+      kalman_(KalmanFor(options.strength)) {
+  MIMIC_CHECK(ValidateFilterOptions(options_).ok());
+}
+
+double ActivationFilter::OneEuroStep(Channel& ch, double u, double dt) const {
+  const double du = (u - ch.u) / dt;
+  ch.du += Alpha(euro_.d_cutoff_hz, dt) * (du - ch.du);
+  const double cutoff = euro_.min_cutoff_hz + euro_.beta * std::fabs(ch.du);
+  ch.u += Alpha(cutoff, dt) * (u - ch.u);
+  return ch.u;
+}
+
+double ActivationFilter::KalmanStep(Channel& ch, double u, double dt) const {
+  // Predict.
+  const double x = ch.u + ch.v * dt;
+  double p00 = ch.p00 + dt * (2 * ch.p01 + dt * ch.p11);
+  double p01 = ch.p01 + dt * ch.p11;
+  double p11 = ch.p11;
+  const double g0 = 0.5 * dt * dt, g1 = dt;
+  const double nu = u - x;
+  // An innovation far outside what the model expects is an onset: let the
+  // process noise follow it instead of averaging the onset away.
+  const double s_base = p00 + kalman_.q0 * g0 * g0 + kalman_.r;
+  const double boost = std::clamp(nu * nu / s_base, 1.0, 1e6);
+  const double q = kalman_.q0 * boost;
+  p00 += q * g0 * g0;
+  p01 += q * g0 * g1;
+  p11 += q * g1 * g1;
+  // Update.
+  const double s = p00 + kalman_.r;
+  const double k0 = p00 / s, k1 = p01 / s;
+  ch.u = x + k0 * nu;
+  ch.v += k1 * nu;
+  ch.p00 = (1 - k0) * p00;
+  ch.p01 = (1 - k0) * p01;
+  ch.p11 = p11 - k1 * p01;
+  return ch.u;
+}
+
+MotorVector ActivationFilter::Filter(const MotorVector& x, Micros t) {
+  if (!enabled()) return x;
+  if (!started_ || t <= last_us_ || t - last_us_ > kResetGapUs) {
+    for (int c = 0; c < kNumControls; ++c) {
+      Channel& ch = ch_[c];
+      ch = Channel{};
+      ch.u = static_cast<double>(x[c]) / Range(c);
+      ch.p00 = kalman_.r;
+      ch.p11 = 1.0;
+    }
+    started_ = true;
+    last_us_ = t;
+    return ClampToRange(x);
+  }
+  const double dt = static_cast<double>(t - last_us_) * 1e-6;
+  last_us_ = t;
+  MotorVector y;
+  for (int c = 0; c < kNumControls; ++c) {
+    const double range = Range(c);
+    const double u = static_cast<double>(x[c]) / range;
+    const double out = options_.kind == FilterKind::kOneEuro ? OneEuroStep(ch_[c], u, dt)
+                                                             : KalmanStep(ch_[c], u, dt);
+    y[c] = static_cast<float>(out * range);
+  }
+  return ClampToRange(y);
+}
+
+}  // namespace mimic
