@@ -1,5 +1,6 @@
 // ActivationFilter: per-control adaptive smoothing of the motor vector
-// between the mapper and the encoder, so the tracker's frame-to-frame
+// between the mapper and the encoder (SenderPipeline, on frames with a
+// usable face), so the tracker's frame-to-frame
 // jitter is neither sent (it is most of the bits on real clips) nor shown
 // (the far face twitches). Strong while a control is still, out of the way
 // while it moves fast, so blinks and jaw onsets keep their timing.

@@ -2,8 +2,6 @@
 
 #include <utility>
 
-#include "sender/pipeline/smoothing_stage.h"
-
 namespace mimic {
 namespace {
 
@@ -36,12 +34,8 @@ StatusOr<std::unique_ptr<SenderPipeline>> SenderPipeline::Create(std::unique_ptr
   MIMIC_CHECK(tracker != nullptr);
   MIMIC_RETURN_IF_ERROR(Validate(options));
   const MotorCodecConfig codec = CodecConfig(options);
-  std::unique_ptr<SenderPipeline> pipeline(
+  return std::unique_ptr<SenderPipeline>(
       new SenderPipeline(std::move(tracker), std::move(mapper), options, codec, clock));
-  if (options.smoothing.strength > 0) {
-    pipeline->AddStage(std::make_unique<SmoothingStage>(options.smoothing));
-  }
-  return pipeline;
 }
 
 SenderPipeline::SenderPipeline(std::unique_ptr<Tracker> tracker, Mapper mapper,
@@ -52,6 +46,7 @@ SenderPipeline::SenderPipeline(std::unique_ptr<Tracker> tracker, Mapper mapper,
       options_(options),
       frame_interval_us_(codec.frame_interval_us),
       clock_(clock),
+      smoothing_(options.smoothing),
       stream_(std::make_unique<MotorFrameEncoder>(codec), codec.frame_interval_us, options.easing) {
 }
 
@@ -75,7 +70,7 @@ StatusOr<SenderFrameReport> SenderPipeline::Process(const Frame& frame,
     MotorVector y;
     if (mapper_.Map(report.state, &y).ok()) {
       for (auto& stage : stages_) stage->OnMapped(frame, report.state, &y);
-      mapped = y;
+      mapped = smoothing_.Filter(y, frame.capture_time);
     }
   }
   report.mapped = mapped.has_value();

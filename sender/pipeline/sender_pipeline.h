@@ -1,9 +1,9 @@
 // SenderPipeline: the sender's work on one frame — frame in, the encoded
 // bundles and a report of the frame out (paper §2–4):
 //
-//   Frame ─► Tracker ─ PerceptualState (view scores X) ─► Mapper ─ Y ─► MotorStream ─► bundles
-//                 └─ OnTracked stages        OnMapped stages ┘   (easing, new-session intra,
-//                                                                 BeforeEncode stages, encoder)
+//   Frame ─► Tracker ─ PerceptualState (view scores X) ─► Mapper ─ Y ─► smoothing ─► MotorStream ─► bundles
+//                 └─ OnTracked stages        OnMapped stages ┘              (easing, new-session intra,
+//                                                                            BeforeEncode stages, encoder)
 //
 // A frame is mapped only while the tracker's confidence is at or above its
 // lost threshold (the tracker still reports the face for a few frames
@@ -13,8 +13,10 @@
 // Hooking in: AddStage(stage) with a FrameStage (frame_stage.h) — OnTracked
 // for online view learning (given the tracker), OnMapped for a blend into
 // the mapper's output (TeacherBlendStage), BeforeEncode for a per-control
-// filter in front of the encoder; the smoothing filter (options.smoothing,
-// SmoothingStage) is one, added at Create. No threads, sockets or pacing here: the
+// filter in front of the encoder. The smoothing filter (options.smoothing,
+// sender/map/activation_filter.h) runs on the mapped frames after the
+// OnMapped stages: it calms the tracker's jitter, not the held or eased
+// frames of a lost face (the easing ends exactly at neutral). No threads, sockets or pacing here: the
 // Sender loop (sender.h) and the tests call Process.
 //
 // Units: times in microseconds on `clock`; fps in frames/s.
@@ -42,8 +44,7 @@ struct SenderPipelineOptions {
   int64_t frames_per_bundle = 1;  // 1..30
   int64_t intra_period = 30;      // frames between intra frames, 1..3600
   FaceLossEasingOptions easing{5, 500'000};
-  // The per-control filter in front of the encoder (--smoothing; strength
-  // 0 = off). Its stage runs before any BeforeEncode stage added later.
+  // The per-control filter on mapped frames (--smoothing; strength 0 = off).
   ActivationFilterOptions smoothing{FilterKind::kOneEuro, kDefaultSmoothing};
 };
 
@@ -91,6 +92,7 @@ class SenderPipeline {
   SenderPipelineOptions options_;
   uint32_t frame_interval_us_;
   const Clock& clock_;
+  ActivationFilter smoothing_;
   MotorStream stream_;
   std::vector<std::unique_ptr<FrameStage>> stages_;
   int64_t frames_ = 0;
