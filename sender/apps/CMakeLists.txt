@@ -8,7 +8,7 @@ add_executable(mimic-send mimic_send_main.cc sender_setup.cc uplink.cc annotated
 target_link_libraries(mimic-send PRIVATE mimic_sender_app mimic_sender_pipeline
   mimic_teacher_blend_stage mimic_calib mimic_profile mimic_capture mimic_codec mimic_transport
   opencv_videoio)
-target_link_libraries(mimic-send PRIVATE mimic_profile_tracker mimic_observe)
+target_link_libraries(mimic-send PRIVATE mimic_profile_tracker mimic_observe mimic_learn)
 target_link_libraries(mimic-send PRIVATE opencv_highgui)
 
 # Live model-driven calibration (mimic-send --calibrate): the screen

@@ -12,6 +12,7 @@
 #include "sender/calib/calibrator.h"
 #include "sender/calib/session.h"
 #include "sender/calib/targets.h"
+#include "sender/learn/online_learner.h"
 #include "sender/observe/landmark_detector.h"
 #include "sender/profile/profile_io.h"
 #include "sender/profile/profile_tracker.h"
@@ -136,6 +137,9 @@ void AddSetupFlags(Flags& flags, SetupOptions* o) {
   flags.AddString("roi", &o->roi, "initial face window instead of the face cascade", "X,Y,W,H");
   flags.AddString("coupling", &o->coupling, "decoupled (per region) or full_face", "MODE");
   flags.AddDouble("theta", &o->theta, "view clustering threshold (paper: 0.7)");
+  flags.AddBool("online-views", &o->online_views,
+                "learn views of new expressions during the call (landmark-taught calibration; "
+                "--no-online-views keeps the calibrated views)");
   flags.AddString("teacher", &o->teacher, "label-free calibration: landmarks (fit the face model "
                   "to the observed landmarks) or flow (fit it to the optical flow)", "KIND");
   flags.AddBool("calibrate", &o->live_calibration,
@@ -307,9 +311,10 @@ StatusOr<SenderSetup> PrepareSender(const SetupOptions& o, const std::atomic<boo
   } else {
     MIMIC_RETURN_IF_ERROR(AsInputFailure(
         RecordUserDriven(*setup.source, o.calibrate_seconds, fps, observer.get(), calibrator.get())));
-    if (observer) {
-      // The shape predictor is ~100 MB in small blocks; streaming does not
-      // need it (--teacher-blend loads its own), so give the pages back.
+    if (observer && !o.online_views) {
+      // The shape predictor is ~100 MB in small blocks; streaming without
+      // online views does not need it (--teacher-blend loads its own), so
+      // give the pages back.
       observer.reset();
       malloc_trim(0);
     }
@@ -334,6 +339,12 @@ StatusOr<SenderSetup> PrepareSender(const SetupOptions& o, const std::atomic<boo
   // Every flag was checked before recording: what fails now, failed on the
   // video's content.
   if (!result.ok()) return AsInputFailure(result.status().WithContext("calibration failed"));
+  if (taught && o.online_views && observer) {
+    observer->Reset();
+    MIMIC_ASSIGN_OR_RETURN(setup.learner,
+                           OnlineLearner::Create(*calibrator, *result, calibrator->tracker(),
+                                                 result->mapper, std::move(observer)));
+  }
   setup.mapper = std::move(result->mapper);
   setup.profile = std::move(result->profile);
   setup.teacher = std::move(result->teacher);

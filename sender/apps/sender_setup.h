@@ -46,6 +46,8 @@
 
 namespace mimic {
 
+class OnlineLearner;
+
 struct SetupOptions {
   std::string input;          // source spec (OpenSource)
   std::string profile;        // load this profile instead of calibrating
@@ -59,6 +61,9 @@ struct SetupOptions {
   // optical flow between views, user_driven.h).
   std::string teacher = "landmarks";
   double theta = 0.7;
+  // Views learned during the call (sender/learn/online_learner.h), on a
+  // landmark-taught calibration.
+  bool online_views = true;
   bool progress = true;
   // Live model-driven calibration (--calibrate).
   bool live_calibration = false;
@@ -85,6 +90,9 @@ struct SenderSetup {
   // Landmark-taught calibration on the input: its teacher, with the
   // person's identity (for --teacher-blend).
   std::optional<LandmarkTeacher> teacher;
+  // Views learned during the call (landmark-taught calibration with
+  // online_views; null otherwise).
+  std::unique_ptr<OnlineLearner> learner;
 };
 
 // `stop` (may be null) aborts a live calibration when it becomes true.

@@ -7,6 +7,7 @@
 
 #include "common/face/face_model.h"
 #include "sender/profile/profile_io.h"
+#include "sender/profile/profile_tracker.h"
 #include "sender/track/pyramid.h"
 
 namespace mimic {
@@ -389,24 +390,7 @@ profile::Profile Calibrator::MakeProfile(const Mapper& mapper,
     rm->mutable_window()->set_height(net.config().window.height / face_w);
     rm->set_match_threshold(tracker_->options().theta);
     for (int v = 0; v < net.num_views() && v < kProfileMaxViewsPerRegion; ++v) {
-      const View& view = net.view(v);
-      auto* pv = rm->add_views();
-      pv->set_width(static_cast<uint32_t>(view.size().width));
-      pv->set_height(static_cast<uint32_t>(view.size().height));
-      pv->set_anchor_x(net.anchor(v).x);
-      pv->set_anchor_y(net.anchor(v).y);
-      const cv::Mat& img = view.image();
-      for (int y = 0; y < img.rows; ++y) {
-        const float* row = img.ptr<float>(y);
-        for (int x = 0; x < img.cols; ++x) pv->add_mean(row[x] + 128.0f);  // pyramid stores grey − 128
-      }
-      const cv::Mat var = view.Variance();
-      if (!var.empty()) {
-        for (int y = 0; y < var.rows; ++y) {
-          const float* row = var.ptr<float>(y);
-          for (int x = 0; x < var.cols; ++x) pv->add_variance(row[x]);
-        }
-      }
+      AppendView(net, v, rm);
     }
   }
   StoreMapper(mapper, &p);

@@ -123,6 +123,10 @@ struct CalibrationResult {
   std::vector<UserDrivenView> user_views;  // user-driven only
   std::vector<TeacherFit> taught;           // taught only: per kept frame
   std::optional<LandmarkTeacher> teacher;   // taught only: with the person's identity
+  // Taught only: per region, the labels (TaughtOutputs order) of the frames
+  // its views were cut from, where the teacher trusted them; a region with
+  // no trusted view frame holds one neutral label.
+  std::array<std::vector<Eigen::VectorXf>, kNumFaceRegions> view_labels;
 };
 
 using ProgressFn = std::function<void(int64_t done, int64_t total)>;

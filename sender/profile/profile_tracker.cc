@@ -53,4 +53,37 @@ StatusOr<std::unique_ptr<Tracker>> TrackerFromProfile(const profile::Profile& p,
   return t;
 }
 
+void AppendView(const CorrelationNetwork& net, int v, profile::RegionModel* rm) {
+  const View& view = net.view(v);
+  auto* pv = rm->add_views();
+  pv->set_width(static_cast<uint32_t>(view.size().width));
+  pv->set_height(static_cast<uint32_t>(view.size().height));
+  pv->set_anchor_x(net.anchor(v).x);
+  pv->set_anchor_y(net.anchor(v).y);
+  const cv::Mat& img = view.image();
+  for (int y = 0; y < img.rows; ++y) {
+    const float* row = img.ptr<float>(y);
+    for (int x = 0; x < img.cols; ++x) pv->add_mean(row[x] + 128.0f);  // pyramid stores grey − 128
+  }
+  const cv::Mat var = view.Variance();
+  if (!var.empty()) {
+    for (int y = 0; y < var.rows; ++y) {
+      const float* row = var.ptr<float>(y);
+      for (int x = 0; x < var.cols; ++x) pv->add_variance(row[x]);
+    }
+  }
+}
+
+void AppendLearnedViews(const Tracker& tracker, profile::Profile* p) {
+  if (!tracker.initialized()) return;
+  for (auto& rm : *p->mutable_regions()) {
+    StatusOr<FaceRegion> region = FromRegionKind(rm.kind());
+    if (!region.ok() || static_cast<int>(*region) >= tracker.num_regions()) continue;
+    const CorrelationNetwork& net = tracker.network(*region);
+    for (int v = rm.views_size(); v < net.num_views() && v < kProfileMaxViewsPerRegion; ++v) {
+      AppendView(net, v, &rm);
+    }
+  }
+}
+
 }  // namespace mimic

@@ -31,4 +31,13 @@ StatusOr<StoredTracker> StoredTrackerFromProfile(const profile::Profile& p);
 StatusOr<std::unique_ptr<Tracker>> TrackerFromProfile(const profile::Profile& p,
                                                       const TrackerOptions& options);
 
+// Writes view v of `net` into `rm` as a stored view (mean = template + 128,
+// the variance when it has statistics, the anchor).
+void AppendView(const CorrelationNetwork& net, int v, profile::RegionModel* rm);
+
+// Appends to each of `p`'s regions the views `tracker` holds beyond those
+// the region stores (views learned during a call only ever grow a
+// network), up to kProfileMaxViewsPerRegion.
+void AppendLearnedViews(const Tracker& tracker, profile::Profile* p);
+
 }  // namespace mimic

@@ -383,4 +383,15 @@ int Tracker::AddViewAt(FaceRegion r, const cv::Mat& grey, const RegionTransform&
   return net.AddView(pyramid, where);
 }
 
+bool Tracker::ReplaceNetwork(FaceRegion r, std::unique_ptr<CorrelationNetwork> network) {
+  const int i = static_cast<int>(r);
+  if (!initialized_ || i >= num_regions() || !networks_[i] || !network) return false;
+  if (network->config().window != networks_[i]->config().window ||
+      network->num_views() < networks_[i]->num_views()) {
+    return false;
+  }
+  networks_[i] = std::move(network);
+  return true;
+}
+
 }  // namespace mimic

@@ -159,6 +159,10 @@ class Tracker {
   // chooses such frames itself). Returns the view's index, or -1 when the
   // region has no network yet or already holds max_views.
   int AddViewAt(FaceRegion r, const cv::Mat& grey, const RegionTransform& where);
+  // Replaces region r's network by `network` (views learned elsewhere,
+  // sender/learn): same window, at least as many views; the next frame is
+  // scored with it. Ignored (false) otherwise.
+  bool ReplaceNetwork(FaceRegion r, std::unique_ptr<CorrelationNetwork> network);
   // Rebuilds every unit with the per-view statistics gathered so far.
   void ApplyStatistics();
 

@@ -1,0 +1,65 @@
+#include "sender/learn/face_crop.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "sender/track/tracker.h"
+
+namespace mimic {
+
+FaceCrop CropAroundRegions(const cv::Mat& grey, const PerceptualState& state,
+                           const Tracker& tracker) {
+  std::array<const CorrelationNetwork*, kNumFaceRegions> networks{};
+  if (!tracker.initialized()) return {};
+  for (int r = 0; r < tracker.num_regions(); ++r) {
+    networks[r] = &tracker.network(static_cast<FaceRegion>(r));
+  }
+  return CropAroundRegions(grey, state, networks);
+}
+
+FaceCrop CropAroundRegions(const cv::Mat& grey, const PerceptualState& state,
+                           const std::array<const CorrelationNetwork*, kNumFaceRegions>& networks) {
+  FaceCrop crop;
+  if (!state.face_found || grey.empty()) return crop;
+  int levels = 1;
+  float x0 = 1e9f, y0 = 1e9f, x1 = -1e9f, y1 = -1e9f;
+  bool any = false;
+  for (int r = 0; r < kNumFaceRegions; ++r) {
+    if (networks[r] == nullptr || networks[r]->num_views() == 0 || state.x[r].size() == 0) continue;
+    const CorrelationNetwork& net = *networks[r];
+    levels = std::max(levels, net.levels_needed());
+    const RegionTransform& t = state.regions[r].transform;
+    // Half the window's diagonal covers any roll, and the unit nearest the
+    // transform's scale is within half a lattice step of it.
+    const cv::Size w = net.config().window;
+    const float half = 0.55f * t.scale * std::hypot(static_cast<float>(w.width),
+                                                   static_cast<float>(w.height));
+    x0 = std::min(x0, t.tx - half);
+    x1 = std::max(x1, t.tx + half);
+    y0 = std::min(y0, t.ty - half);
+    y1 = std::max(y1, t.ty + half);
+    any = true;
+  }
+  if (!any) return crop;
+  const int align = 1 << levels;
+  // The pyramid's 5-tap filters reach two pixels further a level.
+  const float margin = 2.0f * align;
+  auto down = [&](float v) { return static_cast<int>(std::floor(v / align)) * align; };
+  auto up = [&](float v) { return static_cast<int>(std::ceil(v / align)) * align; };
+  const int cx0 = std::max(0, down(x0 - margin)), cy0 = std::max(0, down(y0 - margin));
+  const int cx1 = std::min(grey.cols, up(x1 + margin)), cy1 = std::min(grey.rows, up(y1 + margin));
+  if (cx1 - cx0 < 16 || cy1 - cy0 < 16) return crop;
+  crop.origin = {cx0, cy0};
+  crop.grey = grey(cv::Rect(cx0, cy0, cx1 - cx0, cy1 - cy0)).clone();
+  for (int r = 0; r < kNumFaceRegions; ++r) {
+    if (networks[r] == nullptr || networks[r]->num_views() == 0 || state.x[r].size() == 0) continue;
+    RegionTransform t = state.regions[r].transform;
+    t.tx -= static_cast<float>(cx0);
+    t.ty -= static_cast<float>(cy0);
+    crop.where[r] = t;
+    crop.valid[r] = true;
+  }
+  return crop;
+}
+
+}  // namespace mimic

@@ -1,0 +1,43 @@
+// FaceCrop: the part of a frame the tracker's regions were scored on, kept
+// so that views added later can be scored on it again (sender/learn).
+//
+// The crop bounds every region's window as placed in the frame, plus a
+// margin for the lattice's rotated and scaled units and the pyramid's
+// filter, and starts at a multiple of 2^levels pixels: then pyramid level
+// L of the crop is level L of the frame, shifted by a whole number of
+// pixels, and CorrelationNetwork::ScoresAt on the crop at the shifted
+// transforms gives the frame's scores.
+//
+// Units: level-0 pixels. Thread-safety: a value.
+#pragma once
+
+#include <array>
+
+#include <opencv2/core.hpp>
+
+#include "sender/track/perceptual_state.h"
+
+namespace mimic {
+
+class CorrelationNetwork;
+class Tracker;
+
+struct FaceCrop {
+  cv::Mat grey;  // CV_8UC1, a copy (owns its pixels)
+  cv::Point origin;  // the crop's top-left corner in the frame
+  // Each region's transform in the crop's coordinates; valid[r] false for a
+  // region the frame did not score.
+  std::array<RegionTransform, kNumFaceRegions> where{};
+  std::array<bool, kNumFaceRegions> valid{};
+};
+
+// The crop of `grey` (CV_8UC1) around `state`'s regions, for `networks`
+// (null or viewless: the region is left out). Empty grey when the face was
+// not found.
+FaceCrop CropAroundRegions(const cv::Mat& grey, const PerceptualState& state,
+                           const std::array<const CorrelationNetwork*, kNumFaceRegions>& networks);
+// The same for `tracker`'s networks (initialized).
+FaceCrop CropAroundRegions(const cv::Mat& grey, const PerceptualState& state,
+                           const Tracker& tracker);
+
+}  // namespace mimic
