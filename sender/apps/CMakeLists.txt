@@ -6,7 +6,7 @@ target_link_libraries(mimic-call PRIVATE mimic_base mimic_transport)
 
 add_executable(mimic-send mimic_send_main.cc sender_setup.cc uplink.cc annotated_output.cc)
 target_link_libraries(mimic-send PRIVATE mimic_sender_app mimic_sender_pipeline
-  mimic_teacher_blend_stage mimic_calib mimic_profile mimic_capture mimic_codec mimic_transport
+  mimic_teacher_blend_stage mimic_online_views_stage mimic_calib mimic_profile mimic_capture mimic_codec mimic_transport
   opencv_videoio)
 target_link_libraries(mimic-send PRIVATE mimic_profile_tracker mimic_observe mimic_learn)
 target_link_libraries(mimic-send PRIVATE opencv_highgui)

@@ -15,7 +15,7 @@
 #include "sender/apps/sender_setup.h"
 #include "sender/apps/uplink.h"
 #include "sender/pipeline/sender.h"
-#include "sender/pipeline/teacher_blend_stage.h"
+#include "sender/pipeline/online_views_stage.h"
 
 namespace mimic {
 namespace {
@@ -74,11 +74,7 @@ StatusOr<int> Run(Options o) {
   MIMIC_ASSIGN_OR_RETURN(auto pipeline, SenderPipeline::Create(std::move(setup.tracker),
                                                                std::move(setup.mapper),
                                                                o.pipeline, clock));
-  if (o.teacher_blend > 0) {
-    MIMIC_ASSIGN_OR_RETURN(auto blend,
-                           TeacherBlendStage::Create(std::move(setup.teacher), o.teacher_blend));
-    pipeline->AddStage(std::move(blend));
-  }
+  MIMIC_ASSIGN_OR_RETURN(OnlineViewsStage* learned, AddStages(&setup, o.teacher_blend, *pipeline));
   const std::string title = o.preview ? "Mimic - you (" + o.uplink.name + ")" : "";
   AnnotatedOutput annotated(o.annotated_video, title, o.pipeline.fps);
   if (annotated.active()) {
@@ -96,6 +92,7 @@ StatusOr<int> Run(Options o) {
   uplink.reset();  // Bye to the peer
   if (!stats.ok()) return stats.status();
   MIMIC_RETURN_IF_ERROR(annotated.Close());
+  if (learned) MIMIC_RETURN_IF_ERROR(learned->Finish(*pipeline, setup.profile, o.setup.save_profile));
   MIMIC_LOG_INFO("%s", SenderStatsSummary(*stats).c_str());
   if (!o.stats_json.empty()) {
     MIMIC_RETURN_IF_ERROR(WriteFileAtomic(o.stats_json, SenderStatsToJson(*stats)));

@@ -12,7 +12,11 @@
 #include "sender/calib/calibrator.h"
 #include "sender/calib/session.h"
 #include "sender/calib/targets.h"
+#include "sender/learn/face_crop.h"
 #include "sender/learn/online_learner.h"
+#include "sender/pipeline/online_views_stage.h"
+#include "sender/pipeline/sender_pipeline.h"
+#include "sender/pipeline/teacher_blend_stage.h"
 #include "sender/observe/landmark_detector.h"
 #include "sender/profile/profile_io.h"
 #include "sender/profile/profile_tracker.h"
@@ -63,7 +67,15 @@ Status RecordUserDriven(Source& source, double seconds, double fps, LandmarkDete
     MIMIC_ASSIGN_OR_RETURN(Frame frame, source.Next());
     MIMIC_RETURN_IF_ERROR(calibrator->AddFrame(frame, -1, true));
     if (calibrator->last_use() == FrameUse::kKept) {
-      if (observer) calibrator->SetLandmarks(observer->Detect(frame.grey));
+      // The observer reads every kept frame, around the tracked face (a
+      // full-frame search for a small face upsamples the whole frame).
+      // Every frame: reading every other one halved the blinks among the
+      // labels, and blink F1 fell from 0.89 to 0.33 on cap13.
+      if (observer) {
+        const FaceCrop crop = CropAroundRegions(frame.grey, calibrator->kept().back().state,
+                                                calibrator->tracker());
+        calibrator->SetLandmarks(DetectInCrop(*observer, crop));
+      }
       dropped_in_row = 0;
       bar.SetNote("");
     } else if (++dropped_in_row == note_after) {
@@ -370,6 +382,16 @@ StatusOr<SenderSetup> PrepareSender(const SetupOptions& o, const std::atomic<boo
     setup.tracker->Relocalize();
   }
   return setup;
+}
+
+StatusOr<OnlineViewsStage*> AddStages(SenderSetup* setup, double teacher_blend,
+                                      SenderPipeline& pipeline) {
+  if (teacher_blend > 0) {
+    MIMIC_ASSIGN_OR_RETURN(auto blend,
+                           TeacherBlendStage::Create(std::move(setup->teacher), teacher_blend));
+    pipeline.AddStage(std::move(blend));
+  }
+  return AddOnlineViews(pipeline, std::move(setup->learner));
 }
 
 }  // namespace mimic

@@ -47,6 +47,8 @@
 namespace mimic {
 
 class OnlineLearner;
+class OnlineViewsStage;
+class SenderPipeline;
 
 struct SetupOptions {
   std::string input;          // source spec (OpenSource)
@@ -94,6 +96,13 @@ struct SenderSetup {
   // online_views; null otherwise).
   std::unique_ptr<OnlineLearner> learner;
 };
+
+// The stages `setup` asks for, added to `pipeline`: the teacher blend
+// (teacher_blend > 0; kInvalidArgument without a landmark-taught
+// calibration) and the online view learner, which is returned (nullptr
+// without one).
+StatusOr<OnlineViewsStage*> AddStages(SenderSetup* setup, double teacher_blend,
+                                      SenderPipeline& pipeline);
 
 // `stop` (may be null) aborts a live calibration when it becomes true.
 StatusOr<SenderSetup> PrepareSender(const SetupOptions& options,

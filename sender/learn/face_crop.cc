@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "sender/observe/landmark_detector.h"
 #include "sender/track/tracker.h"
 
 namespace mimic {
@@ -60,6 +61,17 @@ FaceCrop CropAroundRegions(const cv::Mat& grey, const PerceptualState& state,
     crop.valid[r] = true;
   }
   return crop;
+}
+
+std::optional<Landmarks> DetectInCrop(LandmarkDetector& detector, const FaceCrop& crop) {
+  if (crop.grey.empty()) return std::nullopt;
+  std::optional<Landmarks> found = detector.Detect(crop.grey);
+  if (!found) return found;
+  const Eigen::Vector2f shift(static_cast<float>(crop.origin.x), static_cast<float>(crop.origin.y));
+  for (auto& p : found->p) p += shift;
+  found->box_x += shift.x();
+  found->box_y += shift.y();
+  return found;
 }
 
 }  // namespace mimic

@@ -15,11 +15,15 @@
 
 #include <opencv2/core.hpp>
 
+#include <optional>
+
+#include "sender/observe/landmarks.h"
 #include "sender/track/perceptual_state.h"
 
 namespace mimic {
 
 class CorrelationNetwork;
+class LandmarkDetector;
 class Tracker;
 
 struct FaceCrop {
@@ -39,5 +43,10 @@ FaceCrop CropAroundRegions(const cv::Mat& grey, const PerceptualState& state,
 // The same for `tracker`'s networks (initialized).
 FaceCrop CropAroundRegions(const cv::Mat& grey, const PerceptualState& state,
                            const Tracker& tracker);
+
+// The observer's landmarks on the crop, in the frame's pixels: the
+// detector scans the face's neighbourhood only (a full-frame search of a
+// small face upsamples the whole frame). nullopt when it finds no face.
+std::optional<Landmarks> DetectInCrop(LandmarkDetector& detector, const FaceCrop& crop);
 
 }  // namespace mimic

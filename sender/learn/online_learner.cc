@@ -40,6 +40,12 @@ struct OnlineLearner::Impl {
   std::array<std::vector<Eigen::VectorXf>, kNumFaceRegions> view_labels;
   std::array<std::deque<Candidate>, kNumFaceRegions> candidates;
   std::array<int64_t, kNumFaceRegions> last_view_serial{};
+  // Per region, the best score under which a frame is unusual: the
+  // clustering threshold, or the calibration's 5th percentile of best
+  // scores where that is higher (real mouths score 0.9+ on their own
+  // views; a mouth opened wider than ever calibrated scores 0.8, above
+  // the clustering's 0.7 — cap13).
+  std::array<float, kNumFaceRegions> novel_below{};
   std::vector<RegionInterpolator> interpolators;
   SampleStore store;
   int64_t serial = 0;
@@ -85,6 +91,9 @@ struct OnlineLearner::Impl {
 
   // Refits region r's read-out over the store; false if it could not be.
   bool Refit(int r) {
+    // The face region reads head yaw and pitch, whose few-hundredths-of-a-
+    // radian signal the refits only made noisier (cap13: 0.55 → 0.14).
+    if (r == static_cast<int>(FaceRegion::kFace)) return false;
     RegionInterpolator* interp = InterpolatorOf(r);
     if (interp == nullptr || !networks[r]) return false;
     const int dim = networks[r]->num_views();
@@ -113,7 +122,7 @@ struct OnlineLearner::Impl {
     if (r == static_cast<int>(FaceRegion::kFace)) return false;
     if (!networks[r] || s.x[r].size() == 0 || outputs[r].empty()) return false;
     if (networks[r]->num_views() >= options.max_views) return false;
-    if (s.x[r].maxCoeff() >= options.theta) return false;
+    if (s.x[r].maxCoeff() >= novel_below[r]) return false;
     const float far = options.view_distance;
     const float radius = options.support_radius;
     const Eigen::VectorXf label = RestrictToOutputs(s.label, outputs[r]);
@@ -132,7 +141,7 @@ struct OnlineLearner::Impl {
 
   // The worker's job for one crop; returns the update to publish, if any.
   std::optional<LearnedUpdate> Process(Job job) {
-    const std::optional<Landmarks> landmarks = detector->Detect(job.crop.grey);
+    const std::optional<Landmarks> landmarks = DetectInCrop(*detector, job.crop);
     if (!landmarks) {
       Count([](OnlineLearnerStats& s) { ++s.untrusted; });
       return std::nullopt;
@@ -261,6 +270,18 @@ StatusOr<std::unique_ptr<OnlineLearner>> OnlineLearner::Create(
     impl->store.Add(std::move(s));
   }
   impl->stats.store_size = impl->store.size();
+  for (int r = 0; r < impl->regions; ++r) {
+    std::vector<float> best;
+    for (const auto& s : impl->store.samples()) {
+      if (s.x[r].size() > 0) best.push_back(s.x[r].maxCoeff());
+    }
+    impl->novel_below[r] = options.theta;
+    if (best.size() >= 20) {
+      auto at = best.begin() + static_cast<long>(best.size() / 20);
+      std::nth_element(best.begin(), at, best.end());
+      impl->novel_below[r] = std::max(options.theta, *at);
+    }
+  }
   std::unique_ptr<OnlineLearner> learner(new OnlineLearner(std::move(impl)));
   if (options.threaded) {
     Impl* p = learner->impl_.get();
@@ -288,7 +309,7 @@ void OnlineLearner::Offer(const Frame& frame, const PerceptualState& state,
   ++since_sample_;
   bool low = false;
   for (int r = 0; r < tracker.num_regions(); ++r) {
-    low |= state.x[r].size() > 0 && state.regions[r].best_score < impl_->options.theta;
+    low |= state.x[r].size() > 0 && state.regions[r].best_score < impl_->novel_below[r];
   }
   const int every = low ? impl_->options.low_sample_every : impl_->options.sample_every;
   if (since_sample_ < every) return;

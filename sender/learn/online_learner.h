@@ -3,7 +3,7 @@
 //
 // The frame loop offers every analysed frame (Offer: cheap, never blocks);
 // every sample_every-th frame with a face, or sooner while some region's
-// best view scores under theta, its face crop (face_crop.h) goes to a
+// best view scores as low as it rarely did in calibration, its face crop (face_crop.h) goes to a
 // worker thread through a queue of two (a full queue drops the frame and
 // counts it). The worker:
 //   1. finds the landmarks on the crop (LandmarkDetector) and fits them
@@ -14,15 +14,17 @@
 //      calibration's trusted frames);
 //   3. novelty, per part region (the face region's views place every
 //      part's window, so they stay as calibrated): the best view scores
-//      under theta AND the
+//      under max(theta, the region's 5th percentile of best scores over
+//      the calibration frames) AND the
 //      label is farther than view_distance from the labels of every view
 //      the region has. When min_support other such samples of the last
 //      support_window lie within support_radius of this one (one misfit
 //      is not an expression), a view is cut from this sample's crop,
 //      every stored sample is scored with it, and the region's read-out is
 //      refitted (linear_readout.h) over the whole store;
-//   4. every refit_every trusted samples, every region's read-out is
-//      refitted over the store (the call's labels keep teaching).
+//   4. every refit_every trusted samples, every part region's read-out is
+//      refitted over the store (the call's labels keep teaching). The face
+//      region's (head yaw and pitch) stays as calibrated.
 // Each change is published as a LearnedUpdate: the regions' new networks
 // and the whole new Mapper, consistent with each other. The frame loop
 // applies it at a frame boundary (Apply: pointer swaps, no copying of
@@ -67,7 +69,9 @@ struct OnlineLearnerOptions {
   float support_radius = 0.2f;
   int support_window = 24;     // recent trusted samples searched for support
   int cooldown = 6;            // trusted samples between two views of one region
-  int max_views = 12;
+  // Each view costs analysis time on every frame: 12 a region took franck
+  // from 1.8 to 3.5 ms a frame (load ~10).
+  int max_views = 10;
   int refit_every = 48;
   double ridge = 1e-3;         // as CalibratorOptions::taught_ridge
 };

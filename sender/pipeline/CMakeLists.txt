@@ -9,3 +9,8 @@ target_link_libraries(mimic_sender_pipeline PUBLIC mimic_track mimic_map mimic_c
 # The --teacher-blend stage, apart so the pipeline links no landmark observer.
 add_library(mimic_teacher_blend_stage INTERFACE)
 target_link_libraries(mimic_teacher_blend_stage INTERFACE mimic_sender_pipeline mimic_calib)
+
+# Views learned during the call as a stage, apart for the same reason.
+add_library(mimic_online_views_stage STATIC online_views_stage.cc)
+target_link_libraries(mimic_online_views_stage PUBLIC mimic_sender_pipeline mimic_learn
+  mimic_profile_tracker)

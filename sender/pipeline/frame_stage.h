@@ -10,7 +10,11 @@
 //                 only — e.g. the landmark teacher's blend;
 //   BeforeEncode: the vector about to be encoded, every frame (also while
 //                 the face is lost and eased to neutral) — e.g. a
-//                 per-control smoothing filter.
+//                 per-control smoothing filter;
+//   AfterFrame:   the frame boundary, after the frame was mapped and
+//                 encoded — where a stage may swap in new views and the
+//                 mapper that reads them (the online view learner), so
+//                 one frame is always scored and mapped with one set.
 //
 // Stages run in the order they were added; a stage overrides only the
 // hooks it needs. An OnTracked error stops the pipeline (Process returns
@@ -29,6 +33,7 @@
 
 namespace mimic {
 
+class Mapper;
 class Tracker;
 
 class FrameStage {
@@ -42,6 +47,7 @@ class FrameStage {
     (void)frame, (void)state, (void)y;
   }
   virtual void BeforeEncode(MotorFrame* frame) { (void)frame; }
+  virtual void AfterFrame(Tracker& tracker, Mapper& mapper) { (void)tracker, (void)mapper; }
 };
 
 }  // namespace mimic

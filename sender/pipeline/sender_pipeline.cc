@@ -76,6 +76,7 @@ StatusOr<SenderFrameReport> SenderPipeline::Process(const Frame& frame,
   report.mapped = mapped.has_value();
   report.step =
       stream_.Push(static_cast<uint32_t>(frames_), frame.capture_time, mapped, session_generation);
+  for (auto& stage : stages_) stage->AfterFrame(*tracker_, mapper_);
   report.analysis_us = clock_.NowMicros() - t0;
   ++frames_;
   if (report.mapped) ++found_;

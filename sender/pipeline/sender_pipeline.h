@@ -11,12 +11,13 @@
 // pipeline keeps the totals that become SenderStats.
 //
 // Hooking in: AddStage(stage) with a FrameStage (frame_stage.h) — OnTracked
-// for online view learning (given the tracker), OnMapped for a blend into
-// the mapper's output (TeacherBlendStage), BeforeEncode for a per-control
-// filter in front of the encoder. The smoothing filter (options.smoothing,
-// sender/map/activation_filter.h) runs on the mapped frames after the
-// OnMapped stages: it calms the tracker's jitter, not the held or eased
-// frames of a lost face (the easing ends exactly at neutral). No threads, sockets or pacing here: the
+// and AfterFrame for online view learning (OnlineViewsStage), OnMapped for
+// a blend into the mapper's output (TeacherBlendStage), BeforeEncode for a
+// per-control filter in front of the encoder. The smoothing filter
+// (options.smoothing, sender/map/activation_filter.h) runs on the mapped
+// frames after the OnMapped stages: it calms the tracker's jitter, not the
+// held or eased frames of a lost face (the easing ends exactly at
+// neutral). No threads, sockets or pacing here: the
 // Sender loop (sender.h) and the tests call Process.
 //
 // Units: times in microseconds on `clock`; fps in frames/s.
@@ -80,6 +81,7 @@ class SenderPipeline {
   SenderStats stats() const;
   const Tracker& tracker() const { return *tracker_; }
   Tracker& tracker() { return *tracker_; }
+  const Mapper& mapper() const { return mapper_; }
   const SenderPipelineOptions& options() const { return options_; }
   uint32_t frame_interval_us() const { return frame_interval_us_; }
 
