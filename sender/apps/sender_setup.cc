@@ -14,6 +14,7 @@
 #include "sender/calib/targets.h"
 #include "sender/learn/face_crop.h"
 #include "sender/learn/online_learner.h"
+#include "sender/pipeline/lid_coupling_stage.h"
 #include "sender/pipeline/online_views_stage.h"
 #include "sender/pipeline/sender_pipeline.h"
 #include "sender/pipeline/teacher_blend_stage.h"
@@ -357,6 +358,14 @@ StatusOr<SenderSetup> PrepareSender(const SetupOptions& o, const std::atomic<boo
                            OnlineLearner::Create(*calibrator, *result, calibrator->tracker(),
                                                  result->mapper, std::move(observer)));
   }
+  if (taught) {
+    std::vector<MotorVector> labels;
+    for (const TeacherFit& f : result->taught) {
+      if (f.trusted) labels.push_back(f.y);
+    }
+    setup.lids = LidCoupling::FromLabels(labels);
+    if (setup.lids.pull() > 0) MIMIC_LOG_INFO("calibration: the lids moved together; coupled");
+  }
   setup.mapper = std::move(result->mapper);
   setup.profile = std::move(result->profile);
   setup.teacher = std::move(result->teacher);
@@ -391,6 +400,7 @@ StatusOr<OnlineViewsStage*> AddStages(SenderSetup* setup, double teacher_blend,
                            TeacherBlendStage::Create(std::move(setup->teacher), teacher_blend));
     pipeline.AddStage(std::move(blend));
   }
+  if (setup->lids.pull() > 0) pipeline.AddStage(std::make_unique<LidCouplingStage>(setup->lids));
   return AddOnlineViews(pipeline, std::move(setup->learner));
 }
 

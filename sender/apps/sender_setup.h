@@ -44,6 +44,8 @@
 #include "sender/map/mapper.h"
 #include "sender/track/tracker.h"
 
+#include "sender/map/lid_coupling.h"
+
 namespace mimic {
 
 class OnlineLearner;
@@ -95,12 +97,15 @@ struct SenderSetup {
   // Views learned during the call (landmark-taught calibration with
   // online_views; null otherwise).
   std::unique_ptr<OnlineLearner> learner;
+  // Landmark-taught: both lids pulled together when the person's lids
+  // moved together in calibration (lid_coupling.h).
+  LidCoupling lids;
 };
 
 // The stages `setup` asks for, added to `pipeline`: the teacher blend
 // (teacher_blend > 0; kInvalidArgument without a landmark-taught
-// calibration) and the online view learner, which is returned (nullptr
-// without one).
+// calibration), the lid coupling, and the online view learner, which is
+// returned (nullptr without one).
 StatusOr<OnlineViewsStage*> AddStages(SenderSetup* setup, double teacher_blend,
                                       SenderPipeline& pipeline);
 
