@@ -25,7 +25,19 @@ std::string& ProgramName() {
   return name;
 }
 
-const auto kStart = std::chrono::steady_clock::now();
+// A parent's origin when it gave one (and it is not in the future).
+std::chrono::steady_clock::time_point LogStart() {
+  const auto now = std::chrono::steady_clock::now();
+  const char* env = std::getenv("MIMIC_LOG_EPOCH_US");
+  if (env == nullptr || *env == '\0') return now;
+  char* end = nullptr;
+  const long long us = std::strtoll(env, &end, 10);
+  const std::chrono::steady_clock::time_point t{std::chrono::microseconds(us)};
+  if (*end != '\0' || us <= 0 || t > now) return now;
+  return t;
+}
+
+const auto kStart = LogStart();
 
 }  // namespace
 
@@ -47,6 +59,12 @@ bool ParseLogLevel(const std::string& text, LogLevel* level) {
 
 void SetLogProgramName(const std::string& name) { ProgramName() = name; }
 const std::string& LogProgramName() { return ProgramName(); }
+
+void ShareLogClock() {
+  const long long us =
+      std::chrono::duration_cast<std::chrono::microseconds>(kStart.time_since_epoch()).count();
+  ::setenv("MIMIC_LOG_EPOCH_US", std::to_string(us).c_str(), 1);
+}
 
 void Log(LogLevel level, const char* format, ...) {
   if (level < GetLogLevel()) return;

@@ -1,4 +1,8 @@
-// Logging: one line per event on stderr, "[mimic-send 12.345 I] message".
+// Logging: one line per event on stderr, "[mimic-send 12.345 I] message",
+// the time in seconds since the program started, or since the time in
+// MIMIC_LOG_EPOCH_US (the monotonic clock's microseconds) when that is set:
+// a program that starts others (mimic-call) shares its clock with them
+// through ShareLogClock(), so all their lines read on one clock.
 // The level comes from SetLogLevel (apps wire it to --log-level) or the
 // MIMIC_LOG environment variable (debug, info, warn, error). Status lines
 // meant for the user (connected, peer lost, bitrate) are kInfo.
@@ -22,6 +26,9 @@ void SetLogProgramName(const std::string& name);
 const std::string& LogProgramName();
 
 void Log(LogLevel level, const char* format, ...) __attribute__((format(printf, 2, 3)));
+
+// Sets MIMIC_LOG_EPOCH_US to this process's log origin, for its children.
+void ShareLogClock();
 
 }  // namespace mimic
 

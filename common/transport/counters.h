@@ -49,6 +49,10 @@ struct Counters {
   // Sessions.
   uint64_t sessions_opened = 0;
   uint64_t hellos_challenged = 0;  // receiver: Hellos answered with a Challenge
+  // Hellos the receiver could not open (counted as auth_failed too), and on
+  // the sender the KeyMismatch replies to its own Hellos: the passphrases
+  // differ (docs/security.md, "Telling a wrong key").
+  uint64_t key_mismatches = 0;
   uint64_t peer_timeouts = 0;
   std::array<uint64_t, kNumRejectReasons> rejected{};
 

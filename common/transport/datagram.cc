@@ -85,6 +85,9 @@ std::optional<RejectReason> ValidateMessage(const wire::Datagram& d) {
       return std::nullopt;
     case wire::Datagram::kFrames:
       return ValidateFrames(d.frames());
+    case wire::Datagram::kKeyMismatch:
+      if (d.key_mismatch().echo() == 0) return R::kMalformed;
+      return std::nullopt;
     case wire::Datagram::kSealed:          // only valid as the outer envelope
     case wire::Datagram::BODY_NOT_SET:
       return R::kMalformed;
@@ -104,19 +107,36 @@ std::optional<RejectReason> DecodeDatagram(std::string_view bytes, const Session
   out->sealed = false;
   out->seal_session_id = 0;
   out->seal_sequence = 0;
+  out->unopened_hello_echo = 0;
   if (outer.body_case() != wire::Datagram::kSealed) {
     // With a key, every datagram must be sealed: a plaintext one is a peer
-    // without the key (or a forgery).
-    if (key != nullptr) return R::kAuthFailed;
+    // without the key (or a forgery). The exception is the one message
+    // that must travel in clear.
+    if (key != nullptr && !outer.has_key_mismatch()) {
+      if (outer.has_hello() && dir == Direction::kSenderToReceiver && !ValidateMessage(outer)) {
+        out->unopened_hello_echo = outer.hello().client_nonce();
+      }
+      return R::kAuthFailed;
+    }
     if (auto why = ValidateMessage(outer)) return why;
     out->message = std::move(outer);
     return std::nullopt;
   }
-  if (key == nullptr) return R::kAuthFailed;
   const wire::Sealed& s = outer.sealed();
+  // A sealed handshake (session 0) we cannot open: a sender with another
+  // passphrase, or with one while we have none. Only a sender's (a Hello)
+  // can be told; the sequence is what it would recognise.
+  const bool hello_dir = dir == Direction::kSenderToReceiver;
+  if (key == nullptr) {
+    if (hello_dir && s.session_id() == 0) out->unopened_hello_echo = s.sequence();
+    return R::kAuthFailed;
+  }
   if (s.ciphertext().size() < kAeadTagBytes) return R::kMalformed;
   auto plain = OpenBytes(*key, dir, s.session_id(), s.sequence(), s.ciphertext());
-  if (!plain) return R::kAuthFailed;
+  if (!plain) {
+    if (hello_dir && s.session_id() == 0) out->unopened_hello_echo = s.sequence();
+    return R::kAuthFailed;
+  }
   wire::Datagram inner;
   if (!inner.ParseFromString(*plain)) return R::kMalformed;
   if (inner.body_case() == wire::Datagram::kSealed) return R::kMalformed;

@@ -28,11 +28,18 @@ struct DecodedDatagram {
   bool sealed = false;
   uint64_t seal_session_id = 0;  // the envelope's, when sealed
   uint64_t seal_sequence = 0;
+  // Set when decoding failed as kAuthFailed on a Hello this side cannot
+  // open (sealed under another key or while we have none, or plaintext
+  // while we have one): what a KeyMismatch reply echoes (wire.proto). 0
+  // for any other datagram, including sealed session packets that fail.
+  uint64_t unopened_hello_echo = 0;
 };
 
 // Decodes one received datagram travelling in direction `dir`. `key` null =
 // no key configured (a Sealed datagram is then refused as kAuthFailed: we
 // cannot check it). Returns the reason when the datagram must be dropped.
+// A KeyMismatch is the one message accepted in clear with a key (it cannot
+// be sealed: the two sides share no key).
 std::optional<RejectReason> DecodeDatagram(std::string_view bytes, const SessionKey* key,
                                            Direction dir, DecodedDatagram* out);
 

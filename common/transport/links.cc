@@ -104,6 +104,8 @@ void SenderLink::Publish() {
   snapshot_.peer_report = session_.peer_report();
   snapshot_.rtt_us = session_.rtt_us();
   snapshot_.bundles_dropped = dropped_;
+  snapshot_.receiver = session_.receiver();
+  snapshot_.key_mismatch = session_.key_mismatch();
 }
 
 SenderLink::Snapshot SenderLink::snapshot() const {

@@ -99,6 +99,8 @@ class SenderLink final : public SessionLink {
     // before its first intra bundle (SenderSession::SendBundle).
     uint64_t bundles_dropped = 0;
     PeerAddress local;
+    PeerAddress receiver;
+    std::string key_mismatch;  // SenderSession::key_mismatch()
   };
   using EventHandler = std::function<void(const SessionEvent&)>;
 

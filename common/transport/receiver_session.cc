@@ -75,6 +75,46 @@ void ReceiverSession::MaybeByeUnknown(const PeerAddress& to, uint64_t sid, Micro
   QueueDatagram(d, key(), Direction::kReceiverToSender, sid, RandomU64() >> 1, to, out, &counters_);
 }
 
+void ReceiverSession::OnUnopenedHello(const PeerAddress& from, uint64_t echo,
+                                      size_t datagram_bytes, Micros now, Outbox* out) {
+  ++counters_.key_mismatches;
+  // Spoofed sources cannot flood the log: a new address at most once a
+  // second, the same one every 5 s.
+  const Micros since = now - last_mismatch_event_;
+  if (since >= 5'000'000 || (since >= 1'000'000 && !(from == last_mismatch_from_))) {
+    last_mismatch_event_ = now;
+    last_mismatch_from_ = from;
+    events_.push_back({SessionEventKind::kKeyMismatch, 0, from,
+                       key() ? "its Hello does not open with our passphrase: the passphrases differ"
+                                   " (or it has none)"
+                             : "it seals its Hello with a passphrase and we have none"});
+  }
+  // A reply says only what silence would (no Challenge comes back to a
+  // Hello we cannot open), so it is no oracle; the rate limit and the size
+  // bound keep it from being an amplifier for spoofed Hellos.
+  if (now - last_mismatch_reply_ < 250'000) return;
+  wire::Datagram d;
+  d.mutable_key_mismatch()->set_echo(echo);
+  d.mutable_key_mismatch()->set_receiver_keyed(key() != nullptr);
+  std::string bytes = d.SerializeAsString();
+  if (bytes.size() > datagram_bytes) return;
+  last_mismatch_reply_ = now;
+  out->push_back({from, std::move(bytes)});
+  ++counters_.datagrams_sent;
+}
+
+void ReceiverSession::OnWrongPeer(const PeerAddress& from, Micros now) {
+  counters_.Reject(RejectReason::kWrongPeer);
+  const Micros since = now - last_wrong_peer_event_;
+  if (since < 1'000'000 || (since < 10'000'000 && from == last_wrong_peer_)) return;
+  last_wrong_peer_event_ = now;
+  last_wrong_peer_ = from;
+  events_.push_back({SessionEventKind::kWrongPeer, session_id_, from,
+                     "in a session with " + peer_.ToString() + (peer_name_.empty() ? "" : " (") +
+                         peer_name_ + (peer_name_.empty() ? "" : ")") +
+                         "; one sender at a time"});
+}
+
 bool ReceiverSession::CookieValid(const PeerAddress& from, const wire::Hello& h,
                                   Micros now) const {
   if (h.cookie().size() != kCookieBytes) return false;
@@ -164,12 +204,15 @@ void ReceiverSession::OnDatagram(const PeerAddress& from, std::string_view bytes
                                  Outbox* out, std::vector<EncodedBundle>* bundles) {
   // Bound to one peer: nothing from anyone else is even parsed.
   if (state_ == State::kOpen && !(from == peer_)) {
-    counters_.Reject(RejectReason::kWrongPeer);
+    OnWrongPeer(from, now);
     return;
   }
   DecodedDatagram dd;
   if (auto why = DecodeDatagram(bytes, key(), Direction::kSenderToReceiver, &dd)) {
     counters_.Reject(*why);
+    if (dd.unopened_hello_echo != 0) {
+      OnUnopenedHello(from, dd.unopened_hello_echo, bytes.size(), now, out);
+    }
     return;
   }
   const wire::Datagram& m = dd.message;

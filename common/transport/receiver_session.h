@@ -22,6 +22,11 @@
 //   Keepalive to the peer every 500 ms, carrying our counters.
 //   A FramePacket/Keepalive for a session we do not know (we restarted)
 //   gets a Bye back (at most one per 500 ms), so the sender re-hellos at once.
+//   A Hello we cannot open (another passphrase, or a key on one side only)
+//   gets a clear KeyMismatch back (at most 4 a second, never longer than the
+//   Hello) and a kKeyMismatch event naming the sender's address; datagrams
+//   from another address while open, a kWrongPeer event naming it.
+//   Events: one a second at most, one per address every 5 s (wrong peer 10 s).
 //
 // Thread-safety: none; drive one instance from one thread (the io thread).
 #pragma once
@@ -70,6 +75,9 @@ class ReceiverSession {
   void SendAccept(Outbox* out);
   void SendReject(const PeerAddress& to, uint64_t nonce, const std::string& reason, Outbox* out);
   void MaybeByeUnknown(const PeerAddress& to, uint64_t sid, Micros now, Outbox* out);
+  void OnUnopenedHello(const PeerAddress& from, uint64_t echo, size_t datagram_bytes, Micros now,
+                       Outbox* out);
+  void OnWrongPeer(const PeerAddress& from, Micros now);
   void SendSessionMessage(wire::Datagram& d, Outbox* out);
   void Emit(SessionEventKind kind, std::string detail);
   bool NonceSeen(uint64_t nonce) const;
@@ -87,6 +95,11 @@ class ReceiverSession {
   Micros last_heard_ = 0;
   Micros next_keepalive_ = 0;
   Micros last_unknown_bye_ = INT64_MIN / 2;
+  Micros last_mismatch_reply_ = INT64_MIN / 2;
+  Micros last_mismatch_event_ = INT64_MIN / 2;
+  PeerAddress last_mismatch_from_;
+  Micros last_wrong_peer_event_ = INT64_MIN / 2;
+  PeerAddress last_wrong_peer_;
   uint64_t tx_sequence_ = 0;
   uint64_t peer_send_time_ = 0;
   ReplayWindow rx_window_;

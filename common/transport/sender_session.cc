@@ -37,6 +37,7 @@ void SenderSession::Rehello(Micros now, Outbox* out) {
   while (client_nonce_ == 0) client_nonce_ = RandomU64();
   cookie_.clear();
   hello_attempt_ = 0;
+  mismatch_reported_ = false;
   SendHello(now, out);
 }
 
@@ -55,7 +56,10 @@ void SenderSession::SendHello(Micros now, Outbox* out) {
   // then never shorter than the Challenge it asks for, which the receiver
   // requires (no amplification), and all Hellos of a cycle are one size.
   h->set_cookie(cookie_.empty() ? std::string(kCookieBytes, '\0') : cookie_);
-  QueueDatagram(d, key(), Direction::kSenderToReceiver, 0, RandomU64(), receiver_, out, &counters_);
+  const uint64_t sequence = RandomU64();
+  hello_echoes_[hello_echo_next_] = key() ? sequence : client_nonce_;
+  hello_echo_next_ = (hello_echo_next_ + 1) % hello_echoes_.size();
+  QueueDatagram(d, key(), Direction::kSenderToReceiver, 0, sequence, receiver_, out, &counters_);
   // Exponential back-off with multiplicative jitter, so that many senders
   // restarted together do not retry in lock-step.
   const double base = std::min<double>(
@@ -147,6 +151,25 @@ void SenderSession::OnDatagram(const PeerAddress& from, std::string_view bytes, 
       ++counters_.datagrams_received;
       Emit(SessionEventKind::kRejectedByPeer, m.reject().reason());
       return;  // keep retrying on the back-off schedule
+    }
+    case wire::Datagram::kKeyMismatch: {
+      const auto& k = m.key_mismatch();
+      const bool ours = std::find(hello_echoes_.begin(), hello_echoes_.end(), k.echo()) !=
+                        hello_echoes_.end();
+      if (state_ != State::kHelloSent || !ours) {
+        counters_.Reject(RejectReason::kWrongSession);
+        return;
+      }
+      ++counters_.datagrams_received;
+      ++counters_.key_mismatches;
+      key_mismatch_ = !k.receiver_keyed() ? "the receiver has no passphrase and we have one"
+                      : key() ? "the receiver cannot open our Hello: the passphrases differ"
+                              : "the receiver requires a passphrase and we have none";
+      if (!mismatch_reported_) {
+        mismatch_reported_ = true;
+        Emit(SessionEventKind::kKeyMismatch, key_mismatch_);
+      }
+      return;  // keep retrying: the receiver may be restarted with our key
     }
     case wire::Datagram::kKeepalive:
     case wire::Datagram::kBye: {

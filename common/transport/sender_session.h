@@ -11,6 +11,9 @@
 //          or a Bye for our session → kHelloSent with a fresh client nonce
 //   Reject → stays in kHelloSent, keeps retrying (the receiver may be
 //          reconfigured or restarted; no user action is needed)
+//   KeyMismatch echoing one of our last 8 Hellos → counted
+//          (key_mismatches), a kKeyMismatch event once per hello cycle,
+//          and still retrying: giving up is the app's decision
 //
 // Only datagrams from the configured receiver address count; the rest are
 // dropped and counted (Counters::rejected by RejectReason).
@@ -18,6 +21,7 @@
 // Thread-safety: none; drive one instance from one thread (the io thread).
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <random>
 #include <string>
@@ -65,6 +69,8 @@ class SenderSession {
   // Round-trip time from the keepalive echo, or -1 before the first.
   Micros rtt_us() const { return rtt_us_; }
   std::vector<SessionEvent> TakeEvents();
+  // What the last believed KeyMismatch said ("" = none yet).
+  const std::string& key_mismatch() const { return key_mismatch_; }
 
  private:
   void SendHello(Micros now, Outbox* out);
@@ -82,6 +88,12 @@ class SenderSession {
   uint64_t session_id_ = 0;
   uint64_t generation_ = 0;
   int hello_attempt_ = 0;
+  // Our recent Hellos' envelope sequences (keyed) or the nonce (unkeyed):
+  // what a genuine KeyMismatch echoes.
+  std::array<uint64_t, 8> hello_echoes_{};
+  size_t hello_echo_next_ = 0;
+  bool mismatch_reported_ = false;  // this hello cycle
+  std::string key_mismatch_;
   Micros next_hello_ = 0;
   Micros next_keepalive_ = 0;   // the RTT keepalive
   Micros last_sent_ = 0;

@@ -33,8 +33,25 @@ const char* SessionEventName(SessionEventKind kind) {
     case SessionEventKind::kHelloRefused: return "refused hello";
     case SessionEventKind::kClosedByPeer: return "closed by peer";
     case SessionEventKind::kPeerRestarted: return "peer restarted";
+    case SessionEventKind::kKeyMismatch: return "key mismatch";
+    case SessionEventKind::kWrongPeer: return "refused another sender";
   }
   return "unknown";
+}
+
+std::string EventLine(const SessionEvent& e) {
+  const std::string peer = e.peer.ToString();
+  std::string out;
+  switch (e.kind) {
+    case SessionEventKind::kConnected:
+      out = "connected to " + peer + (e.detail.empty() ? "" : " (" + e.detail + ")");
+      return out;
+    case SessionEventKind::kKeyMismatch: out = "key mismatch with " + peer; break;
+    case SessionEventKind::kWrongPeer: out = "refused another sender, " + peer; break;
+    default: out = std::string(SessionEventName(e.kind)) + " (" + peer + ")"; break;
+  }
+  if (!e.detail.empty()) out += ": " + e.detail;
+  return out;
 }
 
 std::string DescribeEvent(const SessionEvent& e) {

@@ -77,6 +77,14 @@ enum class SessionEventKind {
   kHelloRefused,     // receiver: we refused a Hello (detail = reason)
   kClosedByPeer,     // the peer sent Bye (detail = reason)
   kPeerRestarted,    // receiver: same peer, new client nonce → new session
+  // The two sides' passphrases differ (or one side has none): the receiver
+  // could not open a Hello (peer = the sender), or the sender got a
+  // KeyMismatch for one of its Hellos (peer = the receiver). Detail says
+  // which side has which. Rate-limited (receiver_session.h).
+  kKeyMismatch,
+  // Receiver: datagrams from another address while in a session were
+  // refused (peer = the refused address). Rate-limited.
+  kWrongPeer,
 };
 
 const char* SessionEventName(SessionEventKind kind);
@@ -90,5 +98,10 @@ struct SessionEvent {
 
 // "connected to 127.0.0.1:5004 (session 1a2b...)" etc.
 std::string DescribeEvent(const SessionEvent& event);
+
+// The status line a program prints for an event, naming the peer's address
+// and without the session id: "key mismatch with 127.0.0.1:5005: the
+// receiver cannot open our Hello: the passphrases differ".
+std::string EventLine(const SessionEvent& event);
 
 }  // namespace mimic

@@ -141,7 +141,7 @@ int main(int argc, char** argv) {
   flags.AddInt("samples", &o.samples, "multisample anti-aliasing samples (1 = off)", "N");
   flags.AddDouble("duration", &o.duration_s, "stop after this many seconds (0 = run until stopped)",
                   "S");
-  flags.AddBool("exit-on-bye", &o.exit_on_bye, "exit when the sender ends the session");
+  flags.AddBool("exit-on-bye", &o.exit_on_bye, "end with the call: Bye (exit 0), a wrong key (1)");
   flags.AddString("playout", &o.playout,
                   "smooth (jitter allowance, interpolated at --fps) or latest (each frame shown "
                   "on arrival: lowest latency, for calls)",

@@ -28,6 +28,9 @@ class BundleSource {
   // No more frames will come (a replay ended; the peer said Bye and the
   // source was asked to stop then).
   virtual bool Finished() const = 0;
+  // Why a Finished() source ended in failure (the run then fails with it);
+  // OK when it ended as it should.
+  virtual Status failure() const { return Status::Ok(); }
   // Returns when new data may change the picture, or at `deadline`.
   virtual void WaitForData(Micros deadline, const Clock& clock) = 0;
   // Transport and playout counters.

@@ -45,8 +45,15 @@ StatusOr<std::unique_ptr<NetworkSource>> NetworkSource::Create(
   p->link_->set_event_handler([p](const SessionEvent& e, Micros t) {
     p->pipeline_.OnSessionEvent(e, t);
     if (e.kind == SessionEventKind::kClosedByPeer) p->peer_left_ = true;
-    MIMIC_LOG_INFO("%s%s%s", SessionEventName(e.kind), e.detail.empty() ? "" : ": ",
-                   e.detail.c_str());
+    if (e.kind == SessionEventKind::kKeyMismatch && !p->key_mismatch_) {
+      p->key_mismatch_line_ = EventLine(e);
+      p->key_mismatch_ = true;
+    }
+    if (e.kind == SessionEventKind::kKeyMismatch || e.kind == SessionEventKind::kWrongPeer) {
+      MIMIC_LOG_WARN("%s", EventLine(e).c_str());
+    } else {
+      MIMIC_LOG_INFO("%s", EventLine(e).c_str());
+    }
     if (p->on_event_) p->on_event_(e);
   });
   p->link_->Start();
@@ -80,6 +87,11 @@ void NetworkSource::WaitForData(Micros deadline, const Clock& clock) {
     wake_.wait_for(lock, std::chrono::microseconds(deadline - now), [this] { return arrived_; });
   }
   arrived_ = false;
+}
+
+Status NetworkSource::failure() const {
+  if (finish_on_bye_ && key_mismatch_ && !peer_left_) return Unavailable(key_mismatch_line_);
+  return Status::Ok();
 }
 
 Counters NetworkSource::counters() const {

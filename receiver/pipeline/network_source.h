@@ -31,7 +31,9 @@ struct NetworkSourceOptions {
   ReceiverLinkOptions link;
   PlayoutConfig playout;
   JitterBufferConfig jitter;
-  // Finished() once the peer closed the session (mimic-recv --exit-on-bye).
+  // Finished() once the peer closed the session, or, with failure() saying
+  // so, once a sender's passphrase turned out to differ (its Hello got our
+  // KeyMismatch answer first): mimic-recv --exit-on-bye, a call's receiver.
   bool finish_on_bye = false;
   // Called on the io thread after the playout has seen each session event
   // (which is also logged at info level), e.g. for tests to record them.
@@ -62,7 +64,8 @@ class NetworkSource final : public BundleSource {
   void Stop(const std::string& reason) { link_->Stop(reason); }
 
   RenderedFrame Render(Micros now) override;
-  bool Finished() const override { return finish_on_bye_ && peer_left_; }
+  bool Finished() const override { return finish_on_bye_ && (peer_left_ || key_mismatch_); }
+  Status failure() const override;
   // Render on arrival: the io thread's bundle handler wakes the waiter.
   void WaitForData(Micros deadline, const Clock& clock) override;
   Counters counters() const override;
@@ -87,6 +90,8 @@ class NetworkSource final : public BundleSource {
   bool finish_on_bye_ = false;
   std::function<void(const SessionEvent&)> on_event_;
   std::atomic<bool> peer_left_{false};
+  std::atomic<bool> key_mismatch_{false};
+  std::string key_mismatch_line_;  // written before key_mismatch_ is set
   mutable std::mutex wake_mu_;  // guards the five below
   std::condition_variable wake_;
   bool arrived_ = false;

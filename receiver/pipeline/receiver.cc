@@ -193,6 +193,7 @@ struct Receiver::Impl {
                    static_cast<long long>(rendered), final_stats.seconds,
                    source.counters().Summary().c_str(), latency.PercentileMs(50),
                    latency.PercentileMs(95));
+    MIMIC_RETURN_IF_ERROR(source.failure());
     return final_stats;
   }
 };

@@ -136,7 +136,10 @@ int main(int argc, char** argv) {
                   "MODE");
   flags.AddString("stats-dir", &stats_dir,
                   "write receiver.json and sender.json (counters, latency) here at exit", "DIR");
-  flags.AddDouble("duration", &duration, "hang up after this many seconds (0 = never)", "S");
+  flags.AddDouble("duration", &duration,
+                  "hang up this many seconds after starting, calibration included, whether or "
+                  "not a peer came (0 = never)",
+                  "S");
   flags.AddString("name", &name, "your name, shown to the peer");
   return mimic::RunMain(flags, argc, argv, [&]() -> mimic::StatusOr<int> {
     using namespace mimic;
@@ -208,9 +211,9 @@ int main(int argc, char** argv) {
     }
     // A video stands in for a camera: it plays on repeat for the call.
     if (!video.empty()) send.push_back("--loop");
-    // --duration counts streaming time, which starts after calibration, so
-    // only the sender gets it; the receiver ends when the peer says Bye.
-    if (duration > 0) send.insert(send.end(), {"--duration", std::to_string(duration)});
+    if (duration < 0) return InvalidArgument("--duration must be 0 or more seconds");
+    // Both children's status lines on the call's clock.
+    ShareLogClock();
 
     struct sigaction sa {};
     sa.sa_handler = OnSignal;
@@ -231,17 +234,21 @@ int main(int argc, char** argv) {
     // After our sender is done (--duration), the peer's Bye may lag by the
     // difference in calibration times; past this, hang up regardless.
     constexpr auto kByeGrace = std::chrono::seconds(30);
+    const auto call_start = std::chrono::steady_clock::now();
+    const auto call_end = call_start + std::chrono::microseconds(static_cast<int64_t>(duration * 1e6));
     std::chrono::steady_clock::time_point send_done_at;
     int recv_status = 0, send_status = 0;
     bool recv_done = false, send_done = false, hung_up = false, peer_left = false;
+    bool send_asked = false, recv_asked = false;  // we sent it SIGINT
     while (!(recv_done && send_done)) {
-      if (g_signal != 0 ||
-          (send_done && std::chrono::steady_clock::now() - send_done_at > kByeGrace)) {
+      const auto now = std::chrono::steady_clock::now();
+      const bool time_up = duration > 0 && now >= call_end;
+      if (g_signal != 0 || time_up || (send_done && now - send_done_at > kByeGrace)) {
         if (!hung_up) {
-          MIMIC_LOG_INFO("call: hanging up");
+          MIMIC_LOG_INFO("call: hanging up%s", time_up ? " (--duration)" : "");
           hung_up = true;
-          if (!send_done) ::kill(send_pid, SIGINT);
-          if (!recv_done) ::kill(recv_pid, SIGINT);
+          if (!send_done) send_asked = ::kill(send_pid, SIGINT) == 0;
+          if (!recv_done) recv_asked = ::kill(recv_pid, SIGINT) == 0;
         }
       }
       if (!recv_done && ::waitpid(recv_pid, &recv_status, WNOHANG) == recv_pid) {
@@ -250,7 +257,7 @@ int main(int argc, char** argv) {
           peer_left = WIFEXITED(recv_status) && WEXITSTATUS(recv_status) == 0;
           MIMIC_LOG_INFO("call: %s", peer_left ? "the peer hung up" : "receiver stopped");
         }
-        if (!send_done) ::kill(send_pid, SIGINT);
+        if (!send_done) send_asked = ::kill(send_pid, SIGINT) == 0;
       }
       if (!send_done && ::waitpid(send_pid, &send_status, WNOHANG) == send_pid) {
         send_done = true;
@@ -259,21 +266,23 @@ int main(int argc, char** argv) {
             !hung_up) {
           MIMIC_LOG_WARN("call: sender stopped (exit %d); ending the call",
                          WIFEXITED(send_status) ? WEXITSTATUS(send_status) : -1);
-          ::kill(recv_pid, SIGINT);
+          recv_asked = ::kill(recv_pid, SIGINT) == 0;
         }
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }
-    auto ok = [](int status) {
-      return WIFEXITED(status) && (WEXITSTATUS(status) == 0 || WEXITSTATUS(status) == 130);
+    // A child still calibrating when we ended it dies of our SIGINT: as asked.
+    auto ok = [](int status, bool asked) {
+      return (WIFEXITED(status) && (WEXITSTATUS(status) == 0 || WEXITSTATUS(status) == 130)) ||
+             (asked && WIFSIGNALED(status) && WTERMSIG(status) == SIGINT);
     };
     // A child's usage error (a value it refuses, say --hold 0) stays one:
     // the call's options were wrong, not the machine.
     auto usage = [](int status) { return WIFEXITED(status) && WEXITSTATUS(status) == kExitUsage; };
     if (usage(recv_status)) return InvalidArgument("the receiver refused its options (see above)");
     if (usage(send_status)) return InvalidArgument("the sender refused its options (see above)");
-    if (!ok(recv_status)) return Unavailable("receiver failed (see its error above)");
-    if (!ok(send_status)) return Unavailable("sender failed (see its error above)");
+    if (!ok(recv_status, recv_asked)) return Unavailable("receiver failed (see its error above)");
+    if (!ok(send_status, send_asked)) return Unavailable("sender failed (see its error above)");
     MIMIC_LOG_INFO("call ended (%s)", g_signal ? "hung up" : peer_left ? "peer left" : "done");
     return g_signal ? kExitInterrupted : kExitOk;
   });

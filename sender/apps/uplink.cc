@@ -22,8 +22,8 @@ StatusOr<std::unique_ptr<Uplink>> Uplink::Create(const UplinkOptions& o, const C
   u->options_ = o;
   MIMIC_ASSIGN_OR_RETURN(u->link_, SenderLink::Create(u->io_, lo, clock));
   u->link_->set_event_handler([](const SessionEvent& e) {
-    MIMIC_LOG_INFO("%s%s%s", SessionEventName(e.kind), e.detail.empty() ? "" : ": ",
-                   e.detail.c_str());
+    // A key mismatch ends the run (Sender::Run's error says so).
+    if (e.kind != SessionEventKind::kKeyMismatch) MIMIC_LOG_INFO("%s", EventLine(e).c_str());
   });
   return u;
 }

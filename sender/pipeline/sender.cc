@@ -95,7 +95,18 @@ StatusOr<SenderStats> Sender::Run(const std::atomic<bool>& stop) {
       SleepFor(wall0_loop + (frame.capture_time - media0) - clock_.NowMicros());
     }
     frame.capture_time = clock_.NowMicros();
-    const uint64_t generation = link_ ? link_->snapshot().session_generation : 0;
+    uint64_t generation = 0;
+    if (link_) {
+      const SenderLink::Snapshot snap = link_->snapshot();
+      // The receiver could not open our Hello (KeyMismatch echoing it): no
+      // frame of ours can ever get through, so say so and stop rather than
+      // "connecting" forever.
+      if (snap.counters.key_mismatches > 0) {
+        return Unavailable("key mismatch with " + snap.receiver.ToString() + ": " +
+                           snap.key_mismatch);
+      }
+      generation = snap.session_generation;
+    }
     MIMIC_ASSIGN_OR_RETURN(SenderFrameReport report, pipeline_.Process(frame, generation));
     // Announced once a change, so a face that flickers does not flood the log.
     if (report.step.face_change == FaceChange::kLost) {

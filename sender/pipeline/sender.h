@@ -12,6 +12,10 @@
 // is known). Every 5 s a status line: frames, face, analysis time,
 // payload and wire bitrate, the link's state and counters.
 //
+// A receiver that cannot open our Hello (a KeyMismatch, links.h) ends the
+// run with kUnavailable saying which side has which passphrase: no frame
+// could ever get through.
+//
 // Run() returns the pipeline's stats once the source ends, max_frames or
 // the duration is reached or `stop` is set; the last short bundle has been
 // pushed, the link given `linger_s` to deliver it, and the recording and

@@ -76,3 +76,10 @@ add_test(NAME call_secrets_test
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/call_secrets_test.sh ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(call_secrets_test PROPERTIES LABELS "apps;net" TIMEOUT 180
   SKIP_RETURN_CODE 77)
+# Two mimic-call parties with different passphrases both print the
+# key-mismatch line and exit non-zero within 5 s; alone, --duration 5 ends
+# the call within 7 s.
+add_test(NAME call_keys_test
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/call_keys_test.sh ${CMAKE_BINARY_DIR}/bin)
+set_tests_properties(call_keys_test PROPERTIES LABELS "apps;net" TIMEOUT 120
+  SKIP_RETURN_CODE 77 RUN_SERIAL ON)

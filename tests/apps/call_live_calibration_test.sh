@@ -6,8 +6,8 @@
 #   1. a short session (neutral, smile, blink; 2 s countdown, 1.5 s hold)
 #      writes alice's profile, and a new mimic-send loads it and tracks with
 #      it; alice's summary comes before her sender starts streaming; after
-#      --duration 6 of call both parties end by themselves (exit 0) and
-#      bob's receiver received >= 90 % of the frames alice sent (>= 24),
+#      6 s of call alice hangs up (Ctrl-C, exit 130), bob ends by himself
+#      (exit 0) and bob's receiver received >= 90 % of the frames alice sent (>= 24),
 #      rendered some, and the muscles it played moved;
 #   2. Esc in the calibration window ends alice's call with exit 1 and
 #      mimic-send's "no profile written": no profile (nor a temporary one)
@@ -109,22 +109,29 @@ pids+=("$bob")
 "$bin/mimic-call" --calibrate --target neutral --target smile --target blink --countdown 2 \
   --hold 1.5 --save-profile "$tmp/alice.profile" --no-preview --name alice \
   --listen "127.0.0.1:$pa" --peer "127.0.0.1:$pb" --video "$franck" --size 320x240 \
-  --stats-dir "$tmp/alice" --duration 6 >"$tmp/alice.log" 2>&1 &
+  --stats-dir "$tmp/alice" >"$tmp/alice.log" 2>&1 &
 alice=$!
 pids+=("$alice")
-# The session (10.5 s) and 6 s of call, with plenty of room for a loaded box.
-wait_exit "$alice" 240; rc_alice=$rc
+# The session (10.5 s), with plenty of room for a loaded box, then 6 s of
+# call. (mimic-call's --duration counts the session too.)
+for _ in $(seq 2400); do
+  grep -q "^\[mimic-send .*\] streaming to " "$tmp/alice.log" && break
+  kill -0 "$alice" 2>/dev/null || break
+  sleep 0.1
+done
+kill -0 "$alice" 2>/dev/null && { sleep 6; kill -INT "$alice"; }
+wait_exit "$alice" 60; rc_alice=$rc
 rc_bob=999
 # Bob ends when alice's Bye arrives; a failed alice never streamed one.
-[ "$rc_alice" = 0 ] && { wait_exit "$bob" 60; rc_bob=$rc; }
-if [ "$rc_alice" = 0 ] && [ "$rc_bob" = 0 ]; then
+[ "$rc_alice" = 130 ] && { wait_exit "$bob" 60; rc_bob=$rc; }
+if [ "$rc_alice" = 130 ] && [ "$rc_bob" = 0 ]; then
   echo "--- alice.log (tail, without her receiver)"; grep -v "^\[mimic-recv" "$tmp/alice.log" | tail -8
   echo "--- bob.log (tail)"; tail -4 "$tmp/bob.log"
 else
   echo "--- alice.log"; grep -v "^calibrate (user-driven)" "$tmp/alice.log" | tail -40
-  echo "--- bob.log"; grep -v "^calibrate (user-driven)" "$tmp/bob.log" | tail -20
+  echo "--- bob.log"; grep -v "^calibrate (" "$tmp/bob.log" | tail -20
 fi
-[ "$rc_alice" = 0 ] || fail "alice exited $rc_alice, expected 0 (the call ends after --duration)"
+[ "$rc_alice" = 130 ] || fail "alice exited $rc_alice, expected 130 (hung up with Ctrl-C)"
 [ "$rc_bob" = 0 ] || fail "bob exited $rc_bob, expected 0 (peer left)"
 pids=()
 summary=$(grep -n "^$tmp/alice.profile: [0-9]* frames .* 3 targets; decoupled coupling" \

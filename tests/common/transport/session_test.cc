@@ -69,6 +69,16 @@ struct Pair {
   std::vector<std::string> last_to_receiver;
 };
 
+// Events of one kind taken from a session so far.
+template <typename Session>
+std::vector<SessionEvent> EventsOf(Session& s, SessionEventKind kind) {
+  std::vector<SessionEvent> out;
+  for (auto& e : s.TakeEvents()) {
+    if (e.kind == kind) out.push_back(e);
+  }
+  return out;
+}
+
 TEST(SessionTest, HandshakeOpensBothSidesWithTheSameSessionId) {
   Pair p;
   p.sender.Start(p.now, &p.to_receiver);
@@ -168,6 +178,11 @@ TEST(SessionTest, PacketsFromAThirdAddressAreDroppedAndCounted) {
   EXPECT_TRUE(p.bundles.empty());
   EXPECT_TRUE(out.empty());
   EXPECT_EQ(p.receiver->counters().rejected_for(RejectReason::kWrongPeer), 2u);
+  // The user is told which address was refused, once, not per packet.
+  const auto refused = EventsOf(*p.receiver, SessionEventKind::kWrongPeer);
+  ASSERT_EQ(refused.size(), 1u);
+  EXPECT_EQ(refused[0].peer, Addr("10.0.0.99", 4000));
+  EXPECT_NE(refused[0].detail.find("10.0.0.1:4000"), std::string::npos) << refused[0].detail;
   // And towards the sender.
   p.sender.OnDatagram(Addr("10.0.0.99", 5004), "junk", p.now, &out);
   EXPECT_EQ(p.sender.counters().rejected_for(RejectReason::kWrongPeer), 1u);
@@ -423,6 +438,87 @@ TEST_F(KeyedSessionTest, PeerWithoutTheKeyCannotOpenASession) {
     EXPECT_NE(p.sender.state(), SenderSession::State::kOpen);
     EXPECT_GE(p.receiver->counters().rejected_for(RejectReason::kAuthFailed), 2u);
   }
+}
+
+// Issue 18: with different passphrases the sender said "connecting" forever
+// and the receiver only counted auth_failed. Both now say so, within the
+// first Hello's round trip, and still never open a session.
+TEST_F(KeyedSessionTest, DifferentPassphrasesAreReportedOnBothSidesAtTheFirstHello) {
+  Pair p(Keyed(other_), Keyed(key_));
+  p.sender.Start(p.now, &p.to_receiver);
+  p.Pump();
+  const auto at_sender = EventsOf(p.sender, SessionEventKind::kKeyMismatch);
+  ASSERT_EQ(at_sender.size(), 1u);
+  EXPECT_NE(at_sender[0].detail.find("passphrases differ"), std::string::npos);
+  EXPECT_EQ(at_sender[0].peer, Pair::kReceiverAddr);
+  const auto at_receiver = EventsOf(*p.receiver, SessionEventKind::kKeyMismatch);
+  ASSERT_EQ(at_receiver.size(), 1u);
+  EXPECT_EQ(at_receiver[0].peer, Pair::kSenderAddr);
+  EXPECT_EQ(p.sender.counters().key_mismatches, 1u);
+  EXPECT_EQ(p.receiver->counters().key_mismatches, 1u);
+  EXPECT_EQ(p.receiver->counters().rejected_for(RejectReason::kAuthFailed), 1u);
+  // Retries go on (the receiver may be restarted with our key); the event
+  // is not repeated for every retry.
+  p.Advance(3'000'000);
+  EXPECT_NE(p.sender.state(), SenderSession::State::kOpen);
+  EXPECT_EQ(p.receiver->state(), ReceiverSession::State::kListening);
+  EXPECT_GE(p.sender.counters().key_mismatches, 3u);
+  EXPECT_TRUE(EventsOf(p.sender, SessionEventKind::kKeyMismatch).empty());
+}
+
+TEST_F(KeyedSessionTest, AKeyOnOneSideOnlyIsReportedWithWhichSideHasIt) {
+  {
+    Pair p(SessionConfig{}, Keyed(key_));
+    p.sender.Start(p.now, &p.to_receiver);
+    p.Pump();
+    const auto e = EventsOf(p.sender, SessionEventKind::kKeyMismatch);
+    ASSERT_EQ(e.size(), 1u);
+    EXPECT_NE(e[0].detail.find("requires a passphrase and we have none"), std::string::npos);
+  }
+  {
+    Pair p(Keyed(key_), SessionConfig{});
+    p.sender.Start(p.now, &p.to_receiver);
+    p.Pump();
+    const auto e = EventsOf(p.sender, SessionEventKind::kKeyMismatch);
+    ASSERT_EQ(e.size(), 1u);
+    EXPECT_NE(e[0].detail.find("has no passphrase"), std::string::npos);
+    EXPECT_EQ(EventsOf(*p.receiver, SessionEventKind::kKeyMismatch).size(), 1u);
+  }
+}
+
+// A KeyMismatch says nothing the sender did not send, and is believed only
+// when it echoes one of the sender's own Hellos: an off-path forger, who
+// cannot see them, cannot make a sender report a wrong key.
+TEST_F(KeyedSessionTest, AKeyMismatchThatEchoesNoHelloOfOursIsIgnored) {
+  Pair p(Keyed(key_), Keyed(key_));
+  p.sender.Start(p.now, &p.to_receiver);
+  wire::Datagram d;
+  d.mutable_key_mismatch()->set_echo(0x1234567890abcdefULL);
+  d.mutable_key_mismatch()->set_receiver_keyed(true);
+  Outbox out;
+  p.sender.OnDatagram(Pair::kReceiverAddr, d.SerializeAsString(), p.now, &out);
+  EXPECT_EQ(p.sender.counters().key_mismatches, 0u);
+  EXPECT_EQ(p.sender.counters().rejected_for(RejectReason::kWrongSession), 1u);
+  EXPECT_TRUE(EventsOf(p.sender, SessionEventKind::kKeyMismatch).empty());
+  p.Pump();
+  EXPECT_EQ(p.sender.state(), SenderSession::State::kOpen);
+}
+
+// Spoofed Hellos under a wrong key cannot make the receiver an amplifier or
+// a flood source: its replies are rate-limited and never longer.
+TEST_F(KeyedSessionTest, KeyMismatchRepliesAreRateLimitedAndNoLongerThanTheHello) {
+  Pair p(Keyed(other_), Keyed(key_));
+  p.sender.Start(p.now, &p.to_receiver);
+  const std::string hello = p.to_receiver.back().bytes;
+  Outbox out;
+  for (int i = 0; i < 100; ++i) {
+    p.receiver->OnDatagram(Addr("10.0.0.77", 4000 + i), hello, p.now + i * 1000, &out,
+                           &p.bundles);
+  }
+  ASSERT_EQ(out.size(), 1u);  // 100 Hellos in 0.1 s
+  EXPECT_LE(out[0].bytes.size(), hello.size());
+  EXPECT_EQ(p.receiver->counters().key_mismatches, 100u);
+  EXPECT_EQ(EventsOf(*p.receiver, SessionEventKind::kKeyMismatch).size(), 1u);
 }
 
 TEST_F(KeyedSessionTest, ForgedAlteredAndReplayedPacketsAreRejectedAndCounted) {
