@@ -12,7 +12,8 @@
 #     (sender/observe/fidelity_report.h defines every measure).
 # Rows: fidelity.<measure> = mean over clips (a failed clip counts 0),
 # fidelity.<clip>.<measure>, fidelity.clips, fidelity.failed_clips, and
-# fidelity[.<clip>].analysis_ms (the sender's analysis per frame).
+# fidelity[.<clip>].analysis_ms, analysis_p95_ms, analysis_cpu_ms (the
+# sender's analysis per frame: wall mean, wall p95, the loop thread's CPU).
 # Writes OUT_DIR/fidelity.json; the logs of each step stay in
 # OUT_DIR/fidelity/ for a failed clip's post-mortem.
 #
@@ -154,12 +155,17 @@ for entry in entries:
     # wall time on the frame loop: it includes what the machine's load takes.
     sender = os.path.join(os.path.dirname(path), "sender.json") if path else ""
     if sender and os.path.exists(sender):
-        ms = json.load(open(sender)).get("analysis_ms_per_frame")
-        if ms is not None:
-            values["analysis_ms"] = ms
-            load = open("/proc/loadavg").read().split()[0]
-            rows.append({"name": f"{group}.{name}.analysis_ms", "value": round(ms, 3), "unit": "ms",
-                         "note": f"mimic-send analysis per frame (mean, wall time), load {load} at the end"})
+        st = json.load(open(sender))
+        load = open("/proc/loadavg").read().split()[0]
+        for key, measure, what in [("analysis_ms_per_frame", "analysis_ms", "mean wall time"),
+                                   ("analysis_p95_ms", "analysis_p95_ms", "95th percentile, wall time"),
+                                   ("analysis_cpu_ms_per_frame", "analysis_cpu_ms",
+                                    "mean CPU time of the frame loop's thread")]:
+            if key in st:
+                values[measure] = st[key]
+                rows.append({"name": f"{group}.{name}.{measure}", "value": round(st[key], 3),
+                             "unit": "ms", "note": f"mimic-send analysis per frame ({what}), "
+                             f"online views on; load {load} at the end"})
 n = len(entries)
 for m in MEASURES:
     vals = [per_clip[c].get(m, 0.0) for c in per_clip]
@@ -167,10 +173,11 @@ for m in MEASURES:
     detail = ", ".join(f"{c} {per_clip[c].get(m, 0.0):.2f}" for c in per_clip)
     rows.append({"name": f"{group}.{m}", "value": round(mean, 4), "unit": UNIT.get(m, "r"),
                  "note": f"mean over {n} real clips (failed count 0): {detail}"})
-timed = [per_clip[c]["analysis_ms"] for c in per_clip if "analysis_ms" in per_clip[c]]
-if timed:
-    rows.append({"name": f"{group}.analysis_ms", "value": round(sum(timed) / len(timed), 3),
-                 "unit": "ms", "note": "mean over the clips of mimic-send's analysis per frame"})
+for measure in ["analysis_ms", "analysis_p95_ms", "analysis_cpu_ms"]:
+    timed = [per_clip[c][measure] for c in per_clip if measure in per_clip[c]]
+    if timed:
+        rows.append({"name": f"{group}.{measure}", "value": round(sum(timed) / len(timed), 3),
+                     "unit": "ms", "note": f"mean over the clips of the per-clip {measure}"})
 rows.append({"name": f"{group}.clips", "value": n, "unit": "clips",
              "note": "real face clips measured: " + ", ".join(per_clip)})
 rows.append({"name": f"{group}.failed_clips", "value": len(failed), "unit": "clips",

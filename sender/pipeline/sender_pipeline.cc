@@ -1,8 +1,21 @@
 #include "sender/pipeline/sender_pipeline.h"
 
+#include <algorithm>
+#include <ctime>
 #include <utility>
 
 namespace mimic {
+namespace {
+
+// This thread's CPU time: what the frame loop itself spent, whatever else
+// the machine runs.
+double ThreadCpuMicros() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec * 1e6 + ts.tv_nsec / 1e3;
+}
+
+}  // namespace
 namespace {
 
 MotorCodecConfig CodecConfig(const SenderPipelineOptions& o) {
@@ -61,6 +74,7 @@ StatusOr<SenderFrameReport> SenderPipeline::Process(const Frame& frame,
   report.index = frames_;
   report.media_s = frames_ / options_.fps;
   const Micros t0 = clock_.NowMicros();
+  const double cpu0 = ThreadCpuMicros();
   MIMIC_ASSIGN_OR_RETURN(report.state, tracker_->Process(frame));
   for (auto& stage : stages_) {
     MIMIC_RETURN_IF_ERROR(stage->OnTracked(frame, report.state, *tracker_));
@@ -81,6 +95,9 @@ StatusOr<SenderFrameReport> SenderPipeline::Process(const Frame& frame,
   ++frames_;
   if (report.mapped) ++found_;
   analysis_us_total_ += report.analysis_us;
+  analysis_cpu_us_total_ += ThreadCpuMicros() - cpu0;
+  ++analysis_histogram_[std::min<size_t>(analysis_histogram_.size() - 1,
+                                         static_cast<size_t>(report.analysis_us / 10))];
   return report;
 }
 
@@ -90,6 +107,20 @@ SenderStats SenderPipeline::stats() const {
   s.frames_found = found_;
   s.fps = options_.fps;
   s.analysis_us_total = analysis_us_total_;
+  s.analysis_cpu_us_total = analysis_cpu_us_total_;
+  auto percentile = [&](double q) {
+    const int64_t want = static_cast<int64_t>(q * static_cast<double>(frames_));
+    int64_t seen = 0;
+    for (size_t i = 0; i < analysis_histogram_.size(); ++i) {
+      seen += analysis_histogram_[i];
+      if (seen > want) return 10.0 * static_cast<double>(i) + 5.0;
+    }
+    return 0.0;
+  };
+  if (frames_ > 0) {
+    s.analysis_p50_us = percentile(0.5);
+    s.analysis_p95_us = percentile(0.95);
+  }
   s.payload_bytes = stream_.encoder().payload_bytes();
   s.packets = stream_.encoder().bundles();
   return s;

@@ -100,6 +100,9 @@ class SenderPipeline {
   int64_t frames_ = 0;
   int64_t found_ = 0;
   double analysis_us_total_ = 0;
+  double analysis_cpu_us_total_ = 0;
+  // Frames by wall analysis time, 10 µs bins; the last bin holds 50 ms and over.
+  std::vector<int64_t> analysis_histogram_ = std::vector<int64_t>(5000, 0);
 };
 
 }  // namespace mimic

@@ -21,6 +21,9 @@ std::string SenderStatsToJson(const SenderStats& s) {
   j["payload_bytes"] = s.payload_bytes;
   j["packets"] = s.packets;
   j["payload_kbps"] = Rounded(s.payload_kbps(), 1e4);
+  j["analysis_cpu_ms_per_frame"] = Rounded(s.analysis_cpu_ms_per_frame(), 1e4);
+  j["analysis_p50_ms"] = Rounded(s.analysis_p50_us / 1000.0, 1e4);
+  j["analysis_p95_ms"] = Rounded(s.analysis_p95_us / 1000.0, 1e4);
   return j.dump(2) + "\n";
 }
 
