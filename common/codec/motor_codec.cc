@@ -24,7 +24,10 @@ constexpr int kPredictorShift = 3;  // bits 3-4: Predictor
 constexpr uint8_t kPredictorMask = 3u << kPredictorShift;
 // Bits 5-7 are zero in version 1; a later bitstream version sets them (the
 // version itself is agreed in the Hello/Accept handshake).
-constexpr uint8_t kFlagReserved = 0xE0;
+// Bitstream v2: the intra bundle uses the perceptual table
+// (perceptual_steps.h) without sending it.
+constexpr uint8_t kFlagPerceptual = 1u << 5;
+constexpr uint8_t kFlagReserved = 0xC0;
 constexpr size_t kHeaderBytes = 1;
 constexpr size_t kLevelsBytes = 2 * kNumControls;
 
@@ -231,9 +234,14 @@ bool CodeResidual(IO& io, BitModel& zero, BitModel& sign, MagnitudeModels& mag, 
 // Codes one frame's controls. For the encoder `q` holds the frame's values;
 // for the decoder it receives them. `costs`, when set, receives ideal bits
 // per control (encoder only).
+// Encoder only: `x` the frame's values and `dead_zone` per control (activation
+// units); a control within its dead zone of the predicted value is coded as
+// the prediction. Null for the decoder (and without dead zones).
 template <class IO>
 bool CodeFrame(IO& io, CodecState& s, bool intra, std::array<int32_t, kNumControls>& q,
-               std::array<double, kNumControls>* costs, double* frame_flag_cost) {
+               std::array<double, kNumControls>* costs, double* frame_flag_cost,
+               const MotorVector* x = nullptr,
+               const std::array<float, kNumControls>* dead_zone = nullptr) {
   const int t = intra ? 0 : 1;
   // Predictions are sequential: a control's prediction may use the
   // innovation (q - temporal prediction) of a control coded before it.
@@ -243,6 +251,10 @@ bool CodeFrame(IO& io, CodecState& s, bool intra, std::array<int32_t, kNumContro
     const int ref = ReferenceControl(c);
     const int32_t cross = (intra || ref < 0) ? 0 : CrossPrediction(s, c, innovation[ref]);
     pred[c] = std::clamp(tpred[c] + cross, 0, static_cast<int32_t>(s.levels[c]));
+    if (x != nullptr && dead_zone != nullptr && (*dead_zone)[c] > 0 && q[c] != pred[c] &&
+        std::fabs((*x)[c] - DequantizeControl(c, pred[c], s.levels[c])) <= (*dead_zone)[c]) {
+      q[c] = pred[c];
+    }
   };
   bool frame_zero = false;
   if (!intra) {
@@ -349,6 +361,13 @@ Status ValidateConfig(const MotorCodecConfig& config) {
       return InvalidArgument("quantiser levels of " + std::string(Info(c).name) + " must be in [" +
                              std::to_string(kMinLevels) + ", " + std::to_string(kMaxLevels) +
                              "], got " + std::to_string(config.levels[c]));
+    }
+  }
+  for (int c = 0; c < kNumControls; ++c) {
+    const float dz = config.dead_zone[c];
+    if (!(dz >= 0 && dz <= Info(c).max - Info(c).min)) {
+      return InvalidArgument("dead zone of " + std::string(Info(c).name) +
+                             " must be in [0, its range]");
     }
   }
   if (config.intra_period_frames < 1 || config.intra_period_frames > 3600) {
@@ -485,11 +504,13 @@ EncodedBundle MotorEncoder::EncodeFrames(const std::vector<MotorFrame>& frames, 
     any_deviation = any_deviation || deviation[k] != 0;
   }
 
-  const bool custom_levels = intra && !DefaultLevels(config_.levels);
+  const bool perceptual = intra && config_.levels == kPerceptualLevels;
+  const bool custom_levels = intra && !perceptual && !DefaultLevels(config_.levels);
   uint8_t flags = 0;
   if (intra) flags |= kFlagIntra;
   if (any_deviation) flags |= kFlagTime;
   if (custom_levels) flags |= kFlagLevels;
+  if (perceptual) flags |= kFlagPerceptual;
   flags |= static_cast<uint8_t>(static_cast<uint8_t>(intra ? config_.predictor : state.predictor)
                                 << kPredictorShift);
   std::string& out = bundle.payload;
@@ -516,7 +537,8 @@ EncodedBundle MotorEncoder::EncodeFrames(const std::vector<MotorFrame>& frames, 
     for (int c = 0; c < kNumControls; ++c) {
       q[c] = QuantizeControl(c, frames[k].motor[c], state.levels[c]);
     }
-    MIMIC_CHECK(CodeFrame(io, state, frame_intra, q, &costs, &flag_cost));
+    MIMIC_CHECK(CodeFrame(io, state, frame_intra, q, &costs, &flag_cost, &frames[k].motor,
+                          &config_.dead_zone));
     io.cost = nullptr;
 
     MotorFrame r;
@@ -583,6 +605,9 @@ StatusOr<DecodedBundle> MotorDecoder::Decode(const EncodedBundle& bundle) {
   if (predictor_bits > static_cast<int>(Predictor::kNone)) return Corrupt("unknown predictor");
   const Predictor predictor = static_cast<Predictor>(predictor_bits);
   if ((flags & kFlagLevels) && !intra) return Corrupt("quantiser table in a P bundle");
+  if ((flags & kFlagPerceptual) && (!intra || (flags & kFlagLevels))) {
+    return Corrupt("perceptual table flag in a P bundle or with a table");
+  }
 
   // Order: stale bundles are ignored; a gap loses sync until an intra bundle.
   if (have_decoded_) {
@@ -604,6 +629,7 @@ StatusOr<DecodedBundle> MotorDecoder::Decode(const EncodedBundle& bundle) {
   size_t pos = kHeaderBytes;
   std::array<uint16_t, kNumControls> levels;
   levels.fill(kDefaultLevels);
+  if (flags & kFlagPerceptual) levels = kPerceptualLevels;
   if (flags & kFlagLevels) {
     if (bundle.payload.size() < pos + kLevelsBytes) return Corrupt("truncated quantiser table");
     for (int c = 0; c < kNumControls; ++c) {

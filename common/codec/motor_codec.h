@@ -50,6 +50,7 @@
 
 #include "common/base/status.h"
 #include "common/codec/codec_types.h"
+#include "common/codec/perceptual_steps.h"
 
 namespace mimic {
 
@@ -57,7 +58,7 @@ namespace mimic {
 // prediction); it exists to measure what prediction buys.
 enum class Predictor : uint8_t { kPrevious = 0, kLinear = 1, kNone = 2 };
 
-inline constexpr uint32_t kBitstreamVersion = 1;
+inline constexpr uint32_t kBitstreamVersion = 2;
 inline constexpr int kMinLevels = 16;
 inline constexpr int kMaxLevels = 4096;
 inline constexpr int kDefaultLevels = 128;
@@ -71,8 +72,20 @@ struct MotorCodecConfig {
   int frames_per_bundle = 10;    // 1..kMaxFramesPerBundle
   uint32_t frame_interval_us = 33333;
   Predictor predictor = Predictor::kPrevious;
+  // Encoder only (not sent): per control, in activation units, how far the
+  // input may be from the predicted value and still be coded as it (a
+  // dead zone: tracker jitter costs no bits); 0 = plain rounding.
+  std::array<float, kNumControls> dead_zone{};
 
   MotorCodecConfig() { levels.fill(kDefaultLevels); }
+  // The perceptual quantiser (perceptual_steps.h, docs/bitstream.md
+  // "Perceptual bound"): its steps and dead zones; the intra bundles then
+  // name the table with a flag bit instead of carrying it.
+  MotorCodecConfig& UsePerceptualSteps() {
+    levels = kPerceptualLevels;
+    dead_zone = kPerceptualDeadZone;
+    return *this;
+  }
   // ~10 frames a packet: the low-bitrate mode.
   static MotorCodecConfig LowBitrate();
   // One frame a packet: the low-latency mode.

@@ -1,5 +1,7 @@
 #include "sender/bitrate/bitrate_report.h"
 
+#include "sender/bitrate/surface_error.h"
+
 #include <algorithm>
 #include <bit>
 #include <cmath>
@@ -61,7 +63,8 @@ uint32_t ZigZag(int32_t r) { return r >= 0 ? 2u * r : 2u * static_cast<uint32_t>
 }  // namespace
 
 StatusOr<BitrateReport> MeasureBitrate(const MotorRecording& recording,
-                                       const MotorCodecConfig& config, bool show_progress) {
+                                       const MotorCodecConfig& config, bool show_progress,
+                                       bool surface_error) {
   MIMIC_RETURN_IF_ERROR(ValidateConfig(config));
   BitrateReport r;
   r.frames = static_cast<int64_t>(recording.frames.size());
@@ -166,6 +169,22 @@ StatusOr<BitrateReport> MeasureBitrate(const MotorRecording& recording,
     }
   }
   r.rms_error = decoded.empty() ? 0 : std::sqrt(sum_sq / (decoded.size() * kNumControls));
+  if (surface_error && r.bit_exact) {
+    SurfaceErrorMeter meter;
+    std::optional<ProgressBar> bar;
+    if (show_progress) bar.emplace("surface error", static_cast<int64_t>(decoded.size()));
+    for (size_t i = 0; i < decoded.size(); ++i) {
+      const SurfaceError e = meter.Measure(recording.frames[i].motor, decoded[i].motor);
+      if (e.vertex_mm > r.max_vertex_error_mm) {
+        r.max_vertex_error_mm = e.vertex_mm;
+        r.max_vertex_error_frame = static_cast<int64_t>(i);
+      }
+      r.max_lid_error_mm = std::max(r.max_lid_error_mm, e.lid_mm);
+      if (bar && i % 64 == 0) bar->Update(static_cast<int64_t>(i));
+    }
+    if (bar) bar->Done();
+    r.surface_measured = true;
+  }
   for (int w = 0; w < windows; ++w) {
     const double len = std::min(1.0, r.duration_s - w);
     r.window_time_s.push_back(w + 0.5 * len);

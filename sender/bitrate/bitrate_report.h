@@ -56,14 +56,22 @@ struct BitrateReport {
   double rms_error = 0;
   std::array<double, kNumControls> max_abs_error_per_control{};
   bool bit_exact = false;  // the decoder reproduced the encoder's reconstruction
+  // Where a viewer sees the error (surface_error.h), when measured: the
+  // worst frame's largest vertex and eyelid displacement, mm.
+  bool surface_measured = false;
+  double max_vertex_error_mm = 0, max_lid_error_mm = 0;
+  int64_t max_vertex_error_frame = 0;
   // Bitrate over time, one point per second of input.
   std::vector<double> window_time_s, window_payload_kbps, window_wire_kbps_ipv4;
 };
 
 // Runs `config` over `recording`. Fails only if the decoder rejects a bundle
 // the encoder produced (a codec bug, reported as kInternal).
+// `surface_error`: also settle the face for every frame (surface_error.h;
+// about two static solves a frame).
 StatusOr<BitrateReport> MeasureBitrate(const MotorRecording& recording,
-                                       const MotorCodecConfig& config, bool show_progress = false);
+                                       const MotorCodecConfig& config, bool show_progress = false,
+                                       bool surface_error = false);
 
 // One row of the alternatives table: bits a coding of the same quantised
 // values would take.

@@ -23,6 +23,7 @@ MotorCodecConfig CodecConfig(const SenderPipelineOptions& o) {
   codec.frames_per_bundle = static_cast<int>(o.frames_per_bundle);
   codec.intra_period_frames = static_cast<int>(o.intra_period);
   codec.frame_interval_us = static_cast<uint32_t>(1e6 / o.fps);
+  codec.UsePerceptualSteps();
   return codec;
 }
 

@@ -3,6 +3,9 @@
 # scripted performance, with an H.264 yardstick, or a live receiver's.
 add_executable(mimic-bitrate mimic_bitrate_main.cc)
 target_link_libraries(mimic-bitrate PRIVATE mimic_bitrate_lib mimic_performance mimic_viz)
+# mimic-steps: the perceptual quantiser table from the face model.
+add_executable(mimic-steps mimic_steps_main.cc)
+target_link_libraries(mimic-steps PRIVATE mimic_bitrate_lib)
 # mimic-figure2: the paper's Figure 2 from a sender run.
 add_executable(mimic-figure2 mimic_figure2_main.cc)
 target_link_libraries(mimic-figure2 PRIVATE mimic_viz mimic_face mimic_render opencv_videoio)

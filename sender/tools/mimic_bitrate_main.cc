@@ -4,7 +4,9 @@
 // reconstruction error; optionally the H.264 bitrate of a video for
 // comparison. Writes JSON and a PNG plot of bitrate over time. With
 // --counters FILE it reads a running receiver's stats file instead.
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -61,6 +63,7 @@ std::string ReportJson(const std::string& input, const MotorCodecConfig& config,
   field("input", JsonString(input));
   field("frames_per_bundle", std::to_string(config.frames_per_bundle));
   field("intra_period_frames", std::to_string(config.intra_period_frames));
+  field("quantiser", JsonString(config.levels == kPerceptualLevels ? "perceptual" : "uniform"));
   field("default_levels", std::to_string(config.levels[0]));
   field("duration_s", JsonNumber(r.duration_s));
   field("frames", std::to_string(r.frames));
@@ -88,6 +91,11 @@ std::string ReportJson(const std::string& input, const MotorCodecConfig& config,
   field("max_abs_error_control", JsonString(std::string(Info(r.max_abs_error_control).name)));
   field("rms_error", JsonNumber(r.rms_error));
   field("bit_exact", r.bit_exact ? "true" : "false");
+  if (r.surface_measured) {
+    field("max_vertex_error_mm", JsonNumber(r.max_vertex_error_mm));
+    field("max_vertex_error_frame", std::to_string(r.max_vertex_error_frame));
+    field("max_lid_error_mm", JsonNumber(r.max_lid_error_mm));
+  }
   if (jitter_floor) field("jitter_entropy_floor_kbps", JsonNumber(*jitter_floor));
   field("smoothing",
         "{\"strength\": " + JsonNumber(filter.strength) + ", \"filter\": " +
@@ -181,9 +189,12 @@ StatusOr<int> FollowCounters(const std::string& path, bool follow, int64_t lines
 int main(int argc, char** argv) {
   using namespace mimic;
   std::string recording_path, video, h264_video, json_path, plot_path, save_recording, counters;
-  std::string predictor = "previous", filter_name = "one-euro";
+  std::string predictor = "previous", filter_name = "one-euro", quantiser = "perceptual";
   double smoothing = kDefaultSmoothing;
+  double step_mm = 0, dead_zone_mm = -1, pose_dead_zone = -1;
+  int64_t pose_levels = 0;
   bool synthetic = false, alternatives = false, progress = true, follow = false;
+  bool surface = true;
   int64_t follow_lines = 0;
   int64_t frames_per_bundle = 10, intra_period = 30, levels = kDefaultLevels, seed = 1;
   int64_t crf = 23;
@@ -210,13 +221,28 @@ int main(int argc, char** argv) {
   flags.AddInt("frames-per-bundle", &frames_per_bundle,
                "frames a packet (10 low-bitrate, 1 low-latency)");
   flags.AddInt("intra-period", &intra_period, "intra frames at most this many frames apart");
-  flags.AddInt("levels", &levels, "quantiser steps across every control's range");
+  flags.AddString("quantiser", &quantiser,
+                  "perceptual (the face model's steps and dead zones, as mimic-send) or uniform "
+                  "(--levels steps across every control's range, no dead zone)",
+                  "NAME");
+  flags.AddInt("levels", &levels, "--quantiser uniform: steps across every control's range");
+  flags.AddDouble("step-mm", &step_mm,
+                  "perceptual: measure other steps, mm of surface a step (the table is then "
+                  "sent with each intra bundle; 0 = the committed table's)",
+                  "MM");
+  flags.AddDouble("dead-zone-mm", &dead_zone_mm, "perceptual: measure another dead zone, mm",
+                  "MM");
+  flags.AddInt("pose-levels", &pose_levels, "perceptual: measure other steps for head pose (0 = 128)");
+  flags.AddDouble("pose-dead-zone", &pose_dead_zone,
+                  "perceptual: measure a head-pose dead zone, fraction of each range", "F");
   flags.AddString("predictor", &predictor, "previous, linear or none", "NAME");
   flags.AddDouble("smoothing", &smoothing,
                   "smooth the activations first, as mimic-send --smoothing does (0 = off .. 1); "
                   "errors are then measured against the smoothed activations",
                   "S");
   flags.AddString("filter", &filter_name, "the smoothing filter: one-euro or kalman", "NAME");
+  flags.AddBool("surface-error", &surface,
+                "measure the error on the face model's surface, mm (two static solves a frame)");
   flags.AddBool("alternatives", &alternatives,
                 "also measure alternative codings of the same values");
   flags.AddString("json", &json_path, "write the report as JSON", "FILE");
@@ -249,6 +275,25 @@ int main(int argc, char** argv) {
                              std::to_string(kMaxLevels) + "]");
     }
     config.levels.fill(static_cast<uint16_t>(levels));
+    if (quantiser == "perceptual") {
+      if (flags.Given("levels")) return InvalidArgument("--levels needs --quantiser uniform");
+      config.UsePerceptualSteps();
+      for (int c = 0; c < kNumControls; ++c) {
+        const double gain = kPerceptualGainMm[c];
+        const double range = Info(c).max - Info(c).min;
+        if (gain > 0 && step_mm > 0) {
+          config.levels[c] = static_cast<uint16_t>(std::clamp(
+              static_cast<int>(std::ceil(range * gain / step_mm)), kMinLevels, kMaxLevels));
+        }
+        if (gain > 0 && dead_zone_mm >= 0) config.dead_zone[c] = static_cast<float>(dead_zone_mm / gain);
+        if (gain == 0 && pose_levels > 0) config.levels[c] = static_cast<uint16_t>(pose_levels);
+        if (gain == 0 && pose_dead_zone >= 0) {
+          config.dead_zone[c] = static_cast<float>(pose_dead_zone * range);
+        }
+      }
+    } else if (quantiser != "uniform") {
+      return InvalidArgument("--quantiser must be perceptual or uniform");
+    }
     if (predictor == "previous") {
       config.predictor = Predictor::kPrevious;
     } else if (predictor == "linear") {
@@ -308,7 +353,7 @@ int main(int argc, char** argv) {
     recording = SmoothRecording(raw, filter);
     const SmoothingReport sm = MeasureSmoothing(raw, recording);
 
-    MIMIC_ASSIGN_OR_RETURN(BitrateReport r, MeasureBitrate(recording, config, progress));
+    MIMIC_ASSIGN_OR_RETURN(BitrateReport r, MeasureBitrate(recording, config, progress, surface));
     std::vector<AlternativeRow> alt;
     if (alternatives) alt = MeasureAlternatives(recording, config);
     std::optional<H264Reference> h264;
@@ -320,8 +365,10 @@ int main(int argc, char** argv) {
                 static_cast<long long>(r.frames), r.duration_s,
                 recording.frame_rate_millihz / 1000.0);
     std::printf(
-        "codec            %d frames/bundle, intra every <= %d frames, %d levels, %s prediction\n",
-        config.frames_per_bundle, config.intra_period_frames, config.levels[0], predictor.c_str());
+        "codec            %d frames/bundle, intra every <= %d frames, %s quantiser, %s prediction\n",
+        config.frames_per_bundle, config.intra_period_frames,
+        quantiser == "perceptual" ? "perceptual" : (std::to_string(levels) + "-level").c_str(),
+        predictor.c_str());
     std::printf("smoothing        %s %.2f: still jitter %.5f -> %.5f of range (ratio %.3f, %lld "
                 "samples); lag jaw %.1f ms, lids %.1f / %.1f ms\n",
                 filter_name.c_str(), smoothing, sm.raw_still_jitter, sm.smoothed_still_jitter,
@@ -357,6 +404,11 @@ int main(int argc, char** argv) {
                 r.max_abs_error, std::string(Info(r.max_abs_error_control).name).c_str(),
                 r.rms_error, 1.0 / 256);
     std::printf("bit-exact        %s\n", r.bit_exact ? "yes" : "NO");
+    if (r.surface_measured) {
+      std::printf("surface error    max %.4f mm (frame %lld), eyelids %.4f mm; bound 0.25 mm\n",
+                  r.max_vertex_error_mm, static_cast<long long>(r.max_vertex_error_frame),
+                  r.max_lid_error_mm);
+    }
     std::printf("bits/frame by control:");
     for (int c = 0; c < kNumControls; ++c) {
       std::printf("%s%.*s %.2f", c % 4 ? ", " : "\n  ", static_cast<int>(Info(c).name.size()),

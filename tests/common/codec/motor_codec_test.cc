@@ -107,6 +107,82 @@ TEST(MotorCodecTest, QuantisationErrorIsAtMostHalfAStepForEveryControl) {
   }
 }
 
+// The perceptual quantiser: the intra bundle names the table with a flag
+// (no 60-byte table), the decoder stays bit-exact, and every value is
+// within its dead zone or half a step of the input, whichever is larger.
+TEST(MotorCodecTest, PerceptualStepsAndDeadZonesBoundTheErrorAndStayBitExact) {
+  for (int n : {1, 10}) {
+    MotorCodecConfig config;
+    config.frames_per_bundle = n;
+    config.UsePerceptualSteps();
+    MotorEncoder enc(config);
+    const auto frames = RandomPerformance(77 + n, 400, 0.01);
+    const auto bundles = EncodeAll(enc, frames);
+    MotorDecoder dec;
+    size_t i = 0;
+    for (const auto& b : bundles) {
+      if (b.starts_with_intra) {
+        EXPECT_EQ(b.payload[0] & 0x24, 0x20) << "flag, no table";
+      }
+      auto out = dec.Decode(b);
+      ASSERT_TRUE(out.ok()) << out.status().ToString();
+      for (const auto& f : out->frames) {
+        EXPECT_TRUE(SameBits(f.motor, enc.reconstruction()[i].motor)) << "frame " << i;
+        for (int c = 0; c < kNumControls; ++c) {
+          const double range = double{Info(c).max} - Info(c).min;
+          const double bound = std::max<double>(config.dead_zone[c], range / config.levels[c] / 2);
+          const double ulp = std::abs(double{f.motor[c]}) * 0x1.0p-23;
+          EXPECT_LE(std::abs(double{f.motor[c]} - frames[i].motor[c]), bound + ulp)
+              << Info(c).name << " frame " << i;
+        }
+        ++i;
+      }
+    }
+    EXPECT_EQ(i, frames.size());
+  }
+}
+
+TEST(MotorCodecTest, ADeadZoneMakesStillJitterAlmostFree) {
+  // A still face: every control at a fixed value plus tracker jitter of
+  // 0.002 of its range.
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> n(0, 0.002);
+  std::vector<MotorFrame> jittery;
+  for (int i = 0; i < 600; ++i) {
+    MotorFrame f;
+    f.frame_number = static_cast<uint32_t>(i);
+    f.capture_time_us = kStart + i * kInterval;
+    for (int c = 0; c < kNumControls; ++c) {
+      const double range = Info(c).max - Info(c).min;
+      f.motor[c] = static_cast<float>(Info(c).min + (0.3 + n(rng)) * range);
+    }
+    jittery.push_back(f);
+  }
+  MotorCodecConfig plain;
+  plain.levels = kPerceptualLevels;
+  MotorCodecConfig dead = plain;
+  dead.dead_zone = kPerceptualDeadZone;
+  MotorEncoder a(plain), b(dead);
+  EncodeAll(a, jittery);
+  EncodeAll(b, jittery);
+  EXPECT_LT(b.stats().payload_bytes, a.stats().payload_bytes * 3 / 4);
+}
+
+TEST(MotorCodecTest, ThePerceptualFlagInAPBundleIsCorrupt) {
+  MotorCodecConfig config;
+  config.UsePerceptualSteps();
+  MotorEncoder enc(config);
+  const auto bundles = EncodeAll(enc, RandomPerformance(9, 60));
+  ASSERT_GE(bundles.size(), 2u);
+  MotorDecoder dec;
+  ASSERT_TRUE(dec.Decode(bundles[0]).ok());
+  EncodedBundle p = bundles[1];
+  ASSERT_FALSE(p.starts_with_intra);
+  p.payload[0] = static_cast<char>(p.payload[0] | 0x20);
+  EXPECT_EQ(dec.Decode(p).status().code(), StatusCode::kCorrupt);
+  EXPECT_TRUE(dec.Decode(bundles[1]).ok()) << "state untouched";
+}
+
 TEST(MotorCodecTest, DefaultStepIsAtMostOne128thOfEveryRange) {
   MotorCodecConfig config;
   for (int c = 0; c < kNumControls; ++c) EXPECT_GE(config.levels[c], 128);

@@ -12,3 +12,4 @@ add_test(NAME live_counters_loopback_test
 set_tests_properties(live_counters_loopback_test PROPERTIES LABELS "apps;net" TIMEOUT 300
   SKIP_RETURN_CODE 77)
 mimic_add_test(smoothing_report_test SOURCES smoothing_report_test.cc LIBS mimic_bitrate_lib)
+mimic_add_test(step_table_test SOURCES step_table_test.cc LIBS mimic_bitrate_lib)
