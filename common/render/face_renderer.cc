@@ -1,5 +1,7 @@
 #include "common/render/face_renderer.h"
 
+#include <algorithm>
+
 #include <epoxy/gl.h>
 
 #include "common/render/gl_face_pass.h"
@@ -61,6 +63,24 @@ Status FaceRenderer::Render(const FaceMesh& mesh, const MotorVector& motor) {
 StatusOr<RgbImage> FaceRenderer::ReadImage() {
   context_->MakeCurrent();
   return pass_->ReadBack();
+}
+
+Status FaceRenderer::SetQuality(int samples, double scale) {
+  if (!(scale > 0 && scale <= 1) || samples < 1) {
+    return InvalidArgument("render quality: scale must be in (0, 1] and samples >= 1");
+  }
+  context_->MakeCurrent();
+  if (in_flight_ != nullptr) {
+    glClientWaitSync(in_flight_, GL_SYNC_FLUSH_COMMANDS_BIT, kFrameWaitNs);
+    glDeleteSync(in_flight_);
+    in_flight_ = nullptr;
+  }
+  // Even sizes, as the full-size ones: video encoders and the blit like them.
+  auto scaled = [scale](int full) { return std::max(16, static_cast<int>(full * scale) / 2 * 2); };
+  MIMIC_ASSIGN_OR_RETURN(auto pass, GlFacePass::Create(scaled(options_.width),
+                                                       scaled(options_.height), samples));
+  pass_ = std::move(pass);  // the old pass keeps drawing if the new one fails
+  return Status::Ok();
 }
 
 void FaceRenderer::Present() {

@@ -61,6 +61,13 @@ class FaceRenderer {
   Status Render(const FaceMesh& mesh, const MotorVector& motor);
   // The last rendered frame.
   StatusOr<RgbImage> ReadImage();
+  // Draws from the next Render on with `samples` and at `scale` of the
+  // configured size (the live receiver's adaptive quality,
+  // receiver/pipeline/render_quality.h). A window keeps its size: Present
+  // scales the frame to it. ReadImage then returns the smaller frame, so a
+  // caller that needs the configured size (a video) leaves this alone.
+  // kInvalidArgument for scale outside (0, 1] or samples < 1.
+  Status SetQuality(int samples, double scale);
   // Window mode: shows the last frame and processes window events.
   // Headless: processes events only.
   void Present();

@@ -7,6 +7,9 @@ namespace mimic {
 void AddAvatarOutputFlags(Flags& flags, AvatarOutputOptions* o) {
   flags.AddBool("render", &o->render,
                 "draw the face with OpenGL (--render=false: avatar outputs only, no display)");
+  flags.AddBool("adapt-quality", &o->adapt_quality,
+                "when rendering falls behind the frame clock, step multisampling and then "
+                "resolution down (and back up with headroom); not with --out-video/--out-frames");
   flags.AddString("vmc", &o->vmc,
                   "send VMC over OSC (blendshapes and the head bone) to a VMC receiver; the "
                   "port defaults to 39539",
@@ -44,7 +47,9 @@ StatusOr<std::unique_ptr<OutputSinks>> OutputSinks::Open(const RendererSinkOptio
     s->viewer_ = std::make_unique<ViewerFeedSink>(std::move(out));
   }
   if (avatar.render) {
-    MIMIC_ASSIGN_OR_RETURN(s->renderer_, RendererSink::Create(render));
+    RendererSinkOptions r = render;
+    r.adapt = avatar.adapt_quality;
+    MIMIC_ASSIGN_OR_RETURN(s->renderer_, RendererSink::Create(r));
   } else if (s->vmc_.empty() && !s->viewer_) {
     return InvalidArgument(
         "--render=false needs another output (--vmc, --vmc-record, --viewer-feed)");

@@ -22,6 +22,7 @@ namespace mimic {
 
 struct AvatarOutputOptions {
   bool render = true;            // draw the face with OpenGL
+  bool adapt_quality = true;     // RendererSinkOptions::adapt
   std::string vmc;               // HOST[:PORT]; empty: none
   std::string vmc_record;        // FILE; empty: none
   std::string vmc_names = "arkit";  // arkit | vrm

@@ -2,6 +2,7 @@
 
 #include <cstdio>
 
+#include "common/base/clock.h"
 #include "common/base/file.h"
 #include "common/base/log.h"
 #include "common/render/png.h"
@@ -29,10 +30,15 @@ StatusOr<std::unique_ptr<RendererSink>> RendererSink::Create(const RendererSinkO
                                                                           .height = o.render.height,
                                                                           .fps = o.video_fps}));
   }
+  if (o.adapt && o.video_path.empty() && o.frames_dir.empty()) {
+    s->quality_ = std::make_unique<RenderQuality>(s->renderer_->samples());
+  }
   return s;
 }
 
 Status RendererSink::Show(const FaceFrame& frame) {
+  const Clock& clock = SteadyClock::Get();
+  const Micros begin = clock.NowMicros();
   MIMIC_RETURN_IF_ERROR(renderer_->Render(frame.mesh, frame.motor));
   if (frame.state == PlayoutState::kPlaying) started_ = true;
   if (started_ && (video_ || !frames_dir_.empty())) {
@@ -46,6 +52,17 @@ Status RendererSink::Show(const FaceFrame& frame) {
     ++written_;
   }
   renderer_->Present();
+  if (quality_) {
+    const Micros end = clock.NowMicros();
+    const Micros period = static_cast<Micros>(1e6 / video_fps_);
+    if (quality_->Observe(end - begin, period, end)) {
+      const RenderLevel& l = quality_->level();
+      MIMIC_RETURN_IF_ERROR(renderer_->SetQuality(l.samples, l.scale));
+      MIMIC_LOG_INFO("render quality: %s (median render %.1f ms of a %.1f ms frame clock)",
+                     DescribeRenderLevel(l).c_str(), quality_->median_us() / 1000.0,
+                     period / 1000.0);
+    }
+  }
   return Status::Ok();
 }
 

@@ -5,6 +5,13 @@
 // played frame, so they line up with the sender's input instead of opening
 // with seconds of waiting.
 //
+// Adaptive quality (`adapt`, on in mimic-recv by default): when nothing
+// reads frames back (no video, no PNGs, which need the configured size),
+// each Show's wall time against the render clock's period (1 / video_fps)
+// drives a RenderQuality (receiver/pipeline/render_quality.h), which steps
+// multisampling and then resolution down when the renderer falls behind and
+// back up with headroom; each change is logged.
+//
 // Thread-safety: not thread-safe; the thread that created it (it owns the
 // GL context).
 #pragma once
@@ -15,6 +22,7 @@
 #include "common/render/face_renderer.h"
 #include "receiver/output/fixed_rate_video.h"
 #include "receiver/pipeline/frame_sink.h"
+#include "receiver/pipeline/render_quality.h"
 
 namespace mimic {
 
@@ -23,6 +31,7 @@ struct RendererSinkOptions {
   std::string video_path;   // empty: no video
   double video_fps = 30.0;  // the render clock's rate
   std::string frames_dir;   // empty: no PNG frames (the directory is made)
+  bool adapt = false;       // adaptive quality (above)
 };
 
 class RendererSink final : public FrameSink {
@@ -37,6 +46,8 @@ class RendererSink final : public FrameSink {
   Status Close();
 
   bool has_video() const { return video_ != nullptr; }
+  // Null unless adapting.
+  const RenderQuality* quality() const { return quality_.get(); }
 
  private:
   RendererSink() = default;
@@ -45,6 +56,7 @@ class RendererSink final : public FrameSink {
   std::unique_ptr<FixedRateVideo> video_;
   std::string frames_dir_;
   double video_fps_ = 30.0;
+  std::unique_ptr<RenderQuality> quality_;
   bool started_ = false;
   int64_t written_ = 0;
 };

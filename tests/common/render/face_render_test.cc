@@ -173,3 +173,30 @@ TEST_F(FaceRenderTest, OpenJawShowsTheDarkMouthInterior) {
 
 }  // namespace
 }  // namespace mimic
+
+namespace mimic {
+namespace {
+
+// The adaptive quality's lower levels (receiver/pipeline/render_quality.h):
+// the same face, fewer samples and pixels, the same framing.
+TEST_F(FaceRenderTest, ALowerQualityDrawsTheSameFaceSmaller) {
+  ASSERT_TRUE(renderer_->SetQuality(1, 0.5).ok());
+  const RgbImage half = Render("neutral");
+  ASSERT_EQ(half.width, neutral_.width / 2);
+  ASSERT_EQ(half.height, neutral_.height / 2);
+  EXPECT_EQ(renderer_->samples(), 1);
+  const Box all{0, 0, half.width - 1, half.height - 1};
+  const Box full{0, 0, neutral_.width - 1, neutral_.height - 1};
+  // Skin covers the same share of the frame (within 2 points).
+  const double share_half = Count(half, all, IsSkinLike) / double(half.width * half.height);
+  const double share_full = Count(neutral_, full, IsSkinLike) / double(neutral_.width * neutral_.height);
+  EXPECT_NEAR(share_half, share_full, 0.02);
+  // And back.
+  ASSERT_TRUE(renderer_->SetQuality(4, 1.0).ok());
+  EXPECT_EQ(Render("neutral").width, neutral_.width);
+  EXPECT_FALSE(renderer_->SetQuality(1, 0.0).ok());
+  EXPECT_FALSE(renderer_->SetQuality(0, 1.0).ok());
+}
+
+}  // namespace
+}  // namespace mimic
