@@ -1,6 +1,10 @@
 #include "sender/calib/teacher_blend.h"
 
 #include <algorithm>
+#include <condition_variable>
+#include <mutex>
+#include <optional>
+#include <thread>
 
 #include "sender/observe/landmark_detector.h"
 
@@ -20,9 +24,58 @@ MotorVector BlendWithTeacher(const MotorVector& views, const TeacherFit& fit, do
   return ClampToRange(y);
 }
 
+struct TeacherBlend::Worker {
+  LandmarkTeacher teacher;
+  std::unique_ptr<LandmarkDetector> detector;
+  std::mutex mu;
+  std::condition_variable wake;
+  cv::Mat pending;  // the latest frame not yet fitted
+  int64_t pending_frame = 0;
+  std::optional<TeacherFit> latest;
+  int64_t latest_frame = -1;
+  int64_t fitted = 0;
+  bool stop = false;
+  std::thread thread;
+
+  Worker(LandmarkTeacher t, std::unique_ptr<LandmarkDetector> d)
+      : teacher(std::move(t)), detector(std::move(d)) {
+    thread = std::thread([this] { Run(); });
+  }
+  ~Worker() {
+    {
+      std::lock_guard<std::mutex> lock(mu);
+      stop = true;
+    }
+    wake.notify_all();
+    thread.join();
+  }
+  void Run() {
+    std::unique_lock<std::mutex> lock(mu);
+    for (;;) {
+      wake.wait(lock, [&] { return stop || !pending.empty(); });
+      if (stop) return;
+      cv::Mat grey;
+      std::swap(grey, pending);
+      const int64_t frame = pending_frame;
+      lock.unlock();
+      const std::optional<Landmarks> seen = detector->Detect(grey);
+      std::optional<TeacherFit> fit;
+      if (seen) fit = teacher.Fit(*seen);
+      lock.lock();
+      if (fit) {
+        latest = fit;
+        latest_frame = frame;
+        ++fitted;
+      }
+    }
+  }
+};
+
 TeacherBlend::TeacherBlend(LandmarkTeacher teacher, std::unique_ptr<LandmarkDetector> detector,
                            double weight)
-    : teacher_(std::move(teacher)), detector_(std::move(detector)), weight_(weight) {}
+    : weight_(weight),
+      max_rms_iod_(teacher.options().max_rms_iod),
+      worker_(std::make_unique<Worker>(std::move(teacher), std::move(detector))) {}
 
 TeacherBlend::~TeacherBlend() = default;
 
@@ -35,10 +88,21 @@ StatusOr<std::unique_ptr<TeacherBlend>> TeacherBlend::Create(LandmarkTeacher tea
 }
 
 MotorVector TeacherBlend::Blend(const cv::Mat& grey, const MotorVector& views) {
-  const std::optional<Landmarks> seen = detector_->Detect(grey);
-  if (!seen) return views;
-  ++fitted_;
-  return BlendWithTeacher(views, teacher_.Fit(*seen), weight_, teacher_.options().max_rms_iod);
+  std::optional<TeacherFit> fit;
+  {
+    std::lock_guard<std::mutex> lock(worker_->mu);
+    grey.copyTo(worker_->pending);
+    worker_->pending_frame = frame_;
+    if (worker_->latest && frame_ - worker_->latest_frame <= kMaxFitAge) fit = worker_->latest;
+  }
+  worker_->wake.notify_one();
+  ++frame_;
+  return fit ? BlendWithTeacher(views, *fit, weight_, max_rms_iod_) : views;
+}
+
+int64_t TeacherBlend::frames_fitted() const {
+  std::lock_guard<std::mutex> lock(worker_->mu);
+  return worker_->fitted;
 }
 
 }  // namespace mimic

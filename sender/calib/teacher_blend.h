@@ -11,12 +11,16 @@
 // confidence: 1 up to half the teacher's trusted residual, falling to 0 at
 // it (TeacherOptions::max_rms_iod), 0 when the observer finds no face.
 //
-// Cost: the observer's detector and shape predictor on the calling thread,
-// 42–46 ms a frame on franck.mp4 on the project's 2-core machine under load
-// (docs/perception.md): more than a 24 fps frame interval, so a stream
-// falls behind real time.
+// The observer runs on a worker thread of its own over the latest frame
+// (an older one still waiting is replaced): its detector and shape
+// predictor take 30–45 ms a frame on the project's 2-core machine, more
+// than a frame interval, so a fit arrives a frame or two after its frame
+// and the frame loop never waits for it. A frame is blended with the
+// latest fit when that fit's frame is at most kMaxFitAge frames old;
+// otherwise (the worker behind, or no face found lately) with none.
 //
-// Thread-safety: not thread-safe; one owner (the frame loop).
+// Thread-safety: Blend from one thread (the frame loop); the worker is
+// internal.
 #pragma once
 
 #include <memory>
@@ -37,22 +41,28 @@ MotorVector BlendWithTeacher(const MotorVector& views, const TeacherFit& fit, do
 
 class TeacherBlend {
  public:
+  static constexpr int64_t kMaxFitAge = 6;  // frames
+
   // `teacher` carries the identity fitted at calibration.
   static StatusOr<std::unique_ptr<TeacherBlend>> Create(LandmarkTeacher teacher, double weight);
   ~TeacherBlend();
+  TeacherBlend(const TeacherBlend&) = delete;
+  TeacherBlend& operator=(const TeacherBlend&) = delete;
 
-  // y_views blended with the teacher's fit of `grey` (CV_8UC1).
+  // y_views blended with the latest fit (see header comment); hands `grey`
+  // (CV_8UC1, copied) to the worker.
   MotorVector Blend(const cv::Mat& grey, const MotorVector& views);
 
-  int64_t frames_fitted() const { return fitted_; }
+  int64_t frames_fitted() const;
 
  private:
+  struct Worker;
   TeacherBlend(LandmarkTeacher teacher, std::unique_ptr<LandmarkDetector> detector, double weight);
 
-  LandmarkTeacher teacher_;
-  std::unique_ptr<LandmarkDetector> detector_;
   double weight_;
-  int64_t fitted_ = 0;
+  double max_rms_iod_;
+  int64_t frame_ = 0;
+  std::unique_ptr<Worker> worker_;
 };
 
 }  // namespace mimic

@@ -4,7 +4,8 @@
 // a usable face only, before the face-lost easing. A separate target
 // (mimic_teacher_blend_stage) so the pipeline itself links no dlib.
 //
-// Thread-safety: as FrameStage; runs the observer on the pipeline's thread.
+// Thread-safety: as FrameStage; the observer runs on the blend's own worker
+// thread (teacher_blend.h).
 #pragma once
 
 #include <memory>
