@@ -62,7 +62,7 @@ if [ $tsan -eq 1 ] || { [ $asan -eq 1 ] && [ ${#ctest_args[@]} -eq 0 ]; }; then
 import json, os, sys
 root = os.getcwd()
 skip = ("tests/common/render", "tests/sender/viz", "tests/sender/bitrate",
-        "tests/sender/apps", "tests/receiver/output")
+        "tests/sender/setup", "tests/receiver/output")
 names = []
 for t in json.load(sys.stdin)["tests"]:
     props = {p["name"]: p["value"] for p in t.get("properties", [])}

@@ -5,7 +5,7 @@
 
 #include <opencv2/highgui.hpp>
 
-#include "sender/apps/annotate.h"
+#include "sender/viz/annotate.h"
 
 namespace mimic {
 

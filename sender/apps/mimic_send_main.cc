@@ -12,10 +12,10 @@
 #include "common/base/log.h"
 #include "common/transport/key_source.h"
 #include "sender/apps/annotated_output.h"
-#include "sender/apps/sender_setup.h"
 #include "sender/apps/uplink.h"
-#include "sender/pipeline/sender.h"
 #include "sender/pipeline/online_views_stage.h"
+#include "sender/pipeline/sender.h"
+#include "sender/setup/sender_setup.h"
 
 namespace mimic {
 namespace {
@@ -39,19 +39,9 @@ struct Options {
 StatusOr<int> Run(Options o) {
   MIMIC_RETURN_IF_ERROR(ResolveInput(&o.setup));
   const bool outputs = !(o.uplink.peer + o.run.record + o.run.csv + o.annotated_video).empty();
-  const bool calibrate_only = o.setup.live_calibration && !outputs;
-  if (calibrate_only && o.setup.save_profile.empty()) {
-    return InvalidArgument("--calibrate needs --save-profile FILE (or --peer to stream with it)");
-  }
-  if (o.setup.live_calibration && std::getenv("DISPLAY") == nullptr) {
-    return Unavailable("--calibrate shows the expressions in a window and needs a display "
-                       "(DISPLAY is not set)");
-  }
+  const bool calibrate_only = o.setup.calibration.live && !outputs;
+  MIMIC_RETURN_IF_ERROR(CheckSetupOutputs(o.setup, outputs));
   MIMIC_RETURN_IF_ERROR(SenderPipeline::Validate(o.pipeline));
-  if (!outputs && o.setup.save_profile.empty()) {
-    return InvalidArgument("nothing to do: give --peer, --record, --csv, --annotated-video or "
-                           "--save-profile");
-  }
   // Qt's window backend aborts the process without a display; say so first.
   if (o.preview && NoDisplay()) return Unavailable("--preview needs a display (DISPLAY not set)");
   const Clock& clock = SteadyClock::Get();
@@ -60,7 +50,7 @@ StatusOr<int> Run(Options o) {
     MIMIC_ASSIGN_OR_RETURN(uplink, Uplink::Create(o.uplink, clock));
   }
   // Only a live calibration polls `g_stop`; the label-free one ends on Ctrl-C.
-  if (o.setup.live_calibration) CatchSignals();
+  if (o.setup.calibration.live) CatchSignals();
   StatusOr<SenderSetup> prepared = PrepareSender(o.setup, &g_stop);
   if (!prepared.ok() && g_stop.load()) {
     // Ctrl-C during --calibrate: the usual error line, the interrupted code.
@@ -71,10 +61,10 @@ StatusOr<int> Run(Options o) {
   if (calibrate_only) return kExitOk;
   SenderSetup setup = std::move(*prepared);
   o.pipeline.fps = setup.source->info().fps > 0 ? setup.source->info().fps : 30.0;
-  MIMIC_ASSIGN_OR_RETURN(auto pipeline, SenderPipeline::Create(std::move(setup.tracker),
-                                                               std::move(setup.mapper),
-                                                               o.pipeline, clock));
-  MIMIC_ASSIGN_OR_RETURN(OnlineViewsStage* learned, AddStages(&setup, o.teacher_blend, *pipeline));
+  MIMIC_ASSIGN_OR_RETURN(
+      auto pipeline,
+      SenderPipeline::Create(std::move(setup.tracker), std::move(setup.mapper), o.pipeline, clock));
+  MIMIC_ASSIGN_OR_RETURN(OnlineViewsStage * learned, AddStages(&setup, o.teacher_blend, *pipeline));
   const std::string title = o.preview ? "Mimic - you (" + o.uplink.name + ")" : "";
   AnnotatedOutput annotated(o.annotated_video, title, o.pipeline.fps);
   if (annotated.active()) {
@@ -92,7 +82,9 @@ StatusOr<int> Run(Options o) {
   uplink.reset();  // Bye to the peer
   if (!stats.ok()) return stats.status();
   MIMIC_RETURN_IF_ERROR(annotated.Close());
-  if (learned) MIMIC_RETURN_IF_ERROR(learned->Finish(*pipeline, setup.profile, o.setup.save_profile));
+  if (learned)
+    MIMIC_RETURN_IF_ERROR(
+        learned->Finish(*pipeline, setup.profile, o.setup.calibration.save_profile));
   MIMIC_LOG_INFO("%s", SenderStatsSummary(*stats).c_str());
   if (!o.stats_json.empty()) {
     MIMIC_RETURN_IF_ERROR(WriteFileAtomic(o.stats_json, SenderStatsToJson(*stats)));
@@ -146,7 +138,8 @@ int main(int argc, char** argv) {
   flags.AddDouble("teacher-blend", &o.teacher_blend,
                   "blend the landmark teacher's per-frame fit into the view path's activations "
                   "with this weight (0 = the view path alone; costs the landmark observer's "
-                  "time on every frame)", "W");
+                  "time on every frame)",
+                  "W");
   return mimic::RunMain(flags, argc, argv, [&]() -> mimic::StatusOr<int> {
     MIMIC_RETURN_IF_ERROR(mimic::ResolveKey(flags, o.key_flags, &o.uplink.key));
     return mimic::Run(o);

@@ -4,12 +4,15 @@
 
 #include "common/base/log.h"
 #include "common/transport/crypto.h"
-#include "sender/apps/peer_spec.h"
+#include "common/transport/host_port.h"
 
 namespace mimic {
 
 StatusOr<std::unique_ptr<Uplink>> Uplink::Create(const UplinkOptions& o, const Clock& clock) {
-  MIMIC_ASSIGN_OR_RETURN(PeerAddress peer, ResolvePeer(o.peer));
+  // A name resolves once, here; the error says it is the peer.
+  StatusOr<PeerAddress> resolved = ResolveHostPort(o.peer);
+  if (!resolved.ok()) return resolved.status().WithContext("peer");
+  const PeerAddress peer = *resolved;
   SenderLinkOptions lo;
   lo.receiver = peer;
   lo.bind_host = peer.is_v6 ? "::" : "0.0.0.0";

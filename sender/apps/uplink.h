@@ -20,7 +20,10 @@
 namespace mimic {
 
 struct UplinkOptions {
-  std::string peer;  // HOST:PORT (sender/apps/peer_spec.h)
+  // HOST:PORT ("127.0.0.1:5004", "[::1]:5004", "localhost:5004";
+  // common/transport/host_port.h): kInvalidArgument if malformed,
+  // kNotFound if the name does not resolve.
+  std::string peer;
   std::string key;   // pre-shared passphrase; empty: plain
   std::string name;  // shown to the receiver
 };

@@ -9,3 +9,8 @@ target_link_libraries(mimic_bitrate_lib PUBLIC mimic_codec mimic_proto mimic_map
 target_link_libraries(mimic_bitrate_lib PUBLIC mimic_transport)
 
 target_sources(mimic_bitrate_lib PRIVATE live_counters.cc)
+
+# The mimic-bitrate tool's work: the report on stdout, JSON, the plot.
+add_library(mimic_bitrate_tool STATIC bitrate_tool.cc)
+target_link_libraries(mimic_bitrate_tool PUBLIC mimic_bitrate_lib mimic_performance mimic_viz
+  PRIVATE nlohmann_json::nlohmann_json)

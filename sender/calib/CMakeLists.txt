@@ -9,5 +9,3 @@ target_link_libraries(mimic_calib PUBLIC mimic_track mimic_profile mimic_profile
   Eigen3::Eigen opencv_core opencv_imgproc opencv_video)
 target_link_libraries(mimic_calib PUBLIC mimic_face mimic_observe)
 
-add_executable(mimic-calibrate mimic_calibrate_main.cc)
-target_link_libraries(mimic-calibrate PRIVATE mimic_calib mimic_capture)

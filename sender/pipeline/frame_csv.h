@@ -3,13 +3,16 @@
 // view scores X of every region (a region's scores joined by ';') and
 // every control of the streamed vector Y (the motor table's names as
 // column heads). The file is written to FILE.tmp and renamed on Close, so
-// a reader never sees half of it.
+// a reader never sees half of it. ReadFrameCsv reads it back
+// (mimic-figure2), so the format has one definition.
 //
 // Thread-safety: not thread-safe; one owner.
 #pragma once
 
+#include <array>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include "common/base/status.h"
 #include "common/motor/motor_set.h"
@@ -31,5 +34,19 @@ class FrameCsv {
   std::string path_, tmp_;
   std::ofstream out_;
 };
+
+// One row as read back.
+struct FrameCsvRow {
+  int64_t frame = 0;
+  double t = 0;  // time_s
+  bool found = false;
+  std::array<std::vector<double>, kNumFaceRegions> x;
+  MotorVector y = NeutralMotorVector();
+};
+
+// kNotFound when the file cannot be opened; kCorrupt naming the file and
+// line for a missing header, a wrong column count, a malformed number or
+// no rows.
+StatusOr<std::vector<FrameCsvRow>> ReadFrameCsv(const std::string& path);
 
 }  // namespace mimic

@@ -6,5 +6,3 @@ target_include_directories(mimic_track PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mimic_track PUBLIC mimic_capture mimic_base Eigen3::Eigen
   opencv_core opencv_imgproc opencv_objdetect)
 
-add_executable(mimic-track tools/mimic_track_main.cc)
-target_link_libraries(mimic-track PRIVATE mimic_track mimic_capture mimic_viz opencv_videoio)

@@ -2,7 +2,7 @@
 // progress bar fills with the session, the countdown badge appears only
 // once the session runs, the camera preview is mirrored, a lost face is
 // flagged over the preview.
-#include "sender/apps/calibration_screen.h"
+#include "sender/setup/calibration_screen.h"
 
 #include <gtest/gtest.h>
 

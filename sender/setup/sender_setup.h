@@ -41,6 +41,7 @@
 #include "proto/mimic/profile.pb.h"
 #include "sender/calib/landmark_teacher.h"
 #include "sender/capture/source.h"
+#include "sender/setup/calibration_flags.h"
 #include "sender/map/mapper.h"
 #include "sender/track/tracker.h"
 
@@ -53,12 +54,10 @@ class OnlineViewsStage;
 class SenderPipeline;
 
 struct SetupOptions {
-  std::string input;          // source spec (OpenSource)
-  std::string profile;        // load this profile instead of calibrating
-  std::string save_profile;   // write the calibrated profile here
-  double calibrate_seconds = 12.0;
+  std::string input;  // source spec (OpenSource)
+  CalibrationFlags calibration;  // profile, or how to calibrate (calibration_flags.h)
   std::vector<std::string> segments;  // model-driven labels (A-Bs=LABEL)
-  std::string roi;            // X,Y,W,H initial face window
+  std::string roi;                    // X,Y,W,H initial face window
   std::string coupling = "decoupled";
   // Label-free calibration's teacher: "landmarks" (the observer's
   // landmarks fitted by the face model, landmark_teacher.h) or "flow" (the
@@ -69,14 +68,10 @@ struct SetupOptions {
   // landmark-taught calibration.
   bool online_views = true;
   bool progress = true;
-  // Live model-driven calibration (--calibrate).
-  bool live_calibration = false;
   std::string camera;  // --camera N or /dev/videoN: sets input
   std::string video;   // --video FILE: sets input
-  std::vector<std::string> targets;  // empty: DefaultLiveTargets()
+  // Live model-driven calibration (--calibrate).
   std::vector<std::string> expressions;  // NAME=control:value,... for --target
-  double countdown_s = 3.0;
-  double hold_s = 2.0;
   std::string screenshot;
   double screenshot_at_s = 0;
 };
@@ -85,6 +80,13 @@ void AddSetupFlags(Flags& flags, SetupOptions* options);
 // Folds --camera / --video into `input` (one of the three at most); with
 // --calibrate and none of them, the first camera.
 Status ResolveInput(SetupOptions* options);
+
+// What mimic-send was asked to do, checked before anything opens
+// (`outputs`: a peer, recording, CSV or annotated video was given):
+// kInvalidArgument for --calibrate with no output and no --save-profile,
+// or for nothing to do at all; kUnavailable for --calibrate without a
+// display.
+Status CheckSetupOutputs(const SetupOptions& options, bool outputs);
 
 struct SenderSetup {
   std::unique_ptr<Source> source;

@@ -3,7 +3,8 @@
 // inside each labelled segment are paired with that segment's target
 // expression, the RBF interpolators are fitted and the profile is written
 // atomically. `--synthetic` records the same from the still-photo
-// synthetic actor performing a scripted session instead of a video.
+// synthetic actor performing a scripted session instead of a video
+// (sender/setup/synthetic_calibration.h).
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -12,40 +13,10 @@
 #include "common/base/flags.h"
 #include "common/base/progress.h"
 #include "sender/calib/calibrator.h"
-#include "sender/calib/session.h"
 #include "sender/calib/targets.h"
 #include "sender/capture/source.h"
-#include "sender/capture/still_actor_source.h"
 #include "sender/profile/profile_io.h"
-
-namespace mimic {
-namespace {
-
-// The synthetic session: neutral, smile, surprise at half and full, on
-// the still actor (which renders exactly these two expressions).
-struct SyntheticPlan {
-  std::vector<CalibrationTarget> targets;
-  std::vector<float> smile, surprise;
-};
-
-SyntheticPlan MakeSyntheticPlan() {
-  SyntheticPlan p;
-  const struct { const char* name; float smile, surprise; } kSteps[] = {
-      {"neutral", 0, 0}, {"smile_half", 0.5f, 0}, {"smile", 1, 0}, {"surprise_half", 0, 0.5f},
-      {"surprise", 0, 1}, {"neutral_again", 0, 0}};
-  for (const auto& s : kSteps) {
-    MotorVector y = NeutralMotorVector();
-    y[kZygomaticMajorL] = y[kZygomaticMajorR] = s.smile;
-    y[kFrontalisInnerL] = y[kFrontalisInnerR] = s.surprise;
-    p.targets.push_back({s.name, y});
-    p.smile.push_back(s.smile);
-    p.surprise.push_back(s.surprise);
-  }
-  return p;
-}
-
-}  // namespace
-}  // namespace mimic
+#include "sender/setup/synthetic_calibration.h"
 
 int main(int argc, char** argv) {
   std::string video, out, roi, coupling = "decoupled", kernel = "linear", user;
@@ -65,16 +36,20 @@ int main(int argc, char** argv) {
       "User-driven (--user-driven): no labels; the clip starts neutral, and each view's\n"
       "target is fitted from the optical flow against the face model's muscles.\n"
       "--synthetic calibrates on the still-photo synthetic actor instead.");
-  flags.AddString("video", &video, "recording to calibrate from (any FFmpeg-readable file)", "FILE");
-  flags.AddList("segment", &segments, "labelled time range, e.g. 0-2s=neutral (repeatable)", "A-Bs=LABEL");
+  flags.AddString("video", &video, "recording to calibrate from (any FFmpeg-readable file)",
+                  "FILE");
+  flags.AddList("segment", &segments, "labelled time range, e.g. 0-2s=neutral (repeatable)",
+                "A-Bs=LABEL");
   flags.AddList("expression", &expressions, "define a target: NAME=control:value,...", "SPEC");
   flags.AddBool("synthetic", &synthetic, "calibrate on the synthetic still-photo actor");
   flags.AddString("still", &still, "photo for --synthetic", "FILE");
-  flags.AddBool("user-driven", &user_driven, "derive each view's target from optical flow (no --segment)");
+  flags.AddBool("user-driven", &user_driven,
+                "derive each view's target from optical flow (no --segment)");
   flags.AddString("out", &out, "profile to write (atomically)", "PROFILE");
   flags.AddString("roi", &roi, "initial face window X,Y,W,H (default: Haar cascade)", "X,Y,W,H");
   flags.AddString("coupling", &coupling, "decoupled (per region) or full_face", "MODE");
-  flags.AddString("kernel", &kernel, "RBF kernel: linear, gaussian, multiquadric, thin_plate", "NAME");
+  flags.AddString("kernel", &kernel, "RBF kernel: linear, gaussian, multiquadric, thin_plate",
+                  "NAME");
   flags.AddDouble("kernel-width", &width, "width for gaussian and multiquadric kernels");
   flags.AddDouble("theta", &theta, "view clustering threshold (paper: 0.7)");
   flags.AddString("user", &user, "user name stored in the profile", "NAME");
@@ -84,7 +59,8 @@ int main(int argc, char** argv) {
     if (user_driven && (synthetic || !segments.empty())) {
       return InvalidArgument("--user-driven takes --video FILE and no --segment or --synthetic");
     }
-    if (synthetic == !video.empty()) return InvalidArgument("give exactly one of --video and --synthetic");
+    if (synthetic == !video.empty())
+      return InvalidArgument("give exactly one of --video and --synthetic");
     CalibratorOptions options;
     options.user_name = user;
     options.created_by = "mimic-calibrate 0.1";
@@ -104,39 +80,12 @@ int main(int argc, char** argv) {
     std::unique_ptr<Source> source;
     std::vector<CalibrationTarget> targets;
     std::function<int(double)> label_at;
-    std::unique_ptr<ModelDrivenSession> session;
+    SyntheticCalibration synthetic_run;
     if (synthetic) {
-      const SyntheticPlan plan = MakeSyntheticPlan();
-      SessionOptions so;
-      so.countdown_s = 0.5;
-      so.hold_s = 1.0;
-      so.settle_s = 0.2;
-      MIMIC_ASSIGN_OR_RETURN(ModelDrivenSession s, ModelDrivenSession::Create(plan.targets, so));
-      session = std::make_unique<ModelDrivenSession>(std::move(s));
-      StillActorOptions ao;
-      ao.image_path = still;
-      ao.frame_count = static_cast<int64_t>(session->duration_s() * ao.fps);
-      const ModelDrivenSession* sp = session.get();
-      ao.script = [sp, plan, fps = ao.fps](int64_t i) {
-        ActorState st;
-        st.pose.tx = 159;
-        st.pose.ty = 119;
-        st.noise_sigma = 4;
-        const auto step = sp->At(i / fps);
-        const int k = step.target < 0 ? static_cast<int>(plan.targets.size()) - 1 : step.target;
-        const int from = k > 0 ? k - 1 : 0;
-        float a = 1;
-        if (step.phase == ModelDrivenSession::Phase::kCountdown) {
-          a = static_cast<float>(1 - step.remaining_s / sp->options().countdown_s);
-        }
-        st.smile = plan.smile[from] + a * (plan.smile[k] - plan.smile[from]);
-        st.surprise = plan.surprise[from] + a * (plan.surprise[k] - plan.surprise[from]);
-        return st;
-      };
-      MIMIC_ASSIGN_OR_RETURN(auto actor, StillActorSource::Open(std::move(ao)));
-      source = std::move(actor);
-      targets = plan.targets;
-      label_at = [sp](double t) { return sp->LabelFor(t); };
+      MIMIC_ASSIGN_OR_RETURN(synthetic_run, OpenSyntheticCalibration(still));
+      source = std::move(synthetic_run.source);
+      targets = synthetic_run.targets;
+      label_at = [&synthetic_run](double t) { return synthetic_run.LabelAt(t); };
     } else {
       std::vector<CalibrationTarget> defined;
       for (const auto& e : expressions) {
@@ -159,8 +108,9 @@ int main(int argc, char** argv) {
       int64_t n = 0;
       while (!source->AtEnd()) {
         MIMIC_ASSIGN_OR_RETURN(Frame frame, source->Next());
-        MIMIC_RETURN_IF_ERROR(user_driven ? calibrator->AddFrame(frame, -1, true)
-                                          : calibrator->AddFrame(frame, label_at(frame.capture_time * 1e-6)));
+        MIMIC_RETURN_IF_ERROR(
+            user_driven ? calibrator->AddFrame(frame, -1, true)
+                        : calibrator->AddFrame(frame, label_at(frame.capture_time * 1e-6)));
         bar.Update(++n);
       }
       bar.Done();
@@ -178,13 +128,13 @@ int main(int argc, char** argv) {
     CalibrationResult result = std::move(*fitted);
     if (fit_bar) fit_bar->Done();
     MIMIC_RETURN_IF_ERROR(SaveProfile(result.profile, out));
-    std::printf("%s: %lld frames (%lld without a face), %zu labelled; views: face %d, eyes %d/%d, "
-                "brows %d/%d, mouth %d; %d targets; %s coupling\n",
-                out.c_str(), static_cast<long long>(calibrator->frames_seen()),
-                static_cast<long long>(calibrator->frames_lost()), calibrator->kept().size(),
-                result.views[0], result.views[1], result.views[2], result.views[3],
-                result.views[4], result.views[5], static_cast<int>(targets.size()),
-                CouplingName(options.coupling));
+    std::printf(
+        "%s: %lld frames (%lld without a face), %zu labelled; views: face %d, eyes %d/%d, "
+        "brows %d/%d, mouth %d; %d targets; %s coupling\n",
+        out.c_str(), static_cast<long long>(calibrator->frames_seen()),
+        static_cast<long long>(calibrator->frames_lost()), calibrator->kept().size(),
+        result.views[0], result.views[1], result.views[2], result.views[3], result.views[4],
+        result.views[5], static_cast<int>(targets.size()), CouplingName(options.coupling));
     return kExitOk;
   });
 }

@@ -1,4 +1,4 @@
-#include "sender/apps/live_calibration.h"
+#include "sender/setup/live_calibration.h"
 
 #include <algorithm>
 #include <chrono>
@@ -16,7 +16,7 @@
 #include "common/render/face_renderer.h"
 #include "common/render/image_window.h"
 #include "common/render/png.h"
-#include "sender/apps/calibration_screen.h"
+#include "sender/setup/calibration_screen.h"
 
 namespace mimic {
 namespace {

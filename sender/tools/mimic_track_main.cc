@@ -2,16 +2,15 @@
 // and (by default) view clustering over a video, camera or image sequence;
 // prints how often the face was found and how long analysis took, and
 // writes the X(t) plot of every region (paper Figure 2(b)) and optionally
-// an annotated video with the tracked region windows drawn.
+// an annotated video with the tracked region windows drawn
+// (sender/viz/annotate.h).
 #include <algorithm>
 #include <chrono>
-#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <string>
 #include <vector>
 
-#include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
 #include "common/base/file.h"
@@ -19,23 +18,8 @@
 #include "common/base/progress.h"
 #include "sender/capture/source.h"
 #include "sender/track/tracker.h"
+#include "sender/viz/annotate.h"
 #include "sender/viz/line_chart.h"
-
-namespace mimic {
-namespace {
-
-void DrawRegion(cv::Mat& bgr, const RegionTransform& t, cv::Size window, const cv::Scalar& color) {
-  const cv::RotatedRect box(cv::Point2f(t.tx, t.ty),
-                            cv::Size2f(window.width * t.scale, window.height * t.scale),
-                            t.roll * 180.0f / static_cast<float>(M_PI));
-  cv::Point2f corners[4];
-  box.points(corners);
-  for (int i = 0; i < 4; ++i)
-    cv::line(bgr, corners[i], corners[(i + 1) % 4], color, 1, cv::LINE_AA);
-}
-
-}  // namespace
-}  // namespace mimic
 
 int main(int argc, char** argv) {
   std::string input, plot, video_out, roi_text, cascade_dir = "/usr/share/opencv4/haarcascades";
@@ -116,22 +100,7 @@ int main(int argc, char** argv) {
             return IoError("cannot write video " + video_out);
           }
         }
-        cv::Mat bgr;
-        cv::cvtColor(frame.grey, bgr, cv::COLOR_GRAY2BGR);
-        if (state.face_found) {
-          for (int r = 0; r < tracker->num_regions(); ++r) {
-            DrawRegion(bgr, state.regions[r].transform,
-                       tracker->network(static_cast<FaceRegion>(r)).config().window,
-                       PaletteColor(r));
-          }
-        }
-        char label[64];
-        std::snprintf(label, sizeof label, "%s %.2f", state.face_found ? "face" : "lost",
-                      state.confidence);
-        cv::putText(bgr, label, cv::Point(4, 14), cv::FONT_HERSHEY_SIMPLEX, 0.45,
-                    state.face_found ? cv::Scalar(0, 200, 0) : cv::Scalar(0, 0, 255), 1,
-                    cv::LINE_AA);
-        writer.write(bgr);
+        writer.write(DrawTrackedFrame(frame.grey, state, *tracker));
       }
       states.push_back(std::move(state));
       progress.Update(++n);
@@ -171,30 +140,7 @@ int main(int argc, char** argv) {
 
     if (!plot.empty()) {
       if (!tracker->initialized()) return NotFound("no face found: nothing to plot");
-      std::vector<cv::Mat> charts;
-      for (int r = 0; r < tracker->num_regions(); ++r) {
-        const int views = tracker->network(static_cast<FaceRegion>(r)).num_views();
-        std::vector<Series> series(views);
-        for (int v = 0; v < views; ++v) {
-          series[v].name = "view " + std::to_string(v);
-          for (const PerceptualState& s : states) {
-            series[v].x.push_back(static_cast<double>(s.frame_index));
-            // A view that did not exist yet, or a frame without the face, has no score.
-            const bool has = s.face_found && v < s.x[r].size();
-            series[v].y.push_back(has ? s.x[r](v) : std::nan(""));
-          }
-        }
-        ChartOptions chart;
-        chart.title = std::string("X(t) ") + FaceRegionName(static_cast<FaceRegion>(r)) + " - " +
-                      info.description;
-        chart.x_label = "frame";
-        chart.y_label = "correlation";
-        chart.y_min = 0.0;
-        chart.y_max = 1.0;
-        chart.height = 220;
-        charts.push_back(DrawLineChart(series, chart));
-      }
-      MIMIC_RETURN_IF_ERROR(WritePng(plot, StackVertical(charts)));
+      MIMIC_RETURN_IF_ERROR(WritePng(plot, DrawScoreCharts(states, *tracker, info.description)));
       std::printf("wrote %s\n", plot.c_str());
     }
     return kExitOk;

@@ -1,26 +1,27 @@
-#include "sender/apps/sender_setup.h"
+#include "sender/setup/sender_setup.h"
 
 #include <malloc.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 
 #include "common/base/log.h"
 #include "common/base/progress.h"
-#include "sender/apps/live_calibration.h"
 #include "sender/calib/calibrator.h"
 #include "sender/calib/session.h"
 #include "sender/calib/targets.h"
 #include "sender/learn/face_crop.h"
 #include "sender/learn/online_learner.h"
+#include "sender/observe/landmark_detector.h"
 #include "sender/pipeline/lid_coupling_stage.h"
 #include "sender/pipeline/online_views_stage.h"
 #include "sender/pipeline/sender_pipeline.h"
 #include "sender/pipeline/teacher_blend_stage.h"
-#include "sender/observe/landmark_detector.h"
 #include "sender/profile/profile_io.h"
 #include "sender/profile/profile_tracker.h"
+#include "sender/setup/live_calibration.h"
 
 namespace mimic {
 namespace {
@@ -73,8 +74,8 @@ Status RecordUserDriven(Source& source, double seconds, double fps, LandmarkDete
       // Every frame: reading every other one halved the blinks among the
       // labels, and blink F1 fell from 0.89 to 0.33 on cap13.
       if (observer) {
-        const FaceCrop crop = CropAroundRegions(frame.grey, calibrator->kept().back().state,
-                                                calibrator->tracker());
+        const FaceCrop crop =
+            CropAroundRegions(frame.grey, calibrator->kept().back().state, calibrator->tracker());
         calibrator->SetLandmarks(DetectInCrop(*observer, crop));
       }
       dropped_in_row = 0;
@@ -104,8 +105,7 @@ Status RecordUserDriven(Source& source, double seconds, double fps, LandmarkDete
     std::snprintf(line, sizeof(line),
                   "calibration: %s; it needs %.1f s of frames with the face in view (at least "
                   "%.1f s)%s",
-                  why, needed / fps, minimum / fps,
-                  n >= limit ? "; gave up waiting" : "");
+                  why, needed / fps, minimum / fps, n >= limit ? "; gave up waiting" : "");
     return UnusableInput(line);
   }
   if (kept() < needed) {
@@ -117,8 +117,8 @@ Status RecordUserDriven(Source& source, double seconds, double fps, LandmarkDete
 
 // Records a model-driven calibration: the first `span` seconds of input,
 // each frame labelled by its segment.
-Status RecordModelDriven(Source& source, const ResolvedSegments& resolved, double span,
-                         double fps, Calibrator* calibrator) {
+Status RecordModelDriven(Source& source, const ResolvedSegments& resolved, double span, double fps,
+                         Calibrator* calibrator) {
   const int64_t frames_wanted = static_cast<int64_t>(span * fps);
   ProgressBar bar("calibrate (model-driven)", frames_wanted);
   Micros t0 = -1;
@@ -138,12 +138,7 @@ Status RecordModelDriven(Source& source, const ResolvedSegments& resolved, doubl
 void AddSetupFlags(Flags& flags, SetupOptions* o) {
   flags.AddString("input", &o->input,
                   "camera:N, /dev/videoN, a video file, or a folder/glob of images", "SPEC");
-  flags.AddString("profile", &o->profile, "use a saved calibration profile", "FILE");
-  flags.AddString("save-profile", &o->save_profile, "write the calibration to this profile",
-                  "FILE");
-  flags.AddDouble("calibrate-seconds", &o->calibrate_seconds,
-                  "without --profile: seconds of frames with the face in view to calibrate on "
-                  "(it waits for the face, up to 60 s or 5x this)", "S");
+  AddCalibrationFlags(flags, &o->calibration);
   flags.AddList("segment", &o->segments,
                 "model-driven calibration: the user mimics LABEL between A and B seconds",
                 "A-Bs=LABEL");
@@ -153,24 +148,20 @@ void AddSetupFlags(Flags& flags, SetupOptions* o) {
   flags.AddBool("online-views", &o->online_views,
                 "learn views of new expressions during the call (landmark-taught calibration; "
                 "--no-online-views keeps the calibrated views)");
-  flags.AddString("teacher", &o->teacher, "label-free calibration: landmarks (fit the face model "
-                  "to the observed landmarks) or flow (fit it to the optical flow)", "KIND");
-  flags.AddBool("calibrate", &o->live_calibration,
-                "calibrate live in front of the camera (model-driven): a window shows each "
-                "expression to copy with a countdown; writes --save-profile");
-  flags.AddString("camera", &o->camera, "camera to use (index or /dev/videoN; --calibrate "
-                  "default: 0)", "N|DEV");
-  flags.AddString("video", &o->video, "a video file instead of a camera, read at its own frame "
-                  "rate as if live", "FILE");
-  flags.AddList("target", &o->targets,
-                "--calibrate: an expression to copy, in order (default: neutral, "
-                "smile, surprise, frown, jaw_open, pucker, blink)", "NAME");
+  flags.AddString("teacher", &o->teacher,
+                  "label-free calibration: landmarks (fit the face model "
+                  "to the observed landmarks) or flow (fit it to the optical flow)",
+                  "KIND");
+  flags.AddString("camera", &o->camera,
+                  "camera to use (index or /dev/videoN; --calibrate "
+                  "default: 0)",
+                  "N|DEV");
+  flags.AddString("video", &o->video,
+                  "a video file instead of a camera, read at its own frame "
+                  "rate as if live",
+                  "FILE");
   flags.AddList("expression", &o->expressions,
                 "--calibrate: define an expression for --target, NAME=control:value,...", "SPEC");
-  flags.AddDouble("countdown", &o->countdown_s, "--calibrate: seconds to get ready for each "
-                  "expression", "S");
-  flags.AddDouble("hold", &o->hold_s, "--calibrate: seconds to hold each expression (the first "
-                  "quarter is not recorded)", "S");
   flags.AddString("screenshot", &o->screenshot, "--calibrate: write a PNG of the window", "FILE");
   flags.AddDouble("screenshot-at", &o->screenshot_at_s,
                   "--calibrate: seconds into the session to take the screenshot", "S");
@@ -188,20 +179,36 @@ Status ResolveInput(SetupOptions* o) {
     o->input = index ? "camera:" + o->camera : o->camera;
   }
   if (!o->video.empty()) o->input = o->video;
-  if (o->input.empty() && o->live_calibration) o->input = "camera:0";
+  if (o->input.empty() && o->calibration.live) o->input = "camera:0";
+  return Status::Ok();
+}
+
+Status CheckSetupOutputs(const SetupOptions& o, bool outputs) {
+  if (o.calibration.live && !outputs && o.calibration.save_profile.empty()) {
+    return InvalidArgument("--calibrate needs --save-profile FILE (or --peer to stream with it)");
+  }
+  if (o.calibration.live && std::getenv("DISPLAY") == nullptr) {
+    return Unavailable(
+        "--calibrate shows the expressions in a window and needs a display "
+        "(DISPLAY is not set)");
+  }
+  if (!outputs && o.calibration.save_profile.empty()) {
+    return InvalidArgument(
+        "nothing to do: give --peer, --record, --csv, --annotated-video or "
+        "--save-profile");
+  }
   return Status::Ok();
 }
 
 StatusOr<SenderSetup> PrepareSender(const SetupOptions& o, const std::atomic<bool>* stop) {
   if (o.input.empty()) return InvalidArgument("--input is required");
-  if (o.live_calibration && (!o.profile.empty() || !o.segments.empty())) {
+  if (o.calibration.live && (!o.calibration.profile.empty() || !o.segments.empty())) {
     return InvalidArgument("--calibrate records a new profile: it takes no --profile or --segment");
   }
   SenderSetup setup;
   MIMIC_ASSIGN_OR_RETURN(setup.source, OpenSource(o.input));
   MIMIC_LOG_INFO("input: %s (%dx%d, %.3g fps)", setup.source->info().description.c_str(),
-                 setup.source->info().width, setup.source->info().height,
-                 setup.source->info().fps);
+                 setup.source->info().width, setup.source->info().height, setup.source->info().fps);
 
   CalibratorOptions options;
   options.created_by = "mimic-send";
@@ -216,11 +223,11 @@ StatusOr<SenderSetup> PrepareSender(const SetupOptions& o, const std::atomic<boo
     options.tracker.roi = r;
   }
 
-  if (!o.profile.empty()) {
-    MIMIC_ASSIGN_OR_RETURN(setup.profile, LoadProfile(o.profile));
+  if (!o.calibration.profile.empty()) {
+    MIMIC_ASSIGN_OR_RETURN(setup.profile, LoadProfile(o.calibration.profile));
     MIMIC_ASSIGN_OR_RETURN(setup.mapper, MapperFromProfile(setup.profile));
     StatusOr<std::unique_ptr<Tracker>> tracker = TrackerFromProfile(setup.profile, options.tracker);
-    if (!tracker.ok()) return tracker.status().WithContext(o.profile);
+    if (!tracker.ok()) return tracker.status().WithContext(o.calibration.profile);
     setup.tracker = std::move(*tracker);
     std::string views;
     for (int r = 0; r < setup.tracker->num_regions(); ++r) {
@@ -228,16 +235,16 @@ StatusOr<SenderSetup> PrepareSender(const SetupOptions& o, const std::atomic<boo
                std::to_string(setup.tracker->network(static_cast<FaceRegion>(r)).num_views());
     }
     MIMIC_LOG_INFO("profile %s: %s coupling, face width %.0f px, views per region: %s",
-                   o.profile.c_str(), CouplingName(setup.mapper.coupling()),
+                   o.calibration.profile.c_str(), CouplingName(setup.mapper.coupling()),
                    setup.profile.face_width_px(), views.c_str());
-    if (!o.save_profile.empty()) {
-      MIMIC_RETURN_IF_ERROR(SaveProfile(setup.profile, o.save_profile));
-      MIMIC_LOG_INFO("wrote profile %s", o.save_profile.c_str());
+    if (!o.calibration.save_profile.empty()) {
+      MIMIC_RETURN_IF_ERROR(SaveProfile(setup.profile, o.calibration.save_profile));
+      MIMIC_LOG_INFO("wrote profile %s", o.calibration.save_profile.c_str());
     }
     return setup;
   }
 
-  if (o.live_calibration) {
+  if (o.calibration.live) {
     LiveCalibrationOptions lo;
     lo.calibrator = options;
     lo.calibrator.created_by = "mimic-send --calibrate";
@@ -246,7 +253,8 @@ StatusOr<SenderSetup> PrepareSender(const SetupOptions& o, const std::atomic<boo
       MIMIC_ASSIGN_OR_RETURN(CalibrationTarget t, ParseTarget(spec));
       defined.push_back(std::move(t));
     }
-    for (const auto& name : o.targets.empty() ? DefaultLiveTargets() : o.targets) {
+    for (const auto& name :
+         o.calibration.targets.empty() ? DefaultLiveTargets() : o.calibration.targets) {
       const auto own = std::find_if(defined.begin(), defined.end(),
                                     [&](const CalibrationTarget& t) { return t.name == name; });
       if (own != defined.end()) {
@@ -257,10 +265,10 @@ StatusOr<SenderSetup> PrepareSender(const SetupOptions& o, const std::atomic<boo
       if (!t.ok()) return InvalidArgument("--target: " + t.status().message());
       lo.targets.push_back(std::move(*t));
     }
-    lo.session.countdown_s = o.countdown_s;
-    lo.session.hold_s = o.hold_s;
+    lo.session.countdown_s = o.calibration.countdown_s;
+    lo.session.hold_s = o.calibration.hold_s;
     // The user is still moving into the expression at first.
-    lo.session.settle_s = o.hold_s / 4;
+    lo.session.settle_s = o.calibration.hold_s / 4;
     lo.screenshot = o.screenshot;
     lo.screenshot_at_s = o.screenshot_at_s;
     MIMIC_ASSIGN_OR_RETURN(LiveCalibration live,
@@ -269,19 +277,21 @@ StatusOr<SenderSetup> PrepareSender(const SetupOptions& o, const std::atomic<boo
     setup.profile = std::move(live.result.profile);
     setup.tracker = std::move(live.tracker);
     setup.source = std::move(live.source);
-    if (!o.save_profile.empty()) MIMIC_RETURN_IF_ERROR(SaveProfile(setup.profile, o.save_profile));
+    if (!o.calibration.save_profile.empty())
+      MIMIC_RETURN_IF_ERROR(SaveProfile(setup.profile, o.calibration.save_profile));
     const auto& v = live.result.views;
-    std::printf("%s: %lld frames (%lld without a face, %lld dropped), %lld labelled; "
-                "views: face %d, eyes %d/%d, brows %d/%d, mouth %d; %zu targets; %s coupling\n",
-                o.save_profile.empty() ? "profile (not saved)" : o.save_profile.c_str(),
-                static_cast<long long>(live.frames_seen), static_cast<long long>(live.frames_lost),
-                static_cast<long long>(live.frames_skipped),
-                static_cast<long long>(live.frames_kept), v[0], v[1], v[2], v[3], v[4], v[5],
-                lo.targets.size(), CouplingName(options.coupling));
+    std::printf(
+        "%s: %lld frames (%lld without a face, %lld dropped), %lld labelled; "
+        "views: face %d, eyes %d/%d, brows %d/%d, mouth %d; %zu targets; %s coupling\n",
+        o.calibration.save_profile.empty() ? "profile (not saved)"
+                                           : o.calibration.save_profile.c_str(),
+        static_cast<long long>(live.frames_seen), static_cast<long long>(live.frames_lost),
+        static_cast<long long>(live.frames_skipped), static_cast<long long>(live.frames_kept), v[0],
+        v[1], v[2], v[3], v[4], v[5], lo.targets.size(), CouplingName(options.coupling));
     std::string per_target;
     for (size_t i = 0; i < lo.targets.size(); ++i) {
-      per_target += (i ? ", " : "") + lo.targets[i].name + " " +
-                    std::to_string(live.frames_per_target[i]);
+      per_target +=
+          (i ? ", " : "") + lo.targets[i].name + " " + std::to_string(live.frames_per_target[i]);
     }
     std::printf("frames recorded per expression: %s\n", per_target.c_str());
     std::fflush(stdout);
@@ -292,7 +302,7 @@ StatusOr<SenderSetup> PrepareSender(const SetupOptions& o, const std::atomic<boo
     return setup;
   }
 
-  if (!(o.calibrate_seconds > 0 && o.calibrate_seconds <= 600)) {
+  if (!(o.calibration.calibrate_seconds > 0 && o.calibration.calibrate_seconds <= 600)) {
     return InvalidArgument("--calibrate-seconds must be in (0, 600]");
   }
   // Model-driven labels, if any; none: label-free (taught or user-driven).
@@ -310,8 +320,9 @@ StatusOr<SenderSetup> PrepareSender(const SetupOptions& o, const std::atomic<boo
     if (!made.ok()) return made.status().WithContext("landmark observer");
     observer = std::move(*made);
   }
-  const double span = model_driven ? std::max(o.calibrate_seconds, segments.back().end_s)
-                                   : o.calibrate_seconds;
+  const double span = model_driven
+                          ? std::max(o.calibration.calibrate_seconds, segments.back().end_s)
+                          : o.calibration.calibrate_seconds;
 
   MIMIC_ASSIGN_OR_RETURN(std::unique_ptr<Calibrator> calibrator, Calibrator::Create(options));
   const bool live = IsLive(o.input);
@@ -319,11 +330,11 @@ StatusOr<SenderSetup> PrepareSender(const SetupOptions& o, const std::atomic<boo
   if (model_driven) {
     // The segments are times in the input: the span is wall time, and
     // frames without a usable face in it are dropped.
-    MIMIC_RETURN_IF_ERROR(AsInputFailure(RecordModelDriven(*setup.source, resolved, span, fps,
-                                                           calibrator.get())));
+    MIMIC_RETURN_IF_ERROR(
+        AsInputFailure(RecordModelDriven(*setup.source, resolved, span, fps, calibrator.get())));
   } else {
-    MIMIC_RETURN_IF_ERROR(AsInputFailure(
-        RecordUserDriven(*setup.source, o.calibrate_seconds, fps, observer.get(), calibrator.get())));
+    MIMIC_RETURN_IF_ERROR(AsInputFailure(RecordUserDriven(
+        *setup.source, o.calibration.calibrate_seconds, fps, observer.get(), calibrator.get())));
     if (observer && !o.online_views) {
       // The shape predictor is ~100 MB in small blocks; streaming without
       // online views does not need it (--teacher-blend loads its own), so
@@ -332,22 +343,23 @@ StatusOr<SenderSetup> PrepareSender(const SetupOptions& o, const std::atomic<boo
       malloc_trim(0);
     }
   }
-  MIMIC_LOG_INFO("calibration: %lld frames of input, %lld kept; dropped: %lld without a face, "
-                 "%lld tracked with low confidence, %lld partly outside the image",
-                 static_cast<long long>(calibrator->frames_seen()),
-                 static_cast<long long>(calibrator->kept().size()),
-                 static_cast<long long>(calibrator->frames_lost()),
-                 static_cast<long long>(calibrator->frames_low_confidence()),
-                 static_cast<long long>(calibrator->frames_outside()));
+  MIMIC_LOG_INFO(
+      "calibration: %lld frames of input, %lld kept; dropped: %lld without a face, "
+      "%lld tracked with low confidence, %lld partly outside the image",
+      static_cast<long long>(calibrator->frames_seen()),
+      static_cast<long long>(calibrator->kept().size()),
+      static_cast<long long>(calibrator->frames_lost()),
+      static_cast<long long>(calibrator->frames_low_confidence()),
+      static_cast<long long>(calibrator->frames_outside()));
   ProgressBar fit("fit", 1);
   auto progress = [&fit](int64_t done, int64_t total) {
     (void)total;
     fit.Update(done);
   };
   StatusOr<CalibrationResult> result = model_driven
-                                            ? calibrator->FinishModelDriven(targets, progress)
-                                            : taught ? calibrator->FinishTaught(progress)
-                                                     : calibrator->FinishUserDriven(progress);
+                                           ? calibrator->FinishModelDriven(targets, progress)
+                                       : taught ? calibrator->FinishTaught(progress)
+                                                : calibrator->FinishUserDriven(progress);
   fit.Done();
   // Every flag was checked before recording: what fails now, failed on the
   // video's content.
@@ -375,11 +387,13 @@ StatusOr<SenderSetup> PrepareSender(const SetupOptions& o, const std::atomic<boo
              std::to_string(result->views[r]);
   }
   MIMIC_LOG_INFO("calibrated (%s): views per region: %s",
-                 model_driven ? "model-driven" : taught ? "landmark-taught" : "user-driven",
+                 model_driven ? "model-driven"
+                 : taught     ? "landmark-taught"
+                              : "user-driven",
                  views.c_str());
-  if (!o.save_profile.empty()) {
-    MIMIC_RETURN_IF_ERROR(SaveProfile(setup.profile, o.save_profile));
-    MIMIC_LOG_INFO("wrote profile %s", o.save_profile.c_str());
+  if (!o.calibration.save_profile.empty()) {
+    MIMIC_RETURN_IF_ERROR(SaveProfile(setup.profile, o.calibration.save_profile));
+    MIMIC_LOG_INFO("wrote profile %s", o.calibration.save_profile.c_str());
   }
   setup.tracker = calibrator->ReleaseTracker();
   setup.tracker->set_learning(false);

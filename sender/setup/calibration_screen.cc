@@ -1,4 +1,4 @@
-#include "sender/apps/calibration_screen.h"
+#include "sender/setup/calibration_screen.h"
 
 #include <unistd.h>
 

@@ -1,0 +1,355 @@
+#include "sender/bitrate/bitrate_tool.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "common/base/file.h"
+#include "common/base/flags.h"
+#include "common/codec/motor_recording.h"
+#include "sender/bitrate/live_counters.h"
+#include "sender/bitrate/scripted_performance.h"
+#include "sender/viz/line_chart.h"
+
+namespace mimic {
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+// 6 significant digits, as the report has always printed; non-finite as 0.
+double Num(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "%.6g", std::isfinite(v) ? v : 0.0);
+  return std::strtod(buf, nullptr);
+}
+
+// --counters FILE: the receiver rewrites FILE once a second; one read gives
+// the totals and the average rate of its run, --follow a line per rewrite
+// with the rate since the previous one.
+StatusOr<int> FollowCounters(const std::string& path, bool follow, int64_t lines) {
+  if (lines < 0) return InvalidArgument("--lines must be >= 0");
+  if (!follow) {
+    MIMIC_ASSIGN_OR_RETURN(LiveCounters c, ReadLiveCounters(path));
+    std::printf("%s\n", DescribeLive(c, RatesBetween(c, nullptr)).c_str());
+    return 0;
+  }
+  // The receiver may not have written its first file yet: wait up to 10 s.
+  std::optional<LiveCounters> last;
+  for (int tries = 0; !last; ++tries) {
+    auto c = ReadLiveCounters(path);
+    if (c.ok()) {
+      last = *c;
+    } else if (c.status().code() != StatusCode::kNotFound || tries >= 100) {
+      return c.status();
+    } else {
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+  }
+  if (last->final) {  // the receiver has ended: its totals, over its run
+    std::printf("%s\n", DescribeLive(*last, RatesBetween(*last, nullptr)).c_str());
+    return 0;
+  }
+  int64_t printed = 0;
+  while (!last->final && (lines == 0 || printed < lines)) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    MIMIC_ASSIGN_OR_RETURN(LiveCounters c, ReadLiveCounters(path));
+    // A line per rewrite (about a second apart); the last read's totals
+    // when the receiver has ended.
+    if (c.seconds - last->seconds < 0.5 && !c.final) continue;
+    std::printf("%s\n", DescribeLive(c, RatesBetween(c, &*last)).c_str());
+    std::fflush(stdout);
+    ++printed;
+    last = c;
+  }
+  return 0;
+}
+
+}  // namespace
+
+std::string BitrateReportToJson(const std::string& input, const MotorCodecConfig& config,
+                                const BitrateReport& r,
+                                const std::vector<AlternativeRow>& alternatives,
+                                const std::optional<H264Reference>& h264,
+                                const std::optional<double>& jitter_floor,
+                                const ActivationFilterOptions& filter, const SmoothingReport& sm) {
+  Json j;
+  j["input"] = input;
+  j["frames_per_bundle"] = config.frames_per_bundle;
+  j["intra_period_frames"] = config.intra_period_frames;
+  j["quantiser"] = config.levels == kPerceptualLevels ? "perceptual" : "uniform";
+  j["default_levels"] = config.levels[0];
+  j["duration_s"] = Num(r.duration_s);
+  j["frames"] = r.frames;
+  j["bundles"] = r.bundles;
+  j["payload_bytes"] = r.payload_bytes;
+  j["payload_kbps"] = Num(r.payload_kbps);
+  j["packets_per_s"] = Num(r.packets_per_s);
+  j["wire_kbps_ipv4"] = Num(r.wire_kbps_ipv4);
+  j["wire_kbps_ipv6"] = Num(r.wire_kbps_ipv6);
+  j["sealed_wire_kbps_ipv4"] = Num(r.sealed_wire_kbps_ipv4);
+  j["sealed_wire_kbps_ipv6"] = Num(r.sealed_wire_kbps_ipv6);
+  j["keepalive_kbps_ipv4"] = Num(r.keepalive_kbps_ipv4);
+  j["keepalive_kbps_ipv6"] = Num(r.keepalive_kbps_ipv6);
+  Json framing = Json::object();
+  for (int i = 0; i < kNumFramingParts; ++i) {
+    framing[kFramingPartNames[i]] = Num(r.framing_bytes_per_packet[i]);
+  }
+  j["framing_bytes_per_packet"] = framing;
+  j["sealing_bytes_per_packet"] = Num(r.sealing_bytes_per_packet);
+  j["bits_per_frame"] = Num(r.bits_per_frame);
+  j["intra_frames"] = r.intra_frames;
+  j["intra_bit_share"] = Num(r.intra_bit_share);
+  j["max_abs_error"] = Num(r.max_abs_error);
+  j["max_abs_error_control"] = std::string(Info(r.max_abs_error_control).name);
+  j["rms_error"] = Num(r.rms_error);
+  j["bit_exact"] = r.bit_exact;
+  if (r.surface_measured) {
+    j["max_vertex_error_mm"] = Num(r.max_vertex_error_mm);
+    j["max_vertex_error_frame"] = r.max_vertex_error_frame;
+    j["max_lid_error_mm"] = Num(r.max_lid_error_mm);
+  }
+  if (jitter_floor) j["jitter_entropy_floor_kbps"] = Num(*jitter_floor);
+  j["smoothing"] = {{"strength", Num(filter.strength)},
+                    {"filter", filter.kind == FilterKind::kOneEuro ? "one-euro" : "kalman"},
+                    {"still_samples", sm.still_samples},
+                    {"raw_still_jitter", Num(sm.raw_still_jitter)},
+                    {"smoothed_still_jitter", Num(sm.smoothed_still_jitter)},
+                    {"still_jitter_ratio", Num(sm.still_jitter_ratio)},
+                    {"jaw_lag_ms", Num(sm.jaw_lag_ms)},
+                    {"lid_left_lag_ms", Num(sm.lid_left_lag_ms)},
+                    {"lid_right_lag_ms", Num(sm.lid_right_lag_ms)},
+                    {"added_lag_ms", Num(sm.added_lag_ms)}};
+  Json controls = Json::object();
+  for (int c = 0; c < kNumControls; ++c) {
+    controls[std::string(Info(c).name)] = {{"bits_per_frame", Num(r.bits_per_frame_per_control[c])},
+                                           {"max_abs_error", Num(r.max_abs_error_per_control[c])}};
+  }
+  j["controls"] = controls;
+  Json alt = Json::array();
+  for (const AlternativeRow& a : alternatives) {
+    alt.push_back({{"name", a.name},
+                   {"payload_kbps", Num(a.payload_kbps)},
+                   {"bits_per_frame", Num(a.bits_per_frame)}});
+  }
+  j["alternatives"] = alt;
+  if (h264) {
+    j["h264"] = {{"video", h264->video},
+                 {"crf", h264->crf},
+                 {"preset", h264->preset},
+                 {"duration_s", Num(h264->duration_s)},
+                 {"kbps", Num(h264->kbps)},
+                 {"ratio_to_wire_ipv4", Num(h264->kbps / std::max(r.wire_kbps_ipv4, 1e-9))},
+                 {"ratio_to_payload", Num(h264->kbps / std::max(r.payload_kbps, 1e-9))}};
+  }
+  Json series = Json::array();
+  for (size_t i = 0; i < r.window_time_s.size(); ++i) {
+    series.push_back(
+        {Num(r.window_time_s[i]), Num(r.window_payload_kbps[i]), Num(r.window_wire_kbps_ipv4[i])});
+  }
+  j["per_second_time_payload_wire_ipv4_kbps"] = series;
+  return j.dump(2) + "\n";
+}
+
+StatusOr<int> RunBitrateTool(const BitrateToolOptions& o) {
+  if (!o.video.empty()) {
+    return InvalidArgument(
+        "--video: not yet: needs the sender pipeline (tracker and mapper); use --recording or "
+        "--synthetic");
+  }
+  if (!o.counters.empty()) return FollowCounters(o.counters, o.follow, o.follow_lines);
+  if (o.follow) return InvalidArgument("--follow needs --counters FILE");
+  if (o.synthetic == !o.recording.empty()) {
+    return InvalidArgument("give exactly one of --recording FILE and --synthetic");
+  }
+  MotorCodecConfig config;
+  config.frames_per_bundle = static_cast<int>(o.frames_per_bundle);
+  config.intra_period_frames = static_cast<int>(o.intra_period);
+  if (o.levels < kMinLevels || o.levels > kMaxLevels) {
+    return InvalidArgument("--levels must be in [" + std::to_string(kMinLevels) + ", " +
+                           std::to_string(kMaxLevels) + "]");
+  }
+  config.levels.fill(static_cast<uint16_t>(o.levels));
+  if (o.quantiser == "perceptual") {
+    if (o.levels_given) return InvalidArgument("--levels needs --quantiser uniform");
+    config.UsePerceptualSteps();
+    for (int c = 0; c < kNumControls; ++c) {
+      const double gain = kPerceptualGainMm[c];
+      const double range = Info(c).max - Info(c).min;
+      if (gain > 0 && o.step_mm > 0) {
+        config.levels[c] = static_cast<uint16_t>(std::clamp(
+            static_cast<int>(std::ceil(range * gain / o.step_mm)), kMinLevels, kMaxLevels));
+      }
+      if (gain > 0 && o.dead_zone_mm >= 0) {
+        config.dead_zone[c] = static_cast<float>(o.dead_zone_mm / gain);
+      }
+      if (gain == 0 && o.pose_levels > 0) config.levels[c] = static_cast<uint16_t>(o.pose_levels);
+      if (gain == 0 && o.pose_dead_zone >= 0) {
+        config.dead_zone[c] = static_cast<float>(o.pose_dead_zone * range);
+      }
+    }
+  } else if (o.quantiser != "uniform") {
+    return InvalidArgument("--quantiser must be perceptual or uniform");
+  }
+  if (o.predictor == "previous") {
+    config.predictor = Predictor::kPrevious;
+  } else if (o.predictor == "linear") {
+    config.predictor = Predictor::kLinear;
+  } else if (o.predictor == "none") {
+    config.predictor = Predictor::kNone;
+  } else {
+    return InvalidArgument("--predictor must be previous, linear or none");
+  }
+
+  MotorRecording recording;
+  std::string input;
+  std::optional<double> jitter_floor;
+  if (o.synthetic) {
+    if (!(o.duration > 0 && o.duration <= 3600))
+      return InvalidArgument("--duration must be in (0, 3600]");
+    if (!(o.jitter_correlation >= 0 && o.jitter_correlation < 1)) {
+      return InvalidArgument("--jitter-correlation must be in [0, 1)");
+    }
+    PerformanceOptions options;
+    options.seed = static_cast<uint64_t>(o.seed);
+    options.duration_s = o.duration;
+    options.jitter_correlation = o.jitter_correlation;
+    if (!(o.jitter_sigma >= 0 && o.jitter_sigma <= 0.2)) {
+      return InvalidArgument("--jitter-sigma must be in [0, 0.2]");
+    }
+    options.jitter_sigma = o.jitter_sigma;
+    recording = GeneratePerformance(options);
+    if (o.jitter_correlation == 0) {  // the floor assumes jitter independent per frame
+      PerformanceOptions clean = options;
+      clean.jitter_sigma = 0;
+      jitter_floor = JitterEntropyFloorKbps(GeneratePerformance(clean), o.jitter_sigma, config);
+    }
+    input = "synthetic seed " + std::to_string(o.seed);
+  } else {
+    MIMIC_ASSIGN_OR_RETURN(recording, ReadMotorRecording(o.recording));
+    input = o.recording;
+  }
+  if (recording.frames.empty()) return InvalidArgument("the input has no frames");
+  config.frame_interval_us = static_cast<uint32_t>(std::lround(1e9 / recording.frame_rate_millihz));
+  MIMIC_RETURN_IF_ERROR(ValidateConfig(config));
+  if (!o.save_recording.empty())
+    MIMIC_RETURN_IF_ERROR(WriteMotorRecording(o.save_recording, recording));
+
+  ActivationFilterOptions filter;
+  filter.strength = o.smoothing;
+  if (o.filter == "one-euro") {
+    filter.kind = FilterKind::kOneEuro;
+  } else if (o.filter == "kalman") {
+    filter.kind = FilterKind::kKalman;
+  } else {
+    return InvalidArgument("--filter must be one-euro or kalman");
+  }
+  MIMIC_RETURN_IF_ERROR(ValidateFilterOptions(filter));
+  const MotorRecording raw = recording;
+  recording = SmoothRecording(raw, filter);
+  const SmoothingReport sm = MeasureSmoothing(raw, recording);
+
+  MIMIC_ASSIGN_OR_RETURN(BitrateReport r, MeasureBitrate(recording, config, o.progress, o.surface));
+  std::vector<AlternativeRow> alt;
+  if (o.alternatives) alt = MeasureAlternatives(recording, config);
+  std::optional<H264Reference> h264;
+  if (!o.h264_video.empty()) {
+    MIMIC_ASSIGN_OR_RETURN(h264, EncodeH264Reference(o.h264_video, static_cast<int>(o.crf)));
+  }
+
+  std::printf("input            %s: %lld frames, %.1f s at %.3f fps\n", input.c_str(),
+              static_cast<long long>(r.frames), r.duration_s,
+              recording.frame_rate_millihz / 1000.0);
+  std::printf(
+      "codec            %d frames/bundle, intra every <= %d frames, %s quantiser, %s prediction\n",
+      config.frames_per_bundle, config.intra_period_frames,
+      o.quantiser == "perceptual" ? "perceptual" : (std::to_string(o.levels) + "-level").c_str(),
+      o.predictor.c_str());
+  std::printf(
+      "smoothing        %s %.2f: still jitter %.5f -> %.5f of range (ratio %.3f, %lld "
+      "samples); lag jaw %.1f ms, lids %.1f / %.1f ms\n",
+      o.filter.c_str(), o.smoothing, sm.raw_still_jitter, sm.smoothed_still_jitter,
+      sm.still_jitter_ratio, static_cast<long long>(sm.still_samples), sm.jaw_lag_ms,
+      sm.lid_left_lag_ms, sm.lid_right_lag_ms);
+  std::printf("payload          %.3f kbit/s  (%.1f bits/frame, %lld bytes)\n", r.payload_kbps,
+              r.bits_per_frame, static_cast<long long>(r.payload_bytes));
+  if (jitter_floor) {
+    std::printf(
+        "jitter floor     %.3f kbit/s: entropy of the quantised jitter alone "
+        "(sigma %.4g, white)\n",
+        *jitter_floor, o.jitter_sigma);
+  }
+  std::printf("packets          %.2f /s\n", r.packets_per_s);
+  std::printf("wire IPv4        %.3f kbit/s   with --key %.3f kbit/s\n", r.wire_kbps_ipv4,
+              r.sealed_wire_kbps_ipv4);
+  std::printf("wire IPv6        %.3f kbit/s   with --key %.3f kbit/s\n", r.wire_kbps_ipv6,
+              r.sealed_wire_kbps_ipv6);
+  std::printf("keepalives       %.3f kbit/s IPv4, %.3f kbit/s IPv6 (not included above)\n",
+              r.keepalive_kbps_ipv4, r.keepalive_kbps_ipv6);
+  double framing = 0;
+  for (double b : r.framing_bytes_per_packet) framing += b;
+  std::printf("framing          %.2f bytes a packet besides the payload (+28 IPv4/UDP):", framing);
+  for (int i = 0; i < kNumFramingParts; ++i) {
+    std::printf("%s%s %.2f", i % 4 ? ", " : "\n  ", kFramingPartNames[i],
+                r.framing_bytes_per_packet[i]);
+  }
+  std::printf("\n  --key adds %.2f bytes a packet (Sealed envelope, 16-byte tag)\n",
+              r.sealing_bytes_per_packet);
+  std::printf("intra            %lld frames, %.1f %% of the bits\n",
+              static_cast<long long>(r.intra_frames), 100 * r.intra_bit_share);
+  std::printf("error            max %.6f of range (%s), rms %.6f; 1/256 = %.6f\n", r.max_abs_error,
+              std::string(Info(r.max_abs_error_control).name).c_str(), r.rms_error, 1.0 / 256);
+  std::printf("bit-exact        %s\n", r.bit_exact ? "yes" : "NO");
+  if (r.surface_measured) {
+    std::printf("surface error    max %.4f mm (frame %lld), eyelids %.4f mm; bound 0.25 mm\n",
+                r.max_vertex_error_mm, static_cast<long long>(r.max_vertex_error_frame),
+                r.max_lid_error_mm);
+  }
+  std::printf("bits/frame by control:");
+  for (int c = 0; c < kNumControls; ++c) {
+    std::printf("%s%.*s %.2f", c % 4 ? ", " : "\n  ", static_cast<int>(Info(c).name.size()),
+                Info(c).name.data(), r.bits_per_frame_per_control[c]);
+  }
+  std::printf("\n");
+  if (!alt.empty()) {
+    std::printf("alternatives (same quantised values):\n");
+    for (const auto& a : alt) {
+      std::printf("  %-84s %8.3f kbit/s %7.1f bits/frame\n", a.name.c_str(), a.payload_kbps,
+                  a.bits_per_frame);
+    }
+  }
+  if (h264) {
+    std::printf(
+        "H.264            %s: %.1f kbit/s (libx264 crf %d, preset %s); %.0fx the IPv4 wire "
+        "rate\n",
+        h264->video.c_str(), h264->kbps, h264->crf, h264->preset.c_str(),
+        h264->kbps / std::max(r.wire_kbps_ipv4, 1e-9));
+    if (o.synthetic || !o.recording.empty()) {
+      std::printf(
+          "                 (the activation figures are from %s, not from this video: "
+          "video input needs the sender pipeline)\n",
+          input.c_str());
+    }
+  }
+  if (!r.bit_exact) return Internal("decoder output differs from the encoder's reconstruction");
+  if (!o.json.empty()) {
+    MIMIC_RETURN_IF_ERROR(WriteFileAtomic(
+        o.json, BitrateReportToJson(input, config, r, alt, h264, jitter_floor, filter, sm)));
+  }
+  if (!o.plot.empty()) {
+    Series payload{"payload", r.window_time_s, r.window_payload_kbps, std::nullopt};
+    Series wire{"wire IPv4", r.window_time_s, r.window_wire_kbps_ipv4, std::nullopt};
+    ChartOptions options;
+    options.title = "mimic-bitrate: " + input;
+    options.x_label = "time (s)";
+    options.y_label = "kbit/s";
+    options.y_min = 0;
+    MIMIC_RETURN_IF_ERROR(WritePng(o.plot, DrawLineChart({payload, wire}, options)));
+  }
+  return kExitOk;
+}
+
+}  // namespace mimic
