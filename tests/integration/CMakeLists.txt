@@ -2,11 +2,11 @@
 # receiver on their own io threads (label net), through the impairment
 # relay of tests/tools/.
 mimic_add_test(impaired_loopback_test SOURCES impaired_loopback_test.cc
-  LIBS mimic_impair_relay mimic_receiver mimic_sender_pipeline LABELS net)
+  LIBS mimic_impair_relay mimic_receiver mimic_motor_stream LABELS net)
 mimic_add_test(loopback_test SOURCES loopback_test.cc LIBS mimic_impair_relay mimic_receiver
-  mimic_sender_pipeline LABELS net)
+  mimic_motor_stream LABELS net)
 mimic_add_test(receiver_loop_test SOURCES receiver_loop_test.cc LIBS mimic_impair_relay
-  mimic_receiver mimic_sender_pipeline LABELS net)
+  mimic_receiver mimic_motor_stream LABELS net)
 set_tests_properties(impaired_loopback_test loopback_test receiver_loop_test PROPERTIES
   RUN_SERIAL TRUE)
 # Bad input to the programs: one error line and a non-zero exit, never a crash.

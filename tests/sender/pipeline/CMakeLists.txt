@@ -1,2 +1,2 @@
-mimic_add_test(motor_stream_test SOURCES motor_stream_test.cc LIBS mimic_sender_pipeline)
+mimic_add_test(motor_stream_test SOURCES motor_stream_test.cc LIBS mimic_motor_stream)
 mimic_add_test(sender_pipeline_test SOURCES sender_pipeline_test.cc LIBS mimic_sender_pipeline)
