@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <utility>
 
 namespace mimic {
 namespace {
@@ -299,13 +300,13 @@ StatusOr<PerceptualState> Tracker::Process(const Frame& frame) {
 
   const float window = static_cast<float>(face_window_.width);
   std::array<NetworkResult, kNumFaceRegions> results;
-  // Searches region r around `at`; with learning on, view clustering
-  // (paper §3): if no view reaches theta, a new view is cut from this frame
-  // where the region was found in the previous frame, and the search runs
-  // again so the maximal unit (now likely the new view) is selected.
-  // Views are cut only while something face-like is matched at all.
+  // The face region's search also judges the frame: whether the face lies
+  // inside the image, and whether it is face-like enough to cut views
+  // from. Learning then clusters views (view_clustering.h).
   bool face_usable = false;
   bool face_in_image = true;
+  const ViewClustering clustering({options_.theta, options_.max_views,
+                                   options_.accumulate_statistics});
   auto search = [&](int r, const RegionTransform& at, float radius) {
     CorrelationNetwork& net = *networks_[r];
     NetworkResult res = net.Search(pyramid_, at, radius);
@@ -320,16 +321,9 @@ StatusOr<PerceptualState> Tracker::Process(const Frame& frame) {
         inside_scale_ = res.transform.scale;
       }
     }
-    if (options_.learn && face_usable && res.valid && have_last_[r] &&
-        res.best_score < options_.theta && net.num_views() < options_.max_views) {
-      net.AddView(pyramid_, last_[r]);
-      res = net.Search(pyramid_, at, radius);
-    }
-    if (options_.learn && options_.accumulate_statistics && res.valid &&
-        res.best_score >= options_.theta) {
-      net.Accumulate(res.best_view, pyramid_, res.transform);
-    }
-    return res;
+    if (!options_.learn) return res;
+    return clustering.Update(net, pyramid_, at, radius, std::move(res),
+                             have_last_[r] ? &last_[r] : nullptr, face_usable);
   };
   results[kFace] = search(kFace, prior, options_.face_search_radius * window * prior.scale);
   const NetworkResult& face = results[kFace];

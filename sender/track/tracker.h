@@ -24,10 +24,11 @@
 //     (franck.mp4 panned out of the frame: nine such full-face views in 15
 //     frames); comparing with the previous frame's size only is not
 //     enough, as the window then shrinks one step a frame;
-//   - view clustering (when learning, paper §3): for each region, if no
-//     view scores >= theta, a new view is cut from this frame at the place
-//     where the region's best view was found in the previous frame, with
-//     the region's (initial) window size; X then includes it.
+//   - view clustering (when learning, paper §3; ViewClustering,
+//     view_clustering.h): for each region, if no view scores >= theta, a
+//     new view is cut from this frame at the place where the region's best
+//     view was found in the previous frame, with the region's (initial)
+//     window size; X then includes it.
 //
 // Region layout: windows are given in the face's canonical frame as
 // fractions of the face window's width (defaults from the proportions of
@@ -62,6 +63,7 @@
 #include "sender/track/face_locator.h"
 #include "sender/track/perceptual_state.h"
 #include "sender/track/pyramid.h"
+#include "sender/track/view_clustering.h"
 
 namespace mimic {
 
