@@ -1,5 +1,5 @@
 add_library(mimic_face STATIC
-  face_geometry.cc
+  face_geometry.cc face_head.cc face_eyes.cc face_mouth.cc
   muscles.cc
   skin_dynamics.cc
   face_model.cc
