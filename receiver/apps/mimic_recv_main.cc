@@ -88,14 +88,8 @@ StatusOr<int> Run(const Options& o) {
   }
   ro.on_status = [](const std::string& line) { MIMIC_LOG_INFO("%s", line.c_str()); };
   const ExpressionReadout readout;
-  if (o.expressions) {
-    ro.on_frame = [&readout](const RenderedFrame& f, Micros t) {
-      std::printf("%s\n", readout.JsonLine(f.motor, PlayoutStateName(f.state), t / 1e3).c_str());
-      std::fflush(stdout);
-    };
-  }
-  std::signal(SIGINT, OnSignal);
-  std::signal(SIGTERM, OnSignal);
+  if (o.expressions) ro.on_frame = [&](const RenderedFrame& f, Micros t) { readout.Print(f, t); };
+  std::signal(SIGINT, OnSignal), std::signal(SIGTERM, OnSignal);
   Receiver receiver(feed, *sink, clock, ro);
   const StatusOr<ReceiverStats> stats = receiver.Run(g_stop);
   network.reset();  // Bye to the peer

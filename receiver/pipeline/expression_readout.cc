@@ -42,4 +42,9 @@ std::string ExpressionReadout::JsonLine(const MotorVector& y, const char* state,
   return line;
 }
 
+void ExpressionReadout::Print(const RenderedFrame& f, Micros since_start_us) const {
+  std::printf("%s\n", JsonLine(f.motor, PlayoutStateName(f.state), since_start_us / 1e3).c_str());
+  std::fflush(stdout);
+}
+
 }  // namespace mimic

@@ -14,6 +14,7 @@
 
 #include "common/face/expressions.h"
 #include "common/motor/motor_set.h"
+#include "receiver/playout/playout.h"
 
 namespace mimic {
 
@@ -31,6 +32,9 @@ class ExpressionReadout {
   // Read(y) as one JSON line (no newline), as mimic-recv --expressions
   // prints it: {"t_ms": …, "expression": …, "confidence": …, "state": …}.
   std::string JsonLine(const MotorVector& y, const char* state, double t_ms) const;
+  // Prints JsonLine of `frame` at `since_start_us` on stdout and flushes:
+  // ReceiverOptions::on_frame for mimic-recv --expressions.
+  void Print(const RenderedFrame& frame, Micros since_start_us) const;
 
  private:
   std::vector<Expression> expressions_;
