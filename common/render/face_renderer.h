@@ -71,6 +71,8 @@ class FaceRenderer {
   // Window mode: shows the last frame and processes window events.
   // Headless: processes events only.
   void Present();
+  // Window mode: sets the window's title (headless: nothing).
+  void SetTitle(const std::string& title) { context_->SetTitle(title); }
   // Window mode: the user closed the window (or pressed Esc/Q).
   bool ShouldClose() const;
 

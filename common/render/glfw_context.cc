@@ -108,6 +108,10 @@ void GlfwContext::MakeCurrent() {
   if (glfwGetCurrentContext() != window_) glfwMakeContextCurrent(window_);
 }
 
+void GlfwContext::SetTitle(const std::string& title) {
+  if (mode_ == DisplayMode::kWindow) glfwSetWindowTitle(window_, title.c_str());
+}
+
 void GlfwContext::SwapBuffers() {
   if (mode_ == DisplayMode::kWindow) glfwSwapBuffers(window_);
 }

@@ -46,6 +46,8 @@ class GlfwContext {
   void MakeCurrent();
   // Window mode: shows the back buffer. Headless: does nothing.
   void SwapBuffers();
+  // The window's title (headless: nothing to show).
+  void SetTitle(const std::string& title);
   // Processes window events (close button, resize, keys).
   void PollEvents();
   // True once the user asked to close the window (or pressed Escape / Q).

@@ -21,6 +21,7 @@ StatusOr<std::unique_ptr<RendererSink>> RendererSink::Create(const RendererSinkO
   if (!o.frames_dir.empty()) MIMIC_RETURN_IF_ERROR(MakeDirs(o.frames_dir));
   s->frames_dir_ = o.frames_dir;
   s->video_fps_ = o.video_fps;
+  s->title_ = o.render.title;
   MIMIC_ASSIGN_OR_RETURN(s->renderer_, FaceRenderer::Create(o.render));
   // The video's time axis is the render clock: a slot rendering missed
   // repeats the frame before it, so the file lasts as long as the face was
@@ -50,6 +51,10 @@ Status RendererSink::Show(const FaceFrame& frame) {
       MIMIC_RETURN_IF_ERROR(WritePng(frames_dir_ + name, image));
     }
     ++written_;
+  }
+  if (frame.call_state != shown_state_) {
+    shown_state_ = frame.call_state;
+    renderer_->SetTitle(title_ + (shown_state_.empty() ? "" : " — " + shown_state_));
   }
   renderer_->Present();
   if (quality_) {

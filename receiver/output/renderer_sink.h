@@ -5,6 +5,9 @@
 // played frame, so they line up with the sender's input instead of opening
 // with seconds of waiting.
 //
+// The window's title carries the call's state (FaceFrame::call_state):
+// "Mimic — far face — connected: bob (10.0.0.2:40000)".
+//
 // Adaptive quality (`adapt`, on in mimic-recv by default): when nothing
 // reads frames back (no video, no PNGs, which need the configured size),
 // each Show's wall time against the render clock's period (1 / video_fps)
@@ -57,6 +60,7 @@ class RendererSink final : public FrameSink {
   std::string frames_dir_;
   double video_fps_ = 30.0;
   std::unique_ptr<RenderQuality> quality_;
+  std::string title_, shown_state_;  // the window's title: the call's state
   bool started_ = false;
   int64_t written_ = 0;
 };

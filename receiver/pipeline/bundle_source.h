@@ -28,6 +28,9 @@ class BundleSource {
   // No more frames will come (a replay ended; the peer said Bye and the
   // source was asked to stop then).
   virtual bool Finished() const = 0;
+  // The call's state in words for the user (frame_sink.h, FaceFrame); ""
+  // when the source is not a call. Safe from the render loop's thread.
+  virtual std::string call_state() const { return ""; }
   // Why a Finished() source ended in failure (the run then fails with it);
   // OK when it ended as it should.
   virtual Status failure() const { return Status::Ok(); }

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 
 #include "common/base/clock.h"
 #include "common/base/status.h"
@@ -24,6 +25,10 @@ struct FaceFrame {
   const MotorVector& motor;
   PlayoutState state = PlayoutState::kIdle;
   Micros slot_us = 0;
+  // A call's state in words ("waiting for the peer on 0.0.0.0:5004",
+  // "connected: bob (10.0.0.2:40000)", "peer lost: bob", ...;
+  // BundleSource::call_state), "" for a replay.
+  std::string call_state;
 };
 
 class FrameSink {

@@ -45,6 +45,7 @@ StatusOr<std::unique_ptr<NetworkSource>> NetworkSource::Create(
   p->link_->set_event_handler([p](const SessionEvent& e, Micros t) {
     p->pipeline_.OnSessionEvent(e, t);
     if (e.kind == SessionEventKind::kClosedByPeer) p->peer_left_ = true;
+    p->OnCallEvent(e);
     if (e.kind == SessionEventKind::kKeyMismatch && !p->key_mismatch_) {
       p->key_mismatch_line_ = EventLine(e);
       p->key_mismatch_ = true;
@@ -57,8 +58,12 @@ StatusOr<std::unique_ptr<NetworkSource>> NetworkSource::Create(
     if (p->on_event_) p->on_event_(e);
   });
   p->link_->Start();
-  MIMIC_LOG_INFO("listening on %s%s", p->link_->snapshot().local.ToString().c_str(),
-                 sealed ? " (authenticated, encrypted)" : "");
+  const std::string local = p->link_->snapshot().local.ToString();
+  MIMIC_LOG_INFO("listening on %s%s", local.c_str(), sealed ? " (authenticated, encrypted)" : "");
+  {
+    std::lock_guard<std::mutex> lock(p->state_mu_);
+    p->call_state_ = "waiting for the peer on " + local;
+  }
   return s;
 }
 
@@ -89,6 +94,32 @@ void NetworkSource::WaitForData(Micros deadline, const Clock& clock) {
   arrived_ = false;
 }
 
+void NetworkSource::OnCallEvent(const SessionEvent& e) {
+  const std::string who = peer_name_.empty() ? e.peer.ToString() : peer_name_;
+  std::string state;
+  switch (e.kind) {
+    case SessionEventKind::kConnected:
+    case SessionEventKind::kPeerRestarted:
+      if (!e.detail.empty() && e.kind == SessionEventKind::kConnected) peer_name_ = e.detail;
+      state = "connected: " + (peer_name_.empty() ? e.peer.ToString()
+                                                  : peer_name_ + " (" + e.peer.ToString() + ")");
+      break;
+    case SessionEventKind::kPeerLost: state = "peer lost: " + who + "; waiting for them"; break;
+    case SessionEventKind::kClosedByPeer: state = "closed by " + who; break;
+    case SessionEventKind::kKeyMismatch:
+      state = "key mismatch: " + e.peer.ToString() + "'s passphrase differs from ours";
+      break;
+    default: return;  // refused Hellos and other senders leave the state as it is
+  }
+  std::lock_guard<std::mutex> lock(state_mu_);
+  call_state_ = state;
+}
+
+std::string NetworkSource::call_state() const {
+  std::lock_guard<std::mutex> lock(state_mu_);
+  return call_state_;
+}
+
 Status NetworkSource::failure() const {
   if (finish_on_bye_ && key_mismatch_ && !peer_left_) return Unavailable(key_mismatch_line_);
   return Status::Ok();
@@ -99,11 +130,8 @@ Counters NetworkSource::counters() const {
 }
 
 std::string NetworkSource::StatusLine() const {
-  const auto snap = link_->snapshot();
-  const bool open = snap.state == ReceiverSession::State::kOpen;
   char line[512];
-  std::snprintf(line, sizeof(line), "%s peer %s | %s | playout delay %.0f ms",
-                open ? "connected to" : "waiting;", open ? snap.peer.ToString().c_str() : "-",
+  std::snprintf(line, sizeof(line), "%s | %s | playout delay %.0f ms", call_state().c_str(),
                 counters().Summary().c_str(), pipeline_.playout_delay_us() / 1000.0);
   return line;
 }

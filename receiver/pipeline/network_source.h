@@ -66,6 +66,7 @@ class NetworkSource final : public BundleSource {
   RenderedFrame Render(Micros now) override;
   bool Finished() const override { return finish_on_bye_ && (peer_left_ || key_mismatch_); }
   Status failure() const override;
+  std::string call_state() const override;
   // Render on arrival: the io thread's bundle handler wakes the waiter.
   void WaitForData(Micros deadline, const Clock& clock) override;
   Counters counters() const override;
@@ -84,6 +85,7 @@ class NetworkSource final : public BundleSource {
  private:
   NetworkSource(std::unique_ptr<BundleDecoder> decoder, const NetworkSourceOptions& options);
   void OnBundle(EncodedBundle&& bundle, Micros arrival);
+  void OnCallEvent(const SessionEvent& event);  // io thread
 
   PlayoutPipeline pipeline_;
   std::unique_ptr<ReceiverLink> link_;
@@ -92,6 +94,9 @@ class NetworkSource final : public BundleSource {
   std::atomic<bool> peer_left_{false};
   std::atomic<bool> key_mismatch_{false};
   std::string key_mismatch_line_;  // written before key_mismatch_ is set
+  mutable std::mutex state_mu_;
+  std::string call_state_;  // guarded by state_mu_
+  std::string peer_name_;   // io thread only
   mutable std::mutex wake_mu_;  // guards the five below
   std::condition_variable wake_;
   bool arrived_ = false;

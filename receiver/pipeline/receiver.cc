@@ -156,7 +156,8 @@ struct Receiver::Impl {
         const double span = static_cast<double>(frame.frame_b) - frame.frame_a;
         video_start_frame = frame.frame_a + double{frame.alpha} * span;
       }
-      MIMIC_RETURN_IF_ERROR(sink.Show({face.mesh(), frame.motor, frame.state, tick.slot_us}));
+      MIMIC_RETURN_IF_ERROR(
+          sink.Show({face.mesh(), frame.motor, frame.state, tick.slot_us, source.call_state()}));
       const Micros shown = clock.NowMicros();
       motion.Add(frame, shown);
       // One sample per capture time shown: every render in smooth playout

@@ -49,8 +49,19 @@ std::string Sender::StatusLine(const SenderFrameReport& report, Micros now) {
   std::string net = "not streaming";
   if (link_) {
     const auto snap = link_->snapshot();
-    net = std::string(snap.state == SenderSession::State::kOpen ? "connected" : "connecting") +
-          ", " + snap.counters.Summary();
+    // What the receiver reported (its keepalives), not this side's own
+    // playout counters, which a sender never fills.
+    const auto& peer = snap.peer_report;
+    char counts[200];
+    std::snprintf(counts, sizeof counts,
+                  "peer got %llu frames, lost %llu, late %llu | rejected here %llu",
+                  static_cast<unsigned long long>(peer.frames_received()),
+                  static_cast<unsigned long long>(peer.frames_lost()),
+                  static_cast<unsigned long long>(peer.frames_late()),
+                  static_cast<unsigned long long>(snap.counters.rejected_total()));
+    net = snap.state == SenderSession::State::kOpen
+              ? "connected to " + snap.receiver.ToString() + " | " + counts
+              : "connecting to " + snap.receiver.ToString();
   }
   char line[512];
   std::snprintf(line, sizeof line,

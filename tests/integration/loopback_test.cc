@@ -125,6 +125,20 @@ TEST(LoopbackTest, PeerLossEasesTheFaceToNeutral) {
   EXPECT_LT(MaxDeviationFromNeutral(**rx, 100ms), 1e-6f);
 }
 
+// What the far-face window's title and the status lines say (issue 18:
+// the window showed the same face whether a peer was there or not).
+TEST(LoopbackTest, TheCallStateSaysWaitingThenConnectedThenPeerLost) {
+  auto rx = ReceiverNode::Start("127.0.0.1", 0);
+  ASSERT_TRUE(rx.ok());
+  auto state = [&] { return (*rx)->source->call_state(); };
+  EXPECT_EQ(state().rfind("waiting for the peer on 127.0.0.1:", 0), 0u) << state();
+  auto tx = SenderNode::Start((*rx)->address());
+  ASSERT_TRUE(tx.ok());
+  EXPECT_TRUE(WaitFor([&] { return state().rfind("connected: ", 0) == 0; }, 3s)) << state();
+  tx->reset();
+  EXPECT_TRUE(WaitFor([&] { return state().rfind("peer lost: ", 0) == 0; }, 5s)) << state();
+}
+
 TEST(LoopbackTest, Ipv6LoopbackWorks) {
   auto rx = ReceiverNode::Start("::1", 0);
   if (!rx.ok()) GTEST_SKIP() << "::1 unavailable: " << rx.status().ToString();
