@@ -58,7 +58,10 @@ for t in "${targets[@]}"; do
     grep -E 'ERROR|SUMMARY|runtime error' "$log" | head -20 >&2 || true
     summary+=("$t FAILED (exit $rc) after $execs execs")
   else
-    summary+=("$t ok: $execs execs in ${seconds} s")
+    # Where coverage last grew (libFuzzer's "#N NEW cov: C" lines): a
+    # target whose coverage stops growing early gains little from more time.
+    last_new=$(grep -E '^#[0-9]+[[:space:]]+NEW' "$log" | tail -1 | sed -E 's/^#([0-9]+).* cov: ([0-9]+).*/\1 \2/')
+    summary+=("$t ok: $execs execs in ${seconds} s; coverage last grew at exec ${last_new% *} (cov ${last_new#* })")
   fi
 done
 echo "== fuzz summary"
