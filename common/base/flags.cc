@@ -1,5 +1,6 @@
 #include "common/base/flags.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstdlib>
@@ -194,6 +195,10 @@ Status Flags::Parse(int argc, const char* const* argv) {
       help_requested_ = true;
       return Status::Ok();
     }
+    if (arg == "--version") {
+      version_requested_ = true;
+      return Status::Ok();
+    }
     if (arg == "--") break;
     if (arg == "--config" && i + 1 < argc) {
       config = argv[++i];
@@ -229,6 +234,10 @@ Status Flags::ParseArgs(int argc, const char* const* argv) {
     const std::string arg = argv[i];
     if (arg == "--help" || arg == "-h") {
       help_requested_ = true;
+      return Status::Ok();
+    }
+    if (arg == "--version") {
+      version_requested_ = true;
       return Status::Ok();
     }
     if (arg.rfind("--", 0) != 0 || arg == "--") {
@@ -278,16 +287,40 @@ Status Flags::ParseArgs(int argc, const char* const* argv) {
 std::string Flags::Usage() const {
   std::ostringstream out;
   out << "Usage: " << program_ << " " << usage_ << "\n\n" << summary_ << "\n\nOptions:\n";
-  for (const auto& f : flags_) {
+  // One column for every help text: as wide as the longest flag up to
+  // kMaxLeft; a longer flag puts its text on the next line, in the column.
+  constexpr size_t kMaxLeft = 34;
+  auto left_of = [](const Flag& f) {
     std::string left = "  --" + f.name;
     if (f.is_bool) left += ", --no-" + f.name;
     if (!f.value_name.empty()) left += " " + f.value_name;
-    out << left;
-    out << std::string(left.size() < 30 ? 30 - left.size() : 1, ' ') << f.help;
-    if (!f.default_text.empty()) out << " [default: " << f.default_text << "]";
-    out << "\n";
+    return left;
+  };
+  size_t column = std::string("  --version").size();
+  for (const auto& f : flags_) {
+    const size_t n = left_of(f).size();
+    if (n <= kMaxLeft) column = std::max(column, n);
   }
-  out << "  --help" << std::string(24, ' ') << "show this help and exit\n";
+  column += 2;
+  auto row = [&](const std::string& left, const std::string& text) {
+    out << left;
+    if (left.size() + 1 > column) {
+      out << "\n" << std::string(column, ' ');
+    } else {
+      out << std::string(column - left.size(), ' ');
+    }
+    out << text << "\n";
+  };
+  for (const auto& f : flags_) {
+    std::string text = f.help;
+    // A default of -1 or "" means "not set": say nothing rather than show it.
+    if (!f.default_text.empty() && f.default_text != "-1") {
+      text += " [default: " + f.default_text + "]";
+    }
+    row(left_of(f), text);
+  }
+  row("  --help", "show this help and exit");
+  row("  --version", "show the version and exit");
   out << "\nExit codes: 0 success, 1 runtime failure, 2 usage error, 130 interrupted.\n";
   return out.str();
 }
@@ -302,6 +335,10 @@ int RunMain(Flags& flags, int argc, const char* const* argv,
   }
   if (flags.help_requested()) {
     std::fputs(flags.Usage().c_str(), stdout);
+    return kExitOk;
+  }
+  if (flags.version_requested()) {
+    std::printf("%s %s\n", Basename(flags.program()).c_str(), MIMIC_VERSION);
     return kExitOk;
   }
   try {

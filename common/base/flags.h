@@ -66,6 +66,9 @@ class Flags {
   // config file. Applies --log-level.
   Status Parse(int argc, const char* const* argv);
   bool help_requested() const { return help_requested_; }
+  // --version (like --help: nothing else is parsed; RunMain prints
+  // "PROGRAM VERSION" and exits 0).
+  bool version_requested() const { return version_requested_; }
   // After Parse: whether the command line or the config file set the flag
   // `name` (a flag left at its default was not given). `name` must be a
   // flag of this object.
@@ -104,6 +107,7 @@ class Flags {
   std::vector<std::string>* positional_ = nullptr;
   std::string positional_name_;
   bool help_requested_ = false;
+  bool version_requested_ = false;
   std::string config_flag_;
   std::string config_path_;
   std::string log_level_;  // "" = not given (MIMIC_LOG or info)

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# For every executable in the bin directory: `--help` prints a usage line and
+# For every executable in the bin directory: `--version` prints NAME X.Y.Z;
+# the --help columns line up; `--help` prints a usage line and
 # exits 0; an unknown flag prints exactly one line on stderr that names the
 # program and exits 2; so does a saved-settings file with a bad line, read
 # from the default place (~/.config/mimic/PROGRAM.conf, here under a scratch
@@ -21,6 +22,19 @@ for exe in "$bin_dir"/*; do
   out=$(timeout 20 "$exe" --help 2>/dev/null); rc=$?
   if [ $rc -ne 0 ] || ! grep -q "^Usage: $name" <<<"$out"; then
     echo "FAIL $name --help: exit $rc, output did not start with 'Usage: $name'"
+    failures=$((failures + 1))
+  fi
+  out=$(timeout 20 "$exe" --version 2>/dev/null); rc=$?
+  if [ $rc -ne 0 ] || ! grep -Eq "^$name [0-9]+\.[0-9]+\.[0-9]+$" <<<"$out"; then
+    echo "FAIL $name --version: exit $rc, printed '$out', not '$name X.Y.Z'"
+    failures=$((failures + 1))
+  fi
+  # Help columns line up: every option's text starts in one column.
+  cols=$(timeout 20 "$exe" --help 2>/dev/null | sed -n '/^Options:/,/^$/p' | grep '^  -' |
+         awk '{ match($0, /^  [^ ]+(, [^ ]+)?( [A-Z][A-Z0-9:\[\]x|.]*)?  +/); if (RLENGTH > 0) print RLENGTH }' |
+         sort -u | wc -l)
+  if [ "$cols" -gt 1 ]; then
+    echo "FAIL $name --help: option texts start in $cols different columns"
     failures=$((failures + 1))
   fi
   err=$(timeout 20 "$exe" --definitely-not-a-flag 2>&1 >/dev/null); rc=$?
