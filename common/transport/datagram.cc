@@ -41,10 +41,17 @@ bool IsHandshake(const wire::Datagram& d) {
   return d.has_hello() || d.has_accept() || d.has_reject() || d.has_challenge();
 }
 
-std::optional<R> ValidateFrames(const wire::FramePacket& f) {
+std::optional<R> ValidateFrames(const wire::FramePacket& f, bool redundant = false) {
   if (f.payload().size() > kMaxPayloadBytes) return R::kOversized;
   if (f.frame_count() > kMaxFramesPerPacket) return R::kOversized;
-  if (f.session_id() == 0 || f.frame_count() == 0 || f.payload().empty()) return R::kMalformed;
+  if (f.redundant_size() > (redundant ? 0 : kMaxRedundantBundles)) return R::kMalformed;
+  if ((redundant ? f.session_id() != 0 : f.session_id() == 0) || f.frame_count() == 0 ||
+      f.payload().empty()) {
+    return R::kMalformed;
+  }
+  for (const wire::FramePacket& r : f.redundant()) {
+    if (auto why = ValidateFrames(r, true)) return why;
+  }
   // 0 = absent: the session's nominal interval (checked with the Hello).
   if (f.frame_interval_us() != 0 && (f.frame_interval_us() < kMinFrameIntervalUs ||
                                      f.frame_interval_us() > kMaxFrameIntervalUs)) {

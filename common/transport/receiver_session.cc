@@ -249,7 +249,13 @@ void ReceiverSession::OnDatagram(const PeerAddress& from, std::string_view bytes
   counters_.payload_bytes_received += m.frames().payload().size();
   // A bundle that leaves its interval out (wire v2) is spaced at the rate
   // the Hello announced; that rate was validated, so the interval is in range.
-  bundles->push_back(BundleFromPacket(m.frames(), NominalFrameIntervalUs(peer_frame_rate_)));
+  // Redundant copies of earlier bundles first, oldest first, so that one
+  // filling a hole is in the jitter buffer before the bundle after it.
+  const uint32_t nominal = NominalFrameIntervalUs(peer_frame_rate_);
+  for (const wire::FramePacket& r : m.frames().redundant()) {
+    bundles->push_back(BundleFromPacket(r, nominal));
+  }
+  bundles->push_back(BundleFromPacket(m.frames(), nominal));
 }
 
 void ReceiverSession::OnTimer(Micros now, Outbox* out) {
@@ -271,6 +277,7 @@ void ReceiverSession::OnTimer(Micros now, Outbox* out) {
     k->set_frames_lost(playout_.frames_lost);
     k->set_frames_late(playout_.frames_late);
     k->set_frames_duplicate(playout_.frames_duplicate);
+    k->set_frames_undecodable(playout_.frames_undecodable);
     k->set_packets_rejected(counters_.rejected_total());
     SendSessionMessage(d, out);
     next_keepalive_ = now + config_.keepalive_interval_us;

@@ -118,6 +118,10 @@ void SenderSession::OnDatagram(const PeerAddress& from, std::string_view bytes, 
       intra_sent_ = false;
       rx_window_.Reset();
       peer_report_.Clear();
+      have_report_ = false;
+      loss_ = 0;
+      redundancy_ = 0;
+      recent_.clear();
       rtt_us_ = -1;
       last_heard_ = now;
       next_keepalive_ = now;  // an immediate keepalive tells the receiver we heard
@@ -186,6 +190,7 @@ void SenderSession::OnDatagram(const PeerAddress& from, std::string_view bytes, 
         Rehello(now, out);
         return;
       }
+      OnReport(m.keepalive(), now);
       peer_report_ = m.keepalive();
       peer_send_time_ = m.keepalive().send_time_us();
       const uint64_t echo = m.keepalive().echo_time_us();
@@ -239,15 +244,61 @@ Micros SenderSession::next_deadline() const {
   return INT64_MAX;
 }
 
+void SenderSession::OnReport(const wire::Keepalive& k, Micros now) {
+  // Counters only grow within a session; a report that goes back is stale
+  // (reordered) and says nothing new.
+  const wire::Keepalive& p = peer_report_;
+  if (have_report_ && k.frames_received() >= p.frames_received() &&
+      k.frames_lost() >= p.frames_lost() && k.frames_late() >= p.frames_late() &&
+      k.frames_undecodable() >= p.frames_undecodable()) {
+    const double received = static_cast<double>(k.frames_received() - p.frames_received());
+    const double missed = static_cast<double>((k.frames_lost() - p.frames_lost()) +
+                                              (k.frames_late() - p.frames_late()));
+    const uint64_t undecodable = k.frames_undecodable() - p.frames_undecodable();
+    if (received + missed > 0) {
+      const double f = missed / (received + missed);
+      loss_ += 0.5 * (f - loss_);
+      if (missed > 0) last_loss_us_ = now;
+    }
+    // A refresh request: the receiver is stuck until an intra frame.
+    if (undecodable > 0) ++generation_, last_loss_us_ = now;
+  }
+  have_report_ = true;
+  if (now - last_loss_us_ > kProtectionHoldUs) loss_ = 0;
+  const int wanted = loss_ >= 0.15 ? 3 : loss_ >= 0.05 ? 2 : loss_ > 0.002 ? 1 : 0;
+  // Up at once, down only after the hold: loss comes in bursts.
+  if (wanted > redundancy_ || now - last_loss_us_ > kProtectionHoldUs) redundancy_ = wanted;
+}
+
 bool SenderSession::SendBundle(const EncodedBundle& bundle, Micros now, Outbox* out) {
   if (state_ != State::kOpen) return false;
   if (!ValidateBundle(bundle).ok()) return false;
   if (!intra_sent_ && !bundle.starts_with_intra) return false;
   intra_sent_ = true;
-  wire::Datagram d =
-      FramePacketDatagram(bundle, session_id_, NominalFrameIntervalUs(config_.frame_rate_millihz));
+  const uint32_t nominal = NominalFrameIntervalUs(config_.frame_rate_millihz);
+  wire::Datagram d = FramePacketDatagram(bundle, session_id_, nominal);
+  // Redundancy: the bundles before this one, oldest first, as many as fit.
+  const int n = std::min<int>(redundancy_, static_cast<int>(recent_.size()));
+  for (int i = static_cast<int>(recent_.size()) - n; i < static_cast<int>(recent_.size()); ++i) {
+    wire::FramePacket* r = d.mutable_frames()->add_redundant();
+    FillPacketFromBundle(recent_[i], r, nominal);
+  }
+  // Sealing adds up to ~60 bytes; leave the copies out rather than exceed.
+  while (d.frames().redundant_size() > 0 && d.ByteSizeLong() + 64 > kMaxDatagramBytes) {
+    d.mutable_frames()->mutable_redundant()->DeleteSubrange(0, 1);
+  }
   SendSessionMessage(d, out);
   last_sent_ = now;
+  recent_.push_back(bundle);
+  while (recent_.size() > static_cast<size_t>(kMaxRedundantBundles)) recent_.pop_front();
+  // While protecting, intra frames often enough that a frame lost in every
+  // copy costs a few frames, not an intra period.
+  frames_since_intra_ = bundle.starts_with_intra ? bundle.frame_count
+                                                 : frames_since_intra_ + bundle.frame_count;
+  if (redundancy_ > 0 && frames_since_intra_ >= kProtectedIntraFrames) {
+    ++generation_;
+    frames_since_intra_ = 0;
+  }
   return true;
 }
 

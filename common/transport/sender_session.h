@@ -15,6 +15,20 @@
 //          (key_mismatches), a kKeyMismatch event once per hello cycle,
 //          and still retrying: giving up is the app's decision
 //
+// Loss protection, adaptive (docs/wire-format.md, "Loss protection"): each
+// receiver Keepalive reports its playout counters; from the frames lost,
+// late and undecodable since the last one the session keeps a loss
+// estimate and protects in proportion, and not at all without loss:
+//   redundancy  each FramePacket also carries the 1-3 bundles sent before
+//               it (FramePacket.redundant), so a frame is gone only if
+//               every packet carrying it is;
+//   intra       while protecting, an intra frame at least every
+//               kProtectedIntraFrames frames, and on any report of
+//               undecodable frames, at once (a refresh request): both by
+//               bumping session_generation(), on which the encoder starts
+//               its next bundle with an intra frame.
+// Protection holds for kProtectionHoldUs after the last loss reported.
+//
 // Only datagrams from the configured receiver address count; the rest are
 // dropped and counted (Counters::rejected by RejectReason).
 //
@@ -23,6 +37,7 @@
 
 #include <array>
 #include <cstdint>
+#include <deque>
 #include <random>
 #include <string>
 #include <string_view>
@@ -59,9 +74,16 @@ class SenderSession {
 
   State state() const { return state_; }
   uint64_t session_id() const { return session_id_; }
-  // Incremented each time a session opens: the encoder should start the
-  // next bundle with an intra frame when this changes.
+  // Incremented each time a session opens, and when the loss protection
+  // asks for an intra frame: the encoder should start the next bundle with
+  // an intra frame when this changes.
   uint64_t session_generation() const { return generation_; }
+  // Loss protection: earlier bundles repeated in each packet (0 = none),
+  // and the loss fraction the receiver reported (smoothed).
+  int redundancy() const { return redundancy_; }
+  double reported_loss() const { return loss_; }
+  static constexpr int kProtectedIntraFrames = 4;
+  static constexpr Micros kProtectionHoldUs = 10'000'000;
   const PeerAddress& receiver() const { return receiver_; }
   const Counters& counters() const { return counters_; }
   // The receiver's last Keepalive (its counters), if any this session.
@@ -77,6 +99,7 @@ class SenderSession {
   void Rehello(Micros now, Outbox* out);  // new nonce, back-off reset
   void Emit(SessionEventKind kind, std::string detail);
   void SendSessionMessage(wire::Datagram& d, Outbox* out);
+  void OnReport(const wire::Keepalive& report, Micros now);
   const SessionKey* key() const { return config_.key ? &*config_.key : nullptr; }
 
   SessionConfig config_;
@@ -104,6 +127,12 @@ class SenderSession {
   Micros rtt_us_ = -1;
   ReplayWindow rx_window_;
   wire::Keepalive peer_report_;
+  bool have_report_ = false;
+  double loss_ = 0;
+  int redundancy_ = 0;
+  Micros last_loss_us_ = 0;
+  int64_t frames_since_intra_ = 0;
+  std::deque<EncodedBundle> recent_;  // the last bundles sent, for redundancy
   Counters counters_;
   std::vector<SessionEvent> events_;
 };

@@ -34,6 +34,8 @@ inline constexpr uint32_t kMaxFrameRateMilliHz = 1000000;
 // Times on the wire are monotonic microseconds; anything above 2^62 (about
 // 146 000 years of uptime) is corrupt and would overflow arithmetic later.
 inline constexpr uint64_t kMaxWireTimeUs = uint64_t{1} << 62;
+// Earlier bundles a FramePacket may repeat (FramePacket.redundant).
+inline constexpr int kMaxRedundantBundles = 3;
 // A Challenge cookie (Hello.cookie, Challenge.cookie): 128-bit keyed BLAKE2b.
 inline constexpr size_t kCookieBytes = 16;
 // Poly1305 tag appended to every sealed plaintext.

@@ -85,6 +85,8 @@ void ImpairmentRelay::Forward(std::string bytes, const udp::endpoint& to, bool t
     std::lock_guard<std::mutex> lock(mu_);
     imp = imp_;
     if (to_receiver) {
+      ++stats_.to_receiver_datagrams;
+      stats_.to_receiver_bytes += bytes.size();
       recent_.push_back(bytes);
       while (recent_.size() > 64) recent_.pop_front();
     }

@@ -46,6 +46,9 @@ struct RelayStats {
   uint64_t dropped = 0;
   uint64_t duplicated = 0;
   uint64_t reordered = 0;  // sender→receiver datagrams delivered after a later one
+  // What the sender offered, before any damage: its wire rate.
+  uint64_t to_receiver_datagrams = 0;
+  uint64_t to_receiver_bytes = 0;  // UDP payloads
 };
 
 class ImpairmentRelay {

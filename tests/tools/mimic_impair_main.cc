@@ -135,14 +135,17 @@ int main(int argc, char** argv) {
     relay.reset();  // closes the socket
     print(final_stats);
     if (!stats_json.empty()) {
-      char json[256];
+      char json[384];
       std::snprintf(json, sizeof(json),
                     "{\"forwarded\": %llu, \"dropped\": %llu, \"duplicated\": %llu, "
-                    "\"reordered\": %llu}\n",
+                    "\"reordered\": %llu, \"to_receiver_datagrams\": %llu, "
+                    "\"to_receiver_bytes\": %llu}\n",
                     static_cast<unsigned long long>(final_stats.forwarded),
                     static_cast<unsigned long long>(final_stats.dropped),
                     static_cast<unsigned long long>(final_stats.duplicated),
-                    static_cast<unsigned long long>(final_stats.reordered));
+                    static_cast<unsigned long long>(final_stats.reordered),
+                    static_cast<unsigned long long>(final_stats.to_receiver_datagrams),
+                    static_cast<unsigned long long>(final_stats.to_receiver_bytes));
       if (Status s = WriteFileAtomic(stats_json, json); !s.ok()) return s;
     }
     return interrupted ? kExitInterrupted : kExitOk;

@@ -349,6 +349,70 @@ TEST(SessionTest, ACookieExpiresAfterTwoEpochs) {
   ASSERT_EQ(late.size(), 1u);  // challenged afresh
 }
 
+// A receiver Keepalive with these playout counters, as the session sends it.
+std::string Report(uint64_t sid, uint64_t received, uint64_t lost, uint64_t undecodable,
+                   uint64_t seq) {
+  (void)seq;
+  wire::Datagram d;
+  auto* k = d.mutable_keepalive();
+  k->set_session_id(sid);
+  k->set_frames_received(received);
+  k->set_frames_lost(lost);
+  k->set_frames_undecodable(undecodable);
+  return d.SerializeAsString();
+}
+
+// Issue 16: without loss the stream carries no protection; when the
+// receiver reports loss, each packet repeats the bundles before it (the
+// receiver gets every frame of a lost packet from the next one) and intra
+// frames come often; undecodable frames ask for an intra frame at once.
+TEST(SessionTest, LossReportsTurnOnRedundancyAndIntraRequestsAndNoLossCostsNothing) {
+  Pair p;
+  p.sender.Start(p.now, &p.to_receiver);
+  p.Pump();
+  ASSERT_EQ(p.sender.state(), SenderSession::State::kOpen);
+  const uint64_t sid = p.sender.session_id();
+  Outbox out;
+  auto send = [&](uint32_t first, bool intra) {
+    EncodedBundle b = Bundle(first);
+    b.frame_count = 1;
+    b.starts_with_intra = intra;
+    out.clear();
+    EXPECT_TRUE(p.sender.SendBundle(b, p.now, &out));
+    DecodedDatagram dd;
+    EXPECT_FALSE(DecodeDatagram(out.at(0).bytes, nullptr, Direction::kSenderToReceiver, &dd));
+    return dd.message.frames().redundant_size();
+  };
+  uint64_t received = 0;
+  for (uint32_t f = 0; f < 30; ++f) {
+    EXPECT_EQ(send(f, f == 0), 0) << "no loss, no copies";
+    if (f % 10 == 9) {
+      received += 10;
+      p.sender.OnDatagram(Pair::kReceiverAddr, Report(sid, received, 0, 0, f), p.now, &out);
+    }
+  }
+  EXPECT_EQ(p.sender.redundancy(), 0);
+  const uint64_t gen = p.sender.session_generation();
+  // 30 % of the next frames lost.
+  received += 7;
+  p.sender.OnDatagram(Pair::kReceiverAddr, Report(sid, received, 3, 0, 40), p.now, &out);
+  EXPECT_GE(p.sender.redundancy(), 2);
+  EXPECT_EQ(send(30, false), p.sender.redundancy());
+  // Undecodable frames: a refresh request.
+  p.sender.OnDatagram(Pair::kReceiverAddr, Report(sid, received + 5, 4, 3, 41), p.now, &out);
+  EXPECT_GT(p.sender.session_generation(), gen);
+  // And copies reach the receiver's playout as bundles of their own.
+  p.bundles.clear();
+  p.to_receiver.clear();
+  ASSERT_TRUE(p.sender.SendBundle(Bundle(40), p.now, &p.to_receiver));
+  p.Pump();
+  EXPECT_GE(p.bundles.size(), 2u);
+  // Ten quiet seconds later the protection is off again.
+  p.now += SenderSession::kProtectionHoldUs + 1;
+  p.sender.OnDatagram(Pair::kReceiverAddr, Report(sid, received + 50, 4, 3, 42), p.now, &out);
+  EXPECT_EQ(p.sender.redundancy(), 0);
+}
+
 class KeyedSessionTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
