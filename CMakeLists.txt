@@ -89,12 +89,43 @@ if(MIMIC_BUILD_TESTS)
 endif()
 
 # Packaging: `cpack -G DEB` in the build directory makes mimic_<version>_amd64.deb
-# with every program in build/bin and the receiver's systemd unit.
-install(DIRECTORY ${CMAKE_BINARY_DIR}/bin/ DESTINATION bin USE_SOURCE_PERMISSIONS)
+# with the programs below (built by this tree, not whatever is in build/bin),
+# their man pages (help2man from --help and --version), the receiver's
+# systemd unit, the README and docs with their pictures, and the copyright.
+set(MIMIC_PROGRAMS mimic-call mimic-send mimic-recv mimic-blendshapes mimic-calibrate
+  mimic-bitrate mimic-figure2 mimic-track mimic-frames mimic-face mimic-observe
+  mimic-fidelity mimic-motor mimic-impair)
+find_program(HELP2MAN help2man)
+set(mimic_man_pages)
+foreach(prog IN LISTS MIMIC_PROGRAMS)
+  if(NOT TARGET ${prog})
+    continue()
+  endif()
+  install(TARGETS ${prog} RUNTIME DESTINATION bin)
+  if(HELP2MAN)
+    set(page ${CMAKE_BINARY_DIR}/man/${prog}.1)
+    add_custom_command(OUTPUT ${page}
+      COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_BINARY_DIR}/man
+      COMMAND ${CMAKE_COMMAND} -E env XDG_CONFIG_HOME=${CMAKE_BINARY_DIR}/man/no-config
+              ${HELP2MAN} --no-info --no-discard-stderr --section 1
+              --name "part of Mimic, a real-time facial-expression codec"
+              --output ${page} $<TARGET_FILE:${prog}>
+      DEPENDS ${prog} VERBATIM)
+    list(APPEND mimic_man_pages ${page})
+  endif()
+endforeach()
+if(HELP2MAN)
+  add_custom_target(man ALL DEPENDS ${mimic_man_pages})
+  install(FILES ${mimic_man_pages} DESTINATION share/man/man1)
+else()
+  message(STATUS "help2man not found: no man pages (apt-get install help2man)")
+endif()
+install(FILES deploy/debian/copyright LICENSE DESTINATION share/doc/mimic)
 install(FILES deploy/mimic-recv.service DESTINATION lib/systemd/system OPTIONAL)
 install(PROGRAMS deploy/mimic-recv-service DESTINATION lib/mimic)
 install(FILES README.md DESTINATION share/doc/mimic)
-install(DIRECTORY docs/ DESTINATION share/doc/mimic/docs FILES_MATCHING PATTERN "*.md")
+install(DIRECTORY docs/ DESTINATION share/doc/mimic/docs FILES_MATCHING PATTERN "*.md"
+  PATTERN "*.png")
 set(CPACK_PACKAGE_NAME mimic)
 set(CPACK_PACKAGE_VENDOR "Mimic")
 set(CPACK_PACKAGE_CONTACT "Mimic developers <mimic@localhost>")

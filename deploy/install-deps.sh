@@ -14,6 +14,7 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   xvfb xauth
   ffmpeg
+  help2man man-db
   clang libclang-rt-14-dev
   iproute2 python3
   libpng-dev
