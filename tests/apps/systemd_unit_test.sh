@@ -9,7 +9,8 @@
 #   - without MIMIC_KEY the service refuses to start (exit non-zero, one line);
 #   - with MIMIC_KEY from its environment file, an unkeyed mimic-send never
 #     gets a session (the receiver opened none and counted its packets as
-#     rejected), and a sender with the same passphrase in MIMIC_KEY streams;
+#     rejected; the sender stops, told that the receiver requires a key),
+#     and a sender with the same passphrase in MIMIC_KEY streams;
 #   - the passphrase is on no process's command line;
 #   - a restart writes a new recording beside the last one.
 # Usage: systemd_unit_test.sh BIN_DIR   (exit 77 = skipped: no face videos)
@@ -79,6 +80,11 @@ sender() {  # sender LOG [env...]: 4 s of streaming to the service
     --peer "127.0.0.1:$port" --duration 4 --name "$1" >"$tmp/$1.log" 2>&1 || true
 }
 sender unkeyed
+# The unkeyed sender is told at once and stops; the stats file is rewritten
+# every second.
+grep -q "key mismatch with 127.0.0.1:$port: the receiver requires a passphrase" "$tmp/unkeyed.log" ||
+  fail "the unkeyed sender was not told it needs a key: $(tail -2 "$tmp/unkeyed.log")"
+sleep 1.5
 stats=$(ls "$tmp/out"/receiver-stats-*.json)
 /usr/bin/python3 - "$stats" <<'PY' || fail "the keyed service let an unkeyed sender in"
 import json, sys
