@@ -11,9 +11,10 @@
 // 1280×960 (`mimic-face --zoom 2`), dlib's detector and shape predictor run
 // on the picture, and each point traced back to the front-most surface
 // point under it (the jaw-line points 0–16 lie on the silhouette and are
-// approximate). tests/sender/calib/model_landmarks_test.cc re-renders the
-// face and checks that dlib still finds the points where the table puts
-// them; `mimic-landmark-map` regenerates it.
+// approximate). That was done once, by a development harness that is not
+// in the repo: nothing regenerates the table or checks it against a
+// re-rendered face yet, so a mesh change that renumbers or moves these
+// vertices needs the table made again.
 //
 // Units: mm (head frame of face_mesh.h).
 // Thread-safety: immutable data and pure functions.
