@@ -1,5 +1,7 @@
 #include "sender/track/correlation_network.h"
 
+#include <memory>
+
 #include <algorithm>
 #include <cmath>
 
@@ -158,7 +160,7 @@ int CorrelationNetwork::AddView(const ImagePyramid& pyramid, const RegionTransfo
   const float c = std::cos(where.roll) / where.scale, sn = std::sin(where.roll) / where.scale;
   anchors_.emplace_back(c * dx + sn * dy, -sn * dx + c * dy);
   views_.emplace_back(Cut(pyramid, aligned));
-  units_.push_back(BuildUnits(views_.back()));
+  units_.push_back(std::make_shared<const Units>(BuildUnits(views_.back())));
   return num_views() - 1;
 }
 
@@ -167,7 +169,7 @@ int CorrelationNetwork::AddStoredView(View view, cv::Point2f anchor) {
   MIMIC_CHECK(std::isfinite(anchor.x) && std::isfinite(anchor.y));
   anchors_.push_back(anchor);
   views_.push_back(std::move(view));
-  units_.push_back(BuildUnits(views_.back()));
+  units_.push_back(std::make_shared<const Units>(BuildUnits(views_.back())));
   return num_views() - 1;
 }
 
@@ -182,13 +184,15 @@ void CorrelationNetwork::Accumulate(int view, const ImagePyramid& pyramid,
 }
 
 void CorrelationNetwork::RebuildUnits() {
-  for (size_t i = 0; i < views_.size(); ++i) units_[i] = BuildUnits(views_[i]);
+  for (size_t i = 0; i < views_.size(); ++i) {
+    units_[i] = std::make_shared<const Units>(BuildUnits(views_[i]));
+  }
 }
 
 void CorrelationNetwork::Climb(const ImagePyramid& pyramid, int view, int unit, int* x, int* y,
                                float* score, int* evaluations) const {
   const cv::Mat& level = pyramid.level(fine_level_);
-  const UnitTemplate& u = units_[view].fine[unit];
+  const UnitTemplate& u = units_[view]->fine[unit];
   constexpr int kMaxSteps = 12;
   for (int step = 0; step < kMaxSteps; ++step) {
     int bx = *x, by = *y;
@@ -219,7 +223,7 @@ void CorrelationNetwork::Finish(const ImagePyramid& pyramid, int unit, int x, in
   r->best_view = -1;
   r->best_score = -1.0f;
   for (int v = 0; v < num_views(); ++v) {
-    r->x[v] = Score(units_[v].fine[unit], level, x, y);
+    r->x[v] = Score(units_[v]->fine[unit], level, x, y);
     ++r->evaluations;
     if (r->x[v] > r->best_score) {
       r->best_score = r->x[v];
@@ -231,7 +235,7 @@ void CorrelationNetwork::Finish(const ImagePyramid& pyramid, int unit, int x, in
   r->roll_index = ri;
   float ox = 0.0f, oy = 0.0f;
   if (r->best_view >= 0) {
-    const UnitTemplate& u = units_[r->best_view].fine[unit];
+    const UnitTemplate& u = units_[r->best_view]->fine[unit];
     const float c = r->best_score;
     const float l = Score(u, level, x - 1, y), rr = Score(u, level, x + 1, y);
     const float t = Score(u, level, x, y - 1), b = Score(u, level, x, y + 1);
@@ -266,7 +270,7 @@ NetworkResult CorrelationNetwork::Search(const ImagePyramid& pyramid, const Regi
   int best_view = -1, bx = cx0, by = cy0;
   float best = -1.0f;
   for (int v = 0; v < num_views(); ++v) {
-    const UnitTemplate& u = units_[v].coarse[unit];
+    const UnitTemplate& u = units_[v]->coarse[unit];
     for (int dy = -rc; dy <= rc; ++dy) {
       for (int dx = -rc; dx <= rc; ++dx) {
         const float m = Score(u, coarse, cx0 + dx, cy0 + dy);
@@ -285,7 +289,7 @@ NetworkResult CorrelationNetwork::Search(const ImagePyramid& pyramid, const Regi
   // 2. Fine translation climb from the coarse peak.
   const cv::Mat& fine = pyramid.level(fine_level_);
   int x = bx * 2, y = by * 2;
-  float score = Score(units_[best_view].fine[unit], fine, x, y);
+  float score = Score(units_[best_view]->fine[unit], fine, x, y);
   ++r.evaluations;
   Climb(pyramid, best_view, unit, &x, &y, &score, &r.evaluations);
 
@@ -302,7 +306,7 @@ NetworkResult CorrelationNetwork::Search(const ImagePyramid& pyramid, const Regi
           if (s2 < 0 || s2 >= config_.num_scales || r2 < 0 || r2 >= config_.num_rolls) continue;
           const int u2 = UnitIndex(s2, r2);
           int x2 = x, y2 = y;
-          float m2 = Score(units_[best_view].fine[u2], fine, x2, y2);
+          float m2 = Score(units_[best_view]->fine[u2], fine, x2, y2);
           ++r.evaluations;
           Climb(pyramid, best_view, u2, &x2, &y2, &m2, &r.evaluations);
           if (m2 > best_pose) {
@@ -358,7 +362,7 @@ NetworkResult CorrelationNetwork::SearchBruteForce(const ImagePyramid& pyramid,
   cv::Mat result;
   for (int v = 0; v < num_views(); ++v) {
     for (int unit = 0; unit < config_.num_scales * config_.num_rolls; ++unit) {
-      const cv::Mat& tmpl = units_[v].fine_dense[unit];
+      const cv::Mat& tmpl = units_[v]->fine_dense[unit];
       const int cbx = (tmpl.cols - 1) / 2, cby = (tmpl.rows - 1) / 2;
       // Window of centres [x0 - rf, x0 + rf] clipped so the template fits.
       const int lx = std::max(x0 - rf, cbx), hx = std::min(x0 + rf, fine.cols - tmpl.cols + cbx);

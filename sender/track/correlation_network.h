@@ -31,8 +31,12 @@
 // (y down, so +roll is clockwise on screen).
 //
 // Thread-safety: Search/Scores are const and reentrant; AddView and
-// statistics updates mutate and need exclusive access.
+// statistics updates mutate and need exclusive access. Copies share their
+// views' units (immutable) and pixels; statistics are only gathered while
+// one network exists (calibration), before any copy is made.
 #pragma once
+
+#include <memory>
 
 #include <vector>
 
@@ -138,7 +142,9 @@ class CorrelationNetwork {
   int fine_level_ = 0;
   std::vector<float> scales_, rolls_;
   std::vector<View> views_;
-  std::vector<Units> units_;  // per view
+  // Per view; immutable once built and shared by copies of the network
+  // (the online view learner's, sender/learn), so a copy costs no units.
+  std::vector<std::shared_ptr<const Units>> units_;
   // Per view: where its cut's centre sits relative to the window asked for
   // (canonical level-0 pixels; under one fine-level pixel).
   std::vector<cv::Point2f> anchors_;
