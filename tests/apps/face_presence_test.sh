@@ -61,8 +61,10 @@ sys.exit(1 if bad else 0)
 PY
 }
 
+# The timeouts only stop a hung sender: a label-free calibration with the
+# landmark observer took 40-55 s at load 17 on the 2-core machine.
 # a. No face for the first 3 s.
-timeout 60 "$send" --input "$tmp/late.mp4" --csv "$tmp/late.csv" --no-realtime \
+timeout 180 "$send" --input "$tmp/late.mp4" --csv "$tmp/late.csv" --no-realtime \
   >"$tmp/late.out" 2>"$tmp/late.err"
 rc=$?
 if [ $rc -ne 0 ]; then
@@ -80,7 +82,7 @@ fi
 
 # b. The face leaves for 2 s and comes back. After it the face moves again
 # (franck blinks at 9.2-10.6 s and smiles; he barely opens his mouth).
-timeout 60 "$send" --input "$tmp/leaves.mp4" --csv "$tmp/leaves.csv" --no-realtime \
+timeout 180 "$send" --input "$tmp/leaves.mp4" --csv "$tmp/leaves.csv" --no-realtime \
   >"$tmp/leaves.out" 2>"$tmp/leaves.err"
 rc=$?
 if [ $rc -ne 0 ]; then
@@ -99,7 +101,7 @@ else
 fi
 
 # c. No face at all.
-timeout 60 "$send" --input "$tmp/none.mp4" --csv "$tmp/none.csv" --no-realtime \
+timeout 180 "$send" --input "$tmp/none.mp4" --csv "$tmp/none.csv" --no-realtime \
   >/dev/null 2>"$tmp/none.err"
 rc=$?
 lines=$(grep -c "^mimic-send: error: " "$tmp/none.err")
