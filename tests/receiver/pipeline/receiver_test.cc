@@ -146,9 +146,11 @@ TEST(ReceiverTest, TheLongestWaitCountsAFreezeWhileItLasts) {
   const std::atomic<bool> stop{false};
   const auto stats = receiver.Run(stop);
   ASSERT_TRUE(stats.ok()) << stats.status().ToString();
-  // Frozen from 0.2 s to the end at 1.0 s (less a render period or two).
+  // Frozen from 0.2 s to the end at 1.0 s (less a render period or two);
+  // the loop's last tick may overrun the end under a sanitizer or load
+  // (1029 ms seen under ASan), so the bound only rules out a runaway count.
   EXPECT_GE(stats->max_frame_gap_ms, 700.0);
-  EXPECT_LE(stats->max_frame_gap_ms, 1000.0);
+  EXPECT_LE(stats->max_frame_gap_ms, 1500.0);
 }
 
 TEST(ReceiverTest, OptionsOutOfRangeAreRefused) {
