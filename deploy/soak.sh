@@ -9,7 +9,8 @@
 # Reports frames, losses, rejected packets, relay counters, and the RSS of
 # sender and receiver (from /proc) once streaming has started and at the end;
 # DIR/rss.tsv has both RSS once a second in between.
-# Fails if either RSS grows by more than 5 MB, if a program fails, or if
+# Fails if either RSS grows by more than 5 MB (median of the curve's last
+# 10 s against its first 10 s), if a program fails, or if
 # nothing was rendered. Outputs in DIR (default build/soak/).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -23,7 +24,7 @@ while [ $# -gt 0 ]; do
     --profile) profile=$2; shift ;;
     --video) video=$2; shift ;;
     --out) out=$2; shift ;;
-    -h|--help) sed -n '2,13p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,14p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) [[ "$1" =~ ^[0-9]+$ ]] && [ "$1" -ge 10 ] || {
          echo "soak.sh: error: unknown argument '$1' (SECONDS must be a whole number >= 10)" >&2; exit 2; }
        seconds=$1 ;;
@@ -114,6 +115,20 @@ import json, os, sys
 out = sys.argv[1]
 send_rc, recv_rc, relay_rc = map(int, sys.argv[2:5])
 s0, s1, r0, r1 = (int(x) / 1024 for x in sys.argv[5:9])
+# Growth is the median of the curve's last 10 s against its first 10 s: a
+# leak moves the whole tail, while one sample caught mid-allocation (Mesa,
+# the allocator returning a block) does not. The end points stay reported.
+curve = [l.split("\t") for l in open(os.path.join(out, "rss.tsv")).read().splitlines()[1:]]
+def med(v):
+    v = sorted(v)
+    return v[len(v) // 2] if v else 0.0
+def growth(col):
+    v = [int(row[col]) / 1024 for row in curve if int(row[col]) > 0]
+    if len(v) < 20: return v[-1] - v[0] if v else 0.0, 0.0, 0
+    steps = [b - a for a, b in zip(v, v[1:])]
+    k = max(range(len(steps)), key=lambda i: abs(steps[i]))
+    return med(v[-10:]) - med(v[:10]), steps[k], int(curve[k + 1][0])
+(sg, sstep, sat), (rg, rstep, rat) = growth(1), growth(2)
 def load(name):
     p = os.path.join(out, name)
     return json.load(open(p)) if os.path.exists(p) else {}
@@ -128,6 +143,9 @@ print(f"soak: receiver rendered {r.get('frames_rendered', 0)}, received {r.get('
       f"latency p95 {r.get('latency_p95_ms', 0):.1f} ms, exit {recv_rc}")
 print(f"soak: RSS sender {s0:.1f} -> {s1:.1f} MB ({s1 - s0:+.2f}), "
       f"receiver {r0:.1f} -> {r1:.1f} MB ({r1 - r0:+.2f})")
+print(f"soak: RSS growth, median of the last 10 s against the first 10 s: sender {sg:+.2f} MB "
+      f"(largest 1-s step {sstep:+.2f} at {sat} s), receiver {rg:+.2f} MB "
+      f"(largest 1-s step {rstep:+.2f} at {rat} s)")
 ok = True
 def fail(msg):
     global ok
@@ -139,11 +157,12 @@ if relay_rc not in (0, 130): fail(f"mimic-impair exited {relay_rc}")
 if r.get("frames_rendered", 0) == 0 or r.get("frames_received", 0) == 0: fail("nothing received")
 print(f"soak: RSS target <= 200 MB (issue 8): sender {'met' if max(s0, s1) <= 200 else 'MISSED'}, "
       f"receiver {'met' if max(r0, r1) <= 200 else 'MISSED'}")
-if s1 - s0 > 5: fail(f"sender RSS grew {s1 - s0:.2f} MB (limit 5)")
-if r1 - r0 > 5: fail(f"receiver RSS grew {r1 - r0:.2f} MB (limit 5)")
+if sg > 5: fail(f"sender RSS grew {sg:.2f} MB (limit 5)")
+if rg > 5: fail(f"receiver RSS grew {rg:.2f} MB (limit 5)")
 tmp = os.path.join(out, "soak.json.tmp")
 with open(tmp, "w") as f:
-    json.dump({"sender_rss_mb": [s0, s1], "receiver_rss_mb": [r0, r1], "sender": s, "receiver": r,
+    json.dump({"sender_rss_mb": [s0, s1], "receiver_rss_mb": [r0, r1],
+               "sender_rss_growth_mb": sg, "receiver_rss_growth_mb": rg, "sender": s, "receiver": r,
                "relay": x, "ok": ok}, f, indent=1)
 os.replace(tmp, os.path.join(out, "soak.json"))
 print("soak: " + ("PASS" if ok else "FAILED"))
