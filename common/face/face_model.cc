@@ -389,7 +389,8 @@ FaceModel::Impl::Impl(const Conformation& conformation) {
   for (int i = 0; i < static_cast<int>(free_nodes.size()); ++i) {
     if (geo.jaw_weight[free_nodes[i]] > 0.f) anchored.push_back(i);
   }
-  // Waters fields at the rest positions, tangential part only.
+  // Waters fields at the rest positions: the sliding part tangential, then
+  // protrusion and bulges (muscles.h).
   fields.assign(kNumMuscles, Field::Zero(static_cast<int>(free_nodes.size()), 3));
   for (int c = 0; c < kNumMuscles; ++c) {
     if (muscles[c].empty()) continue;
@@ -401,6 +402,7 @@ FaceModel::Impl::Impl(const Conformation& conformation) {
       Eigen::Vector3f d = MuscleSetDisplacement(muscles[c], geo.mesh.positions[v]);
       const Eigen::Vector3f& n = geo.mesh.normals[v];
       d -= n * n.dot(d);
+      d += ProtrusionDisplacement(muscles[c], geo.mesh.positions[v]);
       d += BulgeDisplacement(muscles[c], geo.mesh.positions[v], n);
       fields[c].row(i) = d.transpose();
     }

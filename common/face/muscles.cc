@@ -31,20 +31,41 @@ Eigen::Vector3f LinearDisplacement(const LinearMuscle& m, const Eigen::Vector3f&
   return m.gain * a * r * (-rel / d);
 }
 
+namespace {
+
+// f = cos(rho * pi/2) inside the ellipse (and in front of min_z), else 0.
+float SphincterFalloff(const SphincterMuscle& m, const Eigen::Vector3f& p, float* u, float* v) {
+  *u = (p.x() - m.centre.x()) / m.semi_x;
+  *v = (p.y() - m.centre.y()) / m.semi_y;
+  if (p.z() < m.min_z) return 0.f;
+  const float rho = std::sqrt(*u * *u + *v * *v);
+  return rho >= 1.f ? 0.f : std::cos(rho * kHalfPi);
+}
+
+}  // namespace
+
 Eigen::Vector3f SphincterDisplacement(const SphincterMuscle& m, const Eigen::Vector3f& p) {
-  if (p.z() < m.min_z) return Eigen::Vector3f::Zero();
-  const float dx = p.x() - m.centre.x(), dy = p.y() - m.centre.y();
-  const float u = dx / m.semi_x, v = dy / m.semi_y;
-  const float rho = std::sqrt(u * u + v * v);
-  if (rho >= 1.f) return Eigen::Vector3f::Zero();
-  const float f = std::cos(rho * kHalfPi);
-  return f * Eigen::Vector3f(-m.gain_x * u, -m.gain_y * v, m.gain_forward * f);
+  float u, v;
+  const float f = SphincterFalloff(m, p, &u, &v);
+  return f * Eigen::Vector3f(-m.gain_x * u, -m.gain_y * v, 0.f);
+}
+
+Eigen::Vector3f SphincterProtrusion(const SphincterMuscle& m, const Eigen::Vector3f& p) {
+  float u, v;
+  const float f = SphincterFalloff(m, p, &u, &v);
+  return Eigen::Vector3f(0.f, 0.f, m.gain_forward * f * f);
 }
 
 Eigen::Vector3f MuscleSetDisplacement(const MuscleSet& set, const Eigen::Vector3f& p) {
   Eigen::Vector3f d = Eigen::Vector3f::Zero();
   for (const auto& m : set.linear) d += LinearDisplacement(m, p);
   for (const auto& m : set.sphincter) d += SphincterDisplacement(m, p);
+  return d;
+}
+
+Eigen::Vector3f ProtrusionDisplacement(const MuscleSet& set, const Eigen::Vector3f& p) {
+  Eigen::Vector3f d = Eigen::Vector3f::Zero();
+  for (const auto& m : set.sphincter) d += SphincterProtrusion(m, p);
   return d;
 }
 

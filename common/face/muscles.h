@@ -23,9 +23,13 @@
 // i.e. points are drawn toward the centre line (zero at the centre and at
 // the rim) and, for kz > 0, pushed forward (pucker).
 //
-// We remove the component of d along the rest surface normal: Waters'
-// vector points into the bone, but skin slides over the skull rather than
-// sinking into it.
+// We remove the component of the linear and in-plane sphincter motion
+// along the rest surface normal: Waters' vector points into the bone, but
+// skin slides over the skull rather than sinking into it. The sphincter's
+// forward push is added after that projection: protrusion is the tissue
+// itself moving out, and projecting it onto the lips' tilted surfaces
+// would turn it into sliding that parts the lips (upper lip up, lower lip
+// down), which a pucker does not do.
 //
 // Bulge (the soft tissue a contracting muscle bunches up, e.g. the malar
 // fat pad that zygomatic major heaps onto the cheekbone in a smile: the
@@ -101,10 +105,15 @@ void AttachMusclesToSurface(const FaceGeometry& geometry, std::array<MuscleSet, 
 
 // Waters displacement of point p at unit activation.
 Eigen::Vector3f LinearDisplacement(const LinearMuscle& m, const Eigen::Vector3f& p);
+// The sphincter's in-plane part (toward the centre line) and its forward
+// part (protrusion), which the caller treats differently (above).
 Eigen::Vector3f SphincterDisplacement(const SphincterMuscle& m, const Eigen::Vector3f& p);
-// Waters part of the set (linear + sphincter; normal projection is the
-// caller's).
+Eigen::Vector3f SphincterProtrusion(const SphincterMuscle& m, const Eigen::Vector3f& p);
+// Waters part of the set that slides over the skull (linear + in-plane
+// sphincter; normal projection is the caller's).
 Eigen::Vector3f MuscleSetDisplacement(const MuscleSet& set, const Eigen::Vector3f& p);
+// The set's protrusion (sphincters' forward push), added after projection.
+Eigen::Vector3f ProtrusionDisplacement(const MuscleSet& set, const Eigen::Vector3f& p);
 // Bulge part of the set at p with rest normal n, at unit activation.
 Eigen::Vector3f BulgeDisplacement(const MuscleSet& set, const Eigen::Vector3f& p,
                                   const Eigen::Vector3f& n);

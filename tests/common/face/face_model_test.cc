@@ -175,6 +175,29 @@ TEST(FaceModelTest, BlinkClosesTheFissure) {
   EXPECT_GT(squint, 1.0);
 }
 
+TEST(FaceModelTest, OrbicularisOrisPursesWithoutPartingTheLips) {
+  FaceModel face;
+  const FaceGeometry& g = face.geometry();
+  // The lips meet at the midline where upper_lip_mid and lower_lip_mid
+  // rest; their vertical separation is how far the mouth opens there.
+  auto opening = [&](const FaceMesh& mesh) {
+    return mesh.positions[g.upper_lip_mid].y() - mesh.positions[g.lower_lip_mid].y();
+  };
+  const double rest = opening(face.rest_mesh());
+  MotorVector y = NeutralMotorVector();
+  for (float a : {0.45f, 0.9f}) {
+    y[kOrbicularisOris] = a;
+    face.Settle(y);
+    const double forward = face.mesh().positions[g.upper_lip_mid].z() -
+                           face.rest_mesh().positions[g.upper_lip_mid].z();
+    std::printf("orbicularis oris %.2f: lips %.2f mm apart (rest %.2f), %.2f mm forward\n", a,
+                opening(face.mesh()), rest, forward);
+    // A pucker pushes the lips forward; it does not open the mouth.
+    EXPECT_LE(opening(face.mesh()), rest + 0.5) << a;
+    EXPECT_GT(forward, 2.0 * a) << a;
+  }
+}
+
 TEST(FaceModelTest, LidsNeverEnterTheEyeballs) {
   FaceModel face;
   for (float b = 0.f; b <= 1.001f; b += 0.25f) {
