@@ -1,0 +1,2 @@
+mimic_add_test(speech_codec_test SOURCES speech_codec_test.cc LIBS mimic_audio)
+mimic_add_test(wav_file_test SOURCES wav_file_test.cc LIBS mimic_audio)
