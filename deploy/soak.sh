@@ -8,9 +8,10 @@
 # 9.2-10.2s=blink) unless --profile.
 # Reports frames, losses, rejected packets, relay counters, and the RSS of
 # sender and receiver (from /proc) once streaming has started and at the end;
-# DIR/rss.tsv has both RSS once a second in between.
-# Fails if either RSS grows by more than 5 MB (median of the curve's last
-# 10 s against its first 10 s), if a program fails, or if
+# DIR/rss.tsv has both RSS, and both private anonymous RSS (RssAnon: the
+# heap, where a leak grows), once a second in between.
+# Fails if either RssAnon grows by more than 5 MB (median of the curve's
+# last 10 s against its first 10 s), if a program fails, or if
 # nothing was rendered. Outputs in DIR (default build/soak/).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -24,7 +25,7 @@ while [ $# -gt 0 ]; do
     --profile) profile=$2; shift ;;
     --video) video=$2; shift ;;
     --out) out=$2; shift ;;
-    -h|--help) sed -n '2,14p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,15p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) [[ "$1" =~ ^[0-9]+$ ]] && [ "$1" -ge 10 ] || {
          echo "soak.sh: error: unknown argument '$1' (SECONDS must be a whole number >= 10)" >&2; exit 2; }
        seconds=$1 ;;
@@ -58,6 +59,7 @@ descendant() {
   done
 }
 rss_kb() { awk '/^VmRSS:/ {print $2}' /proc/"$1"/status 2>/dev/null || echo 0; }
+anon_kb() { awk '/^RssAnon:/ {print $2}' /proc/"$1"/status 2>/dev/null || echo 0; }
 
 pids=()
 cleanup() { for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done; }
@@ -95,12 +97,13 @@ echo "soak: streaming for ${seconds} s; RSS after ${settle} s: sender $((send_rs
 send_rss1=$send_rss0; recv_rss1=$recv_rss0
 # The RSS curve, one row a second from the start sample (a trend shows a
 # leak, a saw-tooth a queue or the allocator).
-printf 't_s\tsender_kb\treceiver_kb\n' >"$out/rss.tsv.tmp"
+printf 't_s\tsender_kb\treceiver_kb\tsender_anon_kb\treceiver_anon_kb\n' >"$out/rss.tsv.tmp"
 t0=$SECONDS
 while kill -0 "$send_pid" 2>/dev/null; do
   r=$(rss_kb "$send_pid"); [ "${r:-0}" -gt 0 ] && send_rss1=$r
   r=$(rss_kb "$recv_pid"); [ "${r:-0}" -gt 0 ] && recv_rss1=$r
-  printf '%d\t%d\t%d\n' $((SECONDS - t0)) "$send_rss1" "$recv_rss1" >>"$out/rss.tsv.tmp"
+  printf '%d\t%d\t%d\t%d\t%d\n' $((SECONDS - t0)) "$send_rss1" "$recv_rss1" \
+    "$(anon_kb "$send_pid")" "$(anon_kb "$recv_pid")" >>"$out/rss.tsv.tmp"
   sleep 1
 done
 mv "$out/rss.tsv.tmp" "$out/rss.tsv"
@@ -115,9 +118,12 @@ import json, os, sys
 out = sys.argv[1]
 send_rc, recv_rc, relay_rc = map(int, sys.argv[2:5])
 s0, s1, r0, r1 = (int(x) / 1024 for x in sys.argv[5:9])
-# Growth is the median of the curve's last 10 s against its first 10 s: a
-# leak moves the whole tail, while one sample caught mid-allocation (Mesa,
-# the allocator returning a block) does not. The end points stay reported.
+# Growth is of RssAnon, the private anonymous memory a leak lives in: the
+# receiver's VmRSS also counts file pages of Mesa's and LLVM's libraries,
+# which the kernel drops and faults back in by megabytes (seen: 5.6 MB dips,
+# a 6 MB step with no allocation behind it). And it is the median of the
+# curve's last 10 s against its first 10 s, so one sample does not decide.
+# The VmRSS end points stay reported and judge the 200 MB target.
 curve = [l.split("\t") for l in open(os.path.join(out, "rss.tsv")).read().splitlines()[1:]]
 def med(v):
     v = sorted(v)
@@ -128,7 +134,7 @@ def growth(col):
     steps = [b - a for a, b in zip(v, v[1:])]
     k = max(range(len(steps)), key=lambda i: abs(steps[i]))
     return med(v[-10:]) - med(v[:10]), steps[k], int(curve[k + 1][0])
-(sg, sstep, sat), (rg, rstep, rat) = growth(1), growth(2)
+(sg, sstep, sat), (rg, rstep, rat) = growth(3), growth(4)
 def load(name):
     p = os.path.join(out, name)
     return json.load(open(p)) if os.path.exists(p) else {}
@@ -143,7 +149,7 @@ print(f"soak: receiver rendered {r.get('frames_rendered', 0)}, received {r.get('
       f"latency p95 {r.get('latency_p95_ms', 0):.1f} ms, exit {recv_rc}")
 print(f"soak: RSS sender {s0:.1f} -> {s1:.1f} MB ({s1 - s0:+.2f}), "
       f"receiver {r0:.1f} -> {r1:.1f} MB ({r1 - r0:+.2f})")
-print(f"soak: RSS growth, median of the last 10 s against the first 10 s: sender {sg:+.2f} MB "
+print(f"soak: RssAnon growth, median of the last 10 s against the first 10 s: sender {sg:+.2f} MB "
       f"(largest 1-s step {sstep:+.2f} at {sat} s), receiver {rg:+.2f} MB "
       f"(largest 1-s step {rstep:+.2f} at {rat} s)")
 ok = True
@@ -157,12 +163,12 @@ if relay_rc not in (0, 130): fail(f"mimic-impair exited {relay_rc}")
 if r.get("frames_rendered", 0) == 0 or r.get("frames_received", 0) == 0: fail("nothing received")
 print(f"soak: RSS target <= 200 MB (issue 8): sender {'met' if max(s0, s1) <= 200 else 'MISSED'}, "
       f"receiver {'met' if max(r0, r1) <= 200 else 'MISSED'}")
-if sg > 5: fail(f"sender RSS grew {sg:.2f} MB (limit 5)")
-if rg > 5: fail(f"receiver RSS grew {rg:.2f} MB (limit 5)")
+if sg > 5: fail(f"sender RssAnon grew {sg:.2f} MB (limit 5)")
+if rg > 5: fail(f"receiver RssAnon grew {rg:.2f} MB (limit 5)")
 tmp = os.path.join(out, "soak.json.tmp")
 with open(tmp, "w") as f:
     json.dump({"sender_rss_mb": [s0, s1], "receiver_rss_mb": [r0, r1],
-               "sender_rss_growth_mb": sg, "receiver_rss_growth_mb": rg, "sender": s, "receiver": r,
+               "sender_anon_growth_mb": sg, "receiver_anon_growth_mb": rg, "sender": s, "receiver": r,
                "relay": x, "ok": ok}, f, indent=1)
 os.replace(tmp, os.path.join(out, "soak.json"))
 print("soak: " + ("PASS" if ok else "FAILED"))
