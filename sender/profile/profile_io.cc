@@ -249,6 +249,9 @@ Status ValidateProfile(const profile::Profile& p) {
   if (!FiniteIn(p.face_width_px(), 0, 16384)) {
     return Corrupt("calibrated face width must be in [0, 16384] pixels");
   }
+  if (!FiniteIn(p.lid_coupling(), 0, 1)) {
+    return Corrupt("lid coupling must be in [0, 1]");
+  }
   if (p.calibration_mode() < profile::CALIBRATION_MODE_UNSPECIFIED ||
       p.calibration_mode() > profile::CALIBRATION_MODE_TAUGHT) {
     return Corrupt("unknown calibration mode " + std::to_string(p.calibration_mode()));

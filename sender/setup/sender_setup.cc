@@ -226,6 +226,7 @@ StatusOr<SenderSetup> PrepareSender(const SetupOptions& o, const std::atomic<boo
   if (!o.calibration.profile.empty()) {
     MIMIC_ASSIGN_OR_RETURN(setup.profile, LoadProfile(o.calibration.profile));
     MIMIC_ASSIGN_OR_RETURN(setup.mapper, MapperFromProfile(setup.profile));
+    setup.lids = LidCoupling(setup.profile.lid_coupling());
     StatusOr<std::unique_ptr<Tracker>> tracker = TrackerFromProfile(setup.profile, options.tracker);
     if (!tracker.ok()) return tracker.status().WithContext(o.calibration.profile);
     setup.tracker = std::move(*tracker);
@@ -234,9 +235,10 @@ StatusOr<SenderSetup> PrepareSender(const SetupOptions& o, const std::atomic<boo
       views += std::string(r ? ", " : "") + FaceRegionName(static_cast<FaceRegion>(r)) + " " +
                std::to_string(setup.tracker->network(static_cast<FaceRegion>(r)).num_views());
     }
-    MIMIC_LOG_INFO("profile %s: %s coupling, face width %.0f px, views per region: %s",
+    MIMIC_LOG_INFO("profile %s: %s coupling, face width %.0f px, lids %s, views per region: %s",
                    o.calibration.profile.c_str(), CouplingName(setup.mapper.coupling()),
-                   setup.profile.face_width_px(), views.c_str());
+                   setup.profile.face_width_px(),
+                   setup.lids.pull() > 0 ? "coupled" : "independent", views.c_str());
     if (!o.calibration.save_profile.empty()) {
       MIMIC_RETURN_IF_ERROR(SaveProfile(setup.profile, o.calibration.save_profile));
       MIMIC_LOG_INFO("wrote profile %s", o.calibration.save_profile.c_str());
@@ -377,6 +379,7 @@ StatusOr<SenderSetup> PrepareSender(const SetupOptions& o, const std::atomic<boo
     }
     setup.lids = LidCoupling::FromLabels(labels);
     if (setup.lids.pull() > 0) MIMIC_LOG_INFO("calibration: the lids moved together; coupled");
+    result->profile.set_lid_coupling(setup.lids.pull());
   }
   setup.mapper = std::move(result->mapper);
   setup.profile = std::move(result->profile);

@@ -86,6 +86,18 @@ TEST(ProfileIoTest, SavedProfileLoadsAndMapsIdentically) {
   EXPECT_NE(ya[kUpperEyelidL], 0.0f);
 }
 
+TEST(ProfileIoTest, SavedProfileKeepsTheLidCoupling) {
+  profile::Profile p = MakeProfile();
+  p.set_lid_coupling(0.7f);
+  const std::string path = TempPath("lids.mimicprofile");
+  ASSERT_TRUE(SaveProfile(p, path).ok());
+  auto loaded = LoadProfile(path);
+  ASSERT_TRUE(loaded.ok()) << loaded.status().ToString();
+  EXPECT_FLOAT_EQ(loaded->lid_coupling(), 0.7f);
+  // A profile written before the field reads as uncoupled lids.
+  EXPECT_EQ(MakeProfile().lid_coupling(), 0.f);
+}
+
 TEST(ProfileIoTest, TruncatedProfileIsRefusedAtEveryLength) {
   const std::string bytes = SerializeProfile(MakeProfile());
   for (size_t len = 0; len < bytes.size(); ++len) {
@@ -205,6 +217,8 @@ const Mutation kMutations[] = {
      [](profile::Profile* p) { p->mutable_expressions(0)->add_motor(0); }},
     {"no regions", "regions", [](profile::Profile* p) { p->clear_regions(); }},
     {"no views", "views", [](profile::Profile* p) { Mouth(p)->clear_views(); }},
+    {"lid coupling", "lid coupling", [](profile::Profile* p) { p->set_lid_coupling(1.5f); }},
+    {"nan lid coupling", "lid coupling", [](profile::Profile* p) { p->set_lid_coupling(NAN); }},
     {"targets", "targets",
      [](profile::Profile* p) { Mouth(p)->mutable_interpolator()->add_targets(1); }},
 };
