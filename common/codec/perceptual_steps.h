@@ -35,8 +35,8 @@ inline constexpr std::array<float, kNumControls> kPerceptualGainMm = {{
     7.0235f,  // levator_labii_alaeque_nasi_r
     14.1172f,  // risorius_l
     14.1172f,  // risorius_r
-    6.3032f,  // orbicularis_oris
-    6.4802f,  // mentalis
+    7.4511f,  // orbicularis_oris
+    6.8891f,  // mentalis
     6.7358f,  // depressor_labii_inferioris
     3.0155f,  // orbicularis_oculi_l
     3.0155f,  // orbicularis_oculi_r
@@ -67,8 +67,8 @@ inline constexpr std::array<uint16_t, kNumControls> kPerceptualLevels = {{
     71,  // levator_labii_alaeque_nasi_r
     142,  // risorius_l
     142,  // risorius_r
-    64,  // orbicularis_oris
-    65,  // mentalis
+    75,  // orbicularis_oris
+    69,  // mentalis
     68,  // depressor_labii_inferioris
     31,  // orbicularis_oculi_l
     31,  // orbicularis_oculi_r
@@ -99,8 +99,8 @@ inline constexpr std::array<float, kNumControls> kPerceptualDeadZone = {{
     0.017085f,  // levator_labii_alaeque_nasi_r
     0.008500f,  // risorius_l
     0.008500f,  // risorius_r
-    0.019038f,  // orbicularis_oris
-    0.018518f,  // mentalis
+    0.016105f,  // orbicularis_oris
+    0.017419f,  // mentalis
     0.017815f,  // depressor_labii_inferioris
     0.039794f,  // orbicularis_oculi_l
     0.039794f,  // orbicularis_oculi_r
