@@ -272,24 +272,38 @@ std::vector<TeacherFit> LandmarkTeacher::FitIdentity(
       identity_(0, k) += Median(unexplained[2 * k]);
       identity_(1, k) += Median(unexplained[2 * k + 1]);
     }
-    // A person's neutral is where the activations rest: whatever a control
-    // holds in nearly every frame (its low percentile) is the face's shape,
-    // not an expression. Bounded, so a calibration spent with the eyes shut
-    // or the mouth open cannot make that the neutral face.
-    for (int j = 0; j < kNumMuscles; ++j) {
-      std::vector<double> held;
-      for (const TeacherFit& fit : fits) {
-        if (fit.trusted) held.push_back(fit.y[j]);
+    // A person's neutral is where the activations rest: the frames whose
+    // fitted expression moves the landmarks least (Σ_j a_j |D_j|, the
+    // lowest tenth) are their neutral face, and what each control holds
+    // there is the face's shape, not an expression. Chosen jointly, not per
+    // control: for antagonists (orbicularis oris narrows the mouth that
+    // zygomatic widens) a control's own low percentile comes from the other
+    // expression's frames (a narrow-mouthed person who smiles often reads 0
+    // there) and would leave their neutral mouth read as pursed. Bounded,
+    // so a calibration spent with the eyes shut or the mouth open cannot
+    // make that the neutral face.
+    std::vector<std::pair<double, size_t>> moved;
+    for (size_t f = 0; f < fits.size(); ++f) {
+      if (!fits[f].trusted) continue;
+      double m = 0;
+      for (int j = 0; j < kNumMuscles; ++j) {
+        m += fits[f].y[j] * field_scale_[j] * basis_.field[j].norm();
       }
-      if (held.size() < 10) continue;
-      const size_t at = held.size() / 10;
-      std::nth_element(held.begin(), held.begin() + at, held.end());
-      const double absorbed = std::min(held[at], MaxNeutralActivation(j));
-      if (absorbed <= 0) continue;
-      identity_ += absorbed * field_scale_[j] * basis_.field[j];
-      // A rotation (jaw, lids) has an end: fully closed is fully closed for
-      // this person too, so what is left of the range spans the rest of it.
-      if (IsRotation(j)) field_scale_[j] *= 1 - absorbed;
+      moved.emplace_back(m, f);
+    }
+    if (moved.size() >= 10) {
+      const size_t n = std::max<size_t>(5, moved.size() / 10);
+      std::nth_element(moved.begin(), moved.begin() + (n - 1), moved.end());
+      for (int j = 0; j < kNumMuscles; ++j) {
+        std::vector<double> held;
+        for (size_t i = 0; i < n; ++i) held.push_back(fits[moved[i].second].y[j]);
+        const double absorbed = std::min(Median(held), MaxNeutralActivation(j));
+        if (absorbed <= 0) continue;
+        identity_ += absorbed * field_scale_[j] * basis_.field[j];
+        // A rotation (jaw, lids) has an end: fully closed is fully closed
+        // for this person too, so what is left of the range spans the rest.
+        if (IsRotation(j)) field_scale_[j] *= 1 - absorbed;
+      }
     }
     // Keep only the shape: the similarity part belongs to the pose.
     Points2 rest_xy = basis_.rest.topRows<2>();

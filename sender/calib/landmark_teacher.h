@@ -29,10 +29,11 @@
 // a set of frames, δ is the per-landmark median of what the fitted model
 // leaves unexplained, with its similarity part (scale, rotation, shift)
 // removed so it cannot trade off against the pose; fit, re-estimate, three
-// times. Activations are bounded below by 0, and what a control holds in
-// nearly every frame (its 10th percentile, capped: lips never rest apart,
+// times. Activations are bounded below by 0, and what the controls hold
+// in the person's most neutral frames (the tenth whose fitted expression
+// moves the landmarks least; their median, capped: lips never rest apart,
 // lids never rest more than a third closed) is moved into δ, so a person's
-// narrower eyes or wider mouth are not read as an expression. Their usual
+// narrower eyes or narrower mouth are not read as an expression. Their usual
 // yaw and pitch (medians) are subtracted from every fit: straight ahead
 // for them is zero. For the jaw and lids, rotations with an end stop, the
 // absorbed share also shortens the field: the person's lid fully closed

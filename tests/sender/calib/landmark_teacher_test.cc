@@ -4,6 +4,7 @@
 #include "sender/calib/landmark_teacher.h"
 
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 #include <Eigen/Geometry>
@@ -118,6 +119,44 @@ TEST(LandmarkTeacherTest, APersonsOwnFaceShapeIsNotReadAsAnExpression) {
     EXPECT_LT(fits[f].y[kZygomaticMajorL], 0.1) << "frame " << f;
     EXPECT_LT(fits[f].y[kJawOpen], 0.1) << "frame " << f;
   }
+}
+
+TEST(LandmarkTeacherTest, ANarrowMouthThatSmilesOftenRestsUnpursed) {
+  // The mouth's neutral width, narrower than the model's, is the one
+  // orbicularis oris makes; the person smiles in two frames of three, and
+  // a smile stretches the lips out of that narrowness (as franck.mp4's
+  // do), so in most frames the narrow mouth is not there to see.
+  Eigen::Matrix<double, 3, kNumModelLandmarks> shape = kNoShape;
+  shape.topRows<2>() = 0.4 * Basis().field[kOrbicularisOris].topRows<2>();
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  std::vector<std::optional<Landmarks>> frames;
+  std::vector<bool> neutral;
+  for (int f = 0; f < 90; ++f) {
+    MotorVector y = NeutralMotorVector();
+    neutral.push_back(f % 3 == 0);
+    if (!neutral.back()) y[kZygomaticMajorL] = y[kZygomaticMajorR] = 0.4f + 0.4f * u(rng);
+    frames.push_back(Render(y, 3.0, 0.03 * u(rng), 0.0, 0.0, Eigen::Vector2d(180, 140),
+                            neutral.back() ? shape : kNoShape));
+  }
+  LandmarkTeacher taught(Basis());
+  const std::vector<TeacherFit> fits = taught.FitIdentity(frames);
+  double pursed = 0, smile = 0;
+  int n = 0, s = 0;
+  for (size_t f = 0; f < frames.size(); ++f) {
+    ASSERT_TRUE(fits[f].trusted) << "frame " << f;
+    if (neutral[f]) {
+      pursed += fits[f].y[kOrbicularisOris];
+      ++n;
+    } else {
+      smile += 0.5 * (fits[f].y[kZygomaticMajorL] + fits[f].y[kZygomaticMajorR]);
+      ++s;
+    }
+  }
+  std::printf("neutral frames: orbicularis oris %.3f; smiling frames: zygomatic %.3f\n",
+              pursed / n, smile / s);
+  EXPECT_LT(pursed / n, 0.1) << "the person's neutral mouth read as pursed";
+  EXPECT_GT(smile / s, 0.3) << "and their smiles still read as smiles";
 }
 
 TEST(LandmarkTeacherTest, BothEyesClosingIsABlinkOfBothLids) {
