@@ -36,6 +36,11 @@ std::string Counters::Summary() const {
                 static_cast<unsigned long long>(rejected_total()));
   std::string out = buf;
   if (bundles_out_of_window != 0) out += " far " + std::to_string(bundles_out_of_window);
+  if (audio_blocks_received != 0) out += " voice rx " + std::to_string(audio_blocks_received);
+  if (audio_frames_played + audio_frames_concealed != 0) {
+    out += " voice played " + std::to_string(audio_frames_played) + " concealed " +
+           std::to_string(audio_frames_concealed) + " late " + std::to_string(audio_frames_late);
+  }
   std::string detail;
   for (int i = 0; i < kNumRejectReasons; ++i) {
     if (rejected[i] == 0) continue;
@@ -60,6 +65,9 @@ Counters CombineCounters(const Counters& transport, const Counters& playout) {
   c.frames_duplicate = playout.frames_duplicate;
   c.frames_undecodable = playout.frames_undecodable;
   c.bundles_out_of_window = playout.bundles_out_of_window;
+  c.audio_frames_played = playout.audio_frames_played;
+  c.audio_frames_concealed = playout.audio_frames_concealed;
+  c.audio_frames_late = playout.audio_frames_late;
   return c;
 }
 

@@ -37,6 +37,20 @@ struct Counters {
   // bitrate is computed from (mimic-bitrate --counters).
   uint64_t bytes_received = 0;
   uint64_t payload_bytes_received = 0;
+  // Voice, counted apart from the face: AudioFrames blocks and their codec
+  // payload bytes (received on the receiver, sent on the sender), and
+  // blocks dropped because no audio mode was granted or they did not
+  // unpack in it. The face's payload bytes above never include them.
+  uint64_t audio_blocks_received = 0;
+  uint64_t audio_payload_bytes_received = 0;
+  uint64_t audio_blocks_sent = 0;
+  uint64_t audio_payload_bytes_sent = 0;
+  uint64_t audio_blocks_refused = 0;
+  // Audio playout, in codec frames: played as sent, concealed (lost or
+  // corrupt), arrived after their time.
+  uint64_t audio_frames_played = 0;
+  uint64_t audio_frames_concealed = 0;
+  uint64_t audio_frames_late = 0;
   // Playout, in frames.
   uint64_t frames_received = 0;   // distinct frames that arrived in time
   uint64_t frames_lost = 0;       // never arrived before their playout time

@@ -41,13 +41,34 @@ bool IsHandshake(const wire::Datagram& d) {
   return d.has_hello() || d.has_accept() || d.has_reject() || d.has_challenge();
 }
 
+std::optional<R> ValidateAudio(const wire::AudioFrames& a, uint64_t packet_time_us) {
+  if (a.payload().size() > kMaxAudioBlockBytes) return R::kOversized;
+  if (a.frame_count() > kMaxAudioFramesPerBlock) return R::kOversized;
+  if (a.frame_count() == 0 || a.payload().empty()) return R::kMalformed;
+  if (a.time_offset_us() < -kMaxAudioOffsetUs || a.time_offset_us() > kMaxAudioOffsetUs)
+    return R::kMalformed;
+  const int64_t t = static_cast<int64_t>(packet_time_us) + a.time_offset_us();
+  if (t < 0 || !TimeOk(static_cast<uint64_t>(t))) return R::kMalformed;
+  return std::nullopt;
+}
+
 std::optional<R> ValidateFrames(const wire::FramePacket& f, bool redundant = false) {
   if (f.payload().size() > kMaxPayloadBytes) return R::kOversized;
   if (f.frame_count() > kMaxFramesPerPacket) return R::kOversized;
   if (f.redundant_size() > (redundant ? 0 : kMaxRedundantBundles)) return R::kMalformed;
-  if ((redundant ? f.session_id() != 0 : f.session_id() == 0) || f.frame_count() == 0 ||
-      f.payload().empty()) {
+  if (redundant ? f.session_id() != 0 : f.session_id() == 0) return R::kMalformed;
+  // Face frames, or (voice) audio alone: then nothing of a face bundle.
+  const bool audio_only = !redundant && f.has_audio() && f.frame_count() == 0;
+  if (audio_only) {
+    if (!f.payload().empty() || f.redundant_size() > 0 || f.starts_with_intra() ||
+        f.frame_interval_us() != 0)
+      return R::kMalformed;
+  } else if (f.frame_count() == 0 || f.payload().empty()) {
     return R::kMalformed;
+  }
+  if (redundant && f.has_audio()) return R::kMalformed;
+  if (f.has_audio()) {
+    if (auto why = ValidateAudio(f.audio(), f.capture_time_us())) return why;
   }
   for (const wire::FramePacket& r : f.redundant()) {
     if (auto why = ValidateFrames(r, true)) return why;
@@ -62,6 +83,34 @@ std::optional<R> ValidateFrames(const wire::FramePacket& f, bool redundant = fal
 }
 
 }  // namespace
+
+EncodedAudio AudioFromPacket(const wire::FramePacket& p) {
+  EncodedAudio a;
+  a.first_frame = p.audio().first_frame();
+  a.frame_count = p.audio().frame_count();
+  a.capture_time_us = static_cast<Micros>(p.capture_time_us()) + p.audio().time_offset_us();
+  a.payload = p.audio().payload();
+  return a;
+}
+
+void AttachAudio(const EncodedAudio& audio, wire::FramePacket* p) {
+  if (p->frame_count() == 0) p->set_capture_time_us(static_cast<uint64_t>(audio.capture_time_us));
+  auto* a = p->mutable_audio();
+  a->set_first_frame(audio.first_frame);
+  a->set_frame_count(audio.frame_count);
+  a->set_time_offset_us(audio.capture_time_us - static_cast<Micros>(p->capture_time_us()));
+  a->set_payload(audio.payload);
+}
+
+Status ValidateAudioBlock(const EncodedAudio& a) {
+  if (a.frame_count == 0 || a.frame_count > kMaxAudioFramesPerBlock)
+    return InvalidArgument("audio block of " + std::to_string(a.frame_count) + " frames");
+  if (a.payload.empty() || a.payload.size() > kMaxAudioBlockBytes)
+    return InvalidArgument("audio block of " + std::to_string(a.payload.size()) + " bytes");
+  if (a.capture_time_us < 0 || static_cast<uint64_t>(a.capture_time_us) > kMaxWireTimeUs)
+    return InvalidArgument("audio capture_time_us out of range");
+  return Status::Ok();
+}
 
 std::optional<RejectReason> ValidateMessage(const wire::Datagram& d) {
   switch (d.body_case()) {

@@ -16,6 +16,7 @@
 #include <string>
 #include <string_view>
 
+#include "common/audio/audio_types.h"
 #include "common/codec/codec_types.h"
 #include "common/transport/counters.h"
 #include "common/transport/crypto.h"
@@ -71,6 +72,13 @@ wire::Datagram FramePacketDatagram(const EncodedBundle& bundle, uint64_t session
                                    uint32_t nominal_interval_us);
 // Checks a bundle the app wants to send against the same maxima.
 Status ValidateBundle(const EncodedBundle& bundle);
+
+// FramePacket.audio <-> EncodedAudio (voice). AttachAudio sets the
+// packet's capture time to the audio's when it carries no face frames, so
+// the offset is then 0 and costs nothing. The packet must be validated.
+EncodedAudio AudioFromPacket(const wire::FramePacket& packet);
+void AttachAudio(const EncodedAudio& audio, wire::FramePacket* packet);
+Status ValidateAudioBlock(const EncodedAudio& audio);
 
 // Printable ASCII copy of a peer-supplied string, for log lines.
 std::string SanitizeForLog(std::string_view text);

@@ -96,7 +96,18 @@ void SenderLink::PushBundle(EncodedBundle bundle) {
   });
 }
 
+void SenderLink::PushAudio(EncodedAudio audio) {
+  asio::post(io_, [this, a = std::move(audio)] {
+    if (stopped_) return;
+    Outbox out;
+    if (!session_.SendAudio(a, clock_.NowMicros(), &out)) ++audio_dropped_;
+    Flush(out);
+  });
+}
+
 void SenderLink::Publish() {
+  snapshot_.audio_mode = session_.audio_mode();
+  snapshot_.audio_blocks_dropped = audio_dropped_;
   snapshot_.state = session_.state();
   snapshot_.session_id = session_.session_id();
   snapshot_.session_generation = session_.session_generation();
@@ -138,13 +149,15 @@ void ReceiverLink::Start() {
       const Micros now = clock_.NowMicros();
       Outbox out;
       std::vector<EncodedBundle> bundles;
-      session_.OnDatagram(from, bytes, now, &out, &bundles);
+      std::vector<EncodedAudio> audio;
+      session_.OnDatagram(from, bytes, now, &out, &bundles, on_audio_ ? &audio : nullptr);
       // Events first: a new session must reset the playout before its
       // first bundle arrives.
       Flush(out);
       for (auto& b : bundles) {
         if (on_bundle_) on_bundle_(std::move(b), now);
       }
+      for (auto& a : audio) on_audio_(std::move(a), session_.audio_mode(), now);
     });
     Tick();
   });
@@ -165,6 +178,7 @@ void ReceiverLink::Publish() {
   snapshot_.session_id = session_.session_id();
   snapshot_.peer = session_.peer();
   snapshot_.peer_name = session_.peer_name();
+  snapshot_.audio_mode = session_.audio_mode();
   snapshot_.counters = session_.counters();
 }
 

@@ -101,6 +101,9 @@ class SenderLink final : public SessionLink {
     PeerAddress local;
     PeerAddress receiver;
     std::string key_mismatch;  // SenderSession::key_mismatch()
+    AudioMode audio_mode = AudioMode::kNone;  // granted this session
+    // Audio pushed while no audio was granted (or no session was open).
+    uint64_t audio_blocks_dropped = 0;
   };
   using EventHandler = std::function<void(const SessionEvent&)>;
 
@@ -113,6 +116,9 @@ class SenderLink final : public SessionLink {
   void set_event_handler(EventHandler handler) { on_event_ = std::move(handler); }
   void Start();
   void PushBundle(EncodedBundle bundle);
+  // Voice: coded speech frames (SenderSession::SendAudio); safe from any
+  // thread, like PushBundle.
+  void PushAudio(EncodedAudio audio);
   Snapshot snapshot() const;
 
  private:
@@ -131,6 +137,7 @@ class SenderLink final : public SessionLink {
   SenderSession session_;
   EventHandler on_event_;
   uint64_t dropped_ = 0;
+  uint64_t audio_dropped_ = 0;
   Snapshot snapshot_;  // guarded by mu_
 };
 
@@ -149,10 +156,14 @@ class ReceiverLink final : public SessionLink {
     std::string peer_name;
     Counters counters;  // transport part (datagrams, rejected by reason)
     PeerAddress local;
+    AudioMode audio_mode = AudioMode::kNone;  // granted to the sender
   };
   // `arrival_us` is the link clock's time when the datagram was read.
   using BundleHandler = std::function<void(EncodedBundle&& bundle, Micros arrival_us)>;
   using EventHandler = std::function<void(const SessionEvent& event, Micros now)>;
+  // Voice: each audio block of the session, in the granted mode. Without
+  // a handler, audio is refused (counted) and the face used alone.
+  using AudioHandler = std::function<void(EncodedAudio&& audio, AudioMode mode, Micros arrival_us)>;
 
   static StatusOr<std::unique_ptr<ReceiverLink>> Create(boost::asio::io_context& io,
                                                         ReceiverLinkOptions options,
@@ -162,6 +173,7 @@ class ReceiverLink final : public SessionLink {
   // Set both before Start.
   void set_bundle_handler(BundleHandler h) { on_bundle_ = std::move(h); }
   void set_event_handler(EventHandler h) { on_event_ = std::move(h); }
+  void set_audio_handler(AudioHandler h) { on_audio_ = std::move(h); }
   void Start();
   // The playout's counters, reported to the sender in keepalives.
   void SetPlayoutCounters(const Counters& playout);
@@ -185,6 +197,7 @@ class ReceiverLink final : public SessionLink {
   ReceiverSession session_;
   BundleHandler on_bundle_;
   EventHandler on_event_;
+  AudioHandler on_audio_;
   Snapshot snapshot_;         // guarded by mu_
   Counters playout_pending_;  // guarded by mu_
 };

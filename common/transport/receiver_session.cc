@@ -53,6 +53,7 @@ void ReceiverSession::SendAccept(Outbox* out) {
   a->set_session_id(session_id_);
   a->set_capabilities(granted_caps_);
   a->set_peer_name(config_.peer_name);
+  a->set_audio_mode(static_cast<uint32_t>(audio_mode_));
   QueueDatagram(d, key(), Direction::kReceiverToSender, 0, RandomU64(), peer_, out, &counters_);
 }
 
@@ -190,6 +191,10 @@ void ReceiverSession::HandleHello(const PeerAddress& from, const wire::Hello& h,
   session_id_ = 0;
   while (session_id_ == 0) session_id_ = RandomU64();
   granted_caps_ = h.capabilities() & config_.capabilities;
+  // A mode we do not know (a newer sender) is not refused: the call goes
+  // on without audio.
+  audio_mode_ = config_.accept_audio ? AudioModeFromWire(h.audio_mode()).value_or(AudioMode::kNone)
+                                     : AudioMode::kNone;
   tx_sequence_ = 0;
   peer_send_time_ = 0;
   rx_window_.Reset();
@@ -201,7 +206,8 @@ void ReceiverSession::HandleHello(const PeerAddress& from, const wire::Hello& h,
 }
 
 void ReceiverSession::OnDatagram(const PeerAddress& from, std::string_view bytes, Micros now,
-                                 Outbox* out, std::vector<EncodedBundle>* bundles) {
+                                 Outbox* out, std::vector<EncodedBundle>* bundles,
+                                 std::vector<EncodedAudio>* audio) {
   // Bound to one peer: nothing from anyone else is even parsed.
   if (state_ == State::kOpen && !(from == peer_)) {
     OnWrongPeer(from, now);
@@ -245,6 +251,18 @@ void ReceiverSession::OnDatagram(const PeerAddress& from, std::string_view bytes
     peer_send_time_ = m.keepalive().send_time_us();
     return;
   }
+  if (m.frames().has_audio()) {
+    // Audio in a session that was granted none is a peer out of step:
+    // dropped and counted, the face frames beside it still used.
+    if (audio_mode_ == AudioMode::kNone || audio == nullptr) {
+      ++counters_.audio_blocks_refused;
+    } else {
+      ++counters_.audio_blocks_received;
+      counters_.audio_payload_bytes_received += m.frames().audio().payload().size();
+      audio->push_back(AudioFromPacket(m.frames()));
+    }
+  }
+  if (m.frames().frame_count() == 0) return;  // audio alone
   ++counters_.bundles_received;
   counters_.payload_bytes_received += m.frames().payload().size();
   // A bundle that leaves its interval out (wire v2) is spaced at the rate

@@ -36,6 +36,7 @@
 #include <string_view>
 #include <vector>
 
+#include "common/audio/audio_types.h"
 #include "common/codec/codec_types.h"
 #include "common/transport/counters.h"
 #include "common/transport/crypto.h"
@@ -49,9 +50,10 @@ class ReceiverSession {
 
   explicit ReceiverSession(SessionConfig config);
 
-  // Bundles from valid FramePackets are appended to `bundles`.
+  // Bundles from valid FramePackets are appended to `bundles`; their audio
+  // blocks (voice, when granted) to `audio` when it is set, else dropped.
   void OnDatagram(const PeerAddress& from, std::string_view bytes, Micros now, Outbox* out,
-                  std::vector<EncodedBundle>* bundles);
+                  std::vector<EncodedBundle>* bundles, std::vector<EncodedAudio>* audio = nullptr);
   // Keepalives and the peer timeout; call at least every 50 ms.
   void OnTimer(Micros now, Outbox* out);
   // Sends Bye (if open) and returns to kListening.
@@ -65,6 +67,8 @@ class ReceiverSession {
   const PeerAddress& peer() const { return peer_; }
   const std::string& peer_name() const { return peer_name_; }
   uint32_t peer_frame_rate_millihz() const { return peer_frame_rate_; }
+  // The audio mode granted to this session's sender (kNone = no audio).
+  AudioMode audio_mode() const { return audio_mode_; }
   const Counters& counters() const { return counters_; }
   std::vector<SessionEvent> TakeEvents();
 
@@ -92,6 +96,7 @@ class ReceiverSession {
   uint64_t session_id_ = 0;
   uint64_t client_nonce_ = 0;
   uint32_t granted_caps_ = 0;
+  AudioMode audio_mode_ = AudioMode::kNone;
   Micros last_heard_ = 0;
   Micros next_keepalive_ = 0;
   Micros last_unknown_bye_ = INT64_MIN / 2;

@@ -10,7 +10,8 @@ namespace mimic {
 SenderSession::SenderSession(SessionConfig config, PeerAddress receiver)
     : config_(std::move(config)),
       receiver_(receiver),
-      rng_(config_.seed != 0 ? config_.seed : RandomU64()) {
+      rng_(config_.seed != 0 ? config_.seed : RandomU64()),
+      mux_(config_.audio_mode, config_.audio_packet_us) {
   if (config_.key) config_.capabilities |= wire::CAPABILITY_AEAD;
   if (config_.peer_name.size() > kMaxPeerNameBytes) config_.peer_name.resize(kMaxPeerNameBytes);
 }
@@ -33,6 +34,8 @@ void SenderSession::Start(Micros now, Outbox* out) {
 void SenderSession::Rehello(Micros now, Outbox* out) {
   state_ = State::kHelloSent;
   session_id_ = 0;
+  audio_mode_ = AudioMode::kNone;
+  mux_.Reset();
   client_nonce_ = 0;
   while (client_nonce_ == 0) client_nonce_ = RandomU64();
   cookie_.clear();
@@ -52,6 +55,7 @@ void SenderSession::SendHello(Micros now, Outbox* out) {
   h->set_client_nonce(client_nonce_);
   h->set_capabilities(config_.capabilities);
   h->set_peer_name(config_.peer_name);
+  h->set_audio_mode(static_cast<uint32_t>(config_.audio_mode));
   // Before a Challenge, 16 zero bytes hold the cookie's place: a Hello is
   // then never shorter than the Challenge it asks for, which the receiver
   // requires (no amplification), and all Hellos of a cycle are one size.
@@ -122,10 +126,22 @@ void SenderSession::OnDatagram(const PeerAddress& from, std::string_view bytes, 
       loss_ = 0;
       redundancy_ = 0;
       recent_.clear();
+      // Audio only in the mode we offered, and only when granted.
+      audio_mode_ = config_.audio_mode != AudioMode::kNone &&
+                            a.audio_mode() == static_cast<uint32_t>(config_.audio_mode)
+                        ? config_.audio_mode
+                        : AudioMode::kNone;
+      mux_.Reset();
       rtt_us_ = -1;
       last_heard_ = now;
       next_keepalive_ = now;  // an immediate keepalive tells the receiver we heard
-      Emit(SessionEventKind::kConnected, a.peer_name());
+      // The status line names the voice mode the call got (or that the
+      // receiver plays none).
+      Emit(SessionEventKind::kConnected,
+           a.peer_name() + (audio_mode_ != AudioMode::kNone
+                                ? std::string("; voice ") + AudioModeName(audio_mode_)
+                            : config_.audio_mode != AudioMode::kNone ? "; no voice (peer plays none)"
+                                                                      : ""));
       OnTimer(now, out);
       return;
     }
@@ -211,6 +227,9 @@ void SenderSession::OnTimer(Micros now, Outbox* out) {
       if (now >= next_hello_) SendHello(now, out);
       return;
     case State::kOpen:
+      muxed_.clear();
+      mux_.Poll(now, &muxed_);
+      SendMuxed(muxed_, now, out);
       if (now - last_heard_ > config_.peer_timeout_us) {
         ++counters_.peer_timeouts;
         Emit(SessionEventKind::kPeerLost, "no reply for " +
@@ -239,7 +258,7 @@ Micros SenderSession::next_deadline() const {
     case State::kHelloSent: return next_hello_;
     case State::kOpen:
       return std::min({next_keepalive_, last_sent_ + config_.sender_idle_keepalive_us,
-                       last_heard_ + config_.peer_timeout_us + 1});
+                       last_heard_ + config_.peer_timeout_us + 1, mux_.next_deadline()});
   }
   return INT64_MAX;
 }
@@ -275,13 +294,59 @@ bool SenderSession::SendBundle(const EncodedBundle& bundle, Micros now, Outbox* 
   if (!ValidateBundle(bundle).ok()) return false;
   if (!intra_sent_ && !bundle.starts_with_intra) return false;
   intra_sent_ = true;
-  const uint32_t nominal = NominalFrameIntervalUs(config_.frame_rate_millihz);
-  wire::Datagram d = FramePacketDatagram(bundle, session_id_, nominal);
-  // Redundancy: the bundles before this one, oldest first, as many as fit.
-  const int n = std::min<int>(redundancy_, static_cast<int>(recent_.size()));
-  for (int i = static_cast<int>(recent_.size()) - n; i < static_cast<int>(recent_.size()); ++i) {
-    wire::FramePacket* r = d.mutable_frames()->add_redundant();
-    FillPacketFromBundle(recent_[i], r, nominal);
+  if (audio_mode_ == AudioMode::kNone) {
+    SendPacket(&bundle, nullptr, now, out);
+  } else {
+    muxed_.clear();
+    mux_.AddFace(bundle, now, &muxed_);
+    SendMuxed(muxed_, now, out);
+  }
+  return true;
+}
+
+bool SenderSession::SendAudio(const EncodedAudio& audio, Micros now, Outbox* out) {
+  if (state_ != State::kOpen || audio_mode_ == AudioMode::kNone) return false;
+  if (!ValidateAudioBlock(audio).ok()) return false;
+  muxed_.clear();
+  mux_.AddAudio(audio, now, &muxed_);
+  SendMuxed(muxed_, now, out);
+  return true;
+}
+
+void SenderSession::SendMuxed(std::vector<MuxedPacket>& packets, Micros now, Outbox* out) {
+  for (MuxedPacket& p : packets) {
+    SendPacket(p.face ? &*p.face : nullptr, p.audio ? &*p.audio : nullptr, now, out);
+  }
+  packets.clear();
+}
+
+void SenderSession::SendPacket(const EncodedBundle* face, const EncodedAudio* audio, Micros now,
+                               Outbox* out) {
+  wire::Datagram d;
+  if (face == nullptr) {
+    d.mutable_frames()->set_session_id(session_id_);
+  } else {
+    const uint32_t nominal = NominalFrameIntervalUs(config_.frame_rate_millihz);
+    d = FramePacketDatagram(*face, session_id_, nominal);
+    // Redundancy: the bundles before this one, oldest first, as many as fit.
+    const int n = std::min<int>(redundancy_, static_cast<int>(recent_.size()));
+    for (int i = static_cast<int>(recent_.size()) - n; i < static_cast<int>(recent_.size()); ++i) {
+      wire::FramePacket* r = d.mutable_frames()->add_redundant();
+      FillPacketFromBundle(recent_[i], r, nominal);
+    }
+  }
+  if (audio != nullptr) {
+    AttachAudio(*audio, d.mutable_frames());
+    // A full face bundle and a full audio block may not fit one datagram:
+    // then the audio goes in its own.
+    if (face != nullptr && d.ByteSizeLong() + 64 > kMaxDatagramBytes) {
+      d.mutable_frames()->clear_audio();
+      SendPacket(nullptr, audio, now, out);
+      audio = nullptr;
+    } else {
+      ++counters_.audio_blocks_sent;
+      counters_.audio_payload_bytes_sent += audio->payload.size();
+    }
   }
   // Sealing adds up to ~60 bytes; leave the copies out rather than exceed.
   while (d.frames().redundant_size() > 0 && d.ByteSizeLong() + 64 > kMaxDatagramBytes) {
@@ -289,6 +354,8 @@ bool SenderSession::SendBundle(const EncodedBundle& bundle, Micros now, Outbox* 
   }
   SendSessionMessage(d, out);
   last_sent_ = now;
+  if (face == nullptr) return;
+  const EncodedBundle& bundle = *face;
   recent_.push_back(bundle);
   while (recent_.size() > static_cast<size_t>(kMaxRedundantBundles)) recent_.pop_front();
   // While protecting, intra frames often enough that a frame lost in every
@@ -299,11 +366,13 @@ bool SenderSession::SendBundle(const EncodedBundle& bundle, Micros now, Outbox* 
     ++generation_;
     frames_since_intra_ = 0;
   }
-  return true;
 }
 
-void SenderSession::Close(const std::string& reason, Micros /*now*/, Outbox* out) {
+void SenderSession::Close(const std::string& reason, Micros now, Outbox* out) {
   if (state_ == State::kOpen) {
+    muxed_.clear();
+    mux_.Flush(&muxed_);  // the last words before the Bye
+    SendMuxed(muxed_, now, out);
     wire::Datagram d;
     d.mutable_bye()->set_session_id(session_id_);
     d.mutable_bye()->set_reason(reason.substr(0, kMaxReasonBytes));

@@ -45,6 +45,7 @@
 
 #include "common/codec/codec_types.h"
 #include "common/transport/counters.h"
+#include "common/transport/av_mux.h"
 #include "common/transport/crypto.h"
 #include "common/transport/session_types.h"
 
@@ -68,7 +69,15 @@ class SenderSession {
   // maxima, or when it is a P bundle and no intra bundle went out in this
   // session yet: the receiver starts each session afresh and could not
   // decode it (it would count its frames undecodable until the next intra).
+  // With audio granted, the bundle may wait (at most audio_packet_us) for
+  // audio to share its datagram (av_mux.h).
   bool SendBundle(const EncodedBundle& bundle, Micros now, Outbox* out);
+  // Voice: queues coded speech frames if the session is open and the
+  // receiver granted our audio mode; false (dropped) otherwise, or when
+  // the block exceeds the maxima. Sent with the face (av_mux.h).
+  bool SendAudio(const EncodedAudio& audio, Micros now, Outbox* out);
+  // The audio mode the receiver granted this session (kNone: no audio).
+  AudioMode audio_mode() const { return audio_mode_; }
   // Sends Bye (if open) and returns to kIdle.
   void Close(const std::string& reason, Micros now, Outbox* out);
 
@@ -100,6 +109,8 @@ class SenderSession {
   void Emit(SessionEventKind kind, std::string detail);
   void SendSessionMessage(wire::Datagram& d, Outbox* out);
   void OnReport(const wire::Keepalive& report, Micros now);
+  void SendMuxed(std::vector<MuxedPacket>& packets, Micros now, Outbox* out);
+  void SendPacket(const EncodedBundle* face, const EncodedAudio* audio, Micros now, Outbox* out);
   const SessionKey* key() const { return config_.key ? &*config_.key : nullptr; }
 
   SessionConfig config_;
@@ -133,6 +144,9 @@ class SenderSession {
   Micros last_loss_us_ = 0;
   int64_t frames_since_intra_ = 0;
   std::deque<EncodedBundle> recent_;  // the last bundles sent, for redundancy
+  AudioMode audio_mode_ = AudioMode::kNone;
+  AvMuxer mux_;
+  std::vector<MuxedPacket> muxed_;  // scratch
   Counters counters_;
   std::vector<SessionEvent> events_;
 };

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "common/audio/audio_mode.h"
 #include "common/base/clock.h"
 #include "common/motor/motor_set.h"
 #include "common/transport/counters.h"
@@ -30,6 +31,16 @@ struct SessionConfig {
   uint32_t capabilities = wire::CAPABILITY_BUNDLING | wire::CAPABILITY_RANGE_CODER;
   std::string peer_name;            // at most kMaxPeerNameBytes, shown to the far side
   std::optional<SessionKey> key;    // set = every datagram sealed (CAPABILITY_AEAD)
+  // Voice (Hello.audio_mode). Sender: the speech mode it offers (kNone =
+  // it sends no audio). Receiver: whether it grants a sender's mode; false
+  // (--no-audio) answers every Hello with audio_mode 0, so no audio bytes
+  // are sent at all.
+  AudioMode audio_mode = AudioMode::kNone;
+  bool accept_audio = true;
+  // Sender: audio waits until this much is pending before it goes out, and
+  // a face bundle waits at most this long for audio to ride with it
+  // (av_mux.h). 80 ms: 12.5 packets a second.
+  Micros audio_packet_us = 80'000;
 
   // Timers (docs/session.md).
   // Receiver → sender keepalives: often enough that losing every packet for

@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "common/audio/audio_mode.h"
 #include "common/codec/codec_types.h"
 
 namespace mimic {
@@ -38,6 +39,10 @@ inline constexpr uint64_t kMaxWireTimeUs = uint64_t{1} << 62;
 inline constexpr int kMaxRedundantBundles = 3;
 // A Challenge cookie (Hello.cookie, Challenge.cookie): 128-bit keyed BLAKE2b.
 inline constexpr size_t kCookieBytes = 16;
+// Voice (FramePacket.audio): at most kMaxAudioFramesPerBlock frames and
+// kMaxAudioBlockBytes (audio_mode.h), its first sample within 10 s of the
+// face frames it rides with (a sender holds either at most a packet time).
+inline constexpr int64_t kMaxAudioOffsetUs = 10'000'000;
 // Poly1305 tag appended to every sealed plaintext.
 inline constexpr size_t kAeadTagBytes = 16;
 

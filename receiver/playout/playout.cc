@@ -90,8 +90,11 @@ RenderedFrame Playout::Render(Micros now, Micros offset_us) {
   MotorVector stream;
   PlayoutState state;
   if (config_.mode == PlayoutMode::kLatest) {
-    while (frames_.size() >= 2) frames_.pop_front();
-    const MotorFrame& newest = frames_.back();
+    // The newest frame at or before the cursor: with offset = the transit
+    // base that is every frame here; a larger offset (the voice's, so the
+    // face meets the audio) holds newer frames back until their time.
+    while (frames_.size() >= 2 && frames_[1].capture_time_us <= cursor_) frames_.pop_front();
+    const MotorFrame& newest = frames_.front();
     if (cursor_ - newest.capture_time_us > config_.latest_stale_us) {
       r.cursor_us = cursor_;
       return Conceal(r);

@@ -31,7 +31,10 @@
 //   kLatest  for calls: the newest frame is shown as soon as it is here
 //            (no interpolation), so the latency is the transit alone; the
 //            caller passes offset = the transit base (JitterBuffer::base_us)
-//            and renders on arrival. A frame older than latest_stale_us of
+//            and renders on arrival. (Precisely: the newest frame at or
+//            before the cursor, which with that offset is every frame that
+//            arrived; with a voice, the offset is the audio's and the face
+//            waits for its sound.) A frame older than latest_stale_us of
 //            cursor time counts as lost (hold, then ease, as above). Network
 //            jitter then shows as uneven motion instead of added delay.
 //   In both, RenderedFrame::cursor_us is the capture time whose activations

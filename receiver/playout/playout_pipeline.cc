@@ -1,5 +1,7 @@
 #include "receiver/playout/playout_pipeline.h"
 
+#include <algorithm>
+
 namespace mimic {
 
 PlayoutPipeline::PlayoutPipeline(std::unique_ptr<BundleDecoder> decoder,
@@ -68,10 +70,17 @@ RenderedFrame PlayoutPipeline::Render(Micros now) {
   std::lock_guard<std::mutex> lock(mu_);
   DrainLocked(now);
   // kLatest shows each frame on arrival: only the transit base, no allowance.
-  if (playout_.mode() == PlayoutMode::kLatest) return playout_.Render(now, jitter_.base_us());
+  if (playout_.mode() == PlayoutMode::kLatest)
+    return playout_.Render(now, std::max(jitter_.base_us(), min_offset_));
   // kSmooth interpolates towards the frame after the cursor, due up to one
   // frame interval after the cursor's own (jitter_buffer.h).
-  return playout_.Render(now, jitter_.offset_us() + jitter_.frame_interval_us());
+  return playout_.Render(now,
+                         std::max(jitter_.offset_us() + jitter_.frame_interval_us(), min_offset_));
+}
+
+void PlayoutPipeline::set_min_offset_us(Micros offset) {
+  std::lock_guard<std::mutex> lock(mu_);
+  min_offset_ = offset;
 }
 
 Counters PlayoutPipeline::counters() const {

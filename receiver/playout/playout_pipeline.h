@@ -40,6 +40,10 @@ class PlayoutPipeline {
   // ease the face to neutral.
   void OnSessionEvent(const SessionEvent& event, Micros now);
   RenderedFrame Render(Micros now);
+  // Voice: the audio's playout offset (AudioPlayout::offset_us). The face
+  // is played at least this far behind capture, so it meets its sound; it
+  // is never the audio that waits for the face. 0 = no voice.
+  void set_min_offset_us(Micros offset);
 
   // Jitter buffer counters plus frames_undecodable.
   Counters counters() const;
@@ -59,6 +63,7 @@ class PlayoutPipeline {
   JitterBuffer jitter_;
   Playout playout_;
   bool need_intra_ = true;
+  Micros min_offset_ = 0;
   uint64_t undecodable_ = 0;
   std::vector<ReleasedBundle> released_;
   std::vector<MotorFrame> frames_;

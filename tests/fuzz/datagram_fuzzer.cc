@@ -8,6 +8,8 @@
 //          its session id is set to the live one, and (with a key) it is
 //          sealed under the live session with the sequence from bytes 1-2
 //   bit 2  delivered from a third address instead of the bound peer
+//   bit 3  voice: the session carries Codec2 1300 audio, whose blocks are
+//          unpacked and decoded
 // Invariants checked: nothing crashes, every rejected datagram is counted
 // once, the playout output is always finite and in range.
 #include <cstdint>
@@ -16,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "common/audio/speech_codec.h"
 #include "common/transport/datagram.h"
 #include "common/transport/receiver_session.h"
 #include "common/transport/sender_session.h"
@@ -69,6 +72,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     for (size_t i = 0; i < key.bytes.size(); ++i) key.bytes[i] = static_cast<uint8_t>(i * 7 + 1);
     config.key = key;
   }
+  if (mode & 8) config.audio_mode = AudioMode::kCodec2_1300;
   const PeerAddress sender_addr = *ParsePeerAddress("10.0.0.1", 4000);
   const PeerAddress receiver_addr = *ParsePeerAddress("10.0.0.2", 5004);
   const PeerAddress third = *ParsePeerAddress("10.0.0.3", 4000);
@@ -76,6 +80,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   ReceiverSession receiver(config);
   Outbox to_rx, to_tx;
   std::vector<EncodedBundle> bundles;
+  std::vector<EncodedAudio> audio;
   Micros now = 1'000'000;
   sender.Start(now, &to_rx);
   // Hello → Challenge → Hello with the cookie → Accept.
@@ -108,13 +113,24 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   for (int round = 0; round < 2; ++round) {  // twice: the second is a replay
     const uint64_t rejected_before = receiver.counters().rejected_total();
     const uint64_t received_before = receiver.counters().datagrams_received;
-    receiver.OnDatagram(from, bytes, now, &to_tx, &bundles);
+    receiver.OnDatagram(from, bytes, now, &to_tx, &bundles, &audio);
     const uint64_t dr = receiver.counters().rejected_total() - rejected_before;
     const uint64_t da = receiver.counters().datagrams_received - received_before;
     Check(dr + da == 1);  // every datagram is either used or counted, once
     sender.OnDatagram(receiver_addr, bytes, now, &to_rx);
     for (auto& b : bundles) pipe.PushBundle(std::move(b), now);
     bundles.clear();
+    for (const EncodedAudio& a : audio) {
+      Check(receiver.audio_mode() == AudioMode::kCodec2_1300);
+      auto frames = UnpackAudioFrames(receiver.audio_mode(), a.payload, a.frame_count);
+      if (!frames.ok()) continue;
+      auto decoder = CreateSpeechDecoder(receiver.audio_mode());
+      for (const std::string& f : *frames) {
+        auto pcm = (*decoder)->Decode(f);
+        Check(!pcm.ok() || pcm->size() == 320);
+      }
+    }
+    audio.clear();
     now += 20'000;
     const RenderedFrame r = pipe.Render(now);
     Check(IsInRange(r.motor));

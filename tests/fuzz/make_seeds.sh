@@ -33,4 +33,16 @@ seed frames_third 06 "$frames"
 seed frames_interval 02 "$frames_interval"
 seed hello_plain 00 "$hello"
 seed hello_sealed 03 "$hello"
-echo "make_seeds.sh: wrote 7 seeds in $out"
+# Voice: speech riding with the face, and alone (frame_count 0).
+frames_audio='frames { session_id: 4660 first_frame: 30 frame_count: 2 capture_time_us: 2000000
+  payload: "\000\000\000?\000\000\000?\000\000\200?" starts_with_intra: true
+  audio { first_frame: 4 frame_count: 2 time_offset_us: -1500 payload: "abcdefghijklmn" } }'
+audio_alone='frames { session_id: 4660 capture_time_us: 2000000
+  audio { first_frame: 6 frame_count: 2 payload: "abcdefghijklmn" } }'
+hello_audio='hello { protocol_version: 3 muscle_set_id: 1 muscle_set_version: 1 control_count: 30
+  frame_rate_millihz: 30000 client_nonce: 77 capabilities: 2 peer_name: "fuzz" audio_mode: 3 }'
+seed frames_audio 00 "$frames_audio"
+seed frames_audio_sealed 03 "$frames_audio"
+seed audio_alone 00 "$audio_alone"
+seed hello_audio 00 "$hello_audio"
+echo "make_seeds.sh: wrote 11 seeds in $out"

@@ -179,5 +179,75 @@ TEST(DatagramTest, AnIntervalAtTheHellosRateIsLeftOutAndFilledInAgain) {
   }
 }
 
+// Voice (issue 19): FramePacket.audio.
+wire::Datagram WithAudio(wire::Datagram d) {
+  auto* a = d.mutable_frames()->mutable_audio();
+  a->set_first_frame(9);
+  a->set_frame_count(2);
+  a->set_time_offset_us(-1500);
+  a->set_payload(std::string(14, 'a'));
+  return d;
+}
+
+TEST(DatagramTest, AudioWithTheFaceOrAloneDecodes) {
+  DecodedDatagram out;
+  ASSERT_FALSE(DecodeDatagram(WithAudio(GoodFrames()).SerializeAsString(), nullptr,
+                              Direction::kSenderToReceiver, &out));
+  const EncodedAudio a = AudioFromPacket(out.message.frames());
+  EXPECT_EQ(a.capture_time_us, 5'000'000 - 1500);
+  EXPECT_EQ(a.frame_count, 2u);
+  wire::Datagram alone = WithAudio(GoodFrames());
+  auto* f = alone.mutable_frames();
+  f->set_frame_count(0), f->clear_payload(), f->set_frame_interval_us(0);
+  EXPECT_FALSE(Decode(alone.SerializeAsString()));
+}
+
+TEST(DatagramTest, BadAudioBlocksAreMalformedOrOversized) {
+  auto with = [](auto edit) {
+    wire::Datagram d = WithAudio(GoodFrames());
+    edit(d.mutable_frames());
+    return Decode(d.SerializeAsString());
+  };
+  EXPECT_EQ(with([](wire::FramePacket* f) { f->mutable_audio()->set_frame_count(0); }),
+            RejectReason::kMalformed);
+  EXPECT_EQ(with([](wire::FramePacket* f) { f->mutable_audio()->clear_payload(); }),
+            RejectReason::kMalformed);
+  EXPECT_EQ(with([](wire::FramePacket* f) {
+              f->mutable_audio()->set_frame_count(kMaxAudioFramesPerBlock + 1);
+            }),
+            RejectReason::kOversized);
+  EXPECT_EQ(with([](wire::FramePacket* f) {
+              f->mutable_audio()->set_payload(std::string(kMaxAudioBlockBytes + 1, 'x'));
+            }),
+            RejectReason::kOversized);
+  EXPECT_EQ(with([](wire::FramePacket* f) {
+              f->mutable_audio()->set_time_offset_us(kMaxAudioOffsetUs + 1);
+            }),
+            RejectReason::kMalformed);
+  EXPECT_EQ(with([](wire::FramePacket* f) {
+              f->mutable_audio()->set_time_offset_us(-6'000'000);  // before time 0
+            }),
+            RejectReason::kMalformed);
+  // Audio alone must carry nothing of a face bundle.
+  EXPECT_EQ(with([](wire::FramePacket* f) { f->set_frame_count(0); }), RejectReason::kMalformed);
+  EXPECT_EQ(with([](wire::FramePacket* f) {
+              f->set_frame_count(0), f->clear_payload(), f->set_frame_interval_us(0);
+              f->set_starts_with_intra(true);
+            }),
+            RejectReason::kMalformed);
+  // No audio in a redundant copy.
+  EXPECT_EQ(with([](wire::FramePacket* f) {
+              wire::FramePacket* r = f->add_redundant();
+              *r = WithAudio(GoodFrames()).frames();
+              r->set_session_id(0);
+            }),
+            RejectReason::kMalformed);
+  // No face frames and no audio: nothing.
+  wire::Datagram empty = GoodFrames();
+  empty.mutable_frames()->set_frame_count(0);
+  empty.mutable_frames()->clear_payload();
+  EXPECT_EQ(Decode(empty.SerializeAsString()), RejectReason::kMalformed);
+}
+
 }  // namespace
 }  // namespace mimic

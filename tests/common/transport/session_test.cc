@@ -40,7 +40,7 @@ struct Pair {
       for (auto& o : a) {
         last_to_receiver.push_back(o.bytes);
         if (drop && drop(o)) continue;
-        receiver->OnDatagram(kSenderAddr, o.bytes, now, &to_sender, &bundles);
+        receiver->OnDatagram(kSenderAddr, o.bytes, now, &to_sender, &bundles, &audio);
       }
       Outbox b;
       b.swap(to_sender);
@@ -66,6 +66,7 @@ struct Pair {
   std::unique_ptr<ReceiverSession> receiver;
   Outbox to_receiver, to_sender;
   std::vector<EncodedBundle> bundles;
+  std::vector<EncodedAudio> audio;
   std::vector<std::string> last_to_receiver;
 };
 
@@ -646,6 +647,135 @@ TEST(SessionTest, ANewSessionSendsNoPBundleBeforeItsFirstIntra) {
   pb.first_frame = 18;
   EXPECT_FALSE(p.sender.SendBundle(pb, p.now, &p.to_receiver));
   EXPECT_TRUE(p.sender.SendBundle(Bundle(20), p.now, &p.to_receiver));
+}
+
+
+// ---- Voice (issue 19) ----
+
+EncodedAudio Speech(uint32_t first, uint32_t count, Micros t) {
+  EncodedAudio a;
+  a.first_frame = first;
+  a.frame_count = count;
+  a.capture_time_us = t;
+  a.payload = std::string(7 * count, 'a');  // Codec2 1300: 7 bytes a frame
+  return a;
+}
+
+SessionConfig Voice(AudioMode mode = AudioMode::kCodec2_1300) {
+  SessionConfig c;
+  c.audio_mode = mode;
+  return c;
+}
+
+TEST(VoiceSessionTest, TheModeIsGrantedAndAudioSharesTheFacesDatagram) {
+  Pair p(Voice());
+  p.sender.Start(p.now, &p.to_receiver);
+  p.Pump();
+  ASSERT_EQ(p.sender.audio_mode(), AudioMode::kCodec2_1300);
+  EXPECT_EQ(p.receiver->audio_mode(), AudioMode::kCodec2_1300);
+  const uint64_t sent_before = p.sender.counters().datagrams_sent;
+  ASSERT_TRUE(p.sender.SendBundle(Bundle(0), p.now, &p.to_receiver));
+  EXPECT_TRUE(p.to_receiver.empty()) << "the face waits for audio to ride with";
+  ASSERT_TRUE(p.sender.SendAudio(Speech(0, 1, 1000), p.now, &p.to_receiver));
+  EXPECT_TRUE(p.to_receiver.empty()) << "40 ms of audio is half a packet";
+  ASSERT_TRUE(p.sender.SendAudio(Speech(1, 1, 41000), p.now, &p.to_receiver));
+  ASSERT_EQ(p.to_receiver.size(), 1u) << "80 ms of audio: one datagram with the face";
+  EXPECT_EQ(p.sender.counters().datagrams_sent, sent_before + 1);
+  p.Pump();
+  ASSERT_EQ(p.bundles.size(), 1u);
+  ASSERT_EQ(p.audio.size(), 1u);
+  EXPECT_EQ(p.audio[0].first_frame, 0u);
+  EXPECT_EQ(p.audio[0].frame_count, 2u);
+  EXPECT_EQ(p.audio[0].capture_time_us, 1000);
+  EXPECT_EQ(p.audio[0].payload, std::string(14, 'a'));
+  EXPECT_EQ(p.receiver->counters().audio_blocks_received, 1u);
+  EXPECT_EQ(p.receiver->counters().audio_payload_bytes_received, 14u);
+  EXPECT_EQ(p.receiver->counters().payload_bytes_received, 3u) << "face bytes counted apart";
+  EXPECT_EQ(p.sender.counters().audio_payload_bytes_sent, 14u);
+}
+
+TEST(VoiceSessionTest, AudioAloneTravelsWithoutFaceFrames) {
+  Pair p(Voice());
+  p.sender.Start(p.now, &p.to_receiver);
+  p.Pump();
+  ASSERT_TRUE(p.sender.SendAudio(Speech(5, 2, 777'000), p.now, &p.to_receiver));
+  p.Pump();
+  EXPECT_TRUE(p.bundles.empty());
+  ASSERT_EQ(p.audio.size(), 1u);
+  EXPECT_EQ(p.audio[0].capture_time_us, 777'000);
+  EXPECT_EQ(p.receiver->counters().bundles_received, 0u);
+}
+
+TEST(VoiceSessionTest, AHeldFaceBundleGoesOutAloneWhenNoAudioComes) {
+  Pair p(Voice());
+  p.sender.Start(p.now, &p.to_receiver);
+  p.Pump();
+  ASSERT_TRUE(p.sender.SendBundle(Bundle(0), p.now, &p.to_receiver));
+  p.Advance(80'000);
+  EXPECT_TRUE(p.bundles.empty());
+  p.Advance(40'000);
+  ASSERT_EQ(p.bundles.size(), 1u) << "at most one audio packet time (and a tick) late";
+  // A second bundle pushes the first out at once.
+  ASSERT_TRUE(p.sender.SendBundle(Bundle(2), p.now, &p.to_receiver));
+  ASSERT_TRUE(p.sender.SendBundle(Bundle(4), p.now, &p.to_receiver));
+  p.Pump();
+  EXPECT_EQ(p.bundles.size(), 2u);
+}
+
+TEST(VoiceSessionTest, AReceiverWithoutAudioGrantsNoneAndNoAudioBytesAreSent) {
+  SessionConfig rc;
+  rc.accept_audio = false;
+  Pair p(Voice(), rc);
+  p.sender.Start(p.now, &p.to_receiver);
+  p.Pump();
+  ASSERT_EQ(p.sender.state(), SenderSession::State::kOpen);
+  EXPECT_EQ(p.sender.audio_mode(), AudioMode::kNone);
+  EXPECT_FALSE(p.sender.SendAudio(Speech(0, 2, 1000), p.now, &p.to_receiver));
+  ASSERT_TRUE(p.sender.SendBundle(Bundle(0), p.now, &p.to_receiver));
+  EXPECT_EQ(p.to_receiver.size(), 1u) << "no audio: the face goes at once, as before";
+  p.Pump();
+  EXPECT_EQ(p.bundles.size(), 1u);
+  EXPECT_TRUE(p.audio.empty());
+  EXPECT_EQ(p.sender.counters().audio_payload_bytes_sent, 0u);
+  for (const std::string& bytes : p.last_to_receiver) {
+    DecodedDatagram d;
+    ASSERT_FALSE(DecodeDatagram(bytes, nullptr, Direction::kSenderToReceiver, &d).has_value());
+    EXPECT_FALSE(d.message.has_frames() && d.message.frames().has_audio());
+  }
+}
+
+TEST(VoiceSessionTest, AudioInASessionGrantedNoneIsRefusedAndTheFaceStillUsed) {
+  SessionConfig rc;
+  rc.accept_audio = false;
+  Pair p({}, rc);
+  p.sender.Start(p.now, &p.to_receiver);
+  p.Pump();
+  wire::Datagram d = FramePacketDatagram(Bundle(0), p.sender.session_id(), 0);
+  AttachAudio(Speech(0, 2, 1000), d.mutable_frames());
+  std::vector<EncodedBundle> bundles;
+  std::vector<EncodedAudio> audio;
+  p.receiver->OnDatagram(Pair::kSenderAddr, d.SerializeAsString(), p.now, &p.to_sender, &bundles,
+                         &audio);
+  EXPECT_EQ(bundles.size(), 1u);
+  EXPECT_TRUE(audio.empty());
+  EXPECT_EQ(p.receiver->counters().audio_blocks_refused, 1u);
+}
+
+TEST_F(KeyedSessionTest, AudioIsSealedWithTheFace) {
+  SessionConfig sc = Keyed(key_);
+  sc.audio_mode = AudioMode::kOpus;
+  Pair p(sc, Keyed(key_));
+  p.sender.Start(p.now, &p.to_receiver);
+  p.Pump();
+  ASSERT_EQ(p.sender.audio_mode(), AudioMode::kOpus);
+  EncodedAudio a = Speech(0, 4, 5000);  // 4 × 20 ms Opus frames
+  a.payload = std::string("\x03secret-words");
+  ASSERT_TRUE(p.sender.SendAudio(a, p.now, &p.to_receiver));
+  ASSERT_EQ(p.to_receiver.size(), 1u);
+  EXPECT_EQ(p.to_receiver[0].bytes.find("secret-words"), std::string::npos) << "sealed";
+  p.Pump();
+  ASSERT_EQ(p.audio.size(), 1u);
+  EXPECT_EQ(p.audio[0].payload, a.payload);
 }
 
 }  // namespace

@@ -4,3 +4,4 @@ mimic_add_test(playout_test SOURCES playout_test.cc LIBS mimic_playout)
 # intra rule) against the real sessions and playout.
 mimic_add_test(playout_pipeline_test SOURCES playout_pipeline_test.cc LIBS mimic_playout
   mimic_motor_stream)
+mimic_add_test(audio_playout_test SOURCES audio_playout_test.cc LIBS mimic_playout)
