@@ -3,10 +3,10 @@
 // this face, tracked and streamed to the peer) as child processes, and
 // ends both cleanly on Ctrl-C, when the peer leaves, or when either fails.
 //
-// A call is latency-bound, so the sender sends one frame a packet and the
-// receiver shows each frame as it arrives (mimic-recv --playout latest).
-// With a display there are two windows: the far face, and your own face
-// with the tracked regions (mimic-send --preview).
+// A call is latency-bound: one frame a packet, each shown as it arrives
+// (mimic-recv --playout latest); with voice (call_voice.h, on by default)
+// the face waits for its sound. With a display there are two windows: the
+// far face, and your own with the tracked regions (mimic-send --preview).
 //
 // Calibration: --profile loads a saved one; --calibrate runs the live
 // model-driven session first (mimic-send --calibrate; --target, --countdown
@@ -14,10 +14,9 @@
 // first --calibrate-seconds of the input. Options that belong to another
 // way of calibrating than the one chosen are refused (exit 2), not ignored.
 //
-// Exit: 0 when the peer hung up, 130 on Ctrl-C, 1 when a child failed,
-// 2 on a usage error (also a child's: a value only it checks); the
-// children are run by call_party.h. The calibration flags are mimic-send's
-// own (sender/setup/calibration_flags.h).
+// Exit: 0 when the peer hung up, 130 on Ctrl-C, 1 when a child failed, 2 on
+// a usage error (also a child's); the children are run by call_party.h.
+// The calibration flags are mimic-send's (sender/setup/calibration_flags.h).
 //
 //   party A: mimic-call --listen 5004 --peer B_HOST:5004 --camera 0
 //   party B: mimic-call --listen 5004 --peer A_HOST:5004 --camera 0
@@ -28,6 +27,7 @@
 #include "common/base/file.h"
 #include "common/base/flags.h"
 #include "common/call/call_party.h"
+#include "common/call/call_voice.h"
 #include "common/transport/key_source.h"
 #include "sender/map/activation_filter.h"
 #include "sender/setup/calibration_flags.h"
@@ -43,6 +43,7 @@ struct Options {
   double duration = 0, smoothing = kDefaultSmoothing;
   CalibrationFlags calibration;
   KeyFlags key_flags;  // resolved into `key`
+  CallVoiceFlags voice;
 };
 
 StatusOr<int> Run(Options o, const Flags& flags) {
@@ -66,16 +67,8 @@ StatusOr<int> Run(Options o, const Flags& flags) {
   c.peer = o.peer;
   // The children read their own saved settings too; the call's options
   // are passed explicitly so they win.
-  c.receiver = {SiblingProgram("mimic-recv"),
-                "--listen",
-                c.listen,
-                "--exit-on-bye",
-                "--name",
-                o.name,
-                "--size",
-                o.size,
-                "--playout",
-                o.playout};
+  c.receiver = {SiblingProgram("mimic-recv"), "--listen", c.listen, "--exit-on-bye", "--name",
+                o.name, "--size", o.size, "--playout", o.playout};
   if (!o.headless) c.receiver.push_back("--window");
   c.sender = {SiblingProgram("mimic-send"),
               "--input",
@@ -94,6 +87,7 @@ StatusOr<int> Run(Options o, const Flags& flags) {
     for (auto* v : {&c.receiver, &c.sender})
       v->insert(v->end(), {"--log-level", flags.log_level()});
   }
+  AppendVoiceArgs(o.voice, &c);
   c.key = o.key;  // in the children's environment, not their argv
   if (!o.stats_dir.empty()) {
     MIMIC_RETURN_IF_ERROR(MakeDirs(o.stats_dir));
@@ -145,6 +139,7 @@ int main(int argc, char** argv) {
                   "not a peer came (0 = never)",
                   "S");
   flags.AddString("name", &o.name, "your name, shown to the peer");
+  mimic::AddCallVoiceFlags(&flags, &o.voice);
   return mimic::RunMain(flags, argc, argv,
                         [&]() -> mimic::StatusOr<int> { return mimic::Run(o, flags); });
 }

@@ -1,2 +1,3 @@
-add_executable(mimic-recv mimic_recv_main.cc stats_writer.cc listener.cc)
-target_link_libraries(mimic-recv PRIVATE mimic_receiver mimic_output mimic_transport)
+add_executable(mimic-recv mimic_recv_main.cc stats_writer.cc listener.cc voice_output.cc)
+target_link_libraries(mimic-recv PRIVATE mimic_receiver mimic_output mimic_transport mimic_audio
+  mimic_audio_device)

@@ -7,8 +7,25 @@
 namespace mimic {
 
 StatusOr<std::unique_ptr<Listener>> Listener::Start(NetworkSourceOptions options,
-                                                    const Clock& clock) {
+                                                    const Clock& clock,
+                                                    const VoiceOutputFlags& voice_flags) {
   std::unique_ptr<Listener> l(new Listener());
+  MIMIC_ASSIGN_OR_RETURN(l->voice_, OpenVoiceOutput(voice_flags, clock));
+  if (VoiceOutput* voice = l->voice_.get()) {
+    // Set once the source exists (below); audio comes only after Start.
+    Listener* self = l.get();
+    options.on_audio = [voice, self](EncodedAudio&& a, AudioMode m, Micros t) {
+      voice->OnAudio(std::move(a), m, t);
+      self->source_->pipeline().set_min_offset_us(voice->offset_us());
+    };
+    auto on_event = options.on_event;
+    options.on_event = [voice, self, on_event](const SessionEvent& e) {
+      voice->OnSessionEvent(e);
+      if (e.kind == SessionEventKind::kConnected || e.kind == SessionEventKind::kPeerRestarted)
+        self->source_->pipeline().set_min_offset_us(0);
+      if (on_event) on_event(e);
+    };
+  }
   MIMIC_ASSIGN_OR_RETURN(l->source_,
                          NetworkSource::Create(l->io_, std::move(options),
                                                std::make_unique<MotorBundleDecoder>(), clock));
@@ -16,12 +33,16 @@ StatusOr<std::unique_ptr<Listener>> Listener::Start(NetworkSourceOptions options
   return l;
 }
 
-Listener::~Listener() {
-  if (!source_) return;  // Create failed (e.g. a busy port): no thread
-  source_->Stop("receiver shutting down");
-  std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  io_.stop();
-  if (thread_.joinable()) thread_.join();
+Listener::~Listener() { (void)Close(); }
+
+Status Listener::Close() {
+  if (source_ && thread_.joinable()) {  // else Create failed (e.g. a busy port): no thread
+    source_->Stop("receiver shutting down");
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    io_.stop();
+    thread_.join();
+  }
+  return voice_ ? voice_->Close() : Status::Ok();
 }
 
 }  // namespace mimic

@@ -1,5 +1,5 @@
 // Listener: mimic-recv's network input — a NetworkSource and the io thread
-// that runs its socket. Destroying it says Bye to the peer, gives the Bye a
+// that runs its socket, and the voice output its audio goes to. Destroying it says Bye to the peer, gives the Bye a
 // moment to leave, and stops and joins the thread.
 //
 // Thread-safety: create and destroy on one thread; the source is used as
@@ -11,14 +11,21 @@
 
 #include <boost/asio/io_context.hpp>
 
+#include "receiver/apps/voice_output.h"
 #include "receiver/pipeline/network_source.h"
 
 namespace mimic {
 
 class Listener {
  public:
+  // With `voice`, the session's audio plays through it and the face is
+  // held back to the audio's playout offset (one clock, face meets sound).
   static StatusOr<std::unique_ptr<Listener>> Start(NetworkSourceOptions options,
-                                                   const Clock& clock);
+                                                   const Clock& clock,
+                                                   const VoiceOutputFlags& voice = {});
+  // Says Bye, stops the io thread and finishes the voice (its WAV and
+  // stats files); the destructor does the same, ignoring errors.
+  Status Close();
   ~Listener();
 
   NetworkSource& source() { return *source_; }
@@ -28,6 +35,7 @@ class Listener {
 
   boost::asio::io_context io_;
   std::unique_ptr<NetworkSource> source_;
+  std::unique_ptr<VoiceOutput> voice_;
   std::thread thread_;
 };
 

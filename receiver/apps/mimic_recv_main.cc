@@ -6,9 +6,8 @@
 // JSON lines.
 //
 // Threads: main (the render loop; GLFW wants it), the Asio io thread that
-// owns the socket, and the stats file's writer.
+// owns the socket, the voice output's (voice_output.h), the stats writer.
 #include <malloc.h>
-
 #include <atomic>
 #include <csignal>
 #include <cstdio>
@@ -40,6 +39,7 @@ struct Options {
   bool window = false, expressions = false, exit_on_bye = false;
   int64_t samples = 1;
   AvatarOutputOptions outputs;
+  VoiceOutputFlags voice;  // --audio-out: the sender's voice
 };
 
 StatusOr<int> Run(const Options& o) {
@@ -77,7 +77,7 @@ StatusOr<int> Run(const Options& o) {
     MIMIC_ASSIGN_OR_RETURN(NetworkSourceOptions no, ListenOptions(o.listen, o.key, o.name));
     no.playout.mode = latest ? PlayoutMode::kLatest : PlayoutMode::kSmooth;
     no.finish_on_bye = o.exit_on_bye;
-    MIMIC_ASSIGN_OR_RETURN(network, Listener::Start(std::move(no), clock));
+    MIMIC_ASSIGN_OR_RETURN(network, Listener::Start(std::move(no), clock, o.voice));
   }
   BundleSource& feed = network ? network->source() : *source;
 
@@ -92,8 +92,8 @@ StatusOr<int> Run(const Options& o) {
   std::signal(SIGINT, OnSignal), std::signal(SIGTERM, OnSignal);
   Receiver receiver(feed, *sink, clock, ro);
   const StatusOr<ReceiverStats> stats = receiver.Run(g_stop);
-  network.reset();  // Bye to the peer
-  if (!stats.ok()) return stats.status();
+  const Status closed = network ? network->Close() : Status::Ok();  // Bye to the peer
+  MIMIC_RETURN_IF_ERROR(stats.ok() ? closed : stats.status());
   MIMIC_RETURN_IF_ERROR(sink->Close());
   if (stats_writer) MIMIC_RETURN_IF_ERROR(stats_writer->Finish(ReceiverStatsToJson(*stats)));
   return g_stop ? kExitInterrupted : kExitOk;
@@ -142,6 +142,7 @@ int main(int argc, char** argv) {
                   "MODE");
   flags.AddString("name", &o.name, "name shown to the sender");
   AddAvatarOutputFlags(flags, &o.outputs);
+  mimic::AddVoiceOutputFlags(&flags, &o.voice);
   return mimic::RunMain(flags, argc, argv, [&]() -> mimic::StatusOr<int> {
     MIMIC_RETURN_IF_ERROR(mimic::ResolveKey(flags, o.key_flags, &o.key));
     return mimic::Run(o);

@@ -39,9 +39,11 @@ StatusOr<std::unique_ptr<NetworkSource>> NetworkSource::Create(
     std::unique_ptr<BundleDecoder> decoder, const Clock& clock) {
   std::unique_ptr<NetworkSource> s(new NetworkSource(std::move(decoder), options));
   const bool sealed = options.link.session.key.has_value();
+  options.link.session.accept_audio = static_cast<bool>(options.on_audio);
   MIMIC_ASSIGN_OR_RETURN(s->link_, ReceiverLink::Create(io, std::move(options.link), clock));
   NetworkSource* p = s.get();
   p->link_->set_bundle_handler([p](EncodedBundle&& b, Micros t) { p->OnBundle(std::move(b), t); });
+  if (options.on_audio) p->link_->set_audio_handler(options.on_audio);
   p->link_->set_event_handler([p](const SessionEvent& e, Micros t) {
     p->pipeline_.OnSessionEvent(e, t);
     if (e.kind == SessionEventKind::kClosedByPeer) p->peer_left_ = true;

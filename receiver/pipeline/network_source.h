@@ -38,6 +38,9 @@ struct NetworkSourceOptions {
   // Called on the io thread after the playout has seen each session event
   // (which is also logged at info level), e.g. for tests to record them.
   std::function<void(const SessionEvent& event)> on_event;
+  // Voice: each audio block, on the io thread. Set = this receiver grants
+  // a sender's audio mode; unset = it grants none (no audio on the wire).
+  ReceiverLink::AudioHandler on_audio;
 };
 
 // The options for listening on "[HOST:]PORT" (a bare PORT: every IPv4

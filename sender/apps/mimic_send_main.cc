@@ -47,6 +47,7 @@ StatusOr<int> Run(Options o) {
   const Clock& clock = SteadyClock::Get();
   std::unique_ptr<Uplink> uplink;
   if (!o.uplink.peer.empty()) {
+    o.uplink.loop = o.run.loop;
     MIMIC_ASSIGN_OR_RETURN(uplink, Uplink::Create(o.uplink, clock));
   }
   // Only a live calibration polls `g_stop`; the label-free one ends on Ctrl-C.
@@ -135,6 +136,7 @@ int main(int argc, char** argv) {
   flags.AddDouble("linger", &o.run.linger_s,
                   "seconds to keep the session open after the last frame");
   flags.AddString("name", &o.uplink.name, "name shown to the receiver");
+  mimic::AddVoiceFlags(&flags, &o.uplink.voice);
   flags.AddDouble("teacher-blend", &o.teacher_blend,
                   "blend the landmark teacher's per-frame fit into the view path's activations "
                   "with this weight (0 = the view path alone; costs the landmark observer's "

@@ -1,6 +1,6 @@
 // Uplink: mimic-send's network output — a SenderLink to the peer and the
 // io thread that runs its socket, with session events logged as they
-// happen. Created before calibration, so a bad peer or a busy port fails
+// happen, and the voice (voice_capture.h) when one is asked for. Created before calibration, so a bad peer or a busy port fails
 // before minutes of it; Start() once streaming begins. Destroying it ends
 // the session (Bye), gives the Bye a moment to leave, and stops and joins
 // the thread.
@@ -16,6 +16,7 @@
 #include <boost/asio/io_context.hpp>
 
 #include "common/transport/links.h"
+#include "sender/apps/voice_capture.h"
 
 namespace mimic {
 
@@ -26,6 +27,8 @@ struct UplinkOptions {
   std::string peer;
   std::string key;   // pre-shared passphrase; empty: plain
   std::string name;  // shown to the receiver
+  VoiceFlags voice;   // --audio-in etc.: the voice rides the same session
+  bool loop = false;  // a WAV voice plays on repeat (with a looping video)
 };
 
 class Uplink {
@@ -44,6 +47,7 @@ class Uplink {
 
   boost::asio::io_context io_;
   std::unique_ptr<SenderLink> link_;
+  std::unique_ptr<VoiceCapture> voice_;
   std::thread thread_;
 };
 

@@ -4,9 +4,9 @@ add_library(mimic_performance STATIC scripted_performance.cc)
 target_link_libraries(mimic_performance PUBLIC mimic_codec)
 
 add_library(mimic_bitrate_lib STATIC bitrate_report.cc h264_reference.cc smoothing_report.cc
-  surface_error.cc step_table.cc)
+  surface_error.cc step_table.cc voice_call_report.cc)
 target_link_libraries(mimic_bitrate_lib PUBLIC mimic_codec mimic_proto mimic_map mimic_face)
-target_link_libraries(mimic_bitrate_lib PUBLIC mimic_transport)
+target_link_libraries(mimic_bitrate_lib PUBLIC mimic_transport mimic_audio)
 
 target_sources(mimic_bitrate_lib PRIVATE live_counters.cc)
 

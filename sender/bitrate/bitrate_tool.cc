@@ -12,7 +12,9 @@
 #include "common/base/flags.h"
 #include "common/codec/motor_recording.h"
 #include "sender/bitrate/live_counters.h"
+#include "common/audio/wav_file.h"
 #include "sender/bitrate/scripted_performance.h"
+#include "sender/bitrate/voice_call_report.h"
 #include "sender/viz/line_chart.h"
 
 namespace mimic {
@@ -253,6 +255,19 @@ StatusOr<int> RunBitrateTool(const BitrateToolOptions& o) {
   const SmoothingReport sm = MeasureSmoothing(raw, recording);
 
   MIMIC_ASSIGN_OR_RETURN(BitrateReport r, MeasureBitrate(recording, config, o.progress, o.surface));
+  std::optional<VoiceCallReport> call;
+  if (!o.audio.empty()) {
+    const std::optional<AudioMode> mode = ParseAudioMode(o.audio_mode);
+    if (!mode || *mode == AudioMode::kNone)
+      return InvalidArgument("--audio-mode must be one of " + AudioModeList());
+    if (o.audio_packet_ms < 20 || o.audio_packet_ms > 1000)
+      return InvalidArgument("--audio-packet-ms must be 20..1000");
+    MIMIC_ASSIGN_OR_RETURN(PcmAudio speech, ReadWav(o.audio));
+    MIMIC_ASSIGN_OR_RETURN(call, MeasureVoiceCall(recording, config, speech,
+                                                  {.mode = *mode,
+                                                   .opus_bps = static_cast<int>(o.opus_bps),
+                                                   .audio_packet_us = o.audio_packet_ms * 1000}));
+  }
   std::vector<AlternativeRow> alt;
   if (o.alternatives) alt = MeasureAlternatives(recording, config);
   std::optional<H264Reference> h264;
@@ -334,10 +349,37 @@ StatusOr<int> RunBitrateTool(const BitrateToolOptions& o) {
           input.c_str());
     }
   }
+  if (call) {
+    std::printf(
+        "voice call       %s speech, %lld ms audio packets: %.2f datagrams/s, %.0f %% with both\n"
+        "  face %.3f + voice %.3f + framing %.3f = wire IPv4 %.3f kbit/s\n"
+        "  wire IPv6 %.3f kbit/s (framing %.3f); with --key IPv4 %.3f kbit/s (framing %.3f)\n",
+        AudioModeName(call->mode), static_cast<long long>(o.audio_packet_ms), call->packets_per_s,
+        100 * call->shared_fraction,
+        call->face_kbps, call->voice_kbps, call->framing_kbps_ipv4, call->wire_kbps_ipv4,
+        call->wire_kbps_ipv6, call->framing_kbps_ipv6, call->sealed_wire_kbps_ipv4,
+        call->sealed_framing_kbps_ipv4);
+  }
   if (!r.bit_exact) return Internal("decoder output differs from the encoder's reconstruction");
   if (!o.json.empty()) {
-    MIMIC_RETURN_IF_ERROR(WriteFileAtomic(
-        o.json, BitrateReportToJson(input, config, r, alt, h264, jitter_floor, filter, sm)));
+    std::string json = BitrateReportToJson(input, config, r, alt, h264, jitter_floor, filter, sm);
+    if (call) {
+      nlohmann::ordered_json j = nlohmann::ordered_json::parse(json);
+      j["voice_call"] = {{"mode", AudioModeName(call->mode)},
+                         {"audio_packet_ms", o.audio_packet_ms},
+                         {"packets_per_s", call->packets_per_s},
+                         {"shared_fraction", call->shared_fraction},
+                         {"face_kbps", call->face_kbps},
+                         {"voice_kbps", call->voice_kbps},
+                         {"framing_kbps_ipv4", call->framing_kbps_ipv4},
+                         {"wire_kbps_ipv4", call->wire_kbps_ipv4},
+                         {"framing_kbps_ipv6", call->framing_kbps_ipv6},
+                         {"wire_kbps_ipv6", call->wire_kbps_ipv6},
+                         {"sealed_framing_kbps_ipv4", call->sealed_framing_kbps_ipv4},
+                         {"sealed_wire_kbps_ipv4", call->sealed_wire_kbps_ipv4}};
+      json = j.dump(2) + "\n";
+    }
+    MIMIC_RETURN_IF_ERROR(WriteFileAtomic(o.json, json));
   }
   if (!o.plot.empty()) {
     Series payload{"payload", r.window_time_s, r.window_payload_kbps, std::nullopt};

@@ -11,7 +11,7 @@
 // BitrateReport's fields (numbers to 6 significant digits), the smoothing
 // and what it did to the still jitter and the lag, per-control
 // bits and errors, the alternatives, the H.264 yardstick and the
-// per-second series, in that order.
+// per-second series, in that order; with --audio, "voice_call" last.
 //
 // Thread-safety: one call at a time (it prints to stdout).
 #pragma once
@@ -44,6 +44,10 @@ struct BitrateToolOptions {
   int64_t frames_per_bundle = 10, intra_period = 30, levels = kDefaultLevels, seed = 1;
   int64_t crf = 23;
   double duration = 60, jitter_correlation = 0, jitter_sigma = 0.01;
+  // Voice (voice_call_report.h): a speech WAV makes the report add the
+  // whole call's wire rate, face, voice and framing apart.
+  std::string audio, audio_mode = "1300";
+  int64_t opus_bps = 12000, audio_packet_ms = 80;
 };
 
 // The exit code, or the Status naming the bad option or input.

@@ -55,6 +55,14 @@ int main(int argc, char** argv) {
                 "measure the error on the face model's surface, mm (two static solves a frame)");
   flags.AddBool("alternatives", &o.alternatives,
                 "also measure alternative codings of the same values");
+  flags.AddString("audio", &o.audio,
+                  "also cost a whole call: this speech WAV (at the mode's rate) with the face, "
+                  "face, voice and framing reported apart",
+                  "FILE");
+  flags.AddString("audio-mode", &o.audio_mode, "--audio: speech codec (3200, 1600, 1300, 700C, opus)",
+                  "MODE");
+  flags.AddInt("opus-bitrate", &o.opus_bps, "--audio-mode opus: target bit/s (6000..16000)");
+  flags.AddInt("audio-packet-ms", &o.audio_packet_ms, "--audio: audio gathered per packet, ms");
   flags.AddString("json", &o.json, "write the report as JSON", "FILE");
   flags.AddString("plot", &o.plot, "write a PNG plot of bitrate over time", "FILE");
   flags.AddString("h264", &o.h264_video, "encode this video with libx264 for comparison", "VIDEO");
