@@ -33,6 +33,12 @@ struct AudioModeInfo {
   int frame_bytes;         // fixed size (Codec2); the largest allowed (Opus)
   bool fixed_size;         // every frame exactly frame_bytes
   int nominal_bps;         // the codec's rate (Opus: the default target)
+  // How much later a sound's onset comes out of the decoder than it went
+  // into the encoder (Codec2 interpolates between frames, so about a frame
+  // for the 40 ms modes); the face is held back this much more to meet it.
+  // From mimic-avsync (the mean offset of the jaw from the audio onsets
+  // without this term), rounded to the millisecond.
+  Micros onset_delay_us;
   Micros frame_us() const { return int64_t{frame_samples} * 1'000'000 / sample_rate; }
 };
 

@@ -120,7 +120,7 @@ void VoiceOutput::Run() {
         pcm = playout_->Pull(clock_.NowMicros(), &first);
         mode = playout_->mode();
         if (playout_->active()) {
-          offset_ = playout_->offset_us();
+          offset_ = playout_->face_offset_us();
           const size_t frames = pcm.size() / GetAudioModeInfo(mode).frame_samples;
           for (size_t i = 0; i < frames && offsets_.size() < kMaxOffsets; ++i)
             offsets_.push_back(playout_->offset_us());

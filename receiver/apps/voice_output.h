@@ -66,7 +66,8 @@ class VoiceOutput {
 
   void OnAudio(EncodedAudio&& audio, AudioMode mode, Micros arrival_us);
   void OnSessionEvent(const SessionEvent& event);
-  // The audio's playout offset while it plays (0 before), for the face.
+  // The offset the face needs to meet the audio (AudioPlayout::
+  // face_offset_us) while it plays; 0 before.
   Micros offset_us() const { return offset_.load(); }
   // Stops the thread; writes the WAV.
   Status Close();

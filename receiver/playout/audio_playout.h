@@ -53,6 +53,11 @@ class AudioPlayout {
   std::vector<int16_t> Pull(Micros now, Micros* first_play_us = nullptr);
   // play time − capture time; 0 before the first block.
   Micros offset_us() const { return offset_; }
+  // The offset the face needs to meet its sound: offset_us plus the
+  // codec's onset delay (audio_mode.h); 0 before the first block.
+  Micros face_offset_us() const {
+    return offset_ == 0 ? 0 : offset_ + GetAudioModeInfo(mode_).onset_delay_us;
+  }
   bool active() const { return playing_; }
   // A new session: frame numbers restart, the decoder too.
   void Reset();
