@@ -72,6 +72,7 @@ struct CalibratorOptions {
   float taught_view_distance = 0.12f;  // label distance that earns a new view
   float taught_pose_view_distance = 0.05f;  // the same for the face's yaw/pitch, radians
   double taught_ridge = 1e-3;     // linear read-out's ridge, per frame
+  double taught_max_gain = 1.5;   // its swing restored up to this (linear_readout.h)
   int taught_min_frames = 20;     // trusted teacher fits needed
   std::string user_name;
   std::string created_by = "mimic";

@@ -122,7 +122,8 @@ StatusOr<CalibrationResult> Calibrator::FinishTaught(const MuscleFields& fields,
   }
   std::vector<RegionInterpolator> interpolators;
   for (const ExampleSet& set : result.examples) {
-    MIMIC_ASSIGN_OR_RETURN(Rbf readout, FitLinearReadout(set.x, set.y, options_.taught_ridge));
+    MIMIC_ASSIGN_OR_RETURN(Rbf readout, FitLinearReadout(set.x, set.y, options_.taught_ridge,
+                                                            options_.taught_max_gain));
     interpolators.push_back({set.region, set.outputs, std::move(readout)});
   }
   MIMIC_ASSIGN_OR_RETURN(result.mapper,

@@ -4,6 +4,14 @@
 //
 //   y = a_0 + A x,   min Σ_i |y_i − a_0 − A x_i|² + λ n |A|²   (no ridge on a_0)
 //
+// then, per output, its swing is restored: least squares from scores that
+// only partly explain an expression shrinks toward the mean (at r = 0.8
+// the fit's spread is 0.8 of the labels'), so a blink the views see read
+// 0.4-0.5 where the teacher said 0.9, under the 0.5 that closes an eye.
+// Each output's deviation from its mean is scaled by sd(labels) / sd(fit)
+// over the rows, at most `max_gain` (noise grows with it; 1 = plain
+// ridge). The mean over the rows is unchanged.
+//
 // Returned as an Rbf with no radial part (one centre, zero weight) so
 // profiles, the mapper and the codec see an ordinary interpolator.
 //
@@ -31,7 +39,9 @@ std::vector<int> TaughtOutputs(FaceRegion region, Coupling coupling);
 Eigen::VectorXf RestrictToOutputs(const MotorVector& y, const std::vector<int>& outputs);
 
 // Ridge fit over the rows of x (n × d) and y (n × m); `ridge` is λ, per
-// row. kInternal when the system is singular (n = 0 included).
-StatusOr<Rbf> FitLinearReadout(const RowMatrixXf& x, const RowMatrixXf& y, double ridge);
+// row; each output's swing restored up to `max_gain` (above). kInternal
+// when the system is singular (n = 0 included).
+StatusOr<Rbf> FitLinearReadout(const RowMatrixXf& x, const RowMatrixXf& y, double ridge,
+                               double max_gain = 1.0);
 
 }  // namespace mimic

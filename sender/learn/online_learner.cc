@@ -108,7 +108,7 @@ struct OnlineLearner::Impl {
       x.row(static_cast<int>(k)) = rows[k]->x[r].transpose();
       y.row(static_cast<int>(k)) = RestrictToOutputs(rows[k]->label, interp->outputs).transpose();
     }
-    StatusOr<Rbf> fit = FitLinearReadout(x, y, options.ridge);
+    StatusOr<Rbf> fit = FitLinearReadout(x, y, options.ridge, options.max_gain);
     if (!fit.ok()) return false;
     interp->rbf = std::move(fit).value();
     return true;

@@ -74,6 +74,7 @@ struct OnlineLearnerOptions {
   int max_views = 10;
   int refit_every = 48;
   double ridge = 1e-3;         // as CalibratorOptions::taught_ridge
+  double max_gain = 1.5;       // as CalibratorOptions::taught_max_gain
 };
 
 struct OnlineLearnerStats {

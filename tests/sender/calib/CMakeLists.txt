@@ -9,3 +9,4 @@ set_target_properties(mimic-closed-loop-report PROPERTIES RUNTIME_OUTPUT_DIRECTO
 mimic_add_test(actor_closed_loop_test SOURCES actor_closed_loop_test.cc LIBS mimic_calib mimic_synthetic_actor LABELS gl XVFB)
 mimic_add_test(actor_user_driven_test SOURCES actor_user_driven_test.cc LIBS mimic_calib mimic_synthetic_actor LABELS gl XVFB)
 mimic_add_test(landmark_teacher_test SOURCES landmark_teacher_test.cc LIBS mimic_calib)
+mimic_add_test(linear_readout_test SOURCES linear_readout_test.cc LIBS mimic_calib)
