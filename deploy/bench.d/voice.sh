@@ -16,6 +16,13 @@
 #   voice.mouth_to_ear_ms              p95 capture -> play of the speech in the
 #                                      same run (no sound card: the device's
 #                                      own buffer is not in it); target <= 150
+#   voice.loss10_longest_silence_ms    through the impairment relay (10 % loss,
+#                                      0-60 ms extra delay), the speaker voicing
+#                                      all the time: the longest silence played;
+#                                      target <= 100 beyond the lost audio
+#   voice.loss10_face_frames_lost      the face's lost + undecodable frames in
+#                                      that run, against the same run without
+#                                      voice (in the note): unchanged is the target
 # Usage: deploy/bench.d/voice.sh OUT_DIR   (writes OUT_DIR/voice.json)
 set -euo pipefail
 cd "$(dirname "$0")/../.."
@@ -38,6 +45,9 @@ for r in "${recs[@]}"; do
   done
 done
 "$bin/mimic-avsync" --audio-mode 1300 --pulses 30 --json "$tmp/avsync.json" >/dev/null
+impair=(--loss 0.1 --net-jitter-ms 60 --pulses 30)
+"$bin/mimic-avsync" --audio-mode 1300 "${impair[@]}" --continuous --json "$tmp/loss.json" >/dev/null
+"$bin/mimic-avsync" "${impair[@]}" --no-audio --json "$tmp/loss_face.json" >/dev/null
 mkdir -p "$out"
 python3 - "$tmp" "$out/voice.json" "$(cat /proc/loadavg)" "${recs[@]}" <<'PY'
 import json, sys
@@ -55,6 +65,9 @@ def call_row(name, mode, extra):
     return {"name": name, "value": round(mean(rows, "wire_kbps_ipv4"), 4), "unit": "kbit/s",
             "note": extra + parts + " (" + each + "); mimic-bitrate --frames-per-bundle 2 --audio"}
 av = json.load(open(f"{tmp}/avsync.json"))
+loss = json.load(open(f"{tmp}/loss.json"))
+face_only = json.load(open(f"{tmp}/loss_face.json"))
+face_bad = lambda j: j["face_frames_lost"] + j["face_frames_undecodable"]
 rows = [
     call_row("voice.call_wire_kbps_ipv4", "1300", "target <= 6.0; Codec2 1300, 80 ms packets: "),
     call_row("voice.call_wire_kbps_ipv4_3200", "3200", "Codec2 3200: "),
@@ -68,6 +81,15 @@ rows = [
     {"name": "voice.mouth_to_ear_ms", "value": round(av["mouth_to_ear_p95_ms"], 2), "unit": "ms",
      "note": f"target <= 150; p95 capture -> play on loopback (p50 {av['mouth_to_ear_p50_ms']:.1f}), "
              "same run; a sound card's buffer adds its own"},
+    {"name": "voice.loss10_longest_silence_ms", "value": loss["longest_silence_ms"], "unit": "ms",
+     "note": f"target <= 100; 10 % loss, 0-60 ms jitter (mimic-avsync --loss 0.1 --net-jitter-ms 60 "
+             f"--continuous): {loss['audio_frames_concealed']} of "
+             f"{loss['audio_frames_played'] + loss['audio_frames_concealed']} speech frames "
+             f"concealed ({loss['audio_frames_late']} late), mouth to ear p95 "
+             f"{loss['mouth_to_ear_p95_ms']:.1f} ms, {loss['datagrams_dropped']} datagrams dropped"},
+    {"name": "voice.loss10_face_frames_lost", "value": face_bad(loss), "unit": "frames",
+     "note": f"lost + undecodable face frames in that run with voice; {face_bad(face_only)} in the "
+             f"same impairment without voice (--no-audio); of {loss['face_frames_received']} received"},
 ]
 with open(dest, "w") as f:
     json.dump(rows, f, indent=2)

@@ -62,7 +62,10 @@ void AudioPlayout::Push(const EncodedAudio& block, Micros arrival_us) {
   }
   transits_.push_back(arrival_us - CaptureOf(first));
   while (transits_.size() > kTransitWindow) transits_.pop_front();
-  offset_ = *std::min_element(transits_.begin(), transits_.end()) + config_.jitter_us;
+  std::vector<Micros> sorted(transits_.begin(), transits_.end());
+  std::sort(sorted.begin(), sorted.end());
+  const Micros spread95 = sorted[sorted.size() * 95 / 100] - sorted.front();
+  offset_ = sorted.front() + std::max(config_.jitter_us, spread95);
   for (size_t i = 0; i < frames->size(); ++i) {
     const uint64_t n = first + i;
     if (playing_ && n < next_) {

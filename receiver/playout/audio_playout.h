@@ -4,7 +4,10 @@
 //     play time = capture time + offset,
 //     offset    = the fastest recent block's transit (arrival − capture of
 //                 its first frame, over the last kTransitWindow blocks)
-//                 + jitter_us,
+//                 + max(jitter_us, the 95th percentile of those blocks'
+//                 transits above the fastest),
+// so on a jittery path the allowance grows to let 95 % of blocks in on
+// time, and shrinks back when the path calms;
 // the same mapping the face uses (PlayoutPipeline), so the receiver can
 // hold the face back to the audio's offset and play both in sync.
 //
@@ -33,7 +36,7 @@
 namespace mimic {
 
 struct AudioPlayoutConfig {
-  Micros jitter_us = 60'000;        // allowance beyond the fastest transit
+  Micros jitter_us = 60'000;        // least allowance beyond the fastest transit
   Micros max_conceal_us = 200'000;  // concealment before the stream goes idle
 };
 

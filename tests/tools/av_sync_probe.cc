@@ -14,6 +14,7 @@
 #include "receiver/playout/audio_playout.h"
 #include "receiver/playout/motor_bundle_decoder.h"
 #include "receiver/playout/playout_pipeline.h"
+#include "tests/tools/impairment_relay.h"
 
 namespace mimic {
 namespace {
@@ -30,12 +31,17 @@ double Percentile(std::vector<double> v, double p) {
   return v[std::min(v.size() - 1, static_cast<size_t>(p * v.size()))];
 }
 
-// The scripted speaker at time t (µs from the start).
+// The scripted speaker at time t (µs from the start): the jaw open, and
+// the voice (the same, or from the first onset on when continuous).
 bool Speaking(Micros t, int pulses) {
   const Micros first = kLeadFrames * kFrameUs, period = kPulseEveryFrames * kFrameUs;
   if (t < first) return false;
   const int64_t k = (t - first) / period;
   return k < pulses && (t - first) - k * period < kPulseUs;
+}
+bool Voiced(Micros t, int pulses, bool continuous) {
+  if (!continuous) return Speaking(t, pulses);
+  return t >= kLeadFrames * kFrameUs && t < (kLeadFrames + pulses * kPulseEveryFrames) * kFrameUs;
 }
 
 }  // namespace
@@ -66,17 +72,29 @@ StatusOr<AvSyncReport> RunAvSyncProbe(const AvSyncOptions& o) {
   SenderLinkOptions so;
   so.bind_host = "127.0.0.1";
   so.receiver = rx->snapshot().local;
-  so.session.audio_mode = o.mode;
+  std::unique_ptr<ImpairmentRelay> relay;
+  if (o.loss > 0 || o.jitter_us > 0) {
+    relay = std::make_unique<ImpairmentRelay>(rx_io, so.receiver, 7);
+    Impairment imp;
+    imp.loss = o.loss;
+    imp.max_delay_us = o.jitter_us;
+    relay->SetImpairment(imp);
+    so.receiver = relay->address();
+  }
+  if (o.voice) so.session.audio_mode = o.mode;
   MIMIC_ASSIGN_OR_RETURN(auto tx, SenderLink::Create(tx_io, so, clock));
   rx->Start();
   tx->Start();
   std::thread rx_thread([&] { rx_io.run(); }), tx_thread([&] { tx_io.run(); });
-  for (int i = 0; i < 200 && tx->snapshot().audio_mode != o.mode; ++i)
+  for (int i = 0; i < 200 && (o.voice ? tx->snapshot().audio_mode != o.mode
+                                       : tx->snapshot().state != SenderSession::State::kOpen);
+       ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
 
   MotorCodecConfig cc;
   cc.frames_per_bundle = 1;
   MotorEncoder encoder(cc);
+  uint64_t generation = tx->snapshot().session_generation;
   const Micros t0 = clock.NowMicros();
   const Micros end = (kLeadFrames + o.pulses * kPulseEveryFrames + 45) * kFrameUs;
   int64_t next_frame = 0, next_audio = 0;
@@ -87,6 +105,12 @@ StatusOr<AvSyncReport> RunAvSyncProbe(const AvSyncOptions& o) {
   std::vector<double> mouth_to_ear;
   for (Micros now = clock.NowMicros(); now - t0 < end + 500'000; now = clock.NowMicros()) {
     const Micros t = now - t0;
+    // The loss protection's refresh requests, as the sender's MotorStream
+    // answers them: the next bundle starts with an intra frame.
+    if (const uint64_t g = tx->snapshot().session_generation; g != generation) {
+      generation = g;
+      encoder.ForceIntra();
+    }
     for (; next_frame * kFrameUs <= t && next_frame * kFrameUs < end; ++next_frame) {
       MotorFrame f;
       f.frame_number = static_cast<uint32_t>(next_frame);
@@ -95,18 +119,19 @@ StatusOr<AvSyncReport> RunAvSyncProbe(const AvSyncOptions& o) {
       for (EncodedBundle& b : encoder.Push(f)) tx->PushBundle(std::move(b));
     }
     // A frame of speech is ready once its last sample is spoken.
-    for (; (next_audio + 1) * info.frame_us() <= t && next_audio * info.frame_us() < end;
+    for (; o.voice && (next_audio + 1) * info.frame_us() <= t && next_audio * info.frame_us() < end;
          ++next_audio) {
       for (int i = 0; i < info.frame_samples; ++i) {
         const Micros ts = next_audio * info.frame_us() + int64_t{i} * 1'000'000 / info.sample_rate;
         double v = 0;
         for (int h = 1; h * 120 < info.sample_rate / 2.2; ++h)
           v += std::sin(2 * M_PI * 120 * h * ts / 1e6) / h;
-        pcm[i] = Speaking(ts, o.pulses) ? static_cast<int16_t>(7000 * v) : 0;
+        pcm[i] = Voiced(ts, o.pulses, o.continuous) ? static_cast<int16_t>(7000 * v) : 0;
       }
       for (EncodedAudio& a : voice->Push(pcm.data(), pcm.size(), t0 + next_audio * info.frame_us()))
         tx->PushAudio(std::move(a));
     }
+    rx->SetPlayoutCounters(face.counters());  // the loss reports, as NetworkSource sends them
     jaw.emplace_back(t, face.Render(now).motor[kJawOpen]);
     {
       std::lock_guard<std::mutex> lock(audio_mu);
@@ -123,6 +148,10 @@ StatusOr<AvSyncReport> RunAvSyncProbe(const AvSyncOptions& o) {
     }
     std::this_thread::sleep_for(std::chrono::microseconds(kStepUs));
   }
+  AvSyncReport r;
+  r.face = face.counters();
+  r.audio = audio_playout->counters();
+  if (relay) r.datagrams_dropped = relay->stats().dropped;
   tx->Stop("probe done");
   rx->Stop("probe done");
   std::this_thread::sleep_for(std::chrono::milliseconds(50));
@@ -130,7 +159,6 @@ StatusOr<AvSyncReport> RunAvSyncProbe(const AvSyncOptions& o) {
   tx_thread.join(), rx_thread.join();
   if (!o.wav_out.empty()) MIMIC_RETURN_IF_ERROR(WriteWav(o.wav_out, played));
 
-  AvSyncReport r;
   std::vector<double> jaw_onsets;
   for (size_t i = 1; i < jaw.size(); ++i)
     if (jaw[i - 1].second < 0.4f && jaw[i].second >= 0.4f) jaw_onsets.push_back(jaw[i].first / 1e3);
@@ -163,6 +191,19 @@ StatusOr<AvSyncReport> RunAvSyncProbe(const AvSyncOptions& o) {
   r.mean_ms = r.paired ? sum / r.paired : 0;
   r.mouth_to_ear_p50_ms = Percentile(mouth_to_ear, 0.5);
   r.mouth_to_ear_p95_ms = Percentile(mouth_to_ear, 0.95);
+  if (o.continuous && !rms.empty()) {
+    // From the first onset to a second before the speaker stops.
+    size_t first = 0;
+    while (first < rms.size() && rms[first] <= 0.25 * peak) ++first;
+    const double stop_ms = (kLeadFrames + o.pulses * kPulseEveryFrames) * kFrameUs / 1e3 +
+                           r.mouth_to_ear_p50_ms - 1000;
+    int run = 0, longest = 0;
+    for (size_t i = first; i < rms.size() && played_at / 1e3 + i * 5.0 < stop_ms; ++i) {
+      run = rms[i] < 0.02 * peak ? run + 1 : 0;
+      longest = std::max(longest, run);
+    }
+    r.longest_silence_ms = longest * 5.0;
+  }
   return r;
 }
 

@@ -14,6 +14,13 @@
 // positive = the face lags its sound. Pixels are not looked at: the
 // renderer draws what it is given in the next frame.
 //
+// Impaired (loss, jitter_us > 0): an ImpairmentRelay (loss, uniform extra
+// delay 0..jitter) sits between the two. `continuous` makes the speaker
+// voice all the time from the first onset on, so any silence in what is
+// played is a gap: longest_silence_ms is the longest run of 5 ms windows
+// below 2 % of the peak level, between the first onset and the last
+// second. `voice = false` sends the face alone, for its figures.
+//
 // Thread-safety: Run blocks; one at a time.
 #pragma once
 
@@ -22,6 +29,7 @@
 
 #include "common/audio/audio_mode.h"
 #include "common/base/status.h"
+#include "common/transport/counters.h"
 
 namespace mimic {
 
@@ -30,6 +38,10 @@ struct AvSyncOptions {
   int pulses = 20;
   Micros audio_jitter_us = 40'000;  // mimic-recv --audio-jitter-ms
   std::string wav_out;              // the played audio, for listening ("" = none)
+  double loss = 0;
+  Micros jitter_us = 0;
+  bool continuous = false;
+  bool voice = true;
 };
 
 struct AvSyncReport {
@@ -38,6 +50,10 @@ struct AvSyncReport {
   double median_abs_ms = 0, p95_abs_ms = 0, mean_ms = 0;
   // Capture → play of the audio (the playout offset), per played frame.
   double mouth_to_ear_p50_ms = 0, mouth_to_ear_p95_ms = 0;
+  double longest_silence_ms = 0;
+  Counters face;   // frames received / lost / late / undecodable
+  Counters audio;  // audio frames played / concealed / late
+  uint64_t datagrams_dropped = 0;
 };
 
 StatusOr<AvSyncReport> RunAvSyncProbe(const AvSyncOptions& options);
