@@ -17,6 +17,7 @@
 #include <cstdint>
 #include <string>
 
+#include "common/base/clock.h"
 #include "common/base/status.h"
 
 namespace mimic {
@@ -64,6 +65,9 @@ struct ReceiverStats {
   // The sender's frame number (interpolated) of the first frame played:
   // where the receiver's video starts in the sender's input; -1 if none.
   double video_start_frame = -1;
+  // The clock's time of that frame's render slot (slot 0 of --out-video),
+  // to line other tracks up with the video; 0 if none. Not in the JSON.
+  Micros video_start_us = 0;
 };
 
 // The file's text: an indented JSON object, times rounded to microseconds.

@@ -2,6 +2,9 @@
 
 #include <chrono>
 
+#include "common/base/log.h"
+
+#include "receiver/output/voice_mux.h"
 #include "receiver/playout/motor_bundle_decoder.h"
 
 namespace mimic {
@@ -34,6 +37,16 @@ StatusOr<std::unique_ptr<Listener>> Listener::Start(NetworkSourceOptions options
 }
 
 Listener::~Listener() { (void)Close(); }
+
+Status Listener::MuxVoiceInto(const std::string& video, Micros video_start_us) {
+  if (video.empty() || !voice_ || !voice_->writes_wav()) return Status::Ok();
+  const VoiceStats s = voice_->stats();
+  if (s.samples_written == 0 || s.wav_start_us < 0) return Status::Ok();
+  if (video_start_us <= 0) return Status::Ok();  // no frame was played: no video
+  const double offset_s = static_cast<double>(s.wav_start_us - video_start_us) / 1e6;
+  MIMIC_LOG_INFO("voice: into %s, its first sample at %.3f s", video.c_str(), offset_s);
+  return MuxVoiceIntoVideo(video, voice_->wav_path(), offset_s);
+}
 
 Status Listener::Close() {
   if (source_ && thread_.joinable()) {  // else Create failed (e.g. a busy port): no thread

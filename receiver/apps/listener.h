@@ -26,6 +26,10 @@ class Listener {
   // Says Bye, stops the io thread and finishes the voice (its WAV and
   // stats files); the destructor does the same, ignoring errors.
   Status Close();
+  // After Close: the voice WAV (if --audio-out was a file and speech came)
+  // as the sound track of `video` (empty: nothing), whose slot 0 was at
+  // `video_start_us` on the clock.
+  Status MuxVoiceInto(const std::string& video, Micros video_start_us);
   ~Listener();
 
   NetworkSource& source() { return *source_; }

@@ -47,8 +47,7 @@ StatusOr<int> Run(const Options& o) {
     return InvalidArgument("--playout must be smooth or latest, got '" + o.playout + "'");
   }
   const bool latest = o.playout == "latest";
-  // Latest-frame playout renders when a bundle arrives, so a frame does not
-  // wait up to a period for its slot; files keep the fixed tick.
+  // Latest-frame playout renders on arrival (no wait for a slot); files keep the tick.
   const bool files = !o.out_video.empty() || !o.out_frames.empty();
   ReceiverOptions ro{.fps = o.fps,
                      .latest_playout = latest,
@@ -95,6 +94,7 @@ StatusOr<int> Run(const Options& o) {
   const Status closed = network ? network->Close() : Status::Ok();  // Bye to the peer
   MIMIC_RETURN_IF_ERROR(stats.ok() ? closed : stats.status());
   MIMIC_RETURN_IF_ERROR(sink->Close());
+  if (network) MIMIC_RETURN_IF_ERROR(network->MuxVoiceInto(o.out_video, stats->video_start_us));
   if (stats_writer) MIMIC_RETURN_IF_ERROR(stats_writer->Finish(ReceiverStatsToJson(*stats)));
   return g_stop ? kExitInterrupted : kExitOk;
 }

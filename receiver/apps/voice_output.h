@@ -72,6 +72,8 @@ class VoiceOutput {
   // Stops the thread; writes the WAV.
   Status Close();
   VoiceStats stats() const;
+  bool writes_wav() const { return !options_.output.empty() && !IsAudioDeviceSpec(options_.output); }
+  const std::string& wav_path() const { return options_.output; }
   static std::string StatsToJson(const VoiceStats& stats);
 
  private:

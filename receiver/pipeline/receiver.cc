@@ -84,6 +84,7 @@ struct Receiver::Impl {
   int64_t rendered = 0;
   uint64_t frames_not_shown = 0;
   double video_start_frame = -1;
+  Micros video_start_us = 0;
 
   Impl(BundleSource& s, FrameSink& k, const Clock& c, ReceiverOptions o)
       : source(s), sink(k), clock(c), options(std::move(o)) {}
@@ -124,6 +125,7 @@ struct Receiver::Impl {
     s.bundles_out_of_window = c.bundles_out_of_window;
     s.hellos_challenged = c.hellos_challenged;
     s.video_start_frame = video_start_frame;
+    s.video_start_us = video_start_us;
     return s;
   }
 
@@ -155,6 +157,7 @@ struct Receiver::Impl {
       if (frame.state == PlayoutState::kPlaying && video_start_frame < 0) {
         const double span = static_cast<double>(frame.frame_b) - frame.frame_a;
         video_start_frame = frame.frame_a + double{frame.alpha} * span;
+        video_start_us = tick.slot_us;
       }
       MIMIC_RETURN_IF_ERROR(
           sink.Show({face.mesh(), frame.motor, frame.state, tick.slot_us, source.call_state()}));

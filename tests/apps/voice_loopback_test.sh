@@ -2,7 +2,8 @@
 # Voice on loopback with real processes (issue 19): a WAV of synthesized
 # speech (espeak-ng) sent by mimic-send --audio-in comes out of mimic-recv
 # --audio-out with its envelope (20 ms RMS, best lag) correlated >= 0.8
-# after Codec2 1300, and the datagrams, tapped on the wire, carry audio.
+# after Codec2 1300, and the datagrams, tapped on the wire, carry audio;
+# mimic-recv --out-video has the voice as its sound track.
 # With --no-audio the tapped datagrams carry none; with passphrases that
 # differ no audio comes out at all.
 # Usage: voice_loopback_test.sh BIN_DIR   (exit 77 = skipped: no face videos)
@@ -61,13 +62,15 @@ audio_datagrams() {
   echo "$n"
 }
 
-run voice -- --audio-in "$tmp/in.wav"
+run voice --out-video "$tmp/voice.mp4" -- --audio-in "$tmp/in.wav"
 read -r corr lag < <(/usr/bin/python3 "$here/voice_envelope.py" "$tmp/in.wav" "$tmp/voice.wav")
 with_audio=$(audio_datagrams voice)
 echo "$name: voice: envelope correlation $corr at lag $lag ms; $with_audio datagrams with audio"
 awk -v c="$corr" 'BEGIN { exit !(c >= 0.8) }' || fail "envelope correlation $corr < 0.8"
 [ "$with_audio" -gt 10 ] || fail "only $with_audio datagrams carried audio"
 grep -q "voice 1300" "$tmp/voice.send.log" || fail "the sender's status names no voice mode"
+streams=$(ffprobe -v error -show_entries stream=codec_type -of csv=p=0 "$tmp/voice.mp4" | sort | tr '\n' ' ')
+[ "$streams" = "audio video " ] || fail "--out-video has streams '$streams', want audio and video"
 
 run mute -- --audio-in "$tmp/in.wav" --no-audio
 with_audio=$(audio_datagrams mute)
