@@ -125,7 +125,7 @@ StatusOr<AvSyncReport> RunAvSyncProbe(const AvSyncOptions& o) {
         const Micros ts = next_audio * info.frame_us() + int64_t{i} * 1'000'000 / info.sample_rate;
         double v = 0;
         for (int h = 1; h * 120 < info.sample_rate / 2.2; ++h)
-          v += std::sin(2 * M_PI * 120 * h * ts / 1e6) / h;
+          v += std::sin(2 * 3.14159265358979 * 120 * h * ts / 1e6) / h;
         pcm[i] = Voiced(ts, o.pulses, o.continuous) ? static_cast<int16_t>(7000 * v) : 0;
       }
       for (EncodedAudio& a : voice->Push(pcm.data(), pcm.size(), t0 + next_audio * info.frame_us()))
