@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <opencv2/imgproc.hpp>
 
@@ -11,6 +12,9 @@
 
 namespace mimic {
 namespace {
+
+// Views scored in one ScoreShared call (a stack buffer's size).
+constexpr size_t kMaxShared = 32;
 
 // A 2x3 matrix taking canonical window points to level-0 image points.
 cv::Matx23f CanonicalToImage(const RegionTransform& t, cv::Size window) {
@@ -161,6 +165,7 @@ int CorrelationNetwork::AddView(const ImagePyramid& pyramid, const RegionTransfo
   anchors_.emplace_back(c * dx + sn * dy, -sn * dx + c * dy);
   views_.emplace_back(Cut(pyramid, aligned));
   units_.push_back(std::make_shared<const Units>(BuildUnits(views_.back())));
+  GroupUnits();
   return num_views() - 1;
 }
 
@@ -170,6 +175,7 @@ int CorrelationNetwork::AddStoredView(View view, cv::Point2f anchor) {
   anchors_.push_back(anchor);
   views_.push_back(std::move(view));
   units_.push_back(std::make_shared<const Units>(BuildUnits(views_.back())));
+  GroupUnits();
   return num_views() - 1;
 }
 
@@ -187,21 +193,51 @@ void CorrelationNetwork::RebuildUnits() {
   for (size_t i = 0; i < views_.size(); ++i) {
     units_[i] = std::make_shared<const Units>(BuildUnits(views_[i]));
   }
+  GroupUnits();
 }
 
+void CorrelationNetwork::GroupUnits() {
+  const int n_units = config_.num_scales * config_.num_rolls;
+  for (int pass = 0; pass < 2; ++pass) {
+    std::vector<std::vector<Group>>& level = groups_[pass];
+    level.assign(n_units, {});
+    for (int unit = 0; unit < n_units; ++unit) {
+      for (int v = 0; v < num_views(); ++v) {
+        const UnitTemplate& u = pass == 0 ? units_[v]->fine[unit] : units_[v]->coarse[unit];
+        auto same = std::find_if(level[unit].begin(), level[unit].end(),
+                                 [&](const Group& g) { return SameWeights(*g.units[0], u); });
+        if (same == level[unit].end()) same = level[unit].insert(level[unit].end(), Group{});
+        same->views.push_back(v);
+        same->units.push_back(&u);
+      }
+    }
+  }
+}
+
+template <bool kBatched>
 void CorrelationNetwork::Climb(const ImagePyramid& pyramid, int view, int unit, int* x, int* y,
                                float* score, int* evaluations) const {
   const cv::Mat& level = pyramid.level(fine_level_);
   const UnitTemplate& u = units_[view]->fine[unit];
   constexpr int kMaxSteps = 12;
+  // The 3x3 neighbourhood's scores, NaN where not yet scored: after a step
+  // the positions it shares with the previous one are known (the same
+  // unit at the same pixel scores the same).
+  constexpr float kUnknown = std::numeric_limits<float>::quiet_NaN();
+  float known[3][3];
+  for (auto& row : known) std::fill(row, row + 3, kUnknown);
+  known[1][1] = *score;
   for (int step = 0; step < kMaxSteps; ++step) {
     int bx = *x, by = *y;
     float best = *score;
     for (int dy = -1; dy <= 1; ++dy) {
       for (int dx = -1; dx <= 1; ++dx) {
         if (dx == 0 && dy == 0) continue;
-        const float m = Score(u, level, *x + dx, *y + dy);
-        ++*evaluations;
+        float& m = known[dy + 1][dx + 1];
+        if (!kBatched || std::isnan(m)) {
+          m = kBatched ? ScoreFast(u, level, *x + dx, *y + dy) : Score(u, level, *x + dx, *y + dy);
+          ++*evaluations;
+        }
         if (m > best) {
           best = m;
           bx = *x + dx;
@@ -210,20 +246,40 @@ void CorrelationNetwork::Climb(const ImagePyramid& pyramid, int view, int unit, 
       }
     }
     if (bx == *x && by == *y) return;
+    const int sx = bx - *x, sy = by - *y;
+    float moved[3][3];
+    for (int j = 0; j < 3; ++j) {
+      for (int i = 0; i < 3; ++i) {
+        const int oj = j + sy, oi = i + sx;
+        moved[j][i] = oj >= 0 && oj < 3 && oi >= 0 && oi < 3 ? known[oj][oi] : kUnknown;
+      }
+    }
+    std::copy(&moved[0][0], &moved[0][0] + 9, &known[0][0]);
     *x = bx;
     *y = by;
     *score = best;
   }
 }
 
+template <bool kBatched>
 void CorrelationNetwork::Finish(const ImagePyramid& pyramid, int unit, int x, int y,
                                 NetworkResult* r) const {
   const cv::Mat& level = pyramid.level(fine_level_);
   r->x.resize(num_views());
   r->best_view = -1;
   r->best_score = -1.0f;
+  if (kBatched) {
+    for (const Group& g : groups_[0][unit]) {
+      float out[kMaxShared];
+      for (size_t i = 0; i < g.units.size(); i += kMaxShared) {
+        const int n = static_cast<int>(std::min<size_t>(kMaxShared, g.units.size() - i));
+        ScoreShared(g.units.data() + i, n, level, x, y, out);
+        for (int k = 0; k < n; ++k) r->x[g.views[i + k]] = out[k];
+      }
+    }
+  }
   for (int v = 0; v < num_views(); ++v) {
-    r->x[v] = Score(units_[v]->fine[unit], level, x, y);
+    if (!kBatched) r->x[v] = Score(units_[v]->fine[unit], level, x, y);
     ++r->evaluations;
     if (r->x[v] > r->best_score) {
       r->best_score = r->x[v];
@@ -237,8 +293,11 @@ void CorrelationNetwork::Finish(const ImagePyramid& pyramid, int unit, int x, in
   if (r->best_view >= 0) {
     const UnitTemplate& u = units_[r->best_view]->fine[unit];
     const float c = r->best_score;
-    const float l = Score(u, level, x - 1, y), rr = Score(u, level, x + 1, y);
-    const float t = Score(u, level, x, y - 1), b = Score(u, level, x, y + 1);
+    auto score = [&](int px, int py) {
+      return kBatched ? ScoreFast(u, level, px, py) : Score(u, level, px, py);
+    };
+    const float l = score(x - 1, y), rr = score(x + 1, y);
+    const float t = score(x, y - 1), b = score(x, y + 1);
     r->evaluations += 4;
     if (l > -1.0f && rr > -1.0f) ox = ParabolaPeak(l, c, rr);
     if (t > -1.0f && b > -1.0f) oy = ParabolaPeak(t, c, b);
@@ -255,6 +314,18 @@ void CorrelationNetwork::Finish(const ImagePyramid& pyramid, int unit, int x, in
 
 NetworkResult CorrelationNetwork::Search(const ImagePyramid& pyramid, const RegionTransform& prior,
                                          float radius) const {
+  return SearchImpl<true>(pyramid, prior, radius);
+}
+
+NetworkResult CorrelationNetwork::SearchUnbatched(const ImagePyramid& pyramid,
+                                                  const RegionTransform& prior,
+                                                  float radius) const {
+  return SearchImpl<false>(pyramid, prior, radius);
+}
+
+template <bool kBatched>
+NetworkResult CorrelationNetwork::SearchImpl(const ImagePyramid& pyramid,
+                                             const RegionTransform& prior, float radius) const {
   NetworkResult r;
   if (views_.empty() || pyramid.num_levels() < levels_needed()) return r;
   int si = NearestScale(prior.scale), ri = NearestRoll(prior.roll);
@@ -269,17 +340,44 @@ NetworkResult CorrelationNetwork::Search(const ImagePyramid& pyramid, const Regi
   const int rc = std::max(1, static_cast<int>(std::ceil(radius / fc)));
   int best_view = -1, bx = cx0, by = cy0;
   float best = -1.0f;
-  for (int v = 0; v < num_views(); ++v) {
-    const UnitTemplate& u = units_[v]->coarse[unit];
+  if (kBatched) {
+    // Position by position, all views at once; the winner is the one the
+    // view-by-view scan below picks: the highest score, ties to the lowest
+    // view, then the first position.
+    float out[kMaxShared];
     for (int dy = -rc; dy <= rc; ++dy) {
       for (int dx = -rc; dx <= rc; ++dx) {
-        const float m = Score(u, coarse, cx0 + dx, cy0 + dy);
-        ++r.evaluations;
-        if (m > best) {
-          best = m;
-          best_view = v;
-          bx = cx0 + dx;
-          by = cy0 + dy;
+        for (const Group& g : groups_[1][unit]) {
+          for (size_t i = 0; i < g.units.size(); i += kMaxShared) {
+            const int n = static_cast<int>(std::min<size_t>(kMaxShared, g.units.size() - i));
+            ScoreShared(g.units.data() + i, n, coarse, cx0 + dx, cy0 + dy, out);
+            r.evaluations += n;
+            for (int k = 0; k < n; ++k) {
+              const int v = g.views[i + k];
+              if (out[k] > best || (out[k] == best && v < best_view)) {
+                best = out[k];
+                best_view = v;
+                bx = cx0 + dx;
+                by = cy0 + dy;
+              }
+            }
+          }
+        }
+      }
+    }
+  } else {
+    for (int v = 0; v < num_views(); ++v) {
+      const UnitTemplate& u = units_[v]->coarse[unit];
+      for (int dy = -rc; dy <= rc; ++dy) {
+        for (int dx = -rc; dx <= rc; ++dx) {
+          const float m = Score(u, coarse, cx0 + dx, cy0 + dy);
+          ++r.evaluations;
+          if (m > best) {
+            best = m;
+            best_view = v;
+            bx = cx0 + dx;
+            by = cy0 + dy;
+          }
         }
       }
     }
@@ -288,10 +386,13 @@ NetworkResult CorrelationNetwork::Search(const ImagePyramid& pyramid, const Regi
 
   // 2. Fine translation climb from the coarse peak.
   const cv::Mat& fine = pyramid.level(fine_level_);
+  auto score_at = [&](const UnitTemplate& u, int px, int py) {
+    ++r.evaluations;
+    return kBatched ? ScoreFast(u, fine, px, py) : Score(u, fine, px, py);
+  };
   int x = bx * 2, y = by * 2;
-  float score = Score(units_[best_view]->fine[unit], fine, x, y);
-  ++r.evaluations;
-  Climb(pyramid, best_view, unit, &x, &y, &score, &r.evaluations);
+  float score = score_at(units_[best_view]->fine[unit], x, y);
+  Climb<kBatched>(pyramid, best_view, unit, &x, &y, &score, &r.evaluations);
 
   for (int round = 0; round < 2; ++round) {
     // 3. Scale and roll: move to a neighbouring unit while one scores higher.
@@ -306,9 +407,8 @@ NetworkResult CorrelationNetwork::Search(const ImagePyramid& pyramid, const Regi
           if (s2 < 0 || s2 >= config_.num_scales || r2 < 0 || r2 >= config_.num_rolls) continue;
           const int u2 = UnitIndex(s2, r2);
           int x2 = x, y2 = y;
-          float m2 = Score(units_[best_view]->fine[u2], fine, x2, y2);
-          ++r.evaluations;
-          Climb(pyramid, best_view, u2, &x2, &y2, &m2, &r.evaluations);
+          float m2 = score_at(units_[best_view]->fine[u2], x2, y2);
+          Climb<kBatched>(pyramid, best_view, u2, &x2, &y2, &m2, &r.evaluations);
           if (m2 > best_pose) {
             best_pose = m2;
             best_unit = u2;
@@ -326,13 +426,13 @@ NetworkResult CorrelationNetwork::Search(const ImagePyramid& pyramid, const Regi
       }
     }
     // 4. The ensemble at the selected transformation.
-    Finish(pyramid, unit, x, y, &r);
+    Finish<kBatched>(pyramid, unit, x, y, &r);
     if (r.best_view == best_view || r.best_view < 0) break;
     best_view = r.best_view;
     score = r.best_score;
-    Climb(pyramid, best_view, unit, &x, &y, &score, &r.evaluations);
+    Climb<kBatched>(pyramid, best_view, unit, &x, &y, &score, &r.evaluations);
   }
-  if (r.best_view != best_view) Finish(pyramid, unit, x, y, &r);
+  if (r.best_view != best_view) Finish<kBatched>(pyramid, unit, x, y, &r);
   return r;
 }
 
@@ -342,7 +442,7 @@ NetworkResult CorrelationNetwork::ScoresAt(const ImagePyramid& pyramid,
   if (views_.empty() || pyramid.num_levels() < levels_needed()) return r;
   const int unit = UnitIndex(NearestScale(at.scale), NearestRoll(at.roll));
   const float f = static_cast<float>(1 << fine_level_);
-  Finish(pyramid, unit, static_cast<int>(std::lround(at.tx / f)),
+  Finish<true>(pyramid, unit, static_cast<int>(std::lround(at.tx / f)),
          static_cast<int>(std::lround(at.ty / f)), &r);
   return r;
 }
@@ -384,7 +484,7 @@ NetworkResult CorrelationNetwork::SearchBruteForce(const ImagePyramid& pyramid,
   }
   if (best_unit < 0) return r;
   const int evaluations = r.evaluations;
-  Finish(pyramid, best_unit, bx, by, &r);
+  Finish<false>(pyramid, best_unit, bx, by, &r);
   r.evaluations += evaluations;
   return r;
 }

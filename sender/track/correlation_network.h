@@ -20,6 +20,13 @@
 //      view wins it becomes the selected unit and steps 2-3 repeat once;
 //   5. sub-pixel position from a parabola through the scores around the
 //      peak (position only; X stays the lattice unit's scores).
+// Cost: steps 1 and 4 score every view at each position; views whose units
+// share weights (ncc.h: SameWeights) are scored together (ScoreShared), so
+// the patch statistics are summed once for all of them; the climbs reuse
+// the scores of positions they have already visited. SearchUnbatched() is
+// the same search scoring each unit alone with Score() and re-scoring every
+// neighbour: the reference Search() is tested against (equal up to float
+// rounding).
 // SearchBruteForce() evaluates every unit of every view over the whole
 // window with cv::matchTemplate (TM_CCOEFF_NORMED on each unit's bounding
 // box, unweighted: its masked mode is twice as slow again here) — the
@@ -116,6 +123,9 @@ class CorrelationNetwork {
   // level-0 pixels. Every view takes part from step 1 on.
   NetworkResult Search(const ImagePyramid& pyramid, const RegionTransform& prior,
                        float radius) const;
+  // Search() with every unit scored alone by Score(): the reference.
+  NetworkResult SearchUnbatched(const ImagePyramid& pyramid, const RegionTransform& prior,
+                                float radius) const;
   // Every view's score at the unit nearest to `at` (no search).
   NetworkResult ScoresAt(const ImagePyramid& pyramid, const RegionTransform& at) const;
   // Every unit of every view by cv::matchTemplate over the search window.
@@ -131,9 +141,16 @@ class CorrelationNetwork {
   int NearestScale(float s) const;
   int NearestRoll(float r) const;
   Units BuildUnits(const View& view) const;
+  // Regroups every lattice point's units by shared weights (groups_).
+  void GroupUnits();
+  template <bool kBatched>
+  NetworkResult SearchImpl(const ImagePyramid& pyramid, const RegionTransform& prior,
+                           float radius) const;
   // Translation hill-climb at the fine level; updates x, y, score.
+  template <bool kBatched>
   void Climb(const ImagePyramid& pyramid, int view, int unit, int* x, int* y, float* score,
              int* evaluations) const;
+  template <bool kBatched>
   void Finish(const ImagePyramid& pyramid, int unit, int x, int y, NetworkResult* r) const;
   // s R(roll) p: a canonical offset as an image offset under t.
   cv::Point2f ToImage(const RegionTransform& t, cv::Point2f canonical) const;
@@ -148,6 +165,14 @@ class CorrelationNetwork {
   // Per view: where its cut's centre sits relative to the window asked for
   // (canonical level-0 pixels; under one fine-level pixel).
   std::vector<cv::Point2f> anchors_;
+  // Views whose units at one lattice point have equal weights, scored
+  // together; `units` point into units_ (kept alive by it, and by a copy's).
+  struct Group {
+    std::vector<int> views;
+    std::vector<const UnitTemplate*> units;
+  };
+  // [level pass: 0 fine, 1 coarse][unit index] -> groups, views ascending.
+  std::vector<std::vector<Group>> groups_[2];
 };
 
 }  // namespace mimic

@@ -14,10 +14,20 @@
 // M is invariant to p -> g p + o for any gain g > 0 and offset o.
 //
 // Storage: only the span of non-zero weights of each row is kept, packed,
-// so a rotated window costs its area, not its bounding box's.
+// so a rotated window costs its area, not its bounding box's; each span is
+// widened with zero weights to a multiple of kNccLanes pixels where the box
+// allows, so the vector loops need no scalar tail.
 //
-// Thread-safety: UnitTemplate is an immutable value once built; Score() is
-// reentrant.
+// Several views at one position (ScoreShared): units built with equal
+// weights (SameWeights: the usual case, every view weighted by its window
+// and ellipse alone) share sum w p and sum w p^2, so those are summed once
+// and only sum a p per view; the patch's pixels are read once for up to
+// four views. With AVX2 and FMA (checked at run time, the build assumes
+// neither) eight pixels a step. Scores equal Score()'s up to float rounding
+// (summation order, fused multiply-adds): |difference| well under 1e-5.
+//
+// Thread-safety: UnitTemplate is an immutable value once built; Score() and
+// ScoreShared() are reentrant.
 #pragma once
 
 #include <vector>
@@ -25,6 +35,9 @@
 #include <opencv2/core.hpp>
 
 namespace mimic {
+
+// Row spans are widened to multiples of this many pixels (an AVX register).
+constexpr int kNccLanes = 8;
 
 struct UnitTemplate {
   int width = 0;  // bounding box, pixels of the unit's pyramid level
@@ -55,6 +68,31 @@ inline bool UnitFits(const UnitTemplate& u, const cv::Mat& level, int x, int y) 
 
 // M at centre (x, y) of `level` (CV_32FC1). Returns -1 if the unit does not
 // fit or is invalid, 0 for a flat patch (no texture, no correlation).
+// The straightforward one-unit loop (SSE2): the reference ScoreShared is
+// tested against, and what CorrelationNetwork::SearchUnbatched uses.
 float Score(const UnitTemplate& u, const cv::Mat& level, int x, int y);
+
+// True if a and b have the same box, spans and weights, so ScoreShared may
+// score them together.
+bool SameWeights(const UnitTemplate& a, const UnitTemplate& b);
+
+// out[i] = Score(*units[i], level, x, y) up to float rounding, for n >= 1
+// units with SameWeights as units[0] (the caller's promise, unchecked: this
+// is the inner loop).
+void ScoreShared(const UnitTemplate* const* units, int n, const cv::Mat& level, int x, int y,
+                 float* out);
+inline float ScoreFast(const UnitTemplate& u, const cv::Mat& level, int x, int y) {
+  const UnitTemplate* p = &u;
+  float out;
+  ScoreShared(&p, 1, level, x, y, &out);
+  return out;
+}
+
+// Which loop ScoreShared runs: AVX2 with FMA where the CPU has them, else
+// SSE2. Tests force the portable one to compare both.
+enum class NccKernel { kPortable, kAvx2 };
+NccKernel ActiveNccKernel();
+// Returns false (changing nothing) when the CPU cannot run `kernel`.
+bool SetNccKernelForTesting(NccKernel kernel);
 
 }  // namespace mimic
