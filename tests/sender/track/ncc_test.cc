@@ -3,6 +3,7 @@
 #include "sender/track/ncc.h"
 
 #include <cmath>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
@@ -81,6 +82,44 @@ TEST(NccTest, OutOfBoundsFlatAndTexturelessCases) {
   EXPECT_EQ(Score(blank, image, 15, 15), -1.0f);
 }
 
+// Units sharing weights scored together equal each scored alone, for any
+// number of them, with either kernel; a flat template among them still
+// scores -1, a flat patch 0, and a position off the image -1 for all.
+TEST(NccTest, SharedScoresEqualScoresAloneWithEitherKernel) {
+  const NccKernel previous = ActiveNccKernel();
+  const cv::Mat image = RandomImage(60, 70, 6);
+  // A disc of weights: rows of uneven spans, as a rotated or elliptical unit.
+  cv::Mat w(21, 27, CV_32F, cv::Scalar(0.0f));
+  cv::ellipse(w, cv::Point(13, 10), cv::Size(12, 9), 0, 0, 360, cv::Scalar(1.0f), -1);
+  std::vector<UnitTemplate> units;
+  for (int v = 0; v < 9; ++v) units.push_back(MakeUnitTemplate(RandomImage(21, 27, 10 + v), w));
+  units.push_back(MakeUnitTemplate(cv::Mat(21, 27, CV_32F, cv::Scalar(5.0f)), w));  // flat
+  for (const UnitTemplate& u : units) ASSERT_TRUE(SameWeights(u, units[0]));
+  EXPECT_FALSE(SameWeights(units[0], MakeUnitTemplate(RandomImage(21, 27, 9), w * 0.5f)));
+  std::vector<const UnitTemplate*> ptrs;
+  for (const UnitTemplate& u : units) ptrs.push_back(&u);
+  for (const NccKernel kernel : {NccKernel::kPortable, NccKernel::kAvx2}) {
+    if (!SetNccKernelForTesting(kernel)) continue;
+    for (int n = 1; n <= static_cast<int>(units.size()); ++n) {
+      for (auto [x, y] : {std::pair{13, 10}, {30, 31}, {56, 49}}) {
+        std::vector<float> out(n);
+        ScoreShared(ptrs.data(), n, image, x, y, out.data());
+        for (int i = 0; i < n; ++i) {
+          EXPECT_NEAR(out[i], Score(units[i], image, x, y), 1e-5f) << "n " << n << " unit " << i;
+        }
+      }
+    }
+    float out[10];
+    ScoreShared(ptrs.data(), 10, image, 9, 30, out);  // sticks out on the left
+    for (float m : out) EXPECT_EQ(m, -1.0f);
+    const cv::Mat flat(60, 70, CV_32F, cv::Scalar(7.0f));
+    ScoreShared(ptrs.data(), 10, flat, 30, 30, out);
+    for (int i = 0; i < 9; ++i) EXPECT_EQ(out[i], 0.0f);
+    EXPECT_EQ(out[9], -1.0f);
+  }
+  SetNccKernelForTesting(previous);
+}
+
 // The hybrid search finds the same place and the same best view as the
 // exhaustive matchTemplate reference, with far fewer evaluations.
 TEST(NetworkSearchTest, AgreesWithBruteForceReference) {
@@ -116,6 +155,11 @@ TEST(NetworkSearchTest, AgreesWithBruteForceReference) {
     EXPECT_NEAR(brute.transform.tx, moved.pose.tx, 4.0f);  // whole fine-level pixels
     EXPECT_NEAR(brute.transform.ty, moved.pose.ty, 4.0f);
     EXPECT_LT(fast.evaluations * 20, brute.evaluations);
+    const NetworkResult unbatched = net.SearchUnbatched(pyramid, at, 18.0f);
+    EXPECT_EQ(unbatched.best_view, fast.best_view);
+    EXPECT_NEAR(unbatched.transform.tx, fast.transform.tx, 1e-3f);
+    EXPECT_NEAR(unbatched.transform.ty, fast.transform.ty, 1e-3f);
+    for (int v = 0; v < 2; ++v) EXPECT_NEAR(unbatched.x(v), fast.x(v), kTolerance);
   }
 }
 
