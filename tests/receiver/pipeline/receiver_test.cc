@@ -106,17 +106,20 @@ TEST(ReceiverTest, StopEndsTheLoopAndSinkErrorsAreReturned) {
   EXPECT_EQ(receiver.Run(go).status().code(), StatusCode::kIoError);
 }
 
-// A live source whose frames stop coming after `play_us` while the session
-// stays open: the playout holds, then eases (the forged-frame freeze).
+// A live source whose frames stop coming `play_us` after the first render
+// (and at least two renders in) while the session stays open: the
+// playout holds, then eases (the forged-frame freeze). Timed from the
+// first render, not from construction: under ASan at load 11 setting up
+// the loop took longer than the whole playing part.
 class FreezingSource final : public BundleSource {
  public:
-  FreezingSource(const Clock& clock, Micros play_us)
-      : start_(clock.NowMicros()), play_us_(play_us) {}
+  explicit FreezingSource(Micros play_us) : play_us_(play_us) {}
   RenderedFrame Render(Micros now) override {
     RenderedFrame f;
-    if (now - start_ < play_us_) {
+    if (start_ < 0) start_ = now;
+    if (++renders_ <= 2 || now - start_ < play_us_) {
       f.state = PlayoutState::kPlaying;
-      f.frame_b = static_cast<uint32_t>((now - start_) / kFrameUs);
+      f.frame_b = static_cast<uint32_t>(renders_);
     } else {
       f.state = now - start_ < play_us_ + 100'000 ? PlayoutState::kHolding : PlayoutState::kEasing;
     }
@@ -131,15 +134,16 @@ class FreezingSource final : public BundleSource {
   std::string StatusLine() const override { return "freezing"; }
 
  private:
-  Micros start_;
+  Micros start_ = -1;
   Micros play_us_;
+  int renders_ = 0;
 };
 
 // Issue 16: a 25 s freeze was reported as a 187 ms longest wait, because a
 // wait was recorded only when frames played again.
 TEST(ReceiverTest, TheLongestWaitCountsAFreezeWhileItLasts) {
   const Clock& clock = SteadyClock::Get();
-  FreezingSource source(clock, 200'000);
+  FreezingSource source(200'000);
   NullSink sink;
   ReceiverOptions o{.fps = 60, .duration_s = 1.0};
   Receiver receiver(source, sink, clock, o);
