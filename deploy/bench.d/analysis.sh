@@ -17,6 +17,7 @@
 # Writes $1/analysis.json.
 set -euo pipefail
 out=${1:?usage: analysis.sh OUT_DIR}
+mkdir -p "$out"
 root=$(cd "$(dirname "$0")/../.." && pwd)
 data=$("$root/deploy/fetch-data.sh")
 runs=${MIMIC_ANALYSIS_RUNS:-3}

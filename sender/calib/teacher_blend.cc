@@ -6,6 +6,7 @@
 #include <optional>
 #include <thread>
 
+#include "common/base/thread_priority.h"
 #include "sender/observe/landmark_detector.h"
 
 namespace mimic {
@@ -39,7 +40,10 @@ struct TeacherBlend::Worker {
 
   Worker(LandmarkTeacher t, std::unique_ptr<LandmarkDetector> d)
       : teacher(std::move(t)), detector(std::move(d)) {
-    thread = std::thread([this] { Run(); });
+    thread = std::thread([this] {
+      LowerThisThreadPriority();
+      Run();
+    });
   }
   ~Worker() {
     {

@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "common/base/log.h"
+#include "common/base/thread_priority.h"
 #include "sender/calib/calibrator.h"
 #include "sender/calib/linear_readout.h"
 #include "sender/observe/landmark_detector.h"
@@ -285,7 +286,10 @@ StatusOr<std::unique_ptr<OnlineLearner>> OnlineLearner::Create(
   std::unique_ptr<OnlineLearner> learner(new OnlineLearner(std::move(impl)));
   if (options.threaded) {
     Impl* p = learner->impl_.get();
-    p->worker = std::thread([p] { p->Run(); });
+    p->worker = std::thread([p] {
+      LowerThisThreadPriority();
+      p->Run();
+    });
   }
   return learner;
 }
