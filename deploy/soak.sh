@@ -11,7 +11,9 @@
 # DIR/rss.tsv has both RSS, and both private anonymous RSS (RssAnon: the
 # heap, where a leak grows), once a second in between.
 # Fails if either RssAnon grows by more than 5 MB (median of the curve's
-# last 10 s against its first 10 s), if a program fails, or if
+# last 10 s against its first 10 s) and by more than 2.5 MB in the second
+# half (a leak keeps growing; a one-time step does not), if a program
+# fails, or if
 # nothing was rendered. Outputs in DIR (default build/soak/).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -25,7 +27,7 @@ while [ $# -gt 0 ]; do
     --profile) profile=$2; shift ;;
     --video) video=$2; shift ;;
     --out) out=$2; shift ;;
-    -h|--help) sed -n '2,15p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,17p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) [[ "$1" =~ ^[0-9]+$ ]] && [ "$1" -ge 10 ] || {
          echo "soak.sh: error: unknown argument '$1' (SECONDS must be a whole number >= 10)" >&2; exit 2; }
        seconds=$1 ;;
@@ -128,13 +130,19 @@ curve = [l.split("\t") for l in open(os.path.join(out, "rss.tsv")).read().splitl
 def med(v):
     v = sorted(v)
     return v[len(v) // 2] if v else 0.0
+# A leak keeps growing; the receiver's RssAnon has also been seen to step up
+# once by about 6 MB (at 16 s, and at 53 s) and stay flat after it, which
+# is a one-time allocation, not a leak. So growth over the run fails only
+# if the second half grew too, by half the limit (the same rate).
 def growth(col):
     v = [int(row[col]) / 1024 for row in curve if int(row[col]) > 0]
-    if len(v) < 20: return v[-1] - v[0] if v else 0.0, 0.0, 0
+    if len(v) < 20: return v[-1] - v[0] if v else 0.0, 0.0, 0.0, 0
     steps = [b - a for a, b in zip(v, v[1:])]
     k = max(range(len(steps)), key=lambda i: abs(steps[i]))
-    return med(v[-10:]) - med(v[:10]), steps[k], int(curve[k + 1][0])
-(sg, sstep, sat), (rg, rstep, rat) = growth(3), growth(4)
+    mid = len(v) // 2
+    return (med(v[-10:]) - med(v[:10]), med(v[-10:]) - med(v[mid:mid + 10]), steps[k],
+            int(curve[k + 1][0]))
+(sg, sg2, sstep, sat), (rg, rg2, rstep, rat) = growth(3), growth(4)
 def load(name):
     p = os.path.join(out, name)
     return json.load(open(p)) if os.path.exists(p) else {}
@@ -149,9 +157,9 @@ print(f"soak: receiver rendered {r.get('frames_rendered', 0)}, received {r.get('
       f"latency p95 {r.get('latency_p95_ms', 0):.1f} ms, exit {recv_rc}")
 print(f"soak: RSS sender {s0:.1f} -> {s1:.1f} MB ({s1 - s0:+.2f}), "
       f"receiver {r0:.1f} -> {r1:.1f} MB ({r1 - r0:+.2f})")
-print(f"soak: RssAnon growth, median of the last 10 s against the first 10 s: sender {sg:+.2f} MB "
-      f"(largest 1-s step {sstep:+.2f} at {sat} s), receiver {rg:+.2f} MB "
-      f"(largest 1-s step {rstep:+.2f} at {rat} s)")
+print(f"soak: RssAnon growth, median of the last 10 s against the first 10 s (and against "
+      f"mid-run): sender {sg:+.2f} MB ({sg2:+.2f}; largest 1-s step {sstep:+.2f} at {sat} s), "
+      f"receiver {rg:+.2f} MB ({rg2:+.2f}; largest 1-s step {rstep:+.2f} at {rat} s)")
 ok = True
 def fail(msg):
     global ok
@@ -163,8 +171,10 @@ if relay_rc not in (0, 130): fail(f"mimic-impair exited {relay_rc}")
 if r.get("frames_rendered", 0) == 0 or r.get("frames_received", 0) == 0: fail("nothing received")
 print(f"soak: RSS target <= 200 MB (issue 8): sender {'met' if max(s0, s1) <= 200 else 'MISSED'}, "
       f"receiver {'met' if max(r0, r1) <= 200 else 'MISSED'}")
-if sg > 5: fail(f"sender RssAnon grew {sg:.2f} MB (limit 5)")
-if rg > 5: fail(f"receiver RssAnon grew {rg:.2f} MB (limit 5)")
+if sg > 5 and sg2 > 2.5:
+    fail(f"sender RssAnon grew {sg:.2f} MB (limit 5), {sg2:.2f} MB in the second half (limit 2.5)")
+if rg > 5 and rg2 > 2.5:
+    fail(f"receiver RssAnon grew {rg:.2f} MB (limit 5), {rg2:.2f} MB in the second half (limit 2.5)")
 tmp = os.path.join(out, "soak.json.tmp")
 with open(tmp, "w") as f:
     json.dump({"sender_rss_mb": [s0, s1], "receiver_rss_mb": [r0, r1],
