@@ -282,13 +282,13 @@ std::vector<TeacherFit> LandmarkTeacher::FitIdentity(
     // there) and would leave their neutral mouth read as pursed. Bounded,
     // so a calibration spent with the eyes shut or the mouth open cannot
     // make that the neutral face.
+    std::array<double, kNumMuscles> reach;  // landmark motion (mm) at activation 1
+    for (int j = 0; j < kNumMuscles; ++j) reach[j] = field_scale_[j] * basis_.field[j].norm();
     std::vector<std::pair<double, size_t>> moved;
     for (size_t f = 0; f < fits.size(); ++f) {
       if (!fits[f].trusted) continue;
       double m = 0;
-      for (int j = 0; j < kNumMuscles; ++j) {
-        m += fits[f].y[j] * field_scale_[j] * basis_.field[j].norm();
-      }
+      for (int j = 0; j < kNumMuscles; ++j) m += fits[f].y[j] * reach[j];
       moved.emplace_back(m, f);
     }
     if (moved.size() >= 10) {
