@@ -23,7 +23,7 @@ PACKAGES=(
   fonts-dejavu-core xdotool
   liblo-dev liblo-tools
   janus chromium chromium-driver python3-selenium python3-pil
-  libcodec2-dev libopus-dev portaudio19-dev espeak-ng
+  libcodec2-dev libopus-dev portaudio19-dev espeak-ng python3-numpy
 )
 
 missing=()
