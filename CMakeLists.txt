@@ -135,7 +135,7 @@ set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 # /usr/share/opencv4/haarcascades, the ffmpeg binary the video writer runs,
 # Mesa's software rasterizer (the GL driver, dlopen'ed by libGL), and the
 # X server the systemd unit runs its receiver on (xvfb-run needs xauth).
-set(CPACK_DEBIAN_PACKAGE_DEPENDS "opencv-data, ffmpeg, libgl1-mesa-dri, xvfb, xauth")
+set(CPACK_DEBIAN_PACKAGE_DEPENDS "opencv-data, ffmpeg, libgl1-mesa-dri, xvfb, xauth, fonts-dejavu-core")
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_SECTION video)
 set(CPACK_PACKAGE_FILE_NAME "mimic_${PROJECT_VERSION}_amd64")

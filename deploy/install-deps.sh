@@ -20,7 +20,7 @@ PACKAGES=(
   libpng-dev
   libdlib-dev libdlib-data nlohmann-json3-dev
   facedetect
-  fonts-dejavu-core xdotool
+  fonts-dejavu-core libfreetype-dev xdotool
   liblo-dev liblo-tools
   janus chromium chromium-driver python3-selenium python3-pil
   libcodec2-dev libopus-dev portaudio19-dev espeak-ng python3-numpy

@@ -1,10 +1,12 @@
 #include "common/render/face_renderer.h"
 
 #include <algorithm>
+#include <vector>
 
 #include <epoxy/gl.h>
 
 #include "common/render/gl_face_pass.h"
+#include "common/render/gl_overlay.h"
 
 namespace mimic {
 namespace {
@@ -42,6 +44,7 @@ StatusOr<std::unique_ptr<FaceRenderer>> FaceRenderer::Create(const RenderOptions
 FaceRenderer::~FaceRenderer() {
   if (context_) context_->MakeCurrent();
   if (in_flight_ != nullptr) glDeleteSync(in_flight_);
+  overlay_.reset();
   pass_.reset();
 }
 
@@ -89,9 +92,52 @@ void FaceRenderer::Present() {
     int w = 0, h = 0;
     context_->FramebufferSize(&w, &h);
     pass_->BlitToDefault(w, h);
+    if (overlay_) overlay_->Draw(w, h);
     context_->SwapBuffers();
   }
   context_->PollEvents();
+}
+
+Status FaceRenderer::SetOverlay(const RgbaImage& overlay, int x, int y) {
+  context_->MakeCurrent();
+  if (!overlay_) {
+    if (overlay.empty()) return Status::Ok();
+    MIMIC_ASSIGN_OR_RETURN(overlay_, GlOverlay::Create());
+  }
+  overlay_->Set(overlay, x, y);
+  return Status::Ok();
+}
+
+StatusOr<RgbImage> FaceRenderer::ReadWindow() {
+  if (context_->mode() != DisplayMode::kWindow) return ReadImage();
+  context_->MakeCurrent();
+  int w = 0, h = 0;
+  context_->FramebufferSize(&w, &h);
+  // After a swap the back buffer is undefined: draw it again, read it
+  // before it is presented.
+  pass_->BlitToDefault(w, h);
+  if (overlay_) overlay_->Draw(w, h);
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
+  glReadBuffer(GL_BACK);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  std::vector<uint8_t> rgb(static_cast<size_t>(w) * h * 3);
+  glReadPixels(0, 0, w, h, GL_RGB, GL_UNSIGNED_BYTE, rgb.data());
+  if (glGetError() != GL_NO_ERROR) return Internal("OpenGL error reading the window back");
+  RgbImage out(w, h);
+  const size_t row = static_cast<size_t>(w) * 3;
+  for (int y = 0; y < h; ++y) {
+    std::copy_n(&rgb[static_cast<size_t>(h - 1 - y) * row], row, &out.bytes[out.offset(0, y)]);
+  }
+  return out;
+}
+
+void FaceRenderer::FramebufferSize(int* width, int* height) const {
+  if (context_->mode() == DisplayMode::kWindow) {
+    context_->FramebufferSize(width, height);
+  } else {
+    *width = options_.width;
+    *height = options_.height;
+  }
 }
 
 bool FaceRenderer::ShouldClose() const { return context_->ShouldClose(); }

@@ -38,6 +38,7 @@ struct __GLsync;  // GLsync is `struct __GLsync*` in the GL headers
 namespace mimic {
 
 class GlFacePass;
+class GlOverlay;
 
 struct RenderOptions {
   int width = 640;  // frame size in pixels
@@ -68,9 +69,20 @@ class FaceRenderer {
   // caller that needs the configured size (a video) leaves this alone.
   // kInvalidArgument for scale outside (0, 1] or samples < 1.
   Status SetQuality(int samples, double scale);
-  // Window mode: shows the last frame and processes window events.
-  // Headless: processes events only.
+  // Window mode: `overlay` is drawn over every presented frame, blended
+  // by its alpha, its top-left corner at (x, y) in framebuffer pixels (see
+  // FramebufferSize): the call's status (gl_overlay.h). An empty image
+  // removes it. Headless: kept, never drawn (files hold the face alone).
+  Status SetOverlay(const RgbaImage& overlay, int x, int y);
+  // Window mode: shows the last frame (and the overlay) and processes
+  // window events. Headless: processes events only.
   void Present();
+  // Window mode: the window as Present shows it (the last frame scaled to
+  // the window, the overlay over it), top row first; a screenshot of the
+  // window itself. Headless: ReadImage().
+  StatusOr<RgbImage> ReadWindow();
+  // The window's framebuffer size in pixels (headless: the frame size).
+  void FramebufferSize(int* width, int* height) const;
   // Window mode: sets the window's title (headless: nothing).
   void SetTitle(const std::string& title) { context_->SetTitle(title); }
   // Window mode: the user closed the window (or pressed Esc/Q).
@@ -92,6 +104,7 @@ class FaceRenderer {
   RenderOptions options_;
   std::unique_ptr<GlfwContext> context_;
   std::unique_ptr<GlFacePass> pass_;  // destroyed before context_
+  std::unique_ptr<GlOverlay> overlay_;  // made on the first SetOverlay
   std::string gl_description_;
   ::__GLsync* in_flight_ = nullptr;  // the last frame's fence (GLsync)
 };

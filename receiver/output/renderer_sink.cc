@@ -23,6 +23,14 @@ StatusOr<std::unique_ptr<RendererSink>> RendererSink::Create(const RendererSinkO
   s->video_fps_ = o.video_fps;
   s->title_ = o.render.title;
   MIMIC_ASSIGN_OR_RETURN(s->renderer_, FaceRenderer::Create(o.render));
+  if (o.render.mode == DisplayMode::kWindow) {
+    auto card = CallStatusCard::Create();
+    if (card.ok()) {
+      s->card_ = std::move(*card);
+    } else {  // the title still says it
+      MIMIC_LOG_WARN("no call status in the window: %s", card.status().message().c_str());
+    }
+  }
   // The video's time axis is the render clock: a slot rendering missed
   // repeats the frame before it, so the file lasts as long as the face was
   // shown and stays in step with the sender's input.
@@ -55,6 +63,17 @@ Status RendererSink::Show(const FaceFrame& frame) {
   if (frame.call_state != shown_state_) {
     shown_state_ = frame.call_state;
     renderer_->SetTitle(title_ + (shown_state_.empty() ? "" : " — " + shown_state_));
+  }
+  if (card_) {
+    int w = 0, h = 0;
+    renderer_->FramebufferSize(&w, &h);
+    if (frame.call.phase != shown_card_.phase || frame.call.text != shown_card_.text ||
+        w != card_width_ || h != card_height_) {
+      shown_card_ = frame.call;
+      card_width_ = w, card_height_ = h;
+      const StatusCardImage card = card_->Draw(frame.call, w, h);
+      MIMIC_RETURN_IF_ERROR(renderer_->SetOverlay(card.image, card.x, card.y));
+    }
   }
   renderer_->Present();
   if (quality_) {

@@ -6,7 +6,10 @@
 // with seconds of waiting.
 //
 // The window's title carries the call's state (FaceFrame::call_state):
-// "Mimic — far face — connected: bob (10.0.0.2:40000)".
+// "Mimic — far face — connected: bob (10.0.0.2:40000)", and a window draws
+// it over the face too (call_status_card.h): a name tag while connected, a
+// card while waiting, after the peer is lost, when the call ended or the
+// passphrases differ. Files (video, PNGs) hold the face alone.
 //
 // Adaptive quality (`adapt`, on in mimic-recv by default): when nothing
 // reads frames back (no video, no PNGs, which need the configured size),
@@ -23,6 +26,7 @@
 #include <string>
 
 #include "common/render/face_renderer.h"
+#include "receiver/output/call_status_card.h"
 #include "receiver/output/fixed_rate_video.h"
 #include "receiver/pipeline/frame_sink.h"
 #include "receiver/pipeline/render_quality.h"
@@ -61,6 +65,9 @@ class RendererSink final : public FrameSink {
   double video_fps_ = 30.0;
   std::unique_ptr<RenderQuality> quality_;
   std::string title_, shown_state_;  // the window's title: the call's state
+  std::unique_ptr<CallStatusCard> card_;  // window mode, fonts found
+  CallStatus shown_card_;
+  int card_width_ = 0, card_height_ = 0;  // the framebuffer it was laid out for
   bool started_ = false;
   int64_t written_ = 0;
 };

@@ -19,6 +19,23 @@
 
 namespace mimic {
 
+// Where a call stands, for the far face's window (call_status_card.h).
+enum class CallPhase {
+  kNone,         // not a call (a replay)
+  kWaiting,      // listening, no peer yet
+  kConnected,    // a session is open
+  kPeerLost,     // the peer went quiet; listening for them to come back
+  kClosed,       // the peer hung up (Bye)
+  kKeyMismatch,  // the peer's passphrase differs from ours
+};
+
+struct CallStatus {
+  CallPhase phase = CallPhase::kNone;
+  std::string peer;     // the peer's name, else its address ("" while waiting)
+  std::string address;  // the peer's address; while waiting, ours
+  std::string text;     // the whole state in words (call_state())
+};
+
 class BundleSource {
  public:
   virtual ~BundleSource() = default;
@@ -31,6 +48,8 @@ class BundleSource {
   // The call's state in words for the user (frame_sink.h, FaceFrame); ""
   // when the source is not a call. Safe from the render loop's thread.
   virtual std::string call_state() const { return ""; }
+  // The same as parts, for drawing it.
+  virtual CallStatus call_status() const { return {}; }
   // Why a Finished() source ended in failure (the run then fails with it);
   // OK when it ended as it should.
   virtual Status failure() const { return Status::Ok(); }

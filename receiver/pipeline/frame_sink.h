@@ -13,6 +13,7 @@
 #include "common/base/status.h"
 #include "common/face/face_mesh.h"
 #include "common/motor/motor_set.h"
+#include "receiver/pipeline/bundle_source.h"
 #include "receiver/playout/playout.h"
 
 namespace mimic {
@@ -29,6 +30,7 @@ struct FaceFrame {
   // "connected: bob (10.0.0.2:40000)", "peer lost: bob", ...;
   // BundleSource::call_state), "" for a replay.
   std::string call_state;
+  CallStatus call;  // the same as parts (phase, peer, address)
 };
 
 class FrameSink {

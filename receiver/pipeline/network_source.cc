@@ -64,7 +64,7 @@ StatusOr<std::unique_ptr<NetworkSource>> NetworkSource::Create(
   MIMIC_LOG_INFO("listening on %s%s", local.c_str(), sealed ? " (authenticated, encrypted)" : "");
   {
     std::lock_guard<std::mutex> lock(p->state_mu_);
-    p->call_state_ = "waiting for the peer on " + local;
+    p->call_ = {CallPhase::kWaiting, "", local, "waiting for the peer on " + local};
   }
   return s;
 }
@@ -98,28 +98,44 @@ void NetworkSource::WaitForData(Micros deadline, const Clock& clock) {
 
 void NetworkSource::OnCallEvent(const SessionEvent& e) {
   const std::string who = peer_name_.empty() ? e.peer.ToString() : peer_name_;
-  std::string state;
+  CallStatus status{.address = e.peer.ToString()};
   switch (e.kind) {
     case SessionEventKind::kConnected:
     case SessionEventKind::kPeerRestarted:
       if (!e.detail.empty() && e.kind == SessionEventKind::kConnected) peer_name_ = e.detail;
-      state = "connected: " + (peer_name_.empty() ? e.peer.ToString()
-                                                  : peer_name_ + " (" + e.peer.ToString() + ")");
+      status.phase = CallPhase::kConnected;
+      status.text =
+          "connected: " +
+          (peer_name_.empty() ? e.peer.ToString() : peer_name_ + " (" + e.peer.ToString() + ")");
       break;
-    case SessionEventKind::kPeerLost: state = "peer lost: " + who + "; waiting for them"; break;
-    case SessionEventKind::kClosedByPeer: state = "closed by " + who; break;
+    case SessionEventKind::kPeerLost:
+      status.phase = CallPhase::kPeerLost;
+      status.text = "peer lost: " + who + "; waiting for them";
+      break;
+    case SessionEventKind::kClosedByPeer:
+      status.phase = CallPhase::kClosed;
+      status.text = "closed by " + who;
+      break;
     case SessionEventKind::kKeyMismatch:
-      state = "key mismatch: " + e.peer.ToString() + "'s passphrase differs from ours";
+      status.phase = CallPhase::kKeyMismatch;
+      status.text = "key mismatch: " + e.peer.ToString() + "'s passphrase differs from ours";
       break;
     default: return;  // refused Hellos and other senders leave the state as it is
   }
+  status.peer = peer_name_.empty() || status.phase == CallPhase::kKeyMismatch ? e.peer.ToString()
+                                                                              : peer_name_;
   std::lock_guard<std::mutex> lock(state_mu_);
-  call_state_ = state;
+  call_ = std::move(status);
 }
 
 std::string NetworkSource::call_state() const {
   std::lock_guard<std::mutex> lock(state_mu_);
-  return call_state_;
+  return call_.text;
+}
+
+CallStatus NetworkSource::call_status() const {
+  std::lock_guard<std::mutex> lock(state_mu_);
+  return call_;
 }
 
 Status NetworkSource::failure() const {

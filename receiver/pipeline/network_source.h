@@ -70,6 +70,7 @@ class NetworkSource final : public BundleSource {
   bool Finished() const override { return finish_on_bye_ && (peer_left_ || key_mismatch_); }
   Status failure() const override;
   std::string call_state() const override;
+  CallStatus call_status() const override;
   // Render on arrival: the io thread's bundle handler wakes the waiter.
   void WaitForData(Micros deadline, const Clock& clock) override;
   Counters counters() const override;
@@ -98,7 +99,7 @@ class NetworkSource final : public BundleSource {
   std::atomic<bool> key_mismatch_{false};
   std::string key_mismatch_line_;  // written before key_mismatch_ is set
   mutable std::mutex state_mu_;
-  std::string call_state_;  // guarded by state_mu_
+  CallStatus call_;         // guarded by state_mu_
   std::string peer_name_;   // io thread only
   mutable std::mutex wake_mu_;  // guards the five below
   std::condition_variable wake_;

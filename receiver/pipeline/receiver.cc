@@ -159,8 +159,10 @@ struct Receiver::Impl {
         video_start_frame = frame.frame_a + double{frame.alpha} * span;
         video_start_us = tick.slot_us;
       }
-      MIMIC_RETURN_IF_ERROR(
-          sink.Show({face.mesh(), frame.motor, frame.state, tick.slot_us, source.call_state()}));
+      CallStatus call = source.call_status();
+      std::string call_state = call.text;
+      MIMIC_RETURN_IF_ERROR(sink.Show({face.mesh(), frame.motor, frame.state, tick.slot_us,
+                                       std::move(call_state), std::move(call)}));
       const Micros shown = clock.NowMicros();
       motion.Add(frame, shown);
       // One sample per capture time shown: every render in smooth playout

@@ -3,25 +3,31 @@
 #include <cstdio>
 #include <utility>
 
-#include <opencv2/highgui.hpp>
-
 #include "sender/viz/annotate.h"
 
 namespace mimic {
 
-AnnotatedOutput::AnnotatedOutput(std::string video, std::string preview_title, double fps)
-    : video_(std::move(video)), title_(std::move(preview_title)), fps_(fps) {}
+AnnotatedOutput::AnnotatedOutput(std::string video, std::string preview_title, double fps,
+                                 std::string name, const SenderPipeline* pipeline,
+                                 const SenderLink* link)
+    : video_(std::move(video)), fps_(fps) {
+  if (!preview_title.empty()) {
+    preview_ =
+        std::make_unique<PreviewWindow>(std::move(preview_title), std::move(name), pipeline, link);
+  }
+}
+
+StatusOr<std::unique_ptr<Source>> AnnotatedOutput::Prepare(
+    StatusOr<std::unique_ptr<Source>> source) const {
+  if (source.ok() && preview_) (*source)->KeepColour(true);
+  return source;
+}
 
 Status AnnotatedOutput::Add(const Frame& frame, const SenderFrameReport& report,
                             const Tracker& tracker) {
-  if (!active()) return Status::Ok();
-  const cv::Mat bgr = DrawAnnotations(frame.grey, report.state, tracker, report.step.frame.motor);
-  if (!title_.empty()) {
-    cv::imshow(title_, bgr);
-    // Also runs the window's event loop; the key is not used.
-    cv::waitKey(1);
-  }
+  if (preview_) MIMIC_RETURN_IF_ERROR(preview_->Show(frame, report, tracker));
   if (video_.empty()) return Status::Ok();
+  const cv::Mat bgr = DrawAnnotations(frame.grey, report.state, tracker, report.step.frame.motor);
   if (!writer_.isOpened()) {
     writer_.open(video_ + ".tmp.avi", cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), fps_,
                  bgr.size());

@@ -42,7 +42,7 @@ StatusOr<int> Run(Options o) {
   const bool calibrate_only = o.setup.calibration.live && !outputs;
   MIMIC_RETURN_IF_ERROR(CheckSetupOutputs(o.setup, outputs));
   MIMIC_RETURN_IF_ERROR(SenderPipeline::Validate(o.pipeline));
-  // Qt's window backend aborts the process without a display; say so first.
+  // Said before minutes of calibration, not after.
   if (o.preview && NoDisplay()) return Unavailable("--preview needs a display (DISPLAY not set)");
   const Clock& clock = SteadyClock::Get();
   std::unique_ptr<Uplink> uplink;
@@ -67,18 +67,19 @@ StatusOr<int> Run(Options o) {
       SenderPipeline::Create(std::move(setup.tracker), std::move(setup.mapper), o.pipeline, clock));
   MIMIC_ASSIGN_OR_RETURN(OnlineViewsStage * learned, AddStages(&setup, o.teacher_blend, *pipeline));
   const std::string title = o.preview ? "Mimic - you (" + o.uplink.name + ")" : "";
-  AnnotatedOutput annotated(o.annotated_video, title, o.pipeline.fps);
+  AnnotatedOutput annotated(o.annotated_video, title, o.pipeline.fps, o.uplink.name, pipeline.get(),
+                            uplink ? &uplink->link() : nullptr);
   if (annotated.active()) {
     o.run.on_frame = [&](const Frame& f, const SenderFrameReport& r) {
       return annotated.Add(f, r, pipeline->tracker());
     };
   }
-  o.run.reopen = [&] { return OpenSource(o.setup.input); };
+  o.run.reopen = [&] { return annotated.Prepare(OpenSource(o.setup.input)); };
   o.run.on_status = [](const std::string& line) { MIMIC_LOG_INFO("%s", line.c_str()); };
   if (uplink) uplink->Start(o.pipeline.frames_per_bundle);
   CatchSignals();
-  Sender sender(std::move(setup.source), *pipeline, uplink ? &uplink->link() : nullptr, clock,
-                o.run);
+  Sender sender(annotated.Prepare(std::move(setup.source)).value(), *pipeline,
+                uplink ? &uplink->link() : nullptr, clock, o.run);
   const StatusOr<SenderStats> stats = sender.Run(g_stop);
   uplink.reset();  // Bye to the peer
   if (!stats.ok()) return stats.status();

@@ -41,6 +41,7 @@ struct GroundTruth {
 
 struct Frame {
   cv::Mat grey;  // CV_8UC1, never empty for a frame a source returned
+  cv::Mat colour;  // CV_8UC3 BGR, only from a colour source asked to (Source::KeepColour)
   Micros capture_time = 0;
   int64_t index = 0;
   std::optional<GroundTruth> truth;  // synthetic sources only

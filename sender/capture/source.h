@@ -39,6 +39,14 @@ class Source {
   virtual StatusOr<Frame> Next() = 0;
   virtual bool AtEnd() const = 0;
   virtual const SourceInfo& info() const = 0;
+  // Hand out each frame's colour picture too (Frame::colour), where the
+  // source has one (camera, video): a window that shows the user
+  // (mimic-send --preview). Off by default: a copy a frame, and
+  // calibration keeps hundreds of frames.
+  void KeepColour(bool on) { keep_colour_ = on; }
+
+ protected:
+  bool keep_colour_ = false;
 };
 
 // The status Next() returns once AtEnd() is true.

@@ -101,6 +101,7 @@ StatusOr<Frame> CameraSource::Next() {
   f.capture_time = clock_->NowMicros();
   f.index = next_index_++;
   if (!ToGrey(bgr_, &f.grey)) return Corrupt(info_.description + ": unsupported pixel format");
+  if (keep_colour_ && bgr_.type() == CV_8UC3) f.colour = bgr_.clone();
   return f;
 }
 
@@ -167,6 +168,8 @@ StatusOr<Frame> VideoFileSource::Next() {
   f.capture_time =
       static_cast<Micros>(std::llround(static_cast<double>(next_index_) * 1e6 / info_.fps));
   ++next_index_;
+  // bgr_ holds this frame until ReadAhead decodes the next into it.
+  if (keep_colour_ && bgr_.type() == CV_8UC3) f.colour = bgr_.clone();
   ReadAhead();
   return f;
 }

@@ -15,3 +15,6 @@ add_test(NAME mimic_face_cli_test
           ${CMAKE_CURRENT_SOURCE_DIR}/mimic_face_cli_test.sh $<TARGET_FILE:mimic-face>)
 set_tests_properties(mimic_face_cli_test PROPERTIES LABELS "gl;apps")
 mimic_add_test(image_window_test SOURCES image_window_test.cc LIBS mimic_render LABELS gl XVFB)
+mimic_add_test(text_painter_test SOURCES text_painter_test.cc LIBS mimic_render)
+mimic_add_test(overlay_window_test SOURCES overlay_window_test.cc LIBS mimic_render
+               mimic_render_test_mesh LABELS gl XVFB)

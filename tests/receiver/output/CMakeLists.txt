@@ -1,3 +1,4 @@
 mimic_add_test(video_writer_test SOURCES video_writer_test.cc LIBS mimic_output)
 mimic_add_test(fixed_rate_video_test SOURCES fixed_rate_video_test.cc LIBS mimic_output)
 mimic_add_test(vmc_encoder_test SOURCES vmc_encoder_test.cc LIBS mimic_output)
+mimic_add_test(call_status_card_test SOURCES call_status_card_test.cc LIBS mimic_output)

@@ -1,0 +1,48 @@
+// PreviewWindow: mimic-send's --preview — a GLFW window (ImageWindow) that
+// shows PreviewScreen's picture of each frame, with the rates in its
+// status strip measured over the last second and the link's state read
+// from the SenderLink. Closing the window (Esc, Q, its close button) hides
+// the preview; the stream goes on.
+//
+// Thread-safety: not thread-safe; the frame loop's thread, which must be
+// the main thread (GLFW).
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "common/render/image_window.h"
+#include "common/transport/links.h"
+#include "sender/apps/preview_screen.h"
+#include "sender/pipeline/sender_pipeline.h"
+
+namespace mimic {
+
+class PreviewWindow {
+ public:
+  // `link` may be null (no peer); neither is owned.
+  PreviewWindow(std::string title, std::string name, const SenderPipeline* pipeline,
+                const SenderLink* link);
+
+  // Opens the window on the first frame (kUnavailable without a display;
+  // font errors), then shows every frame.
+  Status Show(const Frame& frame, const SenderFrameReport& report, const Tracker& tracker);
+
+  // The link's state for the strip.
+  static PreviewStatus LinkStatus(const SenderLink::Snapshot& snapshot);
+
+ private:
+  std::string title_;
+  const SenderPipeline* pipeline_;
+  const SenderLink* link_;
+  std::unique_ptr<PreviewScreen> screen_;
+  std::unique_ptr<ImageWindow> window_;
+  bool closed_ = false;
+  PreviewStatus status_;
+  // The rates' window: start time, frames, bytes and packets then.
+  Micros window_start_ = -1;
+  int64_t window_frames_ = 0, window_bytes_ = 0, window_packets_ = 0;
+  double window_analysis_us_ = 0;
+};
+
+}  // namespace mimic

@@ -1,0 +1,1 @@
+mimic_add_test(preview_screen_test SOURCES preview_screen_test.cc LIBS mimic_preview)
