@@ -134,7 +134,8 @@ set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 # What dpkg-shlibdeps cannot see: the Haar cascades the tracker loads from
 # /usr/share/opencv4/haarcascades, the ffmpeg binary the video writer runs,
 # Mesa's software rasterizer (the GL driver, dlopen'ed by libGL), and the
-# X server the systemd unit runs its receiver on (xvfb-run needs xauth).
+# X server the systemd unit runs its receiver on (xvfb-run needs xauth), and
+# the font the call windows draw their text with.
 set(CPACK_DEBIAN_PACKAGE_DEPENDS "opencv-data, ffmpeg, libgl1-mesa-dri, xvfb, xauth, fonts-dejavu-core")
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_SECTION video)
