@@ -96,6 +96,8 @@ std::string PreviewScreen::LinkText(const PreviewStatus& s) {
       return "connecting to " + s.peer + "\xe2\x80\xa6";
     case PreviewLinkState::kConnected:
       return "connected to " + s.peer;
+    case PreviewLinkState::kReconnecting:
+      return "peer lost: reconnecting to " + s.peer + "\xe2\x80\xa6";
     case PreviewLinkState::kKeyMismatch:
       return "passphrases differ: " + s.peer + " uses another key";
   }
@@ -108,6 +110,8 @@ Rgb PreviewScreen::LinkColour(PreviewLinkState link) {
       return {72, 199, 116};
     case PreviewLinkState::kConnecting:
       return {242, 182, 60};
+    case PreviewLinkState::kReconnecting:
+      return {242, 128, 56};
     case PreviewLinkState::kKeyMismatch:
       return {232, 72, 72};
     case PreviewLinkState::kNone:

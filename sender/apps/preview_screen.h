@@ -3,8 +3,8 @@
 // has it) with the tracked face box and each region's window in its
 // colour, a side panel with every region's view scores (a bar a view, the
 // best outlined, its score) and the headline activations as meters, and a
-// status strip: the link's state (connecting, connected, passphrases
-// differ), frame rate, analysis time and bitrate. A "face lost" card over
+// status strip: the link's state (connecting, connected, reconnecting,
+// passphrases differ), frame rate, analysis time and bitrate. A "face lost" card over
 // the frame when the tracker has none. Composed on the CPU (OpenCV for the
 // frame and the boxes, TextPainter for the text) into an RgbImage, so it is
 // tested without a display; PreviewWindow shows it.
@@ -29,7 +29,9 @@ namespace mimic {
 
 class Tracker;
 
-enum class PreviewLinkState { kNone, kConnecting, kConnected, kKeyMismatch };
+// kReconnecting: connecting again after a session that was open (the
+// receiver went quiet or restarted).
+enum class PreviewLinkState { kNone, kConnecting, kConnected, kReconnecting, kKeyMismatch };
 
 struct PreviewStatus {
   std::string name;  // ours, shown in the panel's title

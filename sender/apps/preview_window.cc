@@ -17,7 +17,7 @@ PreviewWindow::PreviewWindow(std::string title, std::string name, const SenderPi
   status_.name = std::move(name);
 }
 
-PreviewStatus PreviewWindow::LinkStatus(const SenderLink::Snapshot& snap) {
+PreviewStatus PreviewWindow::LinkStatus(const SenderLink::Snapshot& snap, bool was_connected) {
   PreviewStatus s;
   s.peer = snap.receiver.ToString();
   if (!snap.key_mismatch.empty()) {
@@ -25,7 +25,7 @@ PreviewStatus PreviewWindow::LinkStatus(const SenderLink::Snapshot& snap) {
   } else if (snap.state == SenderSession::State::kOpen) {
     s.link = PreviewLinkState::kConnected;
   } else {
-    s.link = PreviewLinkState::kConnecting;
+    s.link = was_connected ? PreviewLinkState::kReconnecting : PreviewLinkState::kConnecting;
   }
   return s;
 }
@@ -60,7 +60,8 @@ Status PreviewWindow::Show(const Frame& frame, const SenderFrameReport& report,
     window_packets_ = stats.packets, window_analysis_us_ = stats.analysis_us_total;
   }
   if (link_) {
-    const PreviewStatus l = LinkStatus(link_->snapshot());
+    const PreviewStatus l = LinkStatus(link_->snapshot(), was_connected_);
+    was_connected_ = was_connected_ || l.link == PreviewLinkState::kConnected;
     status_.link = l.link;
     status_.peer = l.peer;
   }

@@ -28,8 +28,9 @@ class PreviewWindow {
   // font errors), then shows every frame.
   Status Show(const Frame& frame, const SenderFrameReport& report, const Tracker& tracker);
 
-  // The link's state for the strip.
-  static PreviewStatus LinkStatus(const SenderLink::Snapshot& snapshot);
+  // The link's state for the strip; `was_connected`: a session had been
+  // open before (so connecting again is reconnecting).
+  static PreviewStatus LinkStatus(const SenderLink::Snapshot& snapshot, bool was_connected);
 
  private:
   std::string title_;
@@ -37,7 +38,7 @@ class PreviewWindow {
   const SenderLink* link_;
   std::unique_ptr<PreviewScreen> screen_;
   std::unique_ptr<ImageWindow> window_;
-  bool closed_ = false;
+  bool closed_ = false, was_connected_ = false;
   PreviewStatus status_;
   // The rates' window: start time, frames, bytes and packets then.
   Micros window_start_ = -1;

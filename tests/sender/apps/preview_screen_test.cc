@@ -3,6 +3,7 @@
 // bar per view in each region's colour, the link's state in the strip, and
 // a "face lost" card when there is no face.
 #include "sender/apps/preview_screen.h"
+#include "sender/apps/preview_window.h"
 
 #include <gtest/gtest.h>
 
@@ -118,7 +119,7 @@ TEST(PreviewScreenTest, TheStripSaysTheLinksState) {
   ASSERT_TRUE(screen);
   const cv::Mat grey(288, 360, CV_8UC1, cv::Scalar(0));
   for (auto link : {PreviewLinkState::kConnecting, PreviewLinkState::kConnected,
-                    PreviewLinkState::kKeyMismatch}) {
+                    PreviewLinkState::kReconnecting, PreviewLinkState::kKeyMismatch}) {
     PreviewStatus s{.name = "alice", .link = link, .peer = "127.0.0.1:5004"};
     const RgbImage img = screen->Draw(grey, Found(), Windows(), MotorVector::Zero(), s);
     EXPECT_GT(CountNear(img, 0, 480, 40, img.height, PreviewScreen::LinkColour(link), 10), 30);
@@ -129,6 +130,22 @@ TEST(PreviewScreenTest, TheStripSaysTheLinksState) {
   EXPECT_NE(PreviewScreen::LinkText({.link = PreviewLinkState::kKeyMismatch, .peer = "x"})
                 .find("passphrases differ"),
             std::string::npos);
+  EXPECT_EQ(
+      PreviewScreen::LinkText({.link = PreviewLinkState::kReconnecting, .peer = "10.0.0.2:5004"}),
+      "peer lost: reconnecting to 10.0.0.2:5004\xe2\x80\xa6");
+}
+
+TEST(PreviewScreenTest, TheLinksStateComesFromItsSnapshot) {
+  SenderLink::Snapshot snap;
+  snap.state = SenderSession::State::kHelloSent;
+  EXPECT_EQ(PreviewWindow::LinkStatus(snap, false).link, PreviewLinkState::kConnecting);
+  // Hellos again after a session was open: the receiver went away.
+  EXPECT_EQ(PreviewWindow::LinkStatus(snap, true).link, PreviewLinkState::kReconnecting);
+  snap.state = SenderSession::State::kOpen;
+  EXPECT_EQ(PreviewWindow::LinkStatus(snap, true).link, PreviewLinkState::kConnected);
+  snap.state = SenderSession::State::kHelloSent;
+  snap.key_mismatch = "the passphrases differ";
+  EXPECT_EQ(PreviewWindow::LinkStatus(snap, false).link, PreviewLinkState::kKeyMismatch);
 }
 
 TEST(PreviewScreenTest, ABadHeightIsRefused) {
