@@ -27,6 +27,10 @@ RenderQuality::RenderQuality(int samples) {
 
 bool RenderQuality::Observe(Micros render_us, Micros period_us, Micros now) {
   if (period_us <= 0) return false;
+  if (last_up_at_ >= 0 && now - last_up_at_ >= kProbeUs) {  // the step up held
+    up_hold_us_ = kHoldUs;
+    last_up_at_ = -1;
+  }
   window_.push_back(render_us);
   if (static_cast<int>(window_.size()) < kWindow || now < hold_until_) {
     if (static_cast<int>(window_.size()) > kWindow) window_.erase(window_.begin());
@@ -40,12 +44,16 @@ bool RenderQuality::Observe(Micros render_us, Micros period_us, Micros now) {
   if (median > kBehind * period_us && index_ + 1 < static_cast<int>(levels_.size())) {
     next = index_ + 1;
     ++steps_down_;
-  } else if (index_ > 0) {
+    if (last_up_at_ >= 0) up_hold_us_ = std::min(2 * up_hold_us_, kMaxUpHoldUs);  // it failed
+    last_up_at_ = -1;
+    up_allowed_at_ = now + up_hold_us_;
+  } else if (index_ > 0 && now >= up_allowed_at_) {
     auto cost = [](const RenderLevel& l) { return l.samples * l.scale * l.scale; };
     const double predicted = median * cost(levels_[index_ - 1]) / cost(levels_[index_]);
     if (predicted < kHeadroom * period_us) {
       next = index_ - 1;
       ++steps_up_;
+      last_up_at_ = now;
     }
   }
   if (next == index_) return false;

@@ -17,9 +17,15 @@
 //             just fell out of.
 // After a change the window restarts and nothing changes for 1 s (15
 // renders at least), so one slow frame or the change's own cost cannot
-// make it oscillate. Why 75 % and not 100 %: the render loop also steps the
-// physics and waits for packets; a render that eats the whole period has
-// already fallen behind.
+// make it oscillate. A step up that falls back within kProbeUs (3 s) was a
+// failed try: the wait before the next step up after that fall doubles,
+// up to kMaxUpHoldUs (16 s), and returns to kHoldUs once a step up holds
+// for kProbeUs. On a machine whose other jobs take the CPU and give it
+// back every few seconds, render times swing between "fits" and "behind"
+// whatever the level; without the growing wait the face changed size every
+// second or two (15–18 changes in a 28 s loaded call). Why 75 % and not 100 %: the render loop also
+// steps the physics and waits for packets; a render that eats the whole period has already fallen
+// behind.
 //
 // Units: microseconds. Thread-safety: not thread-safe; the render loop's.
 #pragma once
@@ -47,6 +53,8 @@ class RenderQuality {
   static constexpr double kBehind = 0.75;
   static constexpr double kHeadroom = 0.55;
   static constexpr Micros kHoldUs = 1'000'000;
+  static constexpr Micros kProbeUs = 3'000'000;
+  static constexpr Micros kMaxUpHoldUs = 16'000'000;
 
   // Starts at the best level for `samples` (>= 1).
   explicit RenderQuality(int samples);
@@ -62,12 +70,17 @@ class RenderQuality {
   // The median render time behind the last change (0 before any).
   Micros median_us() const { return median_us_; }
   int64_t steps_up() const { return steps_up_; }
+  // How long after a step down the next step up must wait.
+  Micros up_hold_us() const { return up_hold_us_; }
 
  private:
   std::vector<RenderLevel> levels_;
   int index_ = 0;
   std::vector<Micros> window_;
   Micros hold_until_ = 0;
+  Micros up_hold_us_ = kHoldUs;
+  Micros up_allowed_at_ = 0;  // no step up before this
+  Micros last_up_at_ = -1;    // the step up on trial (-1: none)
   int64_t steps_down_ = 0, steps_up_ = 0;
   Micros median_us_ = 0;
 };

@@ -78,6 +78,38 @@ TEST(RenderQualityTest, HeadroomStepsBackUpButNotIntoALevelItCannotKeep) {
   EXPECT_EQ(q.steps_up(), 2);
 }
 
+TEST(RenderQualityTest, AStepUpThatFallsBackWaitsLongerBeforeTheNextTry) {
+  RenderQuality q(1);
+  Micros now = 0;
+  Feed(&q, 30'000, 15, &now);  // behind: down to 3/4
+  ASSERT_EQ(q.index(), 1);
+  EXPECT_EQ(q.up_hold_us(), RenderQuality::kHoldUs);
+  // The CPU comes and goes: up when it is there, down again when it is not.
+  Feed(&q, 4'000, 45, &now);
+  ASSERT_EQ(q.index(), 0);
+  Feed(&q, 30'000, 30, &now);  // down after the 1 s hold, within the probe: a failed try
+  ASSERT_EQ(q.index(), 1);
+  EXPECT_EQ(q.up_hold_us(), 2 * RenderQuality::kHoldUs);
+  // With headroom at once, it waits the doubled hold (2 s = 60 renders,
+  // 15 of them already gone).
+  const int64_t ups = q.steps_up();
+  Feed(&q, 4'000, 40, &now);
+  EXPECT_EQ(q.index(), 1);
+  Feed(&q, 4'000, 15, &now);
+  EXPECT_EQ(q.index(), 0);
+  EXPECT_EQ(q.steps_up(), ups + 1);
+  // Every failed try doubles the wait, up to 16 s.
+  for (int i = 0; i < 8; ++i) {
+    Feed(&q, 30'000, 45, &now);
+    Feed(&q, 4'000, static_cast<int>(q.up_hold_us() / kPeriod) + 20, &now);
+  }
+  EXPECT_EQ(q.up_hold_us(), RenderQuality::kMaxUpHoldUs);
+  // A step up that holds for 3 s brings the wait back to 1 s.
+  Feed(&q, 4'000, 100, &now);
+  EXPECT_EQ(q.index(), 0);
+  EXPECT_EQ(q.up_hold_us(), RenderQuality::kHoldUs);
+}
+
 TEST(RenderQualityTest, DescribesLevelsForTheLog) {
   EXPECT_EQ(DescribeRenderLevel({4, 1.0}), "4x MSAA, full size");
   EXPECT_EQ(DescribeRenderLevel({1, 0.5}), "1 sample, 1/2 size");
