@@ -6,12 +6,13 @@
 // A call is latency-bound: one frame a packet, each shown as it arrives
 // (mimic-recv --playout latest); with voice (call_voice.h, on by default)
 // the face waits for its sound. With a display there are two windows: the
-// far face, and your own with the tracked regions (mimic-send --preview).
+// far face with the call's state drawn over it, and your own with the
+// tracked regions, view scores and the link's state (mimic-send --preview).
 //
 // Calibration: --profile loads a saved one; --calibrate runs the live
 // model-driven session first (mimic-send --calibrate; --target, --countdown
-// and --hold shape it); otherwise the sender calibrates user-driven on the
-// first --calibrate-seconds of the input. Options that belong to another
+// and --hold shape it); otherwise the sender calibrates label-free on the
+// first --calibrate-seconds of the input, taught by the landmark observer. Options that belong to another
 // way of calibrating than the one chosen are refused (exit 2), not ignored.
 //
 // Exit: 0 when the peer hung up, 130 on Ctrl-C, 1 when a child failed, 2 on

@@ -105,10 +105,10 @@ int main(int argc, char** argv) {
       "the view scores to muscle activations by RBF interpolation and streams\n"
       "only those activations to a receiver (mimic-recv) over UDP.\n"
       "Without --profile, the first --calibrate-seconds of the input calibrate the\n"
-      "mapping automatically (user-driven: muscle activations fitted to the optical\n"
-      "flow between a neutral view and each clustered view).\n"
+      "mapping automatically, taught by the landmark observer (the face model fitted\n"
+      "to the observed landmarks; --teacher flow fits it to the optical flow).\n"
       "Live calibration in front of a camera: mimic-send --calibrate --camera 0\n"
-      "--save-profile me.profile shows each expression to copy on the face model with\n"
+      "--save-profile me.mimicprof shows each expression to copy on the face model with\n"
       "a countdown, fits the mapping and writes the profile (Esc cancels).");
   AddSetupFlags(flags, &o.setup);
   flags.AddString("peer", &o.uplink.peer, "receiver to stream to", "HOST:PORT");
