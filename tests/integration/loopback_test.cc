@@ -131,12 +131,22 @@ TEST(LoopbackTest, TheCallStateSaysWaitingThenConnectedThenPeerLost) {
   auto rx = ReceiverNode::Start("127.0.0.1", 0);
   ASSERT_TRUE(rx.ok());
   auto state = [&] { return (*rx)->source->call_state(); };
+  auto phase = [&] { return (*rx)->source->call_status().phase; };
   EXPECT_EQ(state().rfind("waiting for the peer on 127.0.0.1:", 0), 0u) << state();
+  EXPECT_EQ(phase(), CallPhase::kWaiting);
+  EXPECT_EQ((*rx)->source->call_status().address, (*rx)->address().ToString());
   auto tx = SenderNode::Start((*rx)->address());
   ASSERT_TRUE(tx.ok());
   EXPECT_TRUE(WaitFor([&] { return state().rfind("connected: ", 0) == 0; }, 3s)) << state();
+  // What the window draws: the phase and who (the far-face card).
+  const CallStatus connected = (*rx)->source->call_status();
+  EXPECT_EQ(connected.phase, CallPhase::kConnected);
+  EXPECT_FALSE(connected.peer.empty());
+  EXPECT_EQ(connected.text, state());
   tx->reset();
   EXPECT_TRUE(WaitFor([&] { return state().rfind("peer lost: ", 0) == 0; }, 5s)) << state();
+  EXPECT_EQ(phase(), CallPhase::kPeerLost);
+  EXPECT_EQ((*rx)->source->call_status().peer, connected.peer);
 }
 
 TEST(LoopbackTest, Ipv6LoopbackWorks) {
