@@ -27,6 +27,26 @@ std::string PackAudioFrames(AudioMode mode, const std::vector<std::string>& fram
   return out;
 }
 
+StatusOr<uint32_t> CountAudioFrames(AudioMode mode, std::string_view payload) {
+  const AudioModeInfo& info = GetAudioModeInfo(mode);
+  if (mode == AudioMode::kNone) return Corrupt("audio frames without an audio mode");
+  if (payload.empty()) return Corrupt("empty audio block");
+  uint32_t n = 0;
+  if (info.fixed_size) {
+    if (payload.size() % info.frame_bytes != 0) return Corrupt("audio block of partial frames");
+    n = static_cast<uint32_t>(payload.size() / info.frame_bytes);
+  } else {
+    for (size_t at = 0; at < payload.size(); ++n) {
+      const size_t len = static_cast<unsigned char>(payload[at++]);
+      if (len == 0 || static_cast<int>(len) > info.frame_bytes || payload.size() - at < len)
+        return Corrupt("opus frame length " + std::to_string(len));
+      at += len;
+    }
+  }
+  if (n > kMaxAudioFramesPerBlock) return Corrupt("audio block of " + std::to_string(n) + " frames");
+  return n;
+}
+
 StatusOr<std::vector<std::string>> UnpackAudioFrames(AudioMode mode, std::string_view payload,
                                                      uint32_t frame_count) {
   const AudioModeInfo& info = GetAudioModeInfo(mode);

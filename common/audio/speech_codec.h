@@ -58,5 +58,10 @@ StatusOr<std::unique_ptr<SpeechDecoder>> CreateSpeechDecoder(AudioMode mode);
 std::string PackAudioFrames(AudioMode mode, const std::vector<std::string>& frames);
 StatusOr<std::vector<std::string>> UnpackAudioFrames(AudioMode mode, std::string_view payload,
                                                      uint32_t frame_count);
+// How many frames of `mode` a block payload packs (the compact wire framing
+// sends no count): Codec2, its length over the frame size; Opus, by
+// walking the length bytes. kCorrupt when the payload is not a whole
+// number of valid frames, or holds more than kMaxAudioFramesPerBlock.
+StatusOr<uint32_t> CountAudioFrames(AudioMode mode, std::string_view payload);
 
 }  // namespace mimic

@@ -2,7 +2,11 @@
 
 #include "common/transport/wire_limits.h"
 
+#include <algorithm>
+
 #include <google/protobuf/stubs/logging.h>
+
+#include "common/audio/speech_codec.h"
 
 namespace mimic {
 namespace {
@@ -19,6 +23,7 @@ std::optional<R> ValidateHello(const wire::Hello& h) {
   }
   if (h.client_nonce() == 0) return R::kMalformed;
   if (!h.cookie().empty() && h.cookie().size() != kCookieBytes) return R::kMalformed;
+  if (!TimeOk(h.send_time_us())) return R::kMalformed;
   return std::nullopt;
 }
 
@@ -79,6 +84,239 @@ std::optional<R> ValidateFrames(const wire::FramePacket& f, bool redundant = fal
     return R::kMalformed;
   }
   if (!TimeOk(f.capture_time_us())) return R::kMalformed;
+  return std::nullopt;
+}
+
+
+// ---- Compact FramePacket (v5; docs/wire-format.md) ----------------------
+//
+//   unkeyed  kind(1) | session id (8, LE) | body
+//   keyed    0x07(1) | sequence (varint) | AEAD(kind | body) with its tag
+//   kind     bits 0-2 111, bit 3 face bundle, bit 4 audio, bit 5 0,
+//            bits 6-7 redundant bundles (0-3)
+//   body     time u16 (ms mod 2^16: the face's first frame, else the audio's)
+//            [bundle] [redundant bundle x n, oldest first] [audio]
+//   bundle   first_frame varint (redundant: the main bundle's minus its
+//            own, zigzag) | count byte (bits 0-4 frames, bit 5 interval
+//            follows, bit 6 starts with intra, bit 7 0) | [interval varint
+//            us] | [redundant: time offset, zigzag varint ms] | length
+//            varint | payload
+//   audio    first_frame varint | [with a bundle: time offset, zigzag
+//            varint ms] | payload: the rest
+// Frame numbers are whole (not truncated): extending them around what a
+// session saw would let one injected packet move where later ones land.
+constexpr uint8_t kCompactMarker = 0x07;
+constexpr uint8_t kKindFace = 1 << 3, kKindAudio = 1 << 4, kKindReserved = 1 << 5;
+constexpr int kKindRedundantShift = 6;
+constexpr uint8_t kCountMask = 0x1f, kCountInterval = 1 << 5, kCountIntra = 1 << 6,
+                  kCountReserved = 1 << 7;
+constexpr size_t kSessionIdBytes = 8;
+
+void PutU16(std::string* out, uint64_t v) {
+  out->push_back(static_cast<char>(v & 0xff));
+  out->push_back(static_cast<char>((v >> 8) & 0xff));
+}
+
+void PutVarint(std::string* out, uint64_t v) {
+  while (v >= 0x80) {
+    out->push_back(static_cast<char>((v & 0x7f) | 0x80));
+    v >>= 7;
+  }
+  out->push_back(static_cast<char>(v));
+}
+
+uint64_t ZigZag64(int64_t v) {
+  return (static_cast<uint64_t>(v) << 1) ^ static_cast<uint64_t>(v >> 63);
+}
+int64_t UnZigZag64(uint64_t v) { return static_cast<int64_t>(v >> 1) ^ -static_cast<int64_t>(v & 1); }
+
+// Milliseconds of a validated (non-negative) wire time.
+int64_t Ms(uint64_t us) { return static_cast<int64_t>(us / 1000); }
+
+// Reads checked fields off the front of a byte string; any read past the
+// end (or a varint longer than 10 bytes) sets !ok and returns 0.
+struct Reader {
+  std::string_view in;
+  bool ok = true;
+  size_t left() const { return in.size(); }
+  uint8_t U8() {
+    if (in.empty()) return ok = false, 0;
+    const uint8_t v = static_cast<uint8_t>(in[0]);
+    in.remove_prefix(1);
+    return v;
+  }
+  uint64_t U16() {
+    const uint64_t lo = U8();
+    return lo | uint64_t{U8()} << 8;
+  }
+  uint64_t Varint() {
+    uint64_t v = 0;
+    for (int shift = 0; shift < 64; shift += 7) {
+      const uint8_t b = U8();
+      if (!ok) return 0;
+      if (shift == 63 && b > 1) break;
+      v |= uint64_t{b & 0x7fu} << shift;
+      if (!(b & 0x80)) return v;
+    }
+    return ok = false, 0;
+  }
+  std::string_view Bytes(uint64_t n) {
+    if (n > in.size()) return ok = false, std::string_view();
+    std::string_view v = in.substr(0, n);
+    in.remove_prefix(n);
+    return v;
+  }
+};
+
+void PutBundle(const wire::FramePacket& b, int64_t packet_ms, const wire::FramePacket* main,
+               std::string* out, CompactParts* parts) {
+  const bool redundant = main != nullptr;
+  const size_t start = out->size();
+  if (redundant) {
+    PutVarint(out, ZigZag64(static_cast<int64_t>(main->first_frame()) - b.first_frame()));
+  } else {
+    PutVarint(out, b.first_frame());
+  }
+  uint8_t count = static_cast<uint8_t>(b.frame_count() & kCountMask);
+  if (b.frame_interval_us() != 0) count |= kCountInterval;
+  if (b.starts_with_intra()) count |= kCountIntra;
+  out->push_back(static_cast<char>(count));
+  if (b.frame_interval_us() != 0) PutVarint(out, b.frame_interval_us());
+  if (redundant) PutVarint(out, ZigZag64(Ms(b.capture_time_us()) - packet_ms));
+  PutVarint(out, b.payload().size());
+  if (parts) parts->face_header += static_cast<int>(out->size() - start);
+  out->append(b.payload());
+  if (parts) (redundant ? parts->redundant_payload : parts->face_payload) += b.payload().size();
+}
+
+// A bundle of a compact body into `f` (`main` set: a repeated one, with
+// its frame number and time relative to the main bundle's).
+bool ReadBundle(Reader& r, int64_t packet_ms, const wire::FramePacket* main,
+                wire::FramePacket* f) {
+  const bool redundant = main != nullptr;
+  const uint64_t number = r.Varint();
+  const uint8_t count = r.U8();
+  if (!r.ok || (count & kCountReserved) || (count & kCountMask) == 0) return false;
+  if (redundant) {
+    // Modulo 2^32, as frame numbers wrap.
+    f->set_first_frame(main->first_frame() - static_cast<uint32_t>(UnZigZag64(number)));
+  } else {
+    if (number > UINT32_MAX) return false;
+    f->set_first_frame(static_cast<uint32_t>(number));
+  }
+  f->set_frame_count(count & kCountMask);
+  f->set_starts_with_intra(count & kCountIntra);
+  if (count & kCountInterval) {
+    const uint64_t interval = r.Varint();
+    if (!r.ok || interval == 0 || interval > UINT32_MAX) return false;
+    f->set_frame_interval_us(static_cast<uint32_t>(interval));
+  }
+  int64_t ms = packet_ms;
+  if (redundant) {
+    const int64_t off = UnZigZag64(r.Varint());
+    if (!r.ok || off < -kMaxAudioOffsetUs / 1000 || off > kMaxAudioOffsetUs / 1000) return false;
+    ms += off;
+  }
+  if (ms < 0) return false;
+  f->set_capture_time_us(static_cast<uint64_t>(ms) * 1000);
+  const uint64_t len = r.Varint();
+  if (!r.ok || len > kMaxPayloadBytes) return false;
+  f->set_payload(std::string(r.Bytes(len)));
+  return r.ok;
+}
+
+// The body of a compact packet (after the kind byte and the session id or
+// seal) into a FramePacket; nullopt when it does not parse.
+std::optional<R> ReadCompactBody(uint8_t kind, std::string_view body, const CompactContext& ctx,
+                                 wire::FramePacket* f) {
+  if ((kind & 0x07) != kCompactMarker || (kind & kKindReserved)) return R::kMalformed;
+  const bool face = kind & kKindFace, audio = kind & kKindAudio;
+  const int redundant = kind >> kKindRedundantShift;
+  if (!face && (!audio || redundant > 0)) return R::kMalformed;
+  Reader r{body};
+  const uint64_t low_ms = r.U16();
+  if (!r.ok) return R::kMalformed;
+  const int64_t packet_ms = ExtendTruncated(ctx.expected_sender_time_us / 1000, low_ms, 16);
+  if (packet_ms < 0) return R::kMalformed;
+  f->set_capture_time_us(static_cast<uint64_t>(packet_ms) * 1000);
+  if (face) {
+    if (!ReadBundle(r, packet_ms, nullptr, f)) return R::kMalformed;
+    for (int i = 0; i < redundant; ++i) {
+      if (!ReadBundle(r, packet_ms, f, f->add_redundant())) return R::kMalformed;
+    }
+  }
+  if (audio) {
+    const uint64_t number = r.Varint();
+    const int64_t off = face ? UnZigZag64(r.Varint()) : 0;
+    if (!r.ok || number > UINT32_MAX || off < -kMaxAudioOffsetUs / 1000 ||
+        off > kMaxAudioOffsetUs / 1000)
+      return R::kMalformed;
+    const std::string_view payload = r.Bytes(r.left());
+    if (payload.empty()) return R::kMalformed;
+    if (payload.size() > kMaxAudioBlockBytes) return R::kOversized;
+    // A session granted no audio cannot count the frames; it refuses the
+    // block anyway (receiver_session.cc), the face beside it still used.
+    uint32_t frames = 1;
+    if (ctx.audio_mode != AudioMode::kNone) {
+      auto n = CountAudioFrames(ctx.audio_mode, payload);
+      if (!n.ok()) return R::kMalformed;
+      frames = *n;
+    }
+    auto* a = f->mutable_audio();
+    a->set_first_frame(static_cast<uint32_t>(number));
+    a->set_frame_count(frames);
+    a->set_time_offset_us(off * 1000);
+    a->set_payload(std::string(payload));
+  }
+  if (r.left() != 0) return R::kMalformed;
+  return std::nullopt;
+}
+
+std::optional<R> DecodeCompact(std::string_view bytes, const SessionKey* key, Direction dir,
+                               DecodedDatagram* out, const CompactContext* ctx) {
+  // Only a sender sends FramePackets.
+  if (dir != Direction::kSenderToReceiver) return R::kMalformed;
+  const uint8_t first = static_cast<uint8_t>(bytes[0]);
+  uint8_t kind;
+  std::string body_bytes;
+  std::string_view body;
+  if (key == nullptr) {
+    if (first == kCompactMarker) return R::kAuthFailed;  // sealed; we have no key
+    if (bytes.size() < 1 + kSessionIdBytes) return R::kMalformed;
+    uint64_t sid = 0;
+    for (size_t i = 0; i < kSessionIdBytes; ++i)
+      sid |= uint64_t{static_cast<uint8_t>(bytes[1 + i])} << (8 * i);
+    if (sid == 0) return R::kMalformed;
+    if (ctx == nullptr || ctx->session_id != sid) {
+      out->unknown_session_id = sid;
+      return R::kWrongSession;
+    }
+    kind = first;
+    body = bytes.substr(1 + kSessionIdBytes);
+  } else {
+    if (first != kCompactMarker) return R::kAuthFailed;  // in clear while we have a key
+    Reader r{bytes.substr(1)};
+    const uint64_t sequence = r.Varint();
+    if (!r.ok || sequence == 0) return R::kMalformed;
+    if (r.left() < kAeadTagBytes + 1) return R::kMalformed;
+    // The session is implicit: only the open one's id opens the tag.
+    if (ctx == nullptr || ctx->session_id == 0) return R::kWrongSession;
+    auto plain = OpenBytes(*key, dir, ctx->session_id, sequence, r.in);
+    if (!plain) return R::kAuthFailed;
+    body_bytes = std::move(*plain);
+    kind = static_cast<uint8_t>(body_bytes[0]);
+    body = std::string_view(body_bytes).substr(1);
+    out->sealed = true;
+    out->seal_session_id = ctx->session_id;
+    out->seal_sequence = sequence;
+  }
+  wire::Datagram d;
+  wire::FramePacket* f = d.mutable_frames();
+  if (auto why = ReadCompactBody(kind, body, *ctx, f)) return why;
+  f->set_session_id(ctx->session_id);
+  if (auto why = ValidateMessage(d)) return why;
+  out->compact = true;
+  out->message = std::move(d);
   return std::nullopt;
 }
 
@@ -151,19 +389,85 @@ std::optional<RejectReason> ValidateMessage(const wire::Datagram& d) {
   return R::kMalformed;
 }
 
+bool IsCompactFramePacket(std::string_view bytes) {
+  return !bytes.empty() && (static_cast<uint8_t>(bytes[0]) & 0x07) == kCompactMarker;
+}
+
+int64_t ExtendTruncated(int64_t reference, uint64_t low, int bits) {
+  const int64_t m = int64_t{1} << bits;
+  int64_t v = (reference & ~(m - 1)) | static_cast<int64_t>(low & static_cast<uint64_t>(m - 1));
+  if (v - reference > m / 2) v -= m;
+  else if (reference - v > m / 2) v += m;
+  return v;
+}
+
+std::string EncodeFramePacket(const wire::FramePacket& p, const SessionKey* key,
+                              uint64_t session_id, uint64_t sequence, CompactParts* parts) {
+  if (parts) *parts = CompactParts{};
+  const bool face = p.frame_count() > 0;
+  uint8_t kind = kCompactMarker;
+  if (face) kind |= kKindFace;
+  if (p.has_audio()) kind |= kKindAudio;
+  kind |= static_cast<uint8_t>(std::min(p.redundant_size(), kMaxRedundantBundles)
+                               << kKindRedundantShift);
+  std::string body;
+  const int64_t packet_ms = Ms(p.capture_time_us());
+  PutU16(&body, static_cast<uint64_t>(packet_ms));
+  if (parts) parts->time = 2;
+  if (face) {
+    PutBundle(p, packet_ms, nullptr, &body, parts);
+    for (int i = 0; i < std::min(p.redundant_size(), kMaxRedundantBundles); ++i)
+      PutBundle(p.redundant(i), packet_ms, &p, &body, parts);
+  }
+  if (p.has_audio()) {
+    const size_t start = body.size();
+    PutVarint(&body, p.audio().first_frame());
+    if (face) {
+      const int64_t audio_ms =
+          Ms(static_cast<uint64_t>(static_cast<int64_t>(p.capture_time_us()) +
+                                   p.audio().time_offset_us()));
+      PutVarint(&body, ZigZag64(audio_ms - packet_ms));
+    }
+    if (parts) parts->audio_header = static_cast<int>(body.size() - start);
+    body += p.audio().payload();
+    if (parts) parts->audio_payload = static_cast<int>(p.audio().payload().size());
+  }
+  std::string out;
+  if (key == nullptr) {
+    out.push_back(static_cast<char>(kind));
+    for (size_t i = 0; i < kSessionIdBytes; ++i)
+      out.push_back(static_cast<char>((session_id >> (8 * i)) & 0xff));
+    if (parts) parts->kind = 1, parts->session = static_cast<int>(kSessionIdBytes);
+    out += body;
+    return out;
+  }
+  out.push_back(static_cast<char>(kCompactMarker));
+  PutVarint(&out, sequence);
+  if (parts) parts->kind = 2, parts->session = static_cast<int>(out.size() - 1);
+  std::string plain(1, static_cast<char>(kind));
+  plain += body;
+  out += SealBytes(*key, Direction::kSenderToReceiver, session_id, sequence, plain);
+  if (parts) parts->seal_tag = static_cast<int>(kAeadTagBytes);
+  return out;
+}
+
 std::optional<RejectReason> DecodeDatagram(std::string_view bytes, const SessionKey* key,
-                                           Direction dir, DecodedDatagram* out) {
+                                           Direction dir, DecodedDatagram* out,
+                                           const CompactContext* compact) {
   if (bytes.size() > kMaxDatagramBytes) return R::kOversized;
   if (bytes.empty()) return R::kMalformed;
+  out->sealed = false;
+  out->seal_session_id = 0;
+  out->seal_sequence = 0;
+  out->unopened_hello_echo = 0;
+  out->compact = false;
+  out->unknown_session_id = 0;
+  if (IsCompactFramePacket(bytes)) return DecodeCompact(bytes, key, dir, out, compact);
   // Hostile bytes must not reach the log: protobuf would print a line for
   // every string field with invalid UTF-8, letting anyone flood stderr.
   google::protobuf::LogSilencer silence;
   wire::Datagram outer;
   if (!outer.ParseFromArray(bytes.data(), static_cast<int>(bytes.size()))) return R::kMalformed;
-  out->sealed = false;
-  out->seal_session_id = 0;
-  out->seal_sequence = 0;
-  out->unopened_hello_echo = 0;
   if (outer.body_case() != wire::Datagram::kSealed) {
     // With a key, every datagram must be sealed: a plaintext one is a peer
     // without the key (or a forgery). The exception is the one message

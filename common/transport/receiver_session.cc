@@ -197,6 +197,7 @@ void ReceiverSession::HandleHello(const PeerAddress& from, const wire::Hello& h,
                                      : AudioMode::kNone;
   tx_sequence_ = 0;
   peer_send_time_ = 0;
+  peer_clock_offset_ = static_cast<Micros>(h.send_time_us()) - now;
   rx_window_.Reset();
   last_heard_ = now;
   next_keepalive_ = now + config_.keepalive_interval_us;
@@ -214,11 +215,21 @@ void ReceiverSession::OnDatagram(const PeerAddress& from, std::string_view bytes
     return;
   }
   DecodedDatagram dd;
-  if (auto why = DecodeDatagram(bytes, key(), Direction::kSenderToReceiver, &dd)) {
+  CompactContext ctx;
+  if (state_ == State::kOpen) {
+    ctx.session_id = session_id_;
+    ctx.audio_mode = audio_mode_;
+    ctx.expected_sender_time_us = now + peer_clock_offset_;
+  }
+  if (auto why = DecodeDatagram(bytes, key(), Direction::kSenderToReceiver, &dd,
+                                state_ == State::kOpen ? &ctx : nullptr)) {
     counters_.Reject(*why);
     if (dd.unopened_hello_echo != 0) {
       OnUnopenedHello(from, dd.unopened_hello_echo, bytes.size(), now, out);
     }
+    // An unkeyed compact FramePacket of a session we do not know (we
+    // restarted): the Bye makes its sender re-hello at once.
+    if (dd.unknown_session_id != 0) MaybeByeUnknown(from, dd.unknown_session_id, now, out);
     return;
   }
   const wire::Datagram& m = dd.message;

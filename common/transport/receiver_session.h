@@ -107,6 +107,9 @@ class ReceiverSession {
   PeerAddress last_wrong_peer_;
   uint64_t tx_sequence_ = 0;
   uint64_t peer_send_time_ = 0;
+  // v5 compact FramePackets: the sender's clock minus ours, from the Hello
+  // that opened the session, around which their 16-bit times are read.
+  Micros peer_clock_offset_ = 0;
   ReplayWindow rx_window_;
   // Client nonces of sessions opened before: a Hello reusing one is a replay
   // (a real sender draws a new nonce for every hello cycle).

@@ -60,6 +60,8 @@ void SenderSession::SendHello(Micros now, Outbox* out) {
   // then never shorter than the Challenge it asks for, which the receiver
   // requires (no amplification), and all Hellos of a cycle are one size.
   h->set_cookie(cookie_.empty() ? std::string(kCookieBytes, '\0') : cookie_);
+  // v5: the receiver's reference for our packets' 16-bit times.
+  h->set_send_time_us(static_cast<uint64_t>(std::max<Micros>(now, 0)));
   const uint64_t sequence = RandomU64();
   hello_echoes_[hello_echo_next_] = key() ? sequence : client_nonce_;
   hello_echo_next_ = (hello_echo_next_ + 1) % hello_echoes_.size();
@@ -76,6 +78,12 @@ void SenderSession::SendHello(Micros now, Outbox* out) {
 }
 
 void SenderSession::SendSessionMessage(wire::Datagram& d, Outbox* out) {
+  if (d.has_frames()) {
+    // v5: FramePackets go out in the compact framing (datagram.h).
+    out->push_back({receiver_, EncodeFramePacket(d.frames(), key(), session_id_, ++tx_sequence_)});
+    ++counters_.datagrams_sent;
+    return;
+  }
   QueueDatagram(d, key(), Direction::kSenderToReceiver, session_id_, ++tx_sequence_, receiver_, out,
                 &counters_);
 }

@@ -40,12 +40,12 @@ rows = [
     {"name": "codec.payload_kbps", "value": round(mean(low, "payload_kbps"), 4), "unit": "kbit/s",
      "note": "target <= 0.5; 10 frames/packet; " + cmd + " (" + each(low, "payload_kbps") + ")"},
     {"name": "codec.wire_kbps_ipv4", "value": round(mean(low, "wire_kbps_ipv4"), 4), "unit": "kbit/s",
-     "note": "target <= 1.5; FramePacket + 28 B IPv4/UDP a packet, keepalives excluded (" +
+     "note": "target <= 1.5; compact FramePacket (wire v5) + 28 B IPv4/UDP a packet, keepalives excluded (" +
              each(low, "wire_kbps_ipv4") + ")"},
     {"name": "codec.wire_kbps_ipv6", "value": round(mean(low, "wire_kbps_ipv6"), 4), "unit": "kbit/s",
-     "note": "FramePacket + 48 B IPv6/UDP a packet"},
+     "note": "compact FramePacket + 48 B IPv6/UDP a packet"},
     {"name": "codec.sealed_wire_kbps_ipv4", "value": round(mean(low, "sealed_wire_kbps_ipv4"), 4),
-     "unit": "kbit/s", "note": "with --key: Sealed envelope and 16 B tag (" +
+     "unit": "kbit/s", "note": "with --key: sealed compact FramePacket, 16 B tag, no session id (" +
      each(low, "sealed_wire_kbps_ipv4") + ")"},
     {"name": "codec.max_abs_error", "value": round(max(j["max_abs_error"] for j in low), 8),
      "unit": "of range", "note": "the worst control of any recording, against the smoothed input"},

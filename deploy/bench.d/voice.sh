@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Voice metrics (issue 19): a whole call, face and speech.
-#   voice.call_wire_kbps_ipv4          face + Codec2 1300 + all framing, IPv4,
+#   voice.call_wire_kbps_ipv4          face + Codec2 1300 + all framing (the
+#                                      compact framing of wire v5, its bytes
+#                                      a datagram by part in the note), IPv4,
 #                                      80 ms audio packets (face bundles of
 #                                      2 frames: 80 ms at 25 fps), mean over
 #                                      tests/data/{franck,cap12,cap13}.mimicrec
@@ -62,8 +64,17 @@ def call_row(name, mode, extra):
              f"{mean(rows, 'packets_per_s'):.2f} datagrams/s; with --key "
              f"{mean(rows, 'sealed_wire_kbps_ipv4'):.3f}")
     each = ", ".join(f"{r} {j['wire_kbps_ipv4']:.3f}" for r, j in zip(recs, rows))
+    # Bytes a datagram by part of the compact framing (wire v5), + 28 IPv4/UDP.
+    def by_part(key, session):
+        m = lambda k: sum(j[key][k] for j in rows) / len(rows)
+        return (f"kind {m('kind'):.2f}, {session} {m('session'):.2f}, tag {m('seal_tag'):.2f}, "
+                f"time {m('time'):.2f}, face header {m('face_header'):.2f}, "
+                f"audio header {m('audio_header'):.2f}")
+    bytes_ = (f"; bytes a datagram: {by_part('framing_bytes_per_datagram', 'session id')}"
+              f"; with --key: {by_part('sealed_framing_bytes_per_datagram', 'sequence')}")
     return {"name": name, "value": round(mean(rows, "wire_kbps_ipv4"), 4), "unit": "kbit/s",
-            "note": extra + parts + " (" + each + "); mimic-bitrate --frames-per-bundle 2 --audio"}
+            "note": extra + parts + " (" + each + ")" + bytes_ +
+                    "; mimic-bitrate --frames-per-bundle 2 --audio"}
 av = json.load(open(f"{tmp}/avsync.json"))
 loss = json.load(open(f"{tmp}/loss.json"))
 face_only = json.load(open(f"{tmp}/loss_face.json"))

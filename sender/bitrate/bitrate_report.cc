@@ -21,29 +21,27 @@ constexpr int kIpv6UdpHeaderBytes = 48;
 // depend on them; sealed sequences start at 1 as a new session's do.
 constexpr uint64_t kSessionId = 0x9e3779b97f4a7c15ull;
 
-// Bytes each part of a FramePacket datagram takes: the FramePacket's size
-// less its size without that field (the field's tag, length and value; the
-// FramePacket has no length of its own, so the parts add up exactly), and
-// the Datagram's tag and length around it.
-void AddFramingParts(const wire::Datagram& d, std::array<double, kNumFramingParts>* parts) {
-  const double total = static_cast<double>(d.ByteSizeLong());
-  const double packet = static_cast<double>(d.frames().ByteSizeLong());
-  auto without = [&](auto clear) {
-    wire::FramePacket copy = d.frames();
-    clear(&copy);
-    return packet - static_cast<double>(copy.ByteSizeLong());
-  };
+int VarintBytes(uint64_t v) {
+  int n = 1;
+  while (v >= 0x80) v >>= 7, ++n;
+  return n;
+}
+
+// Bytes each part of an unkeyed compact FramePacket takes (datagram.h); the
+// bundle header's parts from the packet's fields, so the parts add up to
+// the datagram less its payload.
+void AddFramingParts(const wire::FramePacket& f, const CompactParts& c,
+                     std::array<double, kNumFramingParts>* parts) {
   std::array<double, kNumFramingParts>& p = *parts;
-  p[0] += without([](wire::FramePacket* f) { f->clear_session_id(); });
-  p[1] += without([](wire::FramePacket* f) { f->clear_first_frame(); });
-  p[2] += without([](wire::FramePacket* f) { f->clear_frame_count(); });
-  p[3] += without([](wire::FramePacket* f) { f->clear_capture_time_us(); });
-  p[4] += without([](wire::FramePacket* f) { f->clear_frame_interval_us(); });
-  p[5] += without([](wire::FramePacket* f) { f->clear_starts_with_intra(); });
-  p[6] += without([](wire::FramePacket* f) { f->clear_payload(); }) -
-          static_cast<double>(d.frames().payload().size());
-  // The Datagram's own tag and length around the FramePacket.
-  p[7] += total - packet;
+  const int interval = f.frame_interval_us() != 0 ? VarintBytes(f.frame_interval_us()) : 0;
+  const int length = VarintBytes(f.payload().size());
+  p[0] += c.kind;
+  p[1] += c.session;
+  p[2] += c.time;
+  p[3] += VarintBytes(f.first_frame());
+  p[4] += 1;
+  p[5] += interval;
+  p[6] += length;
 }
 
 size_t KeepaliveBytes(int64_t n) {
@@ -102,11 +100,11 @@ StatusOr<BitrateReport> MeasureBitrate(const MotorRecording& recording,
     decoded.insert(decoded.end(), out->frames.begin(), out->frames.end());
     // Exactly what SenderSession::SendBundle puts on the wire.
     const wire::Datagram d = FramePacketDatagram(b, kSessionId, nominal);
-    const size_t packet = d.ByteSizeLong();
-    const size_t sealed =
-        EncodeDatagram(d, &key, Direction::kSenderToReceiver, kSessionId, sequence).size();
+    CompactParts c;
+    const size_t packet = EncodeFramePacket(d.frames(), nullptr, kSessionId, sequence, &c).size();
+    const size_t sealed = EncodeFramePacket(d.frames(), &key, kSessionId, sequence).size();
     ++sequence;
-    AddFramingParts(d, &parts);
+    AddFramingParts(d.frames(), c, &parts);
     wire4 += packet + kIpv4UdpHeaderBytes;
     wire6 += packet + kIpv6UdpHeaderBytes;
     sealed4 += sealed + kIpv4UdpHeaderBytes;

@@ -25,11 +25,12 @@
 
 namespace mimic {
 
-// Where a FramePacket datagram's bytes go besides the payload, in order.
-inline constexpr int kNumFramingParts = 8;
+// Where a compact FramePacket datagram's bytes go besides the payload (wire
+// v5, docs/wire-format.md), in order; unkeyed.
+inline constexpr int kNumFramingParts = 7;
 inline constexpr const char* kFramingPartNames[kNumFramingParts] = {
-    "session_id", "first_frame", "frame_count", "capture_time_us", "frame_interval_us",
-    "starts_with_intra", "payload length", "Datagram tag+length"};
+    "kind", "session id", "time", "first_frame", "count byte", "frame interval",
+    "payload length"};
 
 struct BitrateReport {
   double duration_s = 0;
@@ -39,14 +40,14 @@ struct BitrateReport {
   int64_t payload_bytes = 0;
   double payload_kbps = 0;
   double packets_per_s = 0;
-  // FramePacket datagrams: protobuf framing + IP/UDP headers.
+  // FramePacket datagrams: compact framing + IP/UDP headers.
   double wire_kbps_ipv4 = 0, wire_kbps_ipv6 = 0;
   double sealed_wire_kbps_ipv4 = 0, sealed_wire_kbps_ipv6 = 0;  // with --key
   double keepalive_kbps_ipv4 = 0, keepalive_kbps_ipv6 = 0;
-  // Mean bytes a packet per part of the framing (kFramingPartNames), each a
-  // field's tag, length and value; payload bytes excluded.
+  // Mean bytes a packet per part of the framing (kFramingPartNames);
+  // payload bytes excluded.
   std::array<double, kNumFramingParts> framing_bytes_per_packet{};
-  double sealing_bytes_per_packet = 0;  // what --key adds (envelope + tag)
+  double sealing_bytes_per_packet = 0;  // what --key adds (sequence, kind, tag; less the id)
   double bits_per_frame = 0;
   std::array<double, kNumControls> bits_per_frame_per_control{};  // ideal code length
   double intra_bit_share = 0;                                     // of the ideal code length

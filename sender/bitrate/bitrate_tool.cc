@@ -311,7 +311,7 @@ StatusOr<int> RunBitrateTool(const BitrateToolOptions& o) {
     std::printf("%s%s %.2f", i % 4 ? ", " : "\n  ", kFramingPartNames[i],
                 r.framing_bytes_per_packet[i]);
   }
-  std::printf("\n  --key adds %.2f bytes a packet (Sealed envelope, 16-byte tag)\n",
+  std::printf("\n  --key adds %.2f bytes a packet (sequence, sealed kind byte, 16-byte tag; no id)\n",
               r.sealing_bytes_per_packet);
   std::printf("intra            %lld frames, %.1f %% of the bits\n",
               static_cast<long long>(r.intra_frames), 100 * r.intra_bit_share);
@@ -359,6 +359,14 @@ StatusOr<int> RunBitrateTool(const BitrateToolOptions& o) {
         call->face_kbps, call->voice_kbps, call->framing_kbps_ipv4, call->wire_kbps_ipv4,
         call->wire_kbps_ipv6, call->framing_kbps_ipv6, call->sealed_wire_kbps_ipv4,
         call->sealed_framing_kbps_ipv4);
+    for (const auto* p : {&call->parts, &call->sealed_parts}) {
+      std::printf(
+          "  %s bytes a datagram: kind %.2f, %s %.2f, tag %.2f, time %.2f, face header %.2f, "
+          "audio header %.2f, repeated bundles %.2f (+28 IPv4/UDP)\n",
+          p == &call->parts ? "framing" : "--key  ", p->kind,
+          p == &call->parts ? "session id" : "sequence", p->session, p->seal_tag, p->time,
+          p->face_header, p->audio_header, p->redundant_payload);
+    }
   }
   if (!r.bit_exact) return Internal("decoder output differs from the encoder's reconstruction");
   if (!o.json.empty()) {
@@ -377,6 +385,14 @@ StatusOr<int> RunBitrateTool(const BitrateToolOptions& o) {
                          {"wire_kbps_ipv6", call->wire_kbps_ipv6},
                          {"sealed_framing_kbps_ipv4", call->sealed_framing_kbps_ipv4},
                          {"sealed_wire_kbps_ipv4", call->sealed_wire_kbps_ipv4}};
+      for (const auto* p : {&call->parts, &call->sealed_parts}) {
+        j["voice_call"][p == &call->parts ? "framing_bytes_per_datagram"
+                                          : "sealed_framing_bytes_per_datagram"] = {
+            {"kind", p->kind},       {"session", p->session},
+            {"seal_tag", p->seal_tag}, {"time", p->time},
+            {"face_header", p->face_header}, {"audio_header", p->audio_header},
+            {"redundant_payload", p->redundant_payload}};
+      }
       json = j.dump(2) + "\n";
     }
     MIMIC_RETURN_IF_ERROR(WriteFileAtomic(o.json, json));

@@ -15,6 +15,8 @@ constexpr int kIpv4UdpBytes = 28, kIpv6UdpBytes = 48;
 struct Tally {
   int64_t datagrams = 0, shared = 0;
   double face = 0, voice = 0, wire = 0;  // bytes; wire = UDP payloads
+  VoiceFramingParts parts;               // bytes, summed over the datagrams
+  bool parts_match = true;               // re-encoding gave every datagram's size
 };
 
 // One run of the call through real sessions; `key` null = plain.
@@ -53,16 +55,33 @@ StatusOr<Tally> Run(const std::vector<EncodedBundle>& bundles,
   const Micros base = now + 1'000'000 - t0;
   const Micros frame_us = GetAudioModeInfo(o.mode).frame_us();
   Tally t;
+  // What the receiver knows of the session, to read the compact packets
+  // (both sessions run on the one clock here).
+  CompactContext ctx;
+  ctx.session_id = sender.session_id();
+  ctx.audio_mode = o.mode;
   auto count = [&](Outbox& out) {
     for (auto& d : out) {
       DecodedDatagram dd;
-      if (DecodeDatagram(d.bytes, key, Direction::kSenderToReceiver, &dd)) continue;
+      ctx.expected_sender_time_us = now;
+      if (DecodeDatagram(d.bytes, key, Direction::kSenderToReceiver, &dd, &ctx)) continue;
       if (!dd.message.has_frames()) continue;  // keepalives are not the call's
       ++t.datagrams;
       t.wire += d.bytes.size();
       t.face += dd.message.frames().payload().size();
       if (dd.message.frames().has_audio()) t.voice += dd.message.frames().audio().payload().size();
       if (dd.message.frames().has_audio() && dd.message.frames().frame_count() > 0) ++t.shared;
+      CompactParts c;
+      const size_t again = EncodeFramePacket(dd.message.frames(), key, ctx.session_id,
+                                             dd.seal_sequence, &c).size();
+      if (again != d.bytes.size()) t.parts_match = false;
+      t.parts.kind += c.kind;
+      t.parts.session += c.session;
+      t.parts.seal_tag += c.seal_tag;
+      t.parts.time += c.time;
+      t.parts.face_header += c.face_header;
+      t.parts.audio_header += c.audio_header;
+      t.parts.redundant_payload += c.redundant_payload;
       // The receiver's keepalives carry its reports; answer them as live.
       receiver.OnDatagram(tx_addr, d.bytes, now, &to_tx, &got, &got_audio);
     }
@@ -163,6 +182,17 @@ StatusOr<VoiceCallReport> MeasureVoiceCall(const MotorRecording& recording,
   r.framing_kbps_ipv4 = r.wire_kbps_ipv4 - r.face_kbps - r.voice_kbps;
   r.framing_kbps_ipv6 = r.wire_kbps_ipv6 - r.face_kbps - r.voice_kbps;
   r.sealed_framing_kbps_ipv4 = r.sealed_wire_kbps_ipv4 - r.face_kbps - r.voice_kbps;
+  if (!plain.parts_match || !sealed.parts_match)
+    return Internal("the framing parts do not add up to the datagrams sent");
+  auto per = [](VoiceFramingParts p, int64_t n) {
+    const double k = n > 0 ? 1.0 / static_cast<double>(n) : 0;
+    for (double* v : {&p.kind, &p.session, &p.seal_tag, &p.time, &p.face_header, &p.audio_header,
+                      &p.redundant_payload})
+      *v *= k;
+    return p;
+  };
+  r.parts = per(plain.parts, plain.datagrams);
+  r.sealed_parts = per(sealed.parts, sealed.datagrams);
   return r;
 }
 

@@ -5,9 +5,10 @@
 // counted as
 //   face     the face codec payload,
 //   voice    the speech codec payload,
-//   framing  everything else: protobuf fields and tags, the sealed
-//            envelope and tag (sealed rows), and 28 bytes of IPv4+UDP
-//            headers a datagram (IPv6: 48);
+//   framing  everything else: the compact framing's kind byte, session id
+//            (sealed: sequence and tag), time, face and audio headers
+//            (VoiceFramingParts, wire v5), and 28 bytes of IPv4+UDP headers
+//            a datagram (IPv6: 48);
 // keepalives and the handshake are left out, as in the face's rows.
 // The frames are re-timed at the recording's nominal rate, as a camera
 // delivers them. A face bundle is pushed when its last frame has been
@@ -32,6 +33,13 @@ struct VoiceCallOptions {
   Micros audio_packet_us = 80'000;
 };
 
+// Mean bytes a datagram by part of the compact framing (datagram.h's
+// CompactParts), IP/UDP headers aside. The two payloads are not framing.
+struct VoiceFramingParts {
+  double kind = 0, session = 0, seal_tag = 0, time = 0, face_header = 0, audio_header = 0;
+  double redundant_payload = 0;  // earlier bundles repeated (loss protection; 0 without loss)
+};
+
 struct VoiceCallReport {
   AudioMode mode = AudioMode::kNone;
   double duration_s = 0;
@@ -41,6 +49,7 @@ struct VoiceCallReport {
   double face_kbps = 0, voice_kbps = 0;
   double framing_kbps_ipv4 = 0, framing_kbps_ipv6 = 0, sealed_framing_kbps_ipv4 = 0;
   double wire_kbps_ipv4 = 0, wire_kbps_ipv6 = 0, sealed_wire_kbps_ipv4 = 0;
+  VoiceFramingParts parts, sealed_parts;  // per datagram
 };
 
 // kInvalidArgument when the WAV's rate is not the mode's or it is empty.

@@ -52,12 +52,19 @@ run() {
   [ -n "${MIMIC_TEST_VERBOSE:-}" ] && cat "$tmp/$case.recv.log" "$tmp/$case.send.log"
   [ -f "$tmp/$case.wav" ] || fail "$case: mimic-recv wrote no $case.wav: $(tail -2 "$tmp/$case.recv.log")"
 }
-# Datagrams of CASE whose decoded FramePacket has an audio block.
+# Datagrams of CASE that carry an audio block: a compact FramePacket (wire
+# v5, unkeyed: its kind byte's low bits 111 and the audio bit 0x10,
+# docs/wire-format.md), or a protobuf one whose FramePacket has audio.
 audio_datagrams() {
-  local n=0 f
+  local n=0 f kind
   for f in "$tmp/$1.wire"/*.bin; do
-    protoc --decode=mimic.wire.Datagram -I "$root/proto" "$root/proto/mimic/wire.proto" \
-      <"$f" 2>/dev/null | grep -q "^  audio {" && n=$((n + 1))
+    kind=$(od -An -tu1 -N1 "$f" | tr -d ' ')
+    if [ $((kind & 7)) = 7 ]; then
+      [ $((kind & 16)) = 16 ] && n=$((n + 1))
+    elif protoc --decode=mimic.wire.Datagram -I "$root/proto" "$root/proto/mimic/wire.proto" \
+        <"$f" 2>/dev/null | grep -q "^  audio {"; then
+      n=$((n + 1))
+    fi
   done
   echo "$n"
 }

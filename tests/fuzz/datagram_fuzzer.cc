@@ -10,6 +10,12 @@
 //   bit 2  delivered from a third address instead of the bound peer
 //   bit 3  voice: the session carries Codec2 1300 audio, whose blocks are
 //          unpacked and decoded
+//   bit 4  (wire v5) the rest is a compact FramePacket: unkeyed, bytes 1-8
+//          (after its kind byte) are replaced by the live session id;
+//          keyed, everything after the kind byte is the plaintext, sealed
+//          under the live session (sequence from its first two bytes).
+//          With bit 1, an inner FramePacket goes out compact, as a v5
+//          sender sends it (else as a v4 protobuf Datagram).
 // Invariants checked: nothing crashes, every rejected datagram is counted
 // once, the playout output is always finite and in range.
 #include <cstdint>
@@ -104,7 +110,26 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       const SessionKey* key = config.key ? &*config.key : nullptr;
       const bool handshake =
           inner.has_hello() || inner.has_accept() || inner.has_reject() || inner.has_challenge();
-      bytes = EncodeDatagram(inner, key, Direction::kSenderToReceiver, handshake ? 0 : sid, seq);
+      if ((mode & 16) && inner.has_frames() && !ValidateMessage(inner)) {
+        bytes = EncodeFramePacket(inner.frames(), key, sid, seq);
+      } else {
+        bytes = EncodeDatagram(inner, key, Direction::kSenderToReceiver, handshake ? 0 : sid, seq);
+      }
+    }
+  } else if ((mode & 16) && !bytes.empty()) {
+    if (!(mode & 1)) {
+      if (bytes.size() < 9) bytes.resize(9, '\0');
+      for (int i = 0; i < 8; ++i) bytes[1 + i] = static_cast<char>(sid >> (8 * i));
+    } else {
+      const uint64_t seq = size >= 3 ? (uint64_t{data[1]} << 8 | data[2]) + 1 : 1;
+      std::string plain = bytes;  // kind byte and body
+      std::string sealed(1, '\x07');
+      for (uint64_t v = seq; ; v >>= 7) {
+        if (v < 0x80) { sealed.push_back(static_cast<char>(v)); break; }
+        sealed.push_back(static_cast<char>((v & 0x7f) | 0x80));
+      }
+      sealed += SealBytes(*config.key, Direction::kSenderToReceiver, sid, seq, plain);
+      bytes = std::move(sealed);
     }
   }
 

@@ -211,7 +211,7 @@ TEST(LoopbackTest, TruncatedOversizedAndGarbageDatagramsAreDroppedAndCounted) {
   for (int i = 0; i < 20; ++i) {
     std::string junk(1 + rng() % 200, '\0');
     for (char& ch : junk) ch = static_cast<char>(rng());
-    junk[0] = static_cast<char>(0xff);  // not a valid protobuf tag start
+    junk[0] = static_cast<char>(0xfe);  // wire type 6: no protobuf tag, no compact kind (111)
     relay.InjectToReceiver(junk);
   }
   EXPECT_TRUE(WaitFor([&] {
@@ -274,12 +274,17 @@ TEST_F(KeyedLoopbackTest, ForgedAlteredAndReplayedPacketsAreRejectedAndNeverMove
   int replayed = 0, altered = 0;
   for (const std::string& p : captured) {
     relay.InjectToReceiver(p);  // replayed verbatim
-    wire::Datagram outer;
-    ASSERT_TRUE(outer.ParseFromString(p));
-    ASSERT_TRUE(outer.has_sealed());
     // A replayed handshake (session 0) from the bound peer is answered as a
-    // retransmitted Hello; every session packet must hit the replay window.
-    if (outer.sealed().session_id() != 0) ++replayed;
+    // retransmitted Hello; every session packet (the frame packets are
+    // compact, v5) must hit the replay window.
+    if (IsCompactFramePacket(p)) {
+      ++replayed;
+    } else {
+      wire::Datagram outer;
+      ASSERT_TRUE(outer.ParseFromString(p));
+      ASSERT_TRUE(outer.has_sealed());
+      if (outer.sealed().session_id() != 0) ++replayed;
+    }
     std::string bad = p;
     bad[bad.size() - 5] ^= 0x20;  // altered ciphertext/tag
     relay.InjectToReceiver(bad);
@@ -300,7 +305,8 @@ TEST_F(KeyedLoopbackTest, ForgedAlteredAndReplayedPacketsAreRejectedAndNeverMove
   relay.InjectToReceiver(forged.SerializeAsString());
   relay.InjectToReceiver(
       EncodeDatagram(forged, wrong_, Direction::kSenderToReceiver, sid, 1u << 30));
-  const int forged_count = 2;
+  relay.InjectToReceiver(EncodeFramePacket(forged.frames(), wrong_, sid, 1u << 30));
+  const int forged_count = 3;
 
   EXPECT_TRUE(WaitFor([&] {
     const Counters c = (*rx)->link->snapshot().counters;

@@ -8,7 +8,8 @@
       attacker's spoofed packets would be. --forge-after S: S seconds after
       the first FramePacket, one forged FramePacket goes to the receiver
       with the session id of the stream (unkeyed, it is in clear), a first
-      frame 100,000 ahead of the newest real one and 8 random payload bytes.
+      frame 100,000 ahead of the newest real one and 8 random payload
+      bytes, in the stream's own framing (compact, wire v5, or protobuf).
       --capture FILE: the sender's datagrams of its first --capture-for
       seconds are written to FILE, one hex line each.
   replay FILE TARGET --every S --for S
@@ -17,7 +18,8 @@
       own, once each S seconds, for S seconds.
 
 Protobuf is read and written by hand (wire.proto field numbers), so the
-test needs no Python protobuf package.
+test needs no Python protobuf package; so is the compact FramePacket
+(docs/wire-format.md).
 """
 import os
 import select
@@ -71,7 +73,14 @@ def enc_varint(v):
 
 
 def frame_packet(b):
-    """(session_id, first_frame, capture_time_us) of a plaintext FramePacket, or None."""
+    """(session_id, first_frame, capture_time_us, compact) of a plaintext
+    FramePacket with face frames, or None. Compact: the time is the
+    packet's 16-bit milliseconds."""
+    if b and b[0] & 7 == 7:  # compact; 0x07 alone is sealed
+        if b[0] == 0x07 or not b[0] & 0x08 or len(b) < 13:
+            return None
+        sid = int.from_bytes(b[1:9], "little")
+        return sid, varint(b, 11)[0], int.from_bytes(b[9:11], "little"), True
     try:
         top = fields(b)
     except (ValueError, IndexError):
@@ -79,7 +88,7 @@ def frame_packet(b):
     for num, wt, v in top:
         if num == 6 and wt == 2:  # Datagram.frames
             f = {n: x for n, _, x in fields(v)}
-            return f.get(1, 0), f.get(3, 0), f.get(5, 0)
+            return f.get(1, 0), f.get(3, 0), f.get(5, 0), False
     return None
 
 
@@ -96,7 +105,11 @@ def is_handshake(b):
     return False
 
 
-def forged(session_id, first_frame, capture_time_us):
+def forged(session_id, first_frame, capture_time, compact):
+    if compact:  # kind: face | id | time | frame | 10 frames, intra | 8 bytes
+        return (b"\x0f" + session_id.to_bytes(8, "little") + capture_time.to_bytes(2, "little") +
+                enc_varint(first_frame) + b"\x4a\x08" + os.urandom(8))
+    capture_time_us = capture_time
     body = (b"\x09" + session_id.to_bytes(8, "little") +
             b"\x18" + enc_varint(first_frame) + b"\x20" + enc_varint(10) +
             b"\x28" + enc_varint(capture_time_us) +
@@ -139,8 +152,8 @@ def tap(listen, target, forge_after, capture, capture_for):
             s.sendto(data, dest)
         if (forge_after is not None and not forged_sent and first_frames_at is not None
                 and now - first_frames_at >= forge_after and newest is not None):
-            sid, first, capture_time = newest
-            s.sendto(forged(sid, (first + 100000) % (1 << 32), capture_time), dest)
+            sid, first, capture_time, compact = newest
+            s.sendto(forged(sid, (first + 100000) % (1 << 32), capture_time, compact), dest)
             forged_sent = True
             print("udp_attacker: forged frame %d sent in session %016x" % (first + 100000, sid),
                   flush=True)

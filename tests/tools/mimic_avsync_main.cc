@@ -70,6 +70,10 @@ int main(int argc, char** argv) {
                                   {"datagrams_dropped", r.datagrams_dropped}};
       MIMIC_RETURN_IF_ERROR(WriteFileAtomic(json, j.dump(2) + "\n"));
     }
-    return r.paired > 0 || no_audio ? kExitOk : kExitFailure;
+    // Voicing all the time there is one onset at most, and pairing it is
+    // not the point (the gaps are): played speech is the run's success.
+    if (no_audio) return kExitOk;
+    if (continuous) return r.audio.audio_frames_played > 0 ? kExitOk : kExitFailure;
+    return r.paired > 0 ? kExitOk : kExitFailure;
   });
 }

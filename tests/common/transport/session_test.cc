@@ -70,6 +70,19 @@ struct Pair {
   std::vector<std::string> last_to_receiver;
 };
 
+// Decodes a FramePacket datagram `sender` queued as its receiver would (v5
+// compact framing: the receiver knows the session id, audio mode and
+// clock).
+std::optional<RejectReason> DecodeSent(const std::string& bytes, const SenderSession& sender,
+                                       Micros now, DecodedDatagram* out,
+                                       const SessionKey* key = nullptr) {
+  CompactContext c;
+  c.session_id = sender.session_id();
+  c.audio_mode = sender.audio_mode();
+  c.expected_sender_time_us = now;
+  return DecodeDatagram(bytes, key, Direction::kSenderToReceiver, out, &c);
+}
+
 // Events of one kind taken from a session so far.
 template <typename Session>
 std::vector<SessionEvent> EventsOf(Session& s, SessionEventKind kind) {
@@ -165,6 +178,46 @@ TEST(SessionTest, WrongVersionAndControlCountAreRefused) {
     EXPECT_EQ(p.receiver->state(), ReceiverSession::State::kListening) << which;
     EXPECT_EQ(p.sender.state(), SenderSession::State::kHelloSent) << which;
   }
+}
+
+// Wire v5 (the compact FramePacket) against v4 either way: one clear
+// reason, naming both versions, and no session.
+TEST(SessionTest, AVersion4PeerAndAVersion5PeerRefuseEachOther) {
+  for (const bool old_sender : {true, false}) {
+    SessionConfig old;
+    old.protocol_version = wire::PROTOCOL_VERSION_4;
+    Pair p(old_sender ? old : SessionConfig{}, old_sender ? SessionConfig{} : old);
+    p.sender.Start(p.now, &p.to_receiver);
+    p.Pump();
+    EXPECT_EQ(p.receiver->state(), ReceiverSession::State::kListening);
+    auto events = EventsOf(p.sender, SessionEventKind::kRejectedByPeer);
+    ASSERT_EQ(events.size(), 1u);
+    EXPECT_EQ(events[0].detail, old_sender ? "protocol version 4, want 5"
+                                           : "protocol version 5, want 4");
+  }
+}
+
+// The compact packets' 16-bit frame numbers and times are extended by the
+// receiver: numbers that cross 2^16 and a call that runs past 65.5 s of
+// milliseconds arrive as they were sent.
+TEST(SessionTest, FrameNumbersAndTimesPastSixteenBitsArriveAsSent) {
+  Pair p;
+  p.sender.Start(p.now, &p.to_receiver);
+  p.Pump();
+  ASSERT_EQ(p.sender.state(), SenderSession::State::kOpen);
+  uint32_t first = 65'000;
+  for (int i = 0; i < 400; ++i, first += 2) {
+    EncodedBundle b = Bundle(first);
+    b.starts_with_intra = i == 0;
+    b.capture_time_us = p.now - 30'000;
+    ASSERT_TRUE(p.sender.SendBundle(b, p.now, &p.to_receiver));
+    p.Advance(200'000);  // 80 s in all
+    ASSERT_EQ(p.bundles.size(), 1u) << i;
+    EXPECT_EQ(p.bundles[0].first_frame, first);
+    EXPECT_EQ(p.bundles[0].capture_time_us, b.capture_time_us / 1000 * 1000) << "to the ms";
+    p.bundles.clear();
+  }
+  EXPECT_EQ(p.receiver->state(), ReceiverSession::State::kOpen);
 }
 
 TEST(SessionTest, PacketsFromAThirdAddressAreDroppedAndCounted) {
@@ -381,7 +434,7 @@ TEST(SessionTest, LossReportsTurnOnRedundancyAndIntraRequestsAndNoLossCostsNothi
     out.clear();
     EXPECT_TRUE(p.sender.SendBundle(b, p.now, &out));
     DecodedDatagram dd;
-    EXPECT_FALSE(DecodeDatagram(out.at(0).bytes, nullptr, Direction::kSenderToReceiver, &dd));
+    EXPECT_FALSE(DecodeSent(out.at(0).bytes, p.sender, p.now, &dd));
     return dd.message.frames().redundant_size();
   };
   uint64_t received = 0;
@@ -472,26 +525,32 @@ TEST_F(KeyedSessionTest, AHelloReplayedAfterAReceiverRestartNeverBindsASession) 
   EXPECT_EQ(p.receiver->peer(), Pair::kSenderAddr);
 }
 
-// v3 framing: a sealed session message carries its session id once, in the
-// authenticated envelope.
-TEST_F(KeyedSessionTest, SealedPacketsCarryTheSessionIdOnlyInTheEnvelope) {
+// v5 framing: a sealed FramePacket carries no session id at all (the
+// receiver opens it under its open session's id); v3's envelope carried it
+// once, in clear. A receiver in another session cannot open it.
+TEST_F(KeyedSessionTest, SealedFramePacketsCarryNoSessionId) {
   Pair p(Keyed(key_), Keyed(key_));
   p.sender.Start(p.now, &p.to_receiver);
   p.Pump();
   ASSERT_TRUE(p.sender.SendBundle(Bundle(7), p.now, &p.to_receiver));
   const std::string sealed = p.to_receiver.back().bytes;
-  wire::Datagram outer;
-  ASSERT_TRUE(outer.ParseFromString(sealed));
-  ASSERT_TRUE(outer.has_sealed());
-  auto plain = OpenBytes(*key_, Direction::kSenderToReceiver, outer.sealed().session_id(),
-                         outer.sealed().sequence(), outer.sealed().ciphertext());
-  ASSERT_TRUE(plain.has_value());
-  wire::Datagram inner;
-  ASSERT_TRUE(inner.ParseFromString(*plain));
-  EXPECT_EQ(inner.frames().session_id(), 0u);
-  EXPECT_EQ(outer.sealed().session_id(), p.sender.session_id());
+  ASSERT_TRUE(IsCompactFramePacket(sealed));
+  EXPECT_EQ(static_cast<uint8_t>(sealed[0]), 0x07) << "the clear kind byte says nothing";
+  std::string sid(8, '\0');
+  for (int i = 0; i < 8; ++i) sid[i] = static_cast<char>(p.sender.session_id() >> (8 * i));
+  EXPECT_EQ(sealed.find(sid), std::string::npos);
+  EXPECT_EQ(sealed.find("xyz"), std::string::npos) << "the payload is encrypted";
+  DecodedDatagram dd;
+  EXPECT_EQ(DecodeDatagram(sealed, key_, Direction::kSenderToReceiver, &dd),
+            RejectReason::kWrongSession)
+      << "no open session, nothing to open it with";
+  CompactContext other;
+  other.session_id = p.sender.session_id() ^ 1;
+  EXPECT_EQ(DecodeDatagram(sealed, key_, Direction::kSenderToReceiver, &dd, &other),
+            RejectReason::kAuthFailed);
   p.Pump();
   ASSERT_EQ(p.bundles.size(), 1u);
+  EXPECT_EQ(p.bundles[0].first_frame, 7u);
 }
 
 TEST_F(KeyedSessionTest, PeerWithoutTheKeyCannotOpenASession) {
@@ -739,8 +798,10 @@ TEST(VoiceSessionTest, AReceiverWithoutAudioGrantsNoneAndNoAudioBytesAreSent) {
   EXPECT_EQ(p.sender.counters().audio_payload_bytes_sent, 0u);
   for (const std::string& bytes : p.last_to_receiver) {
     DecodedDatagram d;
-    ASSERT_FALSE(DecodeDatagram(bytes, nullptr, Direction::kSenderToReceiver, &d).has_value());
+    ASSERT_FALSE(DecodeSent(bytes, p.sender, p.now, &d).has_value());
     EXPECT_FALSE(d.message.has_frames() && d.message.frames().has_audio());
+    // The compact kind byte's audio bit (docs/wire-format.md).
+    if (IsCompactFramePacket(bytes)) EXPECT_FALSE(static_cast<uint8_t>(bytes[0]) & 0x10);
   }
 }
 
@@ -768,11 +829,11 @@ TEST_F(KeyedSessionTest, AudioIsSealedWithTheFace) {
   p.sender.Start(p.now, &p.to_receiver);
   p.Pump();
   ASSERT_EQ(p.sender.audio_mode(), AudioMode::kOpus);
-  EncodedAudio a = Speech(0, 4, 5000);  // 4 × 20 ms Opus frames
-  a.payload = std::string("\x03secret-words");
+  EncodedAudio a = Speech(0, 4, 5000);  // 4 × 20 ms Opus frames, each after its length
+  a.payload = std::string("\x06secret\x01-\x05words\x01!");
   ASSERT_TRUE(p.sender.SendAudio(a, p.now, &p.to_receiver));
   ASSERT_EQ(p.to_receiver.size(), 1u);
-  EXPECT_EQ(p.to_receiver[0].bytes.find("secret-words"), std::string::npos) << "sealed";
+  EXPECT_EQ(p.to_receiver[0].bytes.find("secret"), std::string::npos) << "sealed";
   p.Pump();
   ASSERT_EQ(p.audio.size(), 1u);
   EXPECT_EQ(p.audio[0].payload, a.payload);

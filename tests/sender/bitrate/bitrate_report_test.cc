@@ -21,13 +21,14 @@ TEST(BitrateReportTest, WireRatesAddRealFramingAndPerPacketHeaders) {
   EXPECT_DOUBLE_EQ(r->packets_per_s, 3.0);
   // IPv6 headers are 20 bytes longer than IPv4's, per packet.
   EXPECT_NEAR(r->wire_kbps_ipv6 - r->wire_kbps_ipv4, 3.0 * 20 * 8 / 1000, 1e-9);
-  // A FramePacket adds at least its session id (9 bytes) and headers to the payload.
+  // A compact FramePacket (wire v5) adds at least its kind byte and session
+  // id (9 bytes) and headers to the payload.
   EXPECT_GT(r->wire_kbps_ipv4, r->payload_kbps + 3.0 * (28 + 9) * 8 / 1000);
-  // Sealing adds at least the 16-byte tag; the session id moves from the
-  // packet into the envelope (wire v3), so it is not paid twice: less than
-  // tag + a second id (9) + the envelope's sequence and lengths (8).
-  EXPECT_GT(r->sealed_wire_kbps_ipv4, r->wire_kbps_ipv4 + 3.0 * 16 * 8 / 1000);
-  EXPECT_LT(r->sealed_wire_kbps_ipv4, r->wire_kbps_ipv4 + 3.0 * (16 + 9 + 8) * 8 / 1000);
+  // Sealed, the session id is left out (the receiver knows it) and the
+  // 16-byte tag, the kind byte inside and a one-byte sequence (30
+  // packets) come in: 10 bytes a packet more.
+  EXPECT_NEAR(r->sealed_wire_kbps_ipv4, r->wire_kbps_ipv4 + 3.0 * (16 + 1 + 1 - 8) * 8 / 1000,
+              1e-9);
   EXPECT_TRUE(r->bit_exact);
   EXPECT_LE(r->max_abs_error, 1.0 / 256);
   EXPECT_GT(r->rms_error, 0);
@@ -44,11 +45,14 @@ TEST(BitrateReportTest, FramingPartsAccountForEveryWireByteBesidesThePayload) {
   for (double b : r->framing_bytes_per_packet) framing += b;
   EXPECT_NEAR(r->wire_kbps_ipv4, r->payload_kbps + r->packets_per_s * (28 + framing) * 8 / 1000,
               1e-9);
-  EXPECT_DOUBLE_EQ(r->framing_bytes_per_packet[0], 9.0);  // session id: fixed64 and its tag
+  EXPECT_DOUBLE_EQ(r->framing_bytes_per_packet[0], 1.0);  // the kind byte
+  EXPECT_DOUBLE_EQ(r->framing_bytes_per_packet[1], 8.0);  // the session id
+  EXPECT_DOUBLE_EQ(r->framing_bytes_per_packet[2], 2.0);  // 16-bit milliseconds
+  // The frame number's varint: frames 0-127 in one byte, up to 299 in two.
+  EXPECT_NEAR(r->framing_bytes_per_packet[3], (13 + 2.0 * 17) / 30, 1e-9);
+  EXPECT_DOUBLE_EQ(r->framing_bytes_per_packet[4], 1.0);  // count, intra and interval flags
   // At the recording's nominal rate the interval is left out (wire v2).
-  EXPECT_DOUBLE_EQ(r->framing_bytes_per_packet[4], 0.0);
-  // starts_with_intra (2 bytes) rides on the intra bundles only: 1 in 3.
-  EXPECT_NEAR(r->framing_bytes_per_packet[5], 2.0 / 3, 1e-9);
+  EXPECT_DOUBLE_EQ(r->framing_bytes_per_packet[5], 0.0);
   EXPECT_NEAR(r->sealed_wire_kbps_ipv4 - r->wire_kbps_ipv4,
               r->packets_per_s * r->sealing_bytes_per_packet * 8 / 1000, 1e-9);
 }
