@@ -21,6 +21,7 @@ layout(location = 2) in vec3 a_albedo;
 layout(location = 3) in vec2 a_specular;
 layout(location = 4) in vec4 a_paint;
 layout(location = 5) in vec4 a_wrinkle;
+layout(location = 6) in float a_fissure;
 uniform mat4 u_model_view;
 uniform mat4 u_projection;
 uniform mat3 u_normal_matrix;
@@ -30,6 +31,7 @@ out vec3 v_albedo;
 out vec2 v_specular;
 out vec4 v_paint;
 out vec4 v_wrinkle;
+out float v_fissure;
 void main() {
   vec4 p = u_model_view * vec4(a_position, 1.0);
   v_position = p.xyz;
@@ -38,6 +40,7 @@ void main() {
   v_specular = a_specular;
   v_paint = a_paint;
   v_wrinkle = a_wrinkle;
+  v_fissure = a_fissure;
   gl_Position = u_projection * p;
 }
 )";
@@ -49,6 +52,7 @@ in vec3 v_albedo;
 in vec2 v_specular;
 in vec4 v_paint;
 in vec4 v_wrinkle;
+in float v_fissure;
 out vec4 frag_colour;
 // Looks painted in by the signed-distance fields (materials.h): albedo
 // (linear) and specular strength, exponent.
@@ -59,6 +63,7 @@ uniform vec2 u_lip_specular;
 uniform vec3 u_hair_albedo;
 uniform vec2 u_hair_specular;
 uniform vec3 u_socket_albedo;
+uniform vec3 u_fissure_albedo;
 uniform vec3 u_feather;  // brow, lip, hair half-widths in mm
 const vec3 kLightDir[2] = vec3[2](normalize(vec3(-0.45, 0.55, 0.75)),
                                   normalize(vec3(0.75, 0.05, 0.55)));
@@ -135,6 +140,8 @@ void main() {
   albedo = mix(albedo, u_hair_albedo, hair);
   specular = mix(specular, u_hair_specular, hair);
   albedo = mix(albedo, u_socket_albedo, clamp(v_paint.w, 0.0, 1.0));
+  albedo = mix(albedo, u_fissure_albedo, v_fissure);
+  specular.x *= 1.0 - v_fissure;
   vec3 n = normalize(v_normal);
   if (!gl_FrontFacing) n = -n;
   float wrinkle_albedo;
@@ -285,6 +292,9 @@ Status GlFacePass::Init(int width, int height, int samples) {
     const Eigen::Vector3f socket = SrgbToLinear(kSocketColour);
     glUniform3f(glGetUniformLocation(program_, "u_socket_albedo"), socket.x(), socket.y(),
                 socket.z());
+    const Eigen::Vector3f fissure = SrgbToLinear(kFissureColour);
+    glUniform3f(glGetUniformLocation(program_, "u_fissure_albedo"), fissure.x(), fissure.y(),
+                fissure.z());
     glUniform3f(glGetUniformLocation(program_, "u_feather"), kBrowFeatherMm, kLipFeatherMm,
                 kHairFeatherMm);
     glUseProgram(0);
@@ -315,6 +325,9 @@ Status GlFacePass::Init(int width, int height, int samples) {
   glEnableVertexAttribArray(4);
   glVertexAttribPointer(4, 4, GL_FLOAT, GL_FALSE, sizeof(SurfaceAttributes),
                         reinterpret_cast<void*>(offsetof(SurfaceAttributes, paint)));
+  glEnableVertexAttribArray(6);
+  glVertexAttribPointer(6, 1, GL_FLOAT, GL_FALSE, sizeof(SurfaceAttributes),
+                        reinterpret_cast<void*>(offsetof(SurfaceAttributes, fissure)));
   glBindBuffer(GL_ARRAY_BUFFER, wrinkle_buffer_);
   glEnableVertexAttribArray(5);
   glVertexAttribPointer(5, 4, GL_FLOAT, GL_FALSE, sizeof(Eigen::Vector4f), nullptr);

@@ -20,7 +20,7 @@ const std::array<MaterialLook, static_cast<int>(Material::kCount)>& MaterialLook
   // hole; teeth are off-white, not paper-white.
   static const std::array<MaterialLook, static_cast<int>(Material::kCount)> kLooks = {{
       /*kSkin*/ {{224, 172, 142}, 0.12f, 12.0f},
-      /*kLip*/ {{184, 92, 92}, 0.30f, 24.0f},
+      /*kLip*/ {{184, 92, 92}, 0.15f, 16.0f},
       /*kBrow*/ {{70, 48, 36}, 0.03f, 6.0f},
       /*kSclera*/ {{236, 232, 226}, 0.60f, 60.0f},
       /*kIris*/ {{78, 112, 150}, 0.60f, 60.0f},
@@ -124,8 +124,61 @@ std::vector<float> LashBandWeights(const FaceMesh& mesh) {
   return weight;
 }
 
+std::vector<float> FissureBandWeights(const FaceMesh& mesh) {
+  const size_t n = mesh.vertex_count();
+  std::vector<float> weight(n, 0.0f);
+  if (mesh.paint.size() != n) return weight;
+  // Head-grid vertices carry paint fields; the teeth, eyes and mouth bag
+  // are "outside everything" (-100), so their own edges never count.
+  auto near_lips = [&](uint32_t v) {
+    return mesh.paint[v].y() > -kFissureReachMm && mesh.paint[v].y() > -100.f &&
+           mesh.materials[v] != Material::kEyelid;
+  };
+  std::unordered_map<uint64_t, int> edge_uses;
+  auto key = [](uint32_t a, uint32_t b) {
+    if (a > b) std::swap(a, b);
+    return (static_cast<uint64_t>(a) << 32) | b;
+  };
+  std::vector<std::vector<uint32_t>> neighbours(n);
+  for (const auto& t : mesh.triangles) {
+    for (int e = 0; e < 3; ++e) {
+      const uint32_t a = t[e], b = t[(e + 1) % 3];
+      if (!near_lips(a) || !near_lips(b)) continue;
+      if (++edge_uses[key(a, b)] == 1) {
+        neighbours[a].push_back(b);
+        neighbours[b].push_back(a);
+      }
+    }
+  }
+  std::vector<int> hops(n, -1);
+  std::deque<uint32_t> queue;
+  for (const auto& [k, uses] : edge_uses) {
+    if (uses != 1) continue;
+    for (const uint32_t v : {static_cast<uint32_t>(k >> 32), static_cast<uint32_t>(k)}) {
+      if (hops[v] == 0) continue;
+      hops[v] = 0;
+      queue.push_back(v);
+    }
+  }
+  while (!queue.empty()) {
+    const uint32_t v = queue.front();
+    queue.pop_front();
+    if (static_cast<size_t>(hops[v]) + 1 >= kFissureProfile.size()) continue;
+    for (uint32_t u : neighbours[v]) {
+      if (hops[u] >= 0) continue;
+      hops[u] = hops[v] + 1;
+      queue.push_back(u);
+    }
+  }
+  for (size_t v = 0; v < n; ++v) {
+    if (hops[v] >= 0) weight[v] = kFissureProfile[static_cast<size_t>(hops[v])];
+  }
+  return weight;
+}
+
 std::vector<SurfaceAttributes> MakeSurfaceAttributes(const FaceMesh& mesh) {
   const std::vector<float> lash = LashBandWeights(mesh);
+  const std::vector<float> fissure = FissureBandWeights(mesh);
   const Eigen::Vector3f lash_linear = SrgbToLinear(kLashColour);
   std::vector<SurfaceAttributes> out(mesh.vertex_count());
   const bool painted = mesh.paint.size() == mesh.vertex_count();
@@ -149,7 +202,8 @@ std::vector<SurfaceAttributes> MakeSurfaceAttributes(const FaceMesh& mesh) {
     out[i] = {{albedo.x(), albedo.y(), albedo.z()},
               look.specular,
               look.shininess,
-              {paint.x(), paint.y(), paint.z(), paint.w()}};
+              {paint.x(), paint.y(), paint.z(), paint.w()},
+              fissure[i]};
   }
   return out;
 }

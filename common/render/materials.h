@@ -16,6 +16,15 @@
 // alone (one row) dlib took the crease shadow above a shut lid for the eye
 // and read it open.
 //
+// The oral fissure: head-grid vertices on the mouth's slit (a boundary
+// edge within kFissureReachMm of the lips' painted outline) and the row
+// behind them are darkened toward kFissureColour, after the painted lip
+// look, so closed lips meet in the one dark line a closed human mouth
+// shows, and parted lips keep a dark inner margin. Without it the contact
+// of closed lips was a faint shade and dlib put the inner-lip points on the
+// lips' highlight bands: a closed mouth read openings from 0.02 to 0.21
+// with only the face's scale changed (a real face: within 0.02).
+//
 // Paint fields (FaceMesh::paint): where a mesh carries them, brow, lip and
 // hair vertices get the skin's look as their base and the fragment shader
 // blends the brow, lip and hair looks in by a smoothstep of the
@@ -52,6 +61,10 @@ inline constexpr Rgb kLashColour{28, 18, 14};
 // (row 0 = the margin; rows are ~0.9 mm apart near the fissure).
 inline constexpr std::array<float, 3> kUpperLashProfile{1.0f, 1.0f, 0.25f};
 inline constexpr std::array<float, 2> kLowerLashProfile{0.7f, 0.2f};
+inline constexpr Rgb kFissureColour{66, 26, 28};
+// Blend toward kFissureColour by rows of lip vertices away from the slit.
+inline constexpr std::array<float, 3> kFissureProfile{1.0f, 0.6f, 0.2f};
+inline constexpr float kFissureReachMm = 0.5f;
 // Shadowed caruncle pink, seen through the canthi.
 inline constexpr Rgb kSocketColour{150, 100, 94};
 // Half-widths (mm) of the soft edge of the painted outlines.
@@ -68,11 +81,17 @@ struct SurfaceAttributes {
   float specular;
   float shininess;
   float paint[4];  // FaceMesh::paint, or "outside everything" without it
+  float fissure;   // blend toward kFissureColour over the painted looks
 };
-static_assert(sizeof(SurfaceAttributes) == 9 * sizeof(float));
+static_assert(sizeof(SurfaceAttributes) == 10 * sizeof(float));
 
 // 1 for eyelid vertices on the lash line, else 0 (see header comment).
 std::vector<float> LashLineWeights(const FaceMesh& mesh);
+
+// The oral fissure's blend toward kFissureColour per vertex:
+// kFissureProfile by rows away from the mouth's slit, 0 elsewhere and on
+// meshes without paint fields (see header comment).
+std::vector<float> FissureBandWeights(const FaceMesh& mesh);
 
 // The lash band's blend toward kLashColour per vertex: kUpperLashProfile or
 // kLowerLashProfile by rows of lid vertices away from the margin, 0 off it.

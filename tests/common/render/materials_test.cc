@@ -1,10 +1,13 @@
 // Material looks and the lash line: every material has a distinct colour,
 // the lid margin (and only it) is the lash line, and the lids are darkened
-// in a band along it, wider on the upper lid than on the lower.
+// in a band along it, wider on the upper lid than on the lower; the lips
+// are darkened along the mouth's slit (the oral fissure) and nowhere else.
 #include "common/render/materials.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <set>
 
 #include "common/face/face_model.h"
@@ -139,6 +142,40 @@ TEST(MaterialsTest, DefaultFaceHasALashLineOnEachEyeOnly) {
   EXPECT_GT(lash_left, 4);
   EXPECT_EQ(lash_left, lash_right) << "the mesh is mirror-symmetric";
   EXPECT_LT(lash_left + lash_right, lid / 2);
+}
+
+TEST(MaterialsTest, DefaultFaceHasADarkOralFissureAlongTheMouthsSlitOnly) {
+  const FaceModel model;
+  const FaceMesh& mesh = model.rest_mesh();
+  const std::vector<float> w = FissureBandWeights(mesh);
+  ASSERT_EQ(w.size(), mesh.vertex_count());
+  int margin_left = 0, margin_right = 0, band = 0;
+  float x_min = 1e9f, x_max = -1e9f, y_min = 1e9f, y_max = -1e9f;
+  for (size_t i = 0; i < mesh.vertex_count(); ++i) {
+    if (w[i] == 0.0f) continue;
+    ++band;
+    EXPECT_NE(mesh.materials[i], Material::kEyelid) << "vertex " << i;
+    EXPECT_GT(mesh.paint[i].y(), -kFissureReachMm) << "vertex " << i << " is off the lips";
+    const Eigen::Vector3f& p = mesh.positions[i];
+    x_min = std::min(x_min, p.x());
+    x_max = std::max(x_max, p.x());
+    y_min = std::min(y_min, p.y());
+    y_max = std::max(y_max, p.y());
+    if (w[i] == kFissureProfile[0] && std::abs(p.x()) > 1e-3f) ++(p.x() > 0 ? margin_left : margin_right);
+  }
+  EXPECT_GT(margin_left, 4);
+  EXPECT_EQ(margin_left, margin_right) << "the mesh is mirror-symmetric";
+  EXPECT_GT(band, margin_left + margin_right) << "the band fades over more than one row";
+  // Across the mouth, and a thin band: a few mm of lip above and below the
+  // slit, not the lips' outline.
+  EXPECT_GT(x_max - x_min, 30.0f);
+  EXPECT_LT(y_max - y_min, 10.0f);
+}
+
+TEST(MaterialsTest, AMeshWithoutPaintFieldsHasNoFissure) {
+  const FaceMesh m = LidStrip(Material::kSclera);
+  const std::vector<float> w = FissureBandWeights(m);
+  for (float v : w) EXPECT_EQ(v, 0.0f);
 }
 
 }  // namespace
