@@ -38,6 +38,8 @@ deploy/install-deps.sh
 if command -v ccache >/dev/null; then
   cmake_args+=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
 fi
+load() { cut -d' ' -f1 /proc/loadavg; }
+t_build=$SECONDS load_build=$(load)
 cmake -S . -B "$build_dir" "${cmake_args[@]}" >/dev/null
 if [ $tsan -eq 1 ] || { [ $asan -eq 1 ] && [ ${#ctest_args[@]} -eq 0 ]; }; then
   # Only the tests a sanitizer pass is for are built (a test's CTest name is
@@ -83,6 +85,7 @@ print("^(" + "|".join(names) + ")$" if names else "")')
 else
   cmake --build "$build_dir" -j"$(nproc)"
 fi
+echo "== test.sh: build $((SECONDS - t_build)) s (load $load_build -> $(load))"
 export TSAN_OPTIONS=${TSAN_OPTIONS:-halt_on_error=1:second_deadlock_stack=1}
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=0}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
@@ -91,4 +94,6 @@ cd "$build_dir"
 # GL processes under ASan (`--sanitize -L gl`, by hand) leak blocks that
 # Mesa's JIT-compiled llvmpipe code allocates, from anonymous memory no
 # suppression can name: run them with ASAN_OPTIONS=detect_leaks=0.
+t_tests=$SECONDS load_tests=$(load)
 ctest --output-on-failure -j"$(nproc)" "${ctest_args[@]}"
+echo "== test.sh: tests $((SECONDS - t_tests)) s (load $load_tests -> $(load))"
