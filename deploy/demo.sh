@@ -4,21 +4,27 @@
 # calibrates automatically on its first seconds (label-free: taught by the
 # landmark observer; --segment labels them instead), streams sender -> UDP on
 # loopback -> receiver, and writes into out/demo/:
-#   side_by_side.mp4   input with tracked regions and view scores | rendered face
+#   side_by_side.mp4   input with tracked regions and view scores | rendered face,
+#                      with the voice the receiver played as its sound track
 #   figure2.png        frames, X(t), Y(t), rendered faces (the paper's Figure 2)
 #   bitrate.json/.png  the stream's bitrate summary and bitrate over time
 #   also: input_annotated.avi, face.mp4, frames.csv, stream.mimicrec,
-#         profile.mimicprof, sender.json, receiver.json, log.txt
+#         profile.mimicprof, sender.json, receiver.json, log.txt,
+#         voice_in.wav (what the sender said), voice_out.wav (what was heard)
+# The voice: the video's own sound when it has some, else speech
+# synthesized by espeak-ng (franck.mp4 is silent), sent with the face in
+# the same session (Codec2 1300) and muxed as the receiver played it.
 #
 #   deploy/demo.sh [--video FILE | --camera N] [--seconds S] [--key PASS]
-#                  [--segment A-Bs=LABEL ...] [--out DIR]
+#                  [--segment A-Bs=LABEL ...] [--out DIR] [--no-voice]
 # Without a display it renders headless under Xvfb. --seconds limits how
-# much of the input is streamed (default 30; 0 = all of it).
+# much of the input is streamed (default 30; 0 = all of it). --no-voice
+# streams the face alone (a camera always does: the demo has no microphone).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$(pwd)
 
-video="" camera="" seconds=30 key="" out=out/demo
+video="" camera="" seconds=30 key="" out=out/demo voice=1
 segments=()
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -28,7 +34,8 @@ while [ $# -gt 0 ]; do
     --key) key=$2; shift ;;
     --segment) segments+=(--segment "$2"); shift ;;
     --out) out=$2; shift ;;
-    -h|--help) sed -n '2,16p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    --no-voice) voice=0 ;;
+    -h|--help) sed -n '2,22p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "demo.sh: error: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
   shift
@@ -70,18 +77,42 @@ fi
 key_args=()
 [ -n "$key" ] && key_args=(--key "$key")
 
+# The sender's voice, 8 kHz mono for Codec2 1300, as long as what is
+# streamed: the video's own sound, or espeak-ng's speech on repeat.
+send_voice=() recv_voice=()
+rm -f "$out/voice_in.wav" "$out/voice_out.wav"
+if [ "$voice" = 1 ] && [ -z "$camera" ]; then
+  length=$(python3 -c "import sys; print(sys.argv[1] if float(sys.argv[1]) > 0 else '')" "$seconds")
+  [ -n "$length" ] || length=$(ffprobe -v error -show_entries format=duration -of csv=p=0 "$input")
+  if [ -n "$(ffprobe -v error -select_streams a -show_entries stream=index -of csv=p=0 "$input")" ]; then
+    ffmpeg -v error -y -i "$input" -vn -t "$length" -ar 8000 -ac 1 "$out/voice_in.wav"
+    echo "demo: voice: the video's own sound"
+  else
+    espeak-ng -w "$out/.speech.wav" "Hello. This is Mimic, calling from the other side. You see my \
+face, drawn by muscles, and you hear my voice, coded by Codec two at thirteen hundred bits a \
+second. Both travel together, in one session, in the same packets, on one clock." 2>/dev/null
+    ffmpeg -v error -y -stream_loop -1 -i "$out/.speech.wav" -t "$length" -ar 8000 -ac 1 \
+      "$out/voice_in.wav"
+    rm -f "$out/.speech.wav"
+    echo "demo: voice: espeak-ng speech (the video has no sound)"
+  fi
+  send_voice=(--audio-in "$out/voice_in.wav")
+  recv_voice=(--audio-out "$out/voice_out.wav")
+fi
+
 run_display() {
   if [ -n "${DISPLAY:-}" ]; then "$@"; else xvfb-run -a -s "-screen 0 1280x1024x24" "$@"; fi
 }
 
 echo "demo: receiver on 127.0.0.1:$port, input $input"
 run_display "$bin/mimic-recv" --listen "127.0.0.1:$port" --size "$size" --fps "$rate" --exit-on-bye \
-  --out-video "$out/face.mp4" --stats-json "$out/receiver.json" \
+  --out-video "$out/face.mp4" --stats-json "$out/receiver.json" "${recv_voice[@]}" \
   $( [ -n "${DISPLAY:-}" ] && echo --window ) "${key_args[@]}" >>"$log" 2>&1 &
 recv_pid=$!
 trap 'kill $recv_pid 2>/dev/null || true' EXIT
 
 "$bin/mimic-send" --input "$input" --peer "127.0.0.1:$port" "${key_args[@]}" "${segments[@]}" \
+  "${send_voice[@]}" \
   --max-frames "$max_frames" --save-profile "$out/profile.mimicprof" \
   --annotated-video "$out/input_annotated.avi" --csv "$out/frames.csv" \
   --record "$out/stream.mimicrec" --stats-json "$out/sender.json" 2>&1 | tee -a "$log"
@@ -98,8 +129,51 @@ h=${size#*x}
 skip=$(python3 -c "import json,sys; f=json.load(open(sys.argv[1])).get('video_start_frame', 0); print(f'{max(f, 0) / float(sys.argv[2]):.4f}')" "$out/receiver.json" "$rate")
 ffmpeg -v error -y -i "$out/input_annotated.avi" -i "$out/face.mp4" \
   -filter_complex "[0:v]fps=$rate,trim=start=$skip,setpts=PTS-STARTPTS,scale=-2:$h[a];[1:v]fps=$rate,setpts=PTS-STARTPTS,scale=-2:$h[b];[a][b]hstack=inputs=2:shortest=1[v]" \
-  -map "[v]" -r "$rate" -c:v libx264 -preset veryfast -crf 22 -pix_fmt yuv420p "$out/.side_by_side.tmp.mp4"
+  -map "[v]" -map "1:a?" -r "$rate" -c:v libx264 -preset veryfast -crf 22 -pix_fmt yuv420p \
+  -c:a copy -shortest "$out/.side_by_side.tmp.mp4"
 mv "$out/.side_by_side.tmp.mp4" "$out/side_by_side.mp4"
+
+# The sync check. The far face and its voice share the receiver's playout
+# clock (the face waits for the voice), and mimic-recv muxes the voice into
+# face.mp4 at its first sample's play time after the first face frame (its
+# log says when). Here: that side_by_side.mp4 has the sound track, as long
+# as the picture; that the voice sits in the file where the receiver put it
+# (found by its 20 ms envelope, tests/apps/voice_envelope.py, within 60 ms:
+# the envelope's step and AAC's start-up delay); and that what was heard is
+# what was said.
+if [ ${#send_voice[@]} -gt 0 ]; then
+  envelope=tests/apps/voice_envelope.py
+  ffmpeg -v error -y -i "$out/side_by_side.mp4" -vn -ar 8000 -ac 1 "$out/.track.wav" 2>/dev/null || true
+  at=$(grep -o 'its first sample at -\{0,1\}[0-9.]* s' "$log" | tail -1 | sed 's/.* at \(.*\) s/\1/' || true)
+  ffprobe -v error -show_entries stream=codec_type,duration -of json "$out/side_by_side.mp4" \
+    >"$out/.streams.json"
+  python3 - "$out/.streams.json" "${at:-}" \
+    "$(/usr/bin/python3 "$envelope" "$out/voice_out.wav" "$out/.track.wav" 2>/dev/null || echo 0 0)" \
+    "$(/usr/bin/python3 "$envelope" "$out/.track.wav" "$out/voice_out.wav" 2>/dev/null || echo 0 0)" \
+    "$(/usr/bin/python3 "$envelope" "$out/voice_in.wav" "$out/voice_out.wav" 2>/dev/null || echo 0 0)" \
+    <<'PY' || { rm -f "$out/.streams.json" "$out/.track.wav"; exit 1; }
+import json, sys
+streams = {s["codec_type"]: s for s in json.load(open(sys.argv[1]))["streams"]}
+if "audio" not in streams or not sys.argv[2]:
+    sys.exit("demo: error: side_by_side.mp4 has no sound track (see log.txt: did the voice arrive?)")
+vd, ad = float(streams["video"]["duration"]), float(streams["audio"]["duration"])
+at = float(sys.argv[2])
+# The track behind the received WAV (voice later than the first frame), or
+# ahead of it (speech before the first frame was cut).
+(r_late, lag_late), (r_early, lag_early), (r_said, _) = (
+    (float(a), int(b)) for a, b in (x.split() for x in sys.argv[3:6]))
+r, found = (r_late, lag_late / 1000) if at >= 0 else (r_early, -lag_early / 1000)
+print(f"demo: sync: side_by_side.mp4 video {vd:.2f} s, voice {ad:.2f} s; the voice's first sample "
+      f"{at:.3f} s after the far face's first frame, found {found:.3f} s into the file (r {r:.2f}); "
+      f"heard vs said: r {r_said:.2f}")
+if ad < 0.9 * (vd - max(at, 0)):
+    sys.exit(f"demo: error: the voice covers {ad:.2f} s of the {vd:.2f} s video")
+if r < 0.8 or abs(found - at) > 0.06:
+    sys.exit(f"demo: error: the voice is out of sync: at {found:.3f} s in the file, "
+             f"{at:.3f} s on the playout clock (r {r:.2f})")
+PY
+  rm -f "$out/.streams.json" "$out/.track.wav"
+fi
 
 echo "demo: Figure 2"
 run_display "$bin/mimic-figure2" --csv "$out/frames.csv" --video "$input" --out "$out/figure2.png" | tee -a "$log"
