@@ -5,7 +5,7 @@
 set -euo pipefail
 
 PACKAGES=(
-  build-essential cmake pkg-config git ca-certificates
+  build-essential cmake ninja-build pkg-config git ca-certificates
   libopencv-dev opencv-data
   libeigen3-dev libboost-dev
   protobuf-compiler libprotobuf-dev

@@ -3,7 +3,7 @@
 #   deploy/test.sh              Release build in build/, all tests
 #   deploy/test.sh --sanitize   ASan+UBSan build in build-asan/, the library tests
 #                               of the input-parsing code (not gl, apps, pictures)
-#   deploy/test.sh --tsan       ThreadSanitizer build in build-tsan/, the net tests
+#   deploy/test.sh --tsan       gcc ThreadSanitizer build in build-tsan/, the net tests
 #   deploy/test.sh -L LABEL     only tests with that CTest label (unit, gl, net, apps)
 # Installs missing Debian packages first (deploy/install-deps.sh). GL tests
 # run under xvfb-run when there is no display. Compiles through ccache when
@@ -22,11 +22,7 @@ while [ $# -gt 0 ]; do
   case "$1" in
     --sanitize) build_dir=build-asan; asan=1
                 cmake_args=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DMIMIC_SANITIZE=ON -DMIMIC_BUILD_BENCH=OFF) ;;
-    # -Wno-tsan: GCC 12 warns that TSan does not model Boost.Asio's
-    # atomic_thread_fence; it is a note about coverage, not a report.
-    --tsan) build_dir=build-tsan; tsan=1
-            cmake_args=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DMIMIC_TSAN=ON -DMIMIC_BUILD_BENCH=OFF
-                        -DCMAKE_CXX_FLAGS=-Wno-tsan) ;;
+    --tsan) build_dir=build-tsan; tsan=1 ;;
     -L) shift; ctest_args+=(-L "$1") ;;
     -h|--help) sed -n '2,10p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "test.sh: error: unknown argument '$1' (see --help)" >&2; exit 2 ;;
@@ -40,7 +36,11 @@ if command -v ccache >/dev/null; then
 fi
 load() { cut -d' ' -f1 /proc/loadavg; }
 t_build=$SECONDS load_build=$(load)
-cmake -S . -B "$build_dir" "${cmake_args[@]}" >/dev/null
+if [ $tsan -eq 1 ]; then
+  deploy/configure-sanitizer.sh tsan
+else
+  cmake -S . -B "$build_dir" "${cmake_args[@]}" >/dev/null
+fi
 if [ $tsan -eq 1 ] || { [ $asan -eq 1 ] && [ ${#ctest_args[@]} -eq 0 ]; }; then
   # Only the tests a sanitizer pass is for are built (a test's CTest name is
   # its target's name; script tests have none and need none built):
@@ -75,7 +75,11 @@ print("^(" + "|".join(names) + ")$" if names else "")')
     [ -n "$skip" ] && ctest_args+=(-E "$skip")
   fi
   mapfile -t tests < <(cd "$build_dir" && ctest -N "${ctest_args[@]}" | sed -n 's/^ *Test *#[0-9]*: *//p')
-  mapfile -t known < <(cmake --build "$build_dir" --target help | sed -n 's/^\.\.\. \([^ ]*\).*/\1/p')
+  if [ -f "$build_dir/build.ninja" ]; then
+    mapfile -t known < <(ninja -C "$build_dir" -t targets all | sed -n 's/^\([^ /:]*\): phony$/\1/p')
+  else
+    mapfile -t known < <(cmake --build "$build_dir" --target help | sed -n 's/^\.\.\. \([^ ]*\).*/\1/p')
+  fi
   targets=()
   for t in "${tests[@]}"; do
     printf '%s\n' "${known[@]}" | grep -qx -- "$t" && targets+=("$t")
