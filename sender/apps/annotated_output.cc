@@ -7,14 +7,25 @@
 
 namespace mimic {
 
-AnnotatedOutput::AnnotatedOutput(std::string video, std::string preview_title, double fps,
-                                 std::string name, const SenderPipeline* pipeline,
-                                 const SenderLink* link)
-    : video_(std::move(video)), fps_(fps) {
-  if (!preview_title.empty()) {
-    preview_ =
-        std::make_unique<PreviewWindow>(std::move(preview_title), std::move(name), pipeline, link);
+AnnotatedOutput::AnnotatedOutput(std::string video, std::string preview_title, std::string name,
+                                 const SenderLink* link, SetupOptions* setup)
+    : video_(std::move(video)) {
+  if (preview_title.empty()) return;
+  preview_ = std::make_unique<PreviewWindow>(std::move(preview_title), std::move(name), link);
+  setup->keep_colour = true;
+  setup->on_calibration_frame = [this](const Frame& f, const CalibrationProgress& p) {
+    return preview_->ShowCalibration(f, p);
+  };
+}
+
+void AnnotatedOutput::Start(double fps, const SenderPipeline& pipeline, const std::string& input,
+                            SenderOptions* run) {
+  fps_ = fps;
+  pipeline_ = &pipeline;
+  if (preview_ || !video_.empty()) {
+    run->on_frame = [this](const Frame& f, const SenderFrameReport& r) { return Add(f, r); };
   }
+  run->reopen = [this, input] { return Prepare(OpenSource(input)); };
 }
 
 StatusOr<std::unique_ptr<Source>> AnnotatedOutput::Prepare(
@@ -23,11 +34,11 @@ StatusOr<std::unique_ptr<Source>> AnnotatedOutput::Prepare(
   return source;
 }
 
-Status AnnotatedOutput::Add(const Frame& frame, const SenderFrameReport& report,
-                            const Tracker& tracker) {
-  if (preview_) MIMIC_RETURN_IF_ERROR(preview_->Show(frame, report, tracker));
+Status AnnotatedOutput::Add(const Frame& frame, const SenderFrameReport& report) {
+  if (preview_) MIMIC_RETURN_IF_ERROR(preview_->Show(frame, report, *pipeline_));
   if (video_.empty()) return Status::Ok();
-  const cv::Mat bgr = DrawAnnotations(frame.grey, report.state, tracker, report.step.frame.motor);
+  const cv::Mat bgr =
+      DrawAnnotations(frame.grey, report.state, pipeline_->tracker(), report.step.frame.motor);
   if (!writer_.isOpened()) {
     writer_.open(video_ + ".tmp.avi", cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), fps_,
                  bgr.size());

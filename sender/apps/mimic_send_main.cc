@@ -50,6 +50,9 @@ StatusOr<int> Run(Options o) {
     o.uplink.loop = o.run.loop;
     MIMIC_ASSIGN_OR_RETURN(uplink, Uplink::Create(o.uplink, clock));
   }
+  const std::string title = o.preview ? "Mimic - you (" + o.uplink.name + ")" : "";
+  AnnotatedOutput annotated(o.annotated_video, title, o.uplink.name,
+                            uplink ? &uplink->link() : nullptr, &o.setup);
   // Only a live calibration polls `g_stop`; the label-free one ends on Ctrl-C.
   if (o.setup.calibration.live) CatchSignals();
   StatusOr<SenderSetup> prepared = PrepareSender(o.setup, &g_stop);
@@ -66,15 +69,7 @@ StatusOr<int> Run(Options o) {
       auto pipeline,
       SenderPipeline::Create(std::move(setup.tracker), std::move(setup.mapper), o.pipeline, clock));
   MIMIC_ASSIGN_OR_RETURN(OnlineViewsStage * learned, AddStages(&setup, o.teacher_blend, *pipeline));
-  const std::string title = o.preview ? "Mimic - you (" + o.uplink.name + ")" : "";
-  AnnotatedOutput annotated(o.annotated_video, title, o.pipeline.fps, o.uplink.name, pipeline.get(),
-                            uplink ? &uplink->link() : nullptr);
-  if (annotated.active()) {
-    o.run.on_frame = [&](const Frame& f, const SenderFrameReport& r) {
-      return annotated.Add(f, r, pipeline->tracker());
-    };
-  }
-  o.run.reopen = [&] { return annotated.Prepare(OpenSource(o.setup.input)); };
+  annotated.Start(o.pipeline.fps, *pipeline, o.setup.input, &o.run);
   o.run.on_status = [](const std::string& line) { MIMIC_LOG_INFO("%s", line.c_str()); };
   if (uplink) uplink->Start(o.pipeline.frames_per_bundle);
   CatchSignals();

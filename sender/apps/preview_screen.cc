@@ -129,6 +129,55 @@ cv::Size PreviewScreen::ScreenSize(cv::Size image) const {
 RgbImage PreviewScreen::Draw(const cv::Mat& image, const PerceptualState& state,
                              const RegionWindows& windows, const MotorVector& y,
                              const PreviewStatus& status) {
+  RgbImage out = DrawFrame(image, state, windows);
+  const int frame_w = out.width - kPanelWidth;
+  if (!state.face_found) {
+    const std::string t = "Face lost", d = "look into the camera";
+    const int cw = std::min(frame_w - 24, 280), ch = 70, cx = (frame_w - cw) / 2,
+              cy = frame_height_ - ch - 24;
+    FillRoundedRect(cx, cy, cw, ch, 12, {18, 20, 26}, 200, &out);
+    FillRoundedRect(cx + 18, cy + 20, 12, 12, 6, {232, 72, 72}, 255, &out);
+    bold_->Draw(bold_->Fit(t, 20, cw - 60), cx + 40, cy + 32, 20, kText, &out);
+    regular_->Draw(regular_->Fit(d, 14, cw - 60), cx + 40, cy + 54, 14, kMuted, &out);
+  }
+  DrawPanel(state, windows, &y, status, frame_w, frame_height_, &out);
+  DrawStrip(state.face_found ? "face found" : "face lost", status, true, frame_height_, &out);
+  return out;
+}
+
+RgbImage PreviewScreen::DrawCalibrating(const cv::Mat& image, const PerceptualState& state,
+                                        const RegionWindows& windows, double kept_s,
+                                        double needed_s, const std::string& note,
+                                        const PreviewStatus& status) {
+  RgbImage out = DrawFrame(image, state, windows);
+  const int frame_w = out.width - kPanelWidth;
+  // A card over the frame's foot: what to do, and how far it is.
+  const int cw = std::min(frame_w - 24, 420), ch = 96, cx = (frame_w - cw) / 2,
+            cy = frame_height_ - ch - 20;
+  FillRoundedRect(cx, cy, cw, ch, 14, {18, 20, 26}, 210, &out);
+  const bool waiting = !note.empty();
+  FillRoundedRect(cx + 18, cy + 20, 12, 12, 6, waiting ? Rgb{242, 182, 60} : Rgb{86, 168, 255}, 255,
+                  &out);
+  bold_->Draw(bold_->Fit("Calibrating on your face", 19, cw - 60), cx + 40, cy + 32, 19, kText,
+              &out);
+  const std::string d = waiting ? note : std::string("look at the camera, talk, smile and blink");
+  regular_->Draw(regular_->Fit(d, 14, cw - 60), cx + 40, cy + 54, 14, kMuted, &out);
+  const double f = needed_s > 0 ? std::clamp(kept_s / needed_s, 0.0, 1.0) : 0.0;
+  const std::string secs = Format("%.0f", std::floor(kept_s)) + " of " + Format("%.0f s", needed_s);
+  const int sw = regular_->Measure(secs, 12);
+  const int bx = cx + 40, bw = cw - 40 - 18 - sw - 12, by = cy + 70;
+  FillRoundedRect(bx, by, bw, 8, 4, kTrack, 255, &out);
+  const int fill = static_cast<int>(std::lround(f * bw));
+  if (fill > 0) FillRoundedRect(bx, by, fill, 8, 4, {86, 168, 255}, 255, &out);
+  regular_->Draw(secs, cx + cw - 18 - sw, by + 9, 12, kMuted, &out);
+  DrawPanel(state, windows, nullptr, status, frame_w, frame_height_, &out);
+  DrawStrip(waiting ? "calibrating: " + note : std::string("calibrating"), status, false,
+            frame_height_, &out);
+  return out;
+}
+
+RgbImage PreviewScreen::DrawFrame(const cv::Mat& image, const PerceptualState& state,
+                                  const RegionWindows& windows) {
   const cv::Size size = ScreenSize(image.size());
   const int frame_w = size.width - kPanelWidth;
   const double k = static_cast<double>(frame_height_) / image.rows;
@@ -170,23 +219,12 @@ RgbImage PreviewScreen::Draw(const cv::Mat& image, const PerceptualState& state,
     std::copy_n(scaled.ptr<uint8_t>(row), static_cast<size_t>(frame_w) * 3,
                 &out.bytes[out.offset(0, row)]);
   }
-  if (!state.face_found) {
-    const std::string t = "Face lost", d = "look into the camera";
-    const int cw = std::min(frame_w - 24, 280), ch = 70, cx = (frame_w - cw) / 2,
-              cy = frame_height_ - ch - 24;
-    FillRoundedRect(cx, cy, cw, ch, 12, {18, 20, 26}, 200, &out);
-    FillRoundedRect(cx + 18, cy + 20, 12, 12, 6, {232, 72, 72}, 255, &out);
-    bold_->Draw(bold_->Fit(t, 20, cw - 60), cx + 40, cy + 32, 20, kText, &out);
-    regular_->Draw(regular_->Fit(d, 14, cw - 60), cx + 40, cy + 54, 14, kMuted, &out);
-  }
-  DrawPanel(state, windows, y, status, frame_w, frame_height_, &out);
-  DrawStrip(state, status, frame_height_, &out);
   return out;
 }
 
 void PreviewScreen::DrawPanel(const PerceptualState& state, const RegionWindows& windows,
-                              const MotorVector& y, const PreviewStatus& status, int x0, int height,
-                              RgbImage* out) {
+                              const MotorVector* activations, const PreviewStatus& status, int x0,
+                              int height, RgbImage* out) {
   const int pad = 16, inner = kPanelWidth - 2 * pad;
   int yy = 30;
   bold_->Draw(bold_->Fit(status.name.empty() ? "You" : "You \xc2\xb7 " + status.name, 17, inner),
@@ -223,7 +261,9 @@ void PreviewScreen::DrawPanel(const PerceptualState& state, const RegionWindows&
     }
     yy += row_h;
   }
-  // The headline activations as meters.
+  // The headline activations as meters (none while calibrating).
+  if (!activations) return;
+  const MotorVector& y = *activations;
   yy += 10;
   regular_->Draw("ACTIVATIONS", x0 + pad, yy, 11, kMuted, out);
   yy += 8;
@@ -246,18 +286,20 @@ void PreviewScreen::DrawPanel(const PerceptualState& state, const RegionWindows&
   }
 }
 
-void PreviewScreen::DrawStrip(const PerceptualState& state, const PreviewStatus& status, int y0,
-                              RgbImage* out) {
+void PreviewScreen::DrawStrip(const std::string& stage, const PreviewStatus& status, bool rates,
+                              int y0, RgbImage* out) {
   FillRect(0, y0, out->width, kStripHeight, kStrip, out);
   const int mid = y0 + kStripHeight / 2, baseline = mid + 5;
   FillRoundedRect(14, mid - 5, 10, 10, 5, LinkColour(status.link), 255, out);
-  const std::string right =
-      (state.face_found ? std::string("face found") : std::string("face lost")) + "  \xc2\xb7  " +
-      Format("%.0f fps", status.fps) + "  \xc2\xb7  " +
-      Format("analysis %.2f ms", status.analysis_ms) +
-      (status.link == PreviewLinkState::kNone
-           ? ""
-           : "  \xc2\xb7  " + Format("%.1f kbit/s", status.wire_kbps));
+  const std::string dot = "  \xc2\xb7  ";
+  std::string right = stage;
+  if (rates) {
+    right +=
+        dot + Format("%.0f fps", status.fps) + dot +
+        Format("analysis %.2f ms", status.analysis_ms) +
+        (status.link == PreviewLinkState::kNone ? ""
+                                                : dot + Format("%.1f kbit/s", status.wire_kbps));
+  }
   const int right_w = regular_->Measure(right, 13);
   regular_->Draw(right, out->width - 14 - right_w, baseline, 13, kMuted, out);
   const int left_w = out->width - 14 - right_w - 24 - 32;

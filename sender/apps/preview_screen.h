@@ -4,8 +4,10 @@
 // colour, a side panel with every region's view scores (a bar a view, the
 // best outlined, its score) and the headline activations as meters, and a
 // status strip: the link's state (connecting, connected, reconnecting,
-// passphrases differ), frame rate, analysis time and bitrate. A "face lost" card over
-// the frame when the tracker has none. Composed on the CPU (OpenCV for the
+// passphrases differ), frame rate, analysis time and bitrate. A "face
+// lost" card over the frame when the tracker has none. While a label-free
+// calibration records (before streaming), the same frame with a
+// "Calibrating" card and its progress. Composed on the CPU (OpenCV for the
 // frame and the boxes, TextPainter for the text) into an RgbImage, so it is
 // tested without a display; PreviewWindow shows it.
 //
@@ -55,6 +57,13 @@ class PreviewScreen {
   RgbImage Draw(const cv::Mat& image, const PerceptualState& state, const RegionWindows& windows,
                 const MotorVector& y, const PreviewStatus& status);
 
+  // During a label-free calibration: the frame with what the tracker sees,
+  // a card saying what to do (or what it waits for: `note`, "" while it
+  // keeps frames) with a bar of the face seconds kept of those asked for.
+  RgbImage DrawCalibrating(const cv::Mat& image, const PerceptualState& state,
+                           const RegionWindows& windows, double kept_s, double needed_s,
+                           const std::string& note, const PreviewStatus& status);
+
   // The size Draw returns for a frame of `image_size`.
   cv::Size ScreenSize(cv::Size image_size) const;
   static constexpr int kPanelWidth = 260;
@@ -69,9 +78,17 @@ class PreviewScreen {
 
  private:
   PreviewScreen() = default;
-  void DrawPanel(const PerceptualState& state, const RegionWindows& windows, const MotorVector& y,
-                 const PreviewStatus& status, int x0, int height, RgbImage* out);
-  void DrawStrip(const PerceptualState& state, const PreviewStatus& status, int y0, RgbImage* out);
+  // `activations` null: no meters.
+  void DrawPanel(const PerceptualState& state, const RegionWindows& windows,
+                 const MotorVector* activations, const PreviewStatus& status, int x0, int height,
+                 RgbImage* out);
+  // The frame scaled to the screen with the tracked windows, the panel's
+  // background beside it.
+  RgbImage DrawFrame(const cv::Mat& image, const PerceptualState& state,
+                     const RegionWindows& windows);
+  // `stage` leads the right side; `rates`: then fps, analysis, bitrate.
+  void DrawStrip(const std::string& stage, const PreviewStatus& status, bool rates, int y0,
+                 RgbImage* out);
 
   int frame_height_ = 480;
   std::unique_ptr<TextPainter> regular_, bold_;

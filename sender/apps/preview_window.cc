@@ -11,9 +11,8 @@ constexpr int kIpv4UdpHeaderBytes = 28;  // the wire rate as the status line cou
 
 }  // namespace
 
-PreviewWindow::PreviewWindow(std::string title, std::string name, const SenderPipeline* pipeline,
-                             const SenderLink* link)
-    : title_(std::move(title)), pipeline_(pipeline), link_(link) {
+PreviewWindow::PreviewWindow(std::string title, std::string name, const SenderLink* link)
+    : title_(std::move(title)), link_(link) {
   status_.name = std::move(name);
 }
 
@@ -30,19 +29,52 @@ PreviewStatus PreviewWindow::LinkStatus(const SenderLink::Snapshot& snap, bool w
   return s;
 }
 
-Status PreviewWindow::Show(const Frame& frame, const SenderFrameReport& report,
-                           const Tracker& tracker) {
+const cv::Mat& PreviewWindow::Picture(const Frame& frame) {
+  return frame.colour.empty() ? frame.grey : frame.colour;
+}
+
+void PreviewWindow::ReadLink() {
+  if (!link_) return;
+  const PreviewStatus l = LinkStatus(link_->snapshot(), was_connected_);
+  was_connected_ = was_connected_ || l.link == PreviewLinkState::kConnected;
+  status_.link = l.link;
+  status_.peer = l.peer;
+}
+
+Status PreviewWindow::Present(const RgbImage& picture) {
+  if (!window_) {
+    MIMIC_ASSIGN_OR_RETURN(window_, ImageWindow::Create(picture.width, picture.height, title_));
+  }
+  MIMIC_RETURN_IF_ERROR(window_->Show(picture));
+  if (window_->ShouldClose()) {
+    MIMIC_LOG_INFO("preview closed; still streaming");
+    window_.reset();
+    closed_ = true;
+  }
+  return Status::Ok();
+}
+
+Status PreviewWindow::ShowCalibration(const Frame& frame, const CalibrationProgress& p) {
   if (closed_) return Status::Ok();
-  const cv::Mat& image = frame.colour.empty() ? frame.grey : frame.colour;
   if (!screen_) {
     MIMIC_ASSIGN_OR_RETURN(screen_, PreviewScreen::Create());
   }
-  if (!window_) {
-    const cv::Size size = screen_->ScreenSize(image.size());
-    MIMIC_ASSIGN_OR_RETURN(window_, ImageWindow::Create(size.width, size.height, title_));
+  ReadLink();
+  static const PerceptualState kNothing;
+  const PerceptualState& state = p.state ? *p.state : kNothing;
+  const RegionWindows windows = p.tracker ? WindowsOf(*p.tracker) : RegionWindows{};
+  return Present(screen_->DrawCalibrating(Picture(frame), state, windows, p.kept_s, p.needed_s,
+                                          p.note, status_));
+}
+
+Status PreviewWindow::Show(const Frame& frame, const SenderFrameReport& report,
+                           const SenderPipeline& pipeline) {
+  if (closed_) return Status::Ok();
+  if (!screen_) {
+    MIMIC_ASSIGN_OR_RETURN(screen_, PreviewScreen::Create());
   }
   // Rates over about a second, from the pipeline's running totals.
-  const SenderStats stats = pipeline_->stats();
+  const SenderStats stats = pipeline.stats();
   if (window_start_ < 0 || frame.capture_time - window_start_ >= 1'000'000 ||
       frame.capture_time < window_start_) {
     if (window_start_ >= 0 && frame.capture_time > window_start_) {
@@ -59,21 +91,9 @@ Status PreviewWindow::Show(const Frame& frame, const SenderFrameReport& report,
     window_frames_ = stats.frames, window_bytes_ = stats.payload_bytes;
     window_packets_ = stats.packets, window_analysis_us_ = stats.analysis_us_total;
   }
-  if (link_) {
-    const PreviewStatus l = LinkStatus(link_->snapshot(), was_connected_);
-    was_connected_ = was_connected_ || l.link == PreviewLinkState::kConnected;
-    status_.link = l.link;
-    status_.peer = l.peer;
-  }
-  const RgbImage picture =
-      screen_->Draw(image, report.state, WindowsOf(tracker), report.step.frame.motor, status_);
-  MIMIC_RETURN_IF_ERROR(window_->Show(picture));
-  if (window_->ShouldClose()) {
-    MIMIC_LOG_INFO("preview closed; still streaming");
-    window_.reset();
-    closed_ = true;
-  }
-  return Status::Ok();
+  ReadLink();
+  return Present(screen_->Draw(Picture(frame), report.state, WindowsOf(pipeline.tracker()),
+                               report.step.frame.motor, status_));
 }
 
 }  // namespace mimic

@@ -48,7 +48,7 @@ constexpr double kMinFaceS = 2.0;
 // `observer` (may be null: the flow teacher) reads every kept frame's
 // landmarks for the landmark teacher.
 Status RecordUserDriven(Source& source, double seconds, double fps, LandmarkDetector* observer,
-                        Calibrator* calibrator) {
+                        Calibrator* calibrator, const CalibrationFrameHandler& on_frame) {
   const auto frames_for = [fps](double s) {
     return std::max<int64_t>(1, static_cast<int64_t>(std::lround(s * fps)));
   };
@@ -63,10 +63,13 @@ Status RecordUserDriven(Source& source, double seconds, double fps, LandmarkDete
   ProgressBar bar(observer ? "calibrate (landmark-taught): frames with a face"
                            : "calibrate (user-driven): frames with a face",
                   needed);
-  bar.SetNote("waiting for a face…");
+  std::string note = "waiting for a face…";
+  bar.SetNote(note);
   int64_t n = 0, dropped_in_row = 0;
   for (; kept() < needed && n < limit && !source.AtEnd(); ++n) {
     MIMIC_ASSIGN_OR_RETURN(Frame frame, source.Next());
+    const cv::Mat colour = frame.colour;  // the handler's; calibration keeps none of it
+    frame.colour.release();
     MIMIC_RETURN_IF_ERROR(calibrator->AddFrame(frame, -1, true));
     if (calibrator->last_use() == FrameUse::kKept) {
       // The observer reads every kept frame, around the tracked face (a
@@ -79,12 +82,19 @@ Status RecordUserDriven(Source& source, double seconds, double fps, LandmarkDete
         calibrator->SetLandmarks(DetectInCrop(*observer, crop));
       }
       dropped_in_row = 0;
-      bar.SetNote("");
+      note.clear();
+      bar.SetNote(note);
     } else if (++dropped_in_row == note_after) {
-      bar.SetNote(calibrator->last_use() == FrameUse::kNoFace ? "waiting for a face…"
-                                                              : "face not clearly in view…");
+      note = calibrator->last_use() == FrameUse::kNoFace ? "waiting for a face…"
+                                                         : "face not clearly in view…";
+      bar.SetNote(note);
     }
     bar.Update(kept());
+    if (on_frame) {
+      frame.colour = colour;
+      MIMIC_RETURN_IF_ERROR(on_frame(frame, {kept() / fps, needed / fps, note,
+                                             &calibrator->last_state(), &calibrator->tracker()}));
+    }
   }
   bar.Done();
   const double input_s = n / fps, face_s = kept() / fps;
@@ -207,6 +217,9 @@ StatusOr<SenderSetup> PrepareSender(const SetupOptions& o, const std::atomic<boo
   }
   SenderSetup setup;
   MIMIC_ASSIGN_OR_RETURN(setup.source, OpenSource(o.input));
+  // Only the label-free recorder hands colour on without keeping it; the
+  // live and model-driven ones keep their frames whole.
+  setup.source->KeepColour(o.keep_colour && !o.calibration.live && o.segments.empty());
   MIMIC_LOG_INFO("input: %s (%dx%d, %.3g fps)", setup.source->info().description.c_str(),
                  setup.source->info().width, setup.source->info().height, setup.source->info().fps);
 
@@ -335,8 +348,9 @@ StatusOr<SenderSetup> PrepareSender(const SetupOptions& o, const std::atomic<boo
     MIMIC_RETURN_IF_ERROR(
         AsInputFailure(RecordModelDriven(*setup.source, resolved, span, fps, calibrator.get())));
   } else {
-    MIMIC_RETURN_IF_ERROR(AsInputFailure(RecordUserDriven(
-        *setup.source, o.calibration.calibrate_seconds, fps, observer.get(), calibrator.get())));
+    MIMIC_RETURN_IF_ERROR(
+        AsInputFailure(RecordUserDriven(*setup.source, o.calibration.calibrate_seconds, fps,
+                                        observer.get(), calibrator.get(), o.on_calibration_frame)));
     if (observer && !o.online_views) {
       // The shape predictor is ~100 MB in small blocks; streaming without
       // online views does not need it (--teacher-blend loads its own), so

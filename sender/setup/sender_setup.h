@@ -31,6 +31,7 @@
 #pragma once
 
 #include <atomic>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -53,6 +54,17 @@ class OnlineLearner;
 class OnlineViewsStage;
 class SenderPipeline;
 
+// One frame of a label-free calibration as it is recorded: the face
+// seconds kept so far of those asked for, what it waits for ("" while it
+// keeps frames) and what the tracker saw (mimic-send's preview shows it).
+struct CalibrationProgress {
+  double kept_s = 0, needed_s = 0;
+  std::string note;
+  const PerceptualState* state = nullptr;
+  const Tracker* tracker = nullptr;
+};
+using CalibrationFrameHandler = std::function<Status(const Frame&, const CalibrationProgress&)>;
+
 struct SetupOptions {
   std::string input;  // source spec (OpenSource)
   CalibrationFlags calibration;  // profile, or how to calibrate (calibration_flags.h)
@@ -74,6 +86,11 @@ struct SetupOptions {
   std::vector<std::string> expressions;  // NAME=control:value,... for --target
   std::string screenshot;
   double screenshot_at_s = 0;
+  // Every frame of a label-free calibration (may be empty); an error stops
+  // it. With `keep_colour`, its frames carry their colour
+  // (Source::KeepColour) for the handler; calibration keeps none of it.
+  CalibrationFrameHandler on_calibration_frame;
+  bool keep_colour = false;
 };
 
 void AddSetupFlags(Flags& flags, SetupOptions* options);

@@ -148,6 +148,26 @@ TEST(PreviewScreenTest, TheLinksStateComesFromItsSnapshot) {
   EXPECT_EQ(PreviewWindow::LinkStatus(snap, false).link, PreviewLinkState::kKeyMismatch);
 }
 
+TEST(PreviewScreenTest, CalibrationShowsItsProgressAndWhatItWaitsFor) {
+  auto screen = Screen();
+  ASSERT_TRUE(screen);
+  const cv::Mat grey(288, 360, CV_8UC1, cv::Scalar(0));
+  const Rgb bar{86, 168, 255}, amber{242, 182, 60};
+  auto filled = [&](double kept_s, const std::string& note) {
+    const RgbImage img = screen->DrawCalibrating(grey, Found(), Windows(), kept_s, 12, note, {});
+    EXPECT_EQ(img.width, 600 + PreviewScreen::kPanelWidth);
+    return std::pair{CountNear(img, 0, 360, 600, 480, bar, 10),
+                     CountNear(img, 0, 360, 600, 480, amber, 10)};
+  };
+  const auto none = filled(0, ""), half = filled(6, ""), full = filled(12, "");
+  EXPECT_LT(none.first, half.first);  // the bar grows with the seconds kept
+  EXPECT_LT(half.first, full.first);
+  EXPECT_GT(full.first, 2 * (half.first - none.first));
+  EXPECT_EQ(half.second, 0);
+  // Waiting for a face: the dot turns amber.
+  EXPECT_GT(filled(3, "waiting for a face\xe2\x80\xa6").second, 50);
+}
+
 TEST(PreviewScreenTest, ABadHeightIsRefused) {
   EXPECT_EQ(PreviewScreen::Create(10).status().code(), StatusCode::kInvalidArgument);
 }
