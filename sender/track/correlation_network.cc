@@ -302,9 +302,24 @@ void CorrelationNetwork::Finish(const ImagePyramid& pyramid, int unit, int x, in
     if (l > -1.0f && rr > -1.0f) ox = ParabolaPeak(l, c, rr);
     if (t > -1.0f && b > -1.0f) oy = ParabolaPeak(t, c, b);
   }
+  // Sub-unit roll, the same way (search_pose networks only: the parts take
+  // their pose from the face): the lattice's 4 degrees are coarser than a
+  // talking head's rolls, which streamed as steps. Scale stays on its
+  // units: a turning head reads narrower, and a sub-unit scale carried
+  // that into the part windows (franck's yaw read-out 0.87 -> 0.69).
+  float oroll = 0.0f;
+  if (r->best_view >= 0 && config_.search_pose && ri > 0 && ri + 1 < config_.num_rolls) {
+    auto roll_score = [&](int r_index) {
+      const UnitTemplate& u = units_[r->best_view]->fine[UnitIndex(si, r_index)];
+      ++r->evaluations;
+      return kBatched ? ScoreFast(u, level, x, y) : Score(u, level, x, y);
+    };
+    const float lo = roll_score(ri - 1), hi = roll_score(ri + 1);
+    if (lo > -1.0f && hi > -1.0f) oroll = ParabolaPeak(lo, r->best_score, hi);
+  }
   const float f = static_cast<float>(1 << fine_level_);
   r->transform.scale = scales_[si];
-  r->transform.roll = rolls_[ri];
+  r->transform.roll = rolls_[ri] + oroll * config_.roll_step;
   const cv::Point2f d =
       r->best_view >= 0 ? ToImage(r->transform, anchors_[r->best_view]) : cv::Point2f(0, 0);
   r->transform.tx = (x + ox) * f - d.x;

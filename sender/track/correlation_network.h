@@ -19,7 +19,9 @@
 //   4. all views scored at the selected transformation (X); if another
 //      view wins it becomes the selected unit and steps 2-3 repeat once;
 //   5. sub-pixel position from a parabola through the scores around the
-//      peak (position only; X stays the lattice unit's scores).
+//      peak, and (search_pose) sub-unit roll from one through the
+//      neighbouring roll units' scores at the peak (scale and X stay the
+//      lattice unit's).
 // Cost: steps 1 and 4 score every view at each position; views whose units
 // share weights (ncc.h: SameWeights) are scored together (ScoreShared), so
 // the patch statistics are summed once for all of them; the climbs reuse

@@ -163,5 +163,32 @@ TEST(NetworkSearchTest, AgreesWithBruteForceReference) {
   }
 }
 
+// A head rolled between the lattice's units (4 degrees apart) comes out
+// between them, not on the nearest unit: a talking head's rolls are a few
+// degrees, and on the lattice they streamed as steps.
+TEST(NetworkSearchTest, RollBetweenLatticeUnits) {
+  auto actor = testing::MakeActor([](int64_t) { return testing::Neutral(); }, 1);
+  ASSERT_NE(actor, nullptr);
+  NetworkConfig config;
+  config.window = cv::Size(111, 111);
+  CorrelationNetwork net(config);
+  ImagePyramid pyramid;
+  const ActorState base = testing::Neutral();
+  pyramid.Build(actor->Render(base).grey, net.levels_needed());
+  const RegionTransform at{base.pose.tx, base.pose.ty, 1.0f, 0.0f};
+  net.AddView(pyramid, at);
+  constexpr float kDegree = 0.0174533f;
+  for (const float roll_deg : {-6.0f, -2.0f, 1.0f, 2.0f, 3.0f, 5.0f}) {
+    ActorState turned = base;
+    turned.pose.roll = roll_deg * kDegree;
+    pyramid.Build(actor->Render(turned).grey, net.levels_needed());
+    const NetworkResult r = net.Search(pyramid, at, 12.0f);
+    ASSERT_TRUE(r.valid);
+    EXPECT_NEAR(r.transform.roll, turned.pose.roll, 1.0f * kDegree) << roll_deg << " degrees";
+    const NetworkResult u = net.SearchUnbatched(pyramid, at, 12.0f);
+    EXPECT_NEAR(u.transform.roll, r.transform.roll, 1e-4f);
+  }
+}
+
 }  // namespace
 }  // namespace mimic
