@@ -60,6 +60,7 @@ struct OnlineLearner::Impl {
   bool busy = false;
   bool stop = false;
   std::optional<LearnedUpdate> pending;
+  std::optional<TaughtPose> pose;
   OnlineLearnerStats stats;
   std::thread worker;
 
@@ -151,6 +152,10 @@ struct OnlineLearner::Impl {
     if (!fit.trusted) {
       Count([](OnlineLearnerStats& s) { ++s.untrusted; });
       return std::nullopt;
+    }
+    {
+      std::lock_guard<std::mutex> lock(mu);
+      pose = TaughtPose{job.frame_index, fit.y[kHeadYaw], fit.y[kHeadPitch]};
     }
     LabelledSample sample;
     sample.crop = std::move(job.crop);
@@ -361,6 +366,11 @@ void OnlineLearner::Drain() {
   if (!impl_->worker.joinable()) return;
   std::unique_lock<std::mutex> lock(impl_->mu);
   impl_->idle.wait(lock, [&] { return impl_->queue.empty() && !impl_->busy; });
+}
+
+std::optional<TaughtPose> OnlineLearner::LatestPose() const {
+  std::lock_guard<std::mutex> lock(impl_->mu);
+  return impl_->pose;
 }
 
 OnlineLearnerStats OnlineLearner::stats() const {

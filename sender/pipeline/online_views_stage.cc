@@ -6,6 +6,18 @@
 
 namespace mimic {
 
+void OnlineViewsStage::OnMapped(const Frame& frame, const PerceptualState& state,
+                                MotorVector* y) {
+  (void)state;
+  const std::optional<TaughtPose> pose = learner_->LatestPose();
+  if (!pose || frame.index - pose->frame_index > kMaxPoseAgeFrames ||
+      frame.index < pose->frame_index) {
+    return;
+  }
+  (*y)[kHeadYaw] = pose->yaw;
+  (*y)[kHeadPitch] = pose->pitch;
+}
+
 Status OnlineViewsStage::Finish(const SenderPipeline& pipeline, profile::Profile profile,
                                 const std::string& path) const {
   const OnlineLearnerStats s = learner_->stats();

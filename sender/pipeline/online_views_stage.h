@@ -1,7 +1,9 @@
 // OnlineViewsStage: views learned during the call (sender/learn/
 // online_learner.h) as a pipeline stage — every tracked frame is offered to
-// the learner's worker (OnTracked), and what it learned is swapped in at
-// the frame boundary (AfterFrame). A separate target
+// the learner's worker (OnTracked), what it learned is swapped in at the
+// frame boundary (AfterFrame), and the head's yaw and pitch are the
+// teacher's latest (OnMapped; OnlineLearner::LatestPose) while it is at
+// most kMaxPoseAgeFrames old. A separate target
 // (mimic_online_views_stage) so the pipeline itself links no landmark
 // observer.
 //
@@ -30,7 +32,11 @@ class OnlineViewsStage final : public FrameStage {
     learner_->Offer(frame, state, tracker);
     return Status::Ok();
   }
+  void OnMapped(const Frame& frame, const PerceptualState& state, MotorVector* y) override;
   void AfterFrame(Tracker& tracker, Mapper& mapper) override { learner_->Apply(&tracker, &mapper); }
+
+  // Half a second at 24 fps: older, the face region's read-out stands.
+  static constexpr int64_t kMaxPoseAgeFrames = 12;
 
   const OnlineLearner& learner() const { return *learner_; }
 

@@ -4,8 +4,11 @@
 // consistent with each other and survive a profile round trip.
 #include "sender/learn/online_learner.h"
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <optional>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -128,6 +131,8 @@ TEST_F(RealClipTest, LearnsViewsTheCalibrationLackedAndStaysConsistent) {
     before[r] = tracker.network(static_cast<FaceRegion>(r)).num_views();
   }
   int applied = 0, mapped = 0;
+  int64_t last_pose_frame = -1;
+  std::vector<float> taught_yaw;  // the teacher's head yaw, one per trusted sample
   for (int i = 0; i < 500 && !(*source)->AtEnd(); ++i) {
     auto frame = (*source)->Next();
     ASSERT_TRUE(frame.ok());
@@ -140,12 +145,26 @@ TEST_F(RealClipTest, LearnsViewsTheCalibrationLackedAndStaysConsistent) {
     }
     (*learner)->Offer(*frame, *state, tracker);
     applied += (*learner)->Apply(&tracker, &mapper);
+    if (const std::optional<TaughtPose> pose = (*learner)->LatestPose();
+        pose && pose->frame_index != last_pose_frame) {
+      ASSERT_LE(pose->frame_index, frame->index);
+      ASSERT_TRUE(std::isfinite(pose->yaw) && std::isfinite(pose->pitch));
+      last_pose_frame = pose->frame_index;
+      taught_yaw.push_back(pose->yaw);
+    }
     for (const RegionInterpolator& ri : mapper.regions()) {
       ASSERT_EQ(ri.rbf.input_dim(), tracker.network(ri.region).num_views())
           << FaceRegionName(ri.region) << " after frame " << i;
     }
   }
   EXPECT_GT(mapped, 400);
+  // Every trusted sample hands on its head pose; franck turns his head by
+  // a few degrees (the observer's nose offset: 0.06 IOD standard deviation).
+  EXPECT_GT(static_cast<int>(taught_yaw.size()), 60);
+  float mean = 0.0f, var = 0.0f;
+  for (float v : taught_yaw) mean += v / static_cast<float>(taught_yaw.size());
+  for (float v : taught_yaw) var += (v - mean) * (v - mean) / static_cast<float>(taught_yaw.size());
+  EXPECT_GT(std::sqrt(var), 0.01f) << "the taught yaw should follow the head";
   const OnlineLearnerStats stats = (*learner)->stats();
   EXPECT_GT(stats.labelled, 60);
   EXPECT_LE(stats.store_size, lo.store_capacity);
