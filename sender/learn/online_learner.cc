@@ -60,7 +60,7 @@ struct OnlineLearner::Impl {
   bool busy = false;
   bool stop = false;
   std::optional<LearnedUpdate> pending;
-  std::optional<TaughtPose> pose;
+  std::optional<TaughtFit> latest;
   OnlineLearnerStats stats;
   std::thread worker;
 
@@ -155,7 +155,7 @@ struct OnlineLearner::Impl {
     }
     {
       std::lock_guard<std::mutex> lock(mu);
-      pose = TaughtPose{job.frame_index, fit.y[kHeadYaw], fit.y[kHeadPitch]};
+      latest = TaughtFit{job.frame_index, fit.y};
     }
     LabelledSample sample;
     sample.crop = std::move(job.crop);
@@ -368,9 +368,9 @@ void OnlineLearner::Drain() {
   impl_->idle.wait(lock, [&] { return impl_->queue.empty() && !impl_->busy; });
 }
 
-std::optional<TaughtPose> OnlineLearner::LatestPose() const {
+std::optional<TaughtFit> OnlineLearner::LatestFit() const {
   std::lock_guard<std::mutex> lock(impl_->mu);
-  return impl_->pose;
+  return impl_->latest;
 }
 
 OnlineLearnerStats OnlineLearner::stats() const {

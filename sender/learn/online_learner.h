@@ -25,11 +25,9 @@
 //   4. every refit_every trusted samples, every part region's read-out is
 //      refitted over the store (the call's labels keep teaching). The face
 //      region's (head yaw and pitch) stays as calibrated.
-// Each trusted fit's head yaw and pitch is also kept as the latest taught
-// pose (LatestPose): the face region's read-out of yaw barely moves (its
-// calibration labels span a few hundredths of a radian; on cap12 it
-// streamed 0.004 rad standard deviation against the teacher's 0.08), so
-// the pipeline streams the teacher's, sampled every 2nd-4th frame.
+// Each trusted fit is also kept as the latest taught fit (LatestFit): the
+// pipeline streams a few slow controls from it that the views do not
+// separate (online_views_stage.h).
 // Each change is published as a LearnedUpdate: the regions' new networks
 // and the whole new Mapper, consistent with each other. The frame loop
 // applies it at a frame boundary (Apply: pointer swaps, no copying of
@@ -94,12 +92,11 @@ struct OnlineLearnerStats {
   int store_size = 0;
 };
 
-// The teacher's head pose on the latest trusted sample, radians relative to
-// the person's usual pose (as the motor vector's head_yaw and head_pitch).
-struct TaughtPose {
+// The teacher's fit of the latest trusted sample (the motor vector, head
+// yaw and pitch relative to the person's usual pose) and its frame.
+struct TaughtFit {
   int64_t frame_index = -1;
-  float yaw = 0.0f;
-  float pitch = 0.0f;
+  MotorVector y;
 };
 
 // A change learned by the worker: the networks of the regions it changed
@@ -134,8 +131,8 @@ class OnlineLearner {
   void Drain();
 
   OnlineLearnerStats stats() const;
-  // The latest trusted fit's pose; nullopt before the first.
-  std::optional<TaughtPose> LatestPose() const;
+  // The latest trusted fit; nullopt before the first.
+  std::optional<TaughtFit> LatestFit() const;
 
  private:
   struct Impl;

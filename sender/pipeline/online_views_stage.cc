@@ -9,13 +9,12 @@ namespace mimic {
 void OnlineViewsStage::OnMapped(const Frame& frame, const PerceptualState& state,
                                 MotorVector* y) {
   (void)state;
-  const std::optional<TaughtPose> pose = learner_->LatestPose();
-  if (!pose || frame.index - pose->frame_index > kMaxPoseAgeFrames ||
-      frame.index < pose->frame_index) {
+  const std::optional<TaughtFit> fit = learner_->LatestFit();
+  if (!fit || frame.index - fit->frame_index > kMaxFitAgeFrames ||
+      frame.index < fit->frame_index) {
     return;
   }
-  (*y)[kHeadYaw] = pose->yaw;
-  (*y)[kHeadPitch] = pose->pitch;
+  for (const int c : kTaughtControls) (*y)[c] = fit->y[c];
 }
 
 Status OnlineViewsStage::Finish(const SenderPipeline& pipeline, profile::Profile profile,

@@ -1,15 +1,21 @@
 // OnlineViewsStage: views learned during the call (sender/learn/
 // online_learner.h) as a pipeline stage — every tracked frame is offered to
 // the learner's worker (OnTracked), what it learned is swapped in at the
-// frame boundary (AfterFrame), and the head's yaw and pitch are the
-// teacher's latest (OnMapped; OnlineLearner::LatestPose) while it is at
-// most kMaxPoseAgeFrames old. A separate target
-// (mimic_online_views_stage) so the pipeline itself links no landmark
-// observer.
+// frame boundary (AfterFrame), and the controls in kTaughtControls are the
+// teacher's latest fit (OnMapped; OnlineLearner::LatestFit) while it is at
+// most kMaxFitAgeFrames old. Those are slow controls the views do not
+// separate, measured on the real clips against the observer (sender side,
+// docs/perception.md): head yaw and pitch (the full face's read-out barely
+// moves: cap12 streamed yaw at 0.004 rad standard deviation, the teacher's
+// fits 0.08) and the smile (cap13's mouth views read it at -0.2).
+// Fast ones stay on the views: fits come every 2nd-4th frame, a frame or
+// two late, and held that way the lids lost the blinks (franck 0.81 ->
+// 0.49) and the jaw its syllables.
 //
 // Thread-safety: as FrameStage; the learner's worker is its own.
 #pragma once
 
+#include <array>
 #include <memory>
 #include <string>
 #include <utility>
@@ -35,8 +41,10 @@ class OnlineViewsStage final : public FrameStage {
   void OnMapped(const Frame& frame, const PerceptualState& state, MotorVector* y) override;
   void AfterFrame(Tracker& tracker, Mapper& mapper) override { learner_->Apply(&tracker, &mapper); }
 
-  // Half a second at 24 fps: older, the face region's read-out stands.
-  static constexpr int64_t kMaxPoseAgeFrames = 12;
+  // Half a second at 24 fps: older, the views' read-out stands.
+  static constexpr int64_t kMaxFitAgeFrames = 12;
+  static constexpr std::array<int, 4> kTaughtControls = {kHeadYaw, kHeadPitch, kZygomaticMajorL,
+                                                         kZygomaticMajorR};
 
   const OnlineLearner& learner() const { return *learner_; }
 

@@ -131,7 +131,7 @@ TEST_F(RealClipTest, LearnsViewsTheCalibrationLackedAndStaysConsistent) {
     before[r] = tracker.network(static_cast<FaceRegion>(r)).num_views();
   }
   int applied = 0, mapped = 0;
-  int64_t last_pose_frame = -1;
+  int64_t last_fit_frame = -1;
   std::vector<float> taught_yaw;  // the teacher's head yaw, one per trusted sample
   for (int i = 0; i < 500 && !(*source)->AtEnd(); ++i) {
     auto frame = (*source)->Next();
@@ -145,12 +145,12 @@ TEST_F(RealClipTest, LearnsViewsTheCalibrationLackedAndStaysConsistent) {
     }
     (*learner)->Offer(*frame, *state, tracker);
     applied += (*learner)->Apply(&tracker, &mapper);
-    if (const std::optional<TaughtPose> pose = (*learner)->LatestPose();
-        pose && pose->frame_index != last_pose_frame) {
-      ASSERT_LE(pose->frame_index, frame->index);
-      ASSERT_TRUE(std::isfinite(pose->yaw) && std::isfinite(pose->pitch));
-      last_pose_frame = pose->frame_index;
-      taught_yaw.push_back(pose->yaw);
+    if (const std::optional<TaughtFit> fit = (*learner)->LatestFit();
+        fit && fit->frame_index != last_fit_frame) {
+      ASSERT_LE(fit->frame_index, frame->index);
+      ASSERT_TRUE(fit->y.allFinite());
+      last_fit_frame = fit->frame_index;
+      taught_yaw.push_back(fit->y[kHeadYaw]);
     }
     for (const RegionInterpolator& ri : mapper.regions()) {
       ASSERT_EQ(ri.rbf.input_dim(), tracker.network(ri.region).num_views())
@@ -158,7 +158,7 @@ TEST_F(RealClipTest, LearnsViewsTheCalibrationLackedAndStaysConsistent) {
     }
   }
   EXPECT_GT(mapped, 400);
-  // Every trusted sample hands on its head pose; franck turns his head by
+  // Every trusted sample hands on its fit; franck turns his head by
   // a few degrees (the observer's nose offset: 0.06 IOD standard deviation).
   EXPECT_GT(static_cast<int>(taught_yaw.size()), 60);
   float mean = 0.0f, var = 0.0f;
