@@ -298,7 +298,9 @@ TEST(CompactFramingTest, EveryFieldSurvivesAndTheSizeIsWhatThePartsSay) {
                                 &out, &ctx));
     EXPECT_TRUE(out.compact);
     EXPECT_EQ(out.sealed, keyed);
-    if (keyed) EXPECT_EQ(out.seal_sequence, 9u);
+    if (keyed) {
+      EXPECT_EQ(out.seal_sequence, 9u);
+    }
     const wire::FramePacket& g = out.message.frames();
     EXPECT_EQ(g.session_id(), 0x1234u);
     EXPECT_EQ(g.first_frame(), 100u);
@@ -348,7 +350,9 @@ TEST(CompactFramingTest, EveryTruncationAndAnyTrailingByteIsRefused) {
       const auto why = DecodeDatagram(bytes.substr(0, n), keyed ? &key : nullptr,
                                       Direction::kSenderToReceiver, &out, &ctx);
       const bool whole_frames_left = !keyed && (bytes.size() - n) % 7 == 0 && bytes.size() - n < 14;
-      if (!whole_frames_left) EXPECT_TRUE(why.has_value()) << "cut at " << n << " keyed " << keyed;
+      if (!whole_frames_left) {
+        EXPECT_TRUE(why.has_value()) << "cut at " << n << " keyed " << keyed;
+      }
     }
     DecodedDatagram out;
     EXPECT_TRUE(DecodeDatagram(bytes + "x", keyed ? &key : nullptr, Direction::kSenderToReceiver,

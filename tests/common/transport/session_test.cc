@@ -801,7 +801,9 @@ TEST(VoiceSessionTest, AReceiverWithoutAudioGrantsNoneAndNoAudioBytesAreSent) {
     ASSERT_FALSE(DecodeSent(bytes, p.sender, p.now, &d).has_value());
     EXPECT_FALSE(d.message.has_frames() && d.message.frames().has_audio());
     // The compact kind byte's audio bit (docs/wire-format.md).
-    if (IsCompactFramePacket(bytes)) EXPECT_FALSE(static_cast<uint8_t>(bytes[0]) & 0x10);
+    if (IsCompactFramePacket(bytes)) {
+      EXPECT_FALSE(static_cast<uint8_t>(bytes[0]) & 0x10);
+    }
   }
 }
 
