@@ -29,11 +29,8 @@ if(MIMIC_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
-if(MIMIC_FUZZ)
-  # Every library is instrumented for coverage, so libFuzzer is guided by
-  # the decoders' branches, not only by the fuzz target's own file.
-  add_compile_options(-fsanitize=fuzzer-no-link)
-endif()
+# MIMIC_FUZZ: tests/fuzz/CMakeLists.txt instruments the libraries the fuzz
+# targets link for libFuzzer's coverage.
 if(MIMIC_TSAN)
   add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
   add_link_options(-fsanitize=thread)

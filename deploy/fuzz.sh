@@ -1,20 +1,21 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets with clang (ASan+UBSan, coverage on every
-# library) in build-fuzz/ and runs each for a given time.
+# library) in build-asan/, the build deploy/test.sh --sanitize shares
+# (deploy/configure-sanitizer.sh), and runs each for a given time.
 #   deploy/fuzz.sh [SECONDS]        default 60 s per target
 #   deploy/fuzz.sh SECONDS TARGET.. only the named targets
 # Each target starts from a scratch copy of tests/fuzz/corpus/<target>/ (the
 # checked-in seeds are never rewritten). A crash, leak, timeout or sanitizer
 # report fails the run; the input that caused it is saved under
-# tests/fuzz/regressions/<target>/, which the <target>_replay CTest test of
-# the normal build replays, so it becomes a regression test.
+# tests/fuzz/regressions/<target>/, which the <target>_replay CTest test (of
+# the normal and the sanitizer builds) replays, so it becomes a regression test.
 # Prints the number of executed inputs per target. Exits non-zero on failure.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 seconds=60
 case "${1:-}" in
-  -h|--help) sed -n '2,11p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+  -h|--help) sed -n '2,12p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
   "") ;;
   *) [[ "$1" =~ ^[0-9]+$ ]] || { echo "fuzz.sh: error: SECONDS must be a whole number, got '$1'" >&2; exit 2; }
      seconds=$1; shift ;;
@@ -22,12 +23,11 @@ esac
 targets=("$@")
 [ ${#targets[@]} -gt 0 ] || targets=(codec_decoder_fuzzer profile_loader_fuzzer datagram_fuzzer handshake_fuzzer)
 
-command -v clang++ >/dev/null || { echo "fuzz.sh: error: clang++ not found (apt-get install clang)" >&2; exit 1; }
-launcher=()
-command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
-CC=clang CXX=clang++ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DMIMIC_FUZZ=ON -DMIMIC_SANITIZE=ON -DMIMIC_BUILD_BENCH=OFF "${launcher[@]}" >/dev/null
-cmake --build build-fuzz -j"$(nproc)" --target "${targets[@]}"
+load() { cut -d' ' -f1 /proc/loadavg; }
+t_build=$SECONDS load_build=$(load)
+deploy/configure-sanitizer.sh asan
+cmake --build build-asan -j"$(nproc)" --target "${targets[@]}"
+echo "== fuzz.sh: build $((SECONDS - t_build)) s (load $load_build -> $(load))"
 
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
@@ -36,7 +36,7 @@ trap 'rm -rf "$work"' EXIT
 failed=0
 summary=()
 for t in "${targets[@]}"; do
-  bin=build-fuzz/fuzz/$t
+  bin=build-asan/fuzz/$t
   [ -x "$bin" ] || { echo "fuzz.sh: error: $bin was not built" >&2; exit 1; }
   corpus=$work/$t
   mkdir -p "$corpus" "$work/artifacts-$t"

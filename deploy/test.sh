@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Builds Mimic and runs every test: README command two.
 #   deploy/test.sh              Release build in build/, all tests
-#   deploy/test.sh --sanitize   ASan+UBSan build in build-asan/, the library tests
-#                               of the input-parsing code (not gl, apps, pictures)
+#   deploy/test.sh --sanitize   clang ASan+UBSan build in build-asan/ (shared with
+#                               deploy/fuzz.sh), the library tests of the
+#                               input-parsing code (not gl, apps, pictures)
 #   deploy/test.sh --tsan       gcc ThreadSanitizer build in build-tsan/, the net tests
 #   deploy/test.sh -L LABEL     only tests with that CTest label (unit, gl, net, apps)
 # Installs missing Debian packages first (deploy/install-deps.sh). GL tests
@@ -20,11 +21,10 @@ tsan=0
 asan=0
 while [ $# -gt 0 ]; do
   case "$1" in
-    --sanitize) build_dir=build-asan; asan=1
-                cmake_args=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DMIMIC_SANITIZE=ON -DMIMIC_BUILD_BENCH=OFF) ;;
+    --sanitize) build_dir=build-asan; asan=1 ;;
     --tsan) build_dir=build-tsan; tsan=1 ;;
     -L) shift; ctest_args+=(-L "$1") ;;
-    -h|--help) sed -n '2,10p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,11p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "test.sh: error: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
   shift
@@ -36,7 +36,9 @@ if command -v ccache >/dev/null; then
 fi
 load() { cut -d' ' -f1 /proc/loadavg; }
 t_build=$SECONDS load_build=$(load)
-if [ $tsan -eq 1 ]; then
+if [ $asan -eq 1 ]; then
+  deploy/configure-sanitizer.sh asan
+elif [ $tsan -eq 1 ]; then
   deploy/configure-sanitizer.sh tsan
 else
   cmake -S . -B "$build_dir" "${cmake_args[@]}" >/dev/null

@@ -7,7 +7,3 @@ add_library(mimic_transport STATIC
   receiver_stats.cc key_source.cc)
 target_link_libraries(mimic_transport PUBLIC mimic_proto mimic_motor mimic_audio mimic_base Boost::boost
   PkgConfig::SODIUM Threads::Threads nlohmann_json::nlohmann_json)
-if(MIMIC_FUZZ)
-  # Coverage feedback for the fuzz targets comes from this library's code.
-  target_compile_options(mimic_transport PRIVATE -fsanitize=fuzzer-no-link)
-endif()
