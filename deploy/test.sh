@@ -82,9 +82,13 @@ print("^(" + "|".join(names) + ")$" if names else "")')
   else
     mapfile -t known < <(cmake --build "$build_dir" --target help | sed -n 's/^\.\.\. \([^ ]*\).*/\1/p')
   fi
+  # A lookup table, not `printf | grep -q` per test: under pipefail, grep -q
+  # quitting at its match could fail printf with SIGPIPE, dropping the test.
+  declare -A is_target=()
+  for k in "${known[@]}"; do is_target[$k]=1; done
   targets=()
   for t in "${tests[@]}"; do
-    printf '%s\n' "${known[@]}" | grep -qx -- "$t" && targets+=("$t")
+    [ -n "${is_target[$t]:-}" ] && targets+=("$t")
   done
   [ ${#targets[@]} -gt 0 ] || { echo "test.sh: error: no tests found for ${ctest_args[*]}" >&2; exit 1; }
   cmake --build "$build_dir" -j"$(nproc)" --target "${targets[@]}"

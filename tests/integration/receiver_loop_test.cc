@@ -14,7 +14,15 @@ using namespace std::chrono_literals;
 // Under a sanitizer the loop runs several times slower than the stream, so
 // its pace is asserted in the plain build only; the sanitized passes check
 // that the same loop runs clean and still plays the stream.
+// (GCC defines __SANITIZE_*__; clang 14 only answers __has_feature.)
 #if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#define MIMIC_SANITIZED 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+#define MIMIC_SANITIZED 1
+#endif
+#endif
+#ifdef MIMIC_SANITIZED
 constexpr bool kTimed = false;
 #else
 constexpr bool kTimed = true;
