@@ -7,9 +7,23 @@
 // logs it and the call goes on without audio). ALSA's own complaints on a
 // machine without a sound card are silenced: the one line is ours.
 //
-// Thread-safety: one thread per device; Open/close from any one thread.
+// Opening never hangs the caller: PortAudio probes every host API it was
+// built with (Debian's: ALSA, OSS and JACK), and JACK's client library
+// waits, silently and for as long as it takes, on a shared-memory registry
+// (/dev/shm/jack_db-UID) that a killed process left half made or locked.
+// PortAudio has no way to leave a host API out at run time, so Open runs
+// Pa_Initialize and Pa_OpenStream on a worker thread and waits at most
+// kOpenDeadlineMs; past it the open is kUnavailable ("the sound device did
+// not open within 3 s ...") and the worker is abandoned, detached: it keeps
+// the process neither alive nor from exiting, closes whatever it opens
+// late, and until it comes back every further Open fails at once with the
+// same message. (While the first open waits, stderr goes to /dev/null.)
+//
+// Thread-safety: one thread per device; Open from any thread (opens are
+// serialised).
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <string>
 
@@ -23,6 +37,7 @@ bool IsAudioDeviceSpec(const std::string& spec);
 
 class AudioDevice {
  public:
+  static constexpr int kOpenDeadlineMs = 3000;
   enum class Direction { kInput, kOutput };
   static StatusOr<std::unique_ptr<AudioDevice>> Open(const std::string& spec, Direction dir,
                                                      int sample_rate, int frame_samples);

@@ -32,7 +32,7 @@ call() {  # call NAME LISTEN PEER [flags...]: runs in the background, writes NAM
   (
     rc=0
     "$bin/mimic-call" --headless --name "$who" --listen "127.0.0.1:$listen" \
-      --peer "127.0.0.1:$peer" --video "$video" --profile "$tmp/p.mimicprof" --size 160x120 \
+      --peer "127.0.0.1:$peer" --video "$video" --profile "$tmp/p.mimicprof" --size 160x120 --no-audio \
       "$@" >"$tmp/$who.log" 2>&1 || rc=$?
     echo "$rc $(now)" >"$tmp/$who.rc"
   ) &

@@ -87,7 +87,7 @@ ARGS
 # still a usage error of the call, after the child's own line.
 rc=0
 timeout 60 "$bin/mimic-call" --no-preview --listen "127.0.0.1:$pr" --peer "127.0.0.1:$pr" \
-  --video "$franck" --calibrate --hold 0 </dev/null >"$tmp/refused.out" 2>"$tmp/refused.err" ||
+  --video "$franck" --calibrate --hold 0 --no-audio </dev/null >"$tmp/refused.out" 2>"$tmp/refused.err" ||
   rc=$?
 [ "$rc" = 2 ] && grep -q "^mimic-send: error: .*hold > 0" "$tmp/refused.err" &&
   [ "$(tail -1 "$tmp/refused.err")" = "mimic-call: error: the sender refused its options (see above)" ] ||
@@ -100,7 +100,7 @@ pa=$(free_port)
 pb=$(free_port)
 while [ "$pb" = "$pa" ]; do pb=$(free_port); done
 "$bin/mimic-call" --headless --name bob --listen "127.0.0.1:$pb" --peer "127.0.0.1:$pa" \
-  --video "$cap12" --calibrate-seconds 4 --size 320x240 --stats-dir "$tmp/bob" \
+  --video "$cap12" --calibrate-seconds 4 --size 320x240 --stats-dir "$tmp/bob" --no-audio \
   >"$tmp/bob.log" 2>&1 &
 bob=$!
 pids+=("$bob")
@@ -109,7 +109,7 @@ pids+=("$bob")
 "$bin/mimic-call" --calibrate --target neutral --target smile --target blink --countdown 2 \
   --hold 1.5 --save-profile "$tmp/alice.profile" --no-preview --name alice \
   --listen "127.0.0.1:$pa" --peer "127.0.0.1:$pb" --video "$franck" --size 320x240 \
-  --stats-dir "$tmp/alice" >"$tmp/alice.log" 2>&1 &
+  --stats-dir "$tmp/alice" --no-audio >"$tmp/alice.log" 2>&1 &
 alice=$!
 pids+=("$alice")
 # The session (10.5 s), with plenty of room for a loaded box, then 6 s of
@@ -186,7 +186,7 @@ peer=$!
 pids+=("$peer")
 "$bin/mimic-call" --calibrate --countdown 2 --hold 2 --save-profile "$tmp/abort.profile" \
   --no-preview --name alice --listen "127.0.0.1:$pa" --peer "127.0.0.1:$pb" --video "$franck" \
-  --size 320x240 --stats-dir "$tmp/abort" >"$tmp/abort.log" 2>&1 &
+  --size 320x240 --stats-dir "$tmp/abort" --no-audio >"$tmp/abort.log" 2>&1 &
 alice=$!
 pids+=("$alice")
 wid=$(timeout 120 xdotool search --sync --name "Mimic calibration" | head -1) || true

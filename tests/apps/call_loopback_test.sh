@@ -25,9 +25,10 @@ pa=$(free_port)
 pb=$(free_port)
 while [ "$pb" = "$pa" ]; do pb=$(free_port); done
 
+# --no-audio: the face is what is tested here, and CI has no sound card.
 party() {  # party NAME LISTEN PEER VIDEO
   "$bin/mimic-call" --headless --name "$1" --listen "127.0.0.1:$2" --peer "127.0.0.1:$3" \
-    --video "$4" --size 320x240 --stats-dir "$tmp/$1" \
+    --video "$4" --size 320x240 --stats-dir "$tmp/$1" --no-audio \
     >"$tmp/$1.log" 2>&1 &
   pids+=($!)
 }

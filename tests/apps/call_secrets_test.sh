@@ -38,7 +38,7 @@ call() {  # call NAME LISTEN PEER [env...] -- [flags...]
   while [ "$1" != -- ]; do envs+=("$1"); shift; done
   shift
   env "${envs[@]}" "$bin/mimic-call" --headless --name "$who" --listen "127.0.0.1:$listen" \
-    --peer "127.0.0.1:$peer" --video "$video" --profile "$tmp/p.mimicprof" --size 160x120 \
+    --peer "127.0.0.1:$peer" --video "$video" --profile "$tmp/p.mimicprof" --size 160x120 --no-audio \
     "$@" >"$tmp/$who.log" 2>&1 &
   pids+=($!)
 }
