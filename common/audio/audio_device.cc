@@ -4,6 +4,7 @@
 #include <portaudio.h>
 
 #include <fcntl.h>
+#include <signal.h>
 #include <unistd.h>
 
 #include <condition_variable>
@@ -43,6 +44,32 @@ struct OpenState {
 OpenState& State() {
   static OpenState* s = new OpenState();
   return *s;
+}
+
+// A torn JACK registry (a region file whose sibling was never sized) is
+// mapped past its end, and the first touch is a SIGBUS inside libjack.
+// On an open's worker that parks the worker for good, so the opener's
+// deadline reports it like any hang; on any other thread the previous
+// action is put back and the faulting access runs again under it.
+thread_local bool t_open_worker = false;
+struct sigaction g_previous_bus;
+
+void OnBus(int, siginfo_t*, void*) {
+  if (t_open_worker) {
+    for (;;) pause();
+  }
+  sigaction(SIGBUS, &g_previous_bus, nullptr);
+}
+
+void GuardBusOnce() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    struct sigaction a {};
+    a.sa_sigaction = OnBus;
+    a.sa_flags = SA_SIGINFO;
+    sigemptyset(&a.sa_mask);
+    sigaction(SIGBUS, &a, &g_previous_bus);
+  });
 }
 
 struct OpenJob {
@@ -146,8 +173,11 @@ StatusOr<std::unique_ptr<AudioDevice>> AudioDevice::Open(const std::string& spec
   std::unique_ptr<QuietStderr> quiet;
   static bool initialized = false;  // guarded by st.mu
   if (!initialized) quiet = std::make_unique<QuietStderr>();
+  GuardBusOnce();
   std::thread([job, index, input, sample_rate, frame_samples] {
+    t_open_worker = true;
     OpenOnWorker(job.get(), index, input, sample_rate, frame_samples);
+    t_open_worker = false;
     OpenState& st = State();
     std::lock_guard<std::mutex> lock(st.mu);
     if (st.abandoned && job->stream) {  // too late: nobody will play it

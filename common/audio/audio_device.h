@@ -17,7 +17,11 @@
 // not open within 3 s ...") and the worker is abandoned, detached: it keeps
 // the process neither alive nor from exiting, closes whatever it opens
 // late, and until it comes back every further Open fails at once with the
-// same message. (While the first open waits, stderr goes to /dev/null.)
+// same message. A SIGBUS on the worker (JACK mapping a torn registry past
+// its end) parks the worker instead of killing the process, and counts as
+// a hang; the handler stays installed and leaves other threads' faults to
+// the previous action. (While the first open waits, stderr goes to
+// /dev/null.)
 //
 // Thread-safety: one thread per device; Open from any thread (opens are
 // serialised).

@@ -15,6 +15,10 @@
 #   never      a region that never answers (a FIFO: the worker blocks for
 #              good): mimic-recv prints the line, renders on and exits 0
 #              at --duration; the stuck worker holds up neither.
+#   torn       a registry JACK made whole, then its second and third
+#              region files removed (a creator killed before sizing them):
+#              JACK maps the re-created empty file and faults (SIGBUS);
+#              mimic-recv still prints the line and exits 0.
 # Usage: audio_device_stuck_test.sh BIN_DIR
 #        (exit 77 = skipped: no face videos, or no mount namespace)
 set -euo pipefail
@@ -100,4 +104,20 @@ frames=$(grep -Eo "rendered [0-9]+ frames in 3\.[0-9] s" "$tmp/never.log" | tail
 [ "$frames" -ge 60 ] || fail "never: $frames frames in its 3 s, want >= 60 (30 fps)"
 awk -v t="$took" 'BEGIN { exit !(t <= 14) }' || fail "never: took $took s for 3 s + the 3 s deadline"
 echo "$name: registry that never answers: $frames frames, exit 0 after $took s"
+
+# 3. torn: a whole registry first (made by an open that finds no card).
+rm -rf "$registry"
+"$bin/mimic-recv" --config none --listen "127.0.0.1:$(free_port)" --no-render \
+  --vmc-record "$tmp/whole.osc" --duration 0.5 --audio-out device >"$tmp/whole.log" 2>&1 ||
+  fail "torn: making the registry: $(tail -2 "$tmp/whole.log")"
+[ -s "$registry/__db.001" ] || fail "torn: JACK made no registry in $registry"
+rm -f "$registry/__db.002" "$registry/__db.003"
+rc=0
+timeout 30 "$bin/mimic-recv" --config none --listen "127.0.0.1:$(free_port)" --no-render \
+  --vmc-record "$tmp/torn.osc" --duration 2 --audio-out device >"$tmp/torn.log" 2>&1 || rc=$?
+[ -n "${MIMIC_TEST_VERBOSE:-}" ] && cat "$tmp/torn.log"
+[ "$rc" = 0 ] || fail "torn: mimic-recv exited $rc (135: SIGBUS): $(tail -3 "$tmp/torn.log")"
+check_line "$tmp/torn.log" mimic-recv
+grep -Eq "rendered [0-9]+ frames in 2\.[0-9] s" "$tmp/torn.log" || fail "torn: no frames rendered"
+echo "$name: torn registry: the line, frames, exit 0"
 echo "$name: PASS"
