@@ -9,8 +9,7 @@
 // moves: cap12 streamed yaw at 0.004 rad standard deviation, the teacher's
 // fits 0.08) and the smile (cap13's mouth views read it at -0.2).
 // Fast ones stay on the views: fits come every 2nd-4th frame, a frame or
-// two late, and held that way the lids lost the blinks (franck 0.81 ->
-// 0.49) and the jaw its syllables.
+// two late, and held that way they lose blinks and syllables.
 //
 // Thread-safety: as FrameStage; the learner's worker is its own.
 #pragma once
