@@ -8,6 +8,8 @@
 #                       the EXIT trap stops (SIGINT, then SIGKILL after 1 s)
 #                       before removing tmp; points XDG_CONFIG_HOME into tmp
 #                       so no saved user settings leak in.
+#   loopback_setup      loopback_init without the display, for tests whose
+#                       programs render nothing.
 #   fail MESSAGE        prints "NAME: FAIL: MESSAGE" and exits 1.
 #   free_port           prints a free UDP port on 127.0.0.1.
 #   wait_exit PID [S]   waits up to S seconds (default 30) for PID, a child
@@ -15,6 +17,9 @@
 #                       or 999 if it is still running.
 loopback_init() {
   if [ -z "${DISPLAY:-}" ]; then exec "$root/deploy/with-display.sh" bash "$0" "$@"; fi
+  loopback_setup
+}
+loopback_setup() {
   data=$("$root/deploy/fetch-data.sh" 2>/dev/null) || {
     echo "$name: skipped: no face videos (deploy/fetch-data.sh failed)"; exit 77; }
   tmp=$(mktemp -d)

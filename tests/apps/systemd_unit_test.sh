@@ -20,12 +20,7 @@ here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
 name=systemd_unit_test
 source "$here/loopback_lib.sh"
-data=$("$root/deploy/fetch-data.sh" 2>/dev/null) || {
-  echo "$name: skipped: no face videos (deploy/fetch-data.sh failed)"; exit 77; }
-tmp=$(mktemp -d)
-pids=()
-trap loopback_cleanup EXIT
-export XDG_CONFIG_HOME=$tmp/config
+loopback_setup
 unset MIMIC_KEY DISPLAY
 unit=$root/deploy/mimic-recv.service
 
