@@ -289,33 +289,30 @@ void CorrelationNetwork::Finish(const ImagePyramid& pyramid, int unit, int x, in
   const int si = unit / config_.num_rolls, ri = unit % config_.num_rolls;
   r->scale_index = si;
   r->roll_index = ri;
-  float ox = 0.0f, oy = 0.0f;
+  // Sub-pixel position from parabolas through the best view's scores
+  // around the peak; for the full face also a sub-unit roll through its
+  // scores at the neighbouring roll units (search_pose networks only: the
+  // parts take their pose from the face). The lattice's 4 degrees are
+  // coarser than a talking head's rolls, which streamed as steps. Scale
+  // stays on its units: a turning head reads narrower, and a sub-unit scale
+  // carried that into the part windows (franck's yaw read-out 0.87 -> 0.69).
+  float ox = 0.0f, oy = 0.0f, oroll = 0.0f;
   if (r->best_view >= 0) {
-    const UnitTemplate& u = units_[r->best_view]->fine[unit];
-    const float c = r->best_score;
-    auto score = [&](int px, int py) {
+    const Units& units = *units_[r->best_view];
+    auto score = [&](int at_unit, int px, int py) {
+      ++r->evaluations;
+      const UnitTemplate& u = units.fine[at_unit];
       return kBatched ? ScoreFast(u, level, px, py) : Score(u, level, px, py);
     };
-    const float l = score(x - 1, y), rr = score(x + 1, y);
-    const float t = score(x, y - 1), b = score(x, y + 1);
-    r->evaluations += 4;
+    const float c = r->best_score;
+    const float l = score(unit, x - 1, y), rr = score(unit, x + 1, y);
+    const float t = score(unit, x, y - 1), b = score(unit, x, y + 1);
     if (l > -1.0f && rr > -1.0f) ox = ParabolaPeak(l, c, rr);
     if (t > -1.0f && b > -1.0f) oy = ParabolaPeak(t, c, b);
-  }
-  // Sub-unit roll, the same way (search_pose networks only: the parts take
-  // their pose from the face): the lattice's 4 degrees are coarser than a
-  // talking head's rolls, which streamed as steps. Scale stays on its
-  // units: a turning head reads narrower, and a sub-unit scale carried
-  // that into the part windows (franck's yaw read-out 0.87 -> 0.69).
-  float oroll = 0.0f;
-  if (r->best_view >= 0 && config_.search_pose && ri > 0 && ri + 1 < config_.num_rolls) {
-    auto roll_score = [&](int r_index) {
-      const UnitTemplate& u = units_[r->best_view]->fine[UnitIndex(si, r_index)];
-      ++r->evaluations;
-      return kBatched ? ScoreFast(u, level, x, y) : Score(u, level, x, y);
-    };
-    const float lo = roll_score(ri - 1), hi = roll_score(ri + 1);
-    if (lo > -1.0f && hi > -1.0f) oroll = ParabolaPeak(lo, r->best_score, hi);
+    if (config_.search_pose && ri > 0 && ri + 1 < config_.num_rolls) {
+      const float lo = score(UnitIndex(si, ri - 1), x, y), hi = score(UnitIndex(si, ri + 1), x, y);
+      if (lo > -1.0f && hi > -1.0f) oroll = ParabolaPeak(lo, c, hi);
+    }
   }
   const float f = static_cast<float>(1 << fine_level_);
   r->transform.scale = scales_[si];
