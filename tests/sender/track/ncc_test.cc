@@ -3,6 +3,7 @@
 #include "sender/track/ncc.h"
 
 #include <cmath>
+#include <memory>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -120,23 +121,40 @@ TEST(NccTest, SharedScoresEqualScoresAloneWithEitherKernel) {
   SetNccKernelForTesting(previous);
 }
 
+// A full-face network over the still actor with its neutral face as view 0,
+// cut where the actor's face sits.
+class NetworkSearchTest : public ::testing::Test {
+ protected:
+  NetworkSearchTest() : net(Config()) {}
+  static NetworkConfig Config() {
+    NetworkConfig config;
+    config.window = cv::Size(111, 111);
+    return config;
+  }
+  void SetUp() override {
+    actor = testing::MakeActor([](int64_t) { return testing::Neutral(); }, 1);
+    ASSERT_NE(actor, nullptr);
+    net.AddView(PyramidOf(base), at);
+  }
+  // The pyramid of the actor in `state`.
+  const ImagePyramid& PyramidOf(const ActorState& state) {
+    pyramid.Build(actor->Render(state).grey, net.levels_needed());
+    return pyramid;
+  }
+
+  std::unique_ptr<StillActorSource> actor;
+  CorrelationNetwork net;
+  ImagePyramid pyramid;
+  const ActorState base = testing::Neutral();
+  const RegionTransform at{base.pose.tx, base.pose.ty, 1.0f, 0.0f};
+};
+
 // The hybrid search finds the same place and the same best view as the
 // exhaustive matchTemplate reference, with far fewer evaluations.
-TEST(NetworkSearchTest, AgreesWithBruteForceReference) {
-  auto actor = testing::MakeActor([](int64_t) { return testing::Neutral(); }, 1);
-  ASSERT_NE(actor, nullptr);
-  NetworkConfig config;
-  config.window = cv::Size(111, 111);
-  CorrelationNetwork net(config);
-  ImagePyramid pyramid;
-  ActorState base = testing::Neutral();
-  pyramid.Build(actor->Render(base).grey, net.levels_needed());
-  const RegionTransform at{base.pose.tx, base.pose.ty, 1.0f, 0.0f};
-  net.AddView(pyramid, at);
+TEST_F(NetworkSearchTest, AgreesWithBruteForceReference) {
   ActorState smile = base;
   smile.smile = 1.0f;
-  pyramid.Build(actor->Render(smile).grey, net.levels_needed());
-  net.AddView(pyramid, at);
+  net.AddView(PyramidOf(smile), at);
 
   for (const float dx : {-9.0f, 4.0f, 12.0f}) {
     ActorState moved = smile;
@@ -144,7 +162,7 @@ TEST(NetworkSearchTest, AgreesWithBruteForceReference) {
     moved.pose.ty -= 0.5f * dx;
     moved.pose.scale = 1.07f;
     moved.pose.roll = 0.07f;
-    pyramid.Build(actor->Render(moved).grey, net.levels_needed());
+    PyramidOf(moved);
     const NetworkResult fast = net.Search(pyramid, at, 18.0f);
     const NetworkResult brute = net.SearchBruteForce(pyramid, at, 18.0f);
     ASSERT_TRUE(fast.valid && brute.valid);
@@ -166,22 +184,12 @@ TEST(NetworkSearchTest, AgreesWithBruteForceReference) {
 // A head rolled between the lattice's units (4 degrees apart) comes out
 // between them, not on the nearest unit: a talking head's rolls are a few
 // degrees, and on the lattice they streamed as steps.
-TEST(NetworkSearchTest, RollBetweenLatticeUnits) {
-  auto actor = testing::MakeActor([](int64_t) { return testing::Neutral(); }, 1);
-  ASSERT_NE(actor, nullptr);
-  NetworkConfig config;
-  config.window = cv::Size(111, 111);
-  CorrelationNetwork net(config);
-  ImagePyramid pyramid;
-  const ActorState base = testing::Neutral();
-  pyramid.Build(actor->Render(base).grey, net.levels_needed());
-  const RegionTransform at{base.pose.tx, base.pose.ty, 1.0f, 0.0f};
-  net.AddView(pyramid, at);
+TEST_F(NetworkSearchTest, RollBetweenLatticeUnits) {
   constexpr float kDegree = 0.0174533f;
   for (const float roll_deg : {-6.0f, -2.0f, 1.0f, 2.0f, 3.0f, 5.0f}) {
     ActorState turned = base;
     turned.pose.roll = roll_deg * kDegree;
-    pyramid.Build(actor->Render(turned).grey, net.levels_needed());
+    PyramidOf(turned);
     const NetworkResult r = net.Search(pyramid, at, 12.0f);
     ASSERT_TRUE(r.valid);
     EXPECT_NEAR(r.transform.roll, turned.pose.roll, 1.0f * kDegree) << roll_deg << " degrees";
