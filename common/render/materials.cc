@@ -1,15 +1,55 @@
 #include "common/render/materials.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <deque>
 #include <unordered_map>
+#include <utility>
 
 namespace mimic {
 namespace {
 
 bool IsEyeSurface(Material m) {
   return m == Material::kSclera || m == Material::kIris || m == Material::kPupil;
+}
+
+// An undirected edge as one map key.
+uint64_t EdgeKey(uint32_t a, uint32_t b) {
+  if (a > b) std::swap(a, b);
+  return (static_cast<uint64_t>(a) << 32) | b;
+}
+
+// Breadth-first from `seeds` (hop 0, in the order given) over `neighbours`,
+// up to `rows` rows (hops 0 .. rows - 1): each vertex's hop count, -1 where
+// not reached, and in `source` (if not null) the seed it was reached from. The bands are
+// counted in grid rows so that their width does not depend on the shape the
+// mesh happens to be in.
+std::vector<int> RowsFrom(const std::vector<std::vector<uint32_t>>& neighbours,
+                          const std::vector<uint32_t>& seeds, size_t rows,
+                          std::vector<uint32_t>* source) {
+  std::vector<int> hops(neighbours.size(), -1);
+  std::vector<uint32_t> from(neighbours.size(), 0);
+  std::deque<uint32_t> queue;
+  for (uint32_t v : seeds) {
+    if (hops[v] == 0) continue;
+    hops[v] = 0;
+    from[v] = v;
+    queue.push_back(v);
+  }
+  while (!queue.empty()) {
+    const uint32_t v = queue.front();
+    queue.pop_front();
+    if (static_cast<size_t>(hops[v]) + 1 >= rows) continue;
+    for (uint32_t u : neighbours[v]) {
+      if (hops[u] >= 0) continue;
+      hops[u] = hops[v] + 1;
+      from[u] = from[v];
+      queue.push_back(u);
+    }
+  }
+  if (source != nullptr) *source = std::move(from);
+  return hops;
 }
 
 }  // namespace
@@ -48,15 +88,11 @@ std::vector<float> LashLineWeights(const FaceMesh& mesh) {
   // Count how many triangles use each undirected edge that touches a lid
   // vertex; an edge used once is on the lid's free margin.
   std::unordered_map<uint64_t, int> edge_uses;
-  auto key = [](uint32_t a, uint32_t b) {
-    if (a > b) std::swap(a, b);
-    return (static_cast<uint64_t>(a) << 32) | b;
-  };
   for (const auto& t : mesh.triangles) {
     for (int e = 0; e < 3; ++e) {
       const uint32_t a = t[e], b = t[(e + 1) % 3];
       if (!is_lid(a) && !is_lid(b)) continue;
-      ++edge_uses[key(a, b)];
+      ++edge_uses[EdgeKey(a, b)];
       // A lid vertex sharing a triangle with the eye's surface is at the margin.
       if (is_lid(a) && IsEyeSurface(mesh.materials[b])) weight[a] = 1.0f;
       if (is_lid(b) && IsEyeSurface(mesh.materials[a])) weight[b] = 1.0f;
@@ -87,10 +123,10 @@ std::vector<float> LashBandWeights(const FaceMesh& mesh) {
   }
   // A margin vertex is on the upper lid when its lid neighbours off the
   // margin lie above it (+y up in the head frame; a closed upper lid has
-  // turned, but its skin still lies above its margin).
-  std::vector<int> hops(n, -1);
+  // turned, but its skin still lies above its margin). Lid skin behind the
+  // margin belongs to the lid its nearest margin vertex is on.
   std::vector<bool> upper(n, false);
-  std::deque<uint32_t> queue;
+  std::vector<uint32_t> seeds;
   for (uint32_t v = 0; v < n; ++v) {
     if (margin[v] == 0.0f) continue;
     float above = 0.0f;
@@ -98,28 +134,18 @@ std::vector<float> LashBandWeights(const FaceMesh& mesh) {
       if (margin[u] == 0.0f) above += mesh.positions[u].y() - mesh.positions[v].y();
     }
     upper[v] = above > 0.0f;
-    hops[v] = 0;
-    queue.push_back(v);
+    seeds.push_back(v);
   }
-  // Breadth-first over lid edges: the band is counted in grid rows, which
-  // near the fissure are ~0.9 mm apart on both lids, so its width does not
-  // depend on the shape the mesh happens to be in.
-  while (!queue.empty()) {
-    const uint32_t v = queue.front();
-    queue.pop_front();
-    for (uint32_t u : lid_neighbours[v]) {
-      if (hops[u] >= 0) continue;
-      hops[u] = hops[v] + 1;
-      upper[u] = upper[v];
-      queue.push_back(u);
-    }
-  }
+  std::vector<uint32_t> source;
+  const std::vector<int> hops = RowsFrom(
+      lid_neighbours, seeds, std::max(kUpperLashProfile.size(), kLowerLashProfile.size()), &source);
   std::vector<float> weight(n, 0.0f);
   for (size_t v = 0; v < n; ++v) {
     if (hops[v] < 0) continue;
     const size_t h = static_cast<size_t>(hops[v]);
-    if (upper[v] && h < kUpperLashProfile.size()) weight[v] = kUpperLashProfile[h];
-    if (!upper[v] && h < kLowerLashProfile.size()) weight[v] = kLowerLashProfile[h];
+    const bool on_upper = upper[source[v]];
+    if (on_upper && h < kUpperLashProfile.size()) weight[v] = kUpperLashProfile[h];
+    if (!on_upper && h < kLowerLashProfile.size()) weight[v] = kLowerLashProfile[h];
   }
   return weight;
 }
@@ -135,41 +161,24 @@ std::vector<float> FissureBandWeights(const FaceMesh& mesh) {
            mesh.materials[v] != Material::kEyelid;
   };
   std::unordered_map<uint64_t, int> edge_uses;
-  auto key = [](uint32_t a, uint32_t b) {
-    if (a > b) std::swap(a, b);
-    return (static_cast<uint64_t>(a) << 32) | b;
-  };
   std::vector<std::vector<uint32_t>> neighbours(n);
   for (const auto& t : mesh.triangles) {
     for (int e = 0; e < 3; ++e) {
       const uint32_t a = t[e], b = t[(e + 1) % 3];
       if (!near_lips(a) || !near_lips(b)) continue;
-      if (++edge_uses[key(a, b)] == 1) {
+      if (++edge_uses[EdgeKey(a, b)] == 1) {
         neighbours[a].push_back(b);
         neighbours[b].push_back(a);
       }
     }
   }
-  std::vector<int> hops(n, -1);
-  std::deque<uint32_t> queue;
+  std::vector<uint32_t> seeds;
   for (const auto& [k, uses] : edge_uses) {
     if (uses != 1) continue;
-    for (const uint32_t v : {static_cast<uint32_t>(k >> 32), static_cast<uint32_t>(k)}) {
-      if (hops[v] == 0) continue;
-      hops[v] = 0;
-      queue.push_back(v);
-    }
+    seeds.push_back(static_cast<uint32_t>(k >> 32));
+    seeds.push_back(static_cast<uint32_t>(k));
   }
-  while (!queue.empty()) {
-    const uint32_t v = queue.front();
-    queue.pop_front();
-    if (static_cast<size_t>(hops[v]) + 1 >= kFissureProfile.size()) continue;
-    for (uint32_t u : neighbours[v]) {
-      if (hops[u] >= 0) continue;
-      hops[u] = hops[v] + 1;
-      queue.push_back(u);
-    }
-  }
+  const std::vector<int> hops = RowsFrom(neighbours, seeds, kFissureProfile.size(), nullptr);
   for (size_t v = 0; v < n; ++v) {
     if (hops[v] >= 0) weight[v] = kFissureProfile[static_cast<size_t>(hops[v])];
   }
