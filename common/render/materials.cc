@@ -154,11 +154,11 @@ std::vector<float> FissureBandWeights(const FaceMesh& mesh) {
   const size_t n = mesh.vertex_count();
   std::vector<float> weight(n, 0.0f);
   if (mesh.paint.size() != n) return weight;
-  // Head-grid vertices carry paint fields; the teeth, eyes and mouth bag
-  // are "outside everything" (-100), so their own edges never count.
+  // Only head-grid vertices carry real paint fields; the teeth, eyes and
+  // mouth bag are "outside everything" (-100), far beyond the reach, so
+  // their own edges never count.
   auto near_lips = [&](uint32_t v) {
-    return mesh.paint[v].y() > -kFissureReachMm && mesh.paint[v].y() > -100.f &&
-           mesh.materials[v] != Material::kEyelid;
+    return mesh.paint[v].y() > -kFissureReachMm && mesh.materials[v] != Material::kEyelid;
   };
   std::unordered_map<uint64_t, int> edge_uses;
   std::vector<std::vector<uint32_t>> neighbours(n);
