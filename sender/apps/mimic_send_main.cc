@@ -13,6 +13,7 @@
 #include "common/transport/key_source.h"
 #include "sender/apps/annotated_output.h"
 #include "sender/apps/uplink.h"
+#include "sender/pipeline/observed_lids_stage.h"
 #include "sender/pipeline/online_views_stage.h"
 #include "sender/pipeline/sender.h"
 #include "sender/setup/sender_setup.h"
@@ -68,7 +69,7 @@ StatusOr<int> Run(Options o) {
   MIMIC_ASSIGN_OR_RETURN(
       auto pipeline,
       SenderPipeline::Create(std::move(setup.tracker), std::move(setup.mapper), o.pipeline, clock));
-  MIMIC_ASSIGN_OR_RETURN(OnlineViewsStage * learned, AddStages(&setup, o.teacher_blend, *pipeline));
+  MIMIC_ASSIGN_OR_RETURN(const AddedStages added, AddStages(&setup, o.teacher_blend, *pipeline));
   annotated.Start(o.pipeline.fps, *pipeline, o.setup.input, &o.run);
   o.run.on_status = [](const std::string& line) { MIMIC_LOG_INFO("%s", line.c_str()); };
   if (uplink) uplink->Start(o.pipeline.frames_per_bundle);
@@ -79,9 +80,10 @@ StatusOr<int> Run(Options o) {
   uplink.reset();  // Bye to the peer
   if (!stats.ok()) return stats.status();
   MIMIC_RETURN_IF_ERROR(annotated.Close());
-  if (learned)
+  if (added.lids) added.lids->LogSummary();
+  if (added.learned)
     MIMIC_RETURN_IF_ERROR(
-        learned->Finish(*pipeline, setup.profile, o.setup.calibration.save_profile));
+        added.learned->Finish(*pipeline, setup.profile, o.setup.calibration.save_profile));
   MIMIC_LOG_INFO("%s", SenderStatsSummary(*stats).c_str());
   if (!o.stats_json.empty()) {
     MIMIC_RETURN_IF_ERROR(WriteFileAtomic(o.stats_json, SenderStatsToJson(*stats)));

@@ -21,3 +21,7 @@ target_link_libraries(mimic_teacher_blend_stage INTERFACE mimic_sender_pipeline 
 add_library(mimic_online_views_stage STATIC online_views_stage.cc)
 target_link_libraries(mimic_online_views_stage PUBLIC mimic_sender_pipeline mimic_learn
   mimic_profile_tracker)
+
+# The lids from the landmark observer on every frame, apart for the same reason.
+add_library(mimic_observed_lids_stage STATIC observed_lids_stage.cc)
+target_link_libraries(mimic_observed_lids_stage PUBLIC mimic_sender_pipeline mimic_observe)

@@ -76,6 +76,7 @@ StatusOr<SenderFrameReport> SenderPipeline::Process(const Frame& frame,
   report.media_s = frames_ / options_.fps;
   const Micros t0 = clock_.NowMicros();
   const double cpu0 = ThreadCpuMicros();
+  for (auto& stage : stages_) stage->OnFrame(frame);
   MIMIC_ASSIGN_OR_RETURN(report.state, tracker_->Process(frame));
   for (auto& stage : stages_) {
     MIMIC_RETURN_IF_ERROR(stage->OnTracked(frame, report.state, *tracker_));
@@ -91,8 +92,12 @@ StatusOr<SenderFrameReport> SenderPipeline::Process(const Frame& frame,
   report.mapped = mapped.has_value();
   report.step =
       stream_.Push(static_cast<uint32_t>(frames_), frame.capture_time, mapped, session_generation);
-  for (auto& stage : stages_) stage->AfterFrame(*tracker_, mapper_);
-  report.analysis_us = clock_.NowMicros() - t0;
+  for (auto& stage : stages_) {
+    stage->AfterFrame(*tracker_, mapper_);
+    report.wait_us += stage->TakeWaitMicros();
+  }
+  report.analysis_us = std::max<Micros>(0, clock_.NowMicros() - t0 - report.wait_us);
+  wait_us_total_ += static_cast<double>(report.wait_us);
   ++frames_;
   if (report.mapped) ++found_;
   analysis_us_total_ += report.analysis_us;
@@ -109,6 +114,7 @@ SenderStats SenderPipeline::stats() const {
   s.fps = options_.fps;
   s.analysis_us_total = analysis_us_total_;
   s.analysis_cpu_us_total = analysis_cpu_us_total_;
+  s.wait_us_total = wait_us_total_;
   auto percentile = [&](double q) {
     const int64_t want = static_cast<int64_t>(q * static_cast<double>(frames_));
     int64_t seen = 0;

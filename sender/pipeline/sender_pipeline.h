@@ -56,6 +56,7 @@ struct SenderFrameReport {
   bool mapped = false;     // a usable face, mapped
   MotorStreamStep step;    // the encoded frame, its bundles, face changes
   Micros analysis_us = 0;  // tracking, mapping, stages, easing
+  Micros wait_us = 0;      // stages blocked on their own workers (not analysis)
 };
 
 class SenderPipeline {
@@ -101,6 +102,7 @@ class SenderPipeline {
   int64_t found_ = 0;
   double analysis_us_total_ = 0;
   double analysis_cpu_us_total_ = 0;
+  double wait_us_total_ = 0;
   // Frames by wall analysis time, 10 µs bins; the last bin holds 50 ms and over.
   std::vector<int64_t> analysis_histogram_ = std::vector<int64_t>(5000, 0);
 };

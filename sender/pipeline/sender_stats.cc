@@ -24,6 +24,7 @@ std::string SenderStatsToJson(const SenderStats& s) {
   j["analysis_cpu_ms_per_frame"] = Rounded(s.analysis_cpu_ms_per_frame(), 1e4);
   j["analysis_p50_ms"] = Rounded(s.analysis_p50_us / 1000.0, 1e4);
   j["analysis_p95_ms"] = Rounded(s.analysis_p95_us / 1000.0, 1e4);
+  j["wait_ms_per_frame"] = Rounded(s.wait_ms_per_frame(), 1e4);
   return j.dump(2) + "\n";
 }
 

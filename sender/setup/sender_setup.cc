@@ -3,6 +3,7 @@
 #include <malloc.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -14,8 +15,11 @@
 #include "sender/calib/targets.h"
 #include "sender/learn/face_crop.h"
 #include "sender/learn/online_learner.h"
+#include "sender/observe/frame_observer.h"
 #include "sender/observe/landmark_detector.h"
+#include "sender/observe/observation.h"
 #include "sender/pipeline/lid_coupling_stage.h"
+#include "sender/pipeline/observed_lids_stage.h"
 #include "sender/pipeline/online_views_stage.h"
 #include "sender/pipeline/sender_pipeline.h"
 #include "sender/pipeline/teacher_blend_stage.h"
@@ -158,6 +162,11 @@ void AddSetupFlags(Flags& flags, SetupOptions* o) {
   flags.AddBool("online-views", &o->online_views,
                 "learn views of new expressions during the call (landmark-taught calibration; "
                 "--no-online-views keeps the calibrated views)");
+  flags.AddString("lids", &o->lids,
+                  "upper lids from: landmarks (the landmark observer's eye openings on every "
+                  "frame, with the landmark-taught calibration) or views (the eye windows' views "
+                  "alone)",
+                  "KIND");
   flags.AddString("teacher", &o->teacher,
                   "label-free calibration: landmarks (fit the face model "
                   "to the observed landmarks) or flow (fit it to the optical flow)",
@@ -250,8 +259,8 @@ StatusOr<SenderSetup> PrepareSender(const SetupOptions& o, const std::atomic<boo
     }
     MIMIC_LOG_INFO("profile %s: %s coupling, face width %.0f px, lids %s, views per region: %s",
                    o.calibration.profile.c_str(), CouplingName(setup.mapper.coupling()),
-                   setup.profile.face_width_px(),
-                   setup.lids.pull() > 0 ? "coupled" : "independent", views.c_str());
+                   setup.profile.face_width_px(), setup.lids.pull() > 0 ? "coupled" : "independent",
+                   views.c_str());
     if (!o.calibration.save_profile.empty()) {
       MIMIC_RETURN_IF_ERROR(SaveProfile(setup.profile, o.calibration.save_profile));
       MIMIC_LOG_INFO("wrote profile %s", o.calibration.save_profile.c_str());
@@ -325,6 +334,9 @@ StatusOr<SenderSetup> PrepareSender(const SetupOptions& o, const std::atomic<boo
   const std::vector<LabelledSegment>& segments = resolved.segments;
   const std::vector<CalibrationTarget>& targets = resolved.targets;
   const bool model_driven = !segments.empty();
+  if (o.lids != "landmarks" && o.lids != "views") {
+    return InvalidArgument("--lids must be landmarks or views");
+  }
   if (o.teacher != "landmarks" && o.teacher != "flow") {
     return InvalidArgument("--teacher must be landmarks or flow");
   }
@@ -394,6 +406,24 @@ StatusOr<SenderSetup> PrepareSender(const SetupOptions& o, const std::atomic<boo
     setup.lids = LidCoupling::FromLabels(labels);
     if (setup.lids.pull() > 0) MIMIC_LOG_INFO("calibration: the lids moved together; coupled");
     result->profile.set_lid_coupling(setup.lids.pull());
+    if (o.lids == "landmarks") {
+      std::vector<float> left, right;
+      for (const CalibrationFrame& f : calibrator->kept()) {
+        if (!f.landmarks) continue;
+        const ObserverSignals s = Measure(*f.landmarks);
+        left.push_back(s.ear_l);
+        right.push_back(s.ear_r);
+      }
+      setup.eye_aperture = EyeAperture::FromCalibration(left, right);
+      if (setup.eye_aperture.valid()) {
+        MIMIC_LOG_INFO(
+            "calibration: eye openings (open, half, shut) left %.3f %.3f %.3f, right %.3f %.3f "
+            "%.3f",
+            setup.eye_aperture.left().open, setup.eye_aperture.left().half,
+            setup.eye_aperture.left().shut, setup.eye_aperture.right().open,
+            setup.eye_aperture.right().half, setup.eye_aperture.right().shut);
+      }
+    }
   }
   setup.mapper = std::move(result->mapper);
   setup.profile = std::move(result->profile);
@@ -424,15 +454,29 @@ StatusOr<SenderSetup> PrepareSender(const SetupOptions& o, const std::atomic<boo
   return setup;
 }
 
-StatusOr<OnlineViewsStage*> AddStages(SenderSetup* setup, double teacher_blend,
-                                      SenderPipeline& pipeline) {
+StatusOr<AddedStages> AddStages(SenderSetup* setup, double teacher_blend,
+                                SenderPipeline& pipeline) {
+  AddedStages added;
   if (teacher_blend > 0) {
     MIMIC_ASSIGN_OR_RETURN(auto blend,
                            TeacherBlendStage::Create(std::move(setup->teacher), teacher_blend));
     pipeline.AddStage(std::move(blend));
   }
+  if (setup->eye_aperture.valid()) {
+    StatusOr<std::unique_ptr<LandmarkDetector>> detector = LandmarkDetector::Create();
+    if (!detector.ok()) return detector.status().WithContext("landmark observer for the lids");
+    // The loop waits for the frame's landmarks at most this long: under a
+    // 30 fps frame interval with the analysis and the encoder after it.
+    constexpr std::chrono::microseconds kWait{20'000};
+    auto stage = std::make_unique<ObservedLidsStage>(
+        std::make_unique<FrameObserver>(std::move(*detector)), setup->eye_aperture, kWait);
+    added.lids = stage.get();
+    pipeline.AddStage(std::move(stage));
+    MIMIC_LOG_INFO("lids: from the landmark observer on every frame (--lids views: the views')");
+  }
   if (setup->lids.pull() > 0) pipeline.AddStage(std::make_unique<LidCouplingStage>(setup->lids));
-  return AddOnlineViews(pipeline, std::move(setup->learner));
+  added.learned = AddOnlineViews(pipeline, std::move(setup->learner));
+  return added;
 }
 
 }  // namespace mimic

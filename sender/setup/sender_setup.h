@@ -42,15 +42,17 @@
 #include "proto/mimic/profile.pb.h"
 #include "sender/calib/landmark_teacher.h"
 #include "sender/capture/source.h"
-#include "sender/setup/calibration_flags.h"
 #include "sender/map/mapper.h"
+#include "sender/setup/calibration_flags.h"
 #include "sender/track/tracker.h"
 
 #include "sender/map/lid_coupling.h"
+#include "sender/observe/eye_aperture.h"
 
 namespace mimic {
 
 class OnlineLearner;
+class ObservedLidsStage;
 class OnlineViewsStage;
 class SenderPipeline;
 
@@ -66,8 +68,8 @@ struct CalibrationProgress {
 using CalibrationFrameHandler = std::function<Status(const Frame&, const CalibrationProgress&)>;
 
 struct SetupOptions {
-  std::string input;  // source spec (OpenSource)
-  CalibrationFlags calibration;  // profile, or how to calibrate (calibration_flags.h)
+  std::string input;                  // source spec (OpenSource)
+  CalibrationFlags calibration;       // profile, or how to calibrate (calibration_flags.h)
   std::vector<std::string> segments;  // model-driven labels (A-Bs=LABEL)
   std::string roi;                    // X,Y,W,H initial face window
   std::string coupling = "decoupled";
@@ -79,6 +81,10 @@ struct SetupOptions {
   // Views learned during the call (sender/learn/online_learner.h), on a
   // landmark-taught calibration.
   bool online_views = true;
+  // The upper lids: "landmarks" (the observer's eye aspect ratios on every
+  // frame, on a landmark-taught calibration: observed_lids_stage.h) or
+  // "views" (the eye windows' read-out alone).
+  std::string lids = "landmarks";
   bool progress = true;
   std::string camera;  // --camera N or /dev/videoN: sets input
   std::string video;   // --video FILE: sets input
@@ -119,14 +125,22 @@ struct SenderSetup {
   // Landmark-taught: both lids pulled together when the person's lids
   // moved together in calibration (lid_coupling.h).
   LidCoupling lids;
+  // Landmark-taught with lids = landmarks: the person's eye openings,
+  // for the observed lids (not valid() otherwise).
+  EyeAperture eye_aperture;
+};
+
+// The stages AddStages added that report at the end (nullptr: not added).
+struct AddedStages {
+  OnlineViewsStage* learned = nullptr;
+  ObservedLidsStage* lids = nullptr;
 };
 
 // The stages `setup` asks for, added to `pipeline`: the teacher blend
 // (teacher_blend > 0; kInvalidArgument without a landmark-taught
-// calibration), the lid coupling, and the online view learner, which is
-// returned (nullptr without one).
-StatusOr<OnlineViewsStage*> AddStages(SenderSetup* setup, double teacher_blend,
-                                      SenderPipeline& pipeline);
+// calibration), the observed lids (loads its own landmark observer), the
+// lid coupling, and the online view learner.
+StatusOr<AddedStages> AddStages(SenderSetup* setup, double teacher_blend, SenderPipeline& pipeline);
 
 // `stop` (may be null) aborts a live calibration when it becomes true.
 StatusOr<SenderSetup> PrepareSender(const SetupOptions& options,

@@ -3,6 +3,9 @@
 // the frames at their points, and the stats count what happened.
 #include "sender/pipeline/sender_pipeline.h"
 
+#include <string>
+#include <utility>
+
 #include <gtest/gtest.h>
 
 #include "tests/sender/track/still_actor.h"
@@ -92,6 +95,56 @@ TEST(SenderPipelineTest, AFaceThatLeavesIsLostOnceAndTheStatsCountIt) {
   EXPECT_DOUBLE_EQ(stats.seconds(), frames.size() / 30.0);
 }
 
+// A stage that waits for a worker: 5 ms of the manual clock per mapped
+// frame, reported through TakeWaitMicros; it also records the order of
+// its hooks.
+class Waiter final : public FrameStage {
+ public:
+  explicit Waiter(ManualClock* clock) : clock_(clock) {}
+  void OnFrame(const Frame& frame) override { order += "F" + std::to_string(frame.index); }
+  Status OnTracked(const Frame& frame, const PerceptualState&, Tracker&) override {
+    order += "T" + std::to_string(frame.index);
+    return Status::Ok();
+  }
+  void OnMapped(const Frame&, const PerceptualState&, MotorVector*) override {
+    clock_->Advance(5000);
+    waited_ += 5000;
+  }
+  Micros TakeWaitMicros() override { return std::exchange(waited_, 0); }
+  std::string order;
+
+ private:
+  ManualClock* clock_;
+  Micros waited_ = 0;
+};
+
+// What a stage spends blocked on its own worker is waiting, not analysis:
+// reported per frame and in the stats, and left out of the analysis time.
+// OnFrame sees each frame before the tracker does.
+TEST(SenderPipelineTest, AStagesWaitIsReportedApartFromAnalysis) {
+  ManualClock clock;
+  auto pipeline = MakePipeline(clock);
+  auto stage = std::make_unique<Waiter>(&clock);
+  Waiter* waiter = stage.get();
+  pipeline->AddStage(std::move(stage));
+  auto actor = MakeActor([](int64_t) { return Neutral(); }, 3);
+  ASSERT_NE(actor, nullptr);
+  int mapped = 0;
+  while (!actor->AtEnd()) {
+    const Frame frame = *actor->Next();
+    auto report = pipeline->Process(frame, 0);
+    ASSERT_TRUE(report.ok()) << report.status().ToString();
+    EXPECT_EQ(report->analysis_us, 0);  // the manual clock moved only while waiting
+    EXPECT_EQ(report->wait_us, report->mapped ? 5000 : 0);
+    mapped += report->mapped;
+  }
+  EXPECT_EQ(waiter->order, "F0T0F1T1F2T2");
+  const SenderStats stats = pipeline->stats();
+  EXPECT_DOUBLE_EQ(stats.analysis_us_total, 0.0);
+  EXPECT_DOUBLE_EQ(stats.wait_us_total, 5000.0 * mapped);
+  EXPECT_GT(mapped, 0);
+}
+
 // Alternates the jaw between two values on mapped frames: tracker jitter.
 class JitterJaw final : public FrameStage {
  public:
@@ -153,6 +206,7 @@ TEST(SenderStatsTest, TheJsonFileHasTheKeysTheScriptsRead) {
   s.frames_found = 150;
   s.fps = 30;
   s.analysis_us_total = 300 * 230.0;
+  s.wait_us_total = 300 * 9500.0;
   s.payload_bytes = 1000;
   s.packets = 30;
   const std::string json = SenderStatsToJson(s);
@@ -162,6 +216,7 @@ TEST(SenderStatsTest, TheJsonFileHasTheKeysTheScriptsRead) {
   EXPECT_NE(json.find("\"analysis_ms_per_frame\": 0.23"), std::string::npos) << json;
   EXPECT_NE(json.find("\"payload_kbps\": 0.8"), std::string::npos) << json;
   EXPECT_NE(json.find("\"packets\": 30"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"wait_ms_per_frame\": 9.5"), std::string::npos) << json;
 }
 
 }  // namespace

@@ -1,0 +1,53 @@
+#include "sender/observe/eye_aperture.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace mimic {
+namespace {
+
+// The q-quantile (0..1) of the finite values of `v`; nullopt-free: callers
+// check the count first.
+float Quantile(std::vector<float> v, float q) {
+  const size_t k = static_cast<size_t>(q * static_cast<float>(v.size() - 1) + 0.5f);
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
+  return v[k];
+}
+
+std::vector<float> Finite(const std::vector<float>& v) {
+  std::vector<float> out;
+  for (const float x : v) {
+    if (std::isfinite(x) && x > 0) out.push_back(x);
+  }
+  return out;
+}
+
+EyeRange RangeOf(const std::vector<float>& ears) {
+  EyeRange r;
+  r.open = std::clamp(Quantile(ears, 0.9f), EyeAperture::kMinOpen, EyeAperture::kMaxOpen);
+  const float median = std::clamp(Quantile(ears, 0.5f), 0.8f * r.open, r.open);
+  r.half = EyeAperture::kHalfFraction * median;
+  r.shut = EyeAperture::kShutFraction * median;
+  return r;
+}
+
+}  // namespace
+
+EyeAperture EyeAperture::FromCalibration(const std::vector<float>& ear_left,
+                                         const std::vector<float>& ear_right) {
+  const std::vector<float> l = Finite(ear_left), r = Finite(ear_right);
+  if (static_cast<int>(l.size()) < kMinFrames || static_cast<int>(r.size()) < kMinFrames) {
+    return EyeAperture();
+  }
+  return EyeAperture(RangeOf(l), RangeOf(r));
+}
+
+float EyeAperture::Lid(const EyeRange& range, float ear) {
+  if (!std::isfinite(ear)) return 0.0f;
+  if (ear >= range.half) {
+    return std::clamp(0.5f * (range.open - ear) / (range.open - range.half), 0.0f, 0.5f);
+  }
+  return std::clamp(0.5f + 0.5f * (range.half - ear) / (range.half - range.shut), 0.5f, 1.0f);
+}
+
+}  // namespace mimic

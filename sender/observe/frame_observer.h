@@ -1,0 +1,65 @@
+// FrameObserver: the landmark observer (LandmarkDetector) on a thread of
+// its own, for the frame loop: Submit hands it the current frame, Await
+// takes that frame's landmarks when they are ready — so the observer runs
+// beside the tracker, and the loop waits only for what is left of it.
+//
+// One frame at a time: a frame submitted while the previous one is still
+// waiting replaces it (counted as skipped); a frame being observed is
+// finished. Await(index, timeout) returns frame `index`'s reading as soon
+// as it exists, or nullopt after `timeout` (then Latest() still has the
+// newest reading of an earlier frame).
+//
+// The worker keeps the normal priority: the frame loop waits on it.
+//
+// Units: frame indices as the caller's; timeouts in microseconds.
+// Thread-safety: Submit, Await, Latest and stats from one thread (the frame
+// loop); the worker is internal.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <optional>
+
+#include <opencv2/core.hpp>
+
+#include "sender/observe/landmarks.h"
+
+namespace mimic {
+
+class LandmarkDetector;
+
+struct ObservedFrame {
+  int64_t index = -1;
+  std::optional<Landmarks> landmarks;  // nullopt: no face found
+};
+
+struct FrameObserverStats {
+  int64_t submitted = 0;
+  int64_t observed = 0;  // frames the detector ran on
+  int64_t skipped = 0;   // replaced while waiting
+  int64_t found = 0;     // observed frames with a face
+};
+
+class FrameObserver {
+ public:
+  explicit FrameObserver(std::unique_ptr<LandmarkDetector> detector);
+  ~FrameObserver();
+  FrameObserver(const FrameObserver&) = delete;
+  FrameObserver& operator=(const FrameObserver&) = delete;
+
+  // `grey` (CV_8UC1) is copied.
+  void Submit(int64_t index, const cv::Mat& grey);
+  // Frame `index`'s reading, waiting up to `timeout`; nullopt if it was not
+  // ready by then (or was skipped).
+  std::optional<ObservedFrame> Await(int64_t index, std::chrono::microseconds timeout);
+  // The newest reading of any frame; nullopt before the first.
+  std::optional<ObservedFrame> Latest() const;
+  FrameObserverStats stats() const;
+
+ private:
+  struct Worker;
+  std::unique_ptr<Worker> worker_;
+};
+
+}  // namespace mimic

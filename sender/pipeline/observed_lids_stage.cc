@@ -1,0 +1,64 @@
+#include "sender/pipeline/observed_lids_stage.h"
+
+#include <algorithm>
+#include <utility>
+
+#include "common/base/log.h"
+#include "sender/observe/observation.h"
+
+namespace mimic {
+
+ObservedLidsStage::ObservedLidsStage(std::unique_ptr<FrameObserver> observer, EyeAperture aperture,
+                                     std::chrono::microseconds wait)
+    : observer_(std::move(observer)), aperture_(aperture), wait_(wait) {}
+
+void ObservedLidsStage::OnFrame(const Frame& frame) { observer_->Submit(frame.index, frame.grey); }
+
+void ObservedLidsStage::OnMapped(const Frame& frame, const PerceptualState& state, MotorVector* y) {
+  (void)state;
+  ViewsLids& now = history_[static_cast<size_t>(frame.index) % history_.size()];
+  now = {frame.index, (*y)[kUpperEyelidL], (*y)[kUpperEyelidR]};
+
+  const auto t0 = std::chrono::steady_clock::now();
+  std::optional<ObservedFrame> seen = observer_->Await(frame.index, wait_);
+  waited_us_ +=
+      std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::steady_clock::now() - t0)
+          .count();
+  if (!seen) seen = observer_->Latest();
+  if (!seen || !seen->landmarks || frame.index - seen->index > kMaxAgeFrames ||
+      seen->index > frame.index) {
+    ++stats_.views_only;
+    return;
+  }
+  const ObserverSignals s = Measure(*seen->landmarks);
+  const float left = aperture_.LidLeft(s.ear_l), right = aperture_.LidRight(s.ear_r);
+  if (seen->index == frame.index) {
+    (*y)[kUpperEyelidL] = left;
+    (*y)[kUpperEyelidR] = right;
+    ++stats_.on_time;
+    return;
+  }
+  const ViewsLids& then = history_[static_cast<size_t>(seen->index) % history_.size()];
+  if (then.index != seen->index) {
+    ++stats_.views_only;  // that frame had no mapped face
+    return;
+  }
+  (*y)[kUpperEyelidL] = std::clamp(now.left + left - then.left, 0.0f, 1.0f);
+  (*y)[kUpperEyelidR] = std::clamp(now.right + right - then.right, 0.0f, 1.0f);
+  ++stats_.late;
+}
+
+Micros ObservedLidsStage::TakeWaitMicros() { return std::exchange(waited_us_, 0); }
+
+void ObservedLidsStage::LogSummary() const {
+  const FrameObserverStats o = observer_->stats();
+  MIMIC_LOG_INFO(
+      "lids: %lld frames from their own landmarks, %lld from an earlier frame's, %lld "
+      "from the views alone; the observer found the face in %lld of %lld frames "
+      "(%lld skipped while busy)",
+      static_cast<long long>(stats_.on_time), static_cast<long long>(stats_.late),
+      static_cast<long long>(stats_.views_only), static_cast<long long>(o.found),
+      static_cast<long long>(o.observed), static_cast<long long>(o.skipped));
+}
+
+}  // namespace mimic

@@ -1,0 +1,82 @@
+// ObservedLidsStage on a real photograph (Debian facedetect's portrait of
+// Grace Hopper): the frame's own landmarks set both lids; without a face
+// the views' lids stand; the wait is reported.
+#include "sender/pipeline/observed_lids_stage.h"
+
+#include <chrono>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
+
+#include "sender/observe/landmark_detector.h"
+#include "sender/observe/observation.h"
+
+namespace mimic {
+namespace {
+
+constexpr char kPortrait[] = "/usr/share/doc/facedetect/examples/grace_hopper_512x512.jpg";
+
+// Open 0.40, half 0.30, shut 0.15 for both eyes: the portrait's eyes
+// (~0.3) read as half shut, so the lids visibly come from them.
+EyeAperture Aperture() {
+  return EyeAperture(EyeRange{0.40f, 0.30f, 0.15f}, EyeRange{0.40f, 0.30f, 0.15f});
+}
+
+class ObservedLidsStageTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    portrait_ = cv::imread(kPortrait, cv::IMREAD_GRAYSCALE);
+    ASSERT_FALSE(portrait_.empty()) << kPortrait << " missing (deploy/install-deps.sh)";
+    auto detector = LandmarkDetector::Create();
+    ASSERT_TRUE(detector.ok()) << detector.status().ToString();
+    // A generous wait: the test machine may be busy; the stage must get
+    // the frame's own landmarks.
+    stage_ =
+        std::make_unique<ObservedLidsStage>(std::make_unique<FrameObserver>(std::move(*detector)),
+                                            Aperture(), std::chrono::seconds(20));
+  }
+  MotorVector Run(const cv::Mat& grey, int64_t index, MotorVector y) {
+    Frame frame;
+    frame.grey = grey;
+    frame.index = index;
+    stage_->OnFrame(frame);
+    stage_->OnMapped(frame, PerceptualState(), &y);
+    return y;
+  }
+  cv::Mat portrait_;
+  std::unique_ptr<ObservedLidsStage> stage_;
+};
+
+TEST_F(ObservedLidsStageTest, TheFramesOwnLandmarksSetBothLids) {
+  MotorVector views = NeutralMotorVector();
+  views[kUpperEyelidL] = 0.9f;
+  views[kUpperEyelidR] = 0.0f;
+  views[kJawOpen] = 0.3f;
+  const MotorVector y = Run(portrait_, 0, views);
+  auto detector = LandmarkDetector::Create();
+  ASSERT_TRUE(detector.ok());
+  const auto l = (*detector)->Detect(portrait_);
+  ASSERT_TRUE(l.has_value());
+  const ObserverSignals s = Measure(*l);
+  EXPECT_NEAR(y[kUpperEyelidL], Aperture().LidLeft(s.ear_l), 1e-5);
+  EXPECT_NEAR(y[kUpperEyelidR], Aperture().LidRight(s.ear_r), 1e-5);
+  EXPECT_GT(y[kUpperEyelidR], 0.05f);  // not the views' 0
+  EXPECT_LT(y[kUpperEyelidL], 0.85f);  // nor their 0.9
+  EXPECT_FLOAT_EQ(y[kJawOpen], 0.3f);  // the other controls are the views'
+  EXPECT_EQ(stage_->stats().on_time, 1);
+  EXPECT_GT(stage_->TakeWaitMicros(), 0);
+  EXPECT_EQ(stage_->TakeWaitMicros(), 0);  // taken
+}
+
+TEST_F(ObservedLidsStageTest, WithoutAFaceTheViewsLidsStand) {
+  MotorVector views = NeutralMotorVector();
+  views[kUpperEyelidL] = 0.4f;
+  views[kUpperEyelidR] = 0.6f;
+  const MotorVector y = Run(cv::Mat(portrait_.size(), CV_8UC1, cv::Scalar(128)), 0, views);
+  EXPECT_FLOAT_EQ(y[kUpperEyelidL], 0.4f);
+  EXPECT_FLOAT_EQ(y[kUpperEyelidR], 0.6f);
+  EXPECT_EQ(stage_->stats().views_only, 1);
+}
+
+}  // namespace
+}  // namespace mimic
