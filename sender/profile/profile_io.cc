@@ -252,6 +252,14 @@ Status ValidateProfile(const profile::Profile& p) {
   if (!FiniteIn(p.lid_coupling(), 0, 1)) {
     return Corrupt("lid coupling must be in [0, 1]");
   }
+  if (p.has_eye_openings()) {
+    for (const profile::EyeRange& e : {p.eye_openings().left(), p.eye_openings().right()}) {
+      if (!(FiniteIn(e.shut(), 0, 1) && e.shut() < e.half() && e.half() < e.open() &&
+            e.open() <= 1)) {
+        return Corrupt("eye openings must be 0 <= shut < half < open <= 1");
+      }
+    }
+  }
   if (p.calibration_mode() < profile::CALIBRATION_MODE_UNSPECIFIED ||
       p.calibration_mode() > profile::CALIBRATION_MODE_TAUGHT) {
     return Corrupt("unknown calibration mode " + std::to_string(p.calibration_mode()));

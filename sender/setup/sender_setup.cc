@@ -30,6 +30,20 @@
 namespace mimic {
 namespace {
 
+EyeRange FromProto(const profile::EyeRange& e) { return EyeRange{e.open(), e.half(), e.shut()}; }
+
+void ToProto(const EyeRange& r, profile::EyeRange* e) {
+  e->set_open(r.open);
+  e->set_half(r.half);
+  e->set_shut(r.shut);
+}
+
+void LogEyeOpenings(const EyeAperture& a, const char* from) {
+  MIMIC_LOG_INFO("%s: eye openings (open, half, shut) left %.3f %.3f %.3f, right %.3f %.3f %.3f",
+                 from, a.left().open, a.left().half, a.left().shut, a.right().open,
+                 a.right().half, a.right().shut);
+}
+
 bool IsLive(const std::string& spec) {
   return spec.rfind("camera:", 0) == 0 || spec.rfind("/dev/video", 0) == 0;
 }
@@ -249,6 +263,11 @@ StatusOr<SenderSetup> PrepareSender(const SetupOptions& o, const std::atomic<boo
     MIMIC_ASSIGN_OR_RETURN(setup.profile, LoadProfile(o.calibration.profile));
     MIMIC_ASSIGN_OR_RETURN(setup.mapper, MapperFromProfile(setup.profile));
     setup.lids = LidCoupling(setup.profile.lid_coupling());
+    if (o.lids == "landmarks" && setup.profile.has_eye_openings()) {
+      setup.eye_aperture = EyeAperture(FromProto(setup.profile.eye_openings().left()),
+                                       FromProto(setup.profile.eye_openings().right()));
+      LogEyeOpenings(setup.eye_aperture, "profile");
+    }
     StatusOr<std::unique_ptr<Tracker>> tracker = TrackerFromProfile(setup.profile, options.tracker);
     if (!tracker.ok()) return tracker.status().WithContext(o.calibration.profile);
     setup.tracker = std::move(*tracker);
@@ -406,23 +425,20 @@ StatusOr<SenderSetup> PrepareSender(const SetupOptions& o, const std::atomic<boo
     setup.lids = LidCoupling::FromLabels(labels);
     if (setup.lids.pull() > 0) MIMIC_LOG_INFO("calibration: the lids moved together; coupled");
     result->profile.set_lid_coupling(setup.lids.pull());
-    if (o.lids == "landmarks") {
-      std::vector<float> left, right;
-      for (const CalibrationFrame& f : calibrator->kept()) {
-        if (!f.landmarks) continue;
-        const ObserverSignals s = Measure(*f.landmarks);
-        left.push_back(s.ear_l);
-        right.push_back(s.ear_r);
-      }
-      setup.eye_aperture = EyeAperture::FromCalibration(left, right);
-      if (setup.eye_aperture.valid()) {
-        MIMIC_LOG_INFO(
-            "calibration: eye openings (open, half, shut) left %.3f %.3f %.3f, right %.3f %.3f "
-            "%.3f",
-            setup.eye_aperture.left().open, setup.eye_aperture.left().half,
-            setup.eye_aperture.left().shut, setup.eye_aperture.right().open,
-            setup.eye_aperture.right().half, setup.eye_aperture.right().shut);
-      }
+    // Stored whatever --lids says: the profile may be streamed with either.
+    std::vector<float> left, right;
+    for (const CalibrationFrame& f : calibrator->kept()) {
+      if (!f.landmarks) continue;
+      const ObserverSignals s = Measure(*f.landmarks);
+      left.push_back(s.ear_l);
+      right.push_back(s.ear_r);
+    }
+    const EyeAperture eyes = EyeAperture::FromCalibration(left, right);
+    if (eyes.valid()) {
+      LogEyeOpenings(eyes, "calibration");
+      ToProto(eyes.left(), result->profile.mutable_eye_openings()->mutable_left());
+      ToProto(eyes.right(), result->profile.mutable_eye_openings()->mutable_right());
+      if (o.lids == "landmarks") setup.eye_aperture = eyes;
     }
   }
   setup.mapper = std::move(result->mapper);

@@ -98,6 +98,25 @@ TEST(ProfileIoTest, SavedProfileKeepsTheLidCoupling) {
   EXPECT_EQ(MakeProfile().lid_coupling(), 0.f);
 }
 
+TEST(ProfileIoTest, SavedProfileKeepsTheEyeOpenings) {
+  profile::Profile p = MakeProfile();
+  profile::EyeRange* left = p.mutable_eye_openings()->mutable_left();
+  left->set_open(0.36f);
+  left->set_half(0.23f);
+  left->set_shut(0.10f);
+  *p.mutable_eye_openings()->mutable_right() = *left;
+  p.mutable_eye_openings()->mutable_right()->set_open(0.33f);
+  const std::string path = TempPath("eyes.mimicprofile");
+  ASSERT_TRUE(SaveProfile(p, path).ok());
+  auto loaded = LoadProfile(path);
+  ASSERT_TRUE(loaded.ok()) << loaded.status().ToString();
+  ASSERT_TRUE(loaded->has_eye_openings());
+  EXPECT_FLOAT_EQ(loaded->eye_openings().left().half(), 0.23f);
+  EXPECT_FLOAT_EQ(loaded->eye_openings().right().open(), 0.33f);
+  // A profile written before the field has none: the lids come from the views.
+  EXPECT_FALSE(MakeProfile().has_eye_openings());
+}
+
 TEST(ProfileIoTest, TruncatedProfileIsRefusedAtEveryLength) {
   const std::string bytes = SerializeProfile(MakeProfile());
   for (size_t len = 0; len < bytes.size(); ++len) {
@@ -219,6 +238,18 @@ const Mutation kMutations[] = {
     {"no views", "views", [](profile::Profile* p) { Mouth(p)->clear_views(); }},
     {"lid coupling", "lid coupling", [](profile::Profile* p) { p->set_lid_coupling(1.5f); }},
     {"nan lid coupling", "lid coupling", [](profile::Profile* p) { p->set_lid_coupling(NAN); }},
+    {"eye openings", "eye openings",
+     [](profile::Profile* p) {
+       p->mutable_eye_openings()->mutable_left()->set_open(0.3f);  // half, shut 0: not below
+     }},
+    {"eye openings order", "eye openings",
+     [](profile::Profile* p) {
+       profile::EyeRange* r = p->mutable_eye_openings()->mutable_right();
+       r->set_open(0.2f);
+       r->set_half(0.25f);
+       r->set_shut(0.1f);
+       *p->mutable_eye_openings()->mutable_left() = *r;
+     }},
     {"targets", "targets",
      [](profile::Profile* p) { Mouth(p)->mutable_interpolator()->add_targets(1); }},
 };
