@@ -13,7 +13,8 @@
 # Rows: fidelity.<measure> = mean over clips (a failed clip counts 0),
 # fidelity.<clip>.<measure>, fidelity.clips, fidelity.failed_clips, and
 # fidelity[.<clip>].analysis_ms, analysis_p95_ms, analysis_cpu_ms (the
-# sender's analysis per frame: wall mean, wall p95, the loop thread's CPU).
+# sender's analysis per frame: wall mean, wall p95, the loop thread's CPU)
+# and wait_ms (the frame loop's wait for the observed lids' landmarks).
 # Writes OUT_DIR/fidelity.json; the logs of each step stay in
 # OUT_DIR/fidelity/ for a failed clip's post-mortem.
 #
@@ -25,6 +26,9 @@
 # MIMIC_FIDELITY_BLEND=W measures the blend of the landmark teacher's own
 # per-frame fit into the view path (mimic-send --teacher-blend W) instead,
 # as rows fidelity.blend.* in OUT_DIR/fidelity_blend.json (fidelity_blend.sh).
+# MIMIC_FIDELITY_OBSERVED=0 measures the view path alone (mimic-send
+# --no-observed-face: no observer on the streamed frames) instead, as rows
+# fidelity.views.* in OUT_DIR/fidelity_views.json.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 out=${1:?usage: fidelity.sh OUT_DIR}
@@ -38,6 +42,9 @@ group=fidelity
 if [ "$blend" != 0 ]; then
   send_args=(--teacher-blend "$blend")
   group=fidelity.blend
+elif [ "${MIMIC_FIDELITY_OBSERVED:-1}" = 0 ]; then
+  send_args=(--no-observed-face)
+  group=fidelity.views
 fi
 file=${group//./_}
 logs=$out/$file
@@ -160,7 +167,10 @@ for entry in entries:
         for key, measure, what in [("analysis_ms_per_frame", "analysis_ms", "mean wall time"),
                                    ("analysis_p95_ms", "analysis_p95_ms", "95th percentile, wall time"),
                                    ("analysis_cpu_ms_per_frame", "analysis_cpu_ms",
-                                    "mean CPU time of the frame loop's thread")]:
+                                    "mean CPU time of the frame loop's thread"),
+                                   ("wait_ms_per_frame", "wait_ms",
+                                    "mean wall time waiting for the observed lids' landmarks, "
+                                    "not analysis")]:
             if key in st:
                 values[measure] = st[key]
                 rows.append({"name": f"{group}.{name}.{measure}", "value": round(st[key], 3),
@@ -173,7 +183,7 @@ for m in MEASURES:
     detail = ", ".join(f"{c} {per_clip[c].get(m, 0.0):.2f}" for c in per_clip)
     rows.append({"name": f"{group}.{m}", "value": round(mean, 4), "unit": UNIT.get(m, "r"),
                  "note": f"mean over {n} real clips (failed count 0): {detail}"})
-for measure in ["analysis_ms", "analysis_p95_ms", "analysis_cpu_ms"]:
+for measure in ["analysis_ms", "analysis_p95_ms", "analysis_cpu_ms", "wait_ms"]:
     timed = [per_clip[c][measure] for c in per_clip if measure in per_clip[c]]
     if timed:
         rows.append({"name": f"{group}.{measure}", "value": round(sum(timed) / len(timed), 3),

@@ -13,7 +13,7 @@
 #include "common/transport/key_source.h"
 #include "sender/apps/annotated_output.h"
 #include "sender/apps/uplink.h"
-#include "sender/pipeline/observed_lids_stage.h"
+#include "sender/pipeline/observed_face_stage.h"
 #include "sender/pipeline/online_views_stage.h"
 #include "sender/pipeline/sender.h"
 #include "sender/setup/sender_setup.h"
@@ -80,7 +80,7 @@ StatusOr<int> Run(Options o) {
   uplink.reset();  // Bye to the peer
   if (!stats.ok()) return stats.status();
   MIMIC_RETURN_IF_ERROR(annotated.Close());
-  if (added.lids) added.lids->LogSummary();
+  if (added.observed) added.observed->LogSummary();
   if (added.learned)
     MIMIC_RETURN_IF_ERROR(
         added.learned->Finish(*pipeline, setup.profile, o.setup.calibration.save_profile));

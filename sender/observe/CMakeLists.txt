@@ -4,5 +4,6 @@
 add_library(mimic_observe STATIC observation.cc fidelity.cc landmark_detector.cc csv_table.cc
   video_observer.cc fidelity_report.cc eye_aperture.cc frame_observer.cc)
 target_include_directories(mimic_observe PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(mimic_observe PUBLIC mimic_base mimic_viz Eigen3::Eigen opencv_core Threads::Threads
+target_link_libraries(mimic_observe PUBLIC mimic_base mimic_motor mimic_viz Eigen3::Eigen opencv_core
+  Threads::Threads
   PRIVATE dlib::dlib mimic_capture opencv_imgproc nlohmann_json::nlohmann_json)

@@ -11,6 +11,7 @@ namespace mimic {
 
 struct FrameObserver::Worker {
   std::unique_ptr<LandmarkDetector> detector;
+  LandmarkFitter fitter;
   mutable std::mutex mu;
   std::condition_variable wake;  // a frame to observe, or stop
   std::condition_variable done;  // a reading
@@ -22,7 +23,8 @@ struct FrameObserver::Worker {
   bool stop = false;
   std::thread thread;
 
-  explicit Worker(std::unique_ptr<LandmarkDetector> d) : detector(std::move(d)) {
+  Worker(std::unique_ptr<LandmarkDetector> d, LandmarkFitter f)
+      : detector(std::move(d)), fitter(std::move(f)) {
     thread = std::thread([this] { Run(); });
   }
   ~Worker() {
@@ -44,6 +46,7 @@ struct FrameObserver::Worker {
       lock.unlock();
       ObservedFrame seen;
       seen.landmarks = detector->Detect(grey);
+      if (seen.landmarks && fitter) seen.fit = fitter(*seen.landmarks);
       lock.lock();
       seen.index = busy_index;
       busy_index = -1;
@@ -55,8 +58,8 @@ struct FrameObserver::Worker {
   }
 };
 
-FrameObserver::FrameObserver(std::unique_ptr<LandmarkDetector> detector)
-    : worker_(std::make_unique<Worker>(std::move(detector))) {}
+FrameObserver::FrameObserver(std::unique_ptr<LandmarkDetector> detector, LandmarkFitter fitter)
+    : worker_(std::make_unique<Worker>(std::move(detector), std::move(fitter))) {}
 
 FrameObserver::~FrameObserver() = default;
 

@@ -9,6 +9,10 @@
 // as it exists, or nullopt after `timeout` (then Latest() still has the
 // newest reading of an earlier frame).
 //
+// A `fitter` given at construction runs on the worker too, on every frame
+// with landmarks (the landmark teacher's fit, which would otherwise cost
+// the frame loop its time); its result travels with the reading.
+//
 // The worker keeps the normal priority: the frame loop waits on it.
 //
 // Units: frame indices as the caller's; timeouts in microseconds.
@@ -18,11 +22,13 @@
 
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 
 #include <opencv2/core.hpp>
 
+#include "common/motor/motor_set.h"
 #include "sender/observe/landmarks.h"
 
 namespace mimic {
@@ -32,7 +38,12 @@ class LandmarkDetector;
 struct ObservedFrame {
   int64_t index = -1;
   std::optional<Landmarks> landmarks;  // nullopt: no face found
+  std::optional<MotorVector> fit;      // the fitter's, when it gave one
 };
+
+// Landmarks to a motor vector, or nullopt when they do not make one (an
+// untrusted fit). Called on the worker thread.
+using LandmarkFitter = std::function<std::optional<MotorVector>(const Landmarks&)>;
 
 struct FrameObserverStats {
   int64_t submitted = 0;
@@ -43,7 +54,7 @@ struct FrameObserverStats {
 
 class FrameObserver {
  public:
-  explicit FrameObserver(std::unique_ptr<LandmarkDetector> detector);
+  explicit FrameObserver(std::unique_ptr<LandmarkDetector> detector, LandmarkFitter fitter = {});
   ~FrameObserver();
   FrameObserver(const FrameObserver&) = delete;
   FrameObserver& operator=(const FrameObserver&) = delete;

@@ -23,5 +23,5 @@ target_link_libraries(mimic_online_views_stage PUBLIC mimic_sender_pipeline mimi
   mimic_profile_tracker)
 
 # The lids from the landmark observer on every frame, apart for the same reason.
-add_library(mimic_observed_lids_stage STATIC observed_lids_stage.cc)
-target_link_libraries(mimic_observed_lids_stage PUBLIC mimic_sender_pipeline mimic_observe)
+add_library(mimic_observed_face_stage STATIC observed_face_stage.cc)
+target_link_libraries(mimic_observed_face_stage PUBLIC mimic_sender_pipeline mimic_observe)

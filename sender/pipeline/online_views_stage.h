@@ -22,6 +22,7 @@
 #include "common/base/status.h"
 #include "sender/learn/online_learner.h"
 #include "sender/pipeline/frame_stage.h"
+#include "sender/pipeline/taught_controls.h"
 #include "sender/profile/profile_io.h"
 
 namespace mimic {
@@ -42,8 +43,6 @@ class OnlineViewsStage final : public FrameStage {
 
   // Half a second at 24 fps: older, the views' read-out stands.
   static constexpr int64_t kMaxFitAgeFrames = 12;
-  static constexpr std::array<int, 4> kTaughtControls = {kHeadYaw, kHeadPitch, kZygomaticMajorL,
-                                                         kZygomaticMajorR};
 
   const OnlineLearner& learner() const { return *learner_; }
 

@@ -19,7 +19,7 @@
 #include "sender/observe/landmark_detector.h"
 #include "sender/observe/observation.h"
 #include "sender/pipeline/lid_coupling_stage.h"
-#include "sender/pipeline/observed_lids_stage.h"
+#include "sender/pipeline/observed_face_stage.h"
 #include "sender/pipeline/online_views_stage.h"
 #include "sender/pipeline/sender_pipeline.h"
 #include "sender/pipeline/teacher_blend_stage.h"
@@ -40,8 +40,8 @@ void ToProto(const EyeRange& r, profile::EyeRange* e) {
 
 void LogEyeOpenings(const EyeAperture& a, const char* from) {
   MIMIC_LOG_INFO("%s: eye openings (open, half, shut) left %.3f %.3f %.3f, right %.3f %.3f %.3f",
-                 from, a.left().open, a.left().half, a.left().shut, a.right().open,
-                 a.right().half, a.right().shut);
+                 from, a.left().open, a.left().half, a.left().shut, a.right().open, a.right().half,
+                 a.right().shut);
 }
 
 bool IsLive(const std::string& spec) {
@@ -176,11 +176,10 @@ void AddSetupFlags(Flags& flags, SetupOptions* o) {
   flags.AddBool("online-views", &o->online_views,
                 "learn views of new expressions during the call (landmark-taught calibration; "
                 "--no-online-views keeps the calibrated views)");
-  flags.AddString("lids", &o->lids,
-                  "upper lids from: landmarks (the landmark observer's eye openings on every "
-                  "frame, with the landmark-taught calibration) or views (the eye windows' views "
-                  "alone)",
-                  "KIND");
+  flags.AddBool("observed-face", &o->observed_face,
+                "read the lids, head pose and smile from the landmark observer on every frame "
+                "(landmark-taught calibration or its profile; --no-observed-face: from the views "
+                "alone)");
   flags.AddString("teacher", &o->teacher,
                   "label-free calibration: landmarks (fit the face model "
                   "to the observed landmarks) or flow (fit it to the optical flow)",
@@ -263,7 +262,7 @@ StatusOr<SenderSetup> PrepareSender(const SetupOptions& o, const std::atomic<boo
     MIMIC_ASSIGN_OR_RETURN(setup.profile, LoadProfile(o.calibration.profile));
     MIMIC_ASSIGN_OR_RETURN(setup.mapper, MapperFromProfile(setup.profile));
     setup.lids = LidCoupling(setup.profile.lid_coupling());
-    if (o.lids == "landmarks" && setup.profile.has_eye_openings()) {
+    if (o.observed_face && setup.profile.has_eye_openings()) {
       setup.eye_aperture = EyeAperture(FromProto(setup.profile.eye_openings().left()),
                                        FromProto(setup.profile.eye_openings().right()));
       LogEyeOpenings(setup.eye_aperture, "profile");
@@ -353,9 +352,6 @@ StatusOr<SenderSetup> PrepareSender(const SetupOptions& o, const std::atomic<boo
   const std::vector<LabelledSegment>& segments = resolved.segments;
   const std::vector<CalibrationTarget>& targets = resolved.targets;
   const bool model_driven = !segments.empty();
-  if (o.lids != "landmarks" && o.lids != "views") {
-    return InvalidArgument("--lids must be landmarks or views");
-  }
   if (o.teacher != "landmarks" && o.teacher != "flow") {
     return InvalidArgument("--teacher must be landmarks or flow");
   }
@@ -425,7 +421,7 @@ StatusOr<SenderSetup> PrepareSender(const SetupOptions& o, const std::atomic<boo
     setup.lids = LidCoupling::FromLabels(labels);
     if (setup.lids.pull() > 0) MIMIC_LOG_INFO("calibration: the lids moved together; coupled");
     result->profile.set_lid_coupling(setup.lids.pull());
-    // Stored whatever --lids says: the profile may be streamed with either.
+    // Stored with --no-observed-face too: the profile may be streamed either way.
     std::vector<float> left, right;
     for (const CalibrationFrame& f : calibrator->kept()) {
       if (!f.landmarks) continue;
@@ -438,7 +434,7 @@ StatusOr<SenderSetup> PrepareSender(const SetupOptions& o, const std::atomic<boo
       LogEyeOpenings(eyes, "calibration");
       ToProto(eyes.left(), result->profile.mutable_eye_openings()->mutable_left());
       ToProto(eyes.right(), result->profile.mutable_eye_openings()->mutable_right());
-      if (o.lids == "landmarks") setup.eye_aperture = eyes;
+      if (o.observed_face) setup.eye_aperture = eyes;
     }
   }
   setup.mapper = std::move(result->mapper);
@@ -478,20 +474,30 @@ StatusOr<AddedStages> AddStages(SenderSetup* setup, double teacher_blend,
                            TeacherBlendStage::Create(std::move(setup->teacher), teacher_blend));
     pipeline.AddStage(std::move(blend));
   }
+  added.learned = AddOnlineViews(pipeline, std::move(setup->learner));
   if (setup->eye_aperture.valid()) {
     StatusOr<std::unique_ptr<LandmarkDetector>> detector = LandmarkDetector::Create();
-    if (!detector.ok()) return detector.status().WithContext("landmark observer for the lids");
-    // The loop waits for the frame's landmarks at most this long: under a
-    // 30 fps frame interval with the analysis and the encoder after it.
-    constexpr std::chrono::microseconds kWait{20'000};
-    auto stage = std::make_unique<ObservedLidsStage>(
-        std::make_unique<FrameObserver>(std::move(*detector)), setup->eye_aperture, kWait);
-    added.lids = stage.get();
+    if (!detector.ok()) return detector.status().WithContext("landmark observer");
+    LandmarkFitter fitter;
+    if (setup->teacher) {
+      fitter = [teacher = *setup->teacher](const Landmarks& l) -> std::optional<MotorVector> {
+        const TeacherFit fit = teacher.Fit(l);
+        if (!fit.trusted) return std::nullopt;
+        return fit.y;
+      };
+    }
+    // The loop waits for the frame's landmarks at most 60 % of a frame
+    // interval, leaving the rest for the analysis and the encoder.
+    const std::chrono::microseconds wait{pipeline.frame_interval_us() * 6 / 10};
+    auto stage = std::make_unique<ObservedFaceStage>(
+        std::make_unique<FrameObserver>(std::move(*detector), std::move(fitter)),
+        setup->eye_aperture, wait);
+    added.observed = stage.get();
     pipeline.AddStage(std::move(stage));
-    MIMIC_LOG_INFO("lids: from the landmark observer on every frame (--lids views: the views')");
+    MIMIC_LOG_INFO("observed face: the lids%s from the landmark observer on every frame",
+                   setup->teacher ? ", head pose and the smile" : "");
   }
   if (setup->lids.pull() > 0) pipeline.AddStage(std::make_unique<LidCouplingStage>(setup->lids));
-  added.learned = AddOnlineViews(pipeline, std::move(setup->learner));
   return added;
 }
 

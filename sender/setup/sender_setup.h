@@ -52,7 +52,7 @@
 namespace mimic {
 
 class OnlineLearner;
-class ObservedLidsStage;
+class ObservedFaceStage;
 class OnlineViewsStage;
 class SenderPipeline;
 
@@ -81,10 +81,11 @@ struct SetupOptions {
   // Views learned during the call (sender/learn/online_learner.h), on a
   // landmark-taught calibration.
   bool online_views = true;
-  // The upper lids: "landmarks" (the observer's eye aspect ratios on every
-  // frame, on a landmark-taught calibration: observed_lids_stage.h) or
-  // "views" (the eye windows' read-out alone).
-  std::string lids = "landmarks";
+  // The landmark observer on every frame for the lids and the slow
+  // controls (observed_face_stage.h), with a landmark-taught calibration
+  // or a profile from one; off: the views' read-out (and the online
+  // learner's fits) alone.
+  bool observed_face = true;
   bool progress = true;
   std::string camera;  // --camera N or /dev/videoN: sets input
   std::string video;   // --video FILE: sets input
@@ -133,7 +134,7 @@ struct SenderSetup {
 // The stages AddStages added that report at the end (nullptr: not added).
 struct AddedStages {
   OnlineViewsStage* learned = nullptr;
-  ObservedLidsStage* lids = nullptr;
+  ObservedFaceStage* observed = nullptr;
 };
 
 // The stages `setup` asks for, added to `pipeline`: the teacher blend

@@ -1,7 +1,10 @@
-// ObservedLidsStage on a real photograph (Debian facedetect's portrait of
-// Grace Hopper): the frame's own landmarks set both lids; without a face
-// the views' lids stand; the wait is reported.
-#include "sender/pipeline/observed_lids_stage.h"
+// ObservedFaceStage on a real photograph (Debian facedetect's portrait of
+// Grace Hopper): the frame's own landmarks set both lids and its fit the
+// taught controls; without a face the views' values stand; the wait is
+// reported.
+#include "sender/pipeline/observed_face_stage.h"
+
+#include <optional>
 
 #include <chrono>
 
@@ -22,18 +25,21 @@ EyeAperture Aperture() {
   return EyeAperture(EyeRange{0.40f, 0.30f, 0.15f}, EyeRange{0.40f, 0.30f, 0.15f});
 }
 
-class ObservedLidsStageTest : public ::testing::Test {
+class ObservedFaceStageTest : public ::testing::Test {
  protected:
   void SetUp() override {
     portrait_ = cv::imread(kPortrait, cv::IMREAD_GRAYSCALE);
     ASSERT_FALSE(portrait_.empty()) << kPortrait << " missing (deploy/install-deps.sh)";
+    Make({});
+  }
+  void Make(LandmarkFitter fitter) {
     auto detector = LandmarkDetector::Create();
     ASSERT_TRUE(detector.ok()) << detector.status().ToString();
     // A generous wait: the test machine may be busy; the stage must get
     // the frame's own landmarks.
-    stage_ =
-        std::make_unique<ObservedLidsStage>(std::make_unique<FrameObserver>(std::move(*detector)),
-                                            Aperture(), std::chrono::seconds(20));
+    stage_ = std::make_unique<ObservedFaceStage>(
+        std::make_unique<FrameObserver>(std::move(*detector), std::move(fitter)), Aperture(),
+        std::chrono::seconds(20));
   }
   MotorVector Run(const cv::Mat& grey, int64_t index, MotorVector y) {
     Frame frame;
@@ -44,10 +50,10 @@ class ObservedLidsStageTest : public ::testing::Test {
     return y;
   }
   cv::Mat portrait_;
-  std::unique_ptr<ObservedLidsStage> stage_;
+  std::unique_ptr<ObservedFaceStage> stage_;
 };
 
-TEST_F(ObservedLidsStageTest, TheFramesOwnLandmarksSetBothLids) {
+TEST_F(ObservedFaceStageTest, TheFramesOwnLandmarksSetBothLids) {
   MotorVector views = NeutralMotorVector();
   views[kUpperEyelidL] = 0.9f;
   views[kUpperEyelidR] = 0.0f;
@@ -68,7 +74,31 @@ TEST_F(ObservedLidsStageTest, TheFramesOwnLandmarksSetBothLids) {
   EXPECT_EQ(stage_->TakeWaitMicros(), 0);  // taken
 }
 
-TEST_F(ObservedLidsStageTest, WithoutAFaceTheViewsLidsStand) {
+// A fitter's motor vector sets the taught controls (yaw, pitch, smile),
+// nothing else; it ran on the observer's thread with the frame's points.
+TEST_F(ObservedFaceStageTest, TheFramesFitSetsTheTaughtControls) {
+  int fitted = 0;
+  Make([&fitted](const Landmarks& l) -> std::optional<MotorVector> {
+    ++fitted;
+    EXPECT_GT(l.p[45].x(), l.p[36].x());
+    MotorVector y = NeutralMotorVector();
+    y[kZygomaticMajorL] = y[kZygomaticMajorR] = 0.8f;
+    y[kHeadYaw] = 0.2f;
+    y[kJawOpen] = 1.0f;  // not taught: ignored
+    return y;
+  });
+  MotorVector views = NeutralMotorVector();
+  views[kJawOpen] = 0.3f;
+  const MotorVector y = Run(portrait_, 0, views);
+  EXPECT_EQ(fitted, 1);
+  EXPECT_FLOAT_EQ(y[kZygomaticMajorL], 0.8f);
+  EXPECT_FLOAT_EQ(y[kZygomaticMajorR], 0.8f);
+  EXPECT_FLOAT_EQ(y[kHeadYaw], 0.2f);
+  EXPECT_FLOAT_EQ(y[kJawOpen], 0.3f);
+  EXPECT_EQ(stage_->stats().fitted, 1);
+}
+
+TEST_F(ObservedFaceStageTest, WithoutAFaceTheViewsLidsStand) {
   MotorVector views = NeutralMotorVector();
   views[kUpperEyelidL] = 0.4f;
   views[kUpperEyelidR] = 0.6f;

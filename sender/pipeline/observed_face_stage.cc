@@ -1,20 +1,21 @@
-#include "sender/pipeline/observed_lids_stage.h"
+#include "sender/pipeline/observed_face_stage.h"
 
 #include <algorithm>
 #include <utility>
 
 #include "common/base/log.h"
 #include "sender/observe/observation.h"
+#include "sender/pipeline/taught_controls.h"
 
 namespace mimic {
 
-ObservedLidsStage::ObservedLidsStage(std::unique_ptr<FrameObserver> observer, EyeAperture aperture,
+ObservedFaceStage::ObservedFaceStage(std::unique_ptr<FrameObserver> observer, EyeAperture aperture,
                                      std::chrono::microseconds wait)
     : observer_(std::move(observer)), aperture_(aperture), wait_(wait) {}
 
-void ObservedLidsStage::OnFrame(const Frame& frame) { observer_->Submit(frame.index, frame.grey); }
+void ObservedFaceStage::OnFrame(const Frame& frame) { observer_->Submit(frame.index, frame.grey); }
 
-void ObservedLidsStage::OnMapped(const Frame& frame, const PerceptualState& state, MotorVector* y) {
+void ObservedFaceStage::OnMapped(const Frame& frame, const PerceptualState& state, MotorVector* y) {
   (void)state;
   ViewsLids& now = history_[static_cast<size_t>(frame.index) % history_.size()];
   now = {frame.index, (*y)[kUpperEyelidL], (*y)[kUpperEyelidR]};
@@ -29,6 +30,13 @@ void ObservedLidsStage::OnMapped(const Frame& frame, const PerceptualState& stat
       seen->index > frame.index) {
     ++stats_.views_only;
     return;
+  }
+  if (seen->fit) {
+    for (const int c : kTaughtControls) (*y)[c] = (*seen->fit)[c];
+    // A fit of this frame also has the roll right (the eye line), which
+    // the learner's fits, a few frames old, would put late.
+    (*y)[kHeadRoll] = (*seen->fit)[kHeadRoll];
+    ++stats_.fitted;
   }
   const ObserverSignals s = Measure(*seen->landmarks);
   const float left = aperture_.LidLeft(s.ear_l), right = aperture_.LidRight(s.ear_r);
@@ -48,17 +56,18 @@ void ObservedLidsStage::OnMapped(const Frame& frame, const PerceptualState& stat
   ++stats_.late;
 }
 
-Micros ObservedLidsStage::TakeWaitMicros() { return std::exchange(waited_us_, 0); }
+Micros ObservedFaceStage::TakeWaitMicros() { return std::exchange(waited_us_, 0); }
 
-void ObservedLidsStage::LogSummary() const {
+void ObservedFaceStage::LogSummary() const {
   const FrameObserverStats o = observer_->stats();
   MIMIC_LOG_INFO(
-      "lids: %lld frames from their own landmarks, %lld from an earlier frame's, %lld "
-      "from the views alone; the observer found the face in %lld of %lld frames "
-      "(%lld skipped while busy)",
+      "observed face: %lld frames from their own landmarks, %lld from an earlier frame's, %lld "
+      "from the views alone, %lld with the teacher's fit; the observer found the face in %lld of "
+      "%lld frames (%lld skipped while busy)",
       static_cast<long long>(stats_.on_time), static_cast<long long>(stats_.late),
-      static_cast<long long>(stats_.views_only), static_cast<long long>(o.found),
-      static_cast<long long>(o.observed), static_cast<long long>(o.skipped));
+      static_cast<long long>(stats_.views_only), static_cast<long long>(stats_.fitted),
+      static_cast<long long>(o.found), static_cast<long long>(o.observed),
+      static_cast<long long>(o.skipped));
 }
 
 }  // namespace mimic

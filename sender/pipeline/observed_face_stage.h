@@ -1,0 +1,83 @@
+// ObservedFaceStage: the landmark observer on every frame, for what the
+// views read least well — the measured alternative the real-faces issue
+// asks for where the views fall short (docs/perception.md "The lids and
+// the slow controls from the observer").
+//
+//   - The upper lids. The eye windows' views read them only as far as the
+//     calibration showed them: a person who did not blink in its 12 s
+//     (cap12) gets no closed-eye view, and a blink (3–5 frames) is too
+//     brief for the views learned during the call. The observer (dlib's 68
+//     points, the one that teaches the calibration) reads each eye's aspect
+//     ratio, and EyeAperture turns it into that eye's lid for this person.
+//   - The taught controls (taught_controls.h: head yaw, pitch, the smile)
+//     and the head's roll from the landmark teacher's fit of this frame
+//     (run on the observer's thread: FrameObserver's fitter), when one is
+//     given and trusted. The tracker's roll comes from its lattice of
+//     rotated views; the fit's is the eye line itself.
+//
+// Timing: the frame goes to the observer's own thread when it arrives
+// (OnFrame), so the detector runs beside the tracker; OnMapped waits for
+// this frame's reading up to `wait` (the loop is idle until the next frame
+// anyway), and that wait is reported apart from analysis time. When the
+// reading is late, the lids are the views' read-out now plus the
+// observer's correction on the last observed frame (at most kMaxAgeFrames
+// old),
+//
+//   lid_t = views_t + (observed_k − views_k),
+//
+// and the taught controls that frame's fit; with no recent reading (no face
+// found, the worker behind), the views' (and the online learner's) values
+// stand.
+//
+// Thread-safety: as FrameStage.
+#pragma once
+
+#include <array>
+#include <chrono>
+#include <cstdint>
+#include <memory>
+
+#include "sender/observe/eye_aperture.h"
+#include "sender/observe/frame_observer.h"
+#include "sender/pipeline/frame_stage.h"
+
+namespace mimic {
+
+struct ObservedFaceStats {
+  int64_t on_time = 0;     // frames set from their own reading
+  int64_t late = 0;        // frames set from an earlier frame's
+  int64_t views_only = 0;  // frames left to the views
+  int64_t fitted = 0;      // frames whose taught controls came from a fit
+};
+
+class ObservedFaceStage final : public FrameStage {
+ public:
+  static constexpr int64_t kMaxAgeFrames = 3;
+
+  // `observer` with a fitter sets the taught controls as well as the lids.
+  ObservedFaceStage(std::unique_ptr<FrameObserver> observer, EyeAperture aperture,
+                    std::chrono::microseconds wait);
+
+  void OnFrame(const Frame& frame) override;
+  void OnMapped(const Frame& frame, const PerceptualState& state, MotorVector* y) override;
+  Micros TakeWaitMicros() override;
+
+  ObservedFaceStats stats() const { return stats_; }
+  FrameObserverStats observer_stats() const { return observer_->stats(); }
+  // The closing log line: frames on time, late, left to the views.
+  void LogSummary() const;
+
+ private:
+  struct ViewsLids {
+    int64_t index = -1;
+    float left = 0, right = 0;
+  };
+  std::unique_ptr<FrameObserver> observer_;
+  EyeAperture aperture_;
+  std::chrono::microseconds wait_;
+  std::array<ViewsLids, 8> history_{};  // the views' lids of recent frames
+  Micros waited_us_ = 0;
+  ObservedFaceStats stats_;
+};
+
+}  // namespace mimic
