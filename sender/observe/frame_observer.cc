@@ -45,9 +45,14 @@ struct FrameObserver::Worker {
       busy_index = pending_index;
       lock.unlock();
       ObservedFrame seen;
+      const auto t0 = std::chrono::steady_clock::now();
       seen.landmarks = detector->Detect(grey);
+      const auto t1 = std::chrono::steady_clock::now();
       if (seen.landmarks && fitter) seen.fit = fitter(*seen.landmarks);
+      const auto t2 = std::chrono::steady_clock::now();
       lock.lock();
+      stats.detect_us += std::chrono::duration<double, std::micro>(t1 - t0).count();
+      stats.fit_us += std::chrono::duration<double, std::micro>(t2 - t1).count();
       seen.index = busy_index;
       busy_index = -1;
       ++stats.observed;

@@ -50,6 +50,8 @@ struct FrameObserverStats {
   int64_t observed = 0;  // frames the detector ran on
   int64_t skipped = 0;   // replaced while waiting
   int64_t found = 0;     // observed frames with a face
+  double detect_us = 0;  // wall time in the detector, all frames
+  double fit_us = 0;     // wall time in the fitter, all frames
 };
 
 class FrameObserver {

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <exception>
 #include <filesystem>
+#include <map>
+#include <mutex>
 #include <utility>
 #include <vector>
 
@@ -30,18 +32,43 @@ struct Box {
   float x, y, w, h;
 };
 
+// The shape predictor is ~100 MB; the detectors of one process (the
+// calibration's and online learner's, the observed face's) share one copy
+// per model file. dlib documents a shape_predictor as usable from several
+// threads at once without synchronisation.
+using SharedPredictor = std::shared_ptr<const dlib::shape_predictor>;
+
+StatusOr<SharedPredictor> LoadPredictor(const std::string& path) {
+  static std::mutex mu;
+  static std::map<std::string, std::weak_ptr<const dlib::shape_predictor>> loaded;
+  std::lock_guard<std::mutex> lock(mu);
+  if (SharedPredictor p = loaded[path].lock()) return p;
+  auto predictor = std::make_shared<dlib::shape_predictor>();
+  try {
+    dlib::deserialize(path) >> *predictor;
+  } catch (const std::exception& e) {
+    return Corrupt(path + ": not a dlib shape predictor: " + e.what());
+  }
+  if (predictor->num_parts() != static_cast<unsigned long>(kNumLandmarks)) {
+    return Corrupt(path + ": shape predictor has " + std::to_string(predictor->num_parts()) +
+                   " points, want " + std::to_string(kNumLandmarks));
+  }
+  loaded[path] = predictor;
+  return SharedPredictor(std::move(predictor));
+}
+
 }  // namespace
 
 struct LandmarkDetector::Impl {
   dlib::frontal_face_detector detector = dlib::get_frontal_face_detector();
-  dlib::shape_predictor predictor;
+  SharedPredictor predictor;
   std::optional<Box> previous;
   cv::Mat scratch;
 
   // Best detection in `grey` rescaled by `scale`, as a box in the pixels of
   // `grey`'s parent frame offset by `origin`.
-  std::optional<std::pair<Box, float>> Scan(const cv::Mat& grey, double scale,
-                                            cv::Point origin, float threshold) {
+  std::optional<std::pair<Box, float>> Scan(const cv::Mat& grey, double scale, cv::Point origin,
+                                            float threshold) {
     const cv::Mat* image = &grey;
     if (std::abs(scale - 1.0) > 1e-3) {
       cv::resize(grey, scratch, cv::Size(), scale, scale,
@@ -52,13 +79,13 @@ struct LandmarkDetector::Impl {
     std::vector<dlib::rect_detection> found;
     detector(dlib::cv_image<unsigned char>(*image), found, threshold);
     if (found.empty()) return std::nullopt;
-    const auto best = std::max_element(found.begin(), found.end(), [](const auto& a, const auto& b) {
-      return a.detection_confidence < b.detection_confidence;
-    });
+    const auto best =
+        std::max_element(found.begin(), found.end(), [](const auto& a, const auto& b) {
+          return a.detection_confidence < b.detection_confidence;
+        });
     const dlib::rectangle& r = best->rect;
     const float inv = static_cast<float>(1.0 / scale);
-    Box box{origin.x + r.left() * inv, origin.y + r.top() * inv, r.width() * inv,
-            r.height() * inv};
+    Box box{origin.x + r.left() * inv, origin.y + r.top() * inv, r.width() * inv, r.height() * inv};
     return std::make_pair(box, static_cast<float>(best->detection_confidence));
   }
 };
@@ -80,16 +107,7 @@ StatusOr<std::unique_ptr<LandmarkDetector>> LandmarkDetector::Create(
                     ": landmark model not found (Debian package libdlib-data)");
   }
   auto impl = std::make_unique<Impl>();
-  try {
-    dlib::deserialize(options.model_path) >> impl->predictor;
-  } catch (const std::exception& e) {
-    return Corrupt(options.model_path + ": not a dlib shape predictor: " + e.what());
-  }
-  if (impl->predictor.num_parts() != static_cast<unsigned long>(kNumLandmarks)) {
-    return Corrupt(options.model_path + ": shape predictor has " +
-                   std::to_string(impl->predictor.num_parts()) + " points, want " +
-                   std::to_string(kNumLandmarks));
-  }
+  MIMIC_ASSIGN_OR_RETURN(impl->predictor, LoadPredictor(options.model_path));
   return std::unique_ptr<LandmarkDetector>(new LandmarkDetector(options, std::move(impl)));
 }
 
@@ -134,7 +152,7 @@ std::optional<Landmarks> LandmarkDetector::Detect(const cv::Mat& grey) {
     const dlib::rectangle rect(std::lround(b.x), std::lround(b.y), std::lround(b.x + b.w - 1),
                                std::lround(b.y + b.h - 1));
     const dlib::full_object_detection shape =
-        impl_->predictor(dlib::cv_image<unsigned char>(grey), rect);
+        (*impl_->predictor)(dlib::cv_image<unsigned char>(grey), rect);
     Landmarks out;
     for (int i = 0; i < kNumLandmarks; ++i) {
       out.p[i] = Eigen::Vector2f(static_cast<float>(shape.part(i).x()),

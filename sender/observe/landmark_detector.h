@@ -54,9 +54,10 @@ struct LandmarkDetectorOptions {
 
 class LandmarkDetector {
  public:
-  // Loads the shape predictor (~100 MB, ~2 s). kNotFound if model_path does
-  // not exist, kCorrupt if it does not deserialize, kInvalidArgument for
-  // out-of-range options; both name the path.
+  // Loads the shape predictor (~100 MB, ~2 s; detectors alive at once share
+  // one copy per model file). kNotFound if model_path does not exist,
+  // kCorrupt if it does not deserialize, kInvalidArgument for out-of-range
+  // options; both name the path.
   static StatusOr<std::unique_ptr<LandmarkDetector>> Create(
       const LandmarkDetectorOptions& options = {});
   ~LandmarkDetector();

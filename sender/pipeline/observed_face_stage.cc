@@ -63,11 +63,12 @@ void ObservedFaceStage::LogSummary() const {
   MIMIC_LOG_INFO(
       "observed face: %lld frames from their own landmarks, %lld from an earlier frame's, %lld "
       "from the views alone, %lld with the teacher's fit; the observer found the face in %lld of "
-      "%lld frames (%lld skipped while busy)",
+      "%lld frames (%lld skipped while busy), %.1f ms a frame detecting, %.1f fitting",
       static_cast<long long>(stats_.on_time), static_cast<long long>(stats_.late),
       static_cast<long long>(stats_.views_only), static_cast<long long>(stats_.fitted),
       static_cast<long long>(o.found), static_cast<long long>(o.observed),
-      static_cast<long long>(o.skipped));
+      static_cast<long long>(o.skipped), o.observed ? o.detect_us / 1000.0 / o.observed : 0.0,
+      o.observed ? o.fit_us / 1000.0 / o.observed : 0.0);
 }
 
 }  // namespace mimic

@@ -1,11 +1,10 @@
 #!/usr/bin/env bash
 # Two mimic-call parties on loopback whose passphrases differ: each prints
 # the key-mismatch line ("key mismatch with ADDRESS: ... passphrase...", from
-# its sender or its receiver) and exits non-zero, both within 15 s of
+# its sender or its receiver) and exits non-zero, both within 5 s of
 # starting (the clip runs 200 s: only the mismatch ends the call that soon).
 # Then a call with no peer at all and --duration 5 ends by itself within
-# 15 s, exit 0. The bounds tell ending from hanging on a loaded machine;
-# how fast is not this test's question.
+# 7 s, exit 0 (issue 18's bounds; the test runs alone: RUN_SERIAL).
 # Usage: call_keys_test.sh BIN_DIR   (exit 77 = skipped: no face videos)
 set -euo pipefail
 bin=$(cd "${1:?usage: call_keys_test.sh BIN_DIR}" && pwd)
@@ -59,7 +58,7 @@ for who in alice bob; do
   grep -Eq "^mimic-(send|recv): error: key mismatch with 127\.0\.0\.1:[0-9]+: .*passphrase" \
     "$tmp/$who.log" || fail "$who printed no key-mismatch line"
   grep -q "^mimic-call: error: " "$tmp/$who.log" || fail "$who's call did not end with an error line"
-  awk -v t="$took" 'BEGIN { exit !(t <= 15.0) }' || fail "$who took ${took} s (bound 15 s)"
+  awk -v t="$took" 'BEGIN { exit !(t <= 5.0) }' || fail "$who took ${took} s (bound 5 s)"
 done
 pids=()
 
@@ -73,5 +72,5 @@ read -r rc end <"$tmp/carol.rc"
 took=$(echo "$end - $start" | bc)
 echo "$name: alone, --duration 5 exited $rc after ${took} s"
 [ "$rc" = 0 ] || fail "with no peer, --duration 5 exited $rc: $(tail -3 "$tmp/carol.log")"
-awk -v t="$took" 'BEGIN { exit !(t <= 15.0) }' || fail "--duration 5 took ${took} s (bound 15 s)"
+awk -v t="$took" 'BEGIN { exit !(t <= 7.0) }' || fail "--duration 5 took ${took} s (bound 7 s)"
 echo "$name: passed"

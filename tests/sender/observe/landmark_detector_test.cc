@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <optional>
+#include <thread>
 
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
@@ -121,7 +123,8 @@ TEST_F(LandmarkDetectorTest, FollowsAMovingFaceFromItsPreviousBox) {
   // The same face 15 px to the right and down: found in the crop, no new
   // full-frame search, the points moved with it.
   cv::Mat shifted(grey.size(), CV_8UC1, cv::Scalar(128));
-  grey(cv::Rect(0, 0, grey.cols - 15, grey.rows - 15)).copyTo(shifted(cv::Rect(15, 15, grey.cols - 15, grey.rows - 15)));
+  grey(cv::Rect(0, 0, grey.cols - 15, grey.rows - 15))
+      .copyTo(shifted(cv::Rect(15, 15, grey.cols - 15, grey.rows - 15)));
   const auto second = detector_->Detect(shifted);
   ASSERT_TRUE(second.has_value());
   EXPECT_EQ(detector_->full_searches(), searches + 1);
@@ -178,6 +181,25 @@ TEST(LandmarkDetectorCreateTest, OutOfRangeOptionsAreRefused) {
   LandmarkDetectorOptions o;
   o.crop_factor = 1.0f;
   EXPECT_EQ(LandmarkDetector::Create(o).status().code(), StatusCode::kInvalidArgument);
+}
+
+// Detectors alive at once share one copy of the model; each on its own
+// thread, at the same time, they read the same face the same way.
+TEST_F(LandmarkDetectorTest, TwoDetectorsOnTwoThreadsAgree) {
+  const cv::Mat grey = Portrait();
+  auto other = LandmarkDetector::Create();
+  ASSERT_TRUE(other.ok()) << other.status().ToString();
+  std::optional<Landmarks> a, b;
+  std::thread t([&] {
+    for (int i = 0; i < 5; ++i) a = (*other)->Detect(grey);
+  });
+  for (int i = 0; i < 5; ++i) b = detector_->Detect(grey);
+  t.join();
+  ASSERT_TRUE(a.has_value());
+  ASSERT_TRUE(b.has_value());
+  for (int i = 0; i < kNumLandmarks; ++i) {
+    EXPECT_LT((a->p[i] - b->p[i]).norm(), 1e-3f) << "point " << i;
+  }
 }
 
 }  // namespace
