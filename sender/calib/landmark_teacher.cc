@@ -59,8 +59,8 @@ Similarity FitSimilarity(const Points2& from, const Points2& to,
   // For a 2-D rotation the optimum angle is atan2 of the antisymmetric and
   // symmetric parts of the cross-covariance.
   sim.angle = std::atan2(cov(1, 0) - cov(0, 1), cov(0, 0) + cov(1, 1));
-  const double proj = std::cos(sim.angle) * (cov(0, 0) + cov(1, 1)) +
-                      std::sin(sim.angle) * (cov(1, 0) - cov(0, 1));
+  const double proj =
+      std::cos(sim.angle) * (cov(0, 0) + cov(1, 1)) + std::sin(sim.angle) * (cov(1, 0) - cov(0, 1));
   sim.s = var > 0 ? proj / var : 1;
   const Eigen::Matrix2d q = Eigen::Rotation2Dd(sim.angle).toRotationMatrix();
   sim.t = mt - sim.s * q * mf;
@@ -104,13 +104,42 @@ LandmarkTeacher::LandmarkTeacher(LandmarkBasis basis, const TeacherOptions& opti
   }
 }
 
+TeacherIdentity LandmarkTeacher::person() const {
+  TeacherIdentity p;
+  p.delta = identity_;
+  p.usual_yaw = usual_yaw_;
+  p.usual_pitch = usual_pitch_;
+  p.field_scale = field_scale_;
+  return p;
+}
+
+Status LandmarkTeacher::SetPerson(const TeacherIdentity& p) {
+  if (!p.delta.allFinite() || p.delta.cwiseAbs().maxCoeff() > 50.0) {
+    return InvalidArgument("teacher identity: face shape offsets must be finite and within 50 mm");
+  }
+  if (!(std::abs(p.usual_yaw) <= 1.0 && std::abs(p.usual_pitch) <= 1.0)) {
+    return InvalidArgument("teacher identity: usual yaw and pitch must be within 1 rad");
+  }
+  for (const double f : p.field_scale) {
+    if (!(f >= 0.0 && f <= 1.0)) {
+      return InvalidArgument("teacher identity: field shares must be in [0, 1]");
+    }
+  }
+  identity_ = p.delta;
+  usual_yaw_ = p.usual_yaw;
+  usual_pitch_ = p.usual_pitch;
+  field_scale_ = p.field_scale;
+  return Status::Ok();
+}
+
 TeacherFit LandmarkTeacher::Fit(const Landmarks& observed) const {
   Points2 q;
   for (int k = 0; k < kNumModelLandmarks; ++k) q.col(k) = observed.p[k].cast<double>();
   const Points3 shape = basis_.rest + identity_;
 
   // Start: a similarity on the rigid points (nose, eye corners), frontal.
-  Eigen::Matrix<double, 1, kNumModelLandmarks> rigid = Eigen::Matrix<double, 1, kNumModelLandmarks>::Zero();
+  Eigen::Matrix<double, 1, kNumModelLandmarks> rigid =
+      Eigen::Matrix<double, 1, kNumModelLandmarks>::Zero();
   for (int k : {27, 28, 29, 30, 31, 33, 35, 36, 39, 42, 45}) rigid(k) = 1;
   Points2 frontal;
   frontal.row(0) = shape.row(0);
@@ -164,11 +193,21 @@ TeacherFit LandmarkTeacher::Fit(const Landmarks& observed) const {
       Pose p = pose;
       const double h = d >= 4 ? 1e-2 : 1e-5;
       switch (d) {
-        case 0: p.log_s += h; break;
-        case 1: p.roll += h; break;
-        case 2: p.yaw += h; break;
-        case 3: p.pitch += h; break;
-        default: p.t(d - 4) += h; break;
+        case 0:
+          p.log_s += h;
+          break;
+        case 1:
+          p.roll += h;
+          break;
+        case 2:
+          p.yaw += h;
+          break;
+        case 3:
+          p.pitch += h;
+          break;
+        default:
+          p.t(d - 4) += h;
+          break;
       }
       jac.col(d) = (residual(p, model) / s - e0) / h;
     }

@@ -57,9 +57,9 @@
 namespace mimic {
 
 struct TeacherOptions {
-  int rounds = 10;             // Gauss-Newton steps per frame
-  int identity_rounds = 3;     // FitIdentity: fit, re-estimate δ
-  double ridge = 1e-3;         // bounded LSQ ridge, relative (bounded_lsq.h)
+  int rounds = 10;          // Gauss-Newton steps per frame
+  int identity_rounds = 3;  // FitIdentity: fit, re-estimate δ
+  double ridge = 1e-3;      // bounded LSQ ridge, relative (bounded_lsq.h)
   // A fit whose RMS residual exceeds this fraction of the interocular
   // distance is not trusted as a label (an occluded or misdetected face).
   double max_rms_iod = 0.08;
@@ -69,9 +69,18 @@ struct TeacherFit {
   MotorVector y = NeutralMotorVector();  // face controls and roll/yaw/pitch
   double scale_px_per_mm = 0;
   Eigen::Vector2d translation_px = Eigen::Vector2d::Zero();
-  double rms_px = 0;      // weighted RMS residual
-  double iod_px = 0;      // observed interocular distance |p36 − p45|
-  bool trusted = false;   // rms_px ≤ max_rms_iod · iod_px
+  double rms_px = 0;     // weighted RMS residual
+  double iod_px = 0;     // observed interocular distance |p36 − p45|
+  bool trusted = false;  // rms_px ≤ max_rms_iod · iod_px
+};
+
+// What FitIdentity learns of a person, to keep in a profile: their face
+// shape δ, usual head pose and each control's share of its field.
+struct TeacherIdentity {
+  Eigen::Matrix<double, 3, kNumModelLandmarks> delta =
+      Eigen::Matrix<double, 3, kNumModelLandmarks>::Zero();
+  double usual_yaw = 0, usual_pitch = 0;
+  std::array<double, kNumMuscles> field_scale{};
 };
 
 class LandmarkTeacher {
@@ -93,6 +102,12 @@ class LandmarkTeacher {
   // The person's usual yaw and pitch (radians), subtracted from every fit's.
   double usual_yaw() const { return usual_yaw_; }
   double usual_pitch() const { return usual_pitch_; }
+
+  // The person as FitIdentity left them, and back (a profile's teacher):
+  // kInvalidArgument for a δ over 50 mm, a pose over 1 rad or a field
+  // share outside [0, 1], non-finite values included.
+  TeacherIdentity person() const;
+  Status SetPerson(const TeacherIdentity& person);
 
  private:
   LandmarkBasis basis_;

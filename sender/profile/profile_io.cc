@@ -42,7 +42,8 @@ Status ValidateInterpolator(const profile::Interpolator& in, int num_views,
       (KernelUsesWidth(in.kernel()) && !(in.kernel_width() > 0))) {
     return Corrupt(w + "kernel width must be finite and > 0 for this kernel");
   }
-  if (!FiniteIn(in.ridge(), 0, kProfileMaxAbsValue)) return Corrupt(w + "ridge must be finite and >= 0");
+  if (!FiniteIn(in.ridge(), 0, kProfileMaxAbsValue))
+    return Corrupt(w + "ridge must be finite and >= 0");
   const int d = static_cast<int>(in.input_dim());
   if (in.input_dim() == 0 || in.input_dim() > static_cast<uint32_t>(kProfileMaxViewsPerRegion)) {
     return Corrupt(w + "input_dim " + std::to_string(in.input_dim()) + " out of range 1.." +
@@ -67,16 +68,17 @@ Status ValidateInterpolator(const profile::Interpolator& in, int num_views,
   }
   const int64_t nc = in.centers_size();
   if (nc == 0 || nc % d != 0) {
-    return Corrupt(w + std::to_string(nc) + " centre values is not a positive multiple of input_dim " +
-                   std::to_string(d));
+    return Corrupt(w + std::to_string(nc) +
+                   " centre values is not a positive multiple of input_dim " + std::to_string(d));
   }
   const int64_t n = nc / d;
   if (n > kProfileMaxExamples) {
-    return Corrupt(w + std::to_string(n) + " examples, limit " + std::to_string(kProfileMaxExamples));
+    return Corrupt(w + std::to_string(n) + " examples, limit " +
+                   std::to_string(kProfileMaxExamples));
   }
   if (in.weights_size() != n * m) {
-    return Corrupt(w + std::to_string(in.weights_size()) + " weights, expected n × outputs = " +
-                   std::to_string(n * m));
+    return Corrupt(w + std::to_string(in.weights_size()) +
+                   " weights, expected n × outputs = " + std::to_string(n * m));
   }
   const int64_t na = in.affine() ? static_cast<int64_t>(d + 1) * m : 0;
   if (in.affine_weights_size() != na) {
@@ -88,8 +90,8 @@ Status ValidateInterpolator(const profile::Interpolator& in, int num_views,
                    std::to_string(n * m));
   }
   if (in.example_labels_size() != 0 && in.example_labels_size() != n) {
-    return Corrupt(w + std::to_string(in.example_labels_size()) + " example labels, expected 0 or " +
-                   std::to_string(n));
+    return Corrupt(w + std::to_string(in.example_labels_size()) +
+                   " example labels, expected 0 or " + std::to_string(n));
   }
   for (const auto& l : in.example_labels()) {
     if (l.size() > kProfileMaxStringBytes) return Corrupt(w + "example label too long");
@@ -106,7 +108,8 @@ Status ValidateRegion(const profile::RegionModel& r, const std::string& where) {
   if (!FiniteIn(win.center_x(), -4, 4) || !FiniteIn(win.center_y(), -4, 4) ||
       !FiniteIn(win.width(), 0, 4) || !FiniteIn(win.height(), 0, 4) || !(win.width() > 0) ||
       !(win.height() > 0)) {
-    return Corrupt(where + ": window outside the face-normalised range (centre within ±4, size in (0, 4])");
+    return Corrupt(where +
+                   ": window outside the face-normalised range (centre within ±4, size in (0, 4])");
   }
   if (!FiniteIn(r.match_threshold(), -1, 1)) {
     return Corrupt(where + ": match threshold must be in [-1, 1]");
@@ -124,12 +127,13 @@ Status ValidateRegion(const profile::RegionModel& r, const std::string& where) {
         view.height() > static_cast<uint32_t>(kProfileMaxViewSide)) {
       return Corrupt(vw + ": size " + std::to_string(view.width()) + "×" +
                      std::to_string(view.height()) + " outside " +
-                     std::to_string(kProfileMinViewSide) + ".." + std::to_string(kProfileMaxViewSide));
+                     std::to_string(kProfileMinViewSide) + ".." +
+                     std::to_string(kProfileMaxViewSide));
     }
     const int64_t px = static_cast<int64_t>(view.width()) * view.height();
     if (view.mean_size() != px) {
-      return Corrupt(vw + ": " + std::to_string(view.mean_size()) + " mean values, expected width × height = " +
-                     std::to_string(px));
+      return Corrupt(vw + ": " + std::to_string(view.mean_size()) +
+                     " mean values, expected width × height = " + std::to_string(px));
     }
     if (view.variance_size() != 0 && view.variance_size() != px) {
       return Corrupt(vw + ": " + std::to_string(view.variance_size()) +
@@ -206,7 +210,8 @@ Status ValidateProfile(const profile::Profile& p) {
   for (int i = 0; i < p.regions_size(); ++i) {
     const auto& r = p.regions(i);
     auto region = FromRegionKind(r.kind());
-    if (!region.ok()) return Corrupt("region " + std::to_string(i) + ": " + region.status().message());
+    if (!region.ok())
+      return Corrupt("region " + std::to_string(i) + ": " + region.status().message());
     const std::string where = std::string("region ") + FaceRegionName(*region);
     if (seen[static_cast<int>(*region)]) return Corrupt(where + " appears twice");
     seen[static_cast<int>(*region)] = true;
@@ -236,9 +241,11 @@ Status ValidateProfile(const profile::Profile& p) {
       return Corrupt("expression '" + e.name() + "' has " + std::to_string(e.motor_size()) +
                      " motor values, expected " + std::to_string(kNumControls));
     }
-    if (!AllFinite(e.motor())) return Corrupt("expression '" + e.name() + "' has a non-finite value");
+    if (!AllFinite(e.motor()))
+      return Corrupt("expression '" + e.name() + "' has a non-finite value");
   }
-  if (p.user_name().size() > kProfileMaxStringBytes || p.created_by().size() > kProfileMaxStringBytes) {
+  if (p.user_name().size() > kProfileMaxStringBytes ||
+      p.created_by().size() > kProfileMaxStringBytes) {
     return Corrupt("user name or creator longer than " + std::to_string(kProfileMaxStringBytes) +
                    " bytes");
   }
@@ -251,6 +258,21 @@ Status ValidateProfile(const profile::Profile& p) {
   }
   if (!FiniteIn(p.lid_coupling(), 0, 1)) {
     return Corrupt("lid coupling must be in [0, 1]");
+  }
+  if (p.has_teacher_identity()) {
+    const profile::TeacherIdentity& t = p.teacher_identity();
+    if (t.delta_mm_size() != 3 * 68 || t.field_scale_size() != kNumMuscles) {
+      return Corrupt("teacher identity needs 204 shape offsets and one field share a muscle");
+    }
+    for (const float d : t.delta_mm()) {
+      if (!FiniteIn(d, -50, 50)) return Corrupt("teacher identity: shape offsets within 50 mm");
+    }
+    for (const float f : t.field_scale()) {
+      if (!FiniteIn(f, 0, 1)) return Corrupt("teacher identity: field shares in [0, 1]");
+    }
+    if (!FiniteIn(t.usual_yaw(), -1, 1) || !FiniteIn(t.usual_pitch(), -1, 1)) {
+      return Corrupt("teacher identity: usual yaw and pitch within 1 rad");
+    }
   }
   if (p.has_eye_openings()) {
     for (const profile::EyeRange& e : {p.eye_openings().left(), p.eye_openings().right()}) {
@@ -280,11 +302,12 @@ StatusOr<profile::Profile> ParseProfile(std::string_view bytes) {
                    std::to_string(kProfileMaxFileBytes));
   }
   if (bytes.empty()) return Corrupt("profile is empty");
-  if (bytes.size() < 4) return Corrupt("profile is truncated (" + std::to_string(bytes.size()) + " bytes)");
+  if (bytes.size() < 4)
+    return Corrupt("profile is truncated (" + std::to_string(bytes.size()) + " bytes)");
   const std::string_view body = bytes.substr(0, bytes.size() - 4);
   const auto* t = reinterpret_cast<const unsigned char*>(bytes.data() + body.size());
-  const uint32_t stored = uint32_t{t[0]} | uint32_t{t[1]} << 8 | uint32_t{t[2]} << 16 |
-                          uint32_t{t[3]} << 24;
+  const uint32_t stored =
+      uint32_t{t[0]} | uint32_t{t[1]} << 8 | uint32_t{t[2]} << 16 | uint32_t{t[3]} << 24;
   profile::Profile p;
   if (Crc32(body) != stored) {
     // A whole profile from before the checksum is told apart from a damaged
@@ -314,7 +337,8 @@ StatusOr<profile::Profile> LoadProfile(const std::string& path) {
 
 Status SaveProfile(const profile::Profile& p, const std::string& path) {
   Status s = ValidateProfile(p);
-  if (!s.ok()) return InvalidArgument("refusing to save an invalid profile: " + s.message()).WithContext(path);
+  if (!s.ok())
+    return InvalidArgument("refusing to save an invalid profile: " + s.message()).WithContext(path);
   return WriteFileAtomic(path, SerializeProfile(p)).WithContext(path);
 }
 
@@ -335,8 +359,9 @@ StatusOr<Mapper> MapperFromProfile(const profile::Profile& p) {
     o.affine = in.affine();
     o.ridge = in.ridge();
     o.normalize_input = in.normalize_input();
-    auto rbf = Rbf::FromParts(o, ToMatrix(in.centers(), n, d), ToMatrix(in.weights(), n, m),
-                              in.affine() ? ToMatrix(in.affine_weights(), d + 1, m) : RowMatrixXf());
+    auto rbf =
+        Rbf::FromParts(o, ToMatrix(in.centers(), n, d), ToMatrix(in.weights(), n, m),
+                       in.affine() ? ToMatrix(in.affine_weights(), d + 1, m) : RowMatrixXf());
     if (!rbf.ok()) {
       return Corrupt(std::string("region ") + FaceRegionName(ri.region) + ": " +
                      rbf.status().message());

@@ -10,9 +10,11 @@
 
 #include "common/base/log.h"
 #include "common/base/progress.h"
+#include "common/face/face_model.h"
 #include "sender/calib/calibrator.h"
 #include "sender/calib/session.h"
 #include "sender/calib/targets.h"
+#include "sender/calib/user_driven.h"
 #include "sender/learn/face_crop.h"
 #include "sender/learn/online_learner.h"
 #include "sender/observe/frame_observer.h"
@@ -36,6 +38,32 @@ void ToProto(const EyeRange& r, profile::EyeRange* e) {
   e->set_open(r.open);
   e->set_half(r.half);
   e->set_shut(r.shut);
+}
+
+void ToProto(const TeacherIdentity& t, profile::TeacherIdentity* out) {
+  out->Clear();
+  for (int k = 0; k < kNumModelLandmarks; ++k) {
+    for (int d = 0; d < 3; ++d) out->add_delta_mm(static_cast<float>(t.delta(d, k)));
+  }
+  out->set_usual_yaw(static_cast<float>(t.usual_yaw));
+  out->set_usual_pitch(static_cast<float>(t.usual_pitch));
+  for (const double f : t.field_scale) out->add_field_scale(static_cast<float>(f));
+}
+
+// The profile's teacher: the face model's landmark basis with the person's
+// identity (profile_io checked the sizes).
+StatusOr<LandmarkTeacher> TeacherFromProfile(const profile::TeacherIdentity& in) {
+  TeacherIdentity t;
+  for (int k = 0; k < kNumModelLandmarks; ++k) {
+    for (int d = 0; d < 3; ++d) t.delta(d, k) = in.delta_mm(3 * k + d);
+  }
+  t.usual_yaw = in.usual_yaw();
+  t.usual_pitch = in.usual_pitch();
+  for (int j = 0; j < kNumMuscles; ++j) t.field_scale[j] = in.field_scale(j);
+  const FaceModel model;
+  LandmarkTeacher teacher(MakeLandmarkBasis(MuscleFieldsFromModel(model)));
+  MIMIC_RETURN_IF_ERROR(teacher.SetPerson(t));
+  return teacher;
 }
 
 void LogEyeOpenings(const EyeAperture& a, const char* from) {
@@ -266,6 +294,12 @@ StatusOr<SenderSetup> PrepareSender(const SetupOptions& o, const std::atomic<boo
       setup.eye_aperture = EyeAperture(FromProto(setup.profile.eye_openings().left()),
                                        FromProto(setup.profile.eye_openings().right()));
       LogEyeOpenings(setup.eye_aperture, "profile");
+      if (setup.profile.has_teacher_identity()) {
+        StatusOr<LandmarkTeacher> teacher = TeacherFromProfile(setup.profile.teacher_identity());
+        if (!teacher.ok()) return teacher.status().WithContext(o.calibration.profile);
+        setup.teacher = std::move(*teacher);
+        MIMIC_LOG_INFO("profile: the landmark teacher's identity (head pose and smile per frame)");
+      }
     }
     StatusOr<std::unique_ptr<Tracker>> tracker = TrackerFromProfile(setup.profile, options.tracker);
     if (!tracker.ok()) return tracker.status().WithContext(o.calibration.profile);
@@ -435,6 +469,9 @@ StatusOr<SenderSetup> PrepareSender(const SetupOptions& o, const std::atomic<boo
       ToProto(eyes.left(), result->profile.mutable_eye_openings()->mutable_left());
       ToProto(eyes.right(), result->profile.mutable_eye_openings()->mutable_right());
       if (o.observed_face) setup.eye_aperture = eyes;
+    }
+    if (result->teacher) {
+      ToProto(result->teacher->person(), result->profile.mutable_teacher_identity());
     }
   }
   setup.mapper = std::move(result->mapper);

@@ -3,7 +3,8 @@
 # mimic-send's streamed upper lids follow the observer's eye
 # aspect ratio on the same frames (mimic-observe, an independent run) and
 # its blinks arrive as both lids at least half shut; the calibration's eye
-# openings are saved in the profile and used again from it;
+# openings and the teacher's identity are saved in the profile and used
+# again from it (lids, head pose and smile);
 # --no-observed-face leaves the lids to the views.
 # Skips (77) without python3 or the video.
 set -u
@@ -61,6 +62,8 @@ follows "$tmp/a.csv" 0.9 0.8 || fail "calibrated run: the lids do not follow the
 timeout 120 "$bin/mimic-send" --profile "$tmp/p.mimicprof" --input "$video" --max-frames 600 \
   --no-realtime --csv "$tmp/b.csv" >"$tmp/b.out" 2>"$tmp/b.err" || fail "profile run: exit $?"
 grep -q "profile: eye openings" "$tmp/b.err" || fail "profile run: the eye openings not loaded"
+grep -q "profile: the landmark teacher's identity" "$tmp/b.err" || fail "profile run: no teacher identity"
+grep -Eq " [1-9][0-9]* with the teacher's fit" "$tmp/b.err" || fail "profile run: no frame fitted"
 follows "$tmp/b.csv" 0.9 0.8 || fail "profile run: the lids do not follow the eyes"
 
 timeout 120 "$bin/mimic-send" --profile "$tmp/p.mimicprof" --no-observed-face --input "$video" \

@@ -13,8 +13,8 @@ namespace mimic {
 namespace {
 
 std::string TempPath(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("mimic_profile_test_" + std::to_string(::getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("mimic_profile_test_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   return (dir / name).string();
 }
@@ -117,6 +117,30 @@ TEST(ProfileIoTest, SavedProfileKeepsTheEyeOpenings) {
   EXPECT_FALSE(MakeProfile().has_eye_openings());
 }
 
+profile::TeacherIdentity Identity() {
+  profile::TeacherIdentity t;
+  for (int i = 0; i < 3 * 68; ++i) t.add_delta_mm(i % 3 == 2 ? 0.f : 0.01f * (i % 50));
+  for (int j = 0; j < kNumMuscles; ++j) t.add_field_scale(j == 0 ? 0.8f : 1.f);
+  t.set_usual_yaw(0.05f);
+  t.set_usual_pitch(-0.1f);
+  return t;
+}
+
+TEST(ProfileIoTest, SavedProfileKeepsTheTeachersIdentity) {
+  profile::Profile p = MakeProfile();
+  *p.mutable_teacher_identity() = Identity();
+  const std::string path = TempPath("teacher.mimicprofile");
+  ASSERT_TRUE(SaveProfile(p, path).ok());
+  auto loaded = LoadProfile(path);
+  ASSERT_TRUE(loaded.ok()) << loaded.status().ToString();
+  ASSERT_TRUE(loaded->has_teacher_identity());
+  EXPECT_EQ(loaded->teacher_identity().delta_mm_size(), 3 * 68);
+  EXPECT_FLOAT_EQ(loaded->teacher_identity().delta_mm(4), 0.04f);
+  EXPECT_FLOAT_EQ(loaded->teacher_identity().field_scale(0), 0.8f);
+  EXPECT_FLOAT_EQ(loaded->teacher_identity().usual_pitch(), -0.1f);
+  EXPECT_FALSE(MakeProfile().has_teacher_identity());
+}
+
 TEST(ProfileIoTest, TruncatedProfileIsRefusedAtEveryLength) {
   const std::string bytes = SerializeProfile(MakeProfile());
   for (size_t len = 0; len < bytes.size(); ++len) {
@@ -196,8 +220,10 @@ struct Mutation {
 profile::RegionModel* Mouth(profile::Profile* p) { return p->mutable_regions(2); }
 
 const Mutation kMutations[] = {
-    {"view mean size", "mean values", [](profile::Profile* p) { Mouth(p)->mutable_views(0)->add_mean(1); }},
-    {"view too small", "outside", [](profile::Profile* p) { Mouth(p)->mutable_views(1)->set_width(2); }},
+    {"view mean size", "mean values",
+     [](profile::Profile* p) { Mouth(p)->mutable_views(0)->add_mean(1); }},
+    {"view too small", "outside",
+     [](profile::Profile* p) { Mouth(p)->mutable_views(1)->set_width(2); }},
     {"view variance size", "variance values",
      [](profile::Profile* p) { Mouth(p)->mutable_views(0)->add_variance(1); }},
     {"nan pixel", "non-finite",
@@ -207,7 +233,9 @@ const Mutation kMutations[] = {
     {"centres", "centre values",
      [](profile::Profile* p) { Mouth(p)->mutable_interpolator()->add_centers(0.5f); }},
     {"weights", "weights, expected",
-     [](profile::Profile* p) { Mouth(p)->mutable_interpolator()->mutable_weights()->RemoveLast(); }},
+     [](profile::Profile* p) {
+       Mouth(p)->mutable_interpolator()->mutable_weights()->RemoveLast();
+     }},
     {"output index", "not a face control",
      [](profile::Profile* p) { Mouth(p)->mutable_interpolator()->set_outputs(0, kHeadTx); }},
     {"output twice", "listed twice",
@@ -217,7 +245,9 @@ const Mutation kMutations[] = {
     {"inf weight", "non-finite",
      [](profile::Profile* p) { Mouth(p)->mutable_interpolator()->set_weights(0, INFINITY); }},
     {"kernel", "unknown kernel",
-     [](profile::Profile* p) { Mouth(p)->mutable_interpolator()->set_kernel(static_cast<profile::Kernel>(9)); }},
+     [](profile::Profile* p) {
+       Mouth(p)->mutable_interpolator()->set_kernel(static_cast<profile::Kernel>(9));
+     }},
     {"gaussian width", "kernel width",
      [](profile::Profile* p) {
        Mouth(p)->mutable_interpolator()->set_kernel(profile::KERNEL_GAUSSIAN);
@@ -225,19 +255,38 @@ const Mutation kMutations[] = {
      }},
     {"affine weights", "affine weights",
      [](profile::Profile* p) { Mouth(p)->mutable_interpolator()->set_affine(true); }},
-    {"negative ridge", "ridge", [](profile::Profile* p) { Mouth(p)->mutable_interpolator()->set_ridge(-1); }},
+    {"negative ridge", "ridge",
+     [](profile::Profile* p) { Mouth(p)->mutable_interpolator()->set_ridge(-1); }},
     {"region twice", "appears twice",
      [](profile::Profile* p) { p->mutable_regions(1)->set_kind(profile::REGION_MOUTH); }},
     {"region kind", "unknown region",
-     [](profile::Profile* p) { p->mutable_regions(0)->set_kind(static_cast<profile::RegionKind>(42)); }},
+     [](profile::Profile* p) {
+       p->mutable_regions(0)->set_kind(static_cast<profile::RegionKind>(42));
+     }},
     {"window", "window", [](profile::Profile* p) { Mouth(p)->mutable_window()->set_width(-1); }},
-    {"full face coupling", "full-face coupled", [](profile::Profile* p) { p->set_decoupled(false); }},
+    {"full face coupling", "full-face coupled",
+     [](profile::Profile* p) { p->set_decoupled(false); }},
     {"expression size", "motor values",
      [](profile::Profile* p) { p->mutable_expressions(0)->add_motor(0); }},
     {"no regions", "regions", [](profile::Profile* p) { p->clear_regions(); }},
     {"no views", "views", [](profile::Profile* p) { Mouth(p)->clear_views(); }},
     {"lid coupling", "lid coupling", [](profile::Profile* p) { p->set_lid_coupling(1.5f); }},
     {"nan lid coupling", "lid coupling", [](profile::Profile* p) { p->set_lid_coupling(NAN); }},
+    {"teacher identity size", "teacher identity",
+     [](profile::Profile* p) {
+       *p->mutable_teacher_identity() = Identity();
+       p->mutable_teacher_identity()->add_field_scale(1.f);
+     }},
+    {"teacher identity offset", "teacher identity",
+     [](profile::Profile* p) {
+       *p->mutable_teacher_identity() = Identity();
+       p->mutable_teacher_identity()->set_delta_mm(7, 80.f);
+     }},
+    {"teacher identity share", "teacher identity",
+     [](profile::Profile* p) {
+       *p->mutable_teacher_identity() = Identity();
+       p->mutable_teacher_identity()->set_field_scale(3, NAN);
+     }},
     {"eye openings", "eye openings",
      [](profile::Profile* p) {
        p->mutable_eye_openings()->mutable_left()->set_open(0.3f);  // half, shut 0: not below
