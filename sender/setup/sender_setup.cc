@@ -512,9 +512,19 @@ StatusOr<AddedStages> AddStages(SenderSetup* setup, double teacher_blend,
     pipeline.AddStage(std::move(blend));
   }
   added.learned = AddOnlineViews(pipeline, std::move(setup->learner));
+  std::unique_ptr<LandmarkDetector> detector;
   if (setup->eye_aperture.valid()) {
-    StatusOr<std::unique_ptr<LandmarkDetector>> detector = LandmarkDetector::Create();
-    if (!detector.ok()) return detector.status().WithContext("landmark observer");
+    StatusOr<std::unique_ptr<LandmarkDetector>> made = LandmarkDetector::Create();
+    if (made.ok()) {
+      detector = std::move(*made);
+    } else {
+      // A profile streams without the observer, as it did before it had
+      // one: the views read the lids, pose and smile.
+      MIMIC_LOG_WARN("observed face off, the views read the face alone: %s",
+                     made.status().message().c_str());
+    }
+  }
+  if (detector) {
     LandmarkFitter fitter;
     if (setup->teacher) {
       fitter = [teacher = *setup->teacher](const Landmarks& l) -> std::optional<MotorVector> {
@@ -527,7 +537,7 @@ StatusOr<AddedStages> AddStages(SenderSetup* setup, double teacher_blend,
     // interval, leaving the rest for the analysis and the encoder.
     const std::chrono::microseconds wait{pipeline.frame_interval_us() * 6 / 10};
     auto stage = std::make_unique<ObservedFaceStage>(
-        std::make_unique<FrameObserver>(std::move(*detector), std::move(fitter)),
+        std::make_unique<FrameObserver>(std::move(detector), std::move(fitter)),
         setup->eye_aperture, wait);
     added.observed = stage.get();
     pipeline.AddStage(std::move(stage));
