@@ -11,11 +11,12 @@
 // confidence: 1 up to half the teacher's trusted residual, falling to 0 at
 // it (TeacherOptions::max_rms_iod), 0 when the observer finds no face.
 //
-// The observer runs on a worker thread of its own over the latest frame
-// (an older one still waiting is replaced): its detector and shape
-// predictor take 30–45 ms a frame on the project's 2-core machine, more
-// than a frame interval, so a fit arrives a frame or two after its frame
-// and the frame loop never waits for it. A frame is blended with the
+// The observer and the fit run on a thread of their own over the latest
+// frame (FrameObserver, at lowered priority; an older frame still waiting
+// is replaced): its detector and shape predictor take 30–45 ms a frame on
+// the project's 2-core machine, more than a frame interval, so a fit
+// arrives a frame or two after its frame and the frame loop never waits
+// for it. A frame is blended with the
 // latest fit when that fit's frame is at most kMaxFitAge frames old;
 // otherwise (the worker behind, or no face found lately) with none.
 //
@@ -24,18 +25,24 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 
 #include <opencv2/core.hpp>
 
 #include "common/base/status.h"
 #include "common/motor/motor_set.h"
 #include "sender/calib/landmark_teacher.h"
+#include "sender/observe/frame_observer.h"
 
 namespace mimic {
 
-class LandmarkDetector;
-
-// The blend of one frame (pure; see header comment).
+// c of the header comment for `fit` (pure).
+double TeacherConfidence(const TeacherFit& fit, double max_rms_iod);
+// The blend of one frame with a fit's vector at weight w·c (pure).
+MotorVector BlendWithTeacher(const MotorVector& views, const MotorVector& taught,
+                             double weight_times_confidence);
+// The same from the fit itself: BlendWithTeacher(views, fit.y,
+// weight · TeacherConfidence(fit, max_rms_iod)).
 MotorVector BlendWithTeacher(const MotorVector& views, const TeacherFit& fit, double weight,
                              double max_rms_iod);
 
@@ -56,13 +63,12 @@ class TeacherBlend {
   int64_t frames_fitted() const;
 
  private:
-  struct Worker;
-  TeacherBlend(LandmarkTeacher teacher, std::unique_ptr<LandmarkDetector> detector, double weight);
+  TeacherBlend(std::unique_ptr<FrameObserver> observer, double weight);
 
   double weight_;
-  double max_rms_iod_;
   int64_t frame_ = 0;
-  std::unique_ptr<Worker> worker_;
+  std::unique_ptr<FrameObserver> observer_;
+  std::optional<ObservedFrame> last_fit_;  // the newest reading with a fit
 };
 
 }  // namespace mimic

@@ -5,6 +5,7 @@
 #include <thread>
 #include <utility>
 
+#include "common/base/thread_priority.h"
 #include "sender/observe/landmark_detector.h"
 
 namespace mimic {
@@ -23,9 +24,12 @@ struct FrameObserver::Worker {
   bool stop = false;
   std::thread thread;
 
-  Worker(std::unique_ptr<LandmarkDetector> d, LandmarkFitter f)
+  Worker(std::unique_ptr<LandmarkDetector> d, LandmarkFitter f, ObserverPriority priority)
       : detector(std::move(d)), fitter(std::move(f)) {
-    thread = std::thread([this] { Run(); });
+    thread = std::thread([this, priority] {
+      if (priority == ObserverPriority::kLowered) LowerThisThreadPriority();
+      Run();
+    });
   }
   ~Worker() {
     {
@@ -63,8 +67,9 @@ struct FrameObserver::Worker {
   }
 };
 
-FrameObserver::FrameObserver(std::unique_ptr<LandmarkDetector> detector, LandmarkFitter fitter)
-    : worker_(std::make_unique<Worker>(std::move(detector), std::move(fitter))) {}
+FrameObserver::FrameObserver(std::unique_ptr<LandmarkDetector> detector, LandmarkFitter fitter,
+                             ObserverPriority priority)
+    : worker_(std::make_unique<Worker>(std::move(detector), std::move(fitter), priority)) {}
 
 FrameObserver::~FrameObserver() = default;
 

@@ -13,7 +13,8 @@
 // with landmarks (the landmark teacher's fit, which would otherwise cost
 // the frame loop its time); its result travels with the reading.
 //
-// The worker keeps the normal priority: the frame loop waits on it.
+// The worker keeps the normal priority when the frame loop waits on it
+// (Await); a caller that only takes the latest reading may lower it.
 //
 // Units: frame indices as the caller's; timeouts in microseconds.
 // Thread-safety: Submit, Await, Latest and stats from one thread (the frame
@@ -35,15 +36,23 @@ namespace mimic {
 
 class LandmarkDetector;
 
+// A fitter's motor vector and how far to trust it (0..1).
+struct LandmarkFit {
+  MotorVector y;
+  float confidence = 1.0f;
+};
+
 struct ObservedFrame {
   int64_t index = -1;
   std::optional<Landmarks> landmarks;  // nullopt: no face found
-  std::optional<MotorVector> fit;      // the fitter's, when it gave one
+  std::optional<LandmarkFit> fit;      // the fitter's, when it gave one
 };
 
 // Landmarks to a motor vector, or nullopt when they do not make one (an
 // untrusted fit). Called on the worker thread.
-using LandmarkFitter = std::function<std::optional<MotorVector>(const Landmarks&)>;
+using LandmarkFitter = std::function<std::optional<LandmarkFit>(const Landmarks&)>;
+
+enum class ObserverPriority { kNormal, kLowered };
 
 struct FrameObserverStats {
   int64_t submitted = 0;
@@ -56,7 +65,8 @@ struct FrameObserverStats {
 
 class FrameObserver {
  public:
-  explicit FrameObserver(std::unique_ptr<LandmarkDetector> detector, LandmarkFitter fitter = {});
+  explicit FrameObserver(std::unique_ptr<LandmarkDetector> detector, LandmarkFitter fitter = {},
+                         ObserverPriority priority = ObserverPriority::kNormal);
   ~FrameObserver();
   FrameObserver(const FrameObserver&) = delete;
   FrameObserver& operator=(const FrameObserver&) = delete;

@@ -32,10 +32,10 @@ void ObservedFaceStage::OnMapped(const Frame& frame, const PerceptualState& stat
     return;
   }
   if (seen->fit) {
-    for (const int c : kTaughtControls) (*y)[c] = (*seen->fit)[c];
+    for (const int c : kTaughtControls) (*y)[c] = seen->fit->y[c];
     // A fit of this frame also has the roll right (the eye line), which
     // the learner's fits, a few frames old, would put late.
-    (*y)[kHeadRoll] = (*seen->fit)[kHeadRoll];
+    (*y)[kHeadRoll] = seen->fit->y[kHeadRoll];
     ++stats_.fitted;
   }
   const ObserverSignals s = Measure(*seen->landmarks);

@@ -507,8 +507,8 @@ StatusOr<AddedStages> AddStages(SenderSetup* setup, double teacher_blend,
                                 SenderPipeline& pipeline) {
   AddedStages added;
   if (teacher_blend > 0) {
-    MIMIC_ASSIGN_OR_RETURN(auto blend,
-                           TeacherBlendStage::Create(std::move(setup->teacher), teacher_blend));
+    // A copy: the observed face below fits with the same teacher.
+    MIMIC_ASSIGN_OR_RETURN(auto blend, TeacherBlendStage::Create(setup->teacher, teacher_blend));
     pipeline.AddStage(std::move(blend));
   }
   added.learned = AddOnlineViews(pipeline, std::move(setup->learner));
@@ -527,10 +527,10 @@ StatusOr<AddedStages> AddStages(SenderSetup* setup, double teacher_blend,
   if (detector) {
     LandmarkFitter fitter;
     if (setup->teacher) {
-      fitter = [teacher = *setup->teacher](const Landmarks& l) -> std::optional<MotorVector> {
+      fitter = [teacher = *setup->teacher](const Landmarks& l) -> std::optional<LandmarkFit> {
         const TeacherFit fit = teacher.Fit(l);
         if (!fit.trusted) return std::nullopt;
-        return fit.y;
+        return LandmarkFit{fit.y};
       };
     }
     // The loop waits for the frame's landmarks at most 60 % of a frame

@@ -78,14 +78,14 @@ TEST_F(ObservedFaceStageTest, TheFramesOwnLandmarksSetBothLids) {
 // nothing else; it ran on the observer's thread with the frame's points.
 TEST_F(ObservedFaceStageTest, TheFramesFitSetsTheTaughtControls) {
   int fitted = 0;
-  Make([&fitted](const Landmarks& l) -> std::optional<MotorVector> {
+  Make([&fitted](const Landmarks& l) -> std::optional<LandmarkFit> {
     ++fitted;
     EXPECT_GT(l.p[45].x(), l.p[36].x());
     MotorVector y = NeutralMotorVector();
     y[kZygomaticMajorL] = y[kZygomaticMajorR] = 0.8f;
     y[kHeadYaw] = 0.2f;
     y[kJawOpen] = 1.0f;  // not taught: ignored
-    return y;
+    return LandmarkFit{y};
   });
   MotorVector views = NeutralMotorVector();
   views[kJawOpen] = 0.3f;
