@@ -21,6 +21,6 @@ fi
 rm -rf "$out/three"
 mkdir -p "$out/three"
 tar xzf "$cache/$three" -C "$out/three" --strip-components=1 package/build package/examples/jsm
-cp "$root/receiver/viewer/index.html" "$root/receiver/viewer/viewer.js" "$out/"
+cp "$root"/receiver/viewer/{index.html,viewer.js,janus.js} "$out/"
 "$bin/mimic-blendshapes" --gltf "$out/head.glb"
 echo "$out"

@@ -91,6 +91,8 @@ try:
         print("browser %d: %d of %d frames sent while watching (%.1f %%), first face frame %.0f ms "
               "after navigation, %d drawn" % (i + 1, s["frames_received"], sent, 100 * share,
                                               s["first_frame_ms"], s["rendered"]))
+        print("browser %d: marks (ms after navigation) %s" % (
+            i + 1, " ".join("%s=%s" % kv for kv in sorted((s.get("marks") or {}).items(), key=lambda kv: kv[1]))))
         if share < 0.95:
             fail("browser %d received %.1f %% of the frames" % (i + 1, 100 * share))
         counter = drivers[i].find_element("id", "status").text

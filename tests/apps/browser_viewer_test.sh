@@ -31,6 +31,7 @@ http_port=$(free_port tcp)
 data_port=$(free_port udp)
 page_port=$(free_port tcp)
 
+mkdir -p "$out"
 "$root/deploy/viewer-build.sh" "$tmp/viewer" "$bin" >/dev/null || { echo "FAIL viewer-build.sh"; exit 1; }
 janus_pid=$("$root/deploy/janus-start.sh" --http-port "$http_port" --data-port "$data_port" \
   --run "$tmp/janus") || { echo "FAIL janus-start.sh"; exit 1; }
