@@ -20,11 +20,40 @@ export function watch(url, mountpoint, { onMessage, mark = () => {}, onError = (
     return reply;
   }
 
-  // The peer connection and its data channel exist before Janus is asked
-  // anything: their setup overlaps the HTTP round trips. No ICE servers —
-  // host candidates are enough on a LAN or loopback, and a STUN lookup
-  // would only delay gathering.
-  const pc = new RTCPeerConnection({ iceServers: [] });
+  // Janus trickles its candidates (full-trickle): they can come before the
+  // offer is applied, and wait for it.
+  let pc = null, remote = null;
+  const pending = [];
+  const addCandidate = (c) => pc.addIceCandidate(c).catch(onError);
+  async function onEvent(ev) {
+    if (ev.janus === 'trickle' && ev.candidate) {
+      if (ev.candidate.completed) return;  // ICE needs no end-of-candidates
+      if (remote) addCandidate(ev.candidate); else pending.push(ev.candidate);
+      return;
+    }
+    const result = ev.plugindata && ev.plugindata.data;
+    if (result && result.error) throw new Error(`streaming: ${result.error}`);
+    if (ev.jsep && ev.jsep.type === 'offer') {
+      mark('offer');
+      remote = pc.setRemoteDescription(ev.jsep);
+      await remote;
+      pending.splice(0).forEach(addCandidate);
+      const answer = await pc.createAnswer();
+      await pc.setLocalDescription(answer);
+      mark('answer');
+      // Not awaited: ICE and DTLS run while Janus acknowledges.
+      api(at, { janus: 'message', body: { request: 'start' }, jsep: { type: answer.type, sdp: answer.sdp } })
+        .then(() => mark('start_acked'), onError);
+    }
+  }
+
+  const created = api('', { janus: 'create' });
+  mark('janus_create');
+  // The peer connection and its data channel are made while the first
+  // request is on its way, long before the offer. No ICE servers: host
+  // candidates are enough on a LAN or loopback, and a STUN lookup would
+  // only delay gathering.
+  pc = new RTCPeerConnection({ iceServers: [] });
   const decoder = new TextDecoder();
   const listen = (channel) => {
     channel.binaryType = 'arraybuffer';
@@ -37,7 +66,6 @@ export function watch(url, mountpoint, { onMessage, mark = () => {}, onError = (
   // Janus relays on the association the browser opens; a channel of our
   // own makes the browser open it (Janus's own client library does the same).
   listen(pc.createDataChannel('mimic-viewer'));
-
   let at = null;  // `/${session}/${handle}`; set before the offer can come
   pc.onicecandidate = (e) => {
     const candidate = e.candidate
@@ -46,24 +74,8 @@ export function watch(url, mountpoint, { onMessage, mark = () => {}, onError = (
     api(at, { janus: 'trickle', candidate }).catch(onError);
   };
 
-  async function onEvent(ev) {
-    const result = ev.plugindata && ev.plugindata.data;
-    if (result && result.error) throw new Error(`streaming: ${result.error}`);
-    if (ev.jsep && ev.jsep.type === 'offer') {
-      mark('offer');
-      await pc.setRemoteDescription(ev.jsep);
-      const answer = await pc.createAnswer();
-      await pc.setLocalDescription(answer);
-      mark('answer');
-      // Not awaited: ICE and DTLS run while Janus acknowledges.
-      api(at, { janus: 'message', body: { request: 'start' }, jsep: { type: answer.type, sdp: answer.sdp } })
-        .then(() => mark('start_acked'), onError);
-    }
-  }
-
   (async () => {
-    mark('janus_create');
-    const session = (await api('', { janus: 'create' })).data.id;
+    const session = (await created).data.id;
     mark('janus_session');
     // The long poll runs from the session's start, so no event waits for it.
     (async () => {

@@ -51,14 +51,21 @@ function onFrame(text) {
   latest = f;
   schedule();
 }
-const canvas = document.getElementById('face');
-const gl = canvas.getContext('webgl2', { antialias: false, alpha: false, stencil: false });
-const headBytes = fetch('head.glb').then((r) => {
+watch(janusUrl, mountpoint, { onMessage: onFrame, mark, onError: fail });
+stats.state = 'signalling';
+const headBytes = fetch('head.glb').then((r) => {  // preloaded by index.html
   if (!r.ok) throw new Error(`head.glb: HTTP ${r.status}`);
   return r.arrayBuffer();
 });
-watch(janusUrl, mountpoint, { onMessage: onFrame, mark, onError: fail });
-stats.state = 'signalling';
+const canvas = document.getElementById('face');
+const gl = canvas.getContext('webgl2', { antialias: false, alpha: false, stencil: false });
+
+// The long steps (parsing the head, compiling, the first picture) yield to
+// the handshake's short ones, which each free a network round trip.
+function background(step) {
+  if (globalThis.scheduler && scheduler.postTask) return scheduler.postTask(step, { priority: 'background' });
+  return new Promise((resolve) => setTimeout(resolve)).then(step);
+}
 
 // --- The face ---
 const [THREE, { GLTFLoader }] = await Promise.all([
@@ -77,7 +84,51 @@ key.position.set(0.3, 0.5, 1);
 scene.add(key);
 const head = new THREE.Group();  // pose applies here
 scene.add(head);
-let face = null;  // the mesh with morph targets, once compiled
+let face = null;  // { mesh, morph }, once compiled
+
+// The face's shapes are blended here, not in three.js's morph shader: each
+// moves a few hundred of the head's vertices, so a frame is some 40 000
+// multiply-adds in JavaScript and one 125 kB upload, where the shader
+// would run 52 texture reads for every vertex and upload 52 targets as a
+// texture on the first picture — both slow in software WebGL (SwiftShader
+// runs every vertex on the CPU, in the same two cores as everything else).
+class SparseMorph {
+  constructor(geometry) {
+    const targets = geometry.morphAttributes.position || [];
+    const position = geometry.attributes.position;
+    this.position = position;
+    this.base = Float32Array.from(position.array);
+    this.targets = targets.map((t) => {
+      const d = t.array, moved = [];
+      for (let v = 0; v < t.count; v++) {
+        if (d[3 * v] || d[3 * v + 1] || d[3 * v + 2]) moved.push(v);
+      }
+      const index = Uint32Array.from(moved), delta = new Float32Array(3 * moved.length);
+      moved.forEach((v, j) => delta.set(d.subarray(3 * v, 3 * v + 3), 3 * j));
+      return { index, delta };
+    });
+    geometry.morphAttributes = {};
+    position.setUsage(THREE.DynamicDrawUsage);
+  }
+  get count() { return this.targets.length; }
+  apply(weights) {  // weights[k] for target k (the ARKit order of the feed)
+    const p = this.position.array;
+    p.set(this.base);
+    const n = Math.min(weights.length, this.targets.length);
+    for (let k = 0; k < n; k++) {
+      const w = weights[k];
+      if (!w) continue;
+      const { index, delta } = this.targets[k];
+      for (let j = 0; j < index.length; j++) {
+        const o = 3 * index[j];
+        p[o] += w * delta[3 * j];
+        p[o + 1] += w * delta[3 * j + 1];
+        p[o + 2] += w * delta[3 * j + 2];
+      }
+    }
+    this.position.needsUpdate = true;
+  }
+}
 
 function resize() {
   const w = canvas.clientWidth, h = canvas.clientHeight;
@@ -99,8 +150,7 @@ function schedule() {
 function draw() {
   timer = null;
   if (!latest || latest === shown) return;
-  const n = Math.min(latest.w.length, face.morphTargetInfluences.length);
-  for (let k = 0; k < n; k++) face.morphTargetInfluences[k] = latest.w[k];
+  face.morph.apply(latest.w);
   if (Array.isArray(latest.pose) && latest.pose.length === 6) {
     const [tx, ty, , roll, yaw, pitch] = latest.pose;
     // Mimic's head frame is glTF's: yaw turns +z toward +x (the subject's
@@ -125,26 +175,30 @@ function finish() {  // waits for the GPU (process) to finish drawing
 }
 
 try {
-  const gltf = await new GLTFLoader().parseAsync(await headBytes, '');
+  const bytes = await headBytes;
+  const gltf = await background(() => new GLTFLoader().parseAsync(bytes, ''));
   mark('head');
+  let mesh = null;
   gltf.scene.traverse((o) => {
-    if (o.isMesh && o.morphTargetInfluences) face = o;
+    if (o.isMesh && o.geometry.morphAttributes.position) mesh = o;
   });
-  if (!face) throw new Error('head.glb has no morph targets');
-  const mesh = face;
-  face = null;
+  if (!mesh) throw new Error('head.glb has no morph targets');
+  const morph = new SparseMorph(mesh.geometry);
+  mesh.morphTargetInfluences = undefined;
+  mesh.frustumCulled = false;  // the open jaw leaves the rest bounds
   // Lambert shading: software WebGL (no GPU) draws it several times faster
   // than the physically based default.
   mesh.material = new THREE.MeshLambertMaterial({ vertexColors: true });
   head.add(gltf.scene);
-  // Compiled and uploaded (the 52 morph targets) before the first frame
-  // arrives, off the main thread where the browser can.
-  await renderer.compileAsync(scene, camera);
+  await background(() => renderer.compileAsync(scene, camera));
   mark('compiled');
-  renderer.render(scene, camera);  // the neutral face, until the stream
-  finish();
-  mark('neutral_drawn');
-  face = mesh;
+  if (!latest) {
+    // The neutral face until the stream: also uploads the mesh and
+    // builds the pipeline while the handshake still runs.
+    await background(() => renderer.render(scene, camera));
+    mark('neutral_drawn');
+  }
+  face = { mesh, morph };
   if (latest) schedule();
 } catch (e) {
   fail(e);

@@ -34,7 +34,7 @@ page_port=$(free_port tcp)
 mkdir -p "$out"
 "$root/deploy/viewer-build.sh" "$tmp/viewer" "$bin" >/dev/null || { echo "FAIL viewer-build.sh"; exit 1; }
 janus_pid=$("$root/deploy/janus-start.sh" --http-port "$http_port" --data-port "$data_port" \
-  --run "$tmp/janus") || { echo "FAIL janus-start.sh"; exit 1; }
+  --run "$tmp/janus" --ice-enforce 127.0.0.1) || { echo "FAIL janus-start.sh"; exit 1; }
 pids+=("$janus_pid")
 (cd "$tmp/viewer" && exec python3 -m http.server "$page_port" --bind 127.0.0.1 >/dev/null 2>&1) &
 pids+=($!)
