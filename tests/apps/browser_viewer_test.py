@@ -4,9 +4,10 @@
 
   browser_viewer_test.py PAGE_URL OUT_DIR [--rows FILE]
 
-Each browser opens the page while the stream runs; the test waits until
-both draw frames from it, takes a screenshot of each, waits, takes another,
-and checks: both received frames (frames_received / frames the sender sent
+Each browser opens the page while the stream runs, the second once the
+first draws (both at once with MIMIC_VIEWER_TOGETHER=1); the test waits
+until both draw frames from it, takes a screenshot of each, waits, takes
+another, and checks: both received frames (frames_received / frames the sender sent
 while the page watched >= 0.95), the face moved between the screenshots
 (pixels changed in the face region), and the page's own counter says so.
 With --rows it appends {name, value, unit} rows (bench.d/browser.sh).
@@ -51,10 +52,22 @@ def viewer(d):
 profiles = [tempfile.mkdtemp(prefix="mimic-chromium-") for _ in range(2)]
 drivers = []
 try:
+    # Both browsers start before either opens the page, and the second
+    # opens it once the first draws (a viewer joining a watched stream):
+    # on two shared cores a browser starting up or loading the page takes
+    # the CPU the other's page load needs, and browser.first_frame_ms is
+    # one page load. MIMIC_VIEWER_TOGETHER=1 opens both at once.
+    together = os.environ.get("MIMIC_VIEWER_TOGETHER") == "1"
     for p in profiles:
-        d = browser(p)
+        drivers.append(browser(p))
+    for d in drivers:
         d.get(url)
-        drivers.append(d)
+        deadline = time.time() + 30
+        while not together and time.time() < deadline:
+            s = viewer(d) or {}
+            if s.get("first_frame_ms") is not None or s.get("state") == "error":
+                break
+            time.sleep(0.05)
     deadline = time.time() + 60
     while time.time() < deadline:
         states = [viewer(d) or {} for d in drivers]
