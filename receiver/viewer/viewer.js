@@ -1,7 +1,7 @@
 // Mimic's browser viewer. Loads the head (head.glb: the rest mesh with the
 // 52 ARKit shapes as morph targets, from `mimic-blendshapes --gltf`),
-// watches a Janus streaming mountpoint (janus.js), and sets the morph
-// weights and head pose from each data-channel message
+// watches a Janus streaming mountpoint (janus.js), and blends the shapes
+// and sets the head pose from each data-channel message
 // (receiver/output/viewer_feed_sink.h has the message).
 //
 // The first face frame waits for the slowest of three things, so they run
@@ -39,7 +39,11 @@ function fail(e) {
 }
 
 // --- The stream, from the start ---
+// Declared before the handshake starts: messages can come while three.js
+// is still loading.
 let latest = null, shown = null;
+let face = null;  // { mesh, morph }, once compiled
+let timer = null, lastDraw = -Infinity;
 function onFrame(text) {
   let f;
   try { f = JSON.parse(text); } catch (e) { return; }  // not ours: ignore
@@ -84,7 +88,6 @@ key.position.set(0.3, 0.5, 1);
 scene.add(key);
 const head = new THREE.Group();  // pose applies here
 scene.add(head);
-let face = null;  // { mesh, morph }, once compiled
 
 // The face's shapes are blended here, not in three.js's morph shader: each
 // moves a few hundred of the head's vertices, so a frame is some 40 000
@@ -142,7 +145,6 @@ resize();
 // Drawing follows the stream: one picture per new frame, at most 30 a
 // second, none while nothing changes (software WebGL spends the CPU the
 // handshake and other pages need).
-let timer = null, lastDraw = -Infinity;
 function schedule() {
   if (timer !== null || !face) return;
   timer = setTimeout(draw, Math.max(0, lastDraw + 1000 / 30 - performance.now()));
