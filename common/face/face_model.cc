@@ -44,6 +44,14 @@
 // the sign of the depth tells the renderer the kind (FaceMesh::wrinkle).
 // The depth follows the activations, not the tissue's lag.
 //
+// Commissures: as the mandible drops, the lips stretch over the opening
+// and their corners are drawn toward the midline (the mouth of a person
+// saying "ah" is no wider than at rest, and a yawn is narrower). Under the
+// perioral skin the anchors move by
+//     dx = -kCommissureDraw * jaw_open * x * w(p),
+// w = 1 inside the lip ring, falling off within 12 mm beyond the corners
+// and 10-22 mm above and below the stomion, front of the face only.
+//
 // Jaw and lid inputs pass through critically damped second-order actuators
 // (omega_jaw, omega_lid), which stand in for the mass of the mandible and
 // the lids; muscle forces act directly on the tissue, whose own dynamics
@@ -66,6 +74,7 @@ using Field = SkinDynamics::Field;
 constexpr double kJawOmega = 32.0;       // rad/s
 constexpr double kLidOmega = 55.0;       // rad/s
 constexpr float kEyeGuardMargin = 0.4f;  // mm between eyeball and any skin
+constexpr float kCommissureDraw = 0.4f;  // fraction of |x| the corners move in at full jaw
 // Longer calls than this put the face in equilibrium instead of stepping:
 // the slowest mode has long settled.
 constexpr double kMaxStepSeconds = 5.0;
@@ -110,6 +119,7 @@ struct FaceModel::Impl {
   std::vector<int> boundary_nodes;   // vertex of each boundary slot
   std::vector<int> kinematic_nodes;  // every vertex that is not a free node
   std::vector<int> anchored;         // free nodes whose bone moves with the jaw
+  Field commissure;                  // anchor motion of the lip ring at full jaw
   std::vector<Field> fields;         // Waters field per control (free nodes)
   std::vector<int> eye_guard;        // vertices checked against the eyeballs
   std::unique_ptr<SkinDynamics> dyn;
@@ -160,6 +170,7 @@ struct FaceModel::Impl {
   std::vector<WrinkleSite> wrinkle_sites;
   void BuildWrinkleSites();
   void UpdateWrinkles(FaceMesh* out) const;
+  void BuildCommissure();
 };
 
 namespace {
@@ -199,11 +210,10 @@ void FaceModel::Impl::BuildWrinkleSites() {
   for (int v = 0; v < nv; ++v) {
     const Material m = geo.mesh.materials[v];
     const FaceArea area = geo.labels[v].area;
-    const bool eligible = geo.attachment[v] == Attachment::kSkin &&
-                          geo.mesh.normals[v].z() >= 0.1f &&
-                          (m == Material::kSkin || m == Material::kBrow) &&
-                          area != FaceArea::kUpperLid && area != FaceArea::kLowerLid &&
-                          area != FaceArea::kEyeball;
+    const bool eligible =
+        geo.attachment[v] == Attachment::kSkin && geo.mesh.normals[v].z() >= 0.1f &&
+        (m == Material::kSkin || m == Material::kBrow) && area != FaceArea::kUpperLid &&
+        area != FaceArea::kLowerLid && area != FaceArea::kEyeball;
     if (!eligible) {
       hops[v] = 0;
       frontier.push_back(v);
@@ -270,12 +280,13 @@ void FaceModel::Impl::BuildWrinkleSites() {
         const float d = (curve[k] - q).squaredNorm();
         if (d < best) best = d, at = k;
       }
-      const Eigen::Vector2f tangent = curve[std::min(at + 1, kSamples)] - curve[std::max(at - 1, 0)];
+      const Eigen::Vector2f tangent =
+          curve[std::min(at + 1, kSamples)] - curve[std::max(at - 1, 0)];
       const Eigen::Vector2f rel = q - curve[at];
       const float side = tangent.x() * rel.y() - tangent.y() * rel.x() < 0.f ? 1.f : -1.f;
       const float end = std::min(at, kSamples - at) / static_cast<float>(kSamples);
-      fold_mask[v] = ramp * SmoothStep(0.f, 0.15f, end) *
-                     (1.f - SmoothStep(6.f, 11.f, std::sqrt(best)));
+      fold_mask[v] =
+          ramp * SmoothStep(0.f, 0.15f, end) * (1.f - SmoothStep(6.f, 11.f, std::sqrt(best)));
       fold_distance[v] = side * std::sqrt(best);
     }
     // Infraorbital furrow: distance to the furrow's ellipse, approximately
@@ -337,7 +348,9 @@ void FaceModel::Impl::UpdateWrinkles(FaceMesh* out) const {
       fold_of(kZygomaticMajorL, kLevatorLabiiSuperiorisL, kLevatorLabiiAlaequeNasiL)};
   const float furrow[2] = {std::min(1.f, 0.6f * squint[0] + 0.5f * y[kZygomaticMajorR]),
                            std::min(1.f, 0.6f * squint[1] + 0.5f * y[kZygomaticMajorL])};
-  auto blend = [](const float (&both)[2], float left) { return both[0] + left * (both[1] - both[0]); };
+  auto blend = [](const float(&both)[2], float left) {
+    return both[0] + left * (both[1] - both[0]);
+  };
   out->wrinkle.resize(wrinkle_sites.size());
   for (size_t v = 0; v < wrinkle_sites.size(); ++v) {
     const WrinkleSite& w = wrinkle_sites[v];
@@ -389,6 +402,7 @@ FaceModel::Impl::Impl(const Conformation& conformation) {
   for (int i = 0; i < static_cast<int>(free_nodes.size()); ++i) {
     if (geo.jaw_weight[free_nodes[i]] > 0.f) anchored.push_back(i);
   }
+  BuildCommissure();
   // Waters fields at the rest positions: the sliding part tangential, then
   // protrusion and bulges (muscles.h).
   fields.assign(kNumMuscles, Field::Zero(static_cast<int>(free_nodes.size()), 3));
@@ -449,6 +463,8 @@ void FaceModel::Impl::Drive(const Kinematics& k, Field* g) const {
   }
   Field anchor = Field::Zero(static_cast<int>(free_nodes.size()), 3);
   for (int i : anchored) anchor.row(i) = Kinematic(free_nodes[i], k).transpose();
+  const double open = std::clamp(k.jaw, 0.0, 1.0);
+  if (open > 0.0) anchor += static_cast<float>(open) * commissure;
   *g = dyn->Drive(boundary, anchor);
 }
 
@@ -458,6 +474,19 @@ Field FaceModel::Impl::Force(const MotorVector& y) const {
     if (y[c] != 0.f && !muscles[c].empty()) f += y[c] * fields[c];
   }
   return static_cast<float>(dyn->anchor_stiffness()) * f;
+}
+
+void FaceModel::Impl::BuildCommissure() {
+  const FaceLandmarks& L = geo.landmarks;
+  commissure = Field::Zero(static_cast<int>(free_nodes.size()), 3);
+  for (size_t i = 0; i < free_nodes.size(); ++i) {
+    const Eigen::Vector3f& p = geo.mesh.positions[free_nodes[i]];
+    const float ax = std::abs(p.x()), dy = std::abs(p.y() - L.mouth_y);
+    const float w = (1.f - SmoothStep(L.mouth_half_width, L.mouth_half_width + 12.f, ax)) *
+                    (1.f - SmoothStep(10.f, 22.f, dy)) *
+                    SmoothStep(L.mouth_corner_z - 16.f, L.mouth_corner_z - 6.f, p.z());
+    commissure(static_cast<int>(i), 0) = -kCommissureDraw * p.x() * w;
+  }
 }
 
 void FaceModel::Impl::GuardEyes(std::vector<Eigen::Vector3f>* p) const {

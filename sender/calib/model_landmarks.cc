@@ -98,6 +98,14 @@ LandmarkBasis MakeLandmarkBasis(const MuscleFields& fields) {
       basis.field[j].col(k) = AtSurfacePoint(points[k], fields.displacement[j]).cast<double>();
     }
   }
+  // The jaw draws the lip corners in (face_model.cc, "Commissures"), yet the
+  // observer reads the rendered mouth no narrower as it opens: it puts the
+  // corners where the dark opening ends, which the draw-in keeps in place
+  // (docs/face-model.md, "The mouth to a landmark detector"). The points
+  // are where dlib reads them (header comment), so under the jaw the mouth's
+  // points move only down and in depth.
+  constexpr int kFirstMouthPoint = 48;  // 48–67: the lips (landmarks.h)
+  for (int k = kFirstMouthPoint; k < kNumModelLandmarks; ++k) basis.field[kJawOpen](0, k) = 0;
   return basis;
 }
 
