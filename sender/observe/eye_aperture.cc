@@ -22,13 +22,17 @@ std::vector<float> Finite(const std::vector<float>& v) {
   return out;
 }
 
-EyeRange RangeOf(const std::vector<float>& ears) {
-  EyeRange r;
-  r.open = std::clamp(Quantile(ears, 0.9f), EyeAperture::kMinOpen, EyeAperture::kMaxOpen);
-  const float median = std::clamp(Quantile(ears, 0.5f), 0.8f * r.open, r.open);
+EyeRange WithMedian(EyeRange r, float median) {
+  median = std::clamp(median, 0.8f * r.open, r.open);
   r.half = EyeAperture::kHalfFraction * median;
   r.shut = EyeAperture::kShutFraction * median;
   return r;
+}
+
+EyeRange RangeOf(const std::vector<float>& ears) {
+  EyeRange r;
+  r.open = std::clamp(Quantile(ears, 0.9f), EyeAperture::kMinOpen, EyeAperture::kMaxOpen);
+  return WithMedian(r, Quantile(ears, 0.5f));
 }
 
 }  // namespace
@@ -40,6 +44,11 @@ EyeAperture EyeAperture::FromCalibration(const std::vector<float>& ear_left,
     return EyeAperture();
   }
   return EyeAperture(RangeOf(l), RangeOf(r));
+}
+
+EyeAperture EyeAperture::WithMedians(float median_left, float median_right) const {
+  if (!valid_) return *this;
+  return EyeAperture(WithMedian(left_, median_left), WithMedian(right_, median_right));
 }
 
 float EyeAperture::Lid(const EyeRange& range, float ear) {

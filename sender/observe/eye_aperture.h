@@ -46,6 +46,10 @@ class EyeAperture {
   static EyeAperture FromCalibration(const std::vector<float>& ear_left,
                                      const std::vector<float>& ear_right);
 
+  // The same `open`, with `half` and `shut` from these medians (held in
+  // [0.8 × open, open] as at calibration); invalid stays invalid.
+  EyeAperture WithMedians(float median_left, float median_right) const;
+
   bool valid() const { return valid_; }
   float LidLeft(float ear) const { return Lid(left_, ear); }
   float LidRight(float ear) const { return Lid(right_, ear); }

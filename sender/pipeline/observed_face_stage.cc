@@ -11,7 +11,7 @@ namespace mimic {
 
 ObservedFaceStage::ObservedFaceStage(std::unique_ptr<FrameObserver> observer, EyeAperture aperture,
                                      std::chrono::microseconds wait)
-    : observer_(std::move(observer)), aperture_(aperture), wait_(wait) {}
+    : observer_(std::move(observer)), usual_(aperture), wait_(wait) {}
 
 void ObservedFaceStage::OnFrame(const Frame& frame) { observer_->Submit(frame.index, frame.grey); }
 
@@ -39,7 +39,12 @@ void ObservedFaceStage::OnMapped(const Frame& frame, const PerceptualState& stat
     ++stats_.fitted;
   }
   const ObserverSignals s = Measure(*seen->landmarks);
-  const float left = aperture_.LidLeft(s.ear_l), right = aperture_.LidRight(s.ear_r);
+  if (seen->index > last_counted_) {
+    usual_.Add(s.ear_l, s.ear_r);
+    last_counted_ = seen->index;
+  }
+  const EyeAperture& aperture = usual_.aperture();
+  const float left = aperture.LidLeft(s.ear_l), right = aperture.LidRight(s.ear_r);
   if (seen->index == frame.index) {
     (*y)[kUpperEyelidL] = left;
     (*y)[kUpperEyelidR] = right;
@@ -69,6 +74,12 @@ void ObservedFaceStage::LogSummary() const {
       static_cast<long long>(o.found), static_cast<long long>(o.observed),
       static_cast<long long>(o.skipped), o.observed ? o.detect_us / 1000.0 / o.observed : 0.0,
       o.observed ? o.fit_us / 1000.0 / o.observed : 0.0);
+  const EyeAperture& a = usual_.aperture();
+  if (a.valid()) {
+    MIMIC_LOG_INFO(
+        "observed face: blink point (aspect ratio at half-shut lids) left %.3f, right %.3f",
+        a.left().half, a.right().half);
+  }
 }
 
 }  // namespace mimic

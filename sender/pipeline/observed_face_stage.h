@@ -8,7 +8,9 @@
 //     (cap12) gets no closed-eye view, and a blink (3–5 frames) is too
 //     brief for the views learned during the call. The observer (dlib's 68
 //     points, the one that teaches the calibration) reads each eye's aspect
-//     ratio, and EyeAperture turns it into that eye's lid for this person.
+//     ratio, and EyeAperture turns it into that eye's lid for this person
+//     (its blink point following the person's usual aperture through the
+//     call: UsualAperture).
 //   - The taught controls (taught_controls.h: head yaw, pitch, the smile)
 //     and the head's roll from the landmark teacher's fit of this frame
 //     (run on the observer's thread: FrameObserver's fitter), when one is
@@ -39,6 +41,7 @@
 
 #include "sender/observe/eye_aperture.h"
 #include "sender/observe/frame_observer.h"
+#include "sender/observe/usual_aperture.h"
 #include "sender/pipeline/frame_stage.h"
 
 namespace mimic {
@@ -63,6 +66,8 @@ class ObservedFaceStage final : public FrameStage {
   Micros TakeWaitMicros() override;
 
   ObservedFaceStats stats() const { return stats_; }
+  // The lid scale now (the calibration's, its median followed through the call).
+  const EyeAperture& aperture() const { return usual_.aperture(); }
   FrameObserverStats observer_stats() const { return observer_->stats(); }
   // The closing log line: frames on time, late, left to the views.
   void LogSummary() const;
@@ -73,7 +78,8 @@ class ObservedFaceStage final : public FrameStage {
     float left = 0, right = 0;
   };
   std::unique_ptr<FrameObserver> observer_;
-  EyeAperture aperture_;
+  UsualAperture usual_;
+  int64_t last_counted_ = -1;  // the newest reading counted in usual_
   std::chrono::microseconds wait_;
   std::array<ViewsLids, 8> history_{};  // the views' lids of recent frames
   Micros waited_us_ = 0;

@@ -22,6 +22,7 @@ add_test(NAME rendered_eye_observe_test
           $<TARGET_FILE:mimic-face> $<TARGET_FILE:mimic-observe>)
 set_tests_properties(rendered_eye_observe_test PROPERTIES LABELS "gl;apps")
 mimic_add_test(eye_aperture_test SOURCES eye_aperture_test.cc LIBS mimic_observe)
+mimic_add_test(usual_aperture_test SOURCES usual_aperture_test.cc LIBS mimic_observe)
 # Loads the landmark model (a few seconds a test).
 mimic_add_test(frame_observer_test SOURCES frame_observer_test.cc
                LIBS mimic_observe opencv_imgcodecs)
