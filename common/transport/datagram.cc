@@ -71,7 +71,8 @@ std::optional<R> ValidateFrames(const wire::FramePacket& f, bool redundant = fal
   } else if (f.frame_count() == 0 || f.payload().empty()) {
     return R::kMalformed;
   }
-  if (redundant && f.has_audio()) return R::kMalformed;
+  if (redundant && (f.has_audio() || f.repeat())) return R::kMalformed;
+  if (audio_only && f.repeat()) return R::kMalformed;
   if (f.has_audio()) {
     if (auto why = ValidateAudio(f.audio(), f.capture_time_us())) return why;
   }
@@ -87,12 +88,12 @@ std::optional<R> ValidateFrames(const wire::FramePacket& f, bool redundant = fal
   return std::nullopt;
 }
 
-
 // ---- Compact FramePacket (v5; docs/wire-format.md) ----------------------
 //
 //   unkeyed  kind(1) | session id (8, LE) | body
 //   keyed    0x07(1) | sequence (varint) | AEAD(kind | body) with its tag
-//   kind     bits 0-2 111, bit 3 face bundle, bit 4 audio, bit 5 0,
+//   kind     bits 0-2 111, bit 3 face bundle, bit 4 audio, bit 5 a repeat
+//            of the packet before (only with a face bundle),
 //            bits 6-7 redundant bundles (0-3)
 //   body     time u16 (ms mod 2^16: the face's first frame, else the audio's)
 //            [bundle] [redundant bundle x n, oldest first] [audio]
@@ -106,7 +107,7 @@ std::optional<R> ValidateFrames(const wire::FramePacket& f, bool redundant = fal
 // Frame numbers are whole (not truncated): extending them around what a
 // session saw would let one injected packet move where later ones land.
 constexpr uint8_t kCompactMarker = 0x07;
-constexpr uint8_t kKindFace = 1 << 3, kKindAudio = 1 << 4, kKindReserved = 1 << 5;
+constexpr uint8_t kKindFace = 1 << 3, kKindAudio = 1 << 4, kKindRepeat = 1 << 5;
 constexpr int kKindRedundantShift = 6;
 constexpr uint8_t kCountMask = 0x1f, kCountInterval = 1 << 5, kCountIntra = 1 << 6,
                   kCountReserved = 1 << 7;
@@ -128,7 +129,9 @@ void PutVarint(std::string* out, uint64_t v) {
 uint64_t ZigZag64(int64_t v) {
   return (static_cast<uint64_t>(v) << 1) ^ static_cast<uint64_t>(v >> 63);
 }
-int64_t UnZigZag64(uint64_t v) { return static_cast<int64_t>(v >> 1) ^ -static_cast<int64_t>(v & 1); }
+int64_t UnZigZag64(uint64_t v) {
+  return static_cast<int64_t>(v >> 1) ^ -static_cast<int64_t>(v & 1);
+}
 
 // Milliseconds of a validated (non-negative) wire time.
 int64_t Ms(uint64_t us) { return static_cast<int64_t>(us / 1000); }
@@ -191,8 +194,7 @@ void PutBundle(const wire::FramePacket& b, int64_t packet_ms, const wire::FrameP
 
 // A bundle of a compact body into `f` (`main` set: a repeated one, with
 // its frame number and time relative to the main bundle's).
-bool ReadBundle(Reader& r, int64_t packet_ms, const wire::FramePacket* main,
-                wire::FramePacket* f) {
+bool ReadBundle(Reader& r, int64_t packet_ms, const wire::FramePacket* main, wire::FramePacket* f) {
   const bool redundant = main != nullptr;
   const uint64_t number = r.Varint();
   const uint8_t count = r.U8();
@@ -229,10 +231,11 @@ bool ReadBundle(Reader& r, int64_t packet_ms, const wire::FramePacket* main,
 // seal) into a FramePacket; nullopt when it does not parse.
 std::optional<R> ReadCompactBody(uint8_t kind, std::string_view body, const CompactContext& ctx,
                                  wire::FramePacket* f) {
-  if ((kind & 0x07) != kCompactMarker || (kind & kKindReserved)) return R::kMalformed;
+  if ((kind & 0x07) != kCompactMarker) return R::kMalformed;
   const bool face = kind & kKindFace, audio = kind & kKindAudio;
   const int redundant = kind >> kKindRedundantShift;
-  if (!face && (!audio || redundant > 0)) return R::kMalformed;
+  if (!face && (!audio || redundant > 0 || (kind & kKindRepeat))) return R::kMalformed;
+  if (kind & kKindRepeat) f->set_repeat(true);
   Reader r{body};
   const uint64_t low_ms = r.U16();
   if (!r.ok) return R::kMalformed;
@@ -382,7 +385,7 @@ std::optional<RejectReason> ValidateMessage(const wire::Datagram& d) {
     case wire::Datagram::kKeyMismatch:
       if (d.key_mismatch().echo() == 0) return R::kMalformed;
       return std::nullopt;
-    case wire::Datagram::kSealed:          // only valid as the outer envelope
+    case wire::Datagram::kSealed:  // only valid as the outer envelope
     case wire::Datagram::BODY_NOT_SET:
       return R::kMalformed;
   }
@@ -396,8 +399,10 @@ bool IsCompactFramePacket(std::string_view bytes) {
 int64_t ExtendTruncated(int64_t reference, uint64_t low, int bits) {
   const int64_t m = int64_t{1} << bits;
   int64_t v = (reference & ~(m - 1)) | static_cast<int64_t>(low & static_cast<uint64_t>(m - 1));
-  if (v - reference > m / 2) v -= m;
-  else if (reference - v > m / 2) v += m;
+  if (v - reference > m / 2)
+    v -= m;
+  else if (reference - v > m / 2)
+    v += m;
   return v;
 }
 
@@ -408,6 +413,7 @@ std::string EncodeFramePacket(const wire::FramePacket& p, const SessionKey* key,
   uint8_t kind = kCompactMarker;
   if (face) kind |= kKindFace;
   if (p.has_audio()) kind |= kKindAudio;
+  if (face && p.repeat()) kind |= kKindRepeat;
   kind |= static_cast<uint8_t>(std::min(p.redundant_size(), kMaxRedundantBundles)
                                << kKindRedundantShift);
   std::string body;
@@ -423,9 +429,8 @@ std::string EncodeFramePacket(const wire::FramePacket& p, const SessionKey* key,
     const size_t start = body.size();
     PutVarint(&body, p.audio().first_frame());
     if (face) {
-      const int64_t audio_ms =
-          Ms(static_cast<uint64_t>(static_cast<int64_t>(p.capture_time_us()) +
-                                   p.audio().time_offset_us()));
+      const int64_t audio_ms = Ms(static_cast<uint64_t>(static_cast<int64_t>(p.capture_time_us()) +
+                                                        p.audio().time_offset_us()));
       PutVarint(&body, ZigZag64(audio_ms - packet_ms));
     }
     if (parts) parts->audio_header = static_cast<int>(body.size() - start);
@@ -576,8 +581,8 @@ wire::Datagram FramePacketDatagram(const EncodedBundle& bundle, uint64_t session
 
 Status ValidateBundle(const EncodedBundle& b) {
   if (b.frame_count == 0 || b.frame_count > kMaxFramesPerPacket) {
-    return InvalidArgument("bundle frame_count " + std::to_string(b.frame_count) +
-                           " outside 1.." + std::to_string(kMaxFramesPerPacket));
+    return InvalidArgument("bundle frame_count " + std::to_string(b.frame_count) + " outside 1.." +
+                           std::to_string(kMaxFramesPerPacket));
   }
   if (b.payload.empty() || b.payload.size() > kMaxPayloadBytes) {
     return InvalidArgument("bundle payload of " + std::to_string(b.payload.size()) +

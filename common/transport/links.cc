@@ -1,5 +1,6 @@
 #include "common/transport/links.h"
 
+#include <algorithm>
 #include <chrono>
 
 #include <boost/asio/post.hpp>
@@ -18,11 +19,19 @@ SessionLink::~SessionLink() = default;
 
 void SessionLink::Tick() {
   if (stopped_) return;
+  timer_due_ = INT64_MAX;
   BeforeTick();
   Outbox out;
   SessionTimer(clock_.NowMicros(), &out);
   Flush(out);
-  timer_.expires_after(std::chrono::microseconds(kLinkTickUs));
+  ArmTimer(clock_.NowMicros() + kLinkTickUs);
+}
+
+void SessionLink::ArmTimer(Micros due) {
+  if (stopped_ || due >= timer_due_) return;
+  timer_due_ = due;
+  // Re-arming cancels the wait before (its handler sees operation_aborted).
+  timer_.expires_after(std::chrono::microseconds(std::max<Micros>(0, due - clock_.NowMicros())));
   timer_.async_wait([this](const boost::system::error_code& ec) {
     if (!ec) Tick();
   });
@@ -44,8 +53,11 @@ void SessionLink::Flush(Outbox& out) {
   out.clear();
   const Micros now = clock_.NowMicros();
   for (const auto& e : TakeSessionEvents()) HandleEvent(e, now);
-  std::lock_guard<std::mutex> lock(mu_);
-  Publish();
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    Publish();
+  }
+  ArmTimer(SessionDeadline());
 }
 
 // ---- SenderLink ----
@@ -53,7 +65,8 @@ void SessionLink::Flush(Outbox& out) {
 StatusOr<std::unique_ptr<SenderLink>> SenderLink::Create(asio::io_context& io,
                                                          SenderLinkOptions options,
                                                          const Clock& clock) {
-  MIMIC_ASSIGN_OR_RETURN(auto endpoint, UdpEndpoint::Bind(io, options.bind_host, options.bind_port));
+  MIMIC_ASSIGN_OR_RETURN(auto endpoint,
+                         UdpEndpoint::Bind(io, options.bind_host, options.bind_port));
   if (endpoint->local().is_v6 != options.receiver.is_v6 && !options.receiver.is_v6) {
     // An IPv6 socket can reach IPv4 peers only when bound to "::".
   } else if (!endpoint->local().is_v6 && options.receiver.is_v6) {
@@ -129,7 +142,8 @@ SenderLink::Snapshot SenderLink::snapshot() const {
 StatusOr<std::unique_ptr<ReceiverLink>> ReceiverLink::Create(asio::io_context& io,
                                                              ReceiverLinkOptions options,
                                                              const Clock& clock) {
-  MIMIC_ASSIGN_OR_RETURN(auto endpoint, UdpEndpoint::Bind(io, options.bind_host, options.bind_port));
+  MIMIC_ASSIGN_OR_RETURN(auto endpoint,
+                         UdpEndpoint::Bind(io, options.bind_host, options.bind_port));
   return std::unique_ptr<ReceiverLink>(
       new ReceiverLink(io, std::move(endpoint), std::move(options), clock));
 }
@@ -180,6 +194,8 @@ void ReceiverLink::Publish() {
   snapshot_.peer_name = session_.peer_name();
   snapshot_.audio_mode = session_.audio_mode();
   snapshot_.counters = session_.counters();
+  snapshot_.channel_frames = session_.channel().frames();
+  snapshot_.channel_frames_lost = session_.channel().frames_lost();
 }
 
 ReceiverLink::Snapshot ReceiverLink::snapshot() const {

@@ -62,7 +62,12 @@ class SessionLink {
   void Tick();
   void Flush(Outbox& out);
 
+  // Runs Tick at `due` if that is before the timer's next expiry.
+  void ArmTimer(Micros due);
+
   virtual void BeforeTick() {}
+  // A session deadline finer than the tick (INT64_MAX: none).
+  virtual Micros SessionDeadline() const { return INT64_MAX; }
   virtual void SessionTimer(Micros now, Outbox* out) = 0;
   virtual void SessionClose(const std::string& reason, Micros now, Outbox* out) = 0;
   virtual std::vector<SessionEvent> TakeSessionEvents() = 0;
@@ -72,11 +77,12 @@ class SessionLink {
   boost::asio::io_context& io_;
   std::unique_ptr<UdpEndpoint> endpoint_;
   const Clock& clock_;
-  bool stopped_ = false;  // io thread only
+  bool stopped_ = false;   // io thread only
   mutable std::mutex mu_;  // guards the derived link's snapshot
 
  private:
   boost::asio::steady_timer timer_;
+  Micros timer_due_ = INT64_MAX;  // io thread only
 };
 
 struct SenderLinkOptions {
@@ -100,7 +106,7 @@ class SenderLink final : public SessionLink {
     uint64_t bundles_dropped = 0;
     PeerAddress local;
     PeerAddress receiver;
-    std::string key_mismatch;  // SenderSession::key_mismatch()
+    std::string key_mismatch;                 // SenderSession::key_mismatch()
     AudioMode audio_mode = AudioMode::kNone;  // granted this session
     // Audio pushed while no audio was granted (or no session was open).
     uint64_t audio_blocks_dropped = 0;
@@ -125,6 +131,7 @@ class SenderLink final : public SessionLink {
   SenderLink(boost::asio::io_context& io, std::unique_ptr<UdpEndpoint> endpoint,
              SenderLinkOptions options, const Clock& clock);
   void SessionTimer(Micros now, Outbox* out) override { session_.OnTimer(now, out); }
+  Micros SessionDeadline() const override { return session_.next_repeat_us(); }
   void SessionClose(const std::string& reason, Micros now, Outbox* out) override {
     session_.Close(reason, now, out);
   }
@@ -157,6 +164,9 @@ class ReceiverLink final : public SessionLink {
     Counters counters;  // transport part (datagrams, rejected by reason)
     PeerAddress local;
     AudioMode audio_mode = AudioMode::kNone;  // granted to the sender
+    // This session's channel loss before repair (ChannelLossMeter).
+    uint64_t channel_frames = 0;
+    uint64_t channel_frames_lost = 0;
   };
   // `arrival_us` is the link clock's time when the datagram was read.
   using BundleHandler = std::function<void(EncodedBundle&& bundle, Micros arrival_us)>;

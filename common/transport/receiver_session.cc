@@ -76,8 +76,8 @@ void ReceiverSession::MaybeByeUnknown(const PeerAddress& to, uint64_t sid, Micro
   QueueDatagram(d, key(), Direction::kReceiverToSender, sid, RandomU64() >> 1, to, out, &counters_);
 }
 
-void ReceiverSession::OnUnopenedHello(const PeerAddress& from, uint64_t echo,
-                                      size_t datagram_bytes, Micros now, Outbox* out) {
+void ReceiverSession::OnUnopenedHello(const PeerAddress& from, uint64_t echo, size_t datagram_bytes,
+                                      Micros now, Outbox* out) {
   ++counters_.key_mismatches;
   // Spoofed sources cannot flood the log: a new address at most once a
   // second, the same one every 5 s.
@@ -87,7 +87,7 @@ void ReceiverSession::OnUnopenedHello(const PeerAddress& from, uint64_t echo,
     last_mismatch_from_ = from;
     events_.push_back({SessionEventKind::kKeyMismatch, 0, from,
                        key() ? "its Hello does not open with our passphrase: the passphrases differ"
-                                   " (or it has none)"
+                               " (or it has none)"
                              : "it seals its Hello with a passphrase and we have none"});
   }
   // A reply says only what silence would (no Challenge comes back to a
@@ -112,12 +112,10 @@ void ReceiverSession::OnWrongPeer(const PeerAddress& from, Micros now) {
   last_wrong_peer_ = from;
   events_.push_back({SessionEventKind::kWrongPeer, session_id_, from,
                      "in a session with " + peer_.ToString() + (peer_name_.empty() ? "" : " (") +
-                         peer_name_ + (peer_name_.empty() ? "" : ")") +
-                         "; one sender at a time"});
+                         peer_name_ + (peer_name_.empty() ? "" : ")") + "; one sender at a time"});
 }
 
-bool ReceiverSession::CookieValid(const PeerAddress& from, const wire::Hello& h,
-                                  Micros now) const {
+bool ReceiverSession::CookieValid(const PeerAddress& from, const wire::Hello& h, Micros now) const {
   if (h.cookie().size() != kCookieBytes) return false;
   const uint64_t epoch = static_cast<uint64_t>(std::max<Micros>(now, 0) / kCookieEpochUs);
   const std::string peer = from.ToString();
@@ -165,9 +163,9 @@ void ReceiverSession::HandleHello(const PeerAddress& from, const wire::Hello& h,
     ++counters_.hellos_challenged;
     wire::Datagram d;
     d.mutable_challenge()->set_client_nonce(h.client_nonce());
-    d.mutable_challenge()->set_cookie(HandshakeCookie(
-        cookie_secret_, from.ToString(), h.client_nonce(),
-        static_cast<uint64_t>(std::max<Micros>(now, 0) / kCookieEpochUs)));
+    d.mutable_challenge()->set_cookie(
+        HandshakeCookie(cookie_secret_, from.ToString(), h.client_nonce(),
+                        static_cast<uint64_t>(std::max<Micros>(now, 0) / kCookieEpochUs)));
     // Never more bytes back than came in: a spoofed Hello cannot make this
     // port an amplifier.
     // (A 56-bit envelope sequence: a varint a byte or two shorter than the
@@ -199,6 +197,11 @@ void ReceiverSession::HandleHello(const PeerAddress& from, const wire::Hello& h,
   peer_send_time_ = 0;
   peer_clock_offset_ = static_cast<Micros>(h.send_time_us()) - now;
   rx_window_.Reset();
+  channel_.Reset();
+  stream_protected_ = false;
+  reported_channel_lost_ = 0;
+  // The playout counters run on across sessions; only news counts.
+  reported_undecodable_ = playout_.frames_undecodable;
   last_heard_ = now;
   next_keepalive_ = now + config_.keepalive_interval_us;
   ++counters_.sessions_opened;
@@ -238,9 +241,15 @@ void ReceiverSession::OnDatagram(const PeerAddress& from, std::string_view bytes
     case wire::Datagram::kHello:
       HandleHello(from, m.hello(), bytes.size(), now, out);
       return;
-    case wire::Datagram::kKeepalive: sid = m.keepalive().session_id(); break;
-    case wire::Datagram::kBye: sid = m.bye().session_id(); break;
-    case wire::Datagram::kFrames: sid = m.frames().session_id(); break;
+    case wire::Datagram::kKeepalive:
+      sid = m.keepalive().session_id();
+      break;
+    case wire::Datagram::kBye:
+      sid = m.bye().session_id();
+      break;
+    case wire::Datagram::kFrames:
+      sid = m.frames().session_id();
+      break;
     default:
       counters_.Reject(RejectReason::kMalformed);  // Accept/Reject are not for us
       return;
@@ -280,6 +289,9 @@ void ReceiverSession::OnDatagram(const PeerAddress& from, std::string_view bytes
   // the Hello announced; that rate was validated, so the interval is in range.
   // Redundant copies of earlier bundles first, oldest first, so that one
   // filling a hole is in the jitter buffer before the bundle after it.
+  if (!m.frames().repeat())
+    channel_.OnFirstCopy(m.frames().first_frame(), m.frames().frame_count());
+  stream_protected_ = m.frames().redundant_size() > 0 || m.frames().repeat();
   const uint32_t nominal = NominalFrameIntervalUs(peer_frame_rate_);
   for (const wire::FramePacket& r : m.frames().redundant()) {
     bundles->push_back(BundleFromPacket(r, nominal));
@@ -296,21 +308,35 @@ void ReceiverSession::OnTimer(Micros now, Outbox* out) {
     state_ = State::kListening;
     return;
   }
-  if (now >= next_keepalive_) {
-    wire::Datagram d;
-    auto* k = d.mutable_keepalive();
-    k->set_session_id(session_id_);
-    k->set_send_time_us(static_cast<uint64_t>(std::max<Micros>(now, 0)));
-    k->set_echo_time_us(peer_send_time_);
-    k->set_frames_received(playout_.frames_received);
-    k->set_frames_lost(playout_.frames_lost);
-    k->set_frames_late(playout_.frames_late);
-    k->set_frames_duplicate(playout_.frames_duplicate);
-    k->set_frames_undecodable(playout_.frames_undecodable);
-    k->set_packets_rejected(counters_.rejected_total());
-    SendSessionMessage(d, out);
-    next_keepalive_ = now + config_.keepalive_interval_us;
+  if (now >= next_keepalive_ || (now - last_keepalive_ >= kEarlyReportUs && ReportIsUrgent())) {
+    SendKeepalive(now, out);
   }
+}
+
+bool ReceiverSession::ReportIsUrgent() const {
+  return playout_.frames_undecodable > reported_undecodable_ ||
+         (!stream_protected_ && channel_.frames_lost() > reported_channel_lost_);
+}
+
+void ReceiverSession::SendKeepalive(Micros now, Outbox* out) {
+  wire::Datagram d;
+  auto* k = d.mutable_keepalive();
+  k->set_session_id(session_id_);
+  k->set_send_time_us(static_cast<uint64_t>(std::max<Micros>(now, 0)));
+  k->set_echo_time_us(peer_send_time_);
+  k->set_frames_received(playout_.frames_received);
+  k->set_frames_lost(playout_.frames_lost);
+  k->set_frames_late(playout_.frames_late);
+  k->set_frames_duplicate(playout_.frames_duplicate);
+  k->set_frames_undecodable(playout_.frames_undecodable);
+  k->set_packets_rejected(counters_.rejected_total());
+  k->set_channel_frames(channel_.frames());
+  k->set_channel_frames_lost(channel_.frames_lost());
+  SendSessionMessage(d, out);
+  reported_undecodable_ = playout_.frames_undecodable;
+  reported_channel_lost_ = channel_.frames_lost();
+  last_keepalive_ = now;
+  next_keepalive_ = now + config_.keepalive_interval_us;
 }
 
 void ReceiverSession::Close(const std::string& reason, Outbox* out) {

@@ -19,7 +19,12 @@
 //     Hello, same peer, same nonce           → Accept resent (it was lost)
 //     Hello, same peer, new nonce            → peer restarted: new session
 //     Bye, or nothing valid for 3 s          → kListening
-//   Keepalive to the peer every 500 ms, carrying our counters.
+//   Keepalive to the peer every 500 ms, carrying our counters and the
+//   channel's loss (ChannelLossMeter); sooner (at most every
+//   kEarlyReportUs) when frames turn up undecodable (a refresh request),
+//   or when the channel loses packets and the stream carries no
+//   protection yet, so the sender protects within a round trip, not
+//   half a second.
 //   A FramePacket/Keepalive for a session we do not know (we restarted)
 //   gets a Bye back (at most one per 500 ms), so the sender re-hellos at once.
 //   A Hello we cannot open (another passphrase, or a key on one side only)
@@ -38,6 +43,7 @@
 
 #include "common/audio/audio_types.h"
 #include "common/codec/codec_types.h"
+#include "common/transport/channel_loss.h"
 #include "common/transport/counters.h"
 #include "common/transport/crypto.h"
 #include "common/transport/session_types.h"
@@ -61,6 +67,8 @@ class ReceiverSession {
 
   // The playout's frame counters, reported to the sender in keepalives.
   void SetPlayoutCounters(const Counters& playout);
+  static constexpr Micros kEarlyReportUs = 100'000;
+  const ChannelLossMeter& channel() const { return channel_; }
 
   State state() const { return state_; }
   uint64_t session_id() const { return session_id_; }
@@ -83,6 +91,9 @@ class ReceiverSession {
                        Outbox* out);
   void OnWrongPeer(const PeerAddress& from, Micros now);
   void SendSessionMessage(wire::Datagram& d, Outbox* out);
+  void SendKeepalive(Micros now, Outbox* out);
+  // Whether news the sender should hear now has come since the last report.
+  bool ReportIsUrgent() const;
   void Emit(SessionEventKind kind, std::string detail);
   bool NonceSeen(uint64_t nonce) const;
   const SessionKey* key() const { return config_.key ? &*config_.key : nullptr; }
@@ -117,6 +128,11 @@ class ReceiverSession {
   size_t seen_next_ = 0;
   Counters counters_;
   Counters playout_;
+  ChannelLossMeter channel_;
+  bool stream_protected_ = false;  // the newest packet carried copies or was a repeat
+  uint64_t reported_undecodable_ = 0;
+  uint64_t reported_channel_lost_ = 0;
+  Micros last_keepalive_ = INT64_MIN / 2;
   std::vector<SessionEvent> events_;
 };
 

@@ -68,9 +68,9 @@ void SenderSession::SendHello(Micros now, Outbox* out) {
   QueueDatagram(d, key(), Direction::kSenderToReceiver, 0, sequence, receiver_, out, &counters_);
   // Exponential back-off with multiplicative jitter, so that many senders
   // restarted together do not retry in lock-step.
-  const double base = std::min<double>(
-      static_cast<double>(config_.hello_max_us),
-      static_cast<double>(config_.hello_initial_us) * static_cast<double>(1u << std::min(hello_attempt_, 16)));
+  const double base = std::min<double>(static_cast<double>(config_.hello_max_us),
+                                       static_cast<double>(config_.hello_initial_us) *
+                                           static_cast<double>(1u << std::min(hello_attempt_, 16)));
   std::uniform_real_distribution<double> jitter(1.0 - config_.hello_jitter,
                                                 1.0 + config_.hello_jitter);
   next_hello_ = now + static_cast<Micros>(base * jitter(rng_));
@@ -132,7 +132,9 @@ void SenderSession::OnDatagram(const PeerAddress& from, std::string_view bytes, 
       peer_report_.Clear();
       have_report_ = false;
       loss_ = 0;
-      redundancy_ = 0;
+      protection_ = {};
+      channel_frames_ = channel_lost_ = 0;
+      repeats_left_ = 0;
       recent_.clear();
       // Audio only in the mode we offered, and only when granted.
       audio_mode_ = config_.audio_mode != AudioMode::kNone &&
@@ -145,11 +147,12 @@ void SenderSession::OnDatagram(const PeerAddress& from, std::string_view bytes, 
       next_keepalive_ = now;  // an immediate keepalive tells the receiver we heard
       // The status line names the voice mode the call got (or that the
       // receiver plays none).
-      Emit(SessionEventKind::kConnected,
-           a.peer_name() + (audio_mode_ != AudioMode::kNone
-                                ? std::string("; voice ") + AudioModeName(audio_mode_)
-                            : config_.audio_mode != AudioMode::kNone ? "; no voice (peer plays none)"
-                                                                      : ""));
+      Emit(
+          SessionEventKind::kConnected,
+          a.peer_name() + (audio_mode_ != AudioMode::kNone
+                               ? std::string("; voice ") + AudioModeName(audio_mode_)
+                           : config_.audio_mode != AudioMode::kNone ? "; no voice (peer plays none)"
+                                                                    : ""));
       OnTimer(now, out);
       return;
     }
@@ -182,8 +185,8 @@ void SenderSession::OnDatagram(const PeerAddress& from, std::string_view bytes, 
     }
     case wire::Datagram::kKeyMismatch: {
       const auto& k = m.key_mismatch();
-      const bool ours = std::find(hello_echoes_.begin(), hello_echoes_.end(), k.echo()) !=
-                        hello_echoes_.end();
+      const bool ours =
+          std::find(hello_echoes_.begin(), hello_echoes_.end(), k.echo()) != hello_echoes_.end();
       if (state_ != State::kHelloSent || !ours) {
         counters_.Reject(RejectReason::kWrongSession);
         return;
@@ -201,8 +204,7 @@ void SenderSession::OnDatagram(const PeerAddress& from, std::string_view bytes, 
     }
     case wire::Datagram::kKeepalive:
     case wire::Datagram::kBye: {
-      const uint64_t sid =
-          m.has_keepalive() ? m.keepalive().session_id() : m.bye().session_id();
+      const uint64_t sid = m.has_keepalive() ? m.keepalive().session_id() : m.bye().session_id();
       if (state_ != State::kOpen || sid != session_id_) {
         counters_.Reject(RejectReason::kWrongSession);
         return;
@@ -238,11 +240,16 @@ void SenderSession::OnTimer(Micros now, Outbox* out) {
       muxed_.clear();
       mux_.Poll(now, &muxed_);
       SendMuxed(muxed_, now, out);
+      while (repeats_left_ > 0 && now >= next_repeat_) {
+        SendSessionMessage(repeat_, out);
+        last_sent_ = now;
+        --repeats_left_;
+        next_repeat_ += repeat_step_;
+      }
       if (now - last_heard_ > config_.peer_timeout_us) {
         ++counters_.peer_timeouts;
-        Emit(SessionEventKind::kPeerLost, "no reply for " +
-                                              std::to_string(config_.peer_timeout_us / 1000) +
-                                              " ms");
+        Emit(SessionEventKind::kPeerLost,
+             "no reply for " + std::to_string(config_.peer_timeout_us / 1000) + " ms");
         Rehello(now, out);
         return;
       }
@@ -262,39 +269,79 @@ void SenderSession::OnTimer(Micros now, Outbox* out) {
 
 Micros SenderSession::next_deadline() const {
   switch (state_) {
-    case State::kIdle: return INT64_MAX;
-    case State::kHelloSent: return next_hello_;
+    case State::kIdle:
+      return INT64_MAX;
+    case State::kHelloSent:
+      return next_hello_;
     case State::kOpen:
       return std::min({next_keepalive_, last_sent_ + config_.sender_idle_keepalive_us,
-                       last_heard_ + config_.peer_timeout_us + 1, mux_.next_deadline()});
+                       last_heard_ + config_.peer_timeout_us + 1, mux_.next_deadline(),
+                       next_repeat_us()});
   }
   return INT64_MAX;
+}
+
+SenderSession::Protection SenderSession::ProtectionFor(double loss) {
+  // Copies for the frames, repeats for the waits (measured in
+  // docs/wire-format.md): at 30 % loss, two copies already leave only
+  // 0.3^3 of the frames, but only more datagrams shorten the runs of loss.
+  if (loss >= 0.20) return {2, 2};
+  if (loss >= 0.10) return {2, 1};
+  if (loss >= 0.05) return {2, 0};
+  if (loss > 0.002) return {1, 0};
+  return {};
 }
 
 void SenderSession::OnReport(const wire::Keepalive& k, Micros now) {
   // Counters only grow within a session; a report that goes back is stale
   // (reordered) and says nothing new.
   const wire::Keepalive& p = peer_report_;
-  if (have_report_ && k.frames_received() >= p.frames_received() &&
-      k.frames_lost() >= p.frames_lost() && k.frames_late() >= p.frames_late() &&
-      k.frames_undecodable() >= p.frames_undecodable()) {
+  const bool playout_grew = have_report_ && k.frames_received() >= p.frames_received() &&
+                            k.frames_lost() >= p.frames_lost() &&
+                            k.frames_late() >= p.frames_late() &&
+                            k.frames_undecodable() >= p.frames_undecodable();
+  double sampled = -1;  // the loss since the previous report, if known
+  if (k.channel_frames() > 0) {
+    // The channel's own loss, counted from the session's start: even the
+    // first report counts. Lost frames can go back (a late packet).
+    if (k.channel_frames() > channel_frames_) {
+      const double frames = static_cast<double>(k.channel_frames() - channel_frames_);
+      const double lost =
+          static_cast<double>(k.channel_frames_lost()) - static_cast<double>(channel_lost_);
+      sampled = std::clamp(lost / frames, 0.0, 1.0);
+      channel_frames_ = k.channel_frames();
+      channel_lost_ = k.channel_frames_lost();
+    }
+  } else if (playout_grew) {
+    // An older receiver: what its playout missed, which protection hides.
     const double received = static_cast<double>(k.frames_received() - p.frames_received());
     const double missed = static_cast<double>((k.frames_lost() - p.frames_lost()) +
                                               (k.frames_late() - p.frames_late()));
-    const uint64_t undecodable = k.frames_undecodable() - p.frames_undecodable();
-    if (received + missed > 0) {
-      const double f = missed / (received + missed);
-      loss_ += 0.5 * (f - loss_);
-      if (missed > 0) last_loss_us_ = now;
-    }
-    // A refresh request: the receiver is stuck until an intra frame.
-    if (undecodable > 0) ++generation_, last_loss_us_ = now;
+    if (received + missed > 0) sampled = missed / (received + missed);
+  }
+  if (sampled >= 0) {
+    loss_ = sampled > loss_ ? sampled : loss_ + 0.5 * (sampled - loss_);
+    if (sampled > 0) last_loss_us_ = now;
+  }
+  // A refresh request: the receiver is stuck until an intra frame.
+  if (playout_grew && k.frames_undecodable() > p.frames_undecodable()) {
+    ++generation_;
+    last_loss_us_ = now;
   }
   have_report_ = true;
   if (now - last_loss_us_ > kProtectionHoldUs) loss_ = 0;
-  const int wanted = loss_ >= 0.15 ? 3 : loss_ >= 0.05 ? 2 : loss_ > 0.002 ? 1 : 0;
-  // Up at once, down only after the hold: loss comes in bursts.
-  if (wanted > redundancy_ || now - last_loss_us_ > kProtectionHoldUs) redundancy_ = wanted;
+  const Protection wanted = ProtectionFor(loss_);
+  // Up at once, down only when the loss has not asked for this much for
+  // the hold: loss comes in bursts.
+  const bool needs_more =
+      wanted.redundancy > protection_.redundancy || wanted.repeats > protection_.repeats;
+  const bool needs_all =
+      wanted.redundancy >= protection_.redundancy && wanted.repeats >= protection_.repeats;
+  if (needs_all) last_needed_us_ = now;
+  if (needs_more || now - last_needed_us_ > kProtectionHoldUs) {
+    protection_ = wanted;
+    last_needed_us_ = now;
+  }
 }
 
 bool SenderSession::SendBundle(const EncodedBundle& bundle, Micros now, Outbox* out) {
@@ -337,7 +384,7 @@ void SenderSession::SendPacket(const EncodedBundle* face, const EncodedAudio* au
     const uint32_t nominal = NominalFrameIntervalUs(config_.frame_rate_millihz);
     d = FramePacketDatagram(*face, session_id_, nominal);
     // Redundancy: the bundles before this one, oldest first, as many as fit.
-    const int n = std::min<int>(redundancy_, static_cast<int>(recent_.size()));
+    const int n = std::min<int>(protection_.redundancy, static_cast<int>(recent_.size()));
     for (int i = static_cast<int>(recent_.size()) - n; i < static_cast<int>(recent_.size()); ++i) {
       wire::FramePacket* r = d.mutable_frames()->add_redundant();
       FillPacketFromBundle(recent_[i], r, nominal);
@@ -364,13 +411,27 @@ void SenderSession::SendPacket(const EncodedBundle* face, const EncodedAudio* au
   last_sent_ = now;
   if (face == nullptr) return;
   const EncodedBundle& bundle = *face;
+  // Repeats, evenly spread until the next packet is due; a newer packet
+  // replaces the copies still pending (its redundancy carries these frames).
+  repeats_left_ = protection_.repeats;
+  if (repeats_left_ > 0) {
+    repeat_ = std::move(d);
+    repeat_.mutable_frames()->clear_audio();  // the voice is never played twice
+    repeat_.mutable_frames()->set_repeat(true);
+    const Micros interval = bundle.frame_interval_us != 0
+                                ? bundle.frame_interval_us
+                                : NominalFrameIntervalUs(config_.frame_rate_millihz);
+    const Micros period = interval * bundle.frame_count;
+    repeat_step_ = std::max<Micros>(1, period / (repeats_left_ + 1));
+    next_repeat_ = now + repeat_step_;
+  }
   recent_.push_back(bundle);
   while (recent_.size() > static_cast<size_t>(kMaxRedundantBundles)) recent_.pop_front();
   // While protecting, intra frames often enough that a frame lost in every
   // copy costs a few frames, not an intra period.
-  frames_since_intra_ = bundle.starts_with_intra ? bundle.frame_count
-                                                 : frames_since_intra_ + bundle.frame_count;
-  if (redundancy_ > 0 && frames_since_intra_ >= kProtectedIntraFrames) {
+  frames_since_intra_ =
+      bundle.starts_with_intra ? bundle.frame_count : frames_since_intra_ + bundle.frame_count;
+  if (protection_.redundancy > 0 && frames_since_intra_ >= kProtectedIntraFrames) {
     ++generation_;
     frames_since_intra_ = 0;
   }

@@ -16,18 +16,26 @@
 //          and still retrying: giving up is the app's decision
 //
 // Loss protection, adaptive (docs/wire-format.md, "Loss protection"): each
-// receiver Keepalive reports its playout counters; from the frames lost,
-// late and undecodable since the last one the session keeps a loss
-// estimate and protects in proportion, and not at all without loss:
+// receiver Keepalive reports the channel's loss before any repair
+// (ChannelLossMeter; from an older receiver, its playout counters); the
+// session keeps a loss estimate (up at once, halfway down each report)
+// and protects in proportion, and not at all without loss
+// (ProtectionFor):
 //   redundancy  each FramePacket also carries the 1-3 bundles sent before
 //               it (FramePacket.redundant), so a frame is gone only if
 //               every packet carrying it is;
+//   repeats     at heavy loss, the packet again 1-2 times, evenly between
+//               it and the next (FramePacket.repeat): how long the face
+//               waits is how long no datagram gets through, and at 30 %
+//               loss one a frame leaves runs of four or five lost a
+//               minute (200 ms at 24 fps), copies or not;
 //   intra       while protecting, an intra frame at least every
 //               kProtectedIntraFrames frames, and on any report of
 //               undecodable frames, at once (a refresh request): both by
 //               bumping session_generation(), on which the encoder starts
 //               its next bundle with an intra frame.
-// Protection holds for kProtectionHoldUs after the last loss reported.
+// Protection rises at once and falls only after kProtectionHoldUs in which
+// the loss never asked for the level held.
 //
 // Only datagrams from the configured receiver address count; the rest are
 // dropped and counted (Counters::rejected by RejectReason).
@@ -44,8 +52,8 @@
 #include <vector>
 
 #include "common/codec/codec_types.h"
-#include "common/transport/counters.h"
 #include "common/transport/av_mux.h"
+#include "common/transport/counters.h"
 #include "common/transport/crypto.h"
 #include "common/transport/session_types.h"
 
@@ -89,8 +97,19 @@ class SenderSession {
   uint64_t session_generation() const { return generation_; }
   // Loss protection: earlier bundles repeated in each packet (0 = none),
   // and the loss fraction the receiver reported (smoothed).
-  int redundancy() const { return redundancy_; }
+  int redundancy() const { return protection_.redundancy; }
+  // Repeats of each face packet sent between it and the next (0 = none).
+  int repeats() const { return protection_.repeats; }
   double reported_loss() const { return loss_; }
+  struct Protection {
+    int redundancy = 0;  // earlier bundles in each packet, 0-3
+    int repeats = 0;     // copies of each packet spread before the next, 0-2
+  };
+  // The protection for a loss fraction of the channel (before repair).
+  static Protection ProtectionFor(double loss);
+  // When the next repeat is due (INT64_MAX: none pending); the link wakes
+  // for it, as its 20 ms tick is too coarse for repeats 14 ms apart.
+  Micros next_repeat_us() const { return repeats_left_ > 0 ? next_repeat_ : INT64_MAX; }
   static constexpr int kProtectedIntraFrames = 4;
   static constexpr Micros kProtectionHoldUs = 10'000'000;
   const PeerAddress& receiver() const { return receiver_; }
@@ -118,7 +137,7 @@ class SenderSession {
   std::mt19937_64 rng_;
   State state_ = State::kIdle;
   uint64_t client_nonce_ = 0;
-  std::string cookie_;         // the receiver's Challenge cookie for client_nonce_
+  std::string cookie_;  // the receiver's Challenge cookie for client_nonce_
   uint64_t session_id_ = 0;
   uint64_t generation_ = 0;
   int hello_attempt_ = 0;
@@ -129,19 +148,28 @@ class SenderSession {
   bool mismatch_reported_ = false;  // this hello cycle
   std::string key_mismatch_;
   Micros next_hello_ = 0;
-  Micros next_keepalive_ = 0;   // the RTT keepalive
+  Micros next_keepalive_ = 0;  // the RTT keepalive
   Micros last_sent_ = 0;
   Micros last_heard_ = 0;
-  uint64_t tx_sequence_ = 0;   // sealed envelope sequence, this session
-  bool intra_sent_ = false;    // an intra bundle went out this session
+  uint64_t tx_sequence_ = 0;  // sealed envelope sequence, this session
+  bool intra_sent_ = false;   // an intra bundle went out this session
   uint64_t peer_send_time_ = 0;
   Micros rtt_us_ = -1;
   ReplayWindow rx_window_;
   wire::Keepalive peer_report_;
   bool have_report_ = false;
   double loss_ = 0;
-  int redundancy_ = 0;
+  Protection protection_;
   Micros last_loss_us_ = 0;
+  Micros last_needed_us_ = 0;  // the last report whose loss asked for protection_
+  // The channel counters of the previous report (this session).
+  uint64_t channel_frames_ = 0;
+  uint64_t channel_lost_ = 0;
+  // The last face packet, marked a repeat, and when its copies go.
+  wire::Datagram repeat_;
+  int repeats_left_ = 0;
+  Micros next_repeat_ = 0;
+  Micros repeat_step_ = 0;
   int64_t frames_since_intra_ = 0;
   std::deque<EncodedBundle> recent_;  // the last bundles sent, for redundancy
   AudioMode audio_mode_ = AudioMode::kNone;

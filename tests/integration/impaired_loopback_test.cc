@@ -169,11 +169,12 @@ void RunImpaired(double loss, uint32_t frames_per_bundle, bool codec, uint64_t s
                       : (clean.last_inexact_cursor - clean_capture) / 1000),
       (long long)(clean.max_cursor - clean_capture) / 1000);
 
-  // The impairment really happened.
+  // The impairment really happened: on the channel, that is, as the loss
+  // protection may repair every frame before the playout sees a loss.
   EXPECT_GT(rs.dropped, 0u);
   EXPECT_GT(rs.duplicated, 0u);
   EXPECT_GT(rs.reordered, 0u);
-  EXPECT_GT(c.frames_lost, 0u);
+  EXPECT_GT((*rx)->link->snapshot().channel_frames_lost, 0u);
   EXPECT_GT(c.frames_duplicate, 0u);
   EXPECT_EQ(t.rejected_total(), 0u);
   // The playout never stalls.

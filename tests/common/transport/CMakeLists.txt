@@ -1,6 +1,7 @@
 mimic_add_test(crypto_test SOURCES crypto_test.cc LIBS mimic_transport)
 mimic_add_test(datagram_test SOURCES datagram_test.cc LIBS mimic_transport)
 mimic_add_test(session_test SOURCES session_test.cc LIBS mimic_transport)
+mimic_add_test(channel_loss_test SOURCES channel_loss_test.cc LIBS mimic_transport)
 mimic_add_test(counters_test SOURCES counters_test.cc LIBS mimic_transport)
 mimic_add_test(host_port_test SOURCES host_port_test.cc LIBS mimic_transport)
 mimic_add_test(receiver_stats_test SOURCES receiver_stats_test.cc LIBS mimic_transport)

@@ -170,8 +170,10 @@ TEST(DatagramTest, AnIntervalAtTheHellosRateIsLeftOutAndFilledInAgain) {
   EXPECT_EQ(other.ByteSizeLong() - nominal.ByteSizeLong(), 4u);
   for (const auto* d : {&nominal, &other}) {
     DecodedDatagram out;
-    ASSERT_FALSE(DecodeDatagram(d->SerializeAsString(), nullptr, Direction::kSenderToReceiver, &out));
-    const EncodedBundle back = BundleFromPacket(out.message.frames(), NominalFrameIntervalUs(30000));
+    ASSERT_FALSE(
+        DecodeDatagram(d->SerializeAsString(), nullptr, Direction::kSenderToReceiver, &out));
+    const EncodedBundle back =
+        BundleFromPacket(out.message.frames(), NominalFrameIntervalUs(30000));
     EXPECT_EQ(back.frame_interval_us, 33333u);
     EXPECT_EQ(back.first_frame, 7u);
     EXPECT_EQ(back.capture_time_us, b.capture_time_us);
@@ -249,7 +251,6 @@ TEST(DatagramTest, BadAudioBlocksAreMalformedOrOversized) {
   EXPECT_EQ(Decode(empty.SerializeAsString()), RejectReason::kMalformed);
 }
 
-
 // ---- Compact FramePacket (wire v5) ----
 
 CompactContext Context(AudioMode mode = AudioMode::kCodec2_1300) {
@@ -283,19 +284,17 @@ TEST(CompactFramingTest, EveryFieldSurvivesAndTheSizeIsWhatThePartsSay) {
   for (const bool keyed : {false, true}) {
     SessionKey key;
     CompactParts parts;
-    const std::string bytes =
-        EncodeFramePacket(f, keyed ? &key : nullptr, 0x1234, 9, &parts);
+    const std::string bytes = EncodeFramePacket(f, keyed ? &key : nullptr, 0x1234, 9, &parts);
     ASSERT_TRUE(IsCompactFramePacket(bytes));
     EXPECT_EQ(static_cast<size_t>(parts.kind + parts.session + parts.seal_tag + parts.time +
-                                  parts.face_header + parts.face_payload +
-                                  parts.redundant_payload + parts.audio_header +
-                                  parts.audio_payload),
+                                  parts.face_header + parts.face_payload + parts.redundant_payload +
+                                  parts.audio_header + parts.audio_payload),
               bytes.size());
     EXPECT_EQ(parts.session, keyed ? 1 : 8);
     DecodedDatagram out;
     CompactContext ctx = Context();
-    ASSERT_FALSE(DecodeDatagram(bytes, keyed ? &key : nullptr, Direction::kSenderToReceiver,
-                                &out, &ctx));
+    ASSERT_FALSE(
+        DecodeDatagram(bytes, keyed ? &key : nullptr, Direction::kSenderToReceiver, &out, &ctx));
     EXPECT_TRUE(out.compact);
     EXPECT_EQ(out.sealed, keyed);
     if (keyed) {
@@ -377,7 +376,11 @@ TEST(CompactFramingTest, CorruptKindAndFieldsAreRefusedAndNothingCrashes) {
   CompactContext ctx = Context();
   DecodedDatagram out;
   std::string b = good;
-  b[0] = static_cast<char>(b[0] | 0x20);  // the reserved kind bit
+  b[0] = static_cast<char>(b[0] | 0x20);  // a repeat of the packet before: read as one
+  ASSERT_EQ(DecodeDatagram(b, nullptr, Direction::kSenderToReceiver, &out, &ctx), std::nullopt);
+  EXPECT_TRUE(out.message.frames().repeat());
+  b = good;
+  b[0] = 0x07 | 0x10 | 0x20;  // audio alone cannot be a repeat of face frames
   EXPECT_EQ(DecodeDatagram(b, nullptr, Direction::kSenderToReceiver, &out, &ctx),
             RejectReason::kMalformed);
   b = good;

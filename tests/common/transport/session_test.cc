@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <functional>
+#include <random>
 
 #include "common/transport/datagram.h"
 #include "common/transport/receiver_session.h"
@@ -192,8 +193,8 @@ TEST(SessionTest, AVersion4PeerAndAVersion5PeerRefuseEachOther) {
     EXPECT_EQ(p.receiver->state(), ReceiverSession::State::kListening);
     auto events = EventsOf(p.sender, SessionEventKind::kRejectedByPeer);
     ASSERT_EQ(events.size(), 1u);
-    EXPECT_EQ(events[0].detail, old_sender ? "protocol version 4, want 5"
-                                           : "protocol version 5, want 4");
+    EXPECT_EQ(events[0].detail,
+              old_sender ? "protocol version 4, want 5" : "protocol version 5, want 4");
   }
 }
 
@@ -636,8 +637,7 @@ TEST_F(KeyedSessionTest, KeyMismatchRepliesAreRateLimitedAndNoLongerThanTheHello
   const std::string hello = p.to_receiver.back().bytes;
   Outbox out;
   for (int i = 0; i < 100; ++i) {
-    p.receiver->OnDatagram(Addr("10.0.0.77", 4000 + i), hello, p.now + i * 1000, &out,
-                           &p.bundles);
+    p.receiver->OnDatagram(Addr("10.0.0.77", 4000 + i), hello, p.now + i * 1000, &out, &p.bundles);
   }
   ASSERT_EQ(out.size(), 1u);  // 100 Hellos in 0.1 s
   EXPECT_LE(out[0].bytes.size(), hello.size());
@@ -673,10 +673,10 @@ TEST_F(KeyedSessionTest, ForgedAlteredAndReplayedPacketsAreRejectedAndCounted) {
   d.mutable_frames()->set_session_id(p.receiver->session_id());
   p.receiver->OnDatagram(Pair::kSenderAddr, d.SerializeAsString(), p.now, &out, &p.bundles);
   // Forged sealed frame under another key.
-  p.receiver->OnDatagram(Pair::kSenderAddr,
-                         EncodeDatagram(d, other_, Direction::kSenderToReceiver,
-                                        p.receiver->session_id(), 999),
-                         p.now, &out, &p.bundles);
+  p.receiver->OnDatagram(
+      Pair::kSenderAddr,
+      EncodeDatagram(d, other_, Direction::kSenderToReceiver, p.receiver->session_id(), 999), p.now,
+      &out, &p.bundles);
   EXPECT_EQ(p.receiver->counters().rejected_for(RejectReason::kAuthFailed),
             static_cast<uint64_t>(auth_failures + 2));
   EXPECT_EQ(p.bundles.size(), 1u);
@@ -707,7 +707,6 @@ TEST(SessionTest, ANewSessionSendsNoPBundleBeforeItsFirstIntra) {
   EXPECT_FALSE(p.sender.SendBundle(pb, p.now, &p.to_receiver));
   EXPECT_TRUE(p.sender.SendBundle(Bundle(20), p.now, &p.to_receiver));
 }
-
 
 // ---- Voice (issue 19) ----
 
@@ -839,6 +838,101 @@ TEST_F(KeyedSessionTest, AudioIsSealedWithTheFace) {
   p.Pump();
   ASSERT_EQ(p.audio.size(), 1u);
   EXPECT_EQ(p.audio[0].payload, a.payload);
+}
+
+// Issue 16, the 883 ms wait: protection sized on the playout's losses hid
+// them, switched itself off after 10 s and let 30 % loss through again.
+// The receiver reports the channel's own loss (first copies only), so the
+// protection holds while the path loses, repeats each packet between
+// frames at heavy loss, and with no loss sends exactly one plain datagram
+// a frame.
+TEST(SessionTest, ChannelLossKeepsProtectionOnAndRepeatsPacketsWhileThePathLoses) {
+  Pair p;
+  p.sender.Start(p.now, &p.to_receiver);
+  p.Pump();
+  ASSERT_EQ(p.sender.state(), SenderSession::State::kOpen);
+  std::mt19937 rng(16);
+  std::bernoulli_distribution lose(0.3);
+  bool lossy = false;
+  int face_datagrams = 0, repeats = 0;
+  // Only face packets to the receiver are lost; the reports get through.
+  auto drop = [&](const Outgoing& o) {
+    if (o.to != Pair::kReceiverAddr) return false;
+    DecodedDatagram dd;
+    if (DecodeSent(o.bytes, p.sender, p.now, &dd) || !dd.message.has_frames()) return false;
+    ++face_datagrams;
+    if (dd.message.frames().repeat()) ++repeats;
+    return lossy && lose(rng);
+  };
+  uint32_t frame = 0;
+  auto stream = [&](Micros duration) {
+    for (Micros t = 0; t < duration; t += 40'000, ++frame) {
+      EncodedBundle b = Bundle(frame);
+      b.frame_count = 1;
+      b.frame_interval_us = 40'000;
+      b.starts_with_intra = frame % 30 == 0;
+      ASSERT_TRUE(p.sender.SendBundle(b, p.now, &p.to_receiver));
+      p.Pump(drop);
+      p.Advance(40'000, drop);
+    }
+  };
+  stream(3'000'000);
+  EXPECT_EQ(p.sender.redundancy(), 0);
+  EXPECT_EQ(p.sender.repeats(), 0);
+  EXPECT_EQ(repeats, 0);
+  EXPECT_EQ(face_datagrams, static_cast<int>(frame)) << "no loss: one datagram a frame";
+  lossy = true;
+  stream(1'000'000);
+  EXPECT_EQ(p.sender.repeats(), 2) << "loss " << p.sender.reported_loss();
+  EXPECT_GE(p.sender.redundancy(), 2);
+  // Well past the hold, with the playout counters (never set here) at 0.
+  face_datagrams = repeats = 0;
+  const uint32_t from = frame;
+  stream(SenderSession::kProtectionHoldUs + 2'000'000);
+  EXPECT_EQ(p.sender.repeats(), 2);
+  EXPECT_EQ(repeats, 2 * static_cast<int>(frame - from));
+  // The receiver measured the path, not the repaired stream: ~30 %.
+  const ChannelLossMeter& c = p.receiver->channel();
+  EXPECT_NEAR(static_cast<double>(c.frames_lost()) / c.frames(), 0.3 * 13 / 16, 0.06);
+  // The path heals: after the hold, no copies and no repeats.
+  lossy = false;
+  stream(SenderSession::kProtectionHoldUs + 2'000'000);
+  EXPECT_EQ(p.sender.redundancy(), 0);
+  EXPECT_EQ(p.sender.repeats(), 0);
+}
+
+// The first loss of an unprotected stream is reported at once, not with
+// the next 500 ms keepalive: the sender protects within a round trip.
+TEST(SessionTest, TheFirstLossOfAnUnprotectedStreamIsReportedWithinATick) {
+  Pair p;
+  p.sender.Start(p.now, &p.to_receiver);
+  p.Pump();
+  ASSERT_EQ(p.sender.state(), SenderSession::State::kOpen);
+  const Micros opened = p.now;
+  uint32_t lost_frame = 5;
+  auto drop = [&](const Outgoing& o) {
+    DecodedDatagram dd;
+    return o.to == Pair::kReceiverAddr && !DecodeSent(o.bytes, p.sender, p.now, &dd) &&
+           dd.message.has_frames() && dd.message.frames().first_frame() == lost_frame;
+  };
+  Micros protected_at = -1;
+  for (uint32_t f = 0; f < 10 && protected_at < 0; ++f) {
+    EncodedBundle b = Bundle(f);
+    b.frame_count = 1;
+    b.frame_interval_us = 40'000;
+    b.starts_with_intra = f == 0;
+    ASSERT_TRUE(p.sender.SendBundle(b, p.now, &p.to_receiver));
+    p.Pump(drop);
+    for (int tick = 0; tick < 2 && protected_at < 0; ++tick) {
+      p.Advance(20'000, drop);
+      if (p.sender.redundancy() > 0) protected_at = p.now;
+    }
+  }
+  ASSERT_GT(protected_at, 0);
+  // Frame 6 showed the hole at opened + 240 ms; protected by the next tick
+  // or two, long before the regular report at opened + 500 ms.
+  EXPECT_LE(protected_at - opened, 6 * 40'000 + 2 * 20'000 + 20'000);
+  EXPECT_GT(p.sender.reported_loss(), 0.0);
 }
 
 }  // namespace
