@@ -71,10 +71,12 @@ StatusOr<std::unique_ptr<NetworkSource>> NetworkSource::Create(
 
 void NetworkSource::OnBundle(EncodedBundle&& bundle, Micros arrival) {
   const Micros transit = arrival - bundle.capture_time_us;
-  pipeline_.PushBundle(std::move(bundle), arrival);
+  const bool playable = pipeline_.PushBundle(std::move(bundle), arrival);
   {
     std::lock_guard<std::mutex> lock(wake_mu_);
-    arrived_ = true;
+    // Only news wakes a render on arrival: under loss most datagrams carry
+    // copies of frames already here, and rendering for them starves the rest.
+    arrived_ = arrived_ || playable;
     transit_.Add(transit);
     transit_base_ = pipeline_.transit_base_us();
     playout_delay_ = pipeline_.playout_delay_us();
@@ -120,7 +122,8 @@ void NetworkSource::OnCallEvent(const SessionEvent& e) {
       status.phase = CallPhase::kKeyMismatch;
       status.text = "key mismatch: " + e.peer.ToString() + "'s passphrase differs from ours";
       break;
-    default: return;  // refused Hellos and other senders leave the state as it is
+    default:
+      return;  // refused Hellos and other senders leave the state as it is
   }
   status.peer = peer_name_.empty() || status.phase == CallPhase::kKeyMismatch ? e.peer.ToString()
                                                                               : peer_name_;

@@ -15,11 +15,16 @@ float Smoothstep(double x) {
 
 const char* PlayoutStateName(PlayoutState s) {
   switch (s) {
-    case PlayoutState::kIdle: return "idle";
-    case PlayoutState::kPlaying: return "playing";
-    case PlayoutState::kHolding: return "holding";
-    case PlayoutState::kEasing: return "easing";
-    case PlayoutState::kEnded: return "ended";
+    case PlayoutState::kIdle:
+      return "idle";
+    case PlayoutState::kPlaying:
+      return "playing";
+    case PlayoutState::kHolding:
+      return "holding";
+    case PlayoutState::kEasing:
+      return "easing";
+    case PlayoutState::kEnded:
+      return "ended";
   }
   return "unknown";
 }
@@ -53,7 +58,7 @@ void Playout::NewSession() {
   have_cursor_ = false;
 }
 
-RenderedFrame Playout::Render(Micros now, Micros offset_us) {
+RenderedFrame Playout::Render(Micros now, Micros offset_us, Micros stale_us) {
   RenderedFrame r;
   const Micros dt = have_cursor_ ? std::max<Micros>(0, now - last_now_) : 0;
   last_now_ = now;
@@ -95,7 +100,7 @@ RenderedFrame Playout::Render(Micros now, Micros offset_us) {
     // face meets the audio) holds newer frames back until their time.
     while (frames_.size() >= 2 && frames_[1].capture_time_us <= cursor_) frames_.pop_front();
     const MotorFrame& newest = frames_.front();
-    if (cursor_ - newest.capture_time_us > config_.latest_stale_us) {
+    if (cursor_ - newest.capture_time_us > std::max(config_.latest_stale_us, stale_us)) {
       r.cursor_us = cursor_;
       return Conceal(r);
     }

@@ -37,6 +37,10 @@
 //            waits for its sound.) A frame older than latest_stale_us of
 //            cursor time counts as lost (hold, then ease, as above). Network
 //            jitter then shows as uneven motion instead of added delay.
+//            On a path whose transit spreads wider than that, the caller
+//            passes a larger limit (Render's stale_us): a frame that came
+//            as late as the path's frames normally do is motion to show,
+//            not a loss to conceal.
 //   In both, RenderedFrame::cursor_us is the capture time whose activations
 //   are shown, so (render time − cursor_us) is the end-to-end latency.
 //
@@ -72,7 +76,7 @@ const char* PlayoutStateName(PlayoutState state);
 struct RenderedFrame {
   MotorVector motor = NeutralMotorVector();
   PlayoutState state = PlayoutState::kIdle;
-  Micros cursor_us = 0;       // sender-clock time shown
+  Micros cursor_us = 0;  // sender-clock time shown
   // When kPlaying: the two frames interpolated and the weight of b, and
   // the resume cross-fade weight (1 = pure stream).
   uint32_t frame_a = 0;
@@ -96,7 +100,9 @@ class Playout {
   // `offset_us` = JitterBuffer::offset_us() + frame_interval_us() (play
   // time − capture time, plus the wait for frame b) in kSmooth,
   // JitterBuffer::base_us() in kLatest.
-  RenderedFrame Render(Micros now, Micros offset_us);
+  // `stale_us` (kLatest): how old the newest frame may be and still be
+  // shown; at least latest_stale_us.
+  RenderedFrame Render(Micros now, Micros offset_us, Micros stale_us = 0);
   PlayoutMode mode() const { return config_.mode; }
   // The session ended: ease to neutral and forget the frames.
   void EndSession(Micros now);

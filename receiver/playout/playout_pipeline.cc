@@ -4,24 +4,25 @@
 
 namespace mimic {
 
-PlayoutPipeline::PlayoutPipeline(std::unique_ptr<BundleDecoder> decoder,
-                                 JitterBufferConfig jitter, PlayoutConfig playout)
+PlayoutPipeline::PlayoutPipeline(std::unique_ptr<BundleDecoder> decoder, JitterBufferConfig jitter,
+                                 PlayoutConfig playout)
     : decoder_(std::move(decoder)), jitter_(jitter), playout_(playout) {
   MIMIC_CHECK(decoder_ != nullptr);
 }
 
-void PlayoutPipeline::PushBundle(EncodedBundle bundle, Micros arrival_us) {
+bool PlayoutPipeline::PushBundle(EncodedBundle bundle, Micros arrival_us) {
   std::lock_guard<std::mutex> lock(mu_);
   // The trial decode runs only for a bundle far outside the window, so a
   // flood of them costs one decode each, never more.
-  const bool far = jitter_.OutsideWindow(bundle.first_frame, bundle.frame_count,
-                                         bundle.frame_interval_us);
+  const bool far =
+      jitter_.OutsideWindow(bundle.first_frame, bundle.frame_count, bundle.frame_interval_us);
   const bool decodes_alone = far && decoder_->DecodesAlone(bundle);
   jitter_.Push(std::move(bundle), arrival_us, decodes_alone);
-  DrainLocked(arrival_us);
+  return DrainLocked(arrival_us);
 }
 
-void PlayoutPipeline::DrainLocked(Micros now) {
+bool PlayoutPipeline::DrainLocked(Micros now) {
+  bool played = false;
   released_.clear();
   jitter_.PopReady(now, &released_);
   for (ReleasedBundle& r : released_) {
@@ -41,7 +42,9 @@ void PlayoutPipeline::DrainLocked(Micros now) {
     }
     need_intra_ = false;
     for (const MotorFrame& f : frames_) playout_.Push(f);
+    played = played || !frames_.empty();
   }
+  return played;
 }
 
 void PlayoutPipeline::OnSessionEvent(const SessionEvent& event, Micros now) {
@@ -70,8 +73,11 @@ RenderedFrame PlayoutPipeline::Render(Micros now) {
   std::lock_guard<std::mutex> lock(mu_);
   DrainLocked(now);
   // kLatest shows each frame on arrival: only the transit base, no allowance.
+  // A frame as late as the jitter buffer still takes one (its allowance,
+  // and a frame for the wait on the one before) is shown, not concealed.
   if (playout_.mode() == PlayoutMode::kLatest)
-    return playout_.Render(now, std::max(jitter_.base_us(), min_offset_));
+    return playout_.Render(now, std::max(jitter_.base_us(), min_offset_),
+                           jitter_.delay_us() + jitter_.frame_interval_us());
   // kSmooth interpolates towards the frame after the cursor, due up to one
   // frame interval after the cursor's own (jitter_buffer.h).
   return playout_.Render(now,

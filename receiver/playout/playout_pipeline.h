@@ -3,8 +3,9 @@
 // can push bundles while the render thread pulls motor vectors.
 //
 // NetworkSource (receiver/pipeline/network_source.h) wires it to a link:
-//   link->set_bundle_handler([&](EncodedBundle&& b, Micros t) { pipe.PushBundle(std::move(b), t); });
-//   link->set_event_handler([&](const SessionEvent& e, Micros t) { pipe.OnSessionEvent(e, t); });
+//   link->set_bundle_handler([&](EncodedBundle&& b, Micros t) { pipe.PushBundle(std::move(b), t);
+//   }); link->set_event_handler([&](const SessionEvent& e, Micros t) { pipe.OnSessionEvent(e, t);
+//   });
 //   ... render loop: RenderedFrame f = pipe.Render(clock.NowMicros());
 //       face.SetActivations(f.motor); face.Step(dt);
 //   link->SetPlayoutCounters(pipe.counters());   // before each render
@@ -35,7 +36,9 @@ class PlayoutPipeline {
   PlayoutPipeline(std::unique_ptr<BundleDecoder> decoder, JitterBufferConfig jitter = {},
                   PlayoutConfig playout = {});
 
-  void PushBundle(EncodedBundle bundle, Micros arrival_us);
+  // True when the bundle made a new frame playable (what a render on
+  // arrival waits for; copies and repeats of what came already do not).
+  bool PushBundle(EncodedBundle bundle, Micros arrival_us);
   // kConnected / kPeerRestarted start afresh; kPeerLost / kClosedByPeer
   // ease the face to neutral.
   void OnSessionEvent(const SessionEvent& event, Micros now);
@@ -56,7 +59,8 @@ class PlayoutPipeline {
   size_t buffered_frames() const;
 
  private:
-  void DrainLocked(Micros now);
+  // Returns whether any frame went to the playout.
+  bool DrainLocked(Micros now);
 
   mutable std::mutex mu_;
   std::unique_ptr<BundleDecoder> decoder_;

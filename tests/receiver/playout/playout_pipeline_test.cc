@@ -71,6 +71,22 @@ TEST(PlayoutPipelineTest, LatestPlayoutShowsEachFrameWhenItArrivesWithOnlyItsTra
   EXPECT_GT(smooth.playout_delay_us(), 0);
 }
 
+// A render on arrival waits for news: copies of frames already here (the
+// loss protection's redundancy and repeats) must not wake it.
+TEST(PlayoutPipelineTest, OnlyABundleThatBringsANewFrameSaysSo) {
+  PlayoutConfig latest;
+  latest.mode = PlayoutMode::kLatest;
+  PlayoutPipeline pipe(std::make_unique<testing::RawDecoder>(), {}, latest);
+  auto bundle = [](uint32_t n) { return testing::RawEncode(Frames(n, 1), kInterval, n == 0); };
+  EXPECT_TRUE(pipe.PushBundle(bundle(0), 5'000));
+  EXPECT_FALSE(pipe.PushBundle(bundle(0), 6'000));  // a repeat
+  EXPECT_TRUE(pipe.PushBundle(bundle(1), kInterval + 5'000));
+  EXPECT_FALSE(pipe.PushBundle(bundle(0), kInterval + 6'000));  // a redundant copy
+  // Frame 3 waits for 2 (a hole): nothing new to show yet.
+  EXPECT_FALSE(pipe.PushBundle(bundle(3), 3 * kInterval + 5'000));
+  EXPECT_TRUE(pipe.PushBundle(bundle(2), 3 * kInterval + 6'000));
+}
+
 TEST(PlayoutPipelineTest, NewSessionResetsAndPeerLossEasesToNeutral) {
   PlayoutPipeline pipe(std::make_unique<testing::RawDecoder>());
   SessionEvent connected{SessionEventKind::kConnected, 1, {}, ""};
@@ -177,8 +193,8 @@ TEST(PlayoutPipelineTest, ALiveStreamAtTheRenderRateIsFollowedOnceTheAllowanceHa
         continue;
       }
       // Linear interpolation of a 0.7 Hz sine between frames 41.7 ms apart.
-      max_error = std::max(max_error, std::fabs(r.motor[kJawOpen] -
-                                                jaw(static_cast<double>(r.cursor_us))));
+      max_error =
+          std::max(max_error, std::fabs(r.motor[kJawOpen] - jaw(static_cast<double>(r.cursor_us))));
       if (last_new < 0 || r.frame_b != last_b) {
         if (last_new >= 0) max_wait = std::max(max_wait, now - last_new);
         last_new = now;

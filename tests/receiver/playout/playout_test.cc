@@ -153,6 +153,27 @@ TEST(PlayoutTest, LatestModeConcealsAStaleStream) {
   EXPECT_LT(r.stream_weight, 1.f);
 }
 
+TEST(PlayoutTest, LatestModeShowsAFrameAsLateAsThePathsFramesNormallyAre) {
+  PlayoutConfig c;
+  c.mode = PlayoutMode::kLatest;
+  Playout p(c);
+  p.Push(F(0, 0.2f));
+  ASSERT_EQ(p.Render(1000, 1000).state, PlayoutState::kPlaying);
+  // Frame 3 arrives 140 ms after its capture on a path that spreads by
+  // 100 ms: motion, not a loss, when the caller allows for the spread.
+  p.Push(F(3, 0.6f));
+  const Micros arrival = 3 * kInterval + 140'000;
+  RenderedFrame r = p.Render(arrival, 1000, 150'000);
+  EXPECT_EQ(r.state, PlayoutState::kPlaying);
+  EXPECT_EQ(r.frame_b, 3u);
+  // Without the allowance it would have been concealed.
+  Playout q(c);
+  q.Push(F(0, 0.2f));
+  q.Render(1000, 1000);
+  q.Push(F(3, 0.6f));
+  EXPECT_EQ(q.Render(arrival, 1000).state, PlayoutState::kHolding);
+}
+
 TEST(PlayoutTest, HeldFramesAreBounded) {
   Playout p;
   for (uint32_t n = 0; n < 5000; ++n) p.Push(F(n, 0.f));
