@@ -336,7 +336,11 @@ void ReceiverSession::SendKeepalive(Micros now, Outbox* out) {
   reported_undecodable_ = playout_.frames_undecodable;
   reported_channel_lost_ = channel_.frames_lost();
   last_keepalive_ = now;
-  next_keepalive_ = now + config_.keepalive_interval_us;
+  // While the sender protects, the path loses: twice the reports, so the
+  // sender's 3 s peer timeout has twelve chances, not six (at 30 % loss
+  // six in a row went missing in about one 60 s run in twenty).
+  next_keepalive_ =
+      now + (stream_protected_ ? config_.keepalive_interval_us / 2 : config_.keepalive_interval_us);
 }
 
 void ReceiverSession::Close(const std::string& reason, Outbox* out) {

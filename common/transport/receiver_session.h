@@ -19,7 +19,9 @@
 //     Hello, same peer, same nonce           → Accept resent (it was lost)
 //     Hello, same peer, new nonce            → peer restarted: new session
 //     Bye, or nothing valid for 3 s          → kListening
-//   Keepalive to the peer every 500 ms, carrying our counters and the
+//   Keepalive to the peer every 500 ms (250 ms while the stream carries
+//   protection: the path loses, and the sender times out after 3 s),
+//   carrying our counters and the
 //   channel's loss (ChannelLossMeter); sooner (at most every
 //   kEarlyReportUs) when frames turn up undecodable (a refresh request),
 //   or when the channel loses packets and the stream carries no

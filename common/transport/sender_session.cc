@@ -34,6 +34,7 @@ void SenderSession::Start(Micros now, Outbox* out) {
 void SenderSession::Rehello(Micros now, Outbox* out) {
   state_ = State::kHelloSent;
   session_id_ = 0;
+  repeats_left_ = 0;
   audio_mode_ = AudioMode::kNone;
   mux_.Reset();
   client_nonce_ = 0;
@@ -449,6 +450,7 @@ void SenderSession::Close(const std::string& reason, Micros now, Outbox* out) {
   }
   state_ = State::kIdle;
   session_id_ = 0;
+  repeats_left_ = 0;
 }
 
 }  // namespace mimic

@@ -109,7 +109,9 @@ class SenderSession {
   static Protection ProtectionFor(double loss);
   // When the next repeat is due (INT64_MAX: none pending); the link wakes
   // for it, as its 20 ms tick is too coarse for repeats 14 ms apart.
-  Micros next_repeat_us() const { return repeats_left_ > 0 ? next_repeat_ : INT64_MAX; }
+  Micros next_repeat_us() const {
+    return state_ == State::kOpen && repeats_left_ > 0 ? next_repeat_ : INT64_MAX;
+  }
   static constexpr int kProtectedIntraFrames = 4;
   static constexpr Micros kProtectionHoldUs = 10'000'000;
   const PeerAddress& receiver() const { return receiver_; }

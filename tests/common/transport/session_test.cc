@@ -854,10 +854,13 @@ TEST(SessionTest, ChannelLossKeepsProtectionOnAndRepeatsPacketsWhileThePathLoses
   std::mt19937 rng(16);
   std::bernoulli_distribution lose(0.3);
   bool lossy = false;
-  int face_datagrams = 0, repeats = 0;
+  int face_datagrams = 0, repeats = 0, reports = 0;
   // Only face packets to the receiver are lost; the reports get through.
   auto drop = [&](const Outgoing& o) {
-    if (o.to != Pair::kReceiverAddr) return false;
+    if (o.to != Pair::kReceiverAddr) {
+      ++reports;
+      return false;
+    }
     DecodedDatagram dd;
     if (DecodeSent(o.bytes, p.sender, p.now, &dd) || !dd.message.has_frames()) return false;
     ++face_datagrams;
@@ -886,11 +889,14 @@ TEST(SessionTest, ChannelLossKeepsProtectionOnAndRepeatsPacketsWhileThePathLoses
   EXPECT_EQ(p.sender.repeats(), 2) << "loss " << p.sender.reported_loss();
   EXPECT_GE(p.sender.redundancy(), 2);
   // Well past the hold, with the playout counters (never set here) at 0.
-  face_datagrams = repeats = 0;
+  face_datagrams = repeats = reports = 0;
   const uint32_t from = frame;
   stream(SenderSession::kProtectionHoldUs + 2'000'000);
   EXPECT_EQ(p.sender.repeats(), 2);
   EXPECT_EQ(repeats, 2 * static_cast<int>(frame - from));
+  // Reports every 250 ms while protected, so the sender's 3 s peer
+  // timeout has twelve chances on a lossy path.
+  EXPECT_GE(reports, 40) << "24 at the unprotected 500 ms";
   // The receiver measured the path, not the repaired stream: ~30 %.
   const ChannelLossMeter& c = p.receiver->channel();
   EXPECT_NEAR(static_cast<double>(c.frames_lost()) / c.frames(), 0.3 * 13 / 16, 0.06);
