@@ -308,8 +308,13 @@ void ReceiverSession::OnTimer(Micros now, Outbox* out) {
     state_ = State::kListening;
     return;
   }
-  if (now >= next_keepalive_ || (now - last_keepalive_ >= kEarlyReportUs && ReportIsUrgent())) {
+  if (now >= next_keepalive_) {
     SendKeepalive(now, out);
+  } else if (now - last_early_report_ >= kEarlyReportUs && ReportIsUrgent()) {
+    // Spaced from the last early one only: a regular report just before
+    // said nothing of this.
+    SendKeepalive(now, out);
+    last_early_report_ = now;
   }
 }
 
@@ -335,7 +340,6 @@ void ReceiverSession::SendKeepalive(Micros now, Outbox* out) {
   SendSessionMessage(d, out);
   reported_undecodable_ = playout_.frames_undecodable;
   reported_channel_lost_ = channel_.frames_lost();
-  last_keepalive_ = now;
   // While the sender protects, the path loses: twice the reports, so the
   // sender's 3 s peer timeout has twelve chances, not six (at 30 % loss
   // six in a row went missing in about one 60 s run in twenty).

@@ -134,7 +134,7 @@ class ReceiverSession {
   bool stream_protected_ = false;  // the newest packet carried copies or was a repeat
   uint64_t reported_undecodable_ = 0;
   uint64_t reported_channel_lost_ = 0;
-  Micros last_keepalive_ = INT64_MIN / 2;
+  Micros last_early_report_ = INT64_MIN / 2;
   std::vector<SessionEvent> events_;
 };
 

@@ -135,6 +135,7 @@ void SenderSession::OnDatagram(const PeerAddress& from, std::string_view bytes, 
       loss_ = 0;
       protection_ = {};
       channel_frames_ = channel_lost_ = 0;
+      peer_reads_repeats_ = false;
       repeats_left_ = 0;
       recent_.clear();
       // Audio only in the mode we offered, and only when granted.
@@ -331,7 +332,11 @@ void SenderSession::OnReport(const wire::Keepalive& k, Micros now) {
   }
   have_report_ = true;
   if (now - last_loss_us_ > kProtectionHoldUs) loss_ = 0;
-  const Protection wanted = ProtectionFor(loss_);
+  Protection wanted = ProtectionFor(loss_);
+  // A receiver that reports no channel counters predates repeats and
+  // would refuse them (the kind bit was reserved).
+  if (k.channel_frames() > 0) peer_reads_repeats_ = true;
+  if (!peer_reads_repeats_) wanted.repeats = 0;
   // Up at once, down only when the loss has not asked for this much for
   // the hold: loss comes in bursts.
   const bool needs_more =

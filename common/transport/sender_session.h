@@ -167,6 +167,7 @@ class SenderSession {
   // The channel counters of the previous report (this session).
   uint64_t channel_frames_ = 0;
   uint64_t channel_lost_ = 0;
+  bool peer_reads_repeats_ = false;  // it reported channel counters
   // The last face packet, marked a repeat, and when its copies go.
   wire::Datagram repeat_;
   int repeats_left_ = 0;

@@ -72,6 +72,9 @@ StatusOr<std::unique_ptr<NetworkSource>> NetworkSource::Create(
 void NetworkSource::OnBundle(EncodedBundle&& bundle, Micros arrival) {
   const Micros transit = arrival - bundle.capture_time_us;
   const bool playable = pipeline_.PushBundle(std::move(bundle), arrival);
+  // The counters go to the link now, not at the next render: a bundle that
+  // does not decode wakes no render, yet its count is the refresh request.
+  link_->SetPlayoutCounters(pipeline_.counters());
   {
     std::lock_guard<std::mutex> lock(wake_mu_);
     // Only news wakes a render on arrival: under loss most datagrams carry

@@ -452,6 +452,7 @@ TEST(SessionTest, LossReportsTurnOnRedundancyAndIntraRequestsAndNoLossCostsNothi
   received += 7;
   p.sender.OnDatagram(Pair::kReceiverAddr, Report(sid, received, 3, 0, 40), p.now, &out);
   EXPECT_GE(p.sender.redundancy(), 2);
+  EXPECT_EQ(p.sender.repeats(), 0) << "a receiver without channel counters cannot read repeats";
   EXPECT_EQ(send(30, false), p.sender.redundancy());
   // Undecodable frames: a refresh request.
   p.sender.OnDatagram(Pair::kReceiverAddr, Report(sid, received + 5, 4, 3, 41), p.now, &out);
