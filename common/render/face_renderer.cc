@@ -48,6 +48,11 @@ FaceRenderer::~FaceRenderer() {
   pass_.reset();
 }
 
+Status FaceRenderer::SetTexture(const FaceTexture& texture) {
+  context_->MakeCurrent();
+  return pass_->SetTexture(texture);
+}
+
 Status FaceRenderer::Render(const FaceMesh& mesh, const MotorVector& motor) {
   context_->MakeCurrent();
   MIMIC_RETURN_IF_ERROR(pass_->Upload(mesh));

@@ -30,6 +30,7 @@
 #include "common/face/face_mesh.h"
 #include "common/motor/motor_set.h"
 #include "common/render/camera.h"
+#include "common/render/face_texture.h"
 #include "common/render/glfw_context.h"
 #include "common/render/image.h"
 
@@ -60,6 +61,9 @@ class FaceRenderer {
 
   // Draws `mesh` posed by motor[kHeadTx..kHeadPitch] into the frame.
   Status Render(const FaceMesh& mesh, const MotorVector& motor);
+  // The person's face on every mesh with the texture's vertex count (the
+  // conformed head it was made for); an empty texture: the generic face.
+  Status SetTexture(const FaceTexture& texture);
   // The last rendered frame.
   StatusOr<RgbImage> ReadImage();
   // Draws from the next Render on with `samples` and at `scale` of the

@@ -22,6 +22,9 @@ layout(location = 3) in vec2 a_specular;
 layout(location = 4) in vec4 a_paint;
 layout(location = 5) in vec4 a_wrinkle;
 layout(location = 6) in float a_fissure;
+layout(location = 7) in vec3 a_uvw;
+layout(location = 8) in vec3 a_rest_normal;
+layout(location = 9) in vec3 a_offset;
 uniform mat4 u_model_view;
 uniform mat4 u_projection;
 uniform mat3 u_normal_matrix;
@@ -32,8 +35,10 @@ out vec2 v_specular;
 out vec4 v_paint;
 out vec4 v_wrinkle;
 out float v_fissure;
+out vec3 v_uvw;
+out vec3 v_rest_normal;
 void main() {
-  vec4 p = u_model_view * vec4(a_position, 1.0);
+  vec4 p = u_model_view * vec4(a_position + a_offset, 1.0);
   v_position = p.xyz;
   v_normal = u_normal_matrix * a_normal;
   v_albedo = a_albedo;
@@ -41,6 +46,8 @@ void main() {
   v_paint = a_paint;
   v_wrinkle = a_wrinkle;
   v_fissure = a_fissure;
+  v_uvw = a_uvw;
+  v_rest_normal = u_normal_matrix * a_rest_normal;
   gl_Position = u_projection * p;
 }
 )";
@@ -53,7 +60,14 @@ in vec2 v_specular;
 in vec4 v_paint;
 in vec4 v_wrinkle;
 in float v_fissure;
+in vec3 v_uvw;
+in vec3 v_rest_normal;
 out vec4 frag_colour;
+// The person's face (face_texture.h): an sRGB texture (sampled as linear
+// light), on when u_textured; the generic skin takes u_skin_tint.
+uniform sampler2D u_texture;
+uniform bool u_textured;
+uniform vec3 u_skin_tint;
 // Looks painted in by the signed-distance fields (materials.h): albedo
 // (linear) and specular strength, exponent.
 uniform vec3 u_brow_albedo;
@@ -126,8 +140,16 @@ vec3 WrinkledNormal(vec3 n, out float albedo_scale) {
   vec3 b = abs(det) * n - sign(det) * (line_slope * dtdx * r1 + line_slope * dtdy * r2);
   return dot(b, b) > 1e-20 ? normalize(b) : n;
 }
+// The diffuse light a surface of normal n receives (albedo 1).
+vec3 Irradiance(vec3 n) {
+  vec3 e = kAmbient;
+  for (int i = 0; i < 2; ++i) {
+    e += kLightColour[i] * max(0.0, (dot(n, kLightDir[i]) + kWrap) / (1.0 + kWrap));
+  }
+  return e;
+}
 void main() {
-  vec3 albedo = v_albedo;
+  vec3 albedo = u_textured ? v_albedo * u_skin_tint : v_albedo;
   vec2 specular = v_specular;
   float lip = smoothstep(-u_feather.y, u_feather.y, v_paint.y);
   albedo = mix(albedo, u_lip_albedo, lip);
@@ -159,6 +181,16 @@ void main() {
       spec = specular.x * pow(max(dot(n, h), 0.0), specular.y);
     }
     c += kLightColour[i] * (albedo * diffuse + vec3(spec));
+  }
+  if (u_textured && v_uvw.z > 0.0) {
+    // The photo already holds the light that fell on the rest shape: a
+    // textured point is lit only by how its light changed since (a lip
+    // rolling, a cheek heaping), not a second time.
+    vec3 rest_n = normalize(v_rest_normal);
+    if (!gl_FrontFacing) rest_n = -rest_n;
+    vec3 change = clamp(Irradiance(n) / max(Irradiance(rest_n), vec3(1e-3)), 0.3, 2.0);
+    vec3 photo = texture(u_texture, v_uvw.xy).rgb * change * wrinkle_albedo;
+    c = mix(c, photo, clamp(v_uvw.z, 0.0, 1.0));
   }
   // Linear light to sRGB (IEC 61966-2-1). The power segment
   // 1.055 c^(1/2.4) - 0.055 is fitted by square roots (within 0.25 of an
@@ -277,6 +309,8 @@ Status GlFacePass::Init(int width, int height, int samples) {
   u_model_view_ = glGetUniformLocation(program_, "u_model_view");
   u_projection_ = glGetUniformLocation(program_, "u_projection");
   u_normal_matrix_ = glGetUniformLocation(program_, "u_normal_matrix");
+  u_textured_ = glGetUniformLocation(program_, "u_textured");
+  u_skin_tint_ = glGetUniformLocation(program_, "u_skin_tint");
   {
     // The painted looks are constants of the program.
     glUseProgram(program_);
@@ -297,18 +331,21 @@ Status GlFacePass::Init(int width, int height, int samples) {
                 fissure.z());
     glUniform3f(glGetUniformLocation(program_, "u_feather"), kBrowFeatherMm, kLipFeatherMm,
                 kHairFeatherMm);
+    glUniform1i(glGetUniformLocation(program_, "u_texture"), 0);
+    glUniform1i(u_textured_, 0);
     glUseProgram(0);
   }
 
   glGenVertexArrays(1, &vao_);
   glBindVertexArray(vao_);
-  GLuint buffers[5];
-  glGenBuffers(5, buffers);
+  GLuint buffers[6];
+  glGenBuffers(6, buffers);
   position_buffer_ = buffers[0];
   normal_buffer_ = buffers[1];
   surface_buffer_ = buffers[2];
   index_buffer_ = buffers[3];
   wrinkle_buffer_ = buffers[4];
+  texture_buffer_ = buffers[5];
   glBindBuffer(GL_ARRAY_BUFFER, position_buffer_);
   glEnableVertexAttribArray(0);
   glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(Eigen::Vector3f), nullptr);
@@ -331,6 +368,17 @@ Status GlFacePass::Init(int width, int height, int samples) {
   glBindBuffer(GL_ARRAY_BUFFER, wrinkle_buffer_);
   glEnableVertexAttribArray(5);
   glVertexAttribPointer(5, 4, GL_FLOAT, GL_FALSE, sizeof(Eigen::Vector4f), nullptr);
+  // Texture coordinates and rest normals: arrays only while a texture is
+  // set (SetTexture); otherwise the constant (0, 0, 0), i.e. untextured.
+  glBindBuffer(GL_ARRAY_BUFFER, texture_buffer_);
+  glVertexAttribPointer(7, 3, GL_FLOAT, GL_FALSE, 3 * sizeof(Eigen::Vector3f), nullptr);
+  glVertexAttribPointer(8, 3, GL_FLOAT, GL_FALSE, 3 * sizeof(Eigen::Vector3f),
+                        reinterpret_cast<void*>(sizeof(Eigen::Vector3f)));
+  glVertexAttribPointer(9, 3, GL_FLOAT, GL_FALSE, 3 * sizeof(Eigen::Vector3f),
+                        reinterpret_cast<void*>(2 * sizeof(Eigen::Vector3f)));
+  glVertexAttrib3f(7, 0.0f, 0.0f, 0.0f);
+  glVertexAttrib3f(8, 0.0f, 0.0f, 1.0f);
+  glVertexAttrib3f(9, 0.0f, 0.0f, 0.0f);
   glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, index_buffer_);
   glBindVertexArray(0);
 
@@ -371,9 +419,10 @@ Status GlFacePass::Init(int width, int height, int samples) {
 }
 
 GlFacePass::~GlFacePass() {
-  const GLuint buffers[5] = {position_buffer_, normal_buffer_, surface_buffer_, index_buffer_,
-                             wrinkle_buffer_};
-  glDeleteBuffers(5, buffers);
+  const GLuint buffers[6] = {position_buffer_, normal_buffer_,  surface_buffer_,
+                             index_buffer_,    wrinkle_buffer_, texture_buffer_};
+  glDeleteBuffers(6, buffers);
+  if (texture_ != 0) glDeleteTextures(1, &texture_);
   glDeleteVertexArrays(1, &vao_);
   const GLuint fbos[2] = {draw_fbo_, resolve_fbo_};
   glDeleteFramebuffers(2, fbos);
@@ -469,6 +518,13 @@ Status GlFacePass::Draw(const ViewTransform& view) {
     glUniformMatrix4fv(u_model_view_, 1, GL_FALSE, model_view.data());
     glUniformMatrix4fv(u_projection_, 1, GL_FALSE, view.projection.data());
     glUniformMatrix3fv(u_normal_matrix_, 1, GL_FALSE, normal_matrix.data());
+    // A texture made for a mesh of another vertex count is not drawn: its
+    // coordinates would be noise. (Every conformation has the same
+    // topology: the caller pairs a texture with its own conformation.)
+    const bool textured = texture_vertices_ != 0 && texture_vertices_ == vertex_count_;
+    glUniform1i(u_textured_, textured ? 1 : 0);
+    glActiveTexture(GL_TEXTURE0);
+    glBindTexture(GL_TEXTURE_2D, textured ? texture_ : 0);
     glBindVertexArray(vao_);
     glEnable(GL_CULL_FACE);
     glCullFace(GL_BACK);
@@ -484,6 +540,68 @@ Status GlFacePass::Draw(const ViewTransform& view) {
   }
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
   return GlErrorStatus("drawing the face");
+}
+
+Status GlFacePass::SetTexture(const FaceTexture& texture) {
+  if (texture.empty()) {
+    texture_vertices_ = 0;
+    glBindVertexArray(vao_);
+    glDisableVertexAttribArray(7);
+    glDisableVertexAttribArray(8);
+    glDisableVertexAttribArray(9);
+    glBindVertexArray(0);
+    return GlErrorStatus("removing the face texture");
+  }
+  const size_t n = texture.uvw.size();
+  if (texture.rest_normal.size() != n || n == 0 ||
+      (!texture.offset.empty() && texture.offset.size() != n)) {
+    return InvalidArgument("face texture has " + std::to_string(n) + " coordinates but " +
+                           std::to_string(texture.rest_normal.size()) + " rest normals and " +
+                           std::to_string(texture.offset.size()) + " offsets");
+  }
+  if (texture.image.width <= 0 || texture.image.height <= 0 ||
+      texture.image.bytes.size() !=
+          static_cast<size_t>(texture.image.width) * texture.image.height * 3) {
+    return InvalidArgument("face texture image is malformed");
+  }
+  std::vector<Eigen::Vector3f> interleaved(3 * n);
+  for (size_t i = 0; i < n; ++i) {
+    interleaved[3 * i] = texture.uvw[i];
+    interleaved[3 * i + 1] = texture.rest_normal[i];
+    interleaved[3 * i + 2] = texture.offset.empty() ? Eigen::Vector3f::Zero() : texture.offset[i];
+  }
+  glBindVertexArray(vao_);
+  glBindBuffer(GL_ARRAY_BUFFER, texture_buffer_);
+  glBufferData(GL_ARRAY_BUFFER,
+               static_cast<GLsizeiptr>(interleaved.size() * sizeof(Eigen::Vector3f)),
+               interleaved.data(), GL_STATIC_DRAW);
+  glEnableVertexAttribArray(7);
+  glEnableVertexAttribArray(8);
+  glEnableVertexAttribArray(9);
+  glBindBuffer(GL_ARRAY_BUFFER, 0);
+  glBindVertexArray(0);
+  if (texture_ == 0) glGenTextures(1, &texture_);
+  glBindTexture(GL_TEXTURE_2D, texture_);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  // Rows top first: texture coordinate v = 0 is the picture's top row.
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_SRGB8, texture.image.width, texture.image.height, 0, GL_RGB,
+               GL_UNSIGNED_BYTE, texture.image.bytes.data());
+  glGenerateMipmap(GL_TEXTURE_2D);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  glBindTexture(GL_TEXTURE_2D, 0);
+  // The generic skin's albedo scaled toward the person's mean skin colour.
+  const Eigen::Vector3f generic = SrgbToLinear(LookOf(Material::kSkin).albedo);
+  const Eigen::Vector3f person = SrgbToLinear(texture.skin);
+  Eigen::Vector3f tint = Eigen::Vector3f::Ones();
+  if (person.maxCoeff() > 0) tint = person.cwiseQuotient(generic.cwiseMax(1e-3f));
+  glUseProgram(program_);
+  glUniform3f(u_skin_tint_, tint.x(), tint.y(), tint.z());
+  glUseProgram(0);
+  texture_vertices_ = n;
+  return GlErrorStatus("uploading the face texture");
 }
 
 void GlFacePass::Resolve() {

@@ -42,6 +42,7 @@
 #include "common/base/status.h"
 #include "common/face/face_mesh.h"
 #include "common/render/camera.h"
+#include "common/render/face_texture.h"
 #include "common/render/image.h"
 
 namespace mimic {
@@ -59,6 +60,11 @@ class GlFacePass {
   // Sends the mesh to the GPU. InvalidArgument if its arrays disagree in
   // length or a triangle names a vertex that does not exist.
   Status Upload(const FaceMesh& mesh);
+
+  // The person's face (face_texture.h) on every mesh of the same vertex
+  // count from now on; an empty texture goes back to the generic face.
+  // InvalidArgument for arrays that disagree in length.
+  Status SetTexture(const FaceTexture& texture);
 
   // Clears to the background and draws the last uploaded mesh.
   Status Draw(const ViewTransform& view);
@@ -85,10 +91,15 @@ class GlFacePass {
   uint32_t position_buffer_ = 0, normal_buffer_ = 0, surface_buffer_ = 0, index_buffer_ = 0;
   uint32_t wrinkle_buffer_ = 0;
   bool wrinkle_empty_ = true;  // the buffer holds zeros
+  // The face texture (SetTexture).
+  uint32_t texture_buffer_ = 0;  // (u, v, w), rest normal, offset per vertex, interleaved
+  uint32_t texture_ = 0;
+  size_t texture_vertices_ = 0;  // 0: no texture
   // Multisampled target (colour + depth) and its single-sample resolve.
   uint32_t draw_fbo_ = 0, draw_colour_ = 0, draw_depth_ = 0;
   uint32_t resolve_fbo_ = 0, resolve_colour_ = 0;
   int u_model_view_ = -1, u_projection_ = -1, u_normal_matrix_ = -1;
+  int u_textured_ = -1, u_skin_tint_ = -1;
   // The topology currently on the GPU.
   size_t vertex_count_ = 0;
   size_t one_sided_count_ = 0;  // leading triangles of the index buffer drawn culled

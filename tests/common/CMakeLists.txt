@@ -1,6 +1,7 @@
 add_subdirectory(base)
 add_subdirectory(motor)
 add_subdirectory(render)
+add_subdirectory(appearance)
 add_subdirectory(codec)
 add_subdirectory(audio)
 add_subdirectory(transport)

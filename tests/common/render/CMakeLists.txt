@@ -18,3 +18,6 @@ mimic_add_test(image_window_test SOURCES image_window_test.cc LIBS mimic_render 
 mimic_add_test(text_painter_test SOURCES text_painter_test.cc LIBS mimic_render)
 mimic_add_test(overlay_window_test SOURCES overlay_window_test.cc LIBS mimic_render
                mimic_render_test_mesh LABELS gl XVFB)
+mimic_add_test(face_texture_render_test SOURCES face_texture_render_test.cc
+               LIBS mimic_render mimic_face mimic_appearance opencv_core opencv_imgcodecs
+               LABELS gl XVFB)

@@ -1,0 +1,146 @@
+// The appearance value: its bytes round-trip, and every limit refuses an
+// appearance that breaks it with one clear Status (the generic face then
+// stays); the per-vertex texturing samples the face, never the eyes.
+#include "common/appearance/appearance.h"
+
+#include <gtest/gtest.h>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "common/face/face_model.h"
+#include "proto/mimic/profile.pb.h"
+
+namespace mimic {
+namespace {
+
+// A 120x160 picture whose face (the default head, frontal, 1.2 px/mm)
+// fills it: the eye centres at (60, 60).
+Appearance MakeAppearance() {
+  cv::Mat picture(160, 120, CV_8UC3, cv::Scalar(90, 120, 200));
+  cv::circle(picture, {60, 80}, 40, cv::Scalar(30, 60, 180), -1);
+  Appearance a;
+  a.conformation.face_width = 0.9f;
+  cv::imencode(".jpg", picture, a.jpeg, {cv::IMWRITE_JPEG_QUALITY, 90});
+  a.texture_width = 120;
+  a.texture_height = 160;
+  a.projection.scale_px_per_mm = 1.2f;
+  a.projection.offset_px = {60, 60};
+  a.projection.warp_anchor = {{40, 60}, {80, 60}};
+  a.projection.warp_offset = {{1, 0}, {-1, 0}};
+  a.projection.outline = {{5, 5}, {115, 5}, {115, 155}, {5, 155}};
+  a.source_frame = 42;
+  return a;
+}
+
+TEST(AppearanceTest, BytesRoundTrip) {
+  const Appearance a = MakeAppearance();
+  const std::string bytes = SerializeAppearance(a);
+  EXPECT_LE(bytes.size(), kAppearanceMaxBytes);
+  StatusOr<Appearance> b = ParseAppearance(bytes);
+  ASSERT_TRUE(b.ok()) << b.status().ToString();
+  EXPECT_EQ(b->jpeg, a.jpeg);
+  EXPECT_FLOAT_EQ(b->conformation.face_width, 0.9f);
+  EXPECT_FLOAT_EQ(b->projection.scale_px_per_mm, 1.2f);
+  ASSERT_EQ(b->projection.warp_anchor.size(), 2u);
+  EXPECT_FLOAT_EQ(b->projection.warp_offset[1].x(), -1.0f);
+  EXPECT_EQ(b->projection.outline.size(), 4u);
+  EXPECT_EQ(b->source_frame, 42);
+  StatusOr<RgbImage> t = DecodeTexture(*b);
+  ASSERT_TRUE(t.ok()) << t.status().ToString();
+  EXPECT_EQ(t->width, 120);
+  EXPECT_EQ(t->height, 160);
+}
+
+TEST(AppearanceTest, AnOversizedTextureIsRefused) {
+  Appearance a = MakeAppearance();
+  a.jpeg.resize(kAppearanceMaxJpegBytes + 1, 0);
+  const Status s = ValidateAppearance(a);
+  EXPECT_EQ(s.code(), StatusCode::kCorrupt);
+  EXPECT_NE(s.message().find("over the limit"), std::string::npos) << s.message();
+  profile::Appearance p;
+  ToProto(a, &p);
+  EXPECT_EQ(FromProto(p).status().code(), StatusCode::kCorrupt);
+}
+
+TEST(AppearanceTest, OversizedBytesAreRefusedBeforeParsing) {
+  const std::string bytes(kAppearanceMaxBytes + 1, '\0');
+  const Status s = ParseAppearance(bytes).status();
+  EXPECT_EQ(s.code(), StatusCode::kCorrupt);
+  EXPECT_NE(s.message().find("over the limit"), std::string::npos) << s.message();
+}
+
+TEST(AppearanceTest, AJpegThatDoesNotDecodeIsRefused) {
+  Appearance a = MakeAppearance();
+  for (size_t i = 0; i < a.jpeg.size(); ++i) a.jpeg[i] = static_cast<uint8_t>(i * 37);
+  EXPECT_TRUE(ValidateAppearance(a).ok());
+  const Status s = DecodeTexture(a).status();
+  EXPECT_EQ(s.code(), StatusCode::kCorrupt);
+  EXPECT_EQ(MakeFaceTexture(a, FaceModel().rest_mesh()).status().code(), StatusCode::kCorrupt);
+}
+
+TEST(AppearanceTest, ATextureOfAnotherSizeThanStatedIsRefused) {
+  Appearance a = MakeAppearance();
+  a.texture_width = 100;
+  const Status s = DecodeTexture(a).status();
+  EXPECT_EQ(s.code(), StatusCode::kCorrupt);
+  EXPECT_NE(s.message().find("stated"), std::string::npos) << s.message();
+}
+
+TEST(AppearanceTest, OutOfRangeValuesAreRefused) {
+  const auto refused = [](auto change) {
+    Appearance a = MakeAppearance();
+    change(a);
+    return ValidateAppearance(a).code() == StatusCode::kCorrupt;
+  };
+  EXPECT_TRUE(refused([](Appearance& a) { a.conformation.jaw_size = 1.3f; }));
+  EXPECT_TRUE(refused([](Appearance& a) { a.conformation.eye_spacing = NAN; }));
+  EXPECT_TRUE(refused([](Appearance& a) { a.projection.yaw = 1.5f; }));
+  EXPECT_TRUE(refused([](Appearance& a) { a.projection.scale_px_per_mm = 0; }));
+  EXPECT_TRUE(refused([](Appearance& a) { a.projection.offset_px.x() = INFINITY; }));
+  EXPECT_TRUE(refused([](Appearance& a) { a.projection.warp_offset[0] = {100, 0}; }));
+  EXPECT_TRUE(refused([](Appearance& a) { a.projection.warp_offset.pop_back(); }));
+  EXPECT_TRUE(refused([](Appearance& a) { a.projection.outline.resize(2); }));
+  EXPECT_TRUE(refused([](Appearance& a) { a.texture_height = 4096; }));
+  EXPECT_TRUE(refused([](Appearance& a) { a.jpeg.clear(); }));
+}
+
+TEST(AppearanceTest, EveryTruncationIsRefusedOrValid) {
+  const std::string bytes = SerializeAppearance(MakeAppearance());
+  for (size_t n = 0; n < bytes.size(); n += 7) {
+    StatusOr<Appearance> a = ParseAppearance(bytes.substr(0, n));
+    if (a.ok()) {
+      EXPECT_TRUE(ValidateAppearance(*a).ok());
+    }
+  }
+}
+
+TEST(AppearanceTest, TheFaceIsTexturedAndTheEyesAndTeethAreNot) {
+  const Appearance a = MakeAppearance();
+  FaceModel model(a.conformation);
+  const FaceMesh& rest = model.rest_mesh();
+  StatusOr<FaceTexture> t = MakeFaceTexture(a, rest);
+  ASSERT_TRUE(t.ok()) << t.status().ToString();
+  ASSERT_EQ(t->uvw.size(), rest.vertex_count());
+  int textured_skin = 0;
+  for (size_t i = 0; i < rest.vertex_count(); ++i) {
+    const Material m = rest.materials[i];
+    if (m == Material::kSclera || m == Material::kIris || m == Material::kPupil ||
+        m == Material::kTeeth || m == Material::kMouthInterior) {
+      EXPECT_EQ(t->uvw[i].z(), 0.0f) << "vertex " << i;
+    }
+    // The back of the head faces away from the camera.
+    if (rest.positions[i].z() < -60) EXPECT_EQ(t->uvw[i].z(), 0.0f) << "vertex " << i;
+    if (m == Material::kSkin && t->uvw[i].z() > 0.99f) ++textured_skin;
+  }
+  EXPECT_GT(textured_skin, 500);
+  // The eye centre's neighbourhood samples where the projection puts it.
+  const Eigen::Vector2f u = ProjectToTexture(a.projection, Eigen::Vector3f(0, -30, 40));
+  EXPECT_NEAR(u.x(), 60.0f, 1.0f);
+  EXPECT_NEAR(u.y(), 60.0f + 1.2f * 30.0f, 1.0f);
+  // The skin colour comes from the picture's face (B 30, G 60, R 180).
+  EXPECT_GT(t->skin.r, t->skin.b + 60);
+}
+
+}  // namespace
+}  // namespace mimic
