@@ -14,7 +14,7 @@ add_library(mimic_sender_setup STATIC sender_setup.cc)
 target_link_libraries(mimic_sender_setup PUBLIC mimic_calibration_flags mimic_live_calib
   mimic_calib mimic_learn mimic_profile mimic_profile_tracker mimic_observe mimic_capture
   mimic_track mimic_map mimic_sender_pipeline mimic_teacher_blend_stage mimic_online_views_stage
-  mimic_observed_face_stage)
+  mimic_observed_face_stage mimic_appearance_capture)
 # mimic-calibrate --synthetic's session on the still-photo actor.
 add_library(mimic_synthetic_calibration STATIC synthetic_calibration.cc)
 target_link_libraries(mimic_synthetic_calibration PUBLIC mimic_calib mimic_capture)

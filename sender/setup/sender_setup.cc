@@ -8,9 +8,11 @@
 #include <cstdio>
 #include <cstdlib>
 
+#include "common/appearance/appearance.h"
 #include "common/base/log.h"
 #include "common/base/progress.h"
 #include "common/face/face_model.h"
+#include "sender/appearance/appearance_capture.h"
 #include "sender/calib/calibrator.h"
 #include "sender/calib/session.h"
 #include "sender/calib/targets.h"
@@ -93,8 +95,11 @@ constexpr double kMinFaceS = 2.0;
 // kUnusableInput when too few frames had a face.
 // `observer` (may be null: the flow teacher) reads every kept frame's
 // landmarks for the landmark teacher.
+// `capture` (may be null) is offered every kept frame with landmarks and
+// colour, for the person's appearance.
 Status RecordUserDriven(Source& source, double seconds, double fps, LandmarkDetector* observer,
-                        Calibrator* calibrator, const CalibrationFrameHandler& on_frame) {
+                        Calibrator* calibrator, const CalibrationFrameHandler& on_frame,
+                        AppearanceCapture* capture) {
   const auto frames_for = [fps](double s) {
     return std::max<int64_t>(1, static_cast<int64_t>(std::lround(s * fps)));
   };
@@ -125,7 +130,11 @@ Status RecordUserDriven(Source& source, double seconds, double fps, LandmarkDete
       if (observer) {
         const FaceCrop crop =
             CropAroundRegions(frame.grey, calibrator->kept().back().state, calibrator->tracker());
-        calibrator->SetLandmarks(DetectInCrop(*observer, crop));
+        const std::optional<Landmarks> landmarks = DetectInCrop(*observer, crop);
+        calibrator->SetLandmarks(landmarks);
+        if (capture && landmarks && !colour.empty()) {
+          capture->Offer(static_cast<int>(kept()) - 1, frame.index, colour, *landmarks);
+        }
       }
       dropped_in_row = 0;
       note.clear();
@@ -198,6 +207,10 @@ void AddSetupFlags(Flags& flags, SetupOptions* o) {
   flags.AddList("segment", &o->segments,
                 "model-driven calibration: the user mimics LABEL between A and B seconds",
                 "A-Bs=LABEL");
+  flags.AddBool("no-appearance", &o->no_appearance,
+                "keep and save no picture of the face (the far face stays generic)");
+  flags.AddString("appearance", &o->appearance_file,
+                  "the far face wears this picture's face instead of the camera's", "FILE");
   flags.AddString("roi", &o->roi, "initial face window instead of the face cascade", "X,Y,W,H");
   flags.AddString("coupling", &o->coupling, "decoupled (per region) or full_face", "MODE");
   flags.AddDouble("theta", &o->theta, "view clustering threshold (paper: 0.7)");
@@ -260,6 +273,44 @@ Status CheckSetupOutputs(const SetupOptions& o, bool outputs) {
   return Status::Ok();
 }
 
+namespace {
+
+void LogAppearance(const Appearance& a) {
+  const Conformation& c = a.conformation;
+  MIMIC_LOG_INFO(
+      "appearance: %s %lld, %dx%d JPEG of %zu bytes, %zu bytes in all; shape: face width %.2f, "
+      "eye spacing %.2f, nose %.2f, mouth %.2f, jaw %.2f; pose: roll %.3f, yaw %.3f, pitch %.3f "
+      "rad",
+      a.source == AppearanceSource::kCamera ? "frame" : "picture",
+      static_cast<long long>(a.source_frame), a.texture_width, a.texture_height, a.jpeg.size(),
+      SerializeAppearance(a).size(), c.face_width, c.eye_spacing, c.nose_length, c.mouth_width,
+      c.jaw_size, a.projection.roll, a.projection.yaw, a.projection.pitch);
+}
+
+// --no-appearance drops any appearance, --appearance FILE puts that
+// picture's in; otherwise the profile keeps what it has. `observer` may be
+// null (one is loaded for a picture).
+Status ChooseAppearance(const SetupOptions& o, LandmarkDetector* observer,
+                        profile::Profile* profile) {
+  if (o.no_appearance) {
+    profile->clear_appearance();
+    return Status::Ok();
+  }
+  if (o.appearance_file.empty()) return Status::Ok();
+  std::unique_ptr<LandmarkDetector> own;
+  if (observer == nullptr) {
+    MIMIC_ASSIGN_OR_RETURN(own, LandmarkDetector::Create());
+    observer = own.get();
+  }
+  MIMIC_ASSIGN_OR_RETURN(const Appearance a, AppearanceFromPicture(o.appearance_file, *observer));
+  observer->Reset();
+  ToProto(a, profile->mutable_appearance());
+  LogAppearance(a);
+  return Status::Ok();
+}
+
+}  // namespace
+
 StatusOr<SenderSetup> PrepareSender(const SetupOptions& o, const std::atomic<bool>* stop) {
   if (o.input.empty()) return InvalidArgument("--input is required");
   if (o.calibration.live && (!o.calibration.profile.empty() || !o.segments.empty())) {
@@ -269,7 +320,11 @@ StatusOr<SenderSetup> PrepareSender(const SetupOptions& o, const std::atomic<boo
   MIMIC_ASSIGN_OR_RETURN(setup.source, OpenSource(o.input));
   // Only the label-free recorder hands colour on without keeping it; the
   // live and model-driven ones keep their frames whole.
-  setup.source->KeepColour(o.keep_colour && !o.calibration.live && o.segments.empty());
+  // The appearance capture (label-free, landmark-taught) looks at colour too.
+  const bool capture_colour = !o.no_appearance && o.appearance_file.empty() &&
+                              o.calibration.profile.empty() && o.teacher == "landmarks";
+  setup.source->KeepColour((o.keep_colour || capture_colour) && !o.calibration.live &&
+                           o.segments.empty());
   MIMIC_LOG_INFO("input: %s (%dx%d, %.3g fps)", setup.source->info().description.c_str(),
                  setup.source->info().width, setup.source->info().height, setup.source->info().fps);
 
@@ -313,6 +368,7 @@ StatusOr<SenderSetup> PrepareSender(const SetupOptions& o, const std::atomic<boo
                    o.calibration.profile.c_str(), CouplingName(setup.mapper.coupling()),
                    setup.profile.face_width_px(), setup.lids.pull() > 0 ? "coupled" : "independent",
                    views.c_str());
+    MIMIC_RETURN_IF_ERROR(ChooseAppearance(o, nullptr, &setup.profile));
     if (!o.calibration.save_profile.empty()) {
       MIMIC_RETURN_IF_ERROR(SaveProfile(setup.profile, o.calibration.save_profile));
       MIMIC_LOG_INFO("wrote profile %s", o.calibration.save_profile.c_str());
@@ -401,6 +457,8 @@ StatusOr<SenderSetup> PrepareSender(const SetupOptions& o, const std::atomic<boo
                           : o.calibration.calibrate_seconds;
 
   MIMIC_ASSIGN_OR_RETURN(std::unique_ptr<Calibrator> calibrator, Calibrator::Create(options));
+  std::optional<AppearanceCapture> capture;
+  if (taught && capture_colour) capture.emplace();
   const bool live = IsLive(o.input);
   const double fps = setup.source->info().fps > 0 ? setup.source->info().fps : 30.0;
   if (model_driven) {
@@ -409,9 +467,10 @@ StatusOr<SenderSetup> PrepareSender(const SetupOptions& o, const std::atomic<boo
     MIMIC_RETURN_IF_ERROR(
         AsInputFailure(RecordModelDriven(*setup.source, resolved, span, fps, calibrator.get())));
   } else {
-    MIMIC_RETURN_IF_ERROR(
-        AsInputFailure(RecordUserDriven(*setup.source, o.calibration.calibrate_seconds, fps,
-                                        observer.get(), calibrator.get(), o.on_calibration_frame)));
+    MIMIC_RETURN_IF_ERROR(AsInputFailure(
+        RecordUserDriven(*setup.source, o.calibration.calibrate_seconds, fps, observer.get(),
+                         calibrator.get(), o.on_calibration_frame, capture ? &*capture : nullptr)));
+    if (live) setup.source->KeepColour(o.keep_colour);
     if (observer && !o.online_views) {
       // The shape predictor is ~100 MB in small blocks; streaming without
       // online views does not need it (--teacher-blend loads its own), so
@@ -441,6 +500,18 @@ StatusOr<SenderSetup> PrepareSender(const SetupOptions& o, const std::atomic<boo
   // Every flag was checked before recording: what fails now, failed on the
   // video's content.
   if (!result.ok()) return AsInputFailure(result.status().WithContext("calibration failed"));
+  if (capture && result->teacher) {
+    // Without an appearance the far face is the generic one: not a failure.
+    StatusOr<Appearance> a = capture->Finish(result->taught, result->teacher->usual_yaw(),
+                                             result->teacher->usual_pitch());
+    if (a.ok()) {
+      ToProto(*a, result->profile.mutable_appearance());
+      LogAppearance(*a);
+    } else {
+      MIMIC_LOG_WARN("%s; the far face stays generic", a.status().message().c_str());
+    }
+  }
+  MIMIC_RETURN_IF_ERROR(ChooseAppearance(o, observer.get(), &result->profile));
   if (taught && o.online_views && observer) {
     observer->Reset();
     MIMIC_ASSIGN_OR_RETURN(setup.learner,

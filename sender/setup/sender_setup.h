@@ -98,6 +98,12 @@ struct SetupOptions {
   // (Source::KeepColour) for the handler; calibration keeps none of it.
   CalibrationFrameHandler on_calibration_frame;
   bool keep_colour = false;
+  // The person's own face for the far end (sender/appearance): captured
+  // from the landmark-taught calibration's most neutral frame, unless
+  // `no_appearance` (no pixels kept or saved; a --profile's is dropped) or
+  // `appearance_file` (that picture instead of the camera's).
+  bool no_appearance = false;
+  std::string appearance_file;
 };
 
 void AddSetupFlags(Flags& flags, SetupOptions* options);

@@ -21,7 +21,8 @@ add_executable(mimic-frames mimic_frames_main.cc)
 target_link_libraries(mimic-frames PRIVATE mimic_capture)
 # mimic-face renders the face (stills and the sheet: sender/viz/face_sheet.h).
 add_executable(mimic-face mimic_face_main.cc)
-target_link_libraries(mimic-face PRIVATE mimic_face_sheet mimic_face mimic_render)
+target_link_libraries(mimic-face PRIVATE mimic_face_sheet mimic_face mimic_render mimic_profile
+  mimic_appearance)
 # mimic-motor: the motor vector table and its muscle-set id.
 add_executable(mimic-motor mimic_motor_main.cc)
 target_link_libraries(mimic-motor PRIVATE mimic_motor)

@@ -5,10 +5,13 @@
 #include <cmath>
 #include <string>
 
+#include "common/appearance/appearance.h"
 #include "common/base/clock.h"
 #include "common/base/flags.h"
+#include "common/base/log.h"
 #include "common/face/face_model.h"
 #include "common/render/face_renderer.h"
+#include "sender/profile/profile_io.h"
 #include "sender/viz/face_sheet.h"
 
 namespace mimic {
@@ -48,7 +51,8 @@ Status RunWindow(const MotorVector& target, int width, int height, double zoom, 
 
 int main(int argc, char** argv) {
   std::string expression, activations, out, size = "640x480", contact_sheet, cell = "220x260";
-  bool window = false;
+  std::string profile_path;
+  bool window = false, appearance_pose = false;
   double seconds = 0, zoom = 1.0;
   mimic::Flags flags(
       "mimic-face",
@@ -70,6 +74,11 @@ int main(int argc, char** argv) {
   flags.AddString("cell", &cell, "contact sheet cell size", "WxH");
   flags.AddDouble("zoom", &zoom, "camera zoom for --out and --window (1: head and neck)", "X");
   flags.AddBool("window", &window, "show the face live in a window");
+  flags.AddString("profile", &profile_path,
+                  "--out: the profile's person (its appearance) instead of the generic face",
+                  "FILE");
+  flags.AddBool("appearance-pose", &appearance_pose,
+                "--profile: the head posed as in the picture it was captured from");
   flags.AddDouble("seconds", &seconds, "close the window after this long (0: when closed)", "S");
   return mimic::RunMain(flags, argc, argv, [&]() -> mimic::StatusOr<int> {
     using namespace mimic;
@@ -80,13 +89,40 @@ int main(int argc, char** argv) {
     if (!(zoom >= 0.5 && zoom <= 4.0)) {
       return InvalidArgument("--zoom must be in [0.5, 4]");
     }
-    MIMIC_ASSIGN_OR_RETURN(const MotorVector y, FaceFromSpec(expression, activations));
+    MIMIC_ASSIGN_OR_RETURN(MotorVector y, FaceFromSpec(expression, activations));
+    // The profile's person; a profile without an appearance, or with one
+    // refused by its limits, draws the generic face (one line says why).
+    std::optional<Appearance> appearance;
+    if (!profile_path.empty()) {
+      MIMIC_ASSIGN_OR_RETURN(const profile::Profile p, LoadProfile(profile_path));
+      if (!p.has_appearance()) {
+        MIMIC_LOG_WARN("%s has no appearance; drawing the generic face", profile_path.c_str());
+      } else if (StatusOr<Appearance> a = FromProto(p.appearance()); !a.ok()) {
+        MIMIC_LOG_WARN("appearance refused (%s); drawing the generic face",
+                       a.status().message().c_str());
+      } else if (StatusOr<RgbImage> t = DecodeTexture(*a); !t.ok()) {
+        MIMIC_LOG_WARN("appearance refused (%s); drawing the generic face",
+                       t.status().message().c_str());
+      } else {
+        appearance = std::move(*a);
+      }
+    }
+    if (appearance && appearance_pose) {
+      y[kHeadRoll] = appearance->projection.roll;
+      y[kHeadYaw] = appearance->projection.yaw;
+      y[kHeadPitch] = appearance->projection.pitch;
+      y = ClampToRange(y);
+    }
     if (!contact_sheet.empty()) {
       auto cell_wh = ParseSize(cell);
       if (!cell_wh.ok()) return InvalidArgument("--cell '" + cell + "' is not WxH");
       MIMIC_RETURN_IF_ERROR(WriteContactSheet(contact_sheet, cell_wh->first, cell_wh->second));
     }
-    if (!out.empty()) MIMIC_RETURN_IF_ERROR(WriteFacePng(out, y, wh.first, wh.second, zoom));
+    if (!out.empty()) {
+      MIMIC_RETURN_IF_ERROR(appearance
+                                ? WriteFacePng(out, y, wh.first, wh.second, zoom, *appearance)
+                                : WriteFacePng(out, y, wh.first, wh.second, zoom));
+    }
     if (window) MIMIC_RETURN_IF_ERROR(RunWindow(y, wh.first, wh.second, zoom, seconds));
     return kExitOk;
   });

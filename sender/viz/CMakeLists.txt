@@ -7,7 +7,7 @@ target_link_libraries(mimic_annotate PUBLIC mimic_viz mimic_track mimic_motor)
 
 # mimic-face's pictures: the face settled and rendered, the contact sheet.
 add_library(mimic_face_sheet STATIC face_sheet.cc)
-target_link_libraries(mimic_face_sheet PUBLIC mimic_face mimic_render mimic_motor
+target_link_libraries(mimic_face_sheet PUBLIC mimic_face mimic_render mimic_motor mimic_appearance
   PRIVATE opencv_core opencv_imgproc)
 
 # The paper's Figure 2 from a sender run (the CSV format is the pipeline's).

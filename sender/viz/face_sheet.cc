@@ -183,6 +183,20 @@ Status WriteFacePng(const std::string& path, const MotorVector& y, int w, int h,
   return WritePng(path, image);
 }
 
+Status WriteFacePng(const std::string& path, const MotorVector& y, int w, int h, double zoom,
+                    const Appearance& appearance) {
+  RenderOptions options;
+  options.width = w;
+  options.height = h;
+  options.camera = Zoomed(zoom);
+  MIMIC_ASSIGN_OR_RETURN(auto renderer, FaceRenderer::Create(options));
+  FaceModel model(appearance.conformation);
+  MIMIC_ASSIGN_OR_RETURN(const FaceTexture texture, MakeFaceTexture(appearance, model.rest_mesh()));
+  MIMIC_RETURN_IF_ERROR(renderer->SetTexture(texture));
+  MIMIC_ASSIGN_OR_RETURN(const RgbImage image, RenderCell(model, *renderer, y));
+  return WritePng(path, image);
+}
+
 Status WriteContactSheet(const std::string& path, int cell_w, int cell_h) {
   MIMIC_ASSIGN_OR_RETURN(const std::vector<Cell> cells, ContactSheetCells());
   RenderOptions options;

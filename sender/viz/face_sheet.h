@@ -10,6 +10,8 @@
 // Thread-safety: call on one thread (each call makes its own GL context).
 #pragma once
 
+#include "common/appearance/appearance.h"
+
 #include <string>
 #include <utility>
 
@@ -33,6 +35,10 @@ CameraOptions Zoomed(double zoom);
 
 // The face settled at `y`, rendered at w x h, written as a PNG.
 Status WriteFacePng(const std::string& path, const MotorVector& y, int w, int h, double zoom);
+// The same for the person of `appearance` (common/appearance/appearance.h):
+// the head built with its shape, wearing its picture.
+Status WriteFacePng(const std::string& path, const MotorVector& y, int w, int h, double zoom,
+                    const Appearance& appearance);
 
 // The contact sheet, cells of cell_w x cell_h.
 Status WriteContactSheet(const std::string& path, int cell_w, int cell_h);

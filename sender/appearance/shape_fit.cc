@@ -1,0 +1,214 @@
+#include "sender/appearance/shape_fit.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Geometry>
+
+#include "common/face/face_geometry.h"
+
+namespace mimic {
+namespace {
+
+constexpr int kShape = 5;
+constexpr int kParams = 6 + kShape;  // log s, roll, yaw, pitch, tx, ty, shape
+constexpr double kStep = 0.1;        // finite-difference step of a shape parameter
+constexpr float kMinShape = 0.8f, kMaxShape = 1.2f;
+// Prior weight on (c − 1)², in px² per unit² of the parameter, relative to
+// the squared interocular distance: a shape change of 0.1 costs as much as
+// one point off by 1 % of the interocular distance.
+constexpr double kPriorIod = 0.01 * 0.01 / (0.1 * 0.1);
+constexpr int kRounds = 30;
+// Prior on yaw and pitch toward 0, interocular distances of residual per
+// radian: the neutral frame was chosen frontal, and without a face-height
+// parameter a face longer or shorter than the model's below the eyes is
+// explained by pitching the head (cap12: 0.3 rad, the rendered head
+// tipped back), which the warp would otherwise have to undo.
+constexpr double kPosePriorIod = 3.0;
+// The jaw line's points beside the chin lie on the silhouette, where the
+// table's points are approximate (model_landmarks.h): they count for
+// this much, enough to give the face its width.
+constexpr double kSilhouetteWeight = 0.5;
+
+using Points3 = Eigen::Matrix<double, 3, kNumModelLandmarks>;
+
+float& ShapeParam(Conformation& c, int j) {
+  switch (j) {
+    case 0:
+      return c.face_width;
+    case 1:
+      return c.eye_spacing;
+    case 2:
+      return c.nose_length;
+    case 3:
+      return c.mouth_width;
+    default:
+      return c.jaw_size;
+  }
+}
+
+Points3 RestLandmarks(const Conformation& c) {
+  const FaceGeometry g = BuildFaceGeometry(c);
+  Points3 r;
+  const auto& points = ModelLandmarkPoints();
+  for (int k = 0; k < kNumModelLandmarks; ++k) {
+    r.col(k) = AtSurfacePoint(points[k], g.mesh.positions).cast<double>();
+  }
+  return r;
+}
+
+struct Linear {
+  Points3 rest;
+  std::array<Points3, kShape> d;  // per unit of each parameter
+};
+
+const Linear& LandmarkModel() {
+  static const Linear model = [] {
+    Linear m;
+    m.rest = RestLandmarks({});
+    for (int j = 0; j < kShape; ++j) {
+      Conformation c;
+      ShapeParam(c, j) += static_cast<float>(kStep);
+      m.d[j] = (RestLandmarks(c) - m.rest) / kStep;
+    }
+    return m;
+  }();
+  return model;
+}
+
+Eigen::Matrix<double, 2, 3> ProjectedRotation(double roll, double yaw, double pitch) {
+  const Eigen::Matrix3d r = (Eigen::AngleAxisd(-roll, Eigen::Vector3d::UnitZ()) *
+                             Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitY()) *
+                             Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitX()))
+                                .toRotationMatrix();
+  Eigen::Matrix<double, 2, 3> pr;
+  pr.row(0) = r.row(0);
+  pr.row(1) = -r.row(1);
+  return pr;
+}
+
+using Params = Eigen::Matrix<double, kParams, 1>;
+
+Eigen::Matrix<double, 2, kNumModelLandmarks> Project(const Params& x) {
+  const Linear& m = LandmarkModel();
+  Points3 r = m.rest;
+  for (int j = 0; j < kShape; ++j) r += (x(6 + j) - 1.0) * m.d[j];
+  return (std::exp(x(0)) * ProjectedRotation(x(1), x(2), x(3)) * r).colwise() +
+         Eigen::Vector2d(x(4), x(5));
+}
+
+}  // namespace
+
+bool ShapeFitUses(int k) { return k >= 0 && k < kNumModelLandmarks; }
+
+double ShapeFitWeight(int k) { return k >= 6 && k <= 10 ? 1.0 : k < 17 ? kSilhouetteWeight : 1.0; }
+
+ShapeFit FitShape(const Landmarks& observed, double initial_roll, double initial_yaw,
+                  double initial_pitch) {
+  std::vector<int> used;
+  for (int k = 0; k < kNumModelLandmarks; ++k) {
+    if (ShapeFitUses(k)) used.push_back(k);
+  }
+  const int n = static_cast<int>(used.size());
+  Eigen::VectorXd q(2 * n), wt(2 * n);
+  for (int i = 0; i < n; ++i) {
+    q.segment<2>(2 * i) = observed.p[used[i]].cast<double>();
+    wt.segment<2>(2 * i).setConstant(std::sqrt(ShapeFitWeight(used[i])));
+  }
+  const double iod = (observed.p[36] - observed.p[45]).cast<double>().norm();
+
+  // Scale and shift from the eye corners and the nose tip at the initial
+  // rotation (a least-squares similarity without its rotation).
+  Params x = Params::Zero();
+  x(1) = initial_roll;
+  x(2) = initial_yaw;
+  x(3) = initial_pitch;
+  x.tail<kShape>().setOnes();
+  {
+    const auto unit = Project(x);  // s = 1, t = 0
+    const int idx[] = {36, 39, 42, 45, 30, 33};
+    Eigen::Vector2d mu = Eigen::Vector2d::Zero(), mq = Eigen::Vector2d::Zero();
+    for (int k : idx) {
+      mu += unit.col(k);
+      mq += observed.p[k].cast<double>();
+    }
+    mu /= 6;
+    mq /= 6;
+    double num = 0, den = 0;
+    for (int k : idx) {
+      num += (unit.col(k) - mu).dot(observed.p[k].cast<double>() - mq);
+      den += (unit.col(k) - mu).squaredNorm();
+    }
+    const double s = den > 0 ? std::max(num / den, 1e-3) : 1.0;
+    x(0) = std::log(s);
+    x.segment<2>(4) = mq - s * mu;
+  }
+
+  const double prior = kPriorIod * iod * iod;
+  auto residual = [&](const Params& p) {
+    const auto u = Project(p);
+    Eigen::VectorXd e(2 * n + kShape + 2);
+    for (int i = 0; i < n; ++i) {
+      e.segment<2>(2 * i) = wt.segment<2>(2 * i).cwiseProduct(u.col(used[i]) - q.segment<2>(2 * i));
+    }
+    e.segment<kShape>(2 * n) = std::sqrt(prior) * (p.tail<kShape>().array() - 1.0).matrix();
+    e(2 * n + kShape) = kPosePriorIod * iod * p(2);
+    e(2 * n + kShape + 1) = kPosePriorIod * iod * p(3);
+    return e;
+  };
+  double lambda = 1e-3;
+  Eigen::VectorXd e = residual(x);
+  for (int round = 0; round < kRounds; ++round) {
+    Eigen::MatrixXd j(e.size(), kParams);
+    for (int c = 0; c < kParams; ++c) {
+      Params h = x;
+      const double step = c == 4 || c == 5 ? 0.1 : 1e-4;
+      h(c) += step;
+      j.col(c) = (residual(h) - e) / step;
+    }
+    Eigen::MatrixXd a = j.transpose() * j;
+    a.diagonal() *= 1.0 + lambda;
+    const Params delta = -a.ldlt().solve(j.transpose() * e);
+    Params next = x + delta;
+    for (int s = 0; s < kShape; ++s) next(6 + s) = std::clamp(next(6 + s), 0.8, 1.2);
+    const Eigen::VectorXd e_next = residual(next);
+    if (e_next.squaredNorm() < e.squaredNorm()) {
+      x = next;
+      e = e_next;
+      lambda = std::max(lambda / 3, 1e-6);
+      if (delta.norm() < 1e-7) break;
+    } else {
+      lambda *= 10;
+      if (lambda > 1e6) break;
+    }
+  }
+
+  ShapeFit fit;
+  for (int s = 0; s < kShape; ++s) {
+    ShapeParam(fit.conformation, s) =
+        std::clamp(static_cast<float>(x(6 + s)), kMinShape, kMaxShape);
+  }
+  fit.scale_px_per_mm = std::exp(x(0));
+  fit.roll = x(1);
+  fit.yaw = x(2);
+  fit.pitch = x(3);
+  fit.translation_px = x.segment<2>(4);
+  // Projected with the conformation really built, not the linear model.
+  const Points3 rest = RestLandmarks(fit.conformation);
+  // A Matrix, not `auto`: the expression would refer to the rotation's
+  // temporary after it is gone.
+  const Eigen::Matrix<double, 2, kNumModelLandmarks> u =
+      (fit.scale_px_per_mm * ProjectedRotation(fit.roll, fit.yaw, fit.pitch) * rest).colwise() +
+      fit.translation_px;
+  double sq = 0;
+  for (int k = 0; k < kNumModelLandmarks; ++k) {
+    fit.projected[k] = u.col(k);
+    if (ShapeFitUses(k)) sq += (u.col(k) - observed.p[k].cast<double>()).squaredNorm();
+  }
+  fit.rms_px = std::sqrt(sq / n);
+  fit.iod_px = iod;
+  return fit;
+}
+
+}  // namespace mimic
