@@ -23,7 +23,7 @@ constexpr int kRounds = 30;
 // Prior on yaw and pitch toward 0, interocular distances of residual per
 // radian: the neutral frame was chosen frontal, and without a face-height
 // parameter a face longer or shorter than the model's below the eyes is
-// explained by pitching the head (cap12: 0.3 rad, the rendered head
+// explained by pitching the head (cap12: -0.36 rad, the rendered head
 // tipped back), which the warp would otherwise have to undo.
 constexpr double kPosePriorIod = 3.0;
 // The jaw line's points beside the chin lie on the silhouette, where the
