@@ -59,3 +59,5 @@ mimic_add_fuzzer(datagram_fuzzer SOURCES datagram_fuzzer.cc LIBS mimic_playout m
 mimic_add_fuzzer(handshake_fuzzer SOURCES handshake_fuzzer.cc LIBS mimic_transport)
 mimic_add_fuzzer(codec_decoder_fuzzer SOURCES codec_decoder_fuzzer.cc LIBS mimic_codec)
 mimic_add_fuzzer(profile_loader_fuzzer SOURCES profile_loader_fuzzer.cc LIBS mimic_profile)
+mimic_add_fuzzer(appearance_parser_fuzzer SOURCES appearance_parser_fuzzer.cc
+                 LIBS mimic_appearance mimic_face)
