@@ -27,6 +27,12 @@
 // (nasolabial fold, infraorbital furrow) scale the albedo by
 // 1 - 0.8 |d| exp(-(s / w)^2) for signed distance s, w = 3.5 mm on the lip
 // side and 9 mm on the cheek side for the fold, 5 mm for the furrow.
+// The person's face (SetTexture, face_texture.h): where the per-vertex
+// weight w > 0 the colour is mixed toward the texture T times the change
+// of the lights' irradiance E since the rest shape,
+//   c = mix(c, T(u, v) · clamp(E(n) / E(n_rest), 0.3, 2) · wrinkle, w),
+// each vertex is moved by its offset, and the generic skin is tinted
+// toward the person's (docs/renderer.md, docs/appearance.md).
 // Back faces are culled except on the two-sided parts (mouth interior,
 // socket backing, eyeballs; see DrawOrder in the .cc), which are lit on
 // both faces (the normal flips on back faces) because the inside of the
