@@ -130,7 +130,9 @@ TEST(AppearanceTest, TheFaceIsTexturedAndTheEyesAndTeethAreNot) {
       EXPECT_EQ(t->uvw[i].z(), 0.0f) << "vertex " << i;
     }
     // The back of the head faces away from the camera.
-    if (rest.positions[i].z() < -60) EXPECT_EQ(t->uvw[i].z(), 0.0f) << "vertex " << i;
+    if (rest.positions[i].z() < -60) {
+      EXPECT_EQ(t->uvw[i].z(), 0.0f) << "vertex " << i;
+    }
     if (m == Material::kSkin && t->uvw[i].z() > 0.99f) ++textured_skin;
   }
   EXPECT_GT(textured_skin, 500);
