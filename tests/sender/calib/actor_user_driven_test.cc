@@ -158,12 +158,14 @@ TEST(ActorUserDrivenTest, ClosedLoopAfterUserDrivenCalibration) {
                       {kJawOpen, kZygomaticMajorL, kZygomaticMajorR, kFrontalisInnerL,
                        kUpperEyelidL, kUpperEyelidR});
   // The targets are RMSE <= 0.08 and correlations >= 0.9; with
-  // user-driven targets (DIS flow) the measured RMSE is 0.212, jaw_open
-  // correlates 0.907, the smile 0.918 / 0.932, the lids 0.921 / 0.921;
+  // user-driven targets (DIS flow) the measured RMSE is 0.225, jaw_open
+  // correlates 0.964, the smile 0.891 / 0.919, the lids 0.921 / 0.923;
   // the brows get one view each, so frontalis_inner_l is not read (0.000).
-  // Asserted is what holds, with a little room.
+  // (Before the lip corners drew in with the jaw, a change real video
+  // asked for: RMSE 0.212, jaw 0.907, smile 0.918 / 0.932.) Asserted is
+  // what holds, with a little room.
   EXPECT_EQ(stats->lost, 0);
-  EXPECT_LE(stats->rmse, 0.22);
+  EXPECT_LE(stats->rmse, 0.23);
   EXPECT_GE(stats->CorrelationOf(kJawOpen), 0.9);
   EXPECT_GE(stats->CorrelationOf(kZygomaticMajorL), 0.7);
   EXPECT_GE(stats->CorrelationOf(kZygomaticMajorR), 0.7);
