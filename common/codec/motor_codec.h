@@ -64,6 +64,12 @@ inline constexpr int kMaxLevels = 4096;
 inline constexpr int kDefaultLevels = 128;
 inline constexpr Micros kTimeQuantumUs = 1000;
 inline constexpr int64_t kMaxTimeDeviationQuanta = 1000;  // |deviation| <= 1 s
+// The senders' intra period (mimic-send, mimic-bitrate): a session's
+// receiver reports loss, and an undecodable frame brings an intra frame at
+// once (sender_session.h), so periodic intra frames only bound a refresh
+// that never came; at 30 they were a tenth of the bits and restarted the
+// adaptive models (docs/bitstream.md). The codec's presets keep 30.
+inline constexpr int kStreamIntraPeriodFrames = 250;
 
 struct MotorCodecConfig {
   // Quantiser steps across each control's range; L_c in [kMinLevels, kMaxLevels].

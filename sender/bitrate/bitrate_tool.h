@@ -41,7 +41,8 @@ struct BitrateToolOptions {
   double smoothing = kDefaultSmoothing;  // as mimic-send --smoothing
   bool synthetic = false, alternatives = false, progress = true, follow = false;
   int64_t follow_lines = 0;
-  int64_t frames_per_bundle = 10, intra_period = 30, levels = kDefaultLevels, seed = 1;
+  int64_t frames_per_bundle = 10, intra_period = kStreamIntraPeriodFrames, levels = kDefaultLevels;
+  int64_t seed = 1;
   int64_t crf = 23;
   double duration = 60, jitter_correlation = 0, jitter_sigma = 0.01;
   // Voice (voice_call_report.h): a speech WAV makes the report add the

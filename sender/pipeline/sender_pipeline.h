@@ -1,9 +1,12 @@
 // SenderPipeline: the sender's work on one frame — frame in, the encoded
 // bundles and a report of the frame out (paper §2–4):
 //
-//   Frame ─► Tracker ─ PerceptualState (view scores X) ─► Mapper ─ Y ─► smoothing ─► MotorStream ─► bundles
-//                 └─ OnTracked stages        OnMapped stages ┘              (easing, new-session intra,
-//                                                                            BeforeEncode stages, encoder)
+//   Frame ─► Tracker ─ PerceptualState (view scores X) ─► Mapper ─ Y ─► smoothing ─► MotorStream ─►
+//   bundles
+//                 └─ OnTracked stages        OnMapped stages ┘              (easing, new-session
+//                 intra,
+//                                                                            BeforeEncode stages,
+//                                                                            encoder)
 //
 // A frame is mapped only while the tracker's confidence is at or above its
 // lost threshold (the tracker still reports the face for a few frames
@@ -30,6 +33,7 @@
 
 #include "common/base/clock.h"
 #include "common/base/status.h"
+#include "common/codec/motor_codec.h"
 #include "sender/capture/frame.h"
 #include "sender/map/activation_filter.h"
 #include "sender/map/mapper.h"
@@ -43,7 +47,7 @@ namespace mimic {
 struct SenderPipelineOptions {
   double fps = 30.0;              // the input's frame rate: the stream's frame interval
   int64_t frames_per_bundle = 1;  // 1..30
-  int64_t intra_period = 30;      // frames between intra frames, 1..3600
+  int64_t intra_period = kStreamIntraPeriodFrames;  // frames between intra frames, 1..3600
   FaceLossEasingOptions easing{5, 500'000};
   // The per-control filter on mapped frames (--smoothing; strength 0 = off).
   ActivationFilterOptions smoothing{FilterKind::kOneEuro, kDefaultSmoothing};
