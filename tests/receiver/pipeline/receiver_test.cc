@@ -71,7 +71,9 @@ TEST(ReceiverTest, ASlowSinkGetsTheTicksItCanTakeAndTheClockKeepsRealTime) {
   auto source = RecordingSource::Create(Jaw(300), 1.0);
   ASSERT_TRUE(source.ok());
   SlowSink sink(std::chrono::milliseconds(70));  // three 30 fps periods and a bit
-  ReceiverOptions o{.fps = 30, .duration_s = 0.8};
+  // Long enough for four renders where each tick's physics is slow too
+  // (an ASan build here: three in 0.8 s).
+  ReceiverOptions o{.fps = 30, .duration_s = 1.6};
   Receiver receiver(**source, sink, clock, o);
   const std::atomic<bool> stop{false};
   ASSERT_TRUE(receiver.Run(stop).ok());
