@@ -21,7 +21,8 @@ case "${1:-}" in
      seconds=$1; shift ;;
 esac
 targets=("$@")
-[ ${#targets[@]} -gt 0 ] || targets=(codec_decoder_fuzzer profile_loader_fuzzer datagram_fuzzer handshake_fuzzer)
+[ ${#targets[@]} -gt 0 ] || targets=(codec_decoder_fuzzer profile_loader_fuzzer datagram_fuzzer handshake_fuzzer
+  appearance_parser_fuzzer)
 
 load() { cut -d' ' -f1 /proc/loadavg; }
 t_build=$SECONDS load_build=$(load)
