@@ -60,6 +60,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
+#include <vector>
 
 #include "common/base/status.h"
 #include "common/face/face_geometry.h"
@@ -119,9 +121,10 @@ struct FaceModel::Impl {
   std::vector<int> boundary_nodes;   // vertex of each boundary slot
   std::vector<int> kinematic_nodes;  // every vertex that is not a free node
   std::vector<int> anchored;         // free nodes whose bone moves with the jaw
-  Field commissure;                  // anchor motion of the lip ring at full jaw
-  std::vector<Field> fields;         // Waters field per control (free nodes)
-  std::vector<int> eye_guard;        // vertices checked against the eyeballs
+  // Anchor motion (x, mm) of the lip ring's free nodes at full jaw.
+  std::vector<std::pair<int, float>> commissure;
+  std::vector<Field> fields;   // Waters field per control (free nodes)
+  std::vector<int> eye_guard;  // vertices checked against the eyeballs
   std::unique_ptr<SkinDynamics> dyn;
   MotorVector target = MotorVector::Zero();
   Field force;
@@ -464,7 +467,9 @@ void FaceModel::Impl::Drive(const Kinematics& k, Field* g) const {
   Field anchor = Field::Zero(static_cast<int>(free_nodes.size()), 3);
   for (int i : anchored) anchor.row(i) = Kinematic(free_nodes[i], k).transpose();
   const double open = std::clamp(k.jaw, 0.0, 1.0);
-  if (open > 0.0) anchor += static_cast<float>(open) * commissure;
+  if (open > 0.0) {
+    for (const auto& [i, dx] : commissure) anchor(i, 0) += static_cast<float>(open) * dx;
+  }
   *g = dyn->Drive(boundary, anchor);
 }
 
@@ -478,14 +483,14 @@ Field FaceModel::Impl::Force(const MotorVector& y) const {
 
 void FaceModel::Impl::BuildCommissure() {
   const FaceLandmarks& L = geo.landmarks;
-  commissure = Field::Zero(static_cast<int>(free_nodes.size()), 3);
+  commissure.clear();
   for (size_t i = 0; i < free_nodes.size(); ++i) {
     const Eigen::Vector3f& p = geo.mesh.positions[free_nodes[i]];
     const float ax = std::abs(p.x()), dy = std::abs(p.y() - L.mouth_y);
     const float w = (1.f - SmoothStep(L.mouth_half_width, L.mouth_half_width + 12.f, ax)) *
                     (1.f - SmoothStep(10.f, 22.f, dy)) *
                     SmoothStep(L.mouth_corner_z - 16.f, L.mouth_corner_z - 6.f, p.z());
-    commissure(static_cast<int>(i), 0) = -kCommissureDraw * p.x() * w;
+    if (w > 0.f) commissure.emplace_back(static_cast<int>(i), -kCommissureDraw * p.x() * w);
   }
 }
 
