@@ -62,14 +62,17 @@ std::vector<BlobChunk> BlobSender::Due(Micros now, int budget) {
 
 void BlobSender::OnAck(const ChunkBitmap& held) {
   const uint32_t n = offer_.chunk_count();
+  acked_ = 0;
   for (uint32_t i = 0; i < n; ++i) {
     const size_t word = i / 64;
-    if (word >= held.size() || acked_bits_[i]) continue;
-    if ((held[word] >> (i % 64)) & 1u) {
-      acked_bits_[i] = true;
-      ++acked_;
-    }
+    acked_bits_[i] = word < held.size() && ((held[word] >> (i % 64)) & 1u);
+    acked_ += acked_bits_[i] ? 1 : 0;
   }
+}
+
+void BlobSender::Restart(const ChunkBitmap& held) {
+  std::fill(sent_at_.begin(), sent_at_.end(), Micros{-1});
+  OnAck(held);
 }
 
 Status BlobReceiver::Offer(const BlobOffer& offer) {

@@ -33,11 +33,13 @@
 
 namespace mimic {
 
-using BlobHash = std::array<uint8_t, 32>;
+using BlobHash = std::array<uint8_t, 32>;  // kBlobHashBytes
 
 inline constexpr size_t kBlobChunkBytes = 1000;
 inline constexpr size_t kMaxBlobBytes = 64 * 1024;
 inline constexpr size_t kMaxBlobChunks = (kMaxBlobBytes + kBlobChunkBytes - 1) / kBlobChunkBytes;
+inline constexpr size_t kMaxBlobBitmapWords = (kMaxBlobChunks + 63) / 64;
+inline constexpr size_t kBlobHashBytes = 32;
 
 BlobHash HashBlob(const std::vector<uint8_t>& bytes);
 std::string HexOf(const BlobHash& hash);
@@ -70,8 +72,12 @@ class BlobSender {
   // (a resumed transfer acknowledges some before sending) first, in order, then
   // those unacknowledged for kRetransmitUs. Nothing once complete().
   std::vector<BlobChunk> Due(Micros now, int budget);
-  // The receiver's bitmap; bits beyond the chunk count are ignored.
+  // The receiver's bitmap: what it holds now (bits beyond the chunk count
+  // are ignored). A chunk it no longer holds (it dropped a transfer that
+  // failed its hash) is due again; a stale report costs at most resends.
   void OnAck(const ChunkBitmap& held);
+  // A new session: nothing is in flight; `held` is what the receiver kept.
+  void Restart(const ChunkBitmap& held);
   bool complete() const { return acked_ == offer_.chunk_count(); }
   int64_t chunks_sent() const { return chunks_sent_; }
 

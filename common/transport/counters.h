@@ -13,13 +13,13 @@
 namespace mimic {
 
 enum class RejectReason : uint8_t {
-  kMalformed = 0,   // does not parse, a field out of range, wrong message kind
-  kOversized,       // longer than kMaxDatagramBytes (or a field over its maximum)
-  kWrongPeer,       // from an address other than the session's peer
-  kWrongSession,    // carries a session id that is not the current one
-  kAuthFailed,      // AEAD tag fails, or plaintext when a key is required
-  kReplay,          // sealed sequence already seen or older than the window
-  kIncompatible,    // a Hello whose version / muscle set / count we refuse
+  kMalformed = 0,  // does not parse, a field out of range, wrong message kind
+  kOversized,      // longer than kMaxDatagramBytes (or a field over its maximum)
+  kWrongPeer,      // from an address other than the session's peer
+  kWrongSession,   // carries a session id that is not the current one
+  kAuthFailed,     // AEAD tag fails, or plaintext when a key is required
+  kReplay,         // sealed sequence already seen or older than the window
+  kIncompatible,   // a Hello whose version / muscle set / count we refuse
   kCount
 };
 
@@ -51,11 +51,20 @@ struct Counters {
   uint64_t audio_frames_played = 0;
   uint64_t audio_frames_concealed = 0;
   uint64_t audio_frames_late = 0;
+  // The one-time appearance transfer (blob_transfer.h), counted apart from
+  // the stream: its chunks and their datagrams' bytes (sent on the sender,
+  // accepted on the receiver; never in bytes_received above), and chunks
+  // refused (out of range, wrong length, or the whole failing its hash).
+  uint64_t appearance_chunks_sent = 0;
+  uint64_t appearance_bytes_sent = 0;
+  uint64_t appearance_chunks_received = 0;
+  uint64_t appearance_bytes_received = 0;
+  uint64_t appearance_chunks_refused = 0;
   // Playout, in frames.
-  uint64_t frames_received = 0;   // distinct frames that arrived in time
-  uint64_t frames_lost = 0;       // never arrived before their playout time
-  uint64_t frames_late = 0;       // arrived after their playout time (dropped)
-  uint64_t frames_duplicate = 0;  // arrived twice (second copy dropped)
+  uint64_t frames_received = 0;     // distinct frames that arrived in time
+  uint64_t frames_lost = 0;         // never arrived before their playout time
+  uint64_t frames_late = 0;         // arrived after their playout time (dropped)
+  uint64_t frames_duplicate = 0;    // arrived twice (second copy dropped)
   uint64_t frames_undecodable = 0;  // skipped waiting for an intra frame
   // Bundles whose frame numbers lay far outside the playout window and did
   // not decode on their own (JitterBuffer): dropped, the stream kept.

@@ -7,6 +7,7 @@
 #include <google/protobuf/stubs/logging.h>
 
 #include "common/audio/speech_codec.h"
+#include "common/transport/blob_transfer.h"
 
 namespace mimic {
 namespace {
@@ -24,6 +25,17 @@ std::optional<R> ValidateHello(const wire::Hello& h) {
   if (h.client_nonce() == 0) return R::kMalformed;
   if (!h.cookie().empty() && h.cookie().size() != kCookieBytes) return R::kMalformed;
   if (!TimeOk(h.send_time_us())) return R::kMalformed;
+  if (h.has_appearance()) {
+    const auto& o = h.appearance();
+    if (o.size() == 0 || o.size() > kMaxBlobBytes) return R::kOversized;
+    if (o.hash().size() != kBlobHashBytes) return R::kMalformed;
+  }
+  return std::nullopt;
+}
+
+std::optional<R> ValidateAppearanceState(const wire::AppearanceState& s) {
+  if (!s.hash().empty() && s.hash().size() != kBlobHashBytes) return R::kMalformed;
+  if (static_cast<size_t>(s.held_size()) > kMaxBlobBitmapWords) return R::kOversized;
   return std::nullopt;
 }
 
@@ -33,6 +45,7 @@ uint64_t InnerSessionId(const wire::Datagram& d) {
   if (d.has_keepalive()) return d.keepalive().session_id();
   if (d.has_bye()) return d.bye().session_id();
   if (d.has_frames()) return d.frames().session_id();
+  if (d.has_appearance_chunk()) return d.appearance_chunk().session_id();
   return 0;
 }
 
@@ -40,6 +53,7 @@ void SetInnerSessionId(wire::Datagram& d, uint64_t sid) {
   if (d.has_keepalive()) d.mutable_keepalive()->set_session_id(sid);
   if (d.has_bye()) d.mutable_bye()->set_session_id(sid);
   if (d.has_frames()) d.mutable_frames()->set_session_id(sid);
+  if (d.has_appearance_chunk()) d.mutable_appearance_chunk()->set_session_id(sid);
 }
 
 bool IsHandshake(const wire::Datagram& d) {
@@ -361,6 +375,7 @@ std::optional<RejectReason> ValidateMessage(const wire::Datagram& d) {
       const auto& a = d.accept();
       if (a.peer_name().size() > kMaxPeerNameBytes) return R::kOversized;
       if (a.session_id() == 0 || a.client_nonce() == 0) return R::kMalformed;
+      if (a.has_appearance()) return ValidateAppearanceState(a.appearance());
       return std::nullopt;
     }
     case wire::Datagram::kReject:
@@ -374,6 +389,7 @@ std::optional<RejectReason> ValidateMessage(const wire::Datagram& d) {
       const auto& k = d.keepalive();
       if (k.session_id() == 0) return R::kMalformed;
       if (!TimeOk(k.send_time_us()) || !TimeOk(k.echo_time_us())) return R::kMalformed;
+      if (k.has_appearance()) return ValidateAppearanceState(k.appearance());
       return std::nullopt;
     }
     case wire::Datagram::kBye:
@@ -385,6 +401,13 @@ std::optional<RejectReason> ValidateMessage(const wire::Datagram& d) {
     case wire::Datagram::kKeyMismatch:
       if (d.key_mismatch().echo() == 0) return R::kMalformed;
       return std::nullopt;
+    case wire::Datagram::kAppearanceChunk: {
+      const auto& c = d.appearance_chunk();
+      if (c.session_id() == 0) return R::kMalformed;
+      if (c.data().size() > kBlobChunkBytes) return R::kOversized;
+      if (c.data().empty() || c.index() >= kMaxBlobChunks) return R::kMalformed;
+      return std::nullopt;
+    }
     case wire::Datagram::kSealed:  // only valid as the outer envelope
     case wire::Datagram::BODY_NOT_SET:
       return R::kMalformed;

@@ -100,6 +100,15 @@ void SenderLink::Start() {
   });
 }
 
+Status SenderLink::SetAppearance(std::vector<uint8_t> bytes) {
+  // Before Start, so it runs before the first Hello (posted in order).
+  MIMIC_ASSIGN_OR_RETURN(BlobSender check, BlobSender::Create(bytes));
+  (void)check;
+  asio::post(
+      io_, [this, b = std::move(bytes)]() mutable { (void)session_.SetAppearance(std::move(b)); });
+  return Status::Ok();
+}
+
 void SenderLink::PushBundle(EncodedBundle bundle) {
   asio::post(io_, [this, b = std::move(bundle)] {
     if (stopped_) return;
@@ -130,6 +139,7 @@ void SenderLink::Publish() {
   snapshot_.bundles_dropped = dropped_;
   snapshot_.receiver = session_.receiver();
   snapshot_.key_mismatch = session_.key_mismatch();
+  snapshot_.appearance = session_.appearance_state();
 }
 
 SenderLink::Snapshot SenderLink::snapshot() const {
@@ -172,6 +182,9 @@ void ReceiverLink::Start() {
         if (on_bundle_) on_bundle_(std::move(b), now);
       }
       for (auto& a : audio) on_audio_(std::move(a), session_.audio_mode(), now);
+      // After the session's events: its kConnected comes before the
+      // appearance a cache had for it.
+      if (auto a = session_.TakeAppearance(); a && on_appearance_) on_appearance_(std::move(*a));
     });
     Tick();
   });

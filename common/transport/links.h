@@ -110,6 +110,7 @@ class SenderLink final : public SessionLink {
     AudioMode audio_mode = AudioMode::kNone;  // granted this session
     // Audio pushed while no audio was granted (or no session was open).
     uint64_t audio_blocks_dropped = 0;
+    SenderSession::AppearanceState appearance = SenderSession::AppearanceState::kNone;
   };
   using EventHandler = std::function<void(const SessionEvent&)>;
 
@@ -120,6 +121,9 @@ class SenderLink final : public SessionLink {
 
   // Set before Start; called on the io thread for every session event.
   void set_event_handler(EventHandler handler) { on_event_ = std::move(handler); }
+  // The appearance to offer (SenderSession::SetAppearance); call before
+  // Start. kInvalidArgument if empty or over kMaxBlobBytes.
+  Status SetAppearance(std::vector<uint8_t> bytes);
   void Start();
   void PushBundle(EncodedBundle bundle);
   // Voice: coded speech frames (SenderSession::SendAudio); safe from any
@@ -174,6 +178,9 @@ class ReceiverLink final : public SessionLink {
   // Voice: each audio block of the session, in the granted mode. Without
   // a handler, audio is refused (counted) and the face used alone.
   using AudioHandler = std::function<void(EncodedAudio&& audio, AudioMode mode, Micros arrival_us)>;
+  // The sender's appearance, once complete or found in the cache
+  // (ReceiverSession::TakeAppearance), on the io thread.
+  using AppearanceHandler = std::function<void(ReceivedAppearance&& appearance)>;
 
   static StatusOr<std::unique_ptr<ReceiverLink>> Create(boost::asio::io_context& io,
                                                         ReceiverLinkOptions options,
@@ -184,6 +191,7 @@ class ReceiverLink final : public SessionLink {
   void set_bundle_handler(BundleHandler h) { on_bundle_ = std::move(h); }
   void set_event_handler(EventHandler h) { on_event_ = std::move(h); }
   void set_audio_handler(AudioHandler h) { on_audio_ = std::move(h); }
+  void set_appearance_handler(AppearanceHandler h) { on_appearance_ = std::move(h); }
   void Start();
   // The playout's counters, reported to the sender in keepalives.
   void SetPlayoutCounters(const Counters& playout);
@@ -208,6 +216,7 @@ class ReceiverLink final : public SessionLink {
   BundleHandler on_bundle_;
   EventHandler on_event_;
   AudioHandler on_audio_;
+  AppearanceHandler on_appearance_;
   Snapshot snapshot_;         // guarded by mu_
   Counters playout_pending_;  // guarded by mu_
 };

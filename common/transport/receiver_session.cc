@@ -1,6 +1,7 @@
 #include "common/transport/receiver_session.h"
 
 #include <algorithm>
+#include <cstring>
 
 #include "common/transport/datagram.h"
 #include "common/transport/wire_limits.h"
@@ -54,6 +55,7 @@ void ReceiverSession::SendAccept(Outbox* out) {
   a->set_capabilities(granted_caps_);
   a->set_peer_name(config_.peer_name);
   a->set_audio_mode(static_cast<uint32_t>(audio_mode_));
+  if (offer_) FillAppearanceState(a->mutable_appearance());
   QueueDatagram(d, key(), Direction::kReceiverToSender, 0, RandomU64(), peer_, out, &counters_);
 }
 
@@ -205,6 +207,8 @@ void ReceiverSession::HandleHello(const PeerAddress& from, const wire::Hello& h,
   last_heard_ = now;
   next_keepalive_ = now + config_.keepalive_interval_us;
   ++counters_.sessions_opened;
+  session_open_us_ = now;
+  OfferAppearance(h, now);
   SendAccept(out);
   Emit(SessionEventKind::kConnected, peer_name_);
 }
@@ -250,6 +254,9 @@ void ReceiverSession::OnDatagram(const PeerAddress& from, std::string_view bytes
     case wire::Datagram::kFrames:
       sid = m.frames().session_id();
       break;
+    case wire::Datagram::kAppearanceChunk:
+      sid = m.appearance_chunk().session_id();
+      break;
     default:
       counters_.Reject(RejectReason::kMalformed);  // Accept/Reject are not for us
       return;
@@ -260,8 +267,12 @@ void ReceiverSession::OnDatagram(const PeerAddress& from, std::string_view bytes
     return;
   }
   if (!AcceptInSession(dd, &rx_window_, &counters_)) return;
-  counters_.bytes_received += bytes.size();
   last_heard_ = now;
+  if (m.has_appearance_chunk()) {
+    OnAppearanceChunk(m.appearance_chunk(), bytes.size(), now);
+    return;
+  }
+  counters_.bytes_received += bytes.size();
   if (m.has_bye()) {
     Emit(SessionEventKind::kClosedByPeer, m.bye().reason());
     state_ = State::kListening;
@@ -318,8 +329,75 @@ void ReceiverSession::OnTimer(Micros now, Outbox* out) {
   }
 }
 
+void ReceiverSession::OfferAppearance(const wire::Hello& h, Micros now) {
+  offer_.reset();
+  appearance_wanted_ = false;
+  appearance_ready_.reset();
+  chunks_since_report_ = 0;
+  if (!h.has_appearance()) return;
+  BlobOffer offer;
+  offer.size = h.appearance().size();
+  std::memcpy(offer.hash.data(), h.appearance().hash().data(), kBlobHashBytes);
+  offer_ = offer;
+  if (!config_.accept_appearance) return;  // declined: not wanted
+  if (config_.appearance_lookup) {
+    if (auto bytes = config_.appearance_lookup(offer.hash)) {
+      appearance_ready_ = ReceivedAppearance{std::move(*bytes), offer.hash, true, now, now};
+      return;
+    }
+  }
+  if (!appearance_rx_.Offer(offer).ok()) {
+    ++counters_.appearance_chunks_refused;  // over the limits: declined
+    return;
+  }
+  if (appearance_rx_.payload()) {
+    // Completed in an earlier session (the sender restarted before it
+    // heard): nothing more to send.
+    appearance_ready_ = ReceivedAppearance{*appearance_rx_.payload(), offer.hash, false, now, now};
+    return;
+  }
+  appearance_wanted_ = true;
+}
+
+void ReceiverSession::FillAppearanceState(wire::AppearanceState* s) const {
+  s->set_hash(offer_->hash.data(), kBlobHashBytes);
+  s->set_wanted(appearance_wanted_);
+  if (!appearance_wanted_) return;
+  for (uint64_t word : appearance_rx_.Held()) s->add_held(word);
+}
+
+void ReceiverSession::OnAppearanceChunk(const wire::AppearanceChunk& c, size_t datagram_bytes,
+                                        Micros now) {
+  ++chunks_since_report_;
+  if (!appearance_wanted_) return;  // settled: the report will say so
+  const BlobReceiverStats before = appearance_rx_.stats();
+  const std::string& data = c.data();
+  if (!appearance_rx_.OnChunk({c.index(), std::vector<uint8_t>(data.begin(), data.end())})) {
+    // Out of range, the wrong length, or the last chunk of a whole that
+    // failed its hash (dropped whole, asked for again): refused. A
+    // duplicate (a resend crossing our report) is not.
+    const BlobReceiverStats& after = appearance_rx_.stats();
+    if (after.refused > before.refused || after.hash_failures > before.hash_failures) {
+      ++counters_.appearance_chunks_refused;
+    }
+    return;
+  }
+  ++counters_.appearance_chunks_received;
+  counters_.appearance_bytes_received += datagram_bytes;
+  if (const auto& payload = appearance_rx_.payload()) {
+    appearance_wanted_ = false;
+    appearance_ready_ = ReceivedAppearance{*payload, offer_->hash, false, session_open_us_, now};
+  }
+}
+
+std::optional<ReceivedAppearance> ReceiverSession::TakeAppearance() {
+  std::optional<ReceivedAppearance> out;
+  out.swap(appearance_ready_);
+  return out;
+}
+
 bool ReceiverSession::ReportIsUrgent() const {
-  return playout_.frames_undecodable > reported_undecodable_ ||
+  return chunks_since_report_ > 0 || playout_.frames_undecodable > reported_undecodable_ ||
          (!stream_protected_ && channel_.frames_lost() > reported_channel_lost_);
 }
 
@@ -337,6 +415,10 @@ void ReceiverSession::SendKeepalive(Micros now, Outbox* out) {
   k->set_packets_rejected(counters_.rejected_total());
   k->set_channel_frames(channel_.frames());
   k->set_channel_frames_lost(channel_.frames_lost());
+  if (offer_ && (appearance_wanted_ || chunks_since_report_ > 0)) {
+    FillAppearanceState(k->mutable_appearance());
+  }
+  chunks_since_report_ = 0;
   SendSessionMessage(d, out);
   reported_undecodable_ = playout_.frames_undecodable;
   reported_channel_lost_ = channel_.frames_lost();

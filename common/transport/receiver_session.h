@@ -34,23 +34,42 @@
 //   Hello) and a kKeyMismatch event naming the sender's address; datagrams
 //   from another address while open, a kWrongPeer event naming it.
 //   Events: one a second at most, one per address every 5 s (wrong peer 10 s).
+//   The appearance (docs/wire-format.md, "Appearance transfer"): a Hello's
+//   offer is answered in the Accept — not wanted when this receiver takes
+//   none or already holds that hash (appearance_lookup), else wanted, with
+//   the chunks it kept of an earlier session's transfer of the same
+//   payload — and the state goes in every report while it is wanted or a
+//   chunk came since (sooner, at most every kEarlyReportUs, when chunks
+//   come). Chunks are checked against the offer; a whole that fails its
+//   hash is dropped and counted, and asked for again.
 //
 // Thread-safety: none; drive one instance from one thread (the io thread).
 #pragma once
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string_view>
 #include <vector>
 
 #include "common/audio/audio_types.h"
 #include "common/codec/codec_types.h"
+#include "common/transport/blob_transfer.h"
 #include "common/transport/channel_loss.h"
 #include "common/transport/counters.h"
 #include "common/transport/crypto.h"
 #include "common/transport/session_types.h"
 
 namespace mimic {
+
+// A sender's appearance, complete: the payload and where it came from.
+struct ReceivedAppearance {
+  std::vector<uint8_t> bytes;
+  BlobHash hash{};
+  bool from_cache = false;     // appearance_lookup had it: nothing was sent
+  Micros session_open_us = 0;  // the session's start (its Hello accepted)
+  Micros complete_us = 0;      // when the last chunk came (or the lookup)
+};
 
 class ReceiverSession {
  public:
@@ -79,6 +98,9 @@ class ReceiverSession {
   uint32_t peer_frame_rate_millihz() const { return peer_frame_rate_; }
   // The audio mode granted to this session's sender (kNone = no audio).
   AudioMode audio_mode() const { return audio_mode_; }
+  // The session's appearance once it is complete (or found in the cache),
+  // handed out once per session.
+  std::optional<ReceivedAppearance> TakeAppearance();
   const Counters& counters() const { return counters_; }
   std::vector<SessionEvent> TakeEvents();
 
@@ -94,6 +116,9 @@ class ReceiverSession {
   void OnWrongPeer(const PeerAddress& from, Micros now);
   void SendSessionMessage(wire::Datagram& d, Outbox* out);
   void SendKeepalive(Micros now, Outbox* out);
+  void OfferAppearance(const wire::Hello& hello, Micros now);
+  void FillAppearanceState(wire::AppearanceState* s) const;
+  void OnAppearanceChunk(const wire::AppearanceChunk& c, size_t datagram_bytes, Micros now);
   // Whether news the sender should hear now has come since the last report.
   bool ReportIsUrgent() const;
   void Emit(SessionEventKind kind, std::string detail);
@@ -135,6 +160,15 @@ class ReceiverSession {
   uint64_t reported_undecodable_ = 0;
   uint64_t reported_channel_lost_ = 0;
   Micros last_early_report_ = INT64_MIN / 2;
+  // The appearance: the transfer (kept across sessions while the offer is
+  // the same, so a restarted sender resumes), this session's offer, and
+  // the payload waiting for TakeAppearance.
+  BlobReceiver appearance_rx_;
+  std::optional<BlobOffer> offer_;
+  bool appearance_wanted_ = false;
+  uint64_t chunks_since_report_ = 0;
+  Micros session_open_us_ = 0;
+  std::optional<ReceivedAppearance> appearance_ready_;
   std::vector<SessionEvent> events_;
 };
 

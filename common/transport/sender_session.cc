@@ -1,6 +1,7 @@
 #include "common/transport/sender_session.h"
 
 #include <algorithm>
+#include <cstring>
 
 #include "common/transport/datagram.h"
 #include "common/transport/wire_limits.h"
@@ -31,6 +32,15 @@ void SenderSession::Start(Micros now, Outbox* out) {
   Rehello(now, out);
 }
 
+Status SenderSession::SetAppearance(std::vector<uint8_t> bytes) {
+  appearance_.reset();
+  appearance_state_ = AppearanceState::kNone;
+  MIMIC_ASSIGN_OR_RETURN(BlobSender blob, BlobSender::Create(std::move(bytes)));
+  appearance_ = std::move(blob);
+  appearance_state_ = AppearanceState::kOffered;
+  return Status::Ok();
+}
+
 void SenderSession::Rehello(Micros now, Outbox* out) {
   state_ = State::kHelloSent;
   session_id_ = 0;
@@ -42,6 +52,9 @@ void SenderSession::Rehello(Micros now, Outbox* out) {
   cookie_.clear();
   hello_attempt_ = 0;
   mismatch_reported_ = false;
+  // Offered again: a restarted receiver may have lost what it had (it
+  // says which chunks it kept).
+  if (appearance_) appearance_state_ = AppearanceState::kOffered;
   SendHello(now, out);
 }
 
@@ -63,6 +76,10 @@ void SenderSession::SendHello(Micros now, Outbox* out) {
   h->set_cookie(cookie_.empty() ? std::string(kCookieBytes, '\0') : cookie_);
   // v5: the receiver's reference for our packets' 16-bit times.
   h->set_send_time_us(static_cast<uint64_t>(std::max<Micros>(now, 0)));
+  if (appearance_) {
+    h->mutable_appearance()->set_size(appearance_->offer().size);
+    h->mutable_appearance()->set_hash(appearance_->offer().hash.data(), kBlobHashBytes);
+  }
   const uint64_t sequence = RandomU64();
   hello_echoes_[hello_echo_next_] = key() ? sequence : client_nonce_;
   hello_echo_next_ = (hello_echo_next_ + 1) % hello_echoes_.size();
@@ -144,6 +161,14 @@ void SenderSession::OnDatagram(const PeerAddress& from, std::string_view bytes, 
                         ? config_.audio_mode
                         : AudioMode::kNone;
       mux_.Reset();
+      if (appearance_) {
+        if (a.has_appearance()) {
+          OnAppearanceState(a.appearance(), true);
+        } else {
+          appearance_state_ = AppearanceState::kDeclined;
+        }
+      }
+      next_chunk_ = now;
       rtt_us_ = -1;
       last_heard_ = now;
       next_keepalive_ = now;  // an immediate keepalive tells the receiver we heard
@@ -219,6 +244,7 @@ void SenderSession::OnDatagram(const PeerAddress& from, std::string_view bytes, 
         return;
       }
       OnReport(m.keepalive(), now);
+      if (m.keepalive().has_appearance()) OnAppearanceState(m.keepalive().appearance(), false);
       peer_report_ = m.keepalive();
       peer_send_time_ = m.keepalive().send_time_us();
       const uint64_t echo = m.keepalive().echo_time_us();
@@ -242,6 +268,7 @@ void SenderSession::OnTimer(Micros now, Outbox* out) {
       muxed_.clear();
       mux_.Poll(now, &muxed_);
       SendMuxed(muxed_, now, out);
+      SendAppearanceChunks(now, out);
       while (repeats_left_ > 0 && now >= next_repeat_) {
         SendSessionMessage(repeat_, out);
         last_sent_ = now;
@@ -278,9 +305,49 @@ Micros SenderSession::next_deadline() const {
     case State::kOpen:
       return std::min({next_keepalive_, last_sent_ + config_.sender_idle_keepalive_us,
                        last_heard_ + config_.peer_timeout_us + 1, mux_.next_deadline(),
-                       next_repeat_us()});
+                       next_repeat_us(),
+                       appearance_state_ == AppearanceState::kSending ? next_chunk_ : INT64_MAX});
   }
   return INT64_MAX;
+}
+
+void SenderSession::OnAppearanceState(const wire::AppearanceState& s, bool first) {
+  if (!appearance_ || appearance_state_ == AppearanceState::kDeclined) return;
+  const BlobHash& ours = appearance_->offer().hash;
+  if (s.hash().size() != kBlobHashBytes ||
+      std::memcmp(s.hash().data(), ours.data(), kBlobHashBytes) != 0) {
+    return;  // about another offer (a stale report)
+  }
+  if (!s.wanted()) {
+    appearance_state_ = AppearanceState::kDelivered;
+    return;
+  }
+  // Reports after the last chunk may still say wanted: settled is final.
+  if (!first && appearance_state_ == AppearanceState::kDelivered) return;
+  const ChunkBitmap held(s.held().begin(), s.held().end());
+  if (first)
+    appearance_->Restart(held);
+  else
+    appearance_->OnAck(held);
+  appearance_state_ = AppearanceState::kSending;
+}
+
+void SenderSession::SendAppearanceChunks(Micros now, Outbox* out) {
+  if (appearance_state_ != AppearanceState::kSending || now < next_chunk_) return;
+  // Paced: one chunk an interval, never a burst to catch up after a stall.
+  next_chunk_ = std::max(next_chunk_ + kAppearanceChunkIntervalUs, now);
+  for (BlobChunk& c : appearance_->Due(now, 1)) {
+    wire::Datagram d;
+    auto* m = d.mutable_appearance_chunk();
+    m->set_session_id(session_id_);
+    m->set_index(c.index);
+    m->set_data(c.bytes.data(), c.bytes.size());
+    const size_t before = out->size();
+    SendSessionMessage(d, out);
+    if (out->size() > before) counters_.appearance_bytes_sent += out->back().bytes.size();
+    ++counters_.appearance_chunks_sent;
+    last_sent_ = now;
+  }
 }
 
 SenderSession::Protection SenderSession::ProtectionFor(double loss) {

@@ -37,6 +37,16 @@
 // Protection rises at once and falls only after kProtectionHoldUs in which
 // the loss never asked for the level held.
 //
+// The appearance (issue 14; docs/wire-format.md, "Appearance transfer"):
+// a payload set before Start is offered in every Hello (size and hash);
+// the receiver's Accept says whether it wants it and which chunks it
+// holds, and from then on the session sends the missing chunks, one every
+// kAppearanceChunkIntervalUs, beside the stream (which never waits for
+// them), resending those the receiver's reports do not show within the
+// retransmission timeout, until a report says it wants no more. A new
+// session (the receiver restarted, the peer was lost) offers it again and
+// resumes from the chunks the receiver says it kept.
+//
 // Only datagrams from the configured receiver address count; the rest are
 // dropped and counted (Counters::rejected by RejectReason).
 //
@@ -46,6 +56,7 @@
 #include <array>
 #include <cstdint>
 #include <deque>
+#include <optional>
 #include <random>
 #include <string>
 #include <string_view>
@@ -53,6 +64,7 @@
 
 #include "common/codec/codec_types.h"
 #include "common/transport/av_mux.h"
+#include "common/transport/blob_transfer.h"
 #include "common/transport/counters.h"
 #include "common/transport/crypto.h"
 #include "common/transport/session_types.h"
@@ -66,6 +78,19 @@ class SenderSession {
   SenderSession(SessionConfig config, PeerAddress receiver);
 
   void Start(Micros now, Outbox* out);
+  // The appearance to offer from the next Hello on (before Start, or it
+  // waits for the next session). kInvalidArgument if empty or over
+  // kMaxBlobBytes; the session then offers none.
+  Status SetAppearance(std::vector<uint8_t> bytes);
+  enum class AppearanceState {
+    kNone,       // nothing to offer
+    kOffered,    // in the Hello; no answer yet
+    kSending,    // the receiver wants it: chunks going out
+    kDelivered,  // the receiver has it (sent, or it had it already)
+    kDeclined,   // the receiver takes none (--no-appearance, or it predates them)
+  };
+  AppearanceState appearance_state() const { return appearance_state_; }
+  static constexpr Micros kAppearanceChunkIntervalUs = 20'000;
   void OnDatagram(const PeerAddress& from, std::string_view bytes, Micros now, Outbox* out);
   // Retries, keepalives and the peer timeout; call at least every 50 ms
   // (or at next_deadline()).
@@ -132,6 +157,8 @@ class SenderSession {
   void OnReport(const wire::Keepalive& report, Micros now);
   void SendMuxed(std::vector<MuxedPacket>& packets, Micros now, Outbox* out);
   void SendPacket(const EncodedBundle* face, const EncodedAudio* audio, Micros now, Outbox* out);
+  void OnAppearanceState(const wire::AppearanceState& s, bool first);
+  void SendAppearanceChunks(Micros now, Outbox* out);
   const SessionKey* key() const { return config_.key ? &*config_.key : nullptr; }
 
   SessionConfig config_;
@@ -176,6 +203,9 @@ class SenderSession {
   int64_t frames_since_intra_ = 0;
   std::deque<EncodedBundle> recent_;  // the last bundles sent, for redundancy
   AudioMode audio_mode_ = AudioMode::kNone;
+  std::optional<BlobSender> appearance_;
+  AppearanceState appearance_state_ = AppearanceState::kNone;
+  Micros next_chunk_ = 0;
   AvMuxer mux_;
   std::vector<MuxedPacket> muxed_;  // scratch
   Counters counters_;

@@ -6,7 +6,9 @@
 // Thread-safety: values.
 #pragma once
 
+#include <array>
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -29,8 +31,8 @@ struct SessionConfig {
   uint32_t control_count = kNumControls;
   uint32_t frame_rate_millihz = 30000;
   uint32_t capabilities = wire::CAPABILITY_BUNDLING | wire::CAPABILITY_RANGE_CODER;
-  std::string peer_name;            // at most kMaxPeerNameBytes, shown to the far side
-  std::optional<SessionKey> key;    // set = every datagram sealed (CAPABILITY_AEAD)
+  std::string peer_name;          // at most kMaxPeerNameBytes, shown to the far side
+  std::optional<SessionKey> key;  // set = every datagram sealed (CAPABILITY_AEAD)
   // Voice (Hello.audio_mode). Sender: the speech mode it offers (kNone =
   // it sends no audio). Receiver: whether it grants a sender's mode; false
   // (--no-audio) answers every Hello with audio_mode 0, so no audio bytes
@@ -41,6 +43,13 @@ struct SessionConfig {
   // a face bundle waits at most this long for audio to ride with it
   // (av_mux.h). 80 ms: 12.5 packets a second.
   Micros audio_packet_us = 80'000;
+  // The appearance (receiver): whether it takes a sender's offer at all
+  // (false, --no-appearance: every offer is declined, no chunk is sent),
+  // and where it looks for one it already holds (a cache keyed by the
+  // BLAKE2b-256 hash; unset: it holds none). Called on the io thread.
+  bool accept_appearance = true;
+  std::function<std::optional<std::vector<uint8_t>>(const std::array<uint8_t, 32>& hash)>
+      appearance_lookup;
 
   // Timers (docs/session.md).
   // Receiver → sender keepalives: often enough that losing every packet for
@@ -51,11 +60,11 @@ struct SessionConfig {
   // extra), and at least this often for the RTT echo.
   Micros sender_idle_keepalive_us = 1'000'000;
   Micros sender_rtt_keepalive_us = 5'000'000;
-  Micros peer_timeout_us = 3'000'000;    // no valid datagram for this long = peer lost
-  Micros hello_initial_us = 200'000;     // first Hello retry
-  Micros hello_max_us = 2'000'000;       // retry back-off cap
-  double hello_jitter = 0.25;            // each retry delay × U(1-j, 1+j)
-  uint64_t seed = 0;                     // back-off jitter RNG; 0 = random
+  Micros peer_timeout_us = 3'000'000;  // no valid datagram for this long = peer lost
+  Micros hello_initial_us = 200'000;   // first Hello retry
+  Micros hello_max_us = 2'000'000;     // retry back-off cap
+  double hello_jitter = 0.25;          // each retry delay × U(1-j, 1+j)
+  uint64_t seed = 0;                   // back-off jitter RNG; 0 = random
 };
 
 // A datagram a session wants sent; the caller owns the socket.
@@ -82,12 +91,12 @@ struct DecodedDatagram;  // datagram.h
 bool AcceptInSession(const DecodedDatagram& datagram, ReplayWindow* window, Counters* counters);
 
 enum class SessionEventKind {
-  kConnected,        // a session opened (both roles)
-  kPeerLost,         // no datagram from the peer for peer_timeout_us
-  kRejectedByPeer,   // sender: the receiver sent Reject (detail = reason)
-  kHelloRefused,     // receiver: we refused a Hello (detail = reason)
-  kClosedByPeer,     // the peer sent Bye (detail = reason)
-  kPeerRestarted,    // receiver: same peer, new client nonce → new session
+  kConnected,       // a session opened (both roles)
+  kPeerLost,        // no datagram from the peer for peer_timeout_us
+  kRejectedByPeer,  // sender: the receiver sent Reject (detail = reason)
+  kHelloRefused,    // receiver: we refused a Hello (detail = reason)
+  kClosedByPeer,    // the peer sent Bye (detail = reason)
+  kPeerRestarted,   // receiver: same peer, new client nonce → new session
   // The two sides' passphrases differ (or one side has none): the receiver
   // could not open a Hello (peer = the sender), or the sender got a
   // KeyMismatch for one of its Hellos (peer = the receiver). Detail says

@@ -942,5 +942,193 @@ TEST(SessionTest, TheFirstLossOfAnUnprotectedStreamIsReportedWithinATick) {
   EXPECT_GT(p.sender.reported_loss(), 0.0);
 }
 
+// ---- The appearance (issue 14) ----
+
+std::vector<uint8_t> Picture(size_t n, uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::vector<uint8_t> bytes(n);
+  for (auto& b : bytes) b = static_cast<uint8_t>(rng());
+  return bytes;
+}
+
+// The chunk a datagram for the receiver carries, if it is one.
+std::optional<wire::AppearanceChunk> ChunkIn(const Outgoing& o, const SenderSession& sender,
+                                             Micros now, const SessionKey* key = nullptr) {
+  DecodedDatagram dd;
+  if (!(o.to == Pair::kReceiverAddr) || DecodeSent(o.bytes, sender, now, &dd, key) ||
+      !dd.message.has_appearance_chunk()) {
+    return std::nullopt;
+  }
+  return dd.message.appearance_chunk();
+}
+
+TEST(AppearanceSessionTest, TheAppearanceArrivesOnceBesideAStreamThatNeverWaits) {
+  const std::vector<uint8_t> picture = Picture(8843, 1);
+  Pair p;
+  ASSERT_TRUE(p.sender.SetAppearance(picture).ok());
+  p.sender.Start(p.now, &p.to_receiver);
+  p.Pump();
+  ASSERT_EQ(p.sender.state(), SenderSession::State::kOpen);
+  EXPECT_EQ(p.sender.appearance_state(), SenderSession::AppearanceState::kSending);
+  // The stream goes at once, chunks or not.
+  ASSERT_TRUE(p.sender.SendBundle(Bundle(0), p.now, &p.to_receiver));
+  p.Pump();
+  EXPECT_EQ(p.bundles.size(), 1u);
+  const Micros opened = p.now;
+  std::optional<ReceivedAppearance> got;
+  while (!got && p.now - opened < 2'000'000) {
+    p.Advance(20'000);
+    got = p.receiver->TakeAppearance();
+  }
+  ASSERT_TRUE(got.has_value());
+  EXPECT_EQ(got->bytes, picture);
+  EXPECT_FALSE(got->from_cache);
+  EXPECT_EQ(got->session_open_us, opened);
+  // Nine chunks, one every 20 ms.
+  EXPECT_LE(got->complete_us - opened, 9 * 20'000 + 20'000);
+  p.Advance(200'000);
+  EXPECT_EQ(p.sender.appearance_state(), SenderSession::AppearanceState::kDelivered);
+  EXPECT_EQ(p.sender.counters().appearance_chunks_sent, 9u);
+  EXPECT_EQ(p.receiver->counters().appearance_chunks_received, 9u);
+  EXPECT_GT(p.sender.counters().appearance_bytes_sent, picture.size());
+  // Counted apart: the stream's bytes are the stream's.
+  EXPECT_LT(p.receiver->counters().bytes_received, 1000u);
+  EXPECT_FALSE(p.receiver->TakeAppearance().has_value());
+  // Settled: later reports carry no transfer state.
+  p.Advance(2'000'000);
+  EXPECT_EQ(p.sender.counters().appearance_chunks_sent, 9u);
+  EXPECT_FALSE(p.sender.peer_report().has_appearance());
+}
+
+TEST(AppearanceSessionTest, AnInterruptedTransferResumesWithTheChunksTheReceiverKept) {
+  const std::vector<uint8_t> picture = Picture(8843, 2);
+  Pair p;
+  ASSERT_TRUE(p.sender.SetAppearance(picture).ok());
+  p.sender.Start(p.now, &p.to_receiver);
+  p.Pump();
+  // Four chunks get through, then the sender dies.
+  while (p.receiver->counters().appearance_chunks_received < 4) p.Advance(20'000);
+  // The restarted sender (a new nonce, the same picture): the receiver's
+  // Accept says which chunks it kept, and only the rest are sent.
+  p.sender = SenderSession(SessionConfig{}, Pair::kReceiverAddr);
+  ASSERT_TRUE(p.sender.SetAppearance(picture).ok());
+  p.sender.Start(p.now, &p.to_receiver);
+  p.Pump();
+  ASSERT_EQ(p.sender.state(), SenderSession::State::kOpen);
+  std::optional<ReceivedAppearance> got;
+  for (int i = 0; i < 100 && !got; ++i) {
+    p.Advance(20'000);
+    got = p.receiver->TakeAppearance();
+  }
+  ASSERT_TRUE(got.has_value());
+  EXPECT_EQ(got->bytes, picture);
+  EXPECT_EQ(p.sender.counters().appearance_chunks_sent, 5u);
+}
+
+TEST(AppearanceSessionTest, AReceiverThatHoldsTheAppearanceAsksForNothing) {
+  const std::vector<uint8_t> picture = Picture(5000, 3);
+  SessionConfig rc;
+  int lookups = 0;
+  rc.appearance_lookup = [&](const BlobHash& hash) -> std::optional<std::vector<uint8_t>> {
+    ++lookups;
+    if (hash == HashBlob(picture)) return picture;
+    return std::nullopt;
+  };
+  Pair p({}, rc);
+  ASSERT_TRUE(p.sender.SetAppearance(picture).ok());
+  p.sender.Start(p.now, &p.to_receiver);
+  p.Pump();
+  EXPECT_EQ(lookups, 1);
+  EXPECT_EQ(p.sender.appearance_state(), SenderSession::AppearanceState::kDelivered);
+  const auto got = p.receiver->TakeAppearance();
+  ASSERT_TRUE(got.has_value());
+  EXPECT_TRUE(got->from_cache);
+  EXPECT_EQ(got->bytes, picture);
+  p.Advance(1'000'000);
+  EXPECT_EQ(p.sender.counters().appearance_chunks_sent, 0u);
+}
+
+TEST(AppearanceSessionTest, AReceiverThatTakesNoneDeclinesAndNoChunkIsSent) {
+  SessionConfig rc;
+  rc.accept_appearance = false;
+  Pair p({}, rc);
+  ASSERT_TRUE(p.sender.SetAppearance(Picture(3000, 4)).ok());
+  p.sender.Start(p.now, &p.to_receiver);
+  p.Pump();
+  p.Advance(1'000'000);
+  EXPECT_EQ(p.sender.appearance_state(), SenderSession::AppearanceState::kDelivered);
+  EXPECT_EQ(p.sender.counters().appearance_chunks_sent, 0u);
+  EXPECT_FALSE(p.receiver->TakeAppearance().has_value());
+}
+
+TEST(AppearanceSessionTest, ANothingOrOversizedAppearanceIsNotOffered) {
+  SenderSession s({}, Pair::kReceiverAddr);
+  EXPECT_FALSE(s.SetAppearance({}).ok());
+  EXPECT_FALSE(s.SetAppearance(std::vector<uint8_t>(kMaxBlobBytes + 1)).ok());
+  EXPECT_EQ(s.appearance_state(), SenderSession::AppearanceState::kNone);
+}
+
+// Unkeyed, a forged chunk (the right length, other bytes) from the
+// sender's address gets in, but the whole then fails its hash: refused,
+// counted, asked for again, and the real picture still arrives.
+TEST(AppearanceSessionTest, AForgedChunkFailsTheHashAndTheTransferStartsOver) {
+  const std::vector<uint8_t> picture = Picture(2500, 5);
+  Pair p;
+  ASSERT_TRUE(p.sender.SetAppearance(picture).ok());
+  p.sender.Start(p.now, &p.to_receiver);
+  p.Pump();
+  bool forged = false;
+  auto forge = [&](const Outgoing& o) {
+    const auto c = ChunkIn(o, p.sender, p.now);
+    if (!c || c->index() != 1 || forged) return false;
+    forged = true;
+    wire::Datagram d;
+    *d.mutable_appearance_chunk() = *c;
+    std::string data = c->data();
+    data[0] = static_cast<char>(data[0] ^ 0x5a);
+    d.mutable_appearance_chunk()->set_data(data);
+    p.receiver->OnDatagram(Pair::kSenderAddr, d.SerializeAsString(), p.now, &p.to_sender,
+                           &p.bundles);
+    return true;  // the forgery replaces the real one
+  };
+  std::optional<ReceivedAppearance> got;
+  for (int i = 0; i < 200 && !got; ++i) {
+    p.Advance(20'000, forge);
+    got = p.receiver->TakeAppearance();
+  }
+  ASSERT_TRUE(forged);
+  ASSERT_TRUE(got.has_value());
+  EXPECT_EQ(got->bytes, picture);
+  EXPECT_EQ(p.receiver->counters().appearance_chunks_refused, 1u);
+  EXPECT_GT(p.sender.counters().appearance_chunks_sent, 3u);
+}
+
+TEST_F(KeyedSessionTest, ATamperedSealedChunkIsRejectedAndTheTransferStillCompletes) {
+  const std::vector<uint8_t> picture = Picture(2500, 6);
+  Pair p(Keyed(key_), Keyed(key_));
+  ASSERT_TRUE(p.sender.SetAppearance(picture).ok());
+  p.sender.Start(p.now, &p.to_receiver);
+  p.Pump();
+  ASSERT_EQ(p.sender.state(), SenderSession::State::kOpen);
+  int tampered = 0;
+  auto tamper = [&](const Outgoing& o) {
+    if (tampered > 0 || !ChunkIn(o, p.sender, p.now, key_)) return false;
+    ++tampered;
+    std::string bytes = o.bytes;
+    bytes[bytes.size() / 2] = static_cast<char>(bytes[bytes.size() / 2] ^ 1);
+    p.receiver->OnDatagram(Pair::kSenderAddr, bytes, p.now, &p.to_sender, &p.bundles);
+    return true;
+  };
+  std::optional<ReceivedAppearance> got;
+  for (int i = 0; i < 200 && !got; ++i) {
+    p.Advance(20'000, tamper);
+    got = p.receiver->TakeAppearance();
+  }
+  ASSERT_EQ(tampered, 1);
+  EXPECT_EQ(p.receiver->counters().rejected_for(RejectReason::kAuthFailed), 1u);
+  ASSERT_TRUE(got.has_value());
+  EXPECT_EQ(got->bytes, picture);
+}
+
 }  // namespace
 }  // namespace mimic
