@@ -48,6 +48,8 @@ FaceRenderer::~FaceRenderer() {
   pass_.reset();
 }
 
+void FaceRenderer::SetTextureWeight(float weight) { pass_->SetTextureWeight(weight); }
+
 Status FaceRenderer::SetTexture(const FaceTexture& texture) {
   context_->MakeCurrent();
   return pass_->SetTexture(texture);
@@ -85,8 +87,8 @@ Status FaceRenderer::SetQuality(int samples, double scale) {
   }
   // Even sizes, as the full-size ones: video encoders and the blit like them.
   auto scaled = [scale](int full) { return std::max(16, static_cast<int>(full * scale) / 2 * 2); };
-  MIMIC_ASSIGN_OR_RETURN(auto pass, GlFacePass::Create(scaled(options_.width),
-                                                       scaled(options_.height), samples));
+  MIMIC_ASSIGN_OR_RETURN(
+      auto pass, GlFacePass::Create(scaled(options_.width), scaled(options_.height), samples));
   pass_ = std::move(pass);  // the old pass keeps drawing if the new one fails
   return Status::Ok();
 }

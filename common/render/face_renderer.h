@@ -64,6 +64,9 @@ class FaceRenderer {
   // The person's face on every mesh with the texture's vertex count (the
   // conformed head it was made for); an empty texture: the generic face.
   Status SetTexture(const FaceTexture& texture);
+  // The texture's share from the next Render on, 0 (the generic face) to 1
+  // (the person; the default): a cross-fade.
+  void SetTextureWeight(float weight);
   // The last rendered frame.
   StatusOr<RgbImage> ReadImage();
   // Draws from the next Render on with `samples` and at `scale` of the
@@ -107,7 +110,7 @@ class FaceRenderer {
   FaceRenderer() = default;
   RenderOptions options_;
   std::unique_ptr<GlfwContext> context_;
-  std::unique_ptr<GlFacePass> pass_;  // destroyed before context_
+  std::unique_ptr<GlFacePass> pass_;    // destroyed before context_
   std::unique_ptr<GlOverlay> overlay_;  // made on the first SetOverlay
   std::string gl_description_;
   ::__GLsync* in_flight_ = nullptr;  // the last frame's fence (GLsync)

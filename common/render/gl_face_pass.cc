@@ -28,6 +28,7 @@ layout(location = 9) in vec3 a_offset;
 uniform mat4 u_model_view;
 uniform mat4 u_projection;
 uniform mat3 u_normal_matrix;
+uniform float u_appearance;  // the person's share: 0 generic .. 1 (a cross-fade)
 out vec3 v_position;
 out vec3 v_normal;
 out vec3 v_albedo;
@@ -38,7 +39,7 @@ out float v_fissure;
 out vec3 v_uvw;
 out vec3 v_rest_normal;
 void main() {
-  vec4 p = u_model_view * vec4(a_position + a_offset, 1.0);
+  vec4 p = u_model_view * vec4(a_position + u_appearance * a_offset, 1.0);
   v_position = p.xyz;
   v_normal = u_normal_matrix * a_normal;
   v_albedo = a_albedo;
@@ -46,7 +47,7 @@ void main() {
   v_paint = a_paint;
   v_wrinkle = a_wrinkle;
   v_fissure = a_fissure;
-  v_uvw = a_uvw;
+  v_uvw = vec3(a_uvw.xy, a_uvw.z * u_appearance);
   v_rest_normal = u_normal_matrix * a_rest_normal;
   gl_Position = u_projection * p;
 }
@@ -68,6 +69,7 @@ out vec4 frag_colour;
 uniform sampler2D u_texture;
 uniform bool u_textured;
 uniform vec3 u_skin_tint;
+uniform float u_appearance;
 // Looks painted in by the signed-distance fields (materials.h): albedo
 // (linear) and specular strength, exponent.
 uniform vec3 u_brow_albedo;
@@ -149,7 +151,7 @@ vec3 Irradiance(vec3 n) {
   return e;
 }
 void main() {
-  vec3 albedo = u_textured ? v_albedo * u_skin_tint : v_albedo;
+  vec3 albedo = u_textured ? mix(v_albedo, v_albedo * u_skin_tint, u_appearance) : v_albedo;
   vec2 specular = v_specular;
   float lip = smoothstep(-u_feather.y, u_feather.y, v_paint.y);
   albedo = mix(albedo, u_lip_albedo, lip);
@@ -311,6 +313,7 @@ Status GlFacePass::Init(int width, int height, int samples) {
   u_normal_matrix_ = glGetUniformLocation(program_, "u_normal_matrix");
   u_textured_ = glGetUniformLocation(program_, "u_textured");
   u_skin_tint_ = glGetUniformLocation(program_, "u_skin_tint");
+  u_appearance_ = glGetUniformLocation(program_, "u_appearance");
   {
     // The painted looks are constants of the program.
     glUseProgram(program_);
@@ -473,8 +476,7 @@ Status GlFacePass::Upload(const FaceMesh& mesh) {
     // Wrinkles change every frame when the mesh has them; without them the
     // buffer holds zeros (no wrinkle) until the topology changes.
     glBindBuffer(GL_ARRAY_BUFFER, wrinkle_buffer_);
-    const std::vector<Eigen::Vector4f> none(mesh.wrinkle.empty() ? n : 0,
-                                            Eigen::Vector4f::Zero());
+    const std::vector<Eigen::Vector4f> none(mesh.wrinkle.empty() ? n : 0, Eigen::Vector4f::Zero());
     glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(n * sizeof(Eigen::Vector4f)),
                  mesh.wrinkle.empty() ? none.data() : nullptr, GL_DYNAMIC_DRAW);
     glBufferData(GL_ELEMENT_ARRAY_BUFFER,
@@ -523,6 +525,7 @@ Status GlFacePass::Draw(const ViewTransform& view) {
     // topology: the caller pairs a texture with its own conformation.)
     const bool textured = texture_vertices_ != 0 && texture_vertices_ == vertex_count_;
     glUniform1i(u_textured_, textured ? 1 : 0);
+    glUniform1f(u_appearance_, textured ? texture_weight_ : 0.0f);
     glActiveTexture(GL_TEXTURE0);
     glBindTexture(GL_TEXTURE_2D, textured ? texture_ : 0);
     glBindVertexArray(vao_);
@@ -540,6 +543,10 @@ Status GlFacePass::Draw(const ViewTransform& view) {
   }
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
   return GlErrorStatus("drawing the face");
+}
+
+void GlFacePass::SetTextureWeight(float weight) {
+  texture_weight_ = std::clamp(weight, 0.0f, 1.0f);
 }
 
 Status GlFacePass::SetTexture(const FaceTexture& texture) {

@@ -71,6 +71,9 @@ class GlFacePass {
   // count from now on; an empty texture goes back to the generic face.
   // InvalidArgument for arrays that disagree in length.
   Status SetTexture(const FaceTexture& texture);
+  // How much of the texture (its picture, skin tint and offsets) is drawn,
+  // clamped to [0, 1]: the receiver's cross-fade from the generic face.
+  void SetTextureWeight(float weight);
 
   // Clears to the background and draws the last uploaded mesh.
   Status Draw(const ViewTransform& view);
@@ -105,7 +108,8 @@ class GlFacePass {
   uint32_t draw_fbo_ = 0, draw_colour_ = 0, draw_depth_ = 0;
   uint32_t resolve_fbo_ = 0, resolve_colour_ = 0;
   int u_model_view_ = -1, u_projection_ = -1, u_normal_matrix_ = -1;
-  int u_textured_ = -1, u_skin_tint_ = -1;
+  int u_textured_ = -1, u_skin_tint_ = -1, u_appearance_ = -1;
+  float texture_weight_ = 1;
   // The topology currently on the GPU.
   size_t vertex_count_ = 0;
   size_t one_sided_count_ = 0;  // leading triangles of the index buffer drawn culled

@@ -334,7 +334,11 @@ void ReceiverSession::OfferAppearance(const wire::Hello& h, Micros now) {
   appearance_wanted_ = false;
   appearance_ready_.reset();
   chunks_since_report_ = 0;
-  if (!h.has_appearance()) return;
+  if (!h.has_appearance()) {
+    // Said too: this sender shows no face of its own (the last one's goes).
+    appearance_ready_ = ReceivedAppearance{{}, {}, false, now, now};
+    return;
+  }
   BlobOffer offer;
   offer.size = h.appearance().size();
   std::memcpy(offer.hash.data(), h.appearance().hash().data(), kBlobHashBytes);

@@ -63,6 +63,7 @@
 namespace mimic {
 
 // A sender's appearance, complete: the payload and where it came from.
+// Empty bytes: the session's sender offers none (the generic face).
 struct ReceivedAppearance {
   std::vector<uint8_t> bytes;
   BlobHash hash{};
@@ -99,7 +100,8 @@ class ReceiverSession {
   // The audio mode granted to this session's sender (kNone = no audio).
   AudioMode audio_mode() const { return audio_mode_; }
   // The session's appearance once it is complete (or found in the cache),
-  // handed out once per session.
+  // or, at the session's start, that its sender offers none: handed out
+  // once per session.
   std::optional<ReceivedAppearance> TakeAppearance();
   const Counters& counters() const { return counters_; }
   std::vector<SessionEvent> TakeEvents();

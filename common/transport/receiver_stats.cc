@@ -74,6 +74,14 @@ std::string ReceiverStatsToJson(const ReceiverStats& s) {
   j["bundles_out_of_window"] = s.bundles_out_of_window;
   j["hellos_challenged"] = s.hellos_challenged;
   j["video_start_frame"] = Round(s.video_start_frame, 3);
+  j["appearance"] = s.appearance;
+  j["appearance_bytes"] = s.appearance_bytes;
+  j["appearance_from_cache"] = s.appearance_from_cache;
+  j["appearance_ready_ms"] = Round(s.appearance_ready_ms, 3);
+  j["appearance_chunks_received"] = s.appearance_chunks_received;
+  j["appearance_transfer_bytes"] = s.appearance_transfer_bytes;
+  j["appearance_chunks_refused"] = s.appearance_chunks_refused;
+  j["appearances_refused"] = s.appearances_refused;
   return j.dump(2) + "\n";
 }
 
@@ -104,18 +112,30 @@ StatusOr<ReceiverStats> ParseReceiverStats(const std::string& text) {
   MIMIC_ASSIGN_OR_RETURN(s.frames_not_shown, Count(j, "frames_not_shown", false));
   MIMIC_ASSIGN_OR_RETURN(s.bundles_out_of_window, Count(j, "bundles_out_of_window", false));
   MIMIC_ASSIGN_OR_RETURN(s.hellos_challenged, Count(j, "hellos_challenged", false));
+  MIMIC_ASSIGN_OR_RETURN(s.appearance_bytes, Count(j, "appearance_bytes", false));
+  MIMIC_ASSIGN_OR_RETURN(s.appearance_chunks_received,
+                         Count(j, "appearance_chunks_received", false));
+  MIMIC_ASSIGN_OR_RETURN(s.appearance_transfer_bytes, Count(j, "appearance_transfer_bytes", false));
+  MIMIC_ASSIGN_OR_RETURN(s.appearance_chunks_refused, Count(j, "appearance_chunks_refused", false));
+  MIMIC_ASSIGN_OR_RETURN(s.appearances_refused, Count(j, "appearances_refused", false));
+  if (const auto a = j.find("appearance"); a != j.end() && a->is_string()) {
+    s.appearance = a->get<std::string>();
+  }
+  if (const auto c = j.find("appearance_from_cache"); c != j.end() && c->is_boolean()) {
+    s.appearance_from_cache = c->get<bool>();
+  }
   struct Field {
     const char* key;
     double* value;
   };
   const Field optional[] = {
-      {"latency_p50_ms", &s.latency_p50_ms},        {"latency_p95_ms", &s.latency_p95_ms},
-      {"latency_max_ms", &s.latency_max_ms},        {"transit_base_ms", &s.transit_base_ms},
-      {"playout_delay_ms", &s.playout_delay_ms},    {"transit_p50_ms", &s.transit_p50_ms},
-      {"transit_p95_ms", &s.transit_p95_ms},        {"render_p50_ms", &s.render_p50_ms},
-      {"render_p95_ms", &s.render_p95_ms},          {"muscle_range", &s.muscle_range},
-      {"max_frame_gap_ms", &s.max_frame_gap_ms},    {"max_frame_gap_at_s", &s.max_frame_gap_at_s},
-      {"video_start_frame", &s.video_start_frame}};
+      {"latency_p50_ms", &s.latency_p50_ms},       {"latency_p95_ms", &s.latency_p95_ms},
+      {"latency_max_ms", &s.latency_max_ms},       {"transit_base_ms", &s.transit_base_ms},
+      {"playout_delay_ms", &s.playout_delay_ms},   {"transit_p50_ms", &s.transit_p50_ms},
+      {"transit_p95_ms", &s.transit_p95_ms},       {"render_p50_ms", &s.render_p50_ms},
+      {"render_p95_ms", &s.render_p95_ms},         {"muscle_range", &s.muscle_range},
+      {"max_frame_gap_ms", &s.max_frame_gap_ms},   {"max_frame_gap_at_s", &s.max_frame_gap_at_s},
+      {"video_start_frame", &s.video_start_frame}, {"appearance_ready_ms", &s.appearance_ready_ms}};
   for (const Field& f : optional) {
     MIMIC_ASSIGN_OR_RETURN(*f.value, Number(j, f.key, false, *f.value));
   }

@@ -62,6 +62,19 @@ struct ReceiverStats {
   // (JitterBuffer): forged or corrupt numbers that did not decode alone.
   uint64_t bundles_out_of_window = 0;
   uint64_t hellos_challenged = 0;  // Hellos answered with a Challenge
+  // The sender's appearance (issue 14): "none" (nothing offered or taken),
+  // "receiving", "shown" (the person's face drawn), "refused" (it broke
+  // the limits: the generic face stays); its size; whether the cache had
+  // it; session open to the first frame drawn with it (ms, -1: not yet);
+  // and the transfer's counters (datagram bytes, apart from the stream's).
+  std::string appearance = "none";
+  uint64_t appearance_bytes = 0;
+  bool appearance_from_cache = false;
+  double appearance_ready_ms = -1;
+  uint64_t appearance_chunks_received = 0;
+  uint64_t appearance_transfer_bytes = 0;
+  uint64_t appearance_chunks_refused = 0;
+  uint64_t appearances_refused = 0;  // complete, but over the limits
   // The sender's frame number (interpolated) of the first frame played:
   // where the receiver's video starts in the sender's input; -1 if none.
   double video_start_frame = -1;

@@ -166,6 +166,7 @@ void SenderSession::OnDatagram(const PeerAddress& from, std::string_view bytes, 
           OnAppearanceState(a.appearance(), true);
         } else {
           appearance_state_ = AppearanceState::kDeclined;
+          Emit(SessionEventKind::kAppearance, "the receiver takes none (the generic face)");
         }
       }
       next_chunk_ = now;
@@ -319,6 +320,14 @@ void SenderSession::OnAppearanceState(const wire::AppearanceState& s, bool first
     return;  // about another offer (a stale report)
   }
   if (!s.wanted()) {
+    if (appearance_state_ == AppearanceState::kDelivered) return;
+    const int64_t sent = appearance_->chunks_sent();
+    Emit(SessionEventKind::kAppearance,
+         appearance_state_ == AppearanceState::kSending
+             ? std::to_string(appearance_->offer().size) + " bytes delivered in " +
+                   std::to_string(sent) + " chunk" + (sent == 1 ? "" : "s") +
+                   " (one-time, apart from the stream)"
+             : "the receiver has it already, or takes none: nothing sent");
     appearance_state_ = AppearanceState::kDelivered;
     return;
   }

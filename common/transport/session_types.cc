@@ -27,14 +27,24 @@ bool AcceptInSession(const DecodedDatagram& datagram, ReplayWindow* window, Coun
 
 const char* SessionEventName(SessionEventKind kind) {
   switch (kind) {
-    case SessionEventKind::kConnected: return "connected";
-    case SessionEventKind::kPeerLost: return "peer lost";
-    case SessionEventKind::kRejectedByPeer: return "rejected by peer";
-    case SessionEventKind::kHelloRefused: return "refused hello";
-    case SessionEventKind::kClosedByPeer: return "closed by peer";
-    case SessionEventKind::kPeerRestarted: return "peer restarted";
-    case SessionEventKind::kKeyMismatch: return "key mismatch";
-    case SessionEventKind::kWrongPeer: return "refused another sender";
+    case SessionEventKind::kConnected:
+      return "connected";
+    case SessionEventKind::kPeerLost:
+      return "peer lost";
+    case SessionEventKind::kRejectedByPeer:
+      return "rejected by peer";
+    case SessionEventKind::kHelloRefused:
+      return "refused hello";
+    case SessionEventKind::kClosedByPeer:
+      return "closed by peer";
+    case SessionEventKind::kPeerRestarted:
+      return "peer restarted";
+    case SessionEventKind::kKeyMismatch:
+      return "key mismatch";
+    case SessionEventKind::kWrongPeer:
+      return "refused another sender";
+    case SessionEventKind::kAppearance:
+      return "appearance";
   }
   return "unknown";
 }
@@ -46,9 +56,17 @@ std::string EventLine(const SessionEvent& e) {
     case SessionEventKind::kConnected:
       out = "connected to " + peer + (e.detail.empty() ? "" : " (" + e.detail + ")");
       return out;
-    case SessionEventKind::kKeyMismatch: out = "key mismatch with " + peer; break;
-    case SessionEventKind::kWrongPeer: out = "refused another sender, " + peer; break;
-    default: out = std::string(SessionEventName(e.kind)) + " (" + peer + ")"; break;
+    case SessionEventKind::kKeyMismatch:
+      out = "key mismatch with " + peer;
+      break;
+    case SessionEventKind::kWrongPeer:
+      out = "refused another sender, " + peer;
+      break;
+    case SessionEventKind::kAppearance:
+      return "appearance: " + e.detail;
+    default:
+      out = std::string(SessionEventName(e.kind)) + " (" + peer + ")";
+      break;
   }
   if (!e.detail.empty()) out += ": " + e.detail;
   return out;
@@ -57,8 +75,8 @@ std::string EventLine(const SessionEvent& e) {
 std::string DescribeEvent(const SessionEvent& e) {
   char sid[32];
   std::snprintf(sid, sizeof(sid), "%016llx", static_cast<unsigned long long>(e.session_id));
-  std::string out = std::string(SessionEventName(e.kind)) + " " + e.peer.ToString() +
-                    " (session " + sid + ")";
+  std::string out =
+      std::string(SessionEventName(e.kind)) + " " + e.peer.ToString() + " (session " + sid + ")";
   if (!e.detail.empty()) out += ": " + e.detail;
   return out;
 }

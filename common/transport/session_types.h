@@ -105,6 +105,9 @@ enum class SessionEventKind {
   // Receiver: datagrams from another address while in a session were
   // refused (peer = the refused address). Rate-limited.
   kWrongPeer,
+  // Sender: the appearance transfer settled (detail: delivered, the
+  // receiver had it, or it takes none).
+  kAppearance,
 };
 
 const char* SessionEventName(SessionEventKind kind);

@@ -18,6 +18,7 @@
 #include "common/base/flags.h"
 #include "common/base/log.h"
 #include "common/transport/key_source.h"
+#include "receiver/apps/appearance_cache.h"
 #include "receiver/apps/listener.h"
 #include "receiver/apps/stats_writer.h"
 #include "receiver/output/output_sinks.h"
@@ -40,6 +41,7 @@ struct Options {
   int64_t samples = 1;
   AvatarOutputOptions outputs;
   VoiceOutputFlags voice;  // --audio-out: the sender's voice
+  AppearanceFlags appearance;
 };
 
 StatusOr<int> Run(const Options& o) {
@@ -76,6 +78,7 @@ StatusOr<int> Run(const Options& o) {
     MIMIC_ASSIGN_OR_RETURN(NetworkSourceOptions no, ListenOptions(o.listen, o.key, o.name));
     no.playout.mode = latest ? PlayoutMode::kLatest : PlayoutMode::kSmooth;
     no.finish_on_bye = o.exit_on_bye;
+    ApplyAppearanceFlags(o.appearance, &no, &ro);
     MIMIC_ASSIGN_OR_RETURN(network, Listener::Start(std::move(no), clock, o.voice));
   }
   BundleSource& feed = network ? network->source() : *source;
@@ -143,6 +146,7 @@ int main(int argc, char** argv) {
   flags.AddString("name", &o.name, "name shown to the sender");
   AddAvatarOutputFlags(flags, &o.outputs);
   mimic::AddVoiceOutputFlags(&flags, &o.voice);
+  mimic::AddAppearanceFlags(flags, &o.appearance);
   return mimic::RunMain(flags, argc, argv, [&]() -> mimic::StatusOr<int> {
     MIMIC_RETURN_IF_ERROR(mimic::ResolveKey(flags, o.key_flags, &o.key));
     return mimic::Run(o);

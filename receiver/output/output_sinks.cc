@@ -43,7 +43,8 @@ StatusOr<std::unique_ptr<OutputSinks>> OutputSinks::Open(const RendererSinkOptio
     s->vmc_.push_back(std::make_unique<VmcSink>(names, std::move(out)));
   }
   if (!avatar.viewer_feed.empty()) {
-    MIMIC_ASSIGN_OR_RETURN(auto out, OpenUdpOut(avatar.viewer_feed, kViewerFeedPort, "--viewer-feed"));
+    MIMIC_ASSIGN_OR_RETURN(auto out,
+                           OpenUdpOut(avatar.viewer_feed, kViewerFeedPort, "--viewer-feed"));
     s->viewer_ = std::make_unique<ViewerFeedSink>(std::move(out));
   }
   if (avatar.render) {
@@ -67,10 +68,17 @@ Status OutputSinks::Show(const FaceFrame& frame) {
   return Status::Ok();
 }
 
+Status OutputSinks::SetAppearance(const FaceTexture& texture) {
+  // The avatar outputs carry activations, not a face: only the GL face
+  // draws the person.
+  return renderer_ ? renderer_->SetAppearance(texture) : Status::Ok();
+}
+
 Status OutputSinks::Close() {
   if (renderer_) MIMIC_RETURN_IF_ERROR(renderer_->Close());
   for (auto& v : vmc_) MIMIC_RETURN_IF_ERROR(v->Close());
-  if (viewer_) MIMIC_LOG_INFO("viewer feed: %lld frames sent", static_cast<long long>(viewer_->frames()));
+  if (viewer_)
+    MIMIC_LOG_INFO("viewer feed: %lld frames sent", static_cast<long long>(viewer_->frames()));
   return Status::Ok();
 }
 

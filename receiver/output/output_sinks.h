@@ -21,12 +21,12 @@
 namespace mimic {
 
 struct AvatarOutputOptions {
-  bool render = true;            // draw the face with OpenGL
-  bool adapt_quality = true;     // RendererSinkOptions::adapt
-  std::string vmc;               // HOST[:PORT]; empty: none
-  std::string vmc_record;        // FILE; empty: none
+  bool render = true;               // draw the face with OpenGL
+  bool adapt_quality = true;        // RendererSinkOptions::adapt
+  std::string vmc;                  // HOST[:PORT]; empty: none
+  std::string vmc_record;           // FILE; empty: none
   std::string vmc_names = "arkit";  // arkit | vrm
-  std::string viewer_feed;       // HOST[:PORT] of Janus's data port; empty: none
+  std::string viewer_feed;          // HOST[:PORT] of Janus's data port; empty: none
 };
 
 void AddAvatarOutputFlags(Flags& flags, AvatarOutputOptions* options);
@@ -39,6 +39,7 @@ class OutputSinks final : public FrameSink {
                                                      const AvatarOutputOptions& avatar);
 
   Status Show(const FaceFrame& frame) override;
+  Status SetAppearance(const FaceTexture& texture) override;
   bool ShouldClose() const override { return renderer_ && renderer_->ShouldClose(); }
   // Finishes the video and the recording (renamed into place).
   Status Close();

@@ -45,9 +45,14 @@ StatusOr<std::unique_ptr<RendererSink>> RendererSink::Create(const RendererSinkO
   return s;
 }
 
+Status RendererSink::SetAppearance(const FaceTexture& texture) {
+  return renderer_->SetTexture(texture);
+}
+
 Status RendererSink::Show(const FaceFrame& frame) {
   const Clock& clock = SteadyClock::Get();
   const Micros begin = clock.NowMicros();
+  renderer_->SetTextureWeight(frame.appearance_weight);
   MIMIC_RETURN_IF_ERROR(renderer_->Render(frame.mesh, frame.motor));
   if (frame.state == PlayoutState::kPlaying) started_ = true;
   if (started_ && (video_ || !frames_dir_.empty())) {

@@ -48,6 +48,8 @@ class RendererSink final : public FrameSink {
   static StatusOr<std::unique_ptr<RendererSink>> Create(const RendererSinkOptions& options);
 
   Status Show(const FaceFrame& frame) override;
+  // The person's face, drawn at each frame's appearance_weight.
+  Status SetAppearance(const FaceTexture& texture) override;
   bool ShouldClose() const override { return renderer_->ShouldClose(); }
   // Finishes the video (logs its length); PNGs are written as they come.
   Status Close();
@@ -64,7 +66,7 @@ class RendererSink final : public FrameSink {
   std::string frames_dir_;
   double video_fps_ = 30.0;
   std::unique_ptr<RenderQuality> quality_;
-  std::string title_, shown_state_;  // the window's title: the call's state
+  std::string title_, shown_state_;       // the window's title: the call's state
   std::unique_ptr<CallStatusCard> card_;  // window mode, fonts found
   CallStatus shown_card_;
   int card_width_ = 0, card_height_ = 0;  // the framebuffer it was laid out for

@@ -10,10 +10,12 @@
 // guards what that thread writes.
 #pragma once
 
+#include <optional>
 #include <string>
 
 #include "common/base/clock.h"
 #include "common/transport/counters.h"
+#include "common/transport/receiver_session.h"
 #include "receiver/playout/latency_stats.h"
 #include "receiver/playout/playout.h"
 
@@ -55,6 +57,8 @@ class BundleSource {
   virtual Status failure() const { return Status::Ok(); }
   // Returns when new data may change the picture, or at `deadline`.
   virtual void WaitForData(Micros deadline, const Clock& clock) = 0;
+  // The sender's appearance, once, when it has come (network sources).
+  virtual std::optional<ReceivedAppearance> TakeAppearance() { return std::nullopt; }
   // Transport and playout counters.
   virtual Counters counters() const = 0;
   // One status line for the log ("connected to peer … | rx 120 lost 0 …").

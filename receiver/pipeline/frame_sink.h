@@ -13,6 +13,7 @@
 #include "common/base/status.h"
 #include "common/face/face_mesh.h"
 #include "common/motor/motor_set.h"
+#include "common/render/face_texture.h"
 #include "receiver/pipeline/bundle_source.h"
 #include "receiver/playout/playout.h"
 
@@ -31,6 +32,9 @@ struct FaceFrame {
   // BundleSource::call_state), "" for a replay.
   std::string call_state;
   CallStatus call;  // the same as parts (phase, peer, address)
+  // How much of the sender's own face (SetAppearance) to draw: 0 the
+  // generic face .. 1 the person, between them a cross-fade.
+  float appearance_weight = 0;
 };
 
 class FrameSink {
@@ -38,6 +42,9 @@ class FrameSink {
   virtual ~FrameSink() = default;
   // Draws, writes or discards the frame. An error stops the receiver.
   virtual Status Show(const FaceFrame& frame) = 0;
+  // The person's face for the frames from now on (a texture made for the
+  // mesh the frames carry); sinks that draw no face ignore it.
+  virtual Status SetAppearance(const FaceTexture&) { return Status::Ok(); }
   // The user closed the window.
   virtual bool ShouldClose() const { return false; }
 };

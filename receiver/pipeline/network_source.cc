@@ -44,6 +44,10 @@ StatusOr<std::unique_ptr<NetworkSource>> NetworkSource::Create(
   NetworkSource* p = s.get();
   p->link_->set_bundle_handler([p](EncodedBundle&& b, Micros t) { p->OnBundle(std::move(b), t); });
   if (options.on_audio) p->link_->set_audio_handler(options.on_audio);
+  p->link_->set_appearance_handler([p](ReceivedAppearance&& a) {
+    std::lock_guard<std::mutex> lock(p->state_mu_);
+    p->appearance_ = std::move(a);
+  });
   p->link_->set_event_handler([p](const SessionEvent& e, Micros t) {
     p->pipeline_.OnSessionEvent(e, t);
     if (e.kind == SessionEventKind::kClosedByPeer) p->peer_left_ = true;
@@ -147,6 +151,13 @@ CallStatus NetworkSource::call_status() const {
 Status NetworkSource::failure() const {
   if (finish_on_bye_ && key_mismatch_ && !peer_left_) return Unavailable(key_mismatch_line_);
   return Status::Ok();
+}
+
+std::optional<ReceivedAppearance> NetworkSource::TakeAppearance() {
+  std::lock_guard<std::mutex> lock(state_mu_);
+  std::optional<ReceivedAppearance> out;
+  out.swap(appearance_);
+  return out;
 }
 
 Counters NetworkSource::counters() const {

@@ -74,6 +74,7 @@ class NetworkSource final : public BundleSource {
   // Render on arrival: the io thread's bundle handler wakes the waiter.
   void WaitForData(Micros deadline, const Clock& clock) override;
   Counters counters() const override;
+  std::optional<ReceivedAppearance> TakeAppearance() override;
   std::string StatusLine() const override;
   bool live() const override { return true; }
   // As last seen while streaming: a session's end resets the pipeline's.
@@ -99,9 +100,10 @@ class NetworkSource final : public BundleSource {
   std::atomic<bool> key_mismatch_{false};
   std::string key_mismatch_line_;  // written before key_mismatch_ is set
   mutable std::mutex state_mu_;
-  CallStatus call_;         // guarded by state_mu_
-  std::string peer_name_;   // io thread only
-  mutable std::mutex wake_mu_;  // guards the five below
+  CallStatus call_;                               // guarded by state_mu_
+  std::string peer_name_;                         // io thread only
+  std::optional<ReceivedAppearance> appearance_;  // guarded by state_mu_
+  mutable std::mutex wake_mu_;                    // guards the five below
   std::condition_variable wake_;
   bool arrived_ = false;
   LatencyStats transit_;

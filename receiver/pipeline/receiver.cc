@@ -8,6 +8,7 @@
 
 #include "common/base/log.h"
 #include "common/face/face_model.h"
+#include "receiver/pipeline/far_appearance.h"
 #include "receiver/pipeline/render_clock.h"
 #include "receiver/playout/latency_stats.h"
 
@@ -77,6 +78,7 @@ struct Receiver::Impl {
   const Clock& clock;
   ReceiverOptions options;
   FaceModel face;
+  FarAppearance appearance;
   LatencyStats latency;
   LatencyStats render_time;
   MotionStats motion;
@@ -126,6 +128,10 @@ struct Receiver::Impl {
     s.hellos_challenged = c.hellos_challenged;
     s.video_start_frame = video_start_frame;
     s.video_start_us = video_start_us;
+    appearance.Fill(&s);
+    s.appearance_chunks_received = c.appearance_chunks_received;
+    s.appearance_transfer_bytes = c.appearance_bytes_received;
+    s.appearance_chunks_refused = c.appearance_chunks_refused;
     return s;
   }
 
@@ -150,6 +156,12 @@ struct Receiver::Impl {
         source.WaitForData(*deadline, clock);
         now = clock.NowMicros();
       }
+      if (std::optional<ReceivedAppearance> a = source.TakeAppearance()) {
+        appearance.Begin(std::move(*a));
+      }
+      MIMIC_ASSIGN_OR_RETURN(const std::optional<ReceivedAppearance> shown_first,
+                             appearance.Poll(now, face.activations(), &face, &sink));
+      if (shown_first && !shown_first->from_cache && o.on_appearance) o.on_appearance(*shown_first);
       const RenderClock::Tick tick = pacing.Begin(now);
       const RenderedFrame frame = source.Render(now);
       face.SetActivations(frame.motor);
@@ -161,9 +173,11 @@ struct Receiver::Impl {
       }
       CallStatus call = source.call_status();
       std::string call_state = call.text;
-      MIMIC_RETURN_IF_ERROR(sink.Show({face.mesh(), frame.motor, frame.state, tick.slot_us,
-                                       std::move(call_state), std::move(call)}));
+      MIMIC_RETURN_IF_ERROR(
+          sink.Show({face.mesh(), frame.motor, frame.state, tick.slot_us, std::move(call_state),
+                     std::move(call), appearance.Weight(now)}));
       const Micros shown = clock.NowMicros();
+      appearance.Shown(shown);
       motion.Add(frame, shown);
       // One sample per capture time shown: every render in smooth playout
       // (each shows a new interpolated instant), the first render of each

@@ -46,6 +46,9 @@ struct ReceiverOptions {
   std::function<void(const ReceiverStats&)> on_stats;
   // A status line now and then.
   std::function<void(const std::string&)> on_status;
+  // The sender's appearance once it is shown (not one the cache had):
+  // e.g. to keep it in the cache.
+  std::function<void(const ReceivedAppearance&)> on_appearance;
   // Every rendered frame and its time since the start (e.g. the
   // expression read-out).
   std::function<void(const RenderedFrame&, Micros since_start_us)> on_frame;

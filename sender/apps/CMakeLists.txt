@@ -8,4 +8,4 @@ target_link_libraries(mimic_preview PUBLIC mimic_sender_pipeline mimic_sender_se
 add_executable(mimic-send mimic_send_main.cc uplink.cc annotated_output.cc voice_capture.cc)
 target_link_libraries(mimic-send PRIVATE mimic_preview mimic_sender_setup mimic_sender_pipeline
   mimic_teacher_blend_stage mimic_online_views_stage mimic_annotate mimic_transport opencv_videoio
-  mimic_audio mimic_audio_device)
+  mimic_audio mimic_audio_device mimic_appearance)

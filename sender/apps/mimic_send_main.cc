@@ -72,6 +72,9 @@ StatusOr<int> Run(Options o) {
   MIMIC_ASSIGN_OR_RETURN(const AddedStages added, AddStages(&setup, o.teacher_blend, *pipeline));
   annotated.Start(o.pipeline.fps, *pipeline, o.setup.input, &o.run);
   o.run.on_status = [](const std::string& line) { MIMIC_LOG_INFO("%s", line.c_str()); };
+  if (uplink && setup.profile.has_appearance()) {
+    MIMIC_RETURN_IF_ERROR(uplink->OfferAppearance(setup.profile.appearance()));
+  }
   if (uplink) uplink->Start(o.pipeline.frames_per_bundle);
   CatchSignals();
   Sender sender(annotated.Prepare(std::move(setup.source)).value(), *pipeline,

@@ -2,6 +2,7 @@
 
 #include <chrono>
 
+#include "common/appearance/appearance.h"
 #include "common/base/log.h"
 #include "common/transport/crypto.h"
 #include "common/transport/host_port.h"
@@ -33,6 +34,18 @@ StatusOr<std::unique_ptr<Uplink>> Uplink::Create(const UplinkOptions& o, const C
     if (e.kind != SessionEventKind::kKeyMismatch) MIMIC_LOG_INFO("%s", EventLine(e).c_str());
   });
   return u;
+}
+
+Status Uplink::OfferAppearance(const profile::Appearance& appearance) {
+  MIMIC_ASSIGN_OR_RETURN(const Appearance a, FromProto(appearance));
+  const std::string bytes = SerializeAppearance(a);
+  MIMIC_RETURN_IF_ERROR(link_->SetAppearance(std::vector<uint8_t>(bytes.begin(), bytes.end())));
+  MIMIC_LOG_INFO(
+      "appearance: offering %zu bytes (a %zu-byte JPEG of your %s), sent once beside "
+      "the stream",
+      bytes.size(), a.jpeg.size(),
+      a.source == AppearanceSource::kCamera ? "face" : "chosen picture");
+  return Status::Ok();
 }
 
 void Uplink::Start(int64_t frames_per_bundle) {
