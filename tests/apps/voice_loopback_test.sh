@@ -37,7 +37,7 @@ run() {
   tport=$(free_port)
   while [ "$tport" = "$rport" ]; do tport=$(free_port); done
   mkdir -p "$tmp/$case.wire"
-  python3 "$here/voice_wire_tap.py" "$tport" "$rport" "$tmp/$case.wire" &
+  python3 "$here/wire_tap.py" "$tport" "$rport" "$tmp/$case.wire" &
   local tap=$!
   pids+=("$tap")
   "$bin/mimic-recv" --listen "127.0.0.1:$rport" --exit-on-bye --size 160x120 --duration 12 \

@@ -2,7 +2,7 @@
 """A UDP relay that keeps what it carries: listens on LISTEN_PORT, forwards
 the first sender's datagrams to 127.0.0.1:TARGET_PORT and the replies back,
 and writes each sender->receiver datagram to DIR/NNNNN.bin (the first
-2000). Runs until killed. Usage: voice_wire_tap.py LISTEN_PORT TARGET_PORT DIR
+2000). Runs until killed. Usage: wire_tap.py LISTEN_PORT TARGET_PORT DIR
 """
 import os
 import select
