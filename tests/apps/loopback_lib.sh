@@ -6,8 +6,9 @@
 #                       77 (skipped) without the face videos; makes `tmp`, a
 #                       scratch folder, and `pids`, the started programs, which
 #                       the EXIT trap stops (SIGINT, then SIGKILL after 1 s)
-#                       before removing tmp; points XDG_CONFIG_HOME into tmp
-#                       so no saved user settings leak in.
+#                       before removing tmp; points XDG_CONFIG_HOME and
+#                       XDG_CACHE_HOME into tmp so no saved user settings or
+#                       cached appearances leak in.
 #   loopback_setup      loopback_init without the display, for tests whose
 #                       programs render nothing.
 #   fail MESSAGE        prints "NAME: FAIL: MESSAGE" and exits 1.
@@ -25,7 +26,7 @@ loopback_setup() {
   tmp=$(mktemp -d)
   pids=()
   trap loopback_cleanup EXIT
-  export XDG_CONFIG_HOME=$tmp/config
+  export XDG_CONFIG_HOME=$tmp/config XDG_CACHE_HOME=$tmp/cache
 }
 loopback_cleanup() {
   for p in "${pids[@]}"; do kill -INT "$p" 2>/dev/null || true; done
