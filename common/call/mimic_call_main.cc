@@ -37,10 +37,10 @@ namespace mimic {
 namespace {
 
 struct Options {
-  std::string listen = "5004", peer, key, video, record, name = "mimic";
+  std::string listen = "5004", peer, key, video, record, name = "mimic", appearance;
   std::string stats_dir, size = "640x480", playout = "latest";
   int64_t camera = -1;
-  bool headless = false, preview = true;
+  bool headless = false, preview = true, no_appearance = false;
   double duration = 0, smoothing = kDefaultSmoothing;
   CalibrationFlags calibration;
   KeyFlags key_flags;  // resolved into `key`
@@ -96,6 +96,11 @@ StatusOr<int> Run(Options o, const Flags& flags) {
     c.sender.insert(c.sender.end(), {"--stats-json", o.stats_dir + "/sender.json"});
   }
   if (!o.record.empty()) c.sender.insert(c.sender.end(), {"--record", o.record});
+  if (o.no_appearance && !o.appearance.empty()) {
+    return InvalidArgument("give at most one of --no-appearance and --appearance FILE");
+  }
+  if (o.no_appearance) c.sender.push_back("--no-appearance");
+  if (!o.appearance.empty()) c.sender.insert(c.sender.end(), {"--appearance", o.appearance});
   const std::vector<std::string> calibration = CalibrationArgs(flags, o.calibration);
   c.sender.insert(c.sender.end(), calibration.begin(), calibration.end());
   // A video stands in for a camera: it plays on repeat for the call.
@@ -126,6 +131,12 @@ int main(int argc, char** argv) {
                   "0 = off .. 1 = strongest",
                   "S");
   flags.AddString("record", &o.record, "also record your outgoing activations", "FILE");
+  flags.AddBool("no-appearance", &o.no_appearance,
+                "send no picture of your face: the far side sees the generic face");
+  flags.AddString("appearance", &o.appearance,
+                  "send this picture (a face photo or an avatar's) as your face instead of the "
+                  "camera's",
+                  "FILE");
   flags.AddBool("headless", &o.headless, "no windows: render the far face off-screen (tests)");
   flags.AddBool("preview", &o.preview, "show your own face with its tracked regions in a window");
   flags.AddString("size", &o.size, "far-face window size", "WxH");
