@@ -29,6 +29,10 @@
 # MIMIC_FIDELITY_OBSERVED=0 measures the view path alone (mimic-send
 # --no-observed-face: no observer on the streamed frames) instead, as rows
 # fidelity.views.* in OUT_DIR/fidelity_views.json.
+# By default the far face is the person's own (the appearance the
+# calibration captured, sent in the session); MIMIC_FIDELITY_APPEARANCE=0
+# measures the generic face instead (mimic-send --no-appearance), as rows
+# fidelity.generic.* in OUT_DIR/fidelity_generic.json.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 out=${1:?usage: fidelity.sh OUT_DIR}
@@ -45,7 +49,12 @@ if [ "$blend" != 0 ]; then
 elif [ "${MIMIC_FIDELITY_OBSERVED:-1}" = 0 ]; then
   send_args=(--no-observed-face)
   group=fidelity.views
+elif [ "${MIMIC_FIDELITY_APPEARANCE:-1}" = 0 ]; then
+  send_args=(--no-appearance)
+  group=fidelity.generic
 fi
+# The receivers' appearance cache is this run's own.
+export XDG_CACHE_HOME=$out/cache
 file=${group//./_}
 logs=$out/$file
 mkdir -p "$logs"
