@@ -306,10 +306,12 @@ Eigen::Vector2f ProjectToTexture(const TextureProjection& projection, const Eige
 
 float FaceSeenWeight(const Conformation& c, const TextureProjection& projection,
                      const Eigen::Vector3f& p, const Eigen::Vector3f& n, Material m) {
-  if (m != Material::kSkin && m != Material::kLip && m != Material::kBrow &&
-      m != Material::kEyelid && m != Material::kHair) {
-    return 0;
-  }
+  // The eyes too: the eyeballs do not turn, so what the camera saw between
+  // the person's lids is what the far eye shows between the head's (the
+  // warp puts the two openings together): their own iris and its colour.
+  // Teeth and the mouth's inside were not seen at neutral and keep the
+  // model's looks.
+  if (m == Material::kTeeth || m == Material::kMouthInterior) return 0;
   const float facing = Smoothstep(kFacingNone, kFacingFull, (Rotation(projection) * n).z());
   const float ox = p.x() / (kOvalHalfWidth * c.face_width);
   const float oy = (p.y() - kOvalCentreY) / kOvalHalfHeight;

@@ -116,11 +116,11 @@ float FaceSeenWeight(const Conformation& c, const TextureProjection& projection,
 // Everything the GL pass needs to draw the person on `rest` (the rest mesh
 // of FaceModel(a.conformation)): the decoded texture, each vertex's (u, v,
 // w), rest normal and offset, and the skin colour for the untextured head. w is
-// 1 where the camera saw the face well: skin, lip, brow and lid vertices
+// 1 where the camera saw the face well: skin, lip, brow, lid and eye vertices
 // facing the camera (the rotated rest normal's z ≥ 0.5, fading out by
 // 0.25), inside the face's oval (head frame, about the hairline to under
 // the chin, cheek to cheek), inside the outline and at least 4 px inside
-// the picture, each edge feathered; eyes, teeth and the mouth's inside stay 0.
+// the picture, each edge feathered; teeth and the mouth's inside stay 0.
 StatusOr<FaceTexture> MakeFaceTexture(const Appearance& a, const FaceMesh& rest);
 
 }  // namespace mimic

@@ -15,8 +15,10 @@
 #include <optional>
 #include <string>
 
+#include "common/base/file.h"
 #include "common/base/flags.h"
 #include "common/base/log.h"
+#include "common/transport/blob_transfer.h"
 #include "common/transport/key_source.h"
 #include "receiver/apps/appearance_cache.h"
 #include "receiver/apps/listener.h"
@@ -42,6 +44,7 @@ struct Options {
   AvatarOutputOptions outputs;
   VoiceOutputFlags voice;  // --audio-out: the sender's voice
   AppearanceFlags appearance;
+  std::string appearance_file;  // --replay: the person to draw
 };
 
 StatusOr<int> Run(const Options& o) {
@@ -72,8 +75,16 @@ StatusOr<int> Run(const Options& o) {
   const Clock& clock = SteadyClock::Get();
   std::unique_ptr<Listener> network;
   std::unique_ptr<BundleSource> source;
+  if (!o.appearance_file.empty() && o.replay.empty()) {
+    return InvalidArgument("--appearance-file is for --replay (a call brings the sender's own)");
+  }
   if (!o.replay.empty()) {
-    MIMIC_ASSIGN_OR_RETURN(source, RecordingSource::Open(o.replay, o.speed));
+    MIMIC_ASSIGN_OR_RETURN(auto replay, RecordingSource::Open(o.replay, o.speed));
+    if (!o.appearance_file.empty()) {
+      MIMIC_ASSIGN_OR_RETURN(const std::string bytes, ReadFile(o.appearance_file, kMaxBlobBytes));
+      replay->SetAppearance(std::vector<uint8_t>(bytes.begin(), bytes.end()));
+    }
+    source = std::move(replay);
   } else {
     MIMIC_ASSIGN_OR_RETURN(NetworkSourceOptions no, ListenOptions(o.listen, o.key, o.name));
     no.playout.mode = latest ? PlayoutMode::kLatest : PlayoutMode::kSmooth;
@@ -121,6 +132,10 @@ int main(int argc, char** argv) {
   mimic::AddKeyFlags(&flags, &o.key_flags);
   flags.AddString("replay", &o.replay, "play a motor recording instead of listening", "FILE");
   flags.AddDouble("speed", &o.speed, "replay speed, times real time");
+  flags.AddString("appearance-file", &o.appearance_file,
+                  "--replay: draw the person in FILE (a serialised appearance, as "
+                  "--appearance-cache keeps them) instead of the generic face",
+                  "FILE");
   flags.AddBool("window", &o.window, "show the face in a window (needs a display)");
   flags.AddString("out-video", &o.out_video,
                   "write the rendered face to a video at --fps, timed by the render clock (a late "

@@ -76,4 +76,20 @@ std::string RecordingSource::StatusLine() const {
   return line;
 }
 
+void RecordingSource::SetAppearance(std::vector<uint8_t> bytes) {
+  ReceivedAppearance a;
+  a.hash = HashBlob(bytes);
+  a.from_cache = true;
+  a.bytes = std::move(bytes);
+  appearance_ = std::move(a);
+}
+
+std::optional<ReceivedAppearance> RecordingSource::TakeAppearance() {
+  std::optional<ReceivedAppearance> out;
+  out.swap(appearance_);
+  // As if a cache had it when the replay's session opened, now.
+  if (out) out->session_open_us = out->complete_us = SteadyClock::Get().NowMicros();
+  return out;
+}
+
 }  // namespace mimic

@@ -8,7 +8,9 @@
 
 #include <cstddef>
 #include <memory>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "common/codec/motor_recording.h"
 #include "receiver/pipeline/bundle_source.h"
@@ -31,6 +33,11 @@ class RecordingSource final : public BundleSource {
   std::string StatusLine() const override;
 
   size_t frame_count() const { return rec_.frames.size(); }
+  // The person to draw (a serialised appearance, common/appearance), as if
+  // it had come with the session at the replay's start (mimic-recv
+  // --replay R --profile P).
+  void SetAppearance(std::vector<uint8_t> bytes);
+  std::optional<ReceivedAppearance> TakeAppearance() override;
 
  private:
   RecordingSource() = default;
@@ -40,6 +47,7 @@ class RecordingSource final : public BundleSource {
   Micros start_ = -1;  // the first Render's time
   size_t next_ = 0;
   bool done_ = false;
+  std::optional<ReceivedAppearance> appearance_;
 };
 
 }  // namespace mimic

@@ -63,7 +63,7 @@ largest() { stat -c %s "$tmp/$1.wire"/*.bin | sort -n | tail -1; }
 stat_of() { python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))[sys.argv[2]])' \
   "$tmp/$1.stats.json" "$2"; }
 
-cache=$tmp/cache
+cache=$tmp/appearance-cache
 run sent --appearance-cache "$cache" --
 [ "$(stat_of sent appearance)" = shown ] || fail "sent: appearance '$(stat_of sent appearance)', want shown"
 [ "$(stat_of sent appearance_from_cache)" = False ] || fail "sent: came from an empty cache"
