@@ -154,7 +154,11 @@ struct Builder {
   // Base cross-section point at column theta for row r (no features).
   Eigen::Vector3d Base(const Row& r, double theta) const {
     const double yc = r.y_canon;
-    const double jaw_w = yc < kMouthRowY ? 1.0 + 0.6 * (L.jaw_size - 1.0) : 1.0;
+    // The jaw's own width blends in across the cheek, not at the mouth
+    // row: a step there left a ledge round every head whose jaw differs
+    // from 1 (a collar at the lips' height on the personalised faces).
+    const double jaw_w =
+        1.0 + 0.6 * (L.jaw_size - 1.0) * Smooth(kMouthRowY + 20.0, kMouthRowY - 15.0, yc);
     const double w = kHalfWidth(yc) * L.face_width * jaw_w * r.dome;
     const double zf = kFrontZ(yc), zb = kBackZ(yc);
     const double zc = 0.5 * (zf + zb);
