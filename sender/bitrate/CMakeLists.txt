@@ -11,6 +11,7 @@ target_link_libraries(mimic_bitrate_lib PUBLIC mimic_transport mimic_audio)
 target_sources(mimic_bitrate_lib PRIVATE live_counters.cc)
 
 # The mimic-bitrate tool's work: the report on stdout, JSON, the plot.
-add_library(mimic_bitrate_tool STATIC bitrate_tool.cc)
+add_library(mimic_bitrate_tool STATIC bitrate_tool.cc appearance_cost.cc)
 target_link_libraries(mimic_bitrate_tool PUBLIC mimic_bitrate_lib mimic_performance mimic_viz
+  mimic_profile mimic_appearance
   PRIVATE nlohmann_json::nlohmann_json)

@@ -12,9 +12,12 @@
 #include "common/base/flags.h"
 #include "common/codec/motor_recording.h"
 #include "sender/bitrate/live_counters.h"
+#include "common/appearance/appearance.h"
 #include "common/audio/wav_file.h"
 #include "sender/bitrate/scripted_performance.h"
+#include "sender/bitrate/appearance_cost.h"
 #include "sender/bitrate/voice_call_report.h"
+#include "sender/profile/profile_io.h"
 #include "sender/viz/line_chart.h"
 
 namespace mimic {
@@ -268,6 +271,20 @@ StatusOr<int> RunBitrateTool(const BitrateToolOptions& o) {
                                                    .opus_bps = static_cast<int>(o.opus_bps),
                                                    .audio_packet_us = o.audio_packet_ms * 1000}));
   }
+  std::optional<AppearanceCost> appearance;
+  if (!o.appearance_profile.empty()) {
+    MIMIC_ASSIGN_OR_RETURN(const profile::Profile p, LoadProfile(o.appearance_profile));
+    if (!p.has_appearance()) {
+      return UnusableInput("--profile " + o.appearance_profile +
+                           " holds no appearance (it was calibrated with --no-appearance, or "
+                           "without the landmark teacher)");
+    }
+    MIMIC_ASSIGN_OR_RETURN(const Appearance a, FromProto(p.appearance()));
+    const std::string bytes = SerializeAppearance(a);
+    MIMIC_ASSIGN_OR_RETURN(
+        appearance,
+        MeasureAppearanceCost(std::vector<uint8_t>(bytes.begin(), bytes.end()), a.jpeg.size()));
+  }
   std::vector<AlternativeRow> alt;
   if (o.alternatives) alt = MeasureAlternatives(recording, config);
   std::optional<H264Reference> h264;
@@ -368,6 +385,17 @@ StatusOr<int> RunBitrateTool(const BitrateToolOptions& o) {
           p->face_header, p->audio_header, p->redundant_payload);
     }
   }
+  if (appearance) {
+    std::printf(
+        "appearance       %llu bytes once (a %llu-byte JPEG), not in the rates above: %llu "
+        "datagrams, %llu B on the wire IPv4 (%llu with --key); +%llu B a Hello\n",
+        static_cast<unsigned long long>(appearance->payload_bytes),
+        static_cast<unsigned long long>(appearance->jpeg_bytes),
+        static_cast<unsigned long long>(appearance->datagrams),
+        static_cast<unsigned long long>(appearance->wire_bytes_ipv4),
+        static_cast<unsigned long long>(appearance->sealed_wire_bytes_ipv4),
+        static_cast<unsigned long long>(appearance->hello_offer_bytes));
+  }
   if (!r.bit_exact) return Internal("decoder output differs from the encoder's reconstruction");
   if (!o.json.empty()) {
     std::string json = BitrateReportToJson(input, config, r, alt, h264, jitter_floor, filter, sm);
@@ -393,6 +421,18 @@ StatusOr<int> RunBitrateTool(const BitrateToolOptions& o) {
             {"face_header", p->face_header}, {"audio_header", p->audio_header},
             {"redundant_payload", p->redundant_payload}};
       }
+      json = j.dump(2) + "\n";
+    }
+    if (appearance) {
+      nlohmann::ordered_json j = nlohmann::ordered_json::parse(json);
+      j["appearance"] = {{"payload_bytes", appearance->payload_bytes},
+                         {"jpeg_bytes", appearance->jpeg_bytes},
+                         {"datagrams", appearance->datagrams},
+                         {"datagram_bytes", appearance->datagram_bytes},
+                         {"sealed_datagram_bytes", appearance->sealed_datagram_bytes},
+                         {"wire_bytes_ipv4", appearance->wire_bytes_ipv4},
+                         {"sealed_wire_bytes_ipv4", appearance->sealed_wire_bytes_ipv4},
+                         {"hello_offer_bytes", appearance->hello_offer_bytes}};
       json = j.dump(2) + "\n";
     }
     MIMIC_RETURN_IF_ERROR(WriteFileAtomic(o.json, json));

@@ -11,7 +11,8 @@
 // BitrateReport's fields (numbers to 6 significant digits), the smoothing
 // and what it did to the still jitter and the lag, per-control
 // bits and errors, the alternatives, the H.264 yardstick and the
-// per-second series, in that order; with --audio, "voice_call" last.
+// per-second series, in that order; with --audio, "voice_call"; with
+// --profile, "appearance" last.
 //
 // Thread-safety: one call at a time (it prints to stdout).
 #pragma once
@@ -49,6 +50,9 @@ struct BitrateToolOptions {
   // whole call's wire rate, face, voice and framing apart.
   std::string audio, audio_mode = "1300";
   int64_t opus_bps = 12000, audio_packet_ms = 80;
+  // The appearance (appearance_cost.h): a profile whose one-time transfer
+  // is reported apart from the stream.
+  std::string appearance_profile;
 };
 
 // The exit code, or the Status naming the bad option or input.

@@ -63,6 +63,10 @@ int main(int argc, char** argv) {
                   "MODE");
   flags.AddInt("opus-bitrate", &o.opus_bps, "--audio-mode opus: target bit/s (6000..16000)");
   flags.AddInt("audio-packet-ms", &o.audio_packet_ms, "--audio: audio gathered per packet, ms");
+  flags.AddString("profile", &o.appearance_profile,
+                  "also report the one-time cost of this profile's appearance (the sender's own "
+                  "face), apart from the stream's rates",
+                  "FILE");
   flags.AddString("json", &o.json, "write the report as JSON", "FILE");
   flags.AddString("plot", &o.plot, "write a PNG plot of bitrate over time", "FILE");
   flags.AddString("h264", &o.h264_video, "encode this video with libx264 for comparison", "VIDEO");

@@ -13,3 +13,4 @@ set_tests_properties(live_counters_loopback_test PROPERTIES LABELS "apps;net" TI
   SKIP_RETURN_CODE 77)
 mimic_add_test(smoothing_report_test SOURCES smoothing_report_test.cc LIBS mimic_bitrate_lib)
 mimic_add_test(step_table_test SOURCES step_table_test.cc LIBS mimic_bitrate_lib)
+mimic_add_test(appearance_cost_test SOURCES appearance_cost_test.cc LIBS mimic_bitrate_tool)
