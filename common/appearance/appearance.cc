@@ -36,6 +36,13 @@ constexpr float kBorderPx = 4.0f, kBorderFadePx = 6.0f;
 // the back of the skull, whole from just behind the eyeballs' centres
 // forward (the teeth and the mouth's inside included).
 constexpr float kOffsetNoneZ = -60.0f, kOffsetFullZ = -20.0f;
+// The mouth keeps the model's own geometry (the texture's warp still puts
+// the person's lips on it): moved onto the person's lips, the lips left
+// the mouth's inside behind, and an opening jaw barely opened the drawn
+// mouth (the observer's far-mouth opening against the person's: r 0.85
+// generic, 0.38 moved, 0.86 kept, on a cap12 replay). Full offset above
+// the nose's base, none from the upper lip down (head frame, mm).
+constexpr float kOffsetMouthNoneY = -52.0f, kOffsetMouthFullY = -40.0f;
 
 float Smoothstep(float a, float b, float x) {
   const float t = std::clamp((x - a) / (b - a), 0.0f, 1.0f);
@@ -352,7 +359,8 @@ StatusOr<FaceTexture> MakeFaceTexture(const Appearance& a, const FaceMesh& rest)
     // person's eyes and lips and the head's own lids, eyeballs and slit
     // stay together. The back of the head, behind the face, stays.
     const Eigen::Vector2f moved = (uv - Unwarped(p, v)) / p.scale_px_per_mm;
-    t.offset[i] = Smoothstep(kOffsetNoneZ, kOffsetFullZ, v.z()) *
+    t.offset[i] = Smoothstep(kOffsetMouthNoneY, kOffsetMouthFullY, v.y()) *
+                  Smoothstep(kOffsetNoneZ, kOffsetFullZ, v.z()) *
                   (r.transpose() * Eigen::Vector3f(moved.x(), -moved.y(), 0.0f));
     if (weight > 0.9f && m == Material::kSkin) {
       const int x = std::clamp(static_cast<int>(uv.x()), 0, image.width - 1);
