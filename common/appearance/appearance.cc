@@ -313,12 +313,15 @@ Eigen::Vector2f ProjectToTexture(const TextureProjection& projection, const Eige
 
 float FaceSeenWeight(const Conformation& c, const TextureProjection& projection,
                      const Eigen::Vector3f& p, const Eigen::Vector3f& n, Material m) {
-  // The eyes too: the eyeballs do not turn, so what the camera saw between
-  // the person's lids is what the far eye shows between the head's (the
-  // warp puts the two openings together): their own iris and its colour.
-  // Teeth and the mouth's inside were not seen at neutral and keep the
-  // model's looks.
-  if (m == Material::kTeeth || m == Material::kMouthInterior) return 0;
+  // Not the eyes: the person's own eyes drawn on the eyeballs (the lids'
+  // lashes and crease with them) made a shut far eye read open to the
+  // observer (its eye closure against the person's: r 0.61 with the
+  // model's eyes, 0.46 with the person's, on replays of cap12 and cap13).
+  // Nor the teeth and the mouth's inside, never seen at neutral.
+  if (m != Material::kSkin && m != Material::kLip && m != Material::kBrow &&
+      m != Material::kEyelid && m != Material::kHair) {
+    return 0;
+  }
   const float facing = Smoothstep(kFacingNone, kFacingFull, (Rotation(projection) * n).z());
   const float ox = p.x() / (kOvalHalfWidth * c.face_width);
   const float oy = (p.y() - kOvalCentreY) / kOvalHalfHeight;

@@ -1,7 +1,7 @@
 // The appearance value: its bytes round-trip, and every limit refuses an
 // appearance that breaks it with one clear Status (the generic face then
-// stays); the per-vertex texturing samples the face and the eyes, never
-// the teeth or the mouth's inside.
+// stays); the per-vertex texturing samples the face, never the eyes, the
+// teeth or the mouth's inside.
 #include "common/appearance/appearance.h"
 
 #include <gtest/gtest.h>
@@ -116,21 +116,20 @@ TEST(AppearanceTest, EveryTruncationIsRefusedOrValid) {
   }
 }
 
-TEST(AppearanceTest, TheFaceAndEyesAreTexturedAndTheTeethAreNot) {
+TEST(AppearanceTest, TheFaceIsTexturedAndTheEyesAndTeethAreNot) {
   const Appearance a = MakeAppearance();
   FaceModel model(a.conformation);
   const FaceMesh& rest = model.rest_mesh();
   StatusOr<FaceTexture> t = MakeFaceTexture(a, rest);
   ASSERT_TRUE(t.ok()) << t.status().ToString();
   ASSERT_EQ(t->uvw.size(), rest.vertex_count());
-  int textured_skin = 0, textured_iris = 0;
+  int textured_skin = 0;
   for (size_t i = 0; i < rest.vertex_count(); ++i) {
     const Material m = rest.materials[i];
-    if (m == Material::kTeeth || m == Material::kMouthInterior) {
+    if (m == Material::kSclera || m == Material::kIris || m == Material::kPupil ||
+        m == Material::kTeeth || m == Material::kMouthInterior) {
       EXPECT_EQ(t->uvw[i].z(), 0.0f) << "vertex " << i;
     }
-    // The eyeballs do not turn: the person's own iris shows.
-    if (m == Material::kIris && t->uvw[i].z() > 0.99f) ++textured_iris;
     // The back of the head faces away from the camera.
     if (rest.positions[i].z() < -60) {
       EXPECT_EQ(t->uvw[i].z(), 0.0f) << "vertex " << i;
@@ -138,7 +137,6 @@ TEST(AppearanceTest, TheFaceAndEyesAreTexturedAndTheTeethAreNot) {
     if (m == Material::kSkin && t->uvw[i].z() > 0.99f) ++textured_skin;
   }
   EXPECT_GT(textured_skin, 500);
-  EXPECT_GT(textured_iris, 10);
   // The eye centre's neighbourhood samples where the projection puts it.
   const Eigen::Vector2f u = ProjectToTexture(a.projection, Eigen::Vector3f(0, -30, 40));
   EXPECT_NEAR(u.x(), 60.0f, 1.0f);
