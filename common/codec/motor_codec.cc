@@ -22,12 +22,13 @@ constexpr uint8_t kFlagTime = 1u << 1;
 constexpr uint8_t kFlagLevels = 1u << 2;
 constexpr int kPredictorShift = 3;  // bits 3-4: Predictor
 constexpr uint8_t kPredictorMask = 3u << kPredictorShift;
-// Bits 5-7 are zero in version 1; a later bitstream version sets them (the
-// version itself is agreed in the Hello/Accept handshake).
-// Bitstream v2: the intra bundle uses the perceptual table
-// (perceptual_steps.h) without sending it.
+// Bit 5: the intra bundle uses the perceptual table (perceptual_steps.h)
+// without sending it.
 constexpr uint8_t kFlagPerceptual = 1u << 5;
-constexpr uint8_t kFlagReserved = 0xC0;
+// Bits 6-7: the bitstream version less 2 (0 in version 2, which had them
+// reserved): the one field a decoder of another version can still read.
+constexpr int kVersionShift = 6;
+constexpr uint8_t kVersionBits = static_cast<uint8_t>((kBitstreamVersion - 2) << kVersionShift);
 constexpr size_t kHeaderBytes = 1;
 constexpr size_t kLevelsBytes = 2 * kNumControls;
 
@@ -47,8 +48,12 @@ struct Models {
   // [intra][class][...]: the class is the control's region in intra frames
   // and its activity (ActivityClass) in P frames, so controls that behave
   // alike share statistics and the models learn fast after every reset.
-  BitModel zero[2][kContextClasses][3][3];  // [..][last zero, +-1, larger][reference state]
-  BitModel sign[2][kContextClasses][3][3];  // [..][last sign][ref sign]
+  BitModel intra_zero[kContextClasses][3][3];  // [region][last zero, +-1, larger][reference state]
+  // A P frame's zero flags: whether a control moves this frame is mostly
+  // its own habit (how fast it wanders out of the bound), so each control
+  // has its own models.
+  BitModel zero[kNumControls][3][3];                 // [control][last][reference state]
+  BitModel sign[2][kContextClasses][3][3];           // [..][last sign][ref sign]
   MagnitudeModels magnitude[2][kContextClasses][2];  // [..][|last| > 1]
   BitModel time_zero, time_sign;
   MagnitudeModels time_magnitude;
@@ -56,7 +61,7 @@ struct Models {
   Models() {
     // Priors: in P frames a residual is most often zero, and almost surely
     // zero after a zero.
-    for (auto& per_c : zero[1]) {
+    for (auto& per_c : zero) {
       for (int last = 0; last < 3; ++last) {
         for (auto& m : per_c[last])
           m.p = static_cast<uint16_t>(last == 0 ? kProbOne * 15 / 16 : kProbOne / 2);
@@ -87,6 +92,10 @@ constexpr int64_t kCrossMaxBeta = 2 * 256;
 constexpr int32_t kSmoothScale = 16;
 constexpr int kSmoothShift = 2;
 constexpr int kErrorDecayShift = 3;
+// Frame times: the running mean change of the deviation from one frame to
+// the next, in 1/kTimeMeanScale quanta, with weight 1/2^kTimeMeanShift.
+constexpr int32_t kTimeMeanScale = 16;
+constexpr int kTimeMeanShift = 3;
 
 }  // namespace
 
@@ -101,6 +110,7 @@ struct CodecState {
   std::array<int32_t, kNumControls> smooth{};                              // q * kSmoothScale
   std::array<int32_t, kNumControls> err_main{}, err_smooth{}, err_rest{};  // decayed |error|
   bool prev_frame_zero = false;
+  int32_t time_mean = 0;  // mean change of the time deviation, 1/kTimeMeanScale quanta
   Models models;
 };
 
@@ -120,6 +130,7 @@ void ResetForIntra(CodecState& s, const std::array<uint16_t, kNumControls>& leve
     s.err_main[c] = s.err_smooth[c] = s.err_rest[c] = 0;
   }
   s.prev_frame_zero = false;
+  s.time_mean = 0;
   s.models = Models();
 }
 
@@ -231,31 +242,35 @@ bool CodeResidual(IO& io, BitModel& zero, BitModel& sign, MagnitudeModels& mag, 
   return true;
 }
 
-// Codes one frame's controls. For the encoder `q` holds the frame's values;
-// for the decoder it receives them. `costs`, when set, receives ideal bits
-// per control (encoder only).
-// Encoder only: `x` the frame's values and `dead_zone` per control (activation
-// units); a control within its dead zone of the predicted value is coded as
-// the prediction. Null for the decoder (and without dead zones).
+// One control's prediction given the same-frame innovations of the
+// controls coded before it; *tpred receives its temporal part.
+int32_t PredictControl(const CodecState& s, bool intra, int c,
+                       const std::array<int32_t, kNumControls>& innovation, int32_t* tpred) {
+  *tpred = TemporalPrediction(s, c, intra);
+  const int ref = ReferenceControl(c);
+  const int32_t cross = (intra || ref < 0) ? 0 : CrossPrediction(s, c, innovation[ref]);
+  return std::clamp(*tpred + cross, 0, static_cast<int32_t>(s.levels[c]));
+}
+
+// Ideal bits (from the models at coding time) one frame cost, by part.
+struct FrameCosts {
+  std::array<double, kNumControls> control{};
+  double frame_flag = 0;
+  double move_bits = 0;  // P-frame residuals that are not zero
+  int64_t moves = 0;
+};
+
+// Codes one frame's controls. For the encoder `q` holds the frame's values
+// (chosen by LevelChooser); for the decoder it receives them. `costs`, when
+// set, receives the ideal bits (encoder only).
 template <class IO>
 bool CodeFrame(IO& io, CodecState& s, bool intra, std::array<int32_t, kNumControls>& q,
-               std::array<double, kNumControls>* costs, double* frame_flag_cost,
-               const MotorVector* x = nullptr,
-               const std::array<float, kNumControls>* dead_zone = nullptr) {
+               FrameCosts* costs) {
   const int t = intra ? 0 : 1;
   // Predictions are sequential: a control's prediction may use the
   // innovation (q - temporal prediction) of a control coded before it.
   std::array<int32_t, kNumControls> tpred{}, pred{}, r{}, innovation{};
-  auto predict = [&](int c) {
-    tpred[c] = TemporalPrediction(s, c, intra);
-    const int ref = ReferenceControl(c);
-    const int32_t cross = (intra || ref < 0) ? 0 : CrossPrediction(s, c, innovation[ref]);
-    pred[c] = std::clamp(tpred[c] + cross, 0, static_cast<int32_t>(s.levels[c]));
-    if (x != nullptr && dead_zone != nullptr && (*dead_zone)[c] > 0 && q[c] != pred[c] &&
-        std::fabs((*x)[c] - DequantizeControl(c, pred[c], s.levels[c])) <= (*dead_zone)[c]) {
-      q[c] = pred[c];
-    }
-  };
+  auto predict = [&](int c) { pred[c] = PredictControl(s, intra, c, innovation, &tpred[c]); };
   bool frame_zero = false;
   if (!intra) {
     bool all_zero = true;
@@ -265,7 +280,7 @@ bool CodeFrame(IO& io, CodecState& s, bool intra, std::array<int32_t, kNumContro
         innovation[c] = q[c] - tpred[c];
         all_zero = all_zero && q[c] == pred[c];
       }
-      io.cost = frame_flag_cost;
+      io.cost = costs ? &costs->frame_flag : nullptr;
     }
     frame_zero = io.Bit(s.models.frame_zero[s.prev_frame_zero], all_zero);
   }
@@ -273,18 +288,25 @@ bool CodeFrame(IO& io, CodecState& s, bool intra, std::array<int32_t, kNumContro
     predict(c);
     if constexpr (IO::kEncoding) r[c] = q[c] - pred[c];
     if (!frame_zero) {
-      if constexpr (IO::kEncoding) io.cost = costs ? &(*costs)[c] : nullptr;
+      if constexpr (IO::kEncoding) io.cost = costs ? &costs->control[c] : nullptr;
+      const double before = costs ? costs->control[c] : 0;
       const int ref = ReferenceControl(c);
       const int ref_state = ref < 0 ? 0 : 1 + (r[ref] != 0);
       const int ref_sign = ref < 0 ? 0 : SignState(r[ref]);
       const int last = s.last_state[c];
+      const int last_zero = last == 0 ? 0 : 1 + (last >= 3);
       const int last_sign = last == 0 ? 0 : (last == 1 || last == 3) ? 1 : 2;
       const int k = intra ? static_cast<int>(Info(c).region) : ActivityClass(s, c);
-      if (!CodeResidual(io, s.models.zero[t][k][last == 0 ? 0 : 1 + (last >= 3)][ref_state],
-                        s.models.sign[t][k][last_sign][ref_sign],
+      BitModel& zero = intra ? s.models.intra_zero[k][last_zero][ref_state]
+                             : s.models.zero[c][last_zero][ref_state];
+      if (!CodeResidual(io, zero, s.models.sign[t][k][last_sign][ref_sign],
                         s.models.magnitude[t][k][last >= 3], -pred[c],
                         static_cast<int32_t>(s.levels[c]) - pred[c], &r[c])) {
         return false;
+      }
+      if (costs && !intra && r[c] != 0) {
+        costs->move_bits += costs->control[c] - before;
+        ++costs->moves;
       }
     } else {
       r[c] = 0;
@@ -322,12 +344,203 @@ bool CodeFrame(IO& io, CodecState& s, bool intra, std::array<int32_t, kNumContro
   return true;
 }
 
-template <class IO>
-bool CodeTime(IO& io, Models& m, int32_t* d) {
-  return CodeResidual(io, m.time_zero, m.time_sign, m.time_magnitude,
-                      -static_cast<int32_t>(kMaxTimeDeviationQuanta),
-                      static_cast<int32_t>(kMaxTimeDeviationQuanta), d);
+// The time deviation d (quanta, |d| <= kMaxTimeDeviationQuanta) of a frame
+// after the first of its bundle, given the previous frame's: a late frame
+// delays the ones after it too, and a sender that runs off its nominal
+// clock does so steadily, so what is coded is the change from the previous
+// deviation less the running mean change.
+int32_t PredictedDeviation(const CodecState& s, int32_t previous) {
+  const int32_t m = s.time_mean;
+  const int32_t change = m >= 0 ? (m + kTimeMeanScale / 2) / kTimeMeanScale
+                                : -((-m + kTimeMeanScale / 2) / kTimeMeanScale);
+  const auto max = static_cast<int32_t>(kMaxTimeDeviationQuanta);
+  return std::clamp(previous + change, -max, max);
 }
+
+template <class IO>
+bool CodeTime(IO& io, CodecState& s, int32_t previous, int32_t* d) {
+  const auto max = static_cast<int32_t>(kMaxTimeDeviationQuanta);
+  const int32_t pred = PredictedDeviation(s, previous);
+  int32_t r = IO::kEncoding ? *d - pred : 0;
+  if (!CodeResidual(io, s.models.time_zero, s.models.time_sign, s.models.time_magnitude,
+                    -max - pred, max - pred, &r)) {
+    return false;
+  }
+  *d = pred + r;
+  return true;
+}
+
+// After every frame but a bundle's first, coded or not (then d = 0).
+void UpdateTimeMean(CodecState& s, int32_t previous, int32_t d) {
+  s.time_mean += (kTimeMeanScale * (d - previous) - s.time_mean) >> kTimeMeanShift;
+}
+
+// ---- encoder: what to code -------------------------------------------------
+
+// A moved control's new level is the middle of the levels that stay within
+// this share of the bound of its input for as many of the bundle's coming
+// frames as possible (the rest of the bound is left to the other controls).
+constexpr double kPlacementShare = 1.0;
+// When the exact error exceeds the bound, the linear search runs again with
+// this much less room (and the worst control at its nearest level).
+constexpr double kRetryShrink = 0.85;
+
+// Chooses the levels the encoder codes for one frame (docs/bitstream.md,
+// "Perceptual bound"). Every control starts at its prediction (a zero
+// residual). Face controls under a surface budget stay there while the
+// linear surface error of the whole face is within the bound; while it is
+// not, the held control that contributes most at the worst vertex moves to
+// its placement (kPlacementShare). The exact error then has the last word:
+// above the bound, the control that errs most goes to its nearest level and
+// the search repeats with less room. Other controls keep their prediction
+// while it is within their dead zone (or is the nearest level).
+class LevelChooser {
+ public:
+  // frames[0] is the frame to code; frames[1 .. count-1] follow it in its
+  // bundle and guide where a moved control is placed.
+  LevelChooser(const CodecState& s, bool intra, const MotorFrame* frames, int count,
+               const MotorCodecConfig& config)
+      : s_(s),
+        intra_(intra),
+        frames_(frames),
+        count_(count),
+        x_(frames[0].motor),
+        config_(config),
+        budget_(config.surface.get()) {
+    for (int c = 0; c < kNumControls; ++c) {
+      nearest_[c] = QuantizeControl(c, x_[c], s.levels[c]);
+      joint_[c] = budget_ != nullptr && c < kNumMuscles && !budget_->fields[c].empty() &&
+                  budget_->gain_mm[c] > 0;
+      const double tolerance = joint_[c] ? kPlacementShare * budget_->bound_mm / budget_->gain_mm[c]
+                                         : config.dead_zone[c];
+      target_[c] = Place(c, tolerance);
+    }
+    if (budget_) field_.resize(3 * static_cast<size_t>(budget_->vertex_count));
+  }
+
+  std::array<int32_t, kNumControls> Choose(EncoderStats* stats) {
+    std::array<int32_t, kNumControls> q{};
+    double room = budget_ ? budget_->bound_mm : 0;
+    for (;;) {
+      Search(q, room);
+      if (!budget_ || !budget_->exact_error_mm) return q;
+      MotorVector decoded = x_;
+      for (int c = 0; c < kNumControls; ++c) decoded[c] = DequantizeControl(c, q[c], s_.levels[c]);
+      ++stats->exact_checks;
+      if (budget_->exact_error_mm(x_, decoded) <= budget_->bound_mm) return q;
+      int worst = -1;
+      double worst_mm = 0;
+      for (int c = 0; c < kNumMuscles; ++c) {
+        if (!joint_[c] || q[c] == nearest_[c]) continue;
+        const double mm = std::fabs(double{decoded[c]} - x_[c]) * budget_->gain_mm[c];
+        if (mm > worst_mm) worst_mm = mm, worst = c;
+      }
+      if (worst < 0) {
+        ++stats->bound_misses;
+        return q;
+      }
+      moved_[worst] = true;
+      target_[worst] = nearest_[worst];
+      room *= kRetryShrink;
+    }
+  }
+
+ private:
+  // The middle of the levels within `tolerance` of the input of frames 0..j
+  // for the largest j; the nearest level when no level is.
+  int32_t Place(int c, double tolerance) const {
+    if (!(tolerance > 0)) return nearest_[c];
+    double lo = x_[c] - tolerance, hi = x_[c] + tolerance;
+    for (int j = 1; j < count_; ++j) {
+      const double v = frames_[j].motor[c];
+      const double next_lo = std::max(lo, v - tolerance), next_hi = std::min(hi, v + tolerance);
+      if (next_lo > next_hi) break;
+      lo = next_lo;
+      hi = next_hi;
+    }
+    const int32_t levels = s_.levels[c];
+    const double min = Info(c).min, range = double{Info(c).max} - Info(c).min;
+    const auto qa = static_cast<int32_t>(std::ceil((lo - min) / range * levels));
+    const auto qb = static_cast<int32_t>(std::floor((hi - min) / range * levels));
+    const int32_t first = std::max(qa, 0), last = std::min(qb, levels);
+    if (first > last) return nearest_[c];
+    const auto mid = static_cast<int32_t>(std::nearbyint(((lo + hi) / 2 - min) / range * levels));
+    return std::clamp(mid, first, last);
+  }
+
+  // Every control's level given which have moved, in coding order (the
+  // cross-control prediction uses the innovations of earlier controls).
+  void Predict(std::array<int32_t, kNumControls>& q) const {
+    std::array<int32_t, kNumControls> innovation{};
+    for (int c = 0; c < kNumControls; ++c) {
+      int32_t tpred;
+      const int32_t pred = PredictControl(s_, intra_, c, innovation, &tpred);
+      const float dz = config_.dead_zone[c];
+      const bool hold =
+          !moved_[c] &&
+          (joint_[c] || pred == nearest_[c] ||
+           (dz > 0 && std::fabs(x_[c] - DequantizeControl(c, pred, s_.levels[c])) <= dz));
+      q[c] = hold ? pred : target_[c];
+      innovation[c] = q[c] - tpred;
+    }
+  }
+
+  // Moves controls until the linear surface error is within `room`.
+  void Search(std::array<int32_t, kNumControls>& q, double room) {
+    for (;;) {
+      Predict(q);
+      if (!budget_) return;
+      std::array<float, kNumMuscles> e{};
+      std::fill(field_.begin(), field_.end(), 0.f);
+      for (int c = 0; c < kNumMuscles; ++c) {
+        if (!joint_[c]) continue;
+        e[c] = DequantizeControl(c, q[c], s_.levels[c]) - x_[c];
+        if (e[c] == 0) continue;
+        for (const SurfaceBudget::Entry& en : budget_->fields[c]) {
+          float* f = &field_[3 * static_cast<size_t>(en.vertex)];
+          f[0] += e[c] * en.d[0];
+          f[1] += e[c] * en.d[1];
+          f[2] += e[c] * en.d[2];
+        }
+      }
+      size_t worst = 0;
+      float worst2 = 0;
+      for (size_t i = 0; i < field_.size(); i += 3) {
+        const float n2 =
+            field_[i] * field_[i] + field_[i + 1] * field_[i + 1] + field_[i + 2] * field_[i + 2];
+        if (n2 > worst2) worst2 = n2, worst = i / 3;
+      }
+      if (worst2 <= room * room) return;
+      // The held control that adds most to the error at the worst vertex.
+      const float* w = &field_[3 * worst];
+      int best = -1;
+      double best_share = 0;
+      for (int c = 0; c < kNumMuscles; ++c) {
+        if (!joint_[c] || moved_[c] || e[c] == 0) continue;
+        const auto& f = budget_->fields[c];
+        const auto it = std::lower_bound(
+            f.begin(), f.end(), static_cast<int32_t>(worst),
+            [](const SurfaceBudget::Entry& en, int32_t v) { return en.vertex < v; });
+        if (it == f.end() || it->vertex != static_cast<int32_t>(worst)) continue;
+        const double share = e[c] * (it->d[0] * w[0] + it->d[1] * w[1] + it->d[2] * w[2]);
+        if (share > best_share) best_share = share, best = c;
+      }
+      if (best < 0) return;
+      moved_[best] = true;
+    }
+  }
+
+  const CodecState& s_;
+  const bool intra_;
+  const MotorFrame* frames_;
+  const int count_;
+  const MotorVector& x_;
+  const MotorCodecConfig& config_;
+  const SurfaceBudget* budget_;
+  std::array<int32_t, kNumControls> nearest_{}, target_{};
+  std::array<bool, kNumControls> joint_{}, moved_{};
+  std::vector<float> field_;  // linear error, 3 floats a vertex
+};
 
 MotorVector Reconstruct(const CodecState& s, const std::array<int32_t, kNumControls>& q) {
   MotorVector v;
@@ -368,6 +581,24 @@ Status ValidateConfig(const MotorCodecConfig& config) {
     if (!(dz >= 0 && dz <= Info(c).max - Info(c).min)) {
       return InvalidArgument("dead zone of " + std::string(Info(c).name) +
                              " must be in [0, its range]");
+    }
+  }
+  if (const SurfaceBudget* b = config.surface.get()) {
+    if (!(b->bound_mm > 0)) return InvalidArgument("surface bound must be positive");
+    if (b->vertex_count < 0) return InvalidArgument("surface vertex count must be non-negative");
+    for (int c = 0; c < kNumMuscles; ++c) {
+      if (!b->fields[c].empty() && !(b->gain_mm[c] > 0)) {
+        return InvalidArgument("surface field of " + std::string(Info(c).name) +
+                               " needs a positive gain");
+      }
+      int32_t previous = -1;
+      for (const SurfaceBudget::Entry& e : b->fields[c]) {
+        if (e.vertex <= previous || e.vertex >= b->vertex_count) {
+          return InvalidArgument("surface field of " + std::string(Info(c).name) +
+                                 ": vertices must increase and lie below the vertex count");
+        }
+        previous = e.vertex;
+      }
     }
   }
   if (config.intra_period_frames < 1 || config.intra_period_frames > 3600) {
@@ -477,6 +708,10 @@ void MotorEncoder::EncodePending(std::vector<EncodedBundle>* out) {
   stats_.intra_frames += intra ? 1 : 0;
   stats_.bundles += 1;
   stats_.payload_bytes += static_cast<int64_t>(bundle.payload.size());
+  stats_.exact_checks += stats.exact_checks;
+  stats_.moves += stats.moves;
+  stats_.move_bits += stats.move_bits;
+  stats_.bound_misses += stats.bound_misses;
   reconstruction_.insert(reconstruction_.end(), recon.begin(), recon.end());
   pending_.clear();
   out->push_back(std::move(bundle));
@@ -513,6 +748,7 @@ EncodedBundle MotorEncoder::EncodeFrames(const std::vector<MotorFrame>& frames, 
   if (perceptual) flags |= kFlagPerceptual;
   flags |= static_cast<uint8_t>(static_cast<uint8_t>(intra ? config_.predictor : state.predictor)
                                 << kPredictorShift);
+  flags |= kVersionBits;
   std::string& out = bundle.payload;
   out.push_back(static_cast<char>(flags));
   if (custom_levels) {
@@ -527,18 +763,19 @@ EncodedBundle MotorEncoder::EncodeFrames(const std::vector<MotorFrame>& frames, 
   EncodeIO io{&rc};
   for (size_t k = 0; k < frames.size(); ++k) {
     const bool frame_intra = intra && k == 0;
-    std::array<double, kNumControls> costs{};
-    double flag_cost = 0, time_cost = 0;
-    if (any_deviation && k > 0) {
-      io.cost = &time_cost;
-      MIMIC_CHECK(CodeTime(io, state.models, &deviation[k]));
+    FrameCosts costs;
+    double time_cost = 0;
+    if (k > 0) {
+      if (any_deviation) {
+        io.cost = &time_cost;
+        MIMIC_CHECK(CodeTime(io, state, deviation[k - 1], &deviation[k]));
+      }
+      UpdateTimeMean(state, deviation[k - 1], deviation[k]);
     }
-    std::array<int32_t, kNumControls> q;
-    for (int c = 0; c < kNumControls; ++c) {
-      q[c] = QuantizeControl(c, frames[k].motor[c], state.levels[c]);
-    }
-    MIMIC_CHECK(CodeFrame(io, state, frame_intra, q, &costs, &flag_cost, &frames[k].motor,
-                          &config_.dead_zone));
+    std::array<int32_t, kNumControls> q = LevelChooser(state, frame_intra, frames.data() + k,
+                                                       static_cast<int>(frames.size() - k), config_)
+                                              .Choose(stats);
+    MIMIC_CHECK(CodeFrame(io, state, frame_intra, q, &costs));
     io.cost = nullptr;
 
     MotorFrame r;
@@ -549,12 +786,14 @@ EncodedBundle MotorEncoder::EncodeFrames(const std::vector<MotorFrame>& frames, 
     r.motor = Reconstruct(state, q);
     recon->push_back(r);
 
-    double frame_bits = flag_cost + time_cost;
+    double frame_bits = costs.frame_flag + time_cost;
     for (int c = 0; c < kNumControls; ++c) {
-      stats->control_bits[c] += costs[c];
-      frame_bits += costs[c];
+      stats->control_bits[c] += costs.control[c];
+      frame_bits += costs.control[c];
     }
-    stats->frame_flag_bits += flag_cost;
+    stats->frame_flag_bits += costs.frame_flag;
+    stats->move_bits += costs.move_bits;
+    stats->moves += costs.moves;
     stats->time_bits += time_cost;
     if (frame_intra) stats->intra_bits += frame_bits;
   }
@@ -596,9 +835,10 @@ StatusOr<DecodedBundle> MotorDecoder::Decode(const EncodedBundle& bundle) {
   }
   const auto* bytes = reinterpret_cast<const uint8_t*>(bundle.payload.data());
   const uint8_t flags = bytes[0];
-  if (flags & kFlagReserved) {
-    return Unsupported("bundle uses flags of a bitstream version after " +
-                       std::to_string(kBitstreamVersion));
+  if ((flags >> kVersionShift) != (kVersionBits >> kVersionShift)) {
+    const int version = (flags >> kVersionShift) + 2;
+    return Unsupported("bundle of bitstream version " + std::to_string(version) +
+                       "; this decoder reads version " + std::to_string(kBitstreamVersion));
   }
   const bool intra = flags & kFlagIntra;
   const int predictor_bits = (flags & kPredictorMask) >> kPredictorShift;
@@ -649,13 +889,17 @@ StatusOr<DecodedBundle> MotorDecoder::Decode(const EncodedBundle& bundle) {
   DecodedBundle result;
   result.intra = intra;
   result.frames.reserve(bundle.frame_count);
+  int32_t deviation = 0;
   for (uint32_t k = 0; k < bundle.frame_count; ++k) {
-    int32_t deviation = 0;
-    if ((flags & kFlagTime) && k > 0 && !CodeTime(io, s.models, &deviation)) {
-      return Corrupt("frame time deviation out of range in frame " + std::to_string(k));
+    if (k > 0) {
+      const int32_t previous = deviation;
+      if ((flags & kFlagTime) && !CodeTime(io, s, previous, &deviation)) {
+        return Corrupt("frame time deviation out of range in frame " + std::to_string(k));
+      }
+      UpdateTimeMean(s, previous, deviation);
     }
     std::array<int32_t, kNumControls> q{};
-    if (!CodeFrame(io, s, intra && k == 0, q, nullptr, nullptr)) {
+    if (!CodeFrame(io, s, intra && k == 0, q, nullptr)) {
       return Corrupt("control value out of range in frame " + std::to_string(k));
     }
     MotorFrame f;

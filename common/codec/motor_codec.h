@@ -1,6 +1,6 @@
 // MotorEncoder / MotorDecoder: the activation-stream codec. Turns MotorFrames
 // into EncodedBundles (one per FramePacket) and back. Bitstream in
-// docs/bitstream.md.
+// docs/bitstream.md (version 3).
 //
 // Per frame and control c with range [min_c, max_c] and L_c quantiser steps
 // across it (default 128, i.e. step = range/128, error <= range/256):
@@ -18,9 +18,10 @@
 // all in integer arithmetic. kNone predicts every frame from neutral.
 // Residuals go through the adaptive binary range coder (range_coder.h):
 // zero flag, sign (implied at the range ends), Exp-Golomb magnitude with
-// adaptive prefix bits; contexts use the control's activity class, its
-// last residual and its reference's residual in the same frame. A P frame
-// whose residuals are all zero costs one adaptive bit.
+// adaptive prefix bits; a P frame's zero flags have models of their own per
+// control, the other contexts use the control's activity class, its last
+// residual and its reference's residual in the same frame. A P frame whose
+// residuals are all zero costs one adaptive bit.
 // Probability models and prediction history restart at every intra frame
 // and carry across bundles in between, so a bundle needs every bundle since
 // the last intra frame: after a gap in frame numbers the decoder refuses P
@@ -28,9 +29,17 @@
 // frame. Intra frames start bundles and are at most intra_period_frames
 // apart.
 //
+// What the encoder codes is its choice, within a bound the decoder never
+// sees: with a SurfaceBudget (surface_budget.h) it keeps each face control
+// at its predicted value while the decoded face stays within the budget's
+// bound of the input's, jointly over all controls, and otherwise moves the
+// controls that err most to levels chosen from the rest of the bundle;
+// without one, each control has its own dead zone (perceptual_steps.h).
+//
 // Frame times: a bundle carries the first frame's capture time and the
 // nominal interval; per-frame deviations from first + k * interval are
-// coded in kTimeQuantumUs units only when some frame deviates.
+// coded in kTimeQuantumUs units only when some frame deviates, each as its
+// change from the previous frame's, predicted by the running mean change.
 //
 // The decoder reproduces the encoder's reconstruction bit-exactly (both
 // compute x^ from the integer q with the same code). Every count, length and
@@ -38,7 +47,8 @@
 // leaves the decoder's state untouched; decoded values are always finite
 // and in range.
 //
-// Thread-safety: one owner per encoder/decoder; no shared state.
+// Thread-safety: one owner per encoder/decoder; no shared state (a
+// SurfaceBudget's exact error may keep state: one encoder at a time).
 #pragma once
 
 #include <array>
@@ -51,6 +61,7 @@
 #include "common/base/status.h"
 #include "common/codec/codec_types.h"
 #include "common/codec/perceptual_steps.h"
+#include "common/codec/surface_budget.h"
 
 namespace mimic {
 
@@ -58,7 +69,7 @@ namespace mimic {
 // prediction); it exists to measure what prediction buys.
 enum class Predictor : uint8_t { kPrevious = 0, kLinear = 1, kNone = 2 };
 
-inline constexpr uint32_t kBitstreamVersion = 2;
+inline constexpr uint32_t kBitstreamVersion = 3;
 inline constexpr int kMinLevels = 16;
 inline constexpr int kMaxLevels = 4096;
 inline constexpr int kDefaultLevels = 128;
@@ -80,8 +91,12 @@ struct MotorCodecConfig {
   Predictor predictor = Predictor::kPrevious;
   // Encoder only (not sent): per control, in activation units, how far the
   // input may be from the predicted value and still be coded as it (a
-  // dead zone: tracker jitter costs no bits); 0 = plain rounding.
+  // dead zone: tracker jitter costs no bits); 0 = plain rounding. Face
+  // controls the surface budget covers ignore it.
   std::array<float, kNumControls> dead_zone{};
+  // Encoder only (not sent): the joint surface bound (surface_budget.h);
+  // null: per-control dead zones alone.
+  std::shared_ptr<const SurfaceBudget> surface;
 
   MotorCodecConfig() { levels.fill(kDefaultLevels); }
   // The perceptual quantiser (perceptual_steps.h, docs/bitstream.md
@@ -112,10 +127,17 @@ struct EncoderStats {
   double frame_flag_bits = 0;  // the per-frame "all residuals zero" bit
   double time_bits = 0;
   double intra_bits = 0;  // all bits of intra frames (also counted above)
+  int64_t moves = 0;      // P-frame residuals that are not zero
+  double move_bits = 0;   // their bits (zero flag, sign, magnitude; also counted above)
   int64_t frames = 0;
   int64_t intra_frames = 0;
   int64_t bundles = 0;
   int64_t payload_bytes = 0;
+  // With a surface budget: exact errors evaluated, and frames the encoder
+  // could not bring within the bound (every face control at its nearest
+  // level and the exact error still above it).
+  int64_t exact_checks = 0;
+  int64_t bound_misses = 0;
 };
 
 struct CodecState;  // prediction history + probability models (motor_codec.cc)

@@ -14,7 +14,7 @@
 
 namespace mimic {
 
-inline constexpr double kPerceptualStepMm = 0.100;
+inline constexpr double kPerceptualStepMm = 0.200;
 inline constexpr double kPerceptualDeadZoneMm = 0.120;
 
 inline constexpr std::array<float, kNumControls> kPerceptualGainMm = {{
@@ -50,30 +50,30 @@ inline constexpr std::array<float, kNumControls> kPerceptualGainMm = {{
     0.0000f,  // head_pitch
 }};
 inline constexpr std::array<uint16_t, kNumControls> kPerceptualLevels = {{
-    429,  // jaw_open
-    135,  // zygomatic_major_l
-    135,  // zygomatic_major_r
-    72,  // depressor_anguli_oris_l
-    72,  // depressor_anguli_oris_r
-    170,  // frontalis_inner_l
-    170,  // frontalis_inner_r
-    151,  // frontalis_outer_l
-    151,  // frontalis_outer_r
-    105,  // corrugator_l
-    105,  // corrugator_r
-    102,  // levator_labii_superioris_l
-    102,  // levator_labii_superioris_r
-    71,  // levator_labii_alaeque_nasi_l
-    71,  // levator_labii_alaeque_nasi_r
-    142,  // risorius_l
-    142,  // risorius_r
-    75,  // orbicularis_oris
-    69,  // mentalis
-    68,  // depressor_labii_inferioris
-    31,  // orbicularis_oculi_l
-    31,  // orbicularis_oculi_r
-    88,  // upper_eyelid_l
-    88,  // upper_eyelid_r
+    215,  // jaw_open
+    68,  // zygomatic_major_l
+    68,  // zygomatic_major_r
+    36,  // depressor_anguli_oris_l
+    36,  // depressor_anguli_oris_r
+    85,  // frontalis_inner_l
+    85,  // frontalis_inner_r
+    76,  // frontalis_outer_l
+    76,  // frontalis_outer_r
+    53,  // corrugator_l
+    53,  // corrugator_r
+    51,  // levator_labii_superioris_l
+    51,  // levator_labii_superioris_r
+    36,  // levator_labii_alaeque_nasi_l
+    36,  // levator_labii_alaeque_nasi_r
+    71,  // risorius_l
+    71,  // risorius_r
+    38,  // orbicularis_oris
+    35,  // mentalis
+    34,  // depressor_labii_inferioris
+    16,  // orbicularis_oculi_l
+    16,  // orbicularis_oculi_r
+    44,  // upper_eyelid_l
+    44,  // upper_eyelid_r
     128,  // head_tx
     128,  // head_ty
     128,  // head_scale

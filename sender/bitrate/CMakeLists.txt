@@ -3,9 +3,15 @@
 add_library(mimic_performance STATIC scripted_performance.cc)
 target_link_libraries(mimic_performance PUBLIC mimic_codec)
 
+# The perceptual bound on the face model's surface: the error meter and the
+# encoder's surface budget (mimic-send links it too).
+add_library(mimic_surface STATIC surface_error.cc surface_budget.cc)
+target_link_libraries(mimic_surface PUBLIC mimic_codec mimic_face)
+
 add_library(mimic_bitrate_lib STATIC bitrate_report.cc h264_reference.cc smoothing_report.cc
-  surface_error.cc step_table.cc voice_call_report.cc)
-target_link_libraries(mimic_bitrate_lib PUBLIC mimic_codec mimic_proto mimic_map mimic_face)
+  step_table.cc voice_call_report.cc)
+target_link_libraries(mimic_bitrate_lib PUBLIC mimic_codec mimic_proto mimic_map mimic_face
+  mimic_surface)
 target_link_libraries(mimic_bitrate_lib PUBLIC mimic_transport mimic_audio)
 
 target_sources(mimic_bitrate_lib PRIVATE live_counters.cc)

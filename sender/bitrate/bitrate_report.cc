@@ -140,6 +140,11 @@ StatusOr<BitrateReport> MeasureBitrate(const MotorRecording& recording,
     ideal_total += s.control_bits[c];
   }
   r.intra_bit_share = ideal_total > 0 ? s.intra_bits / ideal_total : 0;
+  r.time_bits_per_frame = r.frames ? s.time_bits / r.frames : 0;
+  r.moves_per_frame = r.frames ? static_cast<double>(s.moves) / r.frames : 0;
+  r.bits_per_move = s.moves ? s.move_bits / s.moves : 0;
+  r.exact_checks = s.exact_checks;
+  r.bound_misses = s.bound_misses;
   r.intra_frames = s.intra_frames;
 
   const std::vector<MotorFrame>& recon = encoder.reconstruction();
@@ -190,6 +195,31 @@ StatusOr<BitrateReport> MeasureBitrate(const MotorRecording& recording,
     r.window_wire_kbps_ipv4.push_back(Kbps(window_wire[w], len));
   }
   return r;
+}
+
+double HoldFloorMovesPerFrame(const MotorRecording& recording, double bound_mm) {
+  const size_t n = recording.frames.size();
+  if (n == 0) return 0;
+  int64_t moves = 0;
+  for (int c = 0; c < kNumControls; ++c) {
+    const double range = double{Info(c).max} - Info(c).min;
+    const double gain = c < kNumMuscles ? kPerceptualGainMm[c] : 0;
+    if (c < kNumMuscles && gain <= 0) continue;
+    const double tolerance = gain > 0 ? bound_mm / gain : range / 256;
+    // Greedy is optimal here: a held value serves frames while their spread
+    // is at most twice the tolerance.
+    double lo = recording.frames[0].motor[c], hi = lo;
+    for (size_t i = 1; i < n; ++i) {
+      const double v = recording.frames[i].motor[c];
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+      if (hi - lo > 2 * tolerance) {
+        ++moves;
+        lo = hi = v;
+      }
+    }
+  }
+  return static_cast<double>(moves) / n;
 }
 
 double JitterEntropyFloorKbps(const MotorRecording& clean, double sigma,

@@ -29,8 +29,7 @@ namespace mimic {
 // v5, docs/wire-format.md), in order; unkeyed.
 inline constexpr int kNumFramingParts = 7;
 inline constexpr const char* kFramingPartNames[kNumFramingParts] = {
-    "kind", "session id", "time", "first_frame", "count byte", "frame interval",
-    "payload length"};
+    "kind", "session id", "time", "first_frame", "count byte", "frame interval", "payload length"};
 
 struct BitrateReport {
   double duration_s = 0;
@@ -51,6 +50,13 @@ struct BitrateReport {
   double bits_per_frame = 0;
   std::array<double, kNumControls> bits_per_frame_per_control{};  // ideal code length
   double intra_bit_share = 0;                                     // of the ideal code length
+  double time_bits_per_frame = 0;  // per-frame capture time deviations
+  // P-frame residuals that are not zero (a control moved off its
+  // prediction), a frame, and their mean bits.
+  double moves_per_frame = 0, bits_per_move = 0;
+  double hold_floor_moves_per_frame = 0;  // HoldFloorMovesPerFrame, filled by mimic-bitrate
+  // With a surface budget: exact error checks, and frames left over the bound.
+  int64_t exact_checks = 0, bound_misses = 0;
   // Reconstruction error against the input, in units of the control's range.
   double max_abs_error = 0;
   int max_abs_error_control = 0;
@@ -88,6 +94,14 @@ std::vector<AlternativeRow> MeasureAlternatives(const MotorRecording& recording,
 // control, H(q | clean value) where q quantises clean + N(0, (sigma *
 // range)^2) clipped to the range. No codec can spend less on a recording
 // with that jitter at that quantiser, even knowing the clean performance.
+// The fewest moves a frame (HoldFloor below) for `recording`: every control
+// held piecewise constant, each within its own bound alone (a face control:
+// bound_mm of surface at its gain, kPerceptualGainMm; pose: 1/256 of its
+// range), choosing each held value knowing the whole recording. Not a bound
+// on the joint coder (errors of overlapping controls add, and may cancel),
+// an estimate of how often the input leaves the bound.
+double HoldFloorMovesPerFrame(const MotorRecording& recording, double bound_mm);
+
 double JitterEntropyFloorKbps(const MotorRecording& clean, double sigma,
                               const MotorCodecConfig& config);
 

@@ -108,6 +108,13 @@ std::string BitrateReportToJson(const std::string& input, const MotorCodecConfig
   j["bits_per_frame"] = Num(r.bits_per_frame);
   j["intra_frames"] = r.intra_frames;
   j["intra_bit_share"] = Num(r.intra_bit_share);
+  j["time_bits_per_frame"] = Num(r.time_bits_per_frame);
+  j["moves_per_frame"] = Num(r.moves_per_frame);
+  j["bits_per_move"] = Num(r.bits_per_move);
+  j["hold_floor_moves_per_frame"] = Num(r.hold_floor_moves_per_frame);
+  j["surface_budget_mm"] = config.surface ? Num(config.surface->bound_mm) : 0.0;
+  j["exact_checks"] = r.exact_checks;
+  j["bound_misses"] = r.bound_misses;
   j["max_abs_error"] = Num(r.max_abs_error);
   j["max_abs_error_control"] = std::string(Info(r.max_abs_error_control).name);
   j["rms_error"] = Num(r.rms_error);
@@ -196,6 +203,9 @@ StatusOr<int> RunBitrateTool(const BitrateToolOptions& o) {
         config.dead_zone[c] = static_cast<float>(o.pose_dead_zone * range);
       }
     }
+    if (!(o.bound_mm > 0 && o.bound_mm <= 10))
+      return InvalidArgument("--bound-mm must be in (0, 10]");
+    if (o.surface_budget) config.surface = MakeSurfaceBudget(o.bound_mm);
   } else if (o.quantiser != "uniform") {
     return InvalidArgument("--quantiser must be perceptual or uniform");
   }
@@ -258,6 +268,7 @@ StatusOr<int> RunBitrateTool(const BitrateToolOptions& o) {
   const SmoothingReport sm = MeasureSmoothing(raw, recording);
 
   MIMIC_ASSIGN_OR_RETURN(BitrateReport r, MeasureBitrate(recording, config, o.progress, o.surface));
+  r.hold_floor_moves_per_frame = HoldFloorMovesPerFrame(recording, o.bound_mm);
   std::optional<VoiceCallReport> call;
   if (!o.audio.empty()) {
     const std::optional<AudioMode> mode = ParseAudioMode(o.audio_mode);
@@ -328,10 +339,21 @@ StatusOr<int> RunBitrateTool(const BitrateToolOptions& o) {
     std::printf("%s%s %.2f", i % 4 ? ", " : "\n  ", kFramingPartNames[i],
                 r.framing_bytes_per_packet[i]);
   }
-  std::printf("\n  --key adds %.2f bytes a packet (sequence, sealed kind byte, 16-byte tag; no id)\n",
-              r.sealing_bytes_per_packet);
+  std::printf(
+      "\n  --key adds %.2f bytes a packet (sequence, sealed kind byte, 16-byte tag; no id)\n",
+      r.sealing_bytes_per_packet);
   std::printf("intra            %lld frames, %.1f %% of the bits\n",
               static_cast<long long>(r.intra_frames), 100 * r.intra_bit_share);
+  std::printf(
+      "moves            %.2f a frame at %.2f bits (hold floor %.2f a frame: each control alone "
+      "within %.2f mm, knowing the recording); time deviations %.2f bits/frame\n",
+      r.moves_per_frame, r.bits_per_move, r.hold_floor_moves_per_frame, o.bound_mm,
+      r.time_bits_per_frame);
+  if (config.surface) {
+    std::printf("surface budget   %.3f mm jointly: %lld exact checks, %lld frames over it\n",
+                config.surface->bound_mm, static_cast<long long>(r.exact_checks),
+                static_cast<long long>(r.bound_misses));
+  }
   std::printf("error            max %.6f of range (%s), rms %.6f; 1/256 = %.6f\n", r.max_abs_error,
               std::string(Info(r.max_abs_error_control).name).c_str(), r.rms_error, 1.0 / 256);
   std::printf("bit-exact        %s\n", r.bit_exact ? "yes" : "NO");
@@ -372,10 +394,9 @@ StatusOr<int> RunBitrateTool(const BitrateToolOptions& o) {
         "  face %.3f + voice %.3f + framing %.3f = wire IPv4 %.3f kbit/s\n"
         "  wire IPv6 %.3f kbit/s (framing %.3f); with --key IPv4 %.3f kbit/s (framing %.3f)\n",
         AudioModeName(call->mode), static_cast<long long>(o.audio_packet_ms), call->packets_per_s,
-        100 * call->shared_fraction,
-        call->face_kbps, call->voice_kbps, call->framing_kbps_ipv4, call->wire_kbps_ipv4,
-        call->wire_kbps_ipv6, call->framing_kbps_ipv6, call->sealed_wire_kbps_ipv4,
-        call->sealed_framing_kbps_ipv4);
+        100 * call->shared_fraction, call->face_kbps, call->voice_kbps, call->framing_kbps_ipv4,
+        call->wire_kbps_ipv4, call->wire_kbps_ipv6, call->framing_kbps_ipv6,
+        call->sealed_wire_kbps_ipv4, call->sealed_framing_kbps_ipv4);
     for (const auto* p : {&call->parts, &call->sealed_parts}) {
       std::printf(
           "  %s bytes a datagram: kind %.2f, %s %.2f, tag %.2f, time %.2f, face header %.2f, "
@@ -416,9 +437,12 @@ StatusOr<int> RunBitrateTool(const BitrateToolOptions& o) {
       for (const auto* p : {&call->parts, &call->sealed_parts}) {
         j["voice_call"][p == &call->parts ? "framing_bytes_per_datagram"
                                           : "sealed_framing_bytes_per_datagram"] = {
-            {"kind", p->kind},       {"session", p->session},
-            {"seal_tag", p->seal_tag}, {"time", p->time},
-            {"face_header", p->face_header}, {"audio_header", p->audio_header},
+            {"kind", p->kind},
+            {"session", p->session},
+            {"seal_tag", p->seal_tag},
+            {"time", p->time},
+            {"face_header", p->face_header},
+            {"audio_header", p->audio_header},
             {"redundant_payload", p->redundant_payload}};
       }
       json = j.dump(2) + "\n";

@@ -27,6 +27,7 @@
 #include "sender/bitrate/bitrate_report.h"
 #include "sender/bitrate/h264_reference.h"
 #include "sender/bitrate/smoothing_report.h"
+#include "sender/bitrate/surface_budget.h"
 #include "sender/map/activation_filter.h"
 
 namespace mimic {
@@ -36,6 +37,10 @@ struct BitrateToolOptions {
   std::string predictor = "previous", filter = "one-euro", quantiser = "perceptual";
   // Perceptual quantiser variants to measure (defaults: the committed table).
   double step_mm = 0, dead_zone_mm = -1, pose_dead_zone = -1;
+  // The joint surface bound (surface_budget.h), as mimic-send codes; off:
+  // the per-control dead zones alone.
+  bool surface_budget = true;
+  double bound_mm = kSurfaceBoundMm;
   int64_t pose_levels = 0;
   bool levels_given = false;             // --levels was given (it needs --quantiser uniform)
   bool surface = true;                   // measure the error on the face model's surface

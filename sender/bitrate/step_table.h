@@ -27,7 +27,7 @@
 
 namespace mimic {
 
-inline constexpr double kStepMm = 0.1;
+inline constexpr double kStepMm = 0.2;
 inline constexpr double kDeadZoneMm = 0.12;
 
 struct StepTable {

@@ -15,8 +15,12 @@ SurfaceErrorMeter::SurfaceErrorMeter() {
 }
 
 SurfaceError SurfaceErrorMeter::Measure(const MotorVector& reference, const MotorVector& decoded) {
-  face_.Settle(reference);
-  reference_ = face_.mesh().positions;
+  if (!have_reference_ || reference != reference_input_) {
+    face_.Settle(reference);
+    reference_ = face_.mesh().positions;
+    reference_input_ = reference;
+    have_reference_ = true;
+  }
   face_.Settle(decoded);
   const std::vector<Eigen::Vector3f>& p = face_.mesh().positions;
   SurfaceError e;

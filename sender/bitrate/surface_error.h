@@ -13,6 +13,9 @@
 // head rigidly) and is left out; its controls keep their own bound
 // (docs/bitstream.md, "Perceptual bound").
 //
+// The reference face is kept between calls: measuring several decodings of
+// one input settles it once.
+//
 // Units: millimetres. Thread-safety: not thread-safe (owns a FaceModel).
 #pragma once
 
@@ -35,6 +38,8 @@ class SurfaceErrorMeter {
  private:
   FaceModel face_;
   std::vector<bool> lid_;
+  bool have_reference_ = false;
+  MotorVector reference_input_;
   std::vector<Eigen::Vector3f> reference_;
 };
 

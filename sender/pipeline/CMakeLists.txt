@@ -10,7 +10,7 @@ target_link_libraries(mimic_motor_stream PUBLIC mimic_map mimic_codec mimic_moto
   opencv_core)
 add_library(mimic_sender_pipeline STATIC sender_pipeline.cc sender_stats.cc frame_csv.cc sender.cc)
 target_link_libraries(mimic_sender_pipeline PUBLIC mimic_motor_stream mimic_track mimic_map
-  mimic_capture mimic_codec mimic_transport mimic_motor mimic_base
+  mimic_capture mimic_codec mimic_surface mimic_transport mimic_motor mimic_base
   PRIVATE nlohmann_json::nlohmann_json)
 
 # The --teacher-blend stage, apart so the pipeline links no landmark observer.

@@ -4,6 +4,8 @@
 #include <ctime>
 #include <utility>
 
+#include "sender/bitrate/surface_budget.h"
+
 namespace mimic {
 namespace {
 
@@ -18,12 +20,16 @@ double ThreadCpuMicros() {
 }  // namespace
 namespace {
 
-MotorCodecConfig CodecConfig(const SenderPipelineOptions& o) {
+// `surface`: with the joint surface bound (docs/bitstream.md, "Perceptual
+// bound"), which builds the face model's fields (~60 ms): validation
+// leaves it out.
+MotorCodecConfig CodecConfig(const SenderPipelineOptions& o, bool surface) {
   MotorCodecConfig codec;
   codec.frames_per_bundle = static_cast<int>(o.frames_per_bundle);
   codec.intra_period_frames = static_cast<int>(o.intra_period);
   codec.frame_interval_us = static_cast<uint32_t>(1e6 / o.fps);
   codec.UsePerceptualSteps();
+  if (surface) codec.surface = MakeSurfaceBudget();
   return codec;
 }
 
@@ -38,7 +44,7 @@ Status SenderPipeline::Validate(const SenderPipelineOptions& o) {
   }
   if (!(o.fps > 0 && o.fps <= 1000)) return InvalidArgument("frame rate must be in (0, 1000]");
   MIMIC_RETURN_IF_ERROR(ValidateFilterOptions(o.smoothing));
-  return ValidateConfig(CodecConfig(o));
+  return ValidateConfig(CodecConfig(o, false));
 }
 
 StatusOr<std::unique_ptr<SenderPipeline>> SenderPipeline::Create(std::unique_ptr<Tracker> tracker,
@@ -47,7 +53,7 @@ StatusOr<std::unique_ptr<SenderPipeline>> SenderPipeline::Create(std::unique_ptr
                                                                  const Clock& clock) {
   MIMIC_CHECK(tracker != nullptr);
   MIMIC_RETURN_IF_ERROR(Validate(options));
-  const MotorCodecConfig codec = CodecConfig(options);
+  const MotorCodecConfig codec = CodecConfig(options, true);
   return std::unique_ptr<SenderPipeline>(
       new SenderPipeline(std::move(tracker), std::move(mapper), options, codec, clock));
 }

@@ -41,6 +41,11 @@ int main(int argc, char** argv) {
                   "MM");
   flags.AddDouble("dead-zone-mm", &o.dead_zone_mm, "perceptual: measure another dead zone, mm",
                   "MM");
+  flags.AddBool("surface-budget", &o.surface_budget,
+                "perceptual: hold the face controls within --bound-mm of the input jointly, on the "
+                "face model's surface, as mimic-send does (off: each control's dead zone alone)");
+  flags.AddDouble("bound-mm", &o.bound_mm, "perceptual: the surface bound the encoder keeps, mm",
+                  "MM");
   flags.AddInt("pose-levels", &o.pose_levels,
                "perceptual: measure other steps for head pose (0 = 128)");
   flags.AddDouble("pose-dead-zone", &o.pose_dead_zone,
@@ -59,8 +64,8 @@ int main(int argc, char** argv) {
                   "also cost a whole call: this speech WAV (at the mode's rate) with the face, "
                   "face, voice and framing reported apart",
                   "FILE");
-  flags.AddString("audio-mode", &o.audio_mode, "--audio: speech codec (3200, 1600, 1300, 700C, opus)",
-                  "MODE");
+  flags.AddString("audio-mode", &o.audio_mode,
+                  "--audio: speech codec (3200, 1600, 1300, 700C, opus)", "MODE");
   flags.AddInt("opus-bitrate", &o.opus_bps, "--audio-mode opus: target bit/s (6000..16000)");
   flags.AddInt("audio-packet-ms", &o.audio_packet_ms, "--audio: audio gathered per packet, ms");
   flags.AddString("profile", &o.appearance_profile,

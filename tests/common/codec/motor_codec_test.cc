@@ -142,9 +142,9 @@ TEST(MotorCodecTest, PerceptualStepsAndDeadZonesBoundTheErrorAndStayBitExact) {
   }
 }
 
-TEST(MotorCodecTest, ADeadZoneMakesStillJitterAlmostFree) {
+TEST(MotorCodecTest, ADeadZoneMakesStillJitterOnTheFaceCheap) {
   // A still face: every control at a fixed value plus tracker jitter of
-  // 0.002 of its range.
+  // 0.002 of its range. Head pose has no dead zone: compare the face.
   std::mt19937_64 rng(5);
   std::normal_distribution<double> n(0, 0.002);
   std::vector<MotorFrame> jittery;
@@ -165,7 +165,13 @@ TEST(MotorCodecTest, ADeadZoneMakesStillJitterAlmostFree) {
   MotorEncoder a(plain), b(dead);
   EncodeAll(a, jittery);
   EncodeAll(b, jittery);
-  EXPECT_LT(b.stats().payload_bytes, a.stats().payload_bytes * 3 / 4);
+  double face_a = 0, face_b = 0;
+  for (int c = 0; c < kNumMuscles; ++c) {
+    face_a += a.stats().control_bits[c];
+    face_b += b.stats().control_bits[c];
+  }
+  EXPECT_LT(face_b, face_a * 3 / 4);
+  EXPECT_LT(b.stats().payload_bytes, a.stats().payload_bytes);
 }
 
 TEST(MotorCodecTest, ThePerceptualFlagInAPBundleIsCorrupt) {
@@ -523,7 +529,7 @@ TEST(MotorCodecTest, OversizedOrMiscountedBundlesAreRejectedBeforeDecoding) {
   bad_predictor.payload[0] = static_cast<char>(bad_predictor.payload[0] | 0x18);
   EXPECT_EQ(dec.Decode(bad_predictor).status().code(), StatusCode::kCorrupt);
   EncodedBundle table_in_p = b;
-  table_in_p.payload[0] = 0x04;
+  table_in_p.payload[0] = 0x44;  // version 3, a table, not intra
   EXPECT_EQ(dec.Decode(table_in_p).status().code(), StatusCode::kCorrupt);
   EXPECT_TRUE(dec.Decode(b).ok());
 }
