@@ -378,8 +378,9 @@ void UpdateTimeMean(CodecState& s, int32_t previous, int32_t d) {
 // ---- encoder: what to code -------------------------------------------------
 
 // A moved control's new level is the middle of the levels that stay within
-// this share of the bound of its input for as many of the bundle's coming
-// frames as possible (the rest of the bound is left to the other controls).
+// this share of the bound of its input, on its own, for as many of the
+// bundle's coming frames as possible. All of it: what the others err by is
+// the search's to settle (0.7, 0.85 and 1.0 measured; 1.0 spends least).
 constexpr double kPlacementShare = 1.0;
 // When the exact error exceeds the bound, the linear search runs again with
 // this much less room (and the worst control at its nearest level).
@@ -390,10 +391,11 @@ constexpr double kRetryShrink = 0.85;
 // residual). Face controls under a surface budget stay there while the
 // linear surface error of the whole face is within the bound; while it is
 // not, the held control that contributes most at the worst vertex moves to
-// its placement (kPlacementShare). The exact error then has the last word:
-// above the bound, the control that errs most goes to its nearest level and
-// the search repeats with less room. Other controls keep their prediction
-// while it is within their dead zone (or is the nearest level).
+// its placement (kPlacementShare). The exact error, when the budget has
+// one, then has the last word (else the linear one): above the bound, the
+// control that errs most goes to its nearest level and the search repeats
+// with less room. Other controls keep their prediction while it is within
+// their dead zone (or is the nearest level).
 class LevelChooser {
  public:
   // frames[0] is the frame to code; frames[1 .. count-1] follow it in its
@@ -422,12 +424,16 @@ class LevelChooser {
     std::array<int32_t, kNumControls> q{};
     double room = budget_ ? budget_->bound_mm : 0;
     for (;;) {
-      Search(q, room);
-      if (!budget_ || !budget_->exact_error_mm) return q;
+      const double linear_mm = Search(q, room);
+      if (!budget_) return q;
       MotorVector decoded = x_;
       for (int c = 0; c < kNumControls; ++c) decoded[c] = DequantizeControl(c, q[c], s_.levels[c]);
-      ++stats->exact_checks;
-      if (budget_->exact_error_mm(x_, decoded) <= budget_->bound_mm) return q;
+      double error_mm = linear_mm;
+      if (budget_->exact_error_mm) {
+        ++stats->exact_checks;
+        error_mm = budget_->exact_error_mm(x_, decoded);
+      }
+      if (error_mm <= budget_->bound_mm) return q;
       int worst = -1;
       double worst_mm = 0;
       for (int c = 0; c < kNumMuscles; ++c) {
@@ -436,6 +442,12 @@ class LevelChooser {
         if (mm > worst_mm) worst_mm = mm, worst = c;
       }
       if (worst < 0) {
+        // Every face control is at its nearest level: the last resort is
+        // a level beside it where the errors of overlapping controls cancel.
+        if (!refined_ && Refine(q)) {
+          refined_ = true;
+          continue;
+        }
         ++stats->bound_misses;
         return q;
       }
@@ -468,6 +480,60 @@ class LevelChooser {
     return std::clamp(mid, first, last);
   }
 
+  // The linear error of levels q, mm: the largest over the vertices.
+  double LinearError(const std::array<int32_t, kNumControls>& q) {
+    std::fill(field_.begin(), field_.end(), 0.f);
+    for (int c = 0; c < kNumMuscles; ++c) {
+      if (!joint_[c]) continue;
+      const float e = DequantizeControl(c, q[c], s_.levels[c]) - x_[c];
+      if (e == 0) continue;
+      for (const SurfaceBudget::Entry& en : budget_->fields[c]) {
+        float* f = &field_[3 * static_cast<size_t>(en.vertex)];
+        f[0] += e * en.d[0];
+        f[1] += e * en.d[1];
+        f[2] += e * en.d[2];
+      }
+    }
+    float worst2 = 0;
+    for (size_t i = 0; i < field_.size(); i += 3) {
+      worst2 = std::max(worst2, field_[i] * field_[i] + field_[i + 1] * field_[i + 1] +
+                                    field_[i + 2] * field_[i + 2]);
+    }
+    return std::sqrt(worst2);
+  }
+
+  // Coordinate descent of the linear error over the levels beside each
+  // face control's nearest one; the chosen levels become the targets.
+  // Returns whether any level changed.
+  bool Refine(const std::array<int32_t, kNumControls>& q) {
+    std::array<int32_t, kNumControls> r = q;
+    double best = LinearError(r);
+    bool changed = false;
+    for (int pass = 0; pass < 3; ++pass) {
+      bool improved = false;
+      for (int c = 0; c < kNumMuscles; ++c) {
+        if (!joint_[c]) continue;
+        for (const int32_t level : {nearest_[c] - 1, nearest_[c], nearest_[c] + 1}) {
+          if (level < 0 || level > s_.levels[c] || level == r[c]) continue;
+          const int32_t keep = r[c];
+          r[c] = level;
+          const double e = LinearError(r);
+          if (e < best) {
+            best = e;
+            improved = changed = true;
+          } else {
+            r[c] = keep;
+          }
+        }
+      }
+      if (!improved) break;
+    }
+    for (int c = 0; c < kNumMuscles; ++c) {
+      if (joint_[c]) target_[c] = nearest_[c] = r[c];
+    }
+    return changed;
+  }
+
   // Every control's level given which have moved, in coding order (the
   // cross-control prediction uses the innovations of earlier controls).
   void Predict(std::array<int32_t, kNumControls>& q) const {
@@ -485,11 +551,12 @@ class LevelChooser {
     }
   }
 
-  // Moves controls until the linear surface error is within `room`.
-  void Search(std::array<int32_t, kNumControls>& q, double room) {
+  // Moves controls until the linear surface error is within `room` (or no
+  // held control adds to it); returns that error, mm.
+  double Search(std::array<int32_t, kNumControls>& q, double room) {
     for (;;) {
       Predict(q);
-      if (!budget_) return;
+      if (!budget_) return 0;
       std::array<float, kNumMuscles> e{};
       std::fill(field_.begin(), field_.end(), 0.f);
       for (int c = 0; c < kNumMuscles; ++c) {
@@ -510,7 +577,7 @@ class LevelChooser {
             field_[i] * field_[i] + field_[i + 1] * field_[i + 1] + field_[i + 2] * field_[i + 2];
         if (n2 > worst2) worst2 = n2, worst = i / 3;
       }
-      if (worst2 <= room * room) return;
+      if (worst2 <= room * room) return std::sqrt(worst2);
       // The held control that adds most to the error at the worst vertex.
       const float* w = &field_[3 * worst];
       int best = -1;
@@ -525,7 +592,7 @@ class LevelChooser {
         const double share = e[c] * (it->d[0] * w[0] + it->d[1] * w[1] + it->d[2] * w[2]);
         if (share > best_share) best_share = share, best = c;
       }
-      if (best < 0) return;
+      if (best < 0) return std::sqrt(worst2);
       moved_[best] = true;
     }
   }
@@ -539,6 +606,7 @@ class LevelChooser {
   const SurfaceBudget* budget_;
   std::array<int32_t, kNumControls> nearest_{}, target_{};
   std::array<bool, kNumControls> joint_{}, moved_{};
+  bool refined_ = false;
   std::vector<float> field_;  // linear error, 3 floats a vertex
 };
 

@@ -58,6 +58,10 @@ endfunction()
 mimic_add_fuzzer(datagram_fuzzer SOURCES datagram_fuzzer.cc LIBS mimic_playout mimic_transport)
 mimic_add_fuzzer(handshake_fuzzer SOURCES handshake_fuzzer.cc LIBS mimic_transport)
 mimic_add_fuzzer(codec_decoder_fuzzer SOURCES codec_decoder_fuzzer.cc LIBS mimic_codec)
+# Its seeds from real encoder output (make_codec_seeds.cc says how to run it).
+add_executable(codec_seeds make_codec_seeds.cc)
+target_link_libraries(codec_seeds PRIVATE mimic_codec mimic_surface)
+set_target_properties(codec_seeds PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 mimic_add_fuzzer(profile_loader_fuzzer SOURCES profile_loader_fuzzer.cc LIBS mimic_profile)
 mimic_add_fuzzer(appearance_parser_fuzzer SOURCES appearance_parser_fuzzer.cc
                  LIBS mimic_appearance mimic_face)

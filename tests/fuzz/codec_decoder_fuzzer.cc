@@ -9,7 +9,8 @@
 //   payload bytes
 // The seed corpus (corpus/codec_decoder_fuzzer/) holds real encoder output
 // in this format: intra and P bundles, low-latency single frames, a custom
-// quantiser table, jittered capture times.
+// quantiser table, jittered capture times, a recording coded as mimic-send
+// codes it; make_codec_seeds.cc writes it.
 //
 // Checks: no crash or sanitizer report; every decoded frame is finite and
 // in range, numbered consecutively from the bundle's first frame.

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <memory>
 #include <random>
 #include <vector>
 
@@ -174,6 +175,130 @@ TEST(MotorCodecTest, ADeadZoneMakesStillJitterOnTheFaceCheap) {
   EXPECT_LT(b.stats().payload_bytes, a.stats().payload_bytes);
 }
 
+// ---- the joint surface bound -----------------------------------------------
+
+// A stand-in for the face (the codec links none): each face control moves
+// a vertex of its own by its perceptual gain, along x; the mouth controls
+// also move one shared vertex, by `shared` of their gain, so their errors
+// add up there.
+std::shared_ptr<SurfaceBudget> ToyBudget(double bound_mm, float shared = 0.5f) {
+  auto b = std::make_shared<SurfaceBudget>();
+  b->bound_mm = bound_mm;
+  b->vertex_count = kNumMuscles + 1;
+  for (int c = 0; c < kNumMuscles; ++c) {
+    const auto g = static_cast<float>(kPerceptualGainMm[c]);
+    b->gain_mm[c] = g;
+    b->fields[c].push_back({c, {g, 0.f, 0.f}});
+    if (Info(c).region == Region::kMouth)
+      b->fields[c].push_back({kNumMuscles, {shared * g, 0.f, 0.f}});
+  }
+  return b;
+}
+
+// The toy surface's linear error: the largest |sum_c e_c F_c(v)|.
+double ToyError(const SurfaceBudget& b, const MotorVector& input, const MotorVector& decoded) {
+  std::vector<double> x(b.vertex_count, 0.0);
+  for (int c = 0; c < kNumMuscles; ++c) {
+    for (const auto& e : b.fields[c]) x[e.vertex] += (double{decoded[c]} - input[c]) * e.d[0];
+  }
+  double worst = 0;
+  for (double v : x) worst = std::max(worst, std::abs(v));
+  return worst;
+}
+
+std::vector<MotorFrame> DecodeAll(const std::vector<EncodedBundle>& bundles) {
+  MotorDecoder dec;
+  std::vector<MotorFrame> out;
+  for (const auto& b : bundles) {
+    auto d = dec.Decode(b);
+    EXPECT_TRUE(d.ok()) << d.status().ToString();
+    if (d.ok()) out.insert(out.end(), d->frames.begin(), d->frames.end());
+  }
+  return out;
+}
+
+// Every face control may err by up to the bound where it alone moves the
+// surface, but where several do their errors share it; the decoder, which
+// never sees the budget, stays bit-exact.
+TEST(MotorCodecTest, ASurfaceBudgetHoldsTheJointErrorWithinItsBoundAndStaysBitExact) {
+  for (int n : {1, 10}) {
+    MotorCodecConfig config;
+    config.frames_per_bundle = n;
+    config.UsePerceptualSteps();
+    config.surface = ToyBudget(0.25);
+    MotorEncoder enc(config);
+    const auto frames = RandomPerformance(31 + n, 400, 0.01);
+    const auto decoded = DecodeAll(EncodeAll(enc, frames));
+    ASSERT_EQ(decoded.size(), frames.size());
+    EXPECT_EQ(enc.stats().bound_misses, 0);
+    double worst_alone = 0;
+    for (size_t i = 0; i < frames.size(); ++i) {
+      EXPECT_TRUE(SameBits(decoded[i].motor, enc.reconstruction()[i].motor)) << "frame " << i;
+      EXPECT_LE(ToyError(*config.surface, frames[i].motor, decoded[i].motor), 0.25 + 1e-5)
+          << "frame " << i;
+      for (int c = 0; c < kNumMuscles; ++c) {
+        worst_alone =
+            std::max(worst_alone, std::abs(double{decoded[i].motor[c]} - frames[i].motor[c]) *
+                                      kPerceptualGainMm[c]);
+      }
+    }
+    // The room is used: a per-control rule would stop every control far
+    // below the bound to leave the shared vertex its share.
+    EXPECT_GT(worst_alone, 0.2);
+  }
+}
+
+TEST(MotorCodecTest, ASurfaceBudgetSpendsFewerBitsThanPerControlDeadZones) {
+  MotorCodecConfig dead_zones;
+  dead_zones.UsePerceptualSteps();
+  MotorCodecConfig budget = dead_zones;
+  budget.surface = ToyBudget(0.25, 0.1f);
+  MotorEncoder a(dead_zones), b(budget);
+  const auto frames = RandomPerformance(8, 600, 0.003);
+  EncodeAll(a, frames);
+  EncodeAll(b, frames);
+  EXPECT_LT(b.stats().payload_bytes, a.stats().payload_bytes * 9 / 10);
+}
+
+// The exact error (the benchmark's own measure) decides when the linear
+// form is too kind: here it is 1.5 times the linear error.
+TEST(MotorCodecTest, TheExactSurfaceErrorHasTheLastWord) {
+  MotorCodecConfig config;
+  config.UsePerceptualSteps();
+  auto budget = ToyBudget(0.25, 0.1f);
+  int64_t calls = 0;
+  const SurfaceBudget& toy = *budget;
+  budget->exact_error_mm = [&toy, &calls](const MotorVector& input, const MotorVector& decoded) {
+    ++calls;
+    return 1.5 * ToyError(toy, input, decoded);
+  };
+  config.surface = budget;
+  MotorEncoder enc(config);
+  const auto frames = RandomPerformance(12, 300, 0.01);
+  const auto decoded = DecodeAll(EncodeAll(enc, frames));
+  ASSERT_EQ(decoded.size(), frames.size());
+  EXPECT_EQ(enc.stats().bound_misses, 0);
+  EXPECT_GE(enc.stats().exact_checks, static_cast<int64_t>(frames.size())) << "every frame checked";
+  EXPECT_EQ(calls, enc.stats().exact_checks);
+  for (size_t i = 0; i < frames.size(); ++i) {
+    EXPECT_LE(1.5 * ToyError(toy, frames[i].motor, decoded[i].motor), 0.25 + 1e-5) << "frame " << i;
+  }
+}
+
+TEST(MotorCodecTest, ABrokenSurfaceBudgetIsNamed) {
+  MotorCodecConfig c;
+  auto b = ToyBudget(0.25);
+  b->fields[kCorrugatorL].push_back({0, {1.f, 0.f, 0.f}});  // vertices must increase
+  c.surface = b;
+  EXPECT_NE(ValidateConfig(c).message().find("corrugator_l"), std::string::npos);
+  b = ToyBudget(0.25);
+  b->bound_mm = 0;
+  c.surface = b;
+  EXPECT_FALSE(ValidateConfig(c).ok());
+  c.surface = ToyBudget(0.25);
+  EXPECT_TRUE(ValidateConfig(c).ok());
+}
+
 TEST(MotorCodecTest, ThePerceptualFlagInAPBundleIsCorrupt) {
   MotorCodecConfig config;
   config.UsePerceptualSteps();
@@ -187,6 +312,25 @@ TEST(MotorCodecTest, ThePerceptualFlagInAPBundleIsCorrupt) {
   p.payload[0] = static_cast<char>(p.payload[0] | 0x20);
   EXPECT_EQ(dec.Decode(p).status().code(), StatusCode::kCorrupt);
   EXPECT_TRUE(dec.Decode(bundles[1]).ok()) << "state untouched";
+}
+
+// Bits 6-7 of the flags byte carry the bitstream version: a bundle of
+// version 2 (bits 0) or of a later one is refused as such, not misread.
+TEST(MotorCodecTest, BundlesOfOtherBitstreamVersionsAreRefusedAsUnsupported) {
+  MotorEncoder enc(MotorCodecConfig::LowBitrate());
+  const auto bundles = EncodeAll(enc, RandomPerformance(3, 20));
+  ASSERT_EQ(bundles[0].payload[0] & 0xC0, 0x40) << "version 3";
+  for (int bits : {0x00, 0x80, 0xC0}) {
+    MotorDecoder dec;
+    EncodedBundle other = bundles[0];
+    other.payload[0] = static_cast<char>((other.payload[0] & 0x3F) | bits);
+    const Status status = dec.Decode(other).status();
+    EXPECT_EQ(status.code(), StatusCode::kUnsupported);
+    EXPECT_NE(status.message().find("version " + std::to_string(2 + (bits >> 6))),
+              std::string::npos)
+        << status.ToString();
+    EXPECT_TRUE(dec.Decode(bundles[0]).ok()) << "state untouched";
+  }
 }
 
 TEST(MotorCodecTest, DefaultStepIsAtMostOne128thOfEveryRange) {
@@ -352,6 +496,34 @@ TEST(MotorCodecTest, NominalFrameTimesCostNoTimeBits) {
     EXPECT_EQ(b.payload[0] & 2, 0);
   }
   EXPECT_EQ(enc.stats().time_bits, 0);
+}
+
+// A sender that runs off its nominal clock (a recording made faster than
+// real time: frames 1-15 ms apart instead of 33) keeps every frame's time
+// to half a millisecond, and pays for the spread of its intervals, not for how
+// far each frame is from the nominal clock.
+TEST(MotorCodecTest, TimesOffTheNominalClockCostTheirJitterNotTheirDrift) {
+  std::mt19937_64 rng(4);
+  std::uniform_int_distribution<int> interval_ms(1, 15);
+  auto frames = RandomPerformance(6, 600);
+  Micros t = kStart;
+  for (auto& f : frames) {
+    f.capture_time_us = t;
+    t += interval_ms(rng) * 1000;
+  }
+  MotorCodecConfig config = MotorCodecConfig::LowBitrate();
+  config.intra_period_frames = kStreamIntraPeriodFrames;  // as the senders
+  MotorEncoder enc(config);
+  const auto decoded = DecodeAll(EncodeAll(enc, frames));
+  ASSERT_EQ(decoded.size(), frames.size());
+  for (size_t i = 0; i < frames.size(); ++i) {
+    EXPECT_LE(std::abs(decoded[i].capture_time_us - frames[i].capture_time_us), kTimeQuantumUs / 2)
+        << "frame " << i;
+  }
+  // Uniform over 15 values is 3.9 bits; coding each frame's distance from
+  // the nominal clock instead (bitstream 2), which grows to 300 ms within a
+  // bundle, costs about twice that.
+  EXPECT_LT(enc.stats().time_bits / static_cast<double>(frames.size()), 4.5);
 }
 
 TEST(MotorCodecTest, CustomFinerQuantiserTravelsWithIntraFrames) {
