@@ -194,6 +194,18 @@ struct EncodeIO {
   }
 };
 
+// A dry run of the coder: the models and the prediction state move as in
+// coding, nothing is written (the levels' choice reads the state only).
+struct DryIO {
+  static constexpr bool kEncoding = true;
+  double* cost = nullptr;
+  int Bit(BitModel& m, int bit) {
+    m.Update(bit);
+    return bit;
+  }
+  uint32_t Bypass(uint32_t value, int) { return value; }
+};
+
 struct DecodeIO {
   static constexpr bool kEncoding = false;
   RangeDecoder* rc;
@@ -386,6 +398,73 @@ constexpr double kPlacementShare = 1.0;
 // this much less room (and the worst control at its nearest level).
 constexpr double kRetryShrink = 0.85;
 
+}  // namespace
+
+// A surface budget laid out for the encoder's sums, once per encoder: the
+// vertices any field moves get compact slots, in vertex order, apart for
+// ordinary vertices (a vector each) and absolute ones (a magnitude each),
+// and each field's entries are split alike (an absolute entry keeps the
+// length of its vector).
+struct SurfaceLayout {
+  struct Entry {
+    int32_t slot;
+    float d[3];
+  };
+  struct Magnitude {
+    int32_t slot;
+    float norm;
+  };
+  struct Field {
+    std::vector<Entry> vectors;
+    std::vector<Magnitude> magnitudes;
+  };
+  int32_t vector_slots = 0, magnitude_slots = 0;
+  std::array<Field, kNumMuscles> fields;
+  std::array<std::vector<Field>, kNumMuscles> bins;
+
+  explicit SurfaceLayout(const SurfaceBudget& b) {
+    std::vector<int32_t> slot(b.vertex_count, -1);
+    std::vector<char> used(b.vertex_count, 0);
+    auto mark = [&](const std::vector<SurfaceBudget::Entry>& f) {
+      for (const auto& e : f) used[e.vertex] = 1;
+    };
+    for (int c = 0; c < kNumMuscles; ++c) {
+      mark(b.fields[c]);
+      for (const auto& bin : b.field_bins[c]) mark(bin);
+    }
+    auto absolute = [&](int32_t v) { return !b.absolute.empty() && b.absolute[v] != 0; };
+    for (int32_t v = 0; v < b.vertex_count; ++v) {
+      if (used[v]) slot[v] = absolute(v) ? magnitude_slots++ : vector_slots++;
+    }
+    auto split = [&](const std::vector<SurfaceBudget::Entry>& f) {
+      Field out;
+      for (const auto& e : f) {
+        if (absolute(e.vertex)) {
+          out.magnitudes.push_back(
+              {slot[e.vertex], std::sqrt(e.d[0] * e.d[0] + e.d[1] * e.d[1] + e.d[2] * e.d[2])});
+        } else {
+          out.vectors.push_back({slot[e.vertex], {e.d[0], e.d[1], e.d[2]}});
+        }
+      }
+      return out;
+    };
+    for (int c = 0; c < kNumMuscles; ++c) {
+      fields[c] = split(b.fields[c]);
+      for (const auto& bin : b.field_bins[c]) bins[c].push_back(split(bin));
+    }
+  }
+};
+
+namespace {
+
+// The worst error found by the linear form: where (a vector slot, or a
+// magnitude slot when `magnitude`) and how much, mm.
+struct WorstVertex {
+  double mm = 0;
+  int32_t slot = 0;
+  bool magnitude = false;
+};
+
 // Chooses the levels the encoder codes for one frame (docs/bitstream.md,
 // "Perceptual bound"). Every control starts at its prediction (a zero
 // residual). Face controls under a surface budget stay there while the
@@ -400,15 +479,17 @@ class LevelChooser {
  public:
   // frames[0] is the frame to code; frames[1 .. count-1] follow it in its
   // bundle and guide where a moved control is placed.
+  // `layout`: config.surface's, when it has one.
   LevelChooser(const CodecState& s, bool intra, const MotorFrame* frames, int count,
-               const MotorCodecConfig& config)
+               const MotorCodecConfig& config, const SurfaceLayout* layout)
       : s_(s),
         intra_(intra),
         frames_(frames),
         count_(count),
         x_(frames[0].motor),
         config_(config),
-        budget_(config.surface.get()) {
+        budget_(config.surface.get()),
+        layout_(layout) {
     for (int c = 0; c < kNumControls; ++c) {
       nearest_[c] = QuantizeControl(c, x_[c], s.levels[c]);
       joint_[c] = budget_ != nullptr && c < kNumMuscles && !budget_->fields[c].empty() &&
@@ -417,7 +498,11 @@ class LevelChooser {
                                          : config.dead_zone[c];
       target_[c] = Place(c, tolerance);
     }
-    if (budget_) field_.resize(3 * static_cast<size_t>(budget_->vertex_count));
+    if (budget_) {
+      MIMIC_CHECK(layout_ != nullptr);
+      vectors_.assign(3 * static_cast<size_t>(layout_->vector_slots), 0.f);
+      magnitudes_.assign(layout_->magnitude_slots, 0.f);
+    }
   }
 
   std::array<int32_t, kNumControls> Choose(EncoderStats* stats) {
@@ -480,26 +565,97 @@ class LevelChooser {
     return std::clamp(mid, first, last);
   }
 
-  // The linear error of levels q, mm: the largest over the vertices.
-  double LinearError(const std::array<int32_t, kNumControls>& q) {
-    std::fill(field_.begin(), field_.end(), 0.f);
-    for (int c = 0; c < kNumMuscles; ++c) {
-      if (!joint_[c]) continue;
-      const float e = DequantizeControl(c, q[c], s_.levels[c]) - x_[c];
-      if (e == 0) continue;
-      for (const SurfaceBudget::Entry& en : budget_->fields[c]) {
-        float* f = &field_[3 * static_cast<size_t>(en.vertex)];
-        f[0] += e * en.d[0];
-        f[1] += e * en.d[1];
-        f[2] += e * en.d[2];
+  // Control c's field about its input (SurfaceBudget::field_bins).
+  const SurfaceLayout::Field& Field(int c) const {
+    const auto& bins = layout_->bins[c];
+    if (bins.empty()) return layout_->fields[c];
+    const double u = (double{x_[c]} - Info(c).min) / (double{Info(c).max} - Info(c).min);
+    const int k = std::clamp(static_cast<int>(u * static_cast<double>(bins.size())), 0,
+                             static_cast<int>(bins.size()) - 1);
+    return bins[k];
+  }
+
+  // The linear error (surface_budget.h) follows `applied_`, the error each
+  // face control is accounted at: a vector sum at each ordinary vertex, a
+  // sum of magnitudes at each absolute one.
+  void Apply(int c, float e) {
+    const float delta = e - applied_[c];
+    const float delta_abs = std::fabs(e) - std::fabs(applied_[c]);
+    applied_[c] = e;
+    const SurfaceLayout::Field& f = Field(c);
+    if (delta != 0) {
+      for (const SurfaceLayout::Entry& en : f.vectors) {
+        float* v = &vectors_[3 * static_cast<size_t>(en.slot)];
+        v[0] += delta * en.d[0];
+        v[1] += delta * en.d[1];
+        v[2] += delta * en.d[2];
       }
     }
-    float worst2 = 0;
-    for (size_t i = 0; i < field_.size(); i += 3) {
-      worst2 = std::max(worst2, field_[i] * field_[i] + field_[i + 1] * field_[i + 1] +
-                                    field_[i + 2] * field_[i + 2]);
+    if (delta_abs != 0) {
+      for (const SurfaceLayout::Magnitude& m : f.magnitudes)
+        magnitudes_[m.slot] += delta_abs * m.norm;
     }
-    return std::sqrt(worst2);
+  }
+
+  // Accounts every face control at its error for levels q.
+  void ApplyAll(const std::array<int32_t, kNumControls>& q) {
+    for (int c = 0; c < kNumMuscles; ++c) {
+      if (joint_[c]) Apply(c, DequantizeControl(c, q[c], s_.levels[c]) - x_[c]);
+    }
+  }
+
+  // The largest linear error and where.
+  WorstVertex Worst() const {
+    // The largest first (a loop the compiler vectorises), then its slot.
+    const size_t n = vectors_.size() / 3;
+    float worst2 = 0;
+    for (size_t i = 0; i < n; ++i) {
+      const float* v = &vectors_[3 * i];
+      worst2 = std::max(worst2, v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    }
+    float worst_magnitude = 0;
+    for (float m : magnitudes_) worst_magnitude = std::max(worst_magnitude, m);
+    WorstVertex w;
+    if (worst_magnitude * worst_magnitude > worst2) {
+      w.magnitude = true;
+      w.mm = worst_magnitude;
+      w.slot = static_cast<int32_t>(std::max_element(magnitudes_.begin(), magnitudes_.end()) -
+                                    magnitudes_.begin());
+      return w;
+    }
+    w.mm = std::sqrt(worst2);
+    for (size_t i = 0; i < n; ++i) {
+      const float* v = &vectors_[3 * i];
+      if (v[0] * v[0] + v[1] * v[1] + v[2] * v[2] == worst2) {
+        w.slot = static_cast<int32_t>(i);
+        break;
+      }
+    }
+    return w;
+  }
+
+  // How much control c's error adds to the error at w (0 if it does not
+  // move that vertex).
+  double Share(int c, const WorstVertex& w) const {
+    const SurfaceLayout::Field& f = Field(c);
+    const float e = applied_[c];
+    if (w.magnitude) {
+      const auto it =
+          std::lower_bound(f.magnitudes.begin(), f.magnitudes.end(), w.slot,
+                           [](const SurfaceLayout::Magnitude& m, int32_t s) { return m.slot < s; });
+      return it == f.magnitudes.end() || it->slot != w.slot ? 0 : std::fabs(e) * it->norm;
+    }
+    const auto it =
+        std::lower_bound(f.vectors.begin(), f.vectors.end(), w.slot,
+                         [](const SurfaceLayout::Entry& en, int32_t s) { return en.slot < s; });
+    if (it == f.vectors.end() || it->slot != w.slot) return 0;
+    const float* v = &vectors_[3 * static_cast<size_t>(w.slot)];
+    return e * (it->d[0] * v[0] + it->d[1] * v[1] + it->d[2] * v[2]);
+  }
+
+  double LinearError(const std::array<int32_t, kNumControls>& q) {
+    ApplyAll(q);
+    return Worst().mm;
   }
 
   // Coordinate descent of the linear error over the levels beside each
@@ -557,42 +713,19 @@ class LevelChooser {
     for (;;) {
       Predict(q);
       if (!budget_) return 0;
-      std::array<float, kNumMuscles> e{};
-      std::fill(field_.begin(), field_.end(), 0.f);
-      for (int c = 0; c < kNumMuscles; ++c) {
-        if (!joint_[c]) continue;
-        e[c] = DequantizeControl(c, q[c], s_.levels[c]) - x_[c];
-        if (e[c] == 0) continue;
-        for (const SurfaceBudget::Entry& en : budget_->fields[c]) {
-          float* f = &field_[3 * static_cast<size_t>(en.vertex)];
-          f[0] += e[c] * en.d[0];
-          f[1] += e[c] * en.d[1];
-          f[2] += e[c] * en.d[2];
-        }
-      }
-      size_t worst = 0;
-      float worst2 = 0;
-      for (size_t i = 0; i < field_.size(); i += 3) {
-        const float n2 =
-            field_[i] * field_[i] + field_[i + 1] * field_[i + 1] + field_[i + 2] * field_[i + 2];
-        if (n2 > worst2) worst2 = n2, worst = i / 3;
-      }
-      if (worst2 <= room * room) return std::sqrt(worst2);
+      ApplyAll(q);
+      const WorstVertex worst = Worst();
+      const double error = worst.mm;
+      if (error <= room) return error;
       // The held control that adds most to the error at the worst vertex.
-      const float* w = &field_[3 * worst];
       int best = -1;
       double best_share = 0;
       for (int c = 0; c < kNumMuscles; ++c) {
-        if (!joint_[c] || moved_[c] || e[c] == 0) continue;
-        const auto& f = budget_->fields[c];
-        const auto it = std::lower_bound(
-            f.begin(), f.end(), static_cast<int32_t>(worst),
-            [](const SurfaceBudget::Entry& en, int32_t v) { return en.vertex < v; });
-        if (it == f.end() || it->vertex != static_cast<int32_t>(worst)) continue;
-        const double share = e[c] * (it->d[0] * w[0] + it->d[1] * w[1] + it->d[2] * w[2]);
+        if (!joint_[c] || moved_[c]) continue;
+        const double share = Share(c, worst);
         if (share > best_share) best_share = share, best = c;
       }
-      if (best < 0) return std::sqrt(worst2);
+      if (best < 0) return error;
       moved_[best] = true;
     }
   }
@@ -604,10 +737,13 @@ class LevelChooser {
   const MotorVector& x_;
   const MotorCodecConfig& config_;
   const SurfaceBudget* budget_;
+  const SurfaceLayout* layout_;
   std::array<int32_t, kNumControls> nearest_{}, target_{};
   std::array<bool, kNumControls> joint_{}, moved_{};
   bool refined_ = false;
-  std::vector<float> field_;  // linear error, 3 floats a vertex
+  std::array<float, kNumMuscles> applied_{};
+  std::vector<float> vectors_;     // linear error at the vector slots, 3 floats each
+  std::vector<float> magnitudes_;  // ... and at the magnitude slots
 };
 
 MotorVector Reconstruct(const CodecState& s, const std::array<int32_t, kNumControls>& q) {
@@ -654,18 +790,29 @@ Status ValidateConfig(const MotorCodecConfig& config) {
   if (const SurfaceBudget* b = config.surface.get()) {
     if (!(b->bound_mm > 0)) return InvalidArgument("surface bound must be positive");
     if (b->vertex_count < 0) return InvalidArgument("surface vertex count must be non-negative");
+    if (!b->absolute.empty() && b->absolute.size() != static_cast<size_t>(b->vertex_count)) {
+      return InvalidArgument("surface absolute flags must be one a vertex");
+    }
     for (int c = 0; c < kNumMuscles; ++c) {
       if (!b->fields[c].empty() && !(b->gain_mm[c] > 0)) {
         return InvalidArgument("surface field of " + std::string(Info(c).name) +
                                " needs a positive gain");
       }
-      int32_t previous = -1;
-      for (const SurfaceBudget::Entry& e : b->fields[c]) {
-        if (e.vertex <= previous || e.vertex >= b->vertex_count) {
-          return InvalidArgument("surface field of " + std::string(Info(c).name) +
-                                 ": vertices must increase and lie below the vertex count");
+      std::vector<const std::vector<SurfaceBudget::Entry>*> fields = {&b->fields[c]};
+      for (const auto& bin : b->field_bins[c]) fields.push_back(&bin);
+      if (!b->field_bins[c].empty() && b->fields[c].empty()) {
+        return InvalidArgument("surface field bins of " + std::string(Info(c).name) +
+                               " need its field");
+      }
+      for (const auto* field : fields) {
+        int32_t previous = -1;
+        for (const SurfaceBudget::Entry& e : *field) {
+          if (e.vertex <= previous || e.vertex >= b->vertex_count) {
+            return InvalidArgument("surface field of " + std::string(Info(c).name) +
+                                   ": vertices must increase and lie below the vertex count");
+          }
+          previous = e.vertex;
         }
-        previous = e.vertex;
       }
     }
   }
@@ -710,8 +857,11 @@ float DequantizeControl(int control, int q, int levels) {
 // ---- encoder ---------------------------------------------------------------
 
 MotorEncoder::MotorEncoder(const MotorCodecConfig& config)
-    : config_(config), state_(std::make_unique<CodecState>()) {
+    : config_(config),
+      state_(std::make_unique<CodecState>()),
+      scratch_(std::make_unique<CodecState>()) {
   MIMIC_CHECK(ValidateConfig(config).ok());
+  if (config.surface) layout_ = std::make_unique<const SurfaceLayout>(*config.surface);
 }
 MotorEncoder::~MotorEncoder() = default;
 MotorEncoder::MotorEncoder(MotorEncoder&&) noexcept = default;
@@ -726,8 +876,43 @@ std::vector<EncodedBundle> MotorEncoder::Push(const MotorFrame& frame) {
   MotorFrame clean = frame;
   clean.motor = ClampToRange(frame.motor);
   pending_.push_back(clean);
-  if (static_cast<int>(pending_.size()) >= config_.frames_per_bundle) EncodePending(&out);
+  if (static_cast<int>(pending_.size()) >= config_.frames_per_bundle) {
+    EncodePending(&out);
+  } else if (pending_.size() > static_cast<size_t>(kLookaheadFrames)) {
+    // Chosen as if the bundle ran to its full length, as it usually does.
+    Decide(pending_.size() - kLookaheadFrames,
+           StartsIntra(pending_.front().frame_number, config_.frames_per_bundle));
+  }
   return out;
+}
+
+bool MotorEncoder::StartsIntra(uint32_t first, uint32_t frames) const {
+  return force_intra_ || !have_intra_ ||
+         (first - last_intra_frame_) + frames - 1 >=
+             static_cast<uint32_t>(config_.intra_period_frames);
+}
+
+void MotorEncoder::Decide(size_t upto, bool intra) {
+  if (!decided_.empty() && decided_intra_ != intra) {
+    decided_.clear();
+    decide_stats_ = EncoderStats();
+  }
+  if (decided_.empty()) {
+    decided_intra_ = intra;
+    *scratch_ = *state_;
+    if (intra) ResetForIntra(*scratch_, config_.levels, config_.predictor);
+  }
+  while (decided_.size() < upto) {
+    const size_t k = decided_.size();
+    const bool frame_intra = intra && k == 0;
+    const int ahead = static_cast<int>(std::min(pending_.size() - k - 1, size_t{kLookaheadFrames}));
+    Levels q =
+        LevelChooser(*scratch_, frame_intra, pending_.data() + k, ahead + 1, config_, layout_.get())
+            .Choose(&decide_stats_);
+    DryIO io;
+    MIMIC_CHECK(CodeFrame(io, *scratch_, frame_intra, q, nullptr));
+    decided_.push_back(q);
+  }
 }
 
 std::optional<EncodedBundle> MotorEncoder::Flush() {
@@ -742,15 +927,16 @@ void MotorEncoder::EncodePending(std::vector<EncodedBundle>* out) {
   if (pending_.empty()) return;
   const uint32_t first = pending_.front().frame_number;
   const uint32_t n = static_cast<uint32_t>(pending_.size());
-  const bool intra =
-      force_intra_ || !have_intra_ ||
-      (first - last_intra_frame_) + n - 1 >= static_cast<uint32_t>(config_.intra_period_frames);
+  const bool intra = StartsIntra(first, n);
+  Decide(n, intra);
   // Encode on a copy: if the payload would exceed the bundle limit, split.
   CodecState trial = *state_;
   std::vector<MotorFrame> recon;
   EncoderStats stats;
-  EncodedBundle bundle = EncodeFrames(pending_, intra, trial, &recon, &stats);
+  EncodedBundle bundle = EncodeFrames(pending_, decided_, intra, trial, &recon, &stats);
   if (bundle.payload.size() > kMaxBundlePayloadBytes && n > 1) {
+    decided_.clear();
+    decide_stats_ = EncoderStats();
     std::vector<MotorFrame> all;
     all.swap(pending_);
     const size_t half = all.size() / 2;
@@ -776,18 +962,22 @@ void MotorEncoder::EncodePending(std::vector<EncodedBundle>* out) {
   stats_.intra_frames += intra ? 1 : 0;
   stats_.bundles += 1;
   stats_.payload_bytes += static_cast<int64_t>(bundle.payload.size());
-  stats_.exact_checks += stats.exact_checks;
+  stats_.exact_checks += decide_stats_.exact_checks;
+  stats_.bound_misses += decide_stats_.bound_misses;
   stats_.moves += stats.moves;
   stats_.move_bits += stats.move_bits;
-  stats_.bound_misses += stats.bound_misses;
   reconstruction_.insert(reconstruction_.end(), recon.begin(), recon.end());
   pending_.clear();
+  decided_.clear();
+  decide_stats_ = EncoderStats();
   out->push_back(std::move(bundle));
 }
 
-EncodedBundle MotorEncoder::EncodeFrames(const std::vector<MotorFrame>& frames, bool intra,
+EncodedBundle MotorEncoder::EncodeFrames(const std::vector<MotorFrame>& frames,
+                                         const std::vector<Levels>& levels, bool intra,
                                          CodecState& state, std::vector<MotorFrame>* recon,
                                          EncoderStats* stats) const {
+  MIMIC_CHECK(levels.size() == frames.size());
   EncodedBundle bundle;
   bundle.first_frame = frames.front().frame_number;
   bundle.frame_count = static_cast<uint32_t>(frames.size());
@@ -840,9 +1030,7 @@ EncodedBundle MotorEncoder::EncodeFrames(const std::vector<MotorFrame>& frames, 
       }
       UpdateTimeMean(state, deviation[k - 1], deviation[k]);
     }
-    std::array<int32_t, kNumControls> q = LevelChooser(state, frame_intra, frames.data() + k,
-                                                       static_cast<int>(frames.size() - k), config_)
-                                              .Choose(stats);
+    std::array<int32_t, kNumControls> q = levels[k];
     MIMIC_CHECK(CodeFrame(io, state, frame_intra, q, &costs));
     io.cost = nullptr;
 

@@ -81,6 +81,10 @@ inline constexpr int64_t kMaxTimeDeviationQuanta = 1000;  // |deviation| <= 1 s
 // that never came; at 30 they were a tenth of the bits and restarted the
 // adaptive models (docs/bitstream.md). The codec's presets keep 30.
 inline constexpr int kStreamIntraPeriodFrames = 250;
+// Frames of its bundle after a frame that guide where a control that must
+// move goes (measured: 2 and 3 do as well as the whole bundle, 0 spends
+// 3 % more; docs/bitstream.md).
+inline constexpr int kLookaheadFrames = 2;
 
 struct MotorCodecConfig {
   // Quantiser steps across each control's range; L_c in [kMinLevels, kMaxLevels].
@@ -140,7 +144,8 @@ struct EncoderStats {
   int64_t bound_misses = 0;
 };
 
-struct CodecState;  // prediction history + probability models (motor_codec.cc)
+struct CodecState;     // prediction history + probability models (motor_codec.cc)
+struct SurfaceLayout;  // the surface budget laid out for the encoder (motor_codec.cc)
 
 class MotorEncoder {
  public:
@@ -153,7 +158,9 @@ class MotorEncoder {
   // Adds one frame. Returns the bundles completed by it: usually none or
   // one; two when a jump in frame numbers ends the pending bundle early
   // (the frame after the jump then starts an intra bundle). Non-finite or
-  // out-of-range values are clamped (ClampToRange).
+  // out-of-range values are clamped (ClampToRange). What to code for a
+  // frame is chosen once kLookaheadFrames more frames of its bundle are in
+  // (or the bundle ends), so the work is spread over the frames.
   std::vector<EncodedBundle> Push(const MotorFrame& frame);
   // Emits the pending frames as a (short) bundle, if any.
   std::optional<EncodedBundle> Flush();
@@ -168,13 +175,25 @@ class MotorEncoder {
   int pending_frames() const { return static_cast<int>(pending_.size()); }
 
  private:
+  using Levels = std::array<int32_t, kNumControls>;
   void EncodePending(std::vector<EncodedBundle>* out);
-  EncodedBundle EncodeFrames(const std::vector<MotorFrame>& frames, bool intra, CodecState& state,
+  // Whether a bundle starting at `first` with `frames` frames starts intra.
+  bool StartsIntra(uint32_t first, uint32_t frames) const;
+  // Chooses the levels of pending_[0 .. upto) not yet chosen, for a bundle
+  // that starts intra or not (choices made for the other kind are redone).
+  void Decide(size_t upto, bool intra);
+  EncodedBundle EncodeFrames(const std::vector<MotorFrame>& frames,
+                             const std::vector<Levels>& levels, bool intra, CodecState& state,
                              std::vector<MotorFrame>* recon, EncoderStats* stats) const;
 
   MotorCodecConfig config_;
   std::unique_ptr<CodecState> state_;
   std::vector<MotorFrame> pending_;
+  std::vector<Levels> decided_;          // chosen levels of pending_'s first frames
+  bool decided_intra_ = false;           // ... for a bundle that starts intra
+  std::unique_ptr<CodecState> scratch_;  // the state after them
+  EncoderStats decide_stats_;            // exact checks and misses of the choices
+  std::unique_ptr<const SurfaceLayout> layout_;
   bool force_intra_ = true;
   bool have_intra_ = false;
   uint32_t last_intra_frame_ = 0;

@@ -205,7 +205,7 @@ StatusOr<int> RunBitrateTool(const BitrateToolOptions& o) {
     }
     if (!(o.bound_mm > 0 && o.bound_mm <= 10))
       return InvalidArgument("--bound-mm must be in (0, 10]");
-    if (o.surface_budget) config.surface = MakeSurfaceBudget(o.bound_mm);
+    if (o.surface_budget) config.surface = MakeSurfaceBudget(o.bound_mm, o.exact_check);
   } else if (o.quantiser != "uniform") {
     return InvalidArgument("--quantiser must be perceptual or uniform");
   }
@@ -350,9 +350,11 @@ StatusOr<int> RunBitrateTool(const BitrateToolOptions& o) {
       r.moves_per_frame, r.bits_per_move, r.hold_floor_moves_per_frame, o.bound_mm,
       r.time_bits_per_frame);
   if (config.surface) {
-    std::printf("surface budget   %.3f mm jointly: %lld exact checks, %lld frames over it\n",
-                config.surface->bound_mm, static_cast<long long>(r.exact_checks),
-                static_cast<long long>(r.bound_misses));
+    std::printf(
+        "surface budget   %.4f mm jointly on the linear form (--bound-mm %.3f less its margin); "
+        "%lld exact checks; %lld frames the encoder could not bring within it\n",
+        config.surface->bound_mm, o.bound_mm, static_cast<long long>(r.exact_checks),
+        static_cast<long long>(r.bound_misses));
   }
   std::printf("error            max %.6f of range (%s), rms %.6f; 1/256 = %.6f\n", r.max_abs_error,
               std::string(Info(r.max_abs_error_control).name).c_str(), r.rms_error, 1.0 / 256);

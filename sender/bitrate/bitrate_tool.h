@@ -39,7 +39,7 @@ struct BitrateToolOptions {
   double step_mm = 0, dead_zone_mm = -1, pose_dead_zone = -1;
   // The joint surface bound (surface_budget.h), as mimic-send codes; off:
   // the per-control dead zones alone.
-  bool surface_budget = true;
+  bool surface_budget = true, exact_check = false;
   double bound_mm = kSurfaceBoundMm;
   int64_t pose_levels = 0;
   bool levels_given = false;             // --levels was given (it needs --quantiser uniform)

@@ -1,11 +1,15 @@
 // The perceptual bound as a SurfaceBudget for the motor encoder
-// (common/codec/surface_budget.h): the face model's displacement field of
-// every face control as the linear form, and SurfaceErrorMeter (the
-// benchmark's own measure) as the exact one, so what the encoder accepts is
-// what mimic-bitrate measures. mimic-send and mimic-bitrate both use it.
+// (common/codec/surface_budget.h), from the face model: the displacement
+// field of every muscle; for the jaw, its local response about ten points
+// of its range; for the lids, the largest local response over their range
+// (finite differences), summed by magnitude at the lids' own vertices. The
+// linear form then bounds the settled face's error (SurfaceErrorMeter, the
+// benchmark's measure); it keeps 1 % under the bound for the rounding
+// beside. mimic-send and mimic-bitrate both use it.
 //
-// Cost: the fields once (~60 ms: the face model and 24 static solves), then
-// two static solves for each exact check, about one a frame (~1 ms).
+// Cost: once, ~170 static solves (~0.1 s); then nothing but the encoder's
+// sparse sums (~0.1 ms a frame). With `exact`, two more solves a frame
+// (~1 ms).
 //
 // Units: mm. Thread-safety: the budget's exact error owns a face model:
 // one encoder at a time.
@@ -19,6 +23,9 @@ namespace mimic {
 
 inline constexpr double kSurfaceBoundMm = 0.25;
 
-std::shared_ptr<const SurfaceBudget> MakeSurfaceBudget(double bound_mm = kSurfaceBoundMm);
+// `exact`: also check every frame with SurfaceErrorMeter (mimic-send leaves
+// it off; mimic-bitrate --exact-check measures what it would change).
+std::shared_ptr<const SurfaceBudget> MakeSurfaceBudget(double bound_mm = kSurfaceBoundMm,
+                                                       bool exact = false);
 
 }  // namespace mimic

@@ -44,6 +44,8 @@ int main(int argc, char** argv) {
   flags.AddBool("surface-budget", &o.surface_budget,
                 "perceptual: hold the face controls within --bound-mm of the input jointly, on the "
                 "face model's surface, as mimic-send does (off: each control's dead zone alone)");
+  flags.AddBool("exact-check", &o.exact_check,
+                "perceptual: also check every frame on the settled face (not as mimic-send)");
   flags.AddDouble("bound-mm", &o.bound_mm, "perceptual: the surface bound the encoder keeps, mm",
                   "MM");
   flags.AddInt("pose-levels", &o.pose_levels,

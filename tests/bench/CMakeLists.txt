@@ -9,7 +9,7 @@ endfunction()
 
 mimic_add_bench(wire_bench SOURCES wire_bench.cc LIBS mimic_proto mimic_motor)
 mimic_add_bench(track_bench SOURCES track_bench.cc LIBS mimic_track)
-mimic_add_bench(codec_bench SOURCES codec_bench.cc LIBS mimic_codec)
+mimic_add_bench(codec_bench SOURCES codec_bench.cc LIBS mimic_codec mimic_surface)
 target_compile_definitions(codec_bench PRIVATE MIMIC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 mimic_add_bench(mapping_bench SOURCES mapping_bench.cc LIBS mimic_map)
 mimic_add_bench(face_bench SOURCES face_bench.cc LIBS mimic_face)
