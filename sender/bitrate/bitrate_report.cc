@@ -68,6 +68,11 @@ StatusOr<BitrateReport> MeasureBitrate(const MotorRecording& recording,
   r.frames = static_cast<int64_t>(recording.frames.size());
   const double fps = recording.frame_rate_millihz / 1000.0;
   r.duration_s = r.frames / fps;
+  if (r.frames > 1) {
+    r.mean_capture_interval_ms = static_cast<double>(recording.frames.back().capture_time_us -
+                                                     recording.frames.front().capture_time_us) /
+                                 1000.0 / static_cast<double>(r.frames - 1);
+  }
   MotorEncoder encoder(config);
   MotorDecoder decoder;
   std::vector<MotorFrame> decoded;

@@ -32,7 +32,8 @@ inline constexpr const char* kFramingPartNames[kNumFramingParts] = {
     "kind", "session id", "time", "first_frame", "count byte", "frame interval", "payload length"};
 
 struct BitrateReport {
-  double duration_s = 0;
+  double duration_s = 0;                // frames at the nominal rate
+  double mean_capture_interval_ms = 0;  // what the frames' capture times say
   int64_t frames = 0;
   int64_t bundles = 0;
   int64_t intra_frames = 0;

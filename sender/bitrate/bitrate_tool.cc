@@ -88,6 +88,7 @@ std::string BitrateReportToJson(const std::string& input, const MotorCodecConfig
   j["quantiser"] = config.levels == kPerceptualLevels ? "perceptual" : "uniform";
   j["default_levels"] = config.levels[0];
   j["duration_s"] = Num(r.duration_s);
+  j["mean_capture_interval_ms"] = Num(r.mean_capture_interval_ms);
   j["frames"] = r.frames;
   j["bundles"] = r.bundles;
   j["payload_bytes"] = r.payload_bytes;
@@ -303,9 +304,11 @@ StatusOr<int> RunBitrateTool(const BitrateToolOptions& o) {
     MIMIC_ASSIGN_OR_RETURN(h264, EncodeH264Reference(o.h264_video, static_cast<int>(o.crf)));
   }
 
-  std::printf("input            %s: %lld frames, %.1f s at %.3f fps\n", input.c_str(),
-              static_cast<long long>(r.frames), r.duration_s,
-              recording.frame_rate_millihz / 1000.0);
+  std::printf(
+      "input            %s: %lld frames, %.1f s at %.3f fps; capture times %.1f ms apart on "
+      "average\n",
+      input.c_str(), static_cast<long long>(r.frames), r.duration_s,
+      recording.frame_rate_millihz / 1000.0, r.mean_capture_interval_ms);
   std::printf(
       "codec            %d frames/bundle, intra every <= %d frames, %s quantiser, %s prediction\n",
       config.frames_per_bundle, config.intra_period_frames,

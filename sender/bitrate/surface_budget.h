@@ -7,9 +7,9 @@
 // benchmark's measure); it keeps 1 % under the bound for the rounding
 // beside. mimic-send and mimic-bitrate both use it.
 //
-// Cost: once, ~170 static solves (~0.1 s); then nothing but the encoder's
-// sparse sums (~0.1 ms a frame). With `exact`, two more solves a frame
-// (~1 ms).
+// Cost: once, ~170 static solves of the face; then only the encoder's
+// sparse sums (codec_bench's codec.sender_encode_us). With `exact`, two
+// more solves a frame.
 //
 // Units: mm. Thread-safety: the budget's exact error owns a face model:
 // one encoder at a time.
