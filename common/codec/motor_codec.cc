@@ -394,8 +394,9 @@ void UpdateTimeMean(CodecState& s, int32_t previous, int32_t d) {
 // bundle's coming frames as possible. All of it: what the others err by is
 // the search's to settle (0.7, 0.85 and 1.0 measured; 1.0 spends least).
 constexpr double kPlacementShare = 1.0;
-// When the exact error exceeds the bound, the linear search runs again with
-// this much less room (and the worst control at its nearest level).
+// When a frame's error still exceeds the bound (the moved controls' errors
+// add up), the search runs again with this much less room and the control
+// that errs most at its nearest level.
 constexpr double kRetryShrink = 0.85;
 
 }  // namespace

@@ -139,7 +139,7 @@ struct EncoderStats {
   int64_t payload_bytes = 0;
   // With a surface budget: exact errors evaluated, and frames the encoder
   // could not bring within the bound (every face control at its nearest
-  // level and the exact error still above it).
+  // level or beside it, and the error, exact or else linear, still above).
   int64_t exact_checks = 0;
   int64_t bound_misses = 0;
 };

@@ -8,14 +8,14 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/appearance/appearance.h"
+#include "common/audio/wav_file.h"
 #include "common/base/file.h"
 #include "common/base/flags.h"
 #include "common/codec/motor_recording.h"
-#include "sender/bitrate/live_counters.h"
-#include "common/appearance/appearance.h"
-#include "common/audio/wav_file.h"
-#include "sender/bitrate/scripted_performance.h"
 #include "sender/bitrate/appearance_cost.h"
+#include "sender/bitrate/live_counters.h"
+#include "sender/bitrate/scripted_performance.h"
 #include "sender/bitrate/voice_call_report.h"
 #include "sender/profile/profile_io.h"
 #include "sender/viz/line_chart.h"
