@@ -308,8 +308,22 @@ void Builder::BuildHeadGrid() {
         if (InHair(p.y(), co)) m = Material::kHair;
         g.mesh.materials[v] = m;
         const double far = -100.0;
+        // The brow field is continuous wherever skin meets: the renderer
+        // evaluates it at pixel centres, which multisampling puts up to half
+        // a pixel outside a triangle, and across a jump to `far` that
+        // extrapolation crossed the outline and painted brow-coloured dots
+        // along the upper lid's edge and at the temples. So the upper lid
+        // keeps its real distance (held 2 mm outside the outline: a shut
+        // lid never wears brow), and behind the face, where the distance
+        // would mirror the brows onto the back of the head, it is held at
+        // the value it has at the sides of the face or further out.
+        const double brow = BrowDistance(p.x(), p.y());
+        // At the sides of the face (cos > 0.2) the distance is -14 mm or less.
+        constexpr double kBrowFar = -15.0;
+        const double brow_paint =
+            co > 0.2 ? (lid_upper ? std::min(brow, -2.0) : brow) : std::min(brow, kBrowFar);
         g.mesh.paint[v] = Eigen::Vector4f(
-            static_cast<float>(co > 0.2 && !lid_upper ? BrowDistance(p.x(), p.y()) : far),
+            static_cast<float>(brow_paint),
             static_cast<float>(co > 0.5 ? LipDistance(p.x(), p.y(), lip_row_upper) : far),
             static_cast<float>(HairDistance(p.y(), co)), 0.f);
         // Jaw weight of the underlying bone.
