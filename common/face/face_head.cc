@@ -364,6 +364,21 @@ void Builder::BuildHeadGrid() {
       }
     }
   }
+  // The columns over each eye's upper socket (FaceGeometry::UpperOrbitColumn).
+  for (int k = 0; k < nc; ++k) {
+    if (std::cos(cols[k]) <= 0.3) continue;
+    const Eigen::Vector3f& base = g.mesh.positions[id[eye_row * nc + k]];
+    const int e = base.x() > 0.f ? 0 : 1;
+    const double dx = std::abs(base.x() - L.lid_shell[e].centre.x()) / kSocketHalfWidth;
+    const double fill = 1.0 - Smooth(0.55, 1.0, dx);
+    if (fill <= 0.0) continue;
+    UpperOrbitColumn column;
+    column.fill = static_cast<float>(fill);
+    for (int r = eye_row; r < nr && !rows[r].on_dome && rows[r].y_canon <= 30.0; ++r) {
+      column.vertices.push_back(id[r * nc + k]);
+    }
+    g.upper_orbit_columns[e].push_back(std::move(column));
+  }
   g.labels[top_v] = Label(FaceArea::kScalp, 0);
   g.mesh.materials[top_v] = Material::kHair;
   g.mesh.paint[top_v] = Eigen::Vector4f(-100.f, -100.f, 100.f, 0.f);
