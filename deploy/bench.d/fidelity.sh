@@ -53,8 +53,6 @@ elif [ "${MIMIC_FIDELITY_APPEARANCE:-1}" = 0 ]; then
   send_args=(--no-appearance)
   group=fidelity.generic
 fi
-# The receivers' appearance cache is this run's own.
-export XDG_CACHE_HOME=$out/cache
 file=${group//./_}
 logs=$out/$file
 mkdir -p "$logs"
@@ -104,7 +102,8 @@ for clip in "${clips[@]}"; do
   # The receiver outlives the stream by a margin; --exit-on-bye ends it.
   deploy/with-display.sh "$bin/mimic-recv" --listen "127.0.0.1:$port" --size "${width}x${height}" \
     --fps "$fps" --exit-on-bye --duration "$(python3 -c "import sys; print(int(float(sys.argv[1]) * 2 + 120))" "$seconds")" \
-    --out-video "$dir/face.mp4" --stats-json "$dir/receiver.json" >"$dir/recv.log" 2>&1 &
+    --out-video "$dir/face.mp4" --stats-json "$dir/receiver.json" \
+    --appearance-cache "$out/appearance-cache" >"$dir/recv.log" 2>&1 &
   recv_pid=$!
   pids+=("$recv_pid")
   if ! "$bin/mimic-send" --input "$clip" --peer "127.0.0.1:$port" --calibrate-seconds "$calib" \
