@@ -38,10 +38,9 @@ constexpr float kBorderPx = 4.0f, kBorderFadePx = 6.0f;
 constexpr float kOffsetNoneZ = -60.0f, kOffsetFullZ = -20.0f;
 // The mouth keeps the model's own geometry (the texture's warp still puts
 // the person's lips on it): moved onto the person's lips, the lips left
-// the mouth's inside behind, and an opening jaw barely opened the drawn
-// mouth (the observer's far-mouth opening against the person's: r 0.85
-// generic, 0.38 moved, 0.86 kept, on a cap12 replay). Full offset above
-// the nose's base, none from the upper lip down (head frame, mm).
+// the mouth's inside behind and the drawn mouth barely opened
+// (docs/appearance.md). Full offset above the nose's base, none from the
+// upper lip down (head frame, mm).
 constexpr float kOffsetMouthNoneY = -52.0f, kOffsetMouthFullY = -40.0f;
 
 float Smoothstep(float a, float b, float x) {
@@ -313,10 +312,8 @@ Eigen::Vector2f ProjectToTexture(const TextureProjection& projection, const Eige
 
 float FaceSeenWeight(const Conformation& c, const TextureProjection& projection,
                      const Eigen::Vector3f& p, const Eigen::Vector3f& n, Material m) {
-  // Not the eyes: the person's own eyes drawn on the eyeballs (the lids'
-  // lashes and crease with them) made a shut far eye read open to the
-  // observer (its eye closure against the person's: r 0.61 with the
-  // model's eyes, 0.46 with the person's, on replays of cap12 and cap13).
+  // Not the eyes: the person's own eyes on the eyeballs (the lids' lashes
+  // and crease with them) made a shut far eye read open (docs/appearance.md).
   // Nor the teeth and the mouth's inside, never seen at neutral.
   if (m != Material::kSkin && m != Material::kLip && m != Material::kBrow &&
       m != Material::kEyelid && m != Material::kHair) {
