@@ -32,7 +32,7 @@ RenderClock::Tick RenderClock::Begin(Micros now) {
     // Whole periods, so an on-time render steps exactly 1 / fps.
     const int64_t ticks =
         renders_ > 0 ? std::max<int64_t>(1, (t.slot_us - last_slot_) / period_) : 1;
-    t.step_s = static_cast<double>(ticks) / fps_;
+    t.step_s = std::min(static_cast<double>(ticks) / fps_, kMaxCatchUpS);
     next_ = t.slot_us + period_;
   }
   last_slot_ = t.slot_us;

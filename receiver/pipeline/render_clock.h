@@ -6,7 +6,11 @@
 // render stands for the latest tick that has come when it starts; ticks
 // that passed unrendered are skipped (a fixed-rate video repeats the frame
 // before for them) and the physics steps the whole periods that passed, so
-// the face keeps real time however slow rendering is.
+// the face keeps real time however slow rendering is — up to kMaxCatchUpS:
+// where the physics itself runs slower than real time (an ASan build, a
+// slow machine) each render would otherwise spend longer catching up on
+// the last one's and the loop would stall; past it the face's motion slows
+// instead.
 //
 // On arrival (latest playout to a window): a render follows each arrival,
 // at most four a period (a flood of packets cannot spin the loop); with no
@@ -27,6 +31,7 @@ namespace mimic {
 class RenderClock {
  public:
   enum class Mode { kFixedRate, kOnArrival };
+  static constexpr double kMaxCatchUpS = 0.25;
 
   struct Tick {
     Micros slot_us = 0;  // the time this render stands for (its tick, or now)

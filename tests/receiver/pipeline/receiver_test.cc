@@ -26,6 +26,18 @@ MotorRecording Jaw(int frames) {
   return rec;
 }
 
+// The jaw opening steadily from 0.05 to 0.95: any two renders far apart
+// see a wide swing, however few a slow build manages.
+MotorRecording JawRamp(int frames) {
+  MotorRecording rec;
+  for (int n = 0; n < frames; ++n) {
+    MotorVector y = NeutralMotorVector();
+    y[kJawOpen] = static_cast<float>(0.05 + 0.9 * n / (frames - 1));
+    rec.frames.push_back({static_cast<uint32_t>(n), 1'000'000 + n * kFrameUs, y});
+  }
+  return rec;
+}
+
 // Remembers every frame's slot and takes `delay` to show each.
 class SlowSink final : public FrameSink {
  public:
@@ -43,7 +55,7 @@ class SlowSink final : public FrameSink {
 
 TEST(ReceiverTest, AReplayPlaysToTheEndThroughTheNullSink) {
   const Clock& clock = SteadyClock::Get();
-  auto source = RecordingSource::Create(Jaw(80), 2.0);
+  auto source = RecordingSource::Create(JawRamp(80), 1.0);
   ASSERT_TRUE(source.ok());
   NullSink sink;
   int running_stats = 0;
@@ -60,7 +72,7 @@ TEST(ReceiverTest, AReplayPlaysToTheEndThroughTheNullSink) {
   EXPECT_EQ(stats->frames_received, 80u) << "the replay ran to its last frame";
   EXPECT_EQ(stats->frames_rendered, sink.frames());
   EXPECT_GE(sink.frames(), 2) << "renders while the replay runs (few under ASan on a busy machine)";
-  EXPECT_GT(stats->muscle_range, 0.5) << "the jaw's swing reached the face";
+  EXPECT_GT(stats->muscle_range, 0.5) << "the jaw's opening reached the face";
   EXPECT_EQ(stats->latency_samples, 0u) << "a replay has no capture-to-render latency";
   EXPECT_DOUBLE_EQ(stats->video_start_frame, 0) << "a replay starts at its first frame";
   EXPECT_GE(running_stats, 1);
@@ -71,9 +83,10 @@ TEST(ReceiverTest, ASlowSinkGetsTheTicksItCanTakeAndTheClockKeepsRealTime) {
   auto source = RecordingSource::Create(Jaw(300), 1.0);
   ASSERT_TRUE(source.ok());
   SlowSink sink(std::chrono::milliseconds(70));  // three 30 fps periods and a bit
-  // Long enough for four renders where each tick's physics is slow too
-  // (an ASan build here: three in 0.8 s).
-  ReceiverOptions o{.fps = 30, .duration_s = 1.6};
+  // Long enough for four renders where each tick's physics is slow too:
+  // under ASan the physics runs 3-4 times slower than real time, so a
+  // render steps RenderClock::kMaxCatchUpS and takes most of a second.
+  ReceiverOptions o{.fps = 30, .duration_s = 3.0};
   Receiver receiver(**source, sink, clock, o);
   const std::atomic<bool> stop{false};
   ASSERT_TRUE(receiver.Run(stop).ok());
@@ -147,16 +160,17 @@ TEST(ReceiverTest, TheLongestWaitCountsAFreezeWhileItLasts) {
   const Clock& clock = SteadyClock::Get();
   FreezingSource source(200'000);
   NullSink sink;
-  ReceiverOptions o{.fps = 60, .duration_s = 1.0};
+  ReceiverOptions o{.fps = 60, .duration_s = 2.0};
   Receiver receiver(source, sink, clock, o);
   const std::atomic<bool> stop{false};
   const auto stats = receiver.Run(stop);
   ASSERT_TRUE(stats.ok()) << stats.status().ToString();
-  // Frozen from 0.2 s to the end at 1.0 s (less a render period or two);
-  // the loop's last tick may overrun the end under a sanitizer or load
-  // (1029 ms seen under ASan), so the bound only rules out a runaway count.
+  // Frozen from 0.2 s (or the second render: 0.6 s under ASan) to the end
+  // at 2.0 s; the loop's last tick may overrun the end under a sanitizer
+  // or load, so the upper bound is the run's own length: it rules out a
+  // runaway count.
   EXPECT_GE(stats->max_frame_gap_ms, 700.0);
-  EXPECT_LE(stats->max_frame_gap_ms, 1500.0);
+  EXPECT_LE(stats->max_frame_gap_ms, stats->seconds * 1000.0);
 }
 
 TEST(ReceiverTest, OptionsOutOfRangeAreRefused) {

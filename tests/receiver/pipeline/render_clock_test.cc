@@ -37,6 +37,18 @@ TEST(RenderClockTest, ALateRenderSkipsThePassedTicksAndThePhysicsKeepsRealTime) 
   EXPECT_DOUBLE_EQ(t.step_s, 1 / kFps);
 }
 
+// A physics slower than real time must not make each render catch up on
+// a longer stretch than the last (the loop would stall): past the bound
+// the face's motion slows instead.
+TEST(RenderClockTest, AVeryLateRenderStepsThePhysicsAtMostTheCatchUpBound) {
+  RenderClock clock(RenderClock::Mode::kFixedRate, kStart, kFps);
+  clock.Begin(kStart);
+  const RenderClock::Tick t = clock.Begin(kStart + 30 * kPeriod);
+  EXPECT_EQ(t.slot_us, kStart + 30 * kPeriod) << "the slot still keeps real time";
+  EXPECT_DOUBLE_EQ(t.step_s, RenderClock::kMaxCatchUpS);
+  EXPECT_LT(RenderClock::kMaxCatchUpS, 30 / kFps);
+}
+
 TEST(RenderClockTest, OnArrivalRendersAtMostFourAPeriodAndWaitsAtMostTwo) {
   RenderClock clock(RenderClock::Mode::kOnArrival, kStart, kFps);
   EXPECT_FALSE(clock.DataDeadline()) << "the first render waits for nothing";
