@@ -116,6 +116,16 @@ struct FaceLandmarks {
   Ellipsoid lid_shell[2];  // the lids live on this shell, outside the eyeball
 };
 
+// One head-grid column over an eye's upper socket: its vertices from the
+// eye line (the upper lid's margin inside the fissure) up to 30 mm above
+// it, bottom first, and the share of the sulcus under the column that
+// fills when the lid is shut (1 over the middle of the socket, falling to
+// 0 at its ends).
+struct UpperOrbitColumn {
+  std::vector<uint32_t> vertices;
+  float fill = 0.f;
+};
+
 struct FaceGeometry {
   FaceMesh mesh;                       // rest shape, normals filled
   std::vector<VertexLabel> labels;     // per vertex
@@ -129,6 +139,14 @@ struct FaceGeometry {
   std::vector<float> lid_angle;
   // Which eye a lid vertex belongs to (0 = left, 1 = right); -1 otherwise.
   std::vector<int8_t> eye_of;
+  // Over each eye, the head-grid columns that cross the upper socket
+  // ([0] = left eye), for the sulcus fill (face_model.cc, "Eyelids").
+  std::vector<UpperOrbitColumn> upper_orbit_columns[2];
+  // The sulcus fill per vertex: how far (mm, along +z) it comes forward
+  // with its eye's upper lid shut at blink 1, in proportion to the lid's
+  // closure below that. FaceModel measures it on its shut face; empty in a
+  // geometry from BuildFaceGeometry alone.
+  std::vector<float> sulcus_fill;
   // Skin-lattice edges (pairs of vertex indices, skin or boundary nodes).
   std::vector<std::array<uint32_t, 2>> skin_edges;
   // Vertices whose positions coincide at rest and should share a normal

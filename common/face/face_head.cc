@@ -308,8 +308,22 @@ void Builder::BuildHeadGrid() {
         if (InHair(p.y(), co)) m = Material::kHair;
         g.mesh.materials[v] = m;
         const double far = -100.0;
+        // The brow field is continuous wherever skin meets: the renderer
+        // evaluates it at pixel centres, which multisampling puts up to half
+        // a pixel outside a triangle, and across a jump to `far` that
+        // extrapolation crossed the outline and painted brow-coloured dots
+        // along the upper lid's edge and at the temples. So the upper lid
+        // keeps its real distance (held 2 mm outside the outline: a shut
+        // lid never wears brow), and behind the face, where the distance
+        // would mirror the brows onto the back of the head, it is held at
+        // the value it has at the sides of the face or further out.
+        const double brow = BrowDistance(p.x(), p.y());
+        // At the sides of the face (cos > 0.2) the distance is -14 mm or less.
+        constexpr double kBrowFar = -15.0;
+        const double brow_paint =
+            co > 0.2 ? (lid_upper ? std::min(brow, -2.0) : brow) : std::min(brow, kBrowFar);
         g.mesh.paint[v] = Eigen::Vector4f(
-            static_cast<float>(co > 0.2 && !lid_upper ? BrowDistance(p.x(), p.y()) : far),
+            static_cast<float>(brow_paint),
             static_cast<float>(co > 0.5 ? LipDistance(p.x(), p.y(), lip_row_upper) : far),
             static_cast<float>(HairDistance(p.y(), co)), 0.f);
         // Jaw weight of the underlying bone.
@@ -349,6 +363,21 @@ void Builder::BuildHeadGrid() {
         g.attachment[v] = a;
       }
     }
+  }
+  // The columns over each eye's upper socket (FaceGeometry::UpperOrbitColumn).
+  for (int k = 0; k < nc; ++k) {
+    if (std::cos(cols[k]) <= 0.3) continue;
+    const Eigen::Vector3f& base = g.mesh.positions[id[eye_row * nc + k]];
+    const int e = base.x() > 0.f ? 0 : 1;
+    const double dx = std::abs(base.x() - L.lid_shell[e].centre.x()) / kSocketHalfWidth;
+    const double fill = 1.0 - Smooth(0.55, 1.0, dx);
+    if (fill <= 0.0) continue;
+    UpperOrbitColumn column;
+    column.fill = static_cast<float>(fill);
+    for (int r = eye_row; r < nr && !rows[r].on_dome && rows[r].y_canon <= 30.0; ++r) {
+      column.vertices.push_back(id[r * nc + k]);
+    }
+    g.upper_orbit_columns[e].push_back(std::move(column));
   }
   g.labels[top_v] = Label(FaceArea::kScalp, 0);
   g.mesh.materials[top_v] = Material::kHair;

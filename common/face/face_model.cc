@@ -22,6 +22,21 @@
 // for blink b (upper_eyelid) and squint s (orbicularis_oculi), so the
 // margins meet exactly at b = 1 and never cross.
 //
+// Sulcus fill: the open eye's upper lid folds back under the brow into a
+// deep sulcus; as the lid comes down the fold smooths out and the skin
+// from the lash line to the brow is drawn over the eye (the orbital fat
+// behind it moves forward too). Turned alone, the shut lid left the sulcus
+// as a dark, downward-facing wall between a pale lid and the brow, and a
+// landmark detector read the wall and the lash line as the two edges of an
+// open eye. So each head-grid column over the upper socket
+// (FaceGeometry::upper_orbit_columns) is measured once on the settled face
+// with both lids shut, and every vertex between the margin and the brow's
+// most forward point comes forward (+z) by its depth d under the upper
+// hull of the column's profile (y, z), the skin drawn taut, times the
+// column's share w (1 over the middle of the socket, 0 at its ends):
+//     dz = w d * f_upper / f_upper(b = 1),
+// added over the tissue's displacement, which does not carry it.
+//
 // Wrinkles (FaceMesh::wrinkle): skin that a muscle compresses across its
 // pull folds; the renderer shades the folds (activation-weighted wrinkle
 // shading, as in Bando et al., "A simple method for modeling wrinkles on
@@ -60,6 +75,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -98,6 +114,11 @@ struct Kinematics {
   double squint[2] = {0, 0};
 };
 
+double LowerClosure(double b, double s) { return 0.12 * b + 0.30 * s; }
+double UpperClosure(double b, double s) {
+  return std::min(1.0 - LowerClosure(b, s), 0.25 * s + b * (1.0 - LowerClosure(b, s)));
+}
+
 Eigen::Vector3f RotateX(const Eigen::Vector3f& rel, double angle) {
   // (R_x(angle) - I) rel, exact zero for angle 0. Jaw and lid angles stay
   // below 0.8 rad, where these Taylor series are exact to < 1e-6 and much
@@ -123,6 +144,8 @@ struct FaceModel::Impl {
   std::vector<int> anchored;         // free nodes whose bone moves with the jaw
   // Anchor motion (x, mm) of the lip ring's free nodes at full jaw.
   std::vector<std::pair<int, float>> commissure;
+  // The sulcus fill's vertices: (vertex, eye, FaceGeometry::sulcus_fill).
+  std::vector<std::tuple<int, int, float>> sulcus;
   std::vector<Field> fields;   // Waters field per control (free nodes)
   std::vector<int> eye_guard;  // vertices checked against the eyeballs
   std::unique_ptr<SkinDynamics> dyn;
@@ -174,6 +197,7 @@ struct FaceModel::Impl {
   void BuildWrinkleSites();
   void UpdateWrinkles(FaceMesh* out) const;
   void BuildCommissure();
+  void BuildSulcusFill();
 };
 
 namespace {
@@ -435,6 +459,7 @@ FaceModel::Impl::Impl(const Conformation& conformation) {
   }
   // The rest shape itself must respect the eyeballs.
   GuardEyes(&geo.mesh.positions);
+  BuildSulcusFill();
   ComputeNormals(&geo.mesh, geo.normal_twins);
   BuildWrinkleSites();
   force = Field::Zero(static_cast<int>(free_nodes.size()), 3);
@@ -447,8 +472,8 @@ Eigen::Vector3f FaceModel::Impl::Kinematic(int v, const Kinematics& k) const {
   if (a == Attachment::kUpperLid || a == Attachment::kLowerLid) {
     const int e = geo.eye_of[v];
     const double b = std::clamp(k.blink[e], 0.0, 1.0), s = std::clamp(k.squint[e], 0.0, 1.0);
-    const double f_lower = 0.12 * b + 0.30 * s;
-    const double f_upper = std::min(1.0 - f_lower, 0.25 * s + b * (1.0 - f_lower));
+    const double f_lower = LowerClosure(b, s);
+    const double f_upper = UpperClosure(b, s);
     const double f = a == Attachment::kUpperLid ? f_upper : f_lower;
     return RotateX(p - geo.landmarks.lid_shell[e].centre, f * geo.lid_angle[v]);
   }
@@ -494,6 +519,56 @@ void FaceModel::Impl::BuildCommissure() {
   }
 }
 
+void FaceModel::Impl::BuildSulcusFill() {
+  sulcus.clear();
+  geo.sulcus_fill.assign(geo.mesh.vertex_count(), 0.f);
+  // The face with both lids shut (blink 1), before any fill.
+  const Kinematics k = SettledState([] {
+    MotorVector y = MotorVector::Zero();
+    y[kUpperEyelidL] = y[kUpperEyelidR] = 1.f;
+    return y;
+  }());
+  Field g;
+  Drive(k, &g);
+  std::vector<Eigen::Vector3f> shut;
+  Positions(dyn->Solve(g), k, &shut);
+  for (int e = 0; e < 2; ++e) {
+    for (const UpperOrbitColumn& orbit : geo.upper_orbit_columns[e]) {
+      const std::vector<uint32_t>& column = orbit.vertices;
+      // The column's profile (height, depth), bottom first, up to the
+      // brow's most forward point; its upper hull is the skin drawn taut.
+      std::vector<Eigen::Vector2f> q;
+      for (uint32_t v : column) q.emplace_back(shut[v].y(), shut[v].z());
+      size_t brow = 0;
+      for (size_t i = 0; i < q.size(); ++i) {
+        if (q[i].y() > q[brow].y()) brow = i;
+      }
+      std::vector<size_t> hull;
+      for (size_t i = 0; i <= brow; ++i) {
+        while (hull.size() >= 2) {
+          const Eigen::Vector2f a = q[hull[hull.size() - 2]], b = q[hull.back()];
+          const float turn =
+              (b.x() - a.x()) * (q[i].y() - a.y()) - (b.y() - a.y()) * (q[i].x() - a.x());
+          if (turn < 0.f) break;
+          hull.pop_back();
+        }
+        hull.push_back(i);
+      }
+      for (size_t h = 0; h + 1 < hull.size(); ++h) {
+        const Eigen::Vector2f a = q[hull[h]], b = q[hull[h + 1]];
+        if (b.x() <= a.x()) continue;
+        for (size_t i = hull[h] + 1; i < hull[h + 1]; ++i) {
+          const float t = (q[i].x() - a.x()) / (b.x() - a.x());
+          const float depth = a.y() + t * (b.y() - a.y()) - q[i].y();
+          if (depth <= 0.f) continue;
+          geo.sulcus_fill[column[i]] = orbit.fill * depth;
+          sulcus.emplace_back(static_cast<int>(column[i]), e, orbit.fill * depth);
+        }
+      }
+    }
+  }
+}
+
 void FaceModel::Impl::GuardEyes(std::vector<Eigen::Vector3f>* p) const {
   for (int v : eye_guard) {
     for (int e = 0; e < 2; ++e) {
@@ -517,6 +592,16 @@ void FaceModel::Impl::Positions(const Field& u, const Kinematics& k,
   for (int v : kinematic_nodes) (*out)[v] = rest[v] + Kinematic(v, k);
   for (size_t i = 0; i < free_nodes.size(); ++i) {
     (*out)[free_nodes[i]] = rest[free_nodes[i]] + u.row(i).transpose();
+  }
+  // The sulcus fill, in proportion to the upper lid's closure (blink 1: all
+  // of it), over whatever the tissue did.
+  double share[2];
+  for (int e = 0; e < 2; ++e) {
+    share[e] = UpperClosure(std::clamp(k.blink[e], 0.0, 1.0), std::clamp(k.squint[e], 0.0, 1.0)) /
+               UpperClosure(1.0, 0.0);
+  }
+  for (const auto& [v, e, dz] : sulcus) {
+    if (share[e] > 0.0) (*out)[v].z() += static_cast<float>(share[e]) * dz;
   }
   GuardEyes(out);
 }

@@ -1,5 +1,6 @@
 #include "receiver/avatar/blendshape_basis.h"
 
+#include <algorithm>
 #include <cmath>
 #include <initializer_list>
 
@@ -110,6 +111,17 @@ class Builder {
       const float f = a == Attachment::kUpperLid ? upper : a == Attachment::kLowerLid ? lower : 0.f;
       if (f == 0.f) continue;
       d[v] = RotX(g_.mesh.positions[v] - g_.landmarks.lid_shell[e].centre, f * g_.lid_angle[v]);
+    }
+    // The upper orbit's sulcus fills as the upper lid comes down, as the
+    // model's does (FaceGeometry::sulcus_fill: all of it at blink 1, where
+    // the upper lid has turned through 0.88 of its angle).
+    if (upper > 0.f && g_.sulcus_fill.size() == n_) {
+      const float share = std::min(1.f, upper / 0.88f);
+      for (size_t v = 0; v < n_; ++v) {
+        if (g_.sulcus_fill[v] > 0.f && (g_.mesh.positions[v].x() > 0.f) == (e == 0)) {
+          d[v].z() += share * g_.sulcus_fill[v];
+        }
+      }
     }
     return d;
   }

@@ -19,13 +19,15 @@ int main(int argc, char** argv) {
       "mouth_open, mouth_width, ear_l, ear_r, brow_l, brow_r, roll, yaw, pitch and\n"
       "the points x0,y0..x67,y67. It shares nothing with Mimic's tracker, so it can\n"
       "judge the sender's input and the receiver's rendered video alike.");
-  flags.AddString("input", &o.input, "a video file (or camera:N, an image folder or glob)",
-                  "SPEC");
+  flags.AddString("input", &o.input, "a video file (or camera:N, an image folder or glob)", "SPEC");
   flags.AddString("csv", &o.csv, "write the per-frame CSV here (atomically)", "FILE");
   flags.AddString("model", &o.detector.model_path, "dlib 68-point shape predictor", "FILE");
   flags.AddInt("min-face", &min_face, "smallest face to find, detector box pixels", "PX");
   flags.AddInt("every", &o.every, "observe every N-th frame only (others: found = 0)");
   flags.AddInt("max-frames", &o.max_frames, "stop after this many frames (0 = all)");
+  flags.AddBool("track", &o.detector.track,
+                "search near the previous frame's face first (--no-track: search every frame "
+                "whole, each read alone, as for a folder of unrelated stills)");
   flags.AddBool("progress", &o.progress, "show a progress bar on stderr");
   flags.AddBool("version", &version, "print the version and exit");
   return mimic::RunMain(flags, argc, argv, [&]() -> mimic::StatusOr<int> {

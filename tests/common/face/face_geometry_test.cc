@@ -163,6 +163,39 @@ TEST(FaceGeometryTest, MouthIsARealOpeningBetweenSeparateLips) {
   EXPECT_LT(g.jaw_weight[g.upper_lip_mid], 0.1f);
 }
 
+// The renderer thresholds the interpolated brow distance per pixel and,
+// with multisampling, evaluates it up to half a pixel outside a triangle:
+// across a jump the extrapolation crosses the outline and paints brow
+// where there is none (with the upper lid held at -100 beside skin a few
+// mm outside the outline: dots along the lid's edge, 64.6 mm per mm). Near
+// the outline the field changes along an edge no faster than its own slope
+// (the brow's outline curves and tapers: 1.38 mm per mm).
+TEST(FaceGeometryTest, TheBrowPaintFieldHasNoJumps) {
+  constexpr float kBrowNearMm = 20.f;
+  constexpr double kBrowMaxRate = 2.0;
+  const auto& g = Default();
+  double worst = 0.0;
+  for (const auto& t : g.mesh.triangles) {
+    for (int k = 0; k < 3; ++k) {
+      const uint32_t a = t[k], b = t[(k + 1) % 3];
+      // The head's own skin (the eyes, teeth and mouth bag are apart).
+      auto skin = [&](uint32_t v) {
+        const Material m = g.mesh.materials[v];
+        return m != Material::kSclera && m != Material::kIris && m != Material::kPupil &&
+               m != Material::kTeeth && m != Material::kMouthInterior;
+      };
+      if (!skin(a) || !skin(b)) continue;
+      // Far from the outline no extrapolation reaches it.
+      if (std::max(g.mesh.paint[a].x(), g.mesh.paint[b].x()) < -kBrowNearMm) continue;
+      const double length = (g.mesh.positions[a] - g.mesh.positions[b]).norm();
+      const double change = std::abs(g.mesh.paint[a].x() - g.mesh.paint[b].x());
+      if (length > 1e-6) worst = std::max(worst, change / length);
+    }
+  }
+  std::printf("brow distance: at most %.2f mm per mm along a mesh edge\n", worst);
+  EXPECT_LE(worst, kBrowMaxRate);
+}
+
 TEST(FaceGeometryTest, ConformationChangesShapeButNotTopology) {
   const auto& base = Default();
   const Conformation variants[] = {{0.8f, 1.f, 1.f, 1.f, 1.f}, {1.2f, 1.f, 1.f, 1.f, 1.f},

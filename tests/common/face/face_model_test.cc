@@ -25,6 +25,10 @@ constexpr double kMinRegionFraction = 0.90;
 constexpr double kMirrorTolerance = 0.01;  // of the largest displacement
 constexpr double kVisibleMm = 2.0;         // every control moves something this much
 constexpr double kSmileMinMm = 8.0, kSmileMaxMm = 15.0;
+// Shut, no vertex between the lash line and the brow faces down more
+// steeply than this (normal's y; measured -0.53 at the nasal end of the
+// socket, -0.13 to -0.42 elsewhere; without the fill -0.72 to -0.93).
+constexpr float kShutLidLowestNormalY = -0.6f;
 
 FaceModel& DefaultFace() {
   static FaceModel face;
@@ -173,6 +177,39 @@ TEST(FaceModelTest, BlinkClosesTheFissure) {
   const double squint = fissure(face.mesh());
   EXPECT_LT(squint, 0.7 * open);
   EXPECT_GT(squint, 1.0);
+}
+
+// Open, the upper lid folds back under the brow into a deep sulcus; shut,
+// the skin from the lash line to the brow covers the eye. Without the
+// sulcus fill the sulcus stayed a wall facing down, the darkest thing
+// over a shut eye under a light from above, which dlib read as the upper
+// edge of an open eye.
+TEST(FaceModelTest, AShutUpperLidLeavesNoWallUnderTheBrow) {
+  FaceModel face;
+  const FaceGeometry& g = face.geometry();
+  MotorVector y = NeutralMotorVector();
+  y[kUpperEyelidL] = y[kUpperEyelidR] = 1.f;
+  face.Settle(y);
+  const FaceMesh& shut = face.mesh();
+  int columns = 0;
+  for (const UpperOrbitColumn& column : g.upper_orbit_columns[0]) {
+    if (column.fill < 0.99f) continue;  // the middle of the socket
+    ++columns;
+    const std::vector<uint32_t>& v = column.vertices;
+    size_t brow = 0;
+    for (size_t i = 0; i < v.size(); ++i) {
+      if (shut.positions[v[i]].z() > shut.positions[v[brow]].z()) brow = i;
+    }
+    float lowest = 1.f, fill = 0.f;
+    for (size_t i = 0; i <= brow; ++i) {
+      lowest = std::min(lowest, shut.normals[v[i]].y());
+      fill = std::max(fill, g.sulcus_fill[v[i]]);
+    }
+    std::printf("column at x %.1f: steepest normal y %.2f, fill up to %.2f mm\n",
+                shut.positions[v[0]].x(), lowest, fill);
+    EXPECT_GT(lowest, kShutLidLowestNormalY) << "column at x " << shut.positions[v[0]].x();
+  }
+  EXPECT_GE(columns, 8);
 }
 
 TEST(FaceModelTest, OrbicularisOrisPursesWithoutPartingTheLips) {

@@ -4,9 +4,9 @@
 # that of a closed human eye, open it is that of an open one, and it falls
 # as the lids close. The end-to-end eye-closure measure (observer on the
 # input against observer on the render) depends on it. Checked at 640x480,
-# head and neck in view and zoomed on the face; at 360x288 with the head and
-# neck in view the eye is ~23 px wide and a shut eye's line reads ~0.25
-# (docs/face-model.md).
+# head and neck in view and zoomed on the face, and at 400x300, the size of
+# two of the real clips (the receiver renders at the clip's size), over a
+# sweep of the lids (docs/face-model.md, "The eyes to a landmark detector").
 set -u
 face=${1:?usage: rendered_eye_observe_test.sh MIMIC_FACE MIMIC_OBSERVE}
 observe=${2:?}
@@ -14,51 +14,81 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 failures=0
 mkdir -p "$tmp/faces"
-# Each render is observed on its own: the detector crops around the face it
-# found in the previous frame, so in one sequence each reading would depend
-# on the one before. Rows go open, half shut, shut for each view.
-for view in "640x480 1" "640x480 2"; do
+# A reading of one render moves by ~0.015 with a sub-pixel shift of the
+# face (dlib's points are whole pixels), as much as two neighbouring lid
+# levels differ near closure: each level is the mean over the face shifted
+# by 0, 1/3 and 2/3 of a pixel.
+# Renders are numbered in order; names.txt says what each one is.
+n=0
+for view in "640x480 1 0 0.5 1" "640x480 2 0 0.5 1" "400x300 1 0 0.3 0.5 0.7 0.85 1"; do
   set -- $view
-  for lid in 0 0.5 1; do
-    name="${1}_z${2}_lid${lid}"
-    "$face" --size "$1" --zoom "$2" --activations "upper_eyelid_l=$lid,upper_eyelid_r=$lid" \
-      --out "$tmp/faces/$name.png" >/dev/null 2>&1 ||
-      { echo "FAIL: mimic-face $1 zoom $2 lid $lid"; failures=$((failures + 1)); continue; }
-    "$observe" --input "$tmp/faces/$name.png" --csv "$tmp/$name.csv" --no-progress >/dev/null 2>&1 ||
-      { echo "FAIL: mimic-observe $name"; failures=$((failures + 1)); continue; }
-    tail -n +2 "$tmp/$name.csv" >>"$tmp/rows.csv"
-    [ -f "$tmp/obs.csv" ] || head -1 "$tmp/$name.csv" >"$tmp/obs.csv"
+  size=$1 zoom=$2
+  shift 2
+  width=${size%x*}
+  for lid in "$@"; do
+    for offset in 0 1 2; do
+      tx=$(python3 -c "print($offset / (3 * $width))")
+      file=$(printf '%s/faces/%03d.png' "$tmp" $n)
+      n=$((n + 1))
+      echo "$size $zoom $lid" >>"$tmp/names.txt"
+      "$face" --size "$size" --zoom "$zoom" \
+        --activations "upper_eyelid_l=$lid,upper_eyelid_r=$lid,head_tx=$tx" \
+        --out "$file" >/dev/null 2>&1 ||
+        { echo "FAIL: mimic-face $size zoom $zoom lid $lid"; failures=$((failures + 1)); }
+    done
   done
 done
-[ -f "$tmp/obs.csv" ] || { echo "FAIL: no observation"; exit 1; }
-cat "$tmp/rows.csv" >>"$tmp/obs.csv"
-python3 - "$tmp/obs.csv" <<'PY' || failures=$((failures + 1))
+# Each render observed alone (--no-track): tracking would crop each frame
+# around the face found in the one before, so each reading would lean on
+# the previous render's.
+"$observe" --input "$tmp/faces/*.png" --csv "$tmp/obs.csv" --no-track --no-progress \
+  >/dev/null 2>&1 || { echo "FAIL: mimic-observe"; exit 1; }
+python3 - "$tmp/obs.csv" "$tmp/names.txt" <<'PY' || failures=$((failures + 1))
 import csv, sys
+from collections import defaultdict
 # A closed human eye reads ~0.1-0.15 and an open one ~0.25-0.35; the bounds
 # leave room for the detector's jitter between sizes.
 kShutMax = 0.2
 kOpenMin = 0.25
 kOpenMax = 0.45
 kOpenShutGap = 0.12
+# Over the sweep, a level may read at most this much above the level before
+# (what remains of the jitter in a mean of three shifts).
+kRiseMax = 0.01
+# Lids up to this level read strictly between open and shut. Beyond it the
+# fissure is a sliver inside the dark lash line and a render read alone
+# reads as shut already (docs/face-model.md has the sweep).
+kBetweenMaxLid = 0.5
 rows = list(csv.DictReader(open(sys.argv[1])))
-views = ["640x480 zoom 1", "640x480 zoom 2"]
-if len(rows) != 6 or any(r["found"] != "1" for r in rows):
-    print("FAIL: face not found in every render:", [r["found"] for r in rows])
+names = [line.split() for line in open(sys.argv[2])]
+if len(rows) != len(names) or any(r["found"] != "1" for r in rows):
+    print("FAIL: face not found in every render:",
+          [" ".join(n) for n, r in zip(names, rows) if r["found"] != "1"])
     sys.exit(1)
+ear = defaultdict(lambda: defaultdict(list))  # view -> lid -> [(left, right)]
+for (size, zoom, lid), r in zip(names, rows):
+    ear[f"{size} zoom {zoom}"][float(lid)].append((float(r["ear_l"]), float(r["ear_r"])))
 bad = []
-for i, view in enumerate(views):
-    open_, half, shut = rows[3 * i:3 * i + 3]
-    for eye in ("ear_l", "ear_r"):
-        o, h, s = float(open_[eye]), float(half[eye]), float(shut[eye])
+for view, by_lid in ear.items():
+    lids = sorted(by_lid)
+    mean = {l: [sum(e[i] for e in by_lid[l]) / len(by_lid[l]) for i in (0, 1)] for l in lids}
+    print(view + ":", "  ".join(f"{l:g} {mean[l][0]:.3f}/{mean[l][1]:.3f}" for l in lids))
+    for i, eye in enumerate(("ear_l", "ear_r")):
+        o, s = mean[lids[0]][i], mean[lids[-1]][i]
         checks = [
             ("the shut eye reads closed", s <= kShutMax),
             ("the open eye reads open", kOpenMin <= o <= kOpenMax),
             ("open and shut are far apart", o - s >= kOpenShutGap),
-            ("the half-closed eye reads in between", s < h < o),
         ]
+        checks += [(f"lid {l:g} reads between open and shut", s < mean[l][i] < o)
+                   for l in lids[1:-1] if l <= kBetweenMaxLid]
         for name, ok in checks:
             if not ok:
-                bad.append(f"{view} {eye}: {name} (open {o:.3f}, half {h:.3f}, shut {s:.3f})")
+                bad.append(f"{view} {eye}: {name} (open {o:.3f}, shut {s:.3f})")
+    both = [sum(mean[l]) / 2 for l in lids]
+    for (l0, a), (l1, b) in zip(zip(lids, both), zip(lids[1:], both[1:])):
+        if b > a + kRiseMax:
+            bad.append(f"{view}: the eyes read wider at lid {l1:g} ({b:.3f}) than at {l0:g} ({a:.3f})")
 for b in bad:
     print("FAIL:", b)
 sys.exit(1 if bad else 0)
