@@ -10,7 +10,8 @@
 // expression (docs/avatars.md lists them):
 //   - rotations where the anatomy is a rotation: jawOpen is the mandible's
 //     rotation about the condyle axis at the face's full opening, eyeBlink*
-//     the lids' rotation about the eye to closure, eyeLook* the eyeballs';
+//     the lids' rotation about the eye to closure (with the upper orbit's
+//     sulcus fill, FaceGeometry::sulcus_fill), eyeLook* the eyeballs';
 //   - translations of the jaw for jawForward, jawLeft, jawRight;
 //   - everything else as Gaussian pulls of anatomical handles (mouth
 //     corners, lips, brows, cheeks, nose) restricted to the areas that
