@@ -187,7 +187,9 @@ TEST(SessionTest, AVersion4PeerAndAVersion5PeerRefuseEachOther) {
   for (const bool old_sender : {true, false}) {
     SessionConfig old;
     old.protocol_version = wire::PROTOCOL_VERSION_4;
-    Pair p(old_sender ? old : SessionConfig{}, old_sender ? SessionConfig{} : old);
+    SessionConfig v5;
+    v5.protocol_version = wire::PROTOCOL_VERSION_5;
+    Pair p(old_sender ? old : v5, old_sender ? v5 : old);
     p.sender.Start(p.now, &p.to_receiver);
     p.Pump();
     EXPECT_EQ(p.receiver->state(), ReceiverSession::State::kListening);
@@ -195,6 +197,34 @@ TEST(SessionTest, AVersion4PeerAndAVersion5PeerRefuseEachOther) {
     ASSERT_EQ(events.size(), 1u);
     EXPECT_EQ(events[0].detail,
               old_sender ? "protocol version 4, want 5" : "protocol version 5, want 4");
+  }
+}
+
+// Wire v6 is bitstream 3: a v5 build's bundles would open a session and
+// then each be refused by the decoder (and a v5 decoder refuses ours), so
+// the handshake refuses the other version instead, with one line naming
+// both, either way round; the receiver stays listening and counts it.
+TEST(SessionTest, AVersion5HelloIsRefusedAtTheHandshakeByAVersion6Receiver) {
+  for (const bool old_sender : {true, false}) {
+    SessionConfig v5;
+    v5.protocol_version = wire::PROTOCOL_VERSION_5;
+    Pair p(old_sender ? v5 : SessionConfig{}, old_sender ? SessionConfig{} : v5);
+    p.sender.Start(p.now, &p.to_receiver);
+    p.Pump();
+    EXPECT_EQ(p.receiver->state(), ReceiverSession::State::kListening);
+    EXPECT_EQ(p.sender.state(), SenderSession::State::kHelloSent);
+    EXPECT_EQ(p.receiver->counters().rejected_for(RejectReason::kIncompatible), 1u);
+    auto events = EventsOf(p.sender, SessionEventKind::kRejectedByPeer);
+    ASSERT_EQ(events.size(), 1u);
+    EXPECT_EQ(events[0].detail,
+              old_sender ? "protocol version 5, want 6" : "protocol version 6, want 5");
+    const std::string line = EventLine(events[0]);  // what mimic-send prints
+    EXPECT_EQ(line.substr(0, 18), "rejected by peer (") << line;
+    EXPECT_EQ(line.substr(line.size() - events[0].detail.size() - 2), ": " + events[0].detail)
+        << line;
+    const auto refused = EventsOf(*p.receiver, SessionEventKind::kHelloRefused);
+    ASSERT_EQ(refused.size(), 1u);
+    EXPECT_EQ(refused[0].detail, events[0].detail);
   }
 }
 
