@@ -1,6 +1,7 @@
 #include "sender/pipeline/sender.h"
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <thread>
 #include <utility>
@@ -84,8 +85,14 @@ StatusOr<SenderStats> Sender::Run(const std::atomic<bool>& stop) {
   if (!o.realtime && total > 0) progress = std::make_unique<ProgressBar>("stream", total);
 
   const Micros wall0 = clock_.NowMicros();
-  Micros media0 = -1;
+  const Micros frame_us = static_cast<Micros>(std::llround(1e6 / pipeline_.options().fps));
+  Micros media0 = -1;  // the source's time of its first frame since (re)opened
   Micros wall0_loop = wall0;
+  // Not realtime: the stream's time of that first frame. A session's times
+  // are on our clock (the Hello's send time is the receiver's reference for
+  // them), a recording alone starts at 0 like its video.
+  Micros stream0 = link_ ? wall0 : 0;
+  Micros last_time = stream0 - frame_us;
   int64_t frames = 0;
   last_status_ = wall0;
   while (!stop.load()) {
@@ -98,14 +105,21 @@ StatusOr<SenderStats> Sender::Run(const std::atomic<bool>& stop) {
       MIMIC_ASSIGN_OR_RETURN(source_, o.reopen());
       media0 = -1;
       wall0_loop = clock_.NowMicros();
+      stream0 = last_time + frame_us;
       continue;
     }
     MIMIC_ASSIGN_OR_RETURN(Frame frame, source_->Next());
+    if (media0 < 0) media0 = frame.capture_time;
     if (o.realtime) {
-      if (media0 < 0) media0 = frame.capture_time;
       SleepFor(wall0_loop + (frame.capture_time - media0) - clock_.NowMicros());
+      frame.capture_time = clock_.NowMicros();
+    } else {
+      // The source's own spacing (a file's index / fps), however fast the
+      // frames are decoded: the smoothing filter works in time, and the
+      // codec and a recording carry the times.
+      frame.capture_time = stream0 + (frame.capture_time - media0);
     }
-    frame.capture_time = clock_.NowMicros();
+    last_time = frame.capture_time;
     uint64_t generation = 0;
     if (link_) {
       const SenderLink::Snapshot snap = link_->snapshot();

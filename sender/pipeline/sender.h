@@ -7,10 +7,16 @@
 //
 // Pacing: with `realtime`, frames are released on their file timestamps
 // against `clock`, so a video behaves like a camera; a frame's capture time
-// is when it is released. `loop` reopens the input at its end and keeps the
-// media clock going. Not realtime, a progress bar shows (when the length
-// is known). Every 5 s a status line: frames, face, analysis time,
-// payload and wire bitrate, the link's state and counters.
+// is when it is released. Not realtime, frames go as fast as they are
+// processed and a progress bar shows (when the length is known), but a
+// frame keeps its source's time (a file's frame index / fps), so the
+// smoothing filter, the codec and a recording see the video's own frame
+// spacing, not the processing time: from 0 without a link, from the
+// clock's time at the start with one (a session's times are on the
+// sender's clock). `loop` reopens the input at its end and keeps the media
+// clock going (times continue one frame interval after the last). Every
+// 5 s a status line: frames, face, analysis time, payload and wire
+// bitrate, the link's state and counters.
 //
 // A receiver that cannot open our Hello (a KeyMismatch, links.h) ends the
 // run with kUnavailable saying which side has which passphrase: no frame
