@@ -25,22 +25,28 @@ Status ValidateFilterOptions(const ActivationFilterOptions& o) {
   return Status::Ok();
 }
 
-// One parameter family, scaled by k = 0.16^s: f_min = 1.25 k Hz, β = 200 k,
-// f_d = 10 k Hz. Smaller k is smoother and slower; k = 0.4 (s = 0.5) is the
-// knee measured on the committed recordings (docs/bitstream.md,
-// "Smoothing"): still jitter 0.45 of the raw, 16 ms added lag. f_d and β
-// set how fast the filter opens on an onset, and matter more than f_min.
+// One parameter family, scaled by k = 0.16^s: f_min = 2.5 k Hz, β = 100 k,
+// f_d = 1.25 k Hz (s = 0.5: 1 Hz, 40, 0.5 Hz). Smaller k is smoother and
+// slower. Chosen on the committed recordings at their own frame spacing
+// (40 ms at 25 fps; docs/bitstream.md, "Smoothing"). The speed estimate's
+// cut-off matters most: tracker jitter alone moves a still control at
+// about 0.2 range/s frame to frame, and an f_d of a few Hz follows it,
+// so the cut-off opens to the jitter; at 0.5 Hz it follows the movements
+// that last (a jaw opening, a blink's closure), so β can be high and the
+// onsets keep their timing.
 ActivationFilter::OneEuroParams ActivationFilter::OneEuroFor(double s) {
   const double k = std::pow(0.16, s);
-  return {1.25 * k, 200.0 * k, 10.0 * k};
+  return {2.5 * k, 100.0 * k, 1.25 * k};
 }
 
-// Measurement noise (0.02 s range)², a high base acceleration (10⁴
-// range²/s⁴: a face starts moving within a frame); the innovation test
-// lifts it further on onsets.
+// Measurement noise (0.02 s range)², a base acceleration of 1 range²/s⁴,
+// which at 40 ms a frame lets a still control drift by a few thousandths
+// of its range a frame; the innovation test lifts it on onsets. (The 10⁴
+// first fitted on processing times 3-8 ms apart let a 40 ms frame follow
+// the jitter: ratio 0.99 on the recordings.)
 ActivationFilter::KalmanParams ActivationFilter::KalmanFor(double s) {
   const double sigma = 0.02 * s;
-  return {sigma * sigma, 1e4};
+  return {sigma * sigma, 1.0};
 }
 
 ActivationFilter::ActivationFilter(ActivationFilterOptions options)

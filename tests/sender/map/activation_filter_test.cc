@@ -59,18 +59,18 @@ TEST(ActivationFilterTest, StillJitterIsDampedAndABlinkKeepsItsDepthAndTiming) {
     std::vector<float> still(200), blink(60, 0.1f);
     for (float& v : still) v = 0.3f + noise(rng);
     for (int i = 30; i < 34; ++i) blink[i] = i < 32 ? 0.1f + 0.45f * (i - 29) : 1.0f - 0.45f * (i - 31);
-    ActivationFilter half({kind, 0.5}), full({kind, 1.0});
+    ActivationFilter half({kind, kDefaultSmoothing}), full({kind, 1.0});
     const double ratio_half = JitterOf(FilterSeries(half, still, kUpperEyelidL)) / JitterOf(still);
     const double ratio_full = JitterOf(FilterSeries(full, still, kUpperEyelidL)) / JitterOf(still);
     std::printf("kind %d: still jitter ratio %.3f at 0.5, %.3f at 1\n", static_cast<int>(kind),
                 ratio_half, ratio_full);
     EXPECT_LT(ratio_full, ratio_half) << static_cast<int>(kind);
     // White jitter as large as this (σ = 0.01 of the range at 25 fps) is
-    // damped by One Euro; the Kalman filter's innovation gate takes much of
-    // it for motion (measured on real clips in docs/bitstream.md).
+    // damped by One Euro to under half at the default strength, the bar
+    // the recordings are held to (docs/bitstream.md, "Smoothing").
     if (kind == FilterKind::kOneEuro) {
-      EXPECT_LT(ratio_half, 0.8);
-      EXPECT_LT(ratio_full, 0.5);
+      EXPECT_LT(ratio_half, 0.5);
+      EXPECT_LT(ratio_full, 0.25);
     }
     ActivationFilter f2({kind, 0.5});
     const std::vector<float> out = FilterSeries(f2, blink, kUpperEyelidL);
