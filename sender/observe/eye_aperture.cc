@@ -1,6 +1,7 @@
 #include "sender/observe/eye_aperture.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace mimic {
@@ -57,6 +58,20 @@ float EyeAperture::Lid(const EyeRange& range, float ear) {
     return std::clamp(0.5f * (range.open - ear) / (range.open - range.half), 0.0f, 0.5f);
   }
   return std::clamp(0.5f + 0.5f * (range.half - ear) / (range.half - range.shut), 0.5f, 1.0f);
+}
+
+float FarEyeAspectAtPitch(float pitch) {
+  // Measured on the generic far face at 400x300 (mimic-face, lids 0, 0.2
+  // and 0.4, five sub-pixel shifts each, mimic-observe --no-track; the
+  // mean over the lids of the aspect over the aspect at pitch 0).
+  static constexpr float kStep = 0.1f;
+  static constexpr std::array<float, 9> kAspect = {0.836f, 0.880f, 0.928f, 0.993f, 1.0f,
+                                                   0.970f, 0.855f, 0.792f, 0.510f};
+  if (!std::isfinite(pitch)) return 1.0f;
+  const float x = std::clamp(pitch / kStep + 4.0f, 0.0f, 8.0f);
+  const int i = std::min(static_cast<int>(x), 7);
+  const float t = x - static_cast<float>(i);
+  return kAspect[static_cast<size_t>(i)] * (1 - t) + kAspect[static_cast<size_t>(i) + 1] * t;
 }
 
 }  // namespace mimic

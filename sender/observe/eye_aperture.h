@@ -62,4 +62,14 @@ class EyeAperture {
   bool valid_ = false;
 };
 
+// The far face's own narrowing with a pitched head: the eye aspect ratio
+// the observer reads on Mimic's rendered face pitched by `pitch` radians
+// (head_pitch, + chin down), over the same face's at pitch 0 (1 at 0, under
+// 1 either way; linear between the measured pitches, the ends held
+// beyond). A pitched head foreshortens the eye, so the far face draws a
+// narrower eye for the same lids; a person's aspect ratio already carries
+// their own foreshortening, and the lids read from it unchanged would
+// narrow the far eye twice (docs/perception.md, "The far face's pitch").
+float FarEyeAspectAtPitch(float pitch);
+
 }  // namespace mimic

@@ -39,12 +39,15 @@ void ObservedFaceStage::OnMapped(const Frame& frame, const PerceptualState& stat
     ++stats_.fitted;
   }
   const ObserverSignals s = Measure(*seen->landmarks);
+  // The far face narrows a pitched head's eye itself (eye_aperture.h).
+  const float far_narrowing = FarEyeAspectAtPitch((*y)[kHeadPitch]);
+  const float ear_l = s.ear_l / far_narrowing, ear_r = s.ear_r / far_narrowing;
   if (seen->index > last_counted_) {
-    usual_.Add(s.ear_l, s.ear_r);
+    usual_.Add(ear_l, ear_r);
     last_counted_ = seen->index;
   }
   const EyeAperture& aperture = usual_.aperture();
-  const float left = aperture.LidLeft(s.ear_l), right = aperture.LidRight(s.ear_r);
+  const float left = aperture.LidLeft(ear_l), right = aperture.LidRight(ear_r);
   if (seen->index == frame.index) {
     (*y)[kUpperEyelidL] = left;
     (*y)[kUpperEyelidR] = right;

@@ -68,5 +68,21 @@ TEST(EyeApertureTest, TooFewReadingsAreNotACalibration) {
   EXPECT_FALSE(EyeAperture().valid());
 }
 
+TEST(FarEyeAspectAtPitchTest, OneFacingTheCameraNarrowerPitchedEitherWayHeldBeyondTheTable) {
+  EXPECT_FLOAT_EQ(FarEyeAspectAtPitch(0.0f), 1.0f);
+  EXPECT_FLOAT_EQ(FarEyeAspectAtPitch(std::nanf("")), 1.0f);
+  float before = 1.0f;
+  for (float p = 0.05f; p <= 0.41f; p += 0.05f) {
+    const float down = FarEyeAspectAtPitch(p), up = FarEyeAspectAtPitch(-p);
+    EXPECT_LT(down, before) << "chin down " << p;
+    EXPECT_LT(up, 1.0f) << "chin up " << p;
+    EXPECT_GT(up, 0.8f) << "chin up " << p;
+    before = down;
+  }
+  EXPECT_NEAR(FarEyeAspectAtPitch(0.25f), (0.855f + 0.792f) / 2, 1e-5) << "linear between";
+  EXPECT_FLOAT_EQ(FarEyeAspectAtPitch(0.7f), FarEyeAspectAtPitch(0.4f));
+  EXPECT_FLOAT_EQ(FarEyeAspectAtPitch(-0.7f), FarEyeAspectAtPitch(-0.4f));
+}
+
 }  // namespace
 }  // namespace mimic

@@ -7,6 +7,8 @@
 # head and neck in view and zoomed on the face, and at 400x300, the size of
 # two of the real clips (the receiver renders at the clip's size), over a
 # sweep of the lids (docs/face-model.md, "The eyes to a landmark detector").
+# And a pitched head's eye narrows by what the sender takes out of a
+# person's (FarEyeAspectAtPitch).
 set -u
 face=${1:?usage: rendered_eye_observe_test.sh MIMIC_FACE MIMIC_OBSERVE}
 observe=${2:?}
@@ -20,21 +22,23 @@ mkdir -p "$tmp/faces"
 # by 0, 1/3 and 2/3 of a pixel.
 # Renders are numbered in order; names.txt says what each one is.
 n=0
-for view in "640x480 1 0 0.5 1" "640x480 2 0 0.5 1" "400x300 1 0 0.3 0.5 0.7 0.85 1"; do
+# A view is "SIZE ZOOM PITCH LID...".
+for view in "640x480 1 0 0 0.5 1" "640x480 2 0 0 0.5 1" "400x300 1 0 0 0.3 0.5 0.7 0.85 1" \
+  "400x300 1 -0.3 0.2" "400x300 1 0.3 0.2" "400x300 1 0 0.2"; do
   set -- $view
-  size=$1 zoom=$2
-  shift 2
+  size=$1 zoom=$2 pitch=$3
+  shift 3
   width=${size%x*}
   for lid in "$@"; do
     for offset in 0 1 2; do
       tx=$(python3 -c "print($offset / (3 * $width))")
       file=$(printf '%s/faces/%03d.png' "$tmp" $n)
       n=$((n + 1))
-      echo "$size $zoom $lid" >>"$tmp/names.txt"
+      echo "$size $zoom $pitch $lid" >>"$tmp/names.txt"
       "$face" --size "$size" --zoom "$zoom" \
-        --activations "upper_eyelid_l=$lid,upper_eyelid_r=$lid,head_tx=$tx" \
+        --activations "upper_eyelid_l=$lid,upper_eyelid_r=$lid,head_pitch=$pitch,head_tx=$tx" \
         --out "$file" >/dev/null 2>&1 ||
-        { echo "FAIL: mimic-face $size zoom $zoom lid $lid"; failures=$((failures + 1)); }
+        { echo "FAIL: mimic-face $size zoom $zoom pitch $pitch lid $lid"; failures=$((failures + 1)); }
     done
   done
 done
@@ -66,9 +70,26 @@ if len(rows) != len(names) or any(r["found"] != "1" for r in rows):
           [" ".join(n) for n, r in zip(names, rows) if r["found"] != "1"])
     sys.exit(1)
 ear = defaultdict(lambda: defaultdict(list))  # view -> lid -> [(left, right)]
-for (size, zoom, lid), r in zip(names, rows):
-    ear[f"{size} zoom {zoom}"][float(lid)].append((float(r["ear_l"]), float(r["ear_r"])))
+pitched = defaultdict(list)  # pitch -> [mean of both eyes], 400x300 lid 0.2
+for (size, zoom, pitch, lid), r in zip(names, rows):
+    both = (float(r["ear_l"]) + float(r["ear_r"])) / 2
+    if lid == "0.2":
+        pitched[float(pitch)].append(both)
+    else:
+        ear[f"{size} zoom {zoom}"][float(lid)].append((float(r["ear_l"]), float(r["ear_r"])))
 bad = []
+# The sender divides a person's aspect by the far face's own narrowing at
+# their pitch (sender/observe/eye_aperture.cc, FarEyeAspectAtPitch: 0.880
+# at -0.3, 0.792 at +0.3); the face must still narrow so. A single lid
+# level's mean of three shifts scatters by ~0.05 of the ratio.
+kFarAspect = {-0.3: 0.880, 0.3: 0.792}
+kFarAspectTolerance = 0.08
+level = sum(pitched[0.0]) / len(pitched[0.0])
+for p, want in kFarAspect.items():
+    got = sum(pitched[p]) / len(pitched[p]) / level
+    print(f"400x300 lid 0.2 pitch {p:+g}: aspect {got:.3f} of pitch 0's (table {want:.3f})")
+    if abs(got - want) > kFarAspectTolerance:
+        bad.append(f"pitch {p:+g}: the far eye's aspect {got:.3f} of pitch 0's, table {want:.3f}")
 for view, by_lid in ear.items():
     lids = sorted(by_lid)
     mean = {l: [sum(e[i] for e in by_lid[l]) / len(by_lid[l]) for i in (0, 1)] for l in lids}

@@ -98,6 +98,25 @@ TEST_F(ObservedFaceStageTest, TheFramesFitSetsTheTaughtControls) {
   EXPECT_EQ(stage_->stats().fitted, 1);
 }
 
+// The far face draws a pitched head's narrower eye itself: the same
+// landmarks with the head pitched read as more open lids, as the aspect
+// ratio over the far face's narrowing at that pitch.
+TEST_F(ObservedFaceStageTest, APitchedHeadsEyesReadWithoutTheFarFacesNarrowing) {
+  auto detector = LandmarkDetector::Create();
+  ASSERT_TRUE(detector.ok());
+  const auto l = (*detector)->Detect(portrait_);
+  ASSERT_TRUE(l.has_value());
+  const ObserverSignals s = Measure(*l);
+  MotorVector views = NeutralMotorVector();
+  views[kHeadPitch] = 0.3f;
+  const MotorVector y = Run(portrait_, 0, views);
+  const float narrowing = FarEyeAspectAtPitch(0.3f);
+  EXPECT_NEAR(y[kUpperEyelidL], Aperture().LidLeft(s.ear_l / narrowing), 1e-5);
+  EXPECT_NEAR(y[kUpperEyelidR], Aperture().LidRight(s.ear_r / narrowing), 1e-5);
+  EXPECT_LT(y[kUpperEyelidL], Aperture().LidLeft(s.ear_l) - 0.05f);
+  EXPECT_LT(y[kUpperEyelidR], Aperture().LidRight(s.ear_r) - 0.05f);
+}
+
 TEST_F(ObservedFaceStageTest, WithoutAFaceTheViewsLidsStand) {
   MotorVector views = NeutralMotorVector();
   views[kUpperEyelidL] = 0.4f;
