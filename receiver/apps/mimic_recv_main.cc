@@ -39,7 +39,7 @@ struct Options {
   KeyFlags key_flags;  // resolved into key
   std::string name = "mimic-recv", playout = "smooth", size = "640x480";
   double speed = 1.0, fps = 30.0, duration_s = 0.0;
-  bool window = false, expressions = false, exit_on_bye = false;
+  bool window = false, expressions = false, exit_on_bye = false, offline = false;
   int64_t samples = 1;
   AvatarOutputOptions outputs;
   VoiceOutputFlags voice;  // --audio-out: the sender's voice
@@ -59,6 +59,14 @@ StatusOr<int> Run(const Options& o) {
                      .render_on_arrival = latest && o.replay.empty() && !files,
                      .duration_s = o.duration_s,
                      .playout_name = o.playout};
+  // --offline: the replay's own clock, set to each tick in turn.
+  ManualClock offline_clock(SteadyClock::Get().NowMicros());
+  if (o.offline) {
+    if (o.replay.empty() || !files || o.window) {
+      return InvalidArgument("--offline is for --replay to --out-video or --out-frames, no window");
+    }
+    ro.offline_clock = &offline_clock;
+  }
   MIMIC_RETURN_IF_ERROR(Receiver::Validate(ro));
   RendererSinkOptions so{.render = RenderOptions(),
                          .video_path = o.out_video,
@@ -72,7 +80,7 @@ StatusOr<int> Run(const Options& o) {
   so.render.samples = static_cast<int>(o.samples);
   MIMIC_ASSIGN_OR_RETURN(auto sink, OutputSinks::Open(so, o.outputs));
 
-  const Clock& clock = SteadyClock::Get();
+  const Clock& clock = o.offline ? static_cast<const Clock&>(offline_clock) : SteadyClock::Get();
   std::unique_ptr<Listener> network;
   std::unique_ptr<BundleSource> source;
   if (!o.appearance_file.empty() && o.replay.empty()) {
@@ -132,6 +140,9 @@ int main(int argc, char** argv) {
   mimic::AddKeyFlags(&flags, &o.key_flags);
   flags.AddString("replay", &o.replay, "play a motor recording instead of listening", "FILE");
   flags.AddDouble("speed", &o.speed, "replay speed, times real time");
+  flags.AddBool("offline", &o.offline,
+                "--replay to files: render every tick once, as fast as the machine can, on a "
+                "clock of the replay's own (the same video on every run, whatever the load)");
   flags.AddString("appearance-file", &o.appearance_file,
                   "--replay: draw the person in FILE (a serialised appearance, as "
                   "--appearance-cache keeps them) instead of the generic face",

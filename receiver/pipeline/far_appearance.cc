@@ -34,6 +34,10 @@ FarAppearance::Built FarAppearance::Build(ReceivedAppearance a) {
   return b;
 }
 
+void FarAppearance::WaitForBuild() const {
+  if (pending_.valid()) pending_.wait();
+}
+
 void FarAppearance::Begin(ReceivedAppearance a) {
   if (pending_.valid()) {
     queued_ = std::move(a);  // after the one being built

@@ -44,6 +44,9 @@ class FarAppearance {
   // Starts building `a` (empty bytes: back to the generic face). A newer
   // one replaces a build not yet applied.
   void Begin(ReceivedAppearance a);
+  // Blocks until a build in progress has finished (the next Poll applies
+  // it): an offline replay waits, a call never does.
+  void WaitForBuild() const;
   // Applies a finished build at `now`: the person's head into `face`
   // (settled at `current`, the activations being shown) and their texture
   // into `sink`. Returns the appearance when it was newly shown, nullopt

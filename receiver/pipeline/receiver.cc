@@ -149,7 +149,11 @@ struct Receiver::Impl {
       Micros now = clock.NowMicros();
       if (o.duration_s > 0 && now - start >= static_cast<Micros>(o.duration_s * 1e6)) break;
       if (now < pacing.NotBefore()) {
-        SleepUntil(pacing.NotBefore(), clock);
+        if (o.offline_clock != nullptr) {
+          o.offline_clock->Set(pacing.NotBefore());
+        } else {
+          SleepUntil(pacing.NotBefore(), clock);
+        }
         continue;
       }
       if (const auto deadline = pacing.DataDeadline()) {
@@ -158,12 +162,16 @@ struct Receiver::Impl {
       }
       if (std::optional<ReceivedAppearance> a = source.TakeAppearance()) {
         appearance.Begin(std::move(*a));
+        if (o.offline_clock != nullptr) appearance.WaitForBuild();
       }
       MIMIC_ASSIGN_OR_RETURN(const std::optional<ReceivedAppearance> shown_first,
                              appearance.Poll(now, face.activations(), &face, &sink));
       if (shown_first && !shown_first->from_cache && o.on_appearance) o.on_appearance(*shown_first);
       const RenderClock::Tick tick = pacing.Begin(now);
-      const RenderedFrame frame = source.Render(now);
+      // A replay is sampled at the tick the render stands for, not at the
+      // wall clock's now: a video of it is then the same every run,
+      // whatever the render's start jitter (a live source plays out now).
+      const RenderedFrame frame = source.Render(source.live() ? now : tick.slot_us);
       face.SetActivations(frame.motor);
       face.Step(tick.step_s);
       if (frame.state == PlayoutState::kPlaying && video_start_frame < 0) {
@@ -222,6 +230,9 @@ Status Receiver::Validate(const ReceiverOptions& o) {
   if (!(o.fps > 0 && o.fps <= 240)) return InvalidArgument("--fps must be in (0, 240]");
   if (o.render_on_arrival && !o.latest_playout) {
     return InvalidArgument("rendering on arrival needs latest playout");
+  }
+  if (o.offline_clock != nullptr && o.render_on_arrival) {
+    return InvalidArgument("an offline replay renders at a fixed rate, not on arrival");
   }
   return Status::Ok();
 }

@@ -38,6 +38,12 @@ struct ReceiverOptions {
   // playout to a window; a file needs the tick).
   bool render_on_arrival = false;
   double duration_s = 0;                // stop after this long; 0 = until the source ends
+  // A replay rendered to files offline: the loop never waits, it sets this
+  // clock (which must be the receiver's) to each tick in turn, so every
+  // tick is rendered once, and a replay's appearance is built before the
+  // frame that shows it. The output is then the same on every run,
+  // whatever the machine's load. Null: real time. Needs a fixed rate.
+  ManualClock* offline_clock = nullptr;
   std::string playout_name = "smooth";  // for the stats
 
   Micros stats_every_us = 1'000'000;

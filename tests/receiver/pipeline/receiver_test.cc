@@ -102,6 +102,46 @@ TEST(ReceiverTest, ASlowSinkGetsTheTicksItCanTakeAndTheClockKeepsRealTime) {
   EXPECT_GT(span, static_cast<Micros>(sink.slots.size() - 1) * period);
 }
 
+// Remembers every frame's slot and jaw.
+class RecordingSink final : public FrameSink {
+ public:
+  Status Show(const FaceFrame& f) override {
+    slots.push_back(f.slot_us);
+    jaw.push_back(f.motor[kJawOpen]);
+    return Status::Ok();
+  }
+  std::vector<Micros> slots;
+  std::vector<float> jaw;
+};
+
+// An offline replay (mimic-recv --offline) renders every tick once, however
+// slow the render, and the same frames on every run; it takes none of the
+// replay's real time.
+TEST(ReceiverTest, AnOfflineReplayRendersEveryTickOnceAndTheSameEveryRun) {
+  std::vector<RecordingSink> runs(2);
+  for (RecordingSink& sink : runs) {
+    auto source = RecordingSource::Create(JawRamp(90), 1.0);  // 3 s at 30 fps
+    ASSERT_TRUE(source.ok());
+    ManualClock clock(5'000'000);
+    ReceiverOptions o{.fps = 30};
+    o.offline_clock = &clock;
+    Receiver receiver(**source, sink, clock, o);
+    const std::atomic<bool> stop{false};
+    const auto start = std::chrono::steady_clock::now();
+    ASSERT_TRUE(receiver.Run(stop).ok());
+    EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(3))
+        << "waited for the replay's time";
+  }
+  const Micros period = static_cast<Micros>(1e6 / 30);
+  ASSERT_GE(runs[0].slots.size(), 89u);
+  for (size_t i = 1; i < runs[0].slots.size(); ++i) {
+    EXPECT_EQ(runs[0].slots[i] - runs[0].slots[i - 1], period) << "a tick skipped at " << i;
+  }
+  EXPECT_EQ(runs[0].slots, runs[1].slots);
+  EXPECT_EQ(runs[0].jaw, runs[1].jaw);
+  EXPECT_GT(runs[0].jaw.back() - runs[0].jaw.front(), 0.8f) << "the ramp played";
+}
+
 TEST(ReceiverTest, StopEndsTheLoopAndSinkErrorsAreReturned) {
   const Clock& clock = SteadyClock::Get();
   auto source = RecordingSource::Create(Jaw(300), 1.0);
@@ -178,6 +218,10 @@ TEST(ReceiverTest, OptionsOutOfRangeAreRefused) {
   EXPECT_FALSE(Receiver::Validate({.fps = 500}).ok());
   EXPECT_FALSE(Receiver::Validate({.latest_playout = false, .render_on_arrival = true}).ok());
   EXPECT_TRUE(Receiver::Validate({.fps = 24}).ok());
+  ManualClock clock;
+  ReceiverOptions offline{.latest_playout = true, .render_on_arrival = true};
+  offline.offline_clock = &clock;
+  EXPECT_FALSE(Receiver::Validate(offline).ok()) << "offline renders at a fixed rate";
 }
 
 }  // namespace
