@@ -127,10 +127,11 @@ TEST(ReceiverTest, AnOfflineReplayRendersEveryTickOnceAndTheSameEveryRun) {
     o.offline_clock = &clock;
     Receiver receiver(**source, sink, clock, o);
     const std::atomic<bool> stop{false};
-    const auto start = std::chrono::steady_clock::now();
     ASSERT_TRUE(receiver.Run(stop).ok());
-    EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(3))
-        << "waited for the replay's time";
+    // The loop moved the clock itself, tick by tick (had it waited for the
+    // replay's time on this clock, nothing would have moved it: a hang).
+    EXPECT_GE(clock.NowMicros(), 5'000'000 + 88 * static_cast<Micros>(1e6 / 30))
+        << "the offline clock did not follow the ticks";
   }
   const Micros period = static_cast<Micros>(1e6 / 30);
   ASSERT_GE(runs[0].slots.size(), 89u);
