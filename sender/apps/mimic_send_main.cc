@@ -69,7 +69,11 @@ StatusOr<int> Run(Options o) {
   MIMIC_ASSIGN_OR_RETURN(
       auto pipeline,
       SenderPipeline::Create(std::move(setup.tracker), std::move(setup.mapper), o.pipeline, clock));
-  MIMIC_ASSIGN_OR_RETURN(const AddedStages added, AddStages(&setup, o.teacher_blend, *pipeline));
+  // A file not paced like a camera has no clock to keep (a camera, or a
+  // source of unknown length, has).
+  const bool off_the_clock = !o.run.realtime && setup.source->info().frame_count >= 0;
+  MIMIC_ASSIGN_OR_RETURN(const AddedStages added,
+                         AddStages(&setup, o.teacher_blend, *pipeline, off_the_clock));
   annotated.Start(o.pipeline.fps, *pipeline, o.setup.input, &o.run);
   o.run.on_status = [](const std::string& line) { MIMIC_LOG_INFO("%s", line.c_str()); };
   if (uplink && setup.profile.has_appearance()) {

@@ -575,7 +575,7 @@ StatusOr<SenderSetup> PrepareSender(const SetupOptions& o, const std::atomic<boo
 }
 
 StatusOr<AddedStages> AddStages(SenderSetup* setup, double teacher_blend,
-                                SenderPipeline& pipeline) {
+                                SenderPipeline& pipeline, bool every_frame_observed) {
   AddedStages added;
   if (teacher_blend > 0) {
     // A copy: the observed face below fits with the same teacher.
@@ -605,8 +605,14 @@ StatusOr<AddedStages> AddStages(SenderSetup* setup, double teacher_blend,
       };
     }
     // The loop waits for the frame's landmarks at most 60 % of a frame
-    // interval, leaving the rest for the analysis and the encoder.
-    const std::chrono::microseconds wait{pipeline.frame_interval_us() * 6 / 10};
+    // interval, leaving the rest for the analysis and the encoder. Off the
+    // clock it waits for them: with online views learning beside it, a
+    // file read at full speed otherwise got its own landmarks on 54 of
+    // cap12's 1337 frames (docs/perception.md, "The far face's pitch").
+    // The bound only stops a stuck observer from stalling the run.
+    const std::chrono::microseconds wait =
+        every_frame_observed ? std::chrono::microseconds(std::chrono::seconds(5))
+                             : std::chrono::microseconds(pipeline.frame_interval_us() * 6 / 10);
     auto stage = std::make_unique<ObservedFaceStage>(
         std::make_unique<FrameObserver>(std::move(detector), std::move(fitter)),
         setup->eye_aperture, wait);

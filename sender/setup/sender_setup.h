@@ -146,8 +146,11 @@ struct AddedStages {
 // The stages `setup` asks for, added to `pipeline`: the teacher blend
 // (teacher_blend > 0; kInvalidArgument without a landmark-taught
 // calibration), the observed lids (loads its own landmark observer), the
-// lid coupling, and the online view learner.
-StatusOr<AddedStages> AddStages(SenderSetup* setup, double teacher_blend, SenderPipeline& pipeline);
+// lid coupling, and the online view learner. `every_frame_observed`: a file
+// read as fast as it decodes (no clock to keep), so the loop waits for
+// each frame's own landmarks instead of 60 % of a frame interval.
+StatusOr<AddedStages> AddStages(SenderSetup* setup, double teacher_blend, SenderPipeline& pipeline,
+                                bool every_frame_observed = false);
 
 // `stop` (may be null) aborts a live calibration when it becomes true.
 StatusOr<SenderSetup> PrepareSender(const SetupOptions& options,
