@@ -137,7 +137,8 @@ Status ValidateAppearance(const Appearance& a) {
     }
   }
   const Conformation& c = a.conformation;
-  for (float v : {c.face_width, c.eye_spacing, c.nose_length, c.mouth_width, c.jaw_size}) {
+  for (float Conformation::*param : kConformationParams) {
+    const float v = c.*param;
     if (!Finite(v) || v < kMinConformation || v > kMaxConformation) {
       return Corrupt("appearance: a shape parameter outside [0.8, 1.2]");
     }
@@ -194,6 +195,9 @@ void ToProto(const Appearance& a, profile::Appearance* out) {
   c->set_nose_length(a.conformation.nose_length);
   c->set_mouth_width(a.conformation.mouth_width);
   c->set_jaw_size(a.conformation.jaw_size);
+  c->set_face_height(a.conformation.face_height);
+  c->set_jaw_width(a.conformation.jaw_width);
+  c->set_nose_width(a.conformation.nose_width);
   profile::TextureProjection* p = out->mutable_projection();
   const TextureProjection& q = a.projection;
   p->set_roll(q.roll);
@@ -235,9 +239,13 @@ StatusOr<Appearance> FromProto(const profile::Appearance& in) {
                    " bytes, over the limit of " + std::to_string(kAppearanceMaxJpegBytes));
   }
   Appearance a;
-  a.conformation = {in.conformation().face_width(), in.conformation().eye_spacing(),
-                    in.conformation().nose_length(), in.conformation().mouth_width(),
-                    in.conformation().jaw_size()};
+  const profile::FaceConformation& c = in.conformation();
+  // The parameters added after the first five are absent (0) in older
+  // appearances: those heads keep the default there.
+  auto added = [](float v) { return v == 0.0f ? 1.0f : v; };
+  a.conformation = {c.face_width(),       c.eye_spacing(),      c.nose_length(),
+                    c.mouth_width(),      c.jaw_size(),         added(c.face_height()),
+                    added(c.jaw_width()), added(c.nose_width())};
   a.projection.roll = p.roll();
   a.projection.yaw = p.yaw();
   a.projection.pitch = p.pitch();

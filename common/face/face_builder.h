@@ -88,6 +88,9 @@ constexpr float kNasionY = 8.0f;
 constexpr float kNoseDrop = 44.0f;
 constexpr float kSubnasaleDrop = 9.0f;
 constexpr double kChinY = -102.0;
+// The subnasale's least height above the slit (the upper lip's vermilion
+// reaches 6.6–8 mm above it).
+constexpr float kMinNoseToMouth = 9.0f;
 // The jaw's hinge (y, z) and its widest opening (rad); the eyeball's and
 // the lid shell's radii (x, y = z).
 constexpr float kJawPivotY = -18.0f, kJawPivotZ = -78.0f, kJawMaxAngle = 0.38f;
@@ -147,7 +150,9 @@ struct Builder {
 
   double RowY(const Row& r) const {
     if (r.on_dome) return r.dome_y;
-    if (r.y_canon < kMouthRowY) return kMouthRowY + (r.y_canon - kMouthRowY) * L.jaw_size;
+    if (r.y_canon < kMouthRowY) return L.mouth_y + (r.y_canon - kMouthRowY) * L.jaw_size;
+    const double top = FaceLandmarks::kMidFaceTopY;
+    if (r.y_canon < top) return top + (r.y_canon - top) * L.face_height;
     return r.y_canon;
   }
 
@@ -158,7 +163,7 @@ struct Builder {
     // row: a step there left a ledge round every head whose jaw differs
     // from 1 (a collar at the lips' height on the personalised faces).
     const double jaw_w =
-        1.0 + 0.6 * (L.jaw_size - 1.0) * Smooth(kMouthRowY + 20.0, kMouthRowY - 15.0, yc);
+        1.0 + (L.jaw_width - 1.0) * Smooth(kMouthRowY + 20.0, kMouthRowY - 15.0, yc);
     const double w = kHalfWidth(yc) * L.face_width * jaw_w * r.dome;
     const double zf = kFrontZ(yc), zb = kBackZ(yc);
     const double zc = 0.5 * (zf + zb);
@@ -188,7 +193,7 @@ struct Builder {
     // Temples recede a little.
     h -= 3.0 * Gauss(ax - 60.0 * fw, 8.0) * Gauss(y - 20.0, 14.0);
     // Nose: ridge from the nasion to the tip, rounded tip, alae.
-    const double nl = c.nose_length;
+    const double nl = c.nose_length, nw = L.nose_width;
     const double proj = 26.0 * (0.75 + 0.25 * nl);
     const double yn = L.nasion_y, yt = L.nose_tip_y;
     double ridge = 0.0, sigma = 5.0;
@@ -199,12 +204,12 @@ struct Builder {
       sigma = 4.5 + 3.5 * t;
     } else if (y < yt) {
       ridge = proj * Gauss(y - yt, 3.6 * nl);
-      sigma = 8.0;
+      sigma = 8.0 * nw;
     }
     h += ridge * Gauss(x, sigma);
-    h += 6.5 * Gauss(ax - 13.0, 4.5) * Gauss(y - (yt - 5.0 * nl), 4.2);
+    h += 6.5 * Gauss(ax - 13.0 * nw, 4.5 * nw) * Gauss(y - (yt - 5.0 * nl), 4.2);
     // Cheeks (malar prominence).
-    h += 6.5 * Gauss(ax - 41.0 * fw, 14.0) * Gauss(y + 24.0, 13.0);
+    h += 6.5 * Gauss(ax - 41.0 * fw, 14.0) * Gauss(y - L.MidFaceY(-24.0f), 13.0);
     // Lips.
     const double mw = L.mouth_half_width;
     const double ym = L.mouth_y;
@@ -221,7 +226,7 @@ struct Builder {
     h += 5.5 * Gauss(x, 13.0) * Gauss(y - L.chin_y, 8.0);
     // Nasolabial fold: a shallow groove from the ala to beyond the corner.
     {
-      const double fx = 17.0 + (ym - y) * 0.35;
+      const double fx = 17.0 + 13.0 * (nw - 1.0) + (ym - y) * 0.35;
       if (y < yt && y > ym - 12.0) h -= 1.6 * Gauss(ax - fx - 4.0, 2.5);
     }
     return h;
@@ -230,15 +235,27 @@ struct Builder {
   void Landmarks() {
     L.face_width = c.face_width;
     L.jaw_size = c.jaw_size;
+    L.jaw_width = c.jaw_width;
+    L.nose_width = c.nose_width;
+    L.face_height = c.face_height;
     L.eye_x = kEyeX * c.eye_spacing;
     L.fissure_inner_x = L.eye_x - kFissureInner;
     L.fissure_outer_x = L.eye_x + kFissureOuter;
-    L.mouth_y = static_cast<float>(kMouthRowY);
+    L.mouth_y = L.MidFaceY(static_cast<float>(kMouthRowY));
     L.mouth_half_width = kMouthHalfWidth * c.mouth_width;
     L.nasion_y = kNasionY;
-    L.nose_tip_y = kNasionY - kNoseDrop * c.nose_length;
-    L.subnasale_y = L.nose_tip_y - kSubnasaleDrop * c.nose_length;
-    L.chin_y = static_cast<float>(kMouthRowY + (kChinY - kMouthRowY) * c.jaw_size);
+    // The nose is part of the mid-face: it lengthens with it. A long nose
+    // on a short mid-face is shortened to end kMinNoseToMouth above the
+    // slit, so the nostrils stay out of the upper lip.
+    L.nose_tip_y = L.MidFaceY(kNasionY - kNoseDrop * c.nose_length);
+    L.subnasale_y = L.MidFaceY(kNasionY - (kNoseDrop + kSubnasaleDrop) * c.nose_length);
+    const float lowest = L.mouth_y + kMinNoseToMouth;
+    if (L.subnasale_y < lowest) {
+      const float k = (kNasionY - lowest) / (kNasionY - L.subnasale_y);
+      L.nose_tip_y = kNasionY - k * (kNasionY - L.nose_tip_y);
+      L.subnasale_y = lowest;
+    }
+    L.chin_y = static_cast<float>(L.mouth_y + (kChinY - kMouthRowY) * c.jaw_size);
     L.jaw_pivot = Eigen::Vector3f(0.f, kJawPivotY, kJawPivotZ);
     L.jaw_max_angle = kJawMaxAngle;
     for (int e = 0; e < 2; ++e) {
@@ -306,7 +323,10 @@ struct Builder {
     if (std::abs(ax - 72.0 * fw) < 12.0 && y > -38 && y < 22 && front_cos < 0.35 &&
         front_cos > -0.45)
       return FaceArea::kEar;
-    if (front_cos < 0.15) return y < -105 ? FaceArea::kNeck : FaceArea::kScalp;
+    // The neck starts below the chin, which moves with the conformation
+    // (at -102 mm on the default head).
+    const double chin = L.chin_y;
+    if (front_cos < 0.15) return y < chin - 3.0 ? FaceArea::kNeck : FaceArea::kScalp;
     if (lid_upper) return FaceArea::kUpperLid;
     if (lid_lower) return FaceArea::kLowerLid;
     // The orbit: lids, and the skin the orbital part of orbicularis oculi
@@ -320,10 +340,10 @@ struct Builder {
       if (ax < 60 * fw && std::abs(y - by) < 9.0) return FaceArea::kBrow;
       return FaceArea::kForehead;
     }
-    if (y < -125.0 || (y < -110.0 && p.z() < -20.0)) return FaceArea::kNeck;
+    if (y < chin - 23.0 || (y < chin - 8.0 && p.z() < -20.0)) return FaceArea::kNeck;
     const double ym = L.mouth_y, mw = L.mouth_half_width;
     // Upper-lip elevators act on the lower nose too; the bridge is head.
-    if (ax < 20.0 && y > L.subnasale_y - 1.0) {
+    if (ax < 20.0 + 13.0 * (L.nose_width - 1.0) && y > L.subnasale_y - 1.0) {
       return y > L.nose_tip_y + 12.0 ? FaceArea::kNose : FaceArea::kUpperLip;
     }
     if (y < ym - 14.0 * L.jaw_size) {

@@ -103,6 +103,9 @@ FaceGeometry BuildFaceGeometry(const Conformation& conformation) {
   b.c.nose_length = clamp(conformation.nose_length);
   b.c.mouth_width = clamp(conformation.mouth_width);
   b.c.jaw_size = clamp(conformation.jaw_size);
+  b.c.face_height = clamp(conformation.face_height);
+  b.c.jaw_width = clamp(conformation.jaw_width);
+  b.c.nose_width = clamp(conformation.nose_width);
   b.Landmarks();
   b.BuildHeadGrid();
   b.BuildEyes();

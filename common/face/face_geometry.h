@@ -107,13 +107,24 @@ struct FaceLandmarks {
   float nose_tip_y = -36.f;
   float subnasale_y = -46.f;
   float chin_y = -102.f;
-  float face_width = 1.f;  // lateral scale of the head
-  float jaw_size = 1.f;
+  float face_width = 1.f;   // lateral scale of the head
+  float jaw_size = 1.f;     // vertical scale below the mouth
+  float jaw_width = 1.f;    // lateral scale of the lower face
+  float nose_width = 1.f;   // lateral scale of the alae
+  float face_height = 1.f;  // vertical scale of the mid-face, from kMidFaceTopY down
   Eigen::Vector3f jaw_pivot = Eigen::Vector3f(0.f, -18.f, -78.f);  // condyle axis (along x)
   float jaw_max_angle = 0.38f;                                     // rad at jaw_open = 1
   Eigen::Vector3f jaw_glide = Eigen::Vector3f(0.f, -2.f, 5.f);     // condyle glide at jaw_open = 1
   Ellipsoid eyeball[2];    // [0] = subject's left (+x), [1] = right
   Ellipsoid lid_shell[2];  // the lids live on this shell, outside the eyeball
+
+  // The mid-face, from under the eye sockets down to the mouth, stretches by
+  // face_height (the eyes and everything above them stay): where a height
+  // y of the default head lies on this one (mm; y above the mouth).
+  static constexpr float kMidFaceTopY = -14.f;
+  float MidFaceY(float y) const {
+    return y < kMidFaceTopY ? kMidFaceTopY + (y - kMidFaceTopY) * face_height : y;
+  }
 };
 
 // One head-grid column over an eye's upper socket: its vertices from the

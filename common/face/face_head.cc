@@ -341,7 +341,7 @@ void Builder::BuildHeadGrid() {
         g.jaw_weight[v] = static_cast<float>(wj);
         // Attachment.
         Attachment a = Attachment::kBone;
-        if (co > 0.1 && y > -135.0 && y < 72.0 && !rows[r].on_dome) a = Attachment::kSkin;
+        if (co > 0.1 && y > L.chin_y - 33.0 && y < 72.0 && !rows[r].on_dome) a = Attachment::kSkin;
         if (area == FaceArea::kEar) a = Attachment::kBone;
         if (lid_upper || lid_lower) {
           a = lid_upper ? Attachment::kUpperLid : Attachment::kLowerLid;

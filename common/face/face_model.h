@@ -17,6 +17,7 @@
 // Thread-safety: not thread-safe; one owner.
 #pragma once
 
+#include <array>
 #include <memory>
 #include <vector>
 
@@ -31,12 +32,25 @@ struct VertexLabel;   // common/face/face_geometry.h
 // Proportions of the generated face (Parke-style conformation parameters).
 // 1.0 = the default adult face; each stays valid over [0.8, 1.2].
 struct Conformation {
-  float face_width = 1.0f;
-  float eye_spacing = 1.0f;
-  float nose_length = 1.0f;
+  float face_width = 1.0f;   // the head's width
+  float eye_spacing = 1.0f;  // the eyes' distance from the midline
+  float nose_length = 1.0f;  // nasion to nose tip, as a share of the mid-face
   float mouth_width = 1.0f;
-  float jaw_size = 1.0f;
+  float jaw_size = 1.0f;     // the lower face's height, mouth to chin
+  float face_height = 1.0f;  // the mid-face's height, under the eyes to the mouth
+  float jaw_width = 1.0f;    // the lower face's width, from the cheeks down
+  float nose_width = 1.0f;   // the alae's spread
 };
+
+// The parameters in a fixed order (the shape fit's, sender/appearance), and
+// their names for logs.
+inline constexpr std::array<float Conformation::*, 8> kConformationParams = {
+    &Conformation::face_width,  &Conformation::eye_spacing, &Conformation::nose_length,
+    &Conformation::mouth_width, &Conformation::jaw_size,    &Conformation::face_height,
+    &Conformation::jaw_width,   &Conformation::nose_width};
+inline constexpr int kNumConformationParams = static_cast<int>(kConformationParams.size());
+inline constexpr std::array<const char*, kNumConformationParams> kConformationParamNames = {
+    "face width", "eye spacing", "nose", "mouth", "jaw", "face height", "jaw width", "nose width"};
 
 class FaceModel {
  public:

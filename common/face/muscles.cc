@@ -136,17 +136,17 @@ std::array<MuscleSet, kNumMuscles> BuildMuscles(const FaceLandmarks& L) {
     // Mouth.
     const float corner_x = mw + 0.5f;
     s[pick(kZygomaticMajorL, kZygomaticMajorR)].linear.push_back(
-        lin(52.f * fw, -16.f, -6.f, corner_x, ym, cz, 0.32f, 12.f, 19.f));
+        lin(52.f * fw, L.MidFaceY(-16.f), -6.f, corner_x, ym, cz, 0.32f, 12.f, 19.f));
     // The cheek pad heaped up over the zygoma, below the eye and lateral to
     // the nose (acts on front skin only: z above the pad's centre).
-    s[pick(kZygomaticMajorL, kZygomaticMajorR)].bulge.push_back(
-        BulgePad{V(sx * (ex + 4.f), -36.f, -10.f), 17.f * fw, 12.f, kCheekOutward, kCheekLift});
+    s[pick(kZygomaticMajorL, kZygomaticMajorR)].bulge.push_back(BulgePad{
+        V(sx * (ex + 4.f), L.MidFaceY(-36.f), -10.f), 17.f * fw, 12.f, kCheekOutward, kCheekLift});
     s[pick(kRisoriusL, kRisoriusR)].linear.push_back(
         lin(66.f * fw, ym - 3.f, -26.f, corner_x, ym, cz, 0.28f, 10.f, 22.f));
     s[pick(kDepressorAnguliOrisL, kDepressorAnguliOrisR)].linear.push_back(
         lin(mw + 12.f, ym - 36.f * js, 2.f, corner_x, ym, cz, 0.34f, 10.f, 11.f));
     s[pick(kLevatorLabiiSuperiorisL, kLevatorLabiiSuperiorisR)].linear.push_back(
-        lin(ex - 7.f, -20.f, 8.f, 11.f, ym + 5.f, 22.f, 0.30f, 8.f, 18.f));
+        lin(ex - 7.f, L.MidFaceY(-20.f), 8.f, 11.f, ym + 5.f, 22.f, 0.30f, 8.f, 18.f));
     s[pick(kLevatorLabiiAlaequeNasiL, kLevatorLabiiAlaequeNasiR)].linear.push_back(
         lin(12.f, L.nose_tip_y + 20.f, 18.f, 16.f, ym + 7.f, 22.f, 0.2f, 7.f, 15.f));
     // Depressor labii inferioris: one control, both sides.

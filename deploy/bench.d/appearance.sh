@@ -10,8 +10,10 @@
 #   ssim               = SSIM (grey, Gaussian window sigma 1.5) over the
 #                        frame's landmark box, brows to chin, at the
 #                        frame's own resolution (the render resampled)
-# The renders are 640x480 at zoom 1.5 (the face ~240 px between the eyes'
-# outer corners, the chin in view); the observer reads the frame doubled.
+# The renders are 640x480 at zoom 1.5 with the head raised a tenth of the
+# picture (head_ty -0.1: the face ~240 px between the eyes' outer corners,
+# the chin 25-40 px above the picture's edge; at head_ty 0 the chin was on
+# the edge, and a long one cut off); the observer reads the frame doubled.
 # Writes $1/appearance.json: appearance.{landmark_error_iod, ssim,
 # generic_landmark_error_iod, generic_ssim} (means over the clips, with
 # each clip's value in its own row) and appearance.bytes (the largest
@@ -32,6 +34,8 @@ else
   trap 'rm -rf "$tmp"' EXIT
 fi
 mkdir -p "$out"
+# MIMIC_APPEARANCE_FRAMING_TY=0 renders as before 2026-12 (the chin on the edge).
+framing_ty=${MIMIC_APPEARANCE_FRAMING_TY:--0.1}
 load=$(cut -d' ' -f1 /proc/loadavg)
 for clip in franck cap12_edit cap13_edit2; do
   d="$tmp/$clip"
@@ -51,9 +55,11 @@ for clip in franck cap12_edit cap13_edit2; do
     -frames:v 1 "$d/frame.png"
   ffmpeg -loglevel error -y -i "$d/frame.png" -vf "scale=iw*2:ih*2:flags=bicubic" "$d/frame2.png"
   "$root/deploy/with-display.sh" "$bin/mimic-face" --profile "$d/p.mimicprof" --appearance-pose \
-    --size 640x480 --zoom 1.5 --out "$d/personal.png" --log-level warn
+    --activations "head_ty=$framing_ty" --size 640x480 --zoom 1.5 --out "$d/personal.png" \
+    --log-level warn
   "$root/deploy/with-display.sh" "$bin/mimic-face" --size 640x480 --zoom 1.5 --out "$d/generic.png" \
-    --activations "head_roll=$roll,head_yaw=$yaw,head_pitch=$pitch" --log-level warn
+    --activations "head_ty=$framing_ty,head_roll=$roll,head_yaw=$yaw,head_pitch=$pitch" \
+    --log-level warn
   for img in frame2 personal generic; do
     "$bin/mimic-observe" --input "$d/$img.png" --csv "$d/$img.csv" --no-progress --log-level warn
   done

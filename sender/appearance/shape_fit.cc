@@ -7,74 +7,74 @@
 #include <Eigen/Geometry>
 
 #include "common/face/face_geometry.h"
+#include "sender/appearance/observer_offsets.h"
 
 namespace mimic {
 namespace {
 
-constexpr int kShape = 5;
+// The shape parameters fitted; kConformationParams' others stay at the
+// default (docs/appearance.md, "Fitting the shape"). The eyes' spacing
+// went to 1.18 on cap12 and cap13, the warp then pulled the eyes 5 mm
+// back a side and the far eye read worse (e2e eye closure 0.154, 0.476
+// with the spacing held at 1); the face height and the nose width lowered
+// the bench's SSIM (0.718 with the face height, 0.715 with both, against
+// 0.727): the landmarks trade the face's height against its width, and
+// the observer reads the alae's width from their shading alone.
+constexpr std::array<float Conformation::*, 5> kFitted = {
+    &Conformation::face_width, &Conformation::nose_length, &Conformation::mouth_width,
+    &Conformation::jaw_size, &Conformation::jaw_width};
+constexpr int kShape = static_cast<int>(kFitted.size());
 constexpr int kParams = 6 + kShape;  // log s, roll, yaw, pitch, tx, ty, shape
-constexpr double kStep = 0.1;        // finite-difference step of a shape parameter
+constexpr float kStep = 0.1f;        // finite-difference step of a shape parameter
 constexpr float kMinShape = 0.8f, kMaxShape = 1.2f;
+// The linear model is made again about the shape found this many times:
+// the landmarks move with the shape less linearly far from the default.
+constexpr int kLinearisations = 3;
 // Prior weight on (c − 1)², in px² per unit² of the parameter, relative to
 // the squared interocular distance: a shape change of 0.1 costs as much as
-// one point off by 1 % of the interocular distance.
-constexpr double kPriorIod = 0.01 * 0.01 / (0.1 * 0.1);
+// one point off by 2 % of the interocular distance (1 % and 4 %: SSIM
+// 0.748 and 0.753 against 0.750, e2e eye closure 0.469 and 0.444 against
+// 0.476).
+constexpr double kPriorIod = 0.02 * 0.02 / (0.1 * 0.1);
 constexpr int kRounds = 30;
 // Prior on yaw and pitch toward 0, interocular distances of residual per
-// radian: the neutral frame was chosen frontal, and without a face-height
-// parameter a face longer or shorter than the model's below the eyes is
+// radian: the neutral frame was chosen frontal, and without the face's
+// height fitted a face longer or shorter than the model's below the eyes is
 // explained by pitching the head (cap12: -0.36 rad, the rendered head
 // tipped back), which the warp would otherwise have to undo.
 constexpr double kPosePriorIod = 3.0;
 // The jaw line's points beside the chin lie on the silhouette, where the
-// table's points are approximate (model_landmarks.h): they count for
-// this much, enough to give the face its width.
+// observer's reading of the head follows its shape least closely
+// (observer_offsets.h): they count for this much, enough to give the face
+// its width.
 constexpr double kSilhouetteWeight = 0.5;
 
 using Points3 = Eigen::Matrix<double, 3, kNumModelLandmarks>;
 
-float& ShapeParam(Conformation& c, int j) {
-  switch (j) {
-    case 0:
-      return c.face_width;
-    case 1:
-      return c.eye_spacing;
-    case 2:
-      return c.nose_length;
-    case 3:
-      return c.mouth_width;
-    default:
-      return c.jaw_size;
-  }
-}
+float& ShapeParam(Conformation& c, int j) { return c.*kFitted[j]; }
+float ShapeParam(const Conformation& c, int j) { return c.*kFitted[j]; }
 
-Points3 RestLandmarks(const Conformation& c) {
-  const FaceGeometry g = BuildFaceGeometry(c);
-  Points3 r;
-  const auto& points = ModelLandmarkPoints();
-  for (int k = 0; k < kNumModelLandmarks; ++k) {
-    r.col(k) = AtSurfacePoint(points[k], g.mesh.positions).cast<double>();
-  }
-  return r;
-}
+Points3 RestLandmarks(const Conformation& c) { return ObservedModelLandmarks(c); }
 
+// The landmarks as a linear function of the shape about `at`.
 struct Linear {
+  Conformation at;
   Points3 rest;
   std::array<Points3, kShape> d;  // per unit of each parameter
 };
 
-const Linear& LandmarkModel() {
-  static const Linear model = [] {
-    Linear m;
-    m.rest = RestLandmarks({});
-    for (int j = 0; j < kShape; ++j) {
-      Conformation c;
-      ShapeParam(c, j) += static_cast<float>(kStep);
-      m.d[j] = (RestLandmarks(c) - m.rest) / kStep;
-    }
-    return m;
-  }();
-  return model;
+Linear Linearise(const Conformation& at) {
+  Linear m;
+  m.at = at;
+  m.rest = RestLandmarks(at);
+  for (int j = 0; j < kShape; ++j) {
+    Conformation c = at;
+    // A step into the range, so the builder does not clamp it.
+    const float step = ShapeParam(c, j) + kStep <= kMaxShape ? kStep : -kStep;
+    ShapeParam(c, j) += step;
+    m.d[j] = (RestLandmarks(c) - m.rest) / step;
+  }
+  return m;
 }
 
 Eigen::Matrix<double, 2, 3> ProjectedRotation(double roll, double yaw, double pitch) {
@@ -90,15 +90,32 @@ Eigen::Matrix<double, 2, 3> ProjectedRotation(double roll, double yaw, double pi
 
 using Params = Eigen::Matrix<double, kParams, 1>;
 
-Eigen::Matrix<double, 2, kNumModelLandmarks> Project(const Params& x) {
-  const Linear& m = LandmarkModel();
+Eigen::Matrix<double, 2, kNumModelLandmarks> Project(const Linear& m, const Params& x) {
   Points3 r = m.rest;
-  for (int j = 0; j < kShape; ++j) r += (x(6 + j) - 1.0) * m.d[j];
+  for (int j = 0; j < kShape; ++j) r += (x(6 + j) - ShapeParam(m.at, j)) * m.d[j];
   return (std::exp(x(0)) * ProjectedRotation(x(1), x(2), x(3)) * r).colwise() +
          Eigen::Vector2d(x(4), x(5));
 }
 
 }  // namespace
+
+Eigen::Matrix<double, 3, kNumModelLandmarks> ObservedModelLandmarks(const Conformation& c) {
+  const FaceGeometry g = BuildFaceGeometry(c);
+  const ObserverOffsets& o = ModelObserverOffsets();
+  Points3 r;
+  const auto& points = ModelLandmarkPoints();
+  for (int k = 0; k < kNumModelLandmarks; ++k) {
+    r.col(k) = AtSurfacePoint(points[k], g.mesh.positions).cast<double>();
+    for (int a = 0; a < 2; ++a) {
+      double d = o.base[k][a];
+      for (int j = 0; j < kNumConformationParams; ++j) {
+        d += o.slope[j][k][a] * (c.*kConformationParams[j] - 1.0);
+      }
+      r(a, k) += d;
+    }
+  }
+  return r;
+}
 
 bool ShapeFitUses(int k) { return k >= 0 && k < kNumModelLandmarks; }
 
@@ -125,8 +142,9 @@ ShapeFit FitShape(const Landmarks& observed, double initial_roll, double initial
   x(2) = initial_yaw;
   x(3) = initial_pitch;
   x.tail<kShape>().setOnes();
+  Linear model = Linearise({});
   {
-    const auto unit = Project(x);  // s = 1, t = 0
+    const auto unit = Project(model, x);  // s = 1, t = 0
     const int idx[] = {36, 39, 42, 45, 30, 33};
     Eigen::Vector2d mu = Eigen::Vector2d::Zero(), mq = Eigen::Vector2d::Zero();
     for (int k : idx) {
@@ -147,7 +165,7 @@ ShapeFit FitShape(const Landmarks& observed, double initial_roll, double initial
 
   const double prior = kPriorIod * iod * iod;
   auto residual = [&](const Params& p) {
-    const auto u = Project(p);
+    const auto u = Project(model, p);
     Eigen::VectorXd e(2 * n + kShape + 2);
     for (int i = 0; i < n; ++i) {
       e.segment<2>(2 * i) = wt.segment<2>(2 * i).cwiseProduct(u.col(used[i]) - q.segment<2>(2 * i));
@@ -158,29 +176,36 @@ ShapeFit FitShape(const Landmarks& observed, double initial_roll, double initial
     return e;
   };
   double lambda = 1e-3;
-  Eigen::VectorXd e = residual(x);
-  for (int round = 0; round < kRounds; ++round) {
-    Eigen::MatrixXd j(e.size(), kParams);
-    for (int c = 0; c < kParams; ++c) {
-      Params h = x;
-      const double step = c == 4 || c == 5 ? 0.1 : 1e-4;
-      h(c) += step;
-      j.col(c) = (residual(h) - e) / step;
+  for (int pass = 0; pass < kLinearisations; ++pass) {
+    if (pass > 0) {
+      Conformation at;
+      for (int s = 0; s < kShape; ++s) ShapeParam(at, s) = static_cast<float>(x(6 + s));
+      model = Linearise(at);
     }
-    Eigen::MatrixXd a = j.transpose() * j;
-    a.diagonal() *= 1.0 + lambda;
-    const Params delta = -a.ldlt().solve(j.transpose() * e);
-    Params next = x + delta;
-    for (int s = 0; s < kShape; ++s) next(6 + s) = std::clamp(next(6 + s), 0.8, 1.2);
-    const Eigen::VectorXd e_next = residual(next);
-    if (e_next.squaredNorm() < e.squaredNorm()) {
-      x = next;
-      e = e_next;
-      lambda = std::max(lambda / 3, 1e-6);
-      if (delta.norm() < 1e-7) break;
-    } else {
-      lambda *= 10;
-      if (lambda > 1e6) break;
+    Eigen::VectorXd e = residual(x);
+    for (int round = 0; round < kRounds; ++round) {
+      Eigen::MatrixXd j(e.size(), kParams);
+      for (int c = 0; c < kParams; ++c) {
+        Params h = x;
+        const double step = c == 4 || c == 5 ? 0.1 : 1e-4;
+        h(c) += step;
+        j.col(c) = (residual(h) - e) / step;
+      }
+      Eigen::MatrixXd a = j.transpose() * j;
+      a.diagonal() *= 1.0 + lambda;
+      const Params delta = -a.ldlt().solve(j.transpose() * e);
+      Params next = x + delta;
+      for (int s = 0; s < kShape; ++s) next(6 + s) = std::clamp(next(6 + s), 0.8, 1.2);
+      const Eigen::VectorXd e_next = residual(next);
+      if (e_next.squaredNorm() < e.squaredNorm()) {
+        x = next;
+        e = e_next;
+        lambda = std::max(lambda / 3, 1e-6);
+        if (delta.norm() < 1e-7) break;
+      } else {
+        lambda *= 10;
+        if (lambda > 1e6) break;
+      }
     }
   }
 

@@ -5,15 +5,18 @@
 //   u_k = s · Π · R(roll, yaw, pitch) · r_k(c) + t      (image px)
 //
 // the landmark teacher's projection (landmark_teacher.h) of the rest
-// face's landmark k under conformation c. r_k(c) is taken as linear in c
-// about the default head (finite differences of BuildFaceGeometry, one
-// build a parameter: the builder moves the landmarks smoothly over
-// [0.8, 1.2]), and Σ_k |u_k − q_k|² + λ Σ_j (c_j − 1)² is minimised by
-// damped Gauss-Newton over the 6 pose and 5 shape parameters, c clamped
-// to [0.8, 1.2]. The prior λ keeps a parameter the landmarks barely see at
-// the default. Points: all 68, the jaw line beside the chin (0–5, 11–16)
-// at half weight: it lies on the silhouette, where the model's points are
-// approximate, but it is what gives the face its width.
+// face's landmark k under conformation c, where the observer reads it
+// (ObservedModelLandmarks). r_k(c) is taken as linear in c (finite
+// differences, one build a parameter: the builder moves the landmarks
+// smoothly over [0.8, 1.2]), about the default head and then twice more
+// about the shape found, and Σ_k w_k |u_k − q_k|² + λ Σ_j (c_j − 1)² is
+// minimised by damped Gauss-Newton over the 6 pose parameters and five of
+// the shape's (face width, nose length, mouth width, jaw size and width;
+// shape_fit.cc says why not the others), c clamped to [0.8, 1.2]. The prior λ keeps a parameter the landmarks barely see at
+// the default. Points: all 68, the
+// jaw line beside the chin (0–5, 11–16) at half weight (w_k): it lies on
+// the silhouette, where the observer's reading of the head is the least
+// sure, but it is what gives the face its width.
 //
 // Units: pixels (observed), mm (model), radians.
 // Thread-safety: pure functions.
@@ -39,6 +42,12 @@ struct ShapeFit {
   double rms_px = 0;  // over the fitted points
   double iod_px = 0;  // observed |p36 − p45|
 };
+
+// Where the landmark observer reads landmark k on the rendered rest head of
+// conformation c (mm, head frame): the model's table point
+// (model_landmarks.h) on BuildFaceGeometry(c), moved in x and y by the
+// observer's offset (observer_offsets.h).
+Eigen::Matrix<double, 3, kNumModelLandmarks> ObservedModelLandmarks(const Conformation& c);
 
 // Whether landmark k takes part in the fit (and in the texture's warp),
 // and its weight.

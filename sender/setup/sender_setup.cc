@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <string>
 
 #include "common/appearance/appearance.h"
 #include "common/base/log.h"
@@ -276,15 +277,20 @@ Status CheckSetupOutputs(const SetupOptions& o, bool outputs) {
 namespace {
 
 void LogAppearance(const Appearance& a) {
-  const Conformation& c = a.conformation;
+  std::string shape;
+  for (int j = 0; j < kNumConformationParams; ++j) {
+    char part[48];
+    std::snprintf(part, sizeof(part), "%s%s %.2f", j ? ", " : "", kConformationParamNames[j],
+                  a.conformation.*kConformationParams[j]);
+    shape += part;
+  }
   MIMIC_LOG_INFO(
-      "appearance: %s %lld, %dx%d JPEG of %zu bytes, %zu bytes in all; shape: face width %.2f, "
-      "eye spacing %.2f, nose %.2f, mouth %.2f, jaw %.2f; pose: roll %.3f, yaw %.3f, pitch %.3f "
-      "rad",
+      "appearance: %s %lld, %dx%d JPEG of %zu bytes, %zu bytes in all; shape: %s; pose: roll "
+      "%.3f, yaw %.3f, pitch %.3f rad",
       a.source == AppearanceSource::kCamera ? "frame" : "picture",
       static_cast<long long>(a.source_frame), a.texture_width, a.texture_height, a.jpeg.size(),
-      SerializeAppearance(a).size(), c.face_width, c.eye_spacing, c.nose_length, c.mouth_width,
-      c.jaw_size, a.projection.roll, a.projection.yaw, a.projection.pitch);
+      SerializeAppearance(a).size(), shape.c_str(), a.projection.roll, a.projection.yaw,
+      a.projection.pitch);
 }
 
 // --no-appearance drops any appearance, --appearance FILE puts that

@@ -53,6 +53,35 @@ TEST(AppearanceTest, BytesRoundTrip) {
   EXPECT_EQ(t->height, 160);
 }
 
+TEST(AppearanceTest, EveryShapeParameterRoundTrips) {
+  Appearance a = MakeAppearance();
+  for (int j = 0; j < kNumConformationParams; ++j) {
+    a.conformation.*kConformationParams[j] = 0.81f + 0.05f * j;
+  }
+  StatusOr<Appearance> b = ParseAppearance(SerializeAppearance(a));
+  ASSERT_TRUE(b.ok()) << b.status().ToString();
+  for (int j = 0; j < kNumConformationParams; ++j) {
+    EXPECT_FLOAT_EQ(b->conformation.*kConformationParams[j], 0.81f + 0.05f * j)
+        << kConformationParamNames[j];
+  }
+}
+
+// Appearances saved before face height, jaw width and nose width were
+// fitted have no such fields: their heads keep the default there.
+TEST(AppearanceTest, AnOlderAppearanceKeepsTheDefaultForTheLaterParameters) {
+  profile::Appearance p;
+  ToProto(MakeAppearance(), &p);
+  p.mutable_conformation()->clear_face_height();
+  p.mutable_conformation()->clear_jaw_width();
+  p.mutable_conformation()->clear_nose_width();
+  StatusOr<Appearance> b = ParseAppearance(p.SerializeAsString());
+  ASSERT_TRUE(b.ok()) << b.status().ToString();
+  EXPECT_FLOAT_EQ(b->conformation.face_height, 1.0f);
+  EXPECT_FLOAT_EQ(b->conformation.jaw_width, 1.0f);
+  EXPECT_FLOAT_EQ(b->conformation.nose_width, 1.0f);
+  EXPECT_FLOAT_EQ(b->conformation.face_width, 0.9f);
+}
+
 TEST(AppearanceTest, AnOversizedTextureIsRefused) {
   Appearance a = MakeAppearance();
   a.jpeg.resize(kAppearanceMaxJpegBytes + 1, 0);
@@ -95,6 +124,8 @@ TEST(AppearanceTest, OutOfRangeValuesAreRefused) {
     return ValidateAppearance(a).code() == StatusCode::kCorrupt;
   };
   EXPECT_TRUE(refused([](Appearance& a) { a.conformation.jaw_size = 1.3f; }));
+  EXPECT_TRUE(refused([](Appearance& a) { a.conformation.jaw_width = 0.7f; }));
+  EXPECT_TRUE(refused([](Appearance& a) { a.conformation.face_height = NAN; }));
   EXPECT_TRUE(refused([](Appearance& a) { a.conformation.eye_spacing = NAN; }));
   EXPECT_TRUE(refused([](Appearance& a) { a.projection.yaw = 1.5f; }));
   EXPECT_TRUE(refused([](Appearance& a) { a.projection.scale_px_per_mm = 0; }));

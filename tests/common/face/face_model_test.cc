@@ -25,6 +25,7 @@ constexpr double kMinRegionFraction = 0.90;
 constexpr double kMirrorTolerance = 0.01;  // of the largest displacement
 constexpr double kVisibleMm = 2.0;         // every control moves something this much
 constexpr double kSmileMinMm = 8.0, kSmileMaxMm = 15.0;
+constexpr float kUpperLipMm = 6.6f;  // the vermilion's height at the midline
 // Shut, no vertex between the lash line and the brow faces down more
 // steeply than this (normal's y; measured -0.53 at the nasal end of the
 // socket, -0.13 to -0.42 elsewhere; without the fill -0.72 to -0.93).
@@ -292,6 +293,9 @@ TEST_P(ConformationTest, FaceStaysValid) {
   ExpectValidFace(face, "conformation");
   face.Settle(NeutralMotorVector());
   EXPECT_EQ(face.mesh().positions, face.rest_mesh().positions);
+  // The nose ends above the upper lip's edge (6.6 mm above the slit at
+  // the midline): a long nose on a short mid-face must not run into it.
+  EXPECT_GT(g.landmarks.subnasale_y, g.landmarks.mouth_y + kUpperLipMm);
   face.Settle(*FindExpression("smile"));
   for (uint32_t corner : g.mouth_corner) {
     const double d = (face.mesh().positions[corner] - face.rest_mesh().positions[corner]).norm();
@@ -304,11 +308,16 @@ TEST_P(ConformationTest, FaceStaysValid) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Extremes, ConformationTest,
-                         ::testing::Values(Conformation{0.8f, 0.8f, 0.8f, 0.8f, 0.8f},
-                                           Conformation{1.2f, 1.2f, 1.2f, 1.2f, 1.2f},
-                                           Conformation{0.8f, 1.2f, 1.2f, 0.8f, 1.2f},
-                                           Conformation{1.2f, 0.8f, 0.8f, 1.2f, 0.8f}));
+INSTANTIATE_TEST_SUITE_P(
+    Extremes, ConformationTest,
+    ::testing::Values(Conformation{0.8f, 0.8f, 0.8f, 0.8f, 0.8f, 0.8f, 0.8f, 0.8f},
+                      Conformation{1.2f, 1.2f, 1.2f, 1.2f, 1.2f, 1.2f, 1.2f, 1.2f},
+                      Conformation{0.8f, 1.2f, 1.2f, 0.8f, 1.2f, 0.8f, 1.2f, 0.8f},
+                      Conformation{1.2f, 0.8f, 0.8f, 1.2f, 0.8f, 1.2f, 0.8f, 1.2f},
+                      // A long face with a short nose and a narrow jaw, and the
+                      // converse: the nose and the mouth stay apart.
+                      Conformation{1.0f, 1.0f, 0.8f, 1.0f, 1.0f, 1.2f, 0.8f, 1.2f},
+                      Conformation{1.0f, 1.0f, 1.2f, 1.0f, 1.0f, 0.8f, 1.2f, 0.8f}));
 
 }  // namespace
 }  // namespace mimic

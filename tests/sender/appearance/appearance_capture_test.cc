@@ -13,7 +13,6 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
-#include "common/face/face_geometry.h"
 #include "sender/observe/landmark_detector.h"
 
 namespace mimic {
@@ -69,15 +68,16 @@ TEST(AppearanceCaptureTest, TheProjectionPutsTheModelsLandmarksOnThePersons) {
   EXPECT_TRUE(DecodeTexture(*a).ok());
   EXPECT_LE(SerializeAppearance(*a).size(), kAppearanceMaxBytes);
 
-  // The model's landmark k, through the texture's projection, lands where
-  // the person's is in the texture; the scale from frame to texture px is
-  // the projection's over the fit's.
+  // The model's landmark k where the observer reads it, through the
+  // texture's projection, lands where the person's is in the texture; the
+  // scale from frame to texture px is the projection's over the fit's.
   const double k = a->projection.scale_px_per_mm / fit.scale_px_per_mm;
-  const FaceGeometry g = BuildFaceGeometry(a->conformation);
+  const Eigen::Matrix<double, 3, kNumModelLandmarks> model =
+      ObservedModelLandmarks(a->conformation);
   const Eigen::Vector2f shift = a->projection.offset_px - (k * fit.translation_px).cast<float>();
   double worst = 0;
   for (int i = 17; i < kNumModelLandmarks; ++i) {
-    const Eigen::Vector3f p = AtSurfacePoint(ModelLandmarkPoints()[i], g.mesh.positions);
+    const Eigen::Vector3f p = model.col(i).cast<float>();
     const Eigen::Vector2f u = ProjectToTexture(a->projection, p);
     const Eigen::Vector2f q = static_cast<float>(k) * f.landmarks.p[i] + shift;
     worst = std::max(worst, static_cast<double>((u - q).norm()));
