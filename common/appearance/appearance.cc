@@ -198,6 +198,9 @@ void ToProto(const Appearance& a, profile::Appearance* out) {
   c->set_face_height(a.conformation.face_height);
   c->set_jaw_width(a.conformation.jaw_width);
   c->set_nose_width(a.conformation.nose_width);
+  c->set_eye_size(a.conformation.eye_size);
+  c->set_lip_thickness(a.conformation.lip_thickness);
+  c->set_brow_height(a.conformation.brow_height);
   profile::TextureProjection* p = out->mutable_projection();
   const TextureProjection& q = a.projection;
   p->set_roll(q.roll);
@@ -243,9 +246,10 @@ StatusOr<Appearance> FromProto(const profile::Appearance& in) {
   // The parameters added after the first five are absent (0) in older
   // appearances: those heads keep the default there.
   auto added = [](float v) { return v == 0.0f ? 1.0f : v; };
-  a.conformation = {c.face_width(),       c.eye_spacing(),      c.nose_length(),
-                    c.mouth_width(),      c.jaw_size(),         added(c.face_height()),
-                    added(c.jaw_width()), added(c.nose_width())};
+  a.conformation = {c.face_width(),           c.eye_spacing(),       c.nose_length(),
+                    c.mouth_width(),          c.jaw_size(),          added(c.face_height()),
+                    added(c.jaw_width()),     added(c.nose_width()), added(c.eye_size()),
+                    added(c.lip_thickness()), added(c.brow_height())};
   a.projection.roll = p.roll();
   a.projection.yaw = p.yaw();
   a.projection.pitch = p.pitch();

@@ -89,8 +89,11 @@ constexpr float kNoseDrop = 44.0f;
 constexpr float kSubnasaleDrop = 9.0f;
 constexpr double kChinY = -102.0;
 // The subnasale's least height above the slit (the upper lip's vermilion
-// reaches 6.6–8 mm above it).
+// reaches 6.6–8 mm above it, times the lip thickness).
 constexpr float kMinNoseToMouth = 9.0f;
+// The brows' rise (mm) per unit of brow_height over 1: their middle is
+// about 20 mm above the eye line, so 0.8–1.2 spans about ± a fifth of it.
+constexpr float kBrowRise = 18.0f;
 // The jaw's hinge (y, z) and its widest opening (rad); the eyeball's and
 // the lid shell's radii (x, y = z).
 constexpr float kJawPivotY = -18.0f, kJawPivotZ = -78.0f, kJawMaxAngle = 0.38f;
@@ -98,7 +101,8 @@ constexpr float kEyeballRadius = 12.5f;
 constexpr float kLidShellRadiusX = 15.5f, kLidShellRadiusYZ = 14.0f;
 // The eye socket's elliptical footprint around the lid shell's centre:
 // half width, half heights above and below (mm), over which the head grid
-// blends onto the shell.
+// blends onto the shell; like the fissure band below, the shell and the
+// eyeball, times the eye size (Builder::EyeScale).
 constexpr double kSocketHalfWidth = 18.5, kSocketHalfHeightUp = 11.0, kSocketHalfHeightDown = 9.5;
 // The fissure opens the grid rows within this many mm of the eye line.
 constexpr double kFissureBand = 11.0;
@@ -135,18 +139,31 @@ struct Builder {
   double fissure_centre() const { return 0.5 * (L.fissure_inner_x + L.fissure_outer_x); }
   double fissure_half() const { return 0.5 * (L.fissure_outer_x - L.fissure_inner_x); }
 
+  // The eye is one shape scaled about its centre by the eye size: every
+  // length of the fissure, lids, socket and eyeball is the default's times
+  // this, so the lids close over a larger eye as over the default one.
+  double EyeScale() const { return L.eye_size; }
+  double SocketHalfWidth() const { return kSocketHalfWidth * EyeScale(); }
+  double SocketHalfHeight(double dy) const {
+    return (dy > 0 ? kSocketHalfHeightUp : kSocketHalfHeightDown) * EyeScale();
+  }
+  double FissureBand() const { return kFissureBand * EyeScale(); }
+
   // Lid margin heights above/below the eye centre at |x|.
   double UpperMargin(double ax) const {
     const double u = (ax - fissure_centre()) / fissure_half();
     if (std::abs(u) >= 1.0) return 0.0;
     const double tilt = 0.6 * (u + 1.0);  // outer canthus slightly higher
-    return 4.6 * std::pow(1.0 - u * u, 0.75) * (1.0 - 0.12 * u) + tilt * (1.0 - u * u) * 0.5;
+    return (4.6 * std::pow(1.0 - u * u, 0.75) * (1.0 - 0.12 * u) + tilt * (1.0 - u * u) * 0.5) *
+           EyeScale();
   }
   double LowerMargin(double ax) const {
     const double u = (ax - fissure_centre()) / fissure_half();
     if (std::abs(u) >= 1.0) return 0.0;
-    return -5.0 * std::pow(1.0 - u * u, 0.9) * (1.0 + 0.1 * u);
+    return -5.0 * std::pow(1.0 - u * u, 0.9) * (1.0 + 0.1 * u) * EyeScale();
   }
+  // The lips' vertical lengths (mm) are the default's times this.
+  double LipScale() const { return L.lip_thickness; }
 
   double RowY(const Row& r) const {
     if (r.on_dome) return r.dome_y;
@@ -188,8 +205,8 @@ struct Builder {
     const double fw = L.face_width;
     double h = 0.0;
     // Brow ridge and glabella.
-    h += 4.5 * Gauss(y - 16.0, 4.5) * (1.0 - Smooth(38.0 * fw, 62.0 * fw, ax));
-    h += 1.5 * Gauss(y - 12.0, 5.0) * Gauss(x, 8.0);
+    h += 4.5 * Gauss(y - 16.0 - L.brow_dy, 4.5) * (1.0 - Smooth(38.0 * fw, 62.0 * fw, ax));
+    h += 1.5 * Gauss(y - 12.0 - L.brow_dy, 5.0) * Gauss(x, 8.0);
     // Temples recede a little.
     h -= 3.0 * Gauss(ax - 60.0 * fw, 8.0) * Gauss(y - 20.0, 14.0);
     // Nose: ridge from the nasion to the tip, rounded tip, alae.
@@ -214,15 +231,17 @@ struct Builder {
     const double mw = L.mouth_half_width;
     const double ym = L.mouth_y;
     const double lat = std::exp(-std::pow(ax / (0.88 * mw), 4.0));
+    const double lt = LipScale();
     if (y >= ym) {
-      h += 4.8 * Gauss(y - (ym + 4.5), 3.6) * lat;
-      h += 1.2 * Gauss(y - (ym + 11.0), 4.0) * Gauss(x, 6.0);  // philtrum column
+      h += 4.8 * Gauss(y - (ym + 4.5 * lt), 3.6 * lt) * lat;
+      // The philtrum column, above the vermilion.
+      h += 1.2 * Gauss(y - (ym + 11.0 + 8.0 * (lt - 1.0)), 4.0) * Gauss(x, 6.0);
     } else {
-      h += 4.8 * Gauss(y - (ym - 5.0), 3.8) * lat;
+      h += 4.8 * Gauss(y - (ym - 5.0 * lt), 3.8 * lt) * lat;
     }
     h -= 1.2 * Gauss(y - ym, 1.3) * lat;  // the lips meet in a crease
     // Mentolabial sulcus and chin.
-    h -= 2.0 * Gauss(y - (ym - 16.0 * L.jaw_size), 3.5) * Gauss(x, 18.0);
+    h -= 2.0 * Gauss(y - MentolabialY(), 3.5) * Gauss(x, 18.0);
     h += 5.5 * Gauss(x, 13.0) * Gauss(y - L.chin_y, 8.0);
     // Nasolabial fold: a shallow groove from the ala to beyond the corner.
     {
@@ -232,15 +251,22 @@ struct Builder {
     return h;
   }
 
+  // The mentolabial sulcus, under the lower lip's vermilion (10.5 mm
+  // below the slit times the lip thickness) and above the chin.
+  double MentolabialY() const { return L.mouth_y - 16.0 * L.jaw_size - 10.5 * (LipScale() - 1.0); }
+
   void Landmarks() {
     L.face_width = c.face_width;
+    L.eye_size = c.eye_size;
+    L.lip_thickness = c.lip_thickness;
+    L.brow_dy = kBrowRise * (c.brow_height - 1.0f);
     L.jaw_size = c.jaw_size;
     L.jaw_width = c.jaw_width;
     L.nose_width = c.nose_width;
     L.face_height = c.face_height;
     L.eye_x = kEyeX * c.eye_spacing;
-    L.fissure_inner_x = L.eye_x - kFissureInner;
-    L.fissure_outer_x = L.eye_x + kFissureOuter;
+    L.fissure_inner_x = L.eye_x - kFissureInner * c.eye_size;
+    L.fissure_outer_x = L.eye_x + kFissureOuter * c.eye_size;
     L.mouth_y = L.MidFaceY(static_cast<float>(kMouthRowY));
     L.mouth_half_width = kMouthHalfWidth * c.mouth_width;
     L.nasion_y = kNasionY;
@@ -249,7 +275,7 @@ struct Builder {
     // slit, so the nostrils stay out of the upper lip.
     L.nose_tip_y = L.MidFaceY(kNasionY - kNoseDrop * c.nose_length);
     L.subnasale_y = L.MidFaceY(kNasionY - (kNoseDrop + kSubnasaleDrop) * c.nose_length);
-    const float lowest = L.mouth_y + kMinNoseToMouth;
+    const float lowest = L.mouth_y + kMinNoseToMouth * std::max(1.0f, c.lip_thickness);
     if (L.subnasale_y < lowest) {
       const float k = (kNasionY - lowest) / (kNasionY - L.subnasale_y);
       L.nose_tip_y = kNasionY - k * (kNasionY - L.nose_tip_y);
@@ -261,10 +287,10 @@ struct Builder {
     for (int e = 0; e < 2; ++e) {
       const float sx = e == 0 ? 1.f : -1.f;
       L.eyeball[e].centre = Eigen::Vector3f(sx * L.eye_x, 0.f, 0.f);
-      L.eyeball[e].radii = Eigen::Vector3f(kEyeballRadius, kEyeballRadius, kEyeballRadius);
+      L.eyeball[e].radii = Eigen::Vector3f::Constant(kEyeballRadius * c.eye_size);
       L.lid_shell[e].centre = L.eyeball[e].centre;
       L.lid_shell[e].radii =
-          Eigen::Vector3f(kLidShellRadiusX, kLidShellRadiusYZ, kLidShellRadiusYZ);
+          Eigen::Vector3f(kLidShellRadiusX, kLidShellRadiusYZ, kLidShellRadiusYZ) * c.eye_size;
     }
   }
 
@@ -331,8 +357,11 @@ struct Builder {
     if (lid_lower) return FaceArea::kLowerLid;
     // The orbit: lids, and the skin the orbital part of orbicularis oculi
     // covers, up to the lower edge of the brow.
+    // (The orbit is bone: it keeps its size whatever the eye's, and gives
+    // way to brows set lower.)
     const double dx = ax - L.eye_x;
-    const double eye_rho = std::hypot(dx / 28.0, y / (y > 0 ? 15.0 : 22.0));
+    const double eye_rho =
+        std::hypot(dx / 28.0, y / (y > 0 ? 15.0 + std::min(0.0f, L.brow_dy) : 22.0));
     if (lid_w > 0.05 || eye_rho < 1.0) return FaceArea::kEyeSocket;
     if (y >= 11.0) {
       if (y > 68.0) return FaceArea::kScalp;
@@ -346,7 +375,7 @@ struct Builder {
     if (ax < 20.0 + 13.0 * (L.nose_width - 1.0) && y > L.subnasale_y - 1.0) {
       return y > L.nose_tip_y + 12.0 ? FaceArea::kNose : FaceArea::kUpperLip;
     }
-    if (y < ym - 14.0 * L.jaw_size) {
+    if (y < ym - 14.0 * L.jaw_size - 10.5 * (LipScale() - 1.0)) {
       return ax < 26.0 ? FaceArea::kChin : FaceArea::kJaw;
     }
     // Lips, with the skin between the nasolabial folds and the lips.
@@ -362,7 +391,7 @@ struct Builder {
 
   double BrowY(double ax) const {
     const double u = (ax - L.eye_x + 3.0) / 24.0;
-    return 17.0 + 4.0 * (1.0 - u * u) - 1.0 * u;
+    return 17.0 + 4.0 * (1.0 - u * u) - 1.0 * u + L.brow_dy;
   }
 
   bool InBrow(double x, double y) const {
@@ -379,10 +408,10 @@ struct Builder {
     const double u = ax / mw;
     if (upper) {
       // Cupid's bow: two peaks either side of the philtrum.
-      const double bow = 8.0 - 1.4 * Gauss(ax, 3.0) + 1.0 * Gauss(ax - 6.0, 3.0);
+      const double bow = (8.0 - 1.4 * Gauss(ax, 3.0) + 1.0 * Gauss(ax - 6.0, 3.0)) * LipScale();
       return y <= ym + bow * std::sqrt(std::max(1.0 - std::pow(u, 2.2), 0.0)) + 0.3;
     }
-    return y >= ym - 10.5 * std::sqrt(std::max(1.0 - std::pow(u, 2.4), 0.0)) - 0.3;
+    return y >= ym - 10.5 * LipScale() * std::sqrt(std::max(1.0 - std::pow(u, 2.4), 0.0)) - 0.3;
   }
 
   // Signed distances (mm, > 0 inside) to the brow, lip and hair outlines,
@@ -403,10 +432,10 @@ struct Builder {
     const double u = std::min(ax / mw, 1.0);
     double d;
     if (upper) {
-      const double bow = 8.0 - 1.4 * Gauss(ax, 3.0) + 1.0 * Gauss(ax - 6.0, 3.0);
+      const double bow = (8.0 - 1.4 * Gauss(ax, 3.0) + 1.0 * Gauss(ax - 6.0, 3.0)) * LipScale();
       d = ym + bow * std::sqrt(std::max(1.0 - std::pow(u, 2.2), 0.0)) - y;
     } else {
-      d = y - (ym - 10.5 * std::sqrt(std::max(1.0 - std::pow(u, 2.4), 0.0)));
+      d = y - (ym - 10.5 * LipScale() * std::sqrt(std::max(1.0 - std::pow(u, 2.4), 0.0)));
     }
     // Close the outline at the corners.
     return std::min(d, 0.6 * (mw - ax));

@@ -80,7 +80,7 @@ void Builder::BuildEyes() {
         const double w = 2.0 * kPi * j / seg;
         Eigen::Vector3d p(14.3 * std::sin(phi) * std::cos(w), 13.2 * std::sin(phi) * std::sin(w),
                           13.2 * std::cos(phi));
-        p += c;
+        p = p * EyeScale() + c;
         p.x() *= sx;
         const uint32_t v = AddVertex(p, Material::kMouthInterior, slab, Attachment::kBone, 0.f);
         g.mesh.paint[v].w() = 1.f;

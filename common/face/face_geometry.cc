@@ -106,6 +106,9 @@ FaceGeometry BuildFaceGeometry(const Conformation& conformation) {
   b.c.face_height = clamp(conformation.face_height);
   b.c.jaw_width = clamp(conformation.jaw_width);
   b.c.nose_width = clamp(conformation.nose_width);
+  b.c.eye_size = clamp(conformation.eye_size);
+  b.c.lip_thickness = clamp(conformation.lip_thickness);
+  b.c.brow_height = clamp(conformation.brow_height);
   b.Landmarks();
   b.BuildHeadGrid();
   b.BuildEyes();

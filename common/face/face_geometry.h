@@ -107,11 +107,14 @@ struct FaceLandmarks {
   float nose_tip_y = -36.f;
   float subnasale_y = -46.f;
   float chin_y = -102.f;
-  float face_width = 1.f;   // lateral scale of the head
-  float jaw_size = 1.f;     // vertical scale below the mouth
-  float jaw_width = 1.f;    // lateral scale of the lower face
-  float nose_width = 1.f;   // lateral scale of the alae
-  float face_height = 1.f;  // vertical scale of the mid-face, from kMidFaceTopY down
+  float face_width = 1.f;     // lateral scale of the head
+  float jaw_size = 1.f;       // vertical scale below the mouth
+  float jaw_width = 1.f;      // lateral scale of the lower face
+  float nose_width = 1.f;     // lateral scale of the alae
+  float face_height = 1.f;    // vertical scale of the mid-face, from kMidFaceTopY down
+  float eye_size = 1.f;       // scale of each eye (fissure, eyeball, lid shell, socket)
+  float lip_thickness = 1.f;  // vertical scale of the vermilion
+  float brow_dy = 0.f;        // the brows' rise over the default head's (mm)
   Eigen::Vector3f jaw_pivot = Eigen::Vector3f(0.f, -18.f, -78.f);  // condyle axis (along x)
   float jaw_max_angle = 0.38f;                                     // rad at jaw_open = 1
   Eigen::Vector3f jaw_glide = Eigen::Vector3f(0.f, -2.f, 5.f);     // condyle glide at jaw_open = 1

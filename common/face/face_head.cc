@@ -168,7 +168,7 @@ void Builder::BuildHeadGrid() {
       p.x() = sx * nx;
       // Open the fissure: push the rows above the eye row up, below down.
       const double up = UpperMargin(nx), lo = LowerMargin(nx);
-      const double band = kFissureBand;
+      const double band = FissureBand();
       double ny = y;
       if (r == eye_row && slit == 1) {
         ny = up;
@@ -188,14 +188,14 @@ void Builder::BuildHeadGrid() {
       for (int e = 0; e < 2; ++e) {
         const Ellipsoid& sh = L.lid_shell[e];
         const double dx = p.x() - sh.centre.x(), dy = p.y() - sh.centre.y();
-        const double rho = std::hypot(dx / kSocketHalfWidth,
-                                      dy / (dy > 0 ? kSocketHalfHeightUp : kSocketHalfHeightDown));
+        const double rho = std::hypot(dx / SocketHalfWidth(), dy / SocketHalfHeight(dy));
         const double w = 1.0 - Smooth(0.75, 1.2, rho);
         if (w <= 0) continue;
         const double rx = sh.radii.x(), rr = sh.radii.y();
         const double q = rr * rr * (1.0 - (dx / rx) * (dx / rx)) - dy * dy;
         const double zl = q > 0 ? std::sqrt(q) : 0.0;
-        const double floor_z = 5.5 + 1.5 * Smooth(0.0, 6.0, -dx * (e == 0 ? 1 : -1));
+        const double floor_z =
+            (5.5 + 1.5 * Smooth(0.0, 6.0 * EyeScale(), -dx * (e == 0 ? 1 : -1))) * EyeScale();
         p.z() = (1.0 - w) * p.z() + w * std::max(zl, floor_z);
         // Upper-lid crease: a shallow fold where the lid meets the orbit,
         // 0.6 mm deep and ~1.3 mm wide (sigma) so the 1.6-1.8 mm rows sample
@@ -203,7 +203,7 @@ void Builder::BuildHeadGrid() {
         // shut lid, darker than the lash line, and dlib read it as the eye.
         if (dy > 0)
           p.z() -=
-              0.6 * Gauss(rho - 0.86, 0.12) * Smooth(1.0, 0.55, std::abs(dx) / kSocketHalfWidth);
+              0.6 * Gauss(rho - 0.86, 0.12) * Smooth(1.0, 0.55, std::abs(dx) / SocketHalfWidth());
       }
     }
     return p;
@@ -279,8 +279,7 @@ void Builder::BuildHeadGrid() {
         if (co > 0.3 && !rows[r].on_dome) {
           for (int e = 0; e < 2; ++e) {
             const double dx = p.x() - L.eye_x * (e == 0 ? 1 : -1), dy = p.y();
-            const double rho = std::hypot(
-                dx / kSocketHalfWidth, dy / (dy > 0 ? kSocketHalfHeightUp : kSocketHalfHeightDown));
+            const double rho = std::hypot(dx / SocketHalfWidth(), dy / SocketHalfHeight(dy));
             const double w = 1.0 - Smooth(0.75, 1.2, rho);
             if (w > lid_w) {
               lid_w = w;
@@ -369,7 +368,7 @@ void Builder::BuildHeadGrid() {
     if (std::cos(cols[k]) <= 0.3) continue;
     const Eigen::Vector3f& base = g.mesh.positions[id[eye_row * nc + k]];
     const int e = base.x() > 0.f ? 0 : 1;
-    const double dx = std::abs(base.x() - L.lid_shell[e].centre.x()) / kSocketHalfWidth;
+    const double dx = std::abs(base.x() - L.lid_shell[e].centre.x()) / SocketHalfWidth();
     const double fill = 1.0 - Smooth(0.55, 1.0, dx);
     if (fill <= 0.0) continue;
     UpperOrbitColumn column;

@@ -451,7 +451,8 @@ FaceModel::Impl::Impl(const Conformation& conformation) {
   for (int v = 0; v < nv; ++v) {
     if (geo.labels[v].area == FaceArea::kEyeball) continue;
     for (int e = 0; e < 2; ++e) {
-      if ((geo.mesh.positions[v] - geo.landmarks.eyeball[e].centre).norm() < 24.f) {
+      if ((geo.mesh.positions[v] - geo.landmarks.eyeball[e].centre).norm() <
+          24.f * geo.landmarks.eye_size) {
         eye_guard.push_back(v);
         break;
       }

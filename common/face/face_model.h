@@ -40,17 +40,31 @@ struct Conformation {
   float face_height = 1.0f;  // the mid-face's height, under the eyes to the mouth
   float jaw_width = 1.0f;    // the lower face's width, from the cheeks down
   float nose_width = 1.0f;   // the alae's spread
+  // The eye as a whole about its centre: the palpebral fissure's width and
+  // height, the eyeball, the lid shell and the socket (the iris keeps its
+  // size, so a larger eye shows more sclera).
+  float eye_size = 1.0f;
+  float lip_thickness = 1.0f;  // the vermilion's height, upper and lower lip
+  // The brows' height above the eye line (hair, ridge and the brow
+  // muscles' insertions move together): 1 ± 0.2 is ± 3.6 mm.
+  float brow_height = 1.0f;
 };
 
 // The parameters in a fixed order (the shape fit's, sender/appearance), and
 // their names for logs.
-inline constexpr std::array<float Conformation::*, 8> kConformationParams = {
-    &Conformation::face_width,  &Conformation::eye_spacing, &Conformation::nose_length,
-    &Conformation::mouth_width, &Conformation::jaw_size,    &Conformation::face_height,
-    &Conformation::jaw_width,   &Conformation::nose_width};
+inline constexpr std::array<float Conformation::*, 11> kConformationParams = {
+    &Conformation::face_width,    &Conformation::eye_spacing, &Conformation::nose_length,
+    &Conformation::mouth_width,   &Conformation::jaw_size,    &Conformation::face_height,
+    &Conformation::jaw_width,     &Conformation::nose_width,  &Conformation::eye_size,
+    &Conformation::lip_thickness, &Conformation::brow_height};
 inline constexpr int kNumConformationParams = static_cast<int>(kConformationParams.size());
 inline constexpr std::array<const char*, kNumConformationParams> kConformationParamNames = {
-    "face width", "eye spacing", "nose", "mouth", "jaw", "face height", "jaw width", "nose width"};
+    "face width", "eye spacing", "nose",     "mouth", "jaw",        "face height",
+    "jaw width",  "nose width",  "eye size", "lips",  "brow height"};
+// The fields' own names, for flags (mimic-face --shape).
+inline constexpr std::array<const char*, kNumConformationParams> kConformationParamFields = {
+    "face_width", "eye_spacing", "nose_length", "mouth_width",   "jaw_size",   "face_height",
+    "jaw_width",  "nose_width",  "eye_size",    "lip_thickness", "brow_height"};
 
 class FaceModel {
  public:

@@ -118,6 +118,9 @@ std::array<MuscleSet, kNumMuscles> BuildMuscles(const FaceLandmarks& L) {
   const float ex = L.eye_x, ym = L.mouth_y, mw = L.mouth_half_width;
   const float fw = L.face_width, js = L.jaw_size;
   const float cz = L.mouth_corner_z;
+  // The brows' insertions rise with the brows; the lip elevators' and
+  // depressors' insertions stay on the vermilion's edge.
+  const float by = L.brow_dy, lt = L.lip_thickness, es = L.eye_size;
   // Each paired muscle is written for the left side (+x); sx mirrors it.
   for (int side = 0; side < 2; ++side) {
     const float sx = side == 0 ? 1.f : -1.f;
@@ -128,11 +131,11 @@ std::array<MuscleSet, kNumMuscles> BuildMuscles(const FaceLandmarks& L) {
     };
     // Brows.
     s[pick(kFrontalisInnerL, kFrontalisInnerR)].linear.push_back(
-        lin(ex - 13.f, 70.f, 10.f, ex - 12.f, 21.f, 19.f, 0.30f, 4.f, 31.f));
+        lin(ex - 13.f, 70.f, 10.f, ex - 12.f, 21.f + by, 19.f, 0.30f, 4.f, 31.f));
     s[pick(kFrontalisOuterL, kFrontalisOuterR)].linear.push_back(
-        lin(ex + 7.f, 68.f, 4.f, ex + 11.f, 21.f, 11.f, 0.30f, 4.f, 30.f));
+        lin(ex + 7.f, 68.f, 4.f, ex + 11.f, 21.f + by, 11.f, 0.30f, 4.f, 30.f));
     s[pick(kCorrugatorL, kCorrugatorR)].linear.push_back(
-        lin(6.f, 12.f, 20.f, ex - 4.f, 24.f, 18.f, 0.5f, 5.f, 24.f));
+        lin(6.f, 12.f, 20.f, ex - 4.f, 24.f + by, 18.f, 0.5f, 5.f, 24.f));
     // Mouth.
     const float corner_x = mw + 0.5f;
     s[pick(kZygomaticMajorL, kZygomaticMajorR)].linear.push_back(
@@ -146,17 +149,17 @@ std::array<MuscleSet, kNumMuscles> BuildMuscles(const FaceLandmarks& L) {
     s[pick(kDepressorAnguliOrisL, kDepressorAnguliOrisR)].linear.push_back(
         lin(mw + 12.f, ym - 36.f * js, 2.f, corner_x, ym, cz, 0.34f, 10.f, 11.f));
     s[pick(kLevatorLabiiSuperiorisL, kLevatorLabiiSuperiorisR)].linear.push_back(
-        lin(ex - 7.f, L.MidFaceY(-20.f), 8.f, 11.f, ym + 5.f, 22.f, 0.30f, 8.f, 18.f));
+        lin(ex - 7.f, L.MidFaceY(-20.f), 8.f, 11.f, ym + 5.f * lt, 22.f, 0.30f, 8.f, 18.f));
     s[pick(kLevatorLabiiAlaequeNasiL, kLevatorLabiiAlaequeNasiR)].linear.push_back(
-        lin(12.f, L.nose_tip_y + 20.f, 18.f, 16.f, ym + 7.f, 22.f, 0.2f, 7.f, 15.f));
+        lin(12.f, L.nose_tip_y + 20.f, 18.f, 16.f, ym + 7.f * lt, 22.f, 0.2f, 7.f, 15.f));
     // Depressor labii inferioris: one control, both sides.
     s[kDepressorLabiiInferioris].linear.push_back(
-        lin(17.f, L.chin_y + 4.f, 6.f, 9.f, ym - 5.f, 20.f, 0.42f, 8.f, 11.f));
+        lin(17.f, L.chin_y + 4.f, 6.f, 9.f, ym - 5.f * lt, 20.f, 0.42f, 8.f, 11.f));
     // Orbicularis oculi: sphincter around each eye (the lids are kinematic).
     SphincterMuscle oo;
     oo.centre = V(sx * ex, -2.f, 0.f);
-    oo.semi_x = 23.f;
-    oo.semi_y = 15.f;
+    oo.semi_x = 23.f * es;
+    oo.semi_y = 15.f * es;
     oo.gain_x = 5.f;
     oo.gain_y = 8.f;
     oo.min_z = -20.f;

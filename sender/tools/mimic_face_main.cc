@@ -51,7 +51,7 @@ Status RunWindow(const MotorVector& target, int width, int height, double zoom, 
 
 int main(int argc, char** argv) {
   std::string expression, activations, out, size = "640x480", contact_sheet, cell = "220x260";
-  std::string profile_path;
+  std::string profile_path, shape;
   bool window = false, appearance_pose = false;
   double seconds = 0, zoom = 1.0;
   mimic::Flags flags(
@@ -77,6 +77,9 @@ int main(int argc, char** argv) {
   flags.AddString("profile", &profile_path,
                   "--out: the profile's person (its appearance) instead of the generic face",
                   "FILE");
+  flags.AddString("shape", &shape,
+                  "--out: the generic head of this shape, name=value,... (eye_size=1.2, ...)",
+                  "SPEC");
   flags.AddBool("appearance-pose", &appearance_pose,
                 "--profile: the head posed as in the picture it was captured from");
   flags.AddDouble("seconds", &seconds, "close the window after this long (0: when closed)", "S");
@@ -90,6 +93,7 @@ int main(int argc, char** argv) {
       return InvalidArgument("--zoom must be in [0.5, 4]");
     }
     MIMIC_ASSIGN_OR_RETURN(MotorVector y, FaceFromSpec(expression, activations));
+    MIMIC_ASSIGN_OR_RETURN(const Conformation conformation, ConformationFromSpec(shape));
     // The profile's person; a profile without an appearance, or with one
     // refused by its limits, draws the generic face (one line says why).
     std::optional<Appearance> appearance;
@@ -121,7 +125,7 @@ int main(int argc, char** argv) {
     if (!out.empty()) {
       MIMIC_RETURN_IF_ERROR(appearance
                                 ? WriteFacePng(out, y, wh.first, wh.second, zoom, *appearance)
-                                : WriteFacePng(out, y, wh.first, wh.second, zoom));
+                                : WriteFacePng(out, y, wh.first, wh.second, zoom, conformation));
     }
     if (window) MIMIC_RETURN_IF_ERROR(RunWindow(y, wh.first, wh.second, zoom, seconds));
     return kExitOk;

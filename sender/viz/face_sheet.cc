@@ -166,19 +166,45 @@ StatusOr<MotorVector> FaceFromSpec(const std::string& expression, const std::str
   return y;
 }
 
+StatusOr<Conformation> ConformationFromSpec(const std::string& spec) {
+  Conformation c;
+  if (spec.empty()) return c;
+  for (const std::string& part : Split(spec, ',')) {
+    const size_t eq = part.find('=');
+    if (eq == std::string::npos)
+      return InvalidArgument("--shape: '" + part + "' is not name=value");
+    const std::string name = part.substr(0, eq);
+    int j = 0;
+    while (j < kNumConformationParams && name != kConformationParamFields[j]) ++j;
+    if (j == kNumConformationParams) {
+      std::string known;
+      for (const char* f : kConformationParamFields)
+        known += std::string(known.empty() ? "" : ", ") + f;
+      return InvalidArgument("--shape: no parameter named '" + name + "' (" + known + ")");
+    }
+    MIMIC_ASSIGN_OR_RETURN(const float v, ParseNumber(part.substr(eq + 1), "--shape"));
+    if (!(v >= 0.8f && v <= 1.2f)) {
+      return InvalidArgument("--shape: " + name + " must be in [0.8, 1.2]");
+    }
+    c.*kConformationParams[j] = v;
+  }
+  return c;
+}
+
 CameraOptions Zoomed(double zoom) {
   CameraOptions camera;
   camera.distance_mm = static_cast<float>(camera.distance_mm / zoom);
   return camera;
 }
 
-Status WriteFacePng(const std::string& path, const MotorVector& y, int w, int h, double zoom) {
+Status WriteFacePng(const std::string& path, const MotorVector& y, int w, int h, double zoom,
+                    const Conformation& conformation) {
   RenderOptions options;
   options.width = w;
   options.height = h;
   options.camera = Zoomed(zoom);
   MIMIC_ASSIGN_OR_RETURN(auto renderer, FaceRenderer::Create(options));
-  FaceModel model;
+  FaceModel model(conformation);
   MIMIC_ASSIGN_OR_RETURN(const RgbImage image, RenderCell(model, *renderer, y));
   return WritePng(path, image);
 }

@@ -30,11 +30,18 @@ StatusOr<std::pair<int, int>> ParseSize(const std::string& text);
 // --activations) and the bad name or value.
 StatusOr<MotorVector> FaceFromSpec(const std::string& expression, const std::string& activations);
 
+// The generic head's shape from "name=value,..." (kConformationParamFields,
+// e.g. "eye_size=1.2,brow_height=0.8"; the others at 1): kInvalidArgument
+// naming --shape and the bad name, or a value outside [0.8, 1.2].
+StatusOr<Conformation> ConformationFromSpec(const std::string& spec);
+
 // The renderer's camera moved `zoom` times closer to the face.
 CameraOptions Zoomed(double zoom);
 
-// The face settled at `y`, rendered at w x h, written as a PNG.
-Status WriteFacePng(const std::string& path, const MotorVector& y, int w, int h, double zoom);
+// The face settled at `y`, rendered at w x h, written as a PNG; the
+// generic head, or one of another shape.
+Status WriteFacePng(const std::string& path, const MotorVector& y, int w, int h, double zoom,
+                    const Conformation& conformation = {});
 // The same for the person of `appearance` (common/appearance/appearance.h):
 // the head built with its shape, wearing its picture.
 Status WriteFacePng(const std::string& path, const MotorVector& y, int w, int h, double zoom,

@@ -56,29 +56,38 @@ TEST(AppearanceTest, BytesRoundTrip) {
 TEST(AppearanceTest, EveryShapeParameterRoundTrips) {
   Appearance a = MakeAppearance();
   for (int j = 0; j < kNumConformationParams; ++j) {
-    a.conformation.*kConformationParams[j] = 0.81f + 0.05f * j;
+    a.conformation.*kConformationParams[j] = 0.81f + 0.035f * j;
   }
   StatusOr<Appearance> b = ParseAppearance(SerializeAppearance(a));
   ASSERT_TRUE(b.ok()) << b.status().ToString();
   for (int j = 0; j < kNumConformationParams; ++j) {
-    EXPECT_FLOAT_EQ(b->conformation.*kConformationParams[j], 0.81f + 0.05f * j)
+    EXPECT_FLOAT_EQ(b->conformation.*kConformationParams[j], 0.81f + 0.035f * j)
         << kConformationParamNames[j];
   }
 }
 
-// Appearances saved before face height, jaw width and nose width were
-// fitted have no such fields: their heads keep the default there.
+// Appearances saved before face height, jaw width and nose width (and
+// later eye size, lip thickness and brow height) were in the builder have
+// no such fields: their heads keep the default there.
 TEST(AppearanceTest, AnOlderAppearanceKeepsTheDefaultForTheLaterParameters) {
   profile::Appearance p;
-  ToProto(MakeAppearance(), &p);
+  Appearance a = MakeAppearance();
+  a.conformation.eye_size = a.conformation.lip_thickness = a.conformation.brow_height = 0.85f;
+  ToProto(a, &p);
   p.mutable_conformation()->clear_face_height();
   p.mutable_conformation()->clear_jaw_width();
   p.mutable_conformation()->clear_nose_width();
+  p.mutable_conformation()->clear_eye_size();
+  p.mutable_conformation()->clear_lip_thickness();
+  p.mutable_conformation()->clear_brow_height();
   StatusOr<Appearance> b = ParseAppearance(p.SerializeAsString());
   ASSERT_TRUE(b.ok()) << b.status().ToString();
   EXPECT_FLOAT_EQ(b->conformation.face_height, 1.0f);
   EXPECT_FLOAT_EQ(b->conformation.jaw_width, 1.0f);
   EXPECT_FLOAT_EQ(b->conformation.nose_width, 1.0f);
+  EXPECT_FLOAT_EQ(b->conformation.eye_size, 1.0f);
+  EXPECT_FLOAT_EQ(b->conformation.lip_thickness, 1.0f);
+  EXPECT_FLOAT_EQ(b->conformation.brow_height, 1.0f);
   EXPECT_FLOAT_EQ(b->conformation.face_width, 0.9f);
 }
 
@@ -126,6 +135,8 @@ TEST(AppearanceTest, OutOfRangeValuesAreRefused) {
   EXPECT_TRUE(refused([](Appearance& a) { a.conformation.jaw_size = 1.3f; }));
   EXPECT_TRUE(refused([](Appearance& a) { a.conformation.jaw_width = 0.7f; }));
   EXPECT_TRUE(refused([](Appearance& a) { a.conformation.face_height = NAN; }));
+  EXPECT_TRUE(refused([](Appearance& a) { a.conformation.eye_size = 1.25f; }));
+  EXPECT_TRUE(refused([](Appearance& a) { a.conformation.brow_height = 0.75f; }));
   EXPECT_TRUE(refused([](Appearance& a) { a.conformation.eye_spacing = NAN; }));
   EXPECT_TRUE(refused([](Appearance& a) { a.projection.yaw = 1.5f; }));
   EXPECT_TRUE(refused([](Appearance& a) { a.projection.scale_px_per_mm = 0; }));

@@ -2,9 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <set>
+#include <utility>
+#include <vector>
 
 #include "tests/common/face/face_test_util.h"
 
@@ -198,11 +201,19 @@ TEST(FaceGeometryTest, TheBrowPaintFieldHasNoJumps) {
 
 TEST(FaceGeometryTest, ConformationChangesShapeButNotTopology) {
   const auto& base = Default();
-  const Conformation variants[] = {{0.8f, 1.f, 1.f, 1.f, 1.f}, {1.2f, 1.f, 1.f, 1.f, 1.f},
-                                   {1.f, 0.8f, 1.f, 1.f, 1.f}, {1.f, 1.2f, 1.f, 1.f, 1.f},
-                                   {1.f, 1.f, 0.8f, 1.f, 1.f}, {1.f, 1.f, 1.2f, 1.f, 1.f},
-                                   {1.f, 1.f, 1.f, 0.8f, 1.f}, {1.f, 1.f, 1.f, 1.2f, 1.f},
-                                   {1.f, 1.f, 1.f, 1.f, 0.8f}, {1.f, 1.f, 1.f, 1.f, 1.2f}};
+  const Conformation variants[] = {
+      {0.8f, 1.f, 1.f, 1.f, 1.f}, {1.2f, 1.f, 1.f, 1.f, 1.f}, {1.f, 0.8f, 1.f, 1.f, 1.f},
+      {1.f, 1.2f, 1.f, 1.f, 1.f}, {1.f, 1.f, 0.8f, 1.f, 1.f}, {1.f, 1.f, 1.2f, 1.f, 1.f},
+      {1.f, 1.f, 1.f, 0.8f, 1.f}, {1.f, 1.f, 1.f, 1.2f, 1.f}, {1.f, 1.f, 1.f, 1.f, 0.8f},
+      {1.f, 1.f, 1.f, 1.f, 1.2f}, {.eye_size = 0.8f},         {.eye_size = 1.2f},
+      {.lip_thickness = 0.8f},    {.lip_thickness = 1.2f},    {.brow_height = 0.8f},
+      {.brow_height = 1.2f}};
+  // The lips' thickness and the brows' height move the relief and the
+  // painted outlines more than the grid: the lips' bulge and the brow ridge
+  // move 2-2.5 mm.
+  auto least_move = [](const Conformation& c) {
+    return c.lip_thickness != 1.f || c.brow_height != 1.f ? 1.5 : 3.0;
+  };
   for (const auto& c : variants) {
     const FaceGeometry g = BuildFaceGeometry(c);
     ASSERT_EQ(g.mesh.vertex_count(), base.mesh.vertex_count());
@@ -214,12 +225,69 @@ TEST(FaceGeometryTest, ConformationChangesShapeButNotTopology) {
       r.x() = -r.x();
       ASSERT_LT((g.mesh.positions[g.mirror[v]] - r).norm(), kSymmetryToleranceMm);
     }
-    EXPECT_GT(moved, 3.0) << "conformation had no visible effect";
+    EXPECT_GT(moved, least_move(c)) << "conformation had no visible effect";
   }
   const FaceGeometry wide = BuildFaceGeometry({1.f, 1.2f, 1.f, 1.2f, 1.f});
   EXPECT_NEAR(wide.landmarks.eye_x, 1.2f * base.landmarks.eye_x, 1e-3f);
   EXPECT_NEAR(wide.mesh.positions[wide.mouth_corner[0]].x(),
               1.2f * base.mesh.positions[base.mouth_corner[0]].x(), 0.5f);
+}
+
+// Eye size scales the fissure about the eye centre, lip thickness the
+// vermilion's height and brow height lifts the brows: what the shape fit
+// reads on the person's landmarks (eye corners, lip edges, brow points).
+TEST(FaceGeometryTest, EyeSizeLipThicknessAndBrowHeightDoWhatTheySay) {
+  const auto& base = Default();
+  // The vermilion's height at the midline (mm): where the lip outline
+  // (paint y > 0 inside) crosses the midline column above and below the
+  // slit, between vertices linearly; and the mean height of a material.
+  auto vermilion = [](const FaceGeometry& g) {
+    std::vector<std::pair<float, float>> column;  // (y, lip distance)
+    for (size_t v = 0; v < g.mesh.vertex_count(); ++v) {
+      const Eigen::Vector3f& p = g.mesh.positions[v];
+      const FaceArea area = g.labels[v].area;
+      if (area == FaceArea::kTeeth || area == FaceArea::kMouthInterior) continue;
+      if (std::abs(p.x()) < 0.01f && p.z() > 0.f && std::abs(p.y() - g.landmarks.mouth_y) < 20.f)
+        column.emplace_back(p.y(), g.mesh.paint[v].y());
+    }
+    std::sort(column.begin(), column.end());
+    float lo = 0.f, hi = 0.f;
+    for (size_t i = 0; i + 1 < column.size(); ++i) {
+      const auto [y0, d0] = column[i];
+      const auto [y1, d1] = column[i + 1];
+      if ((d0 > 0.f) == (d1 > 0.f)) continue;
+      const float y = y0 + (y1 - y0) * d0 / (d0 - d1);
+      (d1 > 0.f ? lo : hi) = y;
+    }
+    return hi - lo;
+  };
+  auto mean_y = [](const FaceGeometry& g, Material m) {
+    double sum = 0;
+    int n = 0;
+    for (size_t v = 0; v < g.mesh.vertex_count(); ++v) {
+      if (g.mesh.materials[v] != m) continue;
+      sum += g.mesh.positions[v].y();
+      ++n;
+    }
+    return sum / n;
+  };
+  for (float s : {0.8f, 1.2f}) {
+    const FaceGeometry eyes = BuildFaceGeometry({.eye_size = s});
+    const FaceLandmarks& l = eyes.landmarks;
+    const FaceLandmarks& b = base.landmarks;
+    EXPECT_NEAR(l.fissure_outer_x - l.fissure_inner_x, s * (b.fissure_outer_x - b.fissure_inner_x),
+                1e-3f);
+    EXPECT_NEAR(l.eyeball[0].radii.x(), s * b.eyeball[0].radii.x(), 1e-4f);
+    EXPECT_NEAR(l.eye_x, b.eye_x, 1e-6f) << "the eye scales about its centre";
+
+    const FaceGeometry lips = BuildFaceGeometry({.lip_thickness = s});
+    const float lip = vermilion(lips), lip1 = vermilion(base);
+    EXPECT_NEAR(lip / lip1, s, 0.03) << "vermilion " << lip << " mm against " << lip1;
+
+    const FaceGeometry brows = BuildFaceGeometry({.brow_height = s});
+    EXPECT_NEAR(mean_y(brows, Material::kBrow) - mean_y(base, Material::kBrow), (s - 1.f) * 18.f,
+                1.0);
+  }
 }
 
 }  // namespace

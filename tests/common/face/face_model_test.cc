@@ -38,6 +38,21 @@ FaceModel& DefaultFace() {
 
 std::string Name(int c) { return std::string(Info(c).name); }
 
+// Height of the left fissure at the eye's centre line: the lowest upper-lid
+// point above the highest lower-lid one (mm; 0 or less when shut).
+double LeftFissureHeight(const FaceGeometry& g, const FaceMesh& mesh) {
+  double top = -1e9, bottom = 1e9;
+  for (size_t v = 0; v < mesh.vertex_count(); ++v) {
+    if (g.eye_of[v] != 0) continue;
+    const float dx = mesh.positions[v].x() - g.landmarks.eye_x;
+    if (std::abs(dx) > 1.5f) continue;
+    const float y = mesh.positions[v].y();
+    if (g.attachment[v] == Attachment::kUpperLid) bottom = std::min<double>(bottom, y);
+    if (g.attachment[v] == Attachment::kLowerLid) top = std::max<double>(top, y);
+  }
+  return bottom - top;
+}
+
 // The properties every valid face must have, for any conformation.
 void ExpectValidFace(const FaceModel& face, const std::string& what, bool print = false) {
   const FaceGeometry& g = face.geometry();
@@ -153,19 +168,7 @@ TEST(FaceModelTest, ControlsMoveTheirFeatureTheRightWay) {
 TEST(FaceModelTest, BlinkClosesTheFissure) {
   FaceModel face;
   const FaceGeometry& g = face.geometry();
-  // Height of the left fissure: the largest upper-minus-lower margin gap.
-  auto fissure = [&](const FaceMesh& mesh) {
-    double top = -1e9, bottom = 1e9;
-    for (size_t v = 0; v < mesh.vertex_count(); ++v) {
-      if (g.eye_of[v] != 0) continue;
-      const float dx = mesh.positions[v].x() - g.landmarks.eye_x;
-      if (std::abs(dx) > 1.5f) continue;
-      const float y = mesh.positions[v].y();
-      if (g.attachment[v] == Attachment::kUpperLid) bottom = std::min<double>(bottom, y);
-      if (g.attachment[v] == Attachment::kLowerLid) top = std::max<double>(top, y);
-    }
-    return bottom - top;  // lowest upper-lid point above highest lower-lid point
-  };
+  auto fissure = [&](const FaceMesh& mesh) { return LeftFissureHeight(g, mesh); };
   const double open = fissure(face.rest_mesh());
   EXPECT_GT(open, 8.0);
   MotorVector y = NeutralMotorVector();
@@ -306,18 +309,37 @@ TEST_P(ConformationTest, FaceStaysValid) {
     face.Settle(*FindExpression(e));
     EXPECT_GE(MinEyeballLevel(g, face.mesh()), 1.0) << e;
   }
+  // The shut eye stays shut and the closed mouth closed, whatever the eye's
+  // size or the lips' thickness.
+  const double open = LeftFissureHeight(g, face.rest_mesh());
+  EXPECT_GT(open, 8.0 * GetParam().eye_size * 0.9);
+  MotorVector y = NeutralMotorVector();
+  y[kUpperEyelidL] = 1.f;
+  face.Settle(y);
+  EXPECT_NEAR(LeftFissureHeight(g, face.mesh()), 0.0, 0.3);
+  y = NeutralMotorVector();
+  y[kJawOpen] = 1.f;
+  face.Settle(y);
+  y[kJawOpen] = 0.f;
+  face.Settle(y);
+  EXPECT_NEAR(face.mesh().positions[g.upper_lip_mid].y(),
+              face.mesh().positions[g.lower_lip_mid].y(), 1e-3);
 }
 
 INSTANTIATE_TEST_SUITE_P(
     Extremes, ConformationTest,
-    ::testing::Values(Conformation{0.8f, 0.8f, 0.8f, 0.8f, 0.8f, 0.8f, 0.8f, 0.8f},
-                      Conformation{1.2f, 1.2f, 1.2f, 1.2f, 1.2f, 1.2f, 1.2f, 1.2f},
-                      Conformation{0.8f, 1.2f, 1.2f, 0.8f, 1.2f, 0.8f, 1.2f, 0.8f},
-                      Conformation{1.2f, 0.8f, 0.8f, 1.2f, 0.8f, 1.2f, 0.8f, 1.2f},
-                      // A long face with a short nose and a narrow jaw, and the
-                      // converse: the nose and the mouth stay apart.
-                      Conformation{1.0f, 1.0f, 0.8f, 1.0f, 1.0f, 1.2f, 0.8f, 1.2f},
-                      Conformation{1.0f, 1.0f, 1.2f, 1.0f, 1.0f, 0.8f, 1.2f, 0.8f}));
+    ::testing::Values(
+        Conformation{0.8f, 0.8f, 0.8f, 0.8f, 0.8f, 0.8f, 0.8f, 0.8f, 0.8f, 0.8f, 0.8f},
+        Conformation{1.2f, 1.2f, 1.2f, 1.2f, 1.2f, 1.2f, 1.2f, 1.2f, 1.2f, 1.2f, 1.2f},
+        Conformation{0.8f, 1.2f, 1.2f, 0.8f, 1.2f, 0.8f, 1.2f, 0.8f, 0.8f, 1.2f, 0.8f},
+        Conformation{1.2f, 0.8f, 0.8f, 1.2f, 0.8f, 1.2f, 0.8f, 1.2f, 1.2f, 0.8f, 1.2f},
+        // A long face with a short nose and a narrow jaw, and the converse:
+        // the nose and the mouth stay apart (thick lips on the short one).
+        Conformation{1.0f, 1.0f, 0.8f, 1.0f, 1.0f, 1.2f, 0.8f, 1.2f},
+        Conformation{1.0f, 1.0f, 1.2f, 1.0f, 1.0f, 0.8f, 1.2f, 0.8f, 1.0f, 1.2f},
+        // Large eyes close together under low brows, and the converse.
+        Conformation{1.0f, 0.8f, 1.0f, 1.0f, 1.0f, 1.0f, 1.0f, 1.0f, 1.2f, 1.0f, 0.8f},
+        Conformation{1.0f, 1.2f, 1.0f, 1.0f, 1.0f, 1.0f, 1.0f, 1.0f, 0.8f, 1.0f, 1.2f}));
 
 }  // namespace
 }  // namespace mimic
