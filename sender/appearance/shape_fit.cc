@@ -19,10 +19,15 @@ namespace {
 // with the spacing held at 1); the face height and the nose width lowered
 // the bench's SSIM (0.718 with the face height, 0.715 with both, against
 // 0.727): the landmarks trade the face's height against its width, and
-// the observer reads the alae's width from their shading alone.
-constexpr std::array<float Conformation::*, 5> kFitted = {
+// the observer reads the alae's width from their shading alone. The eye
+// size went to 1.20 on cap12 and cap13 (1.10 on franck) and the bench's
+// SSIM fell from 0.751 to 0.730 with it; fitted without it, the lip
+// thickness and the brow height gave a landmark error of 0.024 against
+// 0.025 at an SSIM of 0.750 against 0.751 (docs/appearance.md).
+constexpr std::array<float Conformation::*, 7> kFitted = {
     &Conformation::face_width, &Conformation::nose_length, &Conformation::mouth_width,
-    &Conformation::jaw_size, &Conformation::jaw_width};
+    &Conformation::jaw_size,   &Conformation::jaw_width,   &Conformation::lip_thickness,
+    &Conformation::brow_height};
 constexpr int kShape = static_cast<int>(kFitted.size());
 constexpr int kParams = 6 + kShape;  // log s, roll, yaw, pitch, tx, ty, shape
 constexpr float kStep = 0.1f;        // finite-difference step of a shape parameter

@@ -10,13 +10,12 @@
 // differences, one build a parameter: the builder moves the landmarks
 // smoothly over [0.8, 1.2]), about the default head and then twice more
 // about the shape found, and Σ_k w_k |u_k − q_k|² + λ Σ_j (c_j − 1)² is
-// minimised by damped Gauss-Newton over the 6 pose parameters and eight of
+// minimised by damped Gauss-Newton over the 6 pose parameters and seven of
 // the shape's (face width, nose length, mouth width, jaw size and width,
-// eye size, lip thickness, brow height; shape_fit.cc says why not the
-// others), c clamped to [0.8, 1.2]. The eye corners (36–39, 42–45) carry
-// the eye size, the lips' outer and inner edges (50–52 against 61–63,
-// 56–58 against 65–67) the lip thickness, the brows (17–26) against the
-// eyes the brow height. The prior λ keeps a parameter the landmarks barely
+// lip thickness, brow height; shape_fit.cc says why not the others), c
+// clamped to [0.8, 1.2]. The lips' outer and inner edges (50–52 against
+// 61–63, 56–58 against 65–67) carry the lip thickness, the brows (17–26)
+// against the eyes the brow height. The prior λ keeps a parameter the landmarks barely
 // see at the default. Points: all 68, the
 // jaw line beside the chin (0–5, 11–16) at half weight (w_k): it lies on
 // the silhouette, where the observer's reading of the head is the least
