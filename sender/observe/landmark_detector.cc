@@ -27,10 +27,19 @@ constexpr float kReliableFacePx = 60.0f;
 // Upsampling a large frame costs more than it finds: the full search never
 // scans more than this many pixels.
 constexpr double kMaxSearchPixels = 1280.0 * 960.0;
+// The side of the HOG detector's cells, pixels of the image it scans.
+constexpr double kHogCellPx = 8.0;
 
 struct Box {
   float x, y, w, h;
 };
+
+// Whether `b` is within `fraction` of `anchor`'s side of it, in centre and side.
+bool Within(const Box& b, const Box& anchor, float fraction) {
+  const float dx = (b.x + b.w / 2) - (anchor.x + anchor.w / 2);
+  const float dy = (b.y + b.h / 2) - (anchor.y + anchor.h / 2);
+  return std::hypot(dx, dy) <= fraction * anchor.w && std::abs(b.w - anchor.w) <= fraction * anchor.w;
+}
 
 // The shape predictor is ~100 MB; the detectors of one process (the
 // calibration's and online learner's, the observed face's) share one copy
@@ -62,7 +71,7 @@ StatusOr<SharedPredictor> LoadPredictor(const std::string& path) {
 struct LandmarkDetector::Impl {
   dlib::frontal_face_detector detector = dlib::get_frontal_face_detector();
   SharedPredictor predictor;
-  std::optional<Box> previous;
+  std::optional<Box> anchor;  // the box the tracking crop is centred on
   cv::Mat scratch;
 
   // Best detection in `grey` rescaled by `scale`, as a box in the pixels of
@@ -101,6 +110,9 @@ StatusOr<std::unique_ptr<LandmarkDetector>> LandmarkDetector::Create(
   if (!(options.crop_factor >= 1.2f && options.crop_factor <= 8.0f)) {
     return InvalidArgument("landmark detector: crop_factor must be in [1.2, 8]");
   }
+  if (!(options.crop_hold >= 0.0f && options.crop_hold <= 0.3f)) {
+    return InvalidArgument("landmark detector: crop_hold must be in [0, 0.3]");
+  }
   std::error_code ec;
   if (!std::filesystem::is_regular_file(options.model_path, ec)) {
     return NotFound(options.model_path +
@@ -116,23 +128,28 @@ LandmarkDetector::LandmarkDetector(LandmarkDetectorOptions options, std::unique_
 
 LandmarkDetector::~LandmarkDetector() = default;
 
-void LandmarkDetector::Reset() { impl_->previous.reset(); }
+void LandmarkDetector::Reset() { impl_->anchor.reset(); }
 
 std::optional<Landmarks> LandmarkDetector::Detect(const cv::Mat& grey) {
   if (grey.empty() || grey.type() != CV_8UC1) return std::nullopt;
   try {
     std::optional<std::pair<Box, float>> hit;
-    if (options_.track && impl_->previous) {
-      const Box& p = *impl_->previous;
+    if (options_.track && impl_->anchor) {
+      const Box& p = *impl_->anchor;
       const float side = std::max(p.w, p.h);
       const float crop_side = options_.crop_factor * side;
-      const cv::Rect crop =
-          cv::Rect(static_cast<int>(std::floor(p.x + p.w / 2 - crop_side / 2)),
-                   static_cast<int>(std::floor(p.y + p.h / 2 - crop_side / 2)),
-                   static_cast<int>(std::ceil(crop_side)), static_cast<int>(std::ceil(crop_side))) &
-          cv::Rect(0, 0, grey.cols, grey.rows);
+      // The origin on the HOG cells of the scan's scale: while the anchor
+      // holds, a face moving inside the crop crosses the same cells a
+      // search of the whole frame at that scale would.
+      const double scale = options_.track_face_px / side;
+      const double cell = kHogCellPx / scale;
+      const int x0 = static_cast<int>(std::floor((p.x + p.w / 2 - crop_side / 2) / cell) * cell);
+      const int y0 = static_cast<int>(std::floor((p.y + p.h / 2 - crop_side / 2) / cell) * cell);
+      const cv::Rect crop = cv::Rect(x0, y0, static_cast<int>(std::ceil(crop_side + cell)),
+                                     static_cast<int>(std::ceil(crop_side + cell))) &
+                            cv::Rect(0, 0, grey.cols, grey.rows);
       if (crop.area() > 0) {
-        hit = impl_->Scan(grey(crop), options_.track_face_px / side, crop.tl(),
+        hit = impl_->Scan(grey(crop), scale, crop.tl(),
                           options_.detect_threshold);
       }
     }
@@ -144,11 +161,11 @@ std::optional<Landmarks> LandmarkDetector::Detect(const cv::Mat& grey) {
       hit = impl_->Scan(grey, scale, cv::Point(0, 0), options_.detect_threshold);
     }
     if (!hit) {
-      impl_->previous.reset();
+      impl_->anchor.reset();
       return std::nullopt;
     }
     const Box& b = hit->first;
-    impl_->previous = b;
+    if (!impl_->anchor || !Within(b, *impl_->anchor, options_.crop_hold)) impl_->anchor = b;
     const dlib::rectangle rect(std::lround(b.x), std::lround(b.y), std::lround(b.x + b.w - 1),
                                std::lround(b.y + b.h - 1));
     const dlib::full_object_detection shape =
@@ -167,7 +184,7 @@ std::optional<Landmarks> LandmarkDetector::Detect(const cv::Mat& grey) {
   } catch (const std::exception&) {
     // dlib reports impossible image geometry by throwing; a frame it cannot
     // read is a frame without a face, never a crash of the caller.
-    impl_->previous.reset();
+    impl_->anchor.reset();
     return std::nullopt;
   }
 }

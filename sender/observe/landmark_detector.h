@@ -16,6 +16,16 @@
 // The shape predictor always runs on the original frame, so the points are
 // in its pixels.
 //
+// The crop stays put while the face does: it is centred on an anchor box
+// that moves to the detector's box only when that box has left it by more
+// than crop_hold of its side. Re-centred on every frame's box, the crop's
+// own position and scale fed back into the detector's stepped boxes (8-px
+// HOG cells, scales a sixth apart; the predictor follows its box): a face
+// held perfectly still read boxes jumping ~8 % of their side every frame
+// and an eye aspect trembling ±0.016. Held, the same frame is the same
+// search, so a still face reads still, and a moving one is boxed as a
+// whole-frame search would box it.
+//
 // Units: pixels of the frame given; detector scores are dlib's HOG-SVM
 // margins (> threshold is a detection).
 //
@@ -48,8 +58,12 @@ struct LandmarkDetectorOptions {
   float crop_factor = 2.0f;
   // dlib's adjust_threshold: detections scoring above it count.
   float detect_threshold = 0.0f;
-  // Re-detect near the previous box (false: every frame is a full search).
+  // Re-detect near the previous box (false: every frame is a full search,
+  // read alone).
   bool track = true;
+  // Tracking: the crop is re-centred when the face's box has moved (centre
+  // or side) more than this fraction of the anchor's side. 0: every frame.
+  float crop_hold = 0.15f;
 };
 
 class LandmarkDetector {

@@ -2,6 +2,7 @@
 // of Grace Hopper, 512×512) and on its own failure paths.
 #include "sender/observe/landmark_detector.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -133,6 +134,53 @@ TEST_F(LandmarkDetectorTest, FollowsAMovingFaceFromItsPreviousBox) {
   EXPECT_NEAR(moved.y(), 15, 3);
 }
 
+// The largest distance between two readings' points, pixels.
+float Farthest(const Landmarks& a, const Landmarks& b) {
+  float worst = 0;
+  for (int i = 0; i < kNumLandmarks; ++i) worst = std::max(worst, (a.p[i] - b.p[i]).norm());
+  return worst;
+}
+
+// The portrait shrunk into a 400×300 frame (a face ~140 px wide, as in a
+// call's video), moved right by `dx` pixels.
+cv::Mat CallSizedFrame(const cv::Mat& portrait, int dx) {
+  cv::Mat small;
+  cv::resize(portrait, small, cv::Size(280, 280), 0, 0, cv::INTER_AREA);
+  cv::Mat frame(300, 400, CV_8UC1, cv::Scalar(128));
+  small.copyTo(frame(cv::Rect(40 + dx, 10, small.cols, small.rows)));
+  return frame;
+}
+
+// Tracking, the detector's box steps with the crop it searches; the crop
+// stays put while the face does, so once tracking (the first frame is a
+// whole-frame search) the same frame reads the same every time.
+TEST_F(LandmarkDetectorTest, AStillFaceReadsTheSameEveryFrame) {
+  const cv::Mat frame = CallSizedFrame(Portrait(), 0);
+  ASSERT_TRUE(detector_->Detect(frame).has_value());
+  const auto first = detector_->Detect(frame);
+  ASSERT_TRUE(first.has_value());
+  for (int i = 0; i < 20; ++i) {
+    const auto again = detector_->Detect(frame);
+    ASSERT_TRUE(again.has_value());
+    EXPECT_LT(Farthest(*again, *first), 0.5f) << "frame " << i + 1;
+  }
+}
+
+// ... and a face that moves a pixel a frame is followed, not held: the
+// points keep up with it within a pixel or two.
+TEST_F(LandmarkDetectorTest, AFaceMovingSlowlyIsFollowedNotHeld) {
+  const cv::Mat portrait = Portrait();
+  const auto start = detector_->Detect(CallSizedFrame(portrait, 0));
+  ASSERT_TRUE(start.has_value());
+  for (int dx = 1; dx <= 30; ++dx) {
+    const auto l = detector_->Detect(CallSizedFrame(portrait, dx));
+    ASSERT_TRUE(l.has_value());
+    const Eigen::Vector2f moved = Mean(*l, 0, kNumLandmarks - 1) - Mean(*start, 0, kNumLandmarks - 1);
+    EXPECT_NEAR(moved.x(), dx, 2.0f) << "moved " << dx << " px";
+    EXPECT_NEAR(moved.y(), 0, 2.0f) << "moved " << dx << " px";
+  }
+}
+
 TEST_F(LandmarkDetectorTest, ALostFaceIsSearchedForInTheWholeFrameAgain) {
   const cv::Mat grey = Portrait();
   ASSERT_TRUE(detector_->Detect(grey).has_value());
@@ -180,6 +228,9 @@ TEST(LandmarkDetectorCreateTest, GarbageModelIsCorruptNamingThePath) {
 TEST(LandmarkDetectorCreateTest, OutOfRangeOptionsAreRefused) {
   LandmarkDetectorOptions o;
   o.crop_factor = 1.0f;
+  EXPECT_EQ(LandmarkDetector::Create(o).status().code(), StatusCode::kInvalidArgument);
+  o = {};
+  o.crop_hold = 0.5f;
   EXPECT_EQ(LandmarkDetector::Create(o).status().code(), StatusCode::kInvalidArgument);
 }
 

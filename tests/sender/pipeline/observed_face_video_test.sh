@@ -20,8 +20,13 @@ fail() { echo "FAIL $*"; failures=$((failures + 1)); }
 
 # follows SEND_CSV MIN_CORR MIN_BLINK_FRACTION: Pearson r of the mean upper
 # lid against minus the observer's mean EAR, and the share of the
-# observer's blinks (EAR under 70 % of its median) that the stream shows
-# with the mean lid over 0.5 within 3 frames.
+# observer's blinks that the stream shows with the mean lid over 0.5 within
+# 3 frames of it. A blink starts when the EAR falls under 70 % of its median,
+# ends when it is back over 80 %, and reaches under 60 % on the way:
+# franck narrows his eyes for a second (frames 40-80, EAR around the 70 %
+# line), which a single threshold counts as three to six blinks however the
+# observer's noise falls, and a dip to 65 % is an eye two-thirds open,
+# shown as a lid near 0.5, not a blink.
 follows() {
   python3 - "$1" "$tmp/obs.csv" "$2" "$3" <<'PY'
 import csv, math, sys
@@ -38,9 +43,18 @@ n = len(lid)
 ml, me = sum(lid) / n, sum(ear) / n
 cov = sum((a - ml) * (me - b) for a, b in zip(lid, ear))
 r = cov / math.sqrt(sum((a - ml) ** 2 for a in lid) * sum((b - me) ** 2 for b in ear))
-thr = 0.7 * sorted(ear)[n // 2]
-blinks = [i for i in range(n) if ear[i] < thr and (i == 0 or ear[i - 1] >= thr)]
-shown = [i for i in blinks if max(lid[max(0, i - 3):i + 4]) > 0.5]
+median = sorted(ear)[n // 2]
+blinks = []  # [first, last] frames
+for i in range(n):
+    if blinks and blinks[-1][1] is None:
+        if ear[i] > 0.8 * median:
+            blinks[-1][1] = i - 1
+    elif ear[i] < 0.7 * median:
+        blinks.append([i, None])
+if blinks and blinks[-1][1] is None:
+    blinks[-1][1] = n - 1
+blinks = [b for b in blinks if min(ear[b[0]:b[1] + 1]) < 0.6 * median]
+shown = [b for b in blinks if max(lid[max(0, b[0] - 3):b[1] + 4]) > 0.5]
 frac = len(shown) / max(1, len(blinks))
 print(f"  {n} frames: lid vs -EAR r = {r:.3f}; blinks shown {len(shown)}/{len(blinks)}")
 sys.exit(0 if r >= float(sys.argv[3]) and frac >= float(sys.argv[4]) and blinks else 1)
