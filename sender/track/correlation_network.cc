@@ -87,63 +87,90 @@ cv::Mat CorrelationNetwork::Cut(const ImagePyramid& pyramid, const RegionTransfo
   return out;
 }
 
-CorrelationNetwork::Units CorrelationNetwork::BuildUnits(const View& view) const {
-  const cv::Size win = config_.window;
-  cv::Mat weights0 = view.Weights(config_.stats_s0, config_.stats_min_count);
-  if (config_.ellipse_x > 0.0f && config_.ellipse_y > 0.0f) {
-    weights0 = weights0.mul(EllipseMask(win, config_.ellipse_x, config_.ellipse_y));
-  }
-  // Canonical image at each level the units use, halved like the frame.
+std::vector<cv::Mat> CorrelationNetwork::CanonicalLevels(const View& view) const {
   std::vector<cv::Mat> canon{view.image()};
   for (int l = 1; l <= fine_level_ + 1; ++l) {
     cv::Mat down;
     cv::pyrDown(canon.back(), down);
     canon.push_back(down);
   }
+  return canon;
+}
+
+void CorrelationNetwork::WarpUnit(const std::vector<cv::Mat>& canon, const cv::Mat& weights0,
+                                  int pass, int si, int ri, cv::Mat* image, cv::Mat* weight) const {
+  const cv::Size win = config_.window;
   const float ux = 0.5f * (win.width - 1), uy = 0.5f * (win.height - 1);
+  const int level = fine_level_ + pass;
+  const float f = static_cast<float>(1 << level);
+  const float s = scales_[si], c = std::cos(rolls_[ri]), sn = std::sin(rolls_[ri]);
+  const float hx = (std::abs(c) * win.width + std::abs(sn) * win.height) * 0.5f * s / f;
+  const float hy = (std::abs(sn) * win.width + std::abs(c) * win.height) * 0.5f * s / f;
+  const int bw = 2 * static_cast<int>(std::ceil(hx)) + 1;
+  const int bh = 2 * static_cast<int>(std::ceil(hy)) + 1;
+  const int cbx = (bw - 1) / 2, cby = (bh - 1) / 2;
+  cv::Mat map_x(bh, bw, CV_32F), map_y(bh, bw, CV_32F), map0_x(bh, bw, CV_32F),
+      map0_y(bh, bw, CV_32F), mask(bh, bw, CV_32F);
+  for (int y = 0; y < bh; ++y) {
+    for (int x = 0; x < bw; ++x) {
+      // u0 = c + R(-roll) * 2^level (q - cb) / s, in level-0 canonical pixels.
+      const float qx = (x - cbx) * f / s, qy = (y - cby) * f / s;
+      const float u0x = ux + c * qx + sn * qy, u0y = uy - sn * qx + c * qy;
+      map0_x.at<float>(y, x) = u0x;
+      map0_y.at<float>(y, x) = u0y;
+      map_x.at<float>(y, x) = u0x / f;
+      map_y.at<float>(y, x) = u0y / f;
+      const bool inside =
+          u0x >= -0.5f && u0x <= win.width - 0.5f && u0y >= -0.5f && u0y <= win.height - 0.5f;
+      mask.at<float>(y, x) = inside ? 1.0f : 0.0f;
+    }
+  }
+  cv::remap(canon[level], *image, map_x, map_y, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+  if (weight == nullptr) return;
+  cv::remap(weights0, *weight, map0_x, map0_y, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+  *weight = weight->mul(mask);
+}
+
+CorrelationNetwork::Units CorrelationNetwork::BuildUnits(const View& view) const {
+  cv::Mat weights0 = view.Weights(config_.stats_s0, config_.stats_min_count);
+  if (config_.ellipse_x > 0.0f && config_.ellipse_y > 0.0f) {
+    weights0 = weights0.mul(EllipseMask(config_.window, config_.ellipse_x, config_.ellipse_y));
+  }
+  // Canonical image at each level the units use, halved like the frame.
+  const std::vector<cv::Mat> canon = CanonicalLevels(view);
   Units units;
+  int index = 0;
   for (int pass = 0; pass < 2; ++pass) {
-    const int level = fine_level_ + pass;
-    const float f = static_cast<float>(1 << level);
     for (int si = 0; si < config_.num_scales; ++si) {
-      for (int ri = 0; ri < config_.num_rolls; ++ri) {
-        const float s = scales_[si], c = std::cos(rolls_[ri]), sn = std::sin(rolls_[ri]);
-        const float hx = (std::abs(c) * win.width + std::abs(sn) * win.height) * 0.5f * s / f;
-        const float hy = (std::abs(sn) * win.width + std::abs(c) * win.height) * 0.5f * s / f;
-        const int bw = 2 * static_cast<int>(std::ceil(hx)) + 1;
-        const int bh = 2 * static_cast<int>(std::ceil(hy)) + 1;
-        const int cbx = (bw - 1) / 2, cby = (bh - 1) / 2;
-        cv::Mat map_x(bh, bw, CV_32F), map_y(bh, bw, CV_32F), map0_x(bh, bw, CV_32F),
-            map0_y(bh, bw, CV_32F), mask(bh, bw, CV_32F);
-        for (int y = 0; y < bh; ++y) {
-          for (int x = 0; x < bw; ++x) {
-            // u0 = c + R(-roll) * 2^level (q - cb) / s, in level-0 canonical pixels.
-            const float qx = (x - cbx) * f / s, qy = (y - cby) * f / s;
-            const float u0x = ux + c * qx + sn * qy, u0y = uy - sn * qx + c * qy;
-            map0_x.at<float>(y, x) = u0x;
-            map0_y.at<float>(y, x) = u0y;
-            map_x.at<float>(y, x) = u0x / f;
-            map_y.at<float>(y, x) = u0y / f;
-            const bool inside =
-                u0x >= -0.5f && u0x <= win.width - 0.5f && u0y >= -0.5f && u0y <= win.height - 0.5f;
-            mask.at<float>(y, x) = inside ? 1.0f : 0.0f;
-          }
-        }
+      for (int ri = 0; ri < config_.num_rolls; ++ri, ++index) {
         cv::Mat image, weight;
-        cv::remap(canon[level], image, map_x, map_y, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
-        cv::remap(weights0, weight, map0_x, map0_y, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
-        weight = weight.mul(mask);
+        WarpUnit(canon, weights0, pass, si, ri, &image, &weight);
         UnitTemplate unit = MakeUnitTemplate(image, weight);
-        if (pass == 0) {
-          units.fine.push_back(std::move(unit));
-          units.fine_dense.push_back(image);
-        } else {
-          units.coarse.push_back(std::move(unit));
+        // Views weighted alike (the usual case) keep one copy of the weights.
+        const int at = index % (config_.num_scales * config_.num_rolls);
+        for (const auto& other : units_) {
+          if (other && ShareWeights(pass == 0 ? other->fine[at] : other->coarse[at], &unit)) break;
         }
+        (pass == 0 ? units.fine : units.coarse).push_back(std::move(unit));
       }
     }
   }
   return units;
+}
+
+CorrelationNetwork::DenseUnits CorrelationNetwork::BuildDenseUnits() const {
+  DenseUnits dense;
+  const cv::Mat none;
+  for (const View& view : views_) {
+    const std::vector<cv::Mat> canon = CanonicalLevels(view);
+    std::vector<cv::Mat>& images = dense.fine.emplace_back();
+    for (int si = 0; si < config_.num_scales; ++si) {
+      for (int ri = 0; ri < config_.num_rolls; ++ri) {
+        WarpUnit(canon, none, 0, si, ri, &images.emplace_back(), nullptr);
+      }
+    }
+  }
+  return dense;
 }
 
 cv::Point2f CorrelationNetwork::ToImage(const RegionTransform& t, cv::Point2f canonical) const {
@@ -460,10 +487,12 @@ NetworkResult CorrelationNetwork::ScoresAt(const ImagePyramid& pyramid,
 }
 
 NetworkResult CorrelationNetwork::SearchBruteForce(const ImagePyramid& pyramid,
+                                                   const DenseUnits& dense,
                                                    const RegionTransform& prior,
                                                    float radius) const {
   NetworkResult r;
   if (views_.empty() || pyramid.num_levels() < levels_needed()) return r;
+  MIMIC_CHECK(static_cast<int>(dense.fine.size()) == num_views());
   const cv::Mat& fine = pyramid.level(fine_level_);
   const float f = static_cast<float>(1 << fine_level_);
   const int x0 = static_cast<int>(std::lround(prior.tx / f));
@@ -474,7 +503,7 @@ NetworkResult CorrelationNetwork::SearchBruteForce(const ImagePyramid& pyramid,
   cv::Mat result;
   for (int v = 0; v < num_views(); ++v) {
     for (int unit = 0; unit < config_.num_scales * config_.num_rolls; ++unit) {
-      const cv::Mat& tmpl = units_[v]->fine_dense[unit];
+      const cv::Mat& tmpl = dense.fine[v][unit];
       const int cbx = (tmpl.cols - 1) / 2, cby = (tmpl.rows - 1) / 2;
       // Window of centres [x0 - rf, x0 + rf] clipped so the template fits.
       const int lx = std::max(x0 - rf, cbx), hx = std::min(x0 + rf, fine.cols - tmpl.cols + cbx);

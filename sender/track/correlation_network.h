@@ -32,7 +32,13 @@
 // SearchBruteForce() evaluates every unit of every view over the whole
 // window with cv::matchTemplate (TM_CCOEFF_NORMED on each unit's bounding
 // box, unweighted: its masked mode is twice as slow again here) — the
-// reference the benchmark compares against.
+// reference the benchmark compares against. Its bounding-box images
+// (BuildDenseUnits) are built by the caller, once: the tracker never needs
+// them, and kept with every view they cost as much memory as its units.
+//
+// Memory: a view's units are 2 × 77 packed float templates (a and w, ~4 MB
+// for a 64-pixel fine level); units of different views with equal weights
+// share w (ncc.h: ShareWeights).
 //
 // Geometry: a RegionTransform (t, s, roll) maps canonical window point u
 // (level-0 pixels, scale 1, centre c = ((W-1)/2, (H-1)/2)) to the image
@@ -130,18 +136,29 @@ class CorrelationNetwork {
                                 float radius) const;
   // Every view's score at the unit nearest to `at` (no search).
   NetworkResult ScoresAt(const ImagePyramid& pyramid, const RegionTransform& at) const;
-  // Every unit of every view by cv::matchTemplate over the search window.
-  NetworkResult SearchBruteForce(const ImagePyramid& pyramid, const RegionTransform& prior,
-                                 float radius) const;
+  // Each view's fine units as bounding-box images ([view][unit]).
+  struct DenseUnits {
+    std::vector<std::vector<cv::Mat>> fine;
+  };
+  DenseUnits BuildDenseUnits() const;
+  // Every unit of every view by cv::matchTemplate over the search window;
+  // `dense` is this network's BuildDenseUnits() with its views as now.
+  NetworkResult SearchBruteForce(const ImagePyramid& pyramid, const DenseUnits& dense,
+                                 const RegionTransform& prior, float radius) const;
 
  private:
   struct Units {
     std::vector<UnitTemplate> fine, coarse;  // [scale * num_rolls + roll]
-    std::vector<cv::Mat> fine_dense;         // bounding-box images, for the brute-force reference
   };
   int UnitIndex(int si, int ri) const { return si * config_.num_rolls + ri; }
   int NearestScale(float s) const;
   int NearestRoll(float r) const;
+  // The view's canonical image at levels 0 .. coarse_level().
+  std::vector<cv::Mat> CanonicalLevels(const View& view) const;
+  // Unit (pass 0 fine, 1 coarse; scale si, roll ri): the view warped into
+  // its bounding box, and (`weight` not null) the warped weights.
+  void WarpUnit(const std::vector<cv::Mat>& canon, const cv::Mat& weights0, int pass, int si,
+                int ri, cv::Mat* image, cv::Mat* weight) const;
   Units BuildUnits(const View& view) const;
   // Regroups every lattice point's units by shared weights (groups_).
   void GroupUnits();

@@ -35,22 +35,25 @@ UnitTemplate MakeUnitTemplate(const cv::Mat& image, const cv::Mat& weights) {
   }
   if (!(sw > 0.0)) return u;
   const double mean = swt / sw;
-  double var = 0.0;
+  // Spans first, so a and w are allocated once at their final size (grown
+  // by push_back they kept up to twice their size in capacity).
+  u.row_begin.resize(image.rows);
+  u.row_length.resize(image.rows);
+  u.row_offset.resize(image.rows);
+  int total = 0;
   for (int y = 0; y < image.rows; ++y) {
-    const float* t = image.ptr<float>(y);
     const float* w = weights.ptr<float>(y);
     int begin = -1, end = -1;
     for (int x = 0; x < image.cols; ++x) {
       if (w[x] > 0.0f) {
         if (begin < 0) begin = x;
         end = x + 1;
-        var += w[x] * (t[x] - mean) * (t[x] - mean);
       }
     }
-    u.row_offset.push_back(static_cast<int>(u.a.size()));
+    u.row_offset[y] = total;
     if (begin < 0) {
-      u.row_begin.push_back(0);
-      u.row_length.push_back(0);
+      u.row_begin[y] = 0;
+      u.row_length[y] = 0;
       continue;
     }
     // Zero weights widen the span to whole vector steps where the box has
@@ -58,14 +61,25 @@ UnitTemplate MakeUnitTemplate(const cv::Mat& image, const cv::Mat& weights) {
     const int padded = (end - begin + kNccLanes - 1) / kNccLanes * kNccLanes;
     const int lo = padded <= image.cols ? std::min(begin, image.cols - padded) : begin;
     const int hi = padded <= image.cols ? lo + padded : end;
-    u.row_begin.push_back(lo);
-    u.row_length.push_back(hi - lo);
-    for (int x = lo; x < hi; ++x) {
-      const bool in = x >= begin && x < end;
-      u.a.push_back(in ? static_cast<float>(w[x] * (t[x] - mean)) : 0.0f);
-      u.w.push_back(in ? w[x] : 0.0f);
+    u.row_begin[y] = lo;
+    u.row_length[y] = hi - lo;
+    total += hi - lo;
+  }
+  u.a.resize(total);
+  std::vector<float> packed(total);
+  double var = 0.0;
+  for (int y = 0; y < image.rows; ++y) {
+    const float* t = image.ptr<float>(y);
+    const float* w = weights.ptr<float>(y);
+    for (int i = 0; i < u.row_length[y]; ++i) {
+      const int x = u.row_begin[y] + i, k = u.row_offset[y] + i;
+      if (!(w[x] > 0.0f)) continue;  // padding: a and w stay 0
+      var += w[x] * (t[x] - mean) * (t[x] - mean);
+      u.a[k] = static_cast<float>(w[x] * (t[x] - mean));
+      packed[k] = w[x];
     }
   }
+  u.w = std::make_shared<const std::vector<float>>(std::move(packed));
   // A template with (almost) no texture cannot be matched: its score would
   // be noise.
   // Set for flat templates too: units sharing weights share it (ScoreShared).
@@ -82,7 +96,7 @@ float Score(const UnitTemplate& u, const cv::Mat& level, int x, int y) {
   const float* origin = level.ptr<float>(y - u.cy) + (x - u.cx);
   const size_t stride = level.step1();
   const float* a = u.a.data();
-  const float* w = u.w.data();
+  const float* w = u.w->data();
   float sa = 0.0f, sw = 0.0f, sww = 0.0f;
 #if defined(__SSE2__)
   __m128 va = _mm_setzero_ps(), vw = _mm_setzero_ps(), vww = _mm_setzero_ps();
@@ -129,7 +143,14 @@ float Score(const UnitTemplate& u, const cv::Mat& level, int x, int y) {
 bool SameWeights(const UnitTemplate& a, const UnitTemplate& b) {
   return a.width == b.width && a.height == b.height && a.sum_w == b.sum_w &&
          a.row_begin == b.row_begin && a.row_length == b.row_length &&
-         a.row_offset == b.row_offset && a.w == b.w;
+         a.row_offset == b.row_offset &&
+         (a.w == b.w || (a.w != nullptr && b.w != nullptr && *a.w == *b.w));
+}
+
+bool ShareWeights(const UnitTemplate& from, UnitTemplate* u) {
+  if (!SameWeights(from, *u)) return false;
+  u->w = from.w;
+  return true;
 }
 
 namespace {
@@ -140,7 +161,7 @@ template <int kViews, bool kStats>
 void BlockPortable(const UnitTemplate& g, const float* const* a, const float* origin,
                    size_t stride, float* sa, float* sw, float* sww) {
   float s[kViews] = {}, s_w = 0.0f, s_ww = 0.0f;
-  const float* w = g.w.data();
+  const float* w = g.w->data();
 #if defined(__SSE2__)
   __m128 acc[kViews], vw = _mm_setzero_ps(), vww = _mm_setzero_ps();
   for (int k = 0; k < kViews; ++k) acc[k] = _mm_setzero_ps();
@@ -203,7 +224,7 @@ __attribute__((target("avx2,fma"))) void BlockAvx2(const UnitTemplate& g, const 
                                                    const float* origin, size_t stride, float* sa,
                                                    float* sw, float* sww) {
   float s[kViews] = {}, s_w = 0.0f, s_ww = 0.0f;
-  const float* w = g.w.data();
+  const float* w = g.w->data();
   __m256 acc[kViews], vw = _mm256_setzero_ps(), vww = _mm256_setzero_ps();
   for (int k = 0; k < kViews; ++k) acc[k] = _mm256_setzero_ps();
   for (int r = 0; r < g.height; ++r) {

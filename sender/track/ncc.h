@@ -30,6 +30,7 @@
 // ScoreShared() are reentrant.
 #pragma once
 
+#include <memory>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -48,7 +49,8 @@ struct UnitTemplate {
   std::vector<int> row_length;  // per row: number of columns kept
   std::vector<int> row_offset;  // per row: index of its first value in a/w
   std::vector<float> a;         // normalised zero-mean weighted template
-  std::vector<float> w;         // weights
+  // Weights, a.size() of them; null only for a unit with no weight at all.
+  std::shared_ptr<const std::vector<float>> w;
   float sum_w = 0.0f;
   bool valid = false;  // false if the template is flat (no texture)
 
@@ -75,6 +77,10 @@ float Score(const UnitTemplate& u, const cv::Mat& level, int x, int y);
 // True if a and b have the same box, spans and weights, so ScoreShared may
 // score them together.
 bool SameWeights(const UnitTemplate& a, const UnitTemplate& b);
+
+// Points u's weights at `from`'s copy when they are the same (SameWeights)
+// and returns whether it did; scores do not change.
+bool ShareWeights(const UnitTemplate& from, UnitTemplate* u);
 
 // out[i] = Score(*units[i], level, x, y) up to float rounding, for n >= 1
 // units with SameWeights as units[0] (the caller's promise, unchecked: this

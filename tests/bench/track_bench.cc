@@ -10,6 +10,7 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <vector>
@@ -29,6 +30,8 @@ struct Setup {
   std::unique_ptr<Tracker> tracker;
   std::vector<Frame> clip;
   std::vector<PerceptualState> states;  // the fast tracker's result per frame
+  // Every region's units as images, for the brute-force reference.
+  std::array<CorrelationNetwork::DenseUnits, kNumFaceRegions> dense;
 };
 
 ActorState Moving(int64_t i) {
@@ -67,6 +70,9 @@ Setup& GetSetup() {
     auto actor = testing::MakeActor(Moving, kClipFrames);
     while (!actor->AtEnd()) s->clip.push_back(std::move(actor->Next()).value());
     for (const Frame& f : s->clip) s->states.push_back(std::move(s->tracker->Process(f)).value());
+    for (int r = 0; r < kNumFaceRegions; ++r) {
+      s->dense[r] = s->tracker->network(static_cast<FaceRegion>(r)).BuildDenseUnits();
+    }
     return s;
   }();
   return *setup;
@@ -102,13 +108,13 @@ double BruteForceFrame(Setup& s, size_t i, ImagePyramid* pyramid) {
   const PerceptualState& prev = s.states[(i + s.clip.size() - 1) % s.clip.size()];
   const auto t0 = std::chrono::steady_clock::now();
   pyramid->Build(s.clip[i].grey, levels);
-  NetworkResult face =
-      tracker.network(FaceRegion::kFace)
-          .SearchBruteForce(*pyramid, prev.face, o.face_search_radius * window * prev.face.scale);
+  NetworkResult face = tracker.network(FaceRegion::kFace)
+                           .SearchBruteForce(*pyramid, s.dense[0], prev.face,
+                                             o.face_search_radius * window * prev.face.scale);
   for (int r = 1; r < kNumFaceRegions; ++r) {
     const FaceRegion region = static_cast<FaceRegion>(r);
     NetworkResult part = tracker.network(region).SearchBruteForce(
-        *pyramid, tracker.PartPrior(region, face.transform),
+        *pyramid, s.dense[r], tracker.PartPrior(region, face.transform),
         o.part_search_radius * window * face.transform.scale);
     benchmark::DoNotOptimize(part);
   }

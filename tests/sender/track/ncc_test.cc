@@ -156,6 +156,7 @@ TEST_F(NetworkSearchTest, AgreesWithBruteForceReference) {
   smile.smile = 1.0f;
   net.AddView(PyramidOf(smile), at);
 
+  const CorrelationNetwork::DenseUnits dense = net.BuildDenseUnits();
   for (const float dx : {-9.0f, 4.0f, 12.0f}) {
     ActorState moved = smile;
     moved.pose.tx += dx;
@@ -164,7 +165,7 @@ TEST_F(NetworkSearchTest, AgreesWithBruteForceReference) {
     moved.pose.roll = 0.07f;
     PyramidOf(moved);
     const NetworkResult fast = net.Search(pyramid, at, 18.0f);
-    const NetworkResult brute = net.SearchBruteForce(pyramid, at, 18.0f);
+    const NetworkResult brute = net.SearchBruteForce(pyramid, dense, at, 18.0f);
     ASSERT_TRUE(fast.valid && brute.valid);
     EXPECT_EQ(fast.best_view, 1);
     EXPECT_EQ(brute.best_view, 1);
