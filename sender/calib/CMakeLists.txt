@@ -4,7 +4,7 @@
 # fitted Mapper and a profile.
 add_library(mimic_calib STATIC bounded_lsq.cc examples.cc session.cc calibrator.cc user_driven.cc
   targets.cc model_landmarks.cc landmark_teacher.cc calibrator_taught.cc
-  linear_readout.cc teacher_blend.cc)
+  linear_readout.cc teacher_blend.cc face_crop.cc)
 target_link_libraries(mimic_calib PUBLIC mimic_track mimic_profile mimic_profile_tracker mimic_map mimic_base
   Eigen3::Eigen opencv_core opencv_imgproc opencv_video)
 target_link_libraries(mimic_calib PUBLIC mimic_face mimic_observe)

@@ -35,6 +35,31 @@ void StoreExampleTargets(const std::vector<ExampleSet>& examples, profile::Profi
 
 }  // namespace
 
+RegionTransform CalibrationFrame::At(int r) const {
+  RegionTransform t = state.regions[r].transform;
+  if (crop_origin) {
+    t.tx -= static_cast<float>(crop_origin->x);
+    t.ty -= static_cast<float>(crop_origin->y);
+  }
+  return t;
+}
+
+FaceCrop KeptCrop(const CalibrationFrame& f, const Tracker& tracker) {
+  if (!f.crop_origin) return CropAroundRegions(f.frame.grey, f.state, tracker);
+  // Cropped by CropAroundRegions when kept, with the regions it had then.
+  FaceCrop crop;
+  crop.grey = f.frame.grey;
+  crop.origin = *f.crop_origin;
+  for (int r = 0; r < tracker.num_regions(); ++r) {
+    if (tracker.network(static_cast<FaceRegion>(r)).num_views() == 0 || f.state.x[r].size() == 0) {
+      continue;
+    }
+    crop.where[r] = f.At(r);
+    crop.valid[r] = true;
+  }
+  return crop;
+}
+
 Calibrator::Calibrator(const CalibratorOptions& options, std::unique_ptr<Tracker> tracker)
     : options_(options), tracker_(std::move(tracker)) {}
 
@@ -87,7 +112,15 @@ Status Calibrator::AddFrame(const Frame& frame, int label, bool keep) {
   if (!keep) return Status::Ok();
   CalibrationFrame f;
   f.frame = frame;
-  f.frame.grey = frame.grey.clone();  // the source may reuse its buffer
+  f.frame.colour.release();  // nothing reads a kept frame's colour
+  FaceCrop crop;
+  if (options_.crop_frames) crop = CropAroundRegions(frame.grey, state, *tracker_);
+  if (!crop.grey.empty()) {
+    f.frame.grey = crop.grey;
+    f.crop_origin = crop.origin;
+  } else {
+    f.frame.grey = frame.grey.clone();  // the source may reuse its buffer
+  }
   f.state = std::move(state);
   f.label = label;
   f.view_count = view_count;
@@ -112,7 +145,7 @@ std::vector<LabelledScores> Calibrator::Rescore(const ProgressFn& progress) {
     for (int r = 0; r < regions; ++r) {
       const CorrelationNetwork& net = tracker_->network(static_cast<FaceRegion>(r));
       if (net.num_views() == 0) continue;
-      const NetworkResult res = net.ScoresAt(pyramid, f.state.regions[r].transform);
+      const NetworkResult res = net.ScoresAt(pyramid, f.At(r));
       if (res.valid) s.x[r] = res.x;
     }
     out.push_back(std::move(s));
@@ -156,6 +189,9 @@ StatusOr<CalibrationResult> Calibrator::FinishUserDriven(const MuscleFields& fie
                            " frames with a tracked face (" + std::to_string(seen_) + " seen, " +
                            std::to_string(lost_) + " without a face); need a neutral frame and "
                            "expressions");
+  }
+  if (options_.crop_frames) {
+    return InvalidArgument("user-driven calibration needs whole frames (crop_frames off)");
   }
   const int regions = tracker_->num_regions();
   // Which kept frame each view was cut from.

@@ -81,8 +81,7 @@ StatusOr<CalibrationResult> Calibrator::FinishTaught(const MuscleFields& fields,
         }
       }
       if (best < 0) break;
-      if (tracker_->AddViewAt(region, kept_[best].frame.grey, kept_[best].state.regions[r].transform) <
-          0) {
+      if (tracker_->AddViewAt(region, kept_[best].frame.grey, kept_[best].At(r)) < 0) {
         break;
       }
       covered.push_back(label[best]);

@@ -268,7 +268,7 @@ StatusOr<std::unique_ptr<OnlineLearner>> OnlineLearner::Create(
   for (size_t i = 0; i < kept.size(); ++i) {
     if (!result.taught[i].trusted) continue;
     LabelledSample s;
-    s.crop = CropAroundRegions(kept[i].frame.grey, kept[i].state, tracker);
+    s.crop = KeptCrop(kept[i], tracker);
     if (s.crop.grey.empty()) continue;
     s.label = result.taught[i].y;
     s.frame_index = kept[i].frame.index;

@@ -18,7 +18,7 @@
 #include <Eigen/Core>
 
 #include "common/motor/motor_set.h"
-#include "sender/learn/face_crop.h"
+#include "sender/calib/face_crop.h"
 
 namespace mimic {
 

@@ -18,7 +18,7 @@
 #include "sender/calib/session.h"
 #include "sender/calib/targets.h"
 #include "sender/calib/user_driven.h"
-#include "sender/learn/face_crop.h"
+#include "sender/calib/face_crop.h"
 #include "sender/learn/online_learner.h"
 #include "sender/observe/frame_observer.h"
 #include "sender/observe/landmark_detector.h"
@@ -129,8 +129,7 @@ Status RecordUserDriven(Source& source, double seconds, double fps, LandmarkDete
       // Every frame: reading every other one halved the blinks among the
       // labels, and blink F1 fell from 0.89 to 0.33 on cap13.
       if (observer) {
-        const FaceCrop crop =
-            CropAroundRegions(frame.grey, calibrator->kept().back().state, calibrator->tracker());
+        const FaceCrop crop = KeptCrop(calibrator->kept().back(), calibrator->tracker());
         const std::optional<Landmarks> landmarks = DetectInCrop(*observer, crop);
         calibrator->SetLandmarks(landmarks);
         if (capture && landmarks && !colour.empty()) {
@@ -452,6 +451,9 @@ StatusOr<SenderSetup> PrepareSender(const SetupOptions& o, const std::atomic<boo
     return InvalidArgument("--teacher must be landmarks or flow");
   }
   const bool taught = !model_driven && o.teacher == "landmarks";
+  // The taught calibration and the online learner read only the tracked
+  // regions of its frames (user-driven flow reads more of the face).
+  options.crop_frames = taught;
   std::unique_ptr<LandmarkDetector> observer;
   if (taught) {
     StatusOr<std::unique_ptr<LandmarkDetector>> made = LandmarkDetector::Create();

@@ -14,7 +14,7 @@
 
 #include "sender/calib/calibrator.h"
 #include "sender/capture/video_file_source.h"
-#include "sender/learn/face_crop.h"
+#include "sender/calib/face_crop.h"
 #include "sender/learn/sample_store.h"
 #include "sender/observe/landmark_detector.h"
 #include "sender/profile/profile_io.h"

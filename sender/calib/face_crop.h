@@ -1,5 +1,7 @@
 // FaceCrop: the part of a frame the tracker's regions were scored on, kept
-// so that views added later can be scored on it again (sender/learn).
+// so that views added later can be scored on it again: a calibration's
+// kept frames (CalibratorOptions::crop_frames) and the online learner's
+// samples (sender/learn).
 //
 // The crop bounds every region's window as placed in the frame, plus a
 // margin for the lattice's rotated and scaled units and the pyramid's

@@ -1,4 +1,4 @@
-#include "sender/learn/face_crop.h"
+#include "sender/calib/face_crop.h"
 
 #include <algorithm>
 #include <cmath>
