@@ -56,6 +56,51 @@ TEST(CalibratorTest, FramesBeforeTheFirstFaceAreCountedAndNotKept) {
   EXPECT_EQ(calibrator.kept().front().view_count[0], 1);
 }
 
+// A calibration kept as face crops (the taught one's) must score its frames
+// as the whole frames do: re-scoring, the taught views and the online
+// learner read each region on the crop at the shifted transform.
+TEST(CalibratorTest, CroppedFramesScoreAsWholeFrames) {
+  auto actor = MakeActor([](int64_t) { return Neutral(); }, 1);
+  ASSERT_NE(actor, nullptr);
+  CalibratorOptions whole_options, crop_options;
+  crop_options.crop_frames = true;
+  auto whole = Calibrator::Create(whole_options);
+  auto cropped = Calibrator::Create(crop_options);
+  ASSERT_TRUE(whole.ok() && cropped.ok());
+  constexpr int kFrames = 12;
+  for (int i = 0; i < kFrames; ++i) {
+    ActorState s = Neutral();
+    s.noise_sigma = 2.0f;
+    s.smile = i % 4 == 1 ? 1.0f : 0.0f;
+    s.surprise = i % 4 == 3 ? 1.0f : 0.0f;
+    s.pose.tx += 0.5f * i;
+    const Frame f = actor->Render(s, i);
+    ASSERT_TRUE((*whole)->AddFrame(f, -1, true).ok());
+    ASSERT_TRUE((*cropped)->AddFrame(f, -1, true).ok());
+  }
+  ASSERT_EQ((*cropped)->kept().size(), (*whole)->kept().size());
+  ASSERT_FALSE((*cropped)->kept().empty());
+  for (size_t i = 0; i < (*cropped)->kept().size(); ++i) {
+    const CalibrationFrame& c = (*cropped)->kept()[i];
+    ASSERT_TRUE(c.crop_origin.has_value());
+    EXPECT_FALSE((*whole)->kept()[i].crop_origin.has_value());
+    EXPECT_LT(c.frame.grey.total(), (*whole)->kept()[i].frame.grey.total());
+  }
+  constexpr float kTolerance = 1e-4f;
+  const std::vector<LabelledScores> a = (*whole)->Rescore();
+  const std::vector<LabelledScores> b = (*cropped)->Rescore();
+  ASSERT_EQ(a.size(), b.size());
+  for (size_t i = 0; i < a.size(); ++i) {
+    for (int r = 0; r < kNumFaceRegions; ++r) {
+      ASSERT_EQ(a[i].x[r].size(), b[i].x[r].size()) << "frame " << i << " region " << r;
+      ASSERT_GT(a[i].x[r].size(), 0);
+      EXPECT_LT((a[i].x[r] - b[i].x[r]).cwiseAbs().maxCoeff(), kTolerance)
+          << "frame " << i << " region " << r;
+    }
+  }
+  EXPECT_EQ((*cropped)->FinishUserDriven().status().code(), StatusCode::kInvalidArgument);
+}
+
 // The still actor's frame moved by (dx, dy) whole pixels, flat noise where
 // nothing of it lands.
 Frame Shifted(const Frame& still, int dx, int dy, cv::RNG& rng) {
