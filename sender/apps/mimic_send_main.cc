@@ -3,6 +3,8 @@
 // the recording, CSV, annotated video and stats file on request.
 // Threads: main (capture, analysis, encoding, the --preview window), the
 // io thread of the socket (uplink.h); during --calibrate a capture thread.
+#include <malloc.h>
+
 #include <atomic>
 #include <csignal>
 #include <cstdio>
@@ -102,6 +104,11 @@ StatusOr<int> Run(Options o) {
 }  // namespace mimic
 
 int main(int argc, char** argv) {
+  // A fixed mmap threshold returns large blocks (frames, pyramids, the
+  // decoder's buffers) to the OS when freed; glibc's sliding one moved them
+  // into the heap, where calibration's left it 6-15 MB larger for good
+  // (README's RSS row; the receiver does the same, docs/robustness.md).
+  mallopt(M_MMAP_THRESHOLD, 64 << 10);
   mimic::Options o;
   mimic::Flags flags(
       "mimic-send", "--input SPEC (--peer HOST:PORT | --record FILE) [--profile FILE] [options]",
