@@ -216,6 +216,7 @@ class Calibrator {
 
  private:
   explicit Calibrator(const CalibratorOptions& options, std::unique_ptr<Tracker> tracker);
+  StatusOr<CalibrationResult> FinishTaught(LandmarkBasis basis, const ProgressFn& progress);
 
   CalibratorOptions options_;
   std::unique_ptr<Tracker> tracker_;

@@ -20,14 +20,21 @@ constexpr float kSupportRadius = 0.2f;
 }  // namespace
 
 StatusOr<CalibrationResult> Calibrator::FinishTaught(const ProgressFn& progress) {
-  const FaceModel model;
-  return FinishTaught(MuscleFieldsFromModel(model), progress);
+  // The face model and its fields (~8 MB) are gone before the fit: only
+  // the landmarks' basis is read from them.
+  LandmarkBasis basis = MakeLandmarkBasis(MuscleFieldsFromModel(FaceModel()));
+  return FinishTaught(std::move(basis), progress);
 }
 
 StatusOr<CalibrationResult> Calibrator::FinishTaught(const MuscleFields& fields,
                                                      const ProgressFn& progress) {
+  return FinishTaught(MakeLandmarkBasis(fields), progress);
+}
+
+StatusOr<CalibrationResult> Calibrator::FinishTaught(LandmarkBasis basis,
+                                                     const ProgressFn& progress) {
   CalibrationResult result;
-  LandmarkTeacher teacher(MakeLandmarkBasis(fields), options_.teacher);
+  LandmarkTeacher teacher(std::move(basis), options_.teacher);
   std::vector<std::optional<Landmarks>> landmarks;
   landmarks.reserve(kept_.size());
   for (const CalibrationFrame& f : kept_) landmarks.push_back(f.landmarks);

@@ -573,6 +573,7 @@ StatusOr<SenderSetup> PrepareSender(const SetupOptions& o, const std::atomic<boo
   setup.tracker = calibrator->ReleaseTracker();
   setup.tracker->set_learning(false);
   if (!live) {
+    setup.source.reset();  // its decoder's frames go before the new one's come
     MIMIC_ASSIGN_OR_RETURN(setup.source, OpenSource(o.input));
     // The stream starts over from the first frame, wherever the face is
     // there (or whether there is one: a clip that opens without a face
