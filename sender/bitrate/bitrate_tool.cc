@@ -135,7 +135,8 @@ std::string BitrateReportToJson(const std::string& input, const MotorCodecConfig
                     {"jaw_lag_ms", Num(sm.jaw_lag_ms)},
                     {"lid_left_lag_ms", Num(sm.lid_left_lag_ms)},
                     {"lid_right_lag_ms", Num(sm.lid_right_lag_ms)},
-                    {"added_lag_ms", Num(sm.added_lag_ms)}};
+                    {"added_lag_ms", Num(sm.added_lag_ms)},
+                    {"smile_lag_ms", Num(sm.smile_lag_ms)}};
   Json controls = Json::object();
   for (int c = 0; c < kNumControls; ++c) {
     controls[std::string(Info(c).name)] = {{"bits_per_frame", Num(r.bits_per_frame_per_control[c])},
@@ -316,10 +317,10 @@ StatusOr<int> RunBitrateTool(const BitrateToolOptions& o) {
       o.predictor.c_str());
   std::printf(
       "smoothing        %s %.2f: still jitter %.5f -> %.5f of range (ratio %.3f, %lld "
-      "samples); lag jaw %.1f ms, lids %.1f / %.1f ms\n",
+      "samples); lag jaw %.1f ms, lids %.1f / %.1f ms, smile %.1f ms\n",
       o.filter.c_str(), o.smoothing, sm.raw_still_jitter, sm.smoothed_still_jitter,
       sm.still_jitter_ratio, static_cast<long long>(sm.still_samples), sm.jaw_lag_ms,
-      sm.lid_left_lag_ms, sm.lid_right_lag_ms);
+      sm.lid_left_lag_ms, sm.lid_right_lag_ms, sm.smile_lag_ms);
   std::printf("payload          %.3f kbit/s  (%.1f bits/frame, %lld bytes)\n", r.payload_kbps,
               r.bits_per_frame, static_cast<long long>(r.payload_bytes));
   if (jitter_floor) {

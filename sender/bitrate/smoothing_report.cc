@@ -109,6 +109,7 @@ SmoothingReport MeasureSmoothing(const MotorRecording& raw, const MotorRecording
   r.lid_left_lag_ms = lag(kUpperEyelidL);
   r.lid_right_lag_ms = lag(kUpperEyelidR);
   r.added_lag_ms = std::max({r.jaw_lag_ms, r.lid_left_lag_ms, r.lid_right_lag_ms});
+  r.smile_lag_ms = std::max(lag(kZygomaticMajorL), lag(kZygomaticMajorR));
   return r;
 }
 

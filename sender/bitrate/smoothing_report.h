@@ -14,7 +14,10 @@
 //                 parabolic peak of the normalised cross-correlation of the
 //                 mean-removed signals over |τ| ≤ 4 frames) at which the
 //                 smoothed signal best matches the raw one, in ms; the
-//                 reported added lag is the largest of the three
+//                 reported added lag is the largest of the three; the
+//                 smile's lag (the larger of the zygomatics', which are
+//                 smoothed harder, ActivationFilter::ControlStrength) is
+//                 reported beside it
 //
 // Units: ms, ranges. Thread-safety: functions of their arguments.
 #pragma once
@@ -35,6 +38,7 @@ struct SmoothingReport {
   double still_jitter_ratio = 1;  // smoothed / raw (1 without still frames)
   double jaw_lag_ms = 0, lid_left_lag_ms = 0, lid_right_lag_ms = 0;
   double added_lag_ms = 0;  // the largest of the three
+  double smile_lag_ms = 0;  // the larger of the two zygomatics'
 };
 
 // The recording through the filter, frame by frame (frame numbers and

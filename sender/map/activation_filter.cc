@@ -49,22 +49,42 @@ ActivationFilter::KalmanParams ActivationFilter::KalmanFor(double s) {
   return {sigma * sigma, 1.0};
 }
 
-ActivationFilter::ActivationFilter(ActivationFilterOptions options)
-    : options_(options),
-      euro_(OneEuroFor(options.strength)),
-      kalman_(KalmanFor(options.strength)) {
-  MIMIC_CHECK(ValidateFilterOptions(options_).ok());
+// The lids and the zygomatics at more than the user's strength (1.8 and
+// 2 times, at most 1), measured on the committed recordings
+// (docs/bitstream.md, "Smoothing"): at the default they carried 35 % of
+// the payload, and their filter opens on their jitter, so they lag little
+// for their calm. At 0.9 and 1 the worst recording's lids lag 12 ms and
+// its smile 15 ms, less than the jaw at 0.5 (14 ms); payload 0.740 ->
+// 0.668 kbit/s. The lids stop at 0.9: at 1 a blink as short as 160 ms
+// comes 22 ms late (SmoothingReportTest). Every other control lags more
+// at the same strength (the jaw 46 ms at 1), so it keeps the user's.
+double ActivationFilter::ControlStrength(int c, double s) {
+  double factor = 1;
+  if (c == kUpperEyelidL || c == kUpperEyelidR) factor = 1.8;
+  if (c == kZygomaticMajorL || c == kZygomaticMajorR) factor = 2;
+  return std::min(1.0, factor * s);
 }
 
-double ActivationFilter::OneEuroStep(Channel& ch, double u, double dt) const {
+ActivationFilter::ActivationFilter(ActivationFilterOptions options) : options_(options) {
+  MIMIC_CHECK(ValidateFilterOptions(options_).ok());
+  for (int c = 0; c < kNumControls; ++c) {
+    const double s = ControlStrength(c, options_.strength);
+    euro_[c] = OneEuroFor(s);
+    kalman_[c] = KalmanFor(s);
+  }
+}
+
+double ActivationFilter::OneEuroStep(Channel& ch, const OneEuroParams& p, double u,
+                                     double dt) const {
   const double du = (u - ch.u) / dt;
-  ch.du += Alpha(euro_.d_cutoff_hz, dt) * (du - ch.du);
-  const double cutoff = euro_.min_cutoff_hz + euro_.beta * std::fabs(ch.du);
+  ch.du += Alpha(p.d_cutoff_hz, dt) * (du - ch.du);
+  const double cutoff = p.min_cutoff_hz + p.beta * std::fabs(ch.du);
   ch.u += Alpha(cutoff, dt) * (u - ch.u);
   return ch.u;
 }
 
-double ActivationFilter::KalmanStep(Channel& ch, double u, double dt) const {
+double ActivationFilter::KalmanStep(Channel& ch, const KalmanParams& p, double u,
+                                    double dt) const {
   // Predict.
   const double x = ch.u + ch.v * dt;
   double p00 = ch.p00 + dt * (2 * ch.p01 + dt * ch.p11);
@@ -74,14 +94,14 @@ double ActivationFilter::KalmanStep(Channel& ch, double u, double dt) const {
   const double nu = u - x;
   // An innovation far outside what the model expects is an onset: let the
   // process noise follow it instead of averaging the onset away.
-  const double s_base = p00 + kalman_.q0 * g0 * g0 + kalman_.r;
+  const double s_base = p00 + p.q0 * g0 * g0 + p.r;
   const double boost = std::clamp(nu * nu / s_base, 1.0, 1e6);
-  const double q = kalman_.q0 * boost;
+  const double q = p.q0 * boost;
   p00 += q * g0 * g0;
   p01 += q * g0 * g1;
   p11 += q * g1 * g1;
   // Update.
-  const double s = p00 + kalman_.r;
+  const double s = p00 + p.r;
   const double k0 = p00 / s, k1 = p01 / s;
   ch.u = x + k0 * nu;
   ch.v += k1 * nu;
@@ -98,7 +118,7 @@ MotorVector ActivationFilter::Filter(const MotorVector& x, Micros t) {
       Channel& ch = ch_[c];
       ch = Channel{};
       ch.u = static_cast<double>(x[c]) / Range(c);
-      ch.p00 = kalman_.r;
+      ch.p00 = kalman_[c].r;
       ch.p11 = 1.0;
     }
     started_ = true;
@@ -111,8 +131,9 @@ MotorVector ActivationFilter::Filter(const MotorVector& x, Micros t) {
   for (int c = 0; c < kNumControls; ++c) {
     const double range = Range(c);
     const double u = static_cast<double>(x[c]) / range;
-    const double out = options_.kind == FilterKind::kOneEuro ? OneEuroStep(ch_[c], u, dt)
-                                                             : KalmanStep(ch_[c], u, dt);
+    const double out = options_.kind == FilterKind::kOneEuro
+                           ? OneEuroStep(ch_[c], euro_[c], u, dt)
+                           : KalmanStep(ch_[c], kalman_[c], u, dt);
     y[c] = static_cast<float>(out * range);
   }
   return ClampToRange(y);

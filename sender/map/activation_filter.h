@@ -23,10 +23,16 @@
 //            two instead of being averaged away.
 //
 // Strength s in [0, 1] (mimic-send --smoothing) sets the parameters
-// (StrengthParams): s = 0 is off (the input passes unchanged, bit for
-// bit); larger s lowers f_min (One Euro) or raises r/q (Kalman). The
-// default strength and the choice of filter come from measurements on the
-// committed recordings (docs/bitstream.md, "Smoothing").
+// (OneEuroFor, KalmanFor): s = 0 is off (the input passes unchanged, bit
+// for bit); larger s lowers f_min (One Euro) or raises r/q (Kalman). Each
+// control is filtered at its own strength, ControlStrength(c, s): the
+// upper lids at min(1, 1.8 s), the zygomatics at min(1, 2 s), the rest
+// at s. Their input jitters most (lids observed every frame, the smile
+// from the teacher's fits) and their filter opens on it, so at 0.9-1
+// they lag 12-15 ms, less than the jaw at 0.5, while jitter the filter
+// lets through is what the codec pays for (docs/bitstream.md, "Smoothing").
+// The default strength, the doubling and the choice of filter come from
+// measurements on the committed recordings.
 //
 // Output is clamped to each control's range. A gap in capture time of
 // more than kResetGapUs (a new session, a stall) restarts the filter from
@@ -76,6 +82,8 @@ class ActivationFilter {
   };
   static OneEuroParams OneEuroFor(double strength);
   static KalmanParams KalmanFor(double strength);
+  // The strength control c is filtered at for the user's `strength`.
+  static double ControlStrength(int control, double strength);
 
   // MIMIC_CHECKs ValidateFilterOptions (validate user input first).
   explicit ActivationFilter(ActivationFilterOptions options = {});
@@ -91,12 +99,12 @@ class ActivationFilter {
     double u = 0, du = 0;                  // One Euro: value, speed estimate
     double v = 0, p00 = 0, p01 = 0, p11 = 0;  // Kalman: velocity, covariance
   };
-  double OneEuroStep(Channel& ch, double u, double dt) const;
-  double KalmanStep(Channel& ch, double u, double dt) const;
+  double OneEuroStep(Channel& ch, const OneEuroParams& p, double u, double dt) const;
+  double KalmanStep(Channel& ch, const KalmanParams& p, double u, double dt) const;
 
   ActivationFilterOptions options_;
-  OneEuroParams euro_;
-  KalmanParams kalman_;
+  std::array<OneEuroParams, kNumControls> euro_;  // per control (ControlStrength)
+  std::array<KalmanParams, kNumControls> kalman_;
   bool started_ = false;
   Micros last_us_ = 0;
   std::array<Channel, kNumControls> ch_{};

@@ -60,8 +60,9 @@ TEST(ActivationFilterTest, StillJitterIsDampedAndABlinkKeepsItsDepthAndTiming) {
     for (float& v : still) v = 0.3f + noise(rng);
     for (int i = 30; i < 34; ++i) blink[i] = i < 32 ? 0.1f + 0.45f * (i - 29) : 1.0f - 0.45f * (i - 31);
     ActivationFilter half({kind, kDefaultSmoothing}), full({kind, 1.0});
-    const double ratio_half = JitterOf(FilterSeries(half, still, kUpperEyelidL)) / JitterOf(still);
-    const double ratio_full = JitterOf(FilterSeries(full, still, kUpperEyelidL)) / JitterOf(still);
+    // The jaw is filtered at the user's strength (ControlStrength).
+    const double ratio_half = JitterOf(FilterSeries(half, still, kJawOpen)) / JitterOf(still);
+    const double ratio_full = JitterOf(FilterSeries(full, still, kJawOpen)) / JitterOf(still);
     std::printf("kind %d: still jitter ratio %.3f at 0.5, %.3f at 1\n", static_cast<int>(kind),
                 ratio_half, ratio_full);
     EXPECT_LT(ratio_full, ratio_half) << static_cast<int>(kind);
@@ -80,6 +81,26 @@ TEST(ActivationFilterTest, StillJitterIsDampedAndABlinkKeepsItsDepthAndTiming) {
     }
     EXPECT_GT(out[peak], 0.7f) << static_cast<int>(kind);
     EXPECT_LE(std::abs(peak - 31), 1) << static_cast<int>(kind);
+  }
+}
+
+// The lids and the zygomatics are filtered harder than the user's
+// strength, every other control at it; none beyond 1.
+TEST(ActivationFilterTest, LidsAndSmileAreCalmerThanTheJawAtTheSameStrength) {
+  EXPECT_DOUBLE_EQ(ActivationFilter::ControlStrength(kJawOpen, 0.5), 0.5);
+  EXPECT_DOUBLE_EQ(ActivationFilter::ControlStrength(kHeadYaw, 0.5), 0.5);
+  EXPECT_DOUBLE_EQ(ActivationFilter::ControlStrength(kUpperEyelidR, 1.0), 1.0);
+  EXPECT_DOUBLE_EQ(ActivationFilter::ControlStrength(kZygomaticMajorL, 0.0), 0.0);
+  std::mt19937 rng(11);
+  std::normal_distribution<float> noise(0.f, 0.01f);
+  std::vector<float> still(200);
+  for (float& v : still) v = 0.3f + noise(rng);
+  for (FilterKind kind : {FilterKind::kOneEuro, FilterKind::kKalman}) {
+    const ActivationFilterOptions options{kind, kDefaultSmoothing};
+    ActivationFilter jaw(options), lid(options), smile(options);
+    const double jaw_jitter = JitterOf(FilterSeries(jaw, still, kJawOpen));
+    EXPECT_LT(JitterOf(FilterSeries(lid, still, kUpperEyelidL)), 0.8 * jaw_jitter);
+    EXPECT_LT(JitterOf(FilterSeries(smile, still, kZygomaticMajorR)), 0.8 * jaw_jitter);
   }
 }
 
