@@ -26,7 +26,8 @@ constexpr uint8_t kPredictorMask = 3u << kPredictorShift;
 // without sending it.
 constexpr uint8_t kFlagPerceptual = 1u << 5;
 // Bits 6-7: the bitstream version less 2 (0 in version 2, which had them
-// reserved): the one field a decoder of another version can still read.
+// reserved; 1 in version 3): the one field a decoder of another version
+// can still read.
 constexpr int kVersionShift = 6;
 constexpr uint8_t kVersionBits = static_cast<uint8_t>((kBitstreamVersion - 2) << kVersionShift);
 constexpr size_t kHeaderBytes = 1;

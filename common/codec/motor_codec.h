@@ -1,6 +1,6 @@
 // MotorEncoder / MotorDecoder: the activation-stream codec. Turns MotorFrames
 // into EncodedBundles (one per FramePacket) and back. Bitstream in
-// docs/bitstream.md (version 3).
+// docs/bitstream.md (version 4).
 //
 // Per frame and control c with range [min_c, max_c] and L_c quantiser steps
 // across it (default 128, i.e. step = range/128, error <= range/256):
@@ -69,7 +69,7 @@ namespace mimic {
 // prediction); it exists to measure what prediction buys.
 enum class Predictor : uint8_t { kPrevious = 0, kLinear = 1, kNone = 2 };
 
-inline constexpr uint32_t kBitstreamVersion = 3;
+inline constexpr uint32_t kBitstreamVersion = 4;
 inline constexpr int kMinLevels = 16;
 inline constexpr int kMaxLevels = 4096;
 inline constexpr int kDefaultLevels = 128;

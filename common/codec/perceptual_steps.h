@@ -14,8 +14,8 @@
 
 namespace mimic {
 
-inline constexpr double kPerceptualStepMm = 0.200;
-inline constexpr double kPerceptualDeadZoneMm = 0.120;
+inline constexpr double kPerceptualStepMm = 0.250;
+inline constexpr double kPerceptualDeadZoneMm = 0.150;
 
 inline constexpr std::array<float, kNumControls> kPerceptualGainMm = {{
     42.8609f,  // jaw_open
@@ -50,30 +50,30 @@ inline constexpr std::array<float, kNumControls> kPerceptualGainMm = {{
     0.0000f,  // head_pitch
 }};
 inline constexpr std::array<uint16_t, kNumControls> kPerceptualLevels = {{
-    215,  // jaw_open
-    68,  // zygomatic_major_l
-    68,  // zygomatic_major_r
-    36,  // depressor_anguli_oris_l
-    36,  // depressor_anguli_oris_r
-    85,  // frontalis_inner_l
-    85,  // frontalis_inner_r
-    76,  // frontalis_outer_l
-    76,  // frontalis_outer_r
-    53,  // corrugator_l
-    53,  // corrugator_r
-    51,  // levator_labii_superioris_l
-    51,  // levator_labii_superioris_r
-    36,  // levator_labii_alaeque_nasi_l
-    36,  // levator_labii_alaeque_nasi_r
-    71,  // risorius_l
-    71,  // risorius_r
-    38,  // orbicularis_oris
-    35,  // mentalis
-    34,  // depressor_labii_inferioris
+    172,  // jaw_open
+    54,  // zygomatic_major_l
+    54,  // zygomatic_major_r
+    29,  // depressor_anguli_oris_l
+    29,  // depressor_anguli_oris_r
+    68,  // frontalis_inner_l
+    68,  // frontalis_inner_r
+    61,  // frontalis_outer_l
+    61,  // frontalis_outer_r
+    42,  // corrugator_l
+    42,  // corrugator_r
+    41,  // levator_labii_superioris_l
+    41,  // levator_labii_superioris_r
+    29,  // levator_labii_alaeque_nasi_l
+    29,  // levator_labii_alaeque_nasi_r
+    57,  // risorius_l
+    57,  // risorius_r
+    30,  // orbicularis_oris
+    28,  // mentalis
+    27,  // depressor_labii_inferioris
     16,  // orbicularis_oculi_l
     16,  // orbicularis_oculi_r
-    44,  // upper_eyelid_l
-    44,  // upper_eyelid_r
+    35,  // upper_eyelid_l
+    35,  // upper_eyelid_r
     128,  // head_tx
     128,  // head_ty
     128,  // head_scale
@@ -82,30 +82,30 @@ inline constexpr std::array<uint16_t, kNumControls> kPerceptualLevels = {{
     128,  // head_pitch
 }};
 inline constexpr std::array<float, kNumControls> kPerceptualDeadZone = {{
-    0.002800f,  // jaw_open
-    0.008912f,  // zygomatic_major_l
-    0.008912f,  // zygomatic_major_r
-    0.016701f,  // depressor_anguli_oris_l
-    0.016701f,  // depressor_anguli_oris_r
-    0.007081f,  // frontalis_inner_l
-    0.007081f,  // frontalis_inner_r
-    0.007995f,  // frontalis_outer_l
-    0.007995f,  // frontalis_outer_r
-    0.011515f,  // corrugator_l
-    0.011515f,  // corrugator_r
-    0.011789f,  // levator_labii_superioris_l
-    0.011789f,  // levator_labii_superioris_r
-    0.017085f,  // levator_labii_alaeque_nasi_l
-    0.017085f,  // levator_labii_alaeque_nasi_r
-    0.008500f,  // risorius_l
-    0.008500f,  // risorius_r
-    0.016105f,  // orbicularis_oris
-    0.017419f,  // mentalis
-    0.017815f,  // depressor_labii_inferioris
-    0.039794f,  // orbicularis_oculi_l
-    0.039794f,  // orbicularis_oculi_r
-    0.013771f,  // upper_eyelid_l
-    0.013771f,  // upper_eyelid_r
+    0.003500f,  // jaw_open
+    0.011141f,  // zygomatic_major_l
+    0.011141f,  // zygomatic_major_r
+    0.020877f,  // depressor_anguli_oris_l
+    0.020877f,  // depressor_anguli_oris_r
+    0.008851f,  // frontalis_inner_l
+    0.008851f,  // frontalis_inner_r
+    0.009994f,  // frontalis_outer_l
+    0.009994f,  // frontalis_outer_r
+    0.014393f,  // corrugator_l
+    0.014393f,  // corrugator_r
+    0.014736f,  // levator_labii_superioris_l
+    0.014736f,  // levator_labii_superioris_r
+    0.021357f,  // levator_labii_alaeque_nasi_l
+    0.021357f,  // levator_labii_alaeque_nasi_r
+    0.010625f,  // risorius_l
+    0.010625f,  // risorius_r
+    0.020131f,  // orbicularis_oris
+    0.021773f,  // mentalis
+    0.022269f,  // depressor_labii_inferioris
+    0.049742f,  // orbicularis_oculi_l
+    0.049742f,  // orbicularis_oculi_r
+    0.017213f,  // upper_eyelid_l
+    0.017213f,  // upper_eyelid_r
     0.000000f,  // head_tx
     0.000000f,  // head_ty
     0.000000f,  // head_scale

@@ -25,7 +25,7 @@ namespace mimic {
 
 struct SessionConfig {
   // What this side speaks; a Hello must match the receiver's exactly.
-  uint32_t protocol_version = wire::PROTOCOL_VERSION_6;
+  uint32_t protocol_version = wire::PROTOCOL_VERSION_7;
   uint32_t muscle_set_id = MotorSetId();
   uint32_t muscle_set_version = kMotorSetVersion;
   uint32_t control_count = kNumControls;

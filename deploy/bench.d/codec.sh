@@ -40,7 +40,7 @@ rows = [
     {"name": "codec.payload_kbps", "value": round(mean(low, "payload_kbps"), 4), "unit": "kbit/s",
      "note": "target <= 0.5; 10 frames/packet; " + cmd + " (" + each(low, "payload_kbps") + ")"},
     {"name": "codec.wire_kbps_ipv4", "value": round(mean(low, "wire_kbps_ipv4"), 4), "unit": "kbit/s",
-     "note": "target <= 1.5; compact FramePacket (v5 framing, protocol v6) + 28 B IPv4/UDP a packet, keepalives excluded (" +
+     "note": "target <= 1.5; compact FramePacket (v5 framing, protocol v7) + 28 B IPv4/UDP a packet, keepalives excluded (" +
              each(low, "wire_kbps_ipv4") + ")"},
     {"name": "codec.wire_kbps_ipv6", "value": round(mean(low, "wire_kbps_ipv6"), 4), "unit": "kbit/s",
      "note": "compact FramePacket + 48 B IPv6/UDP a packet"},

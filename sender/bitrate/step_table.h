@@ -27,8 +27,15 @@
 
 namespace mimic {
 
-inline constexpr double kStepMm = 0.2;
-inline constexpr double kDeadZoneMm = 0.12;
+// 0.25 mm since bitstream 4: with the surface budget sharing the bound
+// between the controls, coarser steps cost fewer bits up to where the
+// nearest levels of overlapping controls add up past it (0.3 mm: 0.2512 mm
+// on the recordings; docs/bitstream.md, "Perceptual bound").
+inline constexpr double kStepMm = 0.25;
+// Beyond half a step (0.125 mm), or the dead zone would change nothing.
+// It only acts without a surface budget, where errors of controls that
+// move the same vertices add up past the bound (docs/bitstream.md).
+inline constexpr double kDeadZoneMm = 0.15;
 
 struct StepTable {
   std::array<double, kNumControls> gain_mm{};  // 0 for pose

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <memory>
 #include <random>
@@ -257,7 +258,15 @@ TEST(MotorCodecTest, ASurfaceBudgetSpendsFewerBitsThanPerControlDeadZones) {
   const auto frames = RandomPerformance(8, 600, 0.003);
   EncodeAll(a, frames);
   EncodeAll(b, frames);
-  EXPECT_LT(b.stats().payload_bytes, a.stats().payload_bytes * 9 / 10);
+  // The face's bits: head pose is coded alike in both.
+  double face_a = 0, face_b = 0;
+  for (int c = 0; c < kNumMuscles; ++c) {
+    face_a += a.stats().control_bits[c];
+    face_b += b.stats().control_bits[c];
+  }
+  std::printf("face bits: dead zones %.0f, budget %.0f\n", face_a, face_b);
+  EXPECT_LT(face_b, face_a * 9 / 10);
+  EXPECT_LT(b.stats().payload_bytes, a.stats().payload_bytes);
 }
 
 // The exact error (the benchmark's own measure) decides when the linear
@@ -319,8 +328,8 @@ TEST(MotorCodecTest, ThePerceptualFlagInAPBundleIsCorrupt) {
 TEST(MotorCodecTest, BundlesOfOtherBitstreamVersionsAreRefusedAsUnsupported) {
   MotorEncoder enc(MotorCodecConfig::LowBitrate());
   const auto bundles = EncodeAll(enc, RandomPerformance(3, 20));
-  ASSERT_EQ(bundles[0].payload[0] & 0xC0, 0x40) << "version 3";
-  for (int bits : {0x00, 0x80, 0xC0}) {
+  ASSERT_EQ(bundles[0].payload[0] & 0xC0, 0x80) << "version 4";
+  for (int bits : {0x00, 0x40, 0xC0}) {
     MotorDecoder dec;
     EncodedBundle other = bundles[0];
     other.payload[0] = static_cast<char>((other.payload[0] & 0x3F) | bits);
@@ -695,13 +704,13 @@ TEST(MotorCodecTest, OversizedOrMiscountedBundlesAreRejectedBeforeDecoding) {
   interval.frame_interval_us = 0;
   EXPECT_EQ(dec.Decode(interval).status().code(), StatusCode::kCorrupt);
   EncodedBundle later_version = b;
-  later_version.payload[0] = static_cast<char>(later_version.payload[0] | 0x80);
+  later_version.payload[0] = static_cast<char>(later_version.payload[0] | 0xC0);
   EXPECT_EQ(dec.Decode(later_version).status().code(), StatusCode::kUnsupported);
   EncodedBundle bad_predictor = b;
   bad_predictor.payload[0] = static_cast<char>(bad_predictor.payload[0] | 0x18);
   EXPECT_EQ(dec.Decode(bad_predictor).status().code(), StatusCode::kCorrupt);
   EncodedBundle table_in_p = b;
-  table_in_p.payload[0] = 0x44;  // version 3, a table, not intra
+  table_in_p.payload[0] = static_cast<char>(0x84);  // version 4, a table, not intra
   EXPECT_EQ(dec.Decode(table_in_p).status().code(), StatusCode::kCorrupt);
   EXPECT_TRUE(dec.Decode(b).ok());
 }

@@ -200,15 +200,16 @@ TEST(SessionTest, AVersion4PeerAndAVersion5PeerRefuseEachOther) {
   }
 }
 
-// Wire v6 is bitstream 3: a v5 build's bundles would open a session and
-// then each be refused by the decoder (and a v5 decoder refuses ours), so
+// Wire v7 is bitstream 4 (as v6 was bitstream 3): a v6 build's bundles
+// would open a session and then each be refused by the decoder (and a v6
+// decoder refuses ours), so
 // the handshake refuses the other version instead, with one line naming
 // both, either way round; the receiver stays listening and counts it.
-TEST(SessionTest, AVersion5HelloIsRefusedAtTheHandshakeByAVersion6Receiver) {
+TEST(SessionTest, AVersion6HelloIsRefusedAtTheHandshakeByAVersion7Receiver) {
   for (const bool old_sender : {true, false}) {
-    SessionConfig v5;
-    v5.protocol_version = wire::PROTOCOL_VERSION_5;
-    Pair p(old_sender ? v5 : SessionConfig{}, old_sender ? SessionConfig{} : v5);
+    SessionConfig v6;
+    v6.protocol_version = wire::PROTOCOL_VERSION_6;
+    Pair p(old_sender ? v6 : SessionConfig{}, old_sender ? SessionConfig{} : v6);
     p.sender.Start(p.now, &p.to_receiver);
     p.Pump();
     EXPECT_EQ(p.receiver->state(), ReceiverSession::State::kListening);
@@ -217,7 +218,7 @@ TEST(SessionTest, AVersion5HelloIsRefusedAtTheHandshakeByAVersion6Receiver) {
     auto events = EventsOf(p.sender, SessionEventKind::kRejectedByPeer);
     ASSERT_EQ(events.size(), 1u);
     EXPECT_EQ(events[0].detail,
-              old_sender ? "protocol version 5, want 6" : "protocol version 6, want 5");
+              old_sender ? "protocol version 6, want 7" : "protocol version 7, want 6");
     const std::string line = EventLine(events[0]);  // what mimic-send prints
     EXPECT_EQ(line.substr(0, 18), "rejected by peer (") << line;
     EXPECT_EQ(line.substr(line.size() - events[0].detail.size() - 2), ": " + events[0].detail)
