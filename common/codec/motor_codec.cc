@@ -30,6 +30,11 @@ constexpr uint8_t kFlagPerceptual = 1u << 5;
 // can still read.
 constexpr int kVersionShift = 6;
 constexpr uint8_t kVersionBits = static_cast<uint8_t>((kBitstreamVersion - 2) << kVersionShift);
+// Only intra bundles start with the flags byte: in a P bundle every field
+// of it but the time bit is fixed by the intra bundle before (and the
+// bundle's intra bit travels in its packet), so the time bit is the body's
+// first coded bit instead (8 bits a packet less: 0.02 kbit/s at 10 frames
+// a packet).
 constexpr size_t kHeaderBytes = 1;
 constexpr size_t kLevelsBytes = 2 * kNumControls;
 
@@ -58,6 +63,7 @@ struct Models {
   MagnitudeModels magnitude[2][kContextClasses][2];  // [..][|last| > 1]
   BitModel time_zero, time_sign;
   MagnitudeModels time_magnitude;
+  BitModel time_flag;  // a P bundle's "time deviations are coded"
 
   Models() {
     // Priors: in P frames a residual is most often zero, and almost surely
@@ -1010,7 +1016,7 @@ EncodedBundle MotorEncoder::EncodeFrames(const std::vector<MotorFrame>& frames,
                                 << kPredictorShift);
   flags |= kVersionBits;
   std::string& out = bundle.payload;
-  out.push_back(static_cast<char>(flags));
+  if (intra) out.push_back(static_cast<char>(flags));
   if (custom_levels) {
     for (uint16_t l : config_.levels) {
       out.push_back(static_cast<char>(l & 0xFF));
@@ -1021,6 +1027,13 @@ EncodedBundle MotorEncoder::EncodeFrames(const std::vector<MotorFrame>& frames,
 
   RangeEncoder rc;
   EncodeIO io{&rc};
+  if (!intra) {
+    double time_flag_cost = 0;
+    io.cost = &time_flag_cost;
+    io.Bit(state.models.time_flag, any_deviation);
+    io.cost = nullptr;
+    stats->time_bits += time_flag_cost;
+  }
   for (size_t k = 0; k < frames.size(); ++k) {
     const bool frame_intra = intra && k == 0;
     FrameCosts costs;
@@ -1056,6 +1069,10 @@ EncodedBundle MotorEncoder::EncodeFrames(const std::vector<MotorFrame>& frames,
     if (frame_intra) stats->intra_bits += frame_bits;
   }
   out += rc.Finish();
+  // A packet's payload is never empty (docs/wire-format.md): a P bundle
+  // that codes to nothing (every frame held, times on the clock) sends one
+  // zero byte, which the decoder reads as it would the implicit ones.
+  if (out.empty()) out.push_back('\0');
   return bundle;
 }
 
@@ -1082,7 +1099,7 @@ StatusOr<DecodedBundle> MotorDecoder::Decode(const EncodedBundle& bundle) {
     return Corrupt("bundle payload of " + std::to_string(bundle.payload.size()) +
                    " bytes exceeds " + std::to_string(kMaxBundlePayloadBytes));
   }
-  if (bundle.payload.size() < kHeaderBytes) return Corrupt("bundle payload truncated header");
+  if (bundle.payload.empty()) return Corrupt("empty bundle payload");
   if (bundle.frame_interval_us < 1000 || bundle.frame_interval_us > 1000000) {
     return Corrupt("frame interval " + std::to_string(bundle.frame_interval_us) +
                    " us outside [1000, 1000000]");
@@ -1091,20 +1108,25 @@ StatusOr<DecodedBundle> MotorDecoder::Decode(const EncodedBundle& bundle) {
   if (bundle.capture_time_us < 0 || bundle.capture_time_us > (Micros{1} << 62)) {
     return Corrupt("capture time out of range");
   }
+  // Only an intra bundle has a flags byte; a P bundle's fields are the
+  // intra bundle's before it (and its time bit is coded in the body).
   const auto* bytes = reinterpret_cast<const uint8_t*>(bundle.payload.data());
-  const uint8_t flags = bytes[0];
-  if ((flags >> kVersionShift) != (kVersionBits >> kVersionShift)) {
-    const int version = (flags >> kVersionShift) + 2;
-    return Unsupported("bundle of bitstream version " + std::to_string(version) +
-                       "; this decoder reads version " + std::to_string(kBitstreamVersion));
-  }
-  const bool intra = flags & kFlagIntra;
-  const int predictor_bits = (flags & kPredictorMask) >> kPredictorShift;
-  if (predictor_bits > static_cast<int>(Predictor::kNone)) return Corrupt("unknown predictor");
-  const Predictor predictor = static_cast<Predictor>(predictor_bits);
-  if ((flags & kFlagLevels) && !intra) return Corrupt("quantiser table in a P bundle");
-  if ((flags & kFlagPerceptual) && (!intra || (flags & kFlagLevels))) {
-    return Corrupt("perceptual table flag in a P bundle or with a table");
+  const bool intra = bundle.starts_with_intra;
+  const uint8_t flags = intra ? bytes[0] : 0;
+  Predictor predictor = state_->predictor;
+  if (intra) {
+    if ((flags >> kVersionShift) != (kVersionBits >> kVersionShift)) {
+      const int version = (flags >> kVersionShift) + 2;
+      return Unsupported("bundle of bitstream version " + std::to_string(version) +
+                         "; this decoder reads version " + std::to_string(kBitstreamVersion));
+    }
+    if (!(flags & kFlagIntra)) return Corrupt("intra bundle without the intra flag");
+    const int predictor_bits = (flags & kPredictorMask) >> kPredictorShift;
+    if (predictor_bits > static_cast<int>(Predictor::kNone)) return Corrupt("unknown predictor");
+    predictor = static_cast<Predictor>(predictor_bits);
+    if ((flags & kFlagPerceptual) && (flags & kFlagLevels)) {
+      return Corrupt("perceptual table flag with a table");
+    }
   }
 
   // Order: stale bundles are ignored; a gap loses sync until an intra bundle.
@@ -1120,11 +1142,7 @@ StatusOr<DecodedBundle> MotorDecoder::Decode(const EncodedBundle& bundle) {
     return Unavailable("P frames at frame " + std::to_string(bundle.first_frame) +
                        " after a gap: waiting for an intra frame");
   }
-  if (!intra && predictor != state_->predictor) {
-    return Corrupt("predictor changed without an intra frame");
-  }
-
-  size_t pos = kHeaderBytes;
+  size_t pos = intra ? kHeaderBytes : 0;
   std::array<uint16_t, kNumControls> levels;
   levels.fill(kDefaultLevels);
   if (flags & kFlagPerceptual) levels = kPerceptualLevels;
@@ -1147,11 +1165,12 @@ StatusOr<DecodedBundle> MotorDecoder::Decode(const EncodedBundle& bundle) {
   DecodedBundle result;
   result.intra = intra;
   result.frames.reserve(bundle.frame_count);
+  const bool timed = intra ? (flags & kFlagTime) != 0 : io.Bit(s.models.time_flag, 0) != 0;
   int32_t deviation = 0;
   for (uint32_t k = 0; k < bundle.frame_count; ++k) {
     if (k > 0) {
       const int32_t previous = deviation;
-      if ((flags & kFlagTime) && !CodeTime(io, s, previous, &deviation)) {
+      if (timed && !CodeTime(io, s, previous, &deviation)) {
         return Corrupt("frame time deviation out of range in frame " + std::to_string(k));
       }
       UpdateTimeMean(s, previous, deviation);

@@ -3,7 +3,9 @@
 // bundles (sync, gaps, probability models) are exercised.
 //
 // Input: records of
-//   u8  frame_count (unchecked, so counts outside 1..30 are tried too)
+//   u8  bit 7: the bundle starts with an intra frame (its packet says so;
+//       bitstream 4's P bundles have no flags byte); bits 0-6: frame_count
+//       (unchecked, so counts outside 1..30 are tried too)
 //   u8  first_frame advance over the previous record (0 = duplicate)
 //   u16 payload length, little-endian (clipped to the bytes left)
 //   payload bytes
@@ -26,7 +28,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   size_t pos = 0;
   while (pos + 4 <= size) {
     mimic::EncodedBundle b;
-    b.frame_count = data[pos];
+    b.frame_count = data[pos] & 0x7F;
+    b.starts_with_intra = (data[pos] & 0x80) != 0;
     frame += data[pos + 1];
     const size_t len = std::min<size_t>(data[pos + 2] | (data[pos + 3] << 8), size - pos - 4);
     pos += 4;

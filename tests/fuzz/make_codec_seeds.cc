@@ -59,7 +59,7 @@ bool Write(const std::string& dir, const std::string& name, const MotorCodecConf
   std::string out;
   for (size_t i = 0; i < bundles.size(); ++i) {
     const EncodedBundle& b = bundles[i];
-    out.push_back(static_cast<char>(b.frame_count));
+    out.push_back(static_cast<char>(b.frame_count | (b.starts_with_intra ? 0x80 : 0)));
     out.push_back(static_cast<char>(i == 0 ? 0 : 1));  // the next frame
     out.push_back(static_cast<char>(b.payload.size() & 0xFF));
     out.push_back(static_cast<char>(b.payload.size() >> 8));

@@ -471,8 +471,8 @@ TEST(MotorCodecTest, StillControlsCostAlmostNothing) {
     }
   }
   ASSERT_EQ(p_bundles, 20u);
-  // The flags byte and at most one coded byte for ten still frames.
-  EXPECT_LE(p_bytes, p_bundles * 2);
+  // One byte for ten still frames: a P bundle has no flags byte.
+  EXPECT_EQ(p_bytes, p_bundles);
 }
 
 TEST(MotorCodecTest, CaptureTimeJitterIsCodedToTheMillisecond) {
@@ -488,7 +488,7 @@ TEST(MotorCodecTest, CaptureTimeJitterIsCodedToTheMillisecond) {
   size_t i = 0;
   for (const auto& b : bundles) {
     EXPECT_EQ(b.capture_time_us, frames[i].capture_time_us);
-    EXPECT_NE(b.payload[0] & 2, 0) << "time deviations flagged";
+    if (b.starts_with_intra) EXPECT_NE(b.payload[0] & 2, 0) << "time deviations flagged";
     auto out = dec.Decode(b);
     ASSERT_TRUE(out.ok());
     for (const auto& f : out->frames) {
@@ -499,12 +499,23 @@ TEST(MotorCodecTest, CaptureTimeJitterIsCodedToTheMillisecond) {
   }
 }
 
-TEST(MotorCodecTest, NominalFrameTimesCostNoTimeBits) {
-  MotorEncoder enc(MotorCodecConfig::LowBitrate());
-  for (const auto& b : EncodeAll(enc, RandomPerformance(11, 50))) {
-    EXPECT_EQ(b.payload[0] & 2, 0);
+// Frames on the nominal clock: an intra bundle's flags say so, and a P
+// bundle's one coded bit that does costs little once its model has learnt.
+TEST(MotorCodecTest, NominalFrameTimesCostAlmostNoTimeBits) {
+  MotorCodecConfig config = MotorCodecConfig::LowBitrate();
+  config.intra_period_frames = 250;
+  MotorEncoder enc(config);
+  int p_bundles = 0;
+  for (const auto& b : EncodeAll(enc, RandomPerformance(11, 250))) {
+    if (b.starts_with_intra) {
+      EXPECT_EQ(b.payload[0] & 2, 0);
+    } else {
+      ++p_bundles;
+    }
   }
-  EXPECT_EQ(enc.stats().time_bits, 0);
+  ASSERT_EQ(p_bundles, 24);
+  std::printf("time bits: %.2f over %d P bundles\n", enc.stats().time_bits, p_bundles);
+  EXPECT_LT(enc.stats().time_bits, 0.25 * p_bundles);
 }
 
 // A sender that runs off its nominal clock (a recording made faster than
