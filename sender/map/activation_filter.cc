@@ -49,20 +49,18 @@ ActivationFilter::KalmanParams ActivationFilter::KalmanFor(double s) {
   return {sigma * sigma, 1.0};
 }
 
-// The lids and the zygomatics at more than the user's strength (1.8 and
-// 2 times, at most 1), measured on the committed recordings
-// (docs/bitstream.md, "Smoothing"): at the default they carried 35 % of
-// the payload, and their filter opens on their jitter, so they lag little
-// for their calm. At 0.9 and 1 the worst recording's lids lag 12 ms and
-// its smile 15 ms, less than the jaw at 0.5 (14 ms); payload 0.740 ->
-// 0.668 kbit/s. The lids stop at 0.9: at 1 a blink as short as 160 ms
-// comes 22 ms late (SmoothingReportTest). Every other control lags more
-// at the same strength (the jaw 46 ms at 1), so it keeps the user's.
+// The zygomatics at twice the user's strength (at most 1), measured on
+// the committed recordings (docs/bitstream.md, "Smoothing"): the smile
+// (the teacher's fits) jitters most and its filter opens on that jitter,
+// so at 1 the worst recording's smile lags 15 ms, about the jaw's at 0.5
+// (14 ms), and the payload at the default falls 0.625 -> 0.652 kbit/s
+// without it. The lids stay at the user's strength: at 0.7 a short blink
+// no longer closes half way (observed_face_video_test, 4 of franck's 6
+// blinks shown). Every other control lags more than the jaw at any
+// strength above the user's (the jaw 46 ms at 1), so it keeps it.
 double ActivationFilter::ControlStrength(int c, double s) {
-  double factor = 1;
-  if (c == kUpperEyelidL || c == kUpperEyelidR) factor = 1.8;
-  if (c == kZygomaticMajorL || c == kZygomaticMajorR) factor = 2;
-  return std::min(1.0, factor * s);
+  const bool smile = c == kZygomaticMajorL || c == kZygomaticMajorR;
+  return smile ? std::min(1.0, 2 * s) : s;
 }
 
 ActivationFilter::ActivationFilter(ActivationFilterOptions options) : options_(options) {

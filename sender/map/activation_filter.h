@@ -26,11 +26,10 @@
 // (OneEuroFor, KalmanFor): s = 0 is off (the input passes unchanged, bit
 // for bit); larger s lowers f_min (One Euro) or raises r/q (Kalman). Each
 // control is filtered at its own strength, ControlStrength(c, s): the
-// upper lids at min(1, 1.8 s), the zygomatics at min(1, 2 s), the rest
-// at s. Their input jitters most (lids observed every frame, the smile
-// from the teacher's fits) and their filter opens on it, so at 0.9-1
-// they lag 12-15 ms, less than the jaw at 0.5, while jitter the filter
-// lets through is what the codec pays for (docs/bitstream.md, "Smoothing").
+// zygomatics at min(1, 2 s), the rest at s. The smile (the teacher's
+// fits) jitters most and its filter opens on that jitter, so at 1 it lags
+// 15 ms, about the jaw at 0.5, while jitter the filter lets through is
+// what the codec pays for (docs/bitstream.md, "Smoothing").
 // The default strength, the doubling and the choice of filter come from
 // measurements on the committed recordings.
 //

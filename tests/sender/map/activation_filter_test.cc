@@ -84,12 +84,15 @@ TEST(ActivationFilterTest, StillJitterIsDampedAndABlinkKeepsItsDepthAndTiming) {
   }
 }
 
-// The lids and the zygomatics are filtered harder than the user's
-// strength, every other control at it; none beyond 1.
-TEST(ActivationFilterTest, LidsAndSmileAreCalmerThanTheJawAtTheSameStrength) {
+// The zygomatics are filtered harder than the user's strength, every
+// other control (the lids among them, whose short blinks must still close
+// half way) at it; none beyond 1.
+TEST(ActivationFilterTest, TheSmileIsCalmerThanTheJawAtTheSameStrength) {
   EXPECT_DOUBLE_EQ(ActivationFilter::ControlStrength(kJawOpen, 0.5), 0.5);
+  EXPECT_DOUBLE_EQ(ActivationFilter::ControlStrength(kUpperEyelidL, 0.5), 0.5);
   EXPECT_DOUBLE_EQ(ActivationFilter::ControlStrength(kHeadYaw, 0.5), 0.5);
-  EXPECT_DOUBLE_EQ(ActivationFilter::ControlStrength(kUpperEyelidR, 1.0), 1.0);
+  EXPECT_DOUBLE_EQ(ActivationFilter::ControlStrength(kZygomaticMajorR, 0.3), 0.6);
+  EXPECT_DOUBLE_EQ(ActivationFilter::ControlStrength(kZygomaticMajorL, 0.8), 1.0);
   EXPECT_DOUBLE_EQ(ActivationFilter::ControlStrength(kZygomaticMajorL, 0.0), 0.0);
   std::mt19937 rng(11);
   std::normal_distribution<float> noise(0.f, 0.01f);
@@ -97,9 +100,8 @@ TEST(ActivationFilterTest, LidsAndSmileAreCalmerThanTheJawAtTheSameStrength) {
   for (float& v : still) v = 0.3f + noise(rng);
   for (FilterKind kind : {FilterKind::kOneEuro, FilterKind::kKalman}) {
     const ActivationFilterOptions options{kind, kDefaultSmoothing};
-    ActivationFilter jaw(options), lid(options), smile(options);
+    ActivationFilter jaw(options), smile(options);
     const double jaw_jitter = JitterOf(FilterSeries(jaw, still, kJawOpen));
-    EXPECT_LT(JitterOf(FilterSeries(lid, still, kUpperEyelidL)), 0.8 * jaw_jitter);
     EXPECT_LT(JitterOf(FilterSeries(smile, still, kZygomaticMajorR)), 0.8 * jaw_jitter);
   }
 }
