@@ -114,8 +114,9 @@ std::optional<R> ValidateFrames(const wire::FramePacket& f, bool redundant = fal
 //   bundle   first_frame varint (redundant: the main bundle's minus its
 //            own, zigzag) | count byte (bits 0-4 frames, bit 5 interval
 //            follows, bit 6 starts with intra, bit 7 0) | [interval varint
-//            us] | [redundant: time offset, zigzag varint ms] | length
-//            varint | payload
+//            us] | [redundant: time offset, zigzag varint ms] | [length
+//            varint: not in the last bundle of a packet without audio
+//            (v7), whose payload is the rest] | payload
 //   audio    first_frame varint | [with a bundle: time offset, zigzag
 //            varint ms] | payload: the rest
 // Frame numbers are whole (not truncated): extending them around what a
@@ -185,8 +186,11 @@ struct Reader {
   }
 };
 
+// `last`: the body's last block (no bundle or audio after it), whose
+// payload runs to the end, so its length is not sent (v7: a byte of the
+// 43 a low-bitrate packet costs).
 void PutBundle(const wire::FramePacket& b, int64_t packet_ms, const wire::FramePacket* main,
-               std::string* out, CompactParts* parts) {
+               bool last, std::string* out, CompactParts* parts) {
   const bool redundant = main != nullptr;
   const size_t start = out->size();
   if (redundant) {
@@ -200,7 +204,11 @@ void PutBundle(const wire::FramePacket& b, int64_t packet_ms, const wire::FrameP
   out->push_back(static_cast<char>(count));
   if (b.frame_interval_us() != 0) PutVarint(out, b.frame_interval_us());
   if (redundant) PutVarint(out, ZigZag64(Ms(b.capture_time_us()) - packet_ms));
-  PutVarint(out, b.payload().size());
+  if (!last) {
+    const size_t before = out->size();
+    PutVarint(out, b.payload().size());
+    if (parts) parts->payload_length += static_cast<int>(out->size() - before);
+  }
   if (parts) parts->face_header += static_cast<int>(out->size() - start);
   out->append(b.payload());
   if (parts) (redundant ? parts->redundant_payload : parts->face_payload) += b.payload().size();
@@ -208,7 +216,8 @@ void PutBundle(const wire::FramePacket& b, int64_t packet_ms, const wire::FrameP
 
 // A bundle of a compact body into `f` (`main` set: a repeated one, with
 // its frame number and time relative to the main bundle's).
-bool ReadBundle(Reader& r, int64_t packet_ms, const wire::FramePacket* main, wire::FramePacket* f) {
+bool ReadBundle(Reader& r, int64_t packet_ms, const wire::FramePacket* main, bool last,
+                wire::FramePacket* f) {
   const bool redundant = main != nullptr;
   const uint64_t number = r.Varint();
   const uint8_t count = r.U8();
@@ -235,7 +244,7 @@ bool ReadBundle(Reader& r, int64_t packet_ms, const wire::FramePacket* main, wir
   }
   if (ms < 0) return false;
   f->set_capture_time_us(static_cast<uint64_t>(ms) * 1000);
-  const uint64_t len = r.Varint();
+  const uint64_t len = last ? r.left() : r.Varint();
   if (!r.ok || len > kMaxPayloadBytes) return false;
   f->set_payload(std::string(r.Bytes(len)));
   return r.ok;
@@ -257,9 +266,10 @@ std::optional<R> ReadCompactBody(uint8_t kind, std::string_view body, const Comp
   if (packet_ms < 0) return R::kMalformed;
   f->set_capture_time_us(static_cast<uint64_t>(packet_ms) * 1000);
   if (face) {
-    if (!ReadBundle(r, packet_ms, nullptr, f)) return R::kMalformed;
+    if (!ReadBundle(r, packet_ms, nullptr, !audio && redundant == 0, f)) return R::kMalformed;
     for (int i = 0; i < redundant; ++i) {
-      if (!ReadBundle(r, packet_ms, f, f->add_redundant())) return R::kMalformed;
+      if (!ReadBundle(r, packet_ms, f, !audio && i == redundant - 1, f->add_redundant()))
+        return R::kMalformed;
     }
   }
   if (audio) {
@@ -444,9 +454,10 @@ std::string EncodeFramePacket(const wire::FramePacket& p, const SessionKey* key,
   PutU16(&body, static_cast<uint64_t>(packet_ms));
   if (parts) parts->time = 2;
   if (face) {
-    PutBundle(p, packet_ms, nullptr, &body, parts);
-    for (int i = 0; i < std::min(p.redundant_size(), kMaxRedundantBundles); ++i)
-      PutBundle(p.redundant(i), packet_ms, &p, &body, parts);
+    const int redundant = std::min(p.redundant_size(), kMaxRedundantBundles);
+    PutBundle(p, packet_ms, nullptr, !p.has_audio() && redundant == 0, &body, parts);
+    for (int i = 0; i < redundant; ++i)
+      PutBundle(p.redundant(i), packet_ms, &p, !p.has_audio() && i == redundant - 1, &body, parts);
   }
   if (p.has_audio()) {
     const size_t start = body.size();

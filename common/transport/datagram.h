@@ -47,6 +47,7 @@ struct CompactParts {
   int time = 0;          // the packet's 16-bit capture time
   int face_header = 0;   // each bundle's frame number, count byte, interval, length
                          // (repeated bundles: also their time)
+  int payload_length = 0;  // of those, the length varints (none in a packet's last bundle)
   int face_payload = 0;  // the codec bitstream, main bundle
   int redundant_payload = 0;
   int audio_header = 0;  // frame number and time offset

@@ -34,14 +34,13 @@ void AddFramingParts(const wire::FramePacket& f, const CompactParts& c,
                      std::array<double, kNumFramingParts>* parts) {
   std::array<double, kNumFramingParts>& p = *parts;
   const int interval = f.frame_interval_us() != 0 ? VarintBytes(f.frame_interval_us()) : 0;
-  const int length = VarintBytes(f.payload().size());
   p[0] += c.kind;
   p[1] += c.session;
   p[2] += c.time;
   p[3] += VarintBytes(f.first_frame());
   p[4] += 1;
   p[5] += interval;
-  p[6] += length;
+  p[6] += c.payload_length;
 }
 
 size_t KeepaliveBytes(int64_t n) {
@@ -221,6 +220,48 @@ double HoldFloorMovesPerFrame(const MotorRecording& recording, double bound_mm) 
       if (hi - lo > 2 * tolerance) {
         ++moves;
         lo = hi = v;
+      }
+    }
+  }
+  return static_cast<double>(moves) / n;
+}
+
+double LevelHoldFloorMovesPerFrame(const MotorRecording& recording, double bound_mm,
+                                   const std::array<uint16_t, kNumControls>& levels) {
+  const size_t n = recording.frames.size();
+  if (n == 0) return 0;
+  int64_t moves = 0;
+  for (int c = 0; c < kNumControls; ++c) {
+    const double gain = c < kNumMuscles ? kPerceptualGainMm[c] : 0;
+    if (c < kNumMuscles && gain <= 0) continue;
+    const int l = levels[c];
+    if (gain <= 0) {
+      int q = QuantizeControl(c, recording.frames[0].motor[c], l);
+      for (size_t i = 1; i < n; ++i) {
+        const int next = QuantizeControl(c, recording.frames[i].motor[c], l);
+        moves += next != q;
+        q = next;
+      }
+      continue;
+    }
+    // Greedy is optimal: a held level serves frames while one level lies
+    // within the tolerance of all of them.
+    const double min = Info(c).min, range = double{Info(c).max} - Info(c).min;
+    const double tolerance = bound_mm / gain;
+    auto has_level = [&](double lo, double hi) {
+      const double a = std::max(0.0, std::ceil((lo - min) / range * l));
+      const double b = std::min(static_cast<double>(l), std::floor((hi - min) / range * l));
+      return lo <= hi && a <= b;
+    };
+    double lo = recording.frames[0].motor[c] - tolerance, hi = lo + 2 * tolerance;
+    for (size_t i = 1; i < n; ++i) {
+      const double v = recording.frames[i].motor[c];
+      const double next_lo = std::max(lo, v - tolerance), next_hi = std::min(hi, v + tolerance);
+      if (has_level(next_lo, next_hi)) {
+        lo = next_lo, hi = next_hi;
+      } else {
+        ++moves;
+        lo = v - tolerance, hi = v + tolerance;
       }
     }
   }

@@ -56,6 +56,7 @@ struct BitrateReport {
   // prediction), a frame, and their mean bits.
   double moves_per_frame = 0, bits_per_move = 0;
   double hold_floor_moves_per_frame = 0;  // HoldFloorMovesPerFrame, filled by mimic-bitrate
+  double level_floor_moves_per_frame = 0;  // LevelHoldFloorMovesPerFrame, likewise
   // With a surface budget: exact error checks, and frames left over the bound.
   int64_t exact_checks = 0, bound_misses = 0;
   // Reconstruction error against the input, in units of the control's range.
@@ -102,6 +103,14 @@ std::vector<AlternativeRow> MeasureAlternatives(const MotorRecording& recording,
 // on the joint coder (errors of overlapping controls add, and may cancel),
 // an estimate of how often the input leaves the bound.
 double HoldFloorMovesPerFrame(const MotorRecording& recording, double bound_mm);
+
+// The same floor on the codec's levels: a held face control sits on one
+// of its `levels` (within bound_mm of surface of every frame it serves,
+// alone), and head pose, which has no dead zone, moves whenever its
+// nearest level changes. Still an estimate for the joint coder, but one
+// its quantiser could reach control by control.
+double LevelHoldFloorMovesPerFrame(const MotorRecording& recording, double bound_mm,
+                                   const std::array<uint16_t, kNumControls>& levels);
 
 double JitterEntropyFloorKbps(const MotorRecording& clean, double sigma,
                               const MotorCodecConfig& config);

@@ -113,6 +113,7 @@ std::string BitrateReportToJson(const std::string& input, const MotorCodecConfig
   j["moves_per_frame"] = Num(r.moves_per_frame);
   j["bits_per_move"] = Num(r.bits_per_move);
   j["hold_floor_moves_per_frame"] = Num(r.hold_floor_moves_per_frame);
+  j["level_floor_moves_per_frame"] = Num(r.level_floor_moves_per_frame);
   j["surface_budget_mm"] = config.surface ? Num(config.surface->bound_mm) : 0.0;
   j["exact_checks"] = r.exact_checks;
   j["bound_misses"] = r.bound_misses;
@@ -140,7 +141,8 @@ std::string BitrateReportToJson(const std::string& input, const MotorCodecConfig
   Json controls = Json::object();
   for (int c = 0; c < kNumControls; ++c) {
     controls[std::string(Info(c).name)] = {{"bits_per_frame", Num(r.bits_per_frame_per_control[c])},
-                                           {"max_abs_error", Num(r.max_abs_error_per_control[c])}};
+                                           {"max_abs_error", Num(r.max_abs_error_per_control[c])},
+                                           {"lag_ms", Num(sm.lag_ms[c])}};
   }
   j["controls"] = controls;
   Json alt = Json::array();
@@ -271,6 +273,7 @@ StatusOr<int> RunBitrateTool(const BitrateToolOptions& o) {
 
   MIMIC_ASSIGN_OR_RETURN(BitrateReport r, MeasureBitrate(recording, config, o.progress, o.surface));
   r.hold_floor_moves_per_frame = HoldFloorMovesPerFrame(recording, o.bound_mm);
+  r.level_floor_moves_per_frame = LevelHoldFloorMovesPerFrame(recording, o.bound_mm, config.levels);
   std::optional<VoiceCallReport> call;
   if (!o.audio.empty()) {
     const std::optional<AudioMode> mode = ParseAudioMode(o.audio_mode);
@@ -350,9 +353,10 @@ StatusOr<int> RunBitrateTool(const BitrateToolOptions& o) {
               static_cast<long long>(r.intra_frames), 100 * r.intra_bit_share);
   std::printf(
       "moves            %.2f a frame at %.2f bits (hold floor %.2f a frame: each control alone "
-      "within %.2f mm, knowing the recording); time deviations %.2f bits/frame\n",
+      "within %.2f mm, knowing the recording; %.2f on the codec's levels); time deviations "
+      "%.2f bits/frame\n",
       r.moves_per_frame, r.bits_per_move, r.hold_floor_moves_per_frame, o.bound_mm,
-      r.time_bits_per_frame);
+      r.level_floor_moves_per_frame, r.time_bits_per_frame);
   if (config.surface) {
     std::printf(
         "surface budget   %.4f mm jointly on the linear form (--bound-mm %.3f less its margin); "

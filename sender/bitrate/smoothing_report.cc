@@ -110,6 +110,11 @@ SmoothingReport MeasureSmoothing(const MotorRecording& raw, const MotorRecording
   r.lid_right_lag_ms = lag(kUpperEyelidR);
   r.added_lag_ms = std::max({r.jaw_lag_ms, r.lid_left_lag_ms, r.lid_right_lag_ms});
   r.smile_lag_ms = std::max(lag(kZygomaticMajorL), lag(kZygomaticMajorR));
+  for (int c = 0; c < kNumControls; ++c) {
+    const std::vector<double> x = Column(raw, c);
+    const bool moves = std::any_of(x.begin(), x.end(), [&](double v) { return v != x.front(); });
+    r.lag_ms[c] = moves ? lag(c) : 0;
+  }
   return r;
 }
 

@@ -22,6 +22,7 @@
 // Units: ms, ranges. Thread-safety: functions of their arguments.
 #pragma once
 
+#include <array>
 #include <cstdint>
 
 #include "common/codec/motor_recording.h"
@@ -39,6 +40,8 @@ struct SmoothingReport {
   double jaw_lag_ms = 0, lid_left_lag_ms = 0, lid_right_lag_ms = 0;
   double added_lag_ms = 0;  // the largest of the three
   double smile_lag_ms = 0;  // the larger of the two zygomatics'
+  // Every control's lag, the same way (0 for a control that never moves).
+  std::array<double, kNumControls> lag_ms{};
 };
 
 // The recording through the filter, frame by frame (frame numbers and

@@ -106,9 +106,9 @@ def is_handshake(b):
 
 
 def forged(session_id, first_frame, capture_time, compact):
-    if compact:  # kind: face | id | time | frame | 10 frames, intra | 8 bytes
+    if compact:  # kind: face | id | time | frame | 10 frames, intra | 8 bytes to the end (v7)
         return (b"\x0f" + session_id.to_bytes(8, "little") + capture_time.to_bytes(2, "little") +
-                enc_varint(first_frame) + b"\x4a\x08" + os.urandom(8))
+                enc_varint(first_frame) + b"\x4a" + os.urandom(8))
     capture_time_us = capture_time
     body = (b"\x09" + session_id.to_bytes(8, "little") +
             b"\x18" + enc_varint(first_frame) + b"\x20" + enc_varint(10) +

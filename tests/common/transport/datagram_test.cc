@@ -358,16 +358,26 @@ TEST(CompactFramingTest, EveryTruncationAndAnyTrailingByteIsRefused) {
                                &out, &ctx)
                     .has_value());
   }
-  // A face-only packet: every cut and any extra byte fails.
-  const std::string face = EncodeFramePacket(GoodFrames().frames(), nullptr, 0x1234, 1);
+  // A face-only packet (v7): its bundle's payload runs to the end, so a cut
+  // before the payload fails and one inside it (or an extra byte) reads as
+  // the payload it leaves, byte for byte, for the codec to refuse
+  // (MotorCodecTest.TrailingBytesAreRejected, and the truncations of
+  // RecordingCodecTest).
+  const wire::Datagram good = GoodFrames();
+  const std::string face = EncodeFramePacket(good.frames(), nullptr, 0x1234, 1);
+  const size_t payload_at = face.size() - good.frames().payload().size();
   CompactContext ctx = Context();
   for (size_t n = 1; n <= face.size() + 1; ++n) {
     if (n == face.size()) continue;
     DecodedDatagram out;
     const std::string cut = n < face.size() ? face.substr(0, n) : face + "x";
-    EXPECT_EQ(DecodeDatagram(cut, nullptr, Direction::kSenderToReceiver, &out, &ctx),
-              RejectReason::kMalformed)
-        << n;
+    const auto why = DecodeDatagram(cut, nullptr, Direction::kSenderToReceiver, &out, &ctx);
+    if (n <= payload_at) {
+      EXPECT_EQ(why, RejectReason::kMalformed) << n;
+    } else {
+      ASSERT_EQ(why, std::nullopt) << n;
+      EXPECT_EQ(out.message.frames().payload(), cut.substr(payload_at)) << n;
+    }
   }
 }
 

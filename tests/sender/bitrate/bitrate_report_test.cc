@@ -128,5 +128,26 @@ TEST(BitrateReportTest, JitterFreePerformanceFitsInOneKilobitPerSecond) {
   EXPECT_TRUE(r->bit_exact);
 }
 
+// A head-pose control that drifts one level a frame moves every frame on
+// the codec's levels (it has no dead zone), where the unconstrained floor
+// holds it within 1/256 of its range around any value, for two frames or
+// one (the spread reaches the width exactly, rounded either way); a
+// jaw alternating between two neighbouring levels costs no move in either.
+TEST(BitrateReportTest, TheFloorOnTheCodecsLevelsMovesPoseAtEveryLevelChange) {
+  const auto levels = MotorCodecConfig().UsePerceptualSteps().levels;
+  MotorRecording r;
+  r.frame_rate_millihz = 25000;
+  for (int i = 0; i < 100; ++i) {
+    MotorFrame f;
+    f.frame_number = static_cast<uint32_t>(i);
+    f.capture_time_us = i * 40'000;
+    f.motor[kHeadYaw] = DequantizeControl(kHeadYaw, 20 + i, levels[kHeadYaw]);
+    f.motor[kJawOpen] = DequantizeControl(kJawOpen, 50 + i % 2, levels[kJawOpen]);
+    r.frames.push_back(f);
+  }
+  EXPECT_NEAR(LevelHoldFloorMovesPerFrame(r, 0.25, levels), 0.99, 1e-9);
+  EXPECT_LT(HoldFloorMovesPerFrame(r, 0.25), 0.75);
+}
+
 }  // namespace
 }  // namespace mimic

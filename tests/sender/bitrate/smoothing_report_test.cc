@@ -47,6 +47,8 @@ TEST(SmoothingReportTest, ASignalOneFrameLateHasOneFrameOfLag) {
   EXPECT_NEAR(r.jaw_lag_ms, 40.0, 4.0);
   EXPECT_NEAR(r.lid_left_lag_ms, 40.0, 4.0);
   EXPECT_NEAR(r.added_lag_ms, 40.0, 4.0);
+  EXPECT_NEAR(r.lag_ms[kFrontalisInnerL], 40.0, 4.0);
+  EXPECT_EQ(r.lag_ms[kHeadYaw], 0.0) << "still all along";
 }
 
 TEST(SmoothingReportTest, TheDefaultFilterCalmsStillStretchesAndKeepsTheSteps) {
