@@ -41,14 +41,14 @@ struct CompactContext {
 // Where a compact FramePacket's bytes go (EncodeFramePacket; bytes, not
 // counting IP/UDP headers). The parts add up to the datagram's size.
 struct CompactParts {
-  int kind = 0;          // the kind byte (sealed: the clear marker and the kind inside)
-  int session = 0;       // unkeyed: the session id (8); sealed: the sequence varint
-  int seal_tag = 0;      // sealed: the Poly1305 tag (16)
-  int time = 0;          // the packet's 16-bit capture time
-  int face_header = 0;   // each bundle's frame number, count byte, interval, length
-                         // (repeated bundles: also their time)
+  int kind = 0;            // the kind byte (sealed: the clear marker and the kind inside)
+  int session = 0;         // unkeyed: the session id (8); sealed: the sequence varint
+  int seal_tag = 0;        // sealed: the Poly1305 tag (16)
+  int time = 0;            // the packet's 16-bit capture time
+  int face_header = 0;     // each bundle's frame number, count byte, interval, length
+                           // (repeated bundles: also their time)
   int payload_length = 0;  // of those, the length varints (none in a packet's last bundle)
-  int face_payload = 0;  // the codec bitstream, main bundle
+  int face_payload = 0;    // the codec bitstream, main bundle
   int redundant_payload = 0;
   int audio_header = 0;  // frame number and time offset
   int audio_payload = 0;

@@ -55,7 +55,7 @@ struct BitrateReport {
   // P-frame residuals that are not zero (a control moved off its
   // prediction), a frame, and their mean bits.
   double moves_per_frame = 0, bits_per_move = 0;
-  double hold_floor_moves_per_frame = 0;  // HoldFloorMovesPerFrame, filled by mimic-bitrate
+  double hold_floor_moves_per_frame = 0;   // HoldFloorMovesPerFrame, filled by mimic-bitrate
   double level_floor_moves_per_frame = 0;  // LevelHoldFloorMovesPerFrame, likewise
   // With a surface budget: exact error checks, and frames left over the bound.
   int64_t exact_checks = 0, bound_misses = 0;

@@ -53,10 +53,10 @@ ActivationFilter::KalmanParams ActivationFilter::KalmanFor(double s) {
 // the committed recordings (docs/bitstream.md, "Smoothing"): the smile
 // (the teacher's fits) jitters most and its filter opens on that jitter,
 // so at 1 the worst recording's smile lags 15 ms, about the jaw's at 0.5
-// (14 ms), and the payload at the default falls 0.625 -> 0.652 kbit/s
-// without it. The lids stay at the user's strength: at 0.7 a short blink
-// no longer closes half way (observed_face_video_test, 4 of franck's 6
-// blinks shown). Every other control lags more than the jaw at any
+// (14 ms), and the zygomatics carried a fifth of the payload at 0.5.
+// The lids, as calm at the same lag, stay at the user's strength: at 0.7
+// of it a short blink no longer closes half way
+// (observed_face_video_test, 4 of franck's 6 blinks shown). Every other control lags more than the jaw at any
 // strength above the user's (the jaw 46 ms at 1), so it keeps it.
 double ActivationFilter::ControlStrength(int c, double s) {
   const bool smile = c == kZygomaticMajorL || c == kZygomaticMajorR;
@@ -81,8 +81,7 @@ double ActivationFilter::OneEuroStep(Channel& ch, const OneEuroParams& p, double
   return ch.u;
 }
 
-double ActivationFilter::KalmanStep(Channel& ch, const KalmanParams& p, double u,
-                                    double dt) const {
+double ActivationFilter::KalmanStep(Channel& ch, const KalmanParams& p, double u, double dt) const {
   // Predict.
   const double x = ch.u + ch.v * dt;
   double p00 = ch.p00 + dt * (2 * ch.p01 + dt * ch.p11);
