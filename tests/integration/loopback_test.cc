@@ -204,7 +204,10 @@ TEST(LoopbackTest, TruncatedOversizedAndGarbageDatagramsAreDroppedAndCounted) {
   ASSERT_TRUE(WaitFor([&] { return (*rx)->pipe->counters().frames_received > 10; }, 3s));
   const std::string real = relay.RecentToReceiver().back();
   // From the bound peer's own address, so only validation can stop them.
-  relay.InjectToReceiver(real.substr(0, real.size() / 2));          // truncated
+  // Truncated inside its bundle's header (a cut inside the payload, which
+  // runs to the end of a face-only packet since v7, is the codec's to
+  // refuse: CompactFramingTest.EveryTruncationAndAnyTrailingByteIsRefused).
+  relay.InjectToReceiver(real.substr(0, 12));                       // truncated
   relay.InjectToReceiver(std::string(kMaxDatagramBytes + 300, 'A'));  // oversized
   relay.InjectToReceiver(std::string(1500, '\0'));                  // oversized zeros
   std::mt19937 rng(5);
