@@ -14,11 +14,15 @@
 //                 parabolic peak of the normalised cross-correlation of the
 //                 mean-removed signals over |τ| ≤ 4 frames) at which the
 //                 smoothed signal best matches the raw one, in ms; the
-//                 reported added lag is the largest of the three
+//                 reported added lag is the largest of the three; the
+//                 smile's lag (the larger of the zygomatics', which are
+//                 smoothed harder, ActivationFilter::ControlStrength) is
+//                 reported beside it
 //
 // Units: ms, ranges. Thread-safety: functions of their arguments.
 #pragma once
 
+#include <array>
 #include <cstdint>
 
 #include "common/codec/motor_recording.h"
@@ -35,6 +39,9 @@ struct SmoothingReport {
   double still_jitter_ratio = 1;  // smoothed / raw (1 without still frames)
   double jaw_lag_ms = 0, lid_left_lag_ms = 0, lid_right_lag_ms = 0;
   double added_lag_ms = 0;  // the largest of the three
+  double smile_lag_ms = 0;  // the larger of the two zygomatics'
+  // Every control's lag, the same way (0 for a control that never moves).
+  std::array<double, kNumControls> lag_ms{};
 };
 
 // The recording through the filter, frame by frame (frame numbers and

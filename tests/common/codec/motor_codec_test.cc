@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <memory>
 #include <random>
@@ -257,7 +258,15 @@ TEST(MotorCodecTest, ASurfaceBudgetSpendsFewerBitsThanPerControlDeadZones) {
   const auto frames = RandomPerformance(8, 600, 0.003);
   EncodeAll(a, frames);
   EncodeAll(b, frames);
-  EXPECT_LT(b.stats().payload_bytes, a.stats().payload_bytes * 9 / 10);
+  // The face's bits: head pose is coded alike in both.
+  double face_a = 0, face_b = 0;
+  for (int c = 0; c < kNumMuscles; ++c) {
+    face_a += a.stats().control_bits[c];
+    face_b += b.stats().control_bits[c];
+  }
+  std::printf("face bits: dead zones %.0f, budget %.0f\n", face_a, face_b);
+  EXPECT_LT(face_b, face_a * 9 / 10);
+  EXPECT_LT(b.stats().payload_bytes, a.stats().payload_bytes);
 }
 
 // The exact error (the benchmark's own measure) decides when the linear
@@ -319,8 +328,8 @@ TEST(MotorCodecTest, ThePerceptualFlagInAPBundleIsCorrupt) {
 TEST(MotorCodecTest, BundlesOfOtherBitstreamVersionsAreRefusedAsUnsupported) {
   MotorEncoder enc(MotorCodecConfig::LowBitrate());
   const auto bundles = EncodeAll(enc, RandomPerformance(3, 20));
-  ASSERT_EQ(bundles[0].payload[0] & 0xC0, 0x40) << "version 3";
-  for (int bits : {0x00, 0x80, 0xC0}) {
+  ASSERT_EQ(bundles[0].payload[0] & 0xC0, 0x80) << "version 4";
+  for (int bits : {0x00, 0x40, 0xC0}) {
     MotorDecoder dec;
     EncodedBundle other = bundles[0];
     other.payload[0] = static_cast<char>((other.payload[0] & 0x3F) | bits);
@@ -462,8 +471,8 @@ TEST(MotorCodecTest, StillControlsCostAlmostNothing) {
     }
   }
   ASSERT_EQ(p_bundles, 20u);
-  // The flags byte and at most one coded byte for ten still frames.
-  EXPECT_LE(p_bytes, p_bundles * 2);
+  // One byte for ten still frames: a P bundle has no flags byte.
+  EXPECT_EQ(p_bytes, p_bundles);
 }
 
 TEST(MotorCodecTest, CaptureTimeJitterIsCodedToTheMillisecond) {
@@ -479,7 +488,7 @@ TEST(MotorCodecTest, CaptureTimeJitterIsCodedToTheMillisecond) {
   size_t i = 0;
   for (const auto& b : bundles) {
     EXPECT_EQ(b.capture_time_us, frames[i].capture_time_us);
-    EXPECT_NE(b.payload[0] & 2, 0) << "time deviations flagged";
+    if (b.starts_with_intra) EXPECT_NE(b.payload[0] & 2, 0) << "time deviations flagged";
     auto out = dec.Decode(b);
     ASSERT_TRUE(out.ok());
     for (const auto& f : out->frames) {
@@ -490,12 +499,23 @@ TEST(MotorCodecTest, CaptureTimeJitterIsCodedToTheMillisecond) {
   }
 }
 
-TEST(MotorCodecTest, NominalFrameTimesCostNoTimeBits) {
-  MotorEncoder enc(MotorCodecConfig::LowBitrate());
-  for (const auto& b : EncodeAll(enc, RandomPerformance(11, 50))) {
-    EXPECT_EQ(b.payload[0] & 2, 0);
+// Frames on the nominal clock: an intra bundle's flags say so, and a P
+// bundle's one coded bit that does costs little once its model has learnt.
+TEST(MotorCodecTest, NominalFrameTimesCostAlmostNoTimeBits) {
+  MotorCodecConfig config = MotorCodecConfig::LowBitrate();
+  config.intra_period_frames = 250;
+  MotorEncoder enc(config);
+  int p_bundles = 0;
+  for (const auto& b : EncodeAll(enc, RandomPerformance(11, 250))) {
+    if (b.starts_with_intra) {
+      EXPECT_EQ(b.payload[0] & 2, 0);
+    } else {
+      ++p_bundles;
+    }
   }
-  EXPECT_EQ(enc.stats().time_bits, 0);
+  ASSERT_EQ(p_bundles, 24);
+  std::printf("time bits: %.2f over %d P bundles\n", enc.stats().time_bits, p_bundles);
+  EXPECT_LT(enc.stats().time_bits, 0.25 * p_bundles);
 }
 
 // A sender that runs off its nominal clock (a recording made faster than
@@ -695,13 +715,13 @@ TEST(MotorCodecTest, OversizedOrMiscountedBundlesAreRejectedBeforeDecoding) {
   interval.frame_interval_us = 0;
   EXPECT_EQ(dec.Decode(interval).status().code(), StatusCode::kCorrupt);
   EncodedBundle later_version = b;
-  later_version.payload[0] = static_cast<char>(later_version.payload[0] | 0x80);
+  later_version.payload[0] = static_cast<char>(later_version.payload[0] | 0xC0);
   EXPECT_EQ(dec.Decode(later_version).status().code(), StatusCode::kUnsupported);
   EncodedBundle bad_predictor = b;
   bad_predictor.payload[0] = static_cast<char>(bad_predictor.payload[0] | 0x18);
   EXPECT_EQ(dec.Decode(bad_predictor).status().code(), StatusCode::kCorrupt);
   EncodedBundle table_in_p = b;
-  table_in_p.payload[0] = 0x44;  // version 3, a table, not intra
+  table_in_p.payload[0] = static_cast<char>(0x84);  // version 4, a table, not intra
   EXPECT_EQ(dec.Decode(table_in_p).status().code(), StatusCode::kCorrupt);
   EXPECT_TRUE(dec.Decode(b).ok());
 }
