@@ -47,17 +47,7 @@ RegionTransform CalibrationFrame::At(int r) const {
 FaceCrop KeptCrop(const CalibrationFrame& f, const Tracker& tracker) {
   if (!f.crop_origin) return CropAroundRegions(f.frame.grey, f.state, tracker);
   // Cropped by CropAroundRegions when kept, with the regions it had then.
-  FaceCrop crop;
-  crop.grey = f.frame.grey;
-  crop.origin = *f.crop_origin;
-  for (int r = 0; r < tracker.num_regions(); ++r) {
-    if (tracker.network(static_cast<FaceRegion>(r)).num_views() == 0 || f.state.x[r].size() == 0) {
-      continue;
-    }
-    crop.where[r] = f.At(r);
-    crop.valid[r] = true;
-  }
-  return crop;
+  return CropAlreadyCut(f.frame.grey, *f.crop_origin, f.state, tracker);
 }
 
 Calibrator::Calibrator(const CalibratorOptions& options, std::unique_ptr<Tracker> tracker)

@@ -8,14 +8,49 @@
 
 namespace mimic {
 
-FaceCrop CropAroundRegions(const cv::Mat& grey, const PerceptualState& state,
-                           const Tracker& tracker) {
-  std::array<const CorrelationNetwork*, kNumFaceRegions> networks{};
-  if (!tracker.initialized()) return {};
+namespace {
+
+using Networks = std::array<const CorrelationNetwork*, kNumFaceRegions>;
+
+Networks NetworksOf(const Tracker& tracker) {
+  Networks networks{};
   for (int r = 0; r < tracker.num_regions(); ++r) {
     networks[r] = &tracker.network(static_cast<FaceRegion>(r));
   }
-  return CropAroundRegions(grey, state, networks);
+  return networks;
+}
+
+bool Scored(const Networks& networks, const PerceptualState& state, int r) {
+  return networks[r] != nullptr && networks[r]->num_views() > 0 && state.x[r].size() > 0;
+}
+
+// Each scored region's transform in the crop's coordinates.
+void PlaceRegions(const PerceptualState& state, const Networks& networks, FaceCrop* crop) {
+  for (int r = 0; r < kNumFaceRegions; ++r) {
+    if (!Scored(networks, state, r)) continue;
+    RegionTransform t = state.regions[r].transform;
+    t.tx -= static_cast<float>(crop->origin.x);
+    t.ty -= static_cast<float>(crop->origin.y);
+    crop->where[r] = t;
+    crop->valid[r] = true;
+  }
+}
+
+}  // namespace
+
+FaceCrop CropAroundRegions(const cv::Mat& grey, const PerceptualState& state,
+                           const Tracker& tracker) {
+  if (!tracker.initialized()) return {};
+  return CropAroundRegions(grey, state, NetworksOf(tracker));
+}
+
+FaceCrop CropAlreadyCut(const cv::Mat& crop_grey, cv::Point origin, const PerceptualState& state,
+                        const Tracker& tracker) {
+  FaceCrop crop;
+  crop.grey = crop_grey;
+  crop.origin = origin;
+  if (tracker.initialized()) PlaceRegions(state, NetworksOf(tracker), &crop);
+  return crop;
 }
 
 FaceCrop CropAroundRegions(const cv::Mat& grey, const PerceptualState& state,
@@ -26,7 +61,7 @@ FaceCrop CropAroundRegions(const cv::Mat& grey, const PerceptualState& state,
   float x0 = 1e9f, y0 = 1e9f, x1 = -1e9f, y1 = -1e9f;
   bool any = false;
   for (int r = 0; r < kNumFaceRegions; ++r) {
-    if (networks[r] == nullptr || networks[r]->num_views() == 0 || state.x[r].size() == 0) continue;
+    if (!Scored(networks, state, r)) continue;
     const CorrelationNetwork& net = *networks[r];
     levels = std::max(levels, net.levels_needed());
     const RegionTransform& t = state.regions[r].transform;
@@ -52,14 +87,7 @@ FaceCrop CropAroundRegions(const cv::Mat& grey, const PerceptualState& state,
   if (cx1 - cx0 < 16 || cy1 - cy0 < 16) return crop;
   crop.origin = {cx0, cy0};
   crop.grey = grey(cv::Rect(cx0, cy0, cx1 - cx0, cy1 - cy0)).clone();
-  for (int r = 0; r < kNumFaceRegions; ++r) {
-    if (networks[r] == nullptr || networks[r]->num_views() == 0 || state.x[r].size() == 0) continue;
-    RegionTransform t = state.regions[r].transform;
-    t.tx -= static_cast<float>(cx0);
-    t.ty -= static_cast<float>(cy0);
-    crop.where[r] = t;
-    crop.valid[r] = true;
-  }
+  PlaceRegions(state, networks, &crop);
   return crop;
 }
 

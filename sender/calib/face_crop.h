@@ -29,7 +29,7 @@ class LandmarkDetector;
 class Tracker;
 
 struct FaceCrop {
-  cv::Mat grey;  // CV_8UC1, a copy (owns its pixels)
+  cv::Mat grey;  // CV_8UC1, a copy (owns its pixels; shared by CropAlreadyCut)
   cv::Point origin;  // the crop's top-left corner in the frame
   // Each region's transform in the crop's coordinates; valid[r] false for a
   // region the frame did not score.
@@ -45,6 +45,11 @@ FaceCrop CropAroundRegions(const cv::Mat& grey, const PerceptualState& state,
 // The same for `tracker`'s networks (initialized).
 FaceCrop CropAroundRegions(const cv::Mat& grey, const PerceptualState& state,
                            const Tracker& tracker);
+// A crop cut before (`crop_grey`, its top-left at `origin` in the frame;
+// its pixels are shared, not copied) with `state`'s regions placed in it
+// for `tracker`'s networks.
+FaceCrop CropAlreadyCut(const cv::Mat& crop_grey, cv::Point origin, const PerceptualState& state,
+                        const Tracker& tracker);
 
 // The observer's landmarks on the crop, in the frame's pixels: the
 // detector scans the face's neighbourhood only (a full-frame search of a
