@@ -31,9 +31,9 @@ StatusOr<std::unique_ptr<RendererSink>> RendererSink::Create(const RendererSinkO
       MIMIC_LOG_WARN("no call status in the window: %s", card.status().message().c_str());
     }
   }
-  // The video's time axis is the render clock: a slot rendering missed
-  // repeats the frame before it, so the file lasts as long as the face was
-  // shown and stays in step with the sender's input.
+  // The video's time axis is the stream's (VideoAxis): a slot no render
+  // showed repeats the frame before it, and slot k stands for the input's
+  // instant start + k·period, whatever the playout delay did.
   if (!o.video_path.empty()) {
     MIMIC_ASSIGN_OR_RETURN(s->video_, FixedRateVideo::Open(o.video_path, {.width = o.render.width,
                                                                           .height = o.render.height,
@@ -54,10 +54,9 @@ Status RendererSink::Show(const FaceFrame& frame) {
   const Micros begin = clock.NowMicros();
   renderer_->SetTextureWeight(frame.appearance_weight);
   MIMIC_RETURN_IF_ERROR(renderer_->Render(frame.mesh, frame.motor));
-  if (frame.state == PlayoutState::kPlaying) started_ = true;
-  if (started_ && (video_ || !frames_dir_.empty())) {
+  if (frame.video_us >= 0 && (video_ || !frames_dir_.empty())) {
     MIMIC_ASSIGN_OR_RETURN(RgbImage image, renderer_->ReadImage());
-    if (video_) MIMIC_RETURN_IF_ERROR(video_->Add(image, frame.slot_us));
+    if (video_) MIMIC_RETURN_IF_ERROR(video_->Add(image, frame.video_us));
     if (!frames_dir_.empty()) {
       char name[64];
       std::snprintf(name, sizeof(name), "/face_%06lld.png", static_cast<long long>(written_));

@@ -70,7 +70,6 @@ class RendererSink final : public FrameSink {
   std::unique_ptr<CallStatusCard> card_;  // window mode, fonts found
   CallStatus shown_card_;
   int card_width_ = 0, card_height_ = 0;  // the framebuffer it was laid out for
-  bool started_ = false;
   int64_t written_ = 0;
 };
 

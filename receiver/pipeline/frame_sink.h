@@ -27,6 +27,9 @@ struct FaceFrame {
   const MotorVector& motor;
   PlayoutState state = PlayoutState::kIdle;
   Micros slot_us = 0;
+  // This render's place on a video file's time axis (VideoAxis: the
+  // sender's capture time it shows); -1 before the stream first played.
+  Micros video_us = -1;
   // A call's state in words ("waiting for the peer on 0.0.0.0:5004",
   // "connected: bob (10.0.0.2:40000)", "peer lost: bob", ...;
   // BundleSource::call_state), "" for a replay.

@@ -10,6 +10,7 @@
 #include "common/face/face_model.h"
 #include "receiver/pipeline/far_appearance.h"
 #include "receiver/pipeline/render_clock.h"
+#include "receiver/pipeline/video_axis.h"
 #include "receiver/playout/latency_stats.h"
 
 namespace mimic {
@@ -143,6 +144,7 @@ struct Receiver::Impl {
         o.fps);
     Micros last_sampled = -1;
     uint32_t last_frame_shown = 0;
+    VideoAxis video_axis;
     Micros last_status = start;
     Micros last_stats = start;
     while (!stop.load() && !source.Finished() && !sink.ShouldClose()) {
@@ -182,8 +184,9 @@ struct Receiver::Impl {
       CallStatus call = source.call_status();
       std::string call_state = call.text;
       MIMIC_RETURN_IF_ERROR(
-          sink.Show({face.mesh(), frame.motor, frame.state, tick.slot_us, std::move(call_state),
-                     std::move(call), appearance.Weight(now)}));
+          sink.Show({face.mesh(), frame.motor, frame.state, tick.slot_us,
+                     video_axis.Place(frame.state, frame.cursor_us, tick.slot_us).value_or(-1),
+                     std::move(call_state), std::move(call), appearance.Weight(now)}));
       const Micros shown = clock.NowMicros();
       appearance.Shown(shown);
       motion.Add(frame, shown);

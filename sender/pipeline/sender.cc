@@ -1,5 +1,6 @@
 #include "sender/pipeline/sender.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -111,8 +112,9 @@ StatusOr<SenderStats> Sender::Run(const std::atomic<bool>& stop) {
     MIMIC_ASSIGN_OR_RETURN(Frame frame, source_->Next());
     if (media0 < 0) media0 = frame.capture_time;
     if (o.realtime) {
-      SleepFor(wall0_loop + (frame.capture_time - media0) - clock_.NowMicros());
-      frame.capture_time = clock_.NowMicros();
+      const Micros due = wall0_loop + (frame.capture_time - media0);
+      SleepFor(due - clock_.NowMicros());
+      frame.capture_time = std::max(due, clock_.NowMicros() - kMaxLagUs);
     } else {
       // The source's own spacing (a file's index / fps), however fast the
       // frames are decoded: the smoothing filter works in time, and the

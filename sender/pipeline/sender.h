@@ -6,8 +6,14 @@
 //                          └─ report ─► recording, CSV, on_frame (preview, annotated video)
 //
 // Pacing: with `realtime`, frames are released on their file timestamps
-// against `clock`, so a video behaves like a camera; a frame's capture time
-// is when it is released. Not realtime, frames go as fast as they are
+// against `clock`, so a video behaves like a camera, and a frame's capture
+// time is its place on that schedule: a loop that fell behind (a slow
+// start, a busy machine) and catches up does not squeeze the times of the
+// frames it catches up on, which a receiver plays out by (stamped when
+// released, they had run a 1280x720 clip's far face 0.6 s ahead of its
+// input for the rest of the call). A source slower than its rate lags the
+// schedule by at most kMaxLagUs; beyond that its frames are stamped
+// kMaxLagUs before their release. Not realtime, frames go as fast as they are
 // processed and a progress bar shows (when the length is known), but a
 // frame keeps its source's time (a file's frame index / fps), so the
 // smoothing filter, the codec and a recording see the video's own frame
@@ -65,6 +71,8 @@ struct SenderOptions {
 
 class Sender {
  public:
+  static constexpr Micros kMaxLagUs = 1'000'000;
+
   // kInvalidArgument for loop without reopen or a negative duration.
   static Status Validate(const SenderOptions& options);
 

@@ -2,3 +2,4 @@ mimic_add_test(render_clock_test SOURCES render_clock_test.cc LIBS mimic_receive
 mimic_add_test(receiver_test SOURCES receiver_test.cc LIBS mimic_receiver)
 mimic_add_test(render_quality_test SOURCES render_quality_test.cc LIBS mimic_receiver)
 mimic_add_test(far_appearance_test SOURCES far_appearance_test.cc LIBS mimic_receiver opencv_imgcodecs)
+mimic_add_test(video_axis_test SOURCES video_axis_test.cc LIBS mimic_receiver)

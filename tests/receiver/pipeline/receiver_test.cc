@@ -108,10 +108,12 @@ class RecordingSink final : public FrameSink {
   Status Show(const FaceFrame& f) override {
     slots.push_back(f.slot_us);
     jaw.push_back(f.motor[kJawOpen]);
+    if (f.video_us >= 0) video.push_back(f.video_us);
     return Status::Ok();
   }
   std::vector<Micros> slots;
   std::vector<float> jaw;
+  std::vector<Micros> video;  // the places of the renders on a video's axis
 };
 
 // An offline replay (mimic-recv --offline) renders every tick once, however
@@ -141,6 +143,27 @@ TEST(ReceiverTest, AnOfflineReplayRendersEveryTickOnceAndTheSameEveryRun) {
   EXPECT_EQ(runs[0].slots, runs[1].slots);
   EXPECT_EQ(runs[0].jaw, runs[1].jaw);
   EXPECT_GT(runs[0].jaw.back() - runs[0].jaw.front(), 0.8f) << "the ramp played";
+}
+
+// A video of the far face stands on the recording's capture times: its
+// first place is an instant of the recording and the places step as the
+// instants shown do, one frame interval a tick at 1x.
+TEST(ReceiverTest, AVideosPlacesAreTheRecordingsInstantsShown) {
+  auto source = RecordingSource::Create(JawRamp(90), 1.0);
+  ASSERT_TRUE(source.ok());
+  ManualClock clock(5'000'000);
+  ReceiverOptions o{.fps = 30};
+  o.offline_clock = &clock;
+  RecordingSink sink;
+  Receiver receiver(**source, sink, clock, o);
+  const std::atomic<bool> stop{false};
+  ASSERT_TRUE(receiver.Run(stop).ok());
+  ASSERT_GE(sink.video.size(), 80u);
+  EXPECT_GE(sink.video.front(), 1'000'000);
+  EXPECT_LE(sink.video.front(), 1'000'000 + 4 * kFrameUs);
+  for (size_t i = 1; i + 1 < sink.video.size(); ++i) {
+    EXPECT_NEAR(sink.video[i] - sink.video[i - 1], kFrameUs, 2) << "render " << i;
+  }
 }
 
 TEST(ReceiverTest, StopEndsTheLoopAndSinkErrorsAreReturned) {

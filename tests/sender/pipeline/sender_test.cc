@@ -1,10 +1,12 @@
 // Sender's frame loop on the still-photo actor: which time each frame
 // carries into the pipeline and the recording. Not realtime, a file's
 // frames keep the video's own spacing however long each takes to process
-// (the benchmark recordings are made so); realtime, a frame is stamped on
-// the clock when it is released, as a camera's would be.
+// (the benchmark recordings are made so); realtime, a frame keeps its
+// place on the video's schedule however late the loop releases it, up to
+// Sender::kMaxLagUs.
 #include "sender/pipeline/sender.h"
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <filesystem>
@@ -114,17 +116,35 @@ TEST(SenderTest, NotRealtimeALoopedFileKeepsItsSpacingAcrossTheRestart) {
   }
 }
 
-TEST(SenderTest, RealtimeFramesAreStampedOnTheClockWhenReleased) {
+TEST(SenderTest, RealtimeALoopBehindItsScheduleKeepsTheVideosTimes) {
   ManualClock clock(5'000'000);
   SenderOptions o;
   o.realtime = true;
-  // Each frame arrives 40 ms after the last, later than the video's 33.3 ms
-  // (no pacing sleep): its time is the clock's, as a camera's would be.
+  // Each frame comes out 40 ms after the last, later than the video's
+  // 33.3 ms (no pacing sleep), 0.11 s behind by the last: the frames keep
+  // their places on the video's schedule.
   const MotorRecording r = RunAndRead(Slow(&clock, 40'000), clock, o, "realtime.mimicrec");
   ASSERT_EQ(r.frames.size(), static_cast<size_t>(kFrames));
   for (int i = 0; i < kFrames; ++i) {
-    EXPECT_EQ(r.frames[i].capture_time_us, 5'000'000 + 40'000 * (i + 1)) << "frame " << i;
+    EXPECT_EQ(r.frames[i].capture_time_us, 5'000'000 + VideoTime(i)) << "frame " << i;
   }
+}
+
+TEST(SenderTest, RealtimeASourceFarSlowerThanItsRateLagsAtMostTheBound) {
+  ManualClock clock(5'000'000);
+  SenderOptions o;
+  o.realtime = true;
+  // 200 ms a frame: the schedule falls 167 ms further behind every frame.
+  const MotorRecording r = RunAndRead(Slow(&clock, 200'000), clock, o, "slow.mimicrec");
+  ASSERT_EQ(r.frames.size(), static_cast<size_t>(kFrames));
+  for (int i = 0; i < kFrames; ++i) {
+    const Micros released = 5'000'000 + 200'000 * (i + 1);
+    EXPECT_EQ(r.frames[i].capture_time_us,
+              std::max(5'000'000 + VideoTime(i), released - Sender::kMaxLagUs))
+        << "frame " << i;
+  }
+  EXPECT_EQ(r.frames.back().capture_time_us - r.frames[kFrames - 2].capture_time_us, 200'000)
+      << "past the bound, frames are as far apart as they come";
 }
 
 }  // namespace
