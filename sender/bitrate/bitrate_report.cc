@@ -6,6 +6,7 @@
 #include <bit>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <optional>
 
 #include "common/base/progress.h"
@@ -264,6 +265,159 @@ double LevelHoldFloorMovesPerFrame(const MotorRecording& recording, double bound
         lo = v - tolerance, hi = v + tolerance;
       }
     }
+  }
+  return static_cast<double>(moves) / n;
+}
+
+namespace {
+
+// A convex polygon in the plane of a line's (value, slope), clipped by
+// half-planes.
+struct Point2 {
+  double x, y;
+};
+// Keeps the part of `poly` where nx x + ny y <= d.
+void ClipHalfPlane(std::vector<Point2>& poly, double nx, double ny, double d) {
+  std::vector<Point2> out;
+  const size_t n = poly.size();
+  for (size_t i = 0; i < n; ++i) {
+    const Point2 p = poly[i], q = poly[(i + 1) % n];
+    const double fp = nx * p.x + ny * p.y - d, fq = nx * q.x + ny * q.y - d;
+    if (fp <= 0) out.push_back(p);
+    if ((fp < 0 && fq > 0) || (fp > 0 && fq < 0)) {
+      const double t = fp / (fp - fq);
+      out.push_back({p.x + t * (q.x - p.x), p.y + t * (q.y - p.y)});
+    }
+  }
+  poly = std::move(out);
+}
+
+}  // namespace
+
+double LinearHoldFloorMovesPerFrame(const MotorRecording& recording, double bound_mm) {
+  const size_t n = recording.frames.size();
+  if (n == 0) return 0;
+  int64_t moves = 0;
+  std::vector<Point2> poly;
+  for (int c = 0; c < kNumControls; ++c) {
+    const double range = double{Info(c).max} - Info(c).min;
+    const double gain = c < kNumMuscles ? kPerceptualGainMm[c] : 0;
+    if (c < kNumMuscles && gain <= 0) continue;
+    const double tol = gain > 0 ? bound_mm / gain : range / 256;
+    // Greedy is optimal: a line that serves a run of frames serves any run
+    // inside it. (value a, slope b) at k frames into the segment: a + b k.
+    size_t start = 0;
+    auto open = [&](size_t s) {
+      const double v = recording.frames[s].motor[c];
+      start = s;
+      poly = {{v - tol, -range}, {v + tol, -range}, {v + tol, range}, {v - tol, range}};
+    };
+    open(0);
+    for (size_t i = 1; i < n; ++i) {
+      const double v = recording.frames[i].motor[c];
+      const double k = static_cast<double>(i - start);
+      std::vector<Point2> kept = poly;
+      ClipHalfPlane(kept, 1, k, v + tol);
+      ClipHalfPlane(kept, -1, -k, -(v - tol));
+      if (kept.empty()) {
+        ++moves;
+        open(i);
+      } else {
+        poly = std::move(kept);
+      }
+    }
+  }
+  return static_cast<double>(moves) / n;
+}
+
+double RampHoldFloorMovesPerFrame(const MotorRecording& recording, double bound_mm,
+                                  int frames_per_bundle,
+                                  const std::array<uint16_t, kNumControls>* levels) {
+  const int n = static_cast<int>(recording.frames.size());
+  if (n == 0) return 0;
+  constexpr int kGrid = 4;              // grid points a tolerance
+  constexpr int kValues = 2 * kGrid + 1;  // a move's values: its input +- the tolerance
+  constexpr int kNone = std::numeric_limits<int>::max() / 2;
+  int64_t moves = 0;
+  std::vector<double> u(n);
+  std::vector<int> best(static_cast<size_t>(n) * kValues), held(n);
+  std::vector<double> values(static_cast<size_t>(n) * kValues);
+  for (int c = 0; c < kNumControls; ++c) {
+    const double range = double{Info(c).max} - Info(c).min;
+    const double gain = c < kNumMuscles ? kPerceptualGainMm[c] : 0;
+    if (c < kNumMuscles && gain <= 0) continue;
+    const double tol = gain > 0 ? bound_mm / gain : range / 256;
+    for (int i = 0; i < n; ++i) u[i] = recording.frames[i].motor[c];
+    // A move's values at frame j: a grid around its input, or the codec's
+    // levels within the tolerance of it (NaN: no value in that slot).
+    for (int j = 0; j < n; ++j) {
+      double* w = &values[static_cast<size_t>(j) * kValues];
+      if (levels == nullptr) {
+        for (int g = 0; g < kValues; ++g) w[g] = u[j] + tol * (g - kGrid) / kGrid;
+        continue;
+      }
+      const int l = (*levels)[c];
+      const double min = Info(c).min;
+      const double lo = std::max(0.0, std::ceil((u[j] - tol - min) / range * l - 1e-9));
+      const double hi = std::min(static_cast<double>(l), std::floor((u[j] + tol - min) / range * l + 1e-9));
+      int g = 0;
+      for (double q = lo; q <= hi && g < kValues; ++q) w[g++] = min + range * q / l;
+      if (g == 0) w[g++] = DequantizeControl(c, QuantizeControl(c, u[j], l), l);
+      for (; g < kValues; ++g) w[g] = std::numeric_limits<double>::quiet_NaN();
+    }
+    auto value = [&](int j, int g) { return values[static_cast<size_t>(j) * kValues + g]; };
+    // best[j][g]: fewest moves with a move at frame j to value(j, g);
+    // held[j]: fewest with a move at j to any value (a step after a hold).
+    std::fill(best.begin(), best.end(), kNone);
+    std::fill(held.begin(), held.end(), kNone);
+    for (int g = 0; g < kValues; ++g) best[g] = 0;  // the intra frame's value is free
+    int done = kNone;                                 // the last frame served
+    for (int i = 0; i < n; ++i) {
+      for (int g = 0; g < kValues; ++g) {
+        const double v = value(i, g);
+        if (std::isnan(v)) continue;
+        const int d = std::min(best[static_cast<size_t>(i) * kValues + g], held[i]);
+        if (d >= kNone) continue;
+        bool holding = true, ramp_open = true;
+        int anchor = i;  // where the ramp starts: (anchor, v)
+        double slope_lo = -std::numeric_limits<double>::infinity();
+        double slope_hi = std::numeric_limits<double>::infinity();
+        for (int j = i + 1; j < n; ++j) {
+          if (frames_per_bundle > 0 && j % frames_per_bundle == 0 && anchor != j - 1) {
+            // A bundle's frames are decoded before the next bundle's moves
+            // are known: a ramp into this bundle starts at the last frame
+            // of the bundle before, which it can only have held.
+            if (holding) {
+              anchor = j - 1;
+              slope_lo = -std::numeric_limits<double>::infinity();
+              slope_hi = std::numeric_limits<double>::infinity();
+            } else {
+              ramp_open = false;
+            }
+          }
+          const double dt = j - anchor;
+          const bool ramping = ramp_open && dt <= kRampFloorMaxFrames && slope_lo <= slope_hi;
+          if (!holding && !ramping) break;
+          if (holding) held[j] = std::min(held[j], d + 1);
+          if (ramping) {  // a move at j on the line from (anchor, v)
+            const double lo = v + slope_lo * dt, hi = v + slope_hi * dt;
+            for (int h = 0; h < kValues; ++h) {
+              const double w = value(j, h);
+              int& b = best[static_cast<size_t>(j) * kValues + h];
+              if (w >= lo - 1e-12 && w <= hi + 1e-12) b = std::min(b, d + 1);
+            }
+          }
+          // Or frame j passes without a move.
+          holding = holding && std::abs(u[j] - v) <= tol;
+          slope_lo = std::max(slope_lo, (u[j] - tol - v) / dt);
+          slope_hi = std::min(slope_hi, (u[j] + tol - v) / dt);
+          const bool ramps_on = ramping && slope_lo <= slope_hi;
+          if (j == n - 1 && (holding || ramps_on)) done = std::min(done, d);
+        }
+        if (i == n - 1) done = std::min(done, d);
+      }
+    }
+    moves += done;
   }
   return static_cast<double>(moves) / n;
 }

@@ -57,6 +57,10 @@ struct BitrateReport {
   double moves_per_frame = 0, bits_per_move = 0;
   double hold_floor_moves_per_frame = 0;   // HoldFloorMovesPerFrame, filled by mimic-bitrate
   double level_floor_moves_per_frame = 0;  // LevelHoldFloorMovesPerFrame, likewise
+  double linear_floor_moves_per_frame = 0;  // LinearHoldFloorMovesPerFrame, likewise
+  double ramp_floor_moves_per_frame = 0;    // RampHoldFloorMovesPerFrame, likewise
+  double bundle_ramp_floor_moves_per_frame = 0;  // the same, ramps within the bundles
+  double level_ramp_floor_moves_per_frame = 0;   // the same, moves to the codec's levels
   // With a surface budget: exact error checks, and frames left over the bound.
   int64_t exact_checks = 0, bound_misses = 0;
   // Reconstruction error against the input, in units of the control's range.
@@ -111,6 +115,36 @@ double HoldFloorMovesPerFrame(const MotorRecording& recording, double bound_mm);
 // its quantiser could reach control by control.
 double LevelHoldFloorMovesPerFrame(const MotorRecording& recording, double bound_mm,
                                    const std::array<uint16_t, kNumControls>& levels);
+
+// The fewest moves a frame for `recording` when each control is held
+// piecewise LINEAR instead of constant: a move starts a segment with any
+// value and any slope (per frame), and the segment serves frames while one
+// line lies within each one's tolerance (HoldFloorMovesPerFrame's: a face
+// control bound_mm of surface at its gain alone, pose 1/256 of its range),
+// knowing the whole recording. Each such move sends two numbers, a value
+// and a slope.
+double LinearHoldFloorMovesPerFrame(const MotorRecording& recording, double bound_mm);
+
+// The fewest moves a frame when each move sends ONE value (as a residual
+// does) and the path between two moves either holds the earlier value and
+// steps at the later move, or ramps straight from the one to the other,
+// whichever serves (the same tolerances, knowing the whole recording). The
+// moves' values lie on a grid of a quarter of the tolerance around their
+// frames' inputs, and a ramp spans at most kRampFloorMaxFrames frames, so
+// the figure is a little above the exact floor. It is at most the hold
+// floor (up to the grid), and a slow ramp that the hold floor crosses in
+// many moves costs it two. With frames_per_bundle > 0 a ramp only spans
+// what a decoder that gets frames_per_bundle frames at once could draw:
+// within a bundle (frames 0.., frames_per_bundle a bundle), or into one
+// from the last frame of the bundle before, held; 0: knowing the whole
+// recording.
+inline constexpr int kRampFloorMaxFrames = 250;
+// With `levels`, a move's value is one of the codec's levels within the
+// tolerance of its input (pose: its nearest), as a residual on a held
+// level is; the ramps between them leave the levels.
+double RampHoldFloorMovesPerFrame(const MotorRecording& recording, double bound_mm,
+                                  int frames_per_bundle,
+                                  const std::array<uint16_t, kNumControls>* levels = nullptr);
 
 double JitterEntropyFloorKbps(const MotorRecording& clean, double sigma,
                               const MotorCodecConfig& config);

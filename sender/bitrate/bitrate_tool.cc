@@ -114,6 +114,10 @@ std::string BitrateReportToJson(const std::string& input, const MotorCodecConfig
   j["bits_per_move"] = Num(r.bits_per_move);
   j["hold_floor_moves_per_frame"] = Num(r.hold_floor_moves_per_frame);
   j["level_floor_moves_per_frame"] = Num(r.level_floor_moves_per_frame);
+  j["linear_floor_moves_per_frame"] = Num(r.linear_floor_moves_per_frame);
+  j["ramp_floor_moves_per_frame"] = Num(r.ramp_floor_moves_per_frame);
+  j["bundle_ramp_floor_moves_per_frame"] = Num(r.bundle_ramp_floor_moves_per_frame);
+  j["level_ramp_floor_moves_per_frame"] = Num(r.level_ramp_floor_moves_per_frame);
   j["surface_budget_mm"] = config.surface ? Num(config.surface->bound_mm) : 0.0;
   j["exact_checks"] = r.exact_checks;
   j["bound_misses"] = r.bound_misses;
@@ -274,6 +278,12 @@ StatusOr<int> RunBitrateTool(const BitrateToolOptions& o) {
   MIMIC_ASSIGN_OR_RETURN(BitrateReport r, MeasureBitrate(recording, config, o.progress, o.surface));
   r.hold_floor_moves_per_frame = HoldFloorMovesPerFrame(recording, o.bound_mm);
   r.level_floor_moves_per_frame = LevelHoldFloorMovesPerFrame(recording, o.bound_mm, config.levels);
+  r.linear_floor_moves_per_frame = LinearHoldFloorMovesPerFrame(recording, o.bound_mm);
+  r.ramp_floor_moves_per_frame = RampHoldFloorMovesPerFrame(recording, o.bound_mm, 0);
+  r.bundle_ramp_floor_moves_per_frame =
+      RampHoldFloorMovesPerFrame(recording, o.bound_mm, config.frames_per_bundle);
+  r.level_ramp_floor_moves_per_frame =
+      RampHoldFloorMovesPerFrame(recording, o.bound_mm, config.frames_per_bundle, &config.levels);
   std::optional<VoiceCallReport> call;
   if (!o.audio.empty()) {
     const std::optional<AudioMode> mode = ParseAudioMode(o.audio_mode);
@@ -357,6 +367,12 @@ StatusOr<int> RunBitrateTool(const BitrateToolOptions& o) {
       "%.2f bits/frame\n",
       r.moves_per_frame, r.bits_per_move, r.hold_floor_moves_per_frame, o.bound_mm,
       r.level_floor_moves_per_frame, r.time_bits_per_frame);
+  std::printf(
+      "ramp floors      %.2f moves a frame holding or ramping, a value a move (%.2f with ramps "
+      "within %d-frame bundles, %.2f moving to the codec's levels); %.2f lines, a value and a "
+      "slope a move\n",
+      r.ramp_floor_moves_per_frame, r.bundle_ramp_floor_moves_per_frame, config.frames_per_bundle,
+      r.level_ramp_floor_moves_per_frame, r.linear_floor_moves_per_frame);
   if (config.surface) {
     std::printf(
         "surface budget   %.4f mm jointly on the linear form (--bound-mm %.3f less its margin); "

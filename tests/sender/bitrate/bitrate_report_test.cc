@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <vector>
+
 #include "sender/bitrate/scripted_performance.h"
 
 namespace mimic {
@@ -147,6 +150,53 @@ TEST(BitrateReportTest, TheFloorOnTheCodecsLevelsMovesPoseAtEveryLevelChange) {
   }
   EXPECT_NEAR(LevelHoldFloorMovesPerFrame(r, 0.25, levels), 0.99, 1e-9);
   EXPECT_LT(HoldFloorMovesPerFrame(r, 0.25), 0.75);
+}
+
+MotorRecording JawTrack(const std::vector<double>& steps) {
+  const auto levels = MotorCodecConfig().UsePerceptualSteps().levels;
+  MotorRecording r;
+  r.frame_rate_millihz = 25000;
+  for (size_t i = 0; i < steps.size(); ++i) {
+    MotorFrame f;
+    f.frame_number = static_cast<uint32_t>(i);
+    f.capture_time_us = static_cast<int64_t>(i) * 40'000;
+    f.motor[kJawOpen] = static_cast<float>(steps[i] / levels[kJawOpen]);
+    r.frames.push_back(f);
+  }
+  return r;
+}
+
+// The jaw ramps 0.3 of its step a frame for 100 frames (30 steps), then
+// holds: holding it piecewise constant within its 0.25 mm (one step) takes
+// a move every 7 frames or so; a line or a ramp between two moves serves
+// the whole ramp, and ramps drawn within 10-frame bundles take at most one
+// move a bundle, on the codec's levels too.
+TEST(BitrateReportTest, ASlowRampCostsTheRampFloorsFewerMovesThanItsLevelCrossings) {
+  std::vector<double> steps;
+  for (int i = 0; i < 200; ++i) steps.push_back(50 + 0.3 * std::min(i, 99));
+  const MotorRecording r = JawTrack(steps);
+  const auto levels = MotorCodecConfig().UsePerceptualSteps().levels;
+  const double n = 200;
+  EXPECT_GE(HoldFloorMovesPerFrame(r, 0.25) * n, 12);
+  EXPECT_GE(LevelHoldFloorMovesPerFrame(r, 0.25, levels) * n, 12);
+  EXPECT_LE(LinearHoldFloorMovesPerFrame(r, 0.25) * n, 1 + 1e-9);
+  EXPECT_LE(RampHoldFloorMovesPerFrame(r, 0.25, 0) * n, 1 + 1e-9);
+  EXPECT_LE(RampHoldFloorMovesPerFrame(r, 0.25, 10) * n, 10 + 1e-9);
+  EXPECT_LE(RampHoldFloorMovesPerFrame(r, 0.25, 10, &levels) * n, 10 + 1e-9);
+}
+
+// A step is one move on every floor: the ramp floors hold and step as the
+// hold floors do.
+TEST(BitrateReportTest, AStepIsOneMoveOnEveryFloor) {
+  std::vector<double> steps(100, 50);
+  for (int i = 50; i < 100; ++i) steps[i] = 70;
+  const MotorRecording r = JawTrack(steps);
+  const auto levels = MotorCodecConfig().UsePerceptualSteps().levels;
+  EXPECT_NEAR(HoldFloorMovesPerFrame(r, 0.25) * 100, 1, 1e-9);
+  EXPECT_NEAR(LevelHoldFloorMovesPerFrame(r, 0.25, levels) * 100, 1, 1e-9);
+  EXPECT_NEAR(LinearHoldFloorMovesPerFrame(r, 0.25) * 100, 1, 1e-9);
+  EXPECT_NEAR(RampHoldFloorMovesPerFrame(r, 0.25, 0) * 100, 1, 1e-9);
+  EXPECT_NEAR(RampHoldFloorMovesPerFrame(r, 0.25, 10, &levels) * 100, 1, 1e-9);
 }
 
 }  // namespace
