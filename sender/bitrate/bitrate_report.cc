@@ -422,6 +422,101 @@ double RampHoldFloorMovesPerFrame(const MotorRecording& recording, double bound_
   return static_cast<double>(moves) / n;
 }
 
+RampModelMoves ModelRampPredictor(const MotorRecording& recording, double bound_mm,
+                                  const std::array<uint16_t, kNumControls>& levels,
+                                  int lookahead) {
+  RampModelMoves m;
+  const int n = static_cast<int>(recording.frames.size());
+  if (n == 0) return m;
+  constexpr int64_t kOne = 256;  // a step, in the state's units
+  int64_t hold_moves = 0, ramp_moves = 0, ramps_chosen = 0;
+  std::vector<double> u(n);  // the input in steps
+  for (int c = 0; c < kNumControls; ++c) {
+    const double range = double{Info(c).max} - Info(c).min;
+    const double gain = c < kNumMuscles ? kPerceptualGainMm[c] : 0;
+    if (c < kNumMuscles && gain <= 0) continue;
+    const int l = levels[c];
+    const double tol = (gain > 0 ? bound_mm / gain : range / 256) / range * l;  // in steps
+    for (int i = 0; i < n; ++i) u[i] = (recording.frames[i].motor[c] - Info(c).min) / range * l;
+    const int64_t top = l * kOne;
+    auto clamp = [&](int64_t x) { return std::clamp<int64_t>(x, 0, top); };
+    auto within = [&](int t, int64_t x) {
+      return std::abs(u[t] - static_cast<double>(x) / kOne) <= tol;
+    };
+    // The frames after t that a state (value, velocity) serves, up to lookahead.
+    auto serves = [&](int t, int64_t p, int64_t v) {
+      int h = 0;
+      for (int s = t + 1; s < n && s <= t + lookahead; ++s) {
+        p = clamp(p + v);
+        if (!within(s, p)) break;
+        ++h;
+      }
+      return h;
+    };
+    // Both models from the intra frame's nearest level.
+    const int64_t start = QuantizeControl(c, recording.frames[0].motor[c], l) * kOne;
+    int64_t hold = start;
+    int64_t p = start, v = 0;
+    int since = 0;  // frames since the ramp model's last move
+    for (int t = 1; t < n; ++t) {
+      if (!within(t, hold)) {
+        ++hold_moves;
+        int best_h = -1;
+        double best_e = 0;
+        int64_t best = hold;
+        for (int64_t q = 0; q <= l; ++q) {
+          const int64_t x = q * kOne;
+          if (!within(t, x)) continue;
+          const int h = serves(t, x, 0);
+          const double e = std::abs(u[t] - static_cast<double>(q));
+          if (h > best_h || (h == best_h && e < best_e)) best_h = h, best_e = e, best = x;
+        }
+        if (best_h < 0) best = QuantizeControl(c, recording.frames[t].motor[c], l) * kOne;
+        hold = best;
+      }
+      ++since;
+      const int64_t pred = clamp(p + v);
+      if (within(t, pred)) {
+        p = pred;
+        continue;
+      }
+      ++ramp_moves;
+      int best_h = -1;
+      double best_e = 0;
+      int64_t best_p = pred, best_v = 0;
+      bool best_ramp = false;
+      const int64_t lo = -pred / kOne - 1, hi = (top - pred) / kOne + 1;
+      for (int64_t r = lo; r <= hi; ++r) {
+        const int64_t x = pred + r * kOne;
+        if (x < 0 || x > top || !within(t, x)) continue;
+        const int64_t slope = v + r * kOne / since;  // through the last move
+        for (const bool ramp : {false, true}) {
+          const int64_t nv = ramp ? slope : 0;
+          const int h = serves(t, x, nv);
+          const double e = std::abs(u[t] - static_cast<double>(x) / kOne);
+          if (h > best_h || (h == best_h && e < best_e)) {
+            best_h = h, best_e = e, best_p = x, best_v = nv, best_ramp = ramp;
+          }
+        }
+      }
+      if (best_h < 0) {  // no whole step lands within: the nearest
+        const int64_t r = std::llround((u[t] * kOne - static_cast<double>(pred)) / kOne);
+        best_p = clamp(pred + r * kOne), best_v = 0, best_ramp = false;
+      }
+      p = best_p, v = best_v, since = 0;
+      ramps_chosen += best_ramp;
+    }
+  }
+  m.hold_moves_per_frame = static_cast<double>(hold_moves) / n;
+  m.ramp_moves_per_frame = static_cast<double>(ramp_moves) / n;
+  if (ramp_moves > 0) {
+    const double f = static_cast<double>(ramps_chosen) / ramp_moves;
+    for (const double x : {f, 1 - f})
+      if (x > 0) m.ramp_flag_bits_per_move -= x * std::log2(x);
+  }
+  return m;
+}
+
 double JitterEntropyFloorKbps(const MotorRecording& clean, double sigma,
                               const MotorCodecConfig& config) {
   if (clean.frames.empty() || sigma <= 0) return 0;

@@ -31,6 +31,13 @@ inline constexpr int kNumFramingParts = 7;
 inline constexpr const char* kFramingPartNames[kNumFramingParts] = {
     "kind", "session id", "time", "first_frame", "count byte", "frame interval", "payload length"};
 
+// ModelRampPredictor's figures (below).
+struct RampModelMoves {
+  double hold_moves_per_frame = 0;
+  double ramp_moves_per_frame = 0;
+  double ramp_flag_bits_per_move = 0;  // the flag's zeroth-order entropy
+};
+
 struct BitrateReport {
   double duration_s = 0;                // frames at the nominal rate
   double mean_capture_interval_ms = 0;  // what the frames' capture times say
@@ -61,6 +68,7 @@ struct BitrateReport {
   double ramp_floor_moves_per_frame = 0;    // RampHoldFloorMovesPerFrame, likewise
   double bundle_ramp_floor_moves_per_frame = 0;  // the same, ramps within the bundles
   double level_ramp_floor_moves_per_frame = 0;   // the same, moves to the codec's levels
+  RampModelMoves ramp_model;                     // ModelRampPredictor, a bundle ahead
   // With a surface budget: exact error checks, and frames left over the bound.
   int64_t exact_checks = 0, bound_misses = 0;
   // Reconstruction error against the input, in units of the control's range.
@@ -145,6 +153,20 @@ inline constexpr int kRampFloorMaxFrames = 250;
 double RampHoldFloorMovesPerFrame(const MotorRecording& recording, double bound_mm,
                                   int frames_per_bundle,
                                   const std::array<uint16_t, kNumControls>* levels = nullptr);
+
+// A causal model of a predictor that continues ramps, against the same
+// model holding: each control alone within its floor tolerance (above), an
+// encoder that keeps the prediction while it is within the tolerance and
+// otherwise moves by whole steps of `levels`, to the value (within the
+// tolerance) whose prediction serves most of the next `lookahead` frames.
+// Holding, the prediction is the last value (on the levels). Ramping, the
+// state is a value and a velocity in 1/256 steps, the prediction their
+// sum, and at each move the encoder also chooses (a flag the decoder
+// reads) between no velocity and the slope from the last move to this one;
+// a zero residual continues the ramp, off the levels.
+RampModelMoves ModelRampPredictor(const MotorRecording& recording, double bound_mm,
+                                  const std::array<uint16_t, kNumControls>& levels,
+                                  int lookahead);
 
 double JitterEntropyFloorKbps(const MotorRecording& clean, double sigma,
                               const MotorCodecConfig& config);

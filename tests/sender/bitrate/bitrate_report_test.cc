@@ -199,5 +199,18 @@ TEST(BitrateReportTest, AStepIsOneMoveOnEveryFloor) {
   EXPECT_NEAR(RampHoldFloorMovesPerFrame(r, 0.25, 10, &levels) * 100, 1, 1e-9);
 }
 
+// The causal model on the same slow ramp: holding crosses a level every
+// few frames; continuing ramps takes a few moves to find the slope and then
+// follows it with zero residuals until the ramp ends.
+TEST(BitrateReportTest, TheRampModelFollowsASlowRampWithFewerMovesThanHolding) {
+  std::vector<double> steps;
+  for (int i = 0; i < 200; ++i) steps.push_back(50 + 0.3 * std::min(i, 99));
+  const auto levels = MotorCodecConfig().UsePerceptualSteps().levels;
+  const RampModelMoves m = ModelRampPredictor(JawTrack(steps), 0.25, levels, 9);
+  EXPECT_GE(m.hold_moves_per_frame * 200, 14);
+  EXPECT_LE(m.ramp_moves_per_frame * 200, 4);
+  EXPECT_GT(m.ramp_flag_bits_per_move, 0);
+}
+
 }  // namespace
 }  // namespace mimic
