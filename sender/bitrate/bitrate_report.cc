@@ -429,7 +429,7 @@ RampModelMoves ModelRampPredictor(const MotorRecording& recording, double bound_
   const int n = static_cast<int>(recording.frames.size());
   if (n == 0) return m;
   constexpr int64_t kOne = 256;  // a step, in the state's units
-  int64_t hold_moves = 0, ramp_moves = 0, ramps_chosen = 0;
+  int64_t hold_moves = 0, ramp_moves = 0, ramps_chosen = 0, always_moves = 0;
   std::vector<double> u(n);  // the input in steps
   for (int c = 0; c < kNumControls; ++c) {
     const double range = double{Info(c).max} - Info(c).min;
@@ -453,62 +453,55 @@ RampModelMoves ModelRampPredictor(const MotorRecording& recording, double bound_
       }
       return h;
     };
-    // Both models from the intra frame's nearest level.
+    // Every model starts from the intra frame's nearest level.
     const int64_t start = QuantizeControl(c, recording.frames[0].motor[c], l) * kOne;
-    int64_t hold = start;
-    int64_t p = start, v = 0;
-    int since = 0;  // frames since the ramp model's last move
-    for (int t = 1; t < n; ++t) {
-      if (!within(t, hold)) {
-        ++hold_moves;
+    // A velocity of zero after every move is holding; `choose`: the encoder
+    // picks zero or the slope from the last move, else always the slope.
+    auto run = [&](bool choose, bool hold_only, int64_t& moves, int64_t& chosen) {
+      int64_t p = start, v = 0;
+      int since = 0;  // frames since the last move
+      for (int t = 1; t < n; ++t) {
+        ++since;
+        const int64_t pred = clamp(p + v);
+        if (within(t, pred)) {
+          p = pred;
+          continue;
+        }
+        ++moves;
         int best_h = -1;
         double best_e = 0;
-        int64_t best = hold;
-        for (int64_t q = 0; q <= l; ++q) {
-          const int64_t x = q * kOne;
-          if (!within(t, x)) continue;
-          const int h = serves(t, x, 0);
-          const double e = std::abs(u[t] - static_cast<double>(q));
-          if (h > best_h || (h == best_h && e < best_e)) best_h = h, best_e = e, best = x;
-        }
-        if (best_h < 0) best = QuantizeControl(c, recording.frames[t].motor[c], l) * kOne;
-        hold = best;
-      }
-      ++since;
-      const int64_t pred = clamp(p + v);
-      if (within(t, pred)) {
-        p = pred;
-        continue;
-      }
-      ++ramp_moves;
-      int best_h = -1;
-      double best_e = 0;
-      int64_t best_p = pred, best_v = 0;
-      bool best_ramp = false;
-      const int64_t lo = -pred / kOne - 1, hi = (top - pred) / kOne + 1;
-      for (int64_t r = lo; r <= hi; ++r) {
-        const int64_t x = pred + r * kOne;
-        if (x < 0 || x > top || !within(t, x)) continue;
-        const int64_t slope = v + r * kOne / since;  // through the last move
-        for (const bool ramp : {false, true}) {
-          const int64_t nv = ramp ? slope : 0;
-          const int h = serves(t, x, nv);
-          const double e = std::abs(u[t] - static_cast<double>(x) / kOne);
-          if (h > best_h || (h == best_h && e < best_e)) {
-            best_h = h, best_e = e, best_p = x, best_v = nv, best_ramp = ramp;
+        int64_t best_p = pred, best_v = 0;
+        bool best_ramp = false;
+        for (int64_t r = -pred / kOne - 1; r <= (top - pred) / kOne + 1; ++r) {
+          const int64_t x = pred + r * kOne;
+          if (x < 0 || x > top || !within(t, x)) continue;
+          const int64_t slope = v + r * kOne / since;  // through the last move
+          for (const bool ramp : {false, true}) {
+            if ((hold_only && ramp) || (!hold_only && !choose && !ramp)) continue;
+            const int64_t nv = ramp ? slope : 0;
+            const int h = serves(t, x, nv);
+            const double e = std::abs(u[t] - static_cast<double>(x) / kOne);
+            if (h > best_h || (h == best_h && e < best_e)) {
+              best_h = h, best_e = e, best_p = x, best_v = nv, best_ramp = ramp;
+            }
           }
         }
+        if (best_h < 0) {  // no whole step lands within: the nearest, holding
+          const int64_t r = std::llround((u[t] * kOne - static_cast<double>(pred)) / kOne);
+          best_p = clamp(pred + r * kOne), best_v = 0, best_ramp = false;
+        }
+        p = best_p, v = best_v, since = 0;
+        chosen += best_ramp;
       }
-      if (best_h < 0) {  // no whole step lands within: the nearest
-        const int64_t r = std::llround((u[t] * kOne - static_cast<double>(pred)) / kOne);
-        best_p = clamp(pred + r * kOne), best_v = 0, best_ramp = false;
-      }
-      p = best_p, v = best_v, since = 0;
-      ramps_chosen += best_ramp;
-    }
+    };
+    int64_t unused = 0;
+    run(false, true, hold_moves, unused);
+    run(true, false, ramp_moves, ramps_chosen);
+    run(false, false, always_moves, unused);
   }
   m.hold_moves_per_frame = static_cast<double>(hold_moves) / n;
   m.ramp_moves_per_frame = static_cast<double>(ramp_moves) / n;
+  m.always_ramp_moves_per_frame = static_cast<double>(always_moves) / n;
   if (ramp_moves > 0) {
     const double f = static_cast<double>(ramps_chosen) / ramp_moves;
     for (const double x : {f, 1 - f})

@@ -36,6 +36,7 @@ struct RampModelMoves {
   double hold_moves_per_frame = 0;
   double ramp_moves_per_frame = 0;
   double ramp_flag_bits_per_move = 0;  // the flag's zeroth-order entropy
+  double always_ramp_moves_per_frame = 0;  // no flag: always the slope from the last move
 };
 
 struct BitrateReport {
@@ -163,7 +164,8 @@ double RampHoldFloorMovesPerFrame(const MotorRecording& recording, double bound_
 // state is a value and a velocity in 1/256 steps, the prediction their
 // sum, and at each move the encoder also chooses (a flag the decoder
 // reads) between no velocity and the slope from the last move to this one;
-// a zero residual continues the ramp, off the levels.
+// a zero residual continues the ramp, off the levels. Without the flag,
+// always that slope.
 RampModelMoves ModelRampPredictor(const MotorRecording& recording, double bound_mm,
                                   const std::array<uint16_t, kNumControls>& levels,
                                   int lookahead);

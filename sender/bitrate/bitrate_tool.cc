@@ -121,6 +121,7 @@ std::string BitrateReportToJson(const std::string& input, const MotorCodecConfig
   j["ramp_model_hold_moves_per_frame"] = Num(r.ramp_model.hold_moves_per_frame);
   j["ramp_model_ramp_moves_per_frame"] = Num(r.ramp_model.ramp_moves_per_frame);
   j["ramp_model_flag_bits_per_move"] = Num(r.ramp_model.ramp_flag_bits_per_move);
+  j["ramp_model_always_ramp_moves_per_frame"] = Num(r.ramp_model.always_ramp_moves_per_frame);
   j["surface_budget_mm"] = config.surface ? Num(config.surface->bound_mm) : 0.0;
   j["exact_checks"] = r.exact_checks;
   j["bound_misses"] = r.bound_misses;
@@ -380,9 +381,11 @@ StatusOr<int> RunBitrateTool(const BitrateToolOptions& o) {
       r.level_ramp_floor_moves_per_frame, r.linear_floor_moves_per_frame);
   std::printf(
       "ramp model       causal, each control alone, %d frames ahead: %.2f moves a frame "
-      "continuing ramps plus %.2f bits a move choosing them, against %.2f holding\n",
+      "continuing ramps plus %.2f bits a move choosing them (%.2f always ramping), against "
+      "%.2f holding\n",
       std::max(1, config.frames_per_bundle - 1), r.ramp_model.ramp_moves_per_frame,
-      r.ramp_model.ramp_flag_bits_per_move, r.ramp_model.hold_moves_per_frame);
+      r.ramp_model.ramp_flag_bits_per_move, r.ramp_model.always_ramp_moves_per_frame,
+      r.ramp_model.hold_moves_per_frame);
   if (config.surface) {
     std::printf(
         "surface budget   %.4f mm jointly on the linear form (--bound-mm %.3f less its margin); "
