@@ -335,7 +335,7 @@ double RampHoldFloorMovesPerFrame(const MotorRecording& recording, double bound_
                                   const std::array<uint16_t, kNumControls>* levels) {
   const int n = static_cast<int>(recording.frames.size());
   if (n == 0) return 0;
-  constexpr int kGrid = 4;              // grid points a tolerance
+  constexpr int kGrid = 4;                // grid points a tolerance
   constexpr int kValues = 2 * kGrid + 1;  // a move's values: its input +- the tolerance
   constexpr int kNone = std::numeric_limits<int>::max() / 2;
   int64_t moves = 0;
@@ -359,7 +359,8 @@ double RampHoldFloorMovesPerFrame(const MotorRecording& recording, double bound_
       const int l = (*levels)[c];
       const double min = Info(c).min;
       const double lo = std::max(0.0, std::ceil((u[j] - tol - min) / range * l - 1e-9));
-      const double hi = std::min(static_cast<double>(l), std::floor((u[j] + tol - min) / range * l + 1e-9));
+      const double hi =
+          std::min(static_cast<double>(l), std::floor((u[j] + tol - min) / range * l + 1e-9));
       int g = 0;
       for (double q = lo; q <= hi && g < kValues; ++q) w[g++] = min + range * q / l;
       if (g == 0) w[g++] = DequantizeControl(c, QuantizeControl(c, u[j], l), l);
@@ -371,7 +372,7 @@ double RampHoldFloorMovesPerFrame(const MotorRecording& recording, double bound_
     std::fill(best.begin(), best.end(), kNone);
     std::fill(held.begin(), held.end(), kNone);
     for (int g = 0; g < kValues; ++g) best[g] = 0;  // the intra frame's value is free
-    int done = kNone;                                 // the last frame served
+    int done = kNone;                               // the last frame served
     for (int i = 0; i < n; ++i) {
       for (int g = 0; g < kValues; ++g) {
         const double v = value(i, g);
@@ -423,8 +424,7 @@ double RampHoldFloorMovesPerFrame(const MotorRecording& recording, double bound_
 }
 
 RampModelMoves ModelRampPredictor(const MotorRecording& recording, double bound_mm,
-                                  const std::array<uint16_t, kNumControls>& levels,
-                                  int lookahead) {
+                                  const std::array<uint16_t, kNumControls>& levels, int lookahead) {
   RampModelMoves m;
   const int n = static_cast<int>(recording.frames.size());
   if (n == 0) return m;

@@ -35,7 +35,7 @@ inline constexpr const char* kFramingPartNames[kNumFramingParts] = {
 struct RampModelMoves {
   double hold_moves_per_frame = 0;
   double ramp_moves_per_frame = 0;
-  double ramp_flag_bits_per_move = 0;  // the flag's zeroth-order entropy
+  double ramp_flag_bits_per_move = 0;      // the flag's zeroth-order entropy
   double always_ramp_moves_per_frame = 0;  // no flag: always the slope from the last move
 };
 
@@ -63,10 +63,10 @@ struct BitrateReport {
   // P-frame residuals that are not zero (a control moved off its
   // prediction), a frame, and their mean bits.
   double moves_per_frame = 0, bits_per_move = 0;
-  double hold_floor_moves_per_frame = 0;   // HoldFloorMovesPerFrame, filled by mimic-bitrate
-  double level_floor_moves_per_frame = 0;  // LevelHoldFloorMovesPerFrame, likewise
-  double linear_floor_moves_per_frame = 0;  // LinearHoldFloorMovesPerFrame, likewise
-  double ramp_floor_moves_per_frame = 0;    // RampHoldFloorMovesPerFrame, likewise
+  double hold_floor_moves_per_frame = 0;         // HoldFloorMovesPerFrame, filled by mimic-bitrate
+  double level_floor_moves_per_frame = 0;        // LevelHoldFloorMovesPerFrame, likewise
+  double linear_floor_moves_per_frame = 0;       // LinearHoldFloorMovesPerFrame, likewise
+  double ramp_floor_moves_per_frame = 0;         // RampHoldFloorMovesPerFrame, likewise
   double bundle_ramp_floor_moves_per_frame = 0;  // the same, ramps within the bundles
   double level_ramp_floor_moves_per_frame = 0;   // the same, moves to the codec's levels
   RampModelMoves ramp_model;                     // ModelRampPredictor, a bundle ahead
@@ -167,8 +167,7 @@ double RampHoldFloorMovesPerFrame(const MotorRecording& recording, double bound_
 // a zero residual continues the ramp, off the levels. Without the flag,
 // always that slope.
 RampModelMoves ModelRampPredictor(const MotorRecording& recording, double bound_mm,
-                                  const std::array<uint16_t, kNumControls>& levels,
-                                  int lookahead);
+                                  const std::array<uint16_t, kNumControls>& levels, int lookahead);
 
 double JitterEntropyFloorKbps(const MotorRecording& clean, double sigma,
                               const MotorCodecConfig& config);
