@@ -10,15 +10,15 @@
 namespace mimic {
 
 ObservedFaceStage::ObservedFaceStage(std::unique_ptr<FrameObserver> observer, EyeAperture aperture,
-                                     std::chrono::microseconds wait)
-    : observer_(std::move(observer)), usual_(aperture), wait_(wait) {}
+                                     MouthAperture mouth, std::chrono::microseconds wait)
+    : observer_(std::move(observer)), usual_(aperture), mouth_(mouth), wait_(wait) {}
 
 void ObservedFaceStage::OnFrame(const Frame& frame) { observer_->Submit(frame.index, frame.grey); }
 
 void ObservedFaceStage::OnMapped(const Frame& frame, const PerceptualState& state, MotorVector* y) {
   (void)state;
   ViewsLids& now = history_[static_cast<size_t>(frame.index) % history_.size()];
-  now = {frame.index, (*y)[kUpperEyelidL], (*y)[kUpperEyelidR]};
+  now = {frame.index, (*y)[kUpperEyelidL], (*y)[kUpperEyelidR], (*y)[kJawOpen]};
 
   const auto t0 = std::chrono::steady_clock::now();
   std::optional<ObservedFrame> seen = observer_->Await(frame.index, wait_);
@@ -48,9 +48,11 @@ void ObservedFaceStage::OnMapped(const Frame& frame, const PerceptualState& stat
   }
   const EyeAperture& aperture = usual_.aperture();
   const float left = aperture.LidLeft(ear_l), right = aperture.LidRight(ear_r);
+  const float jaw = mouth_.Jaw(s.mouth_open);
   if (seen->index == frame.index) {
     (*y)[kUpperEyelidL] = left;
     (*y)[kUpperEyelidR] = right;
+    if (mouth_.valid()) (*y)[kJawOpen] = jaw;
     ++stats_.on_time;
     return;
   }
@@ -61,6 +63,7 @@ void ObservedFaceStage::OnMapped(const Frame& frame, const PerceptualState& stat
   }
   (*y)[kUpperEyelidL] = std::clamp(now.left + left - then.left, 0.0f, 1.0f);
   (*y)[kUpperEyelidR] = std::clamp(now.right + right - then.right, 0.0f, 1.0f);
+  if (mouth_.valid()) (*y)[kJawOpen] = std::clamp(now.jaw + jaw - then.jaw, 0.0f, 1.0f);
   ++stats_.late;
 }
 
@@ -77,6 +80,10 @@ void ObservedFaceStage::LogSummary() const {
       static_cast<long long>(o.found), static_cast<long long>(o.observed),
       static_cast<long long>(o.skipped), o.observed ? o.detect_us / 1000.0 / o.observed : 0.0,
       o.observed ? o.fit_us / 1000.0 / o.observed : 0.0);
+  if (mouth_.valid()) {
+    MIMIC_LOG_INFO("observed face: the jaw from the mouth's opening over %.3f (lips together)",
+                   mouth_.closed());
+  }
   const EyeAperture& a = usual_.aperture();
   if (a.valid()) {
     MIMIC_LOG_INFO(

@@ -11,6 +11,10 @@
 //     ratio, and EyeAperture turns it into that eye's lid for this person
 //     (its blink point following the person's usual aperture through the
 //     call: UsualAperture).
+//   - The jaw, given the person's closed-mouth reading (MouthAperture):
+//     the views' read-out of the mouth window followed it at r 0.80 on
+//     franck, 0.71 on a darkened copy; the observer's mouth opening is the
+//     landmarks' own.
 //   - The taught controls (taught_controls.h: head yaw, pitch, the smile)
 //     and the head's roll from the landmark teacher's fit of this frame
 //     (run on the observer's thread: FrameObserver's fitter), when one is
@@ -41,6 +45,7 @@
 
 #include "sender/observe/eye_aperture.h"
 #include "sender/observe/frame_observer.h"
+#include "sender/observe/mouth_aperture.h"
 #include "sender/observe/usual_aperture.h"
 #include "sender/pipeline/frame_stage.h"
 
@@ -57,9 +62,10 @@ class ObservedFaceStage final : public FrameStage {
  public:
   static constexpr int64_t kMaxAgeFrames = 3;
 
-  // `observer` with a fitter sets the taught controls as well as the lids.
+  // `observer` with a fitter sets the taught controls as well as the lids;
+  // a valid `mouth` sets the jaw too.
   ObservedFaceStage(std::unique_ptr<FrameObserver> observer, EyeAperture aperture,
-                    std::chrono::microseconds wait);
+                    MouthAperture mouth, std::chrono::microseconds wait);
 
   void OnFrame(const Frame& frame) override;
   void OnMapped(const Frame& frame, const PerceptualState& state, MotorVector* y) override;
@@ -75,13 +81,14 @@ class ObservedFaceStage final : public FrameStage {
  private:
   struct ViewsLids {
     int64_t index = -1;
-    float left = 0, right = 0;
+    float left = 0, right = 0, jaw = 0;
   };
   std::unique_ptr<FrameObserver> observer_;
   UsualAperture usual_;
+  MouthAperture mouth_;
   int64_t last_counted_ = -1;  // the newest reading counted in usual_
   std::chrono::microseconds wait_;
-  std::array<ViewsLids, 8> history_{};  // the views' lids of recent frames
+  std::array<ViewsLids, 8> history_{};  // the views' lids and jaw of recent frames
   Micros waited_us_ = 0;
   ObservedFaceStats stats_;
 };

@@ -282,6 +282,9 @@ Status ValidateProfile(const profile::Profile& p) {
       }
     }
   }
+  if (p.has_mouth_closed() && !FiniteIn(p.mouth_closed(), 0, 1)) {
+    return Corrupt("mouth_closed must be in [0, 1]");
+  }
   if (p.calibration_mode() < profile::CALIBRATION_MODE_UNSPECIFIED ||
       p.calibration_mode() > profile::CALIBRATION_MODE_TAUGHT) {
     return Corrupt("unknown calibration mode " + std::to_string(p.calibration_mode()));

@@ -354,6 +354,9 @@ StatusOr<SenderSetup> PrepareSender(const SetupOptions& o, const std::atomic<boo
       setup.eye_aperture = EyeAperture(FromProto(setup.profile.eye_openings().left()),
                                        FromProto(setup.profile.eye_openings().right()));
       LogEyeOpenings(setup.eye_aperture, "profile");
+      if (setup.profile.has_mouth_closed()) {
+        setup.mouth_aperture = MouthAperture(setup.profile.mouth_closed());
+      }
       if (setup.profile.has_teacher_identity()) {
         StatusOr<LandmarkTeacher> teacher = TeacherFromProfile(setup.profile.teacher_identity());
         if (!teacher.ok()) return teacher.status().WithContext(o.calibration.profile);
@@ -535,12 +538,13 @@ StatusOr<SenderSetup> PrepareSender(const SetupOptions& o, const std::atomic<boo
     if (setup.lids.pull() > 0) MIMIC_LOG_INFO("calibration: the lids moved together; coupled");
     result->profile.set_lid_coupling(setup.lids.pull());
     // Stored with --no-observed-face too: the profile may be streamed either way.
-    std::vector<float> left, right;
+    std::vector<float> left, right, mouth_open;
     for (const CalibrationFrame& f : calibrator->kept()) {
       if (!f.landmarks) continue;
       const ObserverSignals s = Measure(*f.landmarks);
       left.push_back(s.ear_l);
       right.push_back(s.ear_r);
+      mouth_open.push_back(s.mouth_open);
     }
     const EyeAperture eyes = EyeAperture::FromCalibration(left, right);
     if (eyes.valid()) {
@@ -548,6 +552,11 @@ StatusOr<SenderSetup> PrepareSender(const SetupOptions& o, const std::atomic<boo
       ToProto(eyes.left(), result->profile.mutable_eye_openings()->mutable_left());
       ToProto(eyes.right(), result->profile.mutable_eye_openings()->mutable_right());
       if (o.observed_face) setup.eye_aperture = eyes;
+    }
+    const MouthAperture mouth = MouthAperture::FromCalibration(mouth_open);
+    if (mouth.valid()) {
+      result->profile.set_mouth_closed(mouth.closed());
+      if (o.observed_face) setup.mouth_aperture = mouth;
     }
     if (result->teacher) {
       ToProto(result->teacher->person(), result->profile.mutable_teacher_identity());
@@ -624,7 +633,7 @@ StatusOr<AddedStages> AddStages(SenderSetup* setup, double teacher_blend,
                              : std::chrono::microseconds(pipeline.frame_interval_us() * 6 / 10);
     auto stage = std::make_unique<ObservedFaceStage>(
         std::make_unique<FrameObserver>(std::move(detector), std::move(fitter)),
-        setup->eye_aperture, wait);
+        setup->eye_aperture, setup->mouth_aperture, wait);
     added.observed = stage.get();
     pipeline.AddStage(std::move(stage));
     MIMIC_LOG_INFO("observed face: the lids%s from the landmark observer on every frame",

@@ -48,6 +48,7 @@
 
 #include "sender/map/lid_coupling.h"
 #include "sender/observe/eye_aperture.h"
+#include "sender/observe/mouth_aperture.h"
 
 namespace mimic {
 
@@ -135,6 +136,7 @@ struct SenderSetup {
   // Landmark-taught with lids = landmarks: the person's eye openings,
   // for the observed lids (not valid() otherwise).
   EyeAperture eye_aperture;
+  MouthAperture mouth_aperture;  // valid: the observed face sets the jaw
 };
 
 // The stages AddStages added that report at the end (nullptr: not added).

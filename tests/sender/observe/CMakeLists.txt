@@ -26,3 +26,4 @@ mimic_add_test(usual_aperture_test SOURCES usual_aperture_test.cc LIBS mimic_obs
 # Loads the landmark model (a few seconds a test).
 mimic_add_test(frame_observer_test SOURCES frame_observer_test.cc
                LIBS mimic_observe opencv_imgcodecs)
+mimic_add_test(mouth_aperture_test SOURCES mouth_aperture_test.cc LIBS mimic_observe)

@@ -32,13 +32,13 @@ class ObservedFaceStageTest : public ::testing::Test {
     ASSERT_FALSE(portrait_.empty()) << kPortrait << " missing (deploy/install-deps.sh)";
     Make({});
   }
-  void Make(LandmarkFitter fitter) {
+  void Make(LandmarkFitter fitter, MouthAperture mouth = {}) {
     auto detector = LandmarkDetector::Create();
     ASSERT_TRUE(detector.ok()) << detector.status().ToString();
     // A generous wait: the test machine may be busy; the stage must get
     // the frame's own landmarks.
     stage_ = std::make_unique<ObservedFaceStage>(
-        std::make_unique<FrameObserver>(std::move(*detector), std::move(fitter)), Aperture(),
+        std::make_unique<FrameObserver>(std::move(*detector), std::move(fitter)), Aperture(), mouth,
         std::chrono::seconds(20));
   }
   MotorVector Run(const cv::Mat& grey, int64_t index, MotorVector y) {
@@ -72,6 +72,23 @@ TEST_F(ObservedFaceStageTest, TheFramesOwnLandmarksSetBothLids) {
   EXPECT_EQ(stage_->stats().on_time, 1);
   EXPECT_GT(stage_->TakeWaitMicros(), 0);
   EXPECT_EQ(stage_->TakeWaitMicros(), 0);  // taken
+}
+
+// Given the person's closed-mouth reading, the frame's own mouth opening
+// sets the jaw (the portrait smiles with parted lips).
+TEST_F(ObservedFaceStageTest, WithThePersonsClosedMouthTheFramesOwnMouthOpeningSetsTheJaw) {
+  const MouthAperture mouth(0.0f);
+  Make({}, mouth);
+  MotorVector views = NeutralMotorVector();
+  views[kJawOpen] = 0.9f;
+  const MotorVector y = Run(portrait_, 0, views);
+  auto detector = LandmarkDetector::Create();
+  ASSERT_TRUE(detector.ok());
+  const auto l = (*detector)->Detect(portrait_);
+  ASSERT_TRUE(l.has_value());
+  const ObserverSignals s = Measure(*l);
+  EXPECT_NEAR(y[kJawOpen], mouth.Jaw(s.mouth_open), 1e-5);
+  EXPECT_LT(y[kJawOpen], 0.5f) << "not the views' 0.9";
 }
 
 // A fitter's motor vector sets the taught controls (yaw, pitch, smile),
