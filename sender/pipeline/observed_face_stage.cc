@@ -10,15 +10,34 @@
 namespace mimic {
 
 ObservedFaceStage::ObservedFaceStage(std::unique_ptr<FrameObserver> observer, EyeAperture aperture,
-                                     MouthAperture mouth, std::chrono::microseconds wait)
-    : observer_(std::move(observer)), usual_(aperture), mouth_(mouth), wait_(wait) {}
+                                     MouthAperture mouth, BrowLevel brows,
+                                     std::chrono::microseconds wait)
+    : observer_(std::move(observer)), usual_(aperture), mouth_(mouth), brows_(brows), wait_(wait) {}
+
+namespace {
+
+float BrowMean(const MotorVector& y, int inner, int outer) { return 0.5f * (y[inner] + y[outer]); }
+
+// Moves a side's two frontalis by `shift` each: their mean goes where the
+// observer says, the views' difference between them stays.
+void SetBrow(MotorVector* y, int inner, int outer, float shift) {
+  (*y)[inner] = std::clamp((*y)[inner] + shift, 0.0f, 1.0f);
+  (*y)[outer] = std::clamp((*y)[outer] + shift, 0.0f, 1.0f);
+}
+
+}  // namespace
 
 void ObservedFaceStage::OnFrame(const Frame& frame) { observer_->Submit(frame.index, frame.grey); }
 
 void ObservedFaceStage::OnMapped(const Frame& frame, const PerceptualState& state, MotorVector* y) {
   (void)state;
   ViewsLids& now = history_[static_cast<size_t>(frame.index) % history_.size()];
-  now = {frame.index, (*y)[kUpperEyelidL], (*y)[kUpperEyelidR], (*y)[kJawOpen]};
+  now = {frame.index,
+         (*y)[kUpperEyelidL],
+         (*y)[kUpperEyelidR],
+         (*y)[kJawOpen],
+         BrowMean(*y, kFrontalisInnerL, kFrontalisOuterL),
+         BrowMean(*y, kFrontalisInnerR, kFrontalisOuterR)};
 
   const auto t0 = std::chrono::steady_clock::now();
   std::optional<ObservedFrame> seen = observer_->Await(frame.index, wait_);
@@ -49,10 +68,15 @@ void ObservedFaceStage::OnMapped(const Frame& frame, const PerceptualState& stat
   const EyeAperture& aperture = usual_.aperture();
   const float left = aperture.LidLeft(ear_l), right = aperture.LidRight(ear_r);
   const float jaw = mouth_.Jaw(s.mouth_open);
+  const float brow_left = brows_.Left(s.brow_l), brow_right = brows_.Right(s.brow_r);
   if (seen->index == frame.index) {
     (*y)[kUpperEyelidL] = left;
     (*y)[kUpperEyelidR] = right;
     if (mouth_.valid()) (*y)[kJawOpen] = jaw;
+    if (brows_.valid()) {
+      SetBrow(y, kFrontalisInnerL, kFrontalisOuterL, brow_left - now.brow_left);
+      SetBrow(y, kFrontalisInnerR, kFrontalisOuterR, brow_right - now.brow_right);
+    }
     ++stats_.on_time;
     return;
   }
@@ -64,6 +88,10 @@ void ObservedFaceStage::OnMapped(const Frame& frame, const PerceptualState& stat
   (*y)[kUpperEyelidL] = std::clamp(now.left + left - then.left, 0.0f, 1.0f);
   (*y)[kUpperEyelidR] = std::clamp(now.right + right - then.right, 0.0f, 1.0f);
   if (mouth_.valid()) (*y)[kJawOpen] = std::clamp(now.jaw + jaw - then.jaw, 0.0f, 1.0f);
+  if (brows_.valid()) {
+    SetBrow(y, kFrontalisInnerL, kFrontalisOuterL, brow_left - then.brow_left);
+    SetBrow(y, kFrontalisInnerR, kFrontalisOuterR, brow_right - then.brow_right);
+  }
   ++stats_.late;
 }
 
@@ -80,6 +108,11 @@ void ObservedFaceStage::LogSummary() const {
       static_cast<long long>(o.found), static_cast<long long>(o.observed),
       static_cast<long long>(o.skipped), o.observed ? o.detect_us / 1000.0 / o.observed : 0.0,
       o.observed ? o.fit_us / 1000.0 / o.observed : 0.0);
+  if (brows_.valid()) {
+    MIMIC_LOG_INFO("observed face: the brows' frontalis from their height over %.3f / %.3f IOD "
+                   "(left / right at rest)",
+                   brows_.rest_left(), brows_.rest_right());
+  }
   if (mouth_.valid()) {
     MIMIC_LOG_INFO("observed face: the jaw from the mouth's opening over %.3f (lips together)",
                    mouth_.closed());

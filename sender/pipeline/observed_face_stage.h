@@ -15,6 +15,10 @@
 //     the views' read-out of the mouth window followed it at r 0.80 on
 //     franck, 0.71 on a darkened copy; the observer's mouth opening is the
 //     landmarks' own.
+//   - The brows' height, given the person's usual brow height (BrowLevel):
+//     each side's frontalis move together to the observer's level, the
+//     views keeping which of inner and outer rises more (the views' brows
+//     read 0.07 against the observer on a darkened franck).
 //   - The taught controls (taught_controls.h: head yaw, pitch, the smile)
 //     and the head's roll from the landmark teacher's fit of this frame
 //     (run on the observer's thread: FrameObserver's fitter), when one is
@@ -43,6 +47,7 @@
 #include <cstdint>
 #include <memory>
 
+#include "sender/observe/brow_level.h"
 #include "sender/observe/eye_aperture.h"
 #include "sender/observe/frame_observer.h"
 #include "sender/observe/mouth_aperture.h"
@@ -63,9 +68,9 @@ class ObservedFaceStage final : public FrameStage {
   static constexpr int64_t kMaxAgeFrames = 3;
 
   // `observer` with a fitter sets the taught controls as well as the lids;
-  // a valid `mouth` sets the jaw too.
+  // a valid `mouth` sets the jaw too, a valid `brows` the frontalis.
   ObservedFaceStage(std::unique_ptr<FrameObserver> observer, EyeAperture aperture,
-                    MouthAperture mouth, std::chrono::microseconds wait);
+                    MouthAperture mouth, BrowLevel brows, std::chrono::microseconds wait);
 
   void OnFrame(const Frame& frame) override;
   void OnMapped(const Frame& frame, const PerceptualState& state, MotorVector* y) override;
@@ -82,13 +87,15 @@ class ObservedFaceStage final : public FrameStage {
   struct ViewsLids {
     int64_t index = -1;
     float left = 0, right = 0, jaw = 0;
+    float brow_left = 0, brow_right = 0;  // mean of each side's frontalis
   };
   std::unique_ptr<FrameObserver> observer_;
   UsualAperture usual_;
   MouthAperture mouth_;
+  BrowLevel brows_;
   int64_t last_counted_ = -1;  // the newest reading counted in usual_
   std::chrono::microseconds wait_;
-  std::array<ViewsLids, 8> history_{};  // the views' lids and jaw of recent frames
+  std::array<ViewsLids, 8> history_{};  // the views' lids, jaw and brows of recent frames
   Micros waited_us_ = 0;
   ObservedFaceStats stats_;
 };

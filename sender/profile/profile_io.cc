@@ -285,6 +285,10 @@ Status ValidateProfile(const profile::Profile& p) {
   if (p.has_mouth_closed() && !FiniteIn(p.mouth_closed(), 0, 1)) {
     return Corrupt("mouth_closed must be in [0, 1]");
   }
+  if ((p.has_brow_rest_left() && !FiniteIn(p.brow_rest_left(), -1, 1)) ||
+      (p.has_brow_rest_right() && !FiniteIn(p.brow_rest_right(), -1, 1))) {
+    return Corrupt("brow rests must be in [-1, 1]");
+  }
   if (p.calibration_mode() < profile::CALIBRATION_MODE_UNSPECIFIED ||
       p.calibration_mode() > profile::CALIBRATION_MODE_TAUGHT) {
     return Corrupt("unknown calibration mode " + std::to_string(p.calibration_mode()));

@@ -357,6 +357,10 @@ StatusOr<SenderSetup> PrepareSender(const SetupOptions& o, const std::atomic<boo
       if (setup.profile.has_mouth_closed()) {
         setup.mouth_aperture = MouthAperture(setup.profile.mouth_closed());
       }
+      if (setup.profile.has_brow_rest_left() && setup.profile.has_brow_rest_right()) {
+        setup.brow_level =
+            BrowLevel(setup.profile.brow_rest_left(), setup.profile.brow_rest_right());
+      }
       if (setup.profile.has_teacher_identity()) {
         StatusOr<LandmarkTeacher> teacher = TeacherFromProfile(setup.profile.teacher_identity());
         if (!teacher.ok()) return teacher.status().WithContext(o.calibration.profile);
@@ -538,13 +542,15 @@ StatusOr<SenderSetup> PrepareSender(const SetupOptions& o, const std::atomic<boo
     if (setup.lids.pull() > 0) MIMIC_LOG_INFO("calibration: the lids moved together; coupled");
     result->profile.set_lid_coupling(setup.lids.pull());
     // Stored with --no-observed-face too: the profile may be streamed either way.
-    std::vector<float> left, right, mouth_open;
+    std::vector<float> left, right, mouth_open, brow_left, brow_right;
     for (const CalibrationFrame& f : calibrator->kept()) {
       if (!f.landmarks) continue;
       const ObserverSignals s = Measure(*f.landmarks);
       left.push_back(s.ear_l);
       right.push_back(s.ear_r);
       mouth_open.push_back(s.mouth_open);
+      brow_left.push_back(s.brow_l);
+      brow_right.push_back(s.brow_r);
     }
     const EyeAperture eyes = EyeAperture::FromCalibration(left, right);
     if (eyes.valid()) {
@@ -557,6 +563,12 @@ StatusOr<SenderSetup> PrepareSender(const SetupOptions& o, const std::atomic<boo
     if (mouth.valid()) {
       result->profile.set_mouth_closed(mouth.closed());
       if (o.observed_face) setup.mouth_aperture = mouth;
+    }
+    const BrowLevel brows = BrowLevel::FromCalibration(brow_left, brow_right);
+    if (brows.valid()) {
+      result->profile.set_brow_rest_left(brows.rest_left());
+      result->profile.set_brow_rest_right(brows.rest_right());
+      if (o.observed_face) setup.brow_level = brows;
     }
     if (result->teacher) {
       ToProto(result->teacher->person(), result->profile.mutable_teacher_identity());
@@ -633,7 +645,7 @@ StatusOr<AddedStages> AddStages(SenderSetup* setup, double teacher_blend,
                              : std::chrono::microseconds(pipeline.frame_interval_us() * 6 / 10);
     auto stage = std::make_unique<ObservedFaceStage>(
         std::make_unique<FrameObserver>(std::move(detector), std::move(fitter)),
-        setup->eye_aperture, setup->mouth_aperture, wait);
+        setup->eye_aperture, setup->mouth_aperture, setup->brow_level, wait);
     added.observed = stage.get();
     pipeline.AddStage(std::move(stage));
     MIMIC_LOG_INFO("observed face: the lids%s from the landmark observer on every frame",

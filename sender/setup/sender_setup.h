@@ -47,6 +47,7 @@
 #include "sender/track/tracker.h"
 
 #include "sender/map/lid_coupling.h"
+#include "sender/observe/brow_level.h"
 #include "sender/observe/eye_aperture.h"
 #include "sender/observe/mouth_aperture.h"
 
@@ -137,6 +138,7 @@ struct SenderSetup {
   // for the observed lids (not valid() otherwise).
   EyeAperture eye_aperture;
   MouthAperture mouth_aperture;  // valid: the observed face sets the jaw
+  BrowLevel brow_level;          // valid: the observed face sets the brows' height
 };
 
 // The stages AddStages added that report at the end (nullptr: not added).

@@ -27,3 +27,4 @@ mimic_add_test(usual_aperture_test SOURCES usual_aperture_test.cc LIBS mimic_obs
 mimic_add_test(frame_observer_test SOURCES frame_observer_test.cc
                LIBS mimic_observe opencv_imgcodecs)
 mimic_add_test(mouth_aperture_test SOURCES mouth_aperture_test.cc LIBS mimic_observe)
+mimic_add_test(brow_level_test SOURCES brow_level_test.cc LIBS mimic_observe)

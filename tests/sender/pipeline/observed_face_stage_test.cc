@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
 
+#include "sender/observe/brow_level.h"
 #include "sender/observe/landmark_detector.h"
 #include "sender/observe/observation.h"
 
@@ -32,14 +33,14 @@ class ObservedFaceStageTest : public ::testing::Test {
     ASSERT_FALSE(portrait_.empty()) << kPortrait << " missing (deploy/install-deps.sh)";
     Make({});
   }
-  void Make(LandmarkFitter fitter, MouthAperture mouth = {}) {
+  void Make(LandmarkFitter fitter, MouthAperture mouth = {}, BrowLevel brows = {}) {
     auto detector = LandmarkDetector::Create();
     ASSERT_TRUE(detector.ok()) << detector.status().ToString();
     // A generous wait: the test machine may be busy; the stage must get
     // the frame's own landmarks.
     stage_ = std::make_unique<ObservedFaceStage>(
         std::make_unique<FrameObserver>(std::move(*detector), std::move(fitter)), Aperture(), mouth,
-        std::chrono::seconds(20));
+        brows, std::chrono::seconds(20));
   }
   MotorVector Run(const cv::Mat& grey, int64_t index, MotorVector y) {
     Frame frame;
@@ -89,6 +90,28 @@ TEST_F(ObservedFaceStageTest, WithThePersonsClosedMouthTheFramesOwnMouthOpeningS
   const ObserverSignals s = Measure(*l);
   EXPECT_NEAR(y[kJawOpen], mouth.Jaw(s.mouth_open), 1e-5);
   EXPECT_LT(y[kJawOpen], 0.5f) << "not the views' 0.9";
+}
+
+// Given the person's usual brow height, the frame's brows set how high each
+// side's frontalis stand; the views' difference between inner and outer
+// stays.
+TEST_F(ObservedFaceStageTest, WithThePersonsUsualBrowsTheFramesBrowsSetTheFrontalisLevel) {
+  auto detector = LandmarkDetector::Create();
+  ASSERT_TRUE(detector.ok());
+  const auto l = (*detector)->Detect(portrait_);
+  ASSERT_TRUE(l.has_value());
+  const ObserverSignals s = Measure(*l);
+  // Rests 0.02 IOD under the portrait's brows: raised by about 0.2.
+  const BrowLevel brows(s.brow_l - 0.02f, s.brow_r - 0.02f);
+  Make({}, {}, brows);
+  MotorVector views = NeutralMotorVector();
+  views[kFrontalisInnerL] = 0.8f;
+  views[kFrontalisOuterL] = 0.6f;
+  const MotorVector y = Run(portrait_, 0, views);
+  EXPECT_NEAR(0.5f * (y[kFrontalisInnerL] + y[kFrontalisOuterL]), brows.Left(s.brow_l), 1e-5);
+  EXPECT_NEAR(y[kFrontalisInnerL] - y[kFrontalisOuterL], 0.2f, 1e-5);
+  EXPECT_NEAR(0.5f * (y[kFrontalisInnerR] + y[kFrontalisOuterR]), brows.Right(s.brow_r), 1e-5);
+  EXPECT_NEAR(brows.Left(s.brow_l), 0.02f / BrowLevel::kRaisePerFrontalis, 1e-4);
 }
 
 // A fitter's motor vector sets the taught controls (yaw, pitch, smile),
