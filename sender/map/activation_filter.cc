@@ -54,13 +54,20 @@ ActivationFilter::KalmanParams ActivationFilter::KalmanFor(double s) {
 // (the teacher's fits) jitters most and its filter opens on that jitter,
 // so at 1 the worst recording's smile lags 15 ms, about the jaw's at 0.5
 // (14 ms), and the zygomatics carried a fifth of the payload at 0.5.
+// The frontalis too, since the observer sets the brows' height (its
+// jitter added 0.05-0.12 kbit/s): at twice the strength the first 1500
+// frames of franck / cap12 cost 0.604 / 0.573 kbit/s instead of 0.633 /
+// 0.610, the brows reading 0.928 / 0.855 against the observer instead of
+// 0.931 / 0.858 (mimic-send --realtime=false, mimic-bitrate, mimic-fidelity).
 // The lids, as calm at the same lag, stay at the user's strength: at 0.7
 // of it a short blink no longer closes half way
-// (observed_face_video_test, 4 of franck's 6 blinks shown). Every other control lags more than the jaw at any
-// strength above the user's (the jaw 46 ms at 1), so it keeps it.
+// (observed_face_video_test, 4 of franck's 6 blinks shown). The other
+// controls lag more than the jaw at any strength above the user's (the
+// jaw 46 ms at 1), so they keep it.
 double ActivationFilter::ControlStrength(int c, double s) {
   const bool smile = c == kZygomaticMajorL || c == kZygomaticMajorR;
-  return smile ? std::min(1.0, 2 * s) : s;
+  const bool brow = c >= kFrontalisInnerL && c <= kFrontalisOuterR;
+  return (smile || brow) ? std::min(1.0, 2 * s) : s;
 }
 
 ActivationFilter::ActivationFilter(ActivationFilterOptions options) : options_(options) {

@@ -84,9 +84,9 @@ TEST(ActivationFilterTest, StillJitterIsDampedAndABlinkKeepsItsDepthAndTiming) {
   }
 }
 
-// The zygomatics are filtered harder than the user's strength, every
-// other control (the lids among them, whose short blinks must still close
-// half way) at it; none beyond 1.
+// The zygomatics and the frontalis are filtered harder than the user's
+// strength, every other control (the lids among them, whose short blinks
+// must still close half way) at it; none beyond 1.
 TEST(ActivationFilterTest, TheSmileIsCalmerThanTheJawAtTheSameStrength) {
   EXPECT_DOUBLE_EQ(ActivationFilter::ControlStrength(kJawOpen, 0.5), 0.5);
   EXPECT_DOUBLE_EQ(ActivationFilter::ControlStrength(kUpperEyelidL, 0.5), 0.5);
@@ -94,6 +94,9 @@ TEST(ActivationFilterTest, TheSmileIsCalmerThanTheJawAtTheSameStrength) {
   EXPECT_DOUBLE_EQ(ActivationFilter::ControlStrength(kZygomaticMajorR, 0.3), 0.6);
   EXPECT_DOUBLE_EQ(ActivationFilter::ControlStrength(kZygomaticMajorL, 0.8), 1.0);
   EXPECT_DOUBLE_EQ(ActivationFilter::ControlStrength(kZygomaticMajorL, 0.0), 0.0);
+  EXPECT_DOUBLE_EQ(ActivationFilter::ControlStrength(kFrontalisInnerL, 0.3), 0.6);
+  EXPECT_DOUBLE_EQ(ActivationFilter::ControlStrength(kFrontalisOuterR, 0.3), 0.6);
+  EXPECT_DOUBLE_EQ(ActivationFilter::ControlStrength(kCorrugatorL, 0.3), 0.3);
   std::mt19937 rng(11);
   std::normal_distribution<float> noise(0.f, 0.01f);
   std::vector<float> still(200);
