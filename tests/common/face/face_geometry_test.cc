@@ -9,10 +9,17 @@
 #include <utility>
 #include <vector>
 
+#include "common/face/muscles.h"
 #include "tests/common/face/face_test_util.h"
 
 namespace mimic {
 namespace {
+
+// How far a lid's kinematic vertices may lag the eye centre in the mean
+// (mm): they are head-grid vertices picked by the socket's footprint, on
+// columns fixed at the default head (their extent moves a column at a
+// time, 1.5-1.8 mm here).
+constexpr double kPartShiftToleranceMm = 1.0;
 
 constexpr float kSymmetryToleranceMm = 1e-3f;
 
@@ -287,6 +294,82 @@ TEST(FaceGeometryTest, EyeSizeLipThicknessAndBrowHeightDoWhatTheySay) {
     const FaceGeometry brows = BuildFaceGeometry({.brow_height = s});
     EXPECT_NEAR(mean_y(brows, Material::kBrow) - mean_y(base, Material::kBrow), (s - 1.f) * 18.f,
                 1.0);
+  }
+}
+
+
+// The eye is one part: with the eyes' spacing the eyeball, the lids (their
+// kinematic vertices and the lid shell they turn on), the fissure's ends
+// and orbicularis oculi all move by the eye centre's shift; with the eye's
+// size they scale about that centre. Nothing of the eye stays behind for
+// the lids to slide over (the shape fit's eye spacing, docs/appearance.md).
+TEST(FaceGeometryTest, EyeballsLidsAndLidMuscleMoveTogetherWithTheEyes) {
+  const auto& base = Default();
+  // The left eye's (+x) vertices of one kind: the eyeball's (sclera, iris,
+  // pupil) or one lid's kinematic ones; their mean x, their mean distance
+  // from the eye centre in x and their x extent.
+  struct Part {
+    double mean = 0, spread = 0, lo = 1e9, hi = -1e9;
+  };
+  auto part = [](const FaceGeometry& g, int kind) {
+    Part p;
+    int n = 0;
+    for (size_t v = 0; v < g.mesh.vertex_count(); ++v) {
+      const float x = g.mesh.positions[v].x();
+      if (x <= 0) continue;
+      const Material m = g.mesh.materials[v];
+      const bool eyeball = m == Material::kSclera || m == Material::kIris || m == Material::kPupil;
+      const bool in = kind == 0   ? eyeball
+                      : kind == 1 ? g.eye_of[v] == 0 && g.attachment[v] == Attachment::kUpperLid
+                                  : g.eye_of[v] == 0 && g.attachment[v] == Attachment::kLowerLid;
+      if (!in) continue;
+      p.mean += x;
+      p.spread += std::abs(x - g.landmarks.eye_x);
+      p.lo = std::min<double>(p.lo, x);
+      p.hi = std::max<double>(p.hi, x);
+      ++n;
+    }
+    p.mean /= std::max(n, 1);
+    p.spread /= std::max(n, 1);
+    return p;
+  };
+  auto oculi = [](const FaceGeometry& g) {
+    return BuildMuscles(g.landmarks)[kOrbicularisOculiL].sphincter.at(0);
+  };
+  const FaceLandmarks& b = base.landmarks;
+  for (float s : {0.8f, 0.9f, 1.1f, 1.2f}) {
+    const FaceGeometry g = BuildFaceGeometry({.eye_spacing = s});
+    const FaceLandmarks& l = g.landmarks;
+    const float shift = l.eye_x - b.eye_x;
+    EXPECT_NEAR(shift, (s - 1.f) * b.eye_x, 1e-4f);
+    EXPECT_NEAR(l.eyeball[0].centre.x() - b.eyeball[0].centre.x(), shift, 1e-4f);
+    EXPECT_NEAR(l.lid_shell[0].centre.x() - b.lid_shell[0].centre.x(), shift, 1e-4f);
+    EXPECT_NEAR(l.fissure_inner_x - b.fissure_inner_x, shift, 1e-4f);
+    EXPECT_NEAR(l.fissure_outer_x - b.fissure_outer_x, shift, 1e-4f);
+    EXPECT_NEAR(oculi(g).centre.x() - oculi(base).centre.x(), shift, 1e-4f);
+    // The eyeball is one rigid part; the lids' vertices, picked on the
+    // grid, follow in the mean.
+    const Part ball = part(g, 0), ball1 = part(base, 0);
+    EXPECT_NEAR(ball.lo - ball1.lo, shift, 1e-3) << "spacing " << s;
+    EXPECT_NEAR(ball.hi - ball1.hi, shift, 1e-3) << "spacing " << s;
+    for (int kind = 1; kind < 3; ++kind) {
+      EXPECT_NEAR(part(g, kind).mean - part(base, kind).mean, shift, kPartShiftToleranceMm)
+          << "spacing " << s << (kind == 1 ? ", upper lid" : ", lower lid");
+    }
+  }
+  for (float s : {0.8f, 1.2f}) {
+    const FaceGeometry g = BuildFaceGeometry({.eye_size = s});
+    const double c = b.eye_x;
+    const Part ball = part(g, 0), ball1 = part(base, 0);
+    // (The eyeball's extent scales to 0.04 mm: its rings are not all
+    // lengths times the size.)
+    EXPECT_NEAR(ball.lo - c, s * (ball1.lo - c), 0.1) << "size " << s;
+    EXPECT_NEAR(ball.hi - c, s * (ball1.hi - c), 0.1) << "size " << s;
+    for (int kind = 1; kind < 3; ++kind) {
+      EXPECT_NEAR(part(g, kind).spread, s * part(base, kind).spread, kPartShiftToleranceMm)
+          << "size " << s << (kind == 1 ? ", upper lid" : ", lower lid");
+    }
+    EXPECT_NEAR(oculi(g).semi_x, s * oculi(base).semi_x, 1e-4f);
   }
 }
 
