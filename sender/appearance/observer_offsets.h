@@ -16,7 +16,10 @@
 // (the whole face in the picture), each reading the mean over a 3 × 3 grid
 // of sub-pixel shifts of the head, traced back to the table point's depth:
 // base at the default conformation, slope_j the central difference between
-// c_j = 0.8 and 1.2 with the others at 1.
+// c_j = 0.8 and 1.2 with the others at 1, for the eye points (36–47) and
+// the eyes' spacing and size between 0.9 and 1.1: the observer follows the
+// rendered eye only so far (at a spacing of 1.2 it read the outer corners
+// closer together than at 1.0; docs/appearance.md, "Fitting the shape").
 // `MIMIC_PRINT_OBSERVER_OFFSETS=1 build/tests/shape_fit_observer_test`
 // (under a display) measures and prints the table; the same test fails
 // when a re-rendered head and the table disagree, e.g. after a change to

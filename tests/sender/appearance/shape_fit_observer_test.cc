@@ -41,7 +41,22 @@ constexpr float kFramingTy = -0.1f;
 // a pixel or two as the picture does, the jaw line's top most.
 constexpr float kShifts[] = {0.0f, 0.0007f, 0.0014f};
 constexpr int kShiftCount = static_cast<int>(std::size(kShifts));
+// The linear terms: central differences over ±kSlopeStep, and for the eye
+// points (36–47) over ±kEyeSlopeStep for the eyes' spacing and size. The
+// observer follows the rendered eye only so far: at an eye spacing of 1.2
+// it read the outer corners closer together than at 1.0 (202 px against
+// 225; 238 at 1.15), at an eye size of 1.2 the fissure no longer than at
+// 1.1, and the ±0.2 slopes said the outer corners barely move with the
+// spacing: the fit spread the eyes to 1.18 on cap12 and cap13
+// (docs/appearance.md, "Fitting the shape"). (The brows' eye-spacing terms
+// at ±0.1 missed conformations at ±0.1 by more than the ±0.2 ones.)
 constexpr float kSlopeStep = 0.2f;
+constexpr float kEyeSlopeStep = 0.1f;
+constexpr int kFirstEyePoint = 36, kLastEyePoint = 47;
+bool IsEyeParam(int j) {
+  return kConformationParams[j] == &Conformation::eye_spacing ||
+         kConformationParams[j] == &Conformation::eye_size;
+}
 // Observer against the fit's landmarks, as a share of the head's
 // interocular distance (outer eye corners): the mean over the jaw line,
 // the mean over the other points and their worst. The default head is
@@ -191,14 +206,22 @@ TEST(ShapeFitObserverTableTest, PrintsTheTable) {
   PrintPoints("   ", read - Table({}));
   std::printf("  },\n  {\n");
   for (int j = 0; j < kNumConformationParams; ++j) {
-    Points2 up, down;
-    Conformation hi, lo;
-    hi.*kConformationParams[j] += kSlopeStep;
-    lo.*kConformationParams[j] -= kSlopeStep;
-    ASSERT_TRUE(o->Read(hi, &up));
-    ASSERT_TRUE(o->Read(lo, &down));
+    auto slope = [&](float step) {
+      Points2 up, down;
+      Conformation hi, lo;
+      hi.*kConformationParams[j] += step;
+      lo.*kConformationParams[j] -= step;
+      EXPECT_TRUE(o->Read(hi, &up));
+      EXPECT_TRUE(o->Read(lo, &down));
+      return Points2(((up - Table(hi)) - (down - Table(lo))) / (2 * step));
+    };
+    Points2 d = slope(kSlopeStep);
+    if (IsEyeParam(j)) {
+      const int n = kLastEyePoint - kFirstEyePoint + 1;
+      d.middleCols(kFirstEyePoint, n) = slope(kEyeSlopeStep).middleCols(kFirstEyePoint, n);
+    }
     std::printf("   // %s\n   {\n", kConformationParamNames[j]);
-    PrintPoints("    ", ((up - Table(hi)) - (down - Table(lo))) / (2 * kSlopeStep));
+    PrintPoints("    ", d);
     std::printf("   },\n");
   }
   std::printf("  },\n");
