@@ -43,6 +43,21 @@ constexpr float kOffsetNoneZ = -60.0f, kOffsetFullZ = -20.0f;
 // upper lip down (head frame, mm).
 constexpr float kOffsetMouthNoneY = -52.0f, kOffsetMouthFullY = -40.0f;
 
+// Each eye moves as one part: its eyeball takes the warp's offset at the
+// eye's centre, and every vertex within this many eyeball radii of the
+// centre (x, and y above and below: the lids' kinematic vertices and the
+// socket they close in, kSocketHalfWidth and kSocketHalfHeight* of
+// face_builder.h over the eyeball's 12.5 mm) that offset's height and
+// depth, fading to its own over kEyeRigidFrom–kEyeRigidTo of them; across,
+// the lids keep their own, so the fissure's ends still go to the person's
+// eye corners. With each vertex's own offset the upper lid's margin moved
+// apart from the lower's wherever the person's fissure is taller or
+// shorter than the model's, and the shut lids no longer met over the
+// eyeball (docs/appearance.md, "Drawing it").
+constexpr float kEyeRigidHalfWidth = 1.48f, kEyeRigidHalfHeightUp = 0.88f,
+                kEyeRigidHalfHeightDown = 0.76f;
+constexpr float kEyeRigidFrom = 1.0f, kEyeRigidTo = 1.4f;
+
 float Smoothstep(float a, float b, float x) {
   const float t = std::clamp((x - a) / (b - a), 0.0f, 1.0f);
   return t * t * (3.0f - 2.0f * t);
@@ -351,6 +366,37 @@ StatusOr<FaceTexture> MakeFaceTexture(const Appearance& a, const FaceMesh& rest)
   t.rest_normal = rest.normals;
   t.offset.resize(n);
   const Eigen::Matrix3f r = Rotation(p);
+  // The eyes' centres and radii (rest mesh, mm): the eyeball's vertices on
+  // each side of the midline ([0] the +x eye).
+  Eigen::Vector3f eye_centre[2] = {Eigen::Vector3f::Zero(), Eigen::Vector3f::Zero()};
+  float eye_radius[2] = {0, 0};
+  {
+    int count[2] = {0, 0};
+    auto eyeball = [&](size_t i) {
+      const Material m = rest.materials[i];
+      return m == Material::kSclera || m == Material::kIris || m == Material::kPupil;
+    };
+    for (size_t i = 0; i < n; ++i) {
+      if (!eyeball(i)) continue;
+      const int e = rest.positions[i].x() > 0 ? 0 : 1;
+      eye_centre[e] += rest.positions[i];
+      ++count[e];
+    }
+    for (int e = 0; e < 2; ++e) eye_centre[e] /= static_cast<float>(std::max(count[e], 1));
+    for (size_t i = 0; i < n; ++i) {
+      if (!eyeball(i)) continue;
+      const int e = rest.positions[i].x() > 0 ? 0 : 1;
+      eye_radius[e] = std::max(eye_radius[e], (rest.positions[i] - eye_centre[e]).norm());
+    }
+  }
+  // The offset the warp gives a rest point (mm, head frame), before the
+  // fades below.
+  auto warp_offset = [&](const Eigen::Vector3f& v) -> Eigen::Vector3f {
+    const Eigen::Vector2f plain = Unwarped(p, v);
+    const Eigen::Vector2f moved = (Warped(p, c, plain) - plain) / p.scale_px_per_mm;
+    return r.transpose() * Eigen::Vector3f(moved.x(), -moved.y(), 0.0f);
+  };
+  const Eigen::Vector3f eye_offset[2] = {warp_offset(eye_centre[0]), warp_offset(eye_centre[1])};
   Eigen::Vector3d skin_sum = Eigen::Vector3d::Zero();
   double skin_weight = 0;
   for (size_t i = 0; i < n; ++i) {
@@ -371,9 +417,30 @@ StatusOr<FaceTexture> MakeFaceTexture(const Appearance& a, const FaceMesh& rest)
     // person's eyes and lips and the head's own lids, eyeballs and slit
     // stay together. The back of the head, behind the face, stays.
     const Eigen::Vector2f moved = (uv - Unwarped(p, v)) / p.scale_px_per_mm;
+    Eigen::Vector3f offset = r.transpose() * Eigen::Vector3f(moved.x(), -moved.y(), 0.0f);
+    for (int e = 0; e < 2; ++e) {
+      if (eye_radius[e] <= 0) continue;
+      const Eigen::Vector3f d = (v - eye_centre[e]) / eye_radius[e];
+      const float rho =
+          std::hypot(d.x() / kEyeRigidHalfWidth,
+                     d.y() / (d.y() > 0 ? kEyeRigidHalfHeightUp : kEyeRigidHalfHeightDown));
+      // The eyeball whole; around it, in front of its back only (the head
+      // behind keeps its own).
+      const bool ball = (m == Material::kSclera || m == Material::kIris || m == Material::kPupil) &&
+                        (v.x() > 0) == (e == 0);
+      const float rigid = ball            ? 1.0f
+                          : d.z() > -1.0f ? 1.0f - Smoothstep(kEyeRigidFrom, kEyeRigidTo, rho)
+                                          : 0.0f;
+      if (rigid <= 0) continue;
+      if (ball) {
+        offset += rigid * (eye_offset[e] - offset);
+      } else {
+        offset.y() += rigid * (eye_offset[e].y() - offset.y());
+        offset.z() += rigid * (eye_offset[e].z() - offset.z());
+      }
+    }
     t.offset[i] = Smoothstep(kOffsetMouthNoneY, kOffsetMouthFullY, v.y()) *
-                  Smoothstep(kOffsetNoneZ, kOffsetFullZ, v.z()) *
-                  (r.transpose() * Eigen::Vector3f(moved.x(), -moved.y(), 0.0f));
+                  Smoothstep(kOffsetNoneZ, kOffsetFullZ, v.z()) * offset;
     if (weight > 0.9f && m == Material::kSkin) {
       const int x = std::clamp(static_cast<int>(uv.x()), 0, image.width - 1);
       const int y = std::clamp(static_cast<int>(uv.y()), 0, image.height - 1);

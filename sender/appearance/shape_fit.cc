@@ -13,17 +13,16 @@ namespace mimic {
 namespace {
 
 // The shape parameters fitted; kConformationParams' others stay at the
-// default (docs/appearance.md, "Fitting the shape"). The eyes' spacing
-// went to 1.18 on cap12 and cap13, the warp then pulled the eyes 5 mm
-// back a side and the far eye read worse (e2e eye closure 0.154, 0.476
-// with the spacing held at 1); the face height and the nose width lowered
-// the bench's SSIM (0.718 with the face height, 0.715 with both, against
-// 0.727): the landmarks trade the face's height against its width, and
-// the observer reads the alae's width from their shading alone. The eye
-// size went to 1.20 on cap12 and cap13 (1.10 on franck) and the bench's
-// SSIM fell from 0.751 to 0.730 with it; fitted without it, the lip
-// thickness and the brow height gave a landmark error of 0.024 against
-// 0.025 at an SSIM of 0.750 against 0.751 (docs/appearance.md).
+// default (docs/appearance.md, "Fitting the shape", has the measurements).
+// The eyes' spacing, against the observer table's eye points measured
+// where the observer follows the rendered eye, went to 1.15 and 1.11 on
+// cap12 and cap13 (1.20 and 1.18 before) and lowered the bench's SSIM
+// (0.743 against 0.749) and the far face's eye closure read from outside
+// (0.620 against 0.794, the eye moved by each vertex's own offset);
+// the eye size went to 1.19-1.20 on cap12 and cap13 (SSIM 0.719); the face
+// height traded the face's height against its width (face width 0.80,
+// SSIM 0.731); the nose width raised the SSIM a little (0.751) and the
+// landmark error too (0.0229 against 0.0225).
 constexpr std::array<float Conformation::*, 7> kFitted = {
     &Conformation::face_width, &Conformation::nose_length, &Conformation::mouth_width,
     &Conformation::jaw_size,   &Conformation::jaw_width,   &Conformation::lip_thickness,

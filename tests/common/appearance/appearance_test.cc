@@ -6,9 +6,12 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "common/face/face_geometry.h"
 #include "common/face/face_model.h"
 #include "proto/mimic/profile.pb.h"
 
@@ -185,6 +188,67 @@ TEST(AppearanceTest, TheFaceIsTexturedAndTheEyesAndTeethAreNot) {
   EXPECT_NEAR(u.y(), 60.0f + 1.2f * 30.0f, 1.0f);
   // The skin colour comes from the picture's face (B 30, G 60, R 180).
   EXPECT_GT(t->skin.r, t->skin.b + 60);
+}
+
+// Each eye is one part of the personalised head: the warp's offsets move
+// its eyeball by the offset at the eye's centre and its lids by that
+// offset's height and depth (across, each its own: the fissure's ends go to
+// the person's corners), so where the person's fissure is taller or shorter
+// than the model's the shut lids still meet over the eyeball.
+TEST(AppearanceTest, TheEyeballAndLidsMoveTogetherAndTheShutLidsMeet) {
+  Appearance a = MakeAppearance();
+  // The left eye's centre (31.5 mm, 0) lands at (97.8, 60) px; the warp
+  // pulls the upper lid's margin 3 px up and the lower's 3 px down, both 2 px out.
+  a.projection.warp_anchor = {{98, 54}, {98, 66}, {40, 60}};
+  a.projection.warp_offset = {{2, -3}, {2, 3}, {0, 0}};
+  FaceModel model(a.conformation);
+  const FaceGeometry& g = model.geometry();
+  StatusOr<FaceTexture> t = MakeFaceTexture(a, model.rest_mesh());
+  ASSERT_TRUE(t.ok()) << t.status().ToString();
+  // The eyeball's vertices take one offset; near the left eye's middle
+  // column the lids' kinematic vertices take its height and depth.
+  const float ex = g.landmarks.eye_x;
+  Eigen::Vector3f eyeball_offset = Eigen::Vector3f::Constant(NAN);
+  int lid_vertices = 0;
+  for (size_t v = 0; v < g.mesh.vertex_count(); ++v) {
+    const Eigen::Vector3f& p = g.mesh.positions[v];
+    const Material m = g.mesh.materials[v];
+    if (p.x() > 0 && (m == Material::kSclera || m == Material::kIris || m == Material::kPupil)) {
+      if (std::isnan(eyeball_offset.x())) eyeball_offset = t->offset[v];
+      EXPECT_LT((t->offset[v] - eyeball_offset).norm(), 1e-4f) << "eyeball vertex " << v;
+    }
+  }
+  ASSERT_FALSE(std::isnan(eyeball_offset.x()));
+  EXPECT_GT(eyeball_offset.norm(), 0.0f);
+  for (size_t v = 0; v < g.mesh.vertex_count(); ++v) {
+    const Eigen::Vector3f& p = g.mesh.positions[v];
+    if (g.eye_of[v] != 0 || std::abs(p.x() - ex) > 8.f) continue;
+    if (g.attachment[v] != Attachment::kUpperLid && g.attachment[v] != Attachment::kLowerLid)
+      continue;
+    EXPECT_NEAR(t->offset[v].y(), eyeball_offset.y(), 1e-4f) << "lid vertex " << v;
+    EXPECT_NEAR(t->offset[v].z(), eyeball_offset.z(), 1e-4f) << "lid vertex " << v;
+    ++lid_vertices;
+  }
+  EXPECT_GT(lid_vertices, 10);
+  // The warp itself stretches the eye: it samples the margins more than
+  // 3 px further apart than the projection alone.
+  const Eigen::Vector3f up(ex, 4.5f, 12.f), lo(ex, -4.5f, 12.f);
+  const float stretch =
+      (ProjectToTexture(a.projection, lo) - ProjectToTexture(a.projection, up)).y() - 1.2f * 9.0f;
+  EXPECT_GT(stretch, 3.0f);
+  // Shut, drawn with the offsets: the upper lid's margin meets the lower's.
+  MotorVector y = NeutralMotorVector();
+  y[kUpperEyelidL] = 1.f;
+  model.Settle(y);
+  float top = -1e9f, bottom = 1e9f;  // the lower lid's highest, the upper's lowest
+  for (size_t v = 0; v < g.mesh.vertex_count(); ++v) {
+    if (g.eye_of[v] != 0) continue;
+    const Eigen::Vector3f p = model.mesh().positions[v] + t->offset[v];
+    if (std::abs(p.x() - ex - t->offset[v].x()) > 1.5f) continue;
+    if (g.attachment[v] == Attachment::kUpperLid) bottom = std::min(bottom, p.y());
+    if (g.attachment[v] == Attachment::kLowerLid) top = std::max(top, p.y());
+  }
+  EXPECT_NEAR(bottom - top, 0.0f, 0.3f);
 }
 
 }  // namespace

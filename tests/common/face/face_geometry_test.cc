@@ -297,7 +297,6 @@ TEST(FaceGeometryTest, EyeSizeLipThicknessAndBrowHeightDoWhatTheySay) {
   }
 }
 
-
 // The eye is one part: with the eyes' spacing the eyeball, the lids (their
 // kinematic vertices and the lid shell they turn on), the fissure's ends
 // and orbicularis oculi all move by the eye centre's shift; with the eye's
