@@ -23,7 +23,9 @@
 // front of the back of the skull by W unprojected, Rᵀ (W_x, −W_y, 0) / s
 // mm, so the drawn head's landmarks are the person's, the picture lands
 // on it as the camera saw it, and the person's eyes and lips stay on the
-// head's own eyeballs, lids and slit.
+// head's own eyeballs, lids and slit; each eye moves as one part (its
+// eyeball by W at the eye's centre, its socket by that one's height and
+// depth), so the shut lids meet.
 //
 // Limits (checked by ValidateAppearance before anything is built from
 // one; a value that fails is refused with one Status naming the rule and
