@@ -29,6 +29,8 @@
 # MIMIC_FIDELITY_OBSERVED=0 measures the view path alone (mimic-send
 # --no-observed-face: no observer on the streamed frames) instead, as rows
 # fidelity.views.* in OUT_DIR/fidelity_views.json.
+# MIMIC_FIDELITY_GROUP=NAME names the rows NAME.* and the file NAME.json
+# (dots as underscores) instead (fidelity_variants.sh).
 # By default the far face is the person's own (the appearance the
 # calibration captured, sent in the session); MIMIC_FIDELITY_APPEARANCE=0
 # measures the generic face instead (mimic-send --no-appearance), as rows
@@ -53,6 +55,7 @@ elif [ "${MIMIC_FIDELITY_APPEARANCE:-1}" = 0 ]; then
   send_args=(--no-appearance)
   group=fidelity.generic
 fi
+group=${MIMIC_FIDELITY_GROUP:-$group}
 file=${group//./_}
 logs=$out/$file
 mkdir -p "$logs"

@@ -648,8 +648,11 @@ StatusOr<AddedStages> AddStages(SenderSetup* setup, double teacher_blend,
         setup->eye_aperture, setup->mouth_aperture, setup->brow_level, wait);
     added.observed = stage.get();
     pipeline.AddStage(std::move(stage));
-    MIMIC_LOG_INFO("observed face: the lids%s from the landmark observer on every frame",
-                   setup->teacher ? ", head pose and the smile" : "");
+    std::string what = "the lids";
+    if (setup->mouth_aperture.valid()) what += ", the jaw";
+    if (setup->brow_level.valid()) what += ", the brows' height";
+    if (setup->teacher) what += ", head pose and the smile";
+    MIMIC_LOG_INFO("observed face: %s from the landmark observer on every frame", what.c_str());
   }
   if (setup->lids.pull() > 0) pipeline.AddStage(std::make_unique<LidCouplingStage>(setup->lids));
   return added;
