@@ -104,11 +104,15 @@ StatusOr<int> Run(Options o) {
 }  // namespace mimic
 
 int main(int argc, char** argv) {
-  // A fixed mmap threshold returns large blocks (frames, pyramids, the
-  // decoder's buffers) to the OS when freed; glibc's sliding one moved them
+  // A fixed mmap threshold returns large blocks (the decoder's buffers,
+  // calibration's) to the OS when freed; glibc's sliding one moved them
   // into the heap, where calibration's left it 6-15 MB larger for good
   // (README's RSS row; the receiver does the same, docs/robustness.md).
-  mallopt(M_MMAP_THRESHOLD, 64 << 10);
+  // 1 MiB, not 64 KiB: a frame's images and pyramid levels (120-480 kB at
+  // 400x300) then stay in the heap instead of an mmap and page faults
+  // every frame; cap13 live, two runs each: analysis median 0.79 / 0.88
+  // -> 0.63 / 0.73 ms, peak RSS 241 -> 244 MB.
+  mallopt(M_MMAP_THRESHOLD, 1 << 20);
   mimic::Options o;
   mimic::Flags flags(
       "mimic-send", "--input SPEC (--peer HOST:PORT | --record FILE) [--profile FILE] [options]",
