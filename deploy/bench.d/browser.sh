@@ -9,6 +9,7 @@
 # the 1-minute load average at the start.
 set -euo pipefail
 out=${1:?usage: browser.sh OUT_DIR}
+mkdir -p "$out"
 root=$(cd "$(dirname "$0")/../.." && pwd)
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT

@@ -7,6 +7,7 @@
 # median of 3 runs, with the 1-minute load average at the start).
 set -euo pipefail
 out=${1:?usage: calibration.sh OUT_DIR}
+mkdir -p "$out"
 root=$(cd "$(dirname "$0")/../.." && pwd)
 data=$("$root/deploy/fetch-data.sh")
 tmp=$(mktemp -d)

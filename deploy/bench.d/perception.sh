@@ -5,6 +5,7 @@
 # frame). Writes $1/perception.json.
 set -euo pipefail
 out=${1:?usage: perception.sh OUT_DIR}
+mkdir -p "$out"
 root=$(cd "$(dirname "$0")/../.." && pwd)
 exe="$root/build/bin/mimic-track"
 data=$("$root/deploy/fetch-data.sh")
