@@ -31,7 +31,7 @@ void ObservedFaceStage::OnFrame(const Frame& frame) { observer_->Submit(frame.in
 
 void ObservedFaceStage::OnMapped(const Frame& frame, const PerceptualState& state, MotorVector* y) {
   (void)state;
-  ViewsLids& now = history_[static_cast<size_t>(frame.index) % history_.size()];
+  ViewsSample& now = history_[static_cast<size_t>(frame.index) % history_.size()];
   now = {frame.index,
          (*y)[kUpperEyelidL],
          (*y)[kUpperEyelidR],
@@ -69,30 +69,23 @@ void ObservedFaceStage::OnMapped(const Frame& frame, const PerceptualState& stat
   const float left = aperture.LidLeft(ear_l), right = aperture.LidRight(ear_r);
   const float jaw = mouth_.Jaw(s.mouth_open);
   const float brow_left = brows_.Left(s.brow_l), brow_right = brows_.Right(s.brow_r);
-  if (seen->index == frame.index) {
-    (*y)[kUpperEyelidL] = left;
-    (*y)[kUpperEyelidR] = right;
-    if (mouth_.valid()) (*y)[kJawOpen] = jaw;
-    if (brows_.valid()) {
-      SetBrow(y, kFrontalisInnerL, kFrontalisOuterL, brow_left - now.brow_left);
-      SetBrow(y, kFrontalisInnerR, kFrontalisOuterR, brow_right - now.brow_right);
-    }
-    ++stats_.on_time;
-    return;
-  }
-  const ViewsLids& then = history_[static_cast<size_t>(seen->index) % history_.size()];
+  // The reading is this frame's or an earlier one's: each value is the
+  // observer's plus what the views moved since that frame (nothing, on time).
+  const bool on_time = seen->index == frame.index;
+  const ViewsSample& then =
+      on_time ? now : history_[static_cast<size_t>(seen->index) % history_.size()];
   if (then.index != seen->index) {
     ++stats_.views_only;  // that frame had no mapped face
     return;
   }
-  (*y)[kUpperEyelidL] = std::clamp(now.left + left - then.left, 0.0f, 1.0f);
-  (*y)[kUpperEyelidR] = std::clamp(now.right + right - then.right, 0.0f, 1.0f);
-  if (mouth_.valid()) (*y)[kJawOpen] = std::clamp(now.jaw + jaw - then.jaw, 0.0f, 1.0f);
+  (*y)[kUpperEyelidL] = std::clamp(left + (now.left - then.left), 0.0f, 1.0f);
+  (*y)[kUpperEyelidR] = std::clamp(right + (now.right - then.right), 0.0f, 1.0f);
+  if (mouth_.valid()) (*y)[kJawOpen] = std::clamp(jaw + (now.jaw - then.jaw), 0.0f, 1.0f);
   if (brows_.valid()) {
     SetBrow(y, kFrontalisInnerL, kFrontalisOuterL, brow_left - then.brow_left);
     SetBrow(y, kFrontalisInnerR, kFrontalisOuterR, brow_right - then.brow_right);
   }
-  ++stats_.late;
+  ++(on_time ? stats_.on_time : stats_.late);
 }
 
 Micros ObservedFaceStage::TakeWaitMicros() { return std::exchange(waited_us_, 0); }

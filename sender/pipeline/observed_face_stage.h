@@ -84,7 +84,7 @@ class ObservedFaceStage final : public FrameStage {
   void LogSummary() const;
 
  private:
-  struct ViewsLids {
+  struct ViewsSample {
     int64_t index = -1;
     float left = 0, right = 0, jaw = 0;
     float brow_left = 0, brow_right = 0;  // mean of each side's frontalis
@@ -95,7 +95,7 @@ class ObservedFaceStage final : public FrameStage {
   BrowLevel brows_;
   int64_t last_counted_ = -1;  // the newest reading counted in usual_
   std::chrono::microseconds wait_;
-  std::array<ViewsLids, 8> history_{};  // the views' lids, jaw and brows of recent frames
+  std::array<ViewsSample, 8> history_{};  // the views' lids, jaw and brows of recent frames
   Micros waited_us_ = 0;
   ObservedFaceStats stats_;
 };
