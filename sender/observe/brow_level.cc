@@ -4,18 +4,15 @@
 #include <cmath>
 #include <optional>
 
+#include "sender/observe/quantile.h"
+
 namespace mimic {
 namespace {
 
 std::optional<float> Median(const std::vector<float>& x) {
-  std::vector<float> v;
-  for (const float f : x) {
-    if (std::isfinite(f)) v.push_back(f);
-  }
+  const std::vector<float> v = FiniteValues(x);
   if (static_cast<int>(v.size()) < BrowLevel::kMinFrames) return std::nullopt;
-  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
-  std::nth_element(v.begin(), mid, v.end());
-  return *mid;
+  return Quantile(v, 0.5f);
 }
 
 }  // namespace

@@ -4,17 +4,12 @@
 #include <array>
 #include <cmath>
 
+#include "sender/observe/quantile.h"
+
 namespace mimic {
 namespace {
 
-// The q-quantile (0..1) of the finite values of `v`; nullopt-free: callers
-// check the count first.
-float Quantile(std::vector<float> v, float q) {
-  const size_t k = static_cast<size_t>(q * static_cast<float>(v.size() - 1) + 0.5f);
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
-  return v[k];
-}
-
+// The eye aspect ratios worth reading: finite and positive.
 std::vector<float> Finite(const std::vector<float>& v) {
   std::vector<float> out;
   for (const float x : v) {

@@ -3,21 +3,17 @@
 #include <algorithm>
 #include <cmath>
 
+#include "sender/observe/quantile.h"
+
 namespace mimic {
 
 MouthAperture::MouthAperture(float closed)
     : closed_(std::isfinite(closed) ? std::clamp(closed, 0.0f, kMaxClosed) : 0.0f), valid_(true) {}
 
 MouthAperture MouthAperture::FromCalibration(const std::vector<float>& mouth_open) {
-  std::vector<float> v;
-  v.reserve(mouth_open.size());
-  for (const float m : mouth_open) {
-    if (std::isfinite(m)) v.push_back(m);
-  }
+  const std::vector<float> v = FiniteValues(mouth_open);
   if (static_cast<int>(v.size()) < kMinFrames) return MouthAperture();
-  const size_t k = static_cast<size_t>(kClosedQuantile * static_cast<float>(v.size() - 1));
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
-  return MouthAperture(v[k]);
+  return MouthAperture(Quantile(v, kClosedQuantile));
 }
 
 float MouthAperture::Jaw(float mouth_open) const {
