@@ -32,6 +32,12 @@ class ObservedFaceStageTest : public ::testing::Test {
     portrait_ = cv::imread(kPortrait, cv::IMREAD_GRAYSCALE);
     ASSERT_FALSE(portrait_.empty()) << kPortrait << " missing (deploy/install-deps.sh)";
     Make({});
+    // The portrait's readings, as the stage's observer takes them.
+    auto detector = LandmarkDetector::Create();
+    ASSERT_TRUE(detector.ok()) << detector.status().ToString();
+    const auto l = (*detector)->Detect(portrait_);
+    ASSERT_TRUE(l.has_value());
+    signals_ = Measure(*l);
   }
   void Make(LandmarkFitter fitter, MouthAperture mouth = {}, BrowLevel brows = {}) {
     auto detector = LandmarkDetector::Create();
@@ -51,6 +57,7 @@ class ObservedFaceStageTest : public ::testing::Test {
     return y;
   }
   cv::Mat portrait_;
+  ObserverSignals signals_;
   std::unique_ptr<ObservedFaceStage> stage_;
 };
 
@@ -60,11 +67,7 @@ TEST_F(ObservedFaceStageTest, TheFramesOwnLandmarksSetBothLids) {
   views[kUpperEyelidR] = 0.0f;
   views[kJawOpen] = 0.3f;
   const MotorVector y = Run(portrait_, 0, views);
-  auto detector = LandmarkDetector::Create();
-  ASSERT_TRUE(detector.ok());
-  const auto l = (*detector)->Detect(portrait_);
-  ASSERT_TRUE(l.has_value());
-  const ObserverSignals s = Measure(*l);
+  const ObserverSignals& s = signals_;
   EXPECT_NEAR(y[kUpperEyelidL], Aperture().LidLeft(s.ear_l), 1e-5);
   EXPECT_NEAR(y[kUpperEyelidR], Aperture().LidRight(s.ear_r), 1e-5);
   EXPECT_GT(y[kUpperEyelidR], 0.05f);  // not the views' 0
@@ -83,11 +86,7 @@ TEST_F(ObservedFaceStageTest, WithThePersonsClosedMouthTheFramesOwnMouthOpeningS
   MotorVector views = NeutralMotorVector();
   views[kJawOpen] = 0.9f;
   const MotorVector y = Run(portrait_, 0, views);
-  auto detector = LandmarkDetector::Create();
-  ASSERT_TRUE(detector.ok());
-  const auto l = (*detector)->Detect(portrait_);
-  ASSERT_TRUE(l.has_value());
-  const ObserverSignals s = Measure(*l);
+  const ObserverSignals& s = signals_;
   EXPECT_NEAR(y[kJawOpen], mouth.Jaw(s.mouth_open), 1e-5);
   EXPECT_LT(y[kJawOpen], 0.5f) << "not the views' 0.9";
 }
@@ -96,11 +95,7 @@ TEST_F(ObservedFaceStageTest, WithThePersonsClosedMouthTheFramesOwnMouthOpeningS
 // side's frontalis stand; the views' difference between inner and outer
 // stays.
 TEST_F(ObservedFaceStageTest, WithThePersonsUsualBrowsTheFramesBrowsSetTheFrontalisLevel) {
-  auto detector = LandmarkDetector::Create();
-  ASSERT_TRUE(detector.ok());
-  const auto l = (*detector)->Detect(portrait_);
-  ASSERT_TRUE(l.has_value());
-  const ObserverSignals s = Measure(*l);
+  const ObserverSignals& s = signals_;
   // Rests 0.02 IOD under the portrait's brows: raised by about 0.2.
   const BrowLevel brows(s.brow_l - 0.02f, s.brow_r - 0.02f);
   Make({}, {}, brows);
@@ -142,11 +137,7 @@ TEST_F(ObservedFaceStageTest, TheFramesFitSetsTheTaughtControls) {
 // landmarks with the head pitched read as more open lids, as the aspect
 // ratio over the far face's narrowing at that pitch.
 TEST_F(ObservedFaceStageTest, APitchedHeadsEyesReadWithoutTheFarFacesNarrowing) {
-  auto detector = LandmarkDetector::Create();
-  ASSERT_TRUE(detector.ok());
-  const auto l = (*detector)->Detect(portrait_);
-  ASSERT_TRUE(l.has_value());
-  const ObserverSignals s = Measure(*l);
+  const ObserverSignals& s = signals_;
   MotorVector views = NeutralMotorVector();
   views[kHeadPitch] = 0.3f;
   const MotorVector y = Run(portrait_, 0, views);
