@@ -202,15 +202,27 @@ StatusOr<BitrateReport> MeasureBitrate(const MotorRecording& recording,
   return r;
 }
 
+namespace {
+
+// What a floor lets a held control err by: the surface bound over the
+// control's gain for a muscle, 1/256 of its range for head pose; nullopt
+// for a muscle that moves no vertex (no floor counts it).
+std::optional<double> HoldTolerance(int c, double bound_mm) {
+  const double gain = c < kNumMuscles ? kPerceptualGainMm[c] : 0;
+  if (c < kNumMuscles && gain <= 0) return std::nullopt;
+  return gain > 0 ? bound_mm / gain : (double{Info(c).max} - Info(c).min) / 256;
+}
+
+}  // namespace
+
 double HoldFloorMovesPerFrame(const MotorRecording& recording, double bound_mm) {
   const size_t n = recording.frames.size();
   if (n == 0) return 0;
   int64_t moves = 0;
   for (int c = 0; c < kNumControls; ++c) {
-    const double range = double{Info(c).max} - Info(c).min;
-    const double gain = c < kNumMuscles ? kPerceptualGainMm[c] : 0;
-    if (c < kNumMuscles && gain <= 0) continue;
-    const double tolerance = gain > 0 ? bound_mm / gain : range / 256;
+    const std::optional<double> hold = HoldTolerance(c, bound_mm);
+    if (!hold) continue;
+    const double tolerance = *hold;
     // Greedy is optimal here: a held value serves frames while their spread
     // is at most twice the tolerance.
     double lo = recording.frames[0].motor[c], hi = lo;
@@ -300,10 +312,10 @@ double LinearHoldFloorMovesPerFrame(const MotorRecording& recording, double boun
   int64_t moves = 0;
   std::vector<Point2> poly;
   for (int c = 0; c < kNumControls; ++c) {
+    const std::optional<double> hold = HoldTolerance(c, bound_mm);
+    if (!hold) continue;
     const double range = double{Info(c).max} - Info(c).min;
-    const double gain = c < kNumMuscles ? kPerceptualGainMm[c] : 0;
-    if (c < kNumMuscles && gain <= 0) continue;
-    const double tol = gain > 0 ? bound_mm / gain : range / 256;
+    const double tol = *hold;
     // Greedy is optimal: a line that serves a run of frames serves any run
     // inside it. (value a, slope b) at k frames into the segment: a + b k.
     size_t start = 0;
@@ -343,10 +355,10 @@ double RampHoldFloorMovesPerFrame(const MotorRecording& recording, double bound_
   std::vector<int> best(static_cast<size_t>(n) * kValues), held(n);
   std::vector<double> values(static_cast<size_t>(n) * kValues);
   for (int c = 0; c < kNumControls; ++c) {
+    const std::optional<double> hold = HoldTolerance(c, bound_mm);
+    if (!hold) continue;
     const double range = double{Info(c).max} - Info(c).min;
-    const double gain = c < kNumMuscles ? kPerceptualGainMm[c] : 0;
-    if (c < kNumMuscles && gain <= 0) continue;
-    const double tol = gain > 0 ? bound_mm / gain : range / 256;
+    const double tol = *hold;
     for (int i = 0; i < n; ++i) u[i] = recording.frames[i].motor[c];
     // A move's values at frame j: a grid around its input, or the codec's
     // levels within the tolerance of it (NaN: no value in that slot).
@@ -432,11 +444,11 @@ RampModelMoves ModelRampPredictor(const MotorRecording& recording, double bound_
   int64_t hold_moves = 0, ramp_moves = 0, ramps_chosen = 0, always_moves = 0;
   std::vector<double> u(n);  // the input in steps
   for (int c = 0; c < kNumControls; ++c) {
+    const std::optional<double> hold = HoldTolerance(c, bound_mm);
+    if (!hold) continue;
     const double range = double{Info(c).max} - Info(c).min;
-    const double gain = c < kNumMuscles ? kPerceptualGainMm[c] : 0;
-    if (c < kNumMuscles && gain <= 0) continue;
     const int l = levels[c];
-    const double tol = (gain > 0 ? bound_mm / gain : range / 256) / range * l;  // in steps
+    const double tol = *hold / range * l;  // in steps
     for (int i = 0; i < n; ++i) u[i] = (recording.frames[i].motor[c] - Info(c).min) / range * l;
     const int64_t top = l * kOne;
     auto clamp = [&](int64_t x) { return std::clamp<int64_t>(x, 0, top); };
