@@ -3,9 +3,9 @@
 // render shows, so slot k of the file stands for the input's instant
 // start + k·period and the file sits beside the input in sync whatever the
 // playout delay did meanwhile. On the render clock instead, a delay that
-// shrinks after a slow start (a 1280x720 render under load began 0.9 s
-// behind and settled at 0.3 s) ran the far face ahead of its slots for the
-// rest of the file.
+// shrinks after a slow start (a 1280x720 render under load: 297 ms 1.5 s
+// into the call, 45 ms at its end, mimic-recv's status lines) shifted the
+// far face against its slots as it shrank.
 //
 // While the stream plays, a render's place is its cursor plus an offset
 // (0 at first), never earlier than the place before: a render that shows
