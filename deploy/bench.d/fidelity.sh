@@ -5,10 +5,17 @@
 #   mimic-send --input CLIP --calibrate-seconds min(12, clip) --csv
 #     streaming on loopback to a real mimic-recv (headless under Xvfb)
 #     that writes the rendered face video at the clip's frame rate;
-#   mimic-observe on the clip and on the rendered video;
+#   mimic-observe --no-track on the clip and on the rendered video (every
+#     frame searched whole and read alone: the sender's own observer
+#     follows the face from frame to frame, and a judge sharing its boxes
+#     would share its noise and read the sender's lids as closer to the
+#     person's than an outside judge does);
 #   mimic-fidelity: Mimic's activations vs the observer on the input
-#     (sender_*_corr, blink_f1), and the observer on the input vs on the
-#     far face at the best lag in 0..1 s (e2e_*_corr)
+#     (sender_*_corr, blink_f1), the observer on the input vs on the
+#     far face at the best lag in 0..1 s (e2e_*_corr), and the observer
+#     with tracking vs the judge on the input (observers_*: two dlib
+#     readings of the same frames, the most an outside judge's noise lets
+#     any sender reach)
 #     (sender/observe/fidelity_report.h defines every measure).
 # Rows: fidelity.<measure> = mean over clips (a failed clip counts 0),
 # fidelity.<clip>.<measure>, fidelity.clips, fidelity.failed_clips, and
@@ -121,16 +128,21 @@ for clip in "${clips[@]}"; do
   if [ "$status" = ok ]; then
     echo "fidelity: [$i/${#clips[@]}] $name: observing the input and the far face" >&2
     "$bin/mimic-observe" --input "$clip" --max-frames "$max_frames" --csv "$dir/observed_input.csv" \
-      --no-progress >"$dir/observe_input.log" 2>&1 || status="mimic-observe (input) failed: $(tail -1 "$dir/observe_input.log")"
+      --no-track --no-progress >"$dir/observe_input.log" 2>&1 || status="mimic-observe (input) failed: $(tail -1 "$dir/observe_input.log")"
+  fi
+  if [ "$status" = ok ]; then
+    "$bin/mimic-observe" --input "$clip" --max-frames "$max_frames" --csv "$dir/observed_input_tracking.csv" \
+      --no-progress >"$dir/observe_input_tracking.log" 2>&1 || status="mimic-observe (input, tracking) failed: $(tail -1 "$dir/observe_input_tracking.log")"
   fi
   if [ "$status" = ok ]; then
     "$bin/mimic-observe" --input "$dir/face.mp4" --csv "$dir/observed_output.csv" \
-      --no-progress >"$dir/observe_output.log" 2>&1 || status="mimic-observe (far face) failed: $(tail -1 "$dir/observe_output.log")"
+      --no-track --no-progress >"$dir/observe_output.log" 2>&1 || status="mimic-observe (far face) failed: $(tail -1 "$dir/observe_output.log")"
   fi
   if [ "$status" = ok ]; then
     video_start=$(python3 -c "import json,sys; f=json.load(open(sys.argv[1])).get('video_start_frame', 0); print(f'{max(f, 0) / float(sys.argv[2]):.4f}')" "$dir/receiver.json" "$fps")
     "$bin/mimic-fidelity" --sender "$dir/send.csv" --observed-input "$dir/observed_input.csv" \
       --observed-output "$dir/observed_output.csv" --output-start "$video_start" \
+      --second-observer "$dir/observed_input_tracking.csv" \
       --prefix "$group.$name" --json "$dir/fidelity.json" --plot "$dir/fidelity.png" \
       --plot-title "$name: label-free calibration on the first ${calib} s${send_args[*]:+, ${send_args[*]}}" >"$dir/fidelity.log" 2>&1 ||
       status="mimic-fidelity failed: $(tail -1 "$dir/fidelity.log")"
@@ -152,8 +164,10 @@ import json, os, sys
 dst, group, entries = sys.argv[1], sys.argv[2], sys.argv[3:]
 MEASURES = ["sender_jaw_corr", "sender_smile_corr", "sender_lid_corr", "sender_brow_corr",
             "sender_roll_corr", "sender_yaw_corr", "blink_f1", "e2e_mouth_open_corr",
-            "e2e_mouth_width_corr", "e2e_eye_closure_corr", "e2e_head_roll_corr"]
-UNIT = {"blink_f1": "F1"}
+            "e2e_mouth_width_corr", "e2e_eye_closure_corr", "e2e_head_roll_corr",
+            "observers_mouth_open_corr", "observers_mouth_width_corr", "observers_eye_closure_corr",
+            "observers_brow_corr", "observers_blink_f1"]
+UNIT = {"blink_f1": "F1", "observers_blink_f1": "F1"}
 rows, per_clip, failed = [], {}, []
 for entry in entries:
     name, path = entry.split("=", 1)

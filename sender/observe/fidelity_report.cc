@@ -194,6 +194,52 @@ StatusOr<std::vector<FidelityMeasure>> ComputeFidelity(const CsvTable& sender,
   return out;
 }
 
+StatusOr<std::vector<FidelityMeasure>> ObserverAgreement(const CsvTable& judge,
+                                                         const CsvTable& second,
+                                                         const FidelityOptions& options) {
+  MIMIC_ASSIGN_OR_RETURN(const ObserverColumns a, ReadObserver(judge));
+  MIMIC_ASSIGN_OR_RETURN(const ObserverColumns b, ReadObserver(second));
+  std::unordered_map<int64_t, size_t> row_of_frame;
+  for (size_t i = 0; i < b.frame->size(); ++i) {
+    if (std::isfinite((*b.frame)[i])) row_of_frame[static_cast<int64_t>((*b.frame)[i])] = i;
+  }
+  // The second reading on the judge's rows (NaN where it has no frame).
+  const size_t n = a.frame->size();
+  Series open(n, kNaN), width(n, kNaN), ear(n, kNaN), brow(n, kNaN);
+  int64_t joined = 0;
+  for (size_t i = 0; i < n; ++i) {
+    if (!std::isfinite((*a.frame)[i])) continue;
+    const auto it = row_of_frame.find(static_cast<int64_t>((*a.frame)[i]));
+    if (it == row_of_frame.end()) continue;
+    ++joined;
+    open[i] = (*b.mouth_open)[it->second];
+    width[i] = (*b.mouth_width)[it->second];
+    ear[i] = b.ear[it->second];
+    brow[i] = b.brow[it->second];
+  }
+  if (joined == 0) return Corrupt("the two observers' logs share no frame index");
+  std::vector<FidelityMeasure> out;
+  out.push_back(CorrelationMeasure("observers_mouth_open_corr", Pearson(open, *a.mouth_open),
+                                   "second observer vs the judge, mouth_open"));
+  out.push_back(CorrelationMeasure("observers_mouth_width_corr", Pearson(width, *a.mouth_width),
+                                   "second observer vs the judge, mouth_width"));
+  out.push_back(CorrelationMeasure("observers_eye_closure_corr", Pearson(ear, a.ear),
+                                   "second observer vs the judge, mean EAR"));
+  out.push_back(CorrelationMeasure("observers_brow_corr", Pearson(brow, a.brow),
+                                   "second observer vs the judge, mean brow raise"));
+  const EventMatch blinks = MatchEvents(Runs(ObserverBlinkFrames(a.ear, options.blink_ratio)),
+                                        Runs(ObserverBlinkFrames(ear, options.blink_ratio)),
+                                        options.blink_tolerance_frames);
+  char note[160];
+  std::snprintf(note, sizeof note,
+                "%lld blinks by the judge, %lld by the second observer, %lld matched (+-%lld frames)",
+                static_cast<long long>(blinks.observed), static_cast<long long>(blinks.produced),
+                static_cast<long long>(blinks.matched),
+                static_cast<long long>(options.blink_tolerance_frames));
+  out.push_back({"observers_blink_f1", blinks.f1, "F1", note});
+  return out;
+}
+
 Status WriteFidelityJson(const std::string& path, const std::string& prefix,
                          const std::vector<FidelityMeasure>& measures) {
   nlohmann::json rows = nlohmann::json::array();

@@ -22,6 +22,14 @@
 // the whole chain delays every signal alike; the lag is reported):
 //   e2e_mouth_open_corr, e2e_mouth_width_corr, e2e_eye_closure_corr (−mean
 //   EAR), e2e_head_roll_corr, e2e_lag_s
+// Observer agreement (optional: a second observer's reading of the input,
+// e.g. mimic-observe with tracking beside the judge's --no-track): the two
+// readings of the same frames against each other, joined by frame index —
+// the most an outside judge's own noise lets any sender reach on the
+// measures above:
+//   observers_mouth_open_corr, observers_mouth_width_corr,
+//   observers_eye_closure_corr, observers_brow_corr, observers_blink_f1
+//   (the second observer's blinks by the same rule vs the judge's)
 // An undefined correlation (a signal constant over the clip, too few
 // frames) is reported as 0 with a note saying so.
 //
@@ -62,6 +70,12 @@ StatusOr<std::vector<FidelityMeasure>> ComputeFidelity(const CsvTable& sender,
                                                        const CsvTable& input,
                                                        const CsvTable* output,
                                                        const FidelityOptions& options = {});
+
+// The observer-agreement measures of `second` against `judge`; kCorrupt if
+// a log lacks a column or the two share no frame index.
+StatusOr<std::vector<FidelityMeasure>> ObserverAgreement(const CsvTable& judge,
+                                                         const CsvTable& second,
+                                                         const FidelityOptions& options = {});
 
 // The sender-side pairs over time, joined by frame index (the picture of
 // the sender_*_corr measures): jaw, smile, lids, brows, roll, yaw.

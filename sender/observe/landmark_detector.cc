@@ -6,6 +6,7 @@
 #include <cmath>
 #include <exception>
 #include <filesystem>
+#include <iterator>
 #include <map>
 #include <mutex>
 #include <utility>
@@ -66,9 +67,38 @@ StatusOr<SharedPredictor> LoadPredictor(const std::string& path) {
   return SharedPredictor(std::move(predictor));
 }
 
+// The points that move with the head, not with the face's expression: the
+// nose and the eyes' corners (lids, brows, lips and jaw all move).
+constexpr int kRigidPoints[] = {27, 28, 29, 30, 31, 33, 35, 36, 39, 42, 45};
+
+struct RigidPose {
+  Eigen::Vector2f centre;
+  float spread;  // RMS distance of the rigid points from their centre
+};
+
+RigidPose RigidFrame(const Landmarks& l) {
+  Eigen::Vector2f c = Eigen::Vector2f::Zero();
+  for (const int i : kRigidPoints) c += l.p[i];
+  c /= static_cast<float>(std::size(kRigidPoints));
+  float ss = 0;
+  for (const int i : kRigidPoints) ss += (l.p[i] - c).squaredNorm();
+  return {c, std::sqrt(ss / static_cast<float>(std::size(kRigidPoints)))};
+}
+
 }  // namespace
 
 struct LandmarkDetector::Impl {
+  // Following: the box the predictor runs in between scans, and where the
+  // last scan's box sat in its points' frame (offset and side over spread).
+  struct Held {
+    Box box;
+    Eigen::Vector2f offset;  // box centre − points' centre, over spread
+    float side = 0;          // box side over spread
+    float spread = 0;        // the points' spread at the scan
+    float score = 0;         // the scan's detector score
+    int since_scan = 0;
+  };
+  std::optional<Held> follow;
   dlib::frontal_face_detector detector = dlib::get_frontal_face_detector();
   SharedPredictor predictor;
   std::optional<Box> anchor;  // the box the tracking crop is centred on
@@ -97,6 +127,67 @@ struct LandmarkDetector::Impl {
     Box box{origin.x + r.left() * inv, origin.y + r.top() * inv, r.width() * inv, r.height() * inv};
     return std::make_pair(box, static_cast<float>(best->detection_confidence));
   }
+
+  Landmarks Fit(const cv::Mat& grey, const Box& b, float score) const {
+    const dlib::rectangle rect(std::lround(b.x), std::lround(b.y), std::lround(b.x + b.w - 1),
+                               std::lround(b.y + b.h - 1));
+    const dlib::full_object_detection shape =
+        (*predictor)(dlib::cv_image<unsigned char>(grey), rect);
+    Landmarks out;
+    for (int i = 0; i < kNumLandmarks; ++i) {
+      out.p[i] = Eigen::Vector2f(static_cast<float>(shape.part(i).x()),
+                                 static_cast<float>(shape.part(i).y()));
+    }
+    out.box_x = b.x;
+    out.box_y = b.y;
+    out.box_w = b.w;
+    out.box_h = b.h;
+    out.detector_score = score;
+    return out;
+  }
+
+  // The points in the held box, the box moved with them when they left it;
+  // nullopt when their size says the face is not what the scan found.
+  std::optional<Landmarks> FollowInto(const cv::Mat& grey) {
+    Held& f = *follow;
+    Landmarks l = Fit(grey, f.box, f.score);
+    const RigidPose now = RigidFrame(l);
+    const float ratio = now.spread / f.spread;
+    if (!(ratio < kFollowSpread && ratio > 1.0f / kFollowSpread)) return std::nullopt;
+    const Eigen::Vector2f centre = now.centre + f.offset * now.spread;
+    const float side = f.side * now.spread;
+    const Box implied{centre.x() - side / 2, centre.y() - side / 2, side, side};
+    if (!Within(implied, f.box, kFollowHold)) {
+      f.box = implied;
+      l = Fit(grey, f.box, f.score);
+    }
+    ++f.since_scan;
+    return l;
+  }
+
+  // After a scan found `b`. While `b` is within `hold` of the held box the
+  // scan only confirms the face (the held box stays, so a still face keeps
+  // its box across scans that step by a sixth in size); otherwise the
+  // points are fitted in `b` and the box sits where `b` does in their
+  // frame from then on.
+  Landmarks Scanned(const cv::Mat& grey, const Box& b, float score, float hold) {
+    if (follow && Within(b, follow->box, hold)) {
+      Landmarks l = Fit(grey, follow->box, score);
+      follow->spread = RigidFrame(l).spread;
+      follow->score = score;
+      follow->since_scan = 0;
+      return l;
+    }
+    Landmarks l = Fit(grey, b, score);
+    const RigidPose at = RigidFrame(l);
+    if (!(at.spread > 1.0f)) {
+      follow.reset();
+      return l;
+    }
+    const Eigen::Vector2f box_centre(b.x + b.w / 2, b.y + b.h / 2);
+    follow = Held{b, (box_centre - at.centre) / at.spread, b.w / at.spread, at.spread, score, 0};
+    return l;
+  }
 };
 
 StatusOr<std::unique_ptr<LandmarkDetector>> LandmarkDetector::Create(
@@ -113,6 +204,9 @@ StatusOr<std::unique_ptr<LandmarkDetector>> LandmarkDetector::Create(
   if (!(options.crop_hold >= 0.0f && options.crop_hold <= 0.3f)) {
     return InvalidArgument("landmark detector: crop_hold must be in [0, 0.3]");
   }
+  if (options.redetect_every < 1 || options.redetect_every > 100) {
+    return InvalidArgument("landmark detector: redetect_every must be in [1, 100]");
+  }
   std::error_code ec;
   if (!std::filesystem::is_regular_file(options.model_path, ec)) {
     return NotFound(options.model_path +
@@ -128,11 +222,19 @@ LandmarkDetector::LandmarkDetector(LandmarkDetectorOptions options, std::unique_
 
 LandmarkDetector::~LandmarkDetector() = default;
 
-void LandmarkDetector::Reset() { impl_->anchor.reset(); }
+void LandmarkDetector::Reset() {
+  impl_->anchor.reset();
+  impl_->follow.reset();
+}
 
 std::optional<Landmarks> LandmarkDetector::Detect(const cv::Mat& grey) {
   if (grey.empty() || grey.type() != CV_8UC1) return std::nullopt;
   try {
+    const bool following = options_.track && options_.redetect_every > 1;
+    if (following && impl_->follow && impl_->follow->since_scan < options_.redetect_every - 1) {
+      if (std::optional<Landmarks> l = impl_->FollowInto(grey)) return l;
+    }
+    ++scans_;
     std::optional<std::pair<Box, float>> hit;
     if (options_.track && impl_->anchor) {
       const Box& p = *impl_->anchor;
@@ -162,29 +264,18 @@ std::optional<Landmarks> LandmarkDetector::Detect(const cv::Mat& grey) {
     }
     if (!hit) {
       impl_->anchor.reset();
+      impl_->follow.reset();
       return std::nullopt;
     }
     const Box& b = hit->first;
     if (!impl_->anchor || !Within(b, *impl_->anchor, options_.crop_hold)) impl_->anchor = b;
-    const dlib::rectangle rect(std::lround(b.x), std::lround(b.y), std::lround(b.x + b.w - 1),
-                               std::lround(b.y + b.h - 1));
-    const dlib::full_object_detection shape =
-        (*impl_->predictor)(dlib::cv_image<unsigned char>(grey), rect);
-    Landmarks out;
-    for (int i = 0; i < kNumLandmarks; ++i) {
-      out.p[i] = Eigen::Vector2f(static_cast<float>(shape.part(i).x()),
-                                 static_cast<float>(shape.part(i).y()));
-    }
-    out.box_x = b.x;
-    out.box_y = b.y;
-    out.box_w = b.w;
-    out.box_h = b.h;
-    out.detector_score = hit->second;
-    return out;
+    if (!following) return impl_->Fit(grey, b, hit->second);
+    return impl_->Scanned(grey, b, hit->second, options_.crop_hold);
   } catch (const std::exception&) {
     // dlib reports impossible image geometry by throwing; a frame it cannot
     // read is a frame without a face, never a crash of the caller.
     impl_->anchor.reset();
+    impl_->follow.reset();
     return std::nullopt;
   }
 }

@@ -26,6 +26,16 @@
 // search, so a still face reads still, and a moving one is boxed as a
 // whole-frame search would box it.
 //
+// Following (redetect_every > 1, the sender's observed face): the HOG scan
+// costs more than twice the shape predictor, so between scans the predictor runs in a box carried by
+// the points themselves — the box the last scan's points implied, moved
+// when this frame's points put it more than kFollowHold of its side away —
+// and the detector scans again every redetect_every frames, or sooner when
+// the points' size leaves the last scan's by more than kFollowSpread (a
+// face gone, a hand in front). A scan whose box is within crop_hold of the
+// held one only confirms the face: the held box stays, so a still face
+// keeps one box (scans step a sixth in size) and reads still.
+//
 // Units: pixels of the frame given; detector scores are dlib's HOG-SVM
 // margins (> threshold is a detection).
 //
@@ -64,10 +74,19 @@ struct LandmarkDetectorOptions {
   // Tracking: the crop is re-centred when the face's box has moved (centre
   // or side) more than this fraction of the anchor's side. 0: every frame.
   float crop_hold = 0.15f;
+  // Following: frames from one HOG scan to the next (1: every frame is
+  // scanned). Needs track.
+  int redetect_every = 1;
 };
 
 class LandmarkDetector {
  public:
+  // Following: how far (fraction of the box's side) the points may move the
+  // box before it moves with them, and how far their size may leave the
+  // last scan's (ratio) before the detector looks again.
+  static constexpr float kFollowHold = 0.05f;
+  static constexpr float kFollowSpread = 1.2f;
+
   // Loads the shape predictor (~100 MB, ~2 s; detectors alive at once share
   // one copy per model file). kNotFound if model_path does not exist,
   // kCorrupt if it does not deserialize, kInvalidArgument for out-of-range
@@ -89,6 +108,8 @@ class LandmarkDetector {
   // How many Detect calls fell back to (or started with) a full-frame
   // search; for tests and progress reports.
   int64_t full_searches() const { return full_searches_; }
+  // How many Detect calls ran the HOG detector at all (crop or frame).
+  int64_t scans() const { return scans_; }
 
   const LandmarkDetectorOptions& options() const { return options_; }
 
@@ -99,6 +120,7 @@ class LandmarkDetector {
   LandmarkDetectorOptions options_;
   std::unique_ptr<Impl> impl_;
   int64_t full_searches_ = 0;
+  int64_t scans_ = 0;
 };
 
 }  // namespace mimic

@@ -66,6 +66,10 @@ struct ObservedFaceStats {
 class ObservedFaceStage final : public FrameStage {
  public:
   static constexpr int64_t kMaxAgeFrames = 3;
+  // The observer follows the face by its points and scans for it every
+  // this many frames (landmark_detector.h): a reading then costs the
+  // shape predictor, mostly, and arrives on time on a loaded machine.
+  static constexpr int kRedetectEvery = 5;
 
   // `observer` with a fitter sets the taught controls as well as the lids;
   // a valid `mouth` sets the jaw too, a valid `brows` the frontalis.

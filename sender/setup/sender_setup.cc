@@ -615,7 +615,9 @@ StatusOr<AddedStages> AddStages(SenderSetup* setup, double teacher_blend,
   added.learned = AddOnlineViews(pipeline, std::move(setup->learner));
   std::unique_ptr<LandmarkDetector> detector;
   if (setup->eye_aperture.valid()) {
-    StatusOr<std::unique_ptr<LandmarkDetector>> made = LandmarkDetector::Create();
+    LandmarkDetectorOptions following;
+    following.redetect_every = ObservedFaceStage::kRedetectEvery;
+    StatusOr<std::unique_ptr<LandmarkDetector>> made = LandmarkDetector::Create(following);
     if (made.ok()) {
       detector = std::move(*made);
     } else {

@@ -13,7 +13,7 @@
 #include "sender/viz/line_chart.h"
 
 int main(int argc, char** argv) {
-  std::string sender_csv, input_csv, output_csv, json, prefix = "fidelity";
+  std::string sender_csv, input_csv, output_csv, second_csv, json, prefix = "fidelity";
   std::string plot, plot_title = "Mimic's activations against the landmark observer";
   mimic::FidelityOptions options;
   bool version = false;
@@ -24,11 +24,16 @@ int main(int argc, char** argv) {
       "{name, value, unit, note} rows: sender_jaw_corr, sender_smile_corr,\n"
       "sender_lid_corr, sender_brow_corr, sender_roll_corr, sender_yaw_corr, blink_f1\n"
       "and, with --observed-output, e2e_mouth_open_corr, e2e_mouth_width_corr,\n"
-      "e2e_eye_closure_corr, e2e_head_roll_corr at the best lag (e2e_lag_s).");
+      "e2e_eye_closure_corr, e2e_head_roll_corr at the best lag (e2e_lag_s); with\n"
+      "--second-observer, how far two readings of the input agree (observers_*).");
   flags.AddString("sender", &sender_csv, "mimic-send --csv log of the clip", "FILE");
   flags.AddString("observed-input", &input_csv, "mimic-observe CSV of the clip", "FILE");
   flags.AddString("observed-output", &output_csv,
                   "mimic-observe CSV of the receiver's rendered video", "FILE");
+  flags.AddString("second-observer", &second_csv,
+                  "another mimic-observe CSV of the clip (e.g. with tracking), read\n"
+                  "against --observed-input: the bound an outside judge's noise sets",
+                  "FILE");
   flags.AddString("json", &json, "write the rows here (atomically)", "FILE");
   flags.AddString("plot", &plot, "also draw Mimic's activations against the observer's "
                   "signals over time (PNG)", "FILE");
@@ -58,8 +63,12 @@ int main(int argc, char** argv) {
       MIMIC_ASSIGN_OR_RETURN(output, mimic::CsvTable::Read(output_csv));
     }
     MIMIC_ASSIGN_OR_RETURN(
-        const auto measures,
-        mimic::ComputeFidelity(sender, input, output ? &*output : nullptr, options));
+        auto measures, mimic::ComputeFidelity(sender, input, output ? &*output : nullptr, options));
+    if (!second_csv.empty()) {
+      MIMIC_ASSIGN_OR_RETURN(const mimic::CsvTable second, mimic::CsvTable::Read(second_csv));
+      MIMIC_ASSIGN_OR_RETURN(const auto agreement, mimic::ObserverAgreement(input, second, options));
+      measures.insert(measures.end(), agreement.begin(), agreement.end());
+    }
     for (const auto& m : measures) {
       std::printf("  %s.%s = %.4f %s  (%s)\n", prefix.c_str(), m.name.c_str(), m.value,
                   m.unit.c_str(), m.note.c_str());

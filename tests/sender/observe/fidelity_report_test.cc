@@ -23,7 +23,8 @@ struct Performance {
   double smile(double t) const { return 0.5 + 0.5 * std::sin(1.3 * t + 1); }
   double roll(double t) const { return 0.2 * std::sin(0.9 * t + 2); }
   double turn(double t) const { return 8 * std::sin(0.7 * t + 0.5); }
-  bool blink(int frame) const { return frame % 40 >= 20 && frame % 40 < 23; }
+  bool blinks = true;
+  bool blink(int frame) const { return blinks && frame % 40 >= 20 && frame % 40 < 23; }
   Landmarks Face(double t, int frame) const {
     Landmarks l = OpenMouth(WidenMouth(NeutralFace(), static_cast<float>(6 * smile(t))),
                             static_cast<float>(20 * jaw(t)));
@@ -144,6 +145,36 @@ TEST(FidelityReportTest, AVideoThatStartedLateIsPlacedOnTheInputsClock) {
   auto unplaced = ComputeFidelity(*sender, *input, &*output);
   EXPECT_LT(Find(*unplaced, "e2e_mouth_open_corr")->value,
             Find(*m, "e2e_mouth_open_corr")->value - 0.2);
+}
+
+TEST(FidelityReportTest, TwoObserversReadingAlikeAgreeFully) {
+  const Performance p;
+  auto judge = CsvTable::Parse(ObserverCsv(p, 30, kFrames), "judge.csv");
+  auto second = CsvTable::Parse(ObserverCsv(p, 30, kFrames), "second.csv");
+  ASSERT_TRUE(judge.ok() && second.ok());
+  auto m = ObserverAgreement(*judge, *second);
+  ASSERT_TRUE(m.ok()) << m.status().ToString();
+  for (const char* name : {"observers_mouth_open_corr", "observers_mouth_width_corr",
+                           "observers_eye_closure_corr", "observers_blink_f1"}) {
+    ASSERT_NE(Find(*m, name), nullptr) << name;
+    EXPECT_NEAR(Find(*m, name)->value, 1.0, kTolerance) << name;
+  }
+}
+
+// A second reading that never sees the eyes shut: no blink agrees, and
+// the eye signal no longer follows the judge's.
+TEST(FidelityReportTest, AnObserverMissingTheBlinksAgreesOnNone) {
+  const Performance p;
+  Performance open_eyed;
+  open_eyed.blinks = false;
+  auto judge = CsvTable::Parse(ObserverCsv(p, 30, kFrames), "judge.csv");
+  auto second = CsvTable::Parse(ObserverCsv(open_eyed, 30, kFrames), "second.csv");
+  ASSERT_TRUE(judge.ok() && second.ok());
+  auto m = ObserverAgreement(*judge, *second);
+  ASSERT_TRUE(m.ok()) << m.status().ToString();
+  EXPECT_EQ(Find(*m, "observers_blink_f1")->value, 0.0);
+  EXPECT_LT(Find(*m, "observers_eye_closure_corr")->value, 0.5);
+  EXPECT_NEAR(Find(*m, "observers_mouth_width_corr")->value, 1.0, kTolerance);
 }
 
 TEST(FidelityReportTest, LogsThatShareNoFrameAreRefused) {

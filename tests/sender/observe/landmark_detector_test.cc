@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <optional>
 #include <thread>
 
@@ -232,6 +233,88 @@ TEST(LandmarkDetectorCreateTest, OutOfRangeOptionsAreRefused) {
   o = {};
   o.crop_hold = 0.5f;
   EXPECT_EQ(LandmarkDetector::Create(o).status().code(), StatusCode::kInvalidArgument);
+  o = {};
+  o.redetect_every = 0;
+  EXPECT_EQ(LandmarkDetector::Create(o).status().code(), StatusCode::kInvalidArgument);
+}
+
+// Following: a detector that scans every fifth frame and carries the box
+// on the points in between.
+std::unique_ptr<LandmarkDetector> Following() {
+  LandmarkDetectorOptions o;
+  o.redetect_every = 5;
+  auto d = LandmarkDetector::Create(o);
+  EXPECT_TRUE(d.ok()) << d.status().ToString();
+  return d.ok() ? std::move(d).value() : nullptr;
+}
+
+TEST(LandmarkDetectorFollowingTest, AStillFaceIsScannedEveryFifthFrameAndReadsTheSame) {
+  auto detector = Following();
+  ASSERT_NE(detector, nullptr);
+  const cv::Mat frame = CallSizedFrame(Portrait(), 0);
+  const auto first = detector->Detect(frame);
+  ASSERT_TRUE(first.has_value());
+  for (int i = 1; i < 20; ++i) {
+    const auto again = detector->Detect(frame);
+    ASSERT_TRUE(again.has_value()) << "frame " << i;
+    EXPECT_LT(Farthest(*again, *first), 0.5f) << "frame " << i;
+  }
+  EXPECT_EQ(detector->scans(), 4);
+}
+
+// Between scans the points carry the box: a face moving 2 px a frame is
+// read where it is, its shape at least as steady as a scan of every frame
+// reads it (whose boxes step with the HOG cells).
+TEST(LandmarkDetectorFollowingTest, AMovingFaceIsReadWhereItIsAndAsSteadyAsScanning) {
+  auto following = Following();
+  ASSERT_NE(following, nullptr);
+  auto scanning = LandmarkDetector::Create();
+  ASSERT_TRUE(scanning.ok());
+  const cv::Mat portrait = Portrait();
+  const cv::Mat first = CallSizedFrame(portrait, 0);
+  const auto start = following->Detect(first);
+  ASSERT_TRUE(start.has_value());
+  ASSERT_TRUE((*scanning)->Detect(first).has_value());
+  const Eigen::Vector2f start_mean = Mean(*start, 0, kNumLandmarks - 1);
+  // The largest change of a point relative to the points' mean.
+  const auto shape_change = [&](const Landmarks& l) {
+    const Eigen::Vector2f mean = Mean(l, 0, kNumLandmarks - 1);
+    float worst = 0;
+    for (int i = 0; i < kNumLandmarks; ++i) {
+      worst = std::max(worst, ((l.p[i] - mean) - (start->p[i] - start_mean)).norm());
+    }
+    return worst;
+  };
+  float followed_worst = 0, scanned_worst = 0;
+  for (int dx = 2; dx <= 60; dx += 2) {
+    const cv::Mat frame = CallSizedFrame(portrait, dx);
+    const auto l = following->Detect(frame);
+    const auto scanned = (*scanning)->Detect(frame);
+    ASSERT_TRUE(l.has_value()) << "moved " << dx << " px";
+    ASSERT_TRUE(scanned.has_value()) << "moved " << dx << " px";
+    const Eigen::Vector2f moved = Mean(*l, 0, kNumLandmarks - 1) - start_mean;
+    EXPECT_NEAR(moved.x(), dx, 2.0f) << "moved " << dx << " px";
+    EXPECT_NEAR(moved.y(), 0, 2.0f) << "moved " << dx << " px";
+    followed_worst = std::max(followed_worst, shape_change(*l));
+    scanned_worst = std::max(scanned_worst, shape_change(*scanned));
+  }
+  EXPECT_LE(followed_worst, scanned_worst);
+  EXPECT_LE(following->scans(), 31 / 5 + 1);
+}
+
+// A face that leaves is reported gone by the next scan at the latest, and
+// found again when it returns.
+TEST(LandmarkDetectorFollowingTest, AFaceThatLeavesIsGoneByTheNextScan) {
+  auto detector = Following();
+  ASSERT_NE(detector, nullptr);
+  const cv::Mat frame = CallSizedFrame(Portrait(), 0);
+  ASSERT_TRUE(detector->Detect(frame).has_value());
+  ASSERT_TRUE(detector->Detect(frame).has_value());
+  const cv::Mat blank(frame.size(), CV_8UC1, cv::Scalar(90));
+  bool gone = false;
+  for (int i = 0; i < 5 && !gone; ++i) gone = !detector->Detect(blank).has_value();
+  EXPECT_TRUE(gone);
+  EXPECT_TRUE(detector->Detect(frame).has_value());
 }
 
 // Detectors alive at once share one copy of the model; each on its own
