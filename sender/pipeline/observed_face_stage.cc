@@ -10,9 +10,14 @@
 namespace mimic {
 
 ObservedFaceStage::ObservedFaceStage(std::unique_ptr<FrameObserver> observer, EyeAperture aperture,
-                                     MouthAperture mouth, BrowLevel brows,
+                                     MouthAperture mouth, BrowLevel brows, SmileWidth smile,
                                      std::chrono::microseconds wait)
-    : observer_(std::move(observer)), usual_(aperture), mouth_(mouth), brows_(brows), wait_(wait) {}
+    : observer_(std::move(observer)),
+      usual_(aperture),
+      mouth_(mouth),
+      brows_(brows),
+      smile_(smile),
+      wait_(wait) {}
 
 namespace {
 
@@ -23,6 +28,14 @@ float BrowMean(const MotorVector& y, int inner, int outer) { return 0.5f * (y[in
 void SetBrow(MotorVector* y, int inner, int outer, float shift) {
   (*y)[inner] = std::clamp((*y)[inner] + shift, 0.0f, 1.0f);
   (*y)[outer] = std::clamp((*y)[outer] + shift, 0.0f, 1.0f);
+}
+
+// Moves both zygomatics so their mean is `level`; which side smiles more
+// (the fit's or the views') stays.
+void SetSmile(MotorVector* y, float level) {
+  const float shift = level - 0.5f * ((*y)[kZygomaticMajorL] + (*y)[kZygomaticMajorR]);
+  (*y)[kZygomaticMajorL] = std::clamp((*y)[kZygomaticMajorL] + shift, 0.0f, 1.0f);
+  (*y)[kZygomaticMajorR] = std::clamp((*y)[kZygomaticMajorR] + shift, 0.0f, 1.0f);
 }
 
 }  // namespace
@@ -69,6 +82,8 @@ void ObservedFaceStage::OnMapped(const Frame& frame, const PerceptualState& stat
   const float left = aperture.LidLeft(ear_l), right = aperture.LidRight(ear_r);
   const float jaw = mouth_.Jaw(s.mouth_open);
   const float brow_left = brows_.Left(s.brow_l), brow_right = brows_.Right(s.brow_r);
+  // Like the fit's taught controls, the smile is the reading's frame's.
+  if (smile_.valid()) SetSmile(y, smile_.Level(s.mouth_width));
   // The reading is this frame's or an earlier one's: each value is the
   // observer's plus what the views moved since that frame (nothing, on time).
   const bool on_time = seen->index == frame.index;
@@ -105,6 +120,10 @@ void ObservedFaceStage::LogSummary() const {
     MIMIC_LOG_INFO("observed face: the brows' frontalis from their height over %.3f / %.3f IOD "
                    "(left / right at rest)",
                    brows_.rest_left(), brows_.rest_right());
+  }
+  if (smile_.valid()) {
+    MIMIC_LOG_INFO("observed face: the smile from the mouth's width over %.3f IOD (at rest)",
+                   smile_.rest());
   }
   if (mouth_.valid()) {
     MIMIC_LOG_INFO("observed face: the jaw from the mouth's opening over %.3f (lips together)",

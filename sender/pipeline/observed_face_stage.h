@@ -24,6 +24,11 @@
 //     (run on the observer's thread: FrameObserver's fitter), when one is
 //     given and trusted. The tracker's roll comes from its lattice of
 //     rotated views; the fit's is the eye line itself.
+//   - The smile's level, given the person's mouth width at rest
+//     (SmileWidth): both zygomatics moved together to the observer's
+//     width, the fit (or the views) keeping which side smiles more; the
+//     fit's zygomatics followed the width at r 0.74–0.77 on cap12 and
+//     cap13.
 //
 // Timing: the frame goes to the observer's own thread when it arrives
 // (OnFrame), so the detector runs beside the tracker; OnMapped waits for
@@ -51,6 +56,7 @@
 #include "sender/observe/eye_aperture.h"
 #include "sender/observe/frame_observer.h"
 #include "sender/observe/mouth_aperture.h"
+#include "sender/observe/smile_width.h"
 #include "sender/observe/usual_aperture.h"
 #include "sender/pipeline/frame_stage.h"
 
@@ -72,9 +78,11 @@ class ObservedFaceStage final : public FrameStage {
   static constexpr int kRedetectEvery = 5;
 
   // `observer` with a fitter sets the taught controls as well as the lids;
-  // a valid `mouth` sets the jaw too, a valid `brows` the frontalis.
+  // a valid `mouth` sets the jaw too, a valid `brows` the frontalis, a
+  // valid `smile` the zygomatics' level.
   ObservedFaceStage(std::unique_ptr<FrameObserver> observer, EyeAperture aperture,
-                    MouthAperture mouth, BrowLevel brows, std::chrono::microseconds wait);
+                    MouthAperture mouth, BrowLevel brows, SmileWidth smile,
+                    std::chrono::microseconds wait);
 
   void OnFrame(const Frame& frame) override;
   void OnMapped(const Frame& frame, const PerceptualState& state, MotorVector* y) override;
@@ -97,6 +105,7 @@ class ObservedFaceStage final : public FrameStage {
   UsualAperture usual_;
   MouthAperture mouth_;
   BrowLevel brows_;
+  SmileWidth smile_;
   int64_t last_counted_ = -1;  // the newest reading counted in usual_
   std::chrono::microseconds wait_;
   std::array<ViewsSample, 8> history_{};  // the views' lids, jaw and brows of recent frames

@@ -285,6 +285,10 @@ Status ValidateProfile(const profile::Profile& p) {
   if (p.has_mouth_closed() && !FiniteIn(p.mouth_closed(), 0, 1)) {
     return Corrupt("mouth_closed must be in [0, 1]");
   }
+  if (p.has_mouth_rest_width() &&
+      !(FiniteIn(p.mouth_rest_width(), 0, 2) && p.mouth_rest_width() > 0)) {
+    return Corrupt("mouth_rest_width must be in (0, 2]");
+  }
   if ((p.has_brow_rest_left() && !FiniteIn(p.brow_rest_left(), -1, 1)) ||
       (p.has_brow_rest_right() && !FiniteIn(p.brow_rest_right(), -1, 1))) {
     return Corrupt("brow rests must be in [-1, 1]");

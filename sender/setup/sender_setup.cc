@@ -357,6 +357,9 @@ StatusOr<SenderSetup> PrepareSender(const SetupOptions& o, const std::atomic<boo
       if (setup.profile.has_mouth_closed()) {
         setup.mouth_aperture = MouthAperture(setup.profile.mouth_closed());
       }
+      if (setup.profile.has_mouth_rest_width()) {
+        setup.smile_width = SmileWidth(setup.profile.mouth_rest_width());
+      }
       if (setup.profile.has_brow_rest_left() && setup.profile.has_brow_rest_right()) {
         setup.brow_level =
             BrowLevel(setup.profile.brow_rest_left(), setup.profile.brow_rest_right());
@@ -542,13 +545,14 @@ StatusOr<SenderSetup> PrepareSender(const SetupOptions& o, const std::atomic<boo
     if (setup.lids.pull() > 0) MIMIC_LOG_INFO("calibration: the lids moved together; coupled");
     result->profile.set_lid_coupling(setup.lids.pull());
     // Stored with --no-observed-face too: the profile may be streamed either way.
-    std::vector<float> left, right, mouth_open, brow_left, brow_right;
+    std::vector<float> left, right, mouth_open, mouth_width, brow_left, brow_right;
     for (const CalibrationFrame& f : calibrator->kept()) {
       if (!f.landmarks) continue;
       const ObserverSignals s = Measure(*f.landmarks);
       left.push_back(s.ear_l);
       right.push_back(s.ear_r);
       mouth_open.push_back(s.mouth_open);
+      mouth_width.push_back(s.mouth_width);
       brow_left.push_back(s.brow_l);
       brow_right.push_back(s.brow_r);
     }
@@ -563,6 +567,11 @@ StatusOr<SenderSetup> PrepareSender(const SetupOptions& o, const std::atomic<boo
     if (mouth.valid()) {
       result->profile.set_mouth_closed(mouth.closed());
       if (o.observed_face) setup.mouth_aperture = mouth;
+    }
+    const SmileWidth smile = SmileWidth::FromCalibration(mouth_width);
+    if (smile.valid()) {
+      result->profile.set_mouth_rest_width(smile.rest());
+      if (o.observed_face) setup.smile_width = smile;
     }
     const BrowLevel brows = BrowLevel::FromCalibration(brow_left, brow_right);
     if (brows.valid()) {
@@ -647,13 +656,15 @@ StatusOr<AddedStages> AddStages(SenderSetup* setup, double teacher_blend,
                              : std::chrono::microseconds(pipeline.frame_interval_us() * 6 / 10);
     auto stage = std::make_unique<ObservedFaceStage>(
         std::make_unique<FrameObserver>(std::move(detector), std::move(fitter)),
-        setup->eye_aperture, setup->mouth_aperture, setup->brow_level, wait);
+        setup->eye_aperture, setup->mouth_aperture, setup->brow_level, setup->smile_width, wait);
     added.observed = stage.get();
     pipeline.AddStage(std::move(stage));
     std::string what = "the lids";
     if (setup->mouth_aperture.valid()) what += ", the jaw";
     if (setup->brow_level.valid()) what += ", the brows' height";
-    if (setup->teacher) what += ", head pose and the smile";
+    if (setup->smile_width.valid()) what += ", the smile";
+    if (setup->teacher) what += setup->smile_width.valid() ? ", head pose and the smile's sides"
+                                                            : ", head pose and the smile";
     MIMIC_LOG_INFO("observed face: %s from the landmark observer on every frame", what.c_str());
   }
   if (setup->lids.pull() > 0) pipeline.AddStage(std::make_unique<LidCouplingStage>(setup->lids));

@@ -50,6 +50,7 @@
 #include "sender/observe/brow_level.h"
 #include "sender/observe/eye_aperture.h"
 #include "sender/observe/mouth_aperture.h"
+#include "sender/observe/smile_width.h"
 
 namespace mimic {
 
@@ -139,6 +140,7 @@ struct SenderSetup {
   EyeAperture eye_aperture;
   MouthAperture mouth_aperture;  // valid: the observed face sets the jaw
   BrowLevel brow_level;          // valid: the observed face sets the brows' height
+  SmileWidth smile_width;        // valid: the observed face sets the smile's level
 };
 
 // The stages AddStages added that report at the end (nullptr: not added).

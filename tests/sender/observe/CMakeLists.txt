@@ -28,3 +28,4 @@ mimic_add_test(frame_observer_test SOURCES frame_observer_test.cc
                LIBS mimic_observe opencv_imgcodecs)
 mimic_add_test(mouth_aperture_test SOURCES mouth_aperture_test.cc LIBS mimic_observe)
 mimic_add_test(brow_level_test SOURCES brow_level_test.cc LIBS mimic_observe)
+mimic_add_test(smile_width_test SOURCES smile_width_test.cc LIBS mimic_observe)

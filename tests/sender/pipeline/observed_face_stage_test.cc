@@ -39,14 +39,15 @@ class ObservedFaceStageTest : public ::testing::Test {
     ASSERT_TRUE(l.has_value());
     signals_ = Measure(*l);
   }
-  void Make(LandmarkFitter fitter, MouthAperture mouth = {}, BrowLevel brows = {}) {
+  void Make(LandmarkFitter fitter, MouthAperture mouth = {}, BrowLevel brows = {},
+            SmileWidth smile = {}) {
     auto detector = LandmarkDetector::Create();
     ASSERT_TRUE(detector.ok()) << detector.status().ToString();
     // A generous wait: the test machine may be busy; the stage must get
     // the frame's own landmarks.
     stage_ = std::make_unique<ObservedFaceStage>(
         std::make_unique<FrameObserver>(std::move(*detector), std::move(fitter)), Aperture(), mouth,
-        brows, std::chrono::seconds(20));
+        brows, smile, std::chrono::seconds(20));
   }
   MotorVector Run(const cv::Mat& grey, int64_t index, MotorVector y) {
     Frame frame;
@@ -107,6 +108,23 @@ TEST_F(ObservedFaceStageTest, WithThePersonsUsualBrowsTheFramesBrowsSetTheFronta
   EXPECT_NEAR(y[kFrontalisInnerL] - y[kFrontalisOuterL], 0.2f, 1e-5);
   EXPECT_NEAR(0.5f * (y[kFrontalisInnerR] + y[kFrontalisOuterR]), brows.Right(s.brow_r), 1e-5);
   EXPECT_NEAR(brows.Left(s.brow_l), 0.02f / BrowLevel::kRaisePerFrontalis, 1e-4);
+}
+
+// Given the person's mouth width at rest, the frame's width sets how far
+// both zygomatics stand; the fit's difference between the sides stays.
+TEST_F(ObservedFaceStageTest, WithThePersonsRestingMouthTheFramesWidthSetsTheSmileLevel) {
+  const ObserverSignals& s = signals_;
+  // A rest 0.063 IOD narrower than the portrait's mouth: a smile of 0.3.
+  const SmileWidth smile(s.mouth_width - 0.3f * SmileWidth::kWidthPerZygomatic);
+  Make([](const Landmarks&) -> std::optional<LandmarkFit> {
+    MotorVector y = NeutralMotorVector();
+    y[kZygomaticMajorL] = 0.9f;
+    y[kZygomaticMajorR] = 0.7f;
+    return LandmarkFit{y};
+  }, {}, {}, smile);
+  const MotorVector y = Run(portrait_, 0, NeutralMotorVector());
+  EXPECT_NEAR(0.5f * (y[kZygomaticMajorL] + y[kZygomaticMajorR]), 0.3f, 1e-4);
+  EXPECT_NEAR(y[kZygomaticMajorL] - y[kZygomaticMajorR], 0.2f, 1e-5);
 }
 
 // A fitter's motor vector sets the taught controls (yaw, pitch, smile),

@@ -3,8 +3,9 @@
 # mimic-send's streamed upper lids follow the observer's eye
 # aspect ratio on the same frames (mimic-observe, an independent run) and
 # its blinks arrive as both lids at least half shut; its jaw follows the
-# observer's mouth opening and its frontalis the brows' height; the
-# calibration's eye openings, closed mouth, brow rests and the teacher's
+# observer's mouth opening, its frontalis the brows' height and its
+# zygomatics the mouth's width; the calibration's eye openings, closed
+# mouth, resting mouth width, brow rests and the teacher's
 # identity are saved in the profile and used again from it (lids, jaw,
 # brows, head pose and smile); --no-observed-face leaves them to the views.
 # Skips (77) without python3 or the video.
@@ -29,8 +30,8 @@ fail() { echo "FAIL $*"; failures=$((failures + 1)); }
 # observer's noise falls, and a dip to 65 % is an eye two-thirds open,
 # shown as a lid near 0.5, not a blink.
 # tracks SEND_CSV MIN_CORR: Pearson r of jaw_open against the observer's
-# mouth opening and of the mean frontalis against its mean brow raise; both
-# must reach MIN_CORR.
+# mouth opening, of the mean frontalis against its mean brow raise and of
+# the mean zygomatic against its mouth width; all must reach MIN_CORR.
 tracks() {
   python3 - "$1" "$tmp/obs.csv" "$2" <<'PY'
 import csv, math, sys
@@ -40,7 +41,7 @@ def corr(x, y):
     mx, my = sum(x) / len(x), sum(y) / len(y)
     c = sum((a - mx) * (b - my) for a, b in zip(x, y))
     return c / math.sqrt(sum((a - mx) ** 2 for a in x) * sum((b - my) ** 2 for b in y))
-jaw, mouth, front, brow = [], [], [], []
+jaw, mouth, front, brow, zyg, width = [], [], [], [], [], []
 for r in send:
     o = obs.get(int(r["frame"]))
     if o is None or r["face_found"] != "1":
@@ -50,9 +51,12 @@ for r in send:
     front.append(sum(float(r[k]) for k in ("frontalis_inner_l", "frontalis_inner_r",
                                            "frontalis_outer_l", "frontalis_outer_r")) / 4)
     brow.append((float(o["brow_l"]) + float(o["brow_r"])) / 2)
-rj, rb = corr(jaw, mouth), corr(front, brow)
-print(f"  jaw vs mouth opening r = {rj:.3f}; frontalis vs brow raise r = {rb:.3f}")
-sys.exit(0 if min(rj, rb) >= float(sys.argv[3]) else 1)
+    zyg.append((float(r["zygomatic_major_l"]) + float(r["zygomatic_major_r"])) / 2)
+    width.append(float(o["mouth_width"]))
+rj, rb, rs = corr(jaw, mouth), corr(front, brow), corr(zyg, width)
+print(f"  jaw vs mouth opening r = {rj:.3f}; frontalis vs brow raise r = {rb:.3f}; "
+      f"zygomatic vs mouth width r = {rs:.3f}")
+sys.exit(0 if min(rj, rb, rs) >= float(sys.argv[3]) else 1)
 PY
 }
 
@@ -96,13 +100,13 @@ PY
 # The timeouts only stop a hung sender (a calibration took 40-55 s at load 17).
 timeout 300 "$bin/mimic-send" --input "$video" --max-frames 600 --no-realtime --csv "$tmp/a.csv" \
   --save-profile "$tmp/p.mimicprof" >"$tmp/a.out" 2>"$tmp/a.err" || fail "calibrated run: exit $?"
-grep -q "observed face: the lids, the jaw, the brows' height, head pose and the smile" "$tmp/a.err" ||
-  fail "calibrated run: the observer does not set the lids, jaw, brows, pose and smile"
+grep -q "observed face: the lids, the jaw, the brows' height, the smile, head pose and the smile's sides" "$tmp/a.err" ||
+  fail "calibrated run: the observer does not set the lids, jaw, brows, smile and pose"
 grep -q "calibration: eye openings" "$tmp/a.err" || fail "calibrated run: no eye openings"
 # The teacher's fit of each frame sets the head pose and the smile.
 grep -Eq " [1-9][0-9]* with the teacher's fit" "$tmp/a.err" || fail "calibrated run: no frame fitted"
 follows "$tmp/a.csv" 0.9 0.8 || fail "calibrated run: the lids do not follow the eyes"
-tracks "$tmp/a.csv" 0.85 || fail "calibrated run: the jaw or the brows do not follow the face"
+tracks "$tmp/a.csv" 0.85 || fail "calibrated run: the jaw, the brows or the smile do not follow the face"
 
 timeout 120 "$bin/mimic-send" --profile "$tmp/p.mimicprof" --input "$video" --max-frames 600 \
   --no-realtime --csv "$tmp/b.csv" >"$tmp/b.out" 2>"$tmp/b.err" || fail "profile run: exit $?"
@@ -110,9 +114,9 @@ grep -q "profile: eye openings" "$tmp/b.err" || fail "profile run: the eye openi
 grep -q "profile: the landmark teacher's identity" "$tmp/b.err" || fail "profile run: no teacher identity"
 grep -Eq " [1-9][0-9]* with the teacher's fit" "$tmp/b.err" || fail "profile run: no frame fitted"
 follows "$tmp/b.csv" 0.9 0.8 || fail "profile run: the lids do not follow the eyes"
-grep -q "observed face: the lids, the jaw, the brows' height" "$tmp/b.err" ||
-  fail "profile run: the closed mouth or the brow rests not loaded"
-tracks "$tmp/b.csv" 0.85 || fail "profile run: the jaw or the brows do not follow the face"
+grep -q "observed face: the lids, the jaw, the brows' height, the smile" "$tmp/b.err" ||
+  fail "profile run: the closed mouth, the resting width or the brow rests not loaded"
+tracks "$tmp/b.csv" 0.85 || fail "profile run: the jaw, the brows or the smile do not follow the face"
 
 timeout 120 "$bin/mimic-send" --profile "$tmp/p.mimicprof" --no-observed-face --input "$video" \
   --max-frames 100 --no-realtime --csv "$tmp/c.csv" >"$tmp/c.out" 2>"$tmp/c.err" ||

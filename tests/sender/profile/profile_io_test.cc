@@ -5,6 +5,8 @@
 #include <fstream>
 #include <random>
 
+#include <cmath>
+
 #include <gtest/gtest.h>
 
 #include "common/base/file.h"
@@ -139,6 +141,27 @@ TEST(ProfileIoTest, SavedProfileKeepsTheTeachersIdentity) {
   EXPECT_FLOAT_EQ(loaded->teacher_identity().field_scale(0), 0.8f);
   EXPECT_FLOAT_EQ(loaded->teacher_identity().usual_pitch(), -0.1f);
   EXPECT_FALSE(MakeProfile().has_teacher_identity());
+}
+
+// The observer's rests travel in the profile; a value no face reads is
+// refused, naming the field.
+TEST(ProfileIoTest, TheObserversRestsRoundTripAndImpossibleOnesAreRefused) {
+  profile::Profile p = MakeProfile();
+  p.set_mouth_closed(0.02f);
+  p.set_mouth_rest_width(0.55f);
+  p.set_brow_rest_left(0.24f);
+  p.set_brow_rest_right(0.25f);
+  auto loaded = ParseProfile(SerializeProfile(p));
+  ASSERT_TRUE(loaded.ok()) << loaded.status().ToString();
+  EXPECT_FLOAT_EQ(loaded->mouth_rest_width(), 0.55f);
+  EXPECT_FLOAT_EQ(loaded->mouth_closed(), 0.02f);
+  for (const float bad : {0.0f, -0.5f, 3.0f, std::nanf("")}) {
+    p.set_mouth_rest_width(bad);
+    auto r = ParseProfile(SerializeProfile(p));
+    ASSERT_FALSE(r.ok()) << bad;
+    EXPECT_EQ(r.status().code(), StatusCode::kCorrupt);
+    EXPECT_NE(r.status().message().find("mouth_rest_width"), std::string::npos);
+  }
 }
 
 TEST(ProfileIoTest, TruncatedProfileIsRefusedAtEveryLength) {
