@@ -51,6 +51,58 @@ cv::Mat EllipseMask(cv::Size window, float ex, float ey) {
 
 }  // namespace
 
+// One pyramid level as the search scores it, at the whole image's
+// positions: the pyramid may hold only part of the image. A unit that fits
+// the image but not the part held is not scored (-1, as outside the image)
+// and marks the search clipped, so its caller can search the whole frame.
+class CorrelationNetwork::Level {
+ public:
+  Level(const ImagePyramid& pyramid, int level, bool* clipped)
+      : pixels_(pyramid.level(level)),
+        origin_(pyramid.origin(level)),
+        image_(pyramid.image_size(level)),
+        clipped_(clipped) {}
+
+  const cv::Mat& pixels() const { return pixels_; }
+  cv::Point origin() const { return origin_; }
+  cv::Size image() const { return image_; }
+  void MarkClipped() const { *clipped_ = true; }
+
+  float Score(const UnitTemplate& u, int x, int y) const {
+    if (!Held(u, x, y, u.valid)) return -1.0f;
+    return mimic::Score(u, pixels_, x - origin_.x, y - origin_.y);
+  }
+  float ScoreFast(const UnitTemplate& u, int x, int y) const {
+    if (!Held(u, x, y, u.sum_w > 0.0f)) return -1.0f;
+    return mimic::ScoreFast(u, pixels_, x - origin_.x, y - origin_.y);
+  }
+  void ScoreShared(const UnitTemplate* const* units, int n, int x, int y, float* out) const {
+    if (!Held(*units[0], x, y, units[0]->sum_w > 0.0f)) {
+      std::fill(out, out + n, -1.0f);
+      return;
+    }
+    mimic::ScoreShared(units, n, pixels_, x - origin_.x, y - origin_.y, out);
+  }
+
+ private:
+  // False (and the search clipped) when a unit that would be scored fits
+  // the image at (x, y) but not the part held; true otherwise (ncc.h then
+  // tells inside from outside the image).
+  bool Held(const UnitTemplate& u, int x, int y, bool scored) const {
+    if (UnitFits(u, pixels_, x - origin_.x, y - origin_.y)) return true;
+    const bool in_image = x - u.cx >= 0 && y - u.cy >= 0 && x - u.cx + u.width <= image_.width &&
+                          y - u.cy + u.height <= image_.height;
+    if (!in_image || !scored) return true;
+    *clipped_ = true;
+    return false;
+  }
+
+  const cv::Mat& pixels_;
+  cv::Point origin_;
+  cv::Size image_;
+  bool* clipped_;
+};
+
 CorrelationNetwork::CorrelationNetwork(const NetworkConfig& config) : config_(config) {
   MIMIC_CHECK(config_.window.width >= 3 && config_.window.height >= 3);
   MIMIC_CHECK(config_.num_scales >= 1 && config_.num_rolls >= 1);
@@ -80,10 +132,42 @@ int CorrelationNetwork::NearestRoll(float r) const {
   return best;
 }
 
+bool CorrelationNetwork::Holds(const ImagePyramid& pyramid, const RegionTransform& where,
+                               float margin) const {
+  if (pyramid.whole()) return true;
+  if (pyramid.level(0).empty()) return false;
+  const cv::Matx23f m = CanonicalToImage(where, config_.window);
+  float x0 = 1e30f, y0 = 1e30f, x1 = -1e30f, y1 = -1e30f;
+  for (const float ux : {0.0f, static_cast<float>(config_.window.width - 1)}) {
+    for (const float uy : {0.0f, static_cast<float>(config_.window.height - 1)}) {
+      const float x = m(0, 0) * ux + m(0, 1) * uy + m(0, 2);
+      const float y = m(1, 0) * ux + m(1, 1) * uy + m(1, 2);
+      x0 = std::min(x0, x);
+      x1 = std::max(x1, x);
+      y0 = std::min(y0, y);
+      y1 = std::max(y1, y);
+    }
+  }
+  // Bilinear reads reach the next pixel; beyond the image's own edges the
+  // cut replicates them, as a whole frame's would.
+  const cv::Point o = pyramid.origin(0);
+  const cv::Size held = pyramid.level(0).size(), image = pyramid.image_size(0);
+  const bool left = o.x == 0 || x0 - margin - 1.0f >= o.x;
+  const bool top = o.y == 0 || y0 - margin - 1.0f >= o.y;
+  const bool right = o.x + held.width == image.width || x1 + margin + 1.0f <= o.x + held.width - 1;
+  const bool bottom =
+      o.y + held.height == image.height || y1 + margin + 1.0f <= o.y + held.height - 1;
+  return left && top && right && bottom;
+}
+
 cv::Mat CorrelationNetwork::Cut(const ImagePyramid& pyramid, const RegionTransform& where) const {
+  MIMIC_CHECK(Holds(pyramid, where, 0.0f));
+  cv::Matx23f m = CanonicalToImage(where, config_.window);
+  m(0, 2) -= static_cast<float>(pyramid.origin(0).x);
+  m(1, 2) -= static_cast<float>(pyramid.origin(0).y);
   cv::Mat out;
-  cv::warpAffine(pyramid.level(0), out, CanonicalToImage(where, config_.window), config_.window,
-                 cv::INTER_LINEAR | cv::WARP_INVERSE_MAP, cv::BORDER_REPLICATE);
+  cv::warpAffine(pyramid.level(0), out, m, config_.window, cv::INTER_LINEAR | cv::WARP_INVERSE_MAP,
+                 cv::BORDER_REPLICATE);
   return out;
 }
 
@@ -242,9 +326,8 @@ void CorrelationNetwork::GroupUnits() {
 }
 
 template <bool kBatched>
-void CorrelationNetwork::Climb(const ImagePyramid& pyramid, int view, int unit, int* x, int* y,
+void CorrelationNetwork::Climb(const Level& level, int view, int unit, int* x, int* y,
                                float* score, int* evaluations) const {
-  const cv::Mat& level = pyramid.level(fine_level_);
   const UnitTemplate& u = units_[view]->fine[unit];
   constexpr int kMaxSteps = 12;
   // The 3x3 neighbourhood's scores, NaN where not yet scored: after a step
@@ -262,7 +345,7 @@ void CorrelationNetwork::Climb(const ImagePyramid& pyramid, int view, int unit, 
         if (dx == 0 && dy == 0) continue;
         float& m = known[dy + 1][dx + 1];
         if (!kBatched || std::isnan(m)) {
-          m = kBatched ? ScoreFast(u, level, *x + dx, *y + dy) : Score(u, level, *x + dx, *y + dy);
+          m = kBatched ? level.ScoreFast(u, *x + dx, *y + dy) : level.Score(u, *x + dx, *y + dy);
           ++*evaluations;
         }
         if (m > best) {
@@ -289,9 +372,8 @@ void CorrelationNetwork::Climb(const ImagePyramid& pyramid, int view, int unit, 
 }
 
 template <bool kBatched>
-void CorrelationNetwork::Finish(const ImagePyramid& pyramid, int unit, int x, int y,
+void CorrelationNetwork::Finish(const Level& level, int unit, int x, int y,
                                 NetworkResult* r) const {
-  const cv::Mat& level = pyramid.level(fine_level_);
   r->x.resize(num_views());
   r->best_view = -1;
   r->best_score = -1.0f;
@@ -300,13 +382,13 @@ void CorrelationNetwork::Finish(const ImagePyramid& pyramid, int unit, int x, in
       float out[kMaxShared];
       for (size_t i = 0; i < g.units.size(); i += kMaxShared) {
         const int n = static_cast<int>(std::min<size_t>(kMaxShared, g.units.size() - i));
-        ScoreShared(g.units.data() + i, n, level, x, y, out);
+        level.ScoreShared(g.units.data() + i, n, x, y, out);
         for (int k = 0; k < n; ++k) r->x[g.views[i + k]] = out[k];
       }
     }
   }
   for (int v = 0; v < num_views(); ++v) {
-    if (!kBatched) r->x[v] = Score(units_[v]->fine[unit], level, x, y);
+    if (!kBatched) r->x[v] = level.Score(units_[v]->fine[unit], x, y);
     ++r->evaluations;
     if (r->x[v] > r->best_score) {
       r->best_score = r->x[v];
@@ -329,7 +411,7 @@ void CorrelationNetwork::Finish(const ImagePyramid& pyramid, int unit, int x, in
     auto score = [&](int at_unit, int px, int py) {
       ++r->evaluations;
       const UnitTemplate& u = units.fine[at_unit];
-      return kBatched ? ScoreFast(u, level, px, py) : Score(u, level, px, py);
+      return kBatched ? level.ScoreFast(u, px, py) : level.Score(u, px, py);
     };
     const float c = r->best_score;
     const float l = score(unit, x - 1, y), rr = score(unit, x + 1, y);
@@ -372,7 +454,7 @@ NetworkResult CorrelationNetwork::SearchImpl(const ImagePyramid& pyramid,
 
   // 1. Coarse: every view, every position within the radius.
   const int cl = coarse_level();
-  const cv::Mat& coarse = pyramid.level(cl);
+  const Level coarse(pyramid, cl, &r.clipped);
   const float fc = static_cast<float>(1 << cl);
   const int cx0 = static_cast<int>(std::lround(prior.tx / fc));
   const int cy0 = static_cast<int>(std::lround(prior.ty / fc));
@@ -389,7 +471,7 @@ NetworkResult CorrelationNetwork::SearchImpl(const ImagePyramid& pyramid,
         for (const Group& g : groups_[1][unit]) {
           for (size_t i = 0; i < g.units.size(); i += kMaxShared) {
             const int n = static_cast<int>(std::min<size_t>(kMaxShared, g.units.size() - i));
-            ScoreShared(g.units.data() + i, n, coarse, cx0 + dx, cy0 + dy, out);
+            coarse.ScoreShared(g.units.data() + i, n, cx0 + dx, cy0 + dy, out);
             r.evaluations += n;
             for (int k = 0; k < n; ++k) {
               const int v = g.views[i + k];
@@ -409,7 +491,7 @@ NetworkResult CorrelationNetwork::SearchImpl(const ImagePyramid& pyramid,
       const UnitTemplate& u = units_[v]->coarse[unit];
       for (int dy = -rc; dy <= rc; ++dy) {
         for (int dx = -rc; dx <= rc; ++dx) {
-          const float m = Score(u, coarse, cx0 + dx, cy0 + dy);
+          const float m = coarse.Score(u, cx0 + dx, cy0 + dy);
           ++r.evaluations;
           if (m > best) {
             best = m;
@@ -424,14 +506,14 @@ NetworkResult CorrelationNetwork::SearchImpl(const ImagePyramid& pyramid,
   if (best_view < 0) return r;
 
   // 2. Fine translation climb from the coarse peak.
-  const cv::Mat& fine = pyramid.level(fine_level_);
+  const Level fine(pyramid, fine_level_, &r.clipped);
   auto score_at = [&](const UnitTemplate& u, int px, int py) {
     ++r.evaluations;
-    return kBatched ? ScoreFast(u, fine, px, py) : Score(u, fine, px, py);
+    return kBatched ? fine.ScoreFast(u, px, py) : fine.Score(u, px, py);
   };
   int x = bx * 2, y = by * 2;
   float score = score_at(units_[best_view]->fine[unit], x, y);
-  Climb<kBatched>(pyramid, best_view, unit, &x, &y, &score, &r.evaluations);
+  Climb<kBatched>(fine, best_view, unit, &x, &y, &score, &r.evaluations);
 
   for (int round = 0; round < 2; ++round) {
     // 3. Scale and roll: move to a neighbouring unit while one scores higher.
@@ -447,7 +529,7 @@ NetworkResult CorrelationNetwork::SearchImpl(const ImagePyramid& pyramid,
           const int u2 = UnitIndex(s2, r2);
           int x2 = x, y2 = y;
           float m2 = score_at(units_[best_view]->fine[u2], x2, y2);
-          Climb<kBatched>(pyramid, best_view, u2, &x2, &y2, &m2, &r.evaluations);
+          Climb<kBatched>(fine, best_view, u2, &x2, &y2, &m2, &r.evaluations);
           if (m2 > best_pose) {
             best_pose = m2;
             best_unit = u2;
@@ -465,13 +547,13 @@ NetworkResult CorrelationNetwork::SearchImpl(const ImagePyramid& pyramid,
       }
     }
     // 4. The ensemble at the selected transformation.
-    Finish<kBatched>(pyramid, unit, x, y, &r);
+    Finish<kBatched>(fine, unit, x, y, &r);
     if (r.best_view == best_view || r.best_view < 0) break;
     best_view = r.best_view;
     score = r.best_score;
-    Climb<kBatched>(pyramid, best_view, unit, &x, &y, &score, &r.evaluations);
+    Climb<kBatched>(fine, best_view, unit, &x, &y, &score, &r.evaluations);
   }
-  if (r.best_view != best_view) Finish<kBatched>(pyramid, unit, x, y, &r);
+  if (r.best_view != best_view) Finish<kBatched>(fine, unit, x, y, &r);
   return r;
 }
 
@@ -481,8 +563,9 @@ NetworkResult CorrelationNetwork::ScoresAt(const ImagePyramid& pyramid,
   if (views_.empty() || pyramid.num_levels() < levels_needed()) return r;
   const int unit = UnitIndex(NearestScale(at.scale), NearestRoll(at.roll));
   const float f = static_cast<float>(1 << fine_level_);
-  Finish<true>(pyramid, unit, static_cast<int>(std::lround(at.tx / f)),
-         static_cast<int>(std::lround(at.ty / f)), &r);
+  const Level fine(pyramid, fine_level_, &r.clipped);
+  Finish<true>(fine, unit, static_cast<int>(std::lround(at.tx / f)),
+               static_cast<int>(std::lround(at.ty / f)), &r);
   return r;
 }
 
@@ -493,7 +576,10 @@ NetworkResult CorrelationNetwork::SearchBruteForce(const ImagePyramid& pyramid,
   NetworkResult r;
   if (views_.empty() || pyramid.num_levels() < levels_needed()) return r;
   MIMIC_CHECK(static_cast<int>(dense.fine.size()) == num_views());
-  const cv::Mat& fine = pyramid.level(fine_level_);
+  const Level level(pyramid, fine_level_, &r.clipped);
+  const cv::Mat& fine = level.pixels();
+  const cv::Point o = level.origin();
+  const cv::Size image = level.image();
   const float f = static_cast<float>(1 << fine_level_);
   const int x0 = static_cast<int>(std::lround(prior.tx / f));
   const int y0 = static_cast<int>(std::lround(prior.ty / f));
@@ -505,11 +591,18 @@ NetworkResult CorrelationNetwork::SearchBruteForce(const ImagePyramid& pyramid,
     for (int unit = 0; unit < config_.num_scales * config_.num_rolls; ++unit) {
       const cv::Mat& tmpl = dense.fine[v][unit];
       const int cbx = (tmpl.cols - 1) / 2, cby = (tmpl.rows - 1) / 2;
-      // Window of centres [x0 - rf, x0 + rf] clipped so the template fits.
-      const int lx = std::max(x0 - rf, cbx), hx = std::min(x0 + rf, fine.cols - tmpl.cols + cbx);
-      const int ly = std::max(y0 - rf, cby), hy = std::min(y0 + rf, fine.rows - tmpl.rows + cby);
+      // Window of centres [x0 - rf, x0 + rf] clipped so the template fits
+      // the part held (image positions).
+      const int lx = std::max(x0 - rf, o.x + cbx);
+      const int hx = std::min(x0 + rf, o.x + fine.cols - tmpl.cols + cbx);
+      const int ly = std::max(y0 - rf, o.y + cby);
+      const int hy = std::min(y0 + rf, o.y + fine.rows - tmpl.rows + cby);
+      if (lx != std::max(x0 - rf, cbx) || hx != std::min(x0 + rf, image.width - tmpl.cols + cbx) ||
+          ly != std::max(y0 - rf, cby) || hy != std::min(y0 + rf, image.height - tmpl.rows + cby)) {
+        level.MarkClipped();
+      }
       if (lx > hx || ly > hy) continue;
-      const cv::Rect roi(lx - cbx, ly - cby, hx - lx + tmpl.cols, hy - ly + tmpl.rows);
+      const cv::Rect roi(lx - cbx - o.x, ly - cby - o.y, hx - lx + tmpl.cols, hy - ly + tmpl.rows);
       cv::matchTemplate(fine(roi), tmpl, result, cv::TM_CCOEFF_NORMED);
       r.evaluations += result.rows * result.cols;
       double max_value;
@@ -525,7 +618,7 @@ NetworkResult CorrelationNetwork::SearchBruteForce(const ImagePyramid& pyramid,
   }
   if (best_unit < 0) return r;
   const int evaluations = r.evaluations;
-  Finish<false>(pyramid, best_unit, bx, by, &r);
+  Finish<false>(level, best_unit, bx, by, &r);
   r.evaluations += evaluations;
   return r;
 }

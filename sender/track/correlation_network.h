@@ -95,6 +95,10 @@ struct NetworkResult {
   int scale_index = 0;
   int roll_index = 0;
   int evaluations = 0;  // correlation units evaluated (for docs and tests)
+  // The search reached a position of the image the pyramid does not hold
+  // (ImagePyramid::Build with a region) and did not score it: the result
+  // may differ from the whole frame's; search a whole pyramid again.
+  bool clipped = false;
 };
 
 class CorrelationNetwork {
@@ -111,8 +115,13 @@ class CorrelationNetwork {
   float scale_at(int k) const { return scales_[k]; }
   float roll_at(int k) const { return rolls_[k]; }
 
-  // The canonical window of `where` in the frame (level 0), CV_32FC1.
+  // The canonical window of `where` in the frame (level 0), CV_32FC1;
+  // `pyramid` must hold it (Holds).
   cv::Mat Cut(const ImagePyramid& pyramid, const RegionTransform& where) const;
+  // Whether `pyramid` holds every level-0 pixel Cut(pyramid, where) reads,
+  // with `margin` pixels to spare (beyond the image's own edges nothing is
+  // needed: the cut replicates them).
+  bool Holds(const ImagePyramid& pyramid, const RegionTransform& where, float margin) const;
   // Cuts a new view at `where` and builds its units; returns its index.
   int AddView(const ImagePyramid& pyramid, const RegionTransform& where);
   // Adds a stored view (a profile's) whose size is the network's window;
@@ -147,6 +156,7 @@ class CorrelationNetwork {
                                  const RegionTransform& prior, float radius) const;
 
  private:
+  class Level;  // a pyramid level at image positions (the .cc file)
   struct Units {
     std::vector<UnitTemplate> fine, coarse;  // [scale * num_rolls + roll]
   };
@@ -167,10 +177,10 @@ class CorrelationNetwork {
                            float radius) const;
   // Translation hill-climb at the fine level; updates x, y, score.
   template <bool kBatched>
-  void Climb(const ImagePyramid& pyramid, int view, int unit, int* x, int* y, float* score,
+  void Climb(const Level& level, int view, int unit, int* x, int* y, float* score,
              int* evaluations) const;
   template <bool kBatched>
-  void Finish(const ImagePyramid& pyramid, int unit, int x, int y, NetworkResult* r) const;
+  void Finish(const Level& level, int unit, int x, int y, NetworkResult* r) const;
   // s R(roll) p: a canonical offset as an image offset under t.
   cv::Point2f ToImage(const RegionTransform& t, cv::Point2f canonical) const;
 

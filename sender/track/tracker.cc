@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <string>
 #include <utility>
 
@@ -20,6 +21,12 @@ constexpr float kLearnMinFaceScore = 0.3f;
 // factor (twice the 15 % face search radius a frame may move) fits; only
 // then is a smaller scale trusted as the face's size (inside_scale_).
 constexpr float kInsideMargin = 1.3f;
+// The part of the frame the pyramid holds while tracking (SearchRegion)
+// allows the regions' units this many lattice scale steps above the face's
+// last scale, and climbs this many fine-level pixels beyond the search
+// radius; a search that reaches further is repeated on the whole frame.
+constexpr int kRegionScaleSteps = 2;
+constexpr int kRegionClimbPixels = 4;
 
 int OddAtLeast5(float v) {
   int n = std::max(5, static_cast<int>(std::lround(v)));
@@ -174,6 +181,37 @@ StatusOr<std::unique_ptr<Tracker>> Tracker::Restore(const TrackerOptions& option
   return t;
 }
 
+cv::Rect Tracker::SearchRegion(const RegionTransform& face) const {
+  const float window = static_cast<float>(face_window_.width);
+  const float face_radius = options_.face_search_radius * window * face.scale;
+  float x0 = 1e30f, y0 = 1e30f, x1 = -1e30f, y1 = -1e30f;
+  for (int r = 0; r < num_regions(); ++r) {
+    const CorrelationNetwork& net = *networks_[r];
+    const NetworkConfig& c = net.config();
+    const float scale = face.scale * std::pow(c.scale_step, static_cast<float>(kRegionScaleSteps));
+    // The window's bounding box at any roll up to the lattice's largest
+    // either way (the units' rolls are absolute, like their scales); each
+    // side is widest at that roll or where it meets the diagonal.
+    const float roll = std::abs(0.5f * c.roll_step * (c.num_rolls - 1));
+    const float w = static_cast<float>(c.window.width), h = static_cast<float>(c.window.height);
+    const float ax = std::min(roll, std::atan2(h, w)), ay = std::min(roll, std::atan2(w, h));
+    const float half_x = 0.5f * scale * (w * std::cos(ax) + h * std::sin(ax));
+    const float half_y = 0.5f * scale * (w * std::sin(ay) + h * std::cos(ay));
+    float reach = face_radius + static_cast<float>(kRegionClimbPixels << net.fine_level());
+    if (r != kFace) reach += options_.part_search_radius * window * face.scale;
+    const RegionTransform at = r == kFace ? face : PartPrior(static_cast<FaceRegion>(r), face);
+    x0 = std::min(x0, at.tx - half_x - reach);
+    x1 = std::max(x1, at.tx + half_x + reach);
+    y0 = std::min(y0, at.ty - half_y - reach);
+    y1 = std::max(y1, at.ty + half_y + reach);
+  }
+  // Clipped to a generous box first: a transform far outside the image
+  // must not overflow the integer rectangle.
+  auto clamp = [](float v) { return static_cast<int>(std::clamp(v, -1e6f, 1e6f)); };
+  const int ix0 = clamp(std::floor(x0)), iy0 = clamp(std::floor(y0));
+  return cv::Rect(ix0, iy0, clamp(std::ceil(x1)) - ix0 + 1, clamp(std::ceil(y1)) - iy0 + 1);
+}
+
 RegionTransform Tracker::PartPrior(FaceRegion region, const RegionTransform& face) const {
   const RegionBox& b = boxes_[static_cast<int>(region)];
   const float ox = b.cx * face_window_.width, oy = b.cy * face_window_.width;
@@ -286,9 +324,23 @@ StatusOr<PerceptualState> Tracker::Process(const Frame& frame) {
     prior = last_[kFace];
   }
 
-  int levels = 1;
-  for (int r = 0; r < num_regions(); ++r) levels = std::max(levels, networks_[r]->levels_needed());
-  pyramid_.Build(frame.grey, levels);
+  int levels = 1, first_level = std::numeric_limits<int>::max();
+  for (int r = 0; r < num_regions(); ++r) {
+    levels = std::max(levels, networks_[r]->levels_needed());
+    first_level = std::min(first_level, networks_[r]->fine_level());
+  }
+  // Tracking, the searches stay near the face's last place: the pyramid
+  // holds that part of the frame only, so a frame costs the face's size.
+  // The whole frame when the face was just found (the first views are cut
+  // there) and while learning (clustering cuts views where the previous
+  // frame left each region).
+  if (reacquired || options_.learn || networks_[kFace]->num_views() == 0) {
+    pyramid_.Build(frame.grey, levels);
+  } else {
+    // Levels finer than every network's fine level are only halved, not
+    // kept as floats: a large face scores on coarser levels.
+    pyramid_.Build(frame.grey, levels, SearchRegion(prior), first_level);
+  }
 
   if (networks_[kFace]->num_views() == 0) {
     // First sighting: every region's first view, cut where it is now.
@@ -310,6 +362,13 @@ StatusOr<PerceptualState> Tracker::Process(const Frame& frame) {
   auto search = [&](int r, const RegionTransform& at, float radius) {
     CorrelationNetwork& net = *networks_[r];
     NetworkResult res = net.Search(pyramid_, at, radius);
+    if (res.clipped) {
+      // The search went further than the part held: the whole frame gives
+      // the result it would have had (and serves the remaining regions).
+      pyramid_.Build(frame.grey, levels);
+      ++whole_frame_searches_;
+      res = net.Search(pyramid_, at, radius);
+    }
     if (r == kFace) {
       RegionTransform full = res.transform;
       full.scale = std::max(res.transform.scale, inside_scale_);

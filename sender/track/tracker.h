@@ -24,6 +24,15 @@
 //     (franck.mp4 panned out of the frame: nine such full-face views in 15
 //     frames); comparing with the previous frame's size only is not
 //     enough, as the window then shrinks one step a frame;
+//   - the frame's pyramid (pyramid.h) holds, while the face is tracked and
+//     not learning, only the part of the frame every region's search can
+//     reach around the face's last transform: each region's window at up to
+//     two lattice scale steps above the face's last scale and any roll,
+//     moved by the search radii plus a few fine-level pixels of climbing.
+//     A search that reaches beyond it is repeated on the whole frame's
+//     pyramid (whole_frame_searches()), so the scores and transforms are
+//     the whole frame's; a frame then costs the face's size, not the
+//     frame's. The locator's frames and learning use the whole frame;
 //   - view clustering (when learning, paper §3; ViewClustering,
 //     view_clustering.h): for each region, if no view scores >= theta, a
 //     new view is cut from this frame at the place where the region's best
@@ -180,9 +189,15 @@ class Tracker {
   // Face window at scale 1 (level-0 pixels), once initialized.
   cv::Size face_window() const { return face_window_; }
   int64_t relocalisations() const { return relocalisations_; }
+  // Searches repeated on the whole frame because they reached beyond the
+  // part of it the pyramid held.
+  int64_t whole_frame_searches() const { return whole_frame_searches_; }
 
   // Where region r's window sits for a given face transform.
   RegionTransform PartPrior(FaceRegion r, const RegionTransform& face) const;
+  // The part of the frame (level-0 pixels, not clipped to the image) the
+  // regions' searches around `face` reach, as the header describes.
+  cv::Rect SearchRegion(const RegionTransform& face) const;
 
  private:
   explicit Tracker(const TrackerOptions& options, FaceLocator locator);
@@ -208,6 +223,7 @@ class Tracker {
   std::array<RegionTransform, kNumFaceRegions> last_;  // previous frame's winners
   std::array<bool, kNumFaceRegions> have_last_{};
   int64_t relocalisations_ = 0;
+  int64_t whole_frame_searches_ = 0;
 };
 
 }  // namespace mimic

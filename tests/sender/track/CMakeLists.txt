@@ -1,5 +1,6 @@
 mimic_add_test(tracker_test SOURCES tracker_test.cc LIBS mimic_track)
 mimic_add_test(ncc_test SOURCES ncc_test.cc LIBS mimic_track)
+mimic_add_test(pyramid_test SOURCES pyramid_test.cc LIBS mimic_track)
 mimic_add_test(view_clustering_test SOURCES view_clustering_test.cc LIBS mimic_track)
 mimic_add_test(tracker_actor_test SOURCES tracker_actor_test.cc
                LIBS mimic_track mimic_synthetic_actor LABELS gl XVFB)
