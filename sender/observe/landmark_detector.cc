@@ -29,6 +29,11 @@ constexpr float kReliableFacePx = 60.0f;
 constexpr double kMaxSearchPixels = 1280.0 * 960.0;
 // The side of the HOG detector's cells, pixels of the image it scans.
 constexpr double kHogCellPx = 8.0;
+// A whole-frame search of a wider frame scans a copy reduced to this width
+// first: the scan costs the pixels scanned, and a face in such a frame is
+// usually large. Only when the copy shows no face is the frame scanned at
+// the scale min_face_px needs.
+constexpr int kQuickSearchWidth = 640;
 
 struct Box {
   float x, y, w, h;
@@ -155,6 +160,12 @@ std::optional<Landmarks> LandmarkDetector::Detect(const cv::Mat& grey) {
     }
     if (!hit) {
       ++full_searches_;
+      if (grey.cols > kQuickSearchWidth) {
+        hit = impl_->Scan(grey, static_cast<double>(kQuickSearchWidth) / grey.cols, cv::Point(0, 0),
+                          options_.detect_threshold);
+      }
+    }
+    if (!hit) {
       double scale = std::max(1.0, static_cast<double>(kReliableFacePx) / options_.min_face_px);
       const double pixels = static_cast<double>(grey.cols) * grey.rows;
       scale = std::max(1.0, std::min(scale, std::sqrt(kMaxSearchPixels / pixels)));

@@ -5,9 +5,12 @@
 //
 // Search policy, for speed on video:
 //   - no face in the previous frame (or after Reset()): the whole frame is
-//     searched, upsampled when min_face_px is under what the HOG detector
-//     finds at native scale (boxes of ~60 px; capped at 1280×960 pixels
-//     scanned);
+//     searched; a frame wider than 640 px first as a copy reduced to 640 px
+//     wide (a 1280×720 frame: 4× fewer pixels scanned; faces from ~120 px
+//     are found there), and, when that finds none, at the scale min_face_px
+//     needs: native, or upsampled when min_face_px is under what the HOG
+//     detector finds at native scale (boxes of ~60 px; capped at 1280×960
+//     pixels scanned);
 //   - a face in the previous frame: only a square crop around its box
 //     (crop_factor × the box side) is searched, rescaled so the face is
 //     about track_face_px wide (small faces upsampled, large ones reduced;

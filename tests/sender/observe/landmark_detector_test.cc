@@ -96,6 +96,52 @@ TEST_F(LandmarkDetectorTest, FindsAHundredPixelFaceInALargerFrame) {
   EXPECT_GT(l->box_x, 340);
 }
 
+// A 1280x720 frame: the whole-frame search scans a copy reduced to 640 px
+// wide first. `side` is the pasted portrait's side, pixels.
+cv::Mat WideFrame(const cv::Mat& portrait, int side) {
+  cv::Mat resized;
+  cv::resize(portrait, resized, cv::Size(side, side), 0, 0,
+             side < portrait.cols ? cv::INTER_AREA : cv::INTER_LINEAR);
+  cv::Mat frame(720, 1280, CV_8UC1, cv::Scalar(128));
+  resized.copyTo(frame(cv::Rect(700, 720 - side, side, side)));
+  return frame;
+}
+
+// The reduced copy finds the box; the points are fitted on the frame
+// itself, so they agree with the portrait's own to a small fraction of the
+// eyes' distance.
+TEST_F(LandmarkDetectorTest, FindsALargeFaceInAWideFrameWithTheFramesPrecision) {
+  constexpr float kToleranceIod = 0.04f;
+  const cv::Mat grey = Portrait();
+  const auto own = detector_->Detect(grey);
+  ASSERT_TRUE(own.has_value());
+  detector_->Reset();
+  const int64_t before = detector_->full_searches();
+  const auto l = detector_->Detect(WideFrame(grey, grey.cols));
+  ASSERT_TRUE(l.has_value());
+  EXPECT_EQ(detector_->full_searches(), before + 1);
+  const float iod = Measure(*own).iod;
+  float mean = 0;
+  const Eigen::Vector2f shift(700, 720 - grey.rows);
+  for (int i = 0; i < kNumLandmarks; ++i) mean += (l->p[i] - shift - own->p[i]).norm();
+  mean /= kNumLandmarks;
+  EXPECT_LT(mean, kToleranceIod * iod);
+}
+
+// A face too small for the reduced copy is still found: the frame is then
+// scanned at its own scale.
+TEST_F(LandmarkDetectorTest, FindsAHundredPixelFaceInAWideFrame) {
+  const cv::Mat grey = Portrait();
+  const auto big = detector_->Detect(grey);
+  ASSERT_TRUE(big.has_value());
+  detector_->Reset();
+  const int side = static_cast<int>(std::lround(grey.cols * 100.0 / big->box_w));
+  const auto l = detector_->Detect(WideFrame(grey, side));
+  ASSERT_TRUE(l.has_value());
+  EXPECT_NEAR(l->box_w, 100, 15);
+  EXPECT_GT(l->box_x, 700);
+}
+
 TEST(LandmarkDetectorSmallFaceTest, UpsamplesToFindFacesSmallerThanItsWindow) {
   const cv::Mat grey = Portrait();
   LandmarkDetectorOptions o;
