@@ -10,6 +10,7 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
 
 #include "sender/capture/video_file_source.h"
 #include "sender/track/correlation_network.h"
@@ -130,6 +131,85 @@ TEST_P(SearchRealClipTest, ScoresEqualTheUnbatchedSearchWithManyViews) {
   }
   EXPECT_GE(compared, kCompareFrames * tracker.num_regions() * 9 / 10);
   EXPECT_GE(views_compared, compared * 8);
+}
+
+// The tracker's pyramid holds only the part of the frame around the face
+// (tracker.h): on the clip scaled to 1200x900, as a 720p-class camera
+// gives it, every region's scores and transform are those of the same
+// search on the whole frame's pyramid, exactly, and searches that had to
+// be repeated on the whole frame stay rare.
+TEST(TrackerFramePartTest, ScoresEqualTheWholeFramesSearchOnALargeFrame) {
+  if (!std::filesystem::exists(Cap13())) GTEST_SKIP() << Cap13() << " missing";
+  constexpr double kUpscale = 3.0;
+  auto source = VideoFileSource::Open(Cap13());
+  ASSERT_TRUE(source.ok()) << source.status().ToString();
+  auto next = [&]() {
+    StatusOr<Frame> frame = (*source)->Next();
+    EXPECT_TRUE(frame.ok());
+    cv::Mat big;
+    cv::resize(frame->grey, big, cv::Size(), kUpscale, kUpscale, cv::INTER_LINEAR);
+    frame->grey = big;
+    return *frame;
+  };
+  TrackerOptions options;
+  options.max_views = 4;
+  auto made = Tracker::Create(options);
+  ASSERT_TRUE(made.ok()) << made.status().ToString();
+  Tracker& tracker = **made;
+  PerceptualState last;
+  for (int i = 0; i < kLearnFrames; ++i) {
+    const Frame frame = next();
+    auto state = tracker.Process(frame);
+    ASSERT_TRUE(state.ok());
+    last = *state;
+    if (i % 30 != 15 || !state->face_found) continue;
+    for (int r = 0; r < tracker.num_regions(); ++r) {
+      tracker.AddViewAt(static_cast<FaceRegion>(r), frame.grey, state->regions[r].transform);
+    }
+  }
+  ASSERT_TRUE(tracker.initialized());
+  const TrackerOptions& o = tracker.options();
+  const float window = static_cast<float>(tracker.face_window().width);
+  int levels = 1;
+  for (int r = 0; r < tracker.num_regions(); ++r) {
+    levels = std::max(levels, tracker.network(static_cast<FaceRegion>(r)).levels_needed());
+  }
+  ImagePyramid whole;
+  int compared = 0;
+  const int64_t repeated_before = tracker.whole_frame_searches();
+  for (int i = 0; i < kCompareFrames; ++i) {
+    const Frame frame = next();
+    const PerceptualState before = last;
+    auto state = tracker.Process(frame);
+    ASSERT_TRUE(state.ok());
+    last = *state;
+    if (!before.face_found || !state->face_found) continue;
+    whole.Build(frame.grey, levels);
+    for (int r = 0; r < tracker.num_regions(); ++r) {
+      const FaceRegion region = static_cast<FaceRegion>(r);
+      RegionTransform prior = before.regions[0].transform;
+      float radius = o.face_search_radius * window * prior.scale;
+      if (r > 0) {
+        prior = tracker.PartPrior(region, state->regions[0].transform);
+        radius = o.part_search_radius * window * state->regions[0].transform.scale;
+      }
+      const NetworkResult ref = tracker.network(region).Search(whole, prior, radius);
+      const std::string where = std::string(FaceRegionName(region)) + " frame " +
+                                std::to_string(kLearnFrames + i);
+      ASSERT_TRUE(ref.valid) << where;
+      EXPECT_FALSE(ref.clipped) << where;
+      EXPECT_EQ(state->regions[r].best_view, ref.best_view) << where;
+      EXPECT_EQ(state->regions[r].transform.tx, ref.transform.tx) << where;
+      EXPECT_EQ(state->regions[r].transform.ty, ref.transform.ty) << where;
+      EXPECT_EQ(state->regions[r].transform.scale, ref.transform.scale) << where;
+      EXPECT_EQ(state->regions[r].transform.roll, ref.transform.roll) << where;
+      ASSERT_EQ(state->x[r].size(), ref.x.size()) << where;
+      for (int v = 0; v < ref.x.size(); ++v) EXPECT_EQ(state->x[r](v), ref.x(v)) << where;
+      ++compared;
+    }
+  }
+  EXPECT_GE(compared, kCompareFrames * tracker.num_regions() * 9 / 10);
+  EXPECT_LE(tracker.whole_frame_searches() - repeated_before, kCompareFrames / 10);
 }
 
 INSTANTIATE_TEST_SUITE_P(Kernels, SearchRealClipTest,
