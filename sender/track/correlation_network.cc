@@ -326,8 +326,8 @@ void CorrelationNetwork::GroupUnits() {
 }
 
 template <bool kBatched>
-void CorrelationNetwork::Climb(const Level& level, int view, int unit, int* x, int* y,
-                               float* score, int* evaluations) const {
+void CorrelationNetwork::Climb(const Level& level, int view, int unit, int* x, int* y, float* score,
+                               int* evaluations) const {
   const UnitTemplate& u = units_[view]->fine[unit];
   constexpr int kMaxSteps = 12;
   // The 3x3 neighbourhood's scores, NaN where not yet scored: after a step

@@ -36,7 +36,9 @@ void ImagePyramid::Build(const cv::Mat& grey, int num_levels, const cv::Rect& re
   const int align = 1 << (n - 1);
   const int pad = kInexactEdge * align;
   auto down = [&](int v) { return std::max(0, (v - pad) / align * align); };
-  auto up = [&](int v, int limit) { return std::min(limit, (v + pad + align - 1) / align * align); };
+  auto up = [&](int v, int limit) {
+    return std::min(limit, (v + pad + align - 1) / align * align);
+  };
   const cv::Rect clipped = region & cv::Rect(0, 0, grey.cols, grey.rows);
   cv::Rect part(0, 0, grey.cols, grey.rows);
   if (!clipped.empty()) {

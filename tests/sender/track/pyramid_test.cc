@@ -4,6 +4,7 @@
 #include "sender/track/pyramid.h"
 
 #include <random>
+#include <string>
 
 #include <gtest/gtest.h>
 #include <opencv2/core.hpp>
@@ -49,9 +50,8 @@ TEST(ImagePyramidTest, PartEqualsTheWholeFramesPyramidAndCoversTheRegion) {
         ASSERT_EQ(part.num_levels(), whole.num_levels());
         const cv::Rect in_image = region & cv::Rect(0, 0, size.width, size.height);
         for (int i = 0; i < part.num_levels(); ++i) {
-          const std::string where = std::to_string(size.width) + "x" +
-                                    std::to_string(size.height) + " levels " +
-                                    std::to_string(levels) + " region " +
+          const std::string where = std::to_string(size.width) + "x" + std::to_string(size.height) +
+                                    " levels " + std::to_string(levels) + " region " +
                                     std::to_string(region.x) + "," + std::to_string(region.y) +
                                     " " + std::to_string(region.width) + "x" +
                                     std::to_string(region.height) + " level " + std::to_string(i);

@@ -194,8 +194,8 @@ TEST(TrackerFramePartTest, ScoresEqualTheWholeFramesSearchOnALargeFrame) {
         radius = o.part_search_radius * window * state->regions[0].transform.scale;
       }
       const NetworkResult ref = tracker.network(region).Search(whole, prior, radius);
-      const std::string where = std::string(FaceRegionName(region)) + " frame " +
-                                std::to_string(kLearnFrames + i);
+      const std::string where =
+          std::string(FaceRegionName(region)) + " frame " + std::to_string(kLearnFrames + i);
       ASSERT_TRUE(ref.valid) << where;
       EXPECT_FALSE(ref.clipped) << where;
       EXPECT_EQ(state->regions[r].best_view, ref.best_view) << where;
