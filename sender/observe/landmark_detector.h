@@ -30,8 +30,9 @@
 // whole-frame search would box it.
 //
 // Following (redetect_every > 1, the sender's observed face): the HOG scan
-// costs more than twice the shape predictor, so between scans the predictor runs in a box carried by
-// the points themselves — the box the last scan's points implied, moved
+// is most of a reading's cost, so between scans the predictor runs in a
+// box carried by the points themselves — the box the last scan's points
+// implied, moved
 // when this frame's points put it more than kFollowHold of its side away —
 // and the detector scans again every redetect_every frames, or sooner when
 // the points' size leaves the last scan's by more than kFollowSpread (a
