@@ -3,6 +3,8 @@ mimic_add_test(fidelity_test SOURCES fidelity_test.cc LIBS mimic_observe)
 # Loads the 100 MB landmark model once (a few seconds).
 mimic_add_test(landmark_detector_test SOURCES landmark_detector_test.cc
                LIBS mimic_observe opencv_imgcodecs opencv_imgproc)
+mimic_add_test(upright_detector_test SOURCES upright_detector_test.cc
+               LIBS mimic_observe opencv_imgcodecs opencv_imgproc)
 mimic_add_test(fidelity_report_test SOURCES fidelity_report_test.cc LIBS mimic_observe mimic_motor)
 # The tools on a real clip: CSV layout, error lines and exit codes.
 add_test(NAME mimic_observe_tools_test

@@ -1,0 +1,84 @@
+// UprightDetector: the landmark observer (LandmarkDetector) with a rolled
+// head turned upright before the shape is fitted, and the points turned back.
+//
+// dlib's shape predictor starts from an upright mean shape in the detector's
+// box. On the receiver's rendered face rolled 0.21 rad (cap12_rolled) the
+// eyes' aspect it read followed the streamed lids at r 0.46-0.48 (0.63
+// with each frame searched alone), where the upright clip's far face reads
+// 0.72-0.75; the same video turned back by ffmpeg read 0.68 and the
+// end-to-end eye measure went 0.50 -> 0.73. Turned back part of the way, a
+// residual roll of 0.16 rad read e2e 0.61, 0.11 rad and less 0.72-0.73: the
+// loss starts above about 0.1 rad (docs/observer.md, "A rolled head").
+//
+// Policy: the frame is turned by `turn` (radians, the roll it undoes),
+// which starts at 0 and is set to the face's measured roll (the eye line
+// p36 -> p45 in the frame's pixels) when that roll has left it by more than
+// kRollHold, or to 0 when the roll is within kUprightRoll of upright. The
+// frame is then fitted again at the new turn, and again (three fits at
+// most) while the refitted roll differs from the turn by more than 0.02
+// rad: a face fitted far from upright reads its roll less exactly (the
+// test portrait, fitted turned 0.3 rad off, read −0.077 rad for −0.052).
+// A face that stays within kUprightRoll is never turned (its readings are
+// the plain detector's); a rolled one is turned by the same angle frame
+// after frame, so the detector's tracking crop holds as it does upright.
+// A turned frame with no face is searched again unturned.
+//
+// The turned frame is the whole frame rotated about its centre onto a
+// canvas that holds all of it, bicubic and upsampled (2x, less where that
+// would pass 1280x960 pixels): the predictor's points are whole pixels of
+// the frame it fits, and on small eyes that rounding and resampling blur
+// move the eye aspect a lot (the test portrait shifted half a pixel
+// bilinearly read 0.27 / 0.28 for 0.36 / 0.34). The rolled clip's eyes
+// agreed with the upright clip's at r 0.78 unturned, 0.70 turned at its own
+// size, 0.81 turned at 2x. Points come back in the given frame's pixels
+// (no longer whole pixels); the box is the detector's box, scaled back,
+// axis-aligned, around its turned-back centre.
+//
+// Units: radians, +ve clockwise in the image (observation.h's roll);
+// pixels of the frame given.
+//
+// Thread-safety: not thread-safe (it keeps the detector's state and the
+// turn); one per thread.
+#pragma once
+
+#include <memory>
+#include <optional>
+
+#include <opencv2/core.hpp>
+
+#include "sender/observe/landmark_detector.h"
+#include "sender/observe/landmarks.h"
+
+namespace mimic {
+
+class UprightDetector {
+ public:
+  // A change of roll smaller than this keeps the turn (radians; 0.06 ≈
+  // 3.4°, well under the 0.1 rad where the rendered eyes' readings degrade,
+  // and above the frame-to-frame wander of the eye line's roll).
+  static constexpr float kRollHold = 0.06f;
+  // A face rolled less than this is not turned (radians; the rendered
+  // face's eyes read as upright with 0.11 rad left).
+  static constexpr float kUprightRoll = 0.1f;
+
+  explicit UprightDetector(std::unique_ptr<LandmarkDetector> detector);
+
+  // As LandmarkDetector::Detect, in `grey`'s pixels.
+  std::optional<Landmarks> Detect(const cv::Mat& grey);
+
+  // Forgets the face and the turn.
+  void Reset();
+
+  // The roll the last frame was turned by (radians).
+  float turn() const { return turn_; }
+
+ private:
+  std::optional<Landmarks> DetectTurned(const cv::Mat& grey);
+  void SetTurn(float turn);
+
+  std::unique_ptr<LandmarkDetector> detector_;
+  float turn_ = 0;
+  cv::Mat turned_;
+};
+
+}  // namespace mimic
