@@ -9,6 +9,7 @@
 #include "common/base/progress.h"
 #include "sender/capture/source.h"
 #include "sender/observe/observation.h"
+#include "sender/observe/upright_detector.h"
 
 namespace mimic {
 namespace {
@@ -58,7 +59,14 @@ StatusOr<VideoObserverSummary> ObserveVideo(const VideoObserverOptions& o) {
   if (o.every < 1) return InvalidArgument("every must be >= 1");
   if (o.max_frames < 0) return InvalidArgument("max_frames must be >= 0");
   const auto t0 = std::chrono::steady_clock::now();
-  MIMIC_ASSIGN_OR_RETURN(auto detector, LandmarkDetector::Create(o.detector));
+  MIMIC_ASSIGN_OR_RETURN(auto plain, LandmarkDetector::Create(o.detector));
+  std::unique_ptr<LandmarkDetector> detector;
+  std::unique_ptr<UprightDetector> upright;
+  if (o.upright) {
+    upright = std::make_unique<UprightDetector>(std::move(plain));
+  } else {
+    detector = std::move(plain);
+  }
   MIMIC_ASSIGN_OR_RETURN(auto source, OpenSource(o.input));
   VideoObserverSummary summary;
   summary.fps = source->info().fps;
@@ -72,7 +80,13 @@ StatusOr<VideoObserverSummary> ObserveVideo(const VideoObserverOptions& o) {
     MIMIC_ASSIGN_OR_RETURN(Frame frame, source->Next());
     std::optional<Landmarks> face;
     if (frame.index % o.every == 0) {
-      face = detector->Detect(frame.grey);
+      if (upright) {
+        // Untracked frames are read alone: their turn too.
+        if (!o.detector.track) upright->Reset();
+        face = upright->Detect(frame.grey);
+      } else {
+        face = detector->Detect(frame.grey);
+      }
       ++summary.observed;
       if (face) ++summary.found;
     }

@@ -27,6 +27,9 @@ struct VideoObserverOptions {
   std::string input;  // a Source spec (sender/capture/source.h)
   std::string csv;    // output path
   LandmarkDetectorOptions detector;
+  // Fit a rolled face turned upright (upright_detector.h); false: the plain
+  // detector, for comparison.
+  bool upright = true;
   // Observe every N-th frame only (the others get rows with found = 0 left
   // empty), for a quick look at a long clip.
   int64_t every = 1;

@@ -28,6 +28,9 @@ int main(int argc, char** argv) {
   flags.AddBool("track", &o.detector.track,
                 "search near the previous frame's face first (--no-track: search every frame "
                 "whole, each read alone, as for a folder of unrelated stills)");
+  flags.AddBool("upright", &o.upright,
+                "fit a rolled face turned upright, its points turned back (--no-upright: as "
+                "dlib fits it rolled)");
   flags.AddBool("progress", &o.progress, "show a progress bar on stderr");
   flags.AddBool("version", &version, "print the version and exit");
   return mimic::RunMain(flags, argc, argv, [&]() -> mimic::StatusOr<int> {
