@@ -20,7 +20,9 @@
 // test portrait, fitted turned 0.3 rad off, read −0.077 rad for −0.052).
 // A face that stays within kUprightRoll is never turned (its readings are
 // the plain detector's); a rolled one is turned by the same angle frame
-// after frame, so the detector's tracking crop holds as it does upright.
+// after frame, so the detector's tracking crop holds as it does upright
+// (cap12_rolled, its head at 0.12-0.33 rad: the turn changed 5 times in
+// 750 frames).
 // A turned frame with no face is searched again unturned.
 //
 // The turned frame is the whole frame rotated about its centre onto a
@@ -53,13 +55,14 @@ namespace mimic {
 
 class UprightDetector {
  public:
-  // A change of roll smaller than this keeps the turn (radians; 0.06 ≈
-  // 3.4°, well under the 0.1 rad where the rendered eyes' readings degrade,
-  // and above the frame-to-frame wander of the eye line's roll).
-  static constexpr float kRollHold = 0.06f;
   // A face rolled less than this is not turned (radians; the rendered
-  // face's eyes read as upright with 0.11 rad left).
-  static constexpr float kUprightRoll = 0.1f;
+  // face's eyes read as upright with 0.11 rad of roll left and lost them
+  // with 0.16; turning a face the plain detector reads well costs a little,
+  // so a head near upright is left alone).
+  static constexpr float kUprightRoll = 0.15f;
+  // A change of roll smaller than this keeps the turn (radians; the
+  // readings held with 0.11 rad of roll left).
+  static constexpr float kRollHold = 0.1f;
 
   explicit UprightDetector(std::unique_ptr<LandmarkDetector> detector);
 

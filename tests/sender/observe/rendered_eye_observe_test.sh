@@ -8,7 +8,9 @@
 # two of the real clips (the receiver renders at the clip's size), over a
 # sweep of the lids (docs/face-model.md, "The eyes to a landmark detector").
 # And a pitched head's eye narrows by what the sender takes out of a
-# person's (FarEyeAspectAtPitch).
+# person's (FarEyeAspectAtPitch); a head rolled as the rolled variant's
+# (cap12 turned 12°) reads its lids as an upright one does (docs/observer.md,
+# "A rolled head").
 set -u
 face=${1:?usage: rendered_eye_observe_test.sh MIMIC_FACE MIMIC_OBSERVE}
 observe=${2:?}
@@ -22,23 +24,24 @@ mkdir -p "$tmp/faces"
 # by 0, 1/3 and 2/3 of a pixel.
 # Renders are numbered in order; names.txt says what each one is.
 n=0
-# A view is "SIZE ZOOM PITCH LID...".
-for view in "640x480 1 0 0 0.5 1" "640x480 2 0 0 0.5 1" "400x300 1 0 0 0.3 0.5 0.7 0.85 1" \
-  "400x300 1 -0.3 0.2" "400x300 1 0.3 0.2" "400x300 1 0 0.2"; do
+# A view is "SIZE ZOOM PITCH ROLL LID...".
+for view in "640x480 1 0 0 0 0.5 1" "640x480 2 0 0 0 0.5 1" "400x300 1 0 0 0 0.3 0.5 0.7 0.85 1" \
+  "400x300 1 0 0.21 0 0.3 0.5 0.7 0.85 1" \
+  "400x300 1 -0.3 0 0.2" "400x300 1 0.3 0 0.2" "400x300 1 0 0 0.2"; do
   set -- $view
-  size=$1 zoom=$2 pitch=$3
-  shift 3
+  size=$1 zoom=$2 pitch=$3 roll=$4
+  shift 4
   width=${size%x*}
   for lid in "$@"; do
     for offset in 0 1 2; do
       tx=$(python3 -c "print($offset / (3 * $width))")
       file=$(printf '%s/faces/%03d.png' "$tmp" $n)
       n=$((n + 1))
-      echo "$size $zoom $pitch $lid" >>"$tmp/names.txt"
+      echo "$size $zoom $pitch $roll $lid" >>"$tmp/names.txt"
       "$face" --size "$size" --zoom "$zoom" \
-        --activations "upper_eyelid_l=$lid,upper_eyelid_r=$lid,head_pitch=$pitch,head_tx=$tx" \
+        --activations "upper_eyelid_l=$lid,upper_eyelid_r=$lid,head_pitch=$pitch,head_roll=$roll,head_tx=$tx" \
         --out "$file" >/dev/null 2>&1 ||
-        { echo "FAIL: mimic-face $size zoom $zoom pitch $pitch lid $lid"; failures=$((failures + 1)); }
+        { echo "FAIL: mimic-face $size zoom $zoom pitch $pitch roll $roll lid $lid"; failures=$((failures + 1)); }
     done
   done
 done
@@ -63,6 +66,11 @@ kRiseMax = 0.01
 # fissure is a sliver inside the dark lash line and a render read alone
 # reads as shut already (docs/face-model.md has the sweep).
 kBetweenMaxLid = 0.5
+# The rolled head reads each lid level up to this as the upright one, to
+# within kRolledTolerance (dlib fitting the rolled face as it is read the
+# open eye 0.054 narrower; turned upright first, 0.007).
+kRolledMaxLid = 0.7
+kRolledTolerance = 0.04
 rows = list(csv.DictReader(open(sys.argv[1])))
 names = [line.split() for line in open(sys.argv[2])]
 if len(rows) != len(names) or any(r["found"] != "1" for r in rows):
@@ -71,12 +79,13 @@ if len(rows) != len(names) or any(r["found"] != "1" for r in rows):
     sys.exit(1)
 ear = defaultdict(lambda: defaultdict(list))  # view -> lid -> [(left, right)]
 pitched = defaultdict(list)  # pitch -> [mean of both eyes], 400x300 lid 0.2
-for (size, zoom, pitch, lid), r in zip(names, rows):
+for (size, zoom, pitch, roll, lid), r in zip(names, rows):
     both = (float(r["ear_l"]) + float(r["ear_r"])) / 2
     if lid == "0.2":
         pitched[float(pitch)].append(both)
     else:
-        ear[f"{size} zoom {zoom}"][float(lid)].append((float(r["ear_l"]), float(r["ear_r"])))
+        view = f"{size} zoom {zoom}" + (f" roll {roll}" if float(roll) else "")
+        ear[view][float(lid)].append((float(r["ear_l"]), float(r["ear_r"])))
 bad = []
 # The sender divides a person's aspect by the far face's own narrowing at
 # their pitch (sender/observe/eye_aperture.cc, FarEyeAspectAtPitch: 0.880
@@ -107,6 +116,18 @@ for view, by_lid in ear.items():
             if not ok:
                 bad.append(f"{view} {eye}: {name} (open {o:.3f}, shut {s:.3f})")
     both = [sum(mean[l]) / 2 for l in lids]
+    if " roll " in view:
+        # Past kRolledMaxLid the rolled render reads shut, with a bump of
+        # ~0.02 between 0.7 and 0.85 from the sub-pixel shifts: its levels
+        # are judged against the upright view instead of against each other.
+        upright = ear[view.split(" roll ")[0]]
+        for l in lids:
+            if l > kRolledMaxLid:
+                continue
+            u = sum(sum(e) / 2 for e in upright[l]) / len(upright[l])
+            if abs(sum(mean[l]) / 2 - u) > kRolledTolerance:
+                bad.append(f"{view}: lid {l:g} reads {sum(mean[l]) / 2:.3f}, upright {u:.3f}")
+        continue
     for (l0, a), (l1, b) in zip(zip(lids, both), zip(lids[1:], both[1:])):
         if b > a + kRiseMax:
             bad.append(f"{view}: the eyes read wider at lid {l1:g} ({b:.3f}) than at {l0:g} ({a:.3f})")

@@ -88,7 +88,7 @@ class UprightDetectorTest : public ::testing::Test {
 LandmarkDetector* UprightDetectorTest::keep_ = nullptr;
 
 TEST_F(UprightDetectorTest, AnUprightFaceReadsAsThePlainDetectorReadsIt) {
-  ASSERT_LT(std::abs(Measure(upright_face_).roll), UprightDetector::kRollHold);
+  ASSERT_LT(std::abs(Measure(upright_face_).roll), UprightDetector::kUprightRoll);
   const auto face = upright_->Detect(portrait_);
   ASSERT_TRUE(face.has_value());
   EXPECT_EQ(upright_->turn(), 0.0f);
@@ -132,7 +132,7 @@ TEST_F(UprightDetectorTest, AHeadComingBackUprightIsNoLongerTurned) {
 TEST_F(UprightDetectorTest, ARolledFacesEyesReadCloserToItsUprightEyesThanThePlainDetectors) {
   const ObserverSignals level = Measure(upright_face_);
   float plain_error = 0, upright_error = 0;
-  for (float roll : {0.15f, 0.2f, 0.27f, 0.35f, 0.45f}) {
+  for (float roll : {0.27f, 0.35f, 0.45f, 0.55f}) {
     cv::Mat map;
     const cv::Mat rolled = Rolled(portrait_, roll, &map);
     plain_->Reset();
@@ -145,7 +145,7 @@ TEST_F(UprightDetectorTest, ARolledFacesEyesReadCloserToItsUprightEyesThanThePla
     upright_error += std::abs(us.ear_l - level.ear_l) + std::abs(us.ear_r - level.ear_r);
   }
   EXPECT_LT(upright_error, 0.8f * plain_error)
-      << "mean |EAR error| upright " << upright_error / 10 << ", plain " << plain_error / 10;
+      << "mean |EAR error| upright " << upright_error / 8 << ", plain " << plain_error / 8;
 }
 
 TEST_F(UprightDetectorTest, ASmallWanderOfRollKeepsTheTurn) {
