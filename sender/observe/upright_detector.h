@@ -16,13 +16,12 @@
 // kRollHold, or to 0 when the roll is within kUprightRoll of upright. The
 // frame is then fitted again at the new turn, and again (three fits at
 // most) while the refitted roll differs from the turn by more than 0.02
-// rad: a face fitted far from upright reads its roll less exactly (the
-// test portrait, fitted turned 0.3 rad off, read −0.077 rad for −0.052).
+// rad: a face fitted far from upright reads its roll less exactly.
 // A face that stays within kUprightRoll is never turned (its readings are
 // the plain detector's); a rolled one is turned by the same angle frame
 // after frame, so the detector's tracking crop holds as it does upright
 // (cap12_rolled, its head at 0.12-0.33 rad: the turn changed 5 times in
-// 750 frames).
+// the input's 750 frames, 6 in the far face's 763).
 // A turned frame with no face is searched again unturned.
 //
 // The turned frame is the whole frame rotated about its centre onto a
