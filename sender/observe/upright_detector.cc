@@ -15,7 +15,7 @@ constexpr double kPi = 3.14159265358979323846;
 // Re-fits of one frame at a new turn, at most.
 constexpr int kMaxTurns = 3;
 // The turned frame's upsampling (the header says why) and its budget of
-// pixels, the detector's own search cap: a 720p frame is turned at its size.
+// pixels, the detector's own search cap (a 720p frame is turned at 1.15x).
 constexpr double kMaxTurnScale = 2.0;
 constexpr double kMaxTurnedPixels = 1280.0 * 960.0;
 // Within a frame being re-fitted, the turn follows the fitted roll to this
@@ -44,9 +44,10 @@ double TurnScale(cv::Size size) {
 }
 
 Eigen::Vector2f Apply(const cv::Mat& m, const Eigen::Vector2f& p) {
-  return Eigen::Vector2f(
-      static_cast<float>(m.at<double>(0, 0) * p.x() + m.at<double>(0, 1) * p.y() + m.at<double>(0, 2)),
-      static_cast<float>(m.at<double>(1, 0) * p.x() + m.at<double>(1, 1) * p.y() + m.at<double>(1, 2)));
+  return Eigen::Vector2f(static_cast<float>(m.at<double>(0, 0) * p.x() +
+                                            m.at<double>(0, 1) * p.y() + m.at<double>(0, 2)),
+                         static_cast<float>(m.at<double>(1, 0) * p.x() +
+                                            m.at<double>(1, 1) * p.y() + m.at<double>(1, 2)));
 }
 
 }  // namespace

@@ -42,9 +42,10 @@ cv::Mat Rolled(const cv::Mat& grey, float roll, cv::Mat* map) {
 }
 
 Eigen::Vector2f Apply(const cv::Mat& m, const Eigen::Vector2f& p) {
-  return Eigen::Vector2f(
-      static_cast<float>(m.at<double>(0, 0) * p.x() + m.at<double>(0, 1) * p.y() + m.at<double>(0, 2)),
-      static_cast<float>(m.at<double>(1, 0) * p.x() + m.at<double>(1, 1) * p.y() + m.at<double>(1, 2)));
+  return Eigen::Vector2f(static_cast<float>(m.at<double>(0, 0) * p.x() +
+                                            m.at<double>(0, 1) * p.y() + m.at<double>(0, 2)),
+                         static_cast<float>(m.at<double>(1, 0) * p.x() +
+                                            m.at<double>(1, 1) * p.y() + m.at<double>(1, 2)));
 }
 
 // Median distance between corresponding points, pixels.
@@ -92,7 +93,8 @@ TEST_F(UprightDetectorTest, AnUprightFaceReadsAsThePlainDetectorReadsIt) {
   const auto face = upright_->Detect(portrait_);
   ASSERT_TRUE(face.has_value());
   EXPECT_EQ(upright_->turn(), 0.0f);
-  for (int i = 0; i < kNumLandmarks; ++i) EXPECT_EQ(face->p[i], upright_face_.p[i]) << "point " << i;
+  for (int i = 0; i < kNumLandmarks; ++i)
+    EXPECT_EQ(face->p[i], upright_face_.p[i]) << "point " << i;
 }
 
 TEST_F(UprightDetectorTest, ARolledFacesPointsLandWhereTheUprightOnesWereRolledTo) {
@@ -123,7 +125,8 @@ TEST_F(UprightDetectorTest, AHeadComingBackUprightIsNoLongerTurned) {
   const auto face = upright_->Detect(portrait_);
   ASSERT_TRUE(face.has_value());
   EXPECT_EQ(upright_->turn(), 0.0f);
-  for (int i = 0; i < kNumLandmarks; ++i) EXPECT_EQ(face->p[i], upright_face_.p[i]) << "point " << i;
+  for (int i = 0; i < kNumLandmarks; ++i)
+    EXPECT_EQ(face->p[i], upright_face_.p[i]) << "point " << i;
 }
 
 // The plain detector's eyes wander as the head rolls (the predictor starts
