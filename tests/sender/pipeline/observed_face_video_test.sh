@@ -90,8 +90,13 @@ sys.exit(0 if r >= float(sys.argv[3]) and frac >= float(sys.argv[4]) and blinks 
 PY
 }
 
+# The judge is the detector the observed face runs, plain: franck's head is
+# rolled past 0.15 rad in 404 of these frames, where mimic-observe by
+# default fits it turned upright and reads a blink at frames 591-592 (EAR
+# 0.54 of its median; plain 0.70) that the stream shows at lid 0.48
+# (docs/observer.md, "A rolled head").
 "$bin/mimic-observe" --input "$video" --max-frames 600 --csv "$tmp/obs.csv" --no-progress \
-  >/dev/null 2>&1 || fail "mimic-observe"
+  --no-upright >/dev/null 2>&1 || fail "mimic-observe"
 
 # The timeouts only stop a hung sender (a calibration took 40-55 s at load 17).
 timeout 300 "$bin/mimic-send" --input "$video" --max-frames 600 --no-realtime --csv "$tmp/a.csv" \
