@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <optional>
 #include <thread>
 
@@ -94,6 +95,52 @@ TEST_F(LandmarkDetectorTest, FindsAHundredPixelFaceInALargerFrame) {
   ASSERT_TRUE(l.has_value());
   EXPECT_NEAR(Measure(*l).iod, Measure(*big).iod * scale, 6.0);
   EXPECT_GT(l->box_x, 340);
+}
+
+// A 1280x720 frame: the whole-frame search scans a copy reduced to 640 px
+// wide first. `side` is the pasted portrait's side, pixels.
+cv::Mat WideFrame(const cv::Mat& portrait, int side) {
+  cv::Mat resized;
+  cv::resize(portrait, resized, cv::Size(side, side), 0, 0,
+             side < portrait.cols ? cv::INTER_AREA : cv::INTER_LINEAR);
+  cv::Mat frame(720, 1280, CV_8UC1, cv::Scalar(128));
+  resized.copyTo(frame(cv::Rect(700, 720 - side, side, side)));
+  return frame;
+}
+
+// The reduced copy finds the box; the points are fitted on the frame
+// itself, so they agree with the portrait's own to a small fraction of the
+// eyes' distance.
+TEST_F(LandmarkDetectorTest, FindsALargeFaceInAWideFrameWithTheFramesPrecision) {
+  constexpr float kToleranceIod = 0.04f;
+  const cv::Mat grey = Portrait();
+  const auto own = detector_->Detect(grey);
+  ASSERT_TRUE(own.has_value());
+  detector_->Reset();
+  const int64_t before = detector_->full_searches();
+  const auto l = detector_->Detect(WideFrame(grey, grey.cols));
+  ASSERT_TRUE(l.has_value());
+  EXPECT_EQ(detector_->full_searches(), before + 1);
+  const float iod = Measure(*own).iod;
+  float mean = 0;
+  const Eigen::Vector2f shift(700, 720 - grey.rows);
+  for (int i = 0; i < kNumLandmarks; ++i) mean += (l->p[i] - shift - own->p[i]).norm();
+  mean /= kNumLandmarks;
+  EXPECT_LT(mean, kToleranceIod * iod);
+}
+
+// A face too small for the reduced copy is still found: the frame is then
+// scanned at its own scale.
+TEST_F(LandmarkDetectorTest, FindsAHundredPixelFaceInAWideFrame) {
+  const cv::Mat grey = Portrait();
+  const auto big = detector_->Detect(grey);
+  ASSERT_TRUE(big.has_value());
+  detector_->Reset();
+  const int side = static_cast<int>(std::lround(grey.cols * 100.0 / big->box_w));
+  const auto l = detector_->Detect(WideFrame(grey, side));
+  ASSERT_TRUE(l.has_value());
+  EXPECT_NEAR(l->box_w, 100, 15);
+  EXPECT_GT(l->box_x, 700);
 }
 
 TEST(LandmarkDetectorSmallFaceTest, UpsamplesToFindFacesSmallerThanItsWindow) {
@@ -232,6 +279,88 @@ TEST(LandmarkDetectorCreateTest, OutOfRangeOptionsAreRefused) {
   o = {};
   o.crop_hold = 0.5f;
   EXPECT_EQ(LandmarkDetector::Create(o).status().code(), StatusCode::kInvalidArgument);
+  o = {};
+  o.redetect_every = 0;
+  EXPECT_EQ(LandmarkDetector::Create(o).status().code(), StatusCode::kInvalidArgument);
+}
+
+// Following: a detector that scans every fifth frame and carries the box
+// on the points in between.
+std::unique_ptr<LandmarkDetector> Following() {
+  LandmarkDetectorOptions o;
+  o.redetect_every = 5;
+  auto d = LandmarkDetector::Create(o);
+  EXPECT_TRUE(d.ok()) << d.status().ToString();
+  return d.ok() ? std::move(d).value() : nullptr;
+}
+
+TEST(LandmarkDetectorFollowingTest, AStillFaceIsScannedEveryFifthFrameAndReadsTheSame) {
+  auto detector = Following();
+  ASSERT_NE(detector, nullptr);
+  const cv::Mat frame = CallSizedFrame(Portrait(), 0);
+  const auto first = detector->Detect(frame);
+  ASSERT_TRUE(first.has_value());
+  for (int i = 1; i < 20; ++i) {
+    const auto again = detector->Detect(frame);
+    ASSERT_TRUE(again.has_value()) << "frame " << i;
+    EXPECT_LT(Farthest(*again, *first), 0.5f) << "frame " << i;
+  }
+  EXPECT_EQ(detector->scans(), 4);
+}
+
+// Between scans the points carry the box: a face moving 2 px a frame is
+// read where it is, its shape at least as steady as a scan of every frame
+// reads it (whose boxes step with the HOG cells).
+TEST(LandmarkDetectorFollowingTest, AMovingFaceIsReadWhereItIsAndAsSteadyAsScanning) {
+  auto following = Following();
+  ASSERT_NE(following, nullptr);
+  auto scanning = LandmarkDetector::Create();
+  ASSERT_TRUE(scanning.ok());
+  const cv::Mat portrait = Portrait();
+  const cv::Mat first = CallSizedFrame(portrait, 0);
+  const auto start = following->Detect(first);
+  ASSERT_TRUE(start.has_value());
+  ASSERT_TRUE((*scanning)->Detect(first).has_value());
+  const Eigen::Vector2f start_mean = Mean(*start, 0, kNumLandmarks - 1);
+  // The largest change of a point relative to the points' mean.
+  const auto shape_change = [&](const Landmarks& l) {
+    const Eigen::Vector2f mean = Mean(l, 0, kNumLandmarks - 1);
+    float worst = 0;
+    for (int i = 0; i < kNumLandmarks; ++i) {
+      worst = std::max(worst, ((l.p[i] - mean) - (start->p[i] - start_mean)).norm());
+    }
+    return worst;
+  };
+  float followed_worst = 0, scanned_worst = 0;
+  for (int dx = 2; dx <= 60; dx += 2) {
+    const cv::Mat frame = CallSizedFrame(portrait, dx);
+    const auto l = following->Detect(frame);
+    const auto scanned = (*scanning)->Detect(frame);
+    ASSERT_TRUE(l.has_value()) << "moved " << dx << " px";
+    ASSERT_TRUE(scanned.has_value()) << "moved " << dx << " px";
+    const Eigen::Vector2f moved = Mean(*l, 0, kNumLandmarks - 1) - start_mean;
+    EXPECT_NEAR(moved.x(), dx, 2.0f) << "moved " << dx << " px";
+    EXPECT_NEAR(moved.y(), 0, 2.0f) << "moved " << dx << " px";
+    followed_worst = std::max(followed_worst, shape_change(*l));
+    scanned_worst = std::max(scanned_worst, shape_change(*scanned));
+  }
+  EXPECT_LE(followed_worst, scanned_worst);
+  EXPECT_LE(following->scans(), 31 / 5 + 1);
+}
+
+// A face that leaves is reported gone by the next scan at the latest, and
+// found again when it returns.
+TEST(LandmarkDetectorFollowingTest, AFaceThatLeavesIsGoneByTheNextScan) {
+  auto detector = Following();
+  ASSERT_NE(detector, nullptr);
+  const cv::Mat frame = CallSizedFrame(Portrait(), 0);
+  ASSERT_TRUE(detector->Detect(frame).has_value());
+  ASSERT_TRUE(detector->Detect(frame).has_value());
+  const cv::Mat blank(frame.size(), CV_8UC1, cv::Scalar(90));
+  bool gone = false;
+  for (int i = 0; i < 5 && !gone; ++i) gone = !detector->Detect(blank).has_value();
+  EXPECT_TRUE(gone);
+  EXPECT_TRUE(detector->Detect(frame).has_value());
 }
 
 // Detectors alive at once share one copy of the model; each on its own
