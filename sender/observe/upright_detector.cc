@@ -14,33 +14,37 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 // Re-fits of one frame at a new turn, at most.
 constexpr int kMaxTurns = 3;
-// The turned frame's upsampling (the header says why) and its budget of
-// pixels, the detector's own search cap (a 720p frame is turned at 1.15x).
+// The turned window: this many of the face's box sides across (the
+// detector's tracking crop is 2), at most 2x the frame's pixels and no
+// wider than the detector's quick whole-frame search (landmark_detector.cc,
+// kQuickSearchWidth: a wider image is first scanned reduced to 640 px, and
+// that coarser box moved the test portrait's fitted roll by 0.04 rad).
+constexpr float kWindowFaces = 3.0f;
 constexpr double kMaxTurnScale = 2.0;
-constexpr double kMaxTurnedPixels = 1280.0 * 960.0;
+constexpr double kMaxWindowPx = 640.0;
+// The window is re-centred when the face's centre has left the window's by
+// more than this fraction of the box's side, or its side has changed by
+// more than kWindowResize.
+constexpr float kWindowHold = 0.4f;
+constexpr float kWindowResize = 1.25f;
 // Within a frame being re-fitted, the turn follows the fitted roll to this
 // (radians).
 constexpr float kRollSettle = 0.02f;
 
-// The affine map of `size`'s pixels onto a canvas where they are rotated
-// counter-clockwise by `turn` (undoing a clockwise roll) about the frame's
-// centre and scaled by `scale`; the canvas holds the whole rotated frame.
-cv::Mat TurnMap(cv::Size size, float turn, double scale, cv::Size* canvas) {
-  const double c = std::abs(std::cos(turn)), s = std::abs(std::sin(turn));
-  *canvas = cv::Size(static_cast<int>(std::ceil(scale * (size.width * c + size.height * s))),
-                     static_cast<int>(std::ceil(scale * (size.width * s + size.height * c))));
-  const cv::Point2f centre(size.width / 2.0f, size.height / 2.0f);
-  cv::Mat m = cv::getRotationMatrix2D(centre, turn * 180.0 / kPi, scale);
-  m.at<double>(0, 2) += canvas->width / 2.0 - centre.x;
-  m.at<double>(1, 2) += canvas->height / 2.0 - centre.y;
+// The affine map of frame pixels onto the turned window: rotated
+// counter-clockwise by `turn` (undoing a clockwise roll) and scaled by
+// `scale` about `centre`, which lands in the middle of a `side` x `side`
+// window.
+cv::Mat WindowMap(const Eigen::Vector2f& centre, float turn, double scale, int side) {
+  cv::Mat m =
+      cv::getRotationMatrix2D(cv::Point2f(centre.x(), centre.y()), turn * 180.0 / kPi, scale);
+  m.at<double>(0, 2) += side / 2.0 - centre.x();
+  m.at<double>(1, 2) += side / 2.0 - centre.y();
   return m;
 }
 
-// The scale of the turned frame: kMaxTurnScale, less where that would
-// exceed kMaxTurnedPixels, never under 1.
-double TurnScale(cv::Size size) {
-  const double pixels = static_cast<double>(size.width) * size.height;
-  return std::clamp(std::sqrt(kMaxTurnedPixels / pixels), 1.0, kMaxTurnScale);
+Eigen::Vector2f BoxCentre(const Landmarks& l) {
+  return Eigen::Vector2f(l.box_x + l.box_w / 2, l.box_y + l.box_h / 2);
 }
 
 Eigen::Vector2f Apply(const cv::Mat& m, const Eigen::Vector2f& p) {
@@ -60,16 +64,23 @@ void UprightDetector::Reset() {
   turn_ = 0;
 }
 
-void UprightDetector::SetTurn(float turn) {
+void UprightDetector::SetTurn(float turn, const Landmarks& face) {
   turn_ = turn;
-  // The detector's tracking box is in the old turned frame's pixels.
+  HoldWindowOn(face);
+}
+
+void UprightDetector::HoldWindowOn(const Landmarks& face) {
+  window_centre_ = BoxCentre(face);
+  window_face_ = std::max(face.box_w, face.box_h);
+  // The detector's tracking box is in the old window's pixels.
   detector_->Reset();
 }
 
 std::optional<Landmarks> UprightDetector::Detect(const cv::Mat& grey) {
   std::optional<Landmarks> face = DetectTurned(grey);
   if (!face && turn_ != 0) {
-    SetTurn(0);
+    turn_ = 0;
+    detector_->Reset();
     face = DetectTurned(grey);
   }
   if (!face) return std::nullopt;
@@ -81,30 +92,38 @@ std::optional<Landmarks> UprightDetector::Detect(const cv::Mat& grey) {
     if (!std::isfinite(roll) || std::abs(roll - turn_) <= tolerance) break;
     const float turn = std::abs(roll) <= kUprightRoll ? 0.0f : roll;
     if (turn == turn_) break;
-    SetTurn(turn);
+    SetTurn(turn, *face);
     std::optional<Landmarks> again = DetectTurned(grey);
     if (!again) break;
     face = std::move(again);
     // Once turning, settle on the face's own roll.
     tolerance = kRollSettle;
   }
+  if (turn_ != 0) {
+    const float side = std::max(face->box_w, face->box_h);
+    const bool moved = (BoxCentre(*face) - window_centre_).norm() > kWindowHold * window_face_;
+    const bool resized = side > kWindowResize * window_face_ || side * kWindowResize < window_face_;
+    if (moved || resized) HoldWindowOn(*face);  // for the next frame
+  }
   return face;
 }
 
 std::optional<Landmarks> UprightDetector::DetectTurned(const cv::Mat& grey) {
   if (turn_ == 0 || grey.empty()) return detector_->Detect(grey);
-  cv::Size canvas;
-  const double scale = TurnScale(grey.size());
-  const cv::Mat to_turned = TurnMap(grey.size(), turn_, scale, &canvas);
-  // Replicated edges, so the canvas's corners add no strong edges of their own.
-  cv::warpAffine(grey, turned_, to_turned, canvas, cv::INTER_CUBIC, cv::BORDER_REPLICATE);
+  const double across = kWindowFaces * window_face_;
+  const double scale = std::clamp(kMaxWindowPx / across, 1.0, kMaxTurnScale);
+  const int side = static_cast<int>(std::ceil(across * scale));
+  const cv::Mat to_turned = WindowMap(window_centre_, turn_, scale, side);
+  // Replicated edges, so a window past the frame's edge adds no strong
+  // edges of its own.
+  cv::warpAffine(grey, turned_, to_turned, cv::Size(side, side), cv::INTER_CUBIC,
+                 cv::BORDER_REPLICATE);
   std::optional<Landmarks> face = detector_->Detect(turned_);
   if (!face) return std::nullopt;
   cv::Mat back;
   cv::invertAffineTransform(to_turned, back);
   for (Eigen::Vector2f& p : face->p) p = Apply(back, p);
-  const Eigen::Vector2f centre =
-      Apply(back, Eigen::Vector2f(face->box_x + face->box_w / 2, face->box_y + face->box_h / 2));
+  const Eigen::Vector2f centre = Apply(back, BoxCentre(*face));
   face->box_w /= static_cast<float>(scale);
   face->box_h /= static_cast<float>(scale);
   face->box_x = centre.x() - face->box_w / 2;

@@ -76,10 +76,15 @@ class UprightDetector {
 
  private:
   std::optional<Landmarks> DetectTurned(const cv::Mat& grey);
-  void SetTurn(float turn);
+  void SetTurn(float turn, const Landmarks& face);
+  void HoldWindowOn(const Landmarks& face);
 
   std::unique_ptr<LandmarkDetector> detector_;
   float turn_ = 0;
+  // The turned window: the face's box centre and side (frame pixels) it is
+  // held on.
+  Eigen::Vector2f window_centre_ = Eigen::Vector2f::Zero();
+  float window_face_ = 0;
   cv::Mat turned_;
 };
 

@@ -25,10 +25,15 @@ constexpr float kPointTolerancePx = 3.0f;
 // The fitted roll's wander between fits of one face (radians).
 constexpr float kRollTolerance = 0.03f;
 
+// The portrait halved: a face box of ~100 px, the real clips' size, where
+// the turned window is upsampled 2x.
 cv::Mat Portrait() {
   cv::Mat grey = cv::imread(kPortrait, cv::IMREAD_GRAYSCALE);
   EXPECT_FALSE(grey.empty()) << kPortrait << " missing (deploy/install-deps.sh)";
-  return grey;
+  if (grey.empty()) return grey;
+  cv::Mat half;
+  cv::resize(grey, half, cv::Size(), 0.5, 0.5, cv::INTER_AREA);
+  return half;
 }
 
 // `grey` rolled clockwise by `roll` radians about its centre (the observer's
