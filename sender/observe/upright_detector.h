@@ -24,16 +24,20 @@
 // the input's 750 frames, 6 in the far face's 763).
 // A turned frame with no face is searched again unturned.
 //
-// The turned frame is the whole frame rotated about its centre onto a
-// canvas that holds all of it, bicubic and upsampled (2x, less where that
-// would pass 1280x960 pixels): the predictor's points are whole pixels of
-// the frame it fits, and on small eyes that rounding and resampling blur
-// move the eye aspect a lot (the test portrait shifted half a pixel
-// bilinearly read 0.27 / 0.28 for 0.36 / 0.34). The rolled clip's eyes
-// agreed with the upright clip's at r 0.78 unturned, 0.70 turned at its own
-// size, 0.81 turned at 2x. Points come back in the given frame's pixels
-// (no longer whole pixels); the box is the detector's box, scaled back,
-// axis-aligned, around its turned-back centre.
+// What is fitted is a square window around the face, three of its
+// detector boxes across, rotated about the face's centre, bicubic and
+// upsampled (2x, less where the window would pass 640 px, the width above
+// which the detector's whole-image search scans a reduced copy first). The
+// window is held while the face's centre stays within 0.4 of a box side of
+// where it was put and its size within a factor 1.25, so the detector's
+// tracking crop holds inside it. Why upsample: the predictor's points are
+// whole pixels of the image it fits, and on small eyes that rounding and
+// resampling blur move the eye aspect a lot (the test portrait shifted half
+// a pixel bilinearly read 0.27 / 0.28 for 0.36 / 0.34); the rolled clip's
+// eyes agreed with the upright clip's at r 0.78 unturned, 0.70 turned at
+// its own size, 0.81 turned at 2x. Points come back in the given frame's
+// pixels (no longer whole pixels); the box is the detector's box, scaled
+// back, axis-aligned, around its turned-back centre.
 //
 // Units: radians, +ve clockwise in the image (observation.h's roll);
 // pixels of the frame given.
