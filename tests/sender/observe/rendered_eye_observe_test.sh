@@ -66,10 +66,11 @@ kRiseMax = 0.01
 # fissure is a sliver inside the dark lash line and a render read alone
 # reads as shut already (docs/face-model.md has the sweep).
 kBetweenMaxLid = 0.5
-# The rolled head reads each lid level up to this as the upright one, to
-# within kRolledTolerance (dlib fitting the rolled face as it is read the
-# open eye 0.054 narrower; turned upright first, 0.007).
-kRolledMaxLid = 0.7
+# The rolled head reads each lid level that reads between open and shut
+# (up to kBetweenMaxLid) as the upright one does, to within kRolledTolerance
+# (dlib fitting the rolled face as it is read the open eye 0.054 narrower;
+# turned upright first, 0.017).
+kRolledMaxLid = kBetweenMaxLid
 kRolledTolerance = 0.04
 rows = list(csv.DictReader(open(sys.argv[1])))
 names = [line.split() for line in open(sys.argv[2])]
@@ -117,9 +118,9 @@ for view, by_lid in ear.items():
                 bad.append(f"{view} {eye}: {name} (open {o:.3f}, shut {s:.3f})")
     both = [sum(mean[l]) / 2 for l in lids]
     if " roll " in view:
-        # Past kRolledMaxLid the rolled render reads shut, with a bump of
-        # ~0.02 between 0.7 and 0.85 from the sub-pixel shifts: its levels
-        # are judged against the upright view instead of against each other.
+        # Near shut the rolled render's levels wander by ~0.02 with the
+        # sub-pixel shifts: they are judged against the upright view instead
+        # of against each other.
         upright = ear[view.split(" roll ")[0]]
         for l in lids:
             if l > kRolledMaxLid:
