@@ -61,7 +61,7 @@ for clip in franck cap12_edit cap13_edit2; do
     --activations "head_ty=$framing_ty,head_roll=$roll,head_yaw=$yaw,head_pitch=$pitch" \
     --log-level warn
   for img in frame2 personal generic; do
-    "$bin/mimic-observe" --input "$d/$img.png" --csv "$d/$img.csv" --no-progress --log-level warn
+    "$bin/mimic-observe" --input "$d/$img.png" --csv "$d/$img.csv" --no-upright --no-progress --log-level warn
   done
 done
 /usr/bin/python3 "$root/deploy/bench.d/appearance_likeness.py" "$tmp" "$out/appearance.json" "$load" \

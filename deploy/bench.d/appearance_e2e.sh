@@ -50,7 +50,7 @@ for pair in cap12:cap12_edit cap13:cap13_edit2; do
     /usr/bin/python3 -c "import fractions,sys; r,n=sys.stdin.read().strip().split(','); print(float(fractions.Fraction(r)), n)")
   if [ ! -s "$cache/$rec/observed_input.csv" ]; then
     "$bin/mimic-observe" --config none --input "$video" --csv "$cache/$rec/observed_input.csv" \
-      --no-progress --log-level warn
+      --no-upright --no-progress --log-level warn
   fi
   if [ ! -s "$cache/$rec/send.csv" ]; then
     "$bin/mimic-send" --config none --input "$video" --calibrate-seconds 12 --realtime=false \
@@ -90,7 +90,7 @@ PY
       --out-video "$d/$face.mp4" --stats-json "$d/$face.recv.json" >"$d/$face.recv.log" 2>&1 ||
       { cat "$d/$face.recv.log" >&2; exit 1; }
     "$bin/mimic-observe" --config none --input "$d/$face.mp4" --csv "$d/$face.observed_all.csv" \
-      --no-progress --log-level warn
+      --no-upright --no-progress --log-level warn
     trim "$d/$face.observed_all.csv" "$d/$face.observed.csv"
     "$bin/mimic-fidelity" --config none --sender "$d/send.csv" \
       --observed-input "$d/observed_input.csv" --observed-output "$d/$face.observed.csv" \

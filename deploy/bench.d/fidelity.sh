@@ -5,8 +5,9 @@
 #   mimic-send --input CLIP --calibrate-seconds min(12, clip) --csv
 #     streaming on loopback to a real mimic-recv (headless under Xvfb)
 #     that writes the rendered face video at the clip's frame rate;
-#   mimic-observe --no-track on the clip and on the rendered video (every
-#     frame searched whole and read alone: the sender's own observer
+#   mimic-observe --no-track --no-upright on the clip and on the rendered
+#     video (plain dlib, every frame searched whole and read alone, as an
+#     outside judge would read: the sender's own observer
 #     follows the face from frame to frame, and a judge sharing its boxes
 #     would share its noise and read the sender's lids as closer to the
 #     person's than an outside judge does);
@@ -128,15 +129,15 @@ for clip in "${clips[@]}"; do
   if [ "$status" = ok ]; then
     echo "fidelity: [$i/${#clips[@]}] $name: observing the input and the far face" >&2
     "$bin/mimic-observe" --input "$clip" --max-frames "$max_frames" --csv "$dir/observed_input.csv" \
-      --no-track --no-progress >"$dir/observe_input.log" 2>&1 || status="mimic-observe (input) failed: $(tail -1 "$dir/observe_input.log")"
+      --no-track --no-upright --no-progress >"$dir/observe_input.log" 2>&1 || status="mimic-observe (input) failed: $(tail -1 "$dir/observe_input.log")"
   fi
   if [ "$status" = ok ]; then
     "$bin/mimic-observe" --input "$clip" --max-frames "$max_frames" --csv "$dir/observed_input_tracking.csv" \
-      --no-progress >"$dir/observe_input_tracking.log" 2>&1 || status="mimic-observe (input, tracking) failed: $(tail -1 "$dir/observe_input_tracking.log")"
+      --no-upright --no-progress >"$dir/observe_input_tracking.log" 2>&1 || status="mimic-observe (input, tracking) failed: $(tail -1 "$dir/observe_input_tracking.log")"
   fi
   if [ "$status" = ok ]; then
     "$bin/mimic-observe" --input "$dir/face.mp4" --csv "$dir/observed_output.csv" \
-      --no-track --no-progress >"$dir/observe_output.log" 2>&1 || status="mimic-observe (far face) failed: $(tail -1 "$dir/observe_output.log")"
+      --no-track --no-upright --no-progress >"$dir/observe_output.log" 2>&1 || status="mimic-observe (far face) failed: $(tail -1 "$dir/observe_output.log")"
   fi
   if [ "$status" = ok ]; then
     video_start=$(python3 -c "import json,sys; f=json.load(open(sys.argv[1])).get('video_start_frame', 0); print(f'{max(f, 0) / float(sys.argv[2]):.4f}')" "$dir/receiver.json" "$fps")
