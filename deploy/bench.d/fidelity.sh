@@ -109,10 +109,15 @@ for clip in "${clips[@]}"; do
   calib=$(python3 -c "import sys; print(f'{min(12.0, float(sys.argv[1])):.3f}')" "$seconds")
   echo "fidelity: [$i/${#clips[@]}] $name: ${seconds} s at $fps fps, calibrating on ${calib} s, streaming" >&2
 
+  # The far face's video at most 1280 px wide and 30 fps: the measures
+  # read landmarks over the IOD and resample the output onto the input's
+  # frames, and a 2-core machine without a GPU renders and encodes a
+  # 1920x1080 60 fps face too slowly to keep up (the file froze).
+  read -r out_w out_h out_fps < <(python3 -c "import sys; w,h,f=int(sys.argv[1]),int(sys.argv[2]),float(sys.argv[3]); k=min(1.0,1280/w); print(2*round(w*k/2), 2*round(h*k/2), f'{min(f,30.0):.6g}')" "$width" "$height" "$fps")
   port=$(python3 -c 'import socket; s=socket.socket(socket.AF_INET, socket.SOCK_DGRAM); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
   # The receiver outlives the stream by a margin; --exit-on-bye ends it.
-  deploy/with-display.sh "$bin/mimic-recv" --listen "127.0.0.1:$port" --size "${width}x${height}" \
-    --fps "$fps" --exit-on-bye --duration "$(python3 -c "import sys; print(int(float(sys.argv[1]) * 2 + 120))" "$seconds")" \
+  deploy/with-display.sh "$bin/mimic-recv" --listen "127.0.0.1:$port" --size "${out_w}x${out_h}" \
+    --fps "$out_fps" --exit-on-bye --duration "$(python3 -c "import sys; print(int(float(sys.argv[1]) * 2 + 120))" "$seconds")" \
     --out-video "$dir/face.mp4" --stats-json "$dir/receiver.json" \
     --appearance-cache "$out/appearance-cache" >"$dir/recv.log" 2>&1 &
   recv_pid=$!
