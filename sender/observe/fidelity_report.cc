@@ -62,6 +62,23 @@ FidelityMeasure CorrelationMeasure(const std::string& name, const Correlation& c
   return {name, c.defined ? c.r : 0.0, "r", CorrelationNote(c, what)};
 }
 
+// For each of `query`'s frame indices, the row of `rows` with the same
+// index (the last, if several), or -1; a non-finite index matches nothing.
+std::vector<std::ptrdiff_t> JoinByFrame(const Series& query, const Series& rows) {
+  std::unordered_map<int64_t, std::ptrdiff_t> row_of_frame;
+  for (size_t i = 0; i < rows.size(); ++i) {
+    if (std::isfinite(rows[i]))
+      row_of_frame[static_cast<int64_t>(rows[i])] = static_cast<std::ptrdiff_t>(i);
+  }
+  std::vector<std::ptrdiff_t> out(query.size(), -1);
+  for (size_t i = 0; i < query.size(); ++i) {
+    if (!std::isfinite(query[i])) continue;
+    const auto it = row_of_frame.find(static_cast<int64_t>(query[i]));
+    if (it != row_of_frame.end()) out[i] = it->second;
+  }
+  return out;
+}
+
 // The observer's signals the measures read, in one table's frame order.
 struct ObserverColumns {
   const Series* frame;
@@ -110,19 +127,14 @@ StatusOr<std::vector<FidelityMeasure>> ComputeFidelity(const CsvTable& sender,
   MIMIC_ASSIGN_OR_RETURN(const Series* head_yaw, sender.Require("head_yaw"));
   const Series smile = Mean(zyg), lid = Mean(lids), brow = Mean(front);
 
-  std::unordered_map<int64_t, size_t> row_of_frame;
-  for (size_t i = 0; i < in.frame->size(); ++i) {
-    if (std::isfinite((*in.frame)[i])) row_of_frame[static_cast<int64_t>((*in.frame)[i])] = i;
-  }
+  const std::vector<std::ptrdiff_t> input_row = JoinByFrame(*s_frame, *in.frame);
   const size_t n = sender.rows();
   Series o_open(n, kNaN), o_width(n, kNaN), o_closure(n, kNaN), o_ear(n, kNaN), o_brow(n, kNaN),
       o_roll(n, kNaN), o_yaw(n, kNaN);
   int64_t joined = 0;
   for (size_t i = 0; i < n; ++i) {
-    if (!std::isfinite((*s_frame)[i])) continue;
-    const auto it = row_of_frame.find(static_cast<int64_t>((*s_frame)[i]));
-    if (it == row_of_frame.end()) continue;
-    const size_t r = it->second;
+    if (input_row[i] < 0) continue;
+    const auto r = static_cast<size_t>(input_row[i]);
     ++joined;
     o_open[i] = (*in.mouth_open)[r];
     o_width[i] = (*in.mouth_width)[r];
@@ -199,23 +211,19 @@ StatusOr<std::vector<FidelityMeasure>> ObserverAgreement(const CsvTable& judge,
                                                          const FidelityOptions& options) {
   MIMIC_ASSIGN_OR_RETURN(const ObserverColumns a, ReadObserver(judge));
   MIMIC_ASSIGN_OR_RETURN(const ObserverColumns b, ReadObserver(second));
-  std::unordered_map<int64_t, size_t> row_of_frame;
-  for (size_t i = 0; i < b.frame->size(); ++i) {
-    if (std::isfinite((*b.frame)[i])) row_of_frame[static_cast<int64_t>((*b.frame)[i])] = i;
-  }
   // The second reading on the judge's rows (NaN where it has no frame).
+  const std::vector<std::ptrdiff_t> second_row = JoinByFrame(*a.frame, *b.frame);
   const size_t n = a.frame->size();
   Series open(n, kNaN), width(n, kNaN), ear(n, kNaN), brow(n, kNaN);
   int64_t joined = 0;
   for (size_t i = 0; i < n; ++i) {
-    if (!std::isfinite((*a.frame)[i])) continue;
-    const auto it = row_of_frame.find(static_cast<int64_t>((*a.frame)[i]));
-    if (it == row_of_frame.end()) continue;
+    if (second_row[i] < 0) continue;
+    const auto r = static_cast<size_t>(second_row[i]);
     ++joined;
-    open[i] = (*b.mouth_open)[it->second];
-    width[i] = (*b.mouth_width)[it->second];
-    ear[i] = b.ear[it->second];
-    brow[i] = b.brow[it->second];
+    open[i] = (*b.mouth_open)[r];
+    width[i] = (*b.mouth_width)[r];
+    ear[i] = b.ear[r];
+    brow[i] = b.brow[r];
   }
   if (joined == 0) return Corrupt("the two observers' logs share no frame index");
   std::vector<FidelityMeasure> out;
@@ -276,14 +284,8 @@ StatusOr<std::vector<FidelityTrace>> FidelityTraces(const CsvTable& sender,
   MIMIC_ASSIGN_OR_RETURN(const std::vector<double>* input_frame, input.Require("frame"));
   MIMIC_ASSIGN_OR_RETURN(const std::vector<double>* input_time, input.Require("time_s"));
   MIMIC_ASSIGN_OR_RETURN(const std::vector<double>* found, input.Require("found"));
-  std::vector<std::ptrdiff_t> row_of;  // sender row per input frame index
-  for (size_t i = 0; i < sender_frame->size(); ++i) {
-    const double f = (*sender_frame)[i];
-    if (!(f >= 0)) continue;
-    const auto k = static_cast<size_t>(f);
-    if (k >= row_of.size()) row_of.resize(k + 1, -1);
-    row_of[k] = static_cast<std::ptrdiff_t>(i);
-  }
+  // The sender's row for each input row.
+  const std::vector<std::ptrdiff_t> sender_row = JoinByFrame(*input_frame, *sender_frame);
   std::vector<FidelityTrace> traces;
   for (const Pair& p : pairs) {
     std::vector<const std::vector<double>*> m, o;
@@ -298,9 +300,7 @@ StatusOr<std::vector<FidelityTrace>> FidelityTraces(const CsvTable& sender,
     FidelityTrace t;
     t.name = p.title;
     for (size_t i = 0; i < input_frame->size(); ++i) {
-      const double f = (*input_frame)[i];
-      const std::ptrdiff_t row =
-          f >= 0 && static_cast<size_t>(f) < row_of.size() ? row_of[static_cast<size_t>(f)] : -1;
+      const std::ptrdiff_t row = sender_row[i];
       t.time_s.push_back((*input_time)[i]);
       double mv = NAN, ov = NAN;
       if (row >= 0) {
