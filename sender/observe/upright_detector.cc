@@ -11,7 +11,6 @@
 namespace mimic {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 // Re-fits of one frame at a new turn, at most.
 constexpr int kMaxTurns = 3;
 // The turned window: this many of the face's box sides across (the
@@ -37,7 +36,7 @@ constexpr float kRollSettle = 0.02f;
 // window.
 cv::Mat WindowMap(const Eigen::Vector2f& centre, float turn, double scale, int side) {
   cv::Mat m =
-      cv::getRotationMatrix2D(cv::Point2f(centre.x(), centre.y()), turn * 180.0 / kPi, scale);
+      cv::getRotationMatrix2D(cv::Point2f(centre.x(), centre.y()), turn * 180.0 / CV_PI, scale);
   m.at<double>(0, 2) += side / 2.0 - centre.x();
   m.at<double>(1, 2) += side / 2.0 - centre.y();
   return m;
