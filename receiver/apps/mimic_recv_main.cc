@@ -6,7 +6,8 @@
 // JSON lines.
 //
 // Threads: main (the render loop; GLFW wants it), the Asio io thread that
-// owns the socket, the voice output's (voice_output.h), the stats writer.
+// owns the socket, the voice output's (voice_output.h), the stats writer,
+// the video's writer (receiver/output/frame_writer_thread.h).
 #include <malloc.h>
 #include <atomic>
 #include <csignal>
@@ -71,6 +72,7 @@ StatusOr<int> Run(const Options& o) {
   RendererSinkOptions so{.render = RenderOptions(),
                          .video_path = o.out_video,
                          .video_fps = o.fps,
+                         .video_keeps_every_render = o.offline,
                          .frames_dir = o.out_frames};
   if (std::sscanf(o.size.c_str(), "%dx%d", &so.render.width, &so.render.height) != 2) {
     return InvalidArgument("--size expects WxH, got '" + o.size + "'");

@@ -32,27 +32,32 @@ int64_t FrameSlots::Finish() {
 }
 
 StatusOr<std::unique_ptr<FixedRateVideo>> FixedRateVideo::Open(const std::string& path,
-                                                               const VideoWriterOptions& options) {
+                                                               const VideoWriterOptions& options,
+                                                               WhenBehind when_behind) {
   MIMIC_ASSIGN_OR_RETURN(std::unique_ptr<VideoWriter> writer, VideoWriter::Open(path, options));
   const Micros period = static_cast<Micros>(1e6 / options.fps + 0.5);
-  return std::unique_ptr<FixedRateVideo>(new FixedRateVideo(std::move(writer), period));
+  return std::unique_ptr<FixedRateVideo>(
+      new FixedRateVideo(std::move(writer), period, when_behind, path));
 }
 
-Status FixedRateVideo::WriteHeld(int64_t times) {
-  for (int64_t i = 0; i < times; ++i) MIMIC_RETURN_IF_ERROR(writer_->Write(held_));
-  if (times > 1) repeated_ += times - 1;
+std::unique_ptr<FixedRateVideo> FixedRateVideo::Create(std::unique_ptr<FrameWriter> writer,
+                                                       Micros period_us, WhenBehind when_behind) {
+  return std::unique_ptr<FixedRateVideo>(
+      new FixedRateVideo(std::move(writer), period_us, when_behind, ""));
+}
+
+int64_t FixedRateVideo::frames_repeated() const {
+  const FrameWriterThread::Counts c = writer_.counts();
+  return c.frames_written - c.images_written;
+}
+
+Status FixedRateVideo::Add(RgbImage frame, Micros t) {
+  const int64_t fills = slots_.Hold(t);
+  if (fills > 0) MIMIC_RETURN_IF_ERROR(writer_.Push({std::move(held_), fills}));
+  held_ = std::move(frame);
   return Status::Ok();
 }
 
-Status FixedRateVideo::Add(const RgbImage& frame, Micros t) {
-  MIMIC_RETURN_IF_ERROR(WriteHeld(slots_.Hold(t)));
-  held_ = frame;
-  return Status::Ok();
-}
-
-Status FixedRateVideo::Close() {
-  MIMIC_RETURN_IF_ERROR(WriteHeld(slots_.Finish()));
-  return writer_->Close();
-}
+Status FixedRateVideo::Close() { return writer_.Close({std::move(held_), slots_.Finish()}); }
 
 }  // namespace mimic

@@ -5,22 +5,32 @@
 // falls behind, the last frame is repeated for the slots it missed, so the
 // video's duration is the time that passed, not the number of renders.
 //
+// The frames go to the file on a thread of their own (FrameWriterThread),
+// each with the number of slots it fills: a repeat is a count, so an
+// encoder that cannot keep up costs the render loop nothing — live, a
+// render handed over while the writer is behind is dropped and the frame
+// before it repeated (the file keeps every slot); an offline replay waits
+// for the writer instead and keeps every render.
+//
 // FrameSlots is that bookkeeping alone (no images), for tests and for any
 // sink that wants the same rule. A frame is assigned to the slot nearest
 // its render time; of several frames in one slot the latest wins.
 //
 // Units: times in microseconds on the receiver's clock; period > 0.
 //
-// Thread-safety: not thread-safe; one owner.
+// Thread-safety: not thread-safe; one owner (the render loop). The writer's
+// thread is FixedRateVideo's own.
 #pragma once
 
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <string>
 
 #include "common/base/clock.h"
 #include "common/base/status.h"
 #include "common/render/image.h"
+#include "receiver/output/frame_writer_thread.h"
 #include "receiver/output/video_writer.h"
 
 namespace mimic {
@@ -51,31 +61,46 @@ class FrameSlots {
 
 class FixedRateVideo {
  public:
-  // Opens the file as VideoWriter::Open does, at 1e6 / period frames a second.
-  static StatusOr<std::unique_ptr<FixedRateVideo>> Open(const std::string& path,
-                                                        const VideoWriterOptions& options);
+  using WhenBehind = FrameWriterThread::WhenBehind;
 
-  // Holds `frame` as rendered at `t`, writing the frame it supersedes to
-  // every slot that frame stands for.
-  Status Add(const RgbImage& frame, Micros t);
-  // Writes the held frame and finishes the file (VideoWriter::Close).
+  // Opens the file as VideoWriter::Open does, at 1e6 / period frames a
+  // second; `when_behind` as FrameWriterThread's (kFold live, kWait for an
+  // offline replay).
+  static StatusOr<std::unique_ptr<FixedRateVideo>> Open(const std::string& path,
+                                                        const VideoWriterOptions& options,
+                                                        WhenBehind when_behind);
+  // The same around any writer (tests).
+  static std::unique_ptr<FixedRateVideo> Create(std::unique_ptr<FrameWriter> writer,
+                                                Micros period_us, WhenBehind when_behind);
+
+  // Holds `frame` as rendered at `t`, handing the frame it supersedes to
+  // the writer's thread with the number of slots it stands for. Returns
+  // without waiting for the writer (kFold).
+  Status Add(RgbImage frame, Micros t);
+  // Hands over the held frame, waits for the writer to write everything
+  // handed over and finishes the file (VideoWriter::Close).
   Status Close();
 
   // Frames in the file so far (repeats included).
-  int64_t frames_written() const { return writer_->frames_written(); }
-  // Frames written a second or later time because rendering fell behind.
-  int64_t frames_repeated() const { return repeated_; }
-  const std::string& path() const { return writer_->path(); }
+  int64_t frames_written() const { return writer_.counts().frames_written; }
+  // Frames written a second or later time: rendering fell behind, or the
+  // render for the slot was dropped because the writer was.
+  int64_t frames_repeated() const;
+  // Renders dropped because the writer was behind (kFold).
+  int64_t renders_dropped() const { return writer_.counts().renders_folded; }
+  // Frames handed over and not yet written: how far the writer is behind.
+  int64_t frames_waiting() const { return writer_.counts().frames_waiting; }
+  const std::string& path() const { return path_; }
 
  private:
-  FixedRateVideo(std::unique_ptr<VideoWriter> writer, Micros period_us)
-      : writer_(std::move(writer)), slots_(period_us) {}
-  Status WriteHeld(int64_t times);
+  FixedRateVideo(std::unique_ptr<FrameWriter> writer, Micros period_us, WhenBehind when_behind,
+                 std::string path)
+      : slots_(period_us), writer_(std::move(writer), when_behind), path_(std::move(path)) {}
 
-  std::unique_ptr<VideoWriter> writer_;
   FrameSlots slots_;
   RgbImage held_;
-  int64_t repeated_ = 0;
+  FrameWriterThread writer_;
+  std::string path_;
 };
 
 }  // namespace mimic

@@ -1,6 +1,7 @@
 #include "receiver/output/renderer_sink.h"
 
 #include <cstdio>
+#include <utility>
 
 #include "common/base/clock.h"
 #include "common/base/file.h"
@@ -35,9 +36,12 @@ StatusOr<std::unique_ptr<RendererSink>> RendererSink::Create(const RendererSinkO
   // showed repeats the frame before it, and slot k stands for the input's
   // instant start + k·period, whatever the playout delay did.
   if (!o.video_path.empty()) {
-    MIMIC_ASSIGN_OR_RETURN(s->video_, FixedRateVideo::Open(o.video_path, {.width = o.render.width,
-                                                                          .height = o.render.height,
-                                                                          .fps = o.video_fps}));
+    MIMIC_ASSIGN_OR_RETURN(
+        s->video_,
+        FixedRateVideo::Open(
+            o.video_path, {.width = o.render.width, .height = o.render.height, .fps = o.video_fps},
+            o.video_keeps_every_render ? FixedRateVideo::WhenBehind::kWait
+                                       : FixedRateVideo::WhenBehind::kFold));
   }
   if (o.adapt && o.video_path.empty() && o.frames_dir.empty()) {
     s->quality_ = std::make_unique<RenderQuality>(s->renderer_->samples());
@@ -56,12 +60,12 @@ Status RendererSink::Show(const FaceFrame& frame) {
   MIMIC_RETURN_IF_ERROR(renderer_->Render(frame.mesh, frame.motor));
   if (frame.video_us >= 0 && (video_ || !frames_dir_.empty())) {
     MIMIC_ASSIGN_OR_RETURN(RgbImage image, renderer_->ReadImage());
-    if (video_) MIMIC_RETURN_IF_ERROR(video_->Add(image, frame.video_us));
     if (!frames_dir_.empty()) {
       char name[64];
       std::snprintf(name, sizeof(name), "/face_%06lld.png", static_cast<long long>(written_));
       MIMIC_RETURN_IF_ERROR(WritePng(frames_dir_ + name, image));
     }
+    if (video_) MIMIC_RETURN_IF_ERROR(video_->Add(std::move(image), frame.video_us));
     ++written_;
   }
   if (frame.call_state != shown_state_) {
@@ -96,10 +100,20 @@ Status RendererSink::Show(const FaceFrame& frame) {
 
 Status RendererSink::Close() {
   if (!video_) return Status::Ok();
+  // An encoder slower than real time leaves frames to write after the
+  // last render; say so, as finishing them takes that long.
+  const int64_t waiting = video_->frames_waiting();
+  if (waiting > 2 * video_fps_) {
+    MIMIC_LOG_INFO("finishing %s: %lld frames still to encode", video_->path().c_str(),
+                   static_cast<long long>(waiting));
+  }
   MIMIC_RETURN_IF_ERROR(video_->Close());
-  MIMIC_LOG_INFO("wrote %s (%lld frames at %.3g fps, %lld of them repeats of a late render)",
-                 video_->path().c_str(), static_cast<long long>(video_->frames_written()),
-                 video_fps_, static_cast<long long>(video_->frames_repeated()));
+  MIMIC_LOG_INFO(
+      "wrote %s (%lld frames at %.3g fps, %lld of them repeats of a late render; %lld renders "
+      "dropped while the encoder was behind)",
+      video_->path().c_str(), static_cast<long long>(video_->frames_written()), video_fps_,
+      static_cast<long long>(video_->frames_repeated()),
+      static_cast<long long>(video_->renders_dropped()));
   return Status::Ok();
 }
 

@@ -1,9 +1,9 @@
 // RendererSink: the receiver's GL output as a FrameSink — the face drawn by
 // FaceRenderer (a window or an off-screen surface), and optionally each
 // frame read back into a fixed-rate video (FixedRateVideo, slots on the
-// render clock) and/or numbered PNG files. Files start with the first
-// played frame, so they line up with the sender's input instead of opening
-// with seconds of waiting.
+// render clock, encoded on a thread of its own) and/or numbered PNG files.
+// Files start with the first played frame, so they line up with the
+// sender's input instead of opening with seconds of waiting.
 //
 // The window's title carries the call's state (FaceFrame::call_state):
 // "Mimic — far face — connected: bob (10.0.0.2:40000)", and a window draws
@@ -37,6 +37,11 @@ struct RendererSinkOptions {
   RenderOptions render;
   std::string video_path;   // empty: no video
   double video_fps = 30.0;  // the render clock's rate
+  // The video keeps every render, the loop waiting for the encoder when it
+  // is behind (an offline replay: the same file whatever the load); else
+  // a render the encoder has no room for is dropped, its slots repeating
+  // the frame before (FixedRateVideo), and the loop never waits.
+  bool video_keeps_every_render = false;
   std::string frames_dir;   // empty: no PNG frames (the directory is made)
   bool adapt = false;       // adaptive quality (above)
 };

@@ -35,6 +35,39 @@ bool OnPath(const std::string& exe) {
 
 }  // namespace
 
+void RgbToYuv420(const RgbImage& frame, std::vector<uint8_t>* out) {
+  const int w = frame.width, h = frame.height;
+  const size_t luma = static_cast<size_t>(w) * static_cast<size_t>(h);
+  const size_t chroma = luma / 4;
+  out->resize(luma + 2 * chroma);
+  uint8_t* y_plane = out->data();
+  uint8_t* u_plane = y_plane + luma;
+  uint8_t* v_plane = u_plane + chroma;
+  const uint8_t* rgb = frame.bytes.data();
+  const size_t stride = static_cast<size_t>(w) * 3;
+  for (int row = 0; row < h; ++row) {
+    const uint8_t* p = rgb + row * stride;
+    uint8_t* y = y_plane + static_cast<size_t>(row) * w;
+    for (int x = 0; x < w; ++x, p += 3) {
+      y[x] = static_cast<uint8_t>(((66 * p[0] + 129 * p[1] + 25 * p[2] + 128) >> 8) + 16);
+    }
+  }
+  for (int row = 0; row < h / 2; ++row) {
+    const uint8_t* top = rgb + 2 * row * stride;
+    const uint8_t* bottom = top + stride;
+    uint8_t* u = u_plane + static_cast<size_t>(row) * (w / 2);
+    uint8_t* v = v_plane + static_cast<size_t>(row) * (w / 2);
+    for (int x = 0; x < w / 2; ++x, top += 6, bottom += 6) {
+      // Sums of the 2x2 block (4x the mean), the matrix scaled to match.
+      const int r = top[0] + top[3] + bottom[0] + bottom[3];
+      const int g = top[1] + top[4] + bottom[1] + bottom[4];
+      const int b = top[2] + top[5] + bottom[2] + bottom[5];
+      u[x] = static_cast<uint8_t>(((-38 * r - 74 * g + 112 * b + 512) >> 10) + 128);
+      v[x] = static_cast<uint8_t>(((112 * r - 94 * g - 18 * b + 512) >> 10) + 128);
+    }
+  }
+}
+
 StatusOr<std::unique_ptr<VideoWriter>> VideoWriter::Open(const std::string& path,
                                                          const VideoWriterOptions& options) {
   if (options.width <= 0 || options.height <= 0 || options.width % 2 || options.height % 2) {
@@ -62,7 +95,7 @@ StatusOr<std::unique_ptr<VideoWriter>> VideoWriter::Open(const std::string& path
   std::snprintf(fps, sizeof(fps), "%.6g", options.fps);
   const std::string crf = std::to_string(options.crf);
   std::vector<std::string> args = {"ffmpeg", "-hide_banner", "-loglevel", "error", "-y",
-                                   "-f", "rawvideo", "-pix_fmt", "rgb24", "-s", size,
+                                   "-f", "rawvideo", "-pix_fmt", "yuv420p", "-s", size,
                                    "-r", fps, "-i", "-", "-an", "-c:v", "libx264",
                                    "-preset", "veryfast", "-crf", crf, "-pix_fmt", "yuv420p",
                                    w->tmp_path_};
@@ -125,6 +158,17 @@ Status VideoWriter::Write(const RgbImage& frame) {
                            std::to_string(options_.width) + "x" +
                            std::to_string(options_.height));
   }
+  RgbToYuv420(frame, &yuv_);
+  return Pipe();
+}
+
+Status VideoWriter::Repeat() {
+  if (closed_ || fd_ < 0) return Internal(path_ + ": write after close");
+  if (yuv_.empty()) return Internal(path_ + ": a repeat before any frame");
+  return Pipe();
+}
+
+Status VideoWriter::Pipe() {
   // SIGPIPE would kill us if ffmpeg died; report it as an error instead.
   static const bool ignored = [] {
     ::signal(SIGPIPE, SIG_IGN);
@@ -132,8 +176,8 @@ Status VideoWriter::Write(const RgbImage& frame) {
   }();
   (void)ignored;
   size_t done = 0;
-  while (done < frame.bytes.size()) {
-    const ssize_t n = ::write(fd_, frame.bytes.data() + done, frame.bytes.size() - done);
+  while (done < yuv_.size()) {
+    const ssize_t n = ::write(fd_, yuv_.data() + done, yuv_.size() - done);
     if (n < 0) {
       if (errno == EINTR) continue;
       return IoError(path_ + ": ffmpeg stopped accepting frames: " + std::strerror(errno));

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 namespace mimic {
 namespace {
@@ -48,7 +49,8 @@ TEST(VideoWriterTest, WritesEveryFrameIntoAPlayableFile) {
 
 TEST(FixedRateVideoTest, AStalledRenderLeavesNoGapInTheFile) {
   const std::string path = TempPath("fixed.mp4");
-  auto v = FixedRateVideo::Open(path, {.width = 64, .height = 48, .fps = 25});
+  auto v = FixedRateVideo::Open(path, {.width = 64, .height = 48, .fps = 25},
+                                FixedRateVideo::WhenBehind::kWait);
   ASSERT_TRUE(v.ok()) << v.status().ToString();
   constexpr Micros kPeriod = 40'000;
   // Renders at slots 0, 1 and 4 (rendering stalled over slots 2 and 3).
@@ -59,6 +61,70 @@ TEST(FixedRateVideoTest, AStalledRenderLeavesNoGapInTheFile) {
   EXPECT_EQ((*v)->frames_written(), 5);
   EXPECT_EQ((*v)->frames_repeated(), 2);
   EXPECT_EQ(CountFrames(path), 5) << "0.2 s of video for 0.2 s of rendering";
+  std::filesystem::remove(path);
+}
+
+TEST(FixedRateVideoTest, ALiveVideoKeepsEverySlotWhileTheEncoderIsBehind) {
+  const std::string path = TempPath("live.mp4");
+  auto v = FixedRateVideo::Open(path, {.width = 64, .height = 48, .fps = 25},
+                                FixedRateVideo::WhenBehind::kFold);
+  ASSERT_TRUE(v.ok()) << v.status().ToString();
+  constexpr Micros kPeriod = 40'000;
+  // 40 renders, one a slot, handed over faster than ffmpeg starts: some
+  // are dropped, never a slot.
+  for (int k = 0; k < 40; ++k) {
+    ASSERT_TRUE((*v)->Add(RgbImage(64, 48, Rgb{static_cast<uint8_t>(k * 6), 0, 0}), k * kPeriod)
+                    .ok());
+  }
+  ASSERT_TRUE((*v)->Close().ok());
+  EXPECT_EQ((*v)->frames_written(), 40);
+  EXPECT_EQ((*v)->frames_repeated(), (*v)->renders_dropped()) << "a repeat only for a drop";
+  EXPECT_EQ(CountFrames(path), 40) << "1.6 s of video for 1.6 s of rendering";
+  std::filesystem::remove(path);
+}
+
+// The first frame of a video decoded to RGB by ffmpeg.
+RgbImage DecodeFirstFrame(const std::string& path, int width, int height) {
+  const std::string cmd = "ffmpeg -v error -i '" + path +
+                          "' -frames:v 1 -f rawvideo -pix_fmt rgb24 -";
+  RgbImage image(width, height);
+  FILE* p = ::popen(cmd.c_str(), "r");
+  if (p == nullptr) return {};
+  const size_t read = std::fread(image.bytes.data(), 1, image.bytes.size(), p);
+  ::pclose(p);
+  return read == image.bytes.size() ? image : RgbImage();
+}
+
+TEST(VideoWriterTest, ConvertsToTheLimitedRangeBt601ColoursOfAnUntaggedStream) {
+  std::vector<uint8_t> yuv;
+  RgbToYuv420(RgbImage(4, 2, Rgb{255, 0, 0}), &yuv);
+  ASSERT_EQ(yuv.size(), 12u) << "8 luma, 2 + 2 chroma";
+  EXPECT_EQ(yuv[0], 82);
+  EXPECT_EQ(yuv[8], 90);
+  EXPECT_EQ(yuv[10], 240);
+  RgbToYuv420(RgbImage(2, 2, Rgb{255, 255, 255}), &yuv);
+  EXPECT_EQ((std::vector<uint8_t>{235, 235, 235, 235, 128, 128}), yuv);
+  RgbToYuv420(RgbImage(2, 2, Rgb{0, 0, 0}), &yuv);
+  EXPECT_EQ((std::vector<uint8_t>{16, 16, 16, 16, 128, 128}), yuv);
+}
+
+TEST(VideoWriterTest, ColoursAndRepeatsSurviveTheFile) {
+  const std::string path = TempPath("colour.mp4");
+  auto w = VideoWriter::Open(path, {.width = 64, .height = 48, .fps = 30});
+  ASSERT_TRUE(w.ok()) << w.status().ToString();
+  EXPECT_EQ((*w)->Repeat().code(), StatusCode::kInternal) << "nothing to repeat yet";
+  const Rgb colour{200, 120, 60};
+  ASSERT_TRUE((*w)->Write(RgbImage(64, 48, colour)).ok());
+  for (int i = 0; i < 5; ++i) ASSERT_TRUE((*w)->Repeat().ok());
+  EXPECT_EQ((*w)->frames_written(), 6);
+  ASSERT_TRUE((*w)->Close().ok());
+  EXPECT_EQ(CountFrames(path), 6);
+  const RgbImage decoded = DecodeFirstFrame(path, 64, 48);
+  ASSERT_FALSE(decoded.empty());
+  const Rgb c = decoded.at(32, 24);
+  EXPECT_NEAR(c.r, colour.r, 4);
+  EXPECT_NEAR(c.g, colour.g, 4);
+  EXPECT_NEAR(c.b, colour.b, 4);
   std::filesystem::remove(path);
 }
 
