@@ -170,10 +170,10 @@ import json, os, sys
 dst, group, entries = sys.argv[1], sys.argv[2], sys.argv[3:]
 MEASURES = ["sender_jaw_corr", "sender_smile_corr", "sender_lid_corr", "sender_brow_corr",
             "sender_roll_corr", "sender_yaw_corr", "blink_f1", "e2e_mouth_open_corr",
-            "e2e_mouth_width_corr", "e2e_eye_closure_corr", "e2e_head_roll_corr",
+            "e2e_mouth_width_corr", "e2e_eye_closure_corr", "e2e_head_roll_corr", "e2e_blink_f1",
             "observers_mouth_open_corr", "observers_mouth_width_corr", "observers_eye_closure_corr",
             "observers_brow_corr", "observers_blink_f1"]
-UNIT = {"blink_f1": "F1", "observers_blink_f1": "F1"}
+UNIT = {"blink_f1": "F1", "observers_blink_f1": "F1", "e2e_blink_f1": "F1"}
 rows, per_clip, failed = [], {}, []
 for entry in entries:
     name, path = entry.split("=", 1)

@@ -200,6 +200,23 @@ StatusOr<std::vector<FidelityMeasure>> ComputeFidelity(const CsvTable& sender,
                                    "-mean EAR in vs out " + at));
   out.push_back(CorrelationMeasure("e2e_head_roll_corr", PearsonAtLag(a[3], b[3], lag),
                                    "roll in vs out " + at));
+  // The far face's blinks as the judge sees them on the rendered video,
+  // by the same rule as the person's, at the chain's lag.
+  Series r_ear(in.ear.size(), kNaN);
+  for (size_t i = 0; i + static_cast<size_t>(lag) < r_closure.size() && i < r_ear.size(); ++i) {
+    r_ear[i] = -r_closure[i + static_cast<size_t>(lag)];
+  }
+  const EventMatch far_blinks =
+      MatchEvents(Runs(ObserverBlinkFrames(in.ear, options.blink_ratio)),
+                  Runs(ObserverBlinkFrames(r_ear, options.blink_ratio)),
+                  options.blink_tolerance_frames);
+  std::snprintf(note, sizeof note,
+                "%lld blinks in, %lld on the far face, %lld matched (+-%lld frames) %s",
+                static_cast<long long>(far_blinks.observed),
+                static_cast<long long>(far_blinks.produced),
+                static_cast<long long>(far_blinks.matched),
+                static_cast<long long>(options.blink_tolerance_frames), at.c_str());
+  out.push_back({"e2e_blink_f1", far_blinks.f1, "F1", note});
   std::snprintf(note, sizeof note, "best joint lag in 0..%.2f s (%lld input frames)",
                 options.max_lag_s, static_cast<long long>(max_lag));
   out.push_back({"e2e_lag_s", lag * in_period, "s", note});

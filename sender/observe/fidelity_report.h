@@ -21,7 +21,8 @@
 // lag in 0..max_lag_s, the one maximising the four correlations' mean, as
 // the whole chain delays every signal alike; the lag is reported):
 //   e2e_mouth_open_corr, e2e_mouth_width_corr, e2e_eye_closure_corr (−mean
-//   EAR), e2e_head_roll_corr, e2e_lag_s
+//   EAR), e2e_head_roll_corr, e2e_lag_s, and e2e_blink_f1 (the far face's
+//   blinks by the observer's rule on the output vs the person's, ±3 frames)
 // Observer agreement (optional: a second observer's reading of the input,
 // e.g. mimic-observe with tracking beside the judge's --no-track): the two
 // readings of the same frames against each other, joined by frame index —

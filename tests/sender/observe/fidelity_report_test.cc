@@ -120,6 +120,21 @@ TEST(FidelityReportTest, EndToEndFindsTheChainsDelayAcrossFrameRates) {
   EXPECT_GT(Find(*m, "e2e_mouth_width_corr")->value, 0.95);
   EXPECT_GT(Find(*m, "e2e_head_roll_corr")->value, 0.95);
   EXPECT_GT(Find(*m, "e2e_eye_closure_corr")->value, 0.7);
+  // Every blink (3 input frames, 2-3 of the video's) is on the far face.
+  EXPECT_NEAR(Find(*m, "e2e_blink_f1")->value, 1.0, kTolerance);
+}
+
+TEST(FidelityReportTest, AFarFaceThatNeverBlinksScoresNoFarBlinks) {
+  const Performance p;
+  Performance still;
+  still.blinks = false;
+  auto sender = CsvTable::Parse(SenderCsv(p, 30, 240), "send.csv");
+  auto input = CsvTable::Parse(ObserverCsv(p, 30, 240), "in.csv");
+  auto output = CsvTable::Parse(ObserverCsv(still, 30, 240, 0.1), "out.csv");
+  auto m = ComputeFidelity(*sender, *input, &*output);
+  ASSERT_TRUE(m.ok()) << m.status().ToString();
+  EXPECT_EQ(Find(*m, "e2e_blink_f1")->value, 0.0);
+  EXPECT_GT(Find(*m, "e2e_mouth_open_corr")->value, 0.95);
 }
 
 TEST(FidelityReportTest, AVideoThatStartedLateIsPlacedOnTheInputsClock) {
