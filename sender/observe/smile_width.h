@@ -8,8 +8,13 @@
 // percentile over the calibration's frames (a talking mouth spends most
 // of its time wider than at rest, and opening the jaw narrows it).
 // kWidthPerZygomatic is how far the far face's own mouth widens per unit
-// of both zygomatics: mimic-face at 0, 0.25, 0.5, 0.75, 1 read 0.552,
-// 0.632, 0.649, 0.708, 0.760 by mimic-observe --no-track (0.21 a unit).
+// of both zygomatics, so that it widens as far as the person's did: the
+// least-squares slope of mimic-observe --no-track's width on mimic-face
+// renders at 10 levels in 0..1, at three framings (640x480 zoom 1.5,
+// 400x300 zoom 1.3, 560x420 zoom 1.7), was 0.172 on the generic head and
+// 0.165 and 0.176 on cap13's and cap12's personalised heads (one framing
+// alone read 0.21: dlib's corners wander by 0.01-0.02 from render to
+// render).
 //
 // The landmark teacher's fit of the zygomatics followed the observer's
 // width at r 0.74–0.77 on cap12 and cap13 (its model's corners also move
@@ -27,7 +32,7 @@ namespace mimic {
 
 class SmileWidth {
  public:
-  static constexpr float kWidthPerZygomatic = 0.21f;
+  static constexpr float kWidthPerZygomatic = 0.17f;
   static constexpr float kRestQuantile = 0.1f;
   static constexpr int kMinFrames = 20;
 

@@ -23,7 +23,7 @@ TEST(SmileWidthTest, TheNarrowestUsualWidthIsTheRestAndAWideningSmiles) {
   ASSERT_TRUE(s.valid());
   EXPECT_FLOAT_EQ(s.rest(), 0.55f);
   EXPECT_FLOAT_EQ(s.Level(0.55f), 0.0f);
-  EXPECT_NEAR(s.Level(0.55f + 0.105f), 0.5f, 1e-4f);
+  EXPECT_NEAR(s.Level(0.55f + 0.5f * SmileWidth::kWidthPerZygomatic), 0.5f, 1e-4f);
   EXPECT_FLOAT_EQ(s.Level(0.50f), 0.0f) << "a narrowed mouth is no smile";
   EXPECT_FLOAT_EQ(s.Level(1.2f), 1.0f);
   EXPECT_FLOAT_EQ(s.Level(std::nanf("")), 0.0f);
