@@ -8,7 +8,6 @@
 #include <Eigen/Geometry>
 #include <opencv2/imgcodecs.hpp>
 
-#include "common/render/materials.h"
 #include "proto/mimic/profile.pb.h"
 
 namespace mimic {
@@ -59,33 +58,12 @@ constexpr float kEyeRigidHalfWidth = 1.48f, kEyeRigidHalfHeightUp = 0.88f,
                 kEyeRigidHalfHeightDown = 0.76f;
 constexpr float kEyeRigidFrom = 1.0f, kEyeRigidTo = 1.4f;
 
-// The lids near their margins keep the model's own skin and lash line:
-// the picture has the eyes open, and the lid band just above and below
-// them is a few texture pixels of lashes and shadow that a shutting lid
-// stretched over the eye as a dark patch, which dlib read as a half-open
-// eye (docs/appearance.md, "The lids"). The picture's share of a lid
-// point grows from none at its margin to all this far from it (mm, rest
-// shape).
-constexpr float kLidPictureFromUpperMm = 5.0f, kLidPictureFromLowerMm = 3.0f;
-
 float Smoothstep(float a, float b, float x) {
   const float t = std::clamp((x - a) / (b - a), 0.0f, 1.0f);
   return t * t * (3.0f - 2.0f * t);
 }
 
 bool Finite(float v) { return std::isfinite(v); }
-
-// The height of a lid margin (points sorted by x) at x, linear between its
-// points and level beyond its ends.
-float MarginHeight(const std::vector<Eigen::Vector2f>& line, float x) {
-  if (x <= line.front().x()) return line.front().y();
-  if (x >= line.back().x()) return line.back().y();
-  const auto hi = std::lower_bound(line.begin(), line.end(), x,
-                                   [](const Eigen::Vector2f& a, float b) { return a.x() < b; });
-  const auto lo = hi - 1;
-  const float t = hi->x() > lo->x() ? (x - lo->x()) / (hi->x() - lo->x()) : 0.0f;
-  return lo->y() + t * (hi->y() - lo->y());
-}
 
 Eigen::Matrix3f Rotation(const TextureProjection& p) {
   return (Eigen::AngleAxisf(-p.roll, Eigen::Vector3f::UnitZ()) *
@@ -411,36 +389,6 @@ StatusOr<FaceTexture> MakeFaceTexture(const Appearance& a, const FaceMesh& rest)
       eye_radius[e] = std::max(eye_radius[e], (rest.positions[i] - eye_centre[e]).norm());
     }
   }
-  // The lids' margins on the rest shape, each eye's upper and lower as
-  // (x, y) sorted by x.
-  std::vector<Eigen::Vector2f> margin_line[2][2];
-  {
-    const std::vector<float> margin = LashLineWeights(rest);
-    for (size_t i = 0; i < n; ++i) {
-      if (rest.materials[i] != Material::kEyelid || margin[i] <= 0) continue;
-      const Eigen::Vector3f& v = rest.positions[i];
-      const int e = v.x() > 0 ? 0 : 1;
-      margin_line[e][v.y() >= eye_centre[e].y() ? 0 : 1].emplace_back(v.x(), v.y());
-    }
-    for (auto& eye : margin_line) {
-      for (auto& line : eye) {
-        std::sort(line.begin(), line.end(),
-                  [](const Eigen::Vector2f& a, const Eigen::Vector2f& b) { return a.x() < b.x(); });
-      }
-    }
-  }
-  // How much of a rest point's colour the picture may give: 1, or for a
-  // lid point, by its distance from its margin.
-  auto lid_share = [&](size_t i) -> float {
-    if (rest.materials[i] != Material::kEyelid) return 1.0f;
-    const Eigen::Vector3f& v = rest.positions[i];
-    const int e = v.x() > 0 ? 0 : 1;
-    const bool upper = v.y() >= eye_centre[e].y();
-    const std::vector<Eigen::Vector2f>& line = margin_line[e][upper ? 0 : 1];
-    if (line.empty()) return 1.0f;
-    const float from_margin = std::abs(v.y() - MarginHeight(line, v.x()));
-    return Smoothstep(0.0f, upper ? kLidPictureFromUpperMm : kLidPictureFromLowerMm, from_margin);
-  };
   // The offset the warp gives a rest point (mm, head frame), before the
   // fades below.
   auto warp_offset = [&](const Eigen::Vector3f& v) -> Eigen::Vector3f {
@@ -455,7 +403,7 @@ StatusOr<FaceTexture> MakeFaceTexture(const Appearance& a, const FaceMesh& rest)
     const Eigen::Vector3f& v = rest.positions[i];
     const Eigen::Vector2f uv = Warped(p, c, Unwarped(p, v));
     const Material m = rest.materials[i];
-    float weight = FaceSeenWeight(a.conformation, p, v, rest.normals[i], m) * lid_share(i);
+    float weight = FaceSeenWeight(a.conformation, p, v, rest.normals[i], m);
     if (weight > 0) {
       const float border = std::min({uv.x(), uv.y(), w - uv.x(), h - uv.y()});
       weight *= Smoothstep(kBorderPx, kBorderPx + kBorderFadePx, border);

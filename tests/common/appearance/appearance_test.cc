@@ -13,7 +13,6 @@
 
 #include "common/face/face_geometry.h"
 #include "common/face/face_model.h"
-#include "common/render/materials.h"
 #include "proto/mimic/profile.pb.h"
 
 namespace mimic {
@@ -189,41 +188,6 @@ TEST(AppearanceTest, TheFaceIsTexturedAndTheEyesAndTeethAreNot) {
   EXPECT_NEAR(u.y(), 60.0f + 1.2f * 30.0f, 1.0f);
   // The skin colour comes from the picture's face (B 30, G 60, R 180).
   EXPECT_GT(t->skin.r, t->skin.b + 60);
-}
-
-// The picture has the eyes open: the few pixels of lashes and shadow just
-// above and below them must not stretch over a shutting lid. Lid points
-// at their margins take none of the picture, those a lid's height away
-// all of it, and the picture's share grows with the distance between.
-TEST(AppearanceTest, TheLidsTakeThePictureOnlyAwayFromTheirMargins) {
-  const Appearance a = MakeAppearance();
-  FaceModel model(a.conformation);
-  const FaceMesh& rest = model.rest_mesh();
-  StatusOr<FaceTexture> t = MakeFaceTexture(a, rest);
-  ASSERT_TRUE(t.ok()) << t.status().ToString();
-  const std::vector<float> margin = LashLineWeights(rest);
-  const float ex = model.geometry().landmarks.eye_x;
-  int at_margin = 0, far_up = 0;
-  float nearer = 0, further = 0;
-  for (size_t i = 0; i < rest.vertex_count(); ++i) {
-    if (rest.materials[i] != Material::kEyelid) continue;
-    const Eigen::Vector3f& p = rest.positions[i];
-    if (margin[i] > 0) {
-      EXPECT_EQ(t->uvw[i].z(), 0.0f) << "margin vertex " << i;
-      ++at_margin;
-    }
-    // Above the left eye's middle: 1-2 mm over the margin (about 5 mm up)
-    // some of the picture, 10 mm up all the facing skin takes.
-    if (std::abs(p.x() - ex) > 1.5f) continue;
-    if (p.y() > 6.f && p.y() < 7.f) nearer = std::max(nearer, t->uvw[i].z());
-    if (p.y() > 10.f && t->uvw[i].z() > 0.9f) ++far_up;
-    if (p.y() > 10.f) further = std::max(further, t->uvw[i].z());
-  }
-  EXPECT_GT(at_margin, 20);
-  EXPECT_GT(nearer, 0.0f);
-  EXPECT_LT(nearer, 0.6f);
-  EXPECT_GT(further, nearer);
-  EXPECT_GT(far_up, 0);
 }
 
 // Each eye is one part of the personalised head: the warp's offsets move
