@@ -62,6 +62,19 @@ FidelityMeasure CorrelationMeasure(const std::string& name, const Correlation& c
   return {name, c.defined ? c.r : 0.0, "r", CorrelationNote(c, what)};
 }
 
+// Two sides' blink events matched as a measure: the F1, noted with how
+// many blinks each side had ("<n> <observed>, <n> <produced>, ...").
+FidelityMeasure BlinkMeasure(const std::string& name, const EventMatch& m, const char* observed,
+                             const char* produced, int64_t tolerance_frames,
+                             const std::string& suffix = "") {
+  char note[200];
+  std::snprintf(note, sizeof note, "%lld %s, %lld %s, %lld matched (+-%lld frames)%s",
+                static_cast<long long>(m.observed), observed, static_cast<long long>(m.produced),
+                produced, static_cast<long long>(m.matched),
+                static_cast<long long>(tolerance_frames), suffix.c_str());
+  return {name, m.f1, "F1", note};
+}
+
 // For each of `query`'s frame indices, the row of `rows` with the same
 // index (the last, if several), or -1; a non-finite index matches nothing.
 std::vector<std::ptrdiff_t> JoinByFrame(const Series& query, const Series& rows) {
@@ -161,12 +174,8 @@ StatusOr<std::vector<FidelityMeasure>> ComputeFidelity(const CsvTable& sender,
   const EventMatch blinks =
       MatchEvents(Runs(ObserverBlinkFrames(o_ear, options.blink_ratio)),
                   Runs(FramesAbove(lid, options.lid_threshold)), options.blink_tolerance_frames);
-  char note[160];
-  std::snprintf(note, sizeof note, "%lld observed blinks, %lld by Mimic, %lld matched (+-%lld frames)",
-                static_cast<long long>(blinks.observed), static_cast<long long>(blinks.produced),
-                static_cast<long long>(blinks.matched),
-                static_cast<long long>(options.blink_tolerance_frames));
-  out.push_back({"blink_f1", blinks.f1, "F1", note});
+  out.push_back(BlinkMeasure("blink_f1", blinks, "observed blinks", "by Mimic",
+                             options.blink_tolerance_frames));
 
   if (output == nullptr) return out;
   MIMIC_ASSIGN_OR_RETURN(const ObserverColumns rendered, ReadObserver(*output));
@@ -201,22 +210,17 @@ StatusOr<std::vector<FidelityMeasure>> ComputeFidelity(const CsvTable& sender,
   out.push_back(CorrelationMeasure("e2e_head_roll_corr", PearsonAtLag(a[3], b[3], lag),
                                    "roll in vs out " + at));
   // The far face's blinks as the judge sees them on the rendered video,
-  // by the same rule as the person's, at the chain's lag.
-  Series r_ear(in.ear.size(), kNaN);
-  for (size_t i = 0; i + static_cast<size_t>(lag) < r_closure.size() && i < r_ear.size(); ++i) {
-    r_ear[i] = -r_closure[i + static_cast<size_t>(lag)];
-  }
-  const EventMatch far_blinks =
-      MatchEvents(Runs(ObserverBlinkFrames(in.ear, options.blink_ratio)),
-                  Runs(ObserverBlinkFrames(r_ear, options.blink_ratio)),
-                  options.blink_tolerance_frames);
-  std::snprintf(note, sizeof note,
-                "%lld blinks in, %lld on the far face, %lld matched (+-%lld frames) %s",
-                static_cast<long long>(far_blinks.observed),
-                static_cast<long long>(far_blinks.produced),
-                static_cast<long long>(far_blinks.matched),
-                static_cast<long long>(options.blink_tolerance_frames), at.c_str());
-  out.push_back({"e2e_blink_f1", far_blinks.f1, "F1", note});
+  // by the same rule as the person's, at the chain's lag (the output from
+  // `lag` frames on lines up with the input from frame 0).
+  const Series r_ear = resample(rendered.ear);
+  const std::span<const double> r_ear_at_lag =
+      std::span<const double>(r_ear).subspan(std::min(static_cast<size_t>(lag), r_ear.size()));
+  const EventMatch far_blinks = MatchEvents(
+      Runs(ObserverBlinkFrames(in.ear, options.blink_ratio)),
+      Runs(ObserverBlinkFrames(r_ear_at_lag, options.blink_ratio)), options.blink_tolerance_frames);
+  out.push_back(BlinkMeasure("e2e_blink_f1", far_blinks, "blinks in", "on the far face",
+                             options.blink_tolerance_frames, " " + at));
+  char note[160];
   std::snprintf(note, sizeof note, "best joint lag in 0..%.2f s (%lld input frames)",
                 options.max_lag_s, static_cast<long long>(max_lag));
   out.push_back({"e2e_lag_s", lag * in_period, "s", note});
@@ -255,13 +259,8 @@ StatusOr<std::vector<FidelityMeasure>> ObserverAgreement(const CsvTable& judge,
   const EventMatch blinks = MatchEvents(Runs(ObserverBlinkFrames(a.ear, options.blink_ratio)),
                                         Runs(ObserverBlinkFrames(ear, options.blink_ratio)),
                                         options.blink_tolerance_frames);
-  char note[160];
-  std::snprintf(note, sizeof note,
-                "%lld blinks by the judge, %lld by the second observer, %lld matched (+-%lld frames)",
-                static_cast<long long>(blinks.observed), static_cast<long long>(blinks.produced),
-                static_cast<long long>(blinks.matched),
-                static_cast<long long>(options.blink_tolerance_frames));
-  out.push_back({"observers_blink_f1", blinks.f1, "F1", note});
+  out.push_back(BlinkMeasure("observers_blink_f1", blinks, "blinks by the judge",
+                             "by the second observer", options.blink_tolerance_frames));
   return out;
 }
 
