@@ -130,23 +130,12 @@ class GateWriter final : public FrameWriter {
     ++gate_.entered;
     gate_.cv.notify_all();
     gate_.cv.wait(lock, [this] { return gate_.open; });
-    if (static_cast<int>(gate_.names.size()) == gate_.fail_at) return IoError("encoder died");
-    last_ = frame.at(0, 0).r;
-    gate_.names.push_back(last_);
-    ++gate_.writes;
-    lock.unlock();
-    std::this_thread::sleep_for(gate_.each);
-    return Status::Ok();
+    return Record(lock, frame.at(0, 0).r, &gate_.writes);
   }
   Status Repeat() override {
     std::unique_lock<std::mutex> lock(gate_.mu);
     if (last_ < 0) return Internal("a repeat before any frame");
-    if (static_cast<int>(gate_.names.size()) == gate_.fail_at) return IoError("encoder died");
-    gate_.names.push_back(last_);
-    ++gate_.repeats;
-    lock.unlock();
-    std::this_thread::sleep_for(gate_.each);
-    return Status::Ok();
+    return Record(lock, last_, &gate_.repeats);
   }
   Status Close() override {
     std::lock_guard<std::mutex> lock(gate_.mu);
@@ -155,6 +144,18 @@ class GateWriter final : public FrameWriter {
   }
 
  private:
+  // One frame of image `name` into the file, counted in *count, unless it
+  // is the write that fails; then the write's time, outside the lock.
+  Status Record(std::unique_lock<std::mutex>& lock, int name, int* count) {
+    if (static_cast<int>(gate_.names.size()) == gate_.fail_at) return IoError("encoder died");
+    last_ = name;
+    gate_.names.push_back(name);
+    ++*count;
+    lock.unlock();
+    std::this_thread::sleep_for(gate_.each);
+    return Status::Ok();
+  }
+
   Gate& gate_;
   int last_ = -1;
 };
