@@ -95,18 +95,25 @@ const float kWrap = 0.2;
 // (bump mapping), so each line is lit on the side facing the light and
 // shadowed on the other, times a cavity term 1 - |d| kLineCavity c^n.
 // Creases (nasolabial fold [0], infraorbital furrow [1]) at signed
-// distance s (> 0 on the cheek side) darken the albedo by
-//   1 - |d| kCrease exp(-(s / w)^2),  w = kCreaseIn (s < 0) or kCreaseOut,
-// sharp toward the lip or lid and graded over the heaped cheek. They are
-// not bump-shaded: a fold's highlight-shadow pair moves under a fixed
-// light like an edge moving, and the user-driven calibration's optical
-// flow read it as motion (docs/face-model.md).
+// distance s (> 0 on the cheek side) darken the albedo by a cavity term
+//   1 - |d| kCrease g,  g = exp(-(s / w)^2),  w = kCreaseIn (s < 0) or
+// kCreaseOut, sharp toward the lip or lid and graded over the cheek. The
+// fold is also a height field, a groove at the line and the cheek heaped
+// beside it,
+//   H = |d| (-kFoldGroove g + kFoldHeap exp(-((s - kFoldHeapAt) / kFoldHeapWidth)^2)),
+// bump-shaded like the lines, so it is lit where the heap faces the light
+// and shadowed in the groove: a fold, where a darkening alone read as a
+// painted band (docs/face-model.md). The furrow is a thin cavity only.
 const float kLinePeriod = 9.0;
 const vec2 kLineDepth = vec2(1.0, 0.5);
 const vec2 kLineCavity = vec2(0.3, 0.1);
-const vec2 kCrease = vec2(0.8, 0.8);
-const vec2 kCreaseIn = vec2(3.5, 5.0);
-const vec2 kCreaseOut = vec2(9.0, 5.0);
+const vec2 kCrease = vec2(0.5, 0.6);
+const vec2 kCreaseIn = vec2(2.5, 1.5);
+const vec2 kCreaseOut = vec2(7.0, 2.5);
+const float kFoldGroove = 1.0;
+const float kFoldHeap = 1.2;
+const float kFoldHeapAt = 5.0;
+const float kFoldHeapWidth = 3.5;
 // The wrinkles' normal and albedo scale.
 vec3 WrinkledNormal(vec3 n, out float albedo_scale) {
   // Screen derivatives first, in uniform control flow as GLSL requires;
@@ -115,16 +122,26 @@ vec3 WrinkledNormal(vec3 n, out float albedo_scale) {
   // 11.3-12.8 to 10.3-10.5 ms per frame at load 7-9).
   vec3 dpdx = dFdx(v_position), dpdy = dFdy(v_position);
   float dtdx = dFdx(v_wrinkle.y), dtdy = dFdy(v_wrinkle.y);
+  float dsdx = dFdx(v_wrinkle.w), dsdy = dFdy(v_wrinkle.w);
   albedo_scale = 1.0;
+  float fold_slope = 0.0;  // dH/ds of the fold's height field
   if (v_wrinkle.z != 0.0) {
     int ci = v_wrinkle.z < 0.0 ? 1 : 0;
+    float d = abs(v_wrinkle.z);
     float s = v_wrinkle.w;
-    float u = s / (s > 0.0 ? kCreaseOut[ci] : kCreaseIn[ci]);
-    albedo_scale = 1.0 - kCrease[ci] * abs(v_wrinkle.z) * exp(-u * u);
+    float w = s > 0.0 ? kCreaseOut[ci] : kCreaseIn[ci];
+    float u = s / w;
+    float g = exp(-u * u);
+    albedo_scale = 1.0 - kCrease[ci] * d * g;
+    if (ci == 0) {
+      float r = (s - kFoldHeapAt) / kFoldHeapWidth;
+      fold_slope = d * (kFoldGroove * 2.0 * u / w * g -
+                        kFoldHeap * 2.0 * r / kFoldHeapWidth * exp(-r * r));
+    }
   }
-  // No line here: the normal as it was, bit for bit, so the neutral face
-  // renders exactly as without wrinkles.
-  if (v_wrinkle.x == 0.0) return n;
+  // No line or fold here: the normal as it was, bit for bit, so the
+  // neutral face renders exactly as without wrinkles.
+  if (v_wrinkle.x == 0.0 && fold_slope == 0.0) return n;
   const float k = 6.2831853 / kLinePeriod;
   float a = k * v_wrinkle.y;
   float c = 0.5 + 0.5 * cos(a);
@@ -139,7 +156,8 @@ vec3 WrinkledNormal(vec3 n, out float albedo_scale) {
   // surfaces on the GPU", 2010).
   vec3 r1 = cross(dpdy, n), r2 = cross(n, dpdx);
   float det = dot(dpdx, r1);
-  vec3 b = abs(det) * n - sign(det) * (line_slope * dtdx * r1 + line_slope * dtdy * r2);
+  float gx = line_slope * dtdx + fold_slope * dsdx, gy = line_slope * dtdy + fold_slope * dsdy;
+  vec3 b = abs(det) * n - sign(det) * (gx * r1 + gy * r2);
   return dot(b, b) > 1e-20 ? normalize(b) : n;
 }
 // The diffuse light a surface of normal n receives (albedo 1).

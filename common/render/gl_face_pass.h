@@ -25,8 +25,11 @@
 // the normal is tilted by H's surface gradient from screen derivatives
 // (Mikkelsen 2010), and the albedo scaled by 1 - |d| k c^n. Creases
 // (nasolabial fold, infraorbital furrow) scale the albedo by
-// 1 - 0.8 |d| exp(-(s / w)^2) for signed distance s, w = 3.5 mm on the lip
-// side and 9 mm on the cheek side for the fold, 5 mm for the furrow.
+// 1 - k |d| g, g = exp(-(s / w)^2) for signed distance s (fold: k = 0.5,
+// w = 2.5 mm on the lip side, 7 mm on the cheek side; furrow: k = 0.6,
+// w = 1.5 / 2.5 mm); the fold is also a height field, a 1 mm groove
+// (-|d| g) beside a 1.2 mm heap of the cheek 5 mm out, bump-shaded as
+// the lines are.
 // The person's face (SetTexture, face_texture.h): where the per-vertex
 // weight w > 0 the colour is mixed toward the texture T times the change
 // of the lights' irradiance E since the rest shape,
