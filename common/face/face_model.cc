@@ -51,7 +51,8 @@
 //     corner):  m_c * squint, phase = 30 mm times the angle about the corner;
 //   nasolabial fold (zygomatic major heaps the cheek against the lip; the
 //     upper-lip elevators deepen it):  m_n * min(1, zyg + 0.6 lls + 0.3 llan),
-//     distance to a curve from the nose wing to beside the mouth corner;
+//     distance to a curve from the nose wing to beside the mouth corner,
+//     the mask 0.55 toward the nose rising to 1 beside the corner;
 //   infraorbital furrow (under the lower lid, where the squint and the
 //     raised cheek meet):  m_i * min(1, 0.6 squint + 0.5 zyg), distance to
 //     an ellipse under the eye.
@@ -312,8 +313,11 @@ void FaceModel::Impl::BuildWrinkleSites() {
       const Eigen::Vector2f rel = q - curve[at];
       const float side = tangent.x() * rel.y() - tangent.y() * rel.x() < 0.f ? 1.f : -1.f;
       const float end = std::min(at, kSamples - at) / static_cast<float>(kSamples);
-      fold_mask[v] =
-          ramp * SmoothStep(0.f, 0.15f, end) * (1.f - SmoothStep(6.f, 11.f, std::sqrt(best)));
+      // Shallower toward the nose than beside the mouth's corners.
+      const float along = static_cast<float>(at) / kSamples;
+      fold_mask[v] = ramp * SmoothStep(0.f, 0.15f, end) *
+                     (1.f - SmoothStep(6.f, 11.f, std::sqrt(best))) *
+                     (0.55f + 0.45f * SmoothStep(0.15f, 0.6f, along));
       fold_distance[v] = side * std::sqrt(best);
     }
     // Infraorbital furrow: distance to the furrow's ellipse, approximately

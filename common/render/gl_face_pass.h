@@ -25,7 +25,7 @@
 // the normal is tilted by H's surface gradient from screen derivatives
 // (Mikkelsen 2010), and the albedo scaled by 1 - |d| k c^n. Creases
 // (nasolabial fold, infraorbital furrow) scale the albedo by
-// 1 - k |d| g, g = exp(-(s / w)^2) for signed distance s (fold: k = 0.5,
+// 1 - k |d| g, g = exp(-(s / w)^2) for signed distance s (fold: k = 0.7,
 // w = 2.5 mm on the lip side, 7 mm on the cheek side; furrow: k = 0.6,
 // w = 1.5 / 2.5 mm); the fold is also a height field, a 1 mm groove
 // (-|d| g) beside a 1.2 mm heap of the cheek 5 mm out, bump-shaded as
