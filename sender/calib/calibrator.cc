@@ -319,22 +319,38 @@ StatusOr<CalibrationResult> Calibrator::FinishUserDriven(const MuscleFields& fie
         // motion, and DIS guided by it (both ways) follows the fast chin
         // that the check drops from the unguided flow (actor, widest jaw
         // view: 0.36 unguided, 0.53 guided, truth 1.0).
+        // The same for a lid: a blink moves the lid further than the
+        // unguided flow follows.
         const auto jaw = std::find(outputs.begin(), outputs.end(), static_cast<int>(kJawOpen));
-        const bool guide = options_.flow_consistency[r] && jaw != outputs.end();
+        std::vector<size_t> lids;
+        for (size_t o = 0; o < outputs.size(); ++o) {
+          if (outputs[o] == kUpperEyelidL || outputs[o] == kUpperEyelidR) lids.push_back(o);
+        }
+        const bool checked_flow = options_.flow_consistency[r];
+        const bool guide = (checked_flow && jaw != outputs.end()) || !lids.empty();
         Eigen::VectorXf guided = y;
         for (int it = 0; guide && it < options_.guided_flow_iterations; ++it) {
           const cv::Mat& view_canon = views_canon[s.frame];
           const cv::Mat forward = DenseFlowFrom(
               neutral_canon, view_canon, PredictedFlow(basis, outputs, guided, canon, false));
-          const cv::Mat backward = DenseFlowFrom(
-              view_canon, neutral_canon, PredictedFlow(basis, outputs, guided, canon, true));
-          auto refit = FitActivations(
-              basis, ConsistentFlow(forward, backward, options_.consistency), window, outputs);
+          cv::Mat guided_flow = forward;
+          if (checked_flow) {
+            const cv::Mat backward = DenseFlowFrom(
+                view_canon, neutral_canon, PredictedFlow(basis, outputs, guided, canon, true));
+            guided_flow = ConsistentFlow(forward, backward, options_.consistency);
+          }
+          auto refit = FitActivations(basis, guided_flow, window, fitted);
           if (!refit.ok()) {
             return refit.status().WithContext(std::string("user-driven guided fit, region ") +
                                               FaceRegionName(region));
           }
-          guided = *refit;
+          for (size_t f = 0; f < fitted.size(); ++f) {
+            const auto at = std::find(outputs.begin(), outputs.end(), fitted[f]) - outputs.begin();
+            guided(static_cast<int>(at)) = (*refit)(static_cast<int>(f));
+          }
+        }
+        for (size_t o : lids) {
+          if (guide) y(static_cast<int>(o)) = guided(static_cast<int>(o));
         }
         // Only the jaw is taken from the guided fit: the warp also moves
         // the lips' crease and teeth shading, and the guided fit reads them
@@ -342,7 +358,9 @@ StatusOr<CalibrationResult> Calibrator::FinishUserDriven(const MuscleFields& fie
         // 0.77 on the jaw-only view). Refitting those with the jaw held at
         // its guided value is worse still (the checked unguided flow has no
         // chin, so they make up for it), so they keep the first fit.
-        if (guide) y(static_cast<int>(jaw - outputs.begin())) = guided(jaw - outputs.begin());
+        if (guide && checked_flow && jaw != outputs.end()) {
+          y(static_cast<int>(jaw - outputs.begin())) = guided(jaw - outputs.begin());
+        }
       }
       xs.push_back(x);
       ys.push_back(y);
