@@ -306,15 +306,19 @@ StatusOr<CalibrationResult> Calibrator::FinishUserDriven(const MuscleFields& fie
         for (int o : outputs) {
           if (o != kOrbicularisOculiL && o != kOrbicularisOculiR) fitted.push_back(o);
         }
+        // A fit of `fitted` into its places among `outputs`.
+        auto place = [&](const Eigen::VectorXf& fit, Eigen::VectorXf* into) {
+          for (size_t f = 0; f < fitted.size(); ++f) {
+            const auto at = std::find(outputs.begin(), outputs.end(), fitted[f]) - outputs.begin();
+            (*into)(static_cast<int>(at)) = fit(static_cast<int>(f));
+          }
+        };
         auto fit = FitActivations(basis, flow, window, fitted);
         if (!fit.ok()) {
           return fit.status().WithContext(std::string("user-driven fit, region ") +
                                           FaceRegionName(region));
         }
-        for (size_t f = 0; f < fitted.size(); ++f) {
-          const auto at = std::find(outputs.begin(), outputs.end(), fitted[f]) - outputs.begin();
-          y(static_cast<int>(at)) = (*fit)(static_cast<int>(f));
-        }
+        place(*fit, &y);
         // Model-guided flow, for the jaw: the fit predicts the dense
         // motion, and DIS guided by it (both ways) follows the fast chin
         // that the check drops from the unguided flow (actor, widest jaw
@@ -327,7 +331,8 @@ StatusOr<CalibrationResult> Calibrator::FinishUserDriven(const MuscleFields& fie
           if (outputs[o] == kUpperEyelidL || outputs[o] == kUpperEyelidR) lids.push_back(o);
         }
         const bool checked_flow = options_.flow_consistency[r];
-        const bool guide = (checked_flow && jaw != outputs.end()) || !lids.empty();
+        const bool guide_jaw = checked_flow && jaw != outputs.end();
+        const bool guide = guide_jaw || !lids.empty();
         Eigen::VectorXf guided = y;
         for (int it = 0; guide && it < options_.guided_flow_iterations; ++it) {
           const cv::Mat& view_canon = views_canon[s.frame];
@@ -344,23 +349,16 @@ StatusOr<CalibrationResult> Calibrator::FinishUserDriven(const MuscleFields& fie
             return refit.status().WithContext(std::string("user-driven guided fit, region ") +
                                               FaceRegionName(region));
           }
-          for (size_t f = 0; f < fitted.size(); ++f) {
-            const auto at = std::find(outputs.begin(), outputs.end(), fitted[f]) - outputs.begin();
-            guided(static_cast<int>(at)) = (*refit)(static_cast<int>(f));
-          }
+          place(*refit, &guided);
         }
-        for (size_t o : lids) {
-          if (guide) y(static_cast<int>(o)) = guided(static_cast<int>(o));
-        }
+        for (size_t o : lids) y(static_cast<int>(o)) = guided(static_cast<int>(o));
         // Only the jaw is taken from the guided fit: the warp also moves
         // the lips' crease and teeth shading, and the guided fit reads them
         // as mouth-shape controls (actor: mentalis 0.65, orbicularis oris
         // 0.77 on the jaw-only view). Refitting those with the jaw held at
         // its guided value is worse still (the checked unguided flow has no
         // chin, so they make up for it), so they keep the first fit.
-        if (guide && checked_flow && jaw != outputs.end()) {
-          y(static_cast<int>(jaw - outputs.begin())) = guided(jaw - outputs.begin());
-        }
+        if (guide_jaw) y(static_cast<int>(jaw - outputs.begin())) = guided(jaw - outputs.begin());
       }
       xs.push_back(x);
       ys.push_back(y);
